@@ -1,0 +1,57 @@
+cmake_minimum_required(VERSION 3.16)
+project(irk VERSION 0.1.0 LANGUAGES CXX
+        DESCRIPTION "Constrained inverse redundant kinematics: one QP per control cycle")
+
+if(CMAKE_SOURCE_DIR STREQUAL PROJECT_SOURCE_DIR)
+  set(IRK_TOP_LEVEL ON)
+else()
+  set(IRK_TOP_LEVEL OFF)
+endif()
+
+option(IRK_BUILD_TESTS "Build the GoogleTest suite" ${IRK_TOP_LEVEL})
+option(IRK_BUILD_BENCHMARKS "Build the Google Benchmark programs" ${IRK_TOP_LEVEL})
+option(IRK_BUILD_APPS "Build the irk command line tool" ON)
+option(IRK_INSTALL "Generate the install and export rules" ${IRK_TOP_LEVEL})
+set(IRK_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared" CACHE PATH
+    "Folder with the real robots and point clouds used by tests (may be absent)")
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+
+include(GNUInstallDirs)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(urdfdom REQUIRED)
+
+add_subdirectory(libirk)
+add_subdirectory(geometry)
+if(IRK_BUILD_APPS)
+  add_subdirectory(apps)
+endif()
+
+if(IRK_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(IRK_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()
+
+if(IRK_INSTALL)
+  include(CMakePackageConfigHelpers)
+  install(EXPORT irkTargets NAMESPACE irk:: FILE irkTargets.cmake
+          DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/irk)
+  configure_package_config_file(cmake/irkConfig.cmake.in
+    ${CMAKE_CURRENT_BINARY_DIR}/irkConfig.cmake
+    INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/irk)
+  write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/irkConfigVersion.cmake
+    COMPATIBILITY SameMinorVersion)
+  install(FILES ${CMAKE_CURRENT_BINARY_DIR}/irkConfig.cmake
+                ${CMAKE_CURRENT_BINARY_DIR}/irkConfigVersion.cmake
+          DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/irk)
+endif()

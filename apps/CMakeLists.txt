@@ -1,0 +1,22 @@
+# The irk command line tool and the file readers it uses (yaml-cpp, CLI11 live here, not in libirk).
+find_package(yaml-cpp REQUIRED)
+find_package(CLI11 REQUIRED)
+
+add_library(irk_apps STATIC
+  src/joint_limits_file.cpp
+  src/inspect.cpp
+  src/text.cpp
+)
+target_include_directories(irk_apps PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(irk_apps PUBLIC irk::irk irk::geometry PRIVATE yaml-cpp)
+target_compile_options(irk_apps PRIVATE -Wall -Wextra -Wpedantic)
+
+add_executable(irk_cli src/main.cpp)
+set_target_properties(irk_cli PROPERTIES OUTPUT_NAME irk)
+target_link_libraries(irk_cli PRIVATE irk_apps CLI11::CLI11)
+target_compile_options(irk_cli PRIVATE -Wall -Wextra)
+target_compile_definitions(irk_cli PRIVATE IRK_VERSION="${PROJECT_VERSION}")
+
+if(IRK_INSTALL)
+  install(TARGETS irk_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endif()

@@ -1,0 +1,22 @@
+#pragma once
+// `irk inspect`: a robot's chain, limits, collision elements and tip kinematics at q.
+
+#include <ostream>
+#include <string>
+
+namespace irk::apps {
+
+struct InspectArgs {
+  std::string urdf;         ///< URDF file.
+  std::string base;         ///< Base link; empty: URDF root.
+  std::string tip;          ///< Tip link; empty: the single tip of the actuated chain.
+  std::string q;            ///< "v1,v2,...": empty: the model's neutral configuration.
+  std::string limits_file;  ///< joint_limits.yaml; empty: none.
+  bool jacobian = false;    ///< Also print the tip Jacobian and its singular values.
+};
+
+/// Writes the report to `out` only once all of it is computed.
+/// @throws InputError on bad input (nothing is written then).
+void runInspect(const InspectArgs& args, std::ostream& out);
+
+}  // namespace irk::apps

@@ -1,0 +1,53 @@
+// The irk command line tool. Exit codes: 0 success, 2 bad input (one line on stderr), 1 failure.
+
+#include <CLI/CLI.hpp>
+#include <exception>
+#include <iostream>
+
+#include "inspect.hpp"
+#include "irk/errors.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"irk: constrained inverse redundant kinematics for robot arms", "irk"};
+  app.set_version_flag("--version", std::string("irk ") + IRK_VERSION);
+  app.require_subcommand(1);
+
+  irk::apps::InspectArgs inspect;
+  CLI::App* inspect_cmd = app.add_subcommand(
+      "inspect", "Show a URDF robot's chain, limits and collision elements, and the tip pose at q");
+  inspect_cmd->add_option("urdf", inspect.urdf, "URDF file")->required();
+  inspect_cmd->add_option("--base", inspect.base, "Base link (default: the URDF root)");
+  inspect_cmd->add_option("--tip", inspect.tip,
+                          "Tip link (default: the single tip of the actuated chain)");
+  inspect_cmd->add_option("--q", inspect.q,
+                          "Joint positions v1,v2,... in chain order (default: neutral)");
+  inspect_cmd->add_option("--limits", inspect.limits_file,
+                          "joint_limits.yaml (MoveIt format) with acceleration limits");
+  inspect_cmd->add_flag("--jacobian", inspect.jacobian,
+                        "Also print the tip Jacobian and its singular values");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::cerr << "irk: error: " << e.what() << " (see irk --help)\n";
+    return 2;
+  }
+
+  try {
+    if (*inspect_cmd) irk::apps::runInspect(inspect, std::cout);
+  } catch (const irk::InputError& e) {
+    std::cerr << "irk: error: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "irk: failed: " << e.what() << "\n";
+    return 1;
+  }
+  std::cout.flush();
+  return std::cout ? 0 : 1;
+}

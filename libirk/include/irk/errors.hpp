@@ -1,0 +1,25 @@
+#pragma once
+/// @file
+/// The error type for bad user input. Numerical outcomes (infeasible, singular) are statuses, never
+/// exceptions; broken internal invariants are asserts.
+
+#include <stdexcept>
+#include <string>
+
+namespace irk {
+
+/// Thrown for bad input: a malformed file, a wrong size, a NaN, contradicting limits. The message
+/// names the source (file path, or the argument), the element and the offending value, in the form
+/// "SOURCE: ELEMENT: expected X, got Y".
+class InputError : public std::invalid_argument {
+ public:
+  explicit InputError(const std::string& message) : std::invalid_argument(message) {}
+};
+
+/// Throws InputError("what: expected `expected` elements, got `actual`") unless actual == expected.
+void checkSize(long actual, long expected, const char* what);
+
+/// Formats a double for messages: shortest round-trip form, "nan", "inf", "-inf".
+std::string formatNumber(double value);
+
+}  // namespace irk

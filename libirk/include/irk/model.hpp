@@ -1,0 +1,162 @@
+#pragma once
+/// @file
+/// RobotModel: the immutable kinematic chain of a robot arm, loaded from URDF.
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <limits>
+#include <map>
+#include <string>
+#include <vector>
+
+namespace irk {
+
+/// Kind of an actuated joint of the chain. Fixed joints are folded into link transforms; mimic,
+/// floating and planar joints are rejected when they lie inside the chosen chain.
+enum class JointType { kRevolute, kContinuous, kPrismatic };
+
+/// "revolute", "continuous" or "prismatic".
+const char* to_string(JointType type);
+
+/// Limits of one actuated joint, in rad (rad/s, rad/s², N·m) or m (m/s, m/s², N).
+struct JointLimits {
+  double lower = -std::numeric_limits<double>::infinity();  ///< −inf for a continuous joint.
+  double upper = std::numeric_limits<double>::infinity();   ///< +inf for a continuous joint.
+  double velocity = std::numeric_limits<double>::infinity();  ///< max |q̇| > 0.
+  double effort = std::numeric_limits<double>::infinity();    ///< max |τ|; informational.
+  /// max |q̈| > 0. URDF has none: +inf unless supplied through ModelOptions::acceleration_limits.
+  double acceleration = std::numeric_limits<double>::infinity();
+};
+
+/// One actuated joint of the chain, in chain order (joint i moves body i).
+struct Joint {
+  std::string name;
+  JointType type = JointType::kRevolute;
+  /// Unit axis in the joint frame.
+  Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();
+  /// Pose of this joint's frame (at q_i = 0) in the frame of body i−1 (the base frame for i = 0);
+  /// the fixed joints between the two are folded in.
+  Eigen::Isometry3d X_parent_joint = Eigen::Isometry3d::Identity();
+  JointLimits limits;
+  /// True when the joint has finite position limits (never for a continuous joint).
+  bool hasPositionLimits() const { return type != JointType::kContinuous; }
+};
+
+/// Shape kind of a URDF collision element.
+enum class GeometryType { kSphere, kBox, kCylinder, kMesh };
+
+/// "sphere", "box", "cylinder" or "mesh".
+const char* to_string(GeometryType type);
+
+/// One URDF <collision> element of a link, in that link's frame.
+struct CollisionElement {
+  std::string name;  ///< The element's name attribute; may be empty.
+  GeometryType type = GeometryType::kSphere;
+  Eigen::Isometry3d X_link_geometry = Eigen::Isometry3d::Identity();
+  /// sphere: (radius, 0, 0); box: (x, y, z) full sizes; cylinder: (radius, length, 0), axis z.
+  Eigen::Vector3d size = Eigen::Vector3d::Zero();
+  std::string mesh_uri;   ///< The filename attribute as written in the URDF (mesh only).
+  std::string mesh_path;  ///< Resolved path on disk (mesh only; empty when not resolved).
+  Eigen::Vector3d mesh_scale = Eigen::Vector3d::Ones();
+};
+
+/// A link rigidly attached to the base or to one body of the chain.
+struct Link {
+  std::string name;
+  /// Index of the chain joint whose motion carries this link (−1: attached to the base).
+  int body = -1;
+  /// Pose of the link frame in the frame of its body (joint `body` after its motion, or the base).
+  Eigen::Isometry3d X_body_link = Eigen::Isometry3d::Identity();
+  std::vector<CollisionElement> collisions;
+};
+
+/// How to build a RobotModel from URDF. All fields are optional.
+struct ModelOptions {
+  /// Base link of the chain; its frame is the world frame. Empty: the URDF root link.
+  std::string base_link;
+  /// Tip link of the chain. Empty: the single tip of the actuated chain; an error lists the
+  /// candidates when there are several.
+  std::string tip_link;
+  /// Acceleration limits by joint name (> 0). Joints of the URDF outside the chain are ignored;
+  /// a name the URDF does not have is an error.
+  std::map<std::string, double> acceleration_limits;
+  /// Velocity limits by joint name that tighten the URDF's (0 < value ≤ URDF's velocity).
+  std::map<std::string, double> velocity_limits;
+  /// Folder against which relative mesh paths resolve. Empty: the URDF file's folder (or the
+  /// current directory for a URDF given as a string).
+  std::string mesh_base_dir;
+  /// Extra roots searched for package://NAME/... (each root holds a folder NAME), before the
+  /// ROS_PACKAGE_PATH and IRK_PACKAGE_PATH environment variables and the URDF's own ancestors.
+  std::vector<std::string> package_paths;
+  /// When true, a mesh that does not resolve to an existing file is an error.
+  bool require_mesh_files = true;
+};
+
+/// An immutable serial kinematic chain from a base link to a tip link.
+///
+/// Built once from URDF; kinematics algorithms take it by const reference together with a mutable
+/// KinematicsData sized from it. Twists are [linear; angular], expressed in the base (world) frame.
+class RobotModel {
+ public:
+  /// Loads a URDF file.
+  /// @throws InputError naming the file, the element and the value when the file is missing or
+  ///         malformed, a link is unknown, a mesh does not resolve or limits contradict each other.
+  static RobotModel fromUrdfFile(const std::string& path, const ModelOptions& options = {});
+
+  /// Loads URDF text; `source_name` is used in error messages in place of a file path.
+  /// @throws InputError as fromUrdfFile.
+  static RobotModel fromUrdfString(const std::string& urdf_xml, const ModelOptions& options = {},
+                                   const std::string& source_name = "<urdf string>");
+
+  /// The robot name attribute.
+  const std::string& name() const { return name_; }
+  /// The file path, or the source name given for a string.
+  const std::string& source() const { return source_; }
+
+  /// Number of actuated joints m (the size of q).
+  int numJoints() const { return static_cast<int>(joints_.size()); }
+  /// Actuated joints in chain order, base to tip.
+  const std::vector<Joint>& joints() const { return joints_; }
+  /// Every link rigidly attached to the base or to a body of the chain, in URDF tree order.
+  const std::vector<Link>& links() const { return links_; }
+  /// Links of the URDF that are not modelled (above the base, or beyond a joint off the chain).
+  const std::vector<std::string>& unmodelledLinks() const { return unmodelled_links_; }
+
+  /// Index into links() of a link, or −1 when there is none of that name.
+  int linkIndex(const std::string& name) const;
+  /// Index into links() of a link.
+  /// @throws InputError listing the known links when there is none of that name.
+  int requireLink(const std::string& name) const;
+  /// Index into joints() of a joint, or −1.
+  int jointIndex(const std::string& name) const;
+
+  int baseLink() const { return base_link_; }  ///< Index of the base link in links().
+  int tipLink() const { return tip_link_; }    ///< Index of the tip link in links().
+
+  /// Position, velocity and acceleration limit vectors (size m).
+  Eigen::VectorXd lowerPositionLimits() const;
+  Eigen::VectorXd upperPositionLimits() const;
+  Eigen::VectorXd velocityLimits() const;
+  Eigen::VectorXd accelerationLimits() const;
+
+  /// A sample configuration: each joint at 0, or at the middle of its range when 0 is outside it.
+  Eigen::VectorXd neutralConfiguration() const;
+
+  /// Names of the joints whose position in q lies outside its limits (empty when none).
+  /// @throws InputError when q has the wrong size.
+  std::vector<std::string> jointsOutsideLimits(const Eigen::Ref<const Eigen::VectorXd>& q) const;
+
+ private:
+  friend class UrdfLoader;
+  RobotModel() = default;
+
+  std::string name_;
+  std::string source_;
+  std::vector<Joint> joints_;
+  std::vector<Link> links_;
+  std::vector<std::string> unmodelled_links_;
+  int base_link_ = 0;
+  int tip_link_ = 0;
+};
+
+}  // namespace irk

@@ -1,0 +1,471 @@
+// Builds a RobotModel from urdfdom's parse tree. urdfdom types stay in this file.
+
+#include <console_bridge/console.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <mutex>
+#include <set>
+#include <sstream>
+#include <urdf_parser/urdf_parser.h>
+
+#include "irk/errors.hpp"
+#include "irk/model.hpp"
+
+namespace fs = std::filesystem;
+
+namespace irk {
+namespace {
+
+// Collects what urdfdom reports through console_bridge while it parses, so that the reason for a
+// failure ends up in our exception instead of on stderr.
+class CapturingOutputHandler : public console_bridge::OutputHandler {
+ public:
+  void log(const std::string& text, console_bridge::LogLevel level, const char*, int) override {
+    if (level >= console_bridge::CONSOLE_BRIDGE_LOG_WARN) messages.push_back(text);
+  }
+  std::vector<std::string> messages;
+};
+
+std::string trimmed(std::string text) {
+  while (!text.empty() && std::isspace(static_cast<unsigned char>(text.back()))) text.pop_back();
+  return text;
+}
+
+Eigen::Isometry3d toIsometry(const urdf::Pose& pose) {
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.linear() =
+      Eigen::Quaterniond(pose.rotation.w, pose.rotation.x, pose.rotation.y, pose.rotation.z)
+          .normalized()
+          .toRotationMatrix();
+  X.translation() = Eigen::Vector3d(pose.position.x, pose.position.y, pose.position.z);
+  return X;
+}
+
+std::vector<std::string> splitPathList(const char* list) {
+  std::vector<std::string> out;
+  if (list == nullptr) return out;
+  std::stringstream stream(list);
+  std::string item;
+  while (std::getline(stream, item, ':')) {
+    if (!item.empty()) out.push_back(item);
+  }
+  return out;
+}
+
+bool isRegularFile(const fs::path& path) {
+  std::error_code ec;
+  return fs::is_regular_file(path, ec);
+}
+
+}  // namespace
+
+/// Turns a urdfdom tree into a RobotModel. Every error names the source, the element and the value.
+class UrdfLoader {
+ public:
+  UrdfLoader(const ModelOptions& options, std::string source, fs::path mesh_base_dir)
+      : options_(options), source_(std::move(source)), mesh_base_dir_(std::move(mesh_base_dir)) {}
+
+  RobotModel load(const std::string& xml) {
+    const urdf::ModelInterfaceSharedPtr urdf = parse(xml);
+    RobotModel model;
+    model.name_ = urdf->getName();
+    model.source_ = source_;
+
+    const urdf::LinkConstSharedPtr base = findBase(*urdf);
+    const urdf::LinkConstSharedPtr tip = findTip(*urdf, base);
+    buildChain(model, base, tip);
+    buildLinks(model, *urdf, base, tip);
+    applyLimitOptions(model, *urdf);
+    return model;
+  }
+
+ private:
+  [[noreturn]] void fail(const std::string& what) const { throw InputError(source_ + ": " + what); }
+
+  urdf::ModelInterfaceSharedPtr parse(const std::string& xml) {
+    static std::mutex mutex;  // console_bridge's handler is process-wide.
+    std::lock_guard<std::mutex> lock(mutex);
+    CapturingOutputHandler handler;
+    console_bridge::useOutputHandler(&handler);
+    urdf::ModelInterfaceSharedPtr urdf;
+    std::string exception_text;
+    try {
+      urdf = urdf::parseURDF(xml);
+    } catch (const std::exception& e) {
+      exception_text = e.what();
+    }
+    console_bridge::restorePreviousOutputHandler();
+    if (!urdf) {
+      std::string reason = exception_text;
+      for (const std::string& message : handler.messages) {
+        reason += (reason.empty() ? "" : "; ") + trimmed(message);
+      }
+      fail("malformed URDF: " + (reason.empty() ? std::string("urdfdom rejected it") : reason));
+    }
+    return urdf;
+  }
+
+  std::string linkList(const urdf::ModelInterface& urdf) const {
+    std::vector<urdf::LinkSharedPtr> links;
+    urdf.getLinks(links);
+    std::string list;
+    for (const auto& link : links) list += (list.empty() ? "" : ", ") + link->name;
+    return list;
+  }
+
+  urdf::LinkConstSharedPtr findBase(const urdf::ModelInterface& urdf) const {
+    if (options_.base_link.empty()) return urdf.getRoot();
+    urdf::LinkConstSharedPtr base = urdf.getLink(options_.base_link);
+    if (!base) {
+      fail("base link '" + options_.base_link + "': no such link (links: " + linkList(urdf) + ")");
+    }
+    return base;
+  }
+
+  static bool isActuated(const urdf::Joint& joint) { return joint.type != urdf::Joint::FIXED; }
+
+  urdf::LinkConstSharedPtr findTip(const urdf::ModelInterface& urdf,
+                                   const urdf::LinkConstSharedPtr& base) const {
+    if (!options_.tip_link.empty()) {
+      urdf::LinkConstSharedPtr tip = urdf.getLink(options_.tip_link);
+      if (!tip) {
+        fail("tip link '" + options_.tip_link + "': no such link (links: " + linkList(urdf) + ")");
+      }
+      for (urdf::LinkConstSharedPtr link = tip; link; link = link->getParent()) {
+        if (link == base) return tip;
+      }
+      fail("tip link '" + tip->name + "' is not below base link '" + base->name + "'");
+    }
+    // Every leaf below the base defines a chain of actuated joints; keep the chains that are not a
+    // prefix of another one. One left: its last actuated joint's child is the tip.
+    std::vector<std::vector<urdf::JointConstSharedPtr>> chains;
+    std::vector<urdf::JointConstSharedPtr> path;
+    std::function<void(const urdf::LinkConstSharedPtr&)> visit =
+        [&](const urdf::LinkConstSharedPtr& link) {
+          if (link->child_joints.empty()) {
+            if (!path.empty()) chains.push_back(path);
+            return;
+          }
+          for (std::size_t i = 0; i < link->child_joints.size(); ++i) {
+            const urdf::JointConstSharedPtr joint = link->child_joints[i];
+            const bool actuated = isActuated(*joint);
+            if (actuated) path.push_back(joint);
+            visit(link->child_links[i]);
+            if (actuated) path.pop_back();
+          }
+        };
+    visit(base);
+    std::set<std::string> tips;
+    for (const auto& chain : chains) {
+      bool is_prefix = false;
+      for (const auto& other : chains) {
+        if (other.size() > chain.size() && std::equal(chain.begin(), chain.end(), other.begin())) {
+          is_prefix = true;
+          break;
+        }
+      }
+      if (!is_prefix) tips.insert(chain.back()->child_link_name);
+    }
+    if (tips.empty()) fail("no actuated joint below base link '" + base->name + "'");
+    if (tips.size() > 1) {
+      std::string list;
+      for (const std::string& name : tips) list += (list.empty() ? "" : ", ") + name;
+      fail("the tip of the chain is ambiguous: candidate tips below base link '" + base->name +
+           "' are " + list + "; choose one (tip_link, or --tip)");
+    }
+    return urdf.getLink(*tips.begin());
+  }
+
+  // Joints from base to tip, in order.
+  static std::vector<urdf::JointConstSharedPtr> pathJoints(const urdf::LinkConstSharedPtr& base,
+                                                           const urdf::LinkConstSharedPtr& tip) {
+    std::vector<urdf::JointConstSharedPtr> joints;
+    for (urdf::LinkConstSharedPtr link = tip; link != base; link = link->getParent()) {
+      joints.push_back(link->parent_joint);
+    }
+    return {joints.rbegin(), joints.rend()};
+  }
+
+  void buildChain(RobotModel& model, const urdf::LinkConstSharedPtr& base,
+                  const urdf::LinkConstSharedPtr& tip) {
+    Eigen::Isometry3d accumulated = Eigen::Isometry3d::Identity();
+    for (const urdf::JointConstSharedPtr& uj : pathJoints(base, tip)) {
+      const std::string where = "joint '" + uj->name + "'";
+      if (uj->type == urdf::Joint::FIXED) {
+        accumulated = accumulated * toIsometry(uj->parent_to_joint_origin_transform);
+        continue;
+      }
+      if (uj->mimic) {
+        fail(where + ": mimic joints (of '" + uj->mimic->joint_name +
+             "') are not supported inside the chain " + base->name + " -> " + tip->name);
+      }
+      Joint joint;
+      joint.name = uj->name;
+      switch (uj->type) {
+        case urdf::Joint::REVOLUTE:
+          joint.type = JointType::kRevolute;
+          break;
+        case urdf::Joint::CONTINUOUS:
+          joint.type = JointType::kContinuous;
+          break;
+        case urdf::Joint::PRISMATIC:
+          joint.type = JointType::kPrismatic;
+          break;
+        case urdf::Joint::FLOATING:
+          fail(where + ": type 'floating' is not supported inside the chain " + base->name +
+               " -> " + tip->name);
+        case urdf::Joint::PLANAR:
+          fail(where + ": type 'planar' is not supported inside the chain " + base->name + " -> " +
+               tip->name);
+        default:
+          fail(where + ": unknown joint type inside the chain");
+      }
+      const Eigen::Vector3d axis(uj->axis.x, uj->axis.y, uj->axis.z);
+      if (!axis.allFinite() || axis.norm() < 1e-9) {
+        fail(where + ": <axis xyz>: expected a non-zero direction, got (" + formatNumber(axis.x()) +
+             " " + formatNumber(axis.y()) + " " + formatNumber(axis.z()) + ")");
+      }
+      joint.axis = axis.normalized();
+      joint.X_parent_joint = accumulated * toIsometry(uj->parent_to_joint_origin_transform);
+      accumulated = Eigen::Isometry3d::Identity();
+      joint.limits = readLimits(*uj, joint.type);
+      model.joints_.push_back(joint);
+    }
+    if (model.joints_.empty()) {
+      fail("the chain " + base->name + " -> " + tip->name + " has no actuated joint");
+    }
+  }
+
+  JointLimits readLimits(const urdf::Joint& uj, JointType type) const {
+    const std::string where = "joint '" + uj.name + "': <limit ";
+    JointLimits limits;
+    if (uj.limits) {
+      const urdf::JointLimits& ul = *uj.limits;
+      for (const auto& [name, value] :
+           {std::pair<const char*, double>{"lower", ul.lower}, {"upper", ul.upper},
+            {"velocity", ul.velocity}, {"effort", ul.effort}}) {
+        if (!std::isfinite(value)) fail(where + name + ">: expected a finite number, got " + formatNumber(value));
+      }
+      if (type != JointType::kContinuous) {
+        if (ul.lower > ul.upper) {
+          fail(where + "lower upper>: lower " + formatNumber(ul.lower) + " is above upper " +
+               formatNumber(ul.upper));
+        }
+        limits.lower = ul.lower;
+        limits.upper = ul.upper;
+      }
+      if (ul.velocity <= 0.0) {
+        fail(where + "velocity>: expected a velocity limit > 0, got " + formatNumber(ul.velocity));
+      }
+      limits.velocity = ul.velocity;
+      if (ul.effort > 0.0) limits.effort = ul.effort;
+    } else if (type != JointType::kContinuous) {
+      fail("joint '" + uj.name + "': expected a <limit> element, got none");
+    }
+    return limits;
+  }
+
+  void buildLinks(RobotModel& model, const urdf::ModelInterface& urdf,
+                  const urdf::LinkConstSharedPtr& base, const urdf::LinkConstSharedPtr& tip) {
+    std::map<std::string, int> chain_index;
+    for (int i = 0; i < model.numJoints(); ++i) chain_index[model.joints_[i].name] = i;
+
+    std::set<std::string> modelled;
+    std::function<void(const urdf::LinkConstSharedPtr&, int, const Eigen::Isometry3d&)> visit =
+        [&](const urdf::LinkConstSharedPtr& ulink, int body, const Eigen::Isometry3d& X_body_link) {
+          Link link;
+          link.name = ulink->name;
+          link.body = body;
+          link.X_body_link = X_body_link;
+          readCollisions(*ulink, link);
+          model.links_.push_back(std::move(link));
+          modelled.insert(ulink->name);
+          for (std::size_t i = 0; i < ulink->child_joints.size(); ++i) {
+            const urdf::Joint& joint = *ulink->child_joints[i];
+            const urdf::LinkConstSharedPtr& child = ulink->child_links[i];
+            if (joint.type == urdf::Joint::FIXED) {
+              visit(child, body, X_body_link * toIsometry(joint.parent_to_joint_origin_transform));
+            } else if (auto it = chain_index.find(joint.name); it != chain_index.end()) {
+              visit(child, it->second, Eigen::Isometry3d::Identity());
+            }
+          }
+        };
+    visit(base, -1, Eigen::Isometry3d::Identity());
+
+    std::vector<urdf::LinkSharedPtr> all;
+    urdf.getLinks(all);
+    for (const auto& link : all) {
+      if (!modelled.count(link->name)) model.unmodelled_links_.push_back(link->name);
+    }
+    model.base_link_ = model.linkIndex(base->name);
+    model.tip_link_ = model.linkIndex(tip->name);
+  }
+
+  void readCollisions(const urdf::Link& ulink, Link& link) const {
+    for (std::size_t k = 0; k < ulink.collision_array.size(); ++k) {
+      const urdf::Collision& uc = *ulink.collision_array[k];
+      const std::string where = "link '" + ulink.name + "': <collision> #" + std::to_string(k + 1) +
+                                (uc.name.empty() ? "" : " ('" + uc.name + "')");
+      if (!uc.geometry) fail(where + ": expected a <geometry>, got none");
+      CollisionElement element;
+      element.name = uc.name;
+      element.X_link_geometry = toIsometry(uc.origin);
+      // Sizes may be 0 (a degenerate element: a point or a disc; real files have them).
+      auto size = [&](const char* what, double value) {
+        if (!(std::isfinite(value) && value >= 0.0)) {
+          fail(where + ": " + what + ": expected a finite value >= 0, got " + formatNumber(value));
+        }
+        return value;
+      };
+      auto positive = [&](const char* what, double value) {
+        if (!(std::isfinite(value) && value > 0.0)) {
+          fail(where + ": " + what + ": expected a finite value > 0, got " + formatNumber(value));
+        }
+        return value;
+      };
+      switch (uc.geometry->type) {
+        case urdf::Geometry::SPHERE: {
+          const auto& s = static_cast<const urdf::Sphere&>(*uc.geometry);
+          element.type = GeometryType::kSphere;
+          element.size = {size("<sphere radius>", s.radius), 0.0, 0.0};
+          break;
+        }
+        case urdf::Geometry::BOX: {
+          const auto& b = static_cast<const urdf::Box&>(*uc.geometry);
+          element.type = GeometryType::kBox;
+          element.size = {size("<box size> x", b.dim.x), size("<box size> y", b.dim.y),
+                          size("<box size> z", b.dim.z)};
+          break;
+        }
+        case urdf::Geometry::CYLINDER: {
+          const auto& c = static_cast<const urdf::Cylinder&>(*uc.geometry);
+          element.type = GeometryType::kCylinder;
+          element.size = {size("<cylinder radius>", c.radius),
+                          size("<cylinder length>", c.length), 0.0};
+          break;
+        }
+        case urdf::Geometry::MESH: {
+          const auto& m = static_cast<const urdf::Mesh&>(*uc.geometry);
+          element.type = GeometryType::kMesh;
+          element.mesh_uri = m.filename;
+          element.mesh_scale = {positive("<mesh scale> x", m.scale.x),
+                                positive("<mesh scale> y", m.scale.y),
+                                positive("<mesh scale> z", m.scale.z)};
+          element.mesh_path = resolveMesh(m.filename, where);
+          break;
+        }
+        default:
+          fail(where + ": unsupported geometry type");
+      }
+      link.collisions.push_back(std::move(element));
+    }
+  }
+
+  // Resolves a mesh filename: a relative path (against the URDF's folder), an absolute path,
+  // file://PATH, or package://NAME/REST (searched in the package roots and the URDF's ancestors).
+  std::string resolveMesh(const std::string& uri, const std::string& where) const {
+    std::vector<fs::path> candidates;
+    const std::string package_scheme = "package://";
+    const std::string file_scheme = "file://";
+    if (uri.empty()) fail(where + ": <mesh filename>: expected a file name, got an empty one");
+    if (uri.rfind(package_scheme, 0) == 0) {
+      const std::string rest = uri.substr(package_scheme.size());
+      const std::size_t slash = rest.find('/');
+      if (slash == std::string::npos || slash == 0) {
+        fail(where + ": <mesh filename> '" + uri + "': expected package://NAME/PATH");
+      }
+      const std::string package = rest.substr(0, slash);
+      const std::string inside = rest.substr(slash + 1);
+      std::vector<std::string> roots = options_.package_paths;
+      for (const char* variable : {"ROS_PACKAGE_PATH", "IRK_PACKAGE_PATH"}) {
+        for (const std::string& root : splitPathList(std::getenv(variable))) roots.push_back(root);
+      }
+      for (const std::string& root : roots) {
+        if (fs::path(root).filename() == package) candidates.push_back(fs::path(root) / inside);
+        candidates.push_back(fs::path(root) / package / inside);
+      }
+      for (fs::path dir = fs::absolute(mesh_base_dir_); !dir.empty(); dir = dir.parent_path()) {
+        if (dir.filename() == package) candidates.push_back(dir / inside);
+        candidates.push_back(dir / package / inside);
+        if (dir == dir.root_path()) break;
+      }
+    } else if (uri.rfind(file_scheme, 0) == 0) {
+      const fs::path path = uri.substr(file_scheme.size());
+      candidates.push_back(path.is_absolute() ? path : mesh_base_dir_ / path);
+    } else if (uri.find("://") != std::string::npos) {
+      fail(where + ": <mesh filename> '" + uri +
+           "': unsupported URI scheme (expected a path, file:// or package://)");
+    } else {
+      const fs::path path = uri;
+      candidates.push_back(path.is_absolute() ? path : mesh_base_dir_ / path);
+    }
+    for (const fs::path& candidate : candidates) {
+      if (isRegularFile(candidate)) return fs::absolute(candidate).lexically_normal().string();
+    }
+    if (!options_.require_mesh_files) return {};
+    std::string tried;
+    for (const fs::path& candidate : candidates) {
+      tried += (tried.empty() ? "" : ", ") + candidate.lexically_normal().string();
+    }
+    fail(where + ": <mesh filename> '" + uri + "' does not resolve to a file (tried: " + tried + ")");
+  }
+
+  void applyLimitOptions(RobotModel& model, const urdf::ModelInterface& urdf) const {
+    auto apply = [&](const std::map<std::string, double>& values, const char* what, auto setter) {
+      for (const auto& [name, value] : values) {
+        if (!urdf.getJoint(name)) {
+          std::string chain;
+          for (const Joint& j : model.joints_) chain += (chain.empty() ? "" : ", ") + j.name;
+          fail(std::string(what) + " for joint '" + name +
+               "': no such joint in the URDF (chain joints: " + chain + ")");
+        }
+        if (!(std::isfinite(value) && value > 0.0)) {
+          fail(std::string(what) + " for joint '" + name + "': expected a finite value > 0, got " +
+               formatNumber(value));
+        }
+        const int index = model.jointIndex(name);
+        if (index >= 0) setter(model.joints_[index], value);
+      }
+    };
+    apply(options_.acceleration_limits, "acceleration limit",
+          [](Joint& joint, double value) { joint.limits.acceleration = value; });
+    apply(options_.velocity_limits, "velocity limit", [&](Joint& joint, double value) {
+      if (value > joint.limits.velocity) {
+        fail("velocity limit for joint '" + joint.name + "': " + formatNumber(value) +
+             " is above the URDF's " + formatNumber(joint.limits.velocity) +
+             " (an override may only tighten it)");
+      }
+      joint.limits.velocity = value;
+    });
+  }
+
+  const ModelOptions& options_;
+  std::string source_;
+  fs::path mesh_base_dir_;
+};
+
+RobotModel RobotModel::fromUrdfFile(const std::string& path, const ModelOptions& options) {
+  std::error_code ec;
+  if (!fs::exists(path, ec)) throw InputError(path + ": no such file");
+  if (fs::is_directory(path, ec)) throw InputError(path + ": is a folder, expected a URDF file");
+  std::ifstream file(path, std::ios::binary);
+  if (!file) throw InputError(path + ": cannot be read");
+  std::stringstream buffer;
+  buffer << file.rdbuf();
+  const fs::path base = options.mesh_base_dir.empty() ? fs::absolute(path).parent_path()
+                                                      : fs::path(options.mesh_base_dir);
+  return UrdfLoader(options, path, base).load(buffer.str());
+}
+
+RobotModel RobotModel::fromUrdfString(const std::string& urdf_xml, const ModelOptions& options,
+                                      const std::string& source_name) {
+  const fs::path base =
+      options.mesh_base_dir.empty() ? fs::current_path() : fs::path(options.mesh_base_dir);
+  return UrdfLoader(options, source_name, base).load(urdf_xml);
+}
+
+}  // namespace irk

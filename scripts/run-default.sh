@@ -1,0 +1,11 @@
+#!/usr/bin/env bash
+# The README's first command: set up, build, and run the default job.
+set -euo pipefail
+source "$(dirname "${BASH_SOURCE[0]}")/setup.sh"
+irk_install_packages
+irk_build
+# Default job: the project's 7-joint arm, its joints, links and collision elements, and the tip pose
+# and Jacobian at a sample configuration.
+exec "$IRK_BUILD_DIR/apps/irk" inspect "$IRK_ROOT/robots/irk7/irk7.urdf" \
+  --limits "$IRK_ROOT/robots/irk7/joint_limits.yaml" --tip irk7_tool0 \
+  --q 0.3,-0.6,0.2,1.4,-0.3,0.8,0.1 --jacobian

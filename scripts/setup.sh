@@ -1,0 +1,50 @@
+#!/usr/bin/env bash
+# Installs the Debian packages irk needs that are missing, then configures and builds irk in Release.
+# Sourced by scripts/run-default.sh and scripts/run-tests.sh; safe to run again (it only does what is missing).
+set -euo pipefail
+
+IRK_ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+IRK_BUILD_DIR="${IRK_BUILD_DIR:-$IRK_ROOT/build}"
+
+# One package a line; README.md's dependency table says what each does for us.
+IRK_PACKAGES=(
+  cmake g++ make pkg-config
+  libeigen3-dev
+  liburdfdom-dev
+  libyaml-cpp-dev
+  libcli11-dev
+  libgtest-dev libgmock-dev
+  libbenchmark-dev
+  liborocos-kdl-dev
+)
+
+irk_missing_packages() {
+  local pkg
+  for pkg in "${IRK_PACKAGES[@]}"; do
+    if ! dpkg-query -W -f='${Status}' "$pkg" 2>/dev/null | grep -q "install ok installed"; then
+      echo "$pkg"
+    fi
+  done
+}
+
+irk_install_packages() {
+  local missing
+  missing=$(irk_missing_packages)
+  [ -z "$missing" ] && return 0
+  local sudo=""
+  if [ "$(id -u)" -ne 0 ]; then
+    command -v sudo >/dev/null || { echo "setup: need root or sudo to install: $missing" >&2; exit 1; }
+    sudo="sudo"
+  fi
+  echo "setup: installing missing Debian packages:" $missing
+  $sudo env DEBIAN_FRONTEND=noninteractive apt-get update -qq
+  # shellcheck disable=SC2086
+  $sudo env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends $missing
+}
+
+irk_build() {
+  local jobs
+  jobs=$(nproc 2>/dev/null || echo 2)
+  cmake -S "$IRK_ROOT" -B "$IRK_BUILD_DIR" -DCMAKE_BUILD_TYPE=Release "$@" >/dev/null
+  cmake --build "$IRK_BUILD_DIR" --parallel "$jobs"
+}

@@ -1,0 +1,47 @@
+find_package(GTest REQUIRED)
+find_package(orocos_kdl REQUIRED)  # test-only reference
+
+add_library(irk_test_support STATIC
+  support/test_support.cpp
+  support/alloc_counter.cpp
+  support/kdl_reference.cpp
+  support/run_command.cpp
+)
+target_include_directories(irk_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
+                           SYSTEM PUBLIC ${urdfdom_INCLUDE_DIRS} ${orocos_kdl_INCLUDE_DIRS})
+target_link_libraries(irk_test_support PUBLIC irk::irk GTest::gtest GTest::gmock
+                      ${orocos_kdl_LIBRARIES} ${urdfdom_LIBRARIES})
+target_compile_definitions(irk_test_support PUBLIC
+  IRK_SHARED_DIR_DEFAULT="${IRK_SHARED_DIR}"
+  IRK_PROJECT_DIR="${PROJECT_SOURCE_DIR}")
+
+include(GoogleTest)
+
+# One <unit>_test.cpp per unit.
+function(irk_add_test name)
+  add_executable(${name} ${name}.cpp)
+  target_link_libraries(${name} PRIVATE irk_test_support GTest::gtest_main ${ARGN})
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+irk_add_test(rotation_test)
+irk_add_test(model_test)
+irk_add_test(kinematics_test)
+if(IRK_BUILD_APPS)
+  irk_add_test(joint_limits_file_test irk_apps)
+  irk_add_test(inspect_test)
+  target_compile_definitions(inspect_test PRIVATE IRK_CLI_PATH="$<TARGET_FILE:irk_cli>")
+  add_dependencies(inspect_test irk_cli)
+endif()
+
+# Packaging: install this build into a scratch prefix, then configure, build and run a consumer
+# project that finds irk with find_package(irk).
+if(IRK_INSTALL)
+  add_test(NAME packaging.find_package_consumer
+           COMMAND ${CMAKE_COMMAND}
+                   -DIRK_BUILD_DIR=${PROJECT_BINARY_DIR}
+                   -DCONSUMER_SOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/packaging/consumer
+                   -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/packaging
+                   -DROBOT=${PROJECT_SOURCE_DIR}/robots/planar4/planar4.urdf
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/packaging/run_packaging_test.cmake)
+endif()

@@ -1,0 +1,106 @@
+// End-to-end tests of `irk inspect`, run as a user would: the real binary, its output and exit code.
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "robots.hpp"
+#include "support/run_command.hpp"
+
+namespace irk {
+namespace {
+
+using ::testing::HasSubstr;
+using ::testing::Not;
+namespace fs = std::filesystem;
+
+test::CommandResult irk(std::vector<std::string> args) {
+  args.insert(args.begin(), IRK_CLI_PATH);
+  return test::runCommand(args);
+}
+
+// A bad input: exit code 2, one line on stderr containing every part, nothing on stdout.
+void expectBadInput(const test::CommandResult& r, std::initializer_list<const char*> parts) {
+  EXPECT_EQ(r.exit_code, 2) << r.out << r.err;
+  EXPECT_TRUE(r.out.empty()) << "stdout: " << r.out;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  for (const char* part : parts) EXPECT_THAT(r.err, HasSubstr(part));
+}
+
+const std::string kIrk7 = test::projectDir() + "/robots/irk7/irk7.urdf";
+const std::string kIrk7Limits = test::projectDir() + "/robots/irk7/joint_limits.yaml";
+
+TEST(InspectCommand, PrintsJointsLinksCollisionsAndTipPose) {
+  const auto r = irk({"inspect", kIrk7, "--limits", kIrk7Limits, "--tip", "irk7_tool0", "--q",
+                      "0,0,0,0,0,0,0", "--jacobian"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(r.err.empty()) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("chain irk7_link0 -> irk7_tool0: 7 actuated joints"));
+  EXPECT_THAT(r.out, HasSubstr("irk7_joint4"));
+  EXPECT_THAT(r.out, HasSubstr("collision cylinder r=0.0650"));
+  // Straight up at q = 0: the flange is 0.36 + 0.42 + 0.40 + 0.126 m above the base.
+  EXPECT_THAT(r.out, HasSubstr("position    (0.000000, 0.000000, 1.306000) m"));
+  EXPECT_THAT(r.out, HasSubstr("singular values:"));
+  // The acceleration limits from the file (joint 1: 8 rad/s^2) appear in the joint table.
+  EXPECT_THAT(r.out, HasSubstr("8.00"));
+}
+
+TEST(InspectCommand, RealRobotWithMeshes) {
+  IRK_REQUIRE_SHARED();
+  const auto r = irk({"inspect", test::sharedDir() + "/robots/ur5/ur5_robot.urdf", "--tip", "tool0"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("collision mesh meshes/collision/upperarm.stl"));
+  EXPECT_THAT(r.out, HasSubstr("(neutral configuration)"));
+}
+
+TEST(InspectCommand, AmbiguousTipIsBadInput) {
+  IRK_REQUIRE_SHARED();
+  expectBadInput(irk({"inspect", test::sharedDir() + "/robots/panda/panda.urdf"}),
+                 {"panda.urdf", "ambiguous", "panda_leftfinger"});
+}
+
+TEST(InspectCommand, BadInputsGetOneLineAndExitCode2) {
+  expectBadInput(irk({"inspect", "/no/such/robot.urdf"}), {"/no/such/robot.urdf", "no such file"});
+  expectBadInput(irk({"inspect", kIrk7, "--tip", "irk7_link99"}), {"irk7.urdf", "irk7_link99"});
+  expectBadInput(irk({"inspect", kIrk7, "--q", "1,2,3"}), {"--q", "expected 7 values", "got 3"});
+  expectBadInput(irk({"inspect", kIrk7, "--q", "0,0,0,nan,0,0,0"}), {"--q", "item 4", "nan"});
+  expectBadInput(irk({"inspect", kIrk7, "--q", "0,0,x,0,0,0,0"}), {"--q", "item 3", "'x'"});
+  expectBadInput(irk({"inspect"}), {"urdf"});
+  expectBadInput(irk({"inspect", kIrk7, "--frobnicate"}), {"frobnicate"});
+
+  const fs::path dir = fs::temp_directory_path() / "irk_inspect_test";
+  fs::create_directories(dir);
+  const std::string malformed = (dir / "malformed.urdf").string();
+  std::ofstream(malformed) << "<robot name='x'><link name='a'></robot>";
+  expectBadInput(irk({"inspect", malformed}), {"malformed.urdf", "malformed URDF"});
+
+  const std::string mesh = (dir / "mesh.urdf").string();
+  std::ofstream(mesh) << R"(<robot name="m"><link name="a"><collision><geometry>
+      <mesh filename="package://nowhere/x.stl"/></geometry></collision></link>
+      <joint name="j" type="continuous"><parent link="a"/><child link="b"/></joint><link name="b"/></robot>)";
+  expectBadInput(irk({"inspect", mesh}),
+                 {"mesh.urdf", "link 'a'", "package://nowhere/x.stl", "does not resolve"});
+
+  const std::string limits = (dir / "limits.yaml").string();
+  std::ofstream(limits) << "joint_limits:\n  irk7_joint1:\n    max_acceleration: fast\n";
+  expectBadInput(irk({"inspect", kIrk7, "--limits", limits}),
+                 {"limits.yaml", "joint_limits.irk7_joint1.max_acceleration", "line 3", "fast"});
+  fs::remove_all(dir);
+}
+
+TEST(InspectCommand, HelpAndVersion) {
+  auto r = irk({"--help"});
+  EXPECT_EQ(r.exit_code, 0);
+  EXPECT_THAT(r.out, HasSubstr("inspect"));
+  r = irk({"inspect", "--help"});
+  EXPECT_EQ(r.exit_code, 0);
+  EXPECT_THAT(r.out, HasSubstr("--tip"));
+  r = irk({"--version"});
+  EXPECT_EQ(r.exit_code, 0);
+  EXPECT_THAT(r.out, HasSubstr("irk "));
+}
+
+}  // namespace
+}  // namespace irk

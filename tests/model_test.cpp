@@ -1,0 +1,339 @@
+// RobotModel from URDF: chains, joint types, limits, collision elements, and every error path.
+
+#include "irk/model.hpp"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include "irk/errors.hpp"
+#include "robots.hpp"
+
+namespace irk {
+namespace {
+
+using ::testing::HasSubstr;
+namespace fs = std::filesystem;
+
+// Expects `body` to throw InputError whose message contains every one of `parts`.
+template <typename F>
+void expectInputError(F body, std::initializer_list<const char*> parts) {
+  try {
+    body();
+    ADD_FAILURE() << "expected InputError";
+  } catch (const InputError& e) {
+    for (const char* part : parts) EXPECT_THAT(e.what(), HasSubstr(part));
+  }
+}
+
+std::string twoLinkUrdf(const std::string& joint_type, const std::string& extra = "",
+                        const std::string& limit =
+                            R"(<limit lower="-1" upper="1" velocity="2" effort="3"/>)") {
+  return R"(<robot name="two">
+  <link name="a"/>
+  <joint name="j1" type=")" +
+         joint_type + R"(">
+    <parent link="a"/><child link="b"/>
+    <origin xyz="0 0 0.5" rpy="0 0 0"/><axis xyz="0 0 2"/>)" +
+         limit + extra + R"(
+  </joint>
+  <link name="b"/>
+</robot>)";
+}
+
+TEST(RobotModel, EveryProjectAndSharedRobotLoads) {
+  for (const test::RobotCase& c : test::allRobots()) {
+    SCOPED_TRACE(c.name);
+    ModelOptions options;
+    options.base_link = c.base;
+    options.tip_link = c.tip;
+    const RobotModel model = RobotModel::fromUrdfFile(c.urdf, options);
+    EXPECT_EQ(model.numJoints(), c.joints);
+    EXPECT_EQ(model.links()[model.tipLink()].name, c.tip);
+    for (const Joint& j : model.joints()) {
+      EXPECT_NEAR(j.axis.norm(), 1.0, 1e-12) << j.name;
+      EXPECT_GT(j.limits.velocity, 0.0) << j.name;
+      EXPECT_LE(j.limits.lower, j.limits.upper) << j.name;
+    }
+    for (const Link& link : model.links()) {
+      for (const CollisionElement& col : link.collisions) {
+        if (col.type == GeometryType::kMesh) {
+          EXPECT_TRUE(fs::is_regular_file(col.mesh_path)) << link.name << ": " << col.mesh_uri;
+        }
+      }
+    }
+  }
+  if (test::sharedDir().empty()) {
+    GTEST_SKIP() << "../shared absent: only the project's robots were loaded";
+  }
+}
+
+TEST(RobotModel, ProjectPlanarArmsHaveThePapersParameters) {
+  const std::string r = test::projectDir() + "/robots/";
+  ModelOptions options;
+  options.tip_link = "tip";
+  const RobotModel four = RobotModel::fromUrdfFile(r + "planar4/planar4.urdf", options);
+  ASSERT_EQ(four.numJoints(), 4);
+  EXPECT_TRUE(four.velocityLimits().isApprox(Eigen::Vector4d(0.9, 1, 1.2, 1.5)));
+  EXPECT_TRUE(four.upperPositionLimits().isApprox(Eigen::Vector4d::Constant(3)));
+  EXPECT_TRUE(four.lowerPositionLimits().isApprox(Eigen::Vector4d::Constant(-3)));
+  const RobotModel six = RobotModel::fromUrdfFile(r + "planar6/planar6.urdf", options);
+  ASSERT_EQ(six.numJoints(), 6);
+  Eigen::VectorXd v(6);
+  v << 0.8, 1, 1.2, 1.2, 1.5, 1.8;
+  EXPECT_TRUE(six.velocityLimits().isApprox(v));
+  for (const RobotModel* model : {&four, &six}) {
+    for (const Link& link : model->links()) {
+      if (link.name.rfind("link", 0) == 0) EXPECT_EQ(link.collisions.size(), 1u) << link.name;
+    }
+  }
+}
+
+TEST(RobotModel, DefaultTipIsTheChildOfTheLastActuatedJoint) {
+  IRK_REQUIRE_SHARED();
+  // UR5: ee_link and tool0 hang off wrist_3_link by fixed joints: one actuated chain.
+  const RobotModel ur5 = RobotModel::fromUrdfFile(test::sharedDir() + "/robots/ur5/ur5_robot.urdf");
+  EXPECT_EQ(ur5.links()[ur5.tipLink()].name, "wrist_3_link");
+  EXPECT_EQ(ur5.links()[ur5.baseLink()].name, "world");
+  EXPECT_EQ(ur5.numJoints(), 6);
+  // Links hanging off the chain by fixed joints are modelled and carried by the wrist.
+  const Link& tool0 = ur5.links()[ur5.requireLink("tool0")];
+  EXPECT_EQ(tool0.body, 5);
+}
+
+TEST(RobotModel, AmbiguousTipListsTheCandidates) {
+  IRK_REQUIRE_SHARED();
+  expectInputError(
+      [] { RobotModel::fromUrdfFile(test::sharedDir() + "/robots/panda/panda.urdf"); },
+      {"panda.urdf", "ambiguous", "panda_leftfinger", "panda_rightfinger"});
+}
+
+TEST(RobotModel, MimicJointInsideTheChainIsRejectedByName) {
+  IRK_REQUIRE_SHARED();
+  ModelOptions options;
+  options.tip_link = "panda_rightfinger";
+  expectInputError(
+      [&] { RobotModel::fromUrdfFile(test::sharedDir() + "/robots/panda/panda.urdf", options); },
+      {"panda_finger_joint2", "mimic"});
+  // The left finger is not a mimic joint: a chain of 8 (7 revolute + 1 prismatic).
+  options.tip_link = "panda_leftfinger";
+  const RobotModel model =
+      RobotModel::fromUrdfFile(test::sharedDir() + "/robots/panda/panda.urdf", options);
+  ASSERT_EQ(model.numJoints(), 8);
+  EXPECT_EQ(model.joints().back().type, JointType::kPrismatic);
+  EXPECT_DOUBLE_EQ(model.joints().back().limits.upper, 0.04);
+}
+
+TEST(RobotModel, ContinuousJointsHaveNoPositionLimitWhateverTheFileSays) {
+  IRK_REQUIRE_SHARED();
+  const RobotModel jaco = RobotModel::fromUrdfFile(
+      test::sharedDir() + "/robots/kinova_jaco2_j2s7s300/j2s7s300_arm.urdf");
+  int continuous = 0;
+  for (const Joint& j : jaco.joints()) {
+    if (j.type != JointType::kContinuous) continue;
+    ++continuous;
+    EXPECT_FALSE(j.hasPositionLimits());
+    EXPECT_TRUE(std::isinf(j.limits.lower) && j.limits.lower < 0) << j.name;
+    EXPECT_TRUE(std::isinf(j.limits.upper) && j.limits.upper > 0) << j.name;
+    EXPECT_GT(j.limits.velocity, 0.0);
+  }
+  EXPECT_EQ(continuous, 4);
+  EXPECT_TRUE(jaco.jointsOutsideLimits(Eigen::VectorXd::Constant(7, 1.0)).empty());
+  // Joint 2's range is [0.52, 5.76]: 0 is outside, so the neutral configuration takes the middle.
+  EXPECT_NEAR(jaco.neutralConfiguration()[1], 0.5 * (0.523598775598 + 5.75958653158), 1e-12);
+}
+
+TEST(RobotModel, RevolutePrismaticAndFixedJointsFromAString) {
+  const std::string urdf = R"(<robot name="mixed">
+  <link name="base"/>
+  <joint name="f0" type="fixed"><parent link="base"/><child link="plate"/>
+    <origin xyz="0 0 1" rpy="0 0 1.5707963267948966"/></joint>
+  <link name="plate"><collision><geometry><box size="0.1 0.2 0.3"/></geometry></collision></link>
+  <joint name="r1" type="revolute"><parent link="plate"/><child link="l1"/>
+    <origin xyz="1 0 0"/><axis xyz="0 1 0"/><limit lower="-2" upper="2" velocity="1" effort="5"/></joint>
+  <link name="l1"/>
+  <joint name="p2" type="prismatic"><parent link="l1"/><child link="l2"/>
+    <axis xyz="1 0 0"/><limit lower="0" upper="0.5" velocity="0.3" effort="50"/></joint>
+  <link name="l2"/>
+  <joint name="c3" type="continuous"><parent link="l2"/><child link="l3"/><axis xyz="0 0 1"/></joint>
+  <link name="l3"><collision><origin xyz="0 0 0.1"/><geometry><cylinder radius="0.05" length="0.2"/></geometry></collision></link>
+</robot>)";
+  const RobotModel model = RobotModel::fromUrdfString(urdf);
+  ASSERT_EQ(model.numJoints(), 3);
+  EXPECT_EQ(model.joints()[0].type, JointType::kRevolute);
+  EXPECT_EQ(model.joints()[1].type, JointType::kPrismatic);
+  EXPECT_EQ(model.joints()[2].type, JointType::kContinuous);
+  EXPECT_TRUE(std::isinf(model.joints()[2].limits.velocity));
+  // The fixed joint f0 is folded into r1's parent transform: rotation about z by 90° then (1,0,0).
+  EXPECT_TRUE(model.joints()[0].X_parent_joint.translation().isApprox(Eigen::Vector3d(0, 1, 1)));
+  EXPECT_EQ(model.links().size(), 5u);
+  EXPECT_EQ(model.links()[model.requireLink("plate")].body, -1);
+  const CollisionElement& box = model.links()[model.requireLink("plate")].collisions.at(0);
+  EXPECT_EQ(box.type, GeometryType::kBox);
+  EXPECT_TRUE(box.size.isApprox(Eigen::Vector3d(0.1, 0.2, 0.3)));
+  const CollisionElement& cyl = model.links()[model.requireLink("l3")].collisions.at(0);
+  EXPECT_EQ(cyl.type, GeometryType::kCylinder);
+  EXPECT_TRUE(cyl.X_link_geometry.translation().isApprox(Eigen::Vector3d(0, 0, 0.1)));
+  EXPECT_EQ(model.tipLink(), model.requireLink("l3"));
+}
+
+TEST(RobotModel, FloatingAndPlanarJointsInsideTheChainAreRejected) {
+  for (const char* type : {"floating", "planar"}) {
+    expectInputError([&] { RobotModel::fromUrdfString(twoLinkUrdf(type), {}, "mem.urdf"); },
+                     {"mem.urdf", "j1", type});
+  }
+}
+
+TEST(RobotModel, ContradictingAndNonFiniteLimitsAreErrors) {
+  expectInputError(
+      [] {
+        RobotModel::fromUrdfString(
+            twoLinkUrdf("revolute", "", R"(<limit lower="1" upper="-1" velocity="1" effort="1"/>)"));
+      },
+      {"j1", "lower 1 is above upper -1"});
+  expectInputError(
+      [] {
+        RobotModel::fromUrdfString(
+            twoLinkUrdf("revolute", "", R"(<limit lower="-1" upper="1" velocity="0" effort="1"/>)"));
+      },
+      {"j1", "velocity", "got 0"});
+  expectInputError(
+      [] {
+        RobotModel::fromUrdfString(twoLinkUrdf(
+            "revolute", "", R"(<limit lower="-1" upper="nan" velocity="1" effort="1"/>)"));
+      },
+      {"j1", "upper"});
+}
+
+TEST(RobotModel, MalformedAndMissingFilesNameTheFile) {
+  expectInputError([] { RobotModel::fromUrdfFile("/nonexistent/robot.urdf"); },
+                   {"/nonexistent/robot.urdf", "no such file"});
+  expectInputError([] { RobotModel::fromUrdfString("<robot name='x'><link name='a'>", {}, "bad.urdf"); },
+                   {"bad.urdf", "malformed URDF"});
+  expectInputError([] { RobotModel::fromUrdfString("not xml at all", {}, "junk.urdf"); },
+                   {"junk.urdf", "malformed URDF"});
+  // A joint whose child link does not exist.
+  expectInputError(
+      [] {
+        RobotModel::fromUrdfString(R"(<robot name="x"><link name="a"/>
+          <joint name="j" type="fixed"><parent link="a"/><child link="ghost"/></joint></robot>)",
+                                   {}, "ghost.urdf");
+      },
+      {"ghost.urdf", "malformed URDF"});
+}
+
+TEST(RobotModel, UnknownLinksListTheKnownOnes) {
+  ModelOptions options;
+  options.tip_link = "nope";
+  expectInputError([&] { RobotModel::fromUrdfString(twoLinkUrdf("revolute"), options, "m.urdf"); },
+                   {"m.urdf", "tip link 'nope'", "links: a, b"});
+  options.tip_link = "";
+  options.base_link = "zzz";
+  expectInputError([&] { RobotModel::fromUrdfString(twoLinkUrdf("revolute"), options); },
+                   {"base link 'zzz'"});
+  options.base_link = "b";
+  options.tip_link = "a";
+  expectInputError([&] { RobotModel::fromUrdfString(twoLinkUrdf("revolute"), options); },
+                   {"tip link 'a' is not below base link 'b'"});
+  const RobotModel model = RobotModel::fromUrdfString(twoLinkUrdf("revolute"));
+  expectInputError([&] { model.requireLink("c"); }, {"link 'c'", "links: a, b"});
+}
+
+TEST(RobotModel, MeshPathsResolveOrFailNamingTheElement) {
+  const fs::path dir = fs::temp_directory_path() / "irk_model_test_meshes";
+  fs::remove_all(dir);
+  fs::create_directories(dir / "my_pkg" / "meshes");
+  fs::create_directories(dir / "urdf");
+  std::ofstream(dir / "my_pkg" / "meshes" / "m.stl") << "solid x\nendsolid x\n";
+  auto write = [&](const std::string& filename) {
+    const std::string text = R"(<robot name="m"><link name="a">
+      <collision name="shell"><geometry><mesh filename=")" +
+                             filename + R"(" scale="2 2 2"/></geometry></collision></link>
+      <joint name="j" type="continuous"><parent link="a"/><child link="b"/></joint><link name="b"/></robot>)";
+    std::ofstream(dir / "urdf" / "r.urdf") << text;
+    return (dir / "urdf" / "r.urdf").string();
+  };
+  // Relative to the URDF's folder.
+  RobotModel model = RobotModel::fromUrdfFile(write("../my_pkg/meshes/m.stl"));
+  const CollisionElement& c = model.links()[0].collisions.at(0);
+  EXPECT_EQ(fs::path(c.mesh_path), (dir / "my_pkg" / "meshes" / "m.stl").lexically_normal());
+  EXPECT_TRUE(c.mesh_scale.isApprox(Eigen::Vector3d::Constant(2)));
+  // package:// through an explicit root, and through the URDF's ancestors.
+  ModelOptions options;
+  options.package_paths = {dir.string()};
+  model = RobotModel::fromUrdfFile(write("package://my_pkg/meshes/m.stl"), options);
+  EXPECT_FALSE(model.links()[0].collisions.at(0).mesh_path.empty());
+  fs::create_directories(dir / "my_pkg" / "urdf");
+  std::ofstream(dir / "my_pkg" / "urdf" / "r.urdf")
+      << R"(<robot name="m"><link name="a"><collision><geometry><mesh filename="package://my_pkg/meshes/m.stl"/></geometry></collision></link>
+      <joint name="j" type="continuous"><parent link="a"/><child link="b"/></joint><link name="b"/></robot>)";
+  model = RobotModel::fromUrdfFile((dir / "my_pkg" / "urdf" / "r.urdf").string());
+  EXPECT_FALSE(model.links()[0].collisions.at(0).mesh_path.empty());
+  // file://
+  model = RobotModel::fromUrdfFile(write("file://" + (dir / "my_pkg/meshes/m.stl").string()));
+  EXPECT_FALSE(model.links()[0].collisions.at(0).mesh_path.empty());
+  // Missing files and unsupported schemes name the link, the element and the value.
+  const std::string missing = write("meshes/missing.stl");
+  expectInputError([&] { RobotModel::fromUrdfFile(missing); },
+                   {"r.urdf", "link 'a'", "<collision> #1 ('shell')", "meshes/missing.stl",
+                    "does not resolve"});
+  expectInputError([&] { RobotModel::fromUrdfFile(write("http://example.org/m.stl")); },
+                   {"unsupported URI scheme"});
+  expectInputError([&] { RobotModel::fromUrdfFile(write("package://other_pkg/m.stl")); },
+                   {"package://other_pkg/m.stl", "does not resolve"});
+  // With require_mesh_files off, an unresolved mesh loads with an empty path.
+  options.require_mesh_files = false;
+  model = RobotModel::fromUrdfFile(missing, options);
+  EXPECT_TRUE(model.links()[0].collisions.at(0).mesh_path.empty());
+  fs::remove_all(dir);
+}
+
+TEST(RobotModel, AccelerationAndVelocityLimitOptions) {
+  ModelOptions options;
+  options.acceleration_limits = {{"j1", 4.0}};
+  options.velocity_limits = {{"j1", 1.5}};
+  const RobotModel model = RobotModel::fromUrdfString(twoLinkUrdf("revolute"), options);
+  EXPECT_DOUBLE_EQ(model.joints()[0].limits.acceleration, 4.0);
+  EXPECT_DOUBLE_EQ(model.joints()[0].limits.velocity, 1.5);
+  EXPECT_TRUE(std::isinf(RobotModel::fromUrdfString(twoLinkUrdf("revolute"))
+                             .joints()[0]
+                             .limits.acceleration));
+
+  options.velocity_limits = {{"j1", 2.5}};  // the URDF says 2
+  expectInputError([&] { RobotModel::fromUrdfString(twoLinkUrdf("revolute"), options); },
+                   {"velocity limit for joint 'j1'", "2.5", "above the URDF's 2"});
+  options.velocity_limits.clear();
+  options.acceleration_limits = {{"j9", 4.0}};
+  expectInputError([&] { RobotModel::fromUrdfString(twoLinkUrdf("revolute"), options); },
+                   {"joint 'j9'", "no such joint"});
+  options.acceleration_limits = {{"j1", -1.0}};
+  expectInputError([&] { RobotModel::fromUrdfString(twoLinkUrdf("revolute"), options); },
+                   {"joint 'j1'", "got -1"});
+}
+
+TEST(RobotModel, ZeroAxisIsAnError) {
+  const std::string urdf = R"(<robot name="z"><link name="a"/>
+    <joint name="j" type="continuous"><parent link="a"/><child link="b"/><axis xyz="0 0 0"/></joint>
+    <link name="b"/></robot>)";
+  try {
+    const RobotModel model = RobotModel::fromUrdfString(urdf);
+    // urdfdom may itself reject the zero axis; if it passes one through, we must.
+    ADD_FAILURE() << "zero axis accepted";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("'j'"));
+  }
+}
+
+TEST(RobotModel, QSizeAndLimitChecks) {
+  const RobotModel model = RobotModel::fromUrdfString(twoLinkUrdf("revolute"));
+  EXPECT_THROW(model.jointsOutsideLimits(Eigen::VectorXd::Zero(2)), InputError);
+  EXPECT_TRUE(model.jointsOutsideLimits(Eigen::VectorXd::Constant(1, 0.5)).empty());
+  EXPECT_EQ(model.jointsOutsideLimits(Eigen::VectorXd::Constant(1, 1.5)).size(), 1u);
+  EXPECT_EQ(model.jointsOutsideLimits(Eigen::VectorXd::Constant(1, NAN)).size(), 1u);
+}
+
+}  // namespace
+}  // namespace irk

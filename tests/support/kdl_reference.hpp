@@ -1,0 +1,14 @@
+#pragma once
+// An Orocos KDL chain built straight from urdfdom's parse tree (independent of irk's loader), used as
+// the reference for forward kinematics and Jacobians.
+
+#include <kdl/chain.hpp>
+#include <string>
+
+namespace irk::test {
+
+/// The KDL chain from `base` to `tip` of the URDF file, with one segment per URDF joint on the path.
+KDL::Chain kdlChainFromUrdf(const std::string& urdf_path, const std::string& base,
+                            const std::string& tip);
+
+}  // namespace irk::test

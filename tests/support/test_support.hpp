@@ -1,0 +1,37 @@
+#pragma once
+// Helpers shared by the test suite.
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Core>
+#include <filesystem>
+#include <string>
+
+namespace irk::test {
+
+/// Checks that a and b have the same shape and agree to `tol` (max absolute difference), and that
+/// neither holds NaN or Inf. Prints both and the worst entry otherwise.
+::testing::AssertionResult CompareMatrices(const Eigen::Ref<const Eigen::MatrixXd>& a,
+                                           const Eigen::Ref<const Eigen::MatrixXd>& b, double tol);
+
+/// The ../shared folder (real robots and point clouds), from IRK_SHARED_DIR in the environment or
+/// the build's default; empty when absent.
+std::string sharedDir();
+
+/// The repository's top folder.
+std::string projectDir();
+
+/// Heap allocations counted on this thread between beginCounting() and endCounting().
+void beginCountingAllocations();
+long endCountingAllocations();
+
+}  // namespace irk::test
+
+/// Skips the test with a clear message when ../shared is absent.
+#define IRK_REQUIRE_SHARED()                                                              \
+  do {                                                                                    \
+    if (::irk::test::sharedDir().empty()) {                                               \
+      GTEST_SKIP() << "the shared data folder (../shared, or IRK_SHARED_DIR) is absent: " \
+                      "real-robot checks skipped";                                        \
+    }                                                                                     \
+  } while (0)
