@@ -5,6 +5,7 @@ add_library(irk SHARED
   src/urdf_loader.cpp
   src/kinematics.cpp
   src/rotation.cpp
+  src/qp.cpp
 )
 add_library(irk::irk ALIAS irk)
 set_target_properties(irk PROPERTIES OUTPUT_NAME irk VERSION ${PROJECT_VERSION}
