@@ -6,6 +6,13 @@ add_library(irk SHARED
   src/kinematics.cpp
   src/rotation.cpp
   src/qp.cpp
+  src/limits.cpp
+  src/otmm.cpp
+  src/vpcm.cpp
+  src/task.cpp
+  src/controller.cpp
+  src/baselines.cpp
+  src/sim.cpp
 )
 add_library(irk::irk ALIAS irk)
 set_target_properties(irk PROPERTIES OUTPUT_NAME irk VERSION ${PROJECT_VERSION}

@@ -6,6 +6,7 @@ add_library(irk_test_support STATIC
   support/alloc_counter.cpp
   support/kdl_reference.cpp
   support/run_command.cpp
+  support/planar_scene.cpp
 )
 target_include_directories(irk_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
                            SYSTEM PUBLIC ${urdfdom_INCLUDE_DIRS} ${orocos_kdl_INCLUDE_DIRS})
@@ -31,6 +32,7 @@ irk_add_test(qp_test)
 if(IRK_BUILD_APPS)
   irk_add_test(joint_limits_file_test irk_apps)
   irk_add_test(inspect_test)
+  irk_add_test(paper_examples_test irk_apps)
   target_compile_definitions(inspect_test PRIVATE IRK_CLI_PATH="$<TARGET_FILE:irk_cli>")
   add_dependencies(inspect_test irk_cli)
 endif()

@@ -1,0 +1,87 @@
+#pragma once
+/// @file
+/// Baselines behind the VelocityController interface, to measure the method against on the same
+/// scenario: pseudoinverse, damped least squares (fixed and adaptive), gradient projection, and the
+/// weighted-sum QP that the paper argues against.
+
+#include <Eigen/Core>
+#include <Eigen/SVD>
+#include <memory>
+#include <string>
+
+#include "irk/controller.hpp"
+
+namespace irk {
+
+enum class BaselineKind {
+  kPseudoinverse,       ///< q̇ = J⁺ ẋ.
+  kDampedLeastSquares,  ///< q̇ = Jᵀ (J Jᵀ + μ I)⁻¹ ẋ, fixed μ (eq. 22).
+  kAdaptiveDls,         ///< DLS with μ = μ_max (1 − (σ_min/σ_s)²) below σ_s.
+  kGradientProjection,  ///< q̇ = J⁺ ẋ + k (I − J⁺J) ∇H.
+  kWeightedSumQp,       ///< One QP whose cost blends task error, velocity and obstacle criteria.
+};
+const char* to_string(BaselineKind kind);
+
+/// The criterion H of gradient projection.
+enum class GpmCriterion {
+  kObstacleDistance,  ///< Increase the distances to obstacles within the influence distance.
+  kManipulability,    ///< Increase sqrt(det(J Jᵀ)) (gradient by central differences).
+};
+
+struct BaselineOptions {
+  double dt = 0.001;
+  TaskOptions task;
+  JointBoundOptions bounds;  ///< Used to clip the command (clip_to_bounds) and by the QP.
+  /// Clip the command into the joint box, as a robot driver would (the box of limits.hpp).
+  bool clip_to_bounds = true;
+  double pinv_tolerance = 1e-6;   ///< Singular values below this (relative) are dropped by J⁺.
+  double damping = 0.01;          ///< μ of fixed DLS (> 0).
+  double max_damping = 0.05;      ///< μ_max of adaptive DLS (> 0).
+  double sigma_s = 0.05;          ///< σ_s of adaptive DLS (> 0), on the unscaled J.
+  GpmCriterion gpm_criterion = GpmCriterion::kObstacleDistance;
+  double gpm_gain = 1.0;            ///< k ≥ 0.
+  double influence_distance = 0.4;  ///< Obstacles farther than this do not count (m).
+  double task_weight = 100.0;       ///< Weighted-sum QP: ½ w_t |J q̇ − ẋ|².
+  double velocity_weight = 1.0;     ///< Weighted-sum QP: ½ w_q |q̇|².
+  double obstacle_weight = 10.0;    ///< Weighted-sum QP: −w_o Σ φ(d) ḋ, φ rising as d falls.
+  void validate(const RobotModel& model) const;
+};
+
+class BaselineController : public VelocityController {
+ public:
+  BaselineController(const RobotModel& model, BaselineKind kind, const BaselineOptions& options);
+
+  const StepResult& step(const Eigen::Ref<const Eigen::VectorXd>& q,
+                         const Eigen::Ref<const Eigen::VectorXd>& qdot_prev,
+                         const TaskReference& reference,
+                         const std::vector<Witness>& witnesses) override;
+  void reset() override {}
+  std::string name() const override { return name_; }
+  const KinematicsData& kinematics() const override { return task_.data; }
+
+ private:
+  void pseudoinverseSolve(const Eigen::VectorXd& rhs, Eigen::VectorXd& out);
+  void obstacleGradient(const std::vector<Witness>& witnesses, Eigen::VectorXd& grad);
+  void manipulabilityGradient(const Eigen::Ref<const Eigen::VectorXd>& q, Eigen::VectorXd& grad);
+
+  const RobotModel& model_;
+  BaselineKind kind_;
+  std::string name_;
+  BaselineOptions options_;
+  TaskStage task_;
+  TaskStage probe_;  // for finite differences of manipulability
+  JointBounds bounds_;
+  StepResult result_;
+  Eigen::JacobiSVD<Eigen::MatrixXd> svd_;
+  Eigen::MatrixXd J_point_;
+  QpProblem qp_;
+  QpSolver solver_;
+};
+
+/// Makes a baseline or the method by name: "irk", "pinv", "dls", "adaptive_dls", "gpm_obstacle",
+/// "gpm_manipulability", "weighted_sum". @throws InputError listing the names for another one.
+std::unique_ptr<VelocityController> makeController(const RobotModel& model, const std::string& name,
+                                                   const ControllerOptions& options,
+                                                   const BaselineOptions& baseline_options);
+
+}  // namespace irk

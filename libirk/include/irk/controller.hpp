@@ -1,0 +1,204 @@
+#pragma once
+/// @file
+/// One control step: assemble the QP of the method, solve it, fall back along an ordered ladder,
+/// and report what happened. Baselines implement the same interface (baselines.hpp).
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "irk/kinematics.hpp"
+#include "irk/limits.hpp"
+#include "irk/otmm.hpp"
+#include "irk/qp.hpp"
+#include "irk/task.hpp"
+#include "irk/vpcm.hpp"
+
+namespace irk {
+
+/// The rung of the fallback ladder that produced the command (DESIGN.md, step 8).
+enum class Rung : std::uint8_t {
+  kHard,               ///< The QP with the task as a hard equality.
+  kTaskRelaxed,        ///< Task as a heavily weighted least-squares term; safety rows and bounds hard.
+  kObstaclesSoftened,  ///< Obstacle rows softened (one shared slack, much heavier); bounds hard.
+  kBrake,              ///< Every joint decelerates toward 0 within its acceleration limit.
+};
+const char* to_string(Rung rung);
+
+/// Outcome of a step. Numerical trouble is reported through the rung, not here.
+enum class StepStatus : std::uint8_t {
+  kOk,            ///< A command from the QP ladder (or from the baseline's formula).
+  kInvalidInput,  ///< NaN or Inf in q, q̇_prev, the reference or a witness: brake command.
+};
+const char* to_string(StepStatus status);
+
+/// Constraint families that bound the solution (bit flags of StepResult::binding).
+enum BindingFamily : unsigned {
+  kBindPosition = 1u << 0,      ///< A joint's position (braking) bound.
+  kBindVelocity = 1u << 1,      ///< A joint's velocity bound.
+  kBindAcceleration = 1u << 2,  ///< A joint's acceleration bound.
+  kBindObstacle = 1u << 3,      ///< A VPCM row.
+  kBindEscape = 1u << 4,        ///< An escapable-singularity row.
+};
+/// "position,obstacle" etc.; "none" for 0.
+std::string bindingToString(unsigned binding);
+
+/// Everything a step reports, every cycle.
+struct StepResult {
+  StepStatus status = StepStatus::kOk;
+  Rung rung = Rung::kHard;
+  unsigned binding = 0;        ///< BindingFamily flags.
+  Eigen::VectorXd qdot;        ///< The command (m), always finite.
+  Eigen::VectorXd task_velocity;           ///< ẋ before OTMM (n).
+  Eigen::VectorXd task_velocity_modified;  ///< ẋ_R after OTMM (n).
+  Vector6d pose_error = Vector6d::Zero();  ///< [p_d − p; log(R_d Rᵀ)] at the start of the step.
+  double position_error = 0.0;             ///< |p_d − p| (m).
+  double orientation_error = 0.0;          ///< |log(R_d Rᵀ)| (rad).
+  double task_residual = 0.0;              ///< |J q̇ − ẋ_R|∞ of the command.
+  double sigma_min = 0.0;                  ///< Smallest singular value of the scaled task Jacobian.
+  int singular_directions = 0;             ///< Directions OTMM modified.
+  int obstacle_rows = 0;
+  int rows = 0;                            ///< Rows of the QP that was solved last.
+  int qp_iterations = 0;                   ///< Over all rungs tried.
+  QpStatus qp_status = QpStatus::kOptimal; ///< Of the last QP solved.
+  double min_distance = 0.0;               ///< Smallest witness distance (+inf when none).
+  bool limits_recovering = false;          ///< Some joint was outside its limits or too fast.
+  double solve_time_us = 0.0;              ///< Wall time of the whole step.
+};
+
+/// The interface the method and every baseline share.
+class VelocityController {
+ public:
+  virtual ~VelocityController() = default;
+  /// One control step from the state (q, q̇_prev), the task reference at this instant and the
+  /// obstacle witnesses. @pre q and q̇_prev have the model's size (else InputError).
+  virtual const StepResult& step(const Eigen::Ref<const Eigen::VectorXd>& q,
+                                 const Eigen::Ref<const Eigen::VectorXd>& qdot_prev,
+                                 const TaskReference& reference,
+                                 const std::vector<Witness>& witnesses) = 0;
+  /// Forgets state carried between steps (latches, warm start).
+  virtual void reset() = 0;
+  virtual std::string name() const = 0;
+  virtual const KinematicsData& kinematics() const = 0;
+};
+
+/// The task part shared by every method: which frame, which axes, which gains.
+struct TaskOptions {
+  int tip_link = -1;                                   ///< Index into links(); −1: model's tip.
+  Eigen::Vector3d tip_offset = Eigen::Vector3d::Zero();  ///< Task point in the tip link frame.
+  TaskAxes axes;                                       ///< Controlled axes.
+  double position_gain = 10.0;     ///< K (1/s) on the position error: ẋ = ẋ_d + K e.
+  double orientation_gain = 10.0;  ///< K (1/s) on the orientation error.
+  /// @throws InputError naming the field when a value is out of range for `model`.
+  void validate(const RobotModel& model) const;
+};
+
+/// Parameters of the method's step. Defaults are documented per field.
+struct ControllerOptions {
+  double dt = 0.001;  ///< Control period Δt (s) > 0.
+  TaskOptions task;
+  JointBoundOptions bounds;
+  OtmmOptions otmm;
+  VpcmOptions vpcm;
+  /// W: diagonal weights of ½ q̇ᵀ W q̇ (> 0); empty: identity (the paper's minimum 2-norm).
+  Eigen::VectorXd weights;
+  /// φ: linear cost φᵀ q̇ (size m); empty: none.
+  Eigen::VectorXd linear_cost;
+  /// Secondary objective through φ: joint centring, φ += k (q − q_mid)/range² (k ≥ 0; 0: off).
+  double joint_centering_gain = 0.0;
+  /// Escapable singular configurations q_es: rows (q − q_es)ᵀ q̇ ≥ 0 while |q − q_es| < radius.
+  std::vector<Eigen::VectorXd> escapable_singularities;
+  double escape_radius = 0.3;
+  double task_relaxation_weight = 1e4;     ///< ρ_task of the TaskRelaxed rung (≫ 1).
+  double obstacle_softening_weight = 1e8;  ///< Weight of the obstacle slack (≫ ρ_task).
+  bool warm_start = true;
+  QpSettings qp;
+  /// @throws InputError naming the field ("ControllerOptions.vpcm.sigma2: ...") when a value is out
+  ///         of range or does not fit `model`.
+  void validate(const RobotModel& model) const;
+};
+
+/// Kinematics + task velocity for one step; shared by the method and the baselines.
+class TaskStage {
+ public:
+  TaskStage(const RobotModel& model, const TaskOptions& options);
+  /// FK at q, task Jacobian J (n×m), pose error and ẋ = ẋ_d + K e on the selected axes.
+  void update(const RobotModel& model, const Eigen::Ref<const Eigen::VectorXd>& q,
+              const TaskReference& reference);
+  const TaskOptions& options() const { return options_; }
+  KinematicsData data;
+  int tip = 0;
+  int n = 0;                         ///< Task rows.
+  Eigen::Matrix<double, 6, Eigen::Dynamic> J_full;  ///< 6×m.
+  Eigen::MatrixXd J;                 ///< n×m, selected rows.
+  Eigen::VectorXd xdot;              ///< n.
+  Vector6d error = Vector6d::Zero();
+  bool angular[6] = {false, false, false, false, false, false};  ///< per selected row
+
+ private:
+  TaskOptions options_;
+};
+
+/// True when every entry of the state, the reference and the witnesses is finite.
+bool finiteInputs(const Eigen::Ref<const Eigen::VectorXd>& q,
+                  const Eigen::Ref<const Eigen::VectorXd>& qdot_prev,
+                  const TaskReference& reference, const std::vector<Witness>& witnesses);
+
+/// The brake command: each joint decelerates toward 0 by at most γ q̈_max Δt (NaN entries → 0),
+/// then is clamped into the box when the box is valid.
+void brakeCommand(const RobotModel& model, const JointBoundOptions& options, double dt,
+                  const Eigen::Ref<const Eigen::VectorXd>& qdot_prev, const JointBounds* bounds,
+                  Eigen::Ref<Eigen::VectorXd> qdot);
+
+/// The method: hard task equality with OTMM, joint bounds, VPCM rows, escape rows, in one QP;
+/// the fallback ladder kHard → kTaskRelaxed → kObstaclesSoftened → kBrake.
+///
+/// The QP of the kHard rung:
+/// @code
+///   minimize    ½ q̇ᵀ W q̇ + φᵀ q̇
+///   subject to  J q̇ = ẋ_R                         (task, after OTMM)
+///               rᵢᵀ J(p_cᵢ) q̇ ≥ tᵢ + rᵢᵀ v_oᵢ      (VPCM rows, eq. 19)
+///               (q − q_es)ᵀ q̇ ≥ 0                 (escapable singularities)
+///               lb ≤ q̇ ≤ ub                       (joint bounds, eq. 9–13 + braking)
+/// @endcode
+/// kTaskRelaxed replaces the equality by ½ ρ_task |J q̇ − ẋ_R|²; kObstaclesSoftened adds one slack
+/// s ≥ 0 to every VPCM row with cost ½ ρ_obs s². After the first step, step() allocates nothing.
+class Controller : public VelocityController {
+ public:
+  /// @throws InputError when options.validate(model) fails.
+  Controller(const RobotModel& model, const ControllerOptions& options);
+
+  const StepResult& step(const Eigen::Ref<const Eigen::VectorXd>& q,
+                         const Eigen::Ref<const Eigen::VectorXd>& qdot_prev,
+                         const TaskReference& reference,
+                         const std::vector<Witness>& witnesses) override;
+  void reset() override;
+  std::string name() const override { return name_; }
+  void setName(std::string name) { name_ = std::move(name); }
+  const KinematicsData& kinematics() const override { return task_.data; }
+  const ControllerOptions& options() const { return options_; }
+  const JointBounds& jointBounds() const { return bounds_; }
+
+ private:
+  void fillCommon(QpProblem& p, int m);
+  unsigned bindingOf(const QpResult& r, int obstacle_begin, int escape_begin, int rows) const;
+
+  const RobotModel& model_;
+  ControllerOptions options_;
+  std::string name_ = "irk";
+  TaskStage task_;
+  Otmm otmm_;
+  Vpcm vpcm_;
+  JointBounds bounds_;
+  StepResult result_;
+  // Per-rung problems and solvers, sized once.
+  QpProblem hard_, relaxed_, softened_;
+  QpSolver hard_solver_, relaxed_solver_, softened_solver_;
+  Eigen::MatrixXd obstacle_rows_;  // max_rows×m
+  Eigen::VectorXd obstacle_rhs_;
+  Eigen::VectorXd phi_, weights_, q_mid_, inv_range2_, escape_dir_, residual_;
+};
+
+}  // namespace irk

@@ -1,0 +1,69 @@
+#pragma once
+/// @file
+/// Joint bounds on q̇ for one control step (paper eq. 9–13) with the braking-distance bound.
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <vector>
+
+#include "irk/model.hpp"
+
+namespace irk {
+
+/// Factors and policies of the joint bounds. Defaults: the paper's factors all 1.
+struct JointBoundOptions {
+  /// ℓ, h ∈ (0, 1]: the lower / upper position limit used is mid + ℓ·(q_l − mid) / mid + h·(q_u −
+  /// mid), with mid the middle of the range (for symmetric limits: the paper's ℓ q_l and h q_u).
+  double position_factor_lower = 1.0;
+  double position_factor_upper = 1.0;
+  double velocity_factor = 1.0;      ///< β ∈ (0, 1]: |q̇| ≤ β q̇_max.
+  double acceleration_factor = 1.0;  ///< γ ∈ (0, 1]: |q̈| ≤ γ q̈_max.
+  /// When true (default), the position bound is the braking bound: moving at q̇ toward a limit,
+  /// the joint can still stop before it at deceleration γ q̈_max. When false, the paper's eq. 9.
+  bool braking = true;
+  /// Outside a position limit, the joint is sent back at (distance outside) / recovery_time, s.
+  double recovery_time = 0.2;
+  /// @throws InputError naming the field when a value is out of range.
+  void validate() const;
+};
+
+/// Which limit defines one side of a joint's velocity box.
+enum class BoundSource : std::uint8_t { kNone, kPosition, kVelocity, kAcceleration };
+const char* to_string(BoundSource source);
+
+/// State of one joint with respect to its limits, as seen by the bounds.
+enum class JointLimitState : std::uint8_t {
+  kInside,          ///< Inside its position range, able to brake: the box holds every limit.
+  kOutsidePosition, ///< Outside its (factored) position range: the box moves it back.
+  kTooFast,         ///< |q̇_prev| above its velocity limit or unable to brake in time: the box
+                    ///< decelerates at the acceleration limit (acceleration wins).
+};
+const char* to_string(JointLimitState state);
+
+/// The box lower ≤ q̇ ≤ upper for one step, and where each side comes from.
+struct JointBounds {
+  explicit JointBounds(int joints = 0);
+  Eigen::VectorXd lower, upper;
+  std::vector<BoundSource> lower_source, upper_source;
+  std::vector<JointLimitState> state;
+  /// True when every joint is kInside.
+  bool allInside() const;
+};
+
+/// Builds the box for one step of length dt from the state (q, q̇_prev).
+///
+/// From a state inside the limits that the previous boxes produced, the box is never empty and any
+/// q̇ in it keeps q + q̇·dt within the position limits, |q̇| within the velocity limits and
+/// |q̇ − q̇_prev| within dt·q̈_max, for this step and every later one. Other states get a non-empty
+/// box that moves them back (see JointLimitState). Infinite acceleration limits disable the
+/// acceleration and braking terms; continuous joints have no position term.
+/// @param[out] bounds sized for the model. @throws InputError on wrong sizes or dt ≤ 0.
+void computeJointBounds(const RobotModel& model, const JointBoundOptions& options, double dt,
+                        const Eigen::Ref<const Eigen::VectorXd>& q,
+                        const Eigen::Ref<const Eigen::VectorXd>& qdot_prev, JointBounds& bounds);
+
+/// The largest speed toward a limit at distance `distance` ≥ 0 from which a joint braking at
+/// `deceleration` per second (applied in steps of dt) stops before the limit, after this step.
+double brakingSpeed(double distance, double deceleration, double dt);
+
+}  // namespace irk

@@ -1,0 +1,261 @@
+#include "irk/baselines.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <limits>
+
+#include "irk/errors.hpp"
+
+namespace irk {
+
+namespace {
+constexpr double kInf = std::numeric_limits<double>::infinity();
+}
+
+const char* to_string(BaselineKind kind) {
+  switch (kind) {
+    case BaselineKind::kPseudoinverse:
+      return "pinv";
+    case BaselineKind::kDampedLeastSquares:
+      return "dls";
+    case BaselineKind::kAdaptiveDls:
+      return "adaptive_dls";
+    case BaselineKind::kGradientProjection:
+      return "gpm";
+    case BaselineKind::kWeightedSumQp:
+      return "weighted_sum";
+  }
+  return "unknown";
+}
+
+void BaselineOptions::validate(const RobotModel& model) const {
+  auto positive = [](double v, const char* field) {
+    if (!(v > 0.0 && std::isfinite(v))) {
+      throw InputError(std::string("BaselineOptions.") + field +
+                       ": expected a finite value > 0, got " + formatNumber(v));
+    }
+  };
+  positive(dt, "dt");
+  task.validate(model);
+  bounds.validate();
+  positive(pinv_tolerance, "pinv_tolerance");
+  positive(damping, "damping");
+  positive(max_damping, "max_damping");
+  positive(sigma_s, "sigma_s");
+  positive(influence_distance, "influence_distance");
+  positive(task_weight, "task_weight");
+  positive(velocity_weight, "velocity_weight");
+  if (!(gpm_gain >= 0.0 && std::isfinite(gpm_gain))) {
+    throw InputError("BaselineOptions.gpm_gain: expected a finite value >= 0, got " +
+                     formatNumber(gpm_gain));
+  }
+  if (!(obstacle_weight >= 0.0 && std::isfinite(obstacle_weight))) {
+    throw InputError("BaselineOptions.obstacle_weight: expected a finite value >= 0, got " +
+                     formatNumber(obstacle_weight));
+  }
+}
+
+BaselineController::BaselineController(const RobotModel& model, BaselineKind kind,
+                                       const BaselineOptions& options)
+    : model_(model),
+      kind_(kind),
+      options_(options),
+      task_(model, options.task),
+      probe_(model, options.task),
+      bounds_(model.numJoints()),
+      svd_(options.task.axes.count(), model.numJoints(), Eigen::ComputeThinU | Eigen::ComputeThinV),
+      J_point_(3, model.numJoints()),
+      qp_({model.numJoints(), 0, 0}),
+      solver_({model.numJoints(), 0, 0}) {
+  options.validate(model);
+  name_ = to_string(kind);
+  if (kind == BaselineKind::kGradientProjection) {
+    name_ = options.gpm_criterion == GpmCriterion::kObstacleDistance ? "gpm_obstacle"
+                                                                     : "gpm_manipulability";
+  }
+  result_.qdot.setZero(model.numJoints());
+  result_.task_velocity.setZero(task_.n);
+  result_.task_velocity_modified.setZero(task_.n);
+}
+
+void BaselineController::pseudoinverseSolve(const Eigen::VectorXd& rhs, Eigen::VectorXd& out) {
+  svd_.compute(task_.J);
+  svd_.setThreshold(options_.pinv_tolerance);
+  out = svd_.solve(rhs);
+}
+
+void BaselineController::obstacleGradient(const std::vector<Witness>& witnesses,
+                                          Eigen::VectorXd& grad) {
+  grad.setZero(model_.numJoints());
+  for (const Witness& w : witnesses) {
+    if (w.distance >= options_.influence_distance) continue;
+    pointJacobianWorld(model_, task_.data, w.link, w.p_link_W, J_point_);
+    const double weight = (options_.influence_distance - w.distance) / options_.influence_distance;
+    grad += weight * weight * (J_point_.transpose() * w.normal_W);  // ∇d = Jᵀ r
+  }
+}
+
+void BaselineController::manipulabilityGradient(const Eigen::Ref<const Eigen::VectorXd>& q,
+                                                Eigen::VectorXd& grad) {
+  const int m = model_.numJoints();
+  grad.setZero(m);
+  const double h = 1e-6;
+  Eigen::VectorXd qh = q;
+  TaskReference unused;
+  auto manipulability = [&](const Eigen::VectorXd& at) {
+    probe_.update(model_, at, unused);
+    return std::sqrt(std::max((probe_.J * probe_.J.transpose()).determinant(), 0.0));
+  };
+  for (int j = 0; j < m; ++j) {
+    qh[j] = q[j] + h;
+    const double plus = manipulability(qh);
+    qh[j] = q[j] - h;
+    const double minus = manipulability(qh);
+    qh[j] = q[j];
+    grad[j] = (plus - minus) / (2 * h);
+  }
+}
+
+const StepResult& BaselineController::step(const Eigen::Ref<const Eigen::VectorXd>& q,
+                                           const Eigen::Ref<const Eigen::VectorXd>& qdot_prev,
+                                           const TaskReference& reference,
+                                           const std::vector<Witness>& witnesses) {
+  const auto start = std::chrono::steady_clock::now();
+  const int m = model_.numJoints();
+  checkSize(q.size(), m, "BaselineController::step: q");
+  checkSize(qdot_prev.size(), m, "BaselineController::step: qdot_prev");
+  StepResult& res = result_;
+  res.binding = 0;
+  res.rung = Rung::kHard;
+  res.qp_iterations = 0;
+  res.rows = 0;
+  res.obstacle_rows = 0;
+  res.singular_directions = 0;
+  res.min_distance = kInf;
+  for (const Witness& w : witnesses) res.min_distance = std::min(res.min_distance, w.distance);
+  if (!finiteInputs(q, qdot_prev, reference, witnesses)) {
+    res.status = StepStatus::kInvalidInput;
+    res.rung = Rung::kBrake;
+    brakeCommand(model_, options_.bounds, options_.dt, qdot_prev, nullptr, res.qdot);
+    res.solve_time_us = std::chrono::duration<double, std::micro>(
+                            std::chrono::steady_clock::now() - start)
+                            .count();
+    return res;
+  }
+  res.status = StepStatus::kOk;
+  task_.update(model_, q, reference);
+  res.pose_error = task_.error;
+  res.position_error = task_.error.head<3>().norm();
+  res.orientation_error = task_.error.tail<3>().norm();
+  res.task_velocity = task_.xdot;
+  res.task_velocity_modified = task_.xdot;
+  svd_.compute(task_.J);
+  const Eigen::VectorXd& sv = svd_.singularValues();
+  res.sigma_min = sv.size() ? sv[std::min<Eigen::Index>(sv.size(), m) - 1] : 0.0;
+  computeJointBounds(model_, options_.bounds, options_.dt, q, qdot_prev, bounds_);
+  res.limits_recovering = !bounds_.allInside();
+
+  Eigen::VectorXd qdot(m);
+  switch (kind_) {
+    case BaselineKind::kPseudoinverse:
+      pseudoinverseSolve(task_.xdot, qdot);
+      break;
+    case BaselineKind::kDampedLeastSquares:
+      dampedLeastSquares(task_.J, task_.xdot, options_.damping, qdot);
+      break;
+    case BaselineKind::kAdaptiveDls:
+      dampedLeastSquares(task_.J, task_.xdot,
+                         adaptiveDamping(res.sigma_min, options_.sigma_s, options_.max_damping),
+                         qdot);
+      break;
+    case BaselineKind::kGradientProjection: {
+      pseudoinverseSolve(task_.xdot, qdot);
+      Eigen::VectorXd grad;
+      if (options_.gpm_criterion == GpmCriterion::kObstacleDistance) {
+        obstacleGradient(witnesses, grad);
+      } else {
+        manipulabilityGradient(q, grad);
+      }
+      // (I − J⁺J) ∇H = ∇H − J⁺ (J ∇H).
+      Eigen::VectorXd range_part;
+      pseudoinverseSolve(task_.J * grad, range_part);
+      qdot += options_.gpm_gain * (grad - range_part);
+      break;
+    }
+    case BaselineKind::kWeightedSumQp: {
+      QpProblem& p = qp_;
+      p.H = options_.task_weight * (task_.J.transpose() * task_.J);
+      p.H.diagonal().array() += options_.velocity_weight;
+      p.g = -options_.task_weight * (task_.J.transpose() * task_.xdot);
+      Eigen::VectorXd grad;
+      obstacleGradient(witnesses, grad);
+      p.g -= options_.obstacle_weight * grad;
+      p.lower = bounds_.lower;
+      p.upper = bounds_.upper;
+      const QpResult& r = solver_.solve(p, true);
+      res.qp_iterations = r.iterations;
+      res.qp_status = r.status;
+      if (r.status == QpStatus::kOptimal) {
+        qdot = r.x;
+      } else {
+        res.rung = Rung::kBrake;
+        brakeCommand(model_, options_.bounds, options_.dt, qdot_prev, &bounds_, qdot);
+      }
+      break;
+    }
+  }
+  if (!qdot.allFinite()) {
+    res.rung = Rung::kBrake;
+    brakeCommand(model_, options_.bounds, options_.dt, qdot_prev, &bounds_, qdot);
+  }
+  if (options_.clip_to_bounds) {
+    for (int i = 0; i < m; ++i) {
+      if (qdot[i] < bounds_.lower[i]) {
+        qdot[i] = bounds_.lower[i];
+        res.binding |= bounds_.lower_source[i] == BoundSource::kPosition   ? kBindPosition
+                       : bounds_.lower_source[i] == BoundSource::kVelocity ? kBindVelocity
+                                                                           : kBindAcceleration;
+      } else if (qdot[i] > bounds_.upper[i]) {
+        qdot[i] = bounds_.upper[i];
+        res.binding |= bounds_.upper_source[i] == BoundSource::kPosition   ? kBindPosition
+                       : bounds_.upper_source[i] == BoundSource::kVelocity ? kBindVelocity
+                                                                           : kBindAcceleration;
+      }
+    }
+  }
+  res.qdot = qdot;
+  res.task_residual = (task_.J * qdot - task_.xdot).lpNorm<Eigen::Infinity>();
+  res.solve_time_us =
+      std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count();
+  return res;
+}
+
+std::unique_ptr<VelocityController> makeController(const RobotModel& model, const std::string& name,
+                                                   const ControllerOptions& options,
+                                                   const BaselineOptions& baseline_options) {
+  if (name == "irk") return std::make_unique<Controller>(model, options);
+  if (name == "irk_plain") {
+    // The plain minimum-norm QP: no OTMM, no VPCM (the paper's Fig. 2).
+    ControllerOptions plain = options;
+    plain.otmm.enabled = false;
+    plain.vpcm.enabled = false;
+    auto controller = std::make_unique<Controller>(model, plain);
+    controller->setName("irk_plain");
+    return controller;
+  }
+  BaselineOptions b = baseline_options;
+  if (name == "pinv") return std::make_unique<BaselineController>(model, BaselineKind::kPseudoinverse, b);
+  if (name == "dls") return std::make_unique<BaselineController>(model, BaselineKind::kDampedLeastSquares, b);
+  if (name == "adaptive_dls") return std::make_unique<BaselineController>(model, BaselineKind::kAdaptiveDls, b);
+  if (name == "gpm_obstacle" || name == "gpm_manipulability") {
+    b.gpm_criterion = name == "gpm_obstacle" ? GpmCriterion::kObstacleDistance
+                                             : GpmCriterion::kManipulability;
+    return std::make_unique<BaselineController>(model, BaselineKind::kGradientProjection, b);
+  }
+  if (name == "weighted_sum") return std::make_unique<BaselineController>(model, BaselineKind::kWeightedSumQp, b);
+  throw InputError("method '" + name +
+                   "': expected one of irk, irk_plain, pinv, dls, adaptive_dls, gpm_obstacle, "
+                   "gpm_manipulability, weighted_sum");
+}
+
+}  // namespace irk

@@ -1,0 +1,154 @@
+#include "irk/vpcm.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "irk/errors.hpp"
+
+namespace irk {
+
+const char* to_string(SmoothingLaw law) {
+  switch (law) {
+    case SmoothingLaw::kPaper:
+      return "paper";
+    case SmoothingLaw::kVelocityDamper:
+      return "velocity_damper";
+    case SmoothingLaw::kPaperWithRecovery:
+      return "paper_with_recovery";
+  }
+  return "unknown";
+}
+
+void VpcmOptions::validate() const {
+  auto fail = [](const char* field, const std::string& what, double value) {
+    throw InputError(std::string("VpcmOptions.") + field + ": expected " + what + ", got " +
+                     formatNumber(value));
+  };
+  if (!(safety_distance >= 0.0 && std::isfinite(safety_distance))) {
+    fail("safety_distance", "a finite value >= 0", safety_distance);
+  }
+  if (!(sigma1 > 0.0 && std::isfinite(sigma1))) fail("sigma1", "a finite value > 0", sigma1);
+  if (!(sigma2 > sigma1 && std::isfinite(sigma2))) {
+    fail("sigma2", "a finite value > sigma1 (" + formatNumber(sigma1) + ")", sigma2);
+  }
+  if (!(damper_speed > 0.0 && std::isfinite(damper_speed))) {
+    fail("damper_speed", "a finite value > 0", damper_speed);
+  }
+  if (!(recovery_gain > 0.0 && std::isfinite(recovery_gain))) {
+    fail("recovery_gain", "a finite value > 0", recovery_gain);
+  }
+  if (max_rows < 1 || max_rows > 4096) fail("max_rows", "1..4096", max_rows);
+}
+
+double vpcmRamp(double s) {
+  if (s <= 0.0) return 0.0;
+  if (s >= 1.0) return 1.0;
+  return s * s * s * (10.0 + s * (-15.0 + 6.0 * s));
+}
+
+Vpcm::Vpcm(const RobotModel& model, const VpcmOptions& options)
+    : options_(options),
+      pairs_(static_cast<std::size_t>(4 * options.max_rows + 16)),
+      order_(),
+      row_witness_(static_cast<std::size_t>(options.max_rows), -1),
+      J_point_(3, model.numJoints()) {
+  options.validate();
+  order_.reserve(pairs_.size());
+}
+
+void Vpcm::reset() { num_pairs_ = 0; }
+
+Vpcm::PairState* Vpcm::findOrAdd(std::int64_t id) {
+  for (int k = 0; k < num_pairs_; ++k) {
+    if (pairs_[k].id == id) return &pairs_[k];
+  }
+  if (num_pairs_ >= static_cast<int>(pairs_.size())) return nullptr;  // table full: stateless
+  PairState& p = pairs_[num_pairs_++];
+  p = PairState{};
+  p.id = id;
+  return &p;
+}
+
+int Vpcm::buildRows(const RobotModel& model, const KinematicsData& data,
+                    const std::vector<Witness>& witnesses,
+                    const Eigen::Ref<const Eigen::VectorXd>& qdot_prev,
+                    Eigen::Ref<Eigen::MatrixXd> rows, Eigen::Ref<Eigen::VectorXd> rhs) {
+  const double d_s = options_.safety_distance;
+  const double reach = d_s + options_.sigma2;
+  const double ramp_end = d_s + options_.sigma1;
+  const int num_links = static_cast<int>(model.links().size());
+  for (int k = 0; k < num_pairs_; ++k) pairs_[k].seen = false;
+
+  // Witnesses within reach, nearest first.
+  order_.clear();
+  for (int w = 0; w < static_cast<int>(witnesses.size()); ++w) {
+    const Witness& witness = witnesses[w];
+    if (witness.link < 0 || witness.link >= num_links) {
+      throw InputError("Witness.link: expected 0.." + std::to_string(num_links - 1) + ", got " +
+                       std::to_string(witness.link));
+    }
+    if (witness.distance <= reach && order_.size() < order_.capacity()) order_.push_back(w);
+  }
+  std::sort(order_.begin(), order_.end(),
+            [&](int a, int b) { return witnesses[a].distance < witnesses[b].distance; });
+
+  int count = 0;
+  for (int w : order_) {
+    const Witness& witness = witnesses[w];
+    const double d = witness.distance;
+    pointJacobianWorld(model, data, witness.link, witness.p_link_W, J_point_);
+    const Eigen::Vector3d& r = witness.normal_W;
+    // P = rᵀ (J q̇_prev − v_o): the measured rate of the distance.
+    const double r_v = r.dot(witness.obstacle_velocity_W);
+    const double P = r.dot(J_point_ * qdot_prev) - r_v;
+
+    bool has_row = true;
+    double t = 0.0;
+    switch (options_.law) {
+      case SmoothingLaw::kVelocityDamper:
+        t = -options_.damper_speed * (d - d_s) / options_.sigma2;
+        break;
+      case SmoothingLaw::kPaper:
+      case SmoothingLaw::kPaperWithRecovery: {
+        PairState* pair = findOrAdd(witness.pair_id);
+        if (pair) pair->seen = true;
+        if (d > ramp_end) {
+          has_row = false;  // tracked, not binding
+          if (pair) pair->has_latch = false;
+          break;
+        }
+        double latched = P;
+        if (pair) {
+          if (!pair->has_latch) {
+            pair->latched = P;
+            pair->has_latch = true;
+          }
+          latched = pair->latched;
+        }
+        if (d > d_s) {
+          t = vpcmRamp((d - d_s) / options_.sigma1) * std::min(latched, 0.0);
+        } else {
+          t = options_.law == SmoothingLaw::kPaperWithRecovery
+                  ? options_.recovery_gain * (d_s - d)
+                  : 0.0;
+        }
+        break;
+      }
+    }
+    if (!has_row || count >= options_.max_rows) continue;
+    rows.row(count).noalias() = r.transpose() * J_point_;
+    rhs[count] = t + r_v;
+    row_witness_[count] = w;
+    ++count;
+  }
+  // Pairs not seen this cycle are forgotten (compact the table).
+  int kept = 0;
+  for (int k = 0; k < num_pairs_; ++k) {
+    if (pairs_[k].seen) pairs_[kept++] = pairs_[k];
+  }
+  num_pairs_ = kept;
+  return count;
+}
+
+}  // namespace irk
