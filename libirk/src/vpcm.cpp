@@ -101,7 +101,9 @@ int Vpcm::buildRows(const RobotModel& model, const KinematicsData& data,
     const Eigen::Vector3d& r = witness.normal_W;
     // P = rᵀ (J q̇_prev − v_o): the measured rate of the distance.
     const double r_v = r.dot(witness.obstacle_velocity_W);
-    const double P = r.dot(J_point_ * qdot_prev) - r_v;
+    Eigen::Vector3d v_link;
+    v_link.noalias() = J_point_ * qdot_prev;
+    const double P = r.dot(v_link) - r_v;
 
     bool has_row = true;
     double t = 0.0;

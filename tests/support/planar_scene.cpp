@@ -17,11 +17,18 @@ std::vector<LinkSegment> linkSegments(const RobotModel& model, const KinematicsD
   std::vector<LinkSegment> out;
   for (int k = 0; k < static_cast<int>(model.links().size()); ++k) {
     const Link& link = model.links()[k];
-    if (link.collisions.size() != 1 || link.collisions[0].type != GeometryType::kCylinder) continue;
-    const CollisionElement& c = link.collisions[0];
+    const CollisionElement* cylinder = nullptr;
+    for (const CollisionElement& c : link.collisions) {
+      if (c.type == GeometryType::kCylinder) {
+        cylinder = &c;
+        break;
+      }
+    }
+    if (!cylinder) continue;
+    const CollisionElement& c = *cylinder;
     const Eigen::Isometry3d X = linkPose(data, k) * c.X_link_geometry;
     const double half = 0.5 * c.size.y();
-    out.push_back({k, X * Eigen::Vector3d(0, 0, -half), X * Eigen::Vector3d(0, 0, half)});
+    out.push_back({k, X * Eigen::Vector3d(0, 0, -half), X * Eigen::Vector3d(0, 0, half), c.size.x()});
   }
   return out;
 }
@@ -51,6 +58,32 @@ bool insideTriangle(const Eigen::Vector2d& p, const std::vector<Eigen::Vector2d>
 }
 
 }  // namespace
+
+WitnessProvider sphereWitnesses(std::vector<MovingSphere> spheres) {
+  return [spheres](double t, const RobotModel& model, const KinematicsData& data,
+                   std::vector<Witness>& out) {
+    for (const LinkSegment& seg : linkSegments(model, data)) {
+      for (std::size_t o = 0; o < spheres.size(); ++o) {
+        const MovingSphere& s = spheres[o];
+        const Eigen::Vector3d c = s.center0 + t * s.velocity;
+        const Eigen::Vector3d ab = seg.b - seg.a;
+        const double len2 = ab.squaredNorm();
+        const double u = len2 > 0 ? std::clamp((c - seg.a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+        Witness w;
+        w.link = seg.link;
+        w.pair_id = seg.link * 100 + static_cast<int>(o);
+        w.p_link_W = seg.a + u * ab;
+        const Eigen::Vector3d diff = w.p_link_W - c;
+        w.normal_W = diff.norm() > 1e-12 ? Eigen::Vector3d(diff.normalized()) : Eigen::Vector3d::UnitZ();
+        w.distance = diff.norm() - s.radius - seg.radius;
+        w.p_obstacle_W = c + s.radius * w.normal_W;
+        w.p_link_W -= seg.radius * w.normal_W;  // on the capsule's surface
+        w.obstacle_velocity_W = s.velocity;
+        out.push_back(w);
+      }
+    }
+  };
+}
 
 WitnessProvider planarWitnesses(std::vector<PlanarObstacle> obstacles) {
   return [obstacles](double t, const RobotModel& model, const KinematicsData& data,

@@ -26,8 +26,20 @@ double closestOnSegment(const Eigen::Vector2d& a, const Eigen::Vector2d& b,
 struct LinkSegment {
   int link;
   Eigen::Vector3d a, b;
+  double radius;  ///< Of the cylinder (the paper's planar examples use the bare segment).
 };
 std::vector<LinkSegment> linkSegments(const RobotModel& model, const KinematicsData& data);
+
+/// A sphere moving at constant velocity (3-D scenes).
+struct MovingSphere {
+  Eigen::Vector3d center0 = Eigen::Vector3d::Zero();
+  Eigen::Vector3d velocity = Eigen::Vector3d::Zero();
+  double radius = 0.1;
+};
+
+/// Witnesses of spheres against the capsules (segment + cylinder radius) of the links' first
+/// cylinder element; pair ids are link·100 + sphere.
+WitnessProvider sphereWitnesses(std::vector<MovingSphere> spheres);
 
 /// A witness provider for these obstacles; pair ids are link·100 + obstacle.
 WitnessProvider planarWitnesses(std::vector<PlanarObstacle> obstacles);

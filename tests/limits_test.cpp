@@ -1,0 +1,235 @@
+// Joint bounds (eq. 9–13 + braking): property tests on random states and long random runs.
+
+#include "irk/limits.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "irk/errors.hpp"
+#include "joint_limits_file.hpp"
+#include "robots.hpp"
+
+namespace irk {
+namespace {
+
+RobotModel irk7() {
+  ModelOptions options;
+  apps::readJointLimitsFile(test::projectDir() + "/robots/irk7/joint_limits.yaml", options);
+  return RobotModel::fromUrdfFile(test::projectDir() + "/robots/irk7/irk7.urdf", options);
+}
+
+// A random state that the boxes could have produced: q inside the (factored) range, |q̇| within
+// the velocity limit and slow enough to stop before either limit.
+void randomViableState(const RobotModel& model, const JointBoundOptions& o, std::mt19937& rng,
+                       Eigen::VectorXd& q, Eigen::VectorXd& qdot) {
+  std::uniform_real_distribution<double> U(0.0, 1.0);
+  for (int i = 0; i < model.numJoints(); ++i) {
+    const JointLimits& l = model.joints()[i].limits;
+    const double mid = 0.5 * (l.lower + l.upper);
+    const double lo = mid + o.position_factor_lower * (l.lower - mid);
+    const double hi = mid + o.position_factor_upper * (l.upper - mid);
+    // Bias toward the limits, where the bounds matter.
+    const double u = U(rng);
+    const double s = u < 0.3 ? 0.02 * U(rng) : (u < 0.6 ? 1.0 - 0.02 * U(rng) : U(rng));
+    q[i] = lo + s * (hi - lo);
+    const double a = o.acceleration_factor * l.acceleration;
+    const double v = o.velocity_factor * l.velocity;
+    const double up = std::min(v, std::sqrt(2 * a * (hi - q[i])));
+    const double down = std::min(v, std::sqrt(2 * a * (q[i] - lo)));
+    qdot[i] = -down + U(rng) * (up + down);
+  }
+}
+
+void expectStepKeepsEveryLimit(const RobotModel& model, const JointBoundOptions& o, double dt,
+                               const Eigen::VectorXd& q, const Eigen::VectorXd& qdot_prev,
+                               const Eigen::VectorXd& qdot) {
+  for (int i = 0; i < model.numJoints(); ++i) {
+    const JointLimits& l = model.joints()[i].limits;
+    const double next = q[i] + dt * qdot[i];
+    ASSERT_GE(next, l.lower - 1e-9) << "joint " << i;
+    ASSERT_LE(next, l.upper + 1e-9) << "joint " << i;
+    ASSERT_LE(std::abs(qdot[i]), o.velocity_factor * l.velocity + 1e-9) << "joint " << i;
+    ASSERT_LE(std::abs(qdot[i] - qdot_prev[i]), dt * o.acceleration_factor * l.acceleration + 1e-9)
+        << "joint " << i;
+  }
+}
+
+TEST(JointBounds, RandomViableStatesGiveANonEmptyBoxThatKeepsEveryLimit) {
+  const RobotModel model = irk7();
+  std::mt19937 rng(1);
+  std::uniform_real_distribution<double> U(0.0, 1.0);
+  const int m = model.numJoints();
+  JointBounds bounds(m);
+  Eigen::VectorXd q(m), qdot_prev(m), qdot(m);
+  for (const double dt : {0.001, 0.004, 0.02}) {
+    for (const double factor : {1.0, 0.8}) {
+      JointBoundOptions o;
+      o.position_factor_lower = o.position_factor_upper = factor;
+      o.velocity_factor = o.acceleration_factor = factor;
+      for (int trial = 0; trial < 3000; ++trial) {
+        randomViableState(model, o, rng, q, qdot_prev);
+        computeJointBounds(model, o, dt, q, qdot_prev, bounds);
+        ASSERT_TRUE(bounds.allInside());
+        for (int i = 0; i < m; ++i) ASSERT_LE(bounds.lower[i], bounds.upper[i]) << "joint " << i;
+        // Any q̇ in the box: corners and random interior points.
+        for (int pick = 0; pick < 4; ++pick) {
+          for (int i = 0; i < m; ++i) {
+            const double s = pick == 0 ? 0.0 : pick == 1 ? 1.0 : U(rng);
+            qdot[i] = bounds.lower[i] + s * (bounds.upper[i] - bounds.lower[i]);
+          }
+          expectStepKeepsEveryLimit(model, o, dt, q, qdot_prev, qdot);
+        }
+      }
+    }
+  }
+}
+
+TEST(JointBounds, LongRandomRunsStayInsideForever) {
+  // Random q̇ in each box, integrated: the state never leaves the limits and stays viable.
+  const RobotModel model = irk7();
+  std::mt19937 rng(2);
+  std::uniform_real_distribution<double> U(0.0, 1.0);
+  const int m = model.numJoints();
+  JointBoundOptions o;
+  JointBounds bounds(m);
+  const double dt = 0.002;
+  for (int run = 0; run < 20; ++run) {
+    Eigen::VectorXd q = model.neutralConfiguration(), qdot_prev = Eigen::VectorXd::Zero(m), qdot(m);
+    for (int k = 0; k < 5000; ++k) {
+      computeJointBounds(model, o, dt, q, qdot_prev, bounds);
+      ASSERT_TRUE(bounds.allInside()) << "run " << run << " step " << k;
+      for (int i = 0; i < m; ++i) {
+        // Mostly push at a side of the box, to drive joints into their limits.
+        const double s = U(rng) < 0.45 ? 1.0 : U(rng) < 0.8 ? 0.0 : U(rng);
+        qdot[i] = bounds.lower[i] + ((run + i) % 2 ? s : 1.0 - s) * (bounds.upper[i] - bounds.lower[i]);
+      }
+      expectStepKeepsEveryLimit(model, o, dt, q, qdot_prev, qdot);
+      q += dt * qdot;
+      qdot_prev = qdot;
+    }
+  }
+}
+
+TEST(JointBounds, AStartOutsideTheLimitsGetsAStatusAndAMotionBack) {
+  const RobotModel model = irk7();
+  const int m = model.numJoints();
+  JointBoundOptions o;
+  JointBounds bounds(m);
+  const double dt = 0.001;
+  Eigen::VectorXd q = model.neutralConfiguration(), qdot = Eigen::VectorXd::Zero(m);
+  q[1] = model.joints()[1].limits.upper + 0.2;  // 0.2 rad beyond
+  q[3] = model.joints()[3].limits.lower - 0.1;
+  bool back_inside = false;
+  for (int k = 0; k < 5000 && !back_inside; ++k) {
+    computeJointBounds(model, o, dt, q, qdot, bounds);
+    for (int i = 0; i < m; ++i) ASSERT_LE(bounds.lower[i], bounds.upper[i]);
+    if (k == 0) {
+      EXPECT_EQ(bounds.state[1], JointLimitState::kOutsidePosition);
+      EXPECT_EQ(bounds.state[3], JointLimitState::kOutsidePosition);
+      EXPECT_EQ(bounds.state[0], JointLimitState::kInside);
+      EXPECT_FALSE(bounds.allInside());
+    }
+    // The command in the middle of the box; velocity and acceleration limits still hold.
+    Eigen::VectorXd next = 0.5 * (bounds.lower + bounds.upper);
+    for (int i = 0; i < m; ++i) {
+      const JointLimits& l = model.joints()[i].limits;
+      ASSERT_LE(std::abs(next[i]), l.velocity + 1e-9);
+      ASSERT_LE(std::abs(next[i] - qdot[i]), dt * l.acceleration + 1e-9);
+    }
+    q += dt * next;
+    qdot = next;
+    back_inside = model.jointsOutsideLimits(q).empty();
+  }
+  EXPECT_TRUE(back_inside);
+}
+
+TEST(JointBounds, TooFastMeansDecelerateAtTheAccelerationLimit) {
+  const RobotModel model = irk7();
+  const int m = model.numJoints();
+  JointBoundOptions o;
+  JointBounds bounds(m);
+  const double dt = 0.001;
+  Eigen::VectorXd q = model.neutralConfiguration(), qdot = Eigen::VectorXd::Zero(m);
+  qdot[0] = 3.0 * model.joints()[0].limits.velocity;
+  // Joint 2 rushing toward its limit from just inside it.
+  q[2] = model.joints()[2].limits.upper - 0.001;
+  qdot[2] = model.joints()[2].limits.velocity;
+  computeJointBounds(model, o, dt, q, qdot, bounds);
+  EXPECT_EQ(bounds.state[0], JointLimitState::kTooFast);
+  EXPECT_DOUBLE_EQ(bounds.upper[0], qdot[0] - dt * model.joints()[0].limits.acceleration);
+  EXPECT_EQ(bounds.state[2], JointLimitState::kTooFast);
+  EXPECT_DOUBLE_EQ(bounds.upper[2], qdot[2] - dt * model.joints()[2].limits.acceleration);
+}
+
+TEST(JointBounds, PaperFormWithoutBrakingAndContinuousJoints) {
+  const std::string urdf = R"(<robot name="two"><link name="a"/>
+    <joint name="r" type="revolute"><parent link="a"/><child link="b"/><axis xyz="0 0 1"/>
+      <limit lower="-1" upper="1" velocity="2" effort="1"/></joint><link name="b"/>
+    <joint name="c" type="continuous"><parent link="b"/><child link="c"/><axis xyz="0 0 1"/>
+      <limit velocity="3" effort="1"/></joint><link name="c"/></robot>)";
+  ModelOptions mo;
+  mo.acceleration_limits = {{"r", 100.0}, {"c", 100.0}};
+  const RobotModel model = RobotModel::fromUrdfString(urdf, mo);
+  JointBoundOptions o;
+  o.braking = false;
+  o.position_factor_upper = 0.9;
+  JointBounds bounds(2);
+  const double dt = 0.01;
+  Eigen::Vector2d q(0.895, 1000.0), qdot(0.0, 0.0);
+  computeJointBounds(model, o, dt, q, qdot, bounds);
+  // eq. 9: (h q_u − q)/Δt = (0.9 − 0.895)/0.01 = 0.5, tighter than β q̇_u = 2 and Δt γ q̈ = 1.
+  EXPECT_NEAR(bounds.upper[0], 0.5, 1e-12);
+  EXPECT_EQ(bounds.upper_source[0], BoundSource::kPosition);
+  EXPECT_NEAR(bounds.lower[0], -1.0, 1e-12);  // acceleration: 0 − 0.01·100
+  EXPECT_EQ(bounds.lower_source[0], BoundSource::kAcceleration);
+  // The continuous joint has no position term, whatever its q.
+  EXPECT_NEAR(bounds.upper[1], 1.0, 1e-12);
+  EXPECT_EQ(bounds.upper_source[1], BoundSource::kAcceleration);
+  EXPECT_TRUE(bounds.allInside());
+  // The braking bound is tighter than eq. 9 near a limit.
+  o.braking = true;
+  computeJointBounds(model, o, dt, q, qdot, bounds);
+  EXPECT_LT(bounds.upper[0], 0.5);
+  EXPECT_NEAR(bounds.upper[0], brakingSpeed(0.005, 100.0, dt), 1e-12);
+}
+
+TEST(JointBounds, BrakingSpeedLetsTheJointStopInTime) {
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> U(0.0, 1.0);
+  for (int trial = 0; trial < 2000; ++trial) {
+    const double D = U(rng), a = 0.5 + 20 * U(rng), dt = 0.0005 + 0.02 * U(rng);
+    const double v = brakingSpeed(D, a, dt);
+    // Move at v, then brake by a·dt per step: the distance covered never exceeds D.
+    double travelled = v * dt, speed = v;
+    while (speed > 0) {
+      speed = std::max(0.0, speed - a * dt);
+      travelled += speed * dt;
+    }
+    ASSERT_LE(travelled, D + 1e-12) << "D " << D << " a " << a << " dt " << dt;
+    // And it is tight: 1 % faster no longer stops in time for the continuous bound.
+    EXPECT_GT(v * dt + v * v / (2 * a), 0.99 * D);
+  }
+}
+
+TEST(JointBounds, OptionsAndSizesAreChecked) {
+  JointBoundOptions o;
+  o.velocity_factor = 0.0;
+  EXPECT_THROW(o.validate(), InputError);
+  o = {};
+  o.position_factor_upper = 1.5;
+  EXPECT_THROW(o.validate(), InputError);
+  o = {};
+  o.recovery_time = -1;
+  EXPECT_THROW(o.validate(), InputError);
+  const RobotModel model = irk7();
+  JointBounds bounds(7);
+  EXPECT_THROW(computeJointBounds(model, {}, 0.0, Eigen::VectorXd::Zero(7), Eigen::VectorXd::Zero(7), bounds),
+               InputError);
+  EXPECT_THROW(computeJointBounds(model, {}, 0.01, Eigen::VectorXd::Zero(6), Eigen::VectorXd::Zero(7), bounds),
+               InputError);
+}
+
+}  // namespace
+}  // namespace irk
