@@ -8,3 +8,10 @@ target_link_libraries(kinematics_bench PRIVATE irk::irk benchmark::benchmark
                       ${orocos_kdl_LIBRARIES} ${urdfdom_LIBRARIES})
 target_compile_definitions(kinematics_bench PRIVATE
   IRK_PROJECT_DIR="${PROJECT_SOURCE_DIR}" IRK_SHARED_DIR_DEFAULT="${IRK_SHARED_DIR}")
+
+add_executable(controller_bench controller_bench.cpp ../tests/support/kdl_reference.cpp)
+target_include_directories(controller_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests
+                           SYSTEM PRIVATE ${urdfdom_INCLUDE_DIRS} ${orocos_kdl_INCLUDE_DIRS})
+target_link_libraries(controller_bench PRIVATE irk::irk benchmark::benchmark
+                      ${orocos_kdl_LIBRARIES} ${urdfdom_LIBRARIES})
+target_compile_definitions(controller_bench PRIVATE IRK_PROJECT_DIR="${PROJECT_SOURCE_DIR}")

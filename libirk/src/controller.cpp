@@ -220,8 +220,9 @@ Controller::Controller(const RobotModel& model, const ControllerOptions& options
 
 void Controller::reset() {
   vpcm_.reset();
-  // A cold start next time: solving once with warm_start = false resets nothing else, so the
-  // solvers simply start from their equalities.
+  hard_solver_.clearWarmStart();
+  relaxed_solver_.clearWarmStart();
+  softened_solver_.clearWarmStart();
 }
 
 unsigned Controller::bindingOf(const QpResult& r, int obstacle_begin, int escape_begin,

@@ -40,15 +40,18 @@ void Otmm::modify(const OtmmOptions& options, const Eigen::Ref<const Eigen::Matr
   M_.resize(n, n);
   M_.noalias() = J * J.transpose();
   M_ = scale_.asDiagonal() * M_ * scale_.asDiagonal();
-  eigen_.compute(M_, Eigen::ComputeEigenvectors);
+  // Eigenvalues first; the eigenvectors only when some direction is at or below σ_s.
+  eigen_.compute(M_, Eigen::EigenvaluesOnly);
   sigma_.resize(n);
   for (int i = 0; i < n; ++i) sigma_[i] = std::sqrt(std::max(eigen_.eigenvalues()[i], 0.0));
   const int structural_zeros = std::max(0, n - m);
   sigma_min_ = sigma_[std::min(structural_zeros, n - 1)];
+  const bool modify = options.enabled && sigma_[0] <= options.sigma_s;
+  if (modify) eigen_.compute(M_, Eigen::ComputeEigenvectors);
 
   scaled_ = scale_.cwiseProduct(xdot);
   modified_ = 0;
-  if (options.enabled) {
+  if (modify) {
     const auto& U = eigen_.eigenvectors();
     for (int i = 0; i < n; ++i) {
       if (sigma_[i] > options.sigma_s) break;  // ascending

@@ -17,7 +17,7 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 
 // Rotates (a, b) into (hypot, 0); returns c, s with a' = c a + s b, b' = −s a + c b.
 inline void givens(double a, double b, double& c, double& s) {
-  const double h = std::hypot(a, b);
+  const double h = std::sqrt(a * a + b * b);  // rows are unit-norm: no overflow to guard against
   if (h == 0.0) {
     c = 1.0;
     s = 0.0;
@@ -146,6 +146,12 @@ QpSolver::QpSolver(const QpDimensions& dims, const QpSettings& settings)
   result_.bound_multipliers.setZero(n_);
 }
 
+void QpSolver::clearWarmStart() {
+  previous_kind_.clear();
+  previous_index_.clear();
+  previous_side_.clear();
+}
+
 bool QpSolver::checkInput(const QpProblem& p) const {
   const int n = n_;
   if (!p.H.allFinite() || !p.g.allFinite()) return false;
@@ -199,10 +205,20 @@ void QpSolver::buildRows(const QpProblem& p) {
     if (p.c_lower[i] > -kInf) add(p.C.row(i), p.c_lower[i], kIneq, i, 1);
     if (p.c_upper[i] < kInf) add(p.C.row(i), p.c_upper[i], kIneq, i, -1);
   }
+  auto addBound = [&](int j, double value, int side) {  // unit rows need no normalisation
+    N_.col(num_rows_).setZero();
+    N_(j, num_rows_) = side;
+    rhs_[num_rows_] = value * side;
+    scale_[num_rows_] = 1.0;
+    kind_[num_rows_] = kBound;
+    index_[num_rows_] = j;
+    side_[num_rows_] = side;
+    ++num_rows_;
+  };
   for (int j = 0; j < n_; ++j) {
     if (p.lower[j] == p.upper[j]) continue;
-    if (p.lower[j] > -kInf) add(Eigen::RowVectorXd::Unit(n_, j), p.lower[j], kBound, j, 1);
-    if (p.upper[j] < kInf) add(Eigen::RowVectorXd::Unit(n_, j), p.upper[j], kBound, j, -1);
+    if (p.lower[j] > -kInf) addBound(j, p.lower[j], 1);
+    if (p.upper[j] < kInf) addBound(j, p.upper[j], -1);
   }
 }
 
@@ -210,7 +226,7 @@ void QpSolver::buildRows(const QpProblem& p) {
 // as a new column of R. Returns false (and changes nothing) when the row depends on the active ones.
 bool QpSolver::addToActive(int row) {
   const int q = q_;
-  d_.noalias() = J_.transpose() * N_.col(row);
+  d_.noalias() = J_.transpose().lazyProduct(N_.col(row));
   const double tail = d_.tail(n_ - q).norm();
   if (tail <= settings_.dependency_tolerance * (1.0 + d_.norm())) return false;
   for (int j = n_ - 1; j > q; --j) {
@@ -354,22 +370,43 @@ const QpResult& QpSolver::solve(const QpProblem& p, bool warm_start) {
     }
   }
 
-  llt_.compute(p.H);
-  if (llt_.info() != Eigen::Success) {
-    finish(p, QpStatus::kInvalidInput);
-    return result_;
+  // J = L⁻ᵀ with H = L Lᵀ, so that Jᵀ H J = I. A diagonal H (the usual W) needs no factorisation.
+  bool diagonal = true;
+  for (int c = 0; c < n_ && diagonal; ++c) {
+    for (int r = 0; r < n_; ++r) {
+      if (r != c && p.H(r, c) != 0.0) {
+        diagonal = false;
+        break;
+      }
+    }
   }
-  const double l_min = llt_.matrixLLT().diagonal().minCoeff();
-  const double l_max = llt_.matrixLLT().diagonal().maxCoeff();
-  if (!(l_min > 1e-12 * l_max)) {  // numerically singular H
-    finish(p, QpStatus::kInvalidInput);
-    return result_;
+  if (diagonal) {
+    const double h_min = p.H.diagonal().minCoeff(), h_max = p.H.diagonal().maxCoeff();
+    if (!(h_min > 1e-24 * h_max) || !(h_min > 0.0)) {
+      finish(p, QpStatus::kInvalidInput);
+      return result_;
+    }
+    J_.setZero();
+    J_.diagonal() = p.H.diagonal().cwiseSqrt().cwiseInverse();
+    x_unc_ = -p.g.cwiseQuotient(p.H.diagonal());
+  } else {
+    llt_.compute(p.H);
+    if (llt_.info() != Eigen::Success) {
+      finish(p, QpStatus::kInvalidInput);
+      return result_;
+    }
+    const double l_min = llt_.matrixLLT().diagonal().minCoeff();
+    const double l_max = llt_.matrixLLT().diagonal().maxCoeff();
+    if (!(l_min > 1e-12 * l_max)) {  // numerically singular H
+      finish(p, QpStatus::kInvalidInput);
+      return result_;
+    }
+    J_.setIdentity();
+    llt_.matrixU().solveInPlace(J_);
+    x_unc_ = -p.g;
+    llt_.solveInPlace(x_unc_);
   }
-  J_.setIdentity();
-  llt_.matrixU().solveInPlace(J_);  // J = L⁻ᵀ, so that JᵀHJ = I
   R_.setZero();
-  x_unc_ = -p.g;
-  llt_.solveInPlace(x_unc_);
   x_ = x_unc_;
 
   buildRows(p);
@@ -380,9 +417,9 @@ const QpResult& QpSolver::solve(const QpProblem& p, bool warm_start) {
 
   // Equalities, then the previous active rows, taken as equalities: full primal steps.
   auto takeAsEquality = [&](int row) {
-    d_.noalias() = J_.transpose() * N_.col(row);
+    d_.noalias() = J_.transpose().lazyProduct(N_.col(row));
     const int q = q_;
-    z_.noalias() = J_.rightCols(n_ - q) * d_.tail(n_ - q);
+    z_.noalias() = J_.rightCols(n_ - q).lazyProduct(d_.tail(n_ - q));
     const double residual = rhs_[row] - N_.col(row).dot(x_);
     if (d_.tail(n_ - q).norm() <= settings_.dependency_tolerance * (1.0 + d_.norm())) {
       return std::abs(residual) <= tol ? 0 : -1;  // redundant (consistent) or contradicting
@@ -455,8 +492,8 @@ const QpResult& QpSolver::solve(const QpProblem& p, bool warm_start) {
     double slack = worst;
     while (true) {
       const int q = q_;
-      d_.noalias() = J_.transpose() * N_.col(violated);
-      z_.noalias() = J_.rightCols(n_ - q) * d_.tail(n_ - q);
+      d_.noalias() = J_.transpose().lazyProduct(N_.col(violated));
+      z_.noalias() = J_.rightCols(n_ - q).lazyProduct(d_.tail(n_ - q));
       r_.head(q) = d_.head(q);
       R_.topLeftCorner(q, q).triangularView<Eigen::Upper>().solveInPlace(r_.head(q));
       // Dual step: the largest t keeping the active inequalities' multipliers non-negative.

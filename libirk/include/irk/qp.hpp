@@ -103,6 +103,9 @@ class QpSolver {
   /// @throws InputError when `problem` was sized for other dimensions.
   const QpResult& solve(const QpProblem& problem, bool warm_start = false);
 
+  /// Forgets the previous active set: the next warm-started solve starts cold.
+  void clearWarmStart();
+
   const QpResult& result() const { return result_; }
   const QpSettings& settings() const { return settings_; }
 
