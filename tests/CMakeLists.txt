@@ -1,3 +1,7 @@
+if(NOT IRK_BUILD_APPS)
+  message(FATAL_ERROR "IRK_BUILD_TESTS needs IRK_BUILD_APPS=ON: the fixtures read joint_limits.yaml "
+                      "with the apps' reader and the end-to-end tests run the irk tool")
+endif()
 find_package(GTest REQUIRED)
 find_package(orocos_kdl REQUIRED)  # test-only reference
 
@@ -12,6 +16,7 @@ target_include_directories(irk_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
                            SYSTEM PUBLIC ${urdfdom_INCLUDE_DIRS} ${orocos_kdl_INCLUDE_DIRS})
 target_link_libraries(irk_test_support PUBLIC irk::irk GTest::gtest GTest::gmock
                       ${orocos_kdl_LIBRARIES} ${urdfdom_LIBRARIES})
+target_link_libraries(irk_test_support PUBLIC irk_apps)  # file readers used by the fixtures
 target_compile_definitions(irk_test_support PUBLIC
   IRK_SHARED_DIR_DEFAULT="${IRK_SHARED_DIR}"
   IRK_PROJECT_DIR="${PROJECT_SOURCE_DIR}")
@@ -32,16 +37,14 @@ irk_add_test(qp_test)
 irk_add_test(otmm_test)
 irk_add_test(vpcm_test)
 irk_add_test(task_test)
-if(IRK_BUILD_APPS)
-  irk_add_test(joint_limits_file_test irk_apps)
-  irk_add_test(inspect_test)
-  irk_add_test(paper_examples_test irk_apps)
-  irk_add_test(limits_test irk_apps)
-  irk_add_test(controller_test irk_apps)
-  irk_add_test(sim_test irk_apps)
-  target_compile_definitions(inspect_test PRIVATE IRK_CLI_PATH="$<TARGET_FILE:irk_cli>")
-  add_dependencies(inspect_test irk_cli)
-endif()
+irk_add_test(joint_limits_file_test)
+irk_add_test(inspect_test)
+target_compile_definitions(inspect_test PRIVATE IRK_CLI_PATH="$<TARGET_FILE:irk_cli>")
+add_dependencies(inspect_test irk_cli)
+irk_add_test(paper_examples_test)
+irk_add_test(limits_test)
+irk_add_test(controller_test)
+irk_add_test(sim_test)
 
 # Packaging: install this build into a scratch prefix, then configure, build and run a consumer
 # project that finds irk with find_package(irk).

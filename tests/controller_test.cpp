@@ -20,19 +20,6 @@ namespace {
 
 using test::CompareMatrices;
 
-RobotModel irk7() {
-  ModelOptions options;
-  options.tip_link = "irk7_tool0";
-  apps::readJointLimitsFile(test::projectDir() + "/robots/irk7/joint_limits.yaml", options);
-  return RobotModel::fromUrdfFile(test::projectDir() + "/robots/irk7/irk7.urdf", options);
-}
-
-Eigen::VectorXd sampleQ() {
-  Eigen::VectorXd q(7);
-  q << 0.3, -0.6, 0.2, 1.4, -0.3, 0.8, 0.1;
-  return q;
-}
-
 // The reference: the current pose displaced, with a feedforward twist.
 TaskReference referenceNear(const RobotModel& model, const Eigen::VectorXd& q,
                             const Eigen::Vector3d& dp, const Vector6d& twist) {
@@ -46,10 +33,10 @@ TaskReference referenceNear(const RobotModel& model, const Eigen::VectorXd& q,
 }
 
 TEST(Controller, HardTaskIsMetExactlyWithTheMinimumNormVelocity) {
-  const RobotModel model = irk7();
+  const RobotModel model = test::loadIrk7();
   ControllerOptions o;
   Controller controller(model, o);
-  const Eigen::VectorXd q = sampleQ();
+  const Eigen::VectorXd q = test::irk7SampleQ();
   Vector6d twist;
   twist << 0.05, -0.02, 0.03, 0.1, 0.0, -0.05;
   const TaskReference ref = referenceNear(model, q, {0.001, 0, 0}, twist);
@@ -76,14 +63,14 @@ TEST(Controller, HardTaskIsMetExactlyWithTheMinimumNormVelocity) {
 }
 
 TEST(Controller, RandomTargetsTrackedWithinEveryJointLimitAfterIntegration) {
-  const RobotModel model = irk7();
+  const RobotModel model = test::loadIrk7();
   ControllerOptions o;
   o.dt = 0.002;
   Controller controller(model, o);
   std::mt19937 rng(5);
   std::uniform_real_distribution<double> U(-1.0, 1.0);
   const int m = 7;
-  Eigen::VectorXd q = sampleQ(), qdot = Eigen::VectorXd::Zero(m);
+  Eigen::VectorXd q = test::irk7SampleQ(), qdot = Eigen::VectorXd::Zero(m);
   int converged = 0;
   for (int target = 0; target < 15; ++target) {
     // A reachable target: the pose at a random configuration inside the limits.
@@ -114,14 +101,14 @@ TEST(Controller, RandomTargetsTrackedWithinEveryJointLimitAfterIntegration) {
 
 // Spheres near the arm of irk7, with closed-form witnesses (sphere vs link capsule).
 TEST(Controller, ObstacleRowsHoldAtEveryStepAndKeepTheSafetyDistance) {
-  const RobotModel model = irk7();
+  const RobotModel model = test::loadIrk7();
   ControllerOptions o;
   o.dt = 0.002;
   o.vpcm.safety_distance = 0.05;
   o.vpcm.sigma1 = 0.1;
   o.vpcm.sigma2 = 0.2;
   Controller controller(model, o);
-  const Eigen::VectorXd q0 = sampleQ();
+  const Eigen::VectorXd q0 = test::irk7SampleQ();
   KinematicsData data(model);
   forwardKinematics(model, data, q0);
   const Eigen::Vector3d p0 = linkPose(data, model.tipLink()).translation();
@@ -172,10 +159,10 @@ TEST(Controller, ObstacleRowsHoldAtEveryStepAndKeepTheSafetyDistance) {
 }
 
 TEST(Controller, TheLadderRelaxesTheTaskThenSoftensObstaclesNeverNaN) {
-  const RobotModel model = irk7();
+  const RobotModel model = test::loadIrk7();
   ControllerOptions o;
   Controller controller(model, o);
-  const Eigen::VectorXd q = sampleQ();
+  const Eigen::VectorXd q = test::irk7SampleQ();
   KinematicsData data(model);
   forwardKinematics(model, data, q);
   // A task velocity far beyond the joint limits: the hard equality is infeasible.
@@ -209,10 +196,10 @@ TEST(Controller, TheLadderRelaxesTheTaskThenSoftensObstaclesNeverNaN) {
 }
 
 TEST(Controller, NaNOrInfAnywhereGivesInvalidInputAndAFiniteBrake) {
-  const RobotModel model = irk7();
+  const RobotModel model = test::loadIrk7();
   ControllerOptions o;
   Controller controller(model, o);
-  const Eigen::VectorXd q = sampleQ();
+  const Eigen::VectorXd q = test::irk7SampleQ();
   Eigen::VectorXd qdot = Eigen::VectorXd::Constant(7, 0.5);
   const TaskReference ref = referenceNear(model, q, Eigen::Vector3d::Zero(), Vector6d::Zero());
   auto expectBrake = [&](const StepResult& r, const Eigen::VectorXd& from) {
@@ -246,11 +233,11 @@ TEST(Controller, NaNOrInfAnywhereGivesInvalidInputAndAFiniteBrake) {
 }
 
 TEST(Controller, SecondaryObjectiveCentresTheJointsWithoutTouchingTheTask) {
-  const RobotModel model = irk7();
+  const RobotModel model = test::loadIrk7();
   ControllerOptions o;
   o.joint_centering_gain = 5.0;
   Controller centring(model, o);
-  Eigen::VectorXd q = sampleQ();
+  Eigen::VectorXd q = test::irk7SampleQ();
   const TaskReference ref = referenceNear(model, q, Eigen::Vector3d::Zero(), Vector6d::Zero());
   const StepResult& r = centring.step(q, Eigen::VectorXd::Zero(7), ref, {});
   ASSERT_EQ(r.rung, Rung::kHard);
@@ -266,9 +253,9 @@ TEST(Controller, SecondaryObjectiveCentresTheJointsWithoutTouchingTheTask) {
 }
 
 TEST(Controller, EscapableSingularityRowsHold) {
-  const RobotModel model = irk7();
+  const RobotModel model = test::loadIrk7();
   ControllerOptions o;
-  const Eigen::VectorXd q = sampleQ();
+  const Eigen::VectorXd q = test::irk7SampleQ();
   Eigen::VectorXd q_es = q;
   q_es[3] += 0.05;  // just "ahead" along joint 4
   o.escapable_singularities = {q_es};
@@ -286,12 +273,12 @@ TEST(Controller, EscapableSingularityRowsHold) {
 }
 
 TEST(Controller, StepDoesNotAllocateAfterTheFirstCycle) {
-  const RobotModel model = irk7();
+  const RobotModel model = test::loadIrk7();
   ControllerOptions o;
   o.vpcm.safety_distance = 0.05;
   o.joint_centering_gain = 1.0;
   Controller controller(model, o);
-  Eigen::VectorXd q = sampleQ(), qdot = Eigen::VectorXd::Zero(7);
+  Eigen::VectorXd q = test::irk7SampleQ(), qdot = Eigen::VectorXd::Zero(7);
   KinematicsData data(model);
   forwardKinematics(model, data, q);
   std::vector<test::MovingSphere> spheres;
@@ -331,7 +318,7 @@ TEST(Controller, StepDoesNotAllocateAfterTheFirstCycle) {
 }
 
 TEST(Controller, OptionsAreValidatedWithTheFieldName) {
-  const RobotModel model = irk7();
+  const RobotModel model = test::loadIrk7();
   auto message = [&](const ControllerOptions& o) {
     try {
       Controller c(model, o);
@@ -361,10 +348,10 @@ TEST(Controller, OptionsAreValidatedWithTheFieldName) {
 }
 
 TEST(Baselines, PseudoinverseDlsAndGradientProjectionFollowTheirFormulas) {
-  const RobotModel model = irk7();
+  const RobotModel model = test::loadIrk7();
   BaselineOptions b;
   b.clip_to_bounds = false;
-  const Eigen::VectorXd q = sampleQ();
+  const Eigen::VectorXd q = test::irk7SampleQ();
   Vector6d twist;
   twist << 0.05, -0.02, 0.03, 0.1, 0.0, -0.05;
   const TaskReference ref = referenceNear(model, q, Eigen::Vector3d::Zero(), twist);
@@ -399,12 +386,12 @@ TEST(Baselines, PseudoinverseDlsAndGradientProjectionFollowTheirFormulas) {
 }
 
 TEST(Baselines, ClippingKeepsTheCommandInTheJointBox) {
-  const RobotModel model = irk7();
+  const RobotModel model = test::loadIrk7();
   BaselineOptions b;
   BaselineController p(model, BaselineKind::kPseudoinverse, b);
   Vector6d huge = Vector6d::Zero();
   huge[2] = 30.0;
-  const Eigen::VectorXd q = sampleQ();
+  const Eigen::VectorXd q = test::irk7SampleQ();
   const StepResult& r = p.step(q, Eigen::VectorXd::Zero(7), referenceNear(model, q, Eigen::Vector3d::Zero(), huge), {});
   for (int i = 0; i < 7; ++i) {
     EXPECT_LE(std::abs(r.qdot[i]), b.dt * model.joints()[i].limits.acceleration + 1e-12);

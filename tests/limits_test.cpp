@@ -14,12 +14,6 @@
 namespace irk {
 namespace {
 
-RobotModel irk7() {
-  ModelOptions options;
-  apps::readJointLimitsFile(test::projectDir() + "/robots/irk7/joint_limits.yaml", options);
-  return RobotModel::fromUrdfFile(test::projectDir() + "/robots/irk7/irk7.urdf", options);
-}
-
 // A random state that the boxes could have produced: q inside the (factored) range, |q̇| within
 // the velocity limit and slow enough to stop before either limit.
 void randomViableState(const RobotModel& model, const JointBoundOptions& o, std::mt19937& rng,
@@ -57,7 +51,7 @@ void expectStepKeepsEveryLimit(const RobotModel& model, const JointBoundOptions&
 }
 
 TEST(JointBounds, RandomViableStatesGiveANonEmptyBoxThatKeepsEveryLimit) {
-  const RobotModel model = irk7();
+  const RobotModel model = test::loadIrk7();
   std::mt19937 rng(1);
   std::uniform_real_distribution<double> U(0.0, 1.0);
   const int m = model.numJoints();
@@ -88,7 +82,7 @@ TEST(JointBounds, RandomViableStatesGiveANonEmptyBoxThatKeepsEveryLimit) {
 
 TEST(JointBounds, LongRandomRunsStayInsideForever) {
   // Random q̇ in each box, integrated: the state never leaves the limits and stays viable.
-  const RobotModel model = irk7();
+  const RobotModel model = test::loadIrk7();
   std::mt19937 rng(2);
   std::uniform_real_distribution<double> U(0.0, 1.0);
   const int m = model.numJoints();
@@ -113,7 +107,7 @@ TEST(JointBounds, LongRandomRunsStayInsideForever) {
 }
 
 TEST(JointBounds, AStartOutsideTheLimitsGetsAStatusAndAMotionBack) {
-  const RobotModel model = irk7();
+  const RobotModel model = test::loadIrk7();
   const int m = model.numJoints();
   JointBoundOptions o;
   JointBounds bounds(m);
@@ -146,7 +140,7 @@ TEST(JointBounds, AStartOutsideTheLimitsGetsAStatusAndAMotionBack) {
 }
 
 TEST(JointBounds, TooFastMeansDecelerateAtTheAccelerationLimit) {
-  const RobotModel model = irk7();
+  const RobotModel model = test::loadIrk7();
   const int m = model.numJoints();
   JointBoundOptions o;
   JointBounds bounds(m);
@@ -223,7 +217,7 @@ TEST(JointBounds, OptionsAndSizesAreChecked) {
   o = {};
   o.recovery_time = -1;
   EXPECT_THROW(o.validate(), InputError);
-  const RobotModel model = irk7();
+  const RobotModel model = test::loadIrk7();
   JointBounds bounds(7);
   EXPECT_THROW(computeJointBounds(model, {}, 0.0, Eigen::VectorXd::Zero(7), Eigen::VectorXd::Zero(7), bounds),
                InputError);

@@ -4,6 +4,8 @@
 #include <string>
 #include <vector>
 
+#include "irk/model.hpp"
+#include "joint_limits_file.hpp"
 #include "support/test_support.hpp"
 
 namespace irk::test {
@@ -37,6 +39,21 @@ inline std::vector<RobotCase> sharedRobots() {
       {"jaco2_spheres", r + "kinova_jaco2_j2s7s300/j2s7s300_arm_sphere_collision.urdf", "", "",
        "j2s7s300_link_7", 7},
   };
+}
+
+/// The project's 7-joint arm with its acceleration limits, tip irk7_tool0.
+inline RobotModel loadIrk7() {
+  ModelOptions options;
+  options.tip_link = "irk7_tool0";
+  apps::readJointLimitsFile(projectDir() + "/robots/irk7/joint_limits.yaml", options);
+  return RobotModel::fromUrdfFile(projectDir() + "/robots/irk7/irk7.urdf", options);
+}
+
+/// A regular configuration of irk7 (σ_min ≈ 0.2, every joint well inside its range).
+inline Eigen::VectorXd irk7SampleQ() {
+  Eigen::VectorXd q(7);
+  q << 0.3, -0.6, 0.2, 1.4, -0.3, 0.8, 0.1;
+  return q;
 }
 
 inline std::vector<RobotCase> allRobots() {

@@ -16,17 +16,9 @@
 namespace irk {
 namespace {
 
-RobotModel irk7() {
-  ModelOptions options;
-  options.tip_link = "irk7_tool0";
-  apps::readJointLimitsFile(test::projectDir() + "/robots/irk7/joint_limits.yaml", options);
-  return RobotModel::fromUrdfFile(test::projectDir() + "/robots/irk7/irk7.urdf", options);
-}
-
 TEST(Simulation, PoseWaypointsAreTrackedWithinTheLimitsAndTheMetricsMatchTheLog) {
-  const RobotModel model = irk7();
-  Eigen::VectorXd q0(7);
-  q0 << 0.3, -0.6, 0.2, 1.4, -0.3, 0.8, 0.1;
+  const RobotModel model = test::loadIrk7();
+  const Eigen::VectorXd q0 = test::irk7SampleQ();
   KinematicsData data(model);
   forwardKinematics(model, data, q0);
   const Eigen::Isometry3d A = linkPose(data, model.tipLink());
@@ -76,9 +68,8 @@ TEST(Simulation, PoseWaypointsAreTrackedWithinTheLimitsAndTheMetricsMatchTheLog)
 }
 
 TEST(Simulation, EveryMethodRunsTheSameScenarioWithoutNaN) {
-  const RobotModel model = irk7();
-  Eigen::VectorXd q0(7);
-  q0 << 0.3, -0.6, 0.2, 1.4, -0.3, 0.8, 0.1;
+  const RobotModel model = test::loadIrk7();
+  const Eigen::VectorXd q0 = test::irk7SampleQ();
   KinematicsData data(model);
   forwardKinematics(model, data, q0);
   const Eigen::Isometry3d A = linkPose(data, model.tipLink());
@@ -106,7 +97,7 @@ TEST(Simulation, EveryMethodRunsTheSameScenarioWithoutNaN) {
 }
 
 TEST(Simulation, BadOptionsAreErrors) {
-  const RobotModel model = irk7();
+  const RobotModel model = test::loadIrk7();
   Controller controller(model, {});
   const WaypointTrajectory path({0.0, 1.0}, {Eigen::Isometry3d::Identity(), Eigen::Isometry3d::Identity()});
   SimulationOptions sim;

@@ -212,14 +212,10 @@ const StepResult& BaselineController::step(const Eigen::Ref<const Eigen::VectorX
     for (int i = 0; i < m; ++i) {
       if (qdot[i] < bounds_.lower[i]) {
         qdot[i] = bounds_.lower[i];
-        res.binding |= bounds_.lower_source[i] == BoundSource::kPosition   ? kBindPosition
-                       : bounds_.lower_source[i] == BoundSource::kVelocity ? kBindVelocity
-                                                                           : kBindAcceleration;
+        res.binding |= bindingFlag(bounds_.lower_source[i]);
       } else if (qdot[i] > bounds_.upper[i]) {
         qdot[i] = bounds_.upper[i];
-        res.binding |= bounds_.upper_source[i] == BoundSource::kPosition   ? kBindPosition
-                       : bounds_.upper_source[i] == BoundSource::kVelocity ? kBindVelocity
-                                                                           : kBindAcceleration;
+        res.binding |= bindingFlag(bounds_.upper_source[i]);
       }
     }
   }

@@ -47,6 +47,20 @@ std::string bindingToString(unsigned binding) {
   return out.empty() ? "none" : out;
 }
 
+unsigned bindingFlag(BoundSource source) {
+  switch (source) {
+    case BoundSource::kPosition:
+      return kBindPosition;
+    case BoundSource::kVelocity:
+      return kBindVelocity;
+    case BoundSource::kAcceleration:
+      return kBindAcceleration;
+    case BoundSource::kNone:
+      return 0;
+  }
+  return 0;
+}
+
 void TaskOptions::validate(const RobotModel& model) const {
   if (tip_link < -1 || tip_link >= static_cast<int>(model.links().size())) {
     throw InputError("TaskOptions.tip_link: expected -1 or a link index 0.." +
@@ -229,25 +243,10 @@ unsigned Controller::bindingOf(const QpResult& r, int obstacle_begin, int escape
                                int rows) const {
   constexpr double tol = 1e-9;
   unsigned flags = 0;
-  auto flag = [&](BoundSource source) {
-    switch (source) {
-      case BoundSource::kPosition:
-        flags |= kBindPosition;
-        break;
-      case BoundSource::kVelocity:
-        flags |= kBindVelocity;
-        break;
-      case BoundSource::kAcceleration:
-        flags |= kBindAcceleration;
-        break;
-      case BoundSource::kNone:
-        break;
-    }
-  };
   for (int j = 0; j < model_.numJoints(); ++j) {
     const double w = r.bound_multipliers[j];
-    if (w > tol) flag(bounds_.lower_source[j]);
-    if (w < -tol) flag(bounds_.upper_source[j]);
+    if (w > tol) flags |= bindingFlag(bounds_.lower_source[j]);
+    if (w < -tol) flags |= bindingFlag(bounds_.upper_source[j]);
   }
   for (int k = obstacle_begin; k < escape_begin; ++k) {
     if (std::abs(r.inequality_multipliers[k]) > tol) flags |= kBindObstacle;
@@ -339,6 +338,19 @@ const StepResult& Controller::step(const Eigen::Ref<const Eigen::VectorXd>& q,
     p.upper.head(m) = bounds_.upper;
   };
 
+  // Solves one rung; on success its solution (the first m variables) becomes the command.
+  auto trySolve = [&](QpSolver& solver, const QpProblem& p, Rung rung, int equality_rows) {
+    const QpResult& r = solver.solve(p, options_.warm_start);
+    res.qp_iterations += r.iterations;
+    res.qp_status = r.status;
+    res.rows = equality_rows + p.num_inequalities;
+    if (r.status == QpStatus::kOptimal) {
+      res.rung = rung;
+      res.qdot = r.x.head(m);
+      res.binding = bindingOf(r, 0, obstacle_rows, p.num_inequalities);
+    }
+  };
+
   // Rung a: the task as a hard equality.
   {
     QpProblem& p = hard_;
@@ -349,15 +361,7 @@ const StepResult& Controller::step(const Eigen::Ref<const Eigen::VectorXd>& q,
     p.A.topRows(n) = task_.J;
     p.b.head(n) = res.task_velocity_modified;
     fillRows(p, false);
-    const QpResult& r = hard_solver_.solve(p, options_.warm_start);
-    res.qp_iterations += r.iterations;
-    res.qp_status = r.status;
-    res.rows = n + p.num_inequalities;
-    if (r.status == QpStatus::kOptimal) {
-      res.rung = Rung::kHard;
-      res.qdot = r.x;
-      res.binding = bindingOf(r, 0, obstacle_rows, p.num_inequalities);
-    }
+    trySolve(hard_solver_, p, Rung::kHard, n);
   }
   // Rung b: task relaxed, safety hard.
   if (res.qp_status != QpStatus::kOptimal) {
@@ -368,15 +372,7 @@ const StepResult& Controller::step(const Eigen::Ref<const Eigen::VectorXd>& q,
     p.g = phi_;
     p.g.noalias() -= rho * task_.J.transpose() * res.task_velocity_modified;
     fillRows(p, false);
-    const QpResult& r = relaxed_solver_.solve(p, options_.warm_start);
-    res.qp_iterations += r.iterations;
-    res.qp_status = r.status;
-    res.rows = p.num_inequalities;
-    if (r.status == QpStatus::kOptimal) {
-      res.rung = Rung::kTaskRelaxed;
-      res.qdot = r.x;
-      res.binding = bindingOf(r, 0, obstacle_rows, p.num_inequalities);
-    }
+    trySolve(relaxed_solver_, p, Rung::kTaskRelaxed, 0);
   }
   // Rung c: obstacle rows softened by one shared slack s ≥ 0; joint bounds hard.
   if (res.qp_status != QpStatus::kOptimal) {
@@ -392,15 +388,7 @@ const StepResult& Controller::step(const Eigen::Ref<const Eigen::VectorXd>& q,
     fillRows(p, true);
     p.lower[m] = 0.0;
     p.upper[m] = kInf;
-    const QpResult& r = softened_solver_.solve(p, options_.warm_start);
-    res.qp_iterations += r.iterations;
-    res.qp_status = r.status;
-    res.rows = p.num_inequalities;
-    if (r.status == QpStatus::kOptimal) {
-      res.rung = Rung::kObstaclesSoftened;
-      res.qdot = r.x.head(m);
-      res.binding = bindingOf(r, 0, obstacle_rows, p.num_inequalities);
-    }
+    trySolve(softened_solver_, p, Rung::kObstaclesSoftened, 0);
   }
   // Rung d: brake.
   if (res.qp_status != QpStatus::kOptimal || !res.qdot.allFinite()) {

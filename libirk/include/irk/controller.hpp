@@ -42,7 +42,10 @@ enum BindingFamily : unsigned {
   kBindObstacle = 1u << 3,      ///< A VPCM row.
   kBindEscape = 1u << 4,        ///< An escapable-singularity row.
 };
-/// "position,obstacle" etc.; "none" for 0.
+/// The BindingFamily flag of a joint-bound side.
+unsigned bindingFlag(BoundSource source);
+
+/// "position+obstacle" etc.; "none" for 0.
 std::string bindingToString(unsigned binding);
 
 /// Everything a step reports, every cycle.
