@@ -16,6 +16,11 @@ IRK_PACKAGES=(
   libgtest-dev libgmock-dev
   libbenchmark-dev
   liborocos-kdl-dev
+  libfcl-dev libccd-dev
+  liboctomap-dev libdynamicedt3d-dev
+  libassimp-dev
+  liblzf-dev
+  libqhull-dev
 )
 
 irk_missing_packages() {

@@ -1,0 +1,62 @@
+#pragma once
+/// @file
+/// An occupancy map (OctoMap's OcTree, kept out of this header) built from point clouds or loaded
+/// from .bt / .ot files, and updated frame to frame.
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "irk/geometry/point_cloud.hpp"
+
+namespace irk::geometry {
+
+/// How a cloud enters the map.
+enum class InsertMode {
+  kRayCasting,    ///< Rays from the sensor origin: cells on the way are freed, end points occupied.
+  kOccupiedOnly,  ///< End points occupied, nothing freed (faster; for static captures).
+};
+
+struct OccupancyMapOptions {
+  double resolution = 0.02;   ///< Voxel edge (m) > 0.
+  double max_range = -1.0;    ///< Rays longer than this are cut (m); < 0: no limit.
+  InsertMode mode = InsertMode::kRayCasting;
+  void validate() const;
+};
+
+class OccupancyMap {
+ public:
+  explicit OccupancyMap(const OccupancyMapOptions& options = {});
+  ~OccupancyMap();
+  OccupancyMap(OccupancyMap&&) noexcept;
+  OccupancyMap& operator=(OccupancyMap&&) noexcept;
+
+  /// Loads a .bt (binary) or .ot (full) OctoMap file. @throws InputError naming the file.
+  static OccupancyMap load(const std::string& path);
+
+  /// Inserts a cloud given in its sensor frame, placed in the world by X_WS (the sensor pose;
+  /// the cloud's own sensor_origin/orientation are applied first).
+  void insert(const PointCloud& cloud, const Eigen::Isometry3d& X_WS = Eigen::Isometry3d::Identity());
+
+  /// Clears the map (for a replay that rebuilds each frame).
+  void clear();
+
+  double resolution() const;
+  std::size_t numOccupied() const;
+  /// Centres of the occupied leaves, each expanded to the finest resolution.
+  std::vector<Eigen::Vector3d> occupiedCentres() const;
+  /// True when the voxel at p is known and occupied.
+  bool isOccupied(const Eigen::Vector3d& p) const;
+
+  /// The OctoMap tree, for the geometry layer's FCL bridge (octomap::OcTree*).
+  const void* octree() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  OccupancyMapOptions options_;
+};
+
+}  // namespace irk::geometry

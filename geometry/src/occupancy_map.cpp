@@ -1,0 +1,112 @@
+#include "irk/geometry/occupancy_map.hpp"
+
+#include <octomap/OcTree.h>
+#include <octomap/octomap.h>
+
+#include <cmath>
+#include <filesystem>
+
+#include "irk/errors.hpp"
+
+namespace irk::geometry {
+
+struct OccupancyMap::Impl {
+  std::unique_ptr<octomap::OcTree> tree;
+};
+
+void OccupancyMapOptions::validate() const {
+  if (!(resolution > 0.0 && std::isfinite(resolution))) {
+    throw InputError("OccupancyMapOptions.resolution: expected a finite value > 0, got " + formatNumber(resolution));
+  }
+}
+
+OccupancyMap::OccupancyMap(const OccupancyMapOptions& options) : impl_(new Impl), options_(options) {
+  options.validate();
+  impl_->tree = std::make_unique<octomap::OcTree>(options.resolution);
+}
+OccupancyMap::~OccupancyMap() = default;
+OccupancyMap::OccupancyMap(OccupancyMap&&) noexcept = default;
+OccupancyMap& OccupancyMap::operator=(OccupancyMap&&) noexcept = default;
+
+OccupancyMap OccupancyMap::load(const std::string& path) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) throw InputError(path + ": no such file");
+  const std::string ext = std::filesystem::path(path).extension().string();
+  OccupancyMap map;
+  if (ext == ".bt") {
+    auto tree = std::make_unique<octomap::OcTree>(0.1);
+    if (!tree->readBinary(path)) throw InputError(path + ": not a readable OctoMap binary (.bt) file");
+    map.impl_->tree = std::move(tree);
+  } else if (ext == ".ot") {
+    std::unique_ptr<octomap::AbstractOcTree> any(octomap::AbstractOcTree::read(path));
+    auto* tree = dynamic_cast<octomap::OcTree*>(any.get());
+    if (!tree) throw InputError(path + ": not a readable OctoMap OcTree (.ot) file");
+    any.release();
+    map.impl_->tree.reset(tree);
+  } else {
+    throw InputError(path + ": expected an OctoMap file (.bt or .ot), got extension '" + ext + "'");
+  }
+  map.options_.resolution = map.impl_->tree->getResolution();
+  return map;
+}
+
+void OccupancyMap::insert(const PointCloud& cloud, const Eigen::Isometry3d& X_WS) {
+  Eigen::Isometry3d X_WC = X_WS;
+  X_WC.translate(cloud.sensor_origin);
+  X_WC.rotate(cloud.sensor_orientation);
+  octomap::OcTree& tree = *impl_->tree;
+  if (options_.mode == InsertMode::kOccupiedOnly) {
+    for (const Eigen::Vector3f& p : cloud.points) {
+      const Eigen::Vector3d w = X_WC * p.cast<double>();
+      tree.updateNode(octomap::point3d(w.x(), w.y(), w.z()), true, true);
+    }
+    tree.updateInnerOccupancy();
+    return;
+  }
+  octomap::Pointcloud scan;
+  scan.reserve(cloud.points.size());
+  for (const Eigen::Vector3f& p : cloud.points) {
+    const Eigen::Vector3d w = X_WC * p.cast<double>();
+    scan.push_back(static_cast<float>(w.x()), static_cast<float>(w.y()), static_cast<float>(w.z()));
+  }
+  const Eigen::Vector3d o = X_WC.translation();
+  tree.insertPointCloud(scan, octomap::point3d(o.x(), o.y(), o.z()), options_.max_range, false, true);
+}
+
+void OccupancyMap::clear() { impl_->tree->clear(); }
+
+double OccupancyMap::resolution() const { return impl_->tree->getResolution(); }
+
+std::size_t OccupancyMap::numOccupied() const { return occupiedCentres().size(); }
+
+std::vector<Eigen::Vector3d> OccupancyMap::occupiedCentres() const {
+  std::vector<Eigen::Vector3d> out;
+  const octomap::OcTree& tree = *impl_->tree;
+  const double res = tree.getResolution();
+  for (auto it = tree.begin_leafs(), end = tree.end_leafs(); it != end; ++it) {
+    if (!tree.isNodeOccupied(*it)) continue;
+    const double size = it.getSize();
+    const octomap::point3d c = it.getCoordinate();
+    if (size <= res * 1.5) {
+      out.emplace_back(c.x(), c.y(), c.z());
+      continue;
+    }
+    // A pruned leaf: every finest voxel inside it.
+    const int n = static_cast<int>(std::lround(size / res));
+    const double start = -0.5 * size + 0.5 * res;
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < n; ++j)
+        for (int k = 0; k < n; ++k)
+          out.emplace_back(c.x() + start + i * res, c.y() + start + j * res, c.z() + start + k * res);
+  }
+  return out;
+}
+
+bool OccupancyMap::isOccupied(const Eigen::Vector3d& p) const {
+  const octomap::OcTreeNode* node = impl_->tree->search(p.x(), p.y(), p.z());
+  return node && impl_->tree->isNodeOccupied(node);
+}
+
+const void* OccupancyMap::octree() const { return impl_->tree.get(); }
+
+}  // namespace irk::geometry
