@@ -6,11 +6,14 @@ find_package(octomap REQUIRED)
 find_package(assimp REQUIRED)
 find_library(IRK_LZF_LIBRARY lzf REQUIRED)
 find_library(IRK_QHULL_LIBRARY qhull_r REQUIRED)
+find_package(tinyxml2 REQUIRED)
 
 add_library(irk_geometry SHARED
   src/point_cloud.cpp
   src/occupancy_map.cpp
   src/shapes.cpp
+  src/obstacles.cpp
+  src/proximity.cpp
 )
 add_library(irk::geometry ALIAS irk_geometry)
 set_target_properties(irk_geometry PROPERTIES OUTPUT_NAME irk_geometry VERSION ${PROJECT_VERSION}
@@ -20,7 +23,7 @@ target_include_directories(irk_geometry PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_include_directories(irk_geometry SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS})
 target_link_libraries(irk_geometry PUBLIC irk::irk
-                      PRIVATE fcl ${OCTOMAP_LIBRARIES} assimp::assimp ${IRK_LZF_LIBRARY} ${IRK_QHULL_LIBRARY})
+                      PRIVATE fcl ${OCTOMAP_LIBRARIES} assimp::assimp ${IRK_LZF_LIBRARY} ${IRK_QHULL_LIBRARY} tinyxml2::tinyxml2)
 target_compile_options(irk_geometry PRIVATE -Wall -Wextra -Wpedantic)
 
 if(IRK_INSTALL)

@@ -17,10 +17,11 @@ IRK_PACKAGES=(
   libbenchmark-dev
   liborocos-kdl-dev
   libfcl-dev libccd-dev
-  liboctomap-dev libdynamicedt3d-dev
+  liboctomap-dev
   libassimp-dev
   liblzf-dev
   libqhull-dev
+  libtinyxml2-dev
 )
 
 irk_missing_packages() {

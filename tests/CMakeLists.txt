@@ -45,6 +45,7 @@ irk_add_test(paper_examples_test)
 irk_add_test(limits_test)
 irk_add_test(controller_test)
 irk_add_test(sim_test)
+irk_add_test(point_cloud_test irk::geometry)
 
 # Packaging: install this build into a scratch prefix, then configure, build and run a consumer
 # project that finds irk with find_package(irk).

@@ -7,12 +7,17 @@
 #include <filesystem>
 
 #include "irk/errors.hpp"
+#include "octomap_access.hpp"
 
 namespace irk::geometry {
 
 struct OccupancyMap::Impl {
-  std::unique_ptr<octomap::OcTree> tree;
+  std::shared_ptr<octomap::OcTree> tree;
 };
+
+std::shared_ptr<const octomap::OcTree> OccupancyMapAccess::tree(const OccupancyMap& map) {
+  return map.impl_->tree;
+}
 
 void OccupancyMapOptions::validate() const {
   if (!(resolution > 0.0 && std::isfinite(resolution))) {
@@ -22,7 +27,7 @@ void OccupancyMapOptions::validate() const {
 
 OccupancyMap::OccupancyMap(const OccupancyMapOptions& options) : impl_(new Impl), options_(options) {
   options.validate();
-  impl_->tree = std::make_unique<octomap::OcTree>(options.resolution);
+  impl_->tree = std::make_shared<octomap::OcTree>(options.resolution);
 }
 OccupancyMap::~OccupancyMap() = default;
 OccupancyMap::OccupancyMap(OccupancyMap&&) noexcept = default;
@@ -34,7 +39,7 @@ OccupancyMap OccupancyMap::load(const std::string& path) {
   const std::string ext = std::filesystem::path(path).extension().string();
   OccupancyMap map;
   if (ext == ".bt") {
-    auto tree = std::make_unique<octomap::OcTree>(0.1);
+    auto tree = std::make_shared<octomap::OcTree>(0.1);
     if (!tree->readBinary(path)) throw InputError(path + ": not a readable OctoMap binary (.bt) file");
     map.impl_->tree = std::move(tree);
   } else if (ext == ".ot") {
@@ -107,6 +112,5 @@ bool OccupancyMap::isOccupied(const Eigen::Vector3d& p) const {
   return node && impl_->tree->isNodeOccupied(node);
 }
 
-const void* OccupancyMap::octree() const { return impl_->tree.get(); }
 
 }  // namespace irk::geometry

@@ -52,7 +52,8 @@ Vpcm::Vpcm(const RobotModel& model, const VpcmOptions& options)
       pairs_(static_cast<std::size_t>(4 * options.max_rows + 16)),
       order_(),
       row_witness_(static_cast<std::size_t>(options.max_rows), -1),
-      J_point_(3, model.numJoints()) {
+      J_point_(3, model.numJoints()),
+      J_other_(3, model.numJoints()) {
   options.validate();
   order_.reserve(pairs_.size());
 }
@@ -88,6 +89,10 @@ int Vpcm::buildRows(const RobotModel& model, const KinematicsData& data,
       throw InputError("Witness.link: expected 0.." + std::to_string(num_links - 1) + ", got " +
                        std::to_string(witness.link));
     }
+    if (witness.other_link < -1 || witness.other_link >= num_links) {
+      throw InputError("Witness.other_link: expected -1.." + std::to_string(num_links - 1) +
+                       ", got " + std::to_string(witness.other_link));
+    }
     if (witness.distance <= reach && order_.size() < order_.capacity()) order_.push_back(w);
   }
   std::sort(order_.begin(), order_.end(),
@@ -98,6 +103,10 @@ int Vpcm::buildRows(const RobotModel& model, const KinematicsData& data,
     const Witness& witness = witnesses[w];
     const double d = witness.distance;
     pointJacobianWorld(model, data, witness.link, witness.p_link_W, J_point_);
+    if (witness.other_link >= 0) {
+      pointJacobianWorld(model, data, witness.other_link, witness.p_obstacle_W, J_other_);
+      J_point_ -= J_other_;
+    }
     const Eigen::Vector3d& r = witness.normal_W;
     // P = rᵀ (J q̇_prev − v_o): the measured rate of the distance.
     const double r_v = r.dot(witness.obstacle_velocity_W);

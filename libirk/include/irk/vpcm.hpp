@@ -24,6 +24,9 @@ struct Witness {
   /// Identifies the pair (link shape, obstacle, and the part of a cloud) across cycles, so that the
   /// paper's latched P_C follows it.
   std::int64_t pair_id = 0;
+  /// For self-collision: the other link (−1 for an obstacle). Its point p_obstacle_W moves with q̇,
+  /// so the row is rᵀ (J_link(p_link) − J_other(p_obstacle)) q̇ ≥ t.
+  int other_link = -1;
 };
 
 /// How the bound t on the distance rate ḋ ≥ t depends on the distance d.
@@ -88,7 +91,7 @@ class Vpcm {
   std::vector<PairState> pairs_;  // fixed capacity
   int num_pairs_ = 0;
   std::vector<int> order_, row_witness_;
-  Eigen::MatrixXd J_point_;  // 3×m
+  Eigen::MatrixXd J_point_, J_other_;  // 3×m
 };
 
 }  // namespace irk

@@ -50,10 +50,8 @@ class OccupancyMap {
   /// True when the voxel at p is known and occupied.
   bool isOccupied(const Eigen::Vector3d& p) const;
 
-  /// The OctoMap tree, for the geometry layer's FCL bridge (octomap::OcTree*).
-  const void* octree() const;
-
  private:
+  friend struct OccupancyMapAccess;  // the geometry layer's bridge to FCL (src/)
   struct Impl;
   std::unique_ptr<Impl> impl_;
   OccupancyMapOptions options_;

@@ -1,0 +1,76 @@
+#pragma once
+/// @file
+/// Distance queries between the arm's link capsules and the obstacles (and between links), filled
+/// into libirk's Witness structs for the VPCM rows.
+
+#include <Eigen/Core>
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "irk/geometry/obstacles.hpp"
+#include "irk/geometry/shapes.hpp"
+#include "irk/kinematics.hpp"
+#include "irk/vpcm.hpp"
+
+namespace irk::geometry {
+
+/// How a point cloud is queried.
+enum class CloudQuery {
+  kVoxelIndex,  ///< Hash grid over the occupied voxel centres, exact capsule distances (fast path).
+  kFclOctree,   ///< FCL's capsule vs fcl::OcTree distance (the reference; slow).
+};
+
+struct ProximityOptions {
+  /// Pairs farther apart than this are not reported (set it to d_S + σ2).
+  double query_distance = 0.6;
+  /// Against a point cloud, one witness per section of a link's capsule axis (the nearest voxel of
+  /// each), so that a link near several parts of a cloud gets several rows, each of a stable pair.
+  int cloud_sections = 3;
+  /// Section witnesses whose voxels lie closer than this to a nearer one are dropped (m);
+  /// < 0: two voxels.
+  double cloud_thinning = -1.0;
+  CloudQuery cloud_query = CloudQuery::kVoxelIndex;
+  /// Link pairs too: non-adjacent links (bodies more than one joint apart), less the disabled pairs.
+  bool self_collision = true;
+  /// Link pairs never checked (for example an SRDF's disable_collisions).
+  std::vector<std::pair<std::string, std::string>> disabled_pairs;
+  void validate() const;
+};
+
+/// The disable_collisions pairs of an SRDF file. @throws InputError naming the file and element.
+std::vector<std::pair<std::string, std::string>> readSrdfDisabledPairs(const std::string& path);
+
+/// Counts of the last query, for reports and benchmarks.
+struct ProximityStats {
+  int pairs_tested = 0;    ///< Narrow-phase queries run.
+  int pairs_culled = 0;    ///< Pairs the bounding-sphere test skipped.
+  int voxels_visited = 0;  ///< Voxel centres measured.
+};
+
+class Proximity {
+ public:
+  /// @throws InputError when a mesh of the model cannot be read, an obstacle is invalid or a
+  ///         disabled pair names an unknown link.
+  Proximity(const RobotModel& model, std::vector<Obstacle> obstacles, const ProximityOptions& options);
+  ~Proximity();
+  Proximity(Proximity&&) noexcept;
+
+  /// Appends the witnesses of every pair within query_distance at time t. @pre forwardKinematics.
+  void compute(const KinematicsData& data, double t, std::vector<Witness>& out);
+
+  /// Replaces the map of point-cloud obstacle `index` (a new frame) and rebuilds its index.
+  void setCloud(int index, std::shared_ptr<const OccupancyMap> map);
+
+  const std::vector<LinkCapsule>& capsules() const;
+  const std::vector<Obstacle>& obstacles() const;
+  const std::vector<std::pair<int, int>>& selfPairs() const;
+  const ProximityStats& stats() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace irk::geometry

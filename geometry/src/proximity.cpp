@@ -1,0 +1,473 @@
+#include "irk/geometry/proximity.hpp"
+
+#include <fcl/geometry/octree/octree.h>
+#include <fcl/geometry/bvh/BVH_model.h>
+#include <fcl/narrowphase/collision.h>
+#include <fcl/narrowphase/distance.h>
+#include <tinyxml2.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <limits>
+#include <unordered_map>
+
+#include "irk/errors.hpp"
+#include "octomap_access.hpp"
+
+namespace irk::geometry {
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// A link capsule in the world at the current configuration.
+struct WorldCapsule {
+  Eigen::Vector3d a, b;
+  double radius;
+  Eigen::Vector3d centre;
+  double bound;  // radius of a sphere about centre containing the capsule
+};
+
+// Closest points of segments [p1, q1] and [p2, q2]: parameters s, t in [0, 1].
+void segmentSegment(const Eigen::Vector3d& p1, const Eigen::Vector3d& q1, const Eigen::Vector3d& p2,
+                    const Eigen::Vector3d& q2, double& s, double& t) {
+  const Eigen::Vector3d d1 = q1 - p1, d2 = q2 - p2, r = p1 - p2;
+  const double a = d1.squaredNorm(), e = d2.squaredNorm(), f = d2.dot(r);
+  const double tiny = 1e-18;
+  if (a <= tiny && e <= tiny) {
+    s = t = 0.0;
+    return;
+  }
+  if (a <= tiny) {
+    s = 0.0;
+    t = std::clamp(f / e, 0.0, 1.0);
+    return;
+  }
+  const double c = d1.dot(r);
+  if (e <= tiny) {
+    t = 0.0;
+    s = std::clamp(-c / a, 0.0, 1.0);
+    return;
+  }
+  const double b = d1.dot(d2), denom = a * e - b * b;
+  s = denom > tiny * a * e ? std::clamp((b * f - c * e) / denom, 0.0, 1.0) : 0.0;
+  t = (b * s + f) / e;
+  if (t < 0.0) {
+    t = 0.0;
+    s = std::clamp(-c / a, 0.0, 1.0);
+  } else if (t > 1.0) {
+    t = 1.0;
+    s = std::clamp((b - c) / a, 0.0, 1.0);
+  }
+}
+
+// A unit vector perpendicular to v (v ≠ 0), for touching shapes with no defined direction.
+Eigen::Vector3d anyPerpendicular(const Eigen::Vector3d& v) {
+  const Eigen::Vector3d c = std::abs(v.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
+  const Eigen::Vector3d p = v.cross(c);
+  return p.norm() > 0 ? Eigen::Vector3d(p.normalized()) : Eigen::Vector3d::UnitZ();
+}
+
+// Fills a witness from the nearest points of two round shapes: the cores' closest points q_link,
+// q_obs and the radii to subtract.
+void roundWitness(const Eigen::Vector3d& q_link, double r_link, const Eigen::Vector3d& q_obs, double r_obs,
+                  const Eigen::Vector3d& fallback_axis, Witness& w) {
+  Eigen::Vector3d n = q_link - q_obs;
+  const double core = n.norm();
+  n = core > 1e-12 ? Eigen::Vector3d(n / core) : anyPerpendicular(fallback_axis);
+  w.distance = core - r_link - r_obs;
+  w.normal_W = n;
+  w.p_link_W = q_link - r_link * n;
+  w.p_obstacle_W = q_obs + r_obs * n;
+}
+
+fcl::Transform3d toFcl(const Eigen::Isometry3d& X) {
+  fcl::Transform3d T = fcl::Transform3d::Identity();
+  T.linear() = X.linear();
+  T.translation() = X.translation();
+  return T;
+}
+
+// Pose of an FCL capsule (centred, along z) for the segment [a, b].
+fcl::Transform3d capsulePose(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  fcl::Transform3d T = fcl::Transform3d::Identity();
+  const Eigen::Vector3d axis = b - a;
+  if (axis.norm() > 1e-12) {
+    T.linear() = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), axis.normalized()).toRotationMatrix();
+  }
+  T.translation() = 0.5 * (a + b);
+  return T;
+}
+
+// Hash grid over voxel centres (in the obstacle frame).
+struct VoxelIndex {
+  double cell = 0.1, resolution = 0.02;
+  std::vector<Eigen::Vector3f> centres;
+  std::unordered_map<std::int64_t, std::pair<int, int>> cells;  // key → [begin, end) in centres
+  static std::int64_t key(int i, int j, int k) {
+    return (static_cast<std::int64_t>(i) & 0x1FFFFF) | ((static_cast<std::int64_t>(j) & 0x1FFFFF) << 21) |
+           ((static_cast<std::int64_t>(k) & 0x1FFFFF) << 42);
+  }
+  void build(const OccupancyMap& map, double query_distance) {
+    resolution = map.resolution();
+    cell = std::max(4.0 * resolution, 0.25 * query_distance);
+    std::vector<Eigen::Vector3d> raw = map.occupiedCentres();
+    std::vector<std::pair<std::int64_t, Eigen::Vector3f>> keyed;
+    keyed.reserve(raw.size());
+    for (const Eigen::Vector3d& c : raw) {
+      const Eigen::Vector3i ijk = (c / cell).array().floor().cast<int>();
+      keyed.emplace_back(key(ijk.x(), ijk.y(), ijk.z()), c.cast<float>());
+    }
+    std::sort(keyed.begin(), keyed.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
+    centres.clear();
+    cells.clear();
+    centres.reserve(keyed.size());
+    for (std::size_t i = 0; i < keyed.size(); ++i) {
+      if (i == 0 || keyed[i].first != keyed[i - 1].first) cells[keyed[i].first] = {static_cast<int>(i), static_cast<int>(i)};
+      centres.push_back(keyed[i].second);
+      cells[keyed[i].first].second = static_cast<int>(i + 1);
+    }
+  }
+};
+
+}  // namespace
+
+void ProximityOptions::validate() const {
+  if (!(query_distance > 0.0 && std::isfinite(query_distance))) {
+    throw InputError("ProximityOptions.query_distance: expected a finite value > 0, got " + formatNumber(query_distance));
+  }
+  if (cloud_sections < 1 || cloud_sections > 16) {
+    throw InputError("ProximityOptions.cloud_sections: expected 1..16, got " + std::to_string(cloud_sections));
+  }
+}
+
+std::vector<std::pair<std::string, std::string>> readSrdfDisabledPairs(const std::string& path) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) throw InputError(path + ": no such file");
+  tinyxml2::XMLDocument doc;
+  if (doc.LoadFile(path.c_str()) != tinyxml2::XML_SUCCESS) {
+    throw InputError(path + ": malformed XML: " + std::string(doc.ErrorStr() ? doc.ErrorStr() : "unknown error"));
+  }
+  const tinyxml2::XMLElement* robot = doc.FirstChildElement("robot");
+  if (!robot) throw InputError(path + ": expected a <robot> root element (SRDF)");
+  std::vector<std::pair<std::string, std::string>> pairs;
+  int index = 0;
+  for (const tinyxml2::XMLElement* e = robot->FirstChildElement("disable_collisions"); e;
+       e = e->NextSiblingElement("disable_collisions")) {
+    ++index;
+    const char* a = e->Attribute("link1");
+    const char* b = e->Attribute("link2");
+    if (!a || !b) {
+      throw InputError(path + ": <disable_collisions> #" + std::to_string(index) + " (line " +
+                       std::to_string(e->GetLineNum()) + "): expected attributes link1 and link2");
+    }
+    pairs.emplace_back(a, b);
+  }
+  return pairs;
+}
+
+struct Proximity::Impl {
+  const RobotModel& model;
+  ProximityOptions options;
+  std::vector<Obstacle> obstacles;
+  std::vector<LinkCapsule> capsules;
+  std::vector<WorldCapsule> world;
+  std::vector<std::pair<int, int>> self_pairs;  // indices into capsules
+  std::vector<VoxelIndex> indices;              // per obstacle (clouds only)
+  std::vector<std::shared_ptr<fcl::CollisionGeometryd>> fcl_shapes;  // per obstacle
+  std::vector<std::shared_ptr<fcl::CollisionGeometryd>> fcl_capsules;  // per link capsule
+  ProximityStats stats;
+
+  Impl(const RobotModel& m, std::vector<Obstacle> obs, const ProximityOptions& o)
+      : model(m), options(o), obstacles(std::move(obs)) {
+    options.validate();
+    capsules = linkCapsules(model);
+    world.resize(capsules.size());
+    for (const LinkCapsule& c : capsules) {
+      const double length = (c.capsule.b - c.capsule.a).norm();
+      fcl_capsules.push_back(length > 1e-9 ? std::shared_ptr<fcl::CollisionGeometryd>(new fcl::Capsuled(c.capsule.radius, length))
+                                           : std::shared_ptr<fcl::CollisionGeometryd>(new fcl::Sphered(c.capsule.radius)));
+    }
+    for (const Obstacle& o : obstacles) o.validate();
+    indices.resize(obstacles.size());
+    fcl_shapes.resize(obstacles.size());
+    for (std::size_t k = 0; k < obstacles.size(); ++k) buildObstacle(static_cast<int>(k));
+    // Self pairs: bodies more than one joint apart, and not disabled.
+    for (const auto& [a, b] : options.disabled_pairs) {
+      for (const std::string& name : {a, b}) {
+        if (model.linkIndex(name) < 0 &&
+            std::find(model.unmodelledLinks().begin(), model.unmodelledLinks().end(), name) ==
+                model.unmodelledLinks().end()) {
+          throw InputError("disabled collision pair (" + a + ", " + b + "): no link '" + name + "' in " + model.source());
+        }
+      }
+    }
+    if (options.self_collision) {
+      for (std::size_t i = 0; i < capsules.size(); ++i) {
+        for (std::size_t j = i + 1; j < capsules.size(); ++j) {
+          const Link& li = model.links()[capsules[i].link];
+          const Link& lj = model.links()[capsules[j].link];
+          if (std::abs(li.body - lj.body) <= 1) continue;
+          bool disabled = false;
+          for (const auto& [a, b] : options.disabled_pairs) {
+            if ((a == li.name && b == lj.name) || (a == lj.name && b == li.name)) disabled = true;
+          }
+          if (!disabled) self_pairs.emplace_back(static_cast<int>(i), static_cast<int>(j));
+        }
+      }
+    }
+  }
+
+  void buildObstacle(int k) {
+    const Obstacle& o = obstacles[k];
+    switch (o.shape) {
+      case ObstacleShape::kBox:
+        fcl_shapes[k] = std::make_shared<fcl::Boxd>(o.size.x(), o.size.y(), o.size.z());
+        break;
+      case ObstacleShape::kCylinder:
+        fcl_shapes[k] = std::make_shared<fcl::Cylinderd>(o.size.x(), o.size.y());
+        break;
+      case ObstacleShape::kMesh: {
+        auto bvh = std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>();
+        std::vector<fcl::Triangle> triangles;
+        for (const Eigen::Vector3i& t : o.mesh->triangles) triangles.emplace_back(t.x(), t.y(), t.z());
+        bvh->beginModel();
+        bvh->addSubModel(o.mesh->vertices, triangles);
+        bvh->endModel();
+        fcl_shapes[k] = bvh;
+        break;
+      }
+      case ObstacleShape::kPointCloud:
+        indices[k].build(*o.cloud, options.query_distance);
+        fcl_shapes[k] = std::make_shared<fcl::OcTreed>(OccupancyMapAccess::tree(*o.cloud));
+        break;
+      case ObstacleShape::kSphere:
+      case ObstacleShape::kCapsule:
+        break;  // closed forms
+    }
+  }
+
+  // Capsule (link i) vs an FCL shape at pose X: nearest points, or the penetration from a contact.
+  bool fclWitness(int i, const fcl::CollisionGeometryd& shape, const Eigen::Isometry3d& X, Witness& w) {
+    const WorldCapsule& c = world[i];
+    const fcl::Transform3d Tc = capsulePose(c.a, c.b), To = toFcl(X);
+    fcl::DistanceRequestd request;
+    request.enable_nearest_points = true;
+    request.gjk_solver_type = fcl::GST_INDEP;
+    fcl::DistanceResultd result;
+    fcl::distance(fcl_capsules[i].get(), Tc, &shape, To, request, result);
+    if (result.min_distance > 1e-9) {
+      w.distance = result.min_distance;
+      w.p_link_W = result.nearest_points[0];
+      w.p_obstacle_W = result.nearest_points[1];
+      const Eigen::Vector3d n = w.p_link_W - w.p_obstacle_W;
+      w.normal_W = n.norm() > 1e-12 ? Eigen::Vector3d(n.normalized()) : anyPerpendicular(c.b - c.a);
+      return std::isfinite(w.distance) && w.normal_W.allFinite() && w.p_link_W.allFinite();
+    }
+    // Touching or penetrating: the deepest contact gives depth and direction.
+    fcl::CollisionRequestd creq(1, true);
+    creq.gjk_solver_type = fcl::GST_LIBCCD;
+    fcl::CollisionResultd cres;
+    fcl::collide(fcl_capsules[i].get(), Tc, &shape, To, creq, cres);
+    Eigen::Vector3d normal = c.centre - X.translation();  // fallback: away from the obstacle centre
+    double depth = 0.0;
+    Eigen::Vector3d point = 0.5 * (c.a + c.b);
+    if (cres.numContacts() > 0) {
+      const fcl::Contactd& contact = cres.getContact(0);
+      // FCL's normal points from o1 (the link) to o2 (the obstacle).
+      if (contact.normal.allFinite() && contact.normal.norm() > 1e-12) normal = -contact.normal;
+      if (std::isfinite(contact.penetration_depth)) depth = contact.penetration_depth;
+      if (contact.pos.allFinite()) point = contact.pos;
+    }
+    if (!(normal.norm() > 1e-12)) normal = anyPerpendicular(c.b - c.a);
+    w.normal_W = normal.normalized();
+    w.distance = -std::abs(depth);
+    w.p_link_W = point;
+    w.p_obstacle_W = point;
+    return true;
+  }
+
+  void cloudWitnesses(int i, int k, double t, std::vector<Witness>& out) {
+    const Obstacle& o = obstacles[k];
+    const WorldCapsule& c = world[i];
+    const Eigen::Isometry3d X = o.motion.pose(t);
+    const Eigen::Isometry3d Xinv = X.inverse();
+    const Eigen::Vector3d a = Xinv * c.a, b = Xinv * c.b;  // the capsule in the cloud's frame
+    const VoxelIndex& index = indices[k];
+    const double half = 0.5 * index.resolution;
+    const double reach = c.radius + options.query_distance + half;
+    const Eigen::Vector3d lo = a.cwiseMin(b).array() - reach, hi = a.cwiseMax(b).array() + reach;
+    const Eigen::Vector3i clo = (lo / index.cell).array().floor().cast<int>();
+    const Eigen::Vector3i chi = (hi / index.cell).array().floor().cast<int>();
+    const int sections = options.cloud_sections;
+    struct Best {
+      double distance = kInf;
+      Eigen::Vector3d voxel, on_axis;
+    };
+    Best best[16];
+    const Eigen::Vector3d ab = b - a;
+    const double len2 = ab.squaredNorm();
+    for (int x = clo.x(); x <= chi.x(); ++x) {
+      for (int y = clo.y(); y <= chi.y(); ++y) {
+        for (int z = clo.z(); z <= chi.z(); ++z) {
+          const auto it = index.cells.find(VoxelIndex::key(x, y, z));
+          if (it == index.cells.end()) continue;
+          for (int v = it->second.first; v < it->second.second; ++v) {
+            const Eigen::Vector3d p = index.centres[v].cast<double>();
+            const double u = len2 > 0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+            const Eigen::Vector3d q = a + u * ab;
+            const double d = (p - q).norm() - c.radius - half;
+            ++stats.voxels_visited;
+            const int s = std::min(sections - 1, static_cast<int>(u * sections));
+            if (d < best[s].distance) best[s] = {d, p, q};
+          }
+        }
+      }
+    }
+    const double thinning = options.cloud_thinning >= 0 ? options.cloud_thinning : 2.0 * index.resolution;
+    // Nearest section first; later sections whose voxel is close to a kept one are dropped.
+    int order[16];
+    for (int s = 0; s < sections; ++s) order[s] = s;
+    std::sort(order, order + sections, [&](int x, int y) { return best[x].distance < best[y].distance; });
+    Eigen::Vector3d kept[16];
+    int num_kept = 0;
+    for (int r = 0; r < sections; ++r) {
+      const Best& bs = best[order[r]];
+      if (bs.distance > options.query_distance) break;
+      bool near = false;
+      for (int j = 0; j < num_kept; ++j) near |= (kept[j] - bs.voxel).norm() < thinning;
+      if (near) continue;
+      kept[num_kept++] = bs.voxel;
+      Witness w;
+      w.link = capsules[i].link;
+      w.pair_id = (static_cast<std::int64_t>(capsules[i].link) + 1) * 1000000 + (k + 1) * 100 + order[r];
+      roundWitness(X * bs.on_axis, c.radius, X * bs.voxel, half, c.b - c.a, w);
+      w.obstacle_velocity_W = o.motion.pointVelocity(w.p_obstacle_W, t);
+      out.push_back(w);
+    }
+  }
+
+  void compute(const KinematicsData& data, double t, std::vector<Witness>& out) {
+    stats = {};
+    for (std::size_t i = 0; i < capsules.size(); ++i) {
+      const Eigen::Isometry3d& X = linkPose(data, capsules[i].link);
+      WorldCapsule& c = world[i];
+      c.a = X * capsules[i].capsule.a;
+      c.b = X * capsules[i].capsule.b;
+      c.radius = capsules[i].capsule.radius;
+      c.centre = 0.5 * (c.a + c.b);
+      c.bound = 0.5 * (c.b - c.a).norm() + c.radius;
+    }
+    for (std::size_t i = 0; i < capsules.size(); ++i) {
+      const WorldCapsule& c = world[i];
+      for (std::size_t k = 0; k < obstacles.size(); ++k) {
+        const Obstacle& o = obstacles[k];
+        const Eigen::Isometry3d X = o.motion.pose(t);
+        // Broad phase: bounding spheres (clouds use their voxel index instead).
+        double obstacle_bound = 0.0;
+        switch (o.shape) {
+          case ObstacleShape::kSphere:
+            obstacle_bound = o.size.x();
+            break;
+          case ObstacleShape::kBox:
+            obstacle_bound = 0.5 * o.size.norm();
+            break;
+          case ObstacleShape::kCylinder:
+          case ObstacleShape::kCapsule:
+            obstacle_bound = std::hypot(o.size.x(), 0.5 * o.size.y()) + (o.shape == ObstacleShape::kCapsule ? o.size.x() : 0.0);
+            break;
+          case ObstacleShape::kMesh:
+            for (const Eigen::Vector3d& v : o.mesh->vertices) obstacle_bound = std::max(obstacle_bound, v.norm());
+            break;
+          case ObstacleShape::kPointCloud:
+            obstacle_bound = kInf;
+            break;
+        }
+        if ((c.centre - X.translation()).norm() - c.bound - obstacle_bound > options.query_distance) {
+          ++stats.pairs_culled;
+          continue;
+        }
+        ++stats.pairs_tested;
+        Witness w;
+        w.link = capsules[i].link;
+        w.pair_id = (static_cast<std::int64_t>(capsules[i].link) + 1) * 1000000 + (k + 1) * 100;
+        bool ok = true;
+        switch (o.shape) {
+          case ObstacleShape::kSphere: {
+            const Eigen::Vector3d centre = X.translation();
+            const Eigen::Vector3d ab = c.b - c.a;
+            const double len2 = ab.squaredNorm();
+            const double u = len2 > 0 ? std::clamp((centre - c.a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+            roundWitness(c.a + u * ab, c.radius, centre, o.size.x(), ab, w);
+            break;
+          }
+          case ObstacleShape::kCapsule: {
+            const Eigen::Vector3d oa = X * Eigen::Vector3d(0, 0, -0.5 * o.size.y());
+            const Eigen::Vector3d ob = X * Eigen::Vector3d(0, 0, 0.5 * o.size.y());
+            double s, u;
+            segmentSegment(c.a, c.b, oa, ob, s, u);
+            roundWitness(c.a + s * (c.b - c.a), c.radius, oa + u * (ob - oa), o.size.x(),
+                         (c.b - c.a).cross(ob - oa).norm() > 0 ? Eigen::Vector3d((c.b - c.a).cross(ob - oa)) : Eigen::Vector3d(c.b - c.a), w);
+            break;
+          }
+          case ObstacleShape::kPointCloud:
+            if (options.cloud_query == CloudQuery::kVoxelIndex) {
+              cloudWitnesses(static_cast<int>(i), static_cast<int>(k), t, out);
+              continue;
+            }
+            ok = fclWitness(static_cast<int>(i), *fcl_shapes[k], X, w);
+            break;
+          default:
+            ok = fclWitness(static_cast<int>(i), *fcl_shapes[k], X, w);
+            break;
+        }
+        if (!ok || w.distance > options.query_distance) continue;
+        w.obstacle_velocity_W = o.motion.pointVelocity(w.p_obstacle_W, t);
+        out.push_back(w);
+      }
+    }
+    for (const auto& [i, j] : self_pairs) {
+      const WorldCapsule& ci = world[i];
+      const WorldCapsule& cj = world[j];
+      if ((ci.centre - cj.centre).norm() - ci.bound - cj.bound > options.query_distance) {
+        ++stats.pairs_culled;
+        continue;
+      }
+      ++stats.pairs_tested;
+      double s, u;
+      segmentSegment(ci.a, ci.b, cj.a, cj.b, s, u);
+      Witness w;
+      w.link = capsules[i].link;
+      w.other_link = capsules[j].link;
+      w.pair_id = -((static_cast<std::int64_t>(capsules[i].link) + 1) * 1000 + capsules[j].link + 1);
+      roundWitness(ci.a + s * (ci.b - ci.a), ci.radius, cj.a + u * (cj.b - cj.a), cj.radius, ci.b - ci.a, w);
+      if (w.distance > options.query_distance) continue;
+      out.push_back(w);
+    }
+  }
+};
+
+Proximity::Proximity(const RobotModel& model, std::vector<Obstacle> obstacles, const ProximityOptions& options)
+    : impl_(new Impl(model, std::move(obstacles), options)) {}
+Proximity::~Proximity() = default;
+Proximity::Proximity(Proximity&&) noexcept = default;
+
+void Proximity::compute(const KinematicsData& data, double t, std::vector<Witness>& out) { impl_->compute(data, t, out); }
+
+void Proximity::setCloud(int index, std::shared_ptr<const OccupancyMap> map) {
+  if (index < 0 || index >= static_cast<int>(impl_->obstacles.size()) ||
+      impl_->obstacles[index].shape != ObstacleShape::kPointCloud) {
+    throw InputError("Proximity::setCloud: obstacle " + std::to_string(index) + " is not a point cloud");
+  }
+  if (!map) throw InputError("Proximity::setCloud: expected a map, got none");
+  impl_->obstacles[index].cloud = std::move(map);
+  impl_->buildObstacle(index);
+}
+
+const std::vector<LinkCapsule>& Proximity::capsules() const { return impl_->capsules; }
+const std::vector<Obstacle>& Proximity::obstacles() const { return impl_->obstacles; }
+const std::vector<std::pair<int, int>>& Proximity::selfPairs() const { return impl_->self_pairs; }
+const ProximityStats& Proximity::stats() const { return impl_->stats; }
+
+}  // namespace irk::geometry

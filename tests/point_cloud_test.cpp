@@ -1,0 +1,176 @@
+// Point-cloud readers and the occupancy map, on the real captures in ../shared and on files we write.
+
+#include "irk/geometry/point_cloud.hpp"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "irk/errors.hpp"
+#include "irk/geometry/occupancy_map.hpp"
+#include "support/test_support.hpp"
+
+namespace irk::geometry {
+namespace {
+
+using ::testing::HasSubstr;
+namespace fs = std::filesystem;
+
+std::string sequence(const std::string& name) {
+  return test::sharedDir() + "/pointclouds/pcl_grabber_sequence/" + name;
+}
+
+std::string errorOf(const std::string& path) {
+  try {
+    readPointCloud(path);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+class TempDir {
+ public:
+  TempDir() : path_(fs::temp_directory_path() / ("irk_cloud_test_" + std::to_string(::getpid()))) {
+    fs::create_directories(path_);
+  }
+  ~TempDir() { fs::remove_all(path_); }
+  std::string write(const std::string& name, const std::string& bytes) const {
+    const fs::path p = path_ / name;
+    std::ofstream(p, std::ios::binary) << bytes;
+    return p.string();
+  }
+
+ private:
+  fs::path path_;
+};
+
+TEST(PointCloud, RealCompressedAndUncompressedFramesAgree) {
+  IRK_REQUIRE_SHARED();
+  const PointCloud lzf = readPcd(sequence("frame_20121214T142255.814212.pcd"));
+  const PointCloud raw = readPcd(sequence("frame_20121214T142255.814212.uncompressed_binary.pcd"));
+  EXPECT_EQ(lzf.width, 640u);
+  EXPECT_EQ(lzf.height, 480u);
+  EXPECT_TRUE(lzf.organized());
+  EXPECT_EQ(lzf.points.size() + lzf.dropped, 307200u);
+  EXPECT_GT(lzf.points.size(), 260000u);  // PROVENANCE.md: about 271.4 k finite points
+  EXPECT_LT(lzf.points.size(), 280000u);
+  ASSERT_EQ(lzf.points.size(), raw.points.size());
+  for (std::size_t i = 0; i < lzf.points.size(); i += 97) ASSERT_EQ(lzf.points[i], raw.points[i]);
+  // The bounding box PROVENANCE.md gives: x [-0.92, 0.62], y [-0.73, 0.32], z [0.67, 1.73] m.
+  Eigen::Vector3f lo = lzf.points[0], hi = lo;
+  for (const Eigen::Vector3f& p : lzf.points) {
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  EXPECT_NEAR(lo.z(), 0.67, 0.02);
+  EXPECT_NEAR(hi.z(), 1.73, 0.02);
+  EXPECT_NEAR(lo.x(), -0.92, 0.02);
+  EXPECT_NEAR(hi.y(), 0.32, 0.02);
+  const PointCloud table = readPointCloud(test::sharedDir() +
+                                          "/pointclouds/pcl_table_scene_mug_stereo/table_scene_mug_stereo_textured.pcd");
+  EXPECT_GT(table.points.size(), 100000u);
+}
+
+TEST(PointCloud, AsciiPcdPlyAndXyzRoundTrip) {
+  TempDir dir;
+  const std::string pcd = dir.write("a.pcd",
+                                    "# comment\nVERSION .7\nFIELDS x y z intensity\nSIZE 4 4 4 4\nTYPE F F F F\n"
+                                    "COUNT 1 1 1 1\nWIDTH 3\nHEIGHT 1\nVIEWPOINT 1 2 3 1 0 0 0\nPOINTS 3\nDATA ascii\n"
+                                    "0.1 0.2 0.3 9\nnan nan nan 0\n1 2 3 5\n");
+  const PointCloud a = readPointCloud(pcd);
+  ASSERT_EQ(a.points.size(), 2u);
+  EXPECT_EQ(a.dropped, 1u);
+  EXPECT_TRUE(a.points[1].isApprox(Eigen::Vector3f(1, 2, 3)));
+  EXPECT_TRUE(a.sensor_origin.isApprox(Eigen::Vector3d(1, 2, 3)));
+  const std::string ply = dir.write("b.ply",
+                                    "ply\nformat ascii 1.0\ncomment made by irk\nelement vertex 2\nproperty float x\n"
+                                    "property float y\nproperty float z\nelement face 0\nproperty list uchar int vertex_indices\n"
+                                    "end_header\n1 2 3\n4 5 6\n");
+  EXPECT_TRUE(readPointCloud(ply).points[1].isApprox(Eigen::Vector3f(4, 5, 6)));
+  std::string binary = "ply\nformat binary_little_endian 1.0\nelement vertex 2\nproperty double x\nproperty double y\n"
+                       "property double z\nproperty uchar red\nend_header\n";
+  for (double v : {1.5, -2.0, 3.25}) binary.append(reinterpret_cast<const char*>(&v), 8);
+  binary.push_back('\x7f');
+  for (double v : {0.0, 0.5, -1.0}) binary.append(reinterpret_cast<const char*>(&v), 8);
+  binary.push_back('\x01');
+  const PointCloud b = readPointCloud(dir.write("c.ply", binary));
+  ASSERT_EQ(b.points.size(), 2u);
+  EXPECT_TRUE(b.points[0].isApprox(Eigen::Vector3f(1.5, -2.0, 3.25)));
+  EXPECT_TRUE(b.points[1].isApprox(Eigen::Vector3f(0.0, 0.5, -1.0)));
+  const PointCloud x = readPointCloud(dir.write("d.xyz", "# x y z\n0 0 1\n\n1,2,3 extra\n"));
+  ASSERT_EQ(x.points.size(), 2u);
+}
+
+TEST(PointCloud, BadFilesNameTheFileAndWhatIsWrong) {
+  TempDir dir;
+  EXPECT_THAT(errorOf("/no/such.pcd"), HasSubstr("no such file"));
+  EXPECT_THAT(errorOf(dir.write("x.las", "")), HasSubstr("unknown point-cloud extension"));
+  EXPECT_THAT(errorOf(dir.write("h.pcd", "FIELDS x y\nSIZE 4 4\nTYPE F F\nWIDTH 1\nPOINTS 1\nDATA ascii\n1 2\n")),
+              HasSubstr("no x, y and z"));
+  EXPECT_THAT(errorOf(dir.write("m.pcd", "FIELDS x y z\nSIZE 4 4\nTYPE F F F\nWIDTH 1\nPOINTS 1\nDATA ascii\n")),
+              HasSubstr("as many entries"));
+  EXPECT_THAT(errorOf(dir.write("t.pcd", "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 3\nPOINTS 3\nDATA ascii\n1 2 3\n")),
+              HasSubstr("truncated: 1 of 3"));
+  EXPECT_THAT(errorOf(dir.write("v.pcd", "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 1\nPOINTS 1\nDATA ascii\n1 two 3\n")),
+              HasSubstr("'two'"));
+  EXPECT_THAT(errorOf(dir.write("b.pcd", "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 2\nPOINTS 2\nDATA binary\n123")),
+              HasSubstr("truncated"));
+  EXPECT_THAT(errorOf(dir.write("w.pcd", "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 2\nHEIGHT 2\nPOINTS 3\nDATA ascii\n")),
+              HasSubstr("does not match POINTS"));
+  EXPECT_THAT(errorOf(dir.write("k.pcd", "FIELDS x y z\nBOGUS 1\nDATA ascii\n")), HasSubstr("BOGUS"));
+  std::string corrupt = "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 4\nPOINTS 4\nDATA binary_compressed\n";
+  const std::uint32_t sizes[2] = {12, 48};
+  corrupt.append(reinterpret_cast<const char*>(sizes), 8);
+  corrupt.append("\xff\xff\xff\xff\xff\xff\xff\xff\xff\xff\xff\xff");
+  EXPECT_THAT(errorOf(dir.write("c.pcd", corrupt)), HasSubstr("LZF data is corrupt"));
+  EXPECT_THAT(errorOf(dir.write("p.ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+                                         "property float z\nend_header\n1 2 3\n")),
+              HasSubstr("truncated: 1 of 3"));
+  EXPECT_THAT(errorOf(dir.write("q.ply", "not a ply\n")), HasSubstr("expected 'ply'"));
+  EXPECT_THAT(errorOf(dir.write("r.xyz", "1 2\n")), HasSubstr("line 1"));
+}
+
+TEST(OccupancyMap, LoadsTheRealOctoMapFiles) {
+  IRK_REQUIRE_SHARED();
+  const std::string dir = test::sharedDir() + "/pointclouds/octomap_fr079/";
+  const OccupancyMap bt = OccupancyMap::load(dir + "geb079.bt");
+  EXPECT_DOUBLE_EQ(bt.resolution(), 0.08);
+  // PROVENANCE.md: 143,729 occupied leaves; pruned leaves expand to more finest voxels.
+  EXPECT_GE(bt.numOccupied(), 143729u);
+  const OccupancyMap ot = OccupancyMap::load(dir + "geb079.converted.ot");
+  EXPECT_EQ(ot.numOccupied(), bt.numOccupied());
+  EXPECT_THROW(OccupancyMap::load(dir + "PROVENANCE.md"), InputError);
+  EXPECT_THROW(OccupancyMap::load("/no/such.bt"), InputError);
+}
+
+TEST(OccupancyMap, RayCastingFreesWhatTheSensorSeesThrough) {
+  PointCloud wall;
+  for (int i = -10; i <= 10; ++i)
+    for (int j = -10; j <= 10; ++j) wall.points.emplace_back(0.02f * i, 0.02f * j, 1.0f);
+  OccupancyMapOptions o;
+  o.resolution = 0.02;
+  OccupancyMap map(o);
+  map.insert(wall);
+  EXPECT_TRUE(map.isOccupied({0.0, 0.0, 1.0}));
+  EXPECT_FALSE(map.isOccupied({0.0, 0.0, 0.5}));  // on the rays: free
+  EXPECT_GT(map.numOccupied(), 300u);
+  // The wall moves away: the old cells are freed by the new rays.
+  PointCloud far = wall;
+  for (Eigen::Vector3f& p : far.points) p.z() = 1.5f;
+  for (int k = 0; k < 3; ++k) map.insert(far);
+  EXPECT_FALSE(map.isOccupied({0.0, 0.0, 1.0}));
+  EXPECT_TRUE(map.isOccupied({0.0, 0.0, 1.5}));
+  // Occupied-only insertion frees nothing; the sensor pose places the cloud.
+  o.mode = InsertMode::kOccupiedOnly;
+  OccupancyMap occupied(o);
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.translation() << 1, 0, 0;
+  occupied.insert(wall, X);
+  EXPECT_TRUE(occupied.isOccupied({1.0, 0.0, 1.0}));
+}
+
+}  // namespace
+}  // namespace irk::geometry
