@@ -46,6 +46,7 @@ irk_add_test(limits_test)
 irk_add_test(controller_test)
 irk_add_test(sim_test)
 irk_add_test(point_cloud_test irk::geometry)
+irk_add_test(proximity_test irk::geometry)
 
 # Packaging: install this build into a scratch prefix, then configure, build and run a consumer
 # project that finds irk with find_package(irk).

@@ -5,6 +5,8 @@
 
 #include <cmath>
 #include <filesystem>
+#include <iostream>
+#include <sstream>
 
 #include "irk/errors.hpp"
 #include "octomap_access.hpp"
@@ -38,6 +40,16 @@ OccupancyMap OccupancyMap::load(const std::string& path) {
   if (!std::filesystem::is_regular_file(path, ec)) throw InputError(path + ": no such file");
   const std::string ext = std::filesystem::path(path).extension().string();
   OccupancyMap map;
+  // OctoMap reports its progress on std::cout and std::cerr: keep our output clean while it reads.
+  struct Quiet {
+    std::ostringstream sink;
+    std::streambuf* out = std::cout.rdbuf(sink.rdbuf());
+    std::streambuf* err = std::cerr.rdbuf(sink.rdbuf());
+    ~Quiet() {
+      std::cout.rdbuf(out);
+      std::cerr.rdbuf(err);
+    }
+  } quiet;
   if (ext == ".bt") {
     auto tree = std::make_shared<octomap::OcTree>(0.1);
     if (!tree->readBinary(path)) throw InputError(path + ": not a readable OctoMap binary (.bt) file");
@@ -55,10 +67,7 @@ OccupancyMap OccupancyMap::load(const std::string& path) {
   return map;
 }
 
-void OccupancyMap::insert(const PointCloud& cloud, const Eigen::Isometry3d& X_WS) {
-  Eigen::Isometry3d X_WC = X_WS;
-  X_WC.translate(cloud.sensor_origin);
-  X_WC.rotate(cloud.sensor_orientation);
+void OccupancyMap::insert(const PointCloud& cloud, const Eigen::Isometry3d& X_WC) {
   octomap::OcTree& tree = *impl_->tree;
   if (options_.mode == InsertMode::kOccupiedOnly) {
     for (const Eigen::Vector3f& p : cloud.points) {
@@ -74,7 +83,7 @@ void OccupancyMap::insert(const PointCloud& cloud, const Eigen::Isometry3d& X_WS
     const Eigen::Vector3d w = X_WC * p.cast<double>();
     scan.push_back(static_cast<float>(w.x()), static_cast<float>(w.y()), static_cast<float>(w.z()));
   }
-  const Eigen::Vector3d o = X_WC.translation();
+  const Eigen::Vector3d o = X_WC * cloud.sensor_origin;  // the rays start at the sensor
   tree.insertPointCloud(scan, octomap::point3d(o.x(), o.y(), o.z()), options_.max_range, false, true);
 }
 

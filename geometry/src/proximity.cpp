@@ -255,6 +255,8 @@ struct Proximity::Impl {
     fcl::DistanceRequestd request;
     request.enable_nearest_points = true;
     request.gjk_solver_type = fcl::GST_INDEP;
+    // FCL's GJK stops at 1e-6 by default: the distances come out several µm long. Tighter.
+    request.distance_tolerance = 1e-10;
     fcl::DistanceResultd result;
     fcl::distance(fcl_capsules[i].get(), Tc, &shape, To, request, result);
     if (result.min_distance > 1e-9) {

@@ -203,7 +203,11 @@ double convexHullVolume(const std::vector<Eigen::Vector3d>& input) {
   char options[] = "qhull FA QJ Pp";  // total area and volume; joggle degenerate (flat) input
   const int code = qh_new_qhull(qh, 3, static_cast<int>(input.size()), coordinates.data(), False,
                                 options, nullptr, sink);
-  const double volume = code == 0 ? qh->totvol : 0.0;
+  double volume = code == 0 ? qh->totvol : 0.0;
+  // Joggled flat input has a volume of rounding size only.
+  double extent = 0.0;
+  for (const Eigen::Vector3d& p : input) extent = std::max(extent, (p - input[0]).norm());
+  if (extent < 1e-9 || !(volume > 1e-9 * extent * extent * extent)) volume = 0.0;
   qh_freeqhull(qh, !qh_ALL);
   int current_long = 0, total_long = 0;
   qh_memfreeshort(qh, &current_long, &total_long);

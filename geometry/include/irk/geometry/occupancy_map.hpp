@@ -36,9 +36,9 @@ class OccupancyMap {
   /// Loads a .bt (binary) or .ot (full) OctoMap file. @throws InputError naming the file.
   static OccupancyMap load(const std::string& path);
 
-  /// Inserts a cloud given in its sensor frame, placed in the world by X_WS (the sensor pose;
-  /// the cloud's own sensor_origin/orientation are applied first).
-  void insert(const PointCloud& cloud, const Eigen::Isometry3d& X_WS = Eigen::Isometry3d::Identity());
+  /// Inserts a cloud whose frame sits at X_WC in the world. Its points are in that frame (as PCD
+  /// stores them); rays start from its sensor_origin (PCD VIEWPOINT), also in that frame.
+  void insert(const PointCloud& cloud, const Eigen::Isometry3d& X_WC = Eigen::Isometry3d::Identity());
 
   /// Clears the map (for a replay that rebuilds each frame).
   void clear();

@@ -10,8 +10,8 @@
 
 namespace irk::geometry {
 
-/// A point cloud in its sensor's frame, with the sensor pose the file gives (PCD VIEWPOINT;
-/// identity otherwise).
+/// A point cloud in the frame its file uses, with the acquisition viewpoint the file gives (PCD
+/// VIEWPOINT: the sensor pose in that frame; identity otherwise). Points are not moved by it.
 struct PointCloud {
   std::vector<Eigen::Vector3f> points;  ///< Finite points only.
   std::size_t width = 0, height = 1;    ///< As in the file; organised when height > 1.

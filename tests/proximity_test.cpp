@@ -1,0 +1,414 @@
+// Link capsules and proximity witnesses: closed forms, brute force over mesh vertices and voxel
+// centres, FCL's octree query as the reference, penetration, self-collision pairs, real data.
+
+#include "irk/geometry/proximity.hpp"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "irk/errors.hpp"
+#include "irk/rotation.hpp"
+#include "robots.hpp"
+
+namespace irk::geometry {
+namespace {
+
+using ::testing::HasSubstr;
+using test::CompareMatrices;
+
+// A one-link robot whose link is a capsule-like cylinder along z (r 0.05, 0.4 long), at the origin.
+RobotModel stick() {
+  return RobotModel::fromUrdfString(R"(<robot name="stick"><link name="base"/>
+    <joint name="j" type="prismatic"><parent link="base"/><child link="bar"/><axis xyz="1 0 0"/>
+      <limit lower="-1" upper="1" velocity="1" effort="1"/></joint>
+    <link name="bar"><collision><origin xyz="0 0 0.2"/><geometry><cylinder radius="0.05" length="0.4"/></geometry></collision></link>
+  </robot>)");
+}
+
+std::vector<Witness> witnessesAt(const RobotModel& model, std::vector<Obstacle> obstacles, double t = 0.0,
+                                 ProximityOptions options = {}) {
+  options.self_collision = false;
+  Proximity proximity(model, std::move(obstacles), options);
+  KinematicsData data(model);
+  forwardKinematics(model, data, Eigen::VectorXd::Zero(model.numJoints()));
+  std::vector<Witness> out;
+  proximity.compute(data, t, out);
+  return out;
+}
+
+Eigen::Isometry3d at(const Eigen::Vector3d& p, const Eigen::Vector3d& rotation = Eigen::Vector3d::Zero()) {
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.linear() = expSO3(rotation);
+  X.translation() = p;
+  return X;
+}
+
+// Every witness must be consistent: unit normal, points the distance apart along it.
+void expectConsistent(const Witness& w) {
+  EXPECT_NEAR(w.normal_W.norm(), 1.0, 1e-9);
+  if (w.distance > 1e-6) {
+    EXPECT_TRUE(CompareMatrices(w.p_link_W - w.p_obstacle_W, w.distance * w.normal_W, 1e-6));
+  }
+}
+
+TEST(LinkCapsules, ContainEveryCollisionPointOfEveryRobot) {
+  for (const test::RobotCase& c : test::allRobots()) {
+    SCOPED_TRACE(c.name);
+    ModelOptions o;
+    o.base_link = c.base;
+    o.tip_link = c.tip;
+    const RobotModel model = RobotModel::fromUrdfFile(c.urdf, o);
+    for (const LinkCapsule& lc : linkCapsules(model)) {
+      const Link& link = model.links()[lc.link];
+      for (const CollisionElement& e : link.collisions) {
+        for (const Eigen::Vector3d& p : boundingPoints(e)) ASSERT_LE(lc.capsule.distance(p), 1e-9) << link.name;
+      }
+      EXPECT_GE(lc.capsule_volume, lc.hull_volume * 0.999) << link.name;
+    }
+  }
+}
+
+TEST(LinkCapsules, CylinderFitsItsOwnCapsuleAndMeshesAreTakenInUrdfAxes) {
+  const RobotModel model = stick();
+  const std::vector<LinkCapsule> caps = linkCapsules(model);
+  ASSERT_EQ(caps.size(), 1u);
+  EXPECT_NEAR(caps[0].capsule.radius, 0.05, 1e-3);
+  EXPECT_NEAR(std::abs(caps[0].capsule.b.z() - caps[0].capsule.a.z()), 0.4, 2e-3);
+  EXPECT_NEAR(caps[0].hull_volume, M_PI * 0.05 * 0.05 * 0.4, 1e-4);
+  IRK_REQUIRE_SHARED();
+  // COLLADA (visual, Z_UP) and STL (collision) of the same UR5 part overlap; so do glTF and OBJ.
+  const std::string ur5 = test::sharedDir() + "/robots/ur5/meshes/";
+  const std::string jaco = test::sharedDir() + "/robots/kinova_jaco2_j2s7s300/meshes/";
+  for (const auto& [a, b] : {std::pair<std::string, std::string>{ur5 + "visual/upperarm.dae", ur5 + "collision/upperarm.stl"},
+                             {ur5 + "visual/wrist1.dae", ur5 + "collision/wrist1.stl"},
+                             {jaco + "shoulder.gltf", jaco + "shoulder.obj"}}) {
+    auto box = [](const Mesh& m) {
+      Eigen::Vector3d lo = m.vertices[0], hi = lo;
+      for (const Eigen::Vector3d& v : m.vertices) {
+        lo = lo.cwiseMin(v);
+        hi = hi.cwiseMax(v);
+      }
+      return std::make_pair(lo, hi);
+    };
+    const auto ba = box(loadMesh(a)), bb = box(loadMesh(b));
+    EXPECT_TRUE(CompareMatrices(ba.first, bb.first, 2e-3)) << a;
+    EXPECT_TRUE(CompareMatrices(ba.second, bb.second, 2e-3)) << a;
+  }
+  EXPECT_THROW(loadMesh("/no/such.stl"), InputError);
+}
+
+TEST(Proximity, SphereAndCapsuleObstaclesMatchClosedForms) {
+  const RobotModel model = stick();
+  const LinkCapsule cap = linkCapsules(model)[0];
+  std::mt19937 rng(1);
+  std::uniform_real_distribution<double> U(-0.5, 0.5);
+  for (int trial = 0; trial < 200; ++trial) {
+    const Eigen::Vector3d c(U(rng), U(rng), 0.2 + U(rng));
+    const double R = 0.02 + 0.1 * (U(rng) + 0.5);
+    const auto ws = witnessesAt(model, {Obstacle::sphere("s", R, Motion::fixed(at(c)))});
+    // Closed form: distance from c to the capsule axis segment, minus both radii.
+    const double expected = cap.capsule.distance(c) - R;
+    if (expected > 0.6) continue;
+    ASSERT_EQ(ws.size(), 1u);
+    EXPECT_NEAR(ws[0].distance, expected, 1e-12);
+    expectConsistent(ws[0]);
+  }
+  // Capsule vs capsule against a dense sampling of both axes.
+  for (int trial = 0; trial < 100; ++trial) {
+    const Eigen::Isometry3d X = at({U(rng), U(rng), 0.2 + U(rng)}, {U(rng) * 6, U(rng) * 6, U(rng) * 6});
+    const auto ws = witnessesAt(model, {Obstacle::capsule("c", 0.03, 0.3, Motion::fixed(X))});
+    double brute = 1e9;
+    for (int i = 0; i <= 400; ++i) {
+      const Eigen::Vector3d p = cap.capsule.a + (i / 400.0) * (cap.capsule.b - cap.capsule.a);
+      for (int j = 0; j <= 400; ++j) {
+        brute = std::min(brute, (p - X * Eigen::Vector3d(0, 0, -0.15 + 0.3 * j / 400.0)).norm());
+      }
+    }
+    brute -= cap.capsule.radius + 0.03;
+    if (brute > 0.6) continue;
+    ASSERT_EQ(ws.size(), 1u);
+    EXPECT_NEAR(ws[0].distance, brute, 1e-3);
+    EXPECT_LE(ws[0].distance, brute + 1e-9);
+    expectConsistent(ws[0]);
+  }
+}
+
+TEST(Proximity, BoxCylinderAndMeshAgreeWithBruteForce) {
+  const RobotModel model = stick();
+  const LinkCapsule cap = linkCapsules(model)[0];
+  std::mt19937 rng(2);
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  // A box as a mesh of its 12 triangles too, to check the mesh path against the box path.
+  const Eigen::Vector3d size(0.2, 0.1, 0.3);
+  auto boxMesh = std::make_shared<Mesh>();
+  for (int i = 0; i < 8; ++i) {
+    boxMesh->vertices.emplace_back((i & 1 ? 0.5 : -0.5) * size.x(), (i & 2 ? 0.5 : -0.5) * size.y(),
+                                   (i & 4 ? 0.5 : -0.5) * size.z());
+  }
+  for (const auto& t : std::vector<Eigen::Vector3i>{{0, 1, 3}, {0, 3, 2}, {4, 6, 7}, {4, 7, 5}, {0, 4, 5}, {0, 5, 1},
+                                                    {2, 3, 7}, {2, 7, 6}, {0, 2, 6}, {0, 6, 4}, {1, 5, 7}, {1, 7, 3}}) {
+    boxMesh->triangles.push_back(t);
+  }
+  int checked = 0;
+  for (int trial = 0; trial < 100; ++trial) {
+    const Eigen::Isometry3d X = at({0.4 * U(rng), 0.4 * U(rng), 0.2 + 0.4 * U(rng)}, {3 * U(rng), 3 * U(rng), 3 * U(rng)});
+    const auto box = witnessesAt(model, {Obstacle::box("b", size, Motion::fixed(X))});
+    const auto mesh = witnessesAt(model, {Obstacle::fromMesh("m", boxMesh, Motion::fixed(X))});
+    // Brute force: points on the box's surface grid vs the capsule.
+    double brute = 1e9;
+    const int n = 40;
+    for (int i = 0; i <= n; ++i)
+      for (int j = 0; j <= n; ++j)
+        for (int f = 0; f < 6; ++f) {
+          Eigen::Vector3d u(i / double(n) - 0.5, j / double(n) - 0.5, f % 2 ? 0.5 : -0.5);
+          Eigen::Vector3d p;
+          if (f < 2) p = u;
+          else if (f < 4) p = {u.x(), u.z(), u.y()};
+          else p = {u.z(), u.x(), u.y()};
+          brute = std::min(brute, cap.capsule.distance(X * p.cwiseProduct(size)));
+        }
+    if (brute < 0.01 || brute > 0.6) continue;  // penetration is checked elsewhere
+    ++checked;
+    ASSERT_EQ(box.size(), 1u);
+    ASSERT_EQ(mesh.size(), 1u);
+    EXPECT_NEAR(box[0].distance, brute, 6e-3);
+    EXPECT_LE(box[0].distance, brute + 1e-6);
+    EXPECT_NEAR(mesh[0].distance, box[0].distance, 1e-6);
+    expectConsistent(box[0]);
+    // The witness point on the obstacle lies on the box surface.
+    const Eigen::Vector3d local = X.inverse() * box[0].p_obstacle_W;
+    EXPECT_NEAR(((local.cwiseAbs() - 0.5 * size).maxCoeff()), 0.0, 1e-6);
+    // Cylinder: the brute force over its surface.
+    const auto cyl = witnessesAt(model, {Obstacle::cylinder("c", 0.05, 0.3, Motion::fixed(X))});
+    double cyl_brute = 1e9;
+    for (int i = 0; i < 120; ++i)
+      for (int j = 0; j <= 60; ++j) {
+        const double phi = 2 * M_PI * i / 120.0;
+        cyl_brute = std::min(cyl_brute, cap.capsule.distance(X * Eigen::Vector3d(0.05 * std::cos(phi), 0.05 * std::sin(phi), -0.15 + 0.3 * j / 60.0)));
+        for (double z : {-0.15, 0.15}) {
+          const double r = 0.05 * j / 60.0;
+          cyl_brute = std::min(cyl_brute, cap.capsule.distance(X * Eigen::Vector3d(r * std::cos(phi), r * std::sin(phi), z)));
+        }
+      }
+    if (cyl_brute > 0.01 && cyl_brute < 0.6) {
+      ASSERT_EQ(cyl.size(), 1u);
+      EXPECT_NEAR(cyl[0].distance, cyl_brute, 4e-3);
+    }
+  }
+  EXPECT_GT(checked, 40);
+}
+
+TEST(Proximity, PenetrationGivesAMeaningfulDirectionNeverNaN) {
+  const RobotModel model = stick();
+  for (const Obstacle& o : {Obstacle::sphere("s", 0.1, Motion::fixed(at({0.02, 0.0, 0.2}))),
+                            Obstacle::box("b", {0.1, 0.1, 0.1}, Motion::fixed(at({0.03, 0.0, 0.2}))),
+                            Obstacle::cylinder("c", 0.05, 0.2, Motion::fixed(at({0.0, 0.04, 0.2}, {1.5, 0, 0}))),
+                            Obstacle::sphere("centre", 0.1, Motion::fixed(at({0.0, 0.0, 0.2})))}) {
+    const auto ws = witnessesAt(model, {o});
+    ASSERT_EQ(ws.size(), 1u) << o.name;
+    EXPECT_LT(ws[0].distance, 0.0) << o.name;
+    EXPECT_TRUE(ws[0].normal_W.allFinite()) << o.name;
+    EXPECT_NEAR(ws[0].normal_W.norm(), 1.0, 1e-9) << o.name;
+    EXPECT_TRUE(ws[0].p_link_W.allFinite() && ws[0].p_obstacle_W.allFinite()) << o.name;
+  }
+  // The sphere off-centre: the direction pushes the link away from the sphere's centre (−x).
+  const auto ws = witnessesAt(model, {Obstacle::sphere("s", 0.1, Motion::fixed(at({0.02, 0.0, 0.2})))});
+  EXPECT_LT(ws[0].normal_W.x(), -0.99);
+}
+
+TEST(Proximity, FarObstaclesAreCulledAndMotionGivesTheExactPointVelocity) {
+  const RobotModel model = stick();
+  ProximityOptions o;
+  o.self_collision = false;
+  const Motion moving = Motion::constantVelocity(at({0.5, 0.0, 0.2}), {-0.1, 0.0, 0.0}, {0.0, 0.0, 0.5});
+  Proximity proximity(model, {Obstacle::sphere("far", 0.1, Motion::fixed(at({5, 5, 5}))),
+                              Obstacle::box("moving", {0.1, 0.1, 0.1}, moving)}, o);
+  KinematicsData data(model);
+  forwardKinematics(model, data, Eigen::VectorXd::Zero(1));
+  std::vector<Witness> out;
+  proximity.compute(data, 1.0, out);
+  EXPECT_EQ(proximity.stats().pairs_culled, 1);
+  ASSERT_EQ(out.size(), 1u);
+  // v(p) = v + ω × (p − origin(t)): against the finite difference of the moving point.
+  const Eigen::Vector3d p = out[0].p_obstacle_W;
+  const Eigen::Vector3d local = moving.pose(1.0).inverse() * p;
+  const double h = 1e-6;
+  const Eigen::Vector3d fd = (moving.pose(1.0 + h) * local - moving.pose(1.0 - h) * local) / (2 * h);
+  EXPECT_TRUE(CompareMatrices(out[0].obstacle_velocity_W, fd, 1e-8));
+  // Waypoint motion: constant twist per segment.
+  const Motion path = Motion::waypoints({0.0, 2.0}, {at({0, 0, 0}), at({1, 0, 0}, {0, 0, 1})});
+  const Eigen::Vector3d q(0.3, 0.2, 0.0);
+  const Eigen::Vector3d qlocal = path.pose(1.0).inverse() * q;
+  const Eigen::Vector3d fd2 = (path.pose(1.0 + h) * qlocal - path.pose(1.0 - h) * qlocal) / (2 * h);
+  EXPECT_TRUE(CompareMatrices(path.pointVelocity(q, 1.0), fd2, 1e-7));
+  EXPECT_THROW(Motion::waypoints({1.0, 0.5}, {at({0, 0, 0}), at({1, 0, 0})}), InputError);
+  EXPECT_THROW(Obstacle::sphere("bad", -1, Motion::fixed(at({0, 0, 0}))), InputError);
+}
+
+// A synthetic cloud: a wall of points near a robot's elbow, and a second patch.
+std::shared_ptr<OccupancyMap> wallMap(const Eigen::Vector3d& centre, int n, double spacing, double resolution) {
+  PointCloud cloud;
+  for (int i = -n; i <= n; ++i)
+    for (int j = -n; j <= n; ++j) {
+      cloud.points.emplace_back((centre + Eigen::Vector3d(0.0, i * spacing, j * spacing)).cast<float>());
+    }
+  OccupancyMapOptions o;
+  o.resolution = resolution;
+  o.mode = InsertMode::kOccupiedOnly;
+  auto map = std::make_shared<OccupancyMap>(o);
+  map->insert(cloud);
+  return map;
+}
+
+TEST(Proximity, VoxelIndexAgreesWithFclOctreeAndBruteForceWithinTheResolution) {
+  const RobotModel model = test::loadIrk7();
+  KinematicsData data(model);
+  forwardKinematics(model, data, test::irk7SampleQ());
+  const Eigen::Vector3d elbow = linkPose(data, model.requireLink("irk7_link4")).translation();
+  const double res = 0.02;
+  auto map = wallMap(elbow + Eigen::Vector3d(0.25, 0.0, 0.0), 15, 0.01, res);
+  ProximityOptions o;
+  o.self_collision = false;
+  o.query_distance = 0.4;
+  Proximity fast(model, {Obstacle::fromCloud("wall", map, Motion::fixed(Eigen::Isometry3d::Identity()))}, o);
+  o.cloud_query = CloudQuery::kFclOctree;
+  Proximity reference(model, {Obstacle::fromCloud("wall", map, Motion::fixed(Eigen::Isometry3d::Identity()))}, o);
+  std::vector<Witness> wf, wr;
+  fast.compute(data, 0.0, wf);
+  reference.compute(data, 0.0, wr);
+  ASSERT_FALSE(wr.empty());
+  const std::vector<Eigen::Vector3d> centres = map->occupiedCentres();
+  int links_compared = 0;
+  for (const LinkCapsule& lc : fast.capsules()) {
+    double fast_min = 1e9, ref_min = 1e9;
+    for (const Witness& w : wf) if (w.link == lc.link) fast_min = std::min(fast_min, w.distance);
+    for (const Witness& w : wr) if (w.link == lc.link) ref_min = std::min(ref_min, w.distance);
+    // Brute force over the voxel centres.
+    const Eigen::Isometry3d& X = linkPose(data, lc.link);
+    Capsule world{X * lc.capsule.a, X * lc.capsule.b, lc.capsule.radius};
+    double brute = 1e9;
+    for (const Eigen::Vector3d& c : centres) brute = std::min(brute, world.distance(c) - 0.5 * res);
+    if (brute > o.query_distance) {
+      EXPECT_EQ(fast_min, 1e9) << model.links()[lc.link].name;
+      continue;
+    }
+    ++links_compared;
+    EXPECT_NEAR(fast_min, brute, 1e-9) << model.links()[lc.link].name;
+    EXPECT_NEAR(fast_min, ref_min, res) << model.links()[lc.link].name;
+  }
+  EXPECT_GE(links_compared, 3);
+  for (const Witness& w : wf) expectConsistent(w);
+}
+
+TEST(Proximity, SeveralThinnedWitnessesPerLinkWithStablePairIds) {
+  const RobotModel model = stick();
+  // Two patches, one near each end of the bar.
+  PointCloud cloud;
+  for (int i = -3; i <= 3; ++i) {
+    cloud.points.emplace_back(0.15f, 0.01f * i, 0.02f);
+    cloud.points.emplace_back(0.15f, 0.01f * i, 0.38f);
+  }
+  OccupancyMapOptions mo;
+  mo.resolution = 0.01;
+  mo.mode = InsertMode::kOccupiedOnly;
+  auto map = std::make_shared<OccupancyMap>(mo);
+  map->insert(cloud);
+  ProximityOptions o;
+  o.cloud_sections = 3;
+  const auto ws = witnessesAt(model, {Obstacle::fromCloud("c", map, Motion::fixed(Eigen::Isometry3d::Identity()))}, 0.0, o);
+  ASSERT_EQ(ws.size(), 2u);  // the middle section's nearest voxel sits in one of the end patches
+  EXPECT_NE(ws[0].pair_id, ws[1].pair_id);
+  EXPECT_GT(std::abs(ws[0].p_obstacle_W.z() - ws[1].p_obstacle_W.z()), 0.3);
+}
+
+TEST(Proximity, SelfPairsSkipAdjacentLinksAndHonourTheSrdf) {
+  IRK_REQUIRE_SHARED();
+  ModelOptions mo;
+  mo.tip_link = "panda_hand";
+  const RobotModel panda = RobotModel::fromUrdfFile(test::sharedDir() + "/robots/panda/panda.urdf", mo);
+  const auto disabled = readSrdfDisabledPairs(test::sharedDir() + "/robots/panda/srdf/panda.srdf");
+  EXPECT_EQ(disabled.size(), 35u);
+  ProximityOptions with;
+  with.disabled_pairs = disabled;
+  ProximityOptions without;
+  Proximity a(panda, {}, without), b(panda, {}, with);
+  auto has = [&](const Proximity& p, const char* x, const char* y) {
+    for (const auto& [i, j] : p.selfPairs()) {
+      const std::string n1 = panda.links()[p.capsules()[i].link].name, n2 = panda.links()[p.capsules()[j].link].name;
+      if ((n1 == x && n2 == y) || (n1 == y && n2 == x)) return true;
+    }
+    return false;
+  };
+  EXPECT_FALSE(has(a, "panda_link3", "panda_link4"));  // adjacent
+  EXPECT_TRUE(has(a, "panda_link1", "panda_link7"));
+  EXPECT_LT(b.selfPairs().size(), a.selfPairs().size());
+  // At the SRDF's "ready" pose nothing that is enabled touches.
+  KinematicsData data(panda);
+  Eigen::VectorXd ready(7);
+  ready << 0, -0.785, 0, -2.356, 0, 1.571, 0.785;
+  forwardKinematics(panda, data, ready);
+  std::vector<Witness> out;
+  b.compute(data, 0.0, out);
+  for (const Witness& w : out) {
+    EXPECT_GE(w.other_link, 0);
+    EXPECT_GT(w.distance, 0.0) << panda.links()[w.link].name << " / " << panda.links()[w.other_link].name;
+  }
+  ProximityOptions bad;
+  bad.disabled_pairs = {{"panda_link1", "nope"}};
+  EXPECT_THROW(Proximity(panda, {}, bad), InputError);
+  EXPECT_THROW(readSrdfDisabledPairs("/no/such.srdf"), InputError);
+}
+
+TEST(Proximity, RealRobotAgainstARealCloudGivesWitnessesThatBruteForceConfirms) {
+  IRK_REQUIRE_SHARED();
+  ModelOptions mo;
+  mo.tip_link = "panda_hand";
+  const RobotModel panda = RobotModel::fromUrdfFile(test::sharedDir() + "/robots/panda/panda.urdf", mo);
+  const PointCloud cloud = readPcd(test::sharedDir() + "/pointclouds/pcl_grabber_sequence/frame_20121214T142255.814212.pcd");
+  // The sensor 1.2 m in front of the robot, looking back at it (camera z toward −x of the robot).
+  Eigen::Isometry3d X_WS = Eigen::Isometry3d::Identity();
+  X_WS.linear() << 0, 0, -1, 1, 0, 0, 0, -1, 0;
+  X_WS.translation() << 1.9, 0.0, 0.5;
+  OccupancyMapOptions o;
+  o.resolution = 0.02;
+  o.mode = InsertMode::kOccupiedOnly;
+  auto map = std::make_shared<OccupancyMap>(o);
+  map->insert(cloud, X_WS);
+  ProximityOptions po;
+  po.query_distance = 0.5;
+  po.self_collision = false;
+  Proximity proximity(panda, {Obstacle::fromCloud("scene", map, Motion::fixed(Eigen::Isometry3d::Identity()))}, po);
+  KinematicsData data(panda);
+  Eigen::VectorXd q(7);
+  q << 0.0, 0.6, 0.0, -1.2, 0.0, 1.8, 0.8;
+  forwardKinematics(panda, data, q);
+  std::vector<Witness> out;
+  proximity.compute(data, 0.0, out);
+  const std::vector<Eigen::Vector3d> centres = map->occupiedCentres();
+  if (out.empty()) {
+    double nearest = 1e9;
+    for (const LinkCapsule& lc : proximity.capsules()) {
+      const Eigen::Isometry3d& X = linkPose(data, lc.link);
+      const Capsule world{X * lc.capsule.a, X * lc.capsule.b, lc.capsule.radius};
+      for (const Eigen::Vector3d& c : centres) nearest = std::min(nearest, world.distance(c));
+    }
+    FAIL() << "no witness; nearest voxel at " << nearest;
+  }
+  for (const Witness& w : out) {
+    expectConsistent(w);
+    // No voxel centre is nearer to the link's capsule than the witness says (brute force).
+    for (const LinkCapsule& lc : proximity.capsules()) {
+      if (lc.link != w.link) continue;
+      const Eigen::Isometry3d& X = linkPose(data, lc.link);
+      const Capsule world{X * lc.capsule.a, X * lc.capsule.b, lc.capsule.radius};
+      double brute = 1e9;
+      for (const Eigen::Vector3d& c : centres) brute = std::min(brute, world.distance(c) - 0.01);
+      EXPECT_GE(w.distance, brute - 1e-9);
+    }
+  }
+}
+
+}  // namespace
+}  // namespace irk::geometry
