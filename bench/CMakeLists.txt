@@ -15,3 +15,8 @@ target_include_directories(controller_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests
 target_link_libraries(controller_bench PRIVATE irk::irk benchmark::benchmark
                       ${orocos_kdl_LIBRARIES} ${urdfdom_LIBRARIES})
 target_compile_definitions(controller_bench PRIVATE IRK_PROJECT_DIR="${PROJECT_SOURCE_DIR}")
+
+add_executable(geometry_bench geometry_bench.cpp)
+target_link_libraries(geometry_bench PRIVATE irk::geometry benchmark::benchmark)
+target_compile_definitions(geometry_bench PRIVATE
+  IRK_PROJECT_DIR="${PROJECT_SOURCE_DIR}" IRK_SHARED_DIR_DEFAULT="${IRK_SHARED_DIR}")

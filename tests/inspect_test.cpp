@@ -43,6 +43,7 @@ TEST(InspectCommand, PrintsJointsLinksCollisionsAndTipPose) {
   // Straight up at q = 0: the flange is 0.36 + 0.42 + 0.40 + 0.126 m above the base.
   EXPECT_THAT(r.out, HasSubstr("position    (0.000000, 0.000000, 1.306000) m"));
   EXPECT_THAT(r.out, HasSubstr("singular values:"));
+  EXPECT_THAT(r.out, HasSubstr("link capsules"));
   // The acceleration limits from the file (joint 1: 8 rad/s^2) appear in the joint table.
   EXPECT_THAT(r.out, HasSubstr("8.00"));
 }
@@ -52,6 +53,8 @@ TEST(InspectCommand, RealRobotWithMeshes) {
   const auto r = irk({"inspect", test::sharedDir() + "/robots/ur5/ur5_robot.urdf", "--tip", "tool0"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_THAT(r.out, HasSubstr("collision mesh meshes/collision/upperarm.stl"));
+  EXPECT_THAT(r.out, HasSubstr("capsule/hull"));
+  EXPECT_THAT(r.out, HasSubstr("upper_arm_link"));
   EXPECT_THAT(r.out, HasSubstr("(neutral configuration)"));
 }
 

@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "irk/errors.hpp"
+#include "irk/geometry/shapes.hpp"
 #include "irk/kinematics.hpp"
 #include "irk/model.hpp"
 #include "irk/rotation.hpp"
@@ -93,6 +94,20 @@ void runInspect(const InspectArgs& args, std::ostream& out) {
   if (!model.unmodelledLinks().empty()) {
     s << "  not in the model (above the base or beyond a joint off the chain):";
     for (const std::string& name : model.unmodelledLinks()) s << " " << name;
+    s << "\n";
+  }
+
+  s << "\nlink capsules (one per link, containing all of its collision geometry; link frame)\n";
+  s << "  " << padRight("link", 28) << "  radius  length   volume m^3  hull m^3  capsule/hull\n";
+  for (const geometry::LinkCapsule& c : geometry::linkCapsules(model)) {
+    s << "  " << padRight(links[c.link].name, 28) << fixed(c.capsule.radius, 4, 8)
+      << fixed((c.capsule.b - c.capsule.a).norm(), 4, 8) << fixed(c.capsule_volume, 6, 13)
+      << fixed(c.hull_volume, 6, 10);
+    if (c.hull_volume > 0.0) {
+      s << fixed(c.capsule_volume / c.hull_volume, 2, 14);
+    } else {
+      s << "             -";
+    }
     s << "\n";
   }
 

@@ -10,7 +10,7 @@
 #include <cmath>
 #include <filesystem>
 #include <limits>
-#include <unordered_map>
+#include <array>
 
 #include "irk/errors.hpp"
 #include "octomap_access.hpp"
@@ -100,34 +100,147 @@ fcl::Transform3d capsulePose(const Eigen::Vector3d& a, const Eigen::Vector3d& b)
   return T;
 }
 
-// Hash grid over voxel centres (in the obstacle frame).
-struct VoxelIndex {
-  double cell = 0.1, resolution = 0.02;
-  std::vector<Eigen::Vector3f> centres;
-  std::unordered_map<std::int64_t, std::pair<int, int>> cells;  // key → [begin, end) in centres
-  static std::int64_t key(int i, int j, int k) {
-    return (static_cast<std::int64_t>(i) & 0x1FFFFF) | ((static_cast<std::int64_t>(j) & 0x1FFFFF) << 21) |
-           ((static_cast<std::int64_t>(k) & 0x1FFFFF) << 42);
-  }
-  void build(const OccupancyMap& map, double query_distance) {
-    resolution = map.resolution();
-    cell = std::max(4.0 * resolution, 0.25 * query_distance);
-    std::vector<Eigen::Vector3d> raw = map.occupiedCentres();
-    std::vector<std::pair<std::int64_t, Eigen::Vector3f>> keyed;
-    keyed.reserve(raw.size());
-    for (const Eigen::Vector3d& c : raw) {
-      const Eigen::Vector3i ijk = (c / cell).array().floor().cast<int>();
-      keyed.emplace_back(key(ijk.x(), ijk.y(), ijk.z()), c.cast<float>());
+// Exact distance from segment a + u (b − a), u ∈ [0, 1], to the box |x_i| ≤ h_i: the squared
+// distance is a convex piecewise quadratic in u with at most six breakpoints.
+double segmentToBox(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& h, double& u_best,
+                    Eigen::Vector3d& on_box) {
+  const Eigen::Vector3d d = b - a;
+  double breaks[8];
+  int n = 0;
+  breaks[n++] = 0.0;
+  breaks[n++] = 1.0;
+  for (int i = 0; i < 3; ++i) {
+    if (d[i] == 0.0) continue;
+    for (double side : {-h[i], h[i]}) {
+      const double u = (side - a[i]) / d[i];
+      if (u > 0.0 && u < 1.0) breaks[n++] = u;
     }
-    std::sort(keyed.begin(), keyed.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
+  }
+  for (int i = 1; i < n; ++i) {  // insertion sort: at most eight values
+    for (int j = i; j > 0 && breaks[j] < breaks[j - 1]; --j) std::swap(breaks[j], breaks[j - 1]);
+  }
+  double best = kInf;
+  u_best = 0.0;
+  auto value = [&](double u) {
+    const Eigen::Vector3d p = a + u * d;
+    return (p - p.cwiseMax(-h).cwiseMin(h)).squaredNorm();
+  };
+  for (int k = 0; k + 1 < n; ++k) {
+    const double mid = 0.5 * (breaks[k] + breaks[k + 1]);
+    const Eigen::Vector3d p = a + mid * d;
+    // On this piece each axis is inside, or outside on a fixed side: a plain quadratic.
+    double num = 0.0, den = 0.0;
+    for (int i = 0; i < 3; ++i) {
+      if (p[i] > h[i]) {
+        num += (a[i] - h[i]) * d[i];
+        den += d[i] * d[i];
+      } else if (p[i] < -h[i]) {
+        num += (a[i] + h[i]) * d[i];
+        den += d[i] * d[i];
+      }
+    }
+    const double u = den > 0 ? std::clamp(-num / den, breaks[k], breaks[k + 1]) : mid;
+    const double f = value(u);
+    if (f < best) {
+      best = f;
+      u_best = u;
+    }
+  }
+  for (double end : {0.0, 1.0}) {
+    if (value(end) < best) {
+      best = value(end);
+      u_best = end;
+    }
+  }
+  const Eigen::Vector3d p = a + u_best * d;
+  on_box = p.cwiseMax(-h).cwiseMin(h);
+  return std::sqrt(best);
+}
+
+// Nearest point of a solid cylinder (radius r, half length h, along z, centred) to p.
+Eigen::Vector3d nearestOnCylinder(const Eigen::Vector3d& p, double r, double h) {
+  Eigen::Vector3d q = p;
+  const double rho = std::hypot(p.x(), p.y());
+  if (rho > r) {
+    q.x() *= r / rho;
+    q.y() *= r / rho;
+  }
+  q.z() = std::clamp(p.z(), -h, h);
+  return q;
+}
+
+// min over the segment [a, b] of the distance to a convex set given by its nearest-point map: the
+// distance along a segment is convex in the parameter, so a golden-section search finds it.
+template <typename Nearest>
+double segmentToConvex(const Eigen::Vector3d& a, const Eigen::Vector3d& b, Nearest nearest, double& u_best,
+                       Eigen::Vector3d& on_set) {
+  auto f = [&](double u) {
+    const Eigen::Vector3d p = a + u * (b - a);
+    return (p - nearest(p)).squaredNorm();
+  };
+  constexpr double g = 0.6180339887498949;
+  double lo = 0.0, hi = 1.0;
+  double x1 = hi - g * (hi - lo), x2 = lo + g * (hi - lo);
+  double f1 = f(x1), f2 = f(x2);
+  for (int k = 0; k < 60 && hi - lo > 1e-13; ++k) {
+    if (f1 <= f2) {
+      hi = x2;
+      x2 = x1;
+      f2 = f1;
+      x1 = hi - g * (hi - lo);
+      f1 = f(x1);
+    } else {
+      lo = x1;
+      x1 = x2;
+      f1 = f2;
+      x2 = lo + g * (hi - lo);
+      f2 = f(x2);
+    }
+  }
+  u_best = 0.5 * (lo + hi);
+  for (double end : {0.0, 1.0}) {  // the minimum may sit at an end where f is flat
+    if (f(end) < f(u_best)) u_best = end;
+  }
+  const Eigen::Vector3d p = a + u_best * (b - a);
+  on_set = nearest(p);
+  return (p - on_set).norm();
+}
+
+// Voxel centres grouped in cubic cells (in the obstacle frame). A query measures each occupied
+// cell's lower bound, then visits the voxels of the promising cells, nearest cells first.
+struct VoxelIndex {
+  struct Cell {
+    Eigen::Vector3d centre;
+    int begin, end;
+  };
+  double cell = 0.08, resolution = 0.02;
+  std::vector<Eigen::Vector3d> centres;
+  std::vector<Cell> cells;
+  std::vector<std::pair<double, int>> candidates;  // scratch for queries, sized at build
+  void build(const OccupancyMap& map) {
+    resolution = map.resolution();
+    cell = 4.0 * resolution;
+    const std::vector<Eigen::Vector3d> raw = map.occupiedCentres();
+    std::vector<std::pair<std::array<int, 3>, int>> keyed;
+    keyed.reserve(raw.size());
+    for (int i = 0; i < static_cast<int>(raw.size()); ++i) {
+      const Eigen::Vector3i ijk = (raw[i] / cell).array().floor().cast<int>();
+      keyed.push_back({{ijk.x(), ijk.y(), ijk.z()}, i});
+    }
+    std::sort(keyed.begin(), keyed.end());
     centres.clear();
     cells.clear();
     centres.reserve(keyed.size());
     for (std::size_t i = 0; i < keyed.size(); ++i) {
-      if (i == 0 || keyed[i].first != keyed[i - 1].first) cells[keyed[i].first] = {static_cast<int>(i), static_cast<int>(i)};
-      centres.push_back(keyed[i].second);
-      cells[keyed[i].first].second = static_cast<int>(i + 1);
+      if (i == 0 || keyed[i].first != keyed[i - 1].first) {
+        const auto& k = keyed[i].first;
+        cells.push_back({(Eigen::Vector3d(k[0], k[1], k[2]).array() + 0.5) * cell, static_cast<int>(i), static_cast<int>(i)});
+      }
+      centres.push_back(raw[keyed[i].second]);
+      cells.back().end = static_cast<int>(i + 1);
     }
+    candidates.clear();
+    candidates.reserve(cells.size());
   }
 };
 
@@ -178,6 +291,9 @@ struct Proximity::Impl {
   std::vector<std::shared_ptr<fcl::CollisionGeometryd>> fcl_shapes;  // per obstacle
   std::vector<std::shared_ptr<fcl::CollisionGeometryd>> fcl_capsules;  // per link capsule
   ProximityStats stats;
+  std::vector<Eigen::Isometry3d> poses;  // of the obstacles at the time of the query
+  std::vector<Eigen::Vector3d> linear, angular;  // their twists then
+  std::vector<double> bounds;            // bounding radius of each obstacle about its origin
 
   Impl(const RobotModel& m, std::vector<Obstacle> obs, const ProximityOptions& o)
       : model(m), options(o), obstacles(std::move(obs)) {
@@ -221,6 +337,29 @@ struct Proximity::Impl {
 
   void buildObstacle(int k) {
     const Obstacle& o = obstacles[k];
+    bounds.resize(obstacles.size());
+    double& bound = bounds[k];
+    switch (o.shape) {
+      case ObstacleShape::kSphere:
+        bound = o.size.x();
+        break;
+      case ObstacleShape::kBox:
+        bound = 0.5 * o.size.norm();
+        break;
+      case ObstacleShape::kCylinder:
+        bound = std::hypot(o.size.x(), 0.5 * o.size.y());
+        break;
+      case ObstacleShape::kCapsule:
+        bound = 0.5 * o.size.y() + o.size.x();
+        break;
+      case ObstacleShape::kMesh:
+        bound = 0.0;
+        for (const Eigen::Vector3d& v : o.mesh->vertices) bound = std::max(bound, v.norm());
+        break;
+      case ObstacleShape::kPointCloud:
+        bound = kInf;
+        break;
+    }
     switch (o.shape) {
       case ObstacleShape::kBox:
         fcl_shapes[k] = std::make_shared<fcl::Boxd>(o.size.x(), o.size.y(), o.size.z());
@@ -239,7 +378,7 @@ struct Proximity::Impl {
         break;
       }
       case ObstacleShape::kPointCloud:
-        indices[k].build(*o.cloud, options.query_distance);
+        indices[k].build(*o.cloud);
         fcl_shapes[k] = std::make_shared<fcl::OcTreed>(OccupancyMapAccess::tree(*o.cloud));
         break;
       case ObstacleShape::kSphere:
@@ -290,18 +429,13 @@ struct Proximity::Impl {
     return true;
   }
 
-  void cloudWitnesses(int i, int k, double t, std::vector<Witness>& out) {
-    const Obstacle& o = obstacles[k];
+  void cloudWitnesses(int i, int k, std::vector<Witness>& out) {
     const WorldCapsule& c = world[i];
-    const Eigen::Isometry3d X = o.motion.pose(t);
+    const Eigen::Isometry3d& X = poses[k];
     const Eigen::Isometry3d Xinv = X.inverse();
     const Eigen::Vector3d a = Xinv * c.a, b = Xinv * c.b;  // the capsule in the cloud's frame
     const VoxelIndex& index = indices[k];
     const double half = 0.5 * index.resolution;
-    const double reach = c.radius + options.query_distance + half;
-    const Eigen::Vector3d lo = a.cwiseMin(b).array() - reach, hi = a.cwiseMax(b).array() + reach;
-    const Eigen::Vector3i clo = (lo / index.cell).array().floor().cast<int>();
-    const Eigen::Vector3i chi = (hi / index.cell).array().floor().cast<int>();
     const int sections = options.cloud_sections;
     struct Best {
       double distance = kInf;
@@ -310,21 +444,42 @@ struct Proximity::Impl {
     Best best[16];
     const Eigen::Vector3d ab = b - a;
     const double len2 = ab.squaredNorm();
-    for (int x = clo.x(); x <= chi.x(); ++x) {
-      for (int y = clo.y(); y <= chi.y(); ++y) {
-        for (int z = clo.z(); z <= chi.z(); ++z) {
-          const auto it = index.cells.find(VoxelIndex::key(x, y, z));
-          if (it == index.cells.end()) continue;
-          for (int v = it->second.first; v < it->second.second; ++v) {
-            const Eigen::Vector3d p = index.centres[v].cast<double>();
-            const double u = len2 > 0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
-            const Eigen::Vector3d q = a + u * ab;
-            const double d = (p - q).norm() - c.radius - half;
-            ++stats.voxels_visited;
-            const int s = std::min(sections - 1, static_cast<int>(u * sections));
-            if (d < best[s].distance) best[s] = {d, p, q};
-          }
-        }
+    auto closest = [&](const Eigen::Vector3d& p, double& u) {
+      u = len2 > 0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+      return a + u * ab;
+    };
+    // Cells that may hold a voxel within reach, nearest first.
+    const double cell_half_diagonal = 0.5 * std::sqrt(3.0) * index.cell;
+    auto& candidates = indices[k].candidates;
+    candidates.clear();
+    for (int j = 0; j < static_cast<int>(index.cells.size()); ++j) {
+      double u;
+      const double lower = (index.cells[j].centre - closest(index.cells[j].centre, u)).norm() -
+                           cell_half_diagonal - c.radius - half;
+      if (lower <= options.query_distance) candidates.emplace_back(lower, j);
+    }
+    std::sort(candidates.begin(), candidates.end());
+    const double du = len2 > 0 ? cell_half_diagonal / std::sqrt(len2) : 1.0;
+    for (const auto& [lower, j] : candidates) {
+      double worst = -kInf;
+      for (int s = 0; s < sections; ++s) worst = std::max(worst, best[s].distance);
+      if (lower > std::min(worst, options.query_distance)) break;  // no later cell can improve
+      // Only the sections this cell projects onto can improve.
+      double u_c;
+      closest(index.cells[j].centre, u_c);
+      const int s_lo = std::clamp(static_cast<int>((u_c - du) * sections), 0, sections - 1);
+      const int s_hi = std::clamp(static_cast<int>((u_c + du) * sections), 0, sections - 1);
+      double local = -kInf;
+      for (int s = s_lo; s <= s_hi; ++s) local = std::max(local, best[s].distance);
+      if (lower > std::min(local, options.query_distance)) continue;
+      for (int v = index.cells[j].begin; v < index.cells[j].end; ++v) {
+        const Eigen::Vector3d& p = index.centres[v];
+        double u;
+        const Eigen::Vector3d q = closest(p, u);
+        const double d = (p - q).norm() - c.radius - half;
+        ++stats.voxels_visited;
+        const int s = std::min(sections - 1, static_cast<int>(u * sections));
+        if (d < best[s].distance) best[s] = {d, p, q};
       }
     }
     const double thinning = options.cloud_thinning >= 0 ? options.cloud_thinning : 2.0 * index.resolution;
@@ -345,7 +500,7 @@ struct Proximity::Impl {
       w.link = capsules[i].link;
       w.pair_id = (static_cast<std::int64_t>(capsules[i].link) + 1) * 1000000 + (k + 1) * 100 + order[r];
       roundWitness(X * bs.on_axis, c.radius, X * bs.voxel, half, c.b - c.a, w);
-      w.obstacle_velocity_W = o.motion.pointVelocity(w.p_obstacle_W, t);
+      w.obstacle_velocity_W = linear[k] + angular[k].cross(w.p_obstacle_W - X.translation());
       out.push_back(w);
     }
   }
@@ -361,32 +516,17 @@ struct Proximity::Impl {
       c.centre = 0.5 * (c.a + c.b);
       c.bound = 0.5 * (c.b - c.a).norm() + c.radius;
     }
+    poses.resize(obstacles.size());
+    linear.resize(obstacles.size());
+    angular.resize(obstacles.size());
+    for (std::size_t k = 0; k < obstacles.size(); ++k) obstacles[k].motion.state(t, poses[k], linear[k], angular[k]);
     for (std::size_t i = 0; i < capsules.size(); ++i) {
       const WorldCapsule& c = world[i];
       for (std::size_t k = 0; k < obstacles.size(); ++k) {
         const Obstacle& o = obstacles[k];
-        const Eigen::Isometry3d X = o.motion.pose(t);
+        const Eigen::Isometry3d& X = poses[k];
         // Broad phase: bounding spheres (clouds use their voxel index instead).
-        double obstacle_bound = 0.0;
-        switch (o.shape) {
-          case ObstacleShape::kSphere:
-            obstacle_bound = o.size.x();
-            break;
-          case ObstacleShape::kBox:
-            obstacle_bound = 0.5 * o.size.norm();
-            break;
-          case ObstacleShape::kCylinder:
-          case ObstacleShape::kCapsule:
-            obstacle_bound = std::hypot(o.size.x(), 0.5 * o.size.y()) + (o.shape == ObstacleShape::kCapsule ? o.size.x() : 0.0);
-            break;
-          case ObstacleShape::kMesh:
-            for (const Eigen::Vector3d& v : o.mesh->vertices) obstacle_bound = std::max(obstacle_bound, v.norm());
-            break;
-          case ObstacleShape::kPointCloud:
-            obstacle_bound = kInf;
-            break;
-        }
-        if ((c.centre - X.translation()).norm() - c.bound - obstacle_bound > options.query_distance) {
+        if ((c.centre - X.translation()).norm() - c.bound - bounds[k] > options.query_distance) {
           ++stats.pairs_culled;
           continue;
         }
@@ -396,6 +536,25 @@ struct Proximity::Impl {
         w.pair_id = (static_cast<std::int64_t>(capsules[i].link) + 1) * 1000000 + (k + 1) * 100;
         bool ok = true;
         switch (o.shape) {
+          case ObstacleShape::kBox:
+          case ObstacleShape::kCylinder: {
+            // Segment vs the solid in its frame; touching or inside goes to FCL's contact.
+            const Eigen::Isometry3d Xi = X.inverse();
+            const Eigen::Vector3d a = Xi * c.a, b = Xi * c.b;
+            const Eigen::Vector3d half = 0.5 * o.size;
+            double u;
+            Eigen::Vector3d on_set;
+            const double core =
+                o.shape == ObstacleShape::kBox
+                    ? segmentToBox(a, b, half, u, on_set)
+                    : segmentToConvex(a, b, [&](const Eigen::Vector3d& p) { return nearestOnCylinder(p, o.size.x(), 0.5 * o.size.y()); }, u, on_set);
+            if (core > c.radius + 1e-9) {
+              roundWitness(X * (a + u * (b - a)), c.radius, X * on_set, 0.0, c.b - c.a, w);
+            } else {
+              ok = fclWitness(static_cast<int>(i), *fcl_shapes[k], X, w);
+            }
+            break;
+          }
           case ObstacleShape::kSphere: {
             const Eigen::Vector3d centre = X.translation();
             const Eigen::Vector3d ab = c.b - c.a;
@@ -415,7 +574,7 @@ struct Proximity::Impl {
           }
           case ObstacleShape::kPointCloud:
             if (options.cloud_query == CloudQuery::kVoxelIndex) {
-              cloudWitnesses(static_cast<int>(i), static_cast<int>(k), t, out);
+              cloudWitnesses(static_cast<int>(i), static_cast<int>(k), out);
               continue;
             }
             ok = fclWitness(static_cast<int>(i), *fcl_shapes[k], X, w);
@@ -425,7 +584,7 @@ struct Proximity::Impl {
             break;
         }
         if (!ok || w.distance > options.query_distance) continue;
-        w.obstacle_velocity_W = o.motion.pointVelocity(w.p_obstacle_W, t);
+        w.obstacle_velocity_W = linear[k] + angular[k].cross(w.p_obstacle_W - X.translation());
         out.push_back(w);
       }
     }

@@ -31,11 +31,12 @@ class Motion {
   /// Velocity at time t of the obstacle point that is at p_W then.
   Eigen::Vector3d pointVelocity(const Eigen::Vector3d& p_W, double t) const;
   bool isStatic() const { return kind_ == Kind::kFixed; }
+  /// Pose and twist at time t: v of the frame origin and ω, in the world frame; the velocity of a
+  /// point p is v + ω × (p − origin).
+  void state(double t, Eigen::Isometry3d& pose, Eigen::Vector3d& v, Eigen::Vector3d& omega) const;
 
  private:
   enum class Kind { kFixed, kConstant, kWaypoints } kind_ = Kind::kFixed;
-  // Twist (v of the origin, ω) and pose at time t.
-  void state(double t, Eigen::Isometry3d& pose, Eigen::Vector3d& v, Eigen::Vector3d& omega) const;
   Eigen::Isometry3d pose0_ = Eigen::Isometry3d::Identity();
   Eigen::Vector3d v_ = Eigen::Vector3d::Zero(), omega_ = Eigen::Vector3d::Zero();
   std::vector<double> times_;
