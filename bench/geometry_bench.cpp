@@ -42,7 +42,7 @@ std::vector<Obstacle> eightPrimitives() {
           Obstacle::capsule("c1", 0.04, 0.3, Motion::fixed(at(-0.5, 0.2, 0.5))),
           Obstacle::capsule("c2", 0.03, 0.5, Motion::fixed(at(0.3, -0.3, 0.3))),
           Obstacle::capsule("c3", 0.05, 0.2, Motion::fixed(at(-0.2, -0.5, 0.8))),
-          Obstacle::box("b1", {0.6, 0.6, 0.02}, Motion::fixed(at(-0.3, 0.0, 0.15))),
+          Obstacle::box("b1", {0.6, 0.6, 0.02}, Motion::fixed(at(-0.3, 0.0, 0.05))),
           Obstacle::box("b2", {0.1, 0.4, 0.3}, Motion::fixed(at(-0.8, 0.0, 0.5)))};
 }
 

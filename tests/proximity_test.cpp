@@ -290,6 +290,10 @@ TEST(Proximity, VoxelIndexAgreesWithFclOctreeAndBruteForceWithinTheResolution) {
     Capsule world{X * lc.capsule.a, X * lc.capsule.b, lc.capsule.radius};
     double brute = 1e9;
     for (const Eigen::Vector3d& c : centres) brute = std::min(brute, world.distance(c) - 0.5 * res);
+    if (model.links()[lc.link].body < 0) {  // fixed to the base: never reported
+      EXPECT_EQ(fast_min, 1e9);
+      continue;
+    }
     if (brute > o.query_distance) {
       EXPECT_EQ(fast_min, 1e9) << model.links()[lc.link].name;
       continue;

@@ -206,35 +206,47 @@ double segmentToConvex(const Eigen::Vector3d& a, const Eigen::Vector3d& b, Neare
   return (p - on_set).norm();
 }
 
-// Voxel centres grouped in cubic cells (in the obstacle frame). A query measures each occupied
-// cell's lower bound, then visits the voxels of the promising cells, nearest cells first.
+// Voxel centres grouped in cubic cells, cells grouped in blocks of 4×4×4 cells (in the obstacle
+// frame). A query bounds the blocks, then the cells of the near blocks, then visits the voxels of
+// the promising cells, nearest cells first.
 struct VoxelIndex {
-  struct Cell {
+  struct Group {
     Eigen::Vector3d centre;
-    int begin, end;
+    int begin, end;  // cells of a block, or voxels of a cell
   };
   double cell = 0.08, resolution = 0.02;
   std::vector<Eigen::Vector3d> centres;
-  std::vector<Cell> cells;
+  std::vector<Group> cells, blocks;
   std::vector<std::pair<double, int>> candidates;  // scratch for queries, sized at build
   void build(const OccupancyMap& map) {
     resolution = map.resolution();
     cell = 4.0 * resolution;
     const std::vector<Eigen::Vector3d> raw = map.occupiedCentres();
-    std::vector<std::pair<std::array<int, 3>, int>> keyed;
+    // (block, cell, voxel) keys, sorted so that each block's cells and each cell's voxels are runs.
+    std::vector<std::pair<std::array<int, 6>, int>> keyed;
     keyed.reserve(raw.size());
+    auto floorDiv = [](int x, int d) { return x >= 0 ? x / d : -((-x + d - 1) / d); };
     for (int i = 0; i < static_cast<int>(raw.size()); ++i) {
-      const Eigen::Vector3i ijk = (raw[i] / cell).array().floor().cast<int>();
-      keyed.push_back({{ijk.x(), ijk.y(), ijk.z()}, i});
+      const Eigen::Vector3i c = (raw[i] / cell).array().floor().cast<int>();
+      keyed.push_back({{floorDiv(c.x(), 4), floorDiv(c.y(), 4), floorDiv(c.z(), 4), c.x(), c.y(), c.z()}, i});
     }
     std::sort(keyed.begin(), keyed.end());
     centres.clear();
     cells.clear();
+    blocks.clear();
     centres.reserve(keyed.size());
     for (std::size_t i = 0; i < keyed.size(); ++i) {
-      if (i == 0 || keyed[i].first != keyed[i - 1].first) {
-        const auto& k = keyed[i].first;
-        cells.push_back({(Eigen::Vector3d(k[0], k[1], k[2]).array() + 0.5) * cell, static_cast<int>(i), static_cast<int>(i)});
+      const auto& k = keyed[i].first;
+      const bool new_block = i == 0 || !std::equal(k.begin(), k.begin() + 3, keyed[i - 1].first.begin());
+      const bool new_cell = new_block || !std::equal(k.begin() + 3, k.end(), keyed[i - 1].first.begin() + 3);
+      if (new_block) {
+        blocks.push_back({(Eigen::Vector3d(k[0], k[1], k[2]).array() + 0.5) * 4.0 * cell,
+                          static_cast<int>(cells.size()), static_cast<int>(cells.size())});
+      }
+      if (new_cell) {
+        cells.push_back({(Eigen::Vector3d(k[3], k[4], k[5]).array() + 0.5) * cell, static_cast<int>(i),
+                         static_cast<int>(i)});
+        blocks.back().end = static_cast<int>(cells.size());
       }
       centres.push_back(raw[keyed[i].second]);
       cells.back().end = static_cast<int>(i + 1);
@@ -324,7 +336,7 @@ struct Proximity::Impl {
         for (std::size_t j = i + 1; j < capsules.size(); ++j) {
           const Link& li = model.links()[capsules[i].link];
           const Link& lj = model.links()[capsules[j].link];
-          if (std::abs(li.body - lj.body) <= 1) continue;
+          if (std::abs(li.body - lj.body) <= 1) continue;  // includes two links on the base
           bool disabled = false;
           for (const auto& [a, b] : options.disabled_pairs) {
             if ((a == li.name && b == lj.name) || (a == lj.name && b == li.name)) disabled = true;
@@ -442,21 +454,31 @@ struct Proximity::Impl {
       Eigen::Vector3d voxel, on_axis;
     };
     Best best[16];
+    double best_core2[16];
+    std::fill(best_core2, best_core2 + 16, kInf);
     const Eigen::Vector3d ab = b - a;
     const double len2 = ab.squaredNorm();
+    const double inv_len2 = len2 > 0 ? 1.0 / len2 : 0.0;
     auto closest = [&](const Eigen::Vector3d& p, double& u) {
       u = len2 > 0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
       return a + u * ab;
     };
     // Cells that may hold a voxel within reach, nearest first.
     const double cell_half_diagonal = 0.5 * std::sqrt(3.0) * index.cell;
+    const double block_half_diagonal = 4.0 * cell_half_diagonal;
     auto& candidates = indices[k].candidates;
     candidates.clear();
-    for (int j = 0; j < static_cast<int>(index.cells.size()); ++j) {
+    for (const VoxelIndex::Group& block : index.blocks) {
       double u;
-      const double lower = (index.cells[j].centre - closest(index.cells[j].centre, u)).norm() -
-                           cell_half_diagonal - c.radius - half;
-      if (lower <= options.query_distance) candidates.emplace_back(lower, j);
+      if ((block.centre - closest(block.centre, u)).norm() - block_half_diagonal - c.radius - half >
+          options.query_distance) {
+        continue;
+      }
+      for (int j = block.begin; j < block.end; ++j) {
+        const double lower = (index.cells[j].centre - closest(index.cells[j].centre, u)).norm() -
+                             cell_half_diagonal - c.radius - half;
+        if (lower <= options.query_distance) candidates.emplace_back(lower, j);
+      }
     }
     std::sort(candidates.begin(), candidates.end());
     const double du = len2 > 0 ? cell_half_diagonal / std::sqrt(len2) : 1.0;
@@ -472,14 +494,20 @@ struct Proximity::Impl {
       double local = -kInf;
       for (int s = s_lo; s <= s_hi; ++s) local = std::max(local, best[s].distance);
       if (lower > std::min(local, options.query_distance)) continue;
+      // Squared core distances here; a section's best is kept as its squared core distance too.
+      stats.voxels_visited += index.cells[j].end - index.cells[j].begin;
       for (int v = index.cells[j].begin; v < index.cells[j].end; ++v) {
         const Eigen::Vector3d& p = index.centres[v];
-        double u;
-        const Eigen::Vector3d q = closest(p, u);
-        const double d = (p - q).norm() - c.radius - half;
-        ++stats.voxels_visited;
+        const double u = len2 > 0 ? std::clamp((p - a).dot(ab) * inv_len2, 0.0, 1.0) : 0.0;
+        const Eigen::Vector3d q = a + u * ab;
+        const double core2 = (p - q).squaredNorm();
         const int s = std::min(sections - 1, static_cast<int>(u * sections));
-        if (d < best[s].distance) best[s] = {d, p, q};
+        if (core2 < best_core2[s]) {
+          best_core2[s] = core2;
+          best[s].voxel = p;
+          best[s].on_axis = q;
+          best[s].distance = std::sqrt(core2) - c.radius - half;
+        }
       }
     }
     const double thinning = options.cloud_thinning >= 0 ? options.cloud_thinning : 2.0 * index.resolution;
@@ -522,6 +550,8 @@ struct Proximity::Impl {
     for (std::size_t k = 0; k < obstacles.size(); ++k) obstacles[k].motion.state(t, poses[k], linear[k], angular[k]);
     for (std::size_t i = 0; i < capsules.size(); ++i) {
       const WorldCapsule& c = world[i];
+      // A link fixed to the base cannot move away: no obstacle rows for it.
+      if (model.links()[capsules[i].link].body < 0) continue;
       for (std::size_t k = 0; k < obstacles.size(); ++k) {
         const Obstacle& o = obstacles[k];
         const Eigen::Isometry3d& X = poses[k];
@@ -588,7 +618,9 @@ struct Proximity::Impl {
         out.push_back(w);
       }
     }
-    for (const auto& [i, j] : self_pairs) {
+    for (auto [i, j] : self_pairs) {
+      // The witness's own link is the one that moves (a base-fixed link is only ever the other).
+      if (model.links()[capsules[i].link].body < 0) std::swap(i, j);
       const WorldCapsule& ci = world[i];
       const WorldCapsule& cj = world[j];
       if ((ci.centre - cj.centre).norm() - ci.bound - cj.bound > options.query_distance) {
