@@ -416,3 +416,78 @@ TEST(Proximity, RealRobotAgainstARealCloudGivesWitnessesThatBruteForceConfirms) 
 
 }  // namespace
 }  // namespace irk::geometry
+
+namespace irk::geometry {
+namespace {
+
+// Closest point of triangle abc to p (the region tests of Ericson, Real-Time Collision Detection §5.1.5).
+Eigen::Vector3d closestOnTriangle(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                                  const Eigen::Vector3d& c) {
+  const Eigen::Vector3d ab = b - a, ac = c - a, ap = p - a;
+  const double d1 = ab.dot(ap), d2 = ac.dot(ap);
+  if (d1 <= 0 && d2 <= 0) return a;
+  const Eigen::Vector3d bp = p - b;
+  const double d3 = ab.dot(bp), d4 = ac.dot(bp);
+  if (d3 >= 0 && d4 <= d3) return b;
+  const double vc = d1 * d4 - d3 * d2;
+  if (vc <= 0 && d1 >= 0 && d3 <= 0) return a + d1 / (d1 - d3) * ab;
+  const Eigen::Vector3d cp = p - c;
+  const double d5 = ab.dot(cp), d6 = ac.dot(cp);
+  if (d6 >= 0 && d5 <= d6) return c;
+  const double vb = d5 * d2 - d1 * d6;
+  if (vb <= 0 && d2 >= 0 && d6 <= 0) return a + d2 / (d2 - d6) * ac;
+  const double va = d3 * d6 - d5 * d4;
+  if (va <= 0 && d4 - d3 >= 0 && d5 - d6 >= 0) return b + (d4 - d3) / ((d4 - d3) + (d5 - d6)) * (c - b);
+  const double denom = 1.0 / (va + vb + vc);
+  return a + ab * (vb * denom) + ac * (vc * denom);
+}
+
+TEST(Proximity, ExactLinkMeshesAgreeWithBruteForceOverTheirTrianglesAndLieOutsideNoCapsule) {
+  IRK_REQUIRE_SHARED();
+  ModelOptions mo;
+  mo.tip_link = "tool0";
+  const RobotModel ur5 = RobotModel::fromUrdfFile(test::sharedDir() + "/robots/ur5/ur5_robot.urdf", mo);
+  KinematicsData data(ur5);
+  Eigen::VectorXd q(6);
+  q << 0.3, -1.0, 1.2, -0.5, 0.4, 0.0;
+  forwardKinematics(ur5, data, q);
+  const int upper = ur5.requireLink("upper_arm_link");
+  const Eigen::Vector3d mid = linkPose(data, upper) * Eigen::Vector3d(0.0, 0.0, 0.25);
+  std::mt19937 rng(4);
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  // The upper arm's collision mesh, in the world, for the brute force.
+  const CollisionElement& element = ur5.links()[upper].collisions.at(0);
+  const Mesh mesh = loadMesh(element.mesh_path, element.mesh_scale);
+  int compared = 0;
+  for (int trial = 0; trial < 30; ++trial) {
+    const Eigen::Vector3d centre = mid + 0.3 * Eigen::Vector3d(U(rng), U(rng), U(rng)).normalized();
+    const double R = 0.03;
+    const std::vector<Obstacle> obstacles = {Obstacle::sphere("s", R, Motion::fixed(at(centre)))};
+    ProximityOptions exact, capsule;
+    exact.link_geometry = LinkGeometry::kExactMeshes;
+    exact.self_collision = capsule.self_collision = false;
+    Proximity pe(ur5, obstacles, exact), pc(ur5, obstacles, capsule);
+    std::vector<Witness> we, wc;
+    pe.compute(data, 0.0, we);
+    pc.compute(data, 0.0, wc);
+    auto of = [&](const std::vector<Witness>& ws) {
+      for (const Witness& w : ws) if (w.link == upper) return w.distance;
+      return 1e9;
+    };
+    const double d_exact = of(we), d_capsule = of(wc);
+    const Eigen::Isometry3d X = linkPose(data, upper) * element.X_link_geometry;
+    double brute = 1e9;
+    for (const Eigen::Vector3i& t : mesh.triangles) {
+      const Eigen::Vector3d a = X * mesh.vertices[t.x()], b = X * mesh.vertices[t.y()], c = X * mesh.vertices[t.z()];
+      brute = std::min(brute, (closestOnTriangle(centre, a, b, c) - centre).norm() - R);
+    }
+    if (d_exact > 1e8 || d_exact <= 0.0) continue;
+    ++compared;
+    EXPECT_NEAR(d_exact, brute, 1e-6);
+    EXPECT_GE(d_exact, d_capsule - 1e-9);  // the capsule contains the mesh
+  }
+  EXPECT_GT(compared, 10);
+}
+
+}  // namespace
+}  // namespace irk::geometry

@@ -256,6 +256,74 @@ struct VoxelIndex {
   }
 };
 
+// The triangles of one collision element, in its link's frame (primitives tessellated finely).
+void appendTriangles(const CollisionElement& e, std::vector<Eigen::Vector3d>& vertices,
+                     std::vector<fcl::Triangle>& triangles) {
+  const int base = static_cast<int>(vertices.size());
+  auto add = [&](const Eigen::Vector3d& p) { vertices.push_back(e.X_link_geometry * p); };
+  const int n = 32;
+  switch (e.type) {
+    case GeometryType::kMesh: {
+      const Mesh mesh = loadMesh(e.mesh_path, e.mesh_scale);
+      for (const Eigen::Vector3d& v : mesh.vertices) add(v);
+      for (const Eigen::Vector3i& t : mesh.triangles) triangles.emplace_back(base + t.x(), base + t.y(), base + t.z());
+      return;
+    }
+    case GeometryType::kBox: {
+      for (int i = 0; i < 8; ++i) {
+        add({(i & 1 ? 0.5 : -0.5) * e.size.x(), (i & 2 ? 0.5 : -0.5) * e.size.y(), (i & 4 ? 0.5 : -0.5) * e.size.z()});
+      }
+      const int faces[12][3] = {{0, 1, 3}, {0, 3, 2}, {4, 6, 7}, {4, 7, 5}, {0, 4, 5}, {0, 5, 1},
+                                {2, 3, 7}, {2, 7, 6}, {0, 2, 6}, {0, 6, 4}, {1, 5, 7}, {1, 7, 3}};
+      for (const auto& f : faces) triangles.emplace_back(base + f[0], base + f[1], base + f[2]);
+      return;
+    }
+    case GeometryType::kCylinder: {
+      const double r = e.size.x(), h = 0.5 * e.size.y();
+      for (int i = 0; i < n; ++i) {
+        const double phi = 2 * M_PI * i / n;
+        add({r * std::cos(phi), r * std::sin(phi), -h});
+        add({r * std::cos(phi), r * std::sin(phi), h});
+      }
+      add({0, 0, -h});
+      add({0, 0, h});
+      const int bottom = base + 2 * n, top = bottom + 1;
+      for (int i = 0; i < n; ++i) {
+        const int a0 = base + 2 * i, a1 = a0 + 1, b0 = base + 2 * ((i + 1) % n), b1 = b0 + 1;
+        triangles.emplace_back(a0, b0, b1);
+        triangles.emplace_back(a0, b1, a1);
+        triangles.emplace_back(bottom, b0, a0);
+        triangles.emplace_back(top, a1, b1);
+      }
+      return;
+    }
+    case GeometryType::kSphere: {
+      const double r = e.size.x();
+      const int rings = 16;
+      add({0, 0, r});
+      for (int i = 1; i < rings; ++i) {
+        const double theta = M_PI * i / rings;
+        for (int j = 0; j < n; ++j) {
+          const double phi = 2 * M_PI * j / n;
+          add({r * std::sin(theta) * std::cos(phi), r * std::sin(theta) * std::sin(phi), r * std::cos(theta)});
+        }
+      }
+      add({0, 0, -r});
+      const int south = base + 1 + (rings - 1) * n;
+      auto ring = [&](int i, int j) { return base + 1 + (i - 1) * n + (j % n); };
+      for (int j = 0; j < n; ++j) {
+        triangles.emplace_back(base, ring(1, j), ring(1, j + 1));
+        triangles.emplace_back(south, ring(rings - 1, j + 1), ring(rings - 1, j));
+        for (int i = 1; i + 1 < rings; ++i) {
+          triangles.emplace_back(ring(i, j), ring(i + 1, j), ring(i + 1, j + 1));
+          triangles.emplace_back(ring(i, j), ring(i + 1, j + 1), ring(i, j + 1));
+        }
+      }
+      return;
+    }
+  }
+}
+
 }  // namespace
 
 void ProximityOptions::validate() const {
@@ -302,6 +370,8 @@ struct Proximity::Impl {
   std::vector<VoxelIndex> indices;              // per obstacle (clouds only)
   std::vector<std::shared_ptr<fcl::CollisionGeometryd>> fcl_shapes;  // per obstacle
   std::vector<std::shared_ptr<fcl::CollisionGeometryd>> fcl_capsules;  // per link capsule
+  std::vector<std::shared_ptr<fcl::CollisionGeometryd>> link_meshes;   // per link, kExactMeshes
+  std::vector<Eigen::Isometry3d> link_poses;                           // per link, this query
   ProximityStats stats;
   std::vector<Eigen::Isometry3d> poses;  // of the obstacles at the time of the query
   std::vector<Eigen::Vector3d> linear, angular;  // their twists then
@@ -316,6 +386,19 @@ struct Proximity::Impl {
       const double length = (c.capsule.b - c.capsule.a).norm();
       fcl_capsules.push_back(length > 1e-9 ? std::shared_ptr<fcl::CollisionGeometryd>(new fcl::Capsuled(c.capsule.radius, length))
                                            : std::shared_ptr<fcl::CollisionGeometryd>(new fcl::Sphered(c.capsule.radius)));
+    }
+    if (options.link_geometry == LinkGeometry::kExactMeshes) {
+      for (const LinkCapsule& c : capsules) {
+        const Link& link = model.links()[c.link];
+        std::vector<Eigen::Vector3d> vertices;
+        std::vector<fcl::Triangle> triangles;
+        for (const CollisionElement& e : link.collisions) appendTriangles(e, vertices, triangles);
+        auto bvh = std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>();
+        bvh->beginModel();
+        bvh->addSubModel(vertices, triangles);
+        bvh->endModel();
+        link_meshes.push_back(bvh);
+      }
     }
     for (const Obstacle& o : obstacles) o.validate();
     indices.resize(obstacles.size());
@@ -394,22 +477,27 @@ struct Proximity::Impl {
         fcl_shapes[k] = std::make_shared<fcl::OcTreed>(OccupancyMapAccess::tree(*o.cloud));
         break;
       case ObstacleShape::kSphere:
+        fcl_shapes[k] = std::make_shared<fcl::Sphered>(o.size.x());  // closed forms for capsules
+        break;
       case ObstacleShape::kCapsule:
-        break;  // closed forms
+        fcl_shapes[k] = std::make_shared<fcl::Capsuled>(o.size.x(), o.size.y());
+        break;
     }
   }
 
   // Capsule (link i) vs an FCL shape at pose X: nearest points, or the penetration from a contact.
   bool fclWitness(int i, const fcl::CollisionGeometryd& shape, const Eigen::Isometry3d& X, Witness& w) {
     const WorldCapsule& c = world[i];
-    const fcl::Transform3d Tc = capsulePose(c.a, c.b), To = toFcl(X);
+    const bool exact = options.link_geometry == LinkGeometry::kExactMeshes;
+    const fcl::CollisionGeometryd* link_geometry = exact ? link_meshes[i].get() : fcl_capsules[i].get();
+    const fcl::Transform3d Tc = exact ? toFcl(link_poses[i]) : capsulePose(c.a, c.b), To = toFcl(X);
     fcl::DistanceRequestd request;
     request.enable_nearest_points = true;
     request.gjk_solver_type = fcl::GST_INDEP;
     // FCL's GJK stops at 1e-6 by default: the distances come out several µm long. Tighter.
     request.distance_tolerance = 1e-10;
     fcl::DistanceResultd result;
-    fcl::distance(fcl_capsules[i].get(), Tc, &shape, To, request, result);
+    fcl::distance(link_geometry, Tc, &shape, To, request, result);
     if (result.min_distance > 1e-9) {
       w.distance = result.min_distance;
       w.p_link_W = result.nearest_points[0];
@@ -422,7 +510,12 @@ struct Proximity::Impl {
     fcl::CollisionRequestd creq(1, true);
     creq.gjk_solver_type = fcl::GST_LIBCCD;
     fcl::CollisionResultd cres;
-    fcl::collide(fcl_capsules[i].get(), Tc, &shape, To, creq, cres);
+    fcl::collide(link_geometry, Tc, &shape, To, creq, cres);
+    if (result.min_distance < 0.0 && cres.numContacts() == 0) {
+      // FCL's answer for a pair it does not support (it prints and returns −1): not a penetration.
+      throw InputError("FCL cannot measure link '" + model.links()[capsules[i].link].name +
+                       "' against this obstacle shape");
+    }
     Eigen::Vector3d normal = c.centre - X.translation();  // fallback: away from the obstacle centre
     double depth = 0.0;
     Eigen::Vector3d point = 0.5 * (c.a + c.b);
@@ -535,8 +628,10 @@ struct Proximity::Impl {
 
   void compute(const KinematicsData& data, double t, std::vector<Witness>& out) {
     stats = {};
+    link_poses.resize(capsules.size());
     for (std::size_t i = 0; i < capsules.size(); ++i) {
       const Eigen::Isometry3d& X = linkPose(data, capsules[i].link);
+      link_poses[i] = X;
       WorldCapsule& c = world[i];
       c.a = X * capsules[i].capsule.a;
       c.b = X * capsules[i].capsule.b;
@@ -565,6 +660,13 @@ struct Proximity::Impl {
         w.link = capsules[i].link;
         w.pair_id = (static_cast<std::int64_t>(capsules[i].link) + 1) * 1000000 + (k + 1) * 100;
         bool ok = true;
+        if (options.link_geometry == LinkGeometry::kExactMeshes) {
+          ok = fclWitness(static_cast<int>(i), *fcl_shapes[k], X, w);
+          if (!ok || w.distance > options.query_distance) continue;
+          w.obstacle_velocity_W = linear[k] + angular[k].cross(w.p_obstacle_W - X.translation());
+          out.push_back(w);
+          continue;
+        }
         switch (o.shape) {
           case ObstacleShape::kBox:
           case ObstacleShape::kCylinder: {

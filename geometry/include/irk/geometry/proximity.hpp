@@ -22,7 +22,14 @@ enum class CloudQuery {
   kFclOctree,   ///< FCL's capsule vs fcl::OcTree distance (the reference; slow).
 };
 
+/// What stands for a link in the queries.
+enum class LinkGeometry {
+  kCapsules,     ///< One fitted capsule per link (closed forms where possible; the default).
+  kExactMeshes,  ///< The link's collision elements as one FCL BVH mesh (primitives tessellated).
+};
+
 struct ProximityOptions {
+  LinkGeometry link_geometry = LinkGeometry::kCapsules;
   /// Pairs farther apart than this are not reported (set it to d_S + σ2).
   double query_distance = 0.6;
   /// Against a point cloud, one witness per section of a link's capsule axis (the nearest voxel of
