@@ -567,15 +567,19 @@ struct Proximity::Impl {
           options.query_distance) {
         continue;
       }
+      // Cells by their squared centre distance (sorting by it is sorting by the lower bound).
+      const double keep = options.query_distance + cell_half_diagonal + c.radius + half;
       for (int j = block.begin; j < block.end; ++j) {
-        const double lower = (index.cells[j].centre - closest(index.cells[j].centre, u)).norm() -
-                             cell_half_diagonal - c.radius - half;
-        if (lower <= options.query_distance) candidates.emplace_back(lower, j);
+        const Eigen::Vector3d& centre = index.cells[j].centre;
+        const double u_c = len2 > 0 ? std::clamp((centre - a).dot(ab) * inv_len2, 0.0, 1.0) : 0.0;
+        const double d2 = (centre - (a + u_c * ab)).squaredNorm();
+        if (d2 <= keep * keep) candidates.emplace_back(d2, j);
       }
     }
     std::sort(candidates.begin(), candidates.end());
     const double du = len2 > 0 ? cell_half_diagonal / std::sqrt(len2) : 1.0;
-    for (const auto& [lower, j] : candidates) {
+    for (const auto& [d2, j] : candidates) {
+      const double lower = std::sqrt(d2) - cell_half_diagonal - c.radius - half;
       double worst = -kInf;
       for (int s = 0; s < sections; ++s) worst = std::max(worst, best[s].distance);
       if (lower > std::min(worst, options.query_distance)) break;  // no later cell can improve
