@@ -2,15 +2,10 @@
 
 #include <chrono>
 #include <cmath>
-#include <limits>
 
 #include "irk/errors.hpp"
 
 namespace irk {
-
-namespace {
-constexpr double kInf = std::numeric_limits<double>::infinity();
-}
 
 const char* to_string(BaselineKind kind) {
   switch (kind) {
@@ -125,29 +120,11 @@ const StepResult& BaselineController::step(const Eigen::Ref<const Eigen::VectorX
   checkSize(q.size(), m, "BaselineController::step: q");
   checkSize(qdot_prev.size(), m, "BaselineController::step: qdot_prev");
   StepResult& res = result_;
-  res.binding = 0;
-  res.rung = Rung::kHard;
-  res.qp_iterations = 0;
-  res.rows = 0;
-  res.obstacle_rows = 0;
-  res.singular_directions = 0;
-  res.min_distance = kInf;
-  for (const Witness& w : witnesses) res.min_distance = std::min(res.min_distance, w.distance);
-  if (!finiteInputs(q, qdot_prev, reference, witnesses)) {
-    res.status = StepStatus::kInvalidInput;
-    res.rung = Rung::kBrake;
-    brakeCommand(model_, options_.bounds, options_.dt, qdot_prev, nullptr, res.qdot);
-    res.solve_time_us = std::chrono::duration<double, std::micro>(
-                            std::chrono::steady_clock::now() - start)
-                            .count();
+  if (!beginStep(model_, options_.bounds, options_.dt, task_, q, qdot_prev, reference, witnesses, res)) {
+    res.solve_time_us =
+        std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count();
     return res;
   }
-  res.status = StepStatus::kOk;
-  task_.update(model_, q, reference);
-  res.pose_error = task_.error;
-  res.position_error = task_.error.head<3>().norm();
-  res.orientation_error = task_.error.tail<3>().norm();
-  res.task_velocity = task_.xdot;
   res.task_velocity_modified = task_.xdot;
   svd_.compute(task_.J);
   const Eigen::VectorXd& sv = svd_.singularValues();

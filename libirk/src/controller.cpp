@@ -184,6 +184,33 @@ void brakeCommand(const RobotModel& model, const JointBoundOptions& options, dou
   }
 }
 
+bool beginStep(const RobotModel& model, const JointBoundOptions& bounds, double dt, TaskStage& task,
+               const Eigen::Ref<const Eigen::VectorXd>& q,
+               const Eigen::Ref<const Eigen::VectorXd>& qdot_prev, const TaskReference& reference,
+               const std::vector<Witness>& witnesses, StepResult& res) {
+  res.binding = 0;
+  res.rung = Rung::kHard;
+  res.qp_iterations = 0;
+  res.obstacle_rows = 0;
+  res.rows = 0;
+  res.singular_directions = 0;
+  res.min_distance = kInf;
+  for (const Witness& w : witnesses) res.min_distance = std::min(res.min_distance, w.distance);
+  if (!finiteInputs(q, qdot_prev, reference, witnesses)) {
+    res.status = StepStatus::kInvalidInput;
+    res.rung = Rung::kBrake;
+    brakeCommand(model, bounds, dt, qdot_prev, nullptr, res.qdot);
+    return false;
+  }
+  res.status = StepStatus::kOk;
+  task.update(model, q, reference);
+  res.pose_error = task.error;
+  res.position_error = task.error.head<3>().norm();
+  res.orientation_error = task.error.tail<3>().norm();
+  res.task_velocity = task.xdot;
+  return true;
+}
+
 namespace {
 QpDimensions hardDims(int m, int n, int rows) { return {m, n, rows}; }
 QpDimensions relaxedDims(int m, int rows) { return {m, 0, rows}; }
@@ -267,31 +294,14 @@ const StepResult& Controller::step(const Eigen::Ref<const Eigen::VectorXd>& q,
   checkSize(q.size(), m, "Controller::step: q");
   checkSize(qdot_prev.size(), m, "Controller::step: qdot_prev");
   StepResult& res = result_;
-  res.binding = 0;
-  res.qp_iterations = 0;
-  res.obstacle_rows = 0;
-  res.rows = 0;
-  res.min_distance = kInf;
-  for (const Witness& w : witnesses) res.min_distance = std::min(res.min_distance, w.distance);
   auto finishTiming = [&] {
     res.solve_time_us =
         std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count();
   };
-
-  if (!finiteInputs(q, qdot_prev, reference, witnesses)) {
-    res.status = StepStatus::kInvalidInput;
-    res.rung = Rung::kBrake;
-    brakeCommand(model_, options_.bounds, options_.dt, qdot_prev, nullptr, res.qdot);
+  if (!beginStep(model_, options_.bounds, options_.dt, task_, q, qdot_prev, reference, witnesses, res)) {
     finishTiming();
     return res;
   }
-  res.status = StepStatus::kOk;
-
-  task_.update(model_, q, reference);
-  res.pose_error = task_.error;
-  res.position_error = task_.error.head<3>().norm();
-  res.orientation_error = task_.error.tail<3>().norm();
-  res.task_velocity = task_.xdot;
   otmm_.modify(options_.otmm, task_.J, task_.angular, task_.xdot, res.task_velocity_modified);
   res.sigma_min = otmm_.sigmaMin();
   res.singular_directions = otmm_.numModified();

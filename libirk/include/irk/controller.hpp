@@ -155,6 +155,15 @@ void brakeCommand(const RobotModel& model, const JointBoundOptions& options, dou
                   const Eigen::Ref<const Eigen::VectorXd>& qdot_prev, const JointBounds* bounds,
                   Eigen::Ref<Eigen::VectorXd> qdot);
 
+/// The start every method's step shares: clears the per-step fields of `result`, records the
+/// nearest witness distance, and either (bad input) writes the brake command with
+/// StepStatus::kInvalidInput and returns false, or updates `task` at q and fills the task error
+/// and ẋ into `result` and returns true.
+bool beginStep(const RobotModel& model, const JointBoundOptions& bounds, double dt, TaskStage& task,
+               const Eigen::Ref<const Eigen::VectorXd>& q,
+               const Eigen::Ref<const Eigen::VectorXd>& qdot_prev, const TaskReference& reference,
+               const std::vector<Witness>& witnesses, StepResult& result);
+
 /// The method: hard task equality with OTMM, joint bounds, VPCM rows, escape rows, in one QP;
 /// the fallback ladder kHard → kTaskRelaxed → kObstaclesSoftened → kBrake.
 ///
