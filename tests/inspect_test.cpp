@@ -86,6 +86,13 @@ TEST(InspectCommand, BadInputsGetOneLineAndExitCode2) {
   expectBadInput(irk({"inspect", mesh}),
                  {"mesh.urdf", "link 'a'", "package://nowhere/x.stl", "does not resolve"});
 
+  std::ofstream(dir / "garbage.stl") << "this is not a mesh";
+  const std::string garbage = (dir / "garbage.urdf").string();
+  std::ofstream(garbage) << R"(<robot name="g"><link name="a"/>
+      <joint name="j" type="continuous"><parent link="a"/><child link="b"/></joint>
+      <link name="b"><collision><geometry><mesh filename="garbage.stl"/></geometry></collision></link></robot>)";
+  expectBadInput(irk({"inspect", garbage}), {"garbage.urdf", "link 'b'", "garbage.stl"});
+
   const std::string limits = (dir / "limits.yaml").string();
   std::ofstream(limits) << "joint_limits:\n  irk7_joint1:\n    max_acceleration: fast\n";
   expectBadInput(irk({"inspect", kIrk7, "--limits", limits}),

@@ -215,7 +215,7 @@ struct VoxelIndex {
     int begin, end;  // cells of a block, or voxels of a cell
   };
   double cell = 0.08, resolution = 0.02;
-  std::vector<Eigen::Vector3d> centres;
+  std::vector<Eigen::Vector3f> centres;  // float: half the memory traffic of the inner loop
   std::vector<Group> cells, blocks;
   std::vector<std::pair<double, int>> candidates;  // scratch for queries, sized at build
   void build(const OccupancyMap& map) {
@@ -248,7 +248,7 @@ struct VoxelIndex {
                          static_cast<int>(i)});
         blocks.back().end = static_cast<int>(cells.size());
       }
-      centres.push_back(raw[keyed[i].second]);
+      centres.push_back(raw[keyed[i].second].cast<float>());
       cells.back().end = static_cast<int>(i + 1);
     }
     candidates.clear();
@@ -547,11 +547,13 @@ struct Proximity::Impl {
       Eigen::Vector3d voxel, on_axis;
     };
     Best best[16];
-    double best_core2[16];
-    std::fill(best_core2, best_core2 + 16, kInf);
+    float best_core2[16];
+    std::fill(best_core2, best_core2 + 16, std::numeric_limits<float>::infinity());
     const Eigen::Vector3d ab = b - a;
     const double len2 = ab.squaredNorm();
     const double inv_len2 = len2 > 0 ? 1.0 / len2 : 0.0;
+    const Eigen::Vector3f a_f = a.cast<float>(), ab_f = ab.cast<float>();
+    const float inv_len2_f = static_cast<float>(inv_len2);
     auto closest = [&](const Eigen::Vector3d& p, double& u) {
       u = len2 > 0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
       return a + u * ab;
@@ -594,16 +596,19 @@ struct Proximity::Impl {
       // Squared core distances here; a section's best is kept as its squared core distance too.
       stats.voxels_visited += index.cells[j].end - index.cells[j].begin;
       for (int v = index.cells[j].begin; v < index.cells[j].end; ++v) {
-        const Eigen::Vector3d& p = index.centres[v];
-        const double u = len2 > 0 ? std::clamp((p - a).dot(ab) * inv_len2, 0.0, 1.0) : 0.0;
-        const Eigen::Vector3d q = a + u * ab;
-        const double core2 = (p - q).squaredNorm();
-        const int s = std::min(sections - 1, static_cast<int>(u * sections));
+        const Eigen::Vector3f pa = index.centres[v] - a_f;
+        const float u = std::clamp(pa.dot(ab_f) * inv_len2_f, 0.0f, 1.0f);
+        const float core2 = (pa - u * ab_f).squaredNorm();
+        const int s = std::min(sections - 1, static_cast<int>(u * static_cast<float>(sections)));
         if (core2 < best_core2[s]) {
+          // Recomputed in double for the witness.
+          const Eigen::Vector3d p = index.centres[v].cast<double>();
+          double u_d;
+          const Eigen::Vector3d q = closest(p, u_d);
           best_core2[s] = core2;
           best[s].voxel = p;
           best[s].on_axis = q;
-          best[s].distance = std::sqrt(core2) - c.radius - half;
+          best[s].distance = (p - q).norm() - c.radius - half;
         }
       }
     }

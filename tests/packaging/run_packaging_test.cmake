@@ -19,6 +19,6 @@ endif()
 execute_process(COMMAND ${WORK_DIR}/build/consumer ${ROBOT} RESULT_VARIABLE rc
                 OUTPUT_VARIABLE out)
 message(STATUS "consumer said: ${out}")
-if(rc OR NOT out MATCHES "joints=4")
+if(rc OR NOT out MATCHES "joints=4" OR NOT out MATCHES "capsules=4")
   message(FATAL_ERROR "the consumer failed (${rc}): ${out}")
 endif()

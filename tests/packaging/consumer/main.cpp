@@ -1,3 +1,4 @@
+#include <irk/geometry/shapes.hpp>
 #include <irk/kinematics.hpp>
 #include <irk/model.hpp>
 #include <iostream>
@@ -8,6 +9,7 @@ int main(int argc, char** argv) {
   irk::KinematicsData data(model);
   irk::forwardKinematics(model, data, model.neutralConfiguration());
   std::cout << "joints=" << model.numJoints()
-            << " tip=" << irk::linkPose(data, model.tipLink()).translation().transpose() << "\n";
+            << " tip=" << irk::linkPose(data, model.tipLink()).translation().transpose()
+            << " capsules=" << irk::geometry::linkCapsules(model).size() << "\n";
   return 0;
 }
