@@ -212,12 +212,14 @@ double segmentToConvex(const Eigen::Vector3d& a, const Eigen::Vector3d& b, Neare
 struct VoxelIndex {
   struct Group {
     Eigen::Vector3d centre;
-    int begin, end;  // cells of a block, or voxels of a cell
+    int begin, end;      // cells of a block, or voxels of a cell
+    double radius = 0;   // of a sphere about centre holding every voxel centre of the group
   };
   double cell = 0.08, resolution = 0.02;
   std::vector<Eigen::Vector3f> centres;  // float: half the memory traffic of the inner loop
   std::vector<Group> cells, blocks;
-  std::vector<std::pair<double, int>> candidates;  // scratch for queries, sized at build
+  std::vector<std::pair<double, int>> candidates, ordered;  // scratch for queries, sized at build
+  std::vector<int> bands;
   void build(const OccupancyMap& map) {
     resolution = map.resolution();
     cell = 4.0 * resolution;
@@ -252,7 +254,16 @@ struct VoxelIndex {
       cells.back().end = static_cast<int>(i + 1);
     }
     candidates.clear();
+    // Tight spheres: the centroid of each cell's voxels and the farthest of them.
+    for (Group& g : cells) {
+      Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+      for (int v = g.begin; v < g.end; ++v) mean += centres[v].cast<double>();
+      g.centre = mean / static_cast<double>(g.end - g.begin);
+      for (int v = g.begin; v < g.end; ++v) g.radius = std::max(g.radius, (centres[v].cast<double>() - g.centre).norm());
+    }
     candidates.reserve(cells.size());
+    ordered.resize(cells.size());
+    bands.resize(cells.size());
   }
 };
 
@@ -569,25 +580,52 @@ struct Proximity::Impl {
           options.query_distance) {
         continue;
       }
-      // Cells by their squared centre distance (sorting by it is sorting by the lower bound).
-      const double keep = options.query_distance + cell_half_diagonal + c.radius + half;
+      // Cells by the lower bound of their voxels' distances (centre distance − their radius).
       for (int j = block.begin; j < block.end; ++j) {
         const Eigen::Vector3d& centre = index.cells[j].centre;
         const double u_c = len2 > 0 ? std::clamp((centre - a).dot(ab) * inv_len2, 0.0, 1.0) : 0.0;
-        const double d2 = (centre - (a + u_c * ab)).squaredNorm();
-        if (d2 <= keep * keep) candidates.emplace_back(d2, j);
+        const double lower = (centre - (a + u_c * ab)).norm() - index.cells[j].radius - c.radius - half;
+        if (lower <= options.query_distance) candidates.emplace_back(lower, j);
       }
     }
-    std::sort(candidates.begin(), candidates.end());
-    const double du = len2 > 0 ? cell_half_diagonal / std::sqrt(len2) : 1.0;
-    for (const auto& [d2, j] : candidates) {
-      const double lower = std::sqrt(d2) - cell_half_diagonal - c.radius - half;
+    // Nearest first, by a counting sort into distance bands (cheaper than sorting: the order only
+    // needs to be good enough for the bounds below to stop early).
+    constexpr int kBands = 32;
+    int band_start[kBands + 1] = {0};
+    // Bands of the lower bound over [−(reach of a cell), query distance].
+    const double low_end = -(cell_half_diagonal + c.radius + half);
+    const double band_width = (options.query_distance - low_end) / kBands;
+    auto bandOf = [&](double lower) {
+      return std::clamp(static_cast<int>((lower - low_end) / band_width), 0, kBands - 1);
+    };
+    auto& bands = indices[k].bands;
+    for (std::size_t n = 0; n < candidates.size(); ++n) {
+      bands[n] = bandOf(candidates[n].first);
+      ++band_start[bands[n] + 1];
+    }
+    for (int b = 0; b < kBands; ++b) band_start[b + 1] += band_start[b];
+    auto& ordered = indices[k].ordered;
+    {
+      int fill[kBands];
+      std::copy(band_start, band_start + kBands, fill);
+      for (std::size_t n = 0; n < candidates.size(); ++n) ordered[fill[bands[n]]++] = candidates[n];
+    }
+    const double inv_length = len2 > 0 ? 1.0 / std::sqrt(len2) : 0.0;
+    int band = 0;
+    for (int n = 0; n < static_cast<int>(candidates.size()); ++n) {
+      const auto& [lower, j] = ordered[n];
+      while (n >= band_start[band + 1]) ++band;
       double worst = -kInf;
       for (int s = 0; s < sections; ++s) worst = std::max(worst, best[s].distance);
-      if (lower > std::min(worst, options.query_distance)) break;  // no later cell can improve
+      // Cells come in bands: once a whole band starts beyond every best, no later cell can improve.
+      const double band_lower = low_end + band * band_width;
+      if (band_lower > std::min(worst, options.query_distance)) break;
+      if (lower > std::min(worst, options.query_distance)) continue;
       // Only the sections this cell projects onto can improve.
       double u_c;
       closest(index.cells[j].centre, u_c);
+      // Its voxels lie within its radius of its centre, so their u within this of u_c.
+      const double du = len2 > 0 ? index.cells[j].radius * inv_length : 1.0;
       const int s_lo = std::clamp(static_cast<int>((u_c - du) * sections), 0, sections - 1);
       const int s_hi = std::clamp(static_cast<int>((u_c + du) * sections), 0, sections - 1);
       double local = -kInf;
