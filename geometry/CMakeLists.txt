@@ -15,21 +15,9 @@ add_library(irk_geometry SHARED
   src/obstacles.cpp
   src/proximity.cpp
 )
-add_library(irk::geometry ALIAS irk_geometry)
-set_target_properties(irk_geometry PROPERTIES OUTPUT_NAME irk_geometry VERSION ${PROJECT_VERSION}
-                      SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR} EXPORT_NAME geometry)
-target_include_directories(irk_geometry PUBLIC
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
-  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+irk_library(irk_geometry geometry)
+set_target_properties(irk_geometry PROPERTIES OUTPUT_NAME irk_geometry)
 target_include_directories(irk_geometry SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS})
 target_link_libraries(irk_geometry PUBLIC irk::irk
-                      PRIVATE fcl ${OCTOMAP_LIBRARIES} assimp::assimp ${IRK_LZF_LIBRARY} ${IRK_QHULL_LIBRARY} tinyxml2::tinyxml2)
-target_compile_options(irk_geometry PRIVATE -Wall -Wextra -Wpedantic)
-
-if(IRK_INSTALL)
-  install(TARGETS irk_geometry EXPORT irkTargets
-          LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
-          ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
-          RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-  install(DIRECTORY include/irk DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-endif()
+                      PRIVATE fcl ${OCTOMAP_LIBRARIES} assimp::assimp ${IRK_LZF_LIBRARY}
+                              ${IRK_QHULL_LIBRARY} tinyxml2::tinyxml2)
