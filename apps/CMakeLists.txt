@@ -1,14 +1,18 @@
 # The irk command line tool and the file readers it uses (yaml-cpp, CLI11 live here, not in libirk).
 find_package(yaml-cpp REQUIRED)
 find_package(CLI11 REQUIRED)
+find_package(nlohmann_json REQUIRED)
 
 add_library(irk_apps STATIC
   src/joint_limits_file.cpp
   src/inspect.cpp
   src/text.cpp
+  src/yaml_reader.cpp
+  src/scenario.cpp
+  src/run.cpp
 )
 target_include_directories(irk_apps PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(irk_apps PUBLIC irk::irk irk::geometry PRIVATE yaml-cpp)
+target_link_libraries(irk_apps PUBLIC irk::irk irk::geometry PRIVATE yaml-cpp nlohmann_json::nlohmann_json)
 target_compile_options(irk_apps PRIVATE -Wall -Wextra -Wpedantic)
 
 add_executable(irk_cli src/main.cpp)

@@ -13,6 +13,7 @@ IRK_PACKAGES=(
   liburdfdom-dev
   libyaml-cpp-dev
   libcli11-dev
+  nlohmann-json3-dev
   libgtest-dev libgmock-dev
   libbenchmark-dev
   liborocos-kdl-dev

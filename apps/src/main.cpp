@@ -5,6 +5,7 @@
 #include <iostream>
 
 #include "inspect.hpp"
+#include "run.hpp"
 #include "irk/errors.hpp"
 
 int main(int argc, char** argv) {
@@ -26,6 +27,17 @@ int main(int argc, char** argv) {
   inspect_cmd->add_flag("--jacobian", inspect.jacobian,
                         "Also print the tip Jacobian and its singular values");
 
+  irk::apps::RunArgs run;
+  CLI::App* run_cmd = app.add_subcommand(
+      "run", "Simulate every method a scenario asks for; write per-step CSV files and summary.json");
+  run_cmd->add_option("scenario", run.scenario, "Scenario file (YAML)")->required();
+  run_cmd->add_option("-o,--output", run.output, "Output folder (written whole or not at all)")->required();
+  run_cmd->add_option("--methods", run.methods,
+                      "Methods a,b,... (irk, irk_plain, pinv, dls, adaptive_dls, gpm_obstacle, "
+                      "gpm_manipulability, weighted_sum); default: the scenario's");
+  run_cmd->add_option("--duration", run.duration, "Simulated time (s); default: the scenario's");
+  run_cmd->add_flag("--force", run.force, "Replace an existing output folder");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -41,6 +53,7 @@ int main(int argc, char** argv) {
 
   try {
     if (*inspect_cmd) irk::apps::runInspect(inspect, std::cout);
+    if (*run_cmd) irk::apps::runScenario(run, std::cout);
   } catch (const irk::InputError& e) {
     std::cerr << "irk: error: " << e.what() << "\n";
     return 2;

@@ -1,0 +1,179 @@
+#include "yaml_reader.hpp"
+
+#include <cmath>
+#include <filesystem>
+
+#include "irk/errors.hpp"
+
+namespace irk::apps {
+
+namespace {
+std::string lineOf(const YAML::Node& node) {
+  const YAML::Mark mark = node.Mark();
+  return mark.line >= 0 ? " (line " + std::to_string(mark.line + 1) + ")" : "";
+}
+std::string shown(const YAML::Node& node) {
+  if (node.IsScalar()) return "'" + node.Scalar() + "'";
+  if (node.IsSequence()) return "a list";
+  if (node.IsMap()) return "a map";
+  return "nothing";
+}
+}  // namespace
+
+YamlMap::YamlMap(const YAML::Node& node, std::string file, std::string path)
+    : node_(node), file_(std::move(file)), path_(std::move(path)) {
+  if (!node_.IsMap()) {
+    throw InputError(file_ + ": " + (path_.empty() ? std::string("(top level)") : path_) + lineOf(node_) +
+                     ": expected a map of keys, got " + shown(node_));
+  }
+}
+
+std::string YamlMap::keyPath(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
+
+void YamlMap::fail(const std::string& key, const std::string& what) const {
+  const YAML::Node child = node_[key];
+  throw InputError(file_ + ": " + keyPath(key) + lineOf(child.IsDefined() ? child : node_) + ": " + what);
+}
+
+bool YamlMap::has(const std::string& key) const { return node_[key].IsDefined() && !node_[key].IsNull(); }
+
+YAML::Node YamlMap::node(const std::string& key) const {
+  read_.insert(key);
+  const YAML::Node child = node_[key];
+  if (!child.IsDefined() || child.IsNull()) fail(key, "missing (required)");
+  return child;
+}
+
+double YamlMap::number(const std::string& key) const {
+  const YAML::Node n = node(key);
+  double value = 0.0;
+  try {
+    if (!n.IsScalar()) throw YAML::Exception(YAML::Mark(), "");
+    value = n.as<double>();
+  } catch (const YAML::Exception&) {
+    fail(key, "expected a number, got " + shown(n));
+  }
+  if (!std::isfinite(value)) fail(key, "expected a finite number, got " + shown(n));
+  return value;
+}
+
+double YamlMap::number(const std::string& key, double fallback) const {
+  read_.insert(key);
+  return has(key) ? number(key) : fallback;
+}
+
+double YamlMap::number(const std::string& key, double fallback, double lo, double hi) const {
+  const double value = number(key, fallback);
+  if (!(value >= lo && value <= hi)) {
+    fail(key, "expected a value in [" + formatNumber(lo) + ", " + formatNumber(hi) + "], got " + formatNumber(value));
+  }
+  return value;
+}
+
+int YamlMap::integer(const std::string& key, int fallback, int lo, int hi) const {
+  const double value = number(key, fallback, lo, hi);
+  if (value != std::floor(value)) fail(key, "expected a whole number, got " + formatNumber(value));
+  return static_cast<int>(value);
+}
+
+bool YamlMap::boolean(const std::string& key, bool fallback) const {
+  read_.insert(key);
+  if (!has(key)) return fallback;
+  const YAML::Node n = node(key);
+  try {
+    return n.as<bool>();
+  } catch (const YAML::Exception&) {
+    fail(key, "expected true or false, got " + shown(n));
+  }
+}
+
+std::string YamlMap::text(const std::string& key) const {
+  const YAML::Node n = node(key);
+  if (!n.IsScalar()) fail(key, "expected a text value, got " + shown(n));
+  return n.Scalar();
+}
+
+std::string YamlMap::text(const std::string& key, const std::string& fallback) const {
+  read_.insert(key);
+  return has(key) ? text(key) : fallback;
+}
+
+std::string YamlMap::choice(const std::string& key, const std::string& fallback,
+                            const std::vector<std::string>& choices) const {
+  const std::string value = text(key, fallback);
+  for (const std::string& c : choices) {
+    if (c == value) return value;
+  }
+  std::string list;
+  for (const std::string& c : choices) list += (list.empty() ? "" : ", ") + c;
+  fail(key, "expected one of " + list + ", got '" + value + "'");
+}
+
+Eigen::VectorXd YamlMap::vector(const std::string& key, int size) const {
+  const YAML::Node n = node(key);
+  if (!n.IsSequence()) fail(key, "expected a list of numbers, got " + shown(n));
+  if (size >= 0 && static_cast<int>(n.size()) != size) {
+    fail(key, "expected " + std::to_string(size) + " numbers, got " + std::to_string(n.size()));
+  }
+  Eigen::VectorXd v(static_cast<Eigen::Index>(n.size()));
+  for (std::size_t i = 0; i < n.size(); ++i) {
+    try {
+      v[static_cast<Eigen::Index>(i)] = n[i].as<double>();
+    } catch (const YAML::Exception&) {
+      fail(key, "item " + std::to_string(i + 1) + ": expected a number, got " + shown(n[i]));
+    }
+    if (!std::isfinite(v[static_cast<Eigen::Index>(i)])) {
+      fail(key, "item " + std::to_string(i + 1) + ": expected a finite number, got " + shown(n[i]));
+    }
+  }
+  return v;
+}
+
+Eigen::VectorXd YamlMap::vector(const std::string& key, const Eigen::VectorXd& fallback, int size) const {
+  read_.insert(key);
+  return has(key) ? vector(key, size) : fallback;
+}
+
+std::vector<std::string> YamlMap::texts(const std::string& key) const {
+  const YAML::Node n = node(key);
+  std::vector<std::string> out;
+  if (n.IsScalar()) return {n.Scalar()};
+  if (!n.IsSequence()) fail(key, "expected a list of names, got " + shown(n));
+  for (std::size_t i = 0; i < n.size(); ++i) {
+    if (!n[i].IsScalar()) fail(key, "item " + std::to_string(i + 1) + ": expected a name, got " + shown(n[i]));
+    out.push_back(n[i].Scalar());
+  }
+  return out;
+}
+
+std::string YamlMap::path(const std::string& key) const {
+  const std::string value = text(key);
+  const std::filesystem::path p(value);
+  if (p.is_absolute()) return value;
+  return (std::filesystem::path(file_).parent_path() / p).lexically_normal().string();
+}
+
+YamlMap YamlMap::map(const std::string& key) const {
+  const YAML::Node n = node(key);
+  if (!n.IsMap()) fail(key, "expected a map of keys, got " + shown(n));
+  return YamlMap(n, file_, keyPath(key));
+}
+
+std::vector<YamlMap> YamlMap::maps(const std::string& key) const {
+  const YAML::Node n = node(key);
+  if (!n.IsSequence()) fail(key, "expected a list, got " + shown(n));
+  std::vector<YamlMap> out;
+  for (std::size_t i = 0; i < n.size(); ++i) out.emplace_back(n[i], file_, keyPath(key) + "[" + std::to_string(i) + "]");
+  return out;
+}
+
+void YamlMap::rejectUnknown() const {
+  for (const auto& entry : node_) {
+    const std::string key = entry.first.as<std::string>();
+    if (!read_.count(key)) {
+      throw InputError(file_ + ": " + keyPath(key) + lineOf(entry.first) + ": unknown key");
+    }
+  }
+}
+
+}  // namespace irk::apps

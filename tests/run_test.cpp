@@ -1,0 +1,121 @@
+// End-to-end tests of `irk run` on the shipped scenarios: the paper's example 1 through the files,
+// the outputs a user reads, and bad scenario files.
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+#include <fstream>
+
+#include "support/run_command.hpp"
+#include "support/test_support.hpp"
+
+namespace irk {
+namespace {
+
+using ::testing::HasSubstr;
+namespace fs = std::filesystem;
+
+test::CommandResult irk(std::vector<std::string> args) {
+  args.insert(args.begin(), IRK_CLI_PATH);
+  return test::runCommand(args);
+}
+
+class RunCommand : public ::testing::Test {
+ protected:
+  RunCommand() : dir(fs::temp_directory_path() / ("irk_run_test_" + std::to_string(::getpid()))) {
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+  }
+  ~RunCommand() override { fs::remove_all(dir); }
+  std::string scenario(const std::string& name) const { return test::projectDir() + "/data/scenarios/" + name; }
+  std::string write(const std::string& name, const std::string& text) const {
+    std::ofstream(dir / name) << text;
+    return (dir / name).string();
+  }
+  fs::path dir;
+};
+
+TEST_F(RunCommand, PaperExample1ThroughTheFilesKeepsTheSafetyDistanceWhileThePlainQpCollides) {
+  const std::string out = (dir / "example1").string();
+  const auto r = irk({"run", scenario("paper_example1.yaml"), "-o", out, "--methods", "irk,irk_plain"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("running irk"));
+  EXPECT_THAT(r.out, HasSubstr("wrote"));
+  const nlohmann::json summary = nlohmann::json::parse(std::ifstream(fs::path(out) / "summary.json"));
+  const auto& irk_m = summary["methods"]["irk"];
+  const auto& plain = summary["methods"]["irk_plain"];
+  EXPECT_GE(irk_m["min_clearance"].get<double>(), 0.2 - 1e-3);
+  EXPECT_LT(plain["min_clearance"].get<double>(), 0.0);
+  EXPECT_LE(irk_m["max_position_violation"].get<double>(), 1e-9);
+  EXPECT_LE(irk_m["max_velocity_ratio"].get<double>(), 1.0 + 1e-9);
+  EXPECT_LE(irk_m["max_acceleration_ratio"].get<double>(), 1.0 + 1e-6);
+  EXPECT_GT(irk_m["steps_per_rung"]["task_relaxed"].get<int>(), 0);  // the task gives way, and says so
+  EXPECT_EQ(irk_m["steps_per_rung"]["brake"].get<int>(), 0);
+  // One CSV per method: a header and one row per step, every row as wide as the header.
+  std::ifstream csv(fs::path(out) / "irk.csv");
+  std::string header, line;
+  std::getline(csv, header);
+  EXPECT_THAT(header, HasSubstr("t,q0,q1,q2,q3,qdot0"));
+  const auto columns = std::count(header.begin(), header.end(), ',');
+  int rows = 0;
+  while (std::getline(csv, line)) {
+    ++rows;
+    ASSERT_EQ(std::count(line.begin(), line.end(), ','), columns) << "row " << rows;
+  }
+  EXPECT_EQ(rows, summary["methods"]["irk"]["steps"].get<int>());
+  EXPECT_FALSE(fs::exists(fs::path(out) / "INCOMPLETE"));
+  // The folder exists now: a second run without --force refuses and leaves it alone.
+  const auto again = irk({"run", scenario("paper_example1.yaml"), "-o", out, "--duration", "0.1"});
+  EXPECT_EQ(again.exit_code, 2);
+  EXPECT_THAT(again.err, HasSubstr("exists already"));
+  EXPECT_TRUE(fs::exists(fs::path(out) / "irk_plain.csv"));
+}
+
+TEST_F(RunCommand, TheSpatialScenarioRunsEveryMethod) {
+  const std::string out = (dir / "spatial").string();
+  const auto r = irk({"run", scenario("irk7_moving_sphere.yaml"), "-o", out, "--duration", "1.0"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json summary = nlohmann::json::parse(std::ifstream(fs::path(out) / "summary.json"));
+  EXPECT_EQ(summary["methods"].size(), 3u);
+  EXPECT_EQ(summary["methods"]["irk"]["steps"].get<int>(), 1000);
+}
+
+TEST_F(RunCommand, BadScenariosNameTheKeyPathLineAndValueAndWriteNothing) {
+  const std::string robot = "robot:\n  urdf: " + test::projectDir() + "/robots/planar4/planar4.urdf\n  tip: tip\n";
+  const std::string task = "task:\n  axes: [x, y]\n  trajectory: {type: circle, center: [1.8, 0, 0], radius: 0.6, period: 12}\n";
+  const std::string controller = "controller:\n  duration: 1\n";
+  struct Case {
+    std::string text;
+    std::vector<const char*> parts;
+  };
+  const std::vector<Case> cases = {
+      {robot + task + controller + "colour: red\n", {"colour", "unknown key"}},
+      {robot + "  initial_q: [1, 2]\n" + task + controller, {"robot.initial_q", "expected 4 numbers, got 2"}},
+      {robot + task + "controller:\n  duration: 1\n  sigma1: fast\n", {"controller.sigma1", "line", "'fast'"}},
+      {robot + task + "controller:\n  duration: 1\n  dt: 5\n", {"controller.dt", "expected a value in"}},
+      {robot + task + "controller:\n  duration: 1\n  smoothing: magic\n", {"controller.smoothing", "'magic'"}},
+      {robot + "task:\n  axes: [x, w]\n  trajectory: {type: circle, center: [1, 0, 0], radius: 1, period: 1}\n" + controller,
+       {"task.axes", "'w'"}},
+      {robot + task + controller + "obstacles:\n  - {name: b, shape: box, size: [1, -1, 1]}\n",
+       {"obstacles[0].size", "> 0"}},
+      {robot + task + controller + "methods: [irk, magic]\n", {"method 'magic'"}},
+      {"robot:\n  urdf: nowhere.urdf\n" + task + controller, {"nowhere.urdf", "no such file"}},
+      {robot + task, {"controller", "missing"}},
+  };
+  for (std::size_t k = 0; k < cases.size(); ++k) {
+    const std::string file = write("bad" + std::to_string(k) + ".yaml", cases[k].text);
+    const std::string out = (dir / ("out" + std::to_string(k))).string();
+    const auto r = irk({"run", file, "-o", out});
+    EXPECT_EQ(r.exit_code, 2) << cases[k].text << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    for (const char* part : cases[k].parts) EXPECT_THAT(r.err, HasSubstr(part)) << cases[k].text;
+    EXPECT_FALSE(fs::exists(out)) << cases[k].text;
+    EXPECT_FALSE(fs::exists(out + ".partial")) << cases[k].text;
+  }
+}
+
+}  // namespace
+}  // namespace irk
