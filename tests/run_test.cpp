@@ -6,8 +6,14 @@
 
 #include <nlohmann/json.hpp>
 
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <thread>
 
 #include "support/run_command.hpp"
 #include "support/test_support.hpp"
@@ -74,6 +80,31 @@ TEST_F(RunCommand, PaperExample1ThroughTheFilesKeepsTheSafetyDistanceWhileThePla
   EXPECT_TRUE(fs::exists(fs::path(out) / "irk_plain.csv"));
 }
 
+TEST_F(RunCommand, CtrlCStopsTheRunAndKeepsAnIncompleteFolderThatSaysSo) {
+  const std::string out = (dir / "interrupted").string();
+  const std::string err = (dir / "stderr.txt").string();
+  const pid_t pid = fork();
+  if (pid == 0) {
+    freopen("/dev/null", "w", stdout);
+    freopen(err.c_str(), "w", stderr);
+    const std::string cli = IRK_CLI_PATH, file = scenario("paper_example1.yaml");
+    execl(cli.c_str(), cli.c_str(), "run", file.c_str(), "-o", out.c_str(), "--duration", "100000", nullptr);
+    _exit(127);
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(700));
+  kill(pid, SIGINT);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 130);
+  EXPECT_FALSE(fs::exists(out));  // never a folder that looks finished
+  EXPECT_TRUE(fs::exists(out + ".partial/INCOMPLETE"));
+  std::ifstream e(err);
+  const std::string message((std::istreambuf_iterator<char>(e)), std::istreambuf_iterator<char>());
+  EXPECT_THAT(message, HasSubstr("interrupted: kept"));
+  fs::remove_all(out + ".partial");
+}
+
 TEST_F(RunCommand, TheSpatialScenarioRunsEveryMethod) {
   const std::string out = (dir / "spatial").string();
   const auto r = irk({"run", scenario("irk7_moving_sphere.yaml"), "-o", out, "--duration", "1.0"});
@@ -81,6 +112,14 @@ TEST_F(RunCommand, TheSpatialScenarioRunsEveryMethod) {
   const nlohmann::json summary = nlohmann::json::parse(std::ifstream(fs::path(out) / "summary.json"));
   EXPECT_EQ(summary["methods"].size(), 3u);
   EXPECT_EQ(summary["methods"]["irk"]["steps"].get<int>(), 1000);
+  // The whole run: irk keeps d_S while the baselines hit the sphere.
+  const std::string full = (dir / "spatial_full").string();
+  ASSERT_EQ(irk({"run", scenario("irk7_moving_sphere.yaml"), "-o", full}).exit_code, 0);
+  const nlohmann::json all = nlohmann::json::parse(std::ifstream(fs::path(full) / "summary.json"));
+  EXPECT_GE(all["methods"]["irk"]["min_clearance"].get<double>(), 0.05 - 1e-3);
+  EXPECT_LT(all["methods"]["irk_plain"]["min_clearance"].get<double>(), 0.0);
+  EXPECT_LT(all["methods"]["dls"]["min_clearance"].get<double>(), 0.0);
+  EXPECT_LE(all["methods"]["irk"]["max_position_violation"].get<double>(), 1e-9);
 }
 
 TEST_F(RunCommand, BadScenariosNameTheKeyPathLineAndValueAndWriteNothing) {

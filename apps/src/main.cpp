@@ -57,6 +57,10 @@ int main(int argc, char** argv) {
   } catch (const irk::InputError& e) {
     std::cerr << "irk: error: " << e.what() << "\n";
     return 2;
+  } catch (const irk::apps::RunInterrupted& e) {
+    std::cout.flush();
+    std::cerr << "irk: " << e.what() << "\n";
+    return 130;
   } catch (const std::exception& e) {
     std::cerr << "irk: failed: " << e.what() << "\n";
     return 1;

@@ -2,7 +2,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include <atomic>
 #include <chrono>
+#include <csignal>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -17,6 +19,9 @@ namespace irk::apps {
 namespace fs = std::filesystem;
 
 namespace {
+
+std::atomic<bool> g_interrupted{false};
+extern "C" void onInterrupt(int) { g_interrupted = true; }
 
 std::string number(double v) {
   if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
@@ -118,6 +123,10 @@ void runScenario(const RunArgs& args, std::ostream& out) {
   summary["dt"] = s.controller.dt;
   summary["duration"] = s.simulation.duration > 0 ? s.simulation.duration : s.trajectory->duration();
   std::vector<SimulationResult> results;
+  // Ctrl-C stops the run between steps; what was computed is kept in the .partial folder.
+  g_interrupted = false;
+  auto previous = std::signal(SIGINT, onInterrupt);
+  s.simulation.cancelled = [] { return g_interrupted.load(); };
   for (const std::string& method : s.methods) {
     auto controller = makeController(*s.model, method, s.controller, s.baseline);
     out << "running " << method << " ... " << std::flush;
@@ -127,6 +136,14 @@ void runScenario(const RunArgs& args, std::ostream& out) {
     out << results.back().metrics.steps << " steps in " << fixed(seconds, 2) << " s\n";
     writeCsv(partial / (method + ".csv"), *s.model, results.back());
     summary["methods"][method] = toJson(results.back().metrics, *s.model);
+    if (results.back().interrupted) break;
+  }
+  std::signal(SIGINT, previous);
+  if (g_interrupted) {
+    std::ofstream(partial / "summary.json") << summary.dump(2) << "\n";
+    throw RunInterrupted("interrupted: kept " + partial.string() + " (" + std::to_string(results.size()) +
+                         " of " + std::to_string(s.methods.size()) +
+                         " methods, the last one cut short; it holds INCOMPLETE)");
   }
   std::ofstream(partial / "summary.json") << summary.dump(2) << "\n";
   fs::remove(partial / "INCOMPLETE");

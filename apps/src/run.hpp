@@ -2,6 +2,7 @@
 // `irk run`: every requested method on one scenario; per-step CSV, summary.json, a comparison table.
 
 #include <ostream>
+#include <stdexcept>
 #include <string>
 
 namespace irk::apps {
@@ -14,7 +15,13 @@ struct RunArgs {
   bool force = false;      ///< Replace an existing output folder.
 };
 
-/// @throws InputError on bad input (nothing is written then).
+/// Thrown when Ctrl-C stopped a run; the message says what was kept.
+class RunInterrupted : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// @throws InputError on bad input (nothing is written then); RunInterrupted after Ctrl-C.
 void runScenario(const RunArgs& args, std::ostream& out);
 
 }  // namespace irk::apps

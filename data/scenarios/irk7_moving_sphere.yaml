@@ -1,4 +1,5 @@
-# The project's 7-joint arm draws a horizontal circle while a sphere crosses its workspace.
+# The project's 7-joint arm draws a horizontal circle while a sphere crosses its workspace: the
+# plain QP and DLS run into the sphere, irk keeps d_S = 5 cm and lets the task give way meanwhile.
 name: irk7_moving_sphere
 description: irk7 circle with a sphere moving across the path
 robot:
@@ -19,7 +20,7 @@ obstacles:
   - name: ball
     shape: sphere
     radius: 0.08
-    pose: {position: [0.2, -0.2, 0.75]}
+    pose: {position: [0.2, -0.22, 0.7]}
     motion: {type: constant_velocity, linear: [-0.15, 0, 0]}
   - name: table
     shape: box

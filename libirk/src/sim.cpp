@@ -46,20 +46,26 @@ SimulationResult simulate(const RobotModel& model, VelocityController& controlle
   mt.min_clearance_per_link.assign(num_links, kInf);
   mt.min_joint_range_margin = kInf;
   mt.sigma_min = kInf;
-  if (options.keep_log) out.log.reserve(static_cast<std::size_t>(steps));
+  const std::size_t reserve = static_cast<std::size_t>(std::min(steps, 1 << 20));  // grows beyond
+  if (options.keep_log) out.log.reserve(reserve);
 
   Eigen::VectorXd q = q0, qdot = Eigen::VectorXd::Zero(m), qdot_prev = qdot;
   Eigen::VectorXd qdot_prev2 = qdot;
   std::vector<Witness> witnesses;
   std::vector<double> solve_times;
-  solve_times.reserve(static_cast<std::size_t>(steps));
+  solve_times.reserve(reserve);
   std::vector<double> link_clearance(num_links);
   KinematicsData probe(model);
   double pos_sq = 0, ori_sq = 0, jerk_sq = 0;
   int jerk_count = 0;
   controller.reset();
 
-  for (int k = 0; k < steps; ++k) {
+  int done = 0;
+  for (int k = 0; k < steps; ++k, ++done) {
+    if (options.cancelled && options.cancelled()) {
+      out.interrupted = true;
+      break;
+    }
     const double t = k * dt;
     TaskReference reference;
     if (options.form == TaskVelocityForm::kPaperFiniteDifference) {
@@ -162,10 +168,10 @@ SimulationResult simulate(const RobotModel& model, VelocityController& controlle
       }
     }
   }
-  mt.steps = steps;
-  if (steps > 0) {
-    mt.position_error_rms = std::sqrt(pos_sq / steps);
-    mt.orientation_error_rms = std::sqrt(ori_sq / steps);
+  mt.steps = done;
+  if (done > 0) {
+    mt.position_error_rms = std::sqrt(pos_sq / done);
+    mt.orientation_error_rms = std::sqrt(ori_sq / done);
     std::vector<double> sorted = solve_times;
     std::sort(sorted.begin(), sorted.end());
     auto percentile = [&](double p) {

@@ -37,6 +37,8 @@ struct SimulationOptions {
   double settle_time = 0.0;          ///< Tracking metrics "after settle" count from this time.
   double safety_distance = 0.0;      ///< d_S, for the penetration metric.
   bool keep_log = true;
+  /// Polled every step; when it returns true the run stops there (SimulationResult::interrupted).
+  std::function<bool()> cancelled;
   void validate() const;
 };
 
@@ -82,6 +84,7 @@ struct SimulationResult {
   std::vector<LogRow> log;
   Metrics metrics;
   Eigen::VectorXd final_q;
+  bool interrupted = false;  ///< Stopped early by SimulationOptions::cancelled.
 };
 
 /// Runs `controller` from q0 at rest along `trajectory`; integrates q ← q + q̇ Δt.
