@@ -9,7 +9,7 @@
 #include <kdl/chainiksolvervel_wdls.hpp>
 
 #include "irk/controller.hpp"
-#include "support/kdl_reference.hpp"
+#include "kdl_chain.hpp"
 
 namespace {
 
@@ -76,7 +76,7 @@ void BM_irk_ControlStep(benchmark::State& state) {
 
 template <typename Solver>
 void kdlVelocityIk(benchmark::State& state) {
-  const KDL::Chain chain = irk::test::kdlChainFromUrdf(kUrdf, "irk7_link0", "irk7_tool0");
+  const KDL::Chain chain = irk::apps::kdlChainFromUrdf(kUrdf, "irk7_link0", "irk7_tool0");
   Solver solver(chain);
   KDL::JntArray q(7), qdot(7);
   q.data = sampleQ();

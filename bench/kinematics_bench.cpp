@@ -11,7 +11,7 @@
 #include <kdl/chainjnttojacsolver.hpp>
 
 #include "irk/kinematics.hpp"
-#include "support/kdl_reference.hpp"
+#include "kdl_chain.hpp"
 
 namespace {
 
@@ -63,7 +63,7 @@ void BM_kdl_FkAndTipJacobian(benchmark::State& state) {
     state.SkipWithError(("missing " + r.urdf).c_str());
     return;
   }
-  const KDL::Chain chain = irk::test::kdlChainFromUrdf(r.urdf, r.base, r.tip);
+  const KDL::Chain chain = irk::apps::kdlChainFromUrdf(r.urdf, r.base, r.tip);
   KDL::ChainFkSolverPos_recursive fk(chain);
   KDL::ChainJntToJacSolver jac(chain);
   KDL::JntArray q(chain.getNrOfJoints());

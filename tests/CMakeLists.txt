@@ -8,7 +8,6 @@ find_package(orocos_kdl REQUIRED)  # test-only reference
 add_library(irk_test_support STATIC
   support/test_support.cpp
   support/alloc_counter.cpp
-  support/kdl_reference.cpp
   support/run_command.cpp
   support/planar_scene.cpp
 )

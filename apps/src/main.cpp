@@ -4,6 +4,7 @@
 #include <exception>
 #include <iostream>
 
+#include "bench.hpp"
 #include "inspect.hpp"
 #include "run.hpp"
 #include "irk/errors.hpp"
@@ -38,6 +39,13 @@ int main(int argc, char** argv) {
   run_cmd->add_option("--duration", run.duration, "Simulated time (s); default: the scenario's");
   run_cmd->add_flag("--force", run.force, "Replace an existing output folder");
 
+  irk::apps::BenchArgs bench;
+  CLI::App* bench_cmd = app.add_subcommand(
+      "bench", "Time the control step and its stages beside KDL's velocity solvers and FCL's octree query");
+  bench_cmd->add_flag("--json", bench.json, "Write the figures as JSON");
+  bench_cmd->add_option("--seconds", bench.seconds, "Time per measurement batch (default 0.2 s)");
+  bench_cmd->add_option("--robots", bench.robots_dir, "The robots folder (default: the source tree's)");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -54,6 +62,7 @@ int main(int argc, char** argv) {
   try {
     if (*inspect_cmd) irk::apps::runInspect(inspect, std::cout);
     if (*run_cmd) irk::apps::runScenario(run, std::cout);
+    if (*bench_cmd) irk::apps::runBench(bench, std::cout);
   } catch (const irk::InputError& e) {
     std::cerr << "irk: error: " << e.what() << "\n";
     return 2;

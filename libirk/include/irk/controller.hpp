@@ -192,6 +192,8 @@ class Controller : public VelocityController {
   const KinematicsData& kinematics() const override { return task_.data; }
   const ControllerOptions& options() const { return options_; }
   const JointBounds& jointBounds() const { return bounds_; }
+  /// The hard rung's QP as the last step assembled it (for benchmarks and diagnostics).
+  const QpProblem& hardProblem() const { return hard_; }
 
  private:
   void fillCommon(QpProblem& p, int m);

@@ -1,10 +1,10 @@
-#include "kdl_reference.hpp"
+#include "kdl_chain.hpp"
 
 #include <stdexcept>
 #include <urdf_parser/urdf_parser.h>
 #include <vector>
 
-namespace irk::test {
+namespace irk::apps {
 namespace {
 
 KDL::Frame toFrame(const urdf::Pose& pose) {
@@ -49,4 +49,4 @@ KDL::Chain kdlChainFromUrdf(const std::string& urdf_path, const std::string& bas
   return chain;
 }
 
-}  // namespace irk::test
+}  // namespace irk::apps

@@ -1,0 +1,222 @@
+#include "bench.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <functional>
+#include <kdl/chainiksolvervel_pinv.hpp>
+#include <kdl/chainiksolvervel_wdls.hpp>
+#include <map>
+
+#include "irk/controller.hpp"
+#include "irk/errors.hpp"
+#include "irk/geometry/proximity.hpp"
+#include "joint_limits_file.hpp"
+#include "kdl_chain.hpp"
+#include "text.hpp"
+
+namespace irk::apps {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// Median over 7 batches of the time per call (ns), each batch about `seconds` long.
+double medianNs(const std::function<void()>& call, double seconds) {
+  // Calibrate the batch size.
+  long n = 1;
+  while (true) {
+    const auto t0 = Clock::now();
+    for (long i = 0; i < n; ++i) call();
+    const double dt = std::chrono::duration<double>(Clock::now() - t0).count();
+    if (dt > seconds / 10 || n > (1L << 26)) {
+      n = std::max(1L, static_cast<long>(n * seconds / std::max(dt, 1e-9)));
+      break;
+    }
+    n *= 4;
+  }
+  std::vector<double> batches;
+  for (int b = 0; b < 7; ++b) {
+    const auto t0 = Clock::now();
+    for (long i = 0; i < n; ++i) call();
+    batches.push_back(std::chrono::duration<double, std::nano>(Clock::now() - t0).count() / n);
+  }
+  std::sort(batches.begin(), batches.end());
+  return batches[3];
+}
+
+Eigen::Isometry3d at(double x, double y, double z) {
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.translation() << x, y, z;
+  return X;
+}
+
+std::vector<geometry::Obstacle> eightPrimitives() {
+  using geometry::Motion;
+  using geometry::Obstacle;
+  return {Obstacle::sphere("s1", 0.08, Motion::fixed(at(-0.3, 0.0, 0.6))),
+          Obstacle::sphere("s2", 0.05, Motion::constantVelocity(at(-0.6, -0.4, 0.4), {0.1, 0, 0}, {0, 0, 0})),
+          Obstacle::sphere("s3", 0.1, Motion::fixed(at(0.2, 0.4, 0.9))),
+          Obstacle::capsule("c1", 0.04, 0.3, Motion::fixed(at(-0.5, 0.2, 0.5))),
+          Obstacle::capsule("c2", 0.03, 0.5, Motion::fixed(at(0.3, -0.3, 0.3))),
+          Obstacle::capsule("c3", 0.05, 0.2, Motion::fixed(at(-0.2, -0.5, 0.8))),
+          Obstacle::box("b1", {0.6, 0.6, 0.02}, Motion::fixed(at(-0.3, 0.0, 0.05))),
+          Obstacle::box("b2", {0.1, 0.4, 0.3}, Motion::fixed(at(-0.8, 0.0, 0.5)))};
+}
+
+// A wall and a table top of 2 cm voxels near the arm: 10 010 voxels.
+std::shared_ptr<geometry::OccupancyMap> tenThousandVoxels() {
+  geometry::PointCloud cloud;
+  for (int i = 0; i < 70; ++i)
+    for (int j = 0; j < 70; ++j) cloud.points.emplace_back(-0.9f, -0.69f + 0.02f * i, 0.11f + 0.02f * j);
+  for (int i = 0; i < 70; ++i)
+    for (int j = 0; j < 73; ++j) cloud.points.emplace_back(-0.87f + 0.02f * j, -0.69f + 0.02f * i, 0.05f);
+  geometry::OccupancyMapOptions o;
+  o.resolution = 0.02;
+  o.mode = geometry::InsertMode::kOccupiedOnly;
+  auto map = std::make_shared<geometry::OccupancyMap>(o);
+  map->insert(cloud);
+  return map;
+}
+
+}  // namespace
+
+void runBench(const BenchArgs& args, std::ostream& out) {
+  if (!(args.seconds > 0.0 && args.seconds <= 10.0)) {
+    throw InputError("--seconds: expected a value in (0, 10], got " + formatNumber(args.seconds));
+  }
+  const std::string dir = args.robots_dir.empty() ? std::string(IRK_PROJECT_DIR) + "/robots" : args.robots_dir;
+  const std::string urdf = dir + "/irk7/irk7.urdf";
+  ModelOptions mo;
+  mo.tip_link = "irk7_tool0";
+  readJointLimitsFile(dir + "/irk7/joint_limits.yaml", mo);
+  const RobotModel model = RobotModel::fromUrdfFile(urdf, mo);
+  Eigen::VectorXd q(7);
+  q << 0.3, -0.6, 0.2, 1.4, -0.3, 0.8, 0.1;
+  ControllerOptions co;
+  // A scene the arm is clear of (every witness beyond d_S), so the step stays on the hard rung.
+  co.vpcm.safety_distance = 0.0;
+  co.vpcm.sigma1 = 0.1;
+  co.vpcm.sigma2 = 0.25;
+  co.vpcm.law = SmoothingLaw::kVelocityDamper;
+  geometry::ProximityOptions po;
+  po.query_distance = co.vpcm.safety_distance + co.vpcm.sigma2;
+  po.self_collision = false;
+  geometry::Proximity primitives(model, eightPrimitives(), po);
+  const auto map = tenThousandVoxels();
+  geometry::Proximity cloud(model, {geometry::Obstacle::fromCloud("cloud", map, geometry::Motion::fixed(Eigen::Isometry3d::Identity()))}, po);
+  geometry::ProximityOptions fo = po;
+  fo.cloud_query = geometry::CloudQuery::kFclOctree;
+  geometry::Proximity fcl(model, {geometry::Obstacle::fromCloud("cloud", map, geometry::Motion::fixed(Eigen::Isometry3d::Identity()))}, fo);
+
+  KinematicsData data(model);
+  forwardKinematics(model, data, q);
+  TaskReference ref;
+  ref.pose = linkPose(data, model.tipLink());
+  ref.twist << 0.05, -0.02, 0.03, 0.1, 0.0, -0.05;
+  std::vector<Witness> witnesses;
+  witnesses.reserve(512);
+  Eigen::MatrixXd J(6, 7);
+  Eigen::VectorXd qdot = Eigen::VectorXd::Zero(7);
+
+  std::map<std::string, double> ns;
+  std::map<std::string, std::string> rungs;
+  auto measure = [&](const std::string& name, const std::function<void()>& call) {
+    ns[name] = medianNs(call, args.seconds);
+  };
+  measure("kinematics: FK + tip Jacobian", [&] {
+    forwardKinematics(model, data, q);
+    frameJacobian(model, data, model.tipLink(), Eigen::Vector3d::Zero(), J);
+  });
+  measure("proximity: 8 primitives", [&] {
+    witnesses.clear();
+    primitives.compute(data, 0.0, witnesses);
+  });
+  measure("proximity: 10k voxels, voxel index", [&] {
+    witnesses.clear();
+    cloud.compute(data, 0.0, witnesses);
+  });
+  measure("proximity: 10k voxels, FCL octree", [&] {
+    witnesses.clear();
+    fcl.compute(data, 0.0, witnesses);
+  });
+  Otmm otmm;
+  Eigen::MatrixXd Jt = J;
+  const bool angular[6] = {false, false, false, true, true, true};
+  Eigen::VectorXd xr(6);
+  const Eigen::VectorXd xd = ref.twist;
+  measure("OTMM (6x7)", [&] { otmm.modify(co.otmm, Jt, angular, xd, xr); });
+
+  auto stepWith = [&](geometry::Proximity& proximity, const char* name) {
+    Controller controller(model, co);
+    witnesses.clear();
+    proximity.compute(data, 0.0, witnesses);
+    for (int k = 0; k < 50; ++k) qdot = controller.step(q, qdot, ref, witnesses).qdot;
+    const StepResult* last = nullptr;
+    measure(std::string("controller step, ") + name, [&] {
+      last = &controller.step(q, qdot, ref, witnesses);
+      qdot = last->qdot;
+    });
+    measure(std::string("full cycle (proximity + step), ") + name, [&] {
+      witnesses.clear();
+      proximity.compute(data, 0.0, witnesses);
+      qdot = controller.step(q, qdot, ref, witnesses).qdot;
+    });
+    rungs[name] = last ? to_string(last->rung) : "none";
+    return last ? last->obstacle_rows : 0;
+  };
+  const int rows_primitives = stepWith(primitives, "8 primitives");
+  const int rows_cloud = stepWith(cloud, "10k voxels");
+  std::string qp_status;
+  // The QP alone: the hard rung's problem of the step (8 primitives), solved again, warm-started.
+  {
+    Controller controller(model, co);
+    witnesses.clear();
+    primitives.compute(data, 0.0, witnesses);
+    for (int k = 0; k < 50; ++k) qdot = controller.step(q, qdot, ref, witnesses).qdot;
+    const QpProblem problem = controller.hardProblem();
+    QpSolver solver(problem.dimensions(), co.qp);
+    qp_status = to_string(solver.solve(problem, false).status);
+    measure("QP: hard rung, 8 primitives (warm start)", [&] { solver.solve(problem, true); });
+  }
+
+  const KDL::Chain chain = kdlChainFromUrdf(urdf, "irk7_link0", "irk7_tool0");
+  KDL::ChainIkSolverVel_pinv pinv(chain);
+  KDL::ChainIkSolverVel_wdls wdls(chain);
+  KDL::JntArray kq(7), kqdot(7);
+  kq.data = q;
+  const KDL::Twist twist(KDL::Vector(0.05, -0.02, 0.03), KDL::Vector(0.1, 0.0, -0.05));
+  measure("KDL ChainIkSolverVel_pinv (unconstrained)", [&] { pinv.CartToJnt(kq, twist, kqdot); });
+  measure("KDL ChainIkSolverVel_wdls (unconstrained)", [&] { wdls.CartToJnt(kq, twist, kqdot); });
+
+  const double step8 = ns["controller step, 8 primitives"];
+  const double kdl_pinv = ns["KDL ChainIkSolverVel_pinv (unconstrained)"];
+  const double kdl_wdls = ns["KDL ChainIkSolverVel_wdls (unconstrained)"];
+  const double fast = ns["proximity: 10k voxels, voxel index"], reference = ns["proximity: 10k voxels, FCL octree"];
+  if (args.json) {
+    nlohmann::json j;
+    j["robot"] = "irk7";
+    j["median_ns"] = ns;
+    j["obstacle_rows"] = {{"8 primitives", rows_primitives}, {"10k voxels", rows_cloud}};
+    j["rung"] = rungs;
+    j["qp_status"] = qp_status;
+    j["ratios"] = {{"step_8_primitives / kdl_pinv", step8 / kdl_pinv},
+                   {"step_8_primitives / kdl_wdls", step8 / kdl_wdls},
+                   {"voxel_index / fcl_octree", fast / reference}};
+    out << j.dump(2) << "\n";
+    return;
+  }
+  out << "irk bench: irk7 (7 joints, 6-D task), medians of 7 batches\n\n";
+  for (const auto& [name, value] : ns) {
+    out << "  " << padRight(name, 50) << fixed(value / 1000.0, 3, 10) << " us\n";
+  }
+  out << "\n  obstacle rows in the step: " << rows_primitives << " (8 primitives), " << rows_cloud
+      << " (10k voxels); rung: " << rungs["8 primitives"] << " / " << rungs["10k voxels"]
+      << "; hard-rung QP: " << qp_status << "\n";
+  out << "  controller step / KDL pinv: " << fixed(step8 / kdl_pinv, 2) << "   / KDL wdls: "
+      << fixed(step8 / kdl_wdls, 2) << "\n";
+  out << "  voxel index / FCL octree:   " << fixed(fast / reference, 4) << "\n";
+}
+
+}  // namespace irk::apps
