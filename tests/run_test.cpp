@@ -122,6 +122,24 @@ TEST_F(RunCommand, TheSpatialScenarioRunsEveryMethod) {
   EXPECT_LE(all["methods"]["irk"]["max_position_violation"].get<double>(), 1e-9);
 }
 
+TEST(BenchCommand, JsonHasEveryStageAndThePeers) {
+  const auto r = irk({"bench", "--json", "--seconds", "0.002"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  for (const char* key : {"kinematics: FK + tip Jacobian", "OTMM (6x7)", "QP: hard rung, 8 primitives (warm start)",
+                          "proximity: 8 primitives", "proximity: 10k voxels, voxel index",
+                          "proximity: 10k voxels, FCL octree", "controller step, 8 primitives",
+                          "full cycle (proximity + step), 10k voxels", "KDL ChainIkSolverVel_pinv (unconstrained)",
+                          "KDL ChainIkSolverVel_wdls (unconstrained)"}) {
+    ASSERT_TRUE(j["median_ns"].contains(key)) << key;
+    EXPECT_GT(j["median_ns"][key].get<double>(), 0.0) << key;
+  }
+  EXPECT_EQ(j["rung"]["8 primitives"], "hard");
+  EXPECT_EQ(j["qp_status"], "optimal");
+  EXPECT_GT(j["obstacle_rows"]["8 primitives"].get<int>(), 0);
+  EXPECT_EQ(irk({"bench", "--seconds", "0"}).exit_code, 2);
+}
+
 TEST_F(RunCommand, BadScenariosNameTheKeyPathLineAndValueAndWriteNothing) {
   const std::string robot = "robot:\n  urdf: " + test::projectDir() + "/robots/planar4/planar4.urdf\n  tip: tip\n";
   const std::string task = "task:\n  axes: [x, y]\n  trajectory: {type: circle, center: [1.8, 0, 0], radius: 0.6, period: 12}\n";
