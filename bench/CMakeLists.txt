@@ -17,6 +17,6 @@ target_link_libraries(controller_bench PRIVATE irk::irk irk_apps benchmark::benc
 target_compile_definitions(controller_bench PRIVATE IRK_PROJECT_DIR="${PROJECT_SOURCE_DIR}")
 
 add_executable(geometry_bench geometry_bench.cpp)
-target_link_libraries(geometry_bench PRIVATE irk::geometry benchmark::benchmark)
+target_link_libraries(geometry_bench PRIVATE irk::geometry irk_apps benchmark::benchmark)
 target_compile_definitions(geometry_bench PRIVATE
   IRK_PROJECT_DIR="${PROJECT_SOURCE_DIR}" IRK_SHARED_DIR_DEFAULT="${IRK_SHARED_DIR}")

@@ -9,6 +9,7 @@
 #include <cstdlib>
 #include <filesystem>
 
+#include "bench.hpp"
 #include "irk/geometry/proximity.hpp"
 
 namespace {
@@ -26,39 +27,6 @@ Eigen::VectorXd sampleQ() {
   Eigen::VectorXd q(7);
   q << 0.3, -0.6, 0.2, 1.4, -0.3, 0.8, 0.1;
   return q;
-}
-
-Eigen::Isometry3d at(double x, double y, double z) {
-  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-  X.translation() << x, y, z;
-  return X;
-}
-
-// Eight obstacles around the arm: spheres, capsules and boxes (cylinders through FCL too).
-std::vector<Obstacle> eightPrimitives() {
-  return {Obstacle::sphere("s1", 0.08, Motion::fixed(at(-0.3, 0.0, 0.6))),
-          Obstacle::sphere("s2", 0.05, Motion::constantVelocity(at(-0.6, -0.4, 0.4), {0.1, 0, 0}, {0, 0, 0})),
-          Obstacle::sphere("s3", 0.1, Motion::fixed(at(0.2, 0.4, 0.9))),
-          Obstacle::capsule("c1", 0.04, 0.3, Motion::fixed(at(-0.5, 0.2, 0.5))),
-          Obstacle::capsule("c2", 0.03, 0.5, Motion::fixed(at(0.3, -0.3, 0.3))),
-          Obstacle::capsule("c3", 0.05, 0.2, Motion::fixed(at(-0.2, -0.5, 0.8))),
-          Obstacle::box("b1", {0.6, 0.6, 0.02}, Motion::fixed(at(-0.3, 0.0, 0.05))),
-          Obstacle::box("b2", {0.1, 0.4, 0.3}, Motion::fixed(at(-0.8, 0.0, 0.5)))};
-}
-
-// A 10k-voxel cloud: a wall and a table top near the arm.
-std::shared_ptr<OccupancyMap> tenThousandVoxels() {
-  PointCloud cloud;
-  for (int i = 0; i < 70; ++i)
-    for (int j = 0; j < 70; ++j) cloud.points.emplace_back(-0.9f, -0.69f + 0.02f * i, 0.11f + 0.02f * j);
-  for (int i = 0; i < 70; ++i)
-    for (int j = 0; j < 73; ++j) cloud.points.emplace_back(-0.87f + 0.02f * j, -0.69f + 0.02f * i, 0.31f);
-  OccupancyMapOptions o;
-  o.resolution = 0.02;
-  o.mode = InsertMode::kOccupiedOnly;
-  auto map = std::make_shared<OccupancyMap>(o);
-  map->insert(cloud);
-  return map;
 }
 
 void runProximity(benchmark::State& state, std::vector<Obstacle> obstacles, CloudQuery query) {
@@ -84,17 +52,17 @@ void runProximity(benchmark::State& state, std::vector<Obstacle> obstacles, Clou
   state.counters["voxels_visited"] = proximity.stats().voxels_visited;
 }
 
-void BM_EightPrimitives(benchmark::State& state) { runProximity(state, eightPrimitives(), CloudQuery::kVoxelIndex); }
+void BM_EightPrimitives(benchmark::State& state) { runProximity(state, irk::apps::benchPrimitives(), CloudQuery::kVoxelIndex); }
 
 void BM_Cloud10k_VoxelIndex(benchmark::State& state) {
-  auto map = tenThousandVoxels();
+  auto map = irk::apps::benchCloud(0.31f);  // the table top at the elbow: a harder scene
   state.counters["voxels"] = static_cast<double>(map->numOccupied());
   runProximity(state, {Obstacle::fromCloud("cloud", map, Motion::fixed(Eigen::Isometry3d::Identity()))},
                CloudQuery::kVoxelIndex);
 }
 
 void BM_Cloud10k_FclOctree(benchmark::State& state) {
-  auto map = tenThousandVoxels();
+  auto map = irk::apps::benchCloud(0.31f);  // the table top at the elbow: a harder scene
   state.counters["voxels"] = static_cast<double>(map->numOccupied());
   runProximity(state, {Obstacle::fromCloud("cloud", map, Motion::fixed(Eigen::Isometry3d::Identity()))},
                CloudQuery::kFclOctree);

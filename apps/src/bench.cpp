@@ -52,7 +52,9 @@ Eigen::Isometry3d at(double x, double y, double z) {
   return X;
 }
 
-std::vector<geometry::Obstacle> eightPrimitives() {
+}  // namespace
+
+std::vector<geometry::Obstacle> benchPrimitives() {
   using geometry::Motion;
   using geometry::Obstacle;
   return {Obstacle::sphere("s1", 0.08, Motion::fixed(at(-0.3, 0.0, 0.6))),
@@ -65,13 +67,12 @@ std::vector<geometry::Obstacle> eightPrimitives() {
           Obstacle::box("b2", {0.1, 0.4, 0.3}, Motion::fixed(at(-0.8, 0.0, 0.5)))};
 }
 
-// A wall and a table top of 2 cm voxels near the arm: 10 010 voxels.
-std::shared_ptr<geometry::OccupancyMap> tenThousandVoxels() {
+std::shared_ptr<geometry::OccupancyMap> benchCloud(float table_z) {
   geometry::PointCloud cloud;
   for (int i = 0; i < 70; ++i)
     for (int j = 0; j < 70; ++j) cloud.points.emplace_back(-0.9f, -0.69f + 0.02f * i, 0.11f + 0.02f * j);
   for (int i = 0; i < 70; ++i)
-    for (int j = 0; j < 73; ++j) cloud.points.emplace_back(-0.87f + 0.02f * j, -0.69f + 0.02f * i, 0.05f);
+    for (int j = 0; j < 73; ++j) cloud.points.emplace_back(-0.87f + 0.02f * j, -0.69f + 0.02f * i, table_z);
   geometry::OccupancyMapOptions o;
   o.resolution = 0.02;
   o.mode = geometry::InsertMode::kOccupiedOnly;
@@ -79,8 +80,6 @@ std::shared_ptr<geometry::OccupancyMap> tenThousandVoxels() {
   map->insert(cloud);
   return map;
 }
-
-}  // namespace
 
 void runBench(const BenchArgs& args, std::ostream& out) {
   if (!(args.seconds > 0.0 && args.seconds <= 10.0)) {
@@ -103,8 +102,8 @@ void runBench(const BenchArgs& args, std::ostream& out) {
   geometry::ProximityOptions po;
   po.query_distance = co.vpcm.safety_distance + co.vpcm.sigma2;
   po.self_collision = false;
-  geometry::Proximity primitives(model, eightPrimitives(), po);
-  const auto map = tenThousandVoxels();
+  geometry::Proximity primitives(model, benchPrimitives(), po);
+  const auto map = benchCloud(0.05f);  // below the arm, which stays clear of it
   geometry::Proximity cloud(model, {geometry::Obstacle::fromCloud("cloud", map, geometry::Motion::fixed(Eigen::Isometry3d::Identity()))}, po);
   geometry::ProximityOptions fo = po;
   fo.cloud_query = geometry::CloudQuery::kFclOctree;

@@ -3,8 +3,12 @@
 // with 8 primitive obstacles and with a 10k-voxel cloud, beside KDL's pinv and wdls velocity solvers
 // and FCL's octree distance query; prints medians and the ratios to the peers.
 
+#include <memory>
 #include <ostream>
 #include <string>
+#include <vector>
+
+#include "irk/geometry/obstacles.hpp"
 
 namespace irk::apps {
 
@@ -15,5 +19,10 @@ struct BenchArgs {
 };
 
 void runBench(const BenchArgs& args, std::ostream& out);
+
+/// The benchmark scenes around irk7 at its sample configuration: eight primitives (3 spheres,
+/// 3 capsules, 2 boxes), and a 10k-voxel cloud at 2 cm (a wall, and a table top at `table_z`).
+std::vector<geometry::Obstacle> benchPrimitives();
+std::shared_ptr<geometry::OccupancyMap> benchCloud(float table_z);
 
 }  // namespace irk::apps

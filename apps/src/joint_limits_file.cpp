@@ -7,6 +7,7 @@
 #include <optional>
 
 #include "irk/errors.hpp"
+#include "yaml_reader.hpp"
 
 namespace irk::apps {
 namespace {
@@ -24,14 +25,7 @@ std::string at(const YAML::Node& node) {
 }  // namespace
 
 void readJointLimitsFile(const std::string& path, ModelOptions& options) {
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) throw InputError(path + ": no such file");
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::Exception& e) {
-    throw InputError(path + ": malformed YAML: " + e.what());
-  }
+  const YAML::Node root = loadYamlFile(path);
   auto fail = [&](const std::string& key, const YAML::Node& node, const std::string& what) {
     throwAt(path, key, node, what);
   };

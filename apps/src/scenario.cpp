@@ -135,14 +135,7 @@ geometry::Obstacle readObstacle(const YamlMap& o) {
 }  // namespace
 
 Scenario readScenario(const std::string& path) {
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) throw InputError(path + ": no such file");
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::Exception& e) {
-    throw InputError(path + ": malformed YAML: " + e.what());
-  }
+  const YAML::Node root = loadYamlFile(path);
   const YamlMap top(root, path, "");
   Scenario s;
   s.file = path;

@@ -20,6 +20,16 @@ std::string shown(const YAML::Node& node) {
 }
 }  // namespace
 
+YAML::Node loadYamlFile(const std::string& path) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) throw InputError(path + ": no such file");
+  try {
+    return YAML::LoadFile(path);
+  } catch (const YAML::Exception& e) {
+    throw InputError(path + ": malformed YAML: " + e.what());
+  }
+}
+
 YamlMap::YamlMap(const YAML::Node& node, std::string file, std::string path)
     : node_(node), file_(std::move(file)), path_(std::move(path)) {
   if (!node_.IsMap()) {

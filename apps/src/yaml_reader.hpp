@@ -11,6 +11,9 @@
 
 namespace irk::apps {
 
+/// Loads a YAML file. @throws InputError naming the file when it is missing or malformed.
+YAML::Node loadYamlFile(const std::string& path);
+
 class YamlMap {
  public:
   /// `node` must be a map; `path` is its key path ("" at the top).
