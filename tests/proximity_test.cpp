@@ -177,6 +177,9 @@ TEST(Proximity, BoxCylinderAndMeshAgreeWithBruteForce) {
     EXPECT_LE(box[0].distance, brute + 1e-6);
     EXPECT_NEAR(mesh[0].distance, box[0].distance, 1e-6);
     expectConsistent(box[0]);
+    expectConsistent(mesh[0]);
+    EXPECT_TRUE(CompareMatrices(mesh[0].p_obstacle_W, box[0].p_obstacle_W, 1e-4));
+    EXPECT_TRUE(CompareMatrices(mesh[0].normal_W, box[0].normal_W, 1e-3));
     // The witness point on the obstacle lies on the box surface.
     const Eigen::Vector3d local = X.inverse() * box[0].p_obstacle_W;
     EXPECT_NEAR(((local.cwiseAbs() - 0.5 * size).maxCoeff()), 0.0, 1e-6);

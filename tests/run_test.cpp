@@ -176,3 +176,53 @@ TEST_F(RunCommand, BadScenariosNameTheKeyPathLineAndValueAndWriteNothing) {
 
 }  // namespace
 }  // namespace irk
+
+namespace irk {
+namespace {
+
+// Every shipped scenario reads and runs (briefly) with every method it lists, without a brake or a
+// NaN; the ones that use ../shared skip without it.
+TEST(ShippedScenarios, AllReadAndRun) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::path(test::projectDir()) / "data" / "scenarios";
+  const fs::path out = fs::temp_directory_path() / ("irk_shipped_" + std::to_string(::getpid()));
+  int ran = 0;
+  for (const auto& entry : fs::directory_iterator(dir)) {
+    const std::string name = entry.path().filename().string();
+    if (entry.path().extension() != ".yaml") continue;
+    if (name.rfind("shared_", 0) == 0 && test::sharedDir().empty()) continue;
+    SCOPED_TRACE(name);
+    const auto r = irk({"run", entry.path().string(), "-o", (out / name).string(), "--duration", "0.3"});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const nlohmann::json summary = nlohmann::json::parse(std::ifstream(out / name / "summary.json"));
+    for (const auto& [method, m] : summary["methods"].items()) {
+      EXPECT_EQ(m["steps_per_rung"]["brake"].get<int>(), 0) << method;
+      EXPECT_EQ(m["invalid_input_steps"].get<int>(), 0) << method;
+      EXPECT_LE(m["max_position_violation"].get<double>(), 1e-9) << method;
+    }
+    ++ran;
+  }
+  fs::remove_all(out);
+  EXPECT_GE(ran, 7);
+}
+
+// The spatial scenarios keep their safety distance with irk where the plain QP does not.
+TEST(ShippedScenarios, IrkKeepsTheSafetyDistanceWhereThePlainQpDoesNot) {
+  namespace fs = std::filesystem;
+  const fs::path out = fs::temp_directory_path() / ("irk_shipped_full_" + std::to_string(::getpid()));
+  for (const auto& [file, d_s] : {std::pair<std::string, double>{"irk7_boxes.yaml", 0.03},
+                                  {"irk7_shelf.yaml", 0.05},
+                                  {"paper_example2.yaml", 0.2 - 0.02}}) {  // capsules of 2 cm links
+    SCOPED_TRACE(file);
+    const auto r = irk({"run", test::projectDir() + "/data/scenarios/" + file, "-o", (out / file).string(),
+                        "--methods", "irk,irk_plain"});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const nlohmann::json s = nlohmann::json::parse(std::ifstream(out / file / "summary.json"));
+    EXPECT_GE(s["methods"]["irk"]["min_clearance"].get<double>(), d_s - 1e-3);
+    EXPECT_LT(s["methods"]["irk_plain"]["min_clearance"].get<double>(), d_s - 0.01);
+  }
+  fs::remove_all(out);
+}
+
+}  // namespace
+}  // namespace irk

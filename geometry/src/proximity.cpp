@@ -513,6 +513,12 @@ struct Proximity::Impl {
       w.distance = result.min_distance;
       w.p_link_W = result.nearest_points[0];
       w.p_obstacle_W = result.nearest_points[1];
+      // FCL 0.7 hands back the nearest points of a shape against a mesh (BVH) swapped. The point on
+      // the link lies in its capsule (which contains all of the link); put them back in order.
+      const Capsule world_capsule{c.a, c.b, c.radius};
+      if (world_capsule.distance(w.p_link_W) > world_capsule.distance(w.p_obstacle_W)) {
+        std::swap(w.p_link_W, w.p_obstacle_W);
+      }
       const Eigen::Vector3d n = w.p_link_W - w.p_obstacle_W;
       w.normal_W = n.norm() > 1e-12 ? Eigen::Vector3d(n.normalized()) : anyPerpendicular(c.b - c.a);
       return std::isfinite(w.distance) && w.normal_W.allFinite() && w.p_link_W.allFinite();
