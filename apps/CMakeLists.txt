@@ -11,6 +11,7 @@ add_library(irk_apps STATIC
   src/yaml_reader.cpp
   src/scenario.cpp
   src/run.cpp
+  src/replay.cpp
   src/kdl_chain.cpp
   src/bench.cpp
 )

@@ -226,3 +226,51 @@ TEST(ShippedScenarios, IrkKeepsTheSafetyDistanceWhereThePlainQpDoesNot) {
 
 }  // namespace
 }  // namespace irk
+
+namespace irk {
+namespace {
+
+TEST(ReplayCommand, RealGrabberSequenceInFrontOfTheArm) {
+  IRK_REQUIRE_SHARED();
+  namespace fs = std::filesystem;
+  const fs::path out = fs::temp_directory_path() / ("irk_replay_" + std::to_string(::getpid()));
+  const auto r = irk({"replay", test::projectDir() + "/data/scenarios/irk7_replay.yaml", "--clouds",
+                      test::sharedDir() + "/pointclouds/pcl_grabber_sequence", "--pose",
+                      "-0.5,0,2.0,3.14159265,0,0", "-o", out.string(), "--methods", "irk"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("replaying 3 frames"));  // the uncompressed copy shares a time stamp
+  EXPECT_THAT(r.out, HasSubstr("frame updates"));
+  const nlohmann::json s = nlohmann::json::parse(std::ifstream(out / "summary.json"));
+  EXPECT_EQ(s["replay"]["frames"].get<int>(), 3);
+  EXPECT_TRUE(s["replay"]["faults"].empty());
+  EXPECT_GT(s["replay"]["frame_update_ms"]["median"].get<double>(), 0.0);
+  // The cloud is within reach of the arm: witnesses came from it, and irk kept d_S.
+  EXPECT_LT(s["methods"]["irk"]["min_clearance"].get<double>(), 0.3);
+  EXPECT_GE(s["methods"]["irk"]["min_clearance"].get<double>(), 0.05 - 1e-3);
+  fs::remove_all(out);
+}
+
+TEST(ReplayCommand, ABadFrameKeepsTheLastGoodMapAndIsReported) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / ("irk_replay_frames_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  // Unstamped names: 10 frames per second; frame 1 is corrupt.
+  std::ofstream(dir / "f0.xyz") << "-0.75 -0.3 0.6\n-0.75 -0.28 0.6\n";
+  std::ofstream(dir / "f1.xyz") << "garbage\n";
+  std::ofstream(dir / "f2.xyz") << "-0.76 -0.3 0.6\n";
+  const fs::path out = dir / "out";
+  const auto r = irk({"replay", test::projectDir() + "/data/scenarios/irk7_replay.yaml", "--clouds", dir.string(),
+                      "-o", out.string(), "--methods", "irk", "--duration", "0.5"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("fault (kept the last good map)"));
+  EXPECT_THAT(r.out, HasSubstr("f1.xyz"));
+  const nlohmann::json s = nlohmann::json::parse(std::ifstream(out / "summary.json"));
+  EXPECT_EQ(s["replay"]["faults"].size(), 1u);
+  EXPECT_EQ(s["methods"]["irk"]["steps_per_rung"]["brake"].get<int>(), 0);
+  EXPECT_EQ(irk({"replay", test::projectDir() + "/data/scenarios/irk7_replay.yaml", "--clouds", "/no/such/dir",
+                 "-o", (dir / "x").string()}).exit_code, 2);
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace irk

@@ -6,6 +6,7 @@
 
 #include "bench.hpp"
 #include "inspect.hpp"
+#include "replay.hpp"
 #include "run.hpp"
 #include "irk/errors.hpp"
 
@@ -39,6 +40,20 @@ int main(int argc, char** argv) {
   run_cmd->add_option("--duration", run.duration, "Simulated time (s); default: the scenario's");
   run_cmd->add_flag("--force", run.force, "Replace an existing output folder");
 
+  irk::apps::ReplayArgs replay;
+  CLI::App* replay_cmd = app.add_subcommand(
+      "replay", "Run a scenario with a recorded sequence of point clouds as an extra obstacle");
+  replay_cmd->add_option("scenario", replay.scenario, "Scenario file (YAML)")->required();
+  replay_cmd->add_option("--clouds", replay.clouds, "Folder of frames (.pcd .ply .xyz .txt .bt .ot)")->required();
+  replay_cmd->add_option("-o,--output", replay.output, "Output folder (written whole or not at all)")->required();
+  replay_cmd->add_option("--pose", replay.pose, "Pose of the clouds' frame: x,y,z,roll,pitch,yaw");
+  replay_cmd->add_option("--resolution", replay.resolution, "Voxel size (m), default 0.02");
+  replay_cmd->add_option("--rate", replay.rate, "Frames per second when names carry no timestamp (default 10)");
+  replay_cmd->add_flag("--ray-casting", replay.ray_casting, "Build maps by ray casting (default: occupied only)");
+  replay_cmd->add_option("--methods", replay.methods, "Methods a,b,...; default: the scenario's");
+  replay_cmd->add_option("--duration", replay.duration, "Simulated time (s); default: the scenario's");
+  replay_cmd->add_flag("--force", replay.force, "Replace an existing output folder");
+
   irk::apps::BenchArgs bench;
   CLI::App* bench_cmd = app.add_subcommand(
       "bench", "Time the control step and its stages beside KDL's velocity solvers and FCL's octree query");
@@ -63,6 +78,7 @@ int main(int argc, char** argv) {
     if (*inspect_cmd) irk::apps::runInspect(inspect, std::cout);
     if (*run_cmd) irk::apps::runScenario(run, std::cout);
     if (*bench_cmd) irk::apps::runBench(bench, std::cout);
+    if (*replay_cmd) irk::apps::runReplay(replay, std::cout);
   } catch (const irk::InputError& e) {
     std::cerr << "irk: error: " << e.what() << "\n";
     return 2;

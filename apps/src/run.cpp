@@ -101,16 +101,20 @@ void runScenario(const RunArgs& args, std::ostream& out) {
     }
   }
   if (args.duration > 0.0) s.simulation.duration = args.duration;
-  if (args.output.empty()) throw InputError("-o: expected an output folder");
-  const fs::path target = fs::absolute(args.output);
-  std::error_code ec;
-  if (fs::exists(target, ec) && !args.force) {
-    throw InputError(target.string() + ": exists already (use --force to replace it)");
-  }
-
   geometry::Proximity proximity(*s.model, s.obstacles, s.proximity);
   const WitnessProvider witnesses = [&](double t, const RobotModel&, const KinematicsData& data,
                                         std::vector<Witness>& w) { proximity.compute(data, t, w); };
+  simulateAndWrite(s, witnesses, args.output, args.force, nullptr, out);
+}
+
+void simulateAndWrite(Scenario& s, const WitnessProvider& witnesses, const std::string& output, bool force,
+                      const std::function<nlohmann::json()>& extra, std::ostream& out) {
+  if (output.empty()) throw InputError("-o: expected an output folder");
+  const fs::path target = fs::absolute(output);
+  std::error_code ec;
+  if (fs::exists(target, ec) && !force) {
+    throw InputError(target.string() + ": exists already (use --force to replace it)");
+  }
   // Everything goes to a fresh folder beside the target, renamed into place when complete.
   const fs::path partial = target.parent_path() / (target.filename().string() + ".partial");
   fs::remove_all(partial, ec);
@@ -139,6 +143,10 @@ void runScenario(const RunArgs& args, std::ostream& out) {
     if (results.back().interrupted) break;
   }
   std::signal(SIGINT, previous);
+  if (extra) {
+    const nlohmann::json more = extra();  // kept alive for the loop (items() only refers to it)
+    for (const auto& [key, value] : more.items()) summary[key] = value;
+  }
   if (g_interrupted) {
     std::ofstream(partial / "summary.json") << summary.dump(2) << "\n";
     throw RunInterrupted("interrupted: kept " + partial.string() + " (" + std::to_string(results.size()) +

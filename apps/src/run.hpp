@@ -1,9 +1,14 @@
 #pragma once
 // `irk run`: every requested method on one scenario; per-step CSV, summary.json, a comparison table.
 
+#include <nlohmann/json.hpp>
+
+#include <functional>
 #include <ostream>
 #include <stdexcept>
 #include <string>
+
+#include "irk/sim.hpp"
 
 namespace irk::apps {
 
@@ -23,5 +28,13 @@ class RunInterrupted : public std::runtime_error {
 
 /// @throws InputError on bad input (nothing is written then); RunInterrupted after Ctrl-C.
 void runScenario(const RunArgs& args, std::ostream& out);
+
+struct Scenario;
+
+/// Runs `methods` of `scenario` with `witnesses` and writes DIR whole (DIR.partial first), adding
+/// what `extra` returns (called once the runs are done) to summary.json; prints progress and the
+/// comparison table. Shared by run and replay.
+void simulateAndWrite(Scenario& scenario, const WitnessProvider& witnesses, const std::string& output,
+                      bool force, const std::function<nlohmann::json()>& extra, std::ostream& out);
 
 }  // namespace irk::apps

@@ -1,0 +1,25 @@
+#pragma once
+// `irk replay`: a timestamped sequence of point clouds replayed as an obstacle while the arm runs
+// the scenario's task; the map is rebuilt frame by frame and the costs are reported.
+
+#include <ostream>
+#include <string>
+
+namespace irk::apps {
+
+struct ReplayArgs {
+  std::string scenario;
+  std::string clouds;          ///< Folder of .pcd/.ply/.xyz/.txt (or .bt/.ot) frames.
+  std::string output;
+  std::string pose;            ///< "x,y,z,roll,pitch,yaw" of the clouds' frame in the world.
+  double resolution = 0.02;    ///< Voxel size of the maps built from the frames (m).
+  double rate = 10.0;          ///< Frames per second when the names carry no timestamps.
+  bool ray_casting = false;    ///< Build the maps by ray casting (default: occupied only).
+  std::string methods;
+  double duration = 0.0;
+  bool force = false;
+};
+
+void runReplay(const ReplayArgs& args, std::ostream& out);
+
+}  // namespace irk::apps
