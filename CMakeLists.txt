@@ -12,6 +12,7 @@ option(IRK_BUILD_TESTS "Build the GoogleTest suite" ${IRK_TOP_LEVEL})
 option(IRK_BUILD_BENCHMARKS "Build the Google Benchmark programs" ${IRK_TOP_LEVEL})
 option(IRK_BUILD_APPS "Build the irk command line tool" ON)
 option(IRK_INSTALL "Generate the install and export rules" ${IRK_TOP_LEVEL})
+option(IRK_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 set(IRK_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared" CACHE PATH
     "Folder with the real robots and point clouds used by tests (may be absent)")
 
@@ -24,6 +25,15 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 
 include(GNUInstallDirs)
+
+if(IRK_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+  # Eigen turns its "malloc is already aligned" assumption off under AddressSanitizer, while the
+  # Debian builds of KDL (whose Eigen instantiations the tests link) keep it on: allocation and free
+  # would then pair up differently. glibc's malloc aligns to 16 bytes on x86_64, so keep it on here too.
+  add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
+endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(urdfdom REQUIRED)

@@ -16,6 +16,7 @@ target_include_directories(irk_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
 target_link_libraries(irk_test_support PUBLIC irk::irk GTest::gtest GTest::gmock
                       ${orocos_kdl_LIBRARIES} ${urdfdom_LIBRARIES})
 target_link_libraries(irk_test_support PUBLIC irk_apps)  # file readers used by the fixtures
+target_compile_definitions(irk_test_support PRIVATE IRK_COUNT_ALLOCATIONS=$<NOT:$<BOOL:${IRK_SANITIZE}>>)
 target_compile_definitions(irk_test_support PUBLIC
   IRK_SHARED_DIR_DEFAULT="${IRK_SHARED_DIR}"
   IRK_PROJECT_DIR="${PROJECT_SOURCE_DIR}")
@@ -53,7 +54,7 @@ irk_add_test(proximity_test irk::geometry)
 
 # Packaging: install this build into a scratch prefix, then configure, build and run a consumer
 # project that finds irk with find_package(irk).
-if(IRK_INSTALL)
+if(IRK_INSTALL AND NOT IRK_SANITIZE)  # the consumer is an ordinary (uninstrumented) build
   add_test(NAME packaging.find_package_consumer
            COMMAND ${CMAKE_COMMAND}
                    -DIRK_BUILD_DIR=${PROJECT_BINARY_DIR}

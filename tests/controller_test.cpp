@@ -273,6 +273,7 @@ TEST(Controller, EscapableSingularityRowsHold) {
 }
 
 TEST(Controller, StepDoesNotAllocateAfterTheFirstCycle) {
+  IRK_REQUIRE_ALLOCATION_COUNTER();
   const RobotModel model = test::loadIrk7();
   ControllerOptions o;
   o.vpcm.safety_distance = 0.05;

@@ -211,6 +211,7 @@ TEST(Kinematics, LinksOffTheJointAxisMoveWithTheirBody) {
 }
 
 TEST(Kinematics, AllocationCounterSeesAllocations) {
+  IRK_REQUIRE_ALLOCATION_COUNTER();
   // Guards the no-allocation test below against a counter that cannot count.
   test::beginCountingAllocations();
   auto* p = new std::vector<double>(100);
@@ -222,6 +223,7 @@ TEST(Kinematics, AllocationCounterSeesAllocations) {
 }
 
 TEST(Kinematics, UpdateAndJacobiansDoNotAllocate) {
+  IRK_REQUIRE_ALLOCATION_COUNTER();
   for (const test::RobotCase& c : test::allRobots()) {
     SCOPED_TRACE(c.name);
     const RobotModel model = load(c);

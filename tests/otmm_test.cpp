@@ -154,6 +154,7 @@ TEST(Otmm, BadOptionsAndSizes) {
 }
 
 TEST(Otmm, ModifyDoesNotAllocate) {
+  IRK_REQUIRE_ALLOCATION_COUNTER();
   std::mt19937 rng(5);
   const Eigen::MatrixXd J = withSingularValues((Eigen::VectorXd(6) << 2, 1, 0.5, 0.04, 0.01, 0).finished(), 7, rng);
   Otmm otmm;

@@ -382,6 +382,7 @@ TEST(QpSolver, WarmStartGivesTheSameSolutionInFewerIterations) {
 }
 
 TEST(QpSolver, SolveDoesNotAllocate) {
+  IRK_REQUIRE_ALLOCATION_COUNTER();
   std::mt19937 rng(23);
   const QpDimensions dims{12, 6, 30};
   QpProblem p(dims);

@@ -6,20 +6,21 @@
 
 #include "test_support.hpp"
 
+namespace {
+thread_local bool counting = false;
+thread_local long count = 0;
+[[maybe_unused]] inline void note() {
+  if (counting) ++count;
+}
+}  // namespace
+
+#if IRK_COUNT_ALLOCATIONS
 extern "C" {
 void* __libc_malloc(std::size_t size);
 void* __libc_calloc(std::size_t count, std::size_t size);
 void* __libc_realloc(void* pointer, std::size_t size);
 void* __libc_memalign(std::size_t alignment, std::size_t size);
 }
-
-namespace {
-thread_local bool counting = false;
-thread_local long count = 0;
-inline void note() {
-  if (counting) ++count;
-}
-}  // namespace
 
 extern "C" {
 void* malloc(std::size_t size) {
@@ -49,7 +50,10 @@ int posix_memalign(void** out, std::size_t alignment, std::size_t size) {
 }
 }
 
+#endif  // IRK_COUNT_ALLOCATIONS
+
 namespace irk::test {
+bool allocationCountingAvailable() { return IRK_COUNT_ALLOCATIONS != 0; }
 void beginCountingAllocations() {
   count = 0;
   counting = true;

@@ -21,11 +21,21 @@ std::string sharedDir();
 /// The repository's top folder.
 std::string projectDir();
 
-/// Heap allocations counted on this thread between beginCounting() and endCounting().
+/// Heap allocations counted on this thread between beginCounting() and endCounting(). Not
+/// available in sanitizer builds (the sanitizers own malloc).
+bool allocationCountingAvailable();
 void beginCountingAllocations();
 long endCountingAllocations();
 
 }  // namespace irk::test
+
+/// Skips an allocation test where allocations cannot be counted (sanitizer builds).
+#define IRK_REQUIRE_ALLOCATION_COUNTER()                                                      \
+  do {                                                                                        \
+    if (!::irk::test::allocationCountingAvailable()) {                                        \
+      GTEST_SKIP() << "allocation counting is off in sanitizer builds (they interpose malloc)"; \
+    }                                                                                         \
+  } while (0)
 
 /// Skips the test with a clear message when ../shared is absent.
 #define IRK_REQUIRE_SHARED()                                                              \
