@@ -111,7 +111,6 @@ TEST(Controller, ObstacleRowsHoldAtEveryStepAndKeepTheSafetyDistance) {
   const Eigen::VectorXd q0 = test::irk7SampleQ();
   KinematicsData data(model);
   forwardKinematics(model, data, q0);
-  const Eigen::Vector3d p0 = linkPose(data, model.tipLink()).translation();
   // The tip moves 0.3 m along +y; a sphere sweeps through the arm's elbow region.
   Eigen::Isometry3d A = linkPose(data, model.tipLink()), B = A;
   B.translation() += Eigen::Vector3d(0, 0.3, 0);
@@ -132,18 +131,13 @@ TEST(Controller, ObstacleRowsHoldAtEveryStepAndKeepTheSafetyDistance) {
     const StepResult& r = controller.step(q, qdot, line.sample(t), witnesses);
     ASSERT_NE(r.rung, Rung::kBrake);
     if (r.rung == Rung::kHard || r.rung == Rung::kTaskRelaxed) {
-      // Every VPCM row of this step holds for the command.
-      VpcmOptions vo = o.vpcm;
-      Vpcm check(model, vo);
-      Eigen::MatrixXd rows(vo.max_rows, 7);
-      Eigen::VectorXd rhs(vo.max_rows);
-      // The damper law is stateless, so it gives a lower bound check for every law: rows as built.
-      (void)check;
+      // On the rungs that keep the obstacle rows hard, no pair inside d_S closes in.
+      const VpcmOptions& vo = o.vpcm;
       for (const Witness& w : witnesses) {
         if (w.distance > vo.safety_distance + vo.sigma2) continue;
         Eigen::MatrixXd J(3, 7);
         pointJacobianWorld(model, data, w.link, w.p_link_W, J);
-        // The distance never approaches faster than the ramp allows: at d ≤ d_S, ḋ ≥ 0.
+        // At d ≤ d_S the paper's law asks ḋ ≥ 0.
         if (w.distance <= vo.safety_distance) {
           EXPECT_GE(w.normal_W.dot(J * r.qdot - w.obstacle_velocity_W), -1e-9) << "t " << t;
         }
@@ -155,7 +149,6 @@ TEST(Controller, ObstacleRowsHoldAtEveryStepAndKeepTheSafetyDistance) {
   }
   EXPECT_LT(min_distance, o.vpcm.safety_distance + o.vpcm.sigma1);  // the sphere did come close
   EXPECT_GE(min_distance, o.vpcm.safety_distance - 1e-3);
-  (void)p0;
 }
 
 TEST(Controller, TheLadderRelaxesTheTaskThenSoftensObstaclesNeverNaN) {

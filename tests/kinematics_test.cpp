@@ -167,7 +167,6 @@ TEST(Kinematics, PlanarArmsMatchClosedFormForwardKinematics) {
         phi += q[static_cast<Eigen::Index>(i)];
         x += lengths[i] * std::cos(phi);
         y += lengths[i] * std::sin(phi);
-        // Joint i+1 sits at the end of link i+1's predecessor chain: check each link's origin too.
       }
       const Eigen::Isometry3d& X = linkPose(data, model.tipLink());
       EXPECT_NEAR(X.translation().x(), x, 1e-12);

@@ -4,7 +4,6 @@
 #include <chrono>
 #include <filesystem>
 #include <regex>
-#include <sstream>
 
 #include "irk/errors.hpp"
 #include "irk/rotation.hpp"
@@ -101,16 +100,7 @@ void runReplay(const ReplayArgs& args, std::ostream& out) {
     throw InputError("--rate: expected a value in (0, 1000], got " + formatNumber(args.rate));
   }
   Scenario s = readScenario(args.scenario);
-  if (!args.methods.empty()) {
-    s.methods.clear();
-    std::stringstream list(args.methods);
-    std::string name;
-    while (std::getline(list, name, ',')) {
-      makeController(*s.model, name, s.controller, s.baseline);
-      s.methods.push_back(name);
-    }
-  }
-  if (args.duration > 0.0) s.simulation.duration = args.duration;
+  overrideScenario(s, args.methods, args.duration);
   const Eigen::Isometry3d X_WC = parsePose(args.pose);
   const std::vector<Frame> frames = listFrames(args.clouds, args.rate, out);
   out << "replaying " << frames.size() << " frames over " << fixed(frames.back().time, 3) << " s from "

@@ -8,7 +8,6 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 
 #include "irk/errors.hpp"
 #include "scenario.hpp"
@@ -91,16 +90,7 @@ nlohmann::json toJson(const Metrics& m, const RobotModel& model) {
 
 void runScenario(const RunArgs& args, std::ostream& out) {
   Scenario s = readScenario(args.scenario);
-  if (!args.methods.empty()) {
-    s.methods.clear();
-    std::stringstream list(args.methods);
-    std::string name;
-    while (std::getline(list, name, ',')) {
-      makeController(*s.model, name, s.controller, s.baseline);  // validates the name
-      s.methods.push_back(name);
-    }
-  }
-  if (args.duration > 0.0) s.simulation.duration = args.duration;
+  overrideScenario(s, args.methods, args.duration);
   geometry::Proximity proximity(*s.model, s.obstacles, s.proximity);
   const WitnessProvider witnesses = [&](double t, const RobotModel&, const KinematicsData& data,
                                         std::vector<Witness>& w) { proximity.compute(data, t, w); };

@@ -1,6 +1,7 @@
 #include "scenario.hpp"
 
 #include <filesystem>
+#include <sstream>
 
 #include "irk/errors.hpp"
 #include "irk/rotation.hpp"
@@ -151,8 +152,7 @@ Scenario readScenario(const std::string& path) {
   s.model = std::make_unique<RobotModel>(RobotModel::fromUrdfFile(s.urdf, mo));
   const int m = s.model->numJoints();
   s.initial_q = robot.vector("initial_q", s.model->neutralConfiguration(), m);
-  const std::vector<std::string> outside = s.model->jointsOutsideLimits(s.initial_q);
-  (void)outside;  // a start outside the limits is allowed: the bounds bring it back (and say so)
+  // A start outside the limits is allowed: the joint bounds bring it back and say so.
   robot.rejectUnknown();
 
   const YamlMap c = top.map("controller");
@@ -223,6 +223,19 @@ Scenario readScenario(const std::string& path) {
     throw InputError(path + ": " + e.what());
   }
   return s;
+}
+
+void overrideScenario(Scenario& s, const std::string& methods, double duration) {
+  if (!methods.empty()) {
+    s.methods.clear();
+    std::stringstream list(methods);
+    std::string name;
+    while (std::getline(list, name, ',')) {
+      makeController(*s.model, name, s.controller, s.baseline);  // validates the name
+      s.methods.push_back(name);
+    }
+  }
+  if (duration > 0.0) s.simulation.duration = duration;
 }
 
 }  // namespace irk::apps

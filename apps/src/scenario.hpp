@@ -32,4 +32,8 @@ struct Scenario {
 /// Reads and validates a scenario. @throws InputError naming the file, key path, line and value.
 Scenario readScenario(const std::string& path);
 
+/// The command line's overrides: methods "a,b" (each checked) when not empty, the simulated
+/// duration when > 0. @throws InputError for an unknown method.
+void overrideScenario(Scenario& scenario, const std::string& methods, double duration);
+
 }  // namespace irk::apps
