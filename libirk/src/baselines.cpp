@@ -63,6 +63,7 @@ BaselineController::BaselineController(const RobotModel& model, BaselineKind kin
       qp_({model.numJoints(), 0, 0}),
       solver_({model.numJoints(), 0, 0}) {
   options.validate(model);
+  svd_.setThreshold(options.pinv_tolerance);
   name_ = to_string(kind);
   if (kind == BaselineKind::kGradientProjection) {
     name_ = options.gpm_criterion == GpmCriterion::kObstacleDistance ? "gpm_obstacle"
@@ -74,9 +75,7 @@ BaselineController::BaselineController(const RobotModel& model, BaselineKind kin
 }
 
 void BaselineController::pseudoinverseSolve(const Eigen::VectorXd& rhs, Eigen::VectorXd& out) {
-  svd_.compute(task_.J);
-  svd_.setThreshold(options_.pinv_tolerance);
-  out = svd_.solve(rhs);
+  out = svd_.solve(rhs);  // the decomposition of task_.J that step() made for σ_min
 }
 
 void BaselineController::obstacleGradient(const std::vector<Witness>& witnesses,

@@ -60,6 +60,7 @@ class BaselineController : public VelocityController {
   const KinematicsData& kinematics() const override { return task_.data; }
 
  private:
+  /// J⁺ rhs with the SVD of task_.J that step() computed this cycle.
   void pseudoinverseSolve(const Eigen::VectorXd& rhs, Eigen::VectorXd& out);
   void obstacleGradient(const std::vector<Witness>& witnesses, Eigen::VectorXd& grad);
   void manipulabilityGradient(const Eigen::Ref<const Eigen::VectorXd>& q, Eigen::VectorXd& grad);
