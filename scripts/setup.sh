@@ -23,6 +23,8 @@ IRK_PACKAGES=(
   liblzf-dev
   libqhull-dev
   libtinyxml2-dev
+  libpng-dev
+  libceres-dev
 )
 
 irk_missing_packages() {

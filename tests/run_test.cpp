@@ -15,6 +15,7 @@
 #include <fstream>
 #include <thread>
 
+#include "raster.hpp"
 #include "support/run_command.hpp"
 #include "support/test_support.hpp"
 
@@ -73,6 +74,19 @@ TEST_F(RunCommand, PaperExample1ThroughTheFilesKeepsTheSafetyDistanceWhileThePla
   }
   EXPECT_EQ(rows, summary["methods"]["irk"]["steps"].get<int>());
   EXPECT_FALSE(fs::exists(fs::path(out) / "INCOMPLETE"));
+  // The figures: each a readable PNG with drawing on it; the planar arm also gets its stroboscope.
+  EXPECT_THAT(r.out, HasSubstr("plots: " + (fs::path(out) / "plots").string()));
+  for (const char* name : {"joint_velocities", "tracking_error", "clearance", "sigma_min", "rung", "stroboscope"}) {
+    const apps::Image png = apps::Image::readPng((fs::path(out) / "plots" / (std::string(name) + ".png")).string());
+    int coloured = 0;  // pixels of a method's colour (not grey, not white)
+    for (int y = 0; y < png.height(); y += 2) {
+      for (int x = 0; x < png.width(); x += 2) {
+        const apps::Rgb c = png.at(x, y);
+        coloured += (std::max({c.r, c.g, c.b}) - std::min({c.r, c.g, c.b}) > 60) ? 1 : 0;
+      }
+    }
+    EXPECT_GT(coloured, 200) << name;
+  }
   // The folder exists now: a second run without --force refuses and leaves it alone.
   const auto again = irk({"run", scenario("paper_example1.yaml"), "-o", out, "--duration", "0.1"});
   EXPECT_EQ(again.exit_code, 2);
@@ -112,6 +126,8 @@ TEST_F(RunCommand, TheSpatialScenarioRunsEveryMethod) {
   const nlohmann::json summary = nlohmann::json::parse(std::ifstream(fs::path(out) / "summary.json"));
   EXPECT_EQ(summary["methods"].size(), 3u);
   EXPECT_EQ(summary["methods"]["irk"]["steps"].get<int>(), 1000);
+  EXPECT_TRUE(fs::exists(fs::path(out) / "plots" / "clearance.png"));
+  EXPECT_FALSE(fs::exists(fs::path(out) / "plots" / "stroboscope.png"));  // not a planar arm
   // The whole run: irk keeps d_S while the baselines hit the sphere.
   const std::string full = (dir / "spatial_full").string();
   ASSERT_EQ(irk({"run", scenario("irk7_moving_sphere.yaml"), "-o", full}).exit_code, 0);

@@ -1,5 +1,7 @@
 #include "run.hpp"
 
+#include "figures.hpp"
+
 #include <nlohmann/json.hpp>
 
 #include <atomic>
@@ -144,6 +146,16 @@ void simulateAndWrite(Scenario& s, const WitnessProvider& witnesses, const std::
                          " methods, the last one cut short; it holds INCOMPLETE)");
   }
   std::ofstream(partial / "summary.json") << summary.dump(2) << "\n";
+  out << "drawing figures ... " << std::flush;
+  FigureInput figures;
+  figures.model = s.model.get();
+  figures.results = &results;
+  figures.obstacles = &s.obstacles;
+  figures.safety_distance = s.controller.vpcm.safety_distance;
+  figures.title = s.name;
+  fs::create_directories(partial / "plots");
+  const std::vector<std::string> pngs = writeFigures(figures, partial / "plots");
+  out << pngs.size() << " PNG files\n";
   fs::remove(partial / "INCOMPLETE");
   if (fs::exists(target, ec)) fs::remove_all(target);
   fs::rename(partial, target);
@@ -163,6 +175,9 @@ void simulateAndWrite(Scenario& s, const WitnessProvider& witnesses, const std::
         << fixed(m.solve_time_p50_us, 2) << "\n";
   }
   out << "\nwrote " << target.string() << " (summary.json and one CSV per method)\n";
+  out << "plots: " << (target / "plots").string() << "/{";
+  for (std::size_t k = 0; k < pngs.size(); ++k) out << (k ? "," : "") << pngs[k];
+  out << "}\n";
 }
 
 }  // namespace irk::apps
