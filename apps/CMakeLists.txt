@@ -4,6 +4,7 @@ find_package(CLI11 REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(orocos_kdl REQUIRED)  # the reference the bench command measures against
 find_package(PNG REQUIRED)         # the figures of `irk run`
+find_package(Ceres REQUIRED)       # `irk tune`
 
 add_library(irk_apps STATIC
   src/joint_limits_file.cpp
@@ -18,11 +19,13 @@ add_library(irk_apps STATIC
   src/raster.cpp
   src/chart.cpp
   src/figures.cpp
+  src/params.cpp
+  src/tune.cpp
 )
 target_include_directories(irk_apps PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src
                            SYSTEM PUBLIC ${orocos_kdl_INCLUDE_DIRS} ${urdfdom_INCLUDE_DIRS})
 target_link_libraries(irk_apps PUBLIC irk::irk irk::geometry PUBLIC ${orocos_kdl_LIBRARIES} ${urdfdom_LIBRARIES}
-                      PRIVATE yaml-cpp nlohmann_json::nlohmann_json PNG::PNG)
+                      PRIVATE yaml-cpp nlohmann_json::nlohmann_json PNG::PNG Ceres::ceres)
 target_compile_options(irk_apps PRIVATE -Wall -Wextra -Wpedantic)
 target_compile_definitions(irk_apps PRIVATE IRK_PROJECT_DIR="${PROJECT_SOURCE_DIR}")
 

@@ -11,6 +11,10 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <sstream>
 #include <filesystem>
 #include <fstream>
 #include <thread>
@@ -258,7 +262,10 @@ TEST(ReplayCommand, RealGrabberSequenceInFrontOfTheArm) {
   EXPECT_THAT(r.out, HasSubstr("frame updates"));
   const nlohmann::json s = nlohmann::json::parse(std::ifstream(out / "summary.json"));
   EXPECT_EQ(s["replay"]["frames"].get<int>(), 3);
-  EXPECT_TRUE(s["replay"]["faults"].empty());
+  // The one fault is the duplicate stamp; the recording's last map is held, so nothing brakes.
+  ASSERT_EQ(s["replay"]["faults"].size(), 1u) << s["replay"]["faults"].dump(1);
+  EXPECT_EQ(s["replay"]["faults"][0]["kind"], "out_of_order");
+  EXPECT_EQ(s["methods"]["irk"]["steps_per_rung"]["brake"].get<int>(), 0);
   EXPECT_GT(s["replay"]["frame_update_ms"]["median"].get<double>(), 0.0);
   // The cloud is within reach of the arm: witnesses came from it, and irk kept d_S.
   EXPECT_LT(s["methods"]["irk"]["min_clearance"].get<double>(), 0.3);
@@ -278,13 +285,159 @@ TEST(ReplayCommand, ABadFrameKeepsTheLastGoodMapAndIsReported) {
   const auto r = irk({"replay", test::projectDir() + "/data/scenarios/irk7_replay.yaml", "--clouds", dir.string(),
                       "-o", out.string(), "--methods", "irk", "--duration", "0.5"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_THAT(r.out, HasSubstr("fault (kept the last good map)"));
-  EXPECT_THAT(r.out, HasSubstr("f1.xyz"));
+  EXPECT_THAT(r.out, HasSubstr("[unreadable] f1.xyz"));
   const nlohmann::json s = nlohmann::json::parse(std::ifstream(out / "summary.json"));
   EXPECT_EQ(s["replay"]["faults"].size(), 1u);
   EXPECT_EQ(s["methods"]["irk"]["steps_per_rung"]["brake"].get<int>(), 0);
   EXPECT_EQ(irk({"replay", test::projectDir() + "/data/scenarios/irk7_replay.yaml", "--clouds", "/no/such/dir",
                  "-o", (dir / "x").string()}).exit_code, 2);
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace irk
+
+namespace irk {
+namespace {
+
+// `irk tune` on a short training run with one held-out scenario: progress per iteration, a
+// parameter file that `irk run --params` accepts and that changes the run, an objective that did
+// not grow on the training scenario, and bad parameter files rejected by name.
+TEST_F(RunCommand, TuneWritesAParameterFileThatRunAcceptsAndThatDoesNotWorsenTheTrainingObjective) {
+  const std::string params = (dir / "params.yaml").string();
+  const auto r = irk({"tune", scenario("irk7_moving_sphere.yaml"), "--held-out", scenario("irk7_boxes.yaml"), "-o",
+                      params, "--iterations", "3", "--duration", "3.5"});
+  ASSERT_EQ(r.exit_code, 0) << r.err << r.out;
+  EXPECT_THAT(r.out, HasSubstr("iteration 0"));
+  EXPECT_THAT(r.out, HasSubstr("iteration 1"));
+  EXPECT_THAT(r.out, HasSubstr("irk7_boxes (held out)"));
+  EXPECT_THAT(r.out, HasSubstr("irk7_moving_sphere (train)"));
+  // "objective A -> B" in the file's header: Ceres accepts only steps that lower it.
+  std::ifstream in(params);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const auto at = text.find("# objective ");
+  ASSERT_NE(at, std::string::npos) << text;
+  double before = 0, after = 0;
+  ASSERT_EQ(std::sscanf(text.c_str() + at, "# objective %lf -> %lf", &before, &after), 2) << text;
+  EXPECT_LE(after, before);
+  EXPECT_GT(before, 0.0);
+  EXPECT_THAT(text, HasSubstr("controller:"));
+  EXPECT_THAT(text, HasSubstr("sigma2:"));
+  EXPECT_THAT(text, HasSubstr("position_gain:"));
+  EXPECT_FALSE(fs::exists(params + ".partial"));
+
+  // irk run accepts it; a parameter file with other gains changes the run.
+  const std::string tuned = (dir / "tuned").string();
+  ASSERT_EQ(irk({"run", scenario("irk7_moving_sphere.yaml"), "--params", params, "-o", tuned, "--methods", "irk", "--duration", "3.5"}).exit_code, 0);
+  const std::string soft = write("soft.yaml", "task:\n  position_gain: 2.0\n  orientation_gain: 2.0\n");
+  const std::string base = (dir / "base").string(), slow = (dir / "slow").string();
+  ASSERT_EQ(irk({"run", scenario("irk7_moving_sphere.yaml"), "-o", base, "--methods", "irk", "--duration", "2"}).exit_code, 0);
+  ASSERT_EQ(irk({"run", scenario("irk7_moving_sphere.yaml"), "--params", soft, "-o", slow, "--methods", "irk", "--duration", "2"}).exit_code, 0);
+  const auto rms = [](const std::string& folder) {
+    return nlohmann::json::parse(std::ifstream(fs::path(folder) / "summary.json"))["methods"]["irk"]["position_error_rms"].get<double>();
+  };
+  EXPECT_GT(rms(slow), 1.5 * rms(base));  // gain 2 instead of 10 tracks visibly worse
+
+  // Bad parameter files: named key, value, and no output.
+  const std::string unknown = write("unknown.yaml", "controller:\n  sigma3: 0.1\n");
+  auto bad = irk({"run", scenario("irk7_moving_sphere.yaml"), "--params", unknown, "-o", (dir / "x").string()});
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_THAT(bad.err, HasSubstr("controller.sigma3"));
+  const std::string crossed = write("crossed.yaml", "controller:\n  sigma1: 0.5\n  sigma2: 0.2\n");
+  bad = irk({"run", scenario("irk7_moving_sphere.yaml"), "--params", crossed, "-o", (dir / "x").string()});
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_THAT(bad.err, HasSubstr("sigma2"));
+  const std::string gains = write("gains.yaml", "task:\n  position_gain: 3\n");
+  std::ifstream example(scenario("paper_example1.yaml"));
+  std::string paper((std::istreambuf_iterator<char>(example)), std::istreambuf_iterator<char>());
+  const std::string robots = test::projectDir() + "/robots/";
+  for (std::size_t at = paper.find("../../robots/"); at != std::string::npos; at = paper.find("../../robots/")) paper.replace(at, 13, robots);
+  paper.replace(paper.find("  position_gain: 5\n"), 19, "  velocity: paper\n");
+  bad = irk({"run", write("paper_velocity.yaml", paper), "--params", gains, "-o", (dir / "x").string()});
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_THAT(bad.err, HasSubstr("paper's task velocity"));
+  EXPECT_FALSE(fs::exists(dir / "x"));
+  // tune itself: an unknown parameter, an existing output.
+  bad = irk({"tune", scenario("irk7_moving_sphere.yaml"), "-o", params, "--force", "--params", "sigma9"});
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_THAT(bad.err, HasSubstr("sigma9"));
+  bad = irk({"tune", scenario("irk7_moving_sphere.yaml"), "-o", params});
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_THAT(bad.err, HasSubstr("exists already"));
+}
+
+}  // namespace
+}  // namespace irk
+
+namespace irk {
+namespace {
+
+// Every fault of a recorded sequence at once: a missing frame (a dangling link), a truncated PCD,
+// a corrupt PLY, a frame with no valid points, a duplicate stamp, and a long gap. The run keeps the
+// last good map through the bad frames, brakes while the map is stale, resumes on the next good
+// frame, reports each fault with its time in the log and the summary, and never moves a joint
+// beyond its limits.
+TEST(ReplayCommand, FaultsKeepTheLastGoodMapAndStaleDataBrakesTheArm) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / ("irk_replay_faults_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir / "frames");
+  const fs::path f = dir / "frames";
+  const std::string good = "-0.75 -0.3 0.6\n-0.75 -0.28 0.6\n-0.73 -0.3 0.6\n";
+  const auto name = [](double t) {  // cloud_20260101T0000SS.ffffff.ext
+    char b[64];
+    std::snprintf(b, sizeof b, "cloud_20260101T0000%02d.%06d", static_cast<int>(t), static_cast<int>(std::lround((t - std::floor(t)) * 1e6)));
+    return std::string(b);
+  };
+  std::ofstream(f / (name(0.0) + ".xyz")) << good;
+  std::ofstream(f / (name(0.1) + ".xyz")) << good;
+  fs::create_symlink(dir / "gone.xyz", f / (name(0.2) + ".xyz"));  // missing
+  std::ofstream(f / (name(0.3) + ".pcd")) << "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\n"
+                                            "WIDTH 100\nHEIGHT 1\nPOINTS 100\nDATA binary\n\x01\x02";  // truncated
+  std::ofstream(f / (name(0.4) + ".ply")) << "ply\nformat ascii 1.0\nelement vertex two\n";  // corrupt
+  std::ofstream(f / (name(0.5) + ".txt")) << "nan nan nan\nnan 1 2\n";  // no valid points
+  std::ofstream(f / (name(0.5) + ".xyz")) << good;  // the same stamp again (sorted after .txt)
+  // Then nothing until 2.5 s: a gap longer than the 0.5 s limit.
+  std::ofstream(f / (name(2.5) + ".xyz")) << good;
+  std::ofstream(f / (name(2.6) + ".xyz")) << good;
+  const fs::path out = dir / "out";
+  const auto r = irk({"replay", test::projectDir() + "/data/scenarios/irk7_replay.yaml", "--clouds", f.string(),
+                      "-o", out.string(), "--methods", "irk,irk_plain", "--duration", "3.0"});
+  ASSERT_EQ(r.exit_code, 0) << r.err << r.out;
+  const nlohmann::json s = nlohmann::json::parse(std::ifstream(out / "summary.json"));
+  std::map<std::string, int> kinds;
+  for (const auto& fault : s["replay"]["faults"]) ++kinds[fault["kind"].get<std::string>()];
+  EXPECT_EQ(kinds["unreadable"], 3) << s["replay"]["faults"].dump(1);  // missing, truncated, corrupt
+  EXPECT_EQ(kinds["empty"], 1);
+  EXPECT_EQ(kinds["out_of_order"], 1);
+  EXPECT_EQ(kinds["gap"], 1);
+  EXPECT_EQ(kinds["stale"], 1);  // once, not once per method
+  EXPECT_EQ(kinds["fresh"], 1);
+  EXPECT_THAT(r.out, HasSubstr("[stale]"));
+  EXPECT_DOUBLE_EQ(s["replay"]["stale_after_s"].get<double>(), 0.5);
+  // The last good map is from 0.1 s: stale from 0.6 s to 2.5 s, about 1900 steps of braking per method.
+  for (const char* method : {"irk", "irk_plain"}) {
+    const int braked = s["replay"]["braking_steps"][method].get<int>();
+    EXPECT_NEAR(braked, 1900, 5) << method;
+    EXPECT_EQ(s["methods"][method]["steps_per_rung"]["brake"].get<int>(), braked) << method;
+    EXPECT_LE(s["methods"][method]["max_position_violation"].get<double>(), 1e-9);
+    EXPECT_LE(s["methods"][method]["max_acceleration_ratio"].get<double>(), 1.0 + 1e-9);
+  }
+  // While braking the arm comes to rest: the speed in the CSV falls to zero before 2.5 s.
+  std::ifstream csv(out / "irk.csv");
+  std::string header, line;
+  std::getline(csv, header);
+  double max_speed_late_in_stale = 0.0;
+  while (std::getline(csv, line)) {
+    std::stringstream cells(line);
+    std::vector<double> v;
+    for (std::string c; std::getline(cells, c, ',');) v.push_back(std::atof(c.c_str()));
+    if (v[0] > 2.0 && v[0] < 2.49) {
+      for (int i = 0; i < 7; ++i) max_speed_late_in_stale = std::max(max_speed_late_in_stale, std::abs(v[8 + i]));
+    }
+  }
+  EXPECT_LT(max_speed_late_in_stale, 1e-9);
+  EXPECT_FALSE(fs::exists(out / "INCOMPLETE"));
   fs::remove_all(dir);
 }
 

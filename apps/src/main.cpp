@@ -8,6 +8,7 @@
 #include "inspect.hpp"
 #include "replay.hpp"
 #include "run.hpp"
+#include "tune.hpp"
 #include "irk/errors.hpp"
 
 int main(int argc, char** argv) {
@@ -39,6 +40,7 @@ int main(int argc, char** argv) {
                       "gpm_manipulability, weighted_sum); default: the scenario's");
   run_cmd->add_option("--duration", run.duration, "Simulated time (s); default: the scenario's");
   run_cmd->add_flag("--force", run.force, "Replace an existing output folder");
+  run_cmd->add_option("--params", run.params, "Parameter file (irk tune's output) laid over the scenario");
 
   irk::apps::ReplayArgs replay;
   CLI::App* replay_cmd = app.add_subcommand(
@@ -53,6 +55,22 @@ int main(int argc, char** argv) {
   replay_cmd->add_option("--methods", replay.methods, "Methods a,b,...; default: the scenario's");
   replay_cmd->add_option("--duration", replay.duration, "Simulated time (s); default: the scenario's");
   replay_cmd->add_flag("--force", replay.force, "Replace an existing output folder");
+  replay_cmd->add_option("--stale-after", replay.stale_after,
+                         "Brake while the map is older than this (s); default four frame intervals, at least 0.5");
+  replay_cmd->add_option("--params", replay.params, "Parameter file (irk tune's output) laid over the scenario");
+
+  irk::apps::TuneArgs tune;
+  CLI::App* tune_cmd = app.add_subcommand(
+      "tune", "Fit the smoothing, singularity and gain parameters to scenarios with Ceres; write a parameter file");
+  tune_cmd->add_option("scenarios", tune.scenarios, "Training scenario files (YAML)")->required();
+  tune_cmd->add_option("-o,--output", tune.output, "Parameter file to write (YAML)")->required();
+  tune_cmd->add_option("--held-out", tune.held_out, "Scenarios evaluated before and after, not fitted");
+  tune_cmd->add_option("--params", tune.params,
+                       "Parameters a,b,... (sigma1, sigma2, damper_speed, recovery_gain, sigma_s, kappa, "
+                       "characteristic_length, position_gain, orientation_gain); default: every one that matters");
+  tune_cmd->add_option("--iterations", tune.iterations, "Ceres iterations at most (default 12)");
+  tune_cmd->add_option("--duration", tune.duration, "Simulated time per scenario (s); default: each one's");
+  tune_cmd->add_flag("--force", tune.force, "Replace an existing parameter file");
 
   irk::apps::BenchArgs bench;
   CLI::App* bench_cmd = app.add_subcommand(
@@ -79,9 +97,14 @@ int main(int argc, char** argv) {
     if (*run_cmd) irk::apps::runScenario(run, std::cout);
     if (*bench_cmd) irk::apps::runBench(bench, std::cout);
     if (*replay_cmd) irk::apps::runReplay(replay, std::cout);
+    if (*tune_cmd) irk::apps::tuneScenarios(tune, std::cout);
   } catch (const irk::InputError& e) {
     std::cerr << "irk: error: " << e.what() << "\n";
     return 2;
+  } catch (const irk::apps::TuneInterrupted& e) {
+    std::cout.flush();
+    std::cerr << "irk: " << e.what() << "\n";
+    return 130;
   } catch (const irk::apps::RunInterrupted& e) {
     std::cout.flush();
     std::cerr << "irk: " << e.what() << "\n";

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <chrono>
 #include <filesystem>
+#include <limits>
+#include <map>
 #include <regex>
 
 #include "irk/errors.hpp"
@@ -33,7 +35,12 @@ double stampOf(const std::string& name) {
   return day * 86400 + seconds;
 }
 
-std::vector<Frame> listFrames(const std::string& dir, double rate, std::ostream& out) {
+// A fault of the replay: when (the simulated time it was met at), which frame, what kind, what.
+nlohmann::json fault(double t, const std::string& frame, const std::string& kind, const std::string& what) {
+  return {{"t", t}, {"frame", frame}, {"kind", kind}, {"what", what}};
+}
+
+std::vector<Frame> listFrames(const std::string& dir, double rate, std::vector<nlohmann::json>& faults) {
   std::error_code ec;
   if (!fs::is_directory(dir, ec)) throw InputError(dir + ": no such folder (--clouds)");
   std::vector<fs::path> files;
@@ -58,7 +65,9 @@ std::vector<Frame> listFrames(const std::string& dir, double rate, std::ostream&
   for (std::size_t k = 0; k < files.size(); ++k) {
     const double t = stamped ? stampOf(files[k].filename().string()) - first : k / rate;
     if (!frames.empty() && t <= frames.back().time) {
-      out << "  skipping " << files[k].filename().string() << ": its time is not after the previous frame's\n";
+      faults.push_back(fault(frames.back().time, files[k].filename().string(), "out_of_order",
+                             "time stamp " + formatNumber(t) + " s is not after the previous frame's (" +
+                                 formatNumber(frames.back().time) + " s): skipped"));
       continue;
     }
     frames.push_back({files[k], t});
@@ -77,6 +86,38 @@ Eigen::Isometry3d parsePose(const std::string& text) {
   X.linear() = rotationFromRpy(v.tail<3>());
   return X;
 }
+
+// Replay's stale-data policy: while the map is older than the limit, every method's command is
+// replaced by the brake command (each joint decelerates to rest within its acceleration limit);
+// the method itself keeps running, so that it resumes from the current state once a good frame
+// comes. Its rung is reported as brake.
+class StaleGuard : public VelocityController {
+ public:
+  StaleGuard(std::unique_ptr<VelocityController> inner, const RobotModel& model, const ControllerOptions& options,
+             const bool& stale, std::map<std::string, int>& braking)
+      : inner_(std::move(inner)), model_(model), options_(options), stale_(stale), braking_(braking) {}
+  const StepResult& step(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& qdot_prev,
+                         const TaskReference& reference, const std::vector<Witness>& witnesses) override {
+    const StepResult& r = inner_->step(q, qdot_prev, reference, witnesses);
+    if (!stale_) return r;
+    result_ = r;
+    brakeCommand(model_, options_.bounds, options_.dt, qdot_prev, nullptr, result_.qdot);
+    result_.rung = Rung::kBrake;
+    ++braking_[inner_->name()];
+    return result_;
+  }
+  void reset() override { inner_->reset(); }
+  std::string name() const override { return inner_->name(); }
+  const KinematicsData& kinematics() const override { return inner_->kinematics(); }
+
+ private:
+  std::unique_ptr<VelocityController> inner_;
+  const RobotModel& model_;
+  const ControllerOptions& options_;
+  const bool& stale_;
+  std::map<std::string, int>& braking_;
+  StepResult result_;
+};
 
 double median(std::vector<double> v) {
   if (v.empty()) return 0.0;
@@ -99,12 +140,26 @@ void runReplay(const ReplayArgs& args, std::ostream& out) {
   if (!(args.rate > 0.0 && args.rate <= 1000.0)) {
     throw InputError("--rate: expected a value in (0, 1000], got " + formatNumber(args.rate));
   }
+  if (!(args.stale_after >= 0.0 && args.stale_after <= 3600.0)) {
+    throw InputError("--stale-after: expected a time in [0, 3600] s, got " + formatNumber(args.stale_after));
+  }
   Scenario s = readScenario(args.scenario);
-  overrideScenario(s, args.methods, args.duration);
+  overrideScenario(s, args.methods, args.duration, args.params);
   const Eigen::Isometry3d X_WC = parsePose(args.pose);
-  const std::vector<Frame> frames = listFrames(args.clouds, args.rate, out);
+  std::vector<nlohmann::json> faults;
+  const std::vector<Frame> frames = listFrames(args.clouds, args.rate, faults);
+  std::vector<double> gaps;
+  for (std::size_t k = 1; k < frames.size(); ++k) gaps.push_back(frames[k].time - frames[k - 1].time);
+  // Default limit: four frame intervals (the median), at least 0.5 s.
+  const double stale_after = args.stale_after > 0.0 ? args.stale_after : std::max(0.5, 4.0 * median(gaps));
+  for (std::size_t k = 1; k < frames.size(); ++k) {
+    if (gaps[k - 1] > stale_after) {
+      faults.push_back(fault(frames[k - 1].time, frames[k].path.filename().string(), "gap",
+                             "no frame for " + fixed(gaps[k - 1], 3) + " s (limit " + fixed(stale_after, 3) + " s)"));
+    }
+  }
   out << "replaying " << frames.size() << " frames over " << fixed(frames.back().time, 3) << " s from "
-      << args.clouds << "\n";
+      << args.clouds << "; maps older than " << fixed(stale_after, 3) << " s brake the arm\n";
 
   geometry::OccupancyMapOptions mo;
   mo.resolution = args.resolution;
@@ -117,12 +172,22 @@ void runReplay(const ReplayArgs& args, std::ostream& out) {
   geometry::Proximity proximity(*s.model, obstacles, s.proximity);
 
   std::vector<double> update_ms, proximity_us;
-  std::vector<std::string> faults;
   std::size_t next = 0;
-  int frames_used = 0;
+  int frames_used = 0, pass = 0;
+  double last_good = -std::numeric_limits<double>::infinity();  // time of the frame the map came from
+  bool last_good_is_final = false, stale = false;
+  std::map<std::string, int> braking;
   const WitnessProvider witnesses = [&](double t, const RobotModel&, const KinematicsData& data,
                                         std::vector<Witness>& w) {
-    if (t == 0.0) next = 0;  // a new method starts the sequence again
+    if (t == 0.0) {  // a new method starts the sequence again, with an empty map
+      next = 0, ++pass, stale = false, last_good_is_final = false;
+      last_good = -std::numeric_limits<double>::infinity();
+      proximity.setCloud(replay_index, std::make_shared<geometry::OccupancyMap>(mo));
+    }
+    // Faults are the same for every method: recorded on the first pass only.
+    const auto report = [&](nlohmann::json f) {
+      if (pass == 1) faults.push_back(std::move(f));
+    };
     while (next < frames.size() && frames[next].time <= t + 1e-12) {
       const Frame& frame = frames[next++];
       const auto start = std::chrono::steady_clock::now();
@@ -135,14 +200,27 @@ void runReplay(const ReplayArgs& args, std::ostream& out) {
           map = std::make_shared<geometry::OccupancyMap>(mo);
           map->insert(geometry::readPointCloud(frame.path.string()), X_WC);
         }
+        if (map->numOccupied() == 0) throw InputError(frame.path.string() + ": no valid points");
         proximity.setCloud(replay_index, map);
+        last_good = frame.time;
+        last_good_is_final = next == frames.size();
         update_ms.push_back(
             std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
         ++frames_used;
       } catch (const InputError& e) {
-        // A bad frame: keep the last good map and say so.
-        faults.push_back(e.what());
+        // A bad frame (missing, truncated, corrupt, empty): keep the last good map and say so.
+        const std::string what = e.what();
+        report(fault(t, frame.path.filename().string(), what.find("no valid points") != std::string::npos ? "empty" : "unreadable", what));
       }
+    }
+    // Stale data: the map is older than the limit, unless it came from the recording's last frame
+    // (the recording is over; its last map is held).
+    const bool now_stale = t - last_good > stale_after && !last_good_is_final;
+    if (now_stale != stale) {
+      report(fault(t, "", now_stale ? "stale" : "fresh",
+                   now_stale ? "map older than " + fixed(stale_after, 3) + " s: braking until a good frame"
+                             : "good frame: the method's command again"));
+      stale = now_stale;
     }
     const auto start = std::chrono::steady_clock::now();
     proximity.compute(data, t, w);
@@ -155,16 +233,26 @@ void runReplay(const ReplayArgs& args, std::ostream& out) {
                    {"frames", frames.size()},
                    {"loads", frames_used},
                    {"faults", faults},
+                   {"stale_after_s", stale_after},
+                   {"stale_policy", "brake while the map is older than stale_after_s (the recording's last map is held)"},
+                   {"braking_steps", braking},
                    {"frame_update_ms", {{"median", median(update_ms)}, {"max", percentile(update_ms, 1.0)}}},
                    {"proximity_us", {{"median", median(proximity_us)}, {"p99", percentile(proximity_us, 0.99)}}}};
     return j;
   };
-  simulateAndWrite(s, witnesses, args.output, args.force, extra, out);
+  const ControllerWrapper guard = [&](std::unique_ptr<VelocityController> inner) -> std::unique_ptr<VelocityController> {
+    return std::make_unique<StaleGuard>(std::move(inner), *s.model, s.controller, stale, braking);
+  };
+  simulateAndWrite(s, witnesses, args.output, args.force, extra, out, guard);
   out << "frame updates (load + map + index): median " << fixed(median(update_ms), 1) << " ms, max "
       << fixed(percentile(update_ms, 1.0), 1) << " ms over " << update_ms.size() << " loads\n";
   out << "proximity per cycle: median " << fixed(median(proximity_us), 1) << " us, p99 "
       << fixed(percentile(proximity_us, 0.99), 1) << " us\n";
-  for (const std::string& f : faults) out << "fault (kept the last good map): " << f << "\n";
+  for (const nlohmann::json& f : faults) {
+    out << "fault at t = " << fixed(f["t"].get<double>(), 3) << " s [" << f["kind"].get<std::string>() << "] "
+        << (f["frame"].get<std::string>().empty() ? "" : f["frame"].get<std::string>() + ": ") << f["what"].get<std::string>() << "\n";
+  }
+  for (const auto& [method, steps] : braking) out << method << ": " << steps << " steps braked on stale data\n";
 }
 
 }  // namespace irk::apps

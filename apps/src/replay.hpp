@@ -18,6 +18,8 @@ struct ReplayArgs {
   std::string methods;
   double duration = 0.0;
   bool force = false;
+  std::string params;          ///< A parameter file (from `irk tune`) laid over the scenario.
+  double stale_after = 0.0;    ///< Brake while the map is older (s); 0: four frame intervals, >= 0.5 s.
 };
 
 void runReplay(const ReplayArgs& args, std::ostream& out);

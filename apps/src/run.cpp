@@ -92,7 +92,7 @@ nlohmann::json toJson(const Metrics& m, const RobotModel& model) {
 
 void runScenario(const RunArgs& args, std::ostream& out) {
   Scenario s = readScenario(args.scenario);
-  overrideScenario(s, args.methods, args.duration);
+  overrideScenario(s, args.methods, args.duration, args.params);
   geometry::Proximity proximity(*s.model, s.obstacles, s.proximity);
   const WitnessProvider witnesses = [&](double t, const RobotModel&, const KinematicsData& data,
                                         std::vector<Witness>& w) { proximity.compute(data, t, w); };
@@ -100,7 +100,7 @@ void runScenario(const RunArgs& args, std::ostream& out) {
 }
 
 void simulateAndWrite(Scenario& s, const WitnessProvider& witnesses, const std::string& output, bool force,
-                      const std::function<nlohmann::json()>& extra, std::ostream& out) {
+                      const std::function<nlohmann::json()>& extra, std::ostream& out, const ControllerWrapper& wrap) {
   if (output.empty()) throw InputError("-o: expected an output folder");
   const fs::path target = fs::absolute(output);
   std::error_code ec;
@@ -125,6 +125,7 @@ void simulateAndWrite(Scenario& s, const WitnessProvider& witnesses, const std::
   s.simulation.cancelled = [] { return g_interrupted.load(); };
   for (const std::string& method : s.methods) {
     auto controller = makeController(*s.model, method, s.controller, s.baseline);
+    if (wrap) controller = wrap(std::move(controller));
     out << "running " << method << " ... " << std::flush;
     const auto start = std::chrono::steady_clock::now();
     results.push_back(simulate(*s.model, *controller, *s.trajectory, witnesses, s.initial_q, s.simulation));

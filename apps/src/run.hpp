@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 
 #include <functional>
+#include <memory>
 #include <ostream>
 #include <stdexcept>
 #include <string>
@@ -18,6 +19,7 @@ struct RunArgs {
   std::string methods;     ///< "a,b": overrides the scenario's list.
   double duration = 0.0;   ///< > 0: overrides the scenario's duration.
   bool force = false;      ///< Replace an existing output folder.
+  std::string params;      ///< A parameter file (from `irk tune`) laid over the scenario.
 };
 
 /// Thrown when Ctrl-C stopped a run; the message says what was kept.
@@ -31,10 +33,14 @@ void runScenario(const RunArgs& args, std::ostream& out);
 
 struct Scenario;
 
+/// Wraps each method's controller (replay's stale-data guard); may be empty.
+using ControllerWrapper = std::function<std::unique_ptr<VelocityController>(std::unique_ptr<VelocityController>)>;
+
 /// Runs `methods` of `scenario` with `witnesses` and writes DIR whole (DIR.partial first), adding
 /// what `extra` returns (called once the runs are done) to summary.json; prints progress and the
 /// comparison table. Shared by run and replay.
 void simulateAndWrite(Scenario& scenario, const WitnessProvider& witnesses, const std::string& output,
-                      bool force, const std::function<nlohmann::json()>& extra, std::ostream& out);
+                      bool force, const std::function<nlohmann::json()>& extra, std::ostream& out,
+                      const ControllerWrapper& wrap = nullptr);
 
 }  // namespace irk::apps

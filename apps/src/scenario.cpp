@@ -1,5 +1,7 @@
 #include "scenario.hpp"
 
+#include "params.hpp"
+
 #include <filesystem>
 #include <sstream>
 
@@ -225,7 +227,8 @@ Scenario readScenario(const std::string& path) {
   return s;
 }
 
-void overrideScenario(Scenario& s, const std::string& methods, double duration) {
+void overrideScenario(Scenario& s, const std::string& methods, double duration, const std::string& params_file) {
+  if (!params_file.empty()) applyParameters(s, readParameterFile(params_file), params_file);
   if (!methods.empty()) {
     s.methods.clear();
     std::stringstream list(methods);

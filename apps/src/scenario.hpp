@@ -33,7 +33,9 @@ struct Scenario {
 Scenario readScenario(const std::string& path);
 
 /// The command line's overrides: methods "a,b" (each checked) when not empty, the simulated
-/// duration when > 0. @throws InputError for an unknown method.
-void overrideScenario(Scenario& scenario, const std::string& methods, double duration);
+/// duration when > 0, the parameters of a parameter file (`irk tune`'s output) when one is named.
+/// @throws InputError for an unknown method or a bad parameter file.
+void overrideScenario(Scenario& scenario, const std::string& methods, double duration,
+                      const std::string& params_file = "");
 
 }  // namespace irk::apps

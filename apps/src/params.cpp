@@ -1,0 +1,136 @@
+#include "params.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <cstdio>
+#include <fstream>
+
+#include "irk/errors.hpp"
+#include "scenario.hpp"
+#include "yaml_reader.hpp"
+
+namespace irk::apps {
+namespace {
+
+double* field(Scenario& s, const std::string& name) {
+  ControllerOptions& o = s.controller;
+  if (name == "sigma1") return &o.vpcm.sigma1;
+  if (name == "sigma2") return &o.vpcm.sigma2;
+  if (name == "damper_speed") return &o.vpcm.damper_speed;
+  if (name == "recovery_gain") return &o.vpcm.recovery_gain;
+  if (name == "sigma_s") return &o.otmm.sigma_s;
+  if (name == "kappa") return &o.otmm.kappa;
+  if (name == "characteristic_length") return &o.otmm.characteristic_length;
+  if (name == "position_gain") return &o.task.position_gain;
+  if (name == "orientation_gain") return &o.task.orientation_gain;
+  throw InputError("unknown parameter '" + name + "'");
+}
+
+const TunableParameter& find(const std::string& name) {
+  for (const TunableParameter& p : tunableParameters()) {
+    if (p.name == name) return p;
+  }
+  std::string known;
+  for (const TunableParameter& p : tunableParameters()) known += (known.empty() ? "" : ", ") + p.name;
+  throw InputError("unknown parameter '" + name + "' (known: " + known + ")");
+}
+
+}  // namespace
+
+const std::vector<TunableParameter>& tunableParameters() {
+  // Ranges are the scenario reader's (scenario.cpp), so that a parameter file is a valid overlay.
+  static const std::vector<TunableParameter> all = {
+      {"sigma1", "controller", 1e-6, 10.0, "VPCM buffer sigma1 (m): the bound on d-dot ramps to 0 within it"},
+      {"sigma2", "controller", 1e-6, 10.0, "VPCM reach sigma2 (m): pairs beyond d_S + sigma2 are ignored"},
+      {"damper_speed", "controller", 1e-6, 100.0, "xi (m/s) of the velocity damper law"},
+      {"recovery_gain", "controller", 1e-6, 1e4, "k_rec (1/s) of the paper-with-recovery law"},
+      {"sigma_s", "controller", 1e-9, 100.0, "OTMM threshold sigma_s on the singular values"},
+      {"kappa", "controller", 1e-3, 100.0, "OTMM exponent kappa"},
+      {"characteristic_length", "controller", 1e-6, 1e3, "OTMM length l scaling rotations against translations (m)"},
+      {"position_gain", "task", 0.0, 1e6, "task gain K on the position error (1/s)"},
+      {"orientation_gain", "task", 0.0, 1e6, "task gain K on the orientation error (1/s)"},
+  };
+  return all;
+}
+
+ParameterSet currentParameters(const Scenario& s) {
+  ParameterSet values;
+  for (const TunableParameter& p : tunableParameters()) values[p.name] = *field(const_cast<Scenario&>(s), p.name);
+  return values;
+}
+
+bool parameterMatters(const Scenario& s, const std::string& name) {
+  const ControllerOptions& o = s.controller;
+  const bool vpcm = o.vpcm.enabled && !s.obstacles.empty();
+  if (name == "sigma1") return vpcm && o.vpcm.law != SmoothingLaw::kVelocityDamper;
+  if (name == "sigma2") return vpcm;
+  if (name == "damper_speed") return vpcm && o.vpcm.law == SmoothingLaw::kVelocityDamper;
+  if (name == "recovery_gain") return vpcm && o.vpcm.law == SmoothingLaw::kPaperWithRecovery;
+  if (name == "sigma_s" || name == "kappa" || name == "characteristic_length") return o.otmm.enabled;
+  const auto& axes = o.task.axes.enabled;
+  const bool gains = s.simulation.form == TaskVelocityForm::kFeedforwardGain;
+  if (name == "position_gain") return gains && (axes[0] || axes[1] || axes[2]);
+  if (name == "orientation_gain") return gains && (axes[3] || axes[4] || axes[5]);
+  find(name);
+  return false;
+}
+
+void applyParameters(Scenario& s, const ParameterSet& values, const std::string& origin) {
+  for (const auto& [name, value] : values) {
+    const TunableParameter& p = find(name);
+    if (!(value >= p.lo && value <= p.hi)) {
+      throw InputError(origin + ": " + p.section + "." + name + ": " + std::to_string(value) + " is outside [" +
+                       std::to_string(p.lo) + ", " + std::to_string(p.hi) + "]");
+    }
+    if (p.section == "task" && s.simulation.form == TaskVelocityForm::kPaperFiniteDifference) {
+      throw InputError(origin + ": task." + name + ": the scenario " + s.file +
+                       " uses the paper's task velocity, whose gains are 1/dt");
+    }
+    *field(s, name) = value;
+  }
+  s.proximity.query_distance = s.controller.vpcm.safety_distance + s.controller.vpcm.sigma2;
+  s.baseline.task = s.controller.task;
+  s.baseline.influence_distance = s.proximity.query_distance;
+  try {
+    s.controller.validate(*s.model);
+  } catch (const InputError& e) {
+    throw InputError(origin + " on " + s.file + ": " + e.what());
+  }
+}
+
+ParameterSet readParameterFile(const std::string& path) {
+  const YAML::Node root = loadYamlFile(path);
+  const YamlMap top(root, path, "");
+  ParameterSet values;
+  for (const char* section : {"controller", "task"}) {
+    if (!top.has(section)) continue;
+    const YamlMap m = top.map(section);
+    for (const TunableParameter& p : tunableParameters()) {
+      if (p.section == section && m.has(p.name)) values[p.name] = m.number(p.name, 0.0, p.lo, p.hi);
+    }
+    m.rejectUnknown();
+  }
+  top.rejectUnknown();
+  if (values.empty()) throw InputError(path + ": no parameters (expected controller: and/or task: keys)");
+  return values;
+}
+
+void writeParameterFile(const std::string& path, const ParameterSet& values, const std::vector<std::string>& comment) {
+  std::ofstream out(path);
+  if (!out) throw InputError(path + ": cannot write the parameter file");
+  for (const std::string& line : comment) out << "# " << line << "\n";
+  for (const char* section : {"controller", "task"}) {
+    bool opened = false;
+    for (const TunableParameter& p : tunableParameters()) {
+      const auto it = values.find(p.name);
+      if (p.section != section || it == values.end()) continue;
+      if (!opened) out << section << ":\n", opened = true;
+      char number[64];
+      std::snprintf(number, sizeof number, "%.10g", it->second);
+      out << "  " << p.name << ": " << number << "  # " << p.meaning << "\n";
+    }
+  }
+  if (!out.flush()) throw InputError(path + ": cannot write the parameter file");
+}
+
+}  // namespace irk::apps

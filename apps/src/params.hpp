@@ -1,0 +1,48 @@
+#pragma once
+// Parameter files: the controller and task parameters `irk tune` fits, written as a subset of the
+// scenario format (controller: {sigma1: ..}, task: {position_gain: ..}) that `irk run --params`
+// and `irk replay --params` lay over a scenario.
+
+#include <map>
+#include <string>
+#include <vector>
+
+namespace irk::apps {
+
+struct Scenario;
+
+/// One parameter that can be fitted and laid over a scenario.
+struct TunableParameter {
+  std::string name;     ///< Key in its section, as in scenario files ("sigma1").
+  std::string section;  ///< "controller" or "task".
+  double lo, hi;        ///< Valid range (the scenario reader's).
+  std::string meaning;
+};
+
+/// Every parameter a parameter file may hold, in a fixed order.
+const std::vector<TunableParameter>& tunableParameters();
+
+/// Parameter name → value.
+using ParameterSet = std::map<std::string, double>;
+
+/// The scenario's current value of each parameter.
+ParameterSet currentParameters(const Scenario& scenario);
+
+/// True when `name` changes what the scenario's irk controller does (sigma1 is unused by the
+/// velocity damper law, the gains by the paper's finite-difference task velocity, and so on).
+bool parameterMatters(const Scenario& scenario, const std::string& name);
+
+/// Sets the values and what follows from them (the proximity reach d_S + sigma2, the baselines'
+/// copies), then validates. @throws InputError naming `origin` and the parameter when a value is
+/// out of range or breaks a rule (sigma1 < sigma2), or a gain is set on a paper-velocity scenario.
+void applyParameters(Scenario& scenario, const ParameterSet& values, const std::string& origin);
+
+/// Reads a parameter file. Unknown sections or keys, wrong types and out-of-range values are
+/// errors naming the file, the key path, the line and the value.
+ParameterSet readParameterFile(const std::string& path);
+
+/// Writes `values` as a parameter file with `comment` lines (each prefixed "# ") on top.
+/// @throws InputError when the file cannot be written.
+void writeParameterFile(const std::string& path, const ParameterSet& values, const std::vector<std::string>& comment);
+
+}  // namespace irk::apps
