@@ -21,6 +21,7 @@ add_library(irk_apps STATIC
   src/figures.cpp
   src/params.cpp
   src/tune.cpp
+  src/soak.cpp
 )
 target_include_directories(irk_apps PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src
                            SYSTEM PUBLIC ${orocos_kdl_INCLUDE_DIRS} ${urdfdom_INCLUDE_DIRS})

@@ -221,6 +221,41 @@ TEST(Proximity, PenetrationGivesAMeaningfulDirectionNeverNaN) {
   EXPECT_LT(ws[0].normal_W.x(), -0.99);
 }
 
+// A link whose axis runs into a box: the witness's normal must say how the depth changes. The box
+// slides at random velocities; the finite difference of the distance has the sign the witness
+// predicts (−nᵀ v_o) and no larger a size (where the deepest point sits on a crease of two faces
+// the normal is the normalised combination of both, which underestimates the rate; on one face
+// it is exact, about a fifth of these cases). Found by the soak: with one face's normal at a crease, a row could hold while the
+// link went deeper.
+TEST(Proximity, DepthInsideABoxChangesAsTheWitnessNormalSays) {
+  const RobotModel model = stick();
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  int checked = 0, exact = 0;
+  for (int trial = 0; trial < 1500; ++trial) {
+    const Eigen::Vector3d centre(0.04 * u(rng), 0.04 * u(rng), 0.2 + 0.25 * u(rng));
+    const Eigen::Vector3d v(u(rng), u(rng), u(rng));
+    const Motion motion = Motion::constantVelocity(at(centre, 0.8 * Eigen::Vector3d(u(rng), u(rng), u(rng))), v,
+                                                   Eigen::Vector3d::Zero());
+    const Obstacle box = Obstacle::box("b", {0.1, 0.08, 0.12}, motion);
+    const double h = 1e-7;
+    const auto now = witnessesAt(model, {box}, 0.0), before = witnessesAt(model, {box}, -h), after = witnessesAt(model, {box}, h);
+    if (now.size() != 1 || before.size() != 1 || after.size() != 1) continue;
+    if (now[0].distance > -0.051) continue;  // the axis itself inside (radius 0.05)
+    const double fd = (after[0].distance - before[0].distance) / (2 * h);
+    const double predicted = -now[0].normal_W.dot(now[0].obstacle_velocity_W);
+    ASSERT_NEAR(now[0].normal_W.norm(), 1.0, 1e-9);
+    ++checked;
+    if (std::abs(fd) > 1e-6) {
+      EXPECT_GE(fd * predicted, 0.0) << "trial " << trial << ": fd " << fd << " predicted " << predicted;
+    }
+    EXPECT_LE(std::abs(fd), std::abs(predicted) + 1e-5) << "trial " << trial;
+    exact += std::abs(fd - predicted) < 1e-5 ? 1 : 0;
+  }
+  EXPECT_GT(checked, 300);
+  EXPECT_GT(exact, checked / 10);  // a share of the deepest points lie on one face
+}
+
 TEST(Proximity, FarObstaclesAreCulledAndMotionGivesTheExactPointVelocity) {
   const RobotModel model = stick();
   ProximityOptions o;

@@ -443,3 +443,47 @@ TEST(ReplayCommand, FaultsKeepTheLastGoodMapAndStaleDataBrakesTheArm) {
 
 }  // namespace
 }  // namespace irk
+
+namespace irk {
+namespace {
+
+// The short soak: 100 000 cycles (100 s simulated) of random reachable targets and random moving
+// obstacles on irk7 and on the Panda of ../shared. The full million is a documented command.
+void expectSoakPasses(const std::string& scenario, const std::string& json) {
+  const auto r = irk({"soak", scenario, "--cycles", "100000", "--seed", "5", "--json", json});
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  const nlohmann::json s = nlohmann::json::parse(std::ifstream(json));
+  EXPECT_TRUE(s["passed"].get<bool>());
+  EXPECT_EQ(s["cycles"].get<long>(), 100000);
+  EXPECT_EQ(s["nan_commands"].get<long>(), 0);
+  EXPECT_LE(s["max_position_excess"].get<double>(), 1e-9);
+  EXPECT_LE(s["max_velocity_excess"].get<double>(), 1e-9);
+  EXPECT_LE(s["max_acceleration_excess"].get<double>(), 1e-9);
+  EXPECT_EQ(s["steps_inside_safety_unreported"].get<long>(), 0);
+  EXPECT_GT(s["steps_inside_safety"].get<long>(), 0);  // the obstacles did come close: a real test
+  EXPECT_GT(s["targets"].get<long>(), 20);
+  EXPECT_LT(s["resident_mib"]["growth"].get<double>(), 1.0);  // flat after warm-up
+  EXPECT_GT(s["step_us"]["max"].get<double>(), 0.0);
+  EXPECT_LE(s["step_us"]["median"].get<double>(), s["step_us"]["p99"].get<double>());
+}
+
+TEST(SoakCommand, ShortSoakOnTheSevenJointArm) {
+  expectSoakPasses(test::projectDir() + "/data/scenarios/irk7_moving_sphere.yaml",
+                   (std::filesystem::temp_directory_path() / ("irk_soak_irk7_" + std::to_string(::getpid()) + ".json")).string());
+}
+
+TEST(SoakCommand, ShortSoakOnThePanda) {
+  IRK_REQUIRE_SHARED();
+  expectSoakPasses(test::projectDir() + "/data/scenarios/shared_panda_circle.yaml",
+                   (std::filesystem::temp_directory_path() / ("irk_soak_panda_" + std::to_string(::getpid()) + ".json")).string());
+}
+
+TEST(SoakCommand, BadArgumentsAreInputErrors) {
+  const auto r = irk({"soak", test::projectDir() + "/data/scenarios/irk7_moving_sphere.yaml", "--cycles", "5"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("--cycles 5"));
+  EXPECT_EQ(irk({"soak", "/no/such.yaml"}).exit_code, 2);
+}
+
+}  // namespace
+}  // namespace irk

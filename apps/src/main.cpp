@@ -8,6 +8,7 @@
 #include "inspect.hpp"
 #include "replay.hpp"
 #include "run.hpp"
+#include "soak.hpp"
 #include "tune.hpp"
 #include "irk/errors.hpp"
 
@@ -59,6 +60,15 @@ int main(int argc, char** argv) {
                          "Brake while the map is older than this (s); default four frame intervals, at least 0.5");
   replay_cmd->add_option("--params", replay.params, "Parameter file (irk tune's output) laid over the scenario");
 
+  irk::apps::SoakArgs soak;
+  CLI::App* soak_cmd = app.add_subcommand(
+      "soak", "Many control cycles with random targets and moving obstacles; checks limits, clearance, memory");
+  soak_cmd->add_option("scenario", soak.scenario, "Scenario whose robot, start and controller are used")->required();
+  soak_cmd->add_option("--cycles", soak.cycles, "Control cycles (default 1000000)");
+  soak_cmd->add_option("--seed", soak.seed, "Random seed (default 1)");
+  soak_cmd->add_option("--acceleration", soak.acceleration, "Acceleration limit for joints without one (default 10)");
+  soak_cmd->add_option("--json", soak.json, "Also write the report to this file");
+
   irk::apps::TuneArgs tune;
   CLI::App* tune_cmd = app.add_subcommand(
       "tune", "Fit the smoothing, singularity and gain parameters to scenarios with Ceres; write a parameter file");
@@ -98,6 +108,11 @@ int main(int argc, char** argv) {
     if (*bench_cmd) irk::apps::runBench(bench, std::cout);
     if (*replay_cmd) irk::apps::runReplay(replay, std::cout);
     if (*tune_cmd) irk::apps::tuneScenarios(tune, std::cout);
+    if (*soak_cmd && !irk::apps::runSoak(soak, std::cout)["passed"].get<bool>()) {
+      std::cout.flush();
+      std::cerr << "irk: failed: the soak found violations (see the report above)\n";
+      return 1;
+    }
   } catch (const irk::InputError& e) {
     std::cerr << "irk: error: " << e.what() << "\n";
     return 2;

@@ -82,6 +82,58 @@ void roundWitness(const Eigen::Vector3d& q_link, double r_link, const Eigen::Vec
   w.p_obstacle_W = q_obs + r_obs * n;
 }
 
+// A segment a–b (box frame) that enters the box of half extents h: the point of the segment
+// deepest inside, by the signed distance to the box surface sd(p) = max_i (|p_i| − h_i), which is
+// convex along the segment (golden-section search). Writes the witness of a capsule of radius r
+// (distance sd − r) with the normal along which that depth changes: the nearest face's outward
+// normal, or, where the deepest point sits on the crease between two faces (the two pieces
+// cross there, one rising and one falling along the segment), the combination of the two normals
+// that the crease moves with (normalised). In the world through X.
+void deepestInBox(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& h, double r,
+                  const Eigen::Isometry3d& X, Witness& w) {
+  const Eigen::Vector3d d = b - a;
+  auto sd = [&](double u) { return ((a + u * d).cwiseAbs() - h).maxCoeff(); };
+  double lo = 0.0, hi = 1.0;
+  constexpr double g = 0.6180339887498949;
+  double x1 = hi - g * (hi - lo), x2 = lo + g * (hi - lo), f1 = sd(x1), f2 = sd(x2);
+  for (int k = 0; k < 80 && hi - lo > 1e-14; ++k) {
+    if (f1 <= f2) hi = x2, x2 = x1, f2 = f1, x1 = hi - g * (hi - lo), f1 = sd(x1);
+    else lo = x1, x1 = x2, f1 = f2, x2 = lo + g * (hi - lo), f2 = sd(x2);
+  }
+  double u = 0.5 * (lo + hi);
+  for (double end : {0.0, 1.0}) u = sd(end) <= sd(u) ? end : u;
+  const Eigen::Vector3d p = a + u * d;
+  const Eigen::Vector3d f = p.cwiseAbs() - h;
+  int i = 0;
+  f.maxCoeff(&i);
+  auto faceNormal = [&](int axis) {
+    Eigen::Vector3d n = Eigen::Vector3d::Zero();
+    n[axis] = p[axis] >= 0.0 ? 1.0 : -1.0;
+    return n;
+  };
+  Eigen::Vector3d n = faceNormal(i);
+  // A crease: another face within rounding of the deepest, with the opposite slope along the segment.
+  const double tie = 1e-9 * std::max(1.0, d.norm());
+  if (u > 0.0 && u < 1.0) {
+    for (int j = 0; j < 3; ++j) {
+      if (j == i || f[i] - f[j] > tie) continue;
+      const double si = faceNormal(i).dot(d), sj = faceNormal(j).dot(d);  // slopes of the two pieces
+      if (si * sj < 0.0) {
+        const double lambda = sj / (sj - si);  // λ si + (1 − λ) sj = 0
+        n = lambda * faceNormal(i) + (1.0 - lambda) * faceNormal(j);
+        n.normalize();
+      }
+      break;
+    }
+  }
+  Eigen::Vector3d face = p;
+  face[i] = (p[i] >= 0.0 ? 1.0 : -1.0) * h[i];
+  w.distance = sd(u) - r;
+  w.normal_W = X.linear() * n;
+  w.p_link_W = X * p;
+  w.p_obstacle_W = X * face;
+}
+
 fcl::Transform3d toFcl(const Eigen::Isometry3d& X) {
   fcl::Transform3d T = fcl::Transform3d::Identity();
   T.linear() = X.linear();
@@ -733,8 +785,11 @@ struct Proximity::Impl {
                 o.shape == ObstacleShape::kBox
                     ? segmentToBox(a, b, half, u, on_set)
                     : segmentToConvex(a, b, [&](const Eigen::Vector3d& p) { return nearestOnCylinder(p, o.size.x(), 0.5 * o.size.y()); }, u, on_set);
-            if (core > c.radius + 1e-9) {
+            if (core > c.radius + 1e-9 || (o.shape == ObstacleShape::kBox && core > 1e-9)) {
+              // Apart, or the capsule's surface overlaps while its axis stays outside: exact.
               roundWitness(X * (a + u * (b - a)), c.radius, X * on_set, 0.0, c.b - c.a, w);
+            } else if (o.shape == ObstacleShape::kBox) {
+              deepestInBox(a, b, half, c.radius, X, w);  // the axis enters the box
             } else {
               ok = fclWitness(static_cast<int>(i), *fcl_shapes[k], X, w);
             }

@@ -356,7 +356,9 @@ const StepResult& Controller::step(const Eigen::Ref<const Eigen::VectorXd>& q,
     res.rows = equality_rows + p.num_inequalities;
     if (r.status == QpStatus::kOptimal) {
       res.rung = rung;
-      res.qdot = r.x.head(m);
+      // The solver meets the bounds to its tolerance (~1e-11 in q̇, which is ~1e-8 in q̈ at 1 ms);
+      // projecting onto the box makes the joint limits hold to rounding after integration.
+      res.qdot = r.x.head(m).cwiseMax(bounds_.lower).cwiseMin(bounds_.upper);
       res.binding = bindingOf(r, 0, obstacle_rows, p.num_inequalities);
     }
   };

@@ -1,0 +1,306 @@
+#include "soak.hpp"
+
+#include <algorithm>
+#include <array>
+#include <memory>
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <random>
+#include <stdexcept>
+#include <unistd.h>
+
+#include "irk/errors.hpp"
+#include "irk/geometry/occupancy_map.hpp"
+#include "irk/geometry/point_cloud.hpp"
+#include "irk/geometry/proximity.hpp"
+#include "irk/geometry/shapes.hpp"
+#include "irk/kinematics.hpp"
+#include "scenario.hpp"
+#include "text.hpp"
+
+namespace irk::apps {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+double residentMiB() {
+  std::ifstream statm("/proc/self/statm");
+  long size = 0, resident = 0;
+  statm >> size >> resident;
+  return static_cast<double>(resident) * static_cast<double>(::sysconf(_SC_PAGESIZE)) / (1024.0 * 1024.0);
+}
+
+// Times in fixed memory (a sample vector would grow the resident set it is meant to watch):
+// logarithmic bins from 0.1 us to 1 s, 0.5 % wide; the maximum is kept exactly.
+class TimeHistogram {
+ public:
+  void add(double us) {
+    ++count_;
+    max_ = std::max(max_, us);
+    const double b = std::log(std::max(us, kLow) / kLow) / std::log(kRatio);
+    ++bins_[static_cast<std::size_t>(std::min(b, static_cast<double>(kBins - 1)))];
+  }
+  double percentile(double p) const {
+    if (count_ == 0) return 0.0;
+    if (p >= 1.0) return max_;
+    const long want = static_cast<long>(p * static_cast<double>(count_ - 1)) + 1;
+    long seen = 0;
+    for (std::size_t b = 0; b < kBins; ++b) {
+      seen += bins_[b];
+      if (seen >= want) return std::min(max_, kLow * std::pow(kRatio, static_cast<double>(b) + 0.5));
+    }
+    return max_;
+  }
+  long count() const { return count_; }
+
+ private:
+  static constexpr double kLow = 0.1, kRatio = 1.005;
+  static constexpr std::size_t kBins = 3300;  // 0.1 us * 1.005^3300 > 1 s
+  std::array<long, kBins> bins_{};
+  long count_ = 0;
+  double max_ = 0.0;
+};
+
+// A random configuration inside the limits (shrunk by 10 % of each range); continuous joints anywhere.
+Eigen::VectorXd randomQ(const RobotModel& model, std::mt19937_64& rng) {
+  Eigen::VectorXd q(model.numJoints());
+  for (int i = 0; i < model.numJoints(); ++i) {
+    const JointLimits& l = model.joints()[static_cast<std::size_t>(i)].limits;
+    const bool bounded = std::isfinite(l.lower) && std::isfinite(l.upper);
+    const double lo = bounded ? l.lower + 0.1 * (l.upper - l.lower) : -M_PI;
+    const double hi = bounded ? l.upper - 0.1 * (l.upper - l.lower) : M_PI;
+    q[i] = std::uniform_real_distribution<double>(lo, hi)(rng);
+  }
+  return q;
+}
+
+Eigen::Vector3d randomPointInShell(const Eigen::Vector3d& centre, double r0, double r1, std::mt19937_64& rng) {
+  std::normal_distribution<double> n(0.0, 1.0);
+  Eigen::Vector3d d(n(rng), n(rng), std::abs(n(rng)) * 0.8 + 0.1);  // mostly above the base
+  d.normalize();
+  return centre + std::uniform_real_distribution<double>(r0, r1)(rng) * d;
+}
+
+}  // namespace
+
+nlohmann::json runSoak(const SoakArgs& args, std::ostream& out) {
+  if (args.cycles < 100 || args.cycles > 100000000L) throw InputError("--cycles " + std::to_string(args.cycles) + ": expected 100..1e8");
+  if (!(args.acceleration > 0.0 && std::isfinite(args.acceleration))) throw InputError("--acceleration: expected a value > 0");
+  Scenario s = readScenario(args.scenario);
+  // Joints without an acceleration limit get one, so that the acceleration check means something.
+  bool rebuilt = false;
+  {
+    ModelOptions mo;
+    mo.base_link = s.model->links()[static_cast<std::size_t>(s.model->baseLink())].name;
+    mo.tip_link = s.model->links()[static_cast<std::size_t>(s.model->tipLink())].name;
+    for (const Joint& j : s.model->joints()) {
+      mo.acceleration_limits[j.name] = std::isfinite(j.limits.acceleration) ? j.limits.acceleration : args.acceleration;
+      mo.velocity_limits[j.name] = j.limits.velocity;
+      rebuilt = rebuilt || !std::isfinite(j.limits.acceleration);
+    }
+    if (rebuilt) s.model = std::make_unique<RobotModel>(RobotModel::fromUrdfFile(s.urdf, mo));
+  }
+  const RobotModel& model = *s.model;
+  const int m = model.numJoints();
+  const double dt = s.controller.dt;
+  const double d_s = s.controller.vpcm.safety_distance;
+  std::mt19937_64 rng(args.seed);
+
+  KinematicsData probe(model);
+  // Reach: the farthest tip over random configurations, from the first joint.
+  forwardKinematics(model, probe, s.initial_q);
+  const Eigen::Vector3d base = probe.jointOrigins().col(0);
+  double reach = 0.0;
+  for (int k = 0; k < 200; ++k) {
+    forwardKinematics(model, probe, randomQ(model, rng));
+    reach = std::max(reach, (linkPose(probe, model.tipLink()).translation() - base).norm());
+  }
+
+  // Obstacles: two spheres and a box on random waypoints through the workspace (they cross the arm
+  // at times), and a point-cloud blob that jumps every 0.5 s.
+  const double horizon = static_cast<double>(args.cycles) * dt + 1.0;
+  auto path = [&](double r_lo, double r_hi) {
+    std::vector<double> times{0.0};
+    std::vector<Eigen::Isometry3d> poses;
+    Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+    X.translation() = randomPointInShell(base, 1.3 * reach, 1.6 * reach, rng);  // start well clear
+    poses.push_back(X);
+    while (times.back() < horizon) {
+      times.push_back(times.back() + std::uniform_real_distribution<double>(1.5, 3.0)(rng));
+      X.translation() = randomPointInShell(base, r_lo * reach, r_hi * reach, rng);
+      poses.push_back(X);
+    }
+    return geometry::Motion::waypoints(times, poses);
+  };
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::vector<geometry::Obstacle> obstacles;
+  obstacles.push_back(geometry::Obstacle::sphere("sphere_a", 0.04 + 0.04 * u(rng), path(0.4, 1.2)));
+  obstacles.push_back(geometry::Obstacle::sphere("sphere_b", 0.04 + 0.04 * u(rng), path(0.4, 1.2)));
+  obstacles.push_back(geometry::Obstacle::box("box", Eigen::Vector3d(0.05 + 0.07 * u(rng), 0.05 + 0.07 * u(rng), 0.05 + 0.07 * u(rng)), path(0.5, 1.3)));
+  geometry::OccupancyMapOptions map_options;
+  map_options.resolution = 0.02;
+  map_options.mode = geometry::InsertMode::kOccupiedOnly;
+  obstacles.push_back(geometry::Obstacle::fromCloud("cloud", std::make_shared<geometry::OccupancyMap>(map_options),
+                                                    geometry::Motion::fixed(Eigen::Isometry3d::Identity())));
+  const int cloud_index = static_cast<int>(obstacles.size()) - 1;
+  geometry::ProximityOptions po = s.proximity;
+  po.self_collision = false;
+  geometry::Proximity proximity(model, obstacles, po);
+  // A new blob of points every 0.5 s, never closer to the arm than d_S + sigma2 when it appears
+  // (a sensor sees an obstacle come; a teleport inside the reach would be no test of the method).
+  const double appear = d_s + s.controller.vpcm.sigma2;
+  auto newCloud = [&](const Eigen::VectorXd& q_now) {
+    forwardKinematics(model, probe, q_now);
+    for (int attempt = 0; attempt < 50; ++attempt) {
+      geometry::PointCloud cloud;
+      const Eigen::Vector3d c = randomPointInShell(base, 0.6 * reach, 1.3 * reach, rng);
+      for (int i = 0; i < 300; ++i) {
+        cloud.points.emplace_back((c + 0.06 * Eigen::Vector3d(u(rng) - 0.5, u(rng) - 0.5, u(rng) - 0.5)).cast<float>());
+      }
+      bool clear = true;  // every point outside every link capsule grown by d_S + sigma2 (+ a voxel)
+      for (const geometry::LinkCapsule& lc : proximity.capsules()) {
+        const Eigen::Isometry3d& X = linkPose(probe, lc.link);
+        const geometry::Capsule world{X * lc.capsule.a, X * lc.capsule.b, lc.capsule.radius};
+        for (const Eigen::Vector3f& p : cloud.points) clear = clear && world.distance(p.cast<double>()) > appear + map_options.resolution;
+      }
+      if (!clear) continue;
+      auto map = std::make_shared<geometry::OccupancyMap>(map_options);
+      map->insert(cloud, Eigen::Isometry3d::Identity());
+      proximity.setCloud(cloud_index, map);
+      return;
+    }
+    proximity.setCloud(cloud_index, std::make_shared<geometry::OccupancyMap>(map_options));  // none this time
+  };
+
+  auto controller = makeController(model, "irk", s.controller, s.baseline);
+  Eigen::VectorXd q = s.initial_q, qdot_prev = Eigen::VectorXd::Zero(m);
+  std::vector<Witness> witnesses;
+  std::unique_ptr<WaypointTrajectory> segment;
+  double segment_start = 0.0, segment_end = -1.0, next_cloud = 0.0;
+  auto step_us = std::make_unique<TimeHistogram>(), cycle_us = std::make_unique<TimeHistogram>();
+  long nan_commands = 0, below_ds = 0, below_ds_reported = 0, below_ds_unreported = 0, segments = 0;
+  std::array<long, 4> rungs{{0, 0, 0, 0}};
+  double max_position = 0.0, max_velocity = 0.0, max_acceleration = 0.0, min_clearance = kInf;
+  double rss_after_warmup = 0.0, rss_max = 0.0;
+  const long warmup = std::max(1000L, args.cycles / 10);
+  Rung previous_rung = Rung::kHard;
+  double previous_d = kInf;
+  const auto t0 = std::chrono::steady_clock::now();
+  for (long k = 0; k < args.cycles; ++k) {
+    const double t = static_cast<double>(k) * dt;
+    if (t >= next_cloud) newCloud(q), next_cloud += 0.5;
+    if (t >= segment_end) {  // a new random reachable target, reached by a minimum-jerk segment
+      forwardKinematics(model, probe, q);
+      const Eigen::Isometry3d from = linkPose(probe, model.tipLink());
+      forwardKinematics(model, probe, randomQ(model, rng));
+      const double duration = std::uniform_real_distribution<double>(1.5, 3.0)(rng);
+      segment = std::make_unique<WaypointTrajectory>(std::vector<double>{0.0, duration},
+                                                     std::vector<Eigen::Isometry3d>{from, linkPose(probe, model.tipLink())});
+      segment_start = t, segment_end = t + duration + 0.5;
+      ++segments;
+    }
+    const TaskReference reference = segment->sample(t - segment_start);
+    const auto c0 = std::chrono::steady_clock::now();
+    forwardKinematics(model, probe, q);
+    witnesses.clear();
+    proximity.compute(probe, t, witnesses);
+    const auto c1 = std::chrono::steady_clock::now();
+    const StepResult& r = controller->step(q, qdot_prev, reference, witnesses);
+    const auto c2 = std::chrono::steady_clock::now();
+    step_us->add(std::chrono::duration<double, std::micro>(c2 - c1).count());
+    cycle_us->add(std::chrono::duration<double, std::micro>(c2 - c0).count());
+
+    if (!r.qdot.allFinite()) {
+      ++nan_commands;
+      break;
+    }
+    ++rungs[static_cast<std::size_t>(r.rung)];
+    double d = kInf;
+    for (const Witness& w : witnesses) d = std::min(d, w.distance);
+    min_clearance = std::min(min_clearance, d);
+    if (d < d_s - 1e-3) {
+      // Inside d_S by more than a millimetre: the step must say so (softened rows, brake, or an
+      // active obstacle row moving the arm out), in this step or the one before.
+      ++below_ds;
+      // Holding or recovering (the clearance does not shrink, at what the joint limits allow)
+      // counts as said: the step's result carries the clearance (min_distance) and its rows push
+      // outward. A dip below 10 um in one cycle is the row's linearization error (curvature of the
+      // distance over one step), not an approach.
+      const bool said = (r.min_distance <= d + 1e-12) &&
+                        (r.rung == Rung::kObstaclesSoftened || r.rung == Rung::kBrake ||
+                         previous_rung == Rung::kObstaclesSoftened || previous_rung == Rung::kBrake ||
+                         (r.binding & kBindObstacle) != 0 || d > previous_d - 1e-5);
+      (said ? below_ds_reported : below_ds_unreported)++;
+    }
+    previous_rung = r.rung;
+    previous_d = d;
+    for (int i = 0; i < m; ++i) {
+      const JointLimits& l = model.joints()[static_cast<std::size_t>(i)].limits;
+      max_velocity = std::max(max_velocity, std::abs(r.qdot[i]) - l.velocity);
+      max_acceleration = std::max(max_acceleration, std::abs(r.qdot[i] - qdot_prev[i]) / dt - l.acceleration);
+    }
+    q += r.qdot * dt;
+    qdot_prev = r.qdot;
+    for (int i = 0; i < m; ++i) {
+      const Joint& j = model.joints()[static_cast<std::size_t>(i)];
+      if (j.hasPositionLimits()) max_position = std::max({max_position, j.limits.lower - q[i], q[i] - j.limits.upper});
+    }
+    if (k == warmup) rss_after_warmup = residentMiB();
+    if (k > warmup && k % 1000 == 0) rss_max = std::max(rss_max, residentMiB());
+    if (k > 0 && k % std::max(1L, args.cycles / 10) == 0) {
+      out << "  " << k << " cycles, " << fixed(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 1)
+          << " s, resident " << fixed(residentMiB(), 1) << " MiB\n" << std::flush;
+    }
+  }
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  rss_max = std::max(rss_max, residentMiB());
+
+  nlohmann::json j;
+  j["scenario"] = s.name;
+  j["robot"] = model.name();
+  j["cycles"] = static_cast<long>(step_us->count());
+  j["seed"] = args.seed;
+  j["simulated_s"] = static_cast<double>(step_us->count()) * dt;
+  j["wall_s"] = wall;
+  j["targets"] = segments;
+  j["acceleration_limit_added"] = rebuilt;
+  j["nan_commands"] = nan_commands;
+  j["max_position_excess"] = max_position;
+  j["max_velocity_excess"] = max_velocity;
+  j["max_acceleration_excess"] = max_acceleration;
+  j["min_clearance"] = std::isfinite(min_clearance) ? min_clearance : -1.0;
+  j["safety_distance"] = d_s;
+  j["steps_inside_safety"] = below_ds;
+  j["steps_inside_safety_reported"] = below_ds_reported;
+  j["steps_inside_safety_unreported"] = below_ds_unreported;
+  j["steps_per_rung"] = {{"hard", rungs[0]}, {"task_relaxed", rungs[1]}, {"obstacles_softened", rungs[2]}, {"brake", rungs[3]}};
+  j["resident_mib"] = {{"after_warmup", rss_after_warmup}, {"max_after_warmup", rss_max}, {"growth", rss_max - rss_after_warmup}};
+  j["step_us"] = {{"median", step_us->percentile(0.5)}, {"p99", step_us->percentile(0.99)}, {"max", step_us->percentile(1.0)}};
+  j["cycle_us"] = {{"median", cycle_us->percentile(0.5)}, {"p99", cycle_us->percentile(0.99)}, {"max", cycle_us->percentile(1.0)}};
+  const bool ok = nan_commands == 0 && max_position <= 1e-9 && max_velocity <= 1e-9 && max_acceleration <= 1e-9 &&
+                  below_ds_unreported == 0;
+  j["passed"] = ok;
+
+  out << "soak " << s.name << " (" << model.name() << "): " << step_us->count() << " cycles (" << fixed(j["simulated_s"].get<double>(), 0)
+      << " s simulated) in " << fixed(wall, 1) << " s, " << segments << " targets, seed " << args.seed << "\n"
+      << "  NaN commands " << nan_commands << "; limit excess after integration: position " << max_position
+      << ", velocity " << max_velocity << ", acceleration " << max_acceleration << " (allowed 1e-9)\n"
+      << "  min clearance " << fixed(min_clearance, 4) << " m (d_S " << d_s << "); steps inside d_S by > 1 mm: " << below_ds
+      << ", reported by the step " << below_ds_reported << ", unreported " << below_ds_unreported << "\n"
+      << "  rungs hard/relaxed/softened/brake " << rungs[0] << "/" << rungs[1] << "/" << rungs[2] << "/" << rungs[3] << "\n"
+      << "  resident memory after warm-up " << fixed(rss_after_warmup, 1) << " MiB, max after " << fixed(rss_max, 1) << " MiB\n"
+      << "  step us: median " << fixed(j["step_us"]["median"].get<double>(), 2) << ", p99 " << fixed(j["step_us"]["p99"].get<double>(), 2)
+      << ", max " << fixed(j["step_us"]["max"].get<double>(), 1) << "; full cycle (proximity + step) median "
+      << fixed(j["cycle_us"]["median"].get<double>(), 2) << ", p99 " << fixed(j["cycle_us"]["p99"].get<double>(), 2) << ", max "
+      << fixed(j["cycle_us"]["max"].get<double>(), 1) << "\n"
+      << (ok ? "  passed\n" : "  FAILED\n");
+  if (!args.json.empty()) {
+    std::ofstream f(args.json);
+    if (!(f << j.dump(2) << "\n")) throw InputError(args.json + ": cannot write");
+  }
+  return j;
+}
+
+}  // namespace irk::apps
