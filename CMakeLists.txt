@@ -13,6 +13,7 @@ option(IRK_BUILD_BENCHMARKS "Build the Google Benchmark programs" ${IRK_TOP_LEVE
 option(IRK_BUILD_APPS "Build the irk command line tool" ON)
 option(IRK_INSTALL "Generate the install and export rules" ${IRK_TOP_LEVEL})
 option(IRK_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(IRK_FUZZ "Build the libFuzzer targets in fuzz/ (needs clang; implies IRK_SANITIZE)" OFF)
 set(IRK_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared" CACHE PATH
     "Folder with the real robots and point clouds used by tests (may be absent)")
 
@@ -25,6 +26,17 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 
 include(GNUInstallDirs)
+
+if(IRK_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "IRK_FUZZ needs clang (libFuzzer): configure with -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  set(IRK_SANITIZE ON)
+  add_compile_options(-fsanitize=fuzzer-no-link)  # coverage for libFuzzer in every library
+  if(NOT IRK_BUILD_APPS)
+    message(FATAL_ERROR "IRK_FUZZ needs IRK_BUILD_APPS (the scenario target uses the apps' reader)")
+  endif()
+endif()
 
 if(IRK_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
@@ -70,6 +82,9 @@ if(IRK_BUILD_TESTS)
 endif()
 if(IRK_BUILD_BENCHMARKS)
   add_subdirectory(bench)
+endif()
+if(IRK_FUZZ)
+  add_subdirectory(fuzz)
 endif()
 
 if(IRK_INSTALL)

@@ -181,6 +181,10 @@ TEST_F(RunCommand, BadScenariosNameTheKeyPathLineAndValueAndWriteNothing) {
       {robot + task + controller + "methods: [irk, magic]\n", {"method 'magic'"}},
       {"robot:\n  urdf: nowhere.urdf\n" + task + controller, {"nowhere.urdf", "no such file"}},
       {robot + task, {"controller", "missing"}},
+      // The planar arm's first link lies along +x from the origin at q = 0: a sphere on it.
+      {robot + "  initial_q: [0, 0, 0, 0]\n" + task + controller +
+           "obstacles:\n  - {name: rock, shape: sphere, radius: 0.1, pose: {position: [0.3, 0, 0]}}\n",
+       {"obstacles[0] 'rock'", "inside link", "robot.initial_q", "depth"}},
   };
   for (std::size_t k = 0; k < cases.size(); ++k) {
     const std::string file = write("bad" + std::to_string(k) + ".yaml", cases[k].text);

@@ -1,5 +1,7 @@
 #include "scenario.hpp"
 
+#include "irk/kinematics.hpp"
+
 #include "params.hpp"
 
 #include <filesystem>
@@ -218,6 +220,26 @@ Scenario readScenario(const std::string& path) {
   s.baseline.bounds = o.bounds;
   s.baseline.influence_distance = s.proximity.query_distance;
   top.rejectUnknown();
+  // An obstacle inside a link at the start cannot be undone by any method (and penetration
+  // keeps every step on the softened rung): the scene is wrong, say where.
+  if (s.initial_q.allFinite()) {
+    KinematicsData start(*s.model);
+    forwardKinematics(*s.model, start, s.initial_q);
+    for (std::size_t k = 0; k < s.obstacles.size(); ++k) {
+      geometry::ProximityOptions po = s.proximity;
+      po.self_collision = false;
+      geometry::Proximity one(*s.model, {s.obstacles[k]}, po);
+      std::vector<Witness> w;
+      one.compute(start, 0.0, w);
+      for (const Witness& x : w) {
+        if (x.distance < 0.0) {
+          throw InputError(path + ": obstacles[" + std::to_string(k) + "] '" + s.obstacles[k].name + "' is inside link '" +
+                           s.model->links()[static_cast<std::size_t>(x.link)].name + "' at robot.initial_q (depth " +
+                           formatNumber(-x.distance) + " m): start the scene clear of the obstacles");
+        }
+      }
+    }
+  }
   try {
     o.validate(*s.model);
     for (const std::string& name : s.methods) makeController(*s.model, name, o, s.baseline);
