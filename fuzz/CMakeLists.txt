@@ -13,7 +13,7 @@ function(irk_fuzz_target name)
   if(IRK_BUILD_TESTS)
     add_test(NAME fuzz.${name}
              COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_fuzz.sh $<TARGET_FILE:fuzz_${name}> ${name} ${IRK_FUZZ_SECONDS})
-    set_tests_properties(fuzz.${name} PROPERTIES LABELS "fuzz;sanitized" TIMEOUT 300
+    set_tests_properties(fuzz.${name} PROPERTIES LABELS fuzz TIMEOUT 300
                          ENVIRONMENT "IRK_SHARED_DIR=${IRK_SHARED_DIR}")
   endif()
 endfunction()

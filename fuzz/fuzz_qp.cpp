@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
+#include <iostream>
 
 #include "fuzz_input.hpp"
 #include "irk/errors.hpp"
@@ -56,6 +57,13 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     p.upper[j] = in.byte() < 60 ? INFINITY : a + in.number(4.0);  // may cross: invalid input
   }
 
+  if (std::getenv("IRK_FUZZ_DUMP")) {  // for reading a finding
+    std::fprintf(stderr, "n %d me %d mi %d\n", n, p.num_equalities, p.num_inequalities);
+    const Eigen::IOFormat f(Eigen::FullPrecision);
+    std::cerr << "H\n" << p.H.format(f) << "\ng " << p.g.transpose().format(f) << "\nA " << p.A.format(f) << "\nb " << p.b.transpose().format(f)
+              << "\nC " << p.C.format(f) << "\ncl " << p.c_lower.transpose().format(f) << "\ncu " << p.c_upper.transpose().format(f)
+              << "\nlo " << p.lower.transpose().format(f) << "\nhi " << p.upper.transpose().format(f) << "\n";
+  }
   irk::QpSolver solver(dims);
   irk::QpResult cold;
   try {
@@ -65,7 +73,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   }
   if (cold.iterations < 0) finding("negative iterations", cold.iterations);
   if (cold.status != irk::QpStatus::kOptimal) return 0;
-  if (!cold.x.allFinite()) finding("optimal with a non-finite x", 0);
+  if (!cold.x.allFinite()) {
+    if (std::getenv("IRK_FUZZ_DUMP")) std::cerr << "x " << cold.x.transpose() << "\n";
+    finding("optimal with a non-finite x", 0);
+  }
 
   // Sane data only from here: every entry moderate, H well conditioned.
   double biggest = 0.0;

@@ -31,5 +31,6 @@ case $name in
 esac
 if [ ! -d "$shared" ]; then echo "run_fuzz: $shared is absent; seeding from the project's own files only"; fi
 echo "run_fuzz: $name for ${seconds}s with $(ls "$seeds" | wc -l) seeds and $(ls "$work" | wc -l) corpus inputs"
+export LSAN_OPTIONS="suppressions=$here/lsan.supp${LSAN_OPTIONS:+:$LSAN_OPTIONS}"
 exec "$bin" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2560 -max_len=65536 -print_final_stats=1 \
   "$@" "$work" "$seeds"

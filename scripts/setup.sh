@@ -5,6 +5,7 @@ set -euo pipefail
 
 IRK_ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 IRK_BUILD_DIR="${IRK_BUILD_DIR:-$IRK_ROOT/build}"
+IRK_SAN_BUILD_DIR="${IRK_SAN_BUILD_DIR:-$IRK_ROOT/build-san}"
 
 # One package a line; README.md's dependency table says what each does for us.
 IRK_PACKAGES=(
@@ -25,6 +26,7 @@ IRK_PACKAGES=(
   libtinyxml2-dev
   libpng-dev
   libceres-dev
+  clang libclang-rt-14-dev llvm
 )
 
 irk_missing_packages() {
@@ -56,4 +58,18 @@ irk_build() {
   jobs=$(nproc 2>/dev/null || echo 2)
   cmake -S "$IRK_ROOT" -B "$IRK_BUILD_DIR" -DCMAKE_BUILD_TYPE=Release "$@" >/dev/null
   cmake --build "$IRK_BUILD_DIR" --parallel "$jobs"
+}
+
+# The sanitizer build: clang with AddressSanitizer + UndefinedBehaviorSanitizer and the libFuzzer
+# targets; only what the "sanitized" tests need (libirk's and geometry's tests, the fuzz targets).
+irk_build_sanitized() {
+  local jobs targets
+  jobs=$(nproc 2>/dev/null || echo 2)
+  cmake -S "$IRK_ROOT" -B "$IRK_SAN_BUILD_DIR" -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+    -DIRK_FUZZ=ON -DIRK_BUILD_BENCHMARKS=OFF -DIRK_INSTALL=OFF "$@" >/dev/null
+  targets="rotation_test model_test kinematics_test qp_test otmm_test vpcm_test task_test limits_test
+           controller_test sim_test paper_examples_test point_cloud_test proximity_test
+           fuzz_urdf fuzz_point_cloud fuzz_scenario fuzz_qp fuzz_controller"
+  # shellcheck disable=SC2086
+  cmake --build "$IRK_SAN_BUILD_DIR" --parallel "$jobs" --target $targets
 }

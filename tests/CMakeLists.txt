@@ -23,19 +23,19 @@ target_compile_definitions(irk_test_support PUBLIC
 
 include(GoogleTest)
 
-# One <unit>_test.cpp per unit. The tests of libirk and geometry carry the label "core" (and
-# "sanitized": the sanitizer build in scripts/run-tests.sh runs those); the others "apps".
+# One <unit>_test.cpp per unit. The tests of libirk and geometry carry the label "core" (the
+# sanitizer build of scripts/run-tests.sh runs those and the "fuzz" tests); the others "apps".
 set(IRK_CORE_TESTS rotation_test model_test kinematics_test qp_test otmm_test vpcm_test task_test
     limits_test controller_test sim_test paper_examples_test point_cloud_test proximity_test)
 function(irk_add_test name)
   add_executable(${name} ${name}.cpp)
   target_link_libraries(${name} PRIVATE irk_test_support GTest::gtest_main ${ARGN})
   if(name IN_LIST IRK_CORE_TESTS)
-    set(labels "core;sanitized")
+    set(labels core)
   else()
     set(labels "apps")
   endif()
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${labels}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${labels})
 endfunction()
 
 irk_add_test(rotation_test)

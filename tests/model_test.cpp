@@ -187,6 +187,22 @@ TEST(RobotModel, FloatingAndPlanarJointsInsideTheChainAreRejected) {
   }
 }
 
+// Found by fuzz_urdf: urdfdom accepts a joint whose parent is its child (and its shared pointers
+// then keep the tree alive); we reject it by name, and the loop leaks nothing (the fuzz run's
+// LeakSanitizer would say so).
+TEST(RobotModel, AJointThatIsItsOwnParentIsRejectedByName) {
+  try {
+    RobotModel::fromUrdfString(R"(<robot name="loop"><link name="a"/><link name="b"/><link name="c"/>
+      <joint name="j" type="revolute"><parent link="a"/><child link="b"/><axis xyz="0 0 1"/>
+        <limit lower="-1" upper="1" velocity="1" effort="1"/></joint>
+      <joint name="self" type="fixed"><parent link="c"/><child link="c"/></joint></robot>)");
+    FAIL() << "expected an InputError";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("joint 'self'"));
+    EXPECT_THAT(e.what(), HasSubstr("same link 'c'"));
+  }
+}
+
 TEST(RobotModel, ContradictingAndNonFiniteLimitsAreErrors) {
   expectInputError(
       [] {

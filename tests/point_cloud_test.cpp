@@ -15,6 +15,7 @@
 namespace irk::geometry {
 namespace {
 
+using ::testing::AllOf;
 using ::testing::HasSubstr;
 namespace fs = std::filesystem;
 
@@ -131,6 +132,18 @@ TEST(PointCloud, BadFilesNameTheFileAndWhatIsWrong) {
               HasSubstr("truncated: 1 of 3"));
   EXPECT_THAT(errorOf(dir.write("q.ply", "not a ply\n")), HasSubstr("expected 'ply'"));
   EXPECT_THAT(errorOf(dir.write("r.xyz", "1 2\n")), HasSubstr("line 1"));
+  // Found by fuzz_point_cloud: a 2-byte float field was read as 8 bytes (uninitialised memory).
+  EXPECT_THAT(errorOf(dir.write("h2.pcd", "FIELDS x y z\nSIZE 2 4 4\nTYPE F F F\nWIDTH 1\nPOINTS 1\nDATA binary\n0123456789")),
+              AllOf(HasSubstr("field 'x'"), HasSubstr("SIZE 2"), HasSubstr("4 or 8")));
+}
+
+// Found by fuzz_point_cloud: a finite double beyond the float range became inf in the cloud.
+TEST(PointCloud, ValuesBeyondTheFloatRangeAreDroppedLikeNaN) {
+  TempDir dir;
+  const PointCloud c = readPointCloud(dir.write("big.xyz", "1e300 0 0\n1 2 3\n-4e38 0 0\n"));
+  ASSERT_EQ(c.points.size(), 1u);
+  EXPECT_EQ(c.dropped, 2u);
+  for (const Eigen::Vector3f& p : c.points) EXPECT_TRUE(p.allFinite());
 }
 
 TEST(OccupancyMap, LoadsTheRealOctoMapFiles) {

@@ -397,3 +397,31 @@ TEST(QpSolver, SolveDoesNotAllocate) {
 
 }  // namespace
 }  // namespace irk
+
+namespace irk {
+namespace {
+
+// Found by fuzz_qp: finite data so large (rows of 1e170 against a side of −3e307) that the iterate
+// overflowed to ±inf while the solver reported an optimum. Now: invalid input, never a
+// non-finite optimum.
+TEST(QpSolver, FiniteDataThatOverflowsIsNeverAnOptimum) {
+  QpSolver solver({3, 0, 7});
+  QpProblem p({3, 0, 7});
+  p.H << 5.46104345470667, 38199561074.7087, -2.811688285321,  //
+      38199561074.7087, 5.94343087323625e+20, -10093004940.3069,  //
+      -2.811688285321, -10093004940.3069, 3.45158202201128;
+  p.g << 3.9276123046875, 9.33291021771568e-231, 0.0;
+  const double inf = std::numeric_limits<double>::infinity();
+  p.addInequality(Eigen::RowVector3d(0.32232666015625, -1.19110107421875, -1.56689453125), 6.103515625, inf);
+  p.addInequality(Eigen::RowVector3d(0.0274658203125, 1.43731689453125, -6.103515625e-05), -3.04798866121871e+307,
+                  -3.04798866121871e+307);
+  p.addInequality(Eigen::RowVector3d(-1.56477671881383e+170, -0.04010009765625, -0.62860107421875), -inf, inf);
+  p.addInequality(Eigen::RowVector3d(1.30706787109375, 0.828125, 7.22004071918228e-304), -inf, 0.0);
+  for (int k = 0; k < 3; ++k) p.addInequality(Eigen::RowVector3d::Zero(), -inf, 0.0);
+  const QpResult& r = solver.solve(p);
+  EXPECT_NE(r.status, QpStatus::kOptimal);
+  if (r.status == QpStatus::kOptimal) EXPECT_TRUE(r.x.allFinite());
+}
+
+}  // namespace
+}  // namespace irk

@@ -266,7 +266,8 @@ std::vector<std::string> writeFigures(const FigureInput& in, const fs::path& fol
     std::sort(nearest.begin(), nearest.end());
     nearest.resize(std::min<std::size_t>(nearest.size(), 6));
     Chart clearance{title + "clearance per link (dashed: d_S)", "t [s]", {}};
-    for (const auto& [d, l] : nearest) {
+    for (const auto& entry : nearest) {
+      const int l = entry.second;
       Panel p = panelOf(results, model.links()[static_cast<std::size_t>(l)].name + " m", [l](const LogRow& row) {
         return static_cast<std::size_t>(l) < row.link_clearance.size() ? row.link_clearance[static_cast<std::size_t>(l)] : kInf;
       });

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <cstdint>
 #include <cstring>
 #include <filesystem>
@@ -31,7 +32,9 @@ std::string readAll(const std::string& path) {
 }
 
 void addPoint(PointCloud& cloud, double x, double y, double z) {
-  if (std::isfinite(x) && std::isfinite(y) && std::isfinite(z)) {
+  // Finite as stored: a double beyond the float range would become inf (found by fuzzing).
+  constexpr double kMax = std::numeric_limits<float>::max();
+  if (std::abs(x) <= kMax && std::abs(y) <= kMax && std::abs(z) <= kMax) {
     cloud.points.emplace_back(static_cast<float>(x), static_cast<float>(y), static_cast<float>(z));
   } else {
     ++cloud.dropped;
@@ -76,11 +79,13 @@ double readScalar(const unsigned char* p, int size, char kind, bool swap = false
         float f;
         std::memcpy(&f, buffer, 4);
         return f;
-      } else {
+      }
+      if (size == 8) {
         double d;
         std::memcpy(&d, buffer, 8);
         return d;
       }
+      return std::numeric_limits<double>::quiet_NaN();  // no such float; the headers reject it
     case 'I':
       if (size == 1) return static_cast<std::int8_t>(buffer[0]);
       if (size == 2) {
@@ -195,6 +200,12 @@ PointCloud readPcd(const std::string& path) {
   }
   if (counts.empty()) counts.assign(fields.size(), 1);
   if (counts.size() != fields.size()) fail(path, "header: COUNT must have one entry per field");
+  for (std::size_t k = 0; k < fields.size(); ++k) {
+    if (types[k] == 'F' && sizes[k] != 4 && sizes[k] != 8) {  // found by fuzzing: SIZE 2 with TYPE F
+      fail(path, "header: field '" + fields[k] + "' has TYPE F and SIZE " + std::to_string(sizes[k]) +
+                     ": expected SIZE 4 or 8 for floating point");
+    }
+  }
   if (!have_points) points = cloud.width * cloud.height;
   if (cloud.width * cloud.height != points) {
     fail(path, "header: WIDTH x HEIGHT (" + std::to_string(cloud.width) + " x " +

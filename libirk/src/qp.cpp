@@ -292,6 +292,9 @@ void QpSolver::subproblemSolution(const Eigen::VectorXd& g) {
 }
 
 void QpSolver::finish(const QpProblem& p, QpStatus status) {
+  // Finite data can still be so large that the iterate overflows (found by fuzzing: rows of 1e170
+  // against bounds of 1e307): never an optimum then.
+  if (status == QpStatus::kOptimal && !(x_.allFinite() && u_.head(q_).allFinite())) status = QpStatus::kInvalidInput;
   result_.status = status;
   result_.x = x_;
   result_.equality_multipliers.setZero();

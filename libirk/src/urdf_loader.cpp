@@ -71,6 +71,24 @@ class UrdfLoader {
 
   RobotModel load(const std::string& xml) {
     const urdf::ModelInterfaceSharedPtr urdf = parse(xml);
+    // urdfdom links parents and children through shared pointers: a loop in the file (a joint
+    // whose parent is its child, found by fuzzing) would keep the whole tree alive forever. Cut
+    // the links' pointers when done, whatever happens.
+    struct CutTree {
+      urdf::ModelInterface& model;
+      ~CutTree() {
+        for (auto& [name, link] : model.links_) {
+          link->child_links.clear();
+          link->child_joints.clear();
+          link->parent_joint.reset();
+        }
+      }
+    } cut{*urdf};
+    for (const auto& [name, joint] : urdf->joints_) {
+      if (joint->parent_link_name == joint->child_link_name) {
+        fail("joint '" + name + "': its parent and child are the same link '" + joint->child_link_name + "'");
+      }
+    }
     RobotModel model;
     model.name_ = urdf->getName();
     model.source_ = source_;

@@ -62,7 +62,8 @@ enum class QpStatus {
   kOptimal,        ///< x is the unique minimizer.
   kInfeasible,     ///< The constraints have no common point (x is the last iterate).
   kMaxIterations,  ///< The iteration limit was reached (x is the last iterate).
-  kInvalidInput,   ///< NaN data, H not positive definite, bounds with lower > upper, bad sizes.
+  kInvalidInput,   ///< NaN data, H not positive definite, bounds with lower > upper, bad sizes,
+                   ///< or data so large that the iterate overflows.
 };
 
 /// "optimal", "infeasible", "max iterations", "invalid input".
