@@ -137,6 +137,23 @@ TEST(PointCloud, BadFilesNameTheFileAndWhatIsWrong) {
               AllOf(HasSubstr("field 'x'"), HasSubstr("SIZE 2"), HasSubstr("4 or 8")));
 }
 
+// Found by fuzz_point_cloud: headers that promise more points than the file holds made the readers
+// reserve that much memory up front (an allocation failure, not an error naming the file).
+TEST(PointCloud, HugeCountsInAHeaderAreTruncatedFilesNotHugeAllocations) {
+  TempDir dir;
+  EXPECT_THAT(errorOf(dir.write("n.ply", "ply\nformat ascii 1.0\nelement vertex 99999999999999999\nproperty float x\n"
+                                         "property float y\nproperty float z\nend_header\n1 2 3\n")),
+              HasSubstr("truncated"));
+  EXPECT_THAT(errorOf(dir.write("n.pcd", "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 99999999999999\nPOINTS 99999999999999\n"
+                                         "DATA binary\n0123456789ab")),
+              HasSubstr("truncated"));
+  std::string lzf = "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 300000000\nPOINTS 300000000\nDATA binary_compressed\n";
+  const std::uint32_t claim[2] = {4, 3600000000u};
+  lzf.append(reinterpret_cast<const char*>(claim), 8);
+  lzf.append("\x01\x02\x03\x04");
+  EXPECT_THAT(errorOf(dir.write("z.pcd", lzf)), HasSubstr("corrupt"));
+}
+
 // Found by fuzz_point_cloud: a finite double beyond the float range became inf in the cloud.
 TEST(PointCloud, ValuesBeyondTheFloatRangeAreDroppedLikeNaN) {
   TempDir dir;

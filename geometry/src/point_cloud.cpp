@@ -225,7 +225,10 @@ PointCloud readPcd(const std::string& path) {
   for (int f : {fx, fy, fz}) {
     if (types[f] != 'F' || counts[f] != 1) fail(path, "field " + fields[f] + ": expected TYPE F with COUNT 1");
   }
-  cloud.points.reserve(points);
+  // Reserve only what the data can hold (found by fuzzing: a header promising 10^17 points made
+  // the reader ask for that much memory before it saw the data).
+  const std::size_t left = data.size() - std::min(data.size(), pos);
+  cloud.points.reserve(std::min<std::size_t>(points, left / std::max<std::size_t>(record, 2)));
 
   if (mode == "ascii") {
     std::istringstream s(data.substr(pos));
@@ -287,6 +290,12 @@ PointCloud readPcd(const std::string& path) {
   if (available - 8 < compressed) {
     fail(path, "truncated: binary_compressed data has " + std::to_string(available - 8) +
                    " bytes, the header word says " + std::to_string(compressed));
+  }
+  // LZF expands at most about 88 times (a 3-byte back reference yields up to 264 bytes): a larger
+  // claim is corrupt, and must not become a huge allocation.
+  if (static_cast<std::uint64_t>(uncompressed) > 100ull * compressed + 1024) {
+    fail(path, "binary_compressed: LZF data is corrupt (claims " + std::to_string(uncompressed) + " bytes from " +
+                   std::to_string(compressed) + ")");
   }
   std::vector<unsigned char> raw(uncompressed);
   const unsigned int got =
@@ -398,7 +407,10 @@ PointCloud readPly(const std::string& path) {
   }
   if (ix < 0 || iy < 0 || iz < 0) fail(path, "vertex element has no x, y and z properties");
   cloud.width = vertex.count;
-  cloud.points.reserve(vertex.count);
+  {  // only what the data can hold (found by fuzzing: a huge vertex count)
+    const std::size_t left = data.size() - std::min(data.size(), pos);
+    cloud.points.reserve(std::min<std::size_t>(vertex.count, left / std::max<std::size_t>(record, 2)));
+  }
   if (format == "ascii") {
     std::istringstream s(data.substr(pos));
     std::string line;
