@@ -107,6 +107,15 @@ TEST(InspectCommand, HelpAndVersion) {
   r = irk({"inspect", "--help"});
   EXPECT_EQ(r.exit_code, 0);
   EXPECT_THAT(r.out, HasSubstr("--tip"));
+  // Every command has its help, exit 0, naming its own options.
+  const std::vector<std::pair<const char*, const char*>> commands = {
+      {"run", "--params"}, {"replay", "--stale-after"}, {"tune", "--held-out"}, {"soak", "--cycles"}, {"bench", "--json"}};
+  for (const auto& [command, option] : commands) {
+    r = irk({command, "--help"});
+    EXPECT_EQ(r.exit_code, 0) << command;
+    EXPECT_THAT(r.out, HasSubstr(option)) << command;
+    EXPECT_THAT(irk({"--help"}).out, HasSubstr(command));
+  }
   r = irk({"--version"});
   EXPECT_EQ(r.exit_code, 0);
   EXPECT_THAT(r.out, HasSubstr("irk "));

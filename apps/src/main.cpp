@@ -3,6 +3,7 @@
 #include <CLI/CLI.hpp>
 #include <exception>
 #include <iostream>
+#include <string>
 
 #include "bench.hpp"
 #include "inspect.hpp"
@@ -11,6 +12,20 @@
 #include "soak.hpp"
 #include "tune.hpp"
 #include "irk/errors.hpp"
+
+namespace {
+
+// The options `run` and `replay` share: which methods, how long, replace the output, parameters.
+void addScenarioOptions(CLI::App* cmd, std::string& methods, double& duration, bool& force, std::string& params) {
+  cmd->add_option("--methods", methods,
+                  "Methods a,b,... (irk, irk_plain, pinv, dls, adaptive_dls, gpm_obstacle, "
+                  "gpm_manipulability, weighted_sum); default: the scenario's");
+  cmd->add_option("--duration", duration, "Simulated time (s); default: the scenario's");
+  cmd->add_flag("--force", force, "Replace an existing output folder");
+  cmd->add_option("--params", params, "Parameter file (irk tune's output) laid over the scenario");
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"irk: constrained inverse redundant kinematics for robot arms", "irk"};
@@ -33,15 +48,10 @@ int main(int argc, char** argv) {
 
   irk::apps::RunArgs run;
   CLI::App* run_cmd = app.add_subcommand(
-      "run", "Simulate every method a scenario asks for; write per-step CSV files and summary.json");
+      "run", "Simulate every method a scenario asks for; write per-step CSV files, summary.json and PNG figures");
   run_cmd->add_option("scenario", run.scenario, "Scenario file (YAML)")->required();
   run_cmd->add_option("-o,--output", run.output, "Output folder (written whole or not at all)")->required();
-  run_cmd->add_option("--methods", run.methods,
-                      "Methods a,b,... (irk, irk_plain, pinv, dls, adaptive_dls, gpm_obstacle, "
-                      "gpm_manipulability, weighted_sum); default: the scenario's");
-  run_cmd->add_option("--duration", run.duration, "Simulated time (s); default: the scenario's");
-  run_cmd->add_flag("--force", run.force, "Replace an existing output folder");
-  run_cmd->add_option("--params", run.params, "Parameter file (irk tune's output) laid over the scenario");
+  addScenarioOptions(run_cmd, run.methods, run.duration, run.force, run.params);
 
   irk::apps::ReplayArgs replay;
   CLI::App* replay_cmd = app.add_subcommand(
@@ -53,12 +63,9 @@ int main(int argc, char** argv) {
   replay_cmd->add_option("--resolution", replay.resolution, "Voxel size (m), default 0.02");
   replay_cmd->add_option("--rate", replay.rate, "Frames per second when names carry no timestamp (default 10)");
   replay_cmd->add_flag("--ray-casting", replay.ray_casting, "Build maps by ray casting (default: occupied only)");
-  replay_cmd->add_option("--methods", replay.methods, "Methods a,b,...; default: the scenario's");
-  replay_cmd->add_option("--duration", replay.duration, "Simulated time (s); default: the scenario's");
-  replay_cmd->add_flag("--force", replay.force, "Replace an existing output folder");
   replay_cmd->add_option("--stale-after", replay.stale_after,
                          "Brake while the map is older than this (s); default four frame intervals, at least 0.5");
-  replay_cmd->add_option("--params", replay.params, "Parameter file (irk tune's output) laid over the scenario");
+  addScenarioOptions(replay_cmd, replay.methods, replay.duration, replay.force, replay.params);
 
   irk::apps::SoakArgs soak;
   CLI::App* soak_cmd = app.add_subcommand(
