@@ -353,3 +353,39 @@ TEST(RobotModel, QSizeAndLimitChecks) {
 
 }  // namespace
 }  // namespace irk
+
+namespace irk {
+namespace {
+
+// Found by fuzz_urdf: urdfdom accepts a link that is the child of two joints (a loop l2 → l3 → l2),
+// and the tip search then recursed until the stack overflowed. A loop the root cannot reach, with
+// the base inside it, would have made the walks run forever.
+TEST(RobotModel, LoopsOfJointsAreRejectedByName) {
+  const std::string head = R"(<robot name="loop"><link name="base"/><link name="l1"/><link name="l2"/><link name="l3"/>
+    <joint name="a" type="revolute"><parent link="base"/><child link="l1"/><axis xyz="0 0 1"/>
+      <limit lower="-1" upper="1" velocity="1" effort="1"/></joint>)";
+  const std::string revolute = R"(" type="revolute"><axis xyz="0 0 1"/><limit lower="-1" upper="1" velocity="1" effort="1"/>)";
+  const std::string two_parents = head + R"(<joint name="b)" + revolute + R"(<parent link="l1"/><child link="l2"/></joint>
+    <joint name="c)" + revolute + R"(<parent link="l2"/><child link="l3"/></joint>
+    <joint name="m)" + revolute + R"(<parent link="l3"/><child link="l2"/></joint></robot>)";
+  try {
+    RobotModel::fromUrdfString(two_parents);
+    FAIL() << "expected an InputError";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("link 'l2' is the child of two joints"));
+  }
+  // l2 ↔ l3 apart from the tree (each has one parent), the base inside the loop.
+  const std::string island = head + R"(<joint name="c)" + revolute + R"(<parent link="l2"/><child link="l3"/></joint>
+    <joint name="m)" + revolute + R"(<parent link="l3"/><child link="l2"/></joint></robot>)";
+  ModelOptions o;
+  o.base_link = "l2";
+  try {
+    RobotModel::fromUrdfString(island, o);
+    FAIL() << "expected an InputError";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("in a loop of joints"));
+  }
+}
+
+}  // namespace
+}  // namespace irk

@@ -181,6 +181,8 @@ TEST_F(RunCommand, BadScenariosNameTheKeyPathLineAndValueAndWriteNothing) {
       {robot + task + controller + "methods: [irk, magic]\n", {"method 'magic'"}},
       {"robot:\n  urdf: nowhere.urdf\n" + task + controller, {"nowhere.urdf", "no such file"}},
       {robot + task, {"controller", "missing"}},
+      // Found by fuzz_scenario: a key that is a list made yaml-cpp throw past the reader.
+      {robot + task + controller + "[1, 2]: 3\n", {"a key must be a name"}},
       // The planar arm's first link lies along +x from the origin at q = 0: a sphere on it.
       {robot + "  initial_q: [0, 0, 0, 0]\n" + task + controller +
            "obstacles:\n  - {name: rock, shape: sphere, radius: 0.1, pose: {position: [0.3, 0, 0]}}\n",

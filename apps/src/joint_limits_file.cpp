@@ -24,7 +24,13 @@ std::string at(const YAML::Node& node) {
 
 }  // namespace
 
+static void readJointLimitsFileUnguarded(const std::string& path, ModelOptions& options);
+
 void readJointLimitsFile(const std::string& path, ModelOptions& options) {
+  guardYaml(path, [&] { readJointLimitsFileUnguarded(path, options); });
+}
+
+static void readJointLimitsFileUnguarded(const std::string& path, ModelOptions& options) {
   const YAML::Node root = loadYamlFile(path);
   auto fail = [&](const std::string& key, const YAML::Node& node, const std::string& what) {
     throwAt(path, key, node, what);

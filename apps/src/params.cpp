@@ -98,7 +98,13 @@ void applyParameters(Scenario& s, const ParameterSet& values, const std::string&
   }
 }
 
+static ParameterSet readParameterFileUnguarded(const std::string& path);
+
 ParameterSet readParameterFile(const std::string& path) {
+  return guardYaml(path, [&] { return readParameterFileUnguarded(path); });
+}
+
+static ParameterSet readParameterFileUnguarded(const std::string& path) {
   const YAML::Node root = loadYamlFile(path);
   const YamlMap top(root, path, "");
   ParameterSet values;

@@ -139,7 +139,8 @@ geometry::Obstacle readObstacle(const YamlMap& o) {
 
 }  // namespace
 
-Scenario readScenario(const std::string& path) {
+namespace {
+Scenario readScenarioFile(const std::string& path) {
   const YAML::Node root = loadYamlFile(path);
   const YamlMap top(root, path, "");
   Scenario s;
@@ -248,6 +249,12 @@ Scenario readScenario(const std::string& path) {
   }
   return s;
 }
+}  // namespace
+
+Scenario readScenario(const std::string& path) {
+  return guardYaml(path, [&] { return readScenarioFile(path); });
+}
+
 
 void overrideScenario(Scenario& s, const std::string& methods, double duration, const std::string& params_file) {
   if (!params_file.empty()) applyParameters(s, readParameterFile(params_file), params_file);

@@ -179,7 +179,11 @@ std::vector<YamlMap> YamlMap::maps(const std::string& key) const {
 
 void YamlMap::rejectUnknown() const {
   for (const auto& entry : node_) {
-    const std::string key = entry.first.as<std::string>();
+    if (!entry.first.IsScalar()) {  // found by fuzzing: a key that is a list or a map
+      throw InputError(file_ + ": " + (path_.empty() ? std::string("(top level)") : path_) + lineOf(entry.first) +
+                       ": a key must be a name, got " + shown(entry.first));
+    }
+    const std::string key = entry.first.Scalar();
     if (!read_.count(key)) {
       throw InputError(file_ + ": " + keyPath(key) + lineOf(entry.first) + ": unknown key");
     }

@@ -9,10 +9,23 @@
 #include <string>
 #include <vector>
 
+#include "irk/errors.hpp"
+
 namespace irk::apps {
 
 /// Loads a YAML file. @throws InputError naming the file when it is missing or malformed.
 YAML::Node loadYamlFile(const std::string& path);
+
+/// Runs `read` and turns any yaml-cpp exception it lets through into an InputError naming `path`
+/// (a backstop: the readers name the key themselves wherever they can).
+template <class Read>
+auto guardYaml(const std::string& path, Read&& read) -> decltype(read()) {
+  try {
+    return read();
+  } catch (const YAML::Exception& e) {
+    throw InputError(path + ": malformed YAML: " + e.what());
+  }
+}
 
 class YamlMap {
  public:

@@ -8,6 +8,7 @@
 #include <fstream>
 #include <functional>
 #include <mutex>
+#include <map>
 #include <set>
 #include <sstream>
 #include <urdf_parser/urdf_parser.h>
@@ -84,9 +85,24 @@ class UrdfLoader {
         }
       }
     } cut{*urdf};
+    // A URDF is a tree; urdfdom accepts some loops (found by fuzzing), which would make every walk
+    // below run forever. Each link is the child of one joint at most, and every link reaches the
+    // root by its parents.
+    std::map<std::string, std::string> parent_joint_of;
     for (const auto& [name, joint] : urdf->joints_) {
       if (joint->parent_link_name == joint->child_link_name) {
         fail("joint '" + name + "': its parent and child are the same link '" + joint->child_link_name + "'");
+      }
+      const auto [it, fresh] = parent_joint_of.emplace(joint->child_link_name, name);
+      if (!fresh) {
+        fail("link '" + joint->child_link_name + "' is the child of two joints, '" + it->second + "' and '" + name +
+             "': a URDF must be a tree");
+      }
+    }
+    for (const auto& [name, link] : urdf->links_) {
+      std::size_t steps = 0;
+      for (urdf::LinkConstSharedPtr up = link; up; up = up->getParent()) {
+        if (++steps > urdf->links_.size()) fail("link '" + name + "' is in a loop of joints: a URDF must be a tree");
       }
     }
     RobotModel model;
