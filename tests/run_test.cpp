@@ -468,7 +468,10 @@ void expectSoakPasses(const std::string& scenario, const std::string& json) {
   EXPECT_EQ(s["steps_inside_safety_unreported"].get<long>(), 0);
   EXPECT_GT(s["steps_inside_safety"].get<long>(), 0);  // the obstacles did come close: a real test
   EXPECT_GT(s["targets"].get<long>(), 20);
-  EXPECT_LT(s["resident_mib"]["growth"].get<double>(), 1.0);  // flat after warm-up
+  // Flat after warm-up. Not in sanitizer builds (the same ones where allocations cannot be
+  // counted): ASan holds freed memory in quarantine, so the resident set grows there by design;
+  // LeakSanitizer checks the soak's process for leaks instead.
+  if (test::allocationCountingAvailable()) EXPECT_LT(s["resident_mib"]["growth"].get<double>(), 1.0);
   EXPECT_GT(s["step_us"]["max"].get<double>(), 0.0);
   EXPECT_LE(s["step_us"]["median"].get<double>(), s["step_us"]["p99"].get<double>());
 }
