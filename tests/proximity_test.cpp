@@ -221,13 +221,17 @@ TEST(Proximity, PenetrationGivesAMeaningfulDirectionNeverNaN) {
   EXPECT_LT(ws[0].normal_W.x(), -0.99);
 }
 
-// A link whose axis runs into a box: the witness's normal must say how the depth changes. The box
+// A link whose axis runs into a box or a cylinder: the witness's normal must say how the depth changes. The box
 // slides at random velocities; the finite difference of the distance has the sign the witness
 // predicts (−nᵀ v_o) and no larger a size (where the deepest point sits on a crease of two faces
 // the normal is the normalised combination of both, which underestimates the rate; on one face
 // it is exact, about a fifth of these cases). Found by the soak: with one face's normal at a crease, a row could hold while the
 // link went deeper.
-TEST(Proximity, DepthInsideABoxChangesAsTheWitnessNormalSays) {
+// The same inside a solid cylinder (mantle and caps; before, FCL's libccd contact, which the soak
+// showed deepening while its row held).
+class DepthInsideASolid : public ::testing::TestWithParam<ObstacleShape> {};
+
+TEST_P(DepthInsideASolid, ChangesAsTheWitnessNormalSays) {
   const RobotModel model = stick();
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
@@ -237,7 +241,8 @@ TEST(Proximity, DepthInsideABoxChangesAsTheWitnessNormalSays) {
     const Eigen::Vector3d v(u(rng), u(rng), u(rng));
     const Motion motion = Motion::constantVelocity(at(centre, 0.8 * Eigen::Vector3d(u(rng), u(rng), u(rng))), v,
                                                    Eigen::Vector3d::Zero());
-    const Obstacle box = Obstacle::box("b", {0.1, 0.08, 0.12}, motion);
+    const Obstacle box = GetParam() == ObstacleShape::kBox ? Obstacle::box("b", {0.1, 0.08, 0.12}, motion)
+                                                           : Obstacle::cylinder("c", 0.05, 0.12, motion);
     const double h = 1e-7;
     const auto now = witnessesAt(model, {box}, 0.0), before = witnessesAt(model, {box}, -h), after = witnessesAt(model, {box}, h);
     if (now.size() != 1 || before.size() != 1 || after.size() != 1) continue;
@@ -255,6 +260,11 @@ TEST(Proximity, DepthInsideABoxChangesAsTheWitnessNormalSays) {
   EXPECT_GT(checked, 300);
   EXPECT_GT(exact, checked / 10);  // a share of the deepest points lie on one face
 }
+
+INSTANTIATE_TEST_SUITE_P(Proximity, DepthInsideASolid, ::testing::Values(ObstacleShape::kBox, ObstacleShape::kCylinder),
+                         [](const ::testing::TestParamInfo<ObstacleShape>& info) {
+                           return std::string(info.param == ObstacleShape::kBox ? "Box" : "Cylinder");
+                         });
 
 TEST(Proximity, FarObstaclesAreCulledAndMotionGivesTheExactPointVelocity) {
   const RobotModel model = stick();

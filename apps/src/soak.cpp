@@ -139,6 +139,7 @@ nlohmann::json runSoak(const SoakArgs& args, std::ostream& out) {
   obstacles.push_back(geometry::Obstacle::sphere("sphere_a", 0.04 + 0.04 * u(rng), path(0.4, 1.2)));
   obstacles.push_back(geometry::Obstacle::sphere("sphere_b", 0.04 + 0.04 * u(rng), path(0.4, 1.2)));
   obstacles.push_back(geometry::Obstacle::box("box", Eigen::Vector3d(0.05 + 0.07 * u(rng), 0.05 + 0.07 * u(rng), 0.05 + 0.07 * u(rng)), path(0.5, 1.3)));
+  obstacles.push_back(geometry::Obstacle::cylinder("cylinder", 0.03 + 0.03 * u(rng), 0.1 + 0.15 * u(rng), path(0.5, 1.3)));
   geometry::OccupancyMapOptions map_options;
   map_options.resolution = 0.02;
   map_options.mode = geometry::InsertMode::kOccupiedOnly;

@@ -134,6 +134,59 @@ void deepestInBox(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eige
   w.p_obstacle_W = X * face;
 }
 
+// The same for a solid cylinder (axis z, radius R, half length H): sd(p) = max(ρ(p) − R, |p_z| − H)
+// with ρ the distance from the axis, convex along the segment. The pieces are the mantle (normal
+// radial; where the segment crosses the axis, the common perpendicular of the two) and the nearer
+// cap; at their crease the normal combines both as the crease moves.
+void deepestInCylinder(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double R, double H, double r,
+                       const Eigen::Isometry3d& X, Witness& w) {
+  const Eigen::Vector3d d = b - a;
+  auto mantle = [&](const Eigen::Vector3d& p) { return std::hypot(p.x(), p.y()) - R; };
+  auto cap = [&](const Eigen::Vector3d& p) { return std::abs(p.z()) - H; };
+  auto sd = [&](double u) {
+    const Eigen::Vector3d p = a + u * d;
+    return std::max(mantle(p), cap(p));
+  };
+  double lo = 0.0, hi = 1.0;
+  constexpr double g = 0.6180339887498949;
+  double x1 = hi - g * (hi - lo), x2 = lo + g * (hi - lo), f1 = sd(x1), f2 = sd(x2);
+  for (int k = 0; k < 80 && hi - lo > 1e-14; ++k) {
+    if (f1 <= f2) hi = x2, x2 = x1, f2 = f1, x1 = hi - g * (hi - lo), f1 = sd(x1);
+    else lo = x1, x1 = x2, f1 = f2, x2 = lo + g * (hi - lo), f2 = sd(x2);
+  }
+  double u = 0.5 * (lo + hi);
+  for (double end : {0.0, 1.0}) u = sd(end) <= sd(u) ? end : u;
+  const Eigen::Vector3d p = a + u * d;
+  const double rho = std::hypot(p.x(), p.y());
+  Eigen::Vector3d n_mantle;
+  if (rho > 1e-12) {
+    n_mantle = Eigen::Vector3d(p.x() / rho, p.y() / rho, 0.0);
+  } else {
+    const Eigen::Vector3d across(d.y(), -d.x(), 0.0);  // d × z
+    n_mantle = across.norm() > 1e-12 ? Eigen::Vector3d(across.normalized()) : Eigen::Vector3d::UnitX();
+  }
+  const Eigen::Vector3d n_cap(0.0, 0.0, p.z() >= 0.0 ? 1.0 : -1.0);
+  const double fm = mantle(p), fc = cap(p);
+  const bool on_mantle = fm >= fc;
+  Eigen::Vector3d n = on_mantle ? n_mantle : n_cap;
+  const double tie = 1e-9 * std::max(1.0, d.norm());
+  const double sm = n_mantle.dot(d), sc = n_cap.dot(d);  // slopes of the two pieces along the segment
+  if (u > 0.0 && u < 1.0 && std::abs(fm - fc) <= tie && sm * sc < 0.0) {
+    const double lambda = sc / (sc - sm);  // λ sm + (1 − λ) sc = 0
+    n = (lambda * n_mantle + (1.0 - lambda) * n_cap).normalized();
+  }
+  Eigen::Vector3d surface = p;
+  if (on_mantle) {
+    surface.head<2>() = R * n_mantle.head<2>();
+  } else {
+    surface.z() = n_cap.z() * H;
+  }
+  w.distance = sd(u) - r;
+  w.normal_W = X.linear() * n;
+  w.p_link_W = X * p;
+  w.p_obstacle_W = X * surface;
+}
+
 fcl::Transform3d toFcl(const Eigen::Isometry3d& X) {
   fcl::Transform3d T = fcl::Transform3d::Identity();
   T.linear() = X.linear();
@@ -785,13 +838,13 @@ struct Proximity::Impl {
                 o.shape == ObstacleShape::kBox
                     ? segmentToBox(a, b, half, u, on_set)
                     : segmentToConvex(a, b, [&](const Eigen::Vector3d& p) { return nearestOnCylinder(p, o.size.x(), 0.5 * o.size.y()); }, u, on_set);
-            if (core > c.radius + 1e-9 || (o.shape == ObstacleShape::kBox && core > 1e-9)) {
+            if (core > 1e-9) {
               // Apart, or the capsule's surface overlaps while its axis stays outside: exact.
               roundWitness(X * (a + u * (b - a)), c.radius, X * on_set, 0.0, c.b - c.a, w);
             } else if (o.shape == ObstacleShape::kBox) {
-              deepestInBox(a, b, half, c.radius, X, w);  // the axis enters the box
+              deepestInBox(a, b, half, c.radius, X, w);  // the axis enters the solid
             } else {
-              ok = fclWitness(static_cast<int>(i), *fcl_shapes[k], X, w);
+              deepestInCylinder(a, b, o.size.x(), 0.5 * o.size.y(), c.radius, X, w);
             }
             break;
           }
