@@ -82,6 +82,35 @@ void roundWitness(const Eigen::Vector3d& q_link, double r_link, const Eigen::Vec
   w.p_obstacle_W = q_obs + r_obs * n;
 }
 
+// The minimiser over [0, 1] of a convex (unimodal) f by golden-section search, to `tolerance` or
+// after `iterations`; the ends are the caller's to check (f may be flat there).
+template <typename F>
+double goldenSectionArgmin(F f, int iterations, double tolerance) {
+  constexpr double g = 0.6180339887498949;
+  double lo = 0.0, hi = 1.0;
+  double x1 = hi - g * (hi - lo), x2 = lo + g * (hi - lo);
+  double f1 = f(x1), f2 = f(x2);
+  for (int k = 0; k < iterations && hi - lo > tolerance; ++k) {
+    if (f1 <= f2) {
+      hi = x2, x2 = x1, f2 = f1, x1 = hi - g * (hi - lo), f1 = f(x1);
+    } else {
+      lo = x1, x1 = x2, f1 = f2, x2 = lo + g * (hi - lo), f2 = f(x2);
+    }
+  }
+  return 0.5 * (lo + hi);
+}
+
+// Where the deepest point of a segment (direction d) sits on the crease of two pieces of a
+// solid's signed distance, with outward normals n_i and n_j: when the pieces slope oppositely
+// along the segment, the crease moves with λ n_i + (1 − λ) n_j, λ si + (1 − λ) sj = 0 (normalised);
+// otherwise n_i alone.
+Eigen::Vector3d creaseNormal(const Eigen::Vector3d& n_i, const Eigen::Vector3d& n_j, const Eigen::Vector3d& d) {
+  const double si = n_i.dot(d), sj = n_j.dot(d);  // slopes of the two pieces
+  if (!(si * sj < 0.0)) return n_i;
+  const double lambda = sj / (sj - si);
+  return (lambda * n_i + (1.0 - lambda) * n_j).normalized();
+}
+
 // A segment a–b (box frame) that enters the box of half extents h: the point of the segment
 // deepest inside, by the signed distance to the box surface sd(p) = max_i (|p_i| − h_i), which is
 // convex along the segment (golden-section search). Writes the witness of a capsule of radius r
@@ -93,14 +122,7 @@ void deepestInBox(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eige
                   const Eigen::Isometry3d& X, Witness& w) {
   const Eigen::Vector3d d = b - a;
   auto sd = [&](double u) { return ((a + u * d).cwiseAbs() - h).maxCoeff(); };
-  double lo = 0.0, hi = 1.0;
-  constexpr double g = 0.6180339887498949;
-  double x1 = hi - g * (hi - lo), x2 = lo + g * (hi - lo), f1 = sd(x1), f2 = sd(x2);
-  for (int k = 0; k < 80 && hi - lo > 1e-14; ++k) {
-    if (f1 <= f2) hi = x2, x2 = x1, f2 = f1, x1 = hi - g * (hi - lo), f1 = sd(x1);
-    else lo = x1, x1 = x2, f1 = f2, x2 = lo + g * (hi - lo), f2 = sd(x2);
-  }
-  double u = 0.5 * (lo + hi);
+  double u = goldenSectionArgmin(sd, 80, 1e-14);
   for (double end : {0.0, 1.0}) u = sd(end) <= sd(u) ? end : u;
   const Eigen::Vector3d p = a + u * d;
   const Eigen::Vector3d f = p.cwiseAbs() - h;
@@ -117,12 +139,7 @@ void deepestInBox(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eige
   if (u > 0.0 && u < 1.0) {
     for (int j = 0; j < 3; ++j) {
       if (j == i || f[i] - f[j] > tie) continue;
-      const double si = faceNormal(i).dot(d), sj = faceNormal(j).dot(d);  // slopes of the two pieces
-      if (si * sj < 0.0) {
-        const double lambda = sj / (sj - si);  // λ si + (1 − λ) sj = 0
-        n = lambda * faceNormal(i) + (1.0 - lambda) * faceNormal(j);
-        n.normalize();
-      }
+      n = creaseNormal(faceNormal(i), faceNormal(j), d);
       break;
     }
   }
@@ -147,14 +164,7 @@ void deepestInCylinder(const Eigen::Vector3d& a, const Eigen::Vector3d& b, doubl
     const Eigen::Vector3d p = a + u * d;
     return std::max(mantle(p), cap(p));
   };
-  double lo = 0.0, hi = 1.0;
-  constexpr double g = 0.6180339887498949;
-  double x1 = hi - g * (hi - lo), x2 = lo + g * (hi - lo), f1 = sd(x1), f2 = sd(x2);
-  for (int k = 0; k < 80 && hi - lo > 1e-14; ++k) {
-    if (f1 <= f2) hi = x2, x2 = x1, f2 = f1, x1 = hi - g * (hi - lo), f1 = sd(x1);
-    else lo = x1, x1 = x2, f1 = f2, x2 = lo + g * (hi - lo), f2 = sd(x2);
-  }
-  double u = 0.5 * (lo + hi);
+  double u = goldenSectionArgmin(sd, 80, 1e-14);
   for (double end : {0.0, 1.0}) u = sd(end) <= sd(u) ? end : u;
   const Eigen::Vector3d p = a + u * d;
   const double rho = std::hypot(p.x(), p.y());
@@ -170,11 +180,7 @@ void deepestInCylinder(const Eigen::Vector3d& a, const Eigen::Vector3d& b, doubl
   const bool on_mantle = fm >= fc;
   Eigen::Vector3d n = on_mantle ? n_mantle : n_cap;
   const double tie = 1e-9 * std::max(1.0, d.norm());
-  const double sm = n_mantle.dot(d), sc = n_cap.dot(d);  // slopes of the two pieces along the segment
-  if (u > 0.0 && u < 1.0 && std::abs(fm - fc) <= tie && sm * sc < 0.0) {
-    const double lambda = sc / (sc - sm);  // λ sm + (1 − λ) sc = 0
-    n = (lambda * n_mantle + (1.0 - lambda) * n_cap).normalized();
-  }
+  if (u > 0.0 && u < 1.0 && std::abs(fm - fc) <= tie) n = creaseNormal(n_mantle, n_cap, d);
   Eigen::Vector3d surface = p;
   if (on_mantle) {
     surface.head<2>() = R * n_mantle.head<2>();
@@ -283,26 +289,7 @@ double segmentToConvex(const Eigen::Vector3d& a, const Eigen::Vector3d& b, Neare
     const Eigen::Vector3d p = a + u * (b - a);
     return (p - nearest(p)).squaredNorm();
   };
-  constexpr double g = 0.6180339887498949;
-  double lo = 0.0, hi = 1.0;
-  double x1 = hi - g * (hi - lo), x2 = lo + g * (hi - lo);
-  double f1 = f(x1), f2 = f(x2);
-  for (int k = 0; k < 60 && hi - lo > 1e-13; ++k) {
-    if (f1 <= f2) {
-      hi = x2;
-      x2 = x1;
-      f2 = f1;
-      x1 = hi - g * (hi - lo);
-      f1 = f(x1);
-    } else {
-      lo = x1;
-      x1 = x2;
-      f1 = f2;
-      x2 = lo + g * (hi - lo);
-      f2 = f(x2);
-    }
-  }
-  u_best = 0.5 * (lo + hi);
+  u_best = goldenSectionArgmin(f, 60, 1e-13);
   for (double end : {0.0, 1.0}) {  // the minimum may sit at an end where f is flat
     if (f(end) < f(u_best)) u_best = end;
   }
