@@ -12,6 +12,7 @@ add_library(irk_apps STATIC
   src/text.cpp
   src/yaml_reader.cpp
   src/scenario.cpp
+  src/output.cpp
   src/run.cpp
   src/replay.cpp
   src/kdl_chain.cpp

@@ -34,7 +34,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   irk::fuzz::writeFile(path, std::string(reinterpret_cast<const char*>(data), size));
   try {
     irk::apps::Scenario s = irk::apps::readScenario(path);
-    irk::apps::overrideScenario(s, "", 0.0);
+    irk::apps::overrideScenario(s, "", std::nullopt);
   } catch (const irk::InputError&) {
   }
   return 0;

@@ -1,6 +1,7 @@
 # libirk: the method. Depends on Eigen (public) and urdfdom (private: no urdfdom type in a public header).
 add_library(irk SHARED
   src/errors.cpp
+  src/files.cpp
   src/model.cpp
   src/urdf_loader.cpp
   src/kinematics.cpp

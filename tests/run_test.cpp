@@ -106,7 +106,7 @@ TEST_F(RunCommand, CtrlCStopsTheRunAndKeepsAnIncompleteFolderThatSaysSo) {
     freopen("/dev/null", "w", stdout);
     freopen(err.c_str(), "w", stderr);
     const std::string cli = IRK_CLI_PATH, file = scenario("paper_example1.yaml");
-    execl(cli.c_str(), cli.c_str(), "run", file.c_str(), "-o", out.c_str(), "--duration", "100000", nullptr);
+    execl(cli.c_str(), cli.c_str(), "run", file.c_str(), "-o", out.c_str(), "--duration", "3600", nullptr);
     _exit(127);
   }
   std::this_thread::sleep_for(std::chrono::milliseconds(700));
@@ -282,13 +282,14 @@ TEST(ReplayCommand, RealGrabberSequenceInFrontOfTheArm) {
 TEST(ReplayCommand, ABadFrameKeepsTheLastGoodMapAndIsReported) {
   namespace fs = std::filesystem;
   const fs::path dir = fs::temp_directory_path() / ("irk_replay_frames_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
+  const fs::path clouds = dir / "clouds";
+  fs::create_directories(clouds);
   // Unstamped names: 10 frames per second; frame 1 is corrupt.
-  std::ofstream(dir / "f0.xyz") << "-0.75 -0.3 0.6\n-0.75 -0.28 0.6\n";
-  std::ofstream(dir / "f1.xyz") << "garbage\n";
-  std::ofstream(dir / "f2.xyz") << "-0.76 -0.3 0.6\n";
+  std::ofstream(clouds / "f0.xyz") << "-0.75 -0.3 0.6\n-0.75 -0.28 0.6\n";
+  std::ofstream(clouds / "f1.xyz") << "garbage\n";
+  std::ofstream(clouds / "f2.xyz") << "-0.76 -0.3 0.6\n";
   const fs::path out = dir / "out";
-  const auto r = irk({"replay", test::projectDir() + "/data/scenarios/irk7_replay.yaml", "--clouds", dir.string(),
+  const auto r = irk({"replay", test::projectDir() + "/data/scenarios/irk7_replay.yaml", "--clouds", clouds.string(),
                       "-o", out.string(), "--methods", "irk", "--duration", "0.5"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_THAT(r.out, HasSubstr("[unreadable] f1.xyz"));

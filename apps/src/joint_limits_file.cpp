@@ -36,18 +36,21 @@ static void readJointLimitsFileUnguarded(const std::string& path, ModelOptions& 
     throwAt(path, key, node, what);
   };
   if (!root.IsMap()) fail("(top level)", root, "expected a map with the key 'joint_limits'");
+  checkMapKeys(root, path, "");
   for (const auto& entry : root) {
     const std::string key = entry.first.as<std::string>();
     if (key != "joint_limits") fail(key, entry.first, "unknown key (expected 'joint_limits')");
   }
   const YAML::Node limits = root["joint_limits"];
   if (!limits || !limits.IsMap()) fail("joint_limits", root, "expected a map of joint names");
+  checkMapKeys(limits, path, "joint_limits");  // a joint given twice is an error, not the first winning
 
   for (const auto& joint_entry : limits) {
     const std::string joint = joint_entry.first.as<std::string>();
     const std::string prefix = "joint_limits." + joint;
     const YAML::Node& fields = joint_entry.second;
     if (!fields.IsMap()) fail(prefix, fields, "expected a map of limit keys");
+    checkMapKeys(fields, path, prefix);
     std::optional<bool> has_velocity, has_acceleration;
     YAML::Node max_velocity, max_acceleration;  // null when absent
     for (const auto& field : fields) {

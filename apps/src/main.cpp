@@ -1,7 +1,10 @@
 // The irk command line tool. Exit codes: 0 success, 2 bad input (one line on stderr), 1 failure.
 
 #include <CLI/CLI.hpp>
+#include <cstdint>
+#include <cstdlib>
 #include <exception>
+#include <optional>
 #include <iostream>
 #include <string>
 
@@ -15,14 +18,32 @@
 
 namespace {
 
+// A --duration option: set only when given (so that 0, -5, nan and inf given are errors, not "unset").
+void addDurationOption(CLI::App* cmd, std::optional<double>& duration, const std::string& help) {
+  cmd->add_option_function<std::string>(
+      "--duration",
+      [&duration](const std::string& text) {
+        char* end = nullptr;
+        const double value = std::strtod(text.c_str(), &end);
+        if (text.empty() || end == nullptr || *end != '\0') {
+          throw CLI::ValidationError("--duration", "'" + text + "': expected a time in seconds");
+        }
+        duration = value;
+      },
+      help);
+}
+
 // The options `run` and `replay` share: which methods, how long, replace the output, parameters.
-void addScenarioOptions(CLI::App* cmd, std::string& methods, double& duration, bool& force, std::string& params) {
+void addScenarioOptions(CLI::App* cmd, std::string& methods, std::optional<double>& duration, bool& force,
+                        std::string& params, std::int64_t& max_steps) {
   cmd->add_option("--methods", methods,
                   "Methods a,b,... (irk, irk_plain, pinv, dls, adaptive_dls, gpm_obstacle, "
                   "gpm_manipulability, weighted_sum); default: the scenario's");
-  cmd->add_option("--duration", duration, "Simulated time (s); default: the scenario's");
-  cmd->add_flag("--force", force, "Replace an existing output folder");
+  addDurationOption(cmd, duration, "Simulated time (s), in [0.001, 3600]; default: the scenario's");
+  cmd->add_flag("--force", force, "Replace an existing output folder that irk wrote (never anything else)");
   cmd->add_option("--params", params, "Parameter file (irk tune's output) laid over the scenario");
+  cmd->add_option("--max-steps", max_steps, "Refuse runs of more control steps, over all methods (default 2e7)")
+      ->check(CLI::Range(static_cast<std::int64_t>(1), static_cast<std::int64_t>(1) << 50));
 }
 
 }  // namespace
@@ -51,7 +72,7 @@ int main(int argc, char** argv) {
       "run", "Simulate every method a scenario asks for; write per-step CSV files, summary.json and PNG figures");
   run_cmd->add_option("scenario", run.scenario, "Scenario file (YAML)")->required();
   run_cmd->add_option("-o,--output", run.output, "Output folder (written whole or not at all)")->required();
-  addScenarioOptions(run_cmd, run.methods, run.duration, run.force, run.params);
+  addScenarioOptions(run_cmd, run.methods, run.duration, run.force, run.params, run.max_steps);
 
   irk::apps::ReplayArgs replay;
   CLI::App* replay_cmd = app.add_subcommand(
@@ -65,7 +86,7 @@ int main(int argc, char** argv) {
   replay_cmd->add_flag("--ray-casting", replay.ray_casting, "Build maps by ray casting (default: occupied only)");
   replay_cmd->add_option("--stale-after", replay.stale_after,
                          "Brake while the map is older than this (s); default four frame intervals, at least 0.5");
-  addScenarioOptions(replay_cmd, replay.methods, replay.duration, replay.force, replay.params);
+  addScenarioOptions(replay_cmd, replay.methods, replay.duration, replay.force, replay.params, replay.max_steps);
 
   irk::apps::SoakArgs soak;
   CLI::App* soak_cmd = app.add_subcommand(
@@ -75,6 +96,7 @@ int main(int argc, char** argv) {
   soak_cmd->add_option("--seed", soak.seed, "Random seed (default 1)");
   soak_cmd->add_option("--acceleration", soak.acceleration, "Acceleration limit for joints without one (default 10)");
   soak_cmd->add_option("--json", soak.json, "Also write the report to this file");
+  soak_cmd->add_flag("--force", soak.force, "Replace an existing report that irk soak wrote (never anything else)");
 
   irk::apps::TuneArgs tune;
   CLI::App* tune_cmd = app.add_subcommand(
@@ -86,8 +108,10 @@ int main(int argc, char** argv) {
                        "Parameters a,b,... (sigma1, sigma2, damper_speed, recovery_gain, sigma_s, kappa, "
                        "characteristic_length, position_gain, orientation_gain); default: every one that matters");
   tune_cmd->add_option("--iterations", tune.iterations, "Ceres iterations at most (default 12)");
-  tune_cmd->add_option("--duration", tune.duration, "Simulated time per scenario (s); default: each one's");
-  tune_cmd->add_flag("--force", tune.force, "Replace an existing parameter file");
+  addDurationOption(tune_cmd, tune.duration, "Simulated time per scenario (s), in [0.001, 3600]; default: each one's");
+  tune_cmd->add_flag("--force", tune.force, "Replace an existing parameter file that irk tune wrote (never anything else)");
+  tune_cmd->add_option("--max-steps", tune.max_steps, "Refuse scenarios of more control steps (default 2e7)")
+      ->check(CLI::Range(static_cast<std::int64_t>(1), static_cast<std::int64_t>(1) << 50));
 
   irk::apps::BenchArgs bench;
   CLI::App* bench_cmd = app.add_subcommand(

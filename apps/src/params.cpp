@@ -3,7 +3,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <cstdio>
-#include <fstream>
+#include <sstream>
 
 #include "irk/errors.hpp"
 #include "scenario.hpp"
@@ -121,9 +121,8 @@ static ParameterSet readParameterFileUnguarded(const std::string& path) {
   return values;
 }
 
-void writeParameterFile(const std::string& path, const ParameterSet& values, const std::vector<std::string>& comment) {
-  std::ofstream out(path);
-  if (!out) throw InputError(path + ": cannot write the parameter file");
+std::string parameterFileText(const ParameterSet& values, const std::vector<std::string>& comment) {
+  std::ostringstream out;
   for (const std::string& line : comment) out << "# " << line << "\n";
   for (const char* section : {"controller", "task"}) {
     bool opened = false;
@@ -136,7 +135,7 @@ void writeParameterFile(const std::string& path, const ParameterSet& values, con
       out << "  " << p.name << ": " << number << "  # " << p.meaning << "\n";
     }
   }
-  if (!out.flush()) throw InputError(path + ": cannot write the parameter file");
+  return out.str();
 }
 
 }  // namespace irk::apps

@@ -41,8 +41,7 @@ void applyParameters(Scenario& scenario, const ParameterSet& values, const std::
 /// errors naming the file, the key path, the line and the value.
 ParameterSet readParameterFile(const std::string& path);
 
-/// Writes `values` as a parameter file with `comment` lines (each prefixed "# ") on top.
-/// @throws InputError when the file cannot be written.
-void writeParameterFile(const std::string& path, const ParameterSet& values, const std::vector<std::string>& comment);
+/// The text of a parameter file of `values`, with `comment` lines (each prefixed "# ") on top.
+std::string parameterFileText(const ParameterSet& values, const std::vector<std::string>& comment);
 
 }  // namespace irk::apps

@@ -5,10 +5,12 @@
 #include <filesystem>
 #include <limits>
 #include <map>
+#include <optional>
 #include <regex>
 
 #include "irk/errors.hpp"
 #include "irk/rotation.hpp"
+#include "output.hpp"
 #include "run.hpp"
 #include "scenario.hpp"
 #include "text.hpp"
@@ -24,15 +26,36 @@ struct Frame {
   double time = 0.0;
 };
 
-// Seconds since midnight from a YYYYMMDDTHHMMSS.ffffff stamp in the name (PCL's grabber names), or −1.
-double stampOf(const std::string& name) {
-  static const std::regex pattern(R"((\d{8})T(\d{2})(\d{2})(\d{2})(\.\d+)?)");
+// Days from 1970-01-01 to a date of the proleptic Gregorian calendar.
+std::int64_t daysFromCivil(std::int64_t y, int m, int d) {
+  y -= m <= 2;
+  const std::int64_t era = (y >= 0 ? y : y - 399) / 400;
+  const std::int64_t yoe = y - era * 400;
+  const std::int64_t doy = (153 * (m + (m > 2 ? -3 : 9)) + 2) / 5 + d - 1;
+  const std::int64_t doe = yoe * 365 + yoe / 4 - yoe / 100 + doy;
+  return era * 146097 + doe - 719468;
+}
+
+// Microseconds since 1970 from a YYYYMMDDTHHMMSS.ffffff stamp in the name (PCL's grabber names):
+// the whole date and time, so frames across midnight, a month or a year are in order.
+std::optional<std::int64_t> stampOf(const std::string& name) {
+  static const std::regex pattern(R"((\d{4})(\d{2})(\d{2})T(\d{2})(\d{2})(\d{2})(?:\.(\d{1,9}))?)");
   std::smatch m;
-  if (!std::regex_search(name, m, pattern)) return -1.0;
-  const double day = std::stod(m[1].str().substr(6, 2));
-  const double seconds = std::stod(m[2]) * 3600 + std::stod(m[3]) * 60 + std::stod(m[4]) +
-                         (m[5].matched ? std::stod("0" + m[5].str()) : 0.0);
-  return day * 86400 + seconds;
+  if (!std::regex_search(name, m, pattern)) return std::nullopt;
+  const int year = std::stoi(m[1]), month = std::stoi(m[2]), day = std::stoi(m[3]);
+  const int hour = std::stoi(m[4]), minute = std::stoi(m[5]), second = std::stoi(m[6]);
+  static constexpr int kDays[12] = {31, 29, 31, 30, 31, 30, 31, 31, 30, 31, 30, 31};
+  if (month < 1 || month > 12 || day < 1 || day > kDays[month - 1] || hour > 23 || minute > 59 || second > 60) {
+    return std::nullopt;  // digits that are no date
+  }
+  std::int64_t micro = 0;
+  if (m[7].matched) {
+    std::string digits = m[7].str();
+    digits.resize(6, '0');  // to microseconds (more digits are cut)
+    micro = std::stoll(digits.substr(0, 6));
+  }
+  const std::int64_t seconds = daysFromCivil(year, month, day) * 86400 + hour * 3600 + minute * 60 + second;
+  return seconds * 1000000 + micro;
 }
 
 // A fault of the replay: when (the simulated time it was met at), which frame, what kind, what.
@@ -53,17 +76,18 @@ std::vector<Frame> listFrames(const std::string& dir, double rate, std::vector<n
   std::sort(files.begin(), files.end());
   // Where some names carry a time stamp, only those are frames (a folder may hold notes too).
   const bool stamped = std::any_of(files.begin(), files.end(),
-                                   [](const fs::path& p) { return stampOf(p.filename().string()) >= 0; });
+                                   [](const fs::path& p) { return stampOf(p.filename().string()).has_value(); });
   if (stamped) {
     files.erase(std::remove_if(files.begin(), files.end(),
-                               [](const fs::path& p) { return stampOf(p.filename().string()) < 0; }),
+                               [](const fs::path& p) { return !stampOf(p.filename().string()).has_value(); }),
                 files.end());
   }
   if (files.empty()) throw InputError(dir + ": no point-cloud frames (.pcd, .ply, .xyz, .txt, .bt, .ot)");
   std::vector<Frame> frames;
-  const double first = stamped ? stampOf(files[0].filename().string()) : 0.0;
+  const std::int64_t first = stamped ? *stampOf(files[0].filename().string()) : 0;
   for (std::size_t k = 0; k < files.size(); ++k) {
-    const double t = stamped ? stampOf(files[k].filename().string()) - first : k / rate;
+    const double t = stamped ? 1e-6 * static_cast<double>(*stampOf(files[k].filename().string()) - first)
+                             : static_cast<double>(k) / rate;
     if (!frames.empty() && t <= frames.back().time) {
       faults.push_back(fault(frames.back().time, files[k].filename().string(), "out_of_order",
                              "time stamp " + formatNumber(t) + " s is not after the previous frame's (" +
@@ -134,8 +158,9 @@ double percentile(std::vector<double> v, double p) {
 }  // namespace
 
 void runReplay(const ReplayArgs& args, std::ostream& out) {
-  if (!(args.resolution > 0.0 && args.resolution <= 1.0)) {
-    throw InputError("--resolution: expected a value in (0, 1], got " + formatNumber(args.resolution));
+  // The range a scenario's point-cloud obstacle allows.
+  if (!(args.resolution >= 1e-3 && args.resolution <= 1.0)) {
+    throw InputError("--resolution: expected a voxel size in [0.001, 1] m, got " + formatNumber(args.resolution));
   }
   if (!(args.rate > 0.0 && args.rate <= 1000.0)) {
     throw InputError("--rate: expected a value in (0, 1000], got " + formatNumber(args.rate));
@@ -228,6 +253,10 @@ void runReplay(const ReplayArgs& args, std::ostream& out) {
         std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count());
   };
   const auto extra = [&] {
+    // In time order (the listing's faults were found before the run, the others during it).
+    std::stable_sort(faults.begin(), faults.end(), [](const nlohmann::json& a, const nlohmann::json& b) {
+      return a["t"].get<double>() < b["t"].get<double>();
+    });
     nlohmann::json j;
     j["replay"] = {{"folder", fs::absolute(args.clouds).string()},
                    {"frames", frames.size()},
@@ -243,7 +272,10 @@ void runReplay(const ReplayArgs& args, std::ostream& out) {
   const ControllerWrapper guard = [&](std::unique_ptr<VelocityController> inner) -> std::unique_ptr<VelocityController> {
     return std::make_unique<StaleGuard>(std::move(inner), *s.model, s.controller, stale, braking);
   };
-  simulateAndWrite(s, witnesses, args.output, args.force, extra, out, guard);
+  std::vector<std::string> inputs = s.inputs;
+  inputs.push_back(args.clouds);
+  OutputFolder folder(args.output, "replay", args.force, inputs, checkRunSize(s, args.max_steps).bytes);
+  simulateAndWrite(s, witnesses, folder, extra, out, guard);
   out << "frame updates (load + map + index): median " << fixed(median(update_ms), 1) << " ms, max "
       << fixed(percentile(update_ms, 1.0), 1) << " ms over " << update_ms.size() << " loads\n";
   out << "proximity per cycle: median " << fixed(median(proximity_us), 1) << " us, p99 "

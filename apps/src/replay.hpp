@@ -2,8 +2,12 @@
 // `irk replay`: a timestamped sequence of point clouds replayed as an obstacle while the arm runs
 // the scenario's task; the map is rebuilt frame by frame and the costs are reported.
 
+#include <cstdint>
+#include <optional>
 #include <ostream>
 #include <string>
+
+#include "run.hpp"
 
 namespace irk::apps {
 
@@ -16,8 +20,9 @@ struct ReplayArgs {
   double rate = 10.0;          ///< Frames per second when the names carry no timestamps.
   bool ray_casting = false;    ///< Build the maps by ray casting (default: occupied only).
   std::string methods;
-  double duration = 0.0;
+  std::optional<double> duration;
   bool force = false;
+  std::int64_t max_steps = kDefaultMaxSteps;
   std::string params;          ///< A parameter file (from `irk tune`) laid over the scenario.
   double stale_after = 0.0;    ///< Brake while the map is older (s); 0: four frame intervals, >= 0.5 s.
 };

@@ -9,9 +9,11 @@
 #include <csignal>
 #include <cmath>
 #include <filesystem>
+#include <cstdint>
 #include <fstream>
 
 #include "irk/errors.hpp"
+#include "output.hpp"
 #include "scenario.hpp"
 #include "text.hpp"
 
@@ -24,6 +26,24 @@ namespace {
 std::atomic<bool> g_interrupted{false};
 extern "C" void onInterrupt(int) { g_interrupted = true; }
 
+// Ctrl-C, SIGTERM and SIGHUP stop a run between steps while this lives; the old handlers return after.
+class InterruptGuard {
+ public:
+  InterruptGuard() {
+    g_interrupted = false;
+    for (int k = 0; k < 3; ++k) previous_[k] = std::signal(kSignals[k], onInterrupt);
+  }
+  ~InterruptGuard() {
+    for (int k = 0; k < 3; ++k) std::signal(kSignals[k], previous_[k]);
+  }
+  InterruptGuard(const InterruptGuard&) = delete;
+  InterruptGuard& operator=(const InterruptGuard&) = delete;
+
+ private:
+  static constexpr int kSignals[3] = {SIGINT, SIGTERM, SIGHUP};
+  void (*previous_[3])(int);
+};
+
 std::string number(double v) {
   if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
   char buffer[32];
@@ -31,29 +51,78 @@ std::string number(double v) {
   return buffer;
 }
 
-void writeCsv(const fs::path& path, const RobotModel& model, const SimulationResult& r) {
-  std::ofstream f(path);
-  const int m = model.numJoints();
-  f << "t";
-  for (int i = 0; i < m; ++i) f << ",q" << i;
-  for (int i = 0; i < m; ++i) f << ",qdot" << i;
-  f << ",x_d,y_d,z_d,x,y,z,position_error,orientation_error,sigma_min,min_distance";
-  for (const Link& link : model.links()) f << ",clearance_" << link.name;
-  f << ",rung,binding,status,rows,obstacle_rows,singular_directions,solve_time_us\n";
-  for (const LogRow& row : r.log) {
-    f << number(row.t);
-    for (int i = 0; i < m; ++i) f << ',' << number(row.q[i]);
-    for (int i = 0; i < m; ++i) f << ',' << number(row.qdot[i]);
-    for (int k = 0; k < 3; ++k) f << ',' << number(row.p_desired[k]);
-    for (int k = 0; k < 3; ++k) f << ',' << number(row.p_actual[k]);
-    f << ',' << number(row.position_error) << ',' << number(row.orientation_error) << ','
-      << number(row.sigma_min) << ',' << number(row.min_distance);
-    for (double c : row.link_clearance) f << ',' << number(c);
-    f << ',' << to_string(row.rung) << ',' << bindingToString(row.binding) << ',' << to_string(row.status)
-      << ',' << row.rows << ',' << row.obstacle_rows << ',' << row.singular_directions << ','
-      << number(row.solve_time_us) << '\n';
+int csvColumns(const RobotModel& model) {
+  return 1 + 2 * model.numJoints() + 6 + 4 + static_cast<int>(model.links().size()) + 7;
+}
+
+// One method's CSV, a row at a time as the run computes them (memory does not grow with the run).
+class CsvLog {
+ public:
+  CsvLog(const fs::path& path, const RobotModel& model) : path_(path), file_(path), m_(model.numJoints()) {
+    file_ << "t";
+    for (int i = 0; i < m_; ++i) file_ << ",q" << i;
+    for (int i = 0; i < m_; ++i) file_ << ",qdot" << i;
+    file_ << ",x_d,y_d,z_d,x,y,z,position_error,orientation_error,sigma_min,min_distance";
+    for (const Link& link : model.links()) file_ << ",clearance_" << link.name;
+    file_ << ",rung,binding,status,rows,obstacle_rows,singular_directions,solve_time_us\n";
+    check();
   }
-  if (!f) throw std::runtime_error("cannot write " + path.string());
+  void add(const LogRow& row) {
+    file_ << number(row.t);
+    for (int i = 0; i < m_; ++i) file_ << ',' << number(row.q[i]);
+    for (int i = 0; i < m_; ++i) file_ << ',' << number(row.qdot[i]);
+    for (int k = 0; k < 3; ++k) file_ << ',' << number(row.p_desired[k]);
+    for (int k = 0; k < 3; ++k) file_ << ',' << number(row.p_actual[k]);
+    file_ << ',' << number(row.position_error) << ',' << number(row.orientation_error) << ','
+          << number(row.sigma_min) << ',' << number(row.min_distance);
+    for (double c : row.link_clearance) file_ << ',' << number(c);
+    file_ << ',' << to_string(row.rung) << ',' << bindingToString(row.binding) << ',' << to_string(row.status)
+          << ',' << row.rows << ',' << row.obstacle_rows << ',' << row.singular_directions << ','
+          << number(row.solve_time_us) << '\n';
+    if ((++rows_ & 4095) == 0) check();
+  }
+  void close() {
+    file_.flush();
+    check();
+    file_.close();
+  }
+
+ private:
+  void check() {
+    if (!file_) throw std::runtime_error(path_.string() + ": cannot write (disk full?)");
+  }
+  fs::path path_;
+  std::ofstream file_;
+  int m_;
+  std::int64_t rows_ = 0;
+};
+
+// The rows the figures are drawn from, in bounded memory: every row of a run up to kCapacity
+// steps; beyond, every k-th (k doubling each time the store fills).
+class FigureLog {
+ public:
+  static constexpr std::size_t kCapacity = 1u << 15;
+  void add(const LogRow& row) {
+    if (seen_++ % stride_ == 0) rows_.push_back(row);
+    if (rows_.size() > kCapacity) {
+      std::size_t kept = 0;
+      for (std::size_t i = 0; i < rows_.size(); i += 2) rows_[kept++] = std::move(rows_[i]);
+      rows_.resize(kept);
+      stride_ *= 2;
+    }
+  }
+  std::vector<LogRow> take() { return std::move(rows_); }
+
+ private:
+  std::vector<LogRow> rows_;
+  std::int64_t seen_ = 0, stride_ = 1;
+};
+
+void writeText(const fs::path& path, const std::string& text) {
+  std::ofstream f(path);
+  f << text;
+  f.flush();
+  if (!f) throw std::runtime_error(path.string() + ": cannot write (disk full?)");
 }
 
 nlohmann::json toJson(const Metrics& m, const RobotModel& model) {
@@ -62,7 +131,9 @@ nlohmann::json toJson(const Metrics& m, const RobotModel& model) {
   j["steps"] = m.steps;
   j["position_error_rms"] = m.position_error_rms;
   j["position_error_max"] = m.position_error_max;
-  j["position_error_max_after_settle"] = m.position_error_max_after_settle;
+  // null when the run ended before settle_time (nothing to measure "after settle")
+  j["position_error_max_after_settle"] =
+      m.steps_after_settle > 0 ? nlohmann::json(m.position_error_max_after_settle) : nlohmann::json(nullptr);
   j["orientation_error_rms"] = m.orientation_error_rms;
   j["orientation_error_max"] = m.orientation_error_max;
   j["min_clearance"] = finite(m.min_clearance);
@@ -90,63 +161,89 @@ nlohmann::json toJson(const Metrics& m, const RobotModel& model) {
 
 }  // namespace
 
+std::string jsonText(const nlohmann::json& j) {
+  return j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
+}
+
+RunSize checkRunSize(const Scenario& s, std::int64_t max_steps) {
+  const double dt = s.simulation.dt;
+  const double duration = s.simulation.duration > 0 ? s.simulation.duration : s.trajectory->duration();
+  const std::string what = "controller.dt " + formatNumber(dt) + " s, duration " + formatNumber(duration) + " s";
+  RunSize size;
+  size.steps_per_method = stepCount(duration, dt);
+  if (size.steps_per_method < 1) throw InputError(s.file + ": " + what + ": no control step to run");
+  const auto methods = static_cast<std::int64_t>(s.methods.size());
+  const double total = static_cast<double>(size.steps_per_method) * static_cast<double>(methods);
+  // About 12 bytes a number and a few words per row.
+  const double row_bytes = 12.0 * csvColumns(*s.model) + 40.0;
+  const double csv = total * row_bytes;
+  if (total > static_cast<double>(max_steps)) {
+    throw InputError(s.file + ": " + what + ": " + formatNumber(static_cast<double>(size.steps_per_method)) +
+                     " steps x " + std::to_string(methods) + " methods = " + formatNumber(total) +
+                     " steps (about " + fixed(csv / 1e9, 1) + " GB of CSV), over the limit of " +
+                     std::to_string(max_steps) + " (--max-steps raises it)");
+  }
+  size.csv_bytes = static_cast<std::uintmax_t>(csv);
+  size.bytes = size.csv_bytes + (4u << 20);  // summary and figures
+  return size;
+}
+
 void runScenario(const RunArgs& args, std::ostream& out) {
   Scenario s = readScenario(args.scenario);
   overrideScenario(s, args.methods, args.duration, args.params);
+  const RunSize size = checkRunSize(s, args.max_steps);
   geometry::Proximity proximity(*s.model, s.obstacles, s.proximity);
+  OutputFolder folder(args.output, "run", args.force, s.inputs, size.bytes);
   const WitnessProvider witnesses = [&](double t, const RobotModel&, const KinematicsData& data,
                                         std::vector<Witness>& w) { proximity.compute(data, t, w); };
-  simulateAndWrite(s, witnesses, args.output, args.force, nullptr, out);
+  simulateAndWrite(s, witnesses, folder, nullptr, out);
 }
 
-void simulateAndWrite(Scenario& s, const WitnessProvider& witnesses, const std::string& output, bool force,
+void simulateAndWrite(Scenario& s, const WitnessProvider& witnesses, OutputFolder& folder,
                       const std::function<nlohmann::json()>& extra, std::ostream& out, const ControllerWrapper& wrap) {
-  if (output.empty()) throw InputError("-o: expected an output folder");
-  const fs::path target = fs::absolute(output);
-  std::error_code ec;
-  if (fs::exists(target, ec) && !force) {
-    throw InputError(target.string() + ": exists already (use --force to replace it)");
-  }
-  // Everything goes to a fresh folder beside the target, renamed into place when complete.
-  const fs::path partial = target.parent_path() / (target.filename().string() + ".partial");
-  fs::remove_all(partial, ec);
-  fs::create_directories(partial);
-  std::ofstream(partial / "INCOMPLETE") << "irk run was interrupted or failed; this folder is not a result.\n";
-
+  const fs::path& partial = folder.partial();
+  const fs::path& target = folder.target();
   nlohmann::json summary;
   summary["scenario"] = s.name;
   summary["file"] = fs::absolute(s.file).string();
   summary["dt"] = s.controller.dt;
   summary["duration"] = s.simulation.duration > 0 ? s.simulation.duration : s.trajectory->duration();
   std::vector<SimulationResult> results;
-  // Ctrl-C stops the run between steps; what was computed is kept in the .partial folder.
-  g_interrupted = false;
-  auto previous = std::signal(SIGINT, onInterrupt);
+  // Ctrl-C stops the run between steps; what was computed is kept in the partial folder.
+  InterruptGuard interrupt_guard;
   s.simulation.cancelled = [] { return g_interrupted.load(); };
+  s.simulation.keep_log = false;  // rows are streamed to the CSV; the figures keep a bounded share
   for (const std::string& method : s.methods) {
     auto controller = makeController(*s.model, method, s.controller, s.baseline);
     if (wrap) controller = wrap(std::move(controller));
     out << "running " << method << " ... " << std::flush;
     const auto start = std::chrono::steady_clock::now();
-    results.push_back(simulate(*s.model, *controller, *s.trajectory, witnesses, s.initial_q, s.simulation));
+    CsvLog csv(partial / (method + ".csv"), *s.model);
+    FigureLog figure_rows;
+    SimulationOptions options = s.simulation;
+    options.on_row = [&](const LogRow& row) {
+      csv.add(row);
+      figure_rows.add(row);
+    };
+    results.push_back(simulate(*s.model, *controller, *s.trajectory, witnesses, s.initial_q, options));
+    results.back().log = figure_rows.take();
+    csv.close();
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     out << results.back().metrics.steps << " steps in " << fixed(seconds, 2) << " s\n";
-    writeCsv(partial / (method + ".csv"), *s.model, results.back());
     summary["methods"][method] = toJson(results.back().metrics, *s.model);
     if (results.back().interrupted) break;
   }
-  std::signal(SIGINT, previous);
   if (extra) {
     const nlohmann::json more = extra();  // kept alive for the loop (items() only refers to it)
     for (const auto& [key, value] : more.items()) summary[key] = value;
   }
   if (g_interrupted) {
-    std::ofstream(partial / "summary.json") << summary.dump(2) << "\n";
+    writeText(partial / "summary.json", jsonText(summary));
     throw RunInterrupted("interrupted: kept " + partial.string() + " (" + std::to_string(results.size()) +
                          " of " + std::to_string(s.methods.size()) +
                          " methods, the last one cut short; it holds INCOMPLETE)");
   }
-  std::ofstream(partial / "summary.json") << summary.dump(2) << "\n";
+  writeText(partial / "summary.json", jsonText(summary));
   out << "drawing figures ... " << std::flush;
   FigureInput figures;
   figures.model = s.model.get();
@@ -157,9 +254,7 @@ void simulateAndWrite(Scenario& s, const WitnessProvider& witnesses, const std::
   fs::create_directories(partial / "plots");
   const std::vector<std::string> pngs = writeFigures(figures, partial / "plots");
   out << pngs.size() << " PNG files\n";
-  fs::remove(partial / "INCOMPLETE");
-  if (fs::exists(target, ec)) fs::remove_all(target);
-  fs::rename(partial, target);
+  folder.commit();
 
   out << "\n" << padRight("method", 20) << padRight("pos err rms", 13) << padRight("pos err max", 13)
       << padRight("clearance", 11) << padRight("max |qd|/lim", 14) << padRight("max |qdd|/lim", 15)

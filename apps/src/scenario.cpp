@@ -4,7 +4,10 @@
 
 #include "params.hpp"
 
+#include <algorithm>
+#include <cctype>
 #include <filesystem>
+#include <map>
 #include <sstream>
 
 #include "irk/errors.hpp"
@@ -40,9 +43,20 @@ std::unique_ptr<Trajectory> readTrajectory(const YamlMap& t, const RobotModel& m
     const Eigen::Vector3d x_axis = t.vector("x_axis", Eigen::Vector3d::UnitX(), 3);
     const double start_angle = t.number("start_angle", 0.0);
     const std::string direction = t.choice("direction", "ccw", {"ccw", "cw"});
-    out = std::make_unique<CircleTrajectory>(centre, radius, period, normal, x_axis, start_angle,
-                                             direction == "ccw", start.linear(), duration);
+    if (!(normal.norm() > 1e-9)) t.fail("normal", "expected a direction, got the zero vector");
+    if (!(x_axis.norm() > 1e-9)) t.fail("x_axis", "expected a direction, got the zero vector");
+    if (x_axis.normalized().cross(normal.normalized()).norm() < 1e-6) {
+      t.fail("x_axis", "is parallel to the normal: it must lie in the circle's plane");
+    }
+    if (!(duration > 0.0)) t.fail("type", "a circle needs controller.duration (how long to go round)");
+    try {
+      out = std::make_unique<CircleTrajectory>(centre, radius, period, normal, x_axis, start_angle,
+                                               direction == "ccw", start.linear(), duration);
+    } catch (const InputError& e) {
+      t.fail("type", e.what());
+    }
   } else if (type == "line") {
+    if (!(duration > 0.0)) t.fail("type", "a line needs controller.duration (how long to go along it)");
     Eigen::Isometry3d A = start, B = start;
     A.translation() = t.vector("from", 3);
     B.translation() = t.vector("to", 3);
@@ -94,12 +108,53 @@ geometry::Motion readMotion(const YamlMap& o, const Eigen::Isometry3d& pose) {
   return motion;
 }
 
+// The keys each shape takes besides name, shape, pose and motion.
+const std::map<std::string, std::vector<std::string>>& shapeKeys() {
+  static const std::map<std::string, std::vector<std::string>> keys = {
+      {"sphere", {"radius"}},
+      {"box", {"size"}},
+      {"cylinder", {"radius", "length"}},
+      {"capsule", {"radius", "length"}},
+      {"mesh", {"file", "scale"}},
+      {"point_cloud", {"file", "resolution", "insert"}},
+  };
+  return keys;
+}
+
+// A key of another shape is an error that says what this shape takes.
+void rejectOtherShapesKeys(const YamlMap& o, const std::string& shape) {
+  const std::vector<std::string>& mine = shapeKeys().at(shape);
+  for (const auto& [other, keys] : shapeKeys()) {
+    for (const std::string& key : keys) {
+      if (!o.has(key) || std::find(mine.begin(), mine.end(), key) != mine.end()) continue;
+      std::string list;
+      for (std::size_t i = 0; i < mine.size(); ++i) list += (i == 0 ? "" : i + 1 == mine.size() ? " and " : ", ") + mine[i];
+      o.fail(key, "a " + shape + " takes " + list + ", not " + key);
+    }
+  }
+}
+
+std::string lowercaseExtension(const std::string& file) {
+  std::string ext = std::filesystem::path(file).extension().string();
+  for (char& ch : ext) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+  return ext;
+}
+
 geometry::Obstacle readObstacle(const YamlMap& o) {
   const std::string name = o.text("name");
   const std::string shape =
       o.choice("shape", "", {"sphere", "box", "cylinder", "capsule", "mesh", "point_cloud"});
+  rejectOtherShapesKeys(o, shape);
   const Eigen::Isometry3d pose = o.has("pose") ? readPose(o.map("pose")) : Eigen::Isometry3d::Identity();
   const geometry::Motion motion = readMotion(o, pose);
+  // The files' own errors name the file; say which key of the scenario named it, and its line.
+  const auto fromFile = [&](const std::string& key, const auto& load) {
+    try {
+      return load();
+    } catch (const InputError& e) {
+      o.fail(key, e.what());
+    }
+  };
   geometry::Obstacle out;
   if (shape == "sphere") {
     out = geometry::Obstacle::sphere(name, o.number("radius", 0.0, 1e-6, 1e3), motion);
@@ -114,24 +169,42 @@ geometry::Obstacle readObstacle(const YamlMap& o) {
   } else if (shape == "mesh") {
     const std::string file = o.path("file");
     const Eigen::Vector3d scale = o.vector("scale", Eigen::Vector3d::Ones(), 3);
-    out = geometry::Obstacle::fromMesh(name, std::make_shared<geometry::Mesh>(geometry::loadMesh(file, scale)), motion);
+    if ((scale.array() <= 0.0).any()) o.fail("scale", "expected three factors > 0");
+    auto mesh = fromFile("file", [&] { return std::make_shared<geometry::Mesh>(geometry::loadMesh(file, scale)); });
+    out = geometry::Obstacle::fromMesh(name, std::move(mesh), motion);
   } else {
-    geometry::OccupancyMapOptions mo;
-    mo.resolution = o.number("resolution", 0.02, 1e-3, 1.0);
-    mo.mode = o.choice("insert", "occupied_only", {"occupied_only", "ray_casting"}) == "ray_casting"
-                  ? geometry::InsertMode::kRayCasting
-                  : geometry::InsertMode::kOccupiedOnly;
     const std::string file = o.path("file");
     std::shared_ptr<geometry::OccupancyMap> map;
-    const std::string ext = std::filesystem::path(file).extension().string();
+    const std::string ext = lowercaseExtension(file);
+    geometry::Motion placed = motion;
     if (ext == ".bt" || ext == ".ot") {
-      map = std::make_shared<geometry::OccupancyMap>(geometry::OccupancyMap::load(file));
+      // An OctoMap file is a map in its own frame, at its own resolution: `pose` (and `motion`)
+      // place it; there are no points to insert.
+      for (const char* key : {"resolution", "insert"}) {
+        if (o.has(key)) o.fail(key, "an OctoMap file (" + ext + ") fixes its own resolution and has no points to insert: remove this key");
+      }
+      map = fromFile("file", [&] { return std::make_shared<geometry::OccupancyMap>(geometry::OccupancyMap::load(file)); });
     } else {
+      geometry::OccupancyMapOptions mo;
+      mo.resolution = o.number("resolution", 0.02, 1e-3, 1.0);
+      mo.mode = o.choice("insert", "occupied_only", {"occupied_only", "ray_casting"}) == "ray_casting"
+                    ? geometry::InsertMode::kRayCasting
+                    : geometry::InsertMode::kOccupiedOnly;
+      const geometry::PointCloud cloud = fromFile("file", [&] { return geometry::readPointCloud(file); });
       map = std::make_shared<geometry::OccupancyMap>(mo);
-      // The cloud's frame sits at `pose`; the obstacle frame is the world (the cloud is static).
-      map->insert(geometry::readPointCloud(file), pose);
+      if (o.has("motion")) {
+        // A moving cloud is a rigid body: voxels in the cloud's own frame, carried by the motion.
+        map->insert(cloud, Eigen::Isometry3d::Identity());
+      } else {
+        // A still cloud is voxelised in the world frame, where it stands at `pose`.
+        map->insert(cloud, pose);
+        placed = geometry::Motion::fixed(Eigen::Isometry3d::Identity());
+      }
     }
-    out = geometry::Obstacle::fromCloud(name, map, geometry::Motion::fixed(Eigen::Isometry3d::Identity()));
+    if (map->numOccupied() == 0) {
+      o.fail("file", file + ": no valid point (the cloud is empty, or every point is NaN or infinite)");
+    }
+    out = geometry::Obstacle::fromCloud(name, map, placed);
   }
   o.rejectUnknown();
   return out;
@@ -142,9 +215,11 @@ geometry::Obstacle readObstacle(const YamlMap& o) {
 namespace {
 Scenario readScenarioFile(const std::string& path) {
   const YAML::Node root = loadYamlFile(path);
-  const YamlMap top(root, path, "");
+  YamlMap top(root, path, "");
   Scenario s;
   s.file = path;
+  s.inputs.push_back(path);
+  top.recordPathsInto(&s.inputs);
   s.name = top.text("name", std::filesystem::path(path).stem().string());
   s.description = top.text("description", "");
 
@@ -155,6 +230,11 @@ Scenario readScenarioFile(const std::string& path) {
   mo.tip_link = robot.text("tip", "");
   if (robot.has("joint_limits")) readJointLimitsFile(robot.path("joint_limits"), mo);
   s.model = std::make_unique<RobotModel>(RobotModel::fromUrdfFile(s.urdf, mo));
+  for (const Link& link : s.model->links()) {
+    for (const CollisionElement& element : link.collisions) {
+      if (!element.mesh_path.empty()) s.inputs.push_back(element.mesh_path);
+    }
+  }
   const int m = s.model->numJoints();
   s.initial_q = robot.vector("initial_q", s.model->neutralConfiguration(), m);
   // A start outside the limits is allowed: the joint bounds bring it back and say so.
@@ -164,7 +244,7 @@ Scenario readScenarioFile(const std::string& path) {
   ControllerOptions& o = s.controller;
   o.dt = c.number("dt", 0.001, 1e-5, 0.1);
   s.simulation.dt = o.dt;
-  const double duration = c.number("duration", 0.0, 1e-3, 3600.0);
+  const double duration = c.number("duration", 0.0, kMinDuration, kMaxDuration);
   s.simulation.duration = duration;
   s.simulation.settle_time = c.number("settle_time", 0.0, 0.0, 3600.0);
   o.vpcm.enabled = c.boolean("vpcm", true);
@@ -192,7 +272,14 @@ Scenario readScenarioFile(const std::string& path) {
   const YamlMap task = top.map("task");
   const std::vector<std::string> axes = task.texts("axes");
   std::string joined;
-  for (const std::string& a : axes) joined += (joined.empty() ? "" : ",") + a;
+  for (std::size_t i = 0; i < axes.size(); ++i) {
+    // One axis an item: "x,y" in one item would otherwise pass as two.
+    if (axes[i].empty() || axes[i].find_first_of(", \t") != std::string::npos) {
+      task.fail("axes", "item " + std::to_string(i + 1) + ": expected one axis name (x, y, z, rx, ry, rz), got '" +
+                            axes[i] + "'");
+    }
+    joined += (joined.empty() ? "" : ",") + axes[i];
+  }
   try {
     o.task.axes = TaskAxes::parse(joined);
   } catch (const InputError& e) {
@@ -208,14 +295,39 @@ Scenario readScenarioFile(const std::string& path) {
   s.trajectory = readTrajectory(task.map("trajectory"), *s.model, s.initial_q, duration);
   task.rejectUnknown();
 
+  // The effective duration: the controller's, or the trajectory's own (waypoints).
+  const double run_duration = duration > 0.0 ? duration : s.trajectory->duration();
+  if (s.simulation.settle_time > run_duration) {
+    c.fail("settle_time", "is " + formatNumber(s.simulation.settle_time) + " s, longer than the run (" +
+                              formatNumber(run_duration) + " s)");
+  }
+
   if (top.has("obstacles")) {
-    for (const YamlMap& ob : top.maps("obstacles")) s.obstacles.push_back(readObstacle(ob));
+    const std::vector<YamlMap> items = top.maps("obstacles");
+    if (items.size() > kMaxObstacles) {
+      top.fail("obstacles", std::to_string(items.size()) + " obstacles, more than the " +
+                                std::to_string(kMaxObstacles) + " a scenario may have");
+    }
+    for (const YamlMap& ob : items) {
+      s.obstacles.push_back(readObstacle(ob));
+      for (std::size_t k = 0; k + 1 < s.obstacles.size(); ++k) {
+        if (s.obstacles[k].name == s.obstacles.back().name) {
+          ob.fail("name", "'" + s.obstacles.back().name + "' is the name of obstacles[" + std::to_string(k) + "] too");
+        }
+      }
+    }
   }
   s.proximity.query_distance = o.vpcm.safety_distance + o.vpcm.sigma2;
   s.proximity.self_collision = top.boolean("self_collision", false);
   s.simulation.safety_distance = o.vpcm.safety_distance;
 
   s.methods = top.has("methods") ? top.texts("methods") : std::vector<std::string>{"irk"};
+  if (s.methods.empty()) top.fail("methods", "expected at least one method, got an empty list");
+  for (std::size_t i = 0; i < s.methods.size(); ++i) {
+    for (std::size_t k = 0; k < i; ++k) {
+      if (s.methods[k] == s.methods[i]) top.fail("methods", "'" + s.methods[i] + "' is listed twice");
+    }
+  }
   s.baseline.dt = o.dt;
   s.baseline.task = o.task;
   s.baseline.bounds = o.bounds;
@@ -256,18 +368,35 @@ Scenario readScenario(const std::string& path) {
 }
 
 
-void overrideScenario(Scenario& s, const std::string& methods, double duration, const std::string& params_file) {
-  if (!params_file.empty()) applyParameters(s, readParameterFile(params_file), params_file);
+void overrideScenario(Scenario& s, const std::string& methods, const std::optional<double>& duration,
+                      const std::string& params_file) {
+  if (!params_file.empty()) {
+    applyParameters(s, readParameterFile(params_file), params_file);
+    s.inputs.push_back(params_file);
+  }
   if (!methods.empty()) {
     s.methods.clear();
     std::stringstream list(methods);
     std::string name;
     while (std::getline(list, name, ',')) {
+      if (name.empty()) throw InputError("--methods '" + methods + "': an empty name in the list");
+      if (std::find(s.methods.begin(), s.methods.end(), name) != s.methods.end()) {
+        throw InputError("--methods '" + methods + "': '" + name + "' is listed twice");
+      }
       makeController(*s.model, name, s.controller, s.baseline);  // validates the name
       s.methods.push_back(name);
     }
+    if (s.methods.empty()) throw InputError("--methods: expected at least one method");
   }
-  if (duration > 0.0) s.simulation.duration = duration;
+  if (duration.has_value()) {
+    if (!(*duration >= kMinDuration && *duration <= kMaxDuration)) {
+      throw InputError("--duration " + formatNumber(*duration) + ": expected a time in [" + formatNumber(kMinDuration) +
+                       ", " + formatNumber(kMaxDuration) + "] s");
+    }
+    // Shorter than settle_time is allowed here (a quick look at a scenario): the metrics "after
+    // settle" are then null in summary.json, not 0.
+    s.simulation.duration = *duration;
+  }
 }
 
 }  // namespace irk::apps

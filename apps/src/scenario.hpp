@@ -4,6 +4,7 @@
 // relative paths resolve against the scenario file. See data/scenarios/*.yaml and the README.
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -27,15 +28,25 @@ struct Scenario {
   std::vector<geometry::Obstacle> obstacles;
   geometry::ProximityOptions proximity;
   std::vector<std::string> methods;
+  /// Every file the scenario made irk read (itself, the URDF and its meshes, limits, obstacle
+  /// files, a parameter file): no output may be, hold or replace one of them.
+  std::vector<std::string> inputs;
 };
+
+/// The range of controller.duration and --duration (s).
+inline constexpr double kMinDuration = 1e-3, kMaxDuration = 3600.0;
+
+/// The most obstacles a scenario may list.
+inline constexpr std::size_t kMaxObstacles = 1000;
 
 /// Reads and validates a scenario. @throws InputError naming the file, key path, line and value.
 Scenario readScenario(const std::string& path);
 
-/// The command line's overrides: methods "a,b" (each checked) when not empty, the simulated
-/// duration when > 0, the parameters of a parameter file (`irk tune`'s output) when one is named.
-/// @throws InputError for an unknown method or a bad parameter file.
-void overrideScenario(Scenario& scenario, const std::string& methods, double duration,
+/// The command line's overrides: methods "a,b" (each checked, none twice) when not empty, the
+/// simulated duration when given (finite, in the scenario's range), the parameters of a parameter
+/// file (`irk tune`'s output) when one is named.
+/// @throws InputError for an unknown or repeated method, a bad duration or a bad parameter file.
+void overrideScenario(Scenario& scenario, const std::string& methods, const std::optional<double>& duration,
                       const std::string& params_file = "");
 
 }  // namespace irk::apps

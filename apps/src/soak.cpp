@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <memory>
+#include <optional>
 #include <chrono>
 #include <cmath>
 #include <fstream>
@@ -17,11 +18,16 @@
 #include "irk/geometry/proximity.hpp"
 #include "irk/geometry/shapes.hpp"
 #include "irk/kinematics.hpp"
+#include "output.hpp"
+#include "run.hpp"
 #include "scenario.hpp"
 #include "text.hpp"
 
 namespace irk::apps {
 namespace {
+
+// Every report irk soak writes holds this: only such a file may be replaced.
+constexpr const char* kSoakMarker = "\"written_by\": \"irk soak\"";
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
@@ -31,37 +37,6 @@ double residentMiB() {
   statm >> size >> resident;
   return static_cast<double>(resident) * static_cast<double>(::sysconf(_SC_PAGESIZE)) / (1024.0 * 1024.0);
 }
-
-// Times in fixed memory (a sample vector would grow the resident set it is meant to watch):
-// logarithmic bins from 0.1 us to 1 s, 0.5 % wide; the maximum is kept exactly.
-class TimeHistogram {
- public:
-  void add(double us) {
-    ++count_;
-    max_ = std::max(max_, us);
-    const double b = std::log(std::max(us, kLow) / kLow) / std::log(kRatio);
-    ++bins_[static_cast<std::size_t>(std::min(b, static_cast<double>(kBins - 1)))];
-  }
-  double percentile(double p) const {
-    if (count_ == 0) return 0.0;
-    if (p >= 1.0) return max_;
-    const long want = static_cast<long>(p * static_cast<double>(count_ - 1)) + 1;
-    long seen = 0;
-    for (std::size_t b = 0; b < kBins; ++b) {
-      seen += bins_[b];
-      if (seen >= want) return std::min(max_, kLow * std::pow(kRatio, static_cast<double>(b) + 0.5));
-    }
-    return max_;
-  }
-  long count() const { return count_; }
-
- private:
-  static constexpr double kLow = 0.1, kRatio = 1.005;
-  static constexpr std::size_t kBins = 3300;  // 0.1 us * 1.005^3300 > 1 s
-  std::array<long, kBins> bins_{};
-  long count_ = 0;
-  double max_ = 0.0;
-};
 
 // A random configuration inside the limits (shrunk by 10 % of each range); continuous joints anywhere.
 Eigen::VectorXd randomQ(const RobotModel& model, std::mt19937_64& rng) {
@@ -89,6 +64,9 @@ nlohmann::json runSoak(const SoakArgs& args, std::ostream& out) {
   if (args.cycles < 100 || args.cycles > 100000000L) throw InputError("--cycles " + std::to_string(args.cycles) + ": expected 100..1e8");
   if (!(args.acceleration > 0.0 && std::isfinite(args.acceleration))) throw InputError("--acceleration: expected a value > 0");
   Scenario s = readScenario(args.scenario);
+  // Checked before the cycles: a soak of minutes never ends in "cannot write" or replaces a user's file.
+  std::optional<OutputFile> report;
+  if (!args.json.empty()) report.emplace(args.json, "--json", kSoakMarker, args.force, s.inputs);
   // Joints without an acceleration limit get one, so that the acceleration check means something.
   bool rebuilt = false;
   {
@@ -297,9 +275,10 @@ nlohmann::json runSoak(const SoakArgs& args, std::ostream& out) {
       << fixed(j["cycle_us"]["median"].get<double>(), 2) << ", p99 " << fixed(j["cycle_us"]["p99"].get<double>(), 2) << ", max "
       << fixed(j["cycle_us"]["max"].get<double>(), 1) << "\n"
       << (ok ? "  passed\n" : "  FAILED\n");
-  if (!args.json.empty()) {
-    std::ofstream f(args.json);
-    if (!(f << j.dump(2) << "\n")) throw InputError(args.json + ": cannot write");
+  if (report) {
+    nlohmann::json file = j;
+    file["written_by"] = "irk soak";
+    report->write(jsonText(file));
   }
   return j;
 }

@@ -17,6 +17,7 @@ struct SoakArgs {
   unsigned seed = 1;
   double acceleration = 10.0;     ///< For joints without an acceleration limit (rad/s², m/s²).
   std::string json;               ///< Write the report here too.
+  bool force = false;             ///< Replace an existing report that irk soak wrote.
 };
 
 /// Runs the soak, prints the report and returns it. Exit status: the caller fails the run

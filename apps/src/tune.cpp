@@ -11,12 +11,19 @@
 #include <sstream>
 
 #include "irk/errors.hpp"
+#include "output.hpp"
+#include "run.hpp"
 #include "irk/geometry/proximity.hpp"
 #include "params.hpp"
 #include "scenario.hpp"
 #include "text.hpp"
 
 namespace irk::apps {
+
+namespace {
+// The first line of every parameter file irk tune writes: only such a file may be replaced.
+constexpr const char* kTuneMarker = "# written by irk tune";
+}  // namespace
 namespace fs = std::filesystem;
 namespace {
 
@@ -93,7 +100,7 @@ TuneTerms runCase(Case& c, const ParameterSet* values) {
   t.smoothness = std::isfinite(m.jerk_rms) ? m.jerk_rms / c.jerk_reference : 1e3;
   const double d_s = s.controller.vpcm.safety_distance;
   t.clearance = std::isfinite(m.min_clearance) ? std::max(0.0, d_s - m.min_clearance) / kClearanceScale : 0.0;
-  const int steps = std::max(1, m.steps);
+  const double steps = static_cast<double>(std::max<std::int64_t>(1, m.steps));
   t.modification = kModificationWeight *
                    (m.steps_per_rung[1] + 2.0 * m.steps_per_rung[2] + 4.0 * m.steps_per_rung[3]) / steps;
   t.position_rms = m.position_error_rms, t.orientation_rms = m.orientation_error_rms, t.jerk_rms = m.jerk_rms;
@@ -179,7 +186,7 @@ class Progress : public ceres::IterationCallback {
   std::chrono::steady_clock::time_point start_time_;
 };
 
-Case readCase(const std::string& path, double duration) {
+Case readCase(const std::string& path, const std::optional<double>& duration) {
   Case c{readScenario(path), nullptr, 1.0, false};
   overrideScenario(c.scenario, "", duration);
   for (int a = 3; a < 6; ++a) c.orientation = c.orientation || c.scenario.controller.task.axes.enabled[static_cast<std::size_t>(a)];
@@ -222,17 +229,21 @@ double TuneTerms::objective() const {
 
 void tuneScenarios(const TuneArgs& args, std::ostream& out) {
   if (args.scenarios.empty()) throw InputError("tune: expected at least one training scenario");
-  if (args.output.empty()) throw InputError("-o: expected the parameter file to write");
   if (args.iterations < 1 || args.iterations > 1000) throw InputError("--iterations " + std::to_string(args.iterations) + ": expected 1..1000");
-  if (!(args.duration >= 0.0)) throw InputError("--duration: expected a time > 0");
-  const fs::path target = fs::absolute(args.output);
-  std::error_code ec;
-  if (fs::exists(target, ec) && !args.force) throw InputError(target.string() + ": exists already (use --force to replace it)");
-  if (!fs::is_directory(target.parent_path(), ec)) throw InputError(target.string() + ": the folder " + target.parent_path().string() + " does not exist");
 
   std::vector<Case> train, held;
   for (const std::string& f : args.scenarios) train.push_back(readCase(f, args.duration));
   for (const std::string& f : args.held_out) held.push_back(readCase(f, args.duration));
+  std::vector<std::string> inputs;
+  for (auto* set : {&train, &held}) {
+    for (const Case& c : *set) {
+      checkRunSize(c.scenario, args.max_steps);  // each evaluation runs every training scenario once
+      inputs.insert(inputs.end(), c.scenario.inputs.begin(), c.scenario.inputs.end());
+    }
+  }
+  // Checked before the fit: a fit of minutes never ends in "cannot write" or replaces a user's file.
+  const OutputFile output(args.output, "-o", kTuneMarker, args.force, inputs);
+  const fs::path& target = output.target();
   // The first training scenario's parameters are the start; bounds follow from them.
   const ParameterSet start = currentParameters(train.front().scenario);
   std::vector<std::string> names;
@@ -346,15 +357,13 @@ void tuneScenarios(const TuneArgs& args, std::ostream& out) {
   }
   printTable(rows, out);
 
-  std::vector<std::string> comment = {"written by irk tune (Ceres " + std::string(CERES_VERSION_STRING) + ")",
+  std::vector<std::string> comment = {std::string(kTuneMarker + 2) + " (Ceres " + std::string(CERES_VERSION_STRING) + ")",
                                       "training scenarios:"};
   for (const std::string& f : args.scenarios) comment.push_back("  " + fs::absolute(f).string());
   for (const std::string& f : args.held_out) comment.push_back("  held out: " + fs::absolute(f).string());
   comment.push_back("objective " + fixed(summary.initial_cost, 5) + " -> " + fixed(summary.final_cost, 5) +
                     " (README, irk tune); use with: irk run SCENARIO --params " + target.filename().string());
-  const fs::path partial = target.string() + ".partial";
-  writeParameterFile(partial.string(), fitted, comment);
-  fs::rename(partial, target);
+  output.write(parameterFileText(fitted, comment));
   out << "\nwrote " << target.string() << "\n";
 }
 

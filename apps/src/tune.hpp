@@ -6,6 +6,8 @@
 
 #include <ostream>
 #include <stdexcept>
+#include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -17,8 +19,9 @@ struct TuneArgs {
   std::string output;                  ///< The parameter file to write.
   std::string params;                  ///< "a,b": the parameters to fit; empty: every one that matters.
   int iterations = 12;                 ///< Ceres iterations at most.
-  double duration = 0.0;               ///< > 0: simulated time per scenario (default: each one's).
-  bool force = false;                  ///< Replace an existing output file.
+  std::optional<double> duration;      ///< Simulated time per scenario (default: each one's).
+  bool force = false;                  ///< Replace an existing parameter file that irk tune wrote.
+  std::int64_t max_steps = 20'000'000; ///< Refuse a scenario of more steps (all its methods).
 };
 
 /// Thrown when Ctrl-C stopped the fit; nothing is written then.

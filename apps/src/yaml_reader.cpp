@@ -1,9 +1,11 @@
 #include "yaml_reader.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 
 #include "irk/errors.hpp"
+#include "irk/files.hpp"
 
 namespace irk::apps {
 
@@ -21,12 +23,41 @@ std::string shown(const YAML::Node& node) {
 }  // namespace
 
 YAML::Node loadYamlFile(const std::string& path) {
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) throw InputError(path + ": no such file");
+  const std::string text = readFileText(path, FileLimits::kYaml, "a YAML");
+  // yaml-cpp reads bytes; a name that is not UTF-8 would reach summary.json and the CSV headers.
+  if (const std::size_t bad = firstInvalidUtf8(text); bad != std::string::npos) {
+    const auto line = 1 + std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(bad), '\n');
+    throw InputError(path + ": line " + std::to_string(line) + ": not valid UTF-8 text");
+  }
+  std::vector<YAML::Node> documents;
   try {
-    return YAML::LoadFile(path);
+    documents = YAML::LoadAll(text);
   } catch (const YAML::Exception& e) {
     throw InputError(path + ": malformed YAML: " + e.what());
+  }
+  if (documents.size() > 1) {
+    throw InputError(path + lineOf(documents[1]) +
+                     ": a second YAML document (after '---'): expected one document per file");
+  }
+  return documents.empty() ? YAML::Node() : documents.front();
+}
+
+void checkMapKeys(const YAML::Node& node, const std::string& file, const std::string& path) {
+  const std::string where = path.empty() ? std::string("(top level)") : path;
+  std::set<std::string> seen;
+  for (const auto& entry : node) {
+    if (!entry.first.IsScalar()) {  // found by fuzzing: a key that is a list or a map
+      throw InputError(file + ": " + where + lineOf(entry.first) + ": a key must be a name, got " + shown(entry.first));
+    }
+    const std::string& key = entry.first.Scalar();
+    const std::string full = path.empty() ? key : path + "." + key;
+    if (key == "<<" && entry.first.Tag() != "tag:yaml.org,2002:str") {
+      throw InputError(file + ": " + full + lineOf(entry.first) +
+                       ": YAML merge keys (<<) are not supported: write the keys out");
+    }
+    if (!seen.insert(key).second) {
+      throw InputError(file + ": " + full + lineOf(entry.first) + ": duplicate key (given twice in " + where + ")");
+    }
   }
 }
 
@@ -36,6 +67,7 @@ YamlMap::YamlMap(const YAML::Node& node, std::string file, std::string path)
     throw InputError(file_ + ": " + (path_.empty() ? std::string("(top level)") : path_) + lineOf(node_) +
                      ": expected a map of keys, got " + shown(node_));
   }
+  checkMapKeys(node_, file_, path_);
 }
 
 std::string YamlMap::keyPath(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
@@ -45,13 +77,18 @@ void YamlMap::fail(const std::string& key, const std::string& what) const {
   throw InputError(file_ + ": " + keyPath(key) + lineOf(child.IsDefined() ? child : node_) + ": " + what);
 }
 
-bool YamlMap::has(const std::string& key) const { return node_[key].IsDefined() && !node_[key].IsNull(); }
+bool YamlMap::has(const std::string& key) const {
+  const YAML::Node child = node_[key];
+  if (!child.IsDefined()) return false;
+  // `key:` with nothing after it is not "the default": say so rather than ignore what was written.
+  if (child.IsNull()) fail(key, "no value given (write one, or remove the key to take the default)");
+  return true;
+}
 
 YAML::Node YamlMap::node(const std::string& key) const {
   read_.insert(key);
-  const YAML::Node child = node_[key];
-  if (!child.IsDefined() || child.IsNull()) fail(key, "missing (required)");
-  return child;
+  if (!has(key)) fail(key, "missing (required)");
+  return node_[key];
 }
 
 double YamlMap::number(const std::string& key) const {
@@ -158,31 +195,41 @@ std::vector<std::string> YamlMap::texts(const std::string& key) const {
 
 std::string YamlMap::path(const std::string& key) const {
   const std::string value = text(key);
+  if (value.empty()) fail(key, "expected a file name, got an empty one");
   const std::filesystem::path p(value);
-  if (p.is_absolute()) return value;
-  return (std::filesystem::path(file_).parent_path() / p).lexically_normal().string();
+  const std::string resolved =
+      p.is_absolute() ? value : (std::filesystem::path(file_).parent_path() / p).lexically_normal().string();
+  if (paths_ != nullptr) paths_->push_back(resolved);
+  return resolved;
 }
 
 YamlMap YamlMap::map(const std::string& key) const {
   const YAML::Node n = node(key);
   if (!n.IsMap()) fail(key, "expected a map of keys, got " + shown(n));
-  return YamlMap(n, file_, keyPath(key));
+  YamlMap child(n, file_, keyPath(key));
+  child.paths_ = paths_;
+  return child;
 }
 
 std::vector<YamlMap> YamlMap::maps(const std::string& key) const {
   const YAML::Node n = node(key);
   if (!n.IsSequence()) fail(key, "expected a list, got " + shown(n));
   std::vector<YamlMap> out;
-  for (std::size_t i = 0; i < n.size(); ++i) out.emplace_back(n[i], file_, keyPath(key) + "[" + std::to_string(i) + "]");
+  for (std::size_t i = 0; i < n.size(); ++i) {
+    out.emplace_back(n[i], file_, keyPath(key) + "[" + std::to_string(i) + "]");
+    out.back().paths_ = paths_;
+  }
+  return out;
+}
+
+std::vector<std::string> YamlMap::keys() const {
+  std::vector<std::string> out;
+  for (const auto& entry : node_) out.push_back(entry.first.Scalar());
   return out;
 }
 
 void YamlMap::rejectUnknown() const {
-  for (const auto& entry : node_) {
-    if (!entry.first.IsScalar()) {  // found by fuzzing: a key that is a list or a map
-      throw InputError(file_ + ": " + (path_.empty() ? std::string("(top level)") : path_) + lineOf(entry.first) +
-                       ": a key must be a name, got " + shown(entry.first));
-    }
+  for (const auto& entry : node_) {  // every key is a name (checked by the constructor)
     const std::string key = entry.first.Scalar();
     if (!read_.count(key)) {
       throw InputError(file_ + ": " + keyPath(key) + lineOf(entry.first) + ": unknown key");

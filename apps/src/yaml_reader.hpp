@@ -13,8 +13,14 @@
 
 namespace irk::apps {
 
-/// Loads a YAML file. @throws InputError naming the file when it is missing or malformed.
+/// Loads a YAML file: a regular file of at most FileLimits::kYaml bytes, UTF-8, one document.
+/// @throws InputError naming the file (and the line) when it is missing, too large, not UTF-8,
+///         malformed or holds a second document.
 YAML::Node loadYamlFile(const std::string& path);
+
+/// Checks the keys of map `node` at key path `path`: each a name, none twice, no merge key (<<).
+/// @throws InputError naming the file, the key path and the line.
+void checkMapKeys(const YAML::Node& node, const std::string& file, const std::string& path);
 
 /// Runs `read` and turns any yaml-cpp exception it lets through into an InputError naming `path`
 /// (a backstop: the readers name the key themselves wherever they can).
@@ -54,6 +60,11 @@ class YamlMap {
   std::vector<YamlMap> maps(const std::string& key) const;
   YAML::Node node(const std::string& key) const;
 
+  /// Every path() read through this map or the maps below it is appended to `sink` (may be null).
+  void recordPathsInto(std::vector<std::string>* sink) { paths_ = sink; }
+  /// Keys present in the map.
+  std::vector<std::string> keys() const;
+
   /// Throws for the first key that was never read.
   void rejectUnknown() const;
 
@@ -65,6 +76,7 @@ class YamlMap {
   YAML::Node node_;
   std::string file_, path_;
   mutable std::set<std::string> read_;
+  std::vector<std::string>* paths_ = nullptr;
 };
 
 }  // namespace irk::apps

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "irk/errors.hpp"
+#include "irk/files.hpp"
 #include "octomap_access.hpp"
 
 namespace irk::geometry {
@@ -36,8 +37,7 @@ OccupancyMap::OccupancyMap(OccupancyMap&&) noexcept = default;
 OccupancyMap& OccupancyMap::operator=(OccupancyMap&&) noexcept = default;
 
 OccupancyMap OccupancyMap::load(const std::string& path) {
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) throw InputError(path + ": no such file");
+  requireRegularFile(path, FileLimits::kData, "an OctoMap");
   const std::string ext = std::filesystem::path(path).extension().string();
   OccupancyMap map;
   // OctoMap reports its progress on std::cout and std::cerr: keep our output clean while it reads.

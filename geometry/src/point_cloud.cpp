@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "irk/errors.hpp"
+#include "irk/files.hpp"
 
 namespace irk::geometry {
 
@@ -22,8 +23,7 @@ namespace {
 }
 
 std::string readAll(const std::string& path) {
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) fail(path, "no such file");
+  requireRegularFile(path, FileLimits::kData, "a point-cloud");
   std::ifstream file(path, std::ios::binary);
   if (!file) fail(path, "cannot be read");
   std::ostringstream s;

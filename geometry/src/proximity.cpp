@@ -13,6 +13,7 @@
 #include <array>
 
 #include "irk/errors.hpp"
+#include "irk/files.hpp"
 #include "octomap_access.hpp"
 
 namespace irk::geometry {
@@ -439,10 +440,9 @@ void ProximityOptions::validate() const {
 }
 
 std::vector<std::pair<std::string, std::string>> readSrdfDisabledPairs(const std::string& path) {
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) throw InputError(path + ": no such file");
+  const std::string text = readFileText(path, FileLimits::kUrdf, "an SRDF");
   tinyxml2::XMLDocument doc;
-  if (doc.LoadFile(path.c_str()) != tinyxml2::XML_SUCCESS) {
+  if (doc.Parse(text.data(), text.size()) != tinyxml2::XML_SUCCESS) {
     throw InputError(path + ": malformed XML: " + std::string(doc.ErrorStr() ? doc.ErrorStr() : "unknown error"));
   }
   const tinyxml2::XMLElement* robot = doc.FirstChildElement("robot");

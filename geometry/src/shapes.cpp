@@ -17,12 +17,12 @@ extern "C" {
 #include <limits>
 
 #include "irk/errors.hpp"
+#include "irk/files.hpp"
 
 namespace irk::geometry {
 
 Mesh loadMesh(const std::string& path, const Eigen::Vector3d& scale) {
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) throw InputError(path + ": no such mesh file");
+  requireRegularFile(path, FileLimits::kData, "a mesh");
   Assimp::Importer importer;
   const aiScene* scene = importer.ReadFile(
       path, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_PreTransformVertices |

@@ -18,6 +18,38 @@ void paperTaskGains(TaskOptions& task, double dt) {
   task.orientation_gain = 1.0 / dt;
 }
 
+void TimeHistogram::add(double us) {
+  ++count_;
+  max_ = std::max(max_, us);
+  const double b = std::log(std::max(us, kLow) / kLow) / std::log(kRatio);
+  ++bins_[static_cast<std::size_t>(std::min(b, static_cast<double>(kBins - 1)))];
+}
+
+double TimeHistogram::percentile(double p) const {
+  if (count_ == 0) return 0.0;
+  if (p >= 1.0) return max_;
+  const auto want = static_cast<std::int64_t>(p * static_cast<double>(count_ - 1)) + 1;
+  std::int64_t seen = 0;
+  for (std::size_t b = 0; b < kBins; ++b) {
+    seen += bins_[b];
+    if (seen >= want) return std::min(max_, kLow * std::pow(kRatio, static_cast<double>(b) + 0.5));
+  }
+  return max_;
+}
+
+std::int64_t stepCount(double duration, double dt) {
+  if (!(dt > 0.0 && std::isfinite(dt))) throw InputError("dt: expected a finite value > 0, got " + formatNumber(dt));
+  if (!(duration > 0.0 && std::isfinite(duration))) {
+    throw InputError("duration: expected a finite value > 0, got " + formatNumber(duration));
+  }
+  const double n = std::round(duration / dt);
+  if (!(n < 4.6e18)) {
+    throw InputError("duration " + formatNumber(duration) + " s at dt " + formatNumber(dt) + " s: " + formatNumber(n) +
+                     " steps do not fit a 64-bit count");
+  }
+  return static_cast<std::int64_t>(n);
+}
+
 void SimulationOptions::validate() const {
   if (!(dt > 0.0 && std::isfinite(dt))) {
     throw InputError("SimulationOptions.dt: expected a finite value > 0, got " + formatNumber(dt));
@@ -36,7 +68,7 @@ SimulationResult simulate(const RobotModel& model, VelocityController& controlle
   checkSize(q0.size(), m, "simulate: q0");
   const double dt = options.dt;
   const double duration = options.duration > 0.0 ? options.duration : trajectory.duration();
-  const int steps = static_cast<int>(std::llround(duration / dt));
+  const std::int64_t steps = stepCount(duration, dt);
   const int num_links = static_cast<int>(model.links().size());
 
   SimulationResult out;
@@ -46,27 +78,25 @@ SimulationResult simulate(const RobotModel& model, VelocityController& controlle
   mt.min_clearance_per_link.assign(num_links, kInf);
   mt.min_joint_range_margin = kInf;
   mt.sigma_min = kInf;
-  const std::size_t reserve = static_cast<std::size_t>(std::min(steps, 1 << 20));  // grows beyond
-  if (options.keep_log) out.log.reserve(reserve);
+  if (options.keep_log) out.log.reserve(static_cast<std::size_t>(std::min<std::int64_t>(steps, 1 << 20)));
 
   Eigen::VectorXd q = q0, qdot = Eigen::VectorXd::Zero(m), qdot_prev = qdot;
   Eigen::VectorXd qdot_prev2 = qdot;
   std::vector<Witness> witnesses;
-  std::vector<double> solve_times;
-  solve_times.reserve(reserve);
+  TimeHistogram solve_times;  // fixed memory, whatever the length of the run
   std::vector<double> link_clearance(num_links);
   KinematicsData probe(model);
   double pos_sq = 0, ori_sq = 0, jerk_sq = 0;
-  int jerk_count = 0;
+  std::int64_t jerk_count = 0;
   controller.reset();
 
-  int done = 0;
-  for (int k = 0; k < steps; ++k, ++done) {
+  std::int64_t done = 0;
+  for (std::int64_t k = 0; k < steps; ++k, ++done) {
     if (options.cancelled && options.cancelled()) {
       out.interrupted = true;
       break;
     }
-    const double t = k * dt;
+    const double t = static_cast<double>(k) * dt;
     TaskReference reference;
     if (options.form == TaskVelocityForm::kPaperFiniteDifference) {
       reference.pose = trajectory.sample(t + dt).pose;
@@ -109,6 +139,7 @@ SimulationResult simulate(const RobotModel& model, VelocityController& controlle
     mt.position_error_max = std::max(mt.position_error_max, pe);
     mt.orientation_error_max = std::max(mt.orientation_error_max, oe);
     if (t >= options.settle_time) {
+      ++mt.steps_after_settle;
       mt.position_error_max_after_settle = std::max(mt.position_error_max_after_settle, pe);
       mt.orientation_error_max_after_settle = std::max(mt.orientation_error_max_after_settle, oe);
     }
@@ -116,7 +147,7 @@ SimulationResult simulate(const RobotModel& model, VelocityController& controlle
     mt.steps_per_rung[static_cast<int>(r.rung)]++;
     if (r.status == StepStatus::kInvalidInput) ++mt.invalid_input_steps;
     if (r.limits_recovering) ++mt.limit_recovery_steps;
-    solve_times.push_back(r.solve_time_us);
+    solve_times.add(r.solve_time_us);
     for (int i = 0; i < m; ++i) {
       const JointLimits& l = model.joints()[i].limits;
       mt.max_velocity_ratio = std::max(mt.max_velocity_ratio, std::abs(qdot[i]) / l.velocity);
@@ -131,7 +162,7 @@ SimulationResult simulate(const RobotModel& model, VelocityController& controlle
       ++jerk_count;
     }
 
-    if (options.keep_log) {
+    if (options.keep_log || options.on_row) {
       LogRow row;
       row.t = t;
       row.q = q;
@@ -150,7 +181,8 @@ SimulationResult simulate(const RobotModel& model, VelocityController& controlle
       row.obstacle_rows = r.obstacle_rows;
       row.singular_directions = r.singular_directions;
       row.solve_time_us = r.solve_time_us;
-      out.log.push_back(std::move(row));
+      if (options.on_row) options.on_row(row);
+      if (options.keep_log) out.log.push_back(std::move(row));
     }
 
     // Integrate (perfect velocity tracking).
@@ -170,18 +202,13 @@ SimulationResult simulate(const RobotModel& model, VelocityController& controlle
   }
   mt.steps = done;
   if (done > 0) {
-    mt.position_error_rms = std::sqrt(pos_sq / done);
-    mt.orientation_error_rms = std::sqrt(ori_sq / done);
-    std::vector<double> sorted = solve_times;
-    std::sort(sorted.begin(), sorted.end());
-    auto percentile = [&](double p) {
-      return sorted[std::min(sorted.size() - 1, static_cast<std::size_t>(p * (sorted.size() - 1)))];
-    };
-    mt.solve_time_p50_us = percentile(0.5);
-    mt.solve_time_p99_us = percentile(0.99);
-    mt.solve_time_max_us = sorted.back();
+    mt.position_error_rms = std::sqrt(pos_sq / static_cast<double>(done));
+    mt.orientation_error_rms = std::sqrt(ori_sq / static_cast<double>(done));
+    mt.solve_time_p50_us = solve_times.percentile(0.5);
+    mt.solve_time_p99_us = solve_times.percentile(0.99);
+    mt.solve_time_max_us = solve_times.percentile(1.0);
   }
-  if (jerk_count > 0) mt.jerk_rms = std::sqrt(jerk_sq / jerk_count);
+  if (jerk_count > 0) mt.jerk_rms = std::sqrt(jerk_sq / static_cast<double>(jerk_count));
   out.final_q = q;
   return out;
 }

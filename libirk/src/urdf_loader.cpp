@@ -2,6 +2,7 @@
 
 #include <console_bridge/console.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -14,6 +15,7 @@
 #include <urdf_parser/urdf_parser.h>
 
 #include "irk/errors.hpp"
+#include "irk/files.hpp"
 #include "irk/model.hpp"
 
 namespace fs = std::filesystem;
@@ -62,6 +64,57 @@ bool isRegularFile(const fs::path& path) {
   return fs::is_regular_file(path, ec);
 }
 
+// The line of the first element nested deeper than `limit`, or 0. A scan of tags, comments,
+// processing instructions, declarations and CDATA (quoted attribute values may hold '>').
+int lineNestedDeeperThan(const std::string& xml, int limit) {
+  int depth = 0, line = 1;
+  const std::size_t n = xml.size();
+  auto skipTo = [&](std::size_t i, const char* end) {
+    const std::size_t at = xml.find(end, i);
+    const std::size_t stop = at == std::string::npos ? n : at + std::char_traits<char>::length(end);
+    line += static_cast<int>(std::count(xml.begin() + static_cast<std::ptrdiff_t>(i),
+                                        xml.begin() + static_cast<std::ptrdiff_t>(stop), '\n'));
+    return stop;
+  };
+  for (std::size_t i = 0; i < n;) {
+    if (xml[i] == '\n') ++line;
+    if (xml[i] != '<') {
+      ++i;
+      continue;
+    }
+    if (xml.compare(i, 4, "<!--") == 0) {
+      i = skipTo(i, "-->");
+    } else if (xml.compare(i, 9, "<![CDATA[") == 0) {
+      i = skipTo(i, "]]>");
+    } else if (xml.compare(i, 2, "<?") == 0) {
+      i = skipTo(i, "?>");
+    } else if (xml.compare(i, 2, "<!") == 0) {
+      i = skipTo(i, ">");
+    } else if (xml.compare(i, 2, "</") == 0) {
+      --depth;
+      i = skipTo(i, ">");
+    } else {
+      char quote = 0;
+      std::size_t j = i + 1;
+      for (; j < n; ++j) {
+        if (xml[j] == '\n') ++line;
+        if (quote != 0) {
+          if (xml[j] == quote) quote = 0;
+        } else if (xml[j] == '"' || xml[j] == '\'') {
+          quote = xml[j];
+        } else if (xml[j] == '>') {
+          break;
+        }
+      }
+      if (j >= n || xml[j - 1] != '/') {
+        if (++depth > limit) return line;
+      }
+      i = j + 1;
+    }
+  }
+  return 0;
+}
+
 }  // namespace
 
 /// Turns a urdfdom tree into a RobotModel. Every error names the source, the element and the value.
@@ -71,6 +124,10 @@ class UrdfLoader {
       : options_(options), source_(std::move(source)), mesh_base_dir_(std::move(mesh_base_dir)) {}
 
   RobotModel load(const std::string& xml) {
+    if (const int line = lineNestedDeeperThan(xml, RobotModel::kMaxXmlDepth)) {
+      fail("line " + std::to_string(line) + ": elements nested deeper than " +
+           std::to_string(RobotModel::kMaxXmlDepth) + " levels: not a URDF");
+    }
     const urdf::ModelInterfaceSharedPtr urdf = parse(xml);
     // urdfdom links parents and children through shared pointers: a loop in the file (a joint
     // whose parent is its child, found by fuzzing) would keep the whole tree alive forever. Cut
@@ -99,11 +156,26 @@ class UrdfLoader {
              "': a URDF must be a tree");
       }
     }
+    // Every link reaches the root by its parents: each walk up stops at a link already known to, so
+    // that the check is linear in the number of links (a 20 000-link chain is no quadratic walk).
+    std::map<const urdf::Link*, int> state;  // 1: on the current walk, 2: reaches the root
+    std::vector<const urdf::Link*> walk;
     for (const auto& [name, link] : urdf->links_) {
-      std::size_t steps = 0;
-      for (urdf::LinkConstSharedPtr up = link; up; up = up->getParent()) {
-        if (++steps > urdf->links_.size()) fail("link '" + name + "' is in a loop of joints: a URDF must be a tree");
+      walk.clear();
+      for (const urdf::Link* up = link.get(); up != nullptr; up = up->getParent().get()) {
+        int& s = state[up];
+        if (s == 2) break;
+        if (s == 1) fail("link '" + name + "' is in a loop of joints: a URDF must be a tree");
+        s = 1;
+        walk.push_back(up);
       }
+      for (const urdf::Link* l : walk) state[l] = 2;
+    }
+    for (const auto& [name, link] : urdf->links_) {
+      if (!isValidUtf8(name)) fail("link '" + escapeInvalidUtf8(name) + "': the name is not valid UTF-8");
+    }
+    for (const auto& [name, joint] : urdf->joints_) {
+      if (!isValidUtf8(name)) fail("joint '" + escapeInvalidUtf8(name) + "': the name is not valid UTF-8");
     }
     RobotModel model;
     model.name_ = urdf->getName();
@@ -174,35 +246,30 @@ class UrdfLoader {
       }
       fail("tip link '" + tip->name + "' is not below base link '" + base->name + "'");
     }
-    // Every leaf below the base defines a chain of actuated joints; keep the chains that are not a
-    // prefix of another one. One left: its last actuated joint's child is the tip.
-    std::vector<std::vector<urdf::JointConstSharedPtr>> chains;
-    std::vector<urdf::JointConstSharedPtr> path;
-    std::function<void(const urdf::LinkConstSharedPtr&)> visit =
-        [&](const urdf::LinkConstSharedPtr& link) {
-          if (link->child_joints.empty()) {
-            if (!path.empty()) chains.push_back(path);
-            return;
-          }
-          for (std::size_t i = 0; i < link->child_joints.size(); ++i) {
-            const urdf::JointConstSharedPtr joint = link->child_joints[i];
-            const bool actuated = isActuated(*joint);
-            if (actuated) path.push_back(joint);
-            visit(link->child_links[i]);
-            if (actuated) path.pop_back();
-          }
-        };
-    visit(base);
+    // Every leaf below the base defines a chain of actuated joints; the chains that are not a
+    // prefix of another one end at the child of an actuated joint with no actuated joint below it.
+    // One such child: the tip. (Iterative: the depth of the tree is the file's to choose.)
     std::set<std::string> tips;
-    for (const auto& chain : chains) {
-      bool is_prefix = false;
-      for (const auto& other : chains) {
-        if (other.size() > chain.size() && std::equal(chain.begin(), chain.end(), other.begin())) {
-          is_prefix = true;
-          break;
-        }
+    std::vector<std::pair<urdf::LinkConstSharedPtr, bool>> stack{{base, false}};
+    std::map<const urdf::Link*, bool> actuated_below;
+    while (!stack.empty()) {
+      auto [link, expanded] = stack.back();
+      if (!expanded) {
+        stack.back().second = true;
+        for (const urdf::LinkSharedPtr& child : link->child_links) stack.push_back({child, false});
+        continue;
       }
-      if (!is_prefix) tips.insert(chain.back()->child_link_name);
+      stack.pop_back();
+      bool below = false;
+      for (std::size_t i = 0; i < link->child_joints.size(); ++i) {
+        const bool child_below = actuated_below[link->child_links[i].get()];
+        if (isActuated(*link->child_joints[i])) {
+          if (!child_below) tips.insert(link->child_links[i]->name);
+          below = true;
+        }
+        below = below || child_below;
+      }
+      actuated_below[link.get()] = below;
     }
     if (tips.empty()) fail("no actuated joint below base link '" + base->name + "'");
     if (tips.size() > 1) {
@@ -272,6 +339,10 @@ class UrdfLoader {
     if (model.joints_.empty()) {
       fail("the chain " + base->name + " -> " + tip->name + " has no actuated joint");
     }
+    if (model.numJoints() > RobotModel::kMaxJoints) {
+      fail("the chain " + base->name + " -> " + tip->name + " has " + std::to_string(model.numJoints()) +
+           " actuated joints, more than the " + std::to_string(RobotModel::kMaxJoints) + " irk supports");
+    }
   }
 
   JointLimits readLimits(const urdf::Joint& uj, JointType type) const {
@@ -309,26 +380,33 @@ class UrdfLoader {
     for (int i = 0; i < model.numJoints(); ++i) chain_index[model.joints_[i].name] = i;
 
     std::set<std::string> modelled;
-    std::function<void(const urdf::LinkConstSharedPtr&, int, const Eigen::Isometry3d&)> visit =
-        [&](const urdf::LinkConstSharedPtr& ulink, int body, const Eigen::Isometry3d& X_body_link) {
-          Link link;
-          link.name = ulink->name;
-          link.body = body;
-          link.X_body_link = X_body_link;
-          readCollisions(*ulink, link);
-          model.links_.push_back(std::move(link));
-          modelled.insert(ulink->name);
-          for (std::size_t i = 0; i < ulink->child_joints.size(); ++i) {
-            const urdf::Joint& joint = *ulink->child_joints[i];
-            const urdf::LinkConstSharedPtr& child = ulink->child_links[i];
-            if (joint.type == urdf::Joint::FIXED) {
-              visit(child, body, X_body_link * toIsometry(joint.parent_to_joint_origin_transform));
-            } else if (auto it = chain_index.find(joint.name); it != chain_index.end()) {
-              visit(child, it->second, Eigen::Isometry3d::Identity());
-            }
-          }
-        };
-    visit(base, -1, Eigen::Isometry3d::Identity());
+    // Depth first, children in file order (iterative: the depth is the file's to choose).
+    struct Item {
+      urdf::LinkConstSharedPtr link;
+      int body;
+      Eigen::Isometry3d X_body_link;
+    };
+    std::vector<Item> stack{{base, -1, Eigen::Isometry3d::Identity()}};
+    while (!stack.empty()) {
+      const Item item = std::move(stack.back());
+      stack.pop_back();
+      Link link;
+      link.name = item.link->name;
+      link.body = item.body;
+      link.X_body_link = item.X_body_link;
+      readCollisions(*item.link, link);
+      model.links_.push_back(std::move(link));
+      modelled.insert(item.link->name);
+      for (std::size_t i = item.link->child_joints.size(); i-- > 0;) {
+        const urdf::Joint& joint = *item.link->child_joints[i];
+        const urdf::LinkConstSharedPtr& child = item.link->child_links[i];
+        if (joint.type == urdf::Joint::FIXED) {
+          stack.push_back({child, item.body, item.X_body_link * toIsometry(joint.parent_to_joint_origin_transform)});
+        } else if (auto it = chain_index.find(joint.name); it != chain_index.end()) {
+          stack.push_back({child, it->second, Eigen::Isometry3d::Identity()});
+        }
+      }
+    }
 
     std::vector<urdf::LinkSharedPtr> all;
     urdf.getLinks(all);
@@ -483,16 +561,10 @@ class UrdfLoader {
 };
 
 RobotModel RobotModel::fromUrdfFile(const std::string& path, const ModelOptions& options) {
-  std::error_code ec;
-  if (!fs::exists(path, ec)) throw InputError(path + ": no such file");
-  if (fs::is_directory(path, ec)) throw InputError(path + ": is a folder, expected a URDF file");
-  std::ifstream file(path, std::ios::binary);
-  if (!file) throw InputError(path + ": cannot be read");
-  std::stringstream buffer;
-  buffer << file.rdbuf();
+  const std::string xml = readFileText(path, FileLimits::kUrdf, "a URDF");
   const fs::path base = options.mesh_base_dir.empty() ? fs::absolute(path).parent_path()
                                                       : fs::path(options.mesh_base_dir);
-  return UrdfLoader(options, path, base).load(buffer.str());
+  return UrdfLoader(options, path, base).load(xml);
 }
 
 RobotModel RobotModel::fromUrdfString(const std::string& urdf_xml, const ModelOptions& options,

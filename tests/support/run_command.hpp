@@ -9,8 +9,12 @@ namespace irk::test {
 struct CommandResult {
   int exit_code = -1;  ///< −1 when killed by a signal.
   std::string out, err;
+  long max_rss_kib = 0;  ///< The child's peak resident set.
+  bool timed_out = false;  ///< Killed after the time-out.
 };
 
-CommandResult runCommand(const std::vector<std::string>& argv);
+/// Runs argv[0] with the arguments, in folder `cwd` when not empty, stdin from /dev/null; kills it
+/// after `timeout_s` seconds.
+CommandResult runCommand(const std::vector<std::string>& argv, const std::string& cwd = "", int timeout_s = 300);
 
 }  // namespace irk::test

@@ -98,6 +98,12 @@ struct ModelOptions {
 /// KinematicsData sized from it. Twists are [linear; angular], expressed in the base (world) frame.
 class RobotModel {
  public:
+  /// The most actuated joints a chain may have (the QP is dense in them).
+  static constexpr int kMaxJoints = 256;
+  /// The deepest nesting of XML elements a URDF may have (real files have 4 or 5; the XML parser
+  /// recurses once per level).
+  static constexpr int kMaxXmlDepth = 64;
+
   /// Loads a URDF file.
   /// @throws InputError naming the file, the element and the value when the file is missing or
   ///         malformed, a link is unknown, a mesh does not resolve or limits contradict each other.

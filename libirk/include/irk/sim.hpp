@@ -5,6 +5,7 @@
 
 #include <Eigen/Core>
 #include <array>
+#include <cstdint>
 #include <functional>
 #include <string>
 #include <vector>
@@ -30,13 +31,38 @@ enum class TaskVelocityForm {
 /// Sets the task gains to 1/dt, for kPaperFiniteDifference.
 void paperTaskGains(TaskOptions& task, double dt);
 
+/// Times (µs) in fixed memory, for percentiles over runs of any length: logarithmic bins from
+/// 0.1 µs to 1 s, 0.5 % wide (a percentile is good to 0.25 %); the maximum is kept exactly.
+class TimeHistogram {
+ public:
+  void add(double us);
+  /// The p-quantile (p in [0, 1]; 1 is the maximum); 0 when empty.
+  double percentile(double p) const;
+  std::int64_t count() const { return count_; }
+
+ private:
+  static constexpr double kLow = 0.1, kRatio = 1.005;
+  static constexpr std::size_t kBins = 3300;  // 0.1 µs · 1.005^3300 > 1 s
+  std::array<std::int64_t, kBins> bins_{};
+  std::int64_t count_ = 0;
+  double max_ = 0.0;
+};
+
+struct LogRow;
+
+/// The number of control steps of a run of `duration` at `dt` (round to nearest).
+/// @throws InputError when dt or duration is not finite and > 0, or the count does not fit 62 bits.
+std::int64_t stepCount(double duration, double dt);
+
 struct SimulationOptions {
   double dt = 0.001;                 ///< Must match the controller's dt.
   double duration = 0.0;             ///< 0: the trajectory's duration.
   TaskVelocityForm form = TaskVelocityForm::kFeedforwardGain;
   double settle_time = 0.0;          ///< Tracking metrics "after settle" count from this time.
   double safety_distance = 0.0;      ///< d_S, for the penetration metric.
-  bool keep_log = true;
+  bool keep_log = true;               ///< Keep every row in SimulationResult::log (memory grows with the run).
+  /// Called with every row as it is computed (a CSV writer streams them; the log may be off).
+  std::function<void(const LogRow&)> on_row;
   /// Polled every step; when it returns true the run stops there (SimulationResult::interrupted).
   std::function<bool()> cancelled;
   void validate() const;
@@ -63,6 +89,7 @@ struct Metrics {
   double position_error_rms = 0, position_error_max = 0;
   double orientation_error_rms = 0, orientation_error_max = 0;
   double position_error_max_after_settle = 0, orientation_error_max_after_settle = 0;
+  std::int64_t steps_after_settle = 0;      ///< Steps at t >= settle_time (the maxima above are over these).
   double min_clearance = 0;                 ///< Over the run (inf without obstacles).
   std::vector<double> min_clearance_per_link;
   double max_penetration_of_safety = 0;     ///< max(d_S − d, 0).
@@ -72,16 +99,17 @@ struct Metrics {
   double min_joint_range_margin = 0;        ///< min distance to a position limit / range.
   double jerk_rms = 0;                      ///< RMS of the third difference of q / Δt³.
   double sigma_min = 0;                     ///< Smallest σ_min seen.
-  std::array<int, 4> steps_per_rung{{0, 0, 0, 0}};  ///< Indexed by Rung.
-  int invalid_input_steps = 0;
-  int limit_recovery_steps = 0;
+  std::array<std::int64_t, 4> steps_per_rung{{0, 0, 0, 0}};  ///< Indexed by Rung.
+  std::int64_t invalid_input_steps = 0;
+  std::int64_t limit_recovery_steps = 0;
+  /// From a TimeHistogram (0.25 % bins); the maximum is exact.
   double solve_time_p50_us = 0, solve_time_p99_us = 0, solve_time_max_us = 0;
-  int steps = 0;
+  std::int64_t steps = 0;
 };
 
 struct SimulationResult {
   std::string method;
-  std::vector<LogRow> log;
+  std::vector<LogRow> log;  ///< Every row when SimulationOptions::keep_log.
   Metrics metrics;
   Eigen::VectorXd final_q;
   bool interrupted = false;  ///< Stopped early by SimulationOptions::cancelled.

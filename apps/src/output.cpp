@@ -1,0 +1,294 @@
+#include "output.hpp"
+
+#include <fcntl.h>
+#include <stdio.h>  // renameat2 (glibc >= 2.28)
+#include <sys/stat.h>
+#include <sys/statvfs.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <fstream>
+#include <functional>
+#include <sstream>
+
+#include "irk/errors.hpp"
+
+namespace irk::apps {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string mib(std::uintmax_t bytes) {
+  std::ostringstream s;
+  s.precision(1);
+  s << std::fixed << static_cast<double>(bytes) / (1024.0 * 1024.0) << " MiB";
+  return s.str();
+}
+
+// Is `inner` equal to `outer` or below it (both normalised)?
+bool within(const fs::path& inner, const fs::path& outer) {
+  auto i = inner.begin();
+  for (auto o = outer.begin(); o != outer.end(); ++o, ++i) {
+    if (o->empty()) continue;  // a trailing separator
+    if (i == inner.end() || *i != *o) return false;
+  }
+  return true;
+}
+
+// The nearest folder of `path` that exists (the path itself when it does).
+fs::path existingAncestor(fs::path path) {
+  std::error_code ec;
+  while (!path.empty() && !fs::exists(path, ec)) {
+    if (path == path.parent_path()) break;
+    path = path.parent_path();
+  }
+  return path;
+}
+
+std::size_t nameMax(const fs::path& folder) {
+  const long n = ::pathconf(folder.c_str(), _PC_NAME_MAX);
+  return n > 0 ? static_cast<std::size_t>(n) : 255;
+}
+
+// Did irk write this folder? Its marker file's first line names an irk command.
+bool irkWrote(const fs::path& folder) {
+  std::error_code ec;
+  if (!fs::is_directory(folder, ec) || fs::is_symlink(folder, ec)) return false;
+  const fs::path marker = folder / kOutputMarker;
+  if (!fs::is_regular_file(marker, ec) || fs::file_size(marker, ec) > 4096) return false;
+  std::ifstream f(marker);
+  std::string line;
+  std::getline(f, line);
+  return line.rfind("irk ", 0) == 0;
+}
+
+[[noreturn]] void systemFail(const std::string& what, const fs::path& path, int error) {
+  throw InputError(path.string() + ": " + what + " (" + std::strerror(error) + ")");
+}
+
+void writeMarker(const fs::path& folder, const std::string& command) {
+  std::ofstream marker(folder / kOutputMarker);
+  marker << "irk " << command << "\n"
+         << "This folder was written by irk; `irk " << command << " --force` may replace it.\n";
+  std::ofstream incomplete(folder / kIncompleteMarker);
+  incomplete << "irk " << command << " was interrupted or failed, or is still running: this folder is not a result.\n";
+  if (!marker || !incomplete) systemFail("cannot write", folder, errno);
+}
+
+// The folder above must be a writable folder (or not exist yet below one); returns the nearest
+// existing ancestor.
+fs::path checkWritableParent(const fs::path& target, const std::string& option) {
+  const fs::path parent = target.parent_path();
+  const fs::path existing = existingAncestor(parent);
+  std::error_code ec;
+  if (!fs::is_directory(existing, ec)) {
+    throw InputError(option + " " + target.string() + ": " + existing.string() + " is a file, not a folder");
+  }
+  if (::access(existing.c_str(), W_OK | X_OK) != 0) {
+    throw InputError(option + " " + target.string() + ": the folder " + existing.string() + " cannot be written (" +
+                     std::strerror(errno) + ")");
+  }
+  return existing;
+}
+
+}  // namespace
+
+fs::path normalisedPath(const std::string& path) {
+  std::string p = path;
+  while (p.size() > 1 && p.back() == '/') p.pop_back();
+  std::error_code ec;
+  fs::path out = fs::weakly_canonical(fs::absolute(p), ec);
+  if (ec) out = fs::absolute(p).lexically_normal();
+  // weakly_canonical keeps a trailing separator of a path that does not exist.
+  std::string s = out.string();
+  while (s.size() > 1 && s.back() == '/') s.pop_back();
+  return s;
+}
+
+void checkNotAnInput(const fs::path& output, const std::vector<std::string>& inputs, const std::string& option) {
+  const std::string said = option + " " + output.string();
+  std::error_code ec;
+  const fs::path cwd = normalisedPath(fs::current_path(ec).string());
+  if (within(cwd, output)) {
+    throw InputError(said + ": is the current folder or one of its ancestors: choose a new folder for the output");
+  }
+  for (const std::string& input : inputs) {
+    if (input.empty()) continue;
+    const fs::path in = normalisedPath(input);
+    if (in == output) throw InputError(said + ": is an input (" + input + "): choose another output");
+    if (within(in, output)) throw InputError(said + ": holds an input (" + input + "): choose another output");
+    if (within(output, in)) throw InputError(said + ": lies inside an input (" + input + "): choose another output");
+  }
+}
+
+OutputFolder::OutputFolder(const std::string& requested, const std::string& command, bool force,
+                           const std::vector<std::string>& inputs, std::uintmax_t expected_bytes)
+    : command_(command) {
+  if (requested.empty()) throw InputError("-o: expected an output folder, got an empty name");
+  target_ = normalisedPath(requested);
+  const std::string said = "-o " + target_.string();
+  if (target_ == target_.root_path()) throw InputError(said + ": is the root folder: choose a new folder");
+  checkNotAnInput(target_, inputs, "-o");
+  const fs::path existing = checkWritableParent(target_, "-o");
+  const std::string name = target_.filename().string();
+  const std::size_t limit = nameMax(existing);
+  if (name.size() > limit) {
+    throw InputError(said + ": the name is " + std::to_string(name.size()) + " bytes long, over the file system's " +
+                     std::to_string(limit));
+  }
+  // NAME.partial, or for a name too long for the suffix a shortened one with a hash of the whole.
+  std::string partial_name = name + ".partial";
+  if (partial_name.size() > limit) {
+    char hash[24];
+    std::snprintf(hash, sizeof hash, "-%016zx", std::hash<std::string>{}(name));
+    partial_name = name.substr(0, limit - 8 - 17) + hash + ".partial";
+  }
+  partial_ = target_.parent_path() / partial_name;
+  std::error_code ec;
+  const fs::file_status target_status = fs::symlink_status(target_, ec);
+  if (fs::exists(target_status)) {
+    if (!irkWrote(target_)) {
+      throw InputError(said + ": exists and was not written by irk (no " + std::string(kOutputMarker) +
+                       " in it): irk replaces only its own results; choose a new folder");
+    }
+    if (!force) throw InputError(said + ": exists already, written by irk (use --force to replace it)");
+    replace_ = true;
+  }
+  if (fs::exists(fs::symlink_status(partial_, ec))) {
+    if (!irkWrote(partial_)) {
+      throw InputError(said + ": " + partial_.string() + " exists and was not written by irk: move it away first");
+    }
+    if (!force) {
+      throw InputError(said + ": " + partial_.string() +
+                       " holds an incomplete result of an earlier run (use --force to reuse that folder)");
+    }
+  }
+  // Free space for what the run will write (checked against the nearest existing folder).
+  struct statvfs fs_info {};
+  if (::statvfs(existing.c_str(), &fs_info) == 0) {
+    const std::uintmax_t free_bytes = static_cast<std::uintmax_t>(fs_info.f_bavail) * fs_info.f_frsize;
+    if (expected_bytes > free_bytes) {
+      throw InputError(said + ": the run would write about " + mib(expected_bytes) + ", but " + existing.string() +
+                       " has " + mib(free_bytes) + " free");
+    }
+  }
+  // Create the partial folder now: a run never ends in "cannot write".
+  if (fs::exists(fs::symlink_status(partial_, ec))) {  // irk's, with --force
+    fs::remove_all(partial_, ec);
+    if (ec) systemFail("cannot remove the earlier incomplete folder", partial_, ec.value());
+  }
+  ec.clear();
+  fs::create_directories(target_.parent_path(), ec);
+  if (ec) systemFail("cannot create the folder", target_.parent_path(), ec.value());
+  if (::mkdir(partial_.c_str(), 0777) != 0) systemFail("cannot create the folder", partial_, errno);
+  writeMarker(partial_, command_);
+}
+
+void OutputFolder::commit() {
+  std::error_code ec;
+  fs::remove(partial_ / kIncompleteMarker, ec);
+  if (!replace_) {
+    // RENAME_NOREPLACE: never over something that appeared meanwhile.
+    if (::renameat2(AT_FDCWD, partial_.c_str(), AT_FDCWD, target_.c_str(), RENAME_NOREPLACE) == 0) return;
+    if (errno != EINVAL && errno != ENOSYS) {
+      const int error = errno;
+      std::ofstream(partial_ / kIncompleteMarker) << "the result could not be moved into place\n";
+      throw std::runtime_error(partial_.string() + ": cannot be renamed to " + target_.string() + " (" +
+                               std::strerror(error) + "); the result is kept here");
+    }
+    if (fs::exists(fs::symlink_status(target_, ec))) {
+      throw std::runtime_error(target_.string() + " appeared during the run; the result is kept in " + partial_.string());
+    }
+    fs::rename(partial_, target_);
+    return;
+  }
+  // Swap the new result and the old one in one step, then delete the old one (irk's own).
+  if (::renameat2(AT_FDCWD, partial_.c_str(), AT_FDCWD, target_.c_str(), RENAME_EXCHANGE) == 0) {
+    std::ofstream(partial_ / kIncompleteMarker) << "the previous result, being deleted\n";
+    fs::remove_all(partial_, ec);
+    return;
+  }
+  if (errno != EINVAL && errno != ENOSYS) {
+    const int error = errno;
+    std::ofstream(partial_ / kIncompleteMarker) << "the result could not be moved into place\n";
+    throw std::runtime_error(partial_.string() + ": cannot be swapped with " + target_.string() + " (" +
+                             std::strerror(error) + "); the result is kept here");
+  }
+  // A file system without exchange: the old result steps aside under a clear name first.
+  const fs::path old = partial_.string() + ".old";
+  fs::remove_all(old, ec);
+  fs::rename(target_, old);
+  fs::rename(partial_, target_);
+  fs::remove_all(old, ec);
+}
+
+OutputFile::OutputFile(const std::string& requested, const std::string& option, const std::string& marker, bool force,
+                       const std::vector<std::string>& inputs)
+    : marker_(marker) {
+  if (requested.empty()) throw InputError(option + ": expected a file name, got an empty one");
+  if (requested.back() == '/') throw InputError(option + " " + requested + ": expected a file name, got a folder");
+  target_ = normalisedPath(requested);
+  const std::string said = option + " " + target_.string();
+  checkNotAnInput(target_, inputs, option);
+  std::error_code ec;
+  if (!fs::is_directory(target_.parent_path(), ec)) {
+    throw InputError(said + ": the folder " + target_.parent_path().string() + " does not exist");
+  }
+  checkWritableParent(target_, option);
+  const std::string name = target_.filename().string();
+  if (name.size() + 16 > nameMax(target_.parent_path())) {
+    throw InputError(said + ": the name is " + std::to_string(name.size()) + " bytes long, too long for this file system");
+  }
+  const fs::file_status status = fs::symlink_status(target_, ec);
+  if (fs::exists(status)) {
+    bool ours = false;
+    if (fs::is_regular_file(status) && fs::file_size(target_, ec) <= (16u << 20)) {
+      std::ifstream f(target_, std::ios::binary);
+      std::stringstream text;
+      text << f.rdbuf();
+      ours = text.str().find(marker_) != std::string::npos;
+    }
+    if (!ours) {
+      throw InputError(said + ": exists and was not written by irk: irk replaces only its own files; choose another name");
+    }
+    if (!force) throw InputError(said + ": exists already, written by irk (use --force to replace it)");
+  }
+  // Try the temporary file now, so that a long run never ends in "cannot write".
+  const fs::path probe = target_.parent_path() / ("." + name + ".irk-" + std::to_string(::getpid()));
+  const int fd = ::open(probe.c_str(), O_WRONLY | O_CREAT | O_EXCL, 0666);
+  if (fd < 0) systemFail("cannot write in this folder", target_.parent_path(), errno);
+  ::close(fd);
+  ::unlink(probe.c_str());
+}
+
+void OutputFile::write(const std::string& contents) const {
+  const fs::path temp = target_.parent_path() / ("." + target_.filename().string() + ".irk-" + std::to_string(::getpid()));
+  const int fd = ::open(temp.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0666);
+  if (fd < 0) systemFail("cannot write", temp, errno);
+  std::size_t done = 0;
+  while (done < contents.size()) {
+    const ssize_t n = ::write(fd, contents.data() + done, contents.size() - done);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      const int error = errno;
+      ::close(fd);
+      ::unlink(temp.c_str());
+      systemFail("cannot write", target_, error);
+    }
+    done += static_cast<std::size_t>(n);
+  }
+  if (::fsync(fd) != 0 || ::close(fd) != 0) {
+    const int error = errno;
+    ::unlink(temp.c_str());
+    systemFail("cannot write", target_, error);
+  }
+  if (::rename(temp.c_str(), target_.c_str()) != 0) {
+    const int error = errno;
+    ::unlink(temp.c_str());
+    systemFail("cannot be replaced", target_, error);
+  }
+}
+
+}  // namespace irk::apps
