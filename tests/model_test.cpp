@@ -8,6 +8,10 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <future>
+
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include "irk/errors.hpp"
 #include "robots.hpp"
@@ -385,6 +389,76 @@ TEST(RobotModel, LoopsOfJointsAreRejectedByName) {
   } catch (const InputError& e) {
     EXPECT_THAT(e.what(), HasSubstr("in a loop of joints"));
   }
+}
+
+}  // namespace
+}  // namespace irk
+
+namespace irk {
+namespace {
+
+// A chain of `actuated` revolute joints, then `fixed` fixed joints (every link modelled).
+std::string longChainUrdf(int actuated, int fixed) {
+  std::string text = "<robot name='long'>";
+  const int n = actuated + fixed;
+  for (int i = 0; i <= n; ++i) text += "<link name='l" + std::to_string(i) + "'/>";
+  for (int i = 0; i < n; ++i) {
+    const bool revolute = i < actuated;
+    text += "<joint name='j" + std::to_string(i) + "' type='" + (revolute ? "revolute" : "fixed") + "'><parent link='l" +
+            std::to_string(i) + "'/><child link='l" + std::to_string(i + 1) + "'/>" +
+            (revolute ? "<axis xyz='0 0 1'/><limit lower='-1' upper='1' velocity='1' effort='1'/>" : "") + "</joint>";
+  }
+  return text + "</robot>";
+}
+
+// The link tree is walked without recursion (its depth is the file's to choose): 20 000 links
+// hanging off the tip by fixed joints load, and their order is depth first as before.
+TEST(RobotModel, DeepTreesLoadWithoutRecursion) {
+  const RobotModel model = RobotModel::fromUrdfString(longChainUrdf(3, 20000), {}, "long.urdf");
+  EXPECT_EQ(model.numJoints(), 3);
+  ASSERT_EQ(model.links().size(), 20004u);
+  EXPECT_EQ(model.links().front().name, "l0");
+  EXPECT_EQ(model.links().back().name, "l20003");
+  EXPECT_EQ(model.links()[static_cast<std::size_t>(model.tipLink())].name, "l3");
+}
+
+TEST(RobotModel, ChainsLongerThanTheQpSupportsAreRefusedByCount) {
+  expectInputError([] { RobotModel::fromUrdfString(longChainUrdf(20000, 0), {}, "long.urdf"); },
+                   {"long.urdf", "20000 actuated joints", "256"});
+}
+
+TEST(RobotModel, DeeplyNestedXmlAndNamesThatAreNotUtf8AreRefused) {
+  std::string nested = "<robot name='n'>";
+  for (int i = 0; i < 100000; ++i) nested += "<a>";
+  for (int i = 0; i < 100000; ++i) nested += "</a>";
+  expectInputError([&] { RobotModel::fromUrdfString(nested + "</robot>", {}, "n.urdf"); }, {"n.urdf", "nested deeper than 64"});
+  std::string text = twoLinkUrdf("revolute");
+  text.replace(text.find("name=\"j1\""), 9, "name=\"j\xff\"");
+  expectInputError([&] { RobotModel::fromUrdfString(text, {}, "u.urdf"); }, {"u.urdf", "joint 'j\\xFF'", "not valid UTF-8"});
+}
+
+// Only regular files are read: a FIFO would block forever, /dev/zero would fill memory.
+TEST(RobotModel, FilesThatAreNotRegularAreRefusedByKind) {
+  namespace fs = std::filesystem;
+  const fs::path fifo = fs::temp_directory_path() / ("irk_model_fifo_" + std::to_string(::getpid()) + ".urdf");
+  fs::remove(fifo);
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0644), 0);
+  auto load = std::async(std::launch::async, [&] {
+    try {
+      RobotModel::fromUrdfFile(fifo.string());
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("loaded");
+  });
+  if (load.wait_for(std::chrono::seconds(10)) != std::future_status::ready) {
+    std::ofstream(fifo) << "";  // unblock the reader, then fail
+    ADD_FAILURE() << "reading a FIFO blocked";
+  }
+  EXPECT_THAT(load.get(), ::testing::AllOf(::testing::HasSubstr(fifo.string()), ::testing::HasSubstr("FIFO")));
+  fs::remove(fifo);
+  expectInputError([] { RobotModel::fromUrdfFile("/dev/zero"); }, {"/dev/zero", "character device"});
+  expectInputError([] { RobotModel::fromUrdfFile("/tmp"); }, {"/tmp", "folder"});
 }
 
 }  // namespace

@@ -19,7 +19,10 @@
 #include <fstream>
 #include <thread>
 
+#include "irk/geometry/proximity.hpp"
+#include "irk/kinematics.hpp"
 #include "raster.hpp"
+#include "scenario.hpp"
 #include "support/run_command.hpp"
 #include "support/test_support.hpp"
 
@@ -493,6 +496,85 @@ TEST(SoakCommand, BadArgumentsAreInputErrors) {
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_THAT(r.err, HasSubstr("--cycles 5"));
   EXPECT_EQ(irk({"soak", "/no/such.yaml"}).exit_code, 2);
+}
+
+}  // namespace
+}  // namespace irk
+
+namespace irk {
+namespace {
+
+// Stamps are read whole (date and time): frames across a year's end are in order, and the faults
+// of the listing (a gap) and of the run (an unreadable frame, stale, fresh) come in time order.
+TEST(ReplayCommand, StampsAcrossAYearAreInOrderAndFaultsAreListedInTimeOrder) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / ("irk_replay_year_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir / "frames");
+  const std::string good = "-0.75 -0.3 0.6\n-0.75 -0.28 0.6\n";
+  std::ofstream(dir / "frames/f_20251231T235959.900000.xyz") << good;
+  std::ofstream(dir / "frames/f_20260101T000000.000000.xyz") << "garbage\n";  // at 0.1 s
+  std::ofstream(dir / "frames/f_20260101T000000.100000.xyz") << good;         // at 0.2 s
+  std::ofstream(dir / "frames/f_20260101T000002.900000.xyz") << good;         // at 3.0 s: a gap
+  const fs::path out = dir / "out";
+  const auto r = irk({"replay", test::projectDir() + "/data/scenarios/irk7_replay.yaml", "--clouds",
+                      (dir / "frames").string(), "-o", out.string(), "--methods", "irk", "--duration", "3.5"});
+  ASSERT_EQ(r.exit_code, 0) << r.err << r.out;
+  const nlohmann::json s = nlohmann::json::parse(std::ifstream(out / "summary.json"));
+  EXPECT_EQ(s["replay"]["frames"].get<int>(), 4);
+  std::vector<std::string> kinds;
+  double previous = -1.0;
+  for (const auto& fault : s["replay"]["faults"]) {
+    kinds.push_back(fault["kind"].get<std::string>());
+    EXPECT_GE(fault["t"].get<double>(), previous) << s["replay"]["faults"].dump(1);
+    previous = fault["t"].get<double>();
+  }
+  EXPECT_EQ(kinds, (std::vector<std::string>{"unreadable", "gap", "stale", "fresh"})) << s["replay"]["faults"].dump(1);
+  EXPECT_NEAR(s["replay"]["faults"][1]["t"].get<double>(), 0.2, 1e-9);  // the gap after the frame at 0.2 s
+  // The printout lists them in the same order.
+  EXPECT_LT(r.out.find("[unreadable]"), r.out.find("[gap]"));
+  fs::remove_all(dir);
+}
+
+// A point cloud with a motion is a rigid body: its voxels move with it, and each witness carries
+// the exact velocity of its obstacle point (v + w x (p - origin)), so a cloud on a conveyor works.
+TEST(ScenarioFile, AMovingCloudIsARigidBodyWithTheExactPointVelocity) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / ("irk_moving_cloud_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  std::ofstream(dir / "c.xyz") << "0 0 0\n0.02 0 0\n0 0.02 0\n";
+  const std::string robots = test::projectDir() + "/robots/planar4/";
+  std::ofstream(dir / "s.yaml") << "robot:\n  urdf: " << robots << "planar4.urdf\n  tip: tip\n"
+                                << "  initial_q: [0, 0, 0, 0]\n"
+                                << "task:\n  axes: [x, y]\n  trajectory: {type: circle, center: [1.8, 0, 0], radius: 0.6, period: 12}\n"
+                                << "obstacles:\n  - name: crate\n    shape: point_cloud\n    file: c.xyz\n    resolution: 0.02\n"
+                                << "    pose: {position: [1.0, 0.5, 0]}\n"
+                                << "    motion: {type: constant_velocity, linear: [0.1, -0.05, 0], angular: [0, 0, 0.2]}\n"
+                                << "controller:\n  duration: 2\n  safety_distance: 0.05\n  sigma1: 0.1\n  sigma2: 0.6\n";
+  apps::Scenario s = apps::readScenario((dir / "s.yaml").string());
+  ASSERT_EQ(s.obstacles.size(), 1u);
+  const geometry::Motion& motion = s.obstacles[0].motion;
+  EXPECT_FALSE(motion.isStatic());
+  geometry::Proximity proximity(*s.model, s.obstacles, s.proximity);
+  KinematicsData data(*s.model);
+  forwardKinematics(*s.model, data, s.initial_q);
+  for (const double t : {0.0, 0.7, 1.5}) {
+    std::vector<Witness> w;
+    proximity.compute(data, t, w);
+    ASSERT_FALSE(w.empty()) << "t = " << t;
+    for (const Witness& x : w) {
+      EXPECT_TRUE(test::CompareMatrices(x.obstacle_velocity_W, motion.pointVelocity(x.p_obstacle_W, t), 1e-12)) << "t = " << t;
+      EXPECT_GT(x.obstacle_velocity_W.norm(), 0.05);
+      // The witness lies on a voxel of the moved cloud: within a voxel of a moved point.
+      double nearest = 1e9;
+      for (const Eigen::Vector3d& p : {Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(0.02, 0, 0), Eigen::Vector3d(0, 0.02, 0)}) {
+        nearest = std::min(nearest, (x.p_obstacle_W - motion.pose(t) * p).norm());
+      }
+      EXPECT_LT(nearest, 0.02 * std::sqrt(3.0)) << "t = " << t;
+    }
+  }
+  fs::remove_all(dir);
 }
 
 }  // namespace

@@ -99,6 +99,9 @@ fs::path normalisedPath(const std::string& path) {
   std::string p = path;
   while (p.size() > 1 && p.back() == '/') p.pop_back();
   std::error_code ec;
+  if (fs::is_symlink(fs::symlink_status(p, ec)) && !fs::exists(p, ec)) {
+    throw InputError(p + ": is a symbolic link to nothing (" + fs::read_symlink(p, ec).string() + "): name a real path");
+  }
   fs::path out = fs::weakly_canonical(fs::absolute(p), ec);
   if (ec) out = fs::absolute(p).lexically_normal();
   // weakly_canonical keeps a trailing separator of a path that does not exist.

@@ -183,6 +183,10 @@ void runReplay(const ReplayArgs& args, std::ostream& out) {
                              "no frame for " + fixed(gaps[k - 1], 3) + " s (limit " + fixed(stale_after, 3) + " s)"));
     }
   }
+  // Every check before the run (and before anything is printed).
+  std::vector<std::string> inputs = s.inputs;
+  inputs.push_back(args.clouds);
+  OutputFolder folder(args.output, "replay", args.force, inputs, checkRunSize(s, args.max_steps).bytes);
   out << "replaying " << frames.size() << " frames over " << fixed(frames.back().time, 3) << " s from "
       << args.clouds << "; maps older than " << fixed(stale_after, 3) << " s brake the arm\n";
 
@@ -272,9 +276,6 @@ void runReplay(const ReplayArgs& args, std::ostream& out) {
   const ControllerWrapper guard = [&](std::unique_ptr<VelocityController> inner) -> std::unique_ptr<VelocityController> {
     return std::make_unique<StaleGuard>(std::move(inner), *s.model, s.controller, stale, braking);
   };
-  std::vector<std::string> inputs = s.inputs;
-  inputs.push_back(args.clouds);
-  OutputFolder folder(args.output, "replay", args.force, inputs, checkRunSize(s, args.max_steps).bytes);
   simulateAndWrite(s, witnesses, folder, extra, out, guard);
   out << "frame updates (load + map + index): median " << fixed(median(update_ms), 1) << " ms, max "
       << fixed(percentile(update_ms, 1.0), 1) << " ms over " << update_ms.size() << " loads\n";

@@ -110,7 +110,9 @@ double YamlMap::number(const std::string& key, double fallback) const {
 }
 
 double YamlMap::number(const std::string& key, double fallback, double lo, double hi) const {
-  const double value = number(key, fallback);
+  read_.insert(key);
+  if (!has(key)) return fallback;  // an absent key takes the default, whatever the range
+  const double value = number(key);
   if (!(value >= lo && value <= hi)) {
     fail(key, "expected a value in [" + formatNumber(lo) + ", " + formatNumber(hi) + "], got " + formatNumber(value));
   }

@@ -67,6 +67,19 @@ OccupancyMap OccupancyMap::load(const std::string& path) {
   return map;
 }
 
+void OccupancyMap::save(const std::string& path) const {
+  const std::string ext = std::filesystem::path(path).extension().string();
+  bool ok = false;
+  if (ext == ".bt") {
+    ok = impl_->tree->writeBinaryConst(path);
+  } else if (ext == ".ot") {
+    ok = impl_->tree->write(path);
+  } else {
+    throw InputError(path + ": expected an OctoMap file name (.bt or .ot), got extension '" + ext + "'");
+  }
+  if (!ok) throw InputError(path + ": cannot write the OctoMap file");
+}
+
 void OccupancyMap::insert(const PointCloud& cloud, const Eigen::Isometry3d& X_WC) {
   octomap::OcTree& tree = *impl_->tree;
   if (options_.mode == InsertMode::kOccupiedOnly) {

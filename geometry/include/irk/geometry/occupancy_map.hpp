@@ -36,6 +36,10 @@ class OccupancyMap {
   /// Loads a .bt (binary) or .ot (full) OctoMap file. @throws InputError naming the file.
   static OccupancyMap load(const std::string& path);
 
+  /// Writes the map as a .bt (binary: occupancy only) or .ot (full) OctoMap file.
+  /// @throws InputError naming the file when it cannot be written or the extension is neither.
+  void save(const std::string& path) const;
+
   /// Inserts a cloud whose frame sits at X_WC in the world. Its points are in that frame (as PCD
   /// stores them); rays start from its sensor_origin (PCD VIEWPOINT), also in that frame.
   void insert(const PointCloud& cloud, const Eigen::Isometry3d& X_WC = Eigen::Isometry3d::Identity());
