@@ -19,7 +19,8 @@ struct Scenario;
 class OutputFolder;
 
 /// The most control steps (over all methods) a run may have unless --max-steps raises it: about
-/// 1.5 hours of one method at 1 ms, a few minutes of computing per 10^7 steps on irk7.
+/// 5.5 hours of one method at 1 ms (--duration stops at one hour: six methods of an hour at 1 ms need
+/// --max-steps).
 inline constexpr std::int64_t kDefaultMaxSteps = 20'000'000;
 
 struct RunArgs {
