@@ -134,7 +134,7 @@ TEST(Controller, ObstacleRowsHoldAtEveryStepAndKeepTheSafetyDistance) {
       // On the rungs that keep the obstacle rows hard, no pair inside d_S closes in.
       const VpcmOptions& vo = o.vpcm;
       for (const Witness& w : witnesses) {
-        if (w.distance > vo.safety_distance + vo.sigma2) continue;
+        if (w.distance > vo.reach()) continue;
         Eigen::MatrixXd J(3, 7);
         pointJacobianWorld(model, data, w.link, w.p_link_W, J);
         // At d ≤ d_S the paper's law asks ḋ ≥ 0.

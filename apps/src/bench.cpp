@@ -100,7 +100,7 @@ void runBench(const BenchArgs& args, std::ostream& out) {
   co.vpcm.sigma2 = 0.25;
   co.vpcm.law = SmoothingLaw::kVelocityDamper;
   geometry::ProximityOptions po;
-  po.query_distance = co.vpcm.safety_distance + co.vpcm.sigma2;
+  po.query_distance = co.vpcm.reach();
   po.self_collision = false;
   geometry::Proximity primitives(model, benchPrimitives(), po);
   const auto map = benchCloud(0.05f);  // below the arm, which stays clear of it

@@ -88,7 +88,7 @@ void applyParameters(Scenario& s, const ParameterSet& values, const std::string&
     }
     *field(s, name) = value;
   }
-  s.proximity.query_distance = s.controller.vpcm.safety_distance + s.controller.vpcm.sigma2;
+  s.proximity.query_distance = s.controller.vpcm.reach();
   s.baseline.task = s.controller.task;
   s.baseline.influence_distance = s.proximity.query_distance;
   try {

@@ -317,7 +317,7 @@ Scenario readScenarioFile(const std::string& path) {
       }
     }
   }
-  s.proximity.query_distance = o.vpcm.safety_distance + o.vpcm.sigma2;
+  s.proximity.query_distance = o.vpcm.reach();
   s.proximity.self_collision = top.boolean("self_collision", false);
   s.simulation.safety_distance = o.vpcm.safety_distance;
 

@@ -129,7 +129,7 @@ nlohmann::json runSoak(const SoakArgs& args, std::ostream& out) {
   geometry::Proximity proximity(model, obstacles, po);
   // A new blob of points every 0.5 s, never closer to the arm than d_S + sigma2 when it appears
   // (a sensor sees an obstacle come; a teleport inside the reach would be no test of the method).
-  const double appear = d_s + s.controller.vpcm.sigma2;
+  const double appear = s.controller.vpcm.reach();
   auto newCloud = [&](const Eigen::VectorXd& q_now) {
     forwardKinematics(model, probe, q_now);
     for (int attempt = 0; attempt < 50; ++attempt) {

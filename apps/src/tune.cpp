@@ -196,7 +196,9 @@ Case readCase(const std::string& path, const std::optional<double>& duration) {
 // One geometry per scenario, reaching as far as the largest sigma2 the fit may try.
 void buildGeometry(Case& c, double sigma2_max) {
   geometry::ProximityOptions po = c.scenario.proximity;
-  po.query_distance = c.scenario.controller.vpcm.safety_distance + std::max(sigma2_max, c.scenario.controller.vpcm.sigma2);
+  VpcmOptions widest = c.scenario.controller.vpcm;
+  widest.sigma2 = std::max(sigma2_max, widest.sigma2);
+  po.query_distance = widest.reach();
   c.proximity = std::make_unique<geometry::Proximity>(*c.scenario.model, c.scenario.obstacles, po);
 }
 

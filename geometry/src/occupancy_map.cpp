@@ -23,9 +23,7 @@ std::shared_ptr<const octomap::OcTree> OccupancyMapAccess::tree(const OccupancyM
 }
 
 void OccupancyMapOptions::validate() const {
-  if (!(resolution > 0.0 && std::isfinite(resolution))) {
-    throw InputError("OccupancyMapOptions.resolution: expected a finite value > 0, got " + formatNumber(resolution));
-  }
+  requirePositive(resolution, "OccupancyMapOptions.resolution");
 }
 
 OccupancyMap::OccupancyMap(const OccupancyMapOptions& options) : impl_(new Impl), options_(options) {

@@ -431,9 +431,7 @@ void appendTriangles(const CollisionElement& e, std::vector<Eigen::Vector3d>& ve
 }  // namespace
 
 void ProximityOptions::validate() const {
-  if (!(query_distance > 0.0 && std::isfinite(query_distance))) {
-    throw InputError("ProximityOptions.query_distance: expected a finite value > 0, got " + formatNumber(query_distance));
-  }
+  requirePositive(query_distance, "ProximityOptions.query_distance");
   if (cloud_sections < 1 || cloud_sections > 16) {
     throw InputError("ProximityOptions.cloud_sections: expected 1..16, got " + std::to_string(cloud_sections));
   }

@@ -81,9 +81,7 @@ void TaskOptions::validate(const RobotModel& model) const {
 
 void ControllerOptions::validate(const RobotModel& model) const {
   const int m = model.numJoints();
-  if (!(dt > 0.0 && std::isfinite(dt))) {
-    throw InputError("ControllerOptions.dt: expected a finite value > 0, got " + formatNumber(dt));
-  }
+  requirePositive(dt, "ControllerOptions.dt");
   task.validate(model);
   bounds.validate();
   otmm.validate();

@@ -12,6 +12,12 @@ void checkSize(long actual, long expected, const char* what) {
   }
 }
 
+void requirePositive(double value, const char* what) {
+  if (!(value > 0.0 && std::isfinite(value))) {
+    throw InputError(std::string(what) + ": expected a finite value > 0, got " + formatNumber(value));
+  }
+}
+
 std::string formatNumber(double value) {
   if (std::isnan(value)) return "nan";
   if (std::isinf(value)) return value > 0 ? "inf" : "-inf";

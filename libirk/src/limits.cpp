@@ -24,10 +24,7 @@ void JointBoundOptions::validate() const {
   checkFactor(position_factor_upper, "position_factor_upper");
   checkFactor(velocity_factor, "velocity_factor");
   checkFactor(acceleration_factor, "acceleration_factor");
-  if (!(recovery_time > 0.0 && std::isfinite(recovery_time))) {
-    throw InputError("JointBoundOptions.recovery_time: expected a finite value > 0, got " +
-                     formatNumber(recovery_time));
-  }
+  requirePositive(recovery_time, "JointBoundOptions.recovery_time");
 }
 
 const char* to_string(BoundSource source) {
@@ -86,9 +83,7 @@ void computeJointBounds(const RobotModel& model, const JointBoundOptions& option
   checkSize(q.size(), m, "computeJointBounds: q");
   checkSize(qdot_prev.size(), m, "computeJointBounds: qdot_prev");
   checkSize(bounds.lower.size(), m, "computeJointBounds: bounds");
-  if (!(dt > 0.0 && std::isfinite(dt))) {
-    throw InputError("computeJointBounds: dt: expected a finite value > 0, got " + formatNumber(dt));
-  }
+  requirePositive(dt, "computeJointBounds: dt");
   for (int i = 0; i < m; ++i) {
     const JointLimits& limits = model.joints()[i].limits;
     const double v_max = options.velocity_factor * limits.velocity;

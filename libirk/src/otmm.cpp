@@ -8,16 +8,9 @@
 namespace irk {
 
 void OtmmOptions::validate() const {
-  if (!(sigma_s > 0.0 && std::isfinite(sigma_s))) {
-    throw InputError("OtmmOptions.sigma_s: expected a finite value > 0, got " + formatNumber(sigma_s));
-  }
-  if (!(kappa > 0.0 && std::isfinite(kappa))) {
-    throw InputError("OtmmOptions.kappa: expected a finite value > 0, got " + formatNumber(kappa));
-  }
-  if (!(characteristic_length > 0.0 && std::isfinite(characteristic_length))) {
-    throw InputError("OtmmOptions.characteristic_length: expected a finite value > 0, got " +
-                     formatNumber(characteristic_length));
-  }
+  requirePositive(sigma_s, "OtmmOptions.sigma_s");
+  requirePositive(kappa, "OtmmOptions.kappa");
+  requirePositive(characteristic_length, "OtmmOptions.characteristic_length");
 }
 
 double otmmFactor(double sigma, double sigma_s, double kappa) {

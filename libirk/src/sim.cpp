@@ -38,10 +38,8 @@ double TimeHistogram::percentile(double p) const {
 }
 
 std::int64_t stepCount(double duration, double dt) {
-  if (!(dt > 0.0 && std::isfinite(dt))) throw InputError("dt: expected a finite value > 0, got " + formatNumber(dt));
-  if (!(duration > 0.0 && std::isfinite(duration))) {
-    throw InputError("duration: expected a finite value > 0, got " + formatNumber(duration));
-  }
+  requirePositive(dt, "dt");
+  requirePositive(duration, "duration");
   const double n = std::round(duration / dt);
   if (!(n < 4.6e18)) {
     throw InputError("duration " + formatNumber(duration) + " s at dt " + formatNumber(dt) + " s: " + formatNumber(n) +
@@ -51,9 +49,7 @@ std::int64_t stepCount(double duration, double dt) {
 }
 
 void SimulationOptions::validate() const {
-  if (!(dt > 0.0 && std::isfinite(dt))) {
-    throw InputError("SimulationOptions.dt: expected a finite value > 0, got " + formatNumber(dt));
-  }
+  requirePositive(dt, "SimulationOptions.dt");
   if (!(duration >= 0.0 && std::isfinite(duration))) {
     throw InputError("SimulationOptions.duration: expected a finite value >= 0, got " +
                      formatNumber(duration));

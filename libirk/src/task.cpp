@@ -90,15 +90,9 @@ CircleTrajectory::CircleTrajectory(const Eigen::Vector3d& center, double radius,
       start_angle_(start_angle),
       duration_(duration),
       orientation_(orientation) {
-  if (!(radius > 0.0) || !std::isfinite(radius)) {
-    throw InputError("circle radius: expected a finite value > 0, got " + formatNumber(radius));
-  }
-  if (!(period > 0.0) || !std::isfinite(period)) {
-    throw InputError("circle period: expected a finite value > 0, got " + formatNumber(period));
-  }
-  if (!(duration > 0.0) || !std::isfinite(duration)) {
-    throw InputError("circle duration: expected a finite value > 0, got " + formatNumber(duration));
-  }
+  requirePositive(radius, "circle radius");
+  requirePositive(period, "circle period");
+  requirePositive(duration, "circle duration");
   const Eigen::Vector3d n = normal.normalized();
   e1_ = x_axis - x_axis.dot(n) * n;
   if (!(e1_.norm() > 1e-9) || !n.allFinite()) {

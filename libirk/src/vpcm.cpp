@@ -76,7 +76,7 @@ int Vpcm::buildRows(const RobotModel& model, const KinematicsData& data,
                     const Eigen::Ref<const Eigen::VectorXd>& qdot_prev,
                     Eigen::Ref<Eigen::MatrixXd> rows, Eigen::Ref<Eigen::VectorXd> rhs) {
   const double d_s = options_.safety_distance;
-  const double reach = d_s + options_.sigma2;
+  const double reach = options_.reach();
   const double ramp_end = d_s + options_.sigma1;
   const int num_links = static_cast<int>(model.links().size());
   for (int k = 0; k < num_pairs_; ++k) pairs_[k].seen = false;

@@ -19,6 +19,9 @@ class InputError : public std::invalid_argument {
 /// Throws InputError("what: expected `expected` elements, got `actual`") unless actual == expected.
 void checkSize(long actual, long expected, const char* what);
 
+/// Throws InputError("what: expected a finite value > 0, got VALUE") unless value is finite and > 0.
+void requirePositive(double value, const char* what);
+
 /// Formats a double for messages: shortest round-trip form, "nan", "inf", "-inf".
 std::string formatNumber(double value);
 

@@ -50,6 +50,8 @@ struct VpcmOptions {
   double damper_speed = 0.3;     ///< ξ > 0 (m/s), kVelocityDamper.
   double recovery_gain = 2.0;    ///< k_rec > 0 (1/s), kPaperWithRecovery.
   int max_rows = 32;             ///< Most obstacle rows per step (nearest first).
+  /// The reach d_S + σ2: pairs farther apart get no row (and need not be queried).
+  double reach() const { return safety_distance + sigma2; }
   /// @throws InputError naming the field when a value is out of range.
   void validate() const;
 };
