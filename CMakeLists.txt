@@ -72,6 +72,9 @@ endfunction()
 
 add_subdirectory(libirk)
 add_subdirectory(geometry)
+if(IRK_BUILD_APPS OR IRK_BUILD_TESTS OR IRK_BUILD_BENCHMARKS)
+  add_subdirectory(bench/support)  # the KDL reference and the benchmark scenes
+endif()
 if(IRK_BUILD_APPS)
   add_subdirectory(apps)
 endif()

@@ -10,6 +10,7 @@
 
 #include "irk/controller.hpp"
 #include "kdl_chain.hpp"
+#include "scenes.hpp"
 
 namespace {
 
@@ -22,11 +23,7 @@ irk::RobotModel loadModel() {
   return irk::RobotModel::fromUrdfFile(kUrdf, options);
 }
 
-Eigen::VectorXd sampleQ() {
-  Eigen::VectorXd q(7);
-  q << 0.3, -0.6, 0.2, 1.4, -0.3, 0.8, 0.1;
-  return q;
-}
+Eigen::VectorXd sampleQ() { return irk::reference::irk7SampleQ(); }
 
 // Eight witnesses on different links at distances inside d_S + σ2, pointing away from obstacles.
 std::vector<irk::Witness> eightWitnesses(const irk::RobotModel& model, const irk::KinematicsData& data) {
@@ -76,7 +73,7 @@ void BM_irk_ControlStep(benchmark::State& state) {
 
 template <typename Solver>
 void kdlVelocityIk(benchmark::State& state) {
-  const KDL::Chain chain = irk::apps::kdlChainFromUrdf(kUrdf, "irk7_link0", "irk7_tool0");
+  const KDL::Chain chain = irk::reference::kdlChainFromUrdf(kUrdf, "irk7_link0", "irk7_tool0");
   Solver solver(chain);
   KDL::JntArray q(7), qdot(7);
   q.data = sampleQ();

@@ -9,7 +9,7 @@
 #include <cstdlib>
 #include <filesystem>
 
-#include "bench.hpp"
+#include "scenes.hpp"
 #include "irk/geometry/proximity.hpp"
 
 namespace {
@@ -23,11 +23,7 @@ RobotModel loadModel() {
   return RobotModel::fromUrdfFile(std::string(IRK_PROJECT_DIR) + "/robots/irk7/irk7.urdf", options);
 }
 
-Eigen::VectorXd sampleQ() {
-  Eigen::VectorXd q(7);
-  q << 0.3, -0.6, 0.2, 1.4, -0.3, 0.8, 0.1;
-  return q;
-}
+Eigen::VectorXd sampleQ() { return irk::reference::irk7SampleQ(); }
 
 void runProximity(benchmark::State& state, std::vector<Obstacle> obstacles, CloudQuery query) {
   const RobotModel model = loadModel();
@@ -52,17 +48,17 @@ void runProximity(benchmark::State& state, std::vector<Obstacle> obstacles, Clou
   state.counters["voxels_visited"] = proximity.stats().voxels_visited;
 }
 
-void BM_EightPrimitives(benchmark::State& state) { runProximity(state, irk::apps::benchPrimitives(), CloudQuery::kVoxelIndex); }
+void BM_EightPrimitives(benchmark::State& state) { runProximity(state, irk::reference::benchPrimitives(), CloudQuery::kVoxelIndex); }
 
 void BM_Cloud10k_VoxelIndex(benchmark::State& state) {
-  auto map = irk::apps::benchCloud(0.31f);  // the table top at the elbow: a harder scene
+  auto map = irk::reference::benchCloud(0.31f);  // the table top at the elbow: a harder scene
   state.counters["voxels"] = static_cast<double>(map->numOccupied());
   runProximity(state, {Obstacle::fromCloud("cloud", map, Motion::fixed(Eigen::Isometry3d::Identity()))},
                CloudQuery::kVoxelIndex);
 }
 
 void BM_Cloud10k_FclOctree(benchmark::State& state) {
-  auto map = irk::apps::benchCloud(0.31f);  // the table top at the elbow: a harder scene
+  auto map = irk::reference::benchCloud(0.31f);  // the table top at the elbow: a harder scene
   state.counters["voxels"] = static_cast<double>(map->numOccupied());
   runProximity(state, {Obstacle::fromCloud("cloud", map, Motion::fixed(Eigen::Isometry3d::Identity()))},
                CloudQuery::kFclOctree);

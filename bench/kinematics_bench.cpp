@@ -63,7 +63,7 @@ void BM_kdl_FkAndTipJacobian(benchmark::State& state) {
     state.SkipWithError(("missing " + r.urdf).c_str());
     return;
   }
-  const KDL::Chain chain = irk::apps::kdlChainFromUrdf(r.urdf, r.base, r.tip);
+  const KDL::Chain chain = irk::reference::kdlChainFromUrdf(r.urdf, r.base, r.tip);
   KDL::ChainFkSolverPos_recursive fk(chain);
   KDL::ChainJntToJacSolver jac(chain);
   KDL::JntArray q(chain.getNrOfJoints());

@@ -13,6 +13,10 @@ add_library(irk_geometry SHARED
   src/occupancy_map.cpp
   src/shapes.cpp
   src/obstacles.cpp
+  src/closest_points.cpp
+  src/voxel_index.cpp
+  src/fcl_bridge.cpp
+  src/srdf.cpp
   src/proximity.cpp
 )
 irk_library(irk_geometry geometry)

@@ -1,6 +1,5 @@
 if(NOT IRK_BUILD_APPS)
-  message(FATAL_ERROR "IRK_BUILD_TESTS needs IRK_BUILD_APPS=ON: the fixtures read joint_limits.yaml "
-                      "with the apps' reader and the end-to-end tests run the irk tool")
+  message(FATAL_ERROR "IRK_BUILD_TESTS needs IRK_BUILD_APPS=ON: the end-to-end tests run the irk tool")
 endif()
 find_package(GTest REQUIRED)
 find_package(orocos_kdl REQUIRED)  # test-only reference
@@ -11,11 +10,10 @@ add_library(irk_test_support STATIC
   support/run_command.cpp
   support/planar_scene.cpp
 )
-target_include_directories(irk_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
-                           SYSTEM PUBLIC ${urdfdom_INCLUDE_DIRS} ${orocos_kdl_INCLUDE_DIRS})
-target_link_libraries(irk_test_support PUBLIC irk::irk GTest::gtest GTest::gmock
-                      ${orocos_kdl_LIBRARIES} ${urdfdom_LIBRARIES})
-target_link_libraries(irk_test_support PUBLIC irk_apps)  # file readers used by the fixtures
+target_include_directories(irk_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+# The fixtures read joint_limits.yaml (irk_io) and use the KDL reference and the sample
+# configuration (irk_reference): the tests of libirk and geometry link no Ceres, libpng or CLI11.
+target_link_libraries(irk_test_support PUBLIC irk::irk GTest::gtest GTest::gmock irk_io irk_reference)
 target_compile_definitions(irk_test_support PRIVATE IRK_COUNT_ALLOCATIONS=$<NOT:$<BOOL:${IRK_SANITIZE}>>)
 target_compile_definitions(irk_test_support PUBLIC
   IRK_SHARED_DIR_DEFAULT="${IRK_SHARED_DIR}"
@@ -26,7 +24,8 @@ include(GoogleTest)
 # One <unit>_test.cpp per unit. The tests of libirk and geometry carry the label "core" (the
 # sanitizer build of scripts/run-tests.sh runs those and the "fuzz" tests); the others "apps".
 set(IRK_CORE_TESTS rotation_test model_test kinematics_test qp_test otmm_test vpcm_test task_test
-    limits_test controller_test sim_test paper_examples_test point_cloud_test proximity_test)
+    limits_test controller_test sim_test paper_examples_test point_cloud_test proximity_test
+    closest_points_test voxel_index_test fcl_bridge_test)
 function(irk_add_test name)
   add_executable(${name} ${name}.cpp)
   target_link_libraries(${name} PRIVATE irk_test_support GTest::gtest_main ${ARGN})
@@ -50,19 +49,26 @@ irk_add_test(inspect_test)
 target_compile_definitions(inspect_test PRIVATE IRK_CLI_PATH="$<TARGET_FILE:irk_cli>")
 add_dependencies(inspect_test irk_cli)
 find_package(nlohmann_json REQUIRED)
-irk_add_test(run_test nlohmann_json::nlohmann_json)
+irk_add_test(run_test irk_commands)
 target_compile_definitions(run_test PRIVATE IRK_CLI_PATH="$<TARGET_FILE:irk_cli>")
 add_dependencies(run_test irk_cli)
-irk_add_test(probe_test irk::geometry nlohmann_json::nlohmann_json)
+irk_add_test(probe_test irk_commands)
 target_compile_definitions(probe_test PRIVATE IRK_CLI_PATH="$<TARGET_FILE:irk_cli>")
 add_dependencies(probe_test irk_cli)
-irk_add_test(figures_test)
+irk_add_test(figures_test irk_plot)
 irk_add_test(paper_examples_test)
 irk_add_test(limits_test)
 irk_add_test(controller_test)
 irk_add_test(sim_test)
 irk_add_test(point_cloud_test irk::geometry)
 irk_add_test(proximity_test irk::geometry)
+# The geometry kernels, tested directly through their internal headers (geometry/src).
+find_package(fcl REQUIRED)
+foreach(kernel closest_points voxel_index fcl_bridge)
+  irk_add_test(${kernel}_test irk::geometry)
+  target_include_directories(${kernel}_test PRIVATE ${PROJECT_SOURCE_DIR}/geometry/src)
+endforeach()
+target_link_libraries(fcl_bridge_test PRIVATE fcl)
 
 # Packaging: install this build into a scratch prefix, then configure, build and run a consumer
 # project that finds irk with find_package(irk).

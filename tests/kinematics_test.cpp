@@ -117,7 +117,7 @@ TEST(Kinematics, AgreesWithOrocosKdlOnTheRealRobots) {
     SCOPED_TRACE(c.name);
     const RobotModel model = load(c);
     const std::string base = model.links()[model.baseLink()].name;
-    const KDL::Chain chain = apps::kdlChainFromUrdf(c.urdf, base, c.tip);
+    const KDL::Chain chain = reference::kdlChainFromUrdf(c.urdf, base, c.tip);
     ASSERT_EQ(static_cast<int>(chain.getNrOfJoints()), model.numJoints());
     KDL::ChainFkSolverPos_recursive fk(chain);
     KDL::ChainJntToJacSolver jac(chain);

@@ -6,6 +6,7 @@
 
 #include "irk/model.hpp"
 #include "joint_limits_file.hpp"
+#include "scenes.hpp"
 #include "support/test_support.hpp"
 
 namespace irk::test {
@@ -50,11 +51,7 @@ inline RobotModel loadIrk7() {
 }
 
 /// A regular configuration of irk7 (σ_min ≈ 0.2, every joint well inside its range).
-inline Eigen::VectorXd irk7SampleQ() {
-  Eigen::VectorXd q(7);
-  q << 0.3, -0.6, 0.2, 1.4, -0.3, 0.8, 0.1;
-  return q;
-}
+inline Eigen::VectorXd irk7SampleQ() { return reference::irk7SampleQ(); }
 
 inline std::vector<RobotCase> allRobots() {
   std::vector<RobotCase> all = projectRobots();

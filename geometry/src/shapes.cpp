@@ -16,6 +16,7 @@ extern "C" {
 #include <filesystem>
 #include <limits>
 
+#include "closest_points.hpp"
 #include "irk/errors.hpp"
 #include "irk/files.hpp"
 
@@ -67,10 +68,7 @@ double Capsule::volume() const {
 }
 
 double Capsule::distance(const Eigen::Vector3d& p) const {
-  const Eigen::Vector3d ab = b - a;
-  const double len2 = ab.squaredNorm();
-  const double u = len2 > 0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
-  return (p - (a + u * ab)).norm() - radius;
+  return (p - (a + detail::closestOnSegment(a, b, p) * (b - a))).norm() - radius;
 }
 
 std::vector<Eigen::Vector3d> boundingPoints(const CollisionElement& element) {

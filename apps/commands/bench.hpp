@@ -20,9 +20,4 @@ struct BenchArgs {
 
 void runBench(const BenchArgs& args, std::ostream& out);
 
-/// The benchmark scenes around irk7 at its sample configuration: eight primitives (3 spheres,
-/// 3 capsules, 2 boxes), and a 10k-voxel cloud at 2 cm (a wall, and a table top at `table_z`).
-std::vector<geometry::Obstacle> benchPrimitives();
-std::shared_ptr<geometry::OccupancyMap> benchCloud(float table_z);
-
 }  // namespace irk::apps

@@ -14,6 +14,7 @@
 #include "irk/geometry/proximity.hpp"
 #include "joint_limits_file.hpp"
 #include "kdl_chain.hpp"
+#include "scenes.hpp"
 #include "text.hpp"
 
 namespace irk::apps {
@@ -46,40 +47,7 @@ double medianNs(const std::function<void()>& call, double seconds) {
   return batches[3];
 }
 
-Eigen::Isometry3d at(double x, double y, double z) {
-  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-  X.translation() << x, y, z;
-  return X;
-}
-
 }  // namespace
-
-std::vector<geometry::Obstacle> benchPrimitives() {
-  using geometry::Motion;
-  using geometry::Obstacle;
-  return {Obstacle::sphere("s1", 0.08, Motion::fixed(at(-0.3, 0.0, 0.6))),
-          Obstacle::sphere("s2", 0.05, Motion::constantVelocity(at(-0.6, -0.4, 0.4), {0.1, 0, 0}, {0, 0, 0})),
-          Obstacle::sphere("s3", 0.1, Motion::fixed(at(0.2, 0.4, 0.9))),
-          Obstacle::capsule("c1", 0.04, 0.3, Motion::fixed(at(-0.5, 0.2, 0.5))),
-          Obstacle::capsule("c2", 0.03, 0.5, Motion::fixed(at(0.3, -0.3, 0.3))),
-          Obstacle::capsule("c3", 0.05, 0.2, Motion::fixed(at(-0.2, -0.5, 0.8))),
-          Obstacle::box("b1", {0.6, 0.6, 0.02}, Motion::fixed(at(-0.3, 0.0, 0.05))),
-          Obstacle::box("b2", {0.1, 0.4, 0.3}, Motion::fixed(at(-0.8, 0.0, 0.5)))};
-}
-
-std::shared_ptr<geometry::OccupancyMap> benchCloud(float table_z) {
-  geometry::PointCloud cloud;
-  for (int i = 0; i < 70; ++i)
-    for (int j = 0; j < 70; ++j) cloud.points.emplace_back(-0.9f, -0.69f + 0.02f * i, 0.11f + 0.02f * j);
-  for (int i = 0; i < 70; ++i)
-    for (int j = 0; j < 73; ++j) cloud.points.emplace_back(-0.87f + 0.02f * j, -0.69f + 0.02f * i, table_z);
-  geometry::OccupancyMapOptions o;
-  o.resolution = 0.02;
-  o.mode = geometry::InsertMode::kOccupiedOnly;
-  auto map = std::make_shared<geometry::OccupancyMap>(o);
-  map->insert(cloud);
-  return map;
-}
 
 void runBench(const BenchArgs& args, std::ostream& out) {
   if (!(args.seconds > 0.0 && args.seconds <= 10.0)) {
@@ -91,8 +59,7 @@ void runBench(const BenchArgs& args, std::ostream& out) {
   mo.tip_link = "irk7_tool0";
   readJointLimitsFile(dir + "/irk7/joint_limits.yaml", mo);
   const RobotModel model = RobotModel::fromUrdfFile(urdf, mo);
-  Eigen::VectorXd q(7);
-  q << 0.3, -0.6, 0.2, 1.4, -0.3, 0.8, 0.1;
+  const Eigen::VectorXd q = reference::irk7SampleQ();
   ControllerOptions co;
   // A scene the arm is clear of (every witness beyond d_S), so the step stays on the hard rung.
   co.vpcm.safety_distance = 0.0;
@@ -102,8 +69,8 @@ void runBench(const BenchArgs& args, std::ostream& out) {
   geometry::ProximityOptions po;
   po.query_distance = co.vpcm.reach();
   po.self_collision = false;
-  geometry::Proximity primitives(model, benchPrimitives(), po);
-  const auto map = benchCloud(0.05f);  // below the arm, which stays clear of it
+  geometry::Proximity primitives(model, reference::benchPrimitives(), po);
+  const auto map = reference::benchCloud(0.05f);  // below the arm, which stays clear of it
   geometry::Proximity cloud(model, {geometry::Obstacle::fromCloud("cloud", map, geometry::Motion::fixed(Eigen::Isometry3d::Identity()))}, po);
   geometry::ProximityOptions fo = po;
   fo.cloud_query = geometry::CloudQuery::kFclOctree;
@@ -180,7 +147,7 @@ void runBench(const BenchArgs& args, std::ostream& out) {
     measure("QP: hard rung, 8 primitives (warm start)", [&] { solver.solve(problem, true); });
   }
 
-  const KDL::Chain chain = kdlChainFromUrdf(urdf, "irk7_link0", "irk7_tool0");
+  const KDL::Chain chain = reference::kdlChainFromUrdf(urdf, "irk7_link0", "irk7_tool0");
   KDL::ChainIkSolverVel_pinv pinv(chain);
   KDL::ChainIkSolverVel_wdls wdls(chain);
   KDL::JntArray kq(7), kqdot(7);

@@ -5,10 +5,10 @@
 #include <kdl/chain.hpp>
 #include <string>
 
-namespace irk::apps {
+namespace irk::reference {
 
 /// The KDL chain from `base` to `tip` of the URDF file, with one segment per URDF joint on the path.
 KDL::Chain kdlChainFromUrdf(const std::string& urdf_path, const std::string& base,
                             const std::string& tip);
 
-}  // namespace irk::apps
+}  // namespace irk::reference

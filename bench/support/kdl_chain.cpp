@@ -4,7 +4,7 @@
 #include <urdf_parser/urdf_parser.h>
 #include <vector>
 
-namespace irk::apps {
+namespace irk::reference {
 namespace {
 
 KDL::Frame toFrame(const urdf::Pose& pose) {
@@ -49,4 +49,4 @@ KDL::Chain kdlChainFromUrdf(const std::string& urdf_path, const std::string& bas
   return chain;
 }
 
-}  // namespace irk::apps
+}  // namespace irk::reference

@@ -1,0 +1,207 @@
+#include "fcl_bridge.hpp"
+
+#include <fcl/geometry/bvh/BVH_model.h>
+#include <fcl/geometry/octree/octree.h>
+#include <fcl/narrowphase/collision.h>
+#include <fcl/narrowphase/distance.h>
+
+#include <cmath>
+#include <vector>
+
+#include "closest_points.hpp"
+#include "irk/geometry/shapes.hpp"
+#include "octomap_access.hpp"
+
+namespace irk::geometry::detail {
+
+namespace {
+
+// The triangles of one collision element, in its link's frame (primitives tessellated finely).
+void appendTriangles(const CollisionElement& e, std::vector<Eigen::Vector3d>& vertices,
+                     std::vector<fcl::Triangle>& triangles) {
+  const int base = static_cast<int>(vertices.size());
+  auto add = [&](const Eigen::Vector3d& p) { vertices.push_back(e.X_link_geometry * p); };
+  const int n = 32;
+  switch (e.type) {
+    case GeometryType::kMesh: {
+      const Mesh mesh = loadMesh(e.mesh_path, e.mesh_scale);
+      for (const Eigen::Vector3d& v : mesh.vertices) add(v);
+      for (const Eigen::Vector3i& t : mesh.triangles) triangles.emplace_back(base + t.x(), base + t.y(), base + t.z());
+      return;
+    }
+    case GeometryType::kBox: {
+      for (int i = 0; i < 8; ++i) {
+        add({(i & 1 ? 0.5 : -0.5) * e.size.x(), (i & 2 ? 0.5 : -0.5) * e.size.y(), (i & 4 ? 0.5 : -0.5) * e.size.z()});
+      }
+      const int faces[12][3] = {{0, 1, 3}, {0, 3, 2}, {4, 6, 7}, {4, 7, 5}, {0, 4, 5}, {0, 5, 1},
+                                {2, 3, 7}, {2, 7, 6}, {0, 2, 6}, {0, 6, 4}, {1, 5, 7}, {1, 7, 3}};
+      for (const auto& f : faces) triangles.emplace_back(base + f[0], base + f[1], base + f[2]);
+      return;
+    }
+    case GeometryType::kCylinder: {
+      const double r = e.size.x(), h = 0.5 * e.size.y();
+      for (int i = 0; i < n; ++i) {
+        const double phi = 2 * M_PI * i / n;
+        add({r * std::cos(phi), r * std::sin(phi), -h});
+        add({r * std::cos(phi), r * std::sin(phi), h});
+      }
+      add({0, 0, -h});
+      add({0, 0, h});
+      const int bottom = base + 2 * n, top = bottom + 1;
+      for (int i = 0; i < n; ++i) {
+        const int a0 = base + 2 * i, a1 = a0 + 1, b0 = base + 2 * ((i + 1) % n), b1 = b0 + 1;
+        triangles.emplace_back(a0, b0, b1);
+        triangles.emplace_back(a0, b1, a1);
+        triangles.emplace_back(bottom, b0, a0);
+        triangles.emplace_back(top, a1, b1);
+      }
+      return;
+    }
+    case GeometryType::kSphere: {
+      const double r = e.size.x();
+      const int rings = 16;
+      add({0, 0, r});
+      for (int i = 1; i < rings; ++i) {
+        const double theta = M_PI * i / rings;
+        for (int j = 0; j < n; ++j) {
+          const double phi = 2 * M_PI * j / n;
+          add({r * std::sin(theta) * std::cos(phi), r * std::sin(theta) * std::sin(phi), r * std::cos(theta)});
+        }
+      }
+      add({0, 0, -r});
+      const int south = base + 1 + (rings - 1) * n;
+      auto ring = [&](int i, int j) { return base + 1 + (i - 1) * n + (j % n); };
+      for (int j = 0; j < n; ++j) {
+        triangles.emplace_back(base, ring(1, j), ring(1, j + 1));
+        triangles.emplace_back(south, ring(rings - 1, j + 1), ring(rings - 1, j));
+        for (int i = 1; i + 1 < rings; ++i) {
+          triangles.emplace_back(ring(i, j), ring(i + 1, j), ring(i + 1, j + 1));
+          triangles.emplace_back(ring(i, j), ring(i + 1, j + 1), ring(i, j + 1));
+        }
+      }
+      return;
+    }
+  }
+}
+
+}  // namespace
+
+fcl::Transform3d toFcl(const Eigen::Isometry3d& X) {
+  fcl::Transform3d T = fcl::Transform3d::Identity();
+  T.linear() = X.linear();
+  T.translation() = X.translation();
+  return T;
+}
+
+// Pose of an FCL capsule (centred, along z) for the segment [a, b].
+fcl::Transform3d capsulePose(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  fcl::Transform3d T = fcl::Transform3d::Identity();
+  const Eigen::Vector3d axis = b - a;
+  if (axis.norm() > 1e-12) {
+    T.linear() = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), axis.normalized()).toRotationMatrix();
+  }
+  T.translation() = 0.5 * (a + b);
+  return T;
+}
+
+std::shared_ptr<fcl::CollisionGeometryd> capsuleGeometry(double radius, double length) {
+  return length > 1e-9 ? std::shared_ptr<fcl::CollisionGeometryd>(new fcl::Capsuled(radius, length))
+                       : std::shared_ptr<fcl::CollisionGeometryd>(new fcl::Sphered(radius));
+}
+
+std::shared_ptr<fcl::CollisionGeometryd> linkMeshGeometry(const Link& link) {
+  std::vector<Eigen::Vector3d> vertices;
+  std::vector<fcl::Triangle> triangles;
+  for (const CollisionElement& e : link.collisions) appendTriangles(e, vertices, triangles);
+  auto bvh = std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>();
+  bvh->beginModel();
+  bvh->addSubModel(vertices, triangles);
+  bvh->endModel();
+  return bvh;
+}
+
+std::shared_ptr<fcl::CollisionGeometryd> obstacleGeometry(const Obstacle& o) {
+  switch (o.shape) {
+    case ObstacleShape::kBox:
+      return std::make_shared<fcl::Boxd>(o.size.x(), o.size.y(), o.size.z());
+    case ObstacleShape::kCylinder:
+      return std::make_shared<fcl::Cylinderd>(o.size.x(), o.size.y());
+    case ObstacleShape::kMesh: {
+      auto bvh = std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>();
+      std::vector<fcl::Triangle> triangles;
+      for (const Eigen::Vector3i& t : o.mesh->triangles) triangles.emplace_back(t.x(), t.y(), t.z());
+      bvh->beginModel();
+      bvh->addSubModel(o.mesh->vertices, triangles);
+      bvh->endModel();
+      return bvh;
+    }
+    case ObstacleShape::kPointCloud:
+      return std::make_shared<fcl::OcTreed>(OccupancyMapAccess::tree(*o.cloud));
+    case ObstacleShape::kSphere:
+      return std::make_shared<fcl::Sphered>(o.size.x());  // closed forms for capsules
+    case ObstacleShape::kCapsule:
+      return std::make_shared<fcl::Capsuled>(o.size.x(), o.size.y());
+  }
+  return nullptr;  // not reached: the switch names every shape
+}
+
+bool fclSupportsPair(const fcl::CollisionGeometryd& link_geometry, const fcl::CollisionGeometryd& shape) {
+  fcl::Transform3d far = fcl::Transform3d::Identity();
+  far.translation() = Eigen::Vector3d(1e4, 0.0, 0.0);
+  fcl::DistanceRequestd request;
+  request.gjk_solver_type = fcl::GST_INDEP;
+  fcl::DistanceResultd result;
+  fcl::distance(&link_geometry, fcl::Transform3d::Identity(), &shape, far, request, result);
+  return result.min_distance >= 0.0;
+}
+
+bool fclWitness(const fcl::CollisionGeometryd& link_geometry, const fcl::Transform3d& Tc,
+                const fcl::CollisionGeometryd& shape, const Eigen::Isometry3d& X, const Eigen::Vector3d& a,
+                const Eigen::Vector3d& b, double r, Witness& w) {
+  const fcl::Transform3d To = toFcl(X);
+  fcl::DistanceRequestd request;
+  request.enable_nearest_points = true;
+  request.gjk_solver_type = fcl::GST_INDEP;
+  // FCL's GJK stops at 1e-6 by default: the distances come out several µm long. Tighter.
+  request.distance_tolerance = 1e-10;
+  fcl::DistanceResultd result;
+  fcl::distance(&link_geometry, Tc, &shape, To, request, result);
+  if (result.min_distance > 1e-9) {
+    w.distance = result.min_distance;
+    w.p_link_W = result.nearest_points[0];
+    w.p_obstacle_W = result.nearest_points[1];
+    // FCL 0.7 hands back the nearest points of a shape against a mesh (BVH) swapped. The point on
+    // the link lies in its capsule (which contains all of the link); put them back in order.
+    const Capsule world_capsule{a, b, r};
+    if (world_capsule.distance(w.p_link_W) > world_capsule.distance(w.p_obstacle_W)) {
+      std::swap(w.p_link_W, w.p_obstacle_W);
+    }
+    const Eigen::Vector3d n = w.p_link_W - w.p_obstacle_W;
+    w.normal_W = n.norm() > 1e-12 ? Eigen::Vector3d(n.normalized()) : anyPerpendicular(b - a);
+    return std::isfinite(w.distance) && w.normal_W.allFinite() && w.p_link_W.allFinite();
+  }
+  // Touching or penetrating: the deepest contact gives depth and direction. (A pair FCL does not
+  // support answers −1 with no contact; Proximity refuses those pairs when it is built.)
+  fcl::CollisionRequestd creq(1, true);
+  creq.gjk_solver_type = fcl::GST_LIBCCD;
+  fcl::CollisionResultd cres;
+  fcl::collide(&link_geometry, Tc, &shape, To, creq, cres);
+  Eigen::Vector3d normal = 0.5 * (a + b) - X.translation();  // fallback: away from the obstacle centre
+  double depth = 0.0;
+  Eigen::Vector3d point = 0.5 * (a + b);
+  if (cres.numContacts() > 0) {
+    const fcl::Contactd& contact = cres.getContact(0);
+    // FCL's normal points from o1 (the link) to o2 (the obstacle).
+    if (contact.normal.allFinite() && contact.normal.norm() > 1e-12) normal = -contact.normal;
+    if (std::isfinite(contact.penetration_depth)) depth = contact.penetration_depth;
+    if (contact.pos.allFinite()) point = contact.pos;
+  }
+  if (!(normal.norm() > 1e-12)) normal = anyPerpendicular(b - a);
+  w.normal_W = normal.normalized();
+  w.distance = -std::abs(depth);
+  w.p_link_W = point;
+  w.p_obstacle_W = point;
+  return true;
+}
+
+}  // namespace irk::geometry::detail

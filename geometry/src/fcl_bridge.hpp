@@ -1,0 +1,46 @@
+#pragma once
+// The bridge to FCL (internal to geometry): shapes of obstacles and links as FCL geometries, and
+// the witness of a link against an FCL shape, with FCL's workarounds in one place (a tight GJK
+// tolerance, the nearest points FCL 0.7 swaps for shapes against meshes, libccd contacts for
+// penetration).
+
+#include <fcl/common/types.h>
+#include <fcl/geometry/collision_geometry.h>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <memory>
+
+#include "irk/geometry/obstacles.hpp"
+#include "irk/model.hpp"
+#include "irk/vpcm.hpp"
+
+namespace irk::geometry::detail {
+
+fcl::Transform3d toFcl(const Eigen::Isometry3d& X);
+
+/// Pose of an FCL capsule (centred, along z) for the segment [a, b].
+fcl::Transform3d capsulePose(const Eigen::Vector3d& a, const Eigen::Vector3d& b);
+
+/// An FCL capsule of radius r for a segment of `length` (a sphere when the length is ~0).
+std::shared_ptr<fcl::CollisionGeometryd> capsuleGeometry(double radius, double length);
+
+/// The collision elements of `link` as one BVH mesh in the link's frame (primitives tessellated).
+std::shared_ptr<fcl::CollisionGeometryd> linkMeshGeometry(const Link& link);
+
+/// The obstacle in its own frame as an FCL geometry (a point cloud: FCL's OcTree of its map).
+std::shared_ptr<fcl::CollisionGeometryd> obstacleGeometry(const Obstacle& obstacle);
+
+/// Whether FCL measures distances between these two geometries (it answers −1 for pairs it does
+/// not support): decided when a Proximity is built, not in the control loop.
+bool fclSupportsPair(const fcl::CollisionGeometryd& link_geometry, const fcl::CollisionGeometryd& shape);
+
+/// The witness of a link (geometry at T_link; its capsule a–b of radius r in the world, which
+/// contains the link) against `shape` at pose X: nearest points when apart, the deepest libccd
+/// contact when touching or penetrating (a contact-less answer gives a touching witness pushing
+/// away from the obstacle's origin). Returns false when FCL's answer is not finite.
+bool fclWitness(const fcl::CollisionGeometryd& link_geometry, const fcl::Transform3d& T_link,
+                const fcl::CollisionGeometryd& shape, const Eigen::Isometry3d& X, const Eigen::Vector3d& a,
+                const Eigen::Vector3d& b, double r, Witness& w);
+
+}  // namespace irk::geometry::detail

@@ -1,0 +1,181 @@
+#include "voxel_index.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+
+namespace irk::geometry::detail {
+
+namespace {
+constexpr double kInf = std::numeric_limits<double>::infinity();
+}  // namespace
+
+void VoxelIndex::build(const OccupancyMap& map) {
+  resolution = map.resolution();
+  cell = 4.0 * resolution;
+  const std::vector<Eigen::Vector3d> raw = map.occupiedCentres();
+  // (block, cell, voxel) keys, sorted so that each block's cells and each cell's voxels are runs.
+  std::vector<std::pair<std::array<int, 6>, int>> keyed;
+  keyed.reserve(raw.size());
+  auto floorDiv = [](int x, int d) { return x >= 0 ? x / d : -((-x + d - 1) / d); };
+  for (int i = 0; i < static_cast<int>(raw.size()); ++i) {
+    const Eigen::Vector3i c = (raw[i] / cell).array().floor().cast<int>();
+    keyed.push_back({{floorDiv(c.x(), 4), floorDiv(c.y(), 4), floorDiv(c.z(), 4), c.x(), c.y(), c.z()}, i});
+  }
+  std::sort(keyed.begin(), keyed.end());
+  centres.clear();
+  cells.clear();
+  blocks.clear();
+  centres.reserve(keyed.size());
+  for (std::size_t i = 0; i < keyed.size(); ++i) {
+    const auto& k = keyed[i].first;
+    const bool new_block = i == 0 || !std::equal(k.begin(), k.begin() + 3, keyed[i - 1].first.begin());
+    const bool new_cell = new_block || !std::equal(k.begin() + 3, k.end(), keyed[i - 1].first.begin() + 3);
+    if (new_block) {
+      blocks.push_back({(Eigen::Vector3d(k[0], k[1], k[2]).array() + 0.5) * 4.0 * cell,
+                        static_cast<int>(cells.size()), static_cast<int>(cells.size())});
+    }
+    if (new_cell) {
+      cells.push_back({(Eigen::Vector3d(k[3], k[4], k[5]).array() + 0.5) * cell, static_cast<int>(i),
+                       static_cast<int>(i)});
+      blocks.back().end = static_cast<int>(cells.size());
+    }
+    centres.push_back(raw[keyed[i].second].cast<float>());
+    cells.back().end = static_cast<int>(i + 1);
+  }
+  candidates.clear();
+  // Tight spheres: the centroid of each cell's voxels and the farthest of them.
+  for (Group& g : cells) {
+    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+    for (int v = g.begin; v < g.end; ++v) mean += centres[v].cast<double>();
+    g.centre = mean / static_cast<double>(g.end - g.begin);
+    for (int v = g.begin; v < g.end; ++v) g.radius = std::max(g.radius, (centres[v].cast<double>() - g.centre).norm());
+  }
+  candidates.reserve(cells.size());
+  ordered.resize(cells.size());
+  bands.resize(cells.size());
+}
+
+int querySections(VoxelIndex& index, const Eigen::Vector3d& a_W, const Eigen::Vector3d& b_W, double radius,
+                const Eigen::Isometry3d& X, double reach, int sections, double thinning, SectionWitness* out,
+                int& voxels_visited) {
+  const Eigen::Isometry3d Xinv = X.inverse();
+  const Eigen::Vector3d a = Xinv * a_W, b = Xinv * b_W;  // the capsule in the cloud's frame
+  const double half = 0.5 * index.resolution;
+  struct Best {
+    double distance = kInf;
+    Eigen::Vector3d voxel, on_axis;
+  };
+  Best best[16];
+  float best_core2[16];
+  std::fill(best_core2, best_core2 + 16, std::numeric_limits<float>::infinity());
+  const Eigen::Vector3d ab = b - a;
+  const double len2 = ab.squaredNorm();
+  const double inv_len2 = len2 > 0 ? 1.0 / len2 : 0.0;
+  const Eigen::Vector3f a_f = a.cast<float>(), ab_f = ab.cast<float>();
+  const float inv_len2_f = static_cast<float>(inv_len2);
+  auto closest = [&](const Eigen::Vector3d& p, double& u) {
+    u = len2 > 0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+    return a + u * ab;
+  };
+  // Cells that may hold a voxel within reach, nearest first.
+  const double cell_half_diagonal = 0.5 * std::sqrt(3.0) * index.cell;
+  const double block_half_diagonal = 4.0 * cell_half_diagonal;
+  auto& candidates = index.candidates;
+  candidates.clear();
+  for (const VoxelIndex::Group& block : index.blocks) {
+    double u;
+    if ((block.centre - closest(block.centre, u)).norm() - block_half_diagonal - radius - half >
+        reach) {
+      continue;
+    }
+    // Cells by the lower bound of their voxels' distances (centre distance − their radius).
+    for (int j = block.begin; j < block.end; ++j) {
+      const Eigen::Vector3d& centre = index.cells[j].centre;
+      const double u_c = len2 > 0 ? std::clamp((centre - a).dot(ab) * inv_len2, 0.0, 1.0) : 0.0;
+      const double lower = (centre - (a + u_c * ab)).norm() - index.cells[j].radius - radius - half;
+      if (lower <= reach) candidates.emplace_back(lower, j);
+    }
+  }
+  // Nearest first, by a counting sort into distance bands (cheaper than sorting: the order only
+  // needs to be good enough for the bounds below to stop early).
+  constexpr int kBands = 32;
+  int band_start[kBands + 1] = {0};
+  // Bands of the lower bound over [−(reach of a cell), query distance].
+  const double low_end = -(cell_half_diagonal + radius + half);
+  const double band_width = (reach - low_end) / kBands;
+  auto bandOf = [&](double lower) {
+    return std::clamp(static_cast<int>((lower - low_end) / band_width), 0, kBands - 1);
+  };
+  auto& bands = index.bands;
+  for (std::size_t n = 0; n < candidates.size(); ++n) {
+    bands[n] = bandOf(candidates[n].first);
+    ++band_start[bands[n] + 1];
+  }
+  for (int b = 0; b < kBands; ++b) band_start[b + 1] += band_start[b];
+  auto& ordered = index.ordered;
+  {
+    int fill[kBands];
+    std::copy(band_start, band_start + kBands, fill);
+    for (std::size_t n = 0; n < candidates.size(); ++n) ordered[fill[bands[n]]++] = candidates[n];
+  }
+  const double inv_length = len2 > 0 ? 1.0 / std::sqrt(len2) : 0.0;
+  int band = 0;
+  for (int n = 0; n < static_cast<int>(candidates.size()); ++n) {
+    const auto& [lower, j] = ordered[n];
+    while (n >= band_start[band + 1]) ++band;
+    double worst = -kInf;
+    for (int s = 0; s < sections; ++s) worst = std::max(worst, best[s].distance);
+    // Cells come in bands: once a whole band starts beyond every best, no later cell can improve.
+    const double band_lower = low_end + band * band_width;
+    if (band_lower > std::min(worst, reach)) break;
+    if (lower > std::min(worst, reach)) continue;
+    // Only the sections this cell projects onto can improve.
+    double u_c;
+    closest(index.cells[j].centre, u_c);
+    // Its voxels lie within its radius of its centre, so their u within this of u_c.
+    const double du = len2 > 0 ? index.cells[j].radius * inv_length : 1.0;
+    const int s_lo = std::clamp(static_cast<int>((u_c - du) * sections), 0, sections - 1);
+    const int s_hi = std::clamp(static_cast<int>((u_c + du) * sections), 0, sections - 1);
+    double local = -kInf;
+    for (int s = s_lo; s <= s_hi; ++s) local = std::max(local, best[s].distance);
+    if (lower > std::min(local, reach)) continue;
+    // Squared core distances here; a section's best is kept as its squared core distance too.
+    voxels_visited += index.cells[j].end - index.cells[j].begin;
+    for (int v = index.cells[j].begin; v < index.cells[j].end; ++v) {
+      const Eigen::Vector3f pa = index.centres[v] - a_f;
+      const float u = std::clamp(pa.dot(ab_f) * inv_len2_f, 0.0f, 1.0f);
+      const float core2 = (pa - u * ab_f).squaredNorm();
+      const int s = std::min(sections - 1, static_cast<int>(u * static_cast<float>(sections)));
+      if (core2 < best_core2[s]) {
+        // Recomputed in double for the witness.
+        const Eigen::Vector3d p = index.centres[v].cast<double>();
+        double u_d;
+        const Eigen::Vector3d q = closest(p, u_d);
+        best_core2[s] = core2;
+        best[s].voxel = p;
+        best[s].on_axis = q;
+        best[s].distance = (p - q).norm() - radius - half;
+      }
+    }
+  }
+  // Nearest section first; later sections whose voxel is close to a kept one are dropped.
+  int order[16];
+  for (int s = 0; s < sections; ++s) order[s] = s;
+  std::sort(order, order + sections, [&](int x, int y) { return best[x].distance < best[y].distance; });
+  Eigen::Vector3d kept[16];
+  int num_kept = 0;
+  for (int r = 0; r < sections; ++r) {
+    const Best& bs = best[order[r]];
+    if (bs.distance > reach) break;
+    bool near = false;
+    for (int j = 0; j < num_kept; ++j) near |= (kept[j] - bs.voxel).norm() < thinning;
+    if (near) continue;
+    out[num_kept] = {order[r], X * bs.on_axis, X * bs.voxel, bs.distance};
+    kept[num_kept++] = bs.voxel;
+  }
+  return num_kept;
+}
+
+}  // namespace irk::geometry::detail
