@@ -354,16 +354,16 @@ TEST(Baselines, PseudoinverseDlsAndGradientProjectionFollowTheirFormulas) {
   Eigen::MatrixXd J(6, 7);
   frameJacobian(model, data, model.tipLink(), Eigen::Vector3d::Zero(), J);
   const Eigen::VectorXd pinv = J.jacobiSvd(Eigen::ComputeThinU | Eigen::ComputeThinV).solve(twist);
-  BaselineController p(model, BaselineKind::kPseudoinverse, b);
+  BaselineController p(model, BaselineKind::kPseudoinverse, {}, b);
   EXPECT_TRUE(CompareMatrices(p.step(q, Eigen::VectorXd::Zero(7), ref, {}).qdot, pinv, 1e-9));
-  BaselineController d(model, BaselineKind::kDampedLeastSquares, b);
+  BaselineController d(model, BaselineKind::kDampedLeastSquares, {}, b);
   const Eigen::VectorXd dls =
       J.transpose() * (J * J.transpose() + b.damping * Eigen::MatrixXd::Identity(6, 6)).inverse() * twist;
   EXPECT_TRUE(CompareMatrices(d.step(q, Eigen::VectorXd::Zero(7), ref, {}).qdot, dls, 1e-9));
   // Gradient projection keeps the task exactly and moves the null space.
   for (const auto criterion : {GpmCriterion::kObstacleDistance, GpmCriterion::kManipulability}) {
     b.gpm_criterion = criterion;
-    BaselineController g(model, BaselineKind::kGradientProjection, b);
+    BaselineController g(model, BaselineKind::kGradientProjection, {}, b);
     Witness w;
     w.link = model.requireLink("irk7_link4");
     w.p_link_W = linkPose(data, w.link).translation();
@@ -373,7 +373,7 @@ TEST(Baselines, PseudoinverseDlsAndGradientProjectionFollowTheirFormulas) {
     EXPECT_LT((J * r.qdot - twist).norm(), 1e-8);
     EXPECT_GT((r.qdot - pinv).norm(), 1e-6) << g.name();
   }
-  BaselineController ws(model, BaselineKind::kWeightedSumQp, b);
+  BaselineController ws(model, BaselineKind::kWeightedSumQp, {}, b);
   EXPECT_TRUE(ws.step(q, Eigen::VectorXd::Zero(7), ref, {}).qdot.allFinite());
   EXPECT_THROW(makeController(model, "magic", {}, b), InputError);
   EXPECT_EQ(makeController(model, "irk_plain", {}, b)->name(), "irk_plain");
@@ -382,13 +382,13 @@ TEST(Baselines, PseudoinverseDlsAndGradientProjectionFollowTheirFormulas) {
 TEST(Baselines, ClippingKeepsTheCommandInTheJointBox) {
   const RobotModel model = test::loadIrk7();
   BaselineOptions b;
-  BaselineController p(model, BaselineKind::kPseudoinverse, b);
+  BaselineController p(model, BaselineKind::kPseudoinverse, {}, b);
   Vector6d huge = Vector6d::Zero();
   huge[2] = 30.0;
   const Eigen::VectorXd q = test::irk7SampleQ();
   const StepResult& r = p.step(q, Eigen::VectorXd::Zero(7), referenceNear(model, q, Eigen::Vector3d::Zero(), huge), {});
   for (int i = 0; i < 7; ++i) {
-    EXPECT_LE(std::abs(r.qdot[i]), b.dt * model.joints()[i].limits.acceleration + 1e-12);
+    EXPECT_LE(std::abs(r.qdot[i]), ControllerOptions{}.dt * model.joints()[i].limits.acceleration + 1e-12);
   }
   EXPECT_NE(r.binding, 0u);
 }

@@ -6,6 +6,8 @@
 #include <filesystem>
 #include <fstream>
 
+#include <unistd.h>
+
 #include "irk/errors.hpp"
 #include "support/test_support.hpp"
 
@@ -18,7 +20,8 @@ namespace fs = std::filesystem;
 class JointLimitsFile : public ::testing::Test {
  protected:
   std::string write(const std::string& text) {
-    const fs::path path = fs::temp_directory_path() / "irk_joint_limits_test.yaml";
+    // One file per process: ctest runs the tests of this file in parallel processes.
+    const fs::path path = fs::temp_directory_path() / ("irk_joint_limits_test_" + std::to_string(::getpid()) + ".yaml");
     std::ofstream(path) << text;
     return path.string();
   }

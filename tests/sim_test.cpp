@@ -79,7 +79,6 @@ TEST(Simulation, EveryMethodRunsTheSameScenarioWithoutNaN) {
   ControllerOptions o;
   o.dt = 0.002;
   BaselineOptions b;
-  b.dt = o.dt;
   SimulationOptions sim;
   sim.dt = o.dt;
   sim.settle_time = 0.5;

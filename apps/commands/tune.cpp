@@ -260,9 +260,14 @@ void tuneScenarios(const TuneArgs& args, std::ostream& out) {
     std::stringstream list(args.params);
     std::string name;
     while (std::getline(list, name, ',')) {
-      bool known = false;
-      for (const TunableParameter& p : tunableParameters()) known = known || p.name == name;
-      if (!known) throw InputError("--params: unknown parameter '" + name + "'");
+      try {
+        tunableParameter(name);
+      } catch (const InputError& e) {
+        throw InputError(std::string("--params: ") + e.what());
+      }
+      if (std::find(names.begin(), names.end(), name) != names.end()) {
+        throw InputError("--params: '" + name + "' is listed twice");
+      }
       names.push_back(name);
     }
   }
@@ -270,8 +275,7 @@ void tuneScenarios(const TuneArgs& args, std::ostream& out) {
   std::vector<Variable> vars;
   double sigma2_max = start.at("sigma2");
   for (const std::string& n : names) {
-    const TunableParameter* p = nullptr;
-    for (const TunableParameter& q : tunableParameters()) p = q.name == n ? &q : p;
+    const TunableParameter* p = &tunableParameter(n);
     const double v = start.at(n);
     if (n == "sigma1") {
       vars.push_back({n, 0.1, 0.9, false});

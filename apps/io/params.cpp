@@ -10,23 +10,8 @@
 #include "yaml_reader.hpp"
 
 namespace irk::apps {
-namespace {
 
-double* field(Scenario& s, const std::string& name) {
-  ControllerOptions& o = s.controller;
-  if (name == "sigma1") return &o.vpcm.sigma1;
-  if (name == "sigma2") return &o.vpcm.sigma2;
-  if (name == "damper_speed") return &o.vpcm.damper_speed;
-  if (name == "recovery_gain") return &o.vpcm.recovery_gain;
-  if (name == "sigma_s") return &o.otmm.sigma_s;
-  if (name == "kappa") return &o.otmm.kappa;
-  if (name == "characteristic_length") return &o.otmm.characteristic_length;
-  if (name == "position_gain") return &o.task.position_gain;
-  if (name == "orientation_gain") return &o.task.orientation_gain;
-  throw InputError("unknown parameter '" + name + "'");
-}
-
-const TunableParameter& find(const std::string& name) {
+const TunableParameter& tunableParameter(const std::string& name) {
   for (const TunableParameter& p : tunableParameters()) {
     if (p.name == name) return p;
   }
@@ -35,27 +20,35 @@ const TunableParameter& find(const std::string& name) {
   throw InputError("unknown parameter '" + name + "' (known: " + known + ")");
 }
 
-}  // namespace
-
 const std::vector<TunableParameter>& tunableParameters() {
-  // Ranges are the scenario reader's (scenario.cpp), so that a parameter file is a valid overlay.
+  // The scenario reader takes these ranges from here, so that a parameter file is a valid overlay.
+  using O = ControllerOptions;
   static const std::vector<TunableParameter> all = {
-      {"sigma1", "controller", 1e-6, 10.0, "VPCM buffer sigma1 (m): the bound on d-dot ramps to 0 within it"},
-      {"sigma2", "controller", 1e-6, 10.0, "VPCM reach sigma2 (m): pairs beyond d_S + sigma2 are ignored"},
-      {"damper_speed", "controller", 1e-6, 100.0, "xi (m/s) of the velocity damper law"},
-      {"recovery_gain", "controller", 1e-6, 1e4, "k_rec (1/s) of the paper-with-recovery law"},
-      {"sigma_s", "controller", 1e-9, 100.0, "OTMM threshold sigma_s on the singular values"},
-      {"kappa", "controller", 1e-3, 100.0, "OTMM exponent kappa"},
-      {"characteristic_length", "controller", 1e-6, 1e3, "OTMM length l scaling rotations against translations (m)"},
-      {"position_gain", "task", 0.0, 1e6, "task gain K on the position error (1/s)"},
-      {"orientation_gain", "task", 0.0, 1e6, "task gain K on the orientation error (1/s)"},
+      {"sigma1", "controller", 1e-6, 10.0, "VPCM buffer sigma1 (m): the bound on d-dot ramps to 0 within it",
+       [](O& o) -> double& { return o.vpcm.sigma1; }},
+      {"sigma2", "controller", 1e-6, 10.0, "VPCM reach sigma2 (m): pairs beyond d_S + sigma2 are ignored",
+       [](O& o) -> double& { return o.vpcm.sigma2; }},
+      {"damper_speed", "controller", 1e-6, 100.0, "xi (m/s) of the velocity damper law",
+       [](O& o) -> double& { return o.vpcm.damper_speed; }},
+      {"recovery_gain", "controller", 1e-6, 1e4, "k_rec (1/s) of the paper-with-recovery law",
+       [](O& o) -> double& { return o.vpcm.recovery_gain; }},
+      {"sigma_s", "controller", 1e-9, 100.0, "OTMM threshold sigma_s on the singular values",
+       [](O& o) -> double& { return o.otmm.sigma_s; }},
+      {"kappa", "controller", 1e-3, 100.0, "OTMM exponent kappa", [](O& o) -> double& { return o.otmm.kappa; }},
+      {"characteristic_length", "controller", 1e-6, 1e3, "OTMM length l scaling rotations against translations (m)",
+       [](O& o) -> double& { return o.otmm.characteristic_length; }},
+      {"position_gain", "task", 0.0, 1e6, "task gain K on the position error (1/s)",
+       [](O& o) -> double& { return o.task.position_gain; }},
+      {"orientation_gain", "task", 0.0, 1e6, "task gain K on the orientation error (1/s)",
+       [](O& o) -> double& { return o.task.orientation_gain; }},
   };
   return all;
 }
 
 ParameterSet currentParameters(const Scenario& s) {
   ParameterSet values;
-  for (const TunableParameter& p : tunableParameters()) values[p.name] = *field(const_cast<Scenario&>(s), p.name);
+  ControllerOptions copy = s.controller;
+  for (const TunableParameter& p : tunableParameters()) values[p.name] = p.field(copy);
   return values;
 }
 
@@ -71,13 +64,13 @@ bool parameterMatters(const Scenario& s, const std::string& name) {
   const bool gains = s.simulation.form == TaskVelocityForm::kFeedforwardGain;
   if (name == "position_gain") return gains && (axes[0] || axes[1] || axes[2]);
   if (name == "orientation_gain") return gains && (axes[3] || axes[4] || axes[5]);
-  find(name);
+  tunableParameter(name);
   return false;
 }
 
 void applyParameters(Scenario& s, const ParameterSet& values, const std::string& origin) {
   for (const auto& [name, value] : values) {
-    const TunableParameter& p = find(name);
+    const TunableParameter& p = tunableParameter(name);
     if (!(value >= p.lo && value <= p.hi)) {
       throw InputError(origin + ": " + p.section + "." + name + ": " + std::to_string(value) + " is outside [" +
                        std::to_string(p.lo) + ", " + std::to_string(p.hi) + "]");
@@ -86,11 +79,9 @@ void applyParameters(Scenario& s, const ParameterSet& values, const std::string&
       throw InputError(origin + ": task." + name + ": the scenario " + s.file +
                        " uses the paper's task velocity, whose gains are 1/dt");
     }
-    *field(s, name) = value;
+    p.field(s.controller) = value;
   }
   s.proximity.query_distance = s.controller.vpcm.reach();
-  s.baseline.task = s.controller.task;
-  s.baseline.influence_distance = s.proximity.query_distance;
   try {
     s.controller.validate(*s.model);
   } catch (const InputError& e) {

@@ -7,20 +7,27 @@
 #include <string>
 #include <vector>
 
+#include "irk/controller.hpp"
+
 namespace irk::apps {
 
 struct Scenario;
 
-/// One parameter that can be fitted and laid over a scenario.
+/// One parameter that can be fitted and laid over a scenario: the one table of their names,
+/// sections, ranges (which the scenario reader, parameter files and irk tune all use) and fields.
 struct TunableParameter {
   std::string name;     ///< Key in its section, as in scenario files ("sigma1").
   std::string section;  ///< "controller" or "task".
-  double lo, hi;        ///< Valid range (the scenario reader's).
+  double lo, hi;        ///< Valid range, in scenario files and parameter files alike.
   std::string meaning;
+  double& (*field)(ControllerOptions&);  ///< Where the value lives.
 };
 
 /// Every parameter a parameter file may hold, in a fixed order.
 const std::vector<TunableParameter>& tunableParameters();
+
+/// The parameter of that name. @throws InputError listing the known ones.
+const TunableParameter& tunableParameter(const std::string& name);
 
 /// Parameter name → value.
 using ParameterSet = std::map<std::string, double>;
@@ -32,8 +39,7 @@ ParameterSet currentParameters(const Scenario& scenario);
 /// velocity damper law, the gains by the paper's finite-difference task velocity, and so on).
 bool parameterMatters(const Scenario& scenario, const std::string& name);
 
-/// Sets the values and what follows from them (the proximity reach d_S + sigma2, the baselines'
-/// copies), then validates. @throws InputError naming `origin` and the parameter when a value is
+/// Sets the values and what follows from them (the proximity reach d_S + sigma2), then validates. @throws InputError naming `origin` and the parameter when a value is
 /// out of range or breaks a rule (sigma1 < sigma2), or a gain is set on a paper-velocity scenario.
 void applyParameters(Scenario& scenario, const ParameterSet& values, const std::string& origin);
 

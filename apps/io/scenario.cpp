@@ -249,18 +249,23 @@ Scenario readScenarioFile(const std::string& path) {
   s.simulation.settle_time = c.number("settle_time", 0.0, 0.0, 3600.0);
   o.vpcm.enabled = c.boolean("vpcm", true);
   o.vpcm.safety_distance = c.number("safety_distance", o.vpcm.safety_distance, 0.0, 10.0);
-  o.vpcm.sigma1 = c.number("sigma1", o.vpcm.sigma1, 1e-6, 10.0);
-  o.vpcm.sigma2 = c.number("sigma2", 2.0 * o.vpcm.sigma1, 1e-6, 10.0);
+  // The tunable parameters take their ranges from the one table (params.cpp).
+  const auto tunable = [](const YamlMap& map, const char* key, double fallback) {
+    const TunableParameter& p = tunableParameter(key);
+    return map.number(key, fallback, p.lo, p.hi);
+  };
+  o.vpcm.sigma1 = tunable(c, "sigma1", o.vpcm.sigma1);
+  o.vpcm.sigma2 = tunable(c, "sigma2", VpcmOptions::kDefaultSigma2PerSigma1 * o.vpcm.sigma1);
   const std::string law = c.choice("smoothing", "paper", {"paper", "velocity_damper", "paper_with_recovery"});
   o.vpcm.law = law == "paper" ? SmoothingLaw::kPaper
                : law == "velocity_damper" ? SmoothingLaw::kVelocityDamper
                                           : SmoothingLaw::kPaperWithRecovery;
-  o.vpcm.damper_speed = c.number("damper_speed", o.vpcm.damper_speed, 1e-6, 100.0);
-  o.vpcm.recovery_gain = c.number("recovery_gain", o.vpcm.recovery_gain, 1e-6, 1e4);
+  o.vpcm.damper_speed = tunable(c, "damper_speed", o.vpcm.damper_speed);
+  o.vpcm.recovery_gain = tunable(c, "recovery_gain", o.vpcm.recovery_gain);
   o.otmm.enabled = c.boolean("otmm", true);
-  o.otmm.sigma_s = c.number("sigma_s", o.otmm.sigma_s, 1e-9, 100.0);
-  o.otmm.kappa = c.number("kappa", o.otmm.kappa, 1e-3, 100.0);
-  o.otmm.characteristic_length = c.number("characteristic_length", 1.0, 1e-6, 1e3);
+  o.otmm.sigma_s = tunable(c, "sigma_s", o.otmm.sigma_s);
+  o.otmm.kappa = tunable(c, "kappa", o.otmm.kappa);
+  o.otmm.characteristic_length = tunable(c, "characteristic_length", 1.0);
   o.bounds.position_factor_lower = c.number("position_factor_lower", 1.0, 1e-6, 1.0);
   o.bounds.position_factor_upper = c.number("position_factor_upper", 1.0, 1e-6, 1.0);
   o.bounds.velocity_factor = c.number("velocity_factor", 1.0, 1e-6, 1.0);
@@ -285,8 +290,8 @@ Scenario readScenarioFile(const std::string& path) {
   } catch (const InputError& e) {
     task.fail("axes", e.what());
   }
-  o.task.position_gain = task.number("position_gain", 10.0, 0.0, 1e6);
-  o.task.orientation_gain = task.number("orientation_gain", o.task.position_gain, 0.0, 1e6);
+  o.task.position_gain = tunable(task, "position_gain", 10.0);
+  o.task.orientation_gain = tunable(task, "orientation_gain", o.task.position_gain);
   const std::string form = task.choice("velocity", "feedforward_gain", {"feedforward_gain", "paper"});
   if (form == "paper") {
     s.simulation.form = TaskVelocityForm::kPaperFiniteDifference;
@@ -328,10 +333,6 @@ Scenario readScenarioFile(const std::string& path) {
       if (s.methods[k] == s.methods[i]) top.fail("methods", "'" + s.methods[i] + "' is listed twice");
     }
   }
-  s.baseline.dt = o.dt;
-  s.baseline.task = o.task;
-  s.baseline.bounds = o.bounds;
-  s.baseline.influence_distance = s.proximity.query_distance;
   top.rejectUnknown();
   // An obstacle inside a link at the start cannot be undone by any method (and penetration
   // keeps every step on the softened rung): the scene is wrong, say where.

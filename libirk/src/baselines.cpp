@@ -23,23 +23,23 @@ const char* to_string(BaselineKind kind) {
   return "unknown";
 }
 
-void BaselineOptions::validate(const RobotModel& model) const {
+void BaselineOptions::validate() const {
   auto positive = [](double v, const char* field) {
     if (!(v > 0.0 && std::isfinite(v))) {
       throw InputError(std::string("BaselineOptions.") + field +
                        ": expected a finite value > 0, got " + formatNumber(v));
     }
   };
-  positive(dt, "dt");
-  task.validate(model);
-  bounds.validate();
   positive(pinv_tolerance, "pinv_tolerance");
   positive(damping, "damping");
   positive(max_damping, "max_damping");
   positive(sigma_s, "sigma_s");
-  positive(influence_distance, "influence_distance");
   positive(task_weight, "task_weight");
   positive(velocity_weight, "velocity_weight");
+  if (!(influence_distance >= 0.0 && std::isfinite(influence_distance))) {
+    throw InputError("BaselineOptions.influence_distance: expected a finite value >= 0, got " +
+                     formatNumber(influence_distance));
+  }
   if (!(gpm_gain >= 0.0 && std::isfinite(gpm_gain))) {
     throw InputError("BaselineOptions.gpm_gain: expected a finite value >= 0, got " +
                      formatNumber(gpm_gain));
@@ -50,19 +50,31 @@ void BaselineOptions::validate(const RobotModel& model) const {
   }
 }
 
-BaselineController::BaselineController(const RobotModel& model, BaselineKind kind,
+namespace {
+const ControllerOptions& validatedCommon(const RobotModel& model, const ControllerOptions& common) {
+  requirePositive(common.dt, "ControllerOptions.dt");
+  common.task.validate(model);
+  common.bounds.validate();
+  return common;
+}
+}  // namespace
+
+BaselineController::BaselineController(const RobotModel& model, BaselineKind kind, const ControllerOptions& common,
                                        const BaselineOptions& options)
     : model_(model),
       kind_(kind),
       options_(options),
-      task_(model, options.task),
-      probe_(model, options.task),
+      dt_(validatedCommon(model, common).dt),
+      bounds_options_(common.bounds),
+      influence_distance_(options.influence_distance > 0.0 ? options.influence_distance : common.vpcm.reach()),
+      task_(model, common.task),
+      probe_(model, common.task),
       bounds_(model.numJoints()),
-      svd_(options.task.axes.count(), model.numJoints(), Eigen::ComputeThinU | Eigen::ComputeThinV),
+      svd_(common.task.axes.count(), model.numJoints(), Eigen::ComputeThinU | Eigen::ComputeThinV),
       J_point_(3, model.numJoints()),
       qp_({model.numJoints(), 0, 0}),
       solver_({model.numJoints(), 0, 0}) {
-  options.validate(model);
+  options.validate();
   svd_.setThreshold(options.pinv_tolerance);
   name_ = to_string(kind);
   if (kind == BaselineKind::kGradientProjection) {
@@ -82,9 +94,9 @@ void BaselineController::obstacleGradient(const std::vector<Witness>& witnesses,
                                           Eigen::VectorXd& grad) {
   grad.setZero(model_.numJoints());
   for (const Witness& w : witnesses) {
-    if (w.distance >= options_.influence_distance) continue;
+    if (w.distance >= influence_distance_) continue;
     pointJacobianWorld(model_, task_.data, w.link, w.p_link_W, J_point_);
-    const double weight = (options_.influence_distance - w.distance) / options_.influence_distance;
+    const double weight = (influence_distance_ - w.distance) / influence_distance_;
     grad += weight * weight * (J_point_.transpose() * w.normal_W);  // ∇d = Jᵀ r
   }
 }
@@ -119,7 +131,7 @@ const StepResult& BaselineController::step(const Eigen::Ref<const Eigen::VectorX
   checkSize(q.size(), m, "BaselineController::step: q");
   checkSize(qdot_prev.size(), m, "BaselineController::step: qdot_prev");
   StepResult& res = result_;
-  if (!beginStep(model_, options_.bounds, options_.dt, task_, q, qdot_prev, reference, witnesses, res)) {
+  if (!beginStep(model_, bounds_options_, dt_, task_, q, qdot_prev, reference, witnesses, res)) {
     res.solve_time_us =
         std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count();
     return res;
@@ -128,7 +140,7 @@ const StepResult& BaselineController::step(const Eigen::Ref<const Eigen::VectorX
   svd_.compute(task_.J);
   const Eigen::VectorXd& sv = svd_.singularValues();
   res.sigma_min = sv.size() ? sv[std::min<Eigen::Index>(sv.size(), m) - 1] : 0.0;
-  computeJointBounds(model_, options_.bounds, options_.dt, q, qdot_prev, bounds_);
+  computeJointBounds(model_, bounds_options_, dt_, q, qdot_prev, bounds_);
   res.limits_recovering = !bounds_.allInside();
 
   Eigen::VectorXd qdot(m);
@@ -175,14 +187,14 @@ const StepResult& BaselineController::step(const Eigen::Ref<const Eigen::VectorX
         qdot = r.x;
       } else {
         res.rung = Rung::kBrake;
-        brakeCommand(model_, options_.bounds, options_.dt, qdot_prev, &bounds_, qdot);
+        brakeCommand(model_, bounds_options_, dt_, qdot_prev, &bounds_, qdot);
       }
       break;
     }
   }
   if (!qdot.allFinite()) {
     res.rung = Rung::kBrake;
-    brakeCommand(model_, options_.bounds, options_.dt, qdot_prev, &bounds_, qdot);
+    brakeCommand(model_, bounds_options_, dt_, qdot_prev, &bounds_, qdot);
   }
   if (options_.clip_to_bounds) {
     for (int i = 0; i < m; ++i) {
@@ -216,15 +228,16 @@ std::unique_ptr<VelocityController> makeController(const RobotModel& model, cons
     return controller;
   }
   BaselineOptions b = baseline_options;
-  if (name == "pinv") return std::make_unique<BaselineController>(model, BaselineKind::kPseudoinverse, b);
-  if (name == "dls") return std::make_unique<BaselineController>(model, BaselineKind::kDampedLeastSquares, b);
-  if (name == "adaptive_dls") return std::make_unique<BaselineController>(model, BaselineKind::kAdaptiveDls, b);
+  const auto make = [&](BaselineKind kind) { return std::make_unique<BaselineController>(model, kind, options, b); };
+  if (name == "pinv") return make(BaselineKind::kPseudoinverse);
+  if (name == "dls") return make(BaselineKind::kDampedLeastSquares);
+  if (name == "adaptive_dls") return make(BaselineKind::kAdaptiveDls);
   if (name == "gpm_obstacle" || name == "gpm_manipulability") {
     b.gpm_criterion = name == "gpm_obstacle" ? GpmCriterion::kObstacleDistance
                                              : GpmCriterion::kManipulability;
-    return std::make_unique<BaselineController>(model, BaselineKind::kGradientProjection, b);
+    return make(BaselineKind::kGradientProjection);
   }
-  if (name == "weighted_sum") return std::make_unique<BaselineController>(model, BaselineKind::kWeightedSumQp, b);
+  if (name == "weighted_sum") return make(BaselineKind::kWeightedSumQp);
   throw InputError("method '" + name +
                    "': expected one of irk, irk_plain, pinv, dls, adaptive_dls, gpm_obstacle, "
                    "gpm_manipulability, weighted_sum");

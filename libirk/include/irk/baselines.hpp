@@ -28,10 +28,9 @@ enum class GpmCriterion {
   kManipulability,    ///< Increase sqrt(det(J Jᵀ)) (gradient by central differences).
 };
 
+/// What only the baselines have; Δt, the task and the joint bounds are the method's own
+/// (ControllerOptions), so that every method runs the same task under the same limits.
 struct BaselineOptions {
-  double dt = 0.001;
-  TaskOptions task;
-  JointBoundOptions bounds;  ///< Used to clip the command (clip_to_bounds) and by the QP.
   /// Clip the command into the joint box, as a robot driver would (the box of limits.hpp).
   bool clip_to_bounds = true;
   double pinv_tolerance = 1e-6;   ///< Singular values below this (relative) are dropped by J⁺.
@@ -40,16 +39,22 @@ struct BaselineOptions {
   double sigma_s = 0.05;          ///< σ_s of adaptive DLS (> 0), on the unscaled J.
   GpmCriterion gpm_criterion = GpmCriterion::kObstacleDistance;
   double gpm_gain = 1.0;            ///< k ≥ 0.
-  double influence_distance = 0.4;  ///< Obstacles farther than this do not count (m).
+  /// Obstacles farther than this do not count (m); 0: the method's reach d_S + σ2.
+  double influence_distance = 0.0;
   double task_weight = 100.0;       ///< Weighted-sum QP: ½ w_t |J q̇ − ẋ|².
   double velocity_weight = 1.0;     ///< Weighted-sum QP: ½ w_q |q̇|².
   double obstacle_weight = 10.0;    ///< Weighted-sum QP: −w_o Σ φ(d) ḋ, φ rising as d falls.
-  void validate(const RobotModel& model) const;
+  /// @throws InputError naming the field when a value is out of range.
+  void validate() const;
 };
 
+/// A baseline method. `model` must outlive the controller (it is kept by reference).
 class BaselineController : public VelocityController {
  public:
-  BaselineController(const RobotModel& model, BaselineKind kind, const BaselineOptions& options);
+  /// Δt, the task and the joint bounds come from `common` (the method's options).
+  /// @throws InputError when `common` or `options` do not validate.
+  BaselineController(const RobotModel& model, BaselineKind kind, const ControllerOptions& common,
+                     const BaselineOptions& options = {});
 
   const StepResult& step(const Eigen::Ref<const Eigen::VectorXd>& q,
                          const Eigen::Ref<const Eigen::VectorXd>& qdot_prev,
@@ -69,6 +74,9 @@ class BaselineController : public VelocityController {
   BaselineKind kind_;
   std::string name_;
   BaselineOptions options_;
+  double dt_;
+  JointBoundOptions bounds_options_;
+  double influence_distance_;
   TaskStage task_;
   TaskStage probe_;  // for finite differences of manipulability
   JointBounds bounds_;
@@ -79,8 +87,9 @@ class BaselineController : public VelocityController {
   QpSolver solver_;
 };
 
-/// Makes a baseline or the method by name: "irk", "pinv", "dls", "adaptive_dls", "gpm_obstacle",
-/// "gpm_manipulability", "weighted_sum". @throws InputError listing the names for another one.
+/// Makes the method or a baseline by name: "irk", "irk_plain" (the method without OTMM and VPCM),
+/// "pinv", "dls", "adaptive_dls", "gpm_obstacle", "gpm_manipulability", "weighted_sum".
+/// `model` must outlive what it returns. @throws InputError listing the names for another one.
 std::unique_ptr<VelocityController> makeController(const RobotModel& model, const std::string& name,
                                                    const ControllerOptions& options,
                                                    const BaselineOptions& baseline_options);

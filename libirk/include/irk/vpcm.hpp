@@ -44,8 +44,10 @@ const char* to_string(SmoothingLaw law);
 struct VpcmOptions {
   bool enabled = true;
   double safety_distance = 0.2;  ///< d_S ≥ 0 (m).
+  /// σ2's default where σ1 is given and σ2 is not (scenario files): σ2 = 2 σ1.
+  static constexpr double kDefaultSigma2PerSigma1 = 2.0;
   double sigma1 = 0.2;           ///< σ1 > 0: buffer in which the bound ramps to 0.
-  double sigma2 = 0.4;           ///< σ2 > σ1: pairs beyond d_S+σ2 are ignored.
+  double sigma2 = kDefaultSigma2PerSigma1 * 0.2;  ///< σ2 > σ1: pairs beyond d_S+σ2 are ignored.
   SmoothingLaw law = SmoothingLaw::kPaper;
   double damper_speed = 0.3;     ///< ξ > 0 (m/s), kVelocityDamper.
   double recovery_gain = 2.0;    ///< k_rec > 0 (1/s), kPaperWithRecovery.

@@ -30,8 +30,9 @@ enum class LinkGeometry {
 
 struct ProximityOptions {
   LinkGeometry link_geometry = LinkGeometry::kCapsules;
-  /// Pairs farther apart than this are not reported (set it to d_S + σ2).
-  double query_distance = 0.6;
+  /// Pairs farther apart than this are not reported: the method's reach, VpcmOptions::reach()
+  /// (the default is that of the default VpcmOptions).
+  double query_distance = VpcmOptions{}.reach();
   /// Against a point cloud, one witness per section of a link's capsule axis (the nearest voxel of
   /// each), so that a link near several parts of a cloud gets several rows, each of a stable pair.
   int cloud_sections = 3;
