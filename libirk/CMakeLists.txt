@@ -11,6 +11,7 @@ add_library(irk SHARED
   src/otmm.cpp
   src/vpcm.cpp
   src/task.cpp
+  src/step_common.cpp
   src/controller.cpp
   src/baselines.cpp
   src/sim.cpp

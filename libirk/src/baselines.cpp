@@ -1,9 +1,12 @@
 #include "irk/baselines.hpp"
 
+#include <Eigen/SVD>
+
 #include <chrono>
 #include <cmath>
 
 #include "irk/errors.hpp"
+#include "step_common.hpp"
 
 namespace irk {
 
@@ -59,8 +62,34 @@ const ControllerOptions& validatedCommon(const RobotModel& model, const Controll
 }
 }  // namespace
 
-BaselineController::BaselineController(const RobotModel& model, BaselineKind kind, const ControllerOptions& common,
-                                       const BaselineOptions& options)
+struct BaselineController::Impl {
+  Impl(const RobotModel& model, BaselineKind kind, const ControllerOptions& common, const BaselineOptions& options);
+  const StepResult& step(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& qdot_prev,
+                         const TaskReference& reference, const std::vector<Witness>& witnesses);
+  /// J⁺ rhs with the SVD of task_.J that step() computed this cycle.
+  void pseudoinverseSolve(const Eigen::VectorXd& rhs, Eigen::VectorXd& out);
+  void obstacleGradient(const std::vector<Witness>& witnesses, Eigen::VectorXd& grad);
+  void manipulabilityGradient(const Eigen::Ref<const Eigen::VectorXd>& q, Eigen::VectorXd& grad);
+
+  const RobotModel& model_;
+  BaselineKind kind_;
+  std::string name_;
+  BaselineOptions options_;
+  double dt_;
+  JointBoundOptions bounds_options_;
+  double influence_distance_;
+  detail::TaskStage task_;
+  detail::TaskStage probe_;  // for finite differences of manipulability
+  JointBounds bounds_;
+  StepResult result_;
+  Eigen::JacobiSVD<Eigen::MatrixXd> svd_;
+  Eigen::MatrixXd J_point_;
+  QpProblem qp_;
+  QpSolver solver_;
+};
+
+BaselineController::Impl::Impl(const RobotModel& model, BaselineKind kind, const ControllerOptions& common,
+                               const BaselineOptions& options)
     : model_(model),
       kind_(kind),
       options_(options),
@@ -86,11 +115,11 @@ BaselineController::BaselineController(const RobotModel& model, BaselineKind kin
   result_.task_velocity_modified.setZero(task_.n);
 }
 
-void BaselineController::pseudoinverseSolve(const Eigen::VectorXd& rhs, Eigen::VectorXd& out) {
+void BaselineController::Impl::pseudoinverseSolve(const Eigen::VectorXd& rhs, Eigen::VectorXd& out) {
   out = svd_.solve(rhs);  // the decomposition of task_.J that step() made for σ_min
 }
 
-void BaselineController::obstacleGradient(const std::vector<Witness>& witnesses,
+void BaselineController::Impl::obstacleGradient(const std::vector<Witness>& witnesses,
                                           Eigen::VectorXd& grad) {
   grad.setZero(model_.numJoints());
   for (const Witness& w : witnesses) {
@@ -101,7 +130,7 @@ void BaselineController::obstacleGradient(const std::vector<Witness>& witnesses,
   }
 }
 
-void BaselineController::manipulabilityGradient(const Eigen::Ref<const Eigen::VectorXd>& q,
+void BaselineController::Impl::manipulabilityGradient(const Eigen::Ref<const Eigen::VectorXd>& q,
                                                 Eigen::VectorXd& grad) {
   const int m = model_.numJoints();
   grad.setZero(m);
@@ -122,7 +151,7 @@ void BaselineController::manipulabilityGradient(const Eigen::Ref<const Eigen::Ve
   }
 }
 
-const StepResult& BaselineController::step(const Eigen::Ref<const Eigen::VectorXd>& q,
+const StepResult& BaselineController::Impl::step(const Eigen::Ref<const Eigen::VectorXd>& q,
                                            const Eigen::Ref<const Eigen::VectorXd>& qdot_prev,
                                            const TaskReference& reference,
                                            const std::vector<Witness>& witnesses) {
@@ -131,7 +160,7 @@ const StepResult& BaselineController::step(const Eigen::Ref<const Eigen::VectorX
   checkSize(q.size(), m, "BaselineController::step: q");
   checkSize(qdot_prev.size(), m, "BaselineController::step: qdot_prev");
   StepResult& res = result_;
-  if (!beginStep(model_, bounds_options_, dt_, task_, q, qdot_prev, reference, witnesses, res)) {
+  if (!detail::beginStep(model_, bounds_options_, dt_, task_, q, qdot_prev, reference, witnesses, res)) {
     res.solve_time_us =
         std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count();
     return res;
@@ -213,6 +242,20 @@ const StepResult& BaselineController::step(const Eigen::Ref<const Eigen::VectorX
       std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count();
   return res;
 }
+
+BaselineController::BaselineController(const RobotModel& model, BaselineKind kind, const ControllerOptions& common,
+                                       const BaselineOptions& options)
+    : impl_(std::make_unique<Impl>(model, kind, common, options)) {}
+BaselineController::~BaselineController() = default;
+BaselineController::BaselineController(BaselineController&&) noexcept = default;
+
+const StepResult& BaselineController::step(const Eigen::Ref<const Eigen::VectorXd>& q,
+                                           const Eigen::Ref<const Eigen::VectorXd>& qdot_prev,
+                                           const TaskReference& reference, const std::vector<Witness>& witnesses) {
+  return impl_->step(q, qdot_prev, reference, witnesses);
+}
+std::string BaselineController::name() const { return impl_->name_; }
+const KinematicsData& BaselineController::kinematics() const { return impl_->task_.data; }
 
 std::unique_ptr<VelocityController> makeController(const RobotModel& model, const std::string& name,
                                                    const ControllerOptions& options,

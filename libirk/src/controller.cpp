@@ -5,13 +5,13 @@
 #include <limits>
 
 #include "irk/errors.hpp"
+#include "step_common.hpp"
 
 namespace irk {
 
 namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-bool finite(const Eigen::Isometry3d& X) { return X.matrix().allFinite(); }
 }  // namespace
 
 const char* to_string(Rung rung) {
@@ -125,94 +125,7 @@ void ControllerOptions::validate(const RobotModel& model) const {
   qp.validate();
 }
 
-TaskStage::TaskStage(const RobotModel& model, const TaskOptions& options)
-    : data(model), options_(options) {
-  options.validate(model);
-  tip = options.tip_link >= 0 ? options.tip_link : model.tipLink();
-  n = options.axes.count();
-  const int m = model.numJoints();
-  J_full.setZero(6, m);
-  J.setZero(n, m);
-  xdot.setZero(n);
-  for (int k = 0; k < n; ++k) angular[k] = options.axes.axis(k) >= 3;
-}
-
-void TaskStage::update(const RobotModel& model, const Eigen::Ref<const Eigen::VectorXd>& q,
-                       const TaskReference& reference) {
-  forwardKinematics(model, data, q);
-  Eigen::Isometry3d X = linkPose(data, tip);
-  X.translation() += X.linear() * options_.tip_offset;
-  error = poseError(reference.pose, X);
-  frameJacobian(model, data, tip, options_.tip_offset, J_full);
-  for (int k = 0; k < n; ++k) {
-    const int axis = options_.axes.axis(k);
-    const double gain = axis < 3 ? options_.position_gain : options_.orientation_gain;
-    J.row(k) = J_full.row(axis);
-    xdot[k] = reference.twist[axis] + gain * error[axis];
-  }
-}
-
-bool finiteInputs(const Eigen::Ref<const Eigen::VectorXd>& q,
-                  const Eigen::Ref<const Eigen::VectorXd>& qdot_prev,
-                  const TaskReference& reference, const std::vector<Witness>& witnesses) {
-  if (!q.allFinite() || !qdot_prev.allFinite() || !finite(reference.pose) ||
-      !reference.twist.allFinite()) {
-    return false;
-  }
-  for (const Witness& w : witnesses) {
-    if (!w.p_link_W.allFinite() || !w.p_obstacle_W.allFinite() || !w.normal_W.allFinite() ||
-        !std::isfinite(w.distance) || !w.obstacle_velocity_W.allFinite()) {
-      return false;
-    }
-  }
-  return true;
-}
-
-void brakeCommand(const RobotModel& model, const JointBoundOptions& options, double dt,
-                  const Eigen::Ref<const Eigen::VectorXd>& qdot_prev, const JointBounds* bounds,
-                  Eigen::Ref<Eigen::VectorXd> qdot) {
-  for (int i = 0; i < model.numJoints(); ++i) {
-    const double v = std::isfinite(qdot_prev[i]) ? qdot_prev[i] : 0.0;
-    const double a = options.acceleration_factor * model.joints()[i].limits.acceleration;
-    const double step = std::isfinite(a) ? a * dt : kInf;
-    qdot[i] = v > 0 ? std::max(v - step, 0.0) : std::min(v + step, 0.0);
-    if (bounds && bounds->lower[i] <= bounds->upper[i]) {
-      qdot[i] = std::clamp(qdot[i], bounds->lower[i], bounds->upper[i]);
-    }
-  }
-}
-
-bool beginStep(const RobotModel& model, const JointBoundOptions& bounds, double dt, TaskStage& task,
-               const Eigen::Ref<const Eigen::VectorXd>& q,
-               const Eigen::Ref<const Eigen::VectorXd>& qdot_prev, const TaskReference& reference,
-               const std::vector<Witness>& witnesses, StepResult& res) {
-  res.binding = 0;
-  res.rung = Rung::kHard;
-  res.qp_iterations = 0;
-  res.obstacle_rows = 0;
-  res.rows = 0;
-  res.singular_directions = 0;
-  res.min_distance = kInf;
-  for (const Witness& w : witnesses) res.min_distance = std::min(res.min_distance, w.distance);
-  if (!finiteInputs(q, qdot_prev, reference, witnesses)) {
-    res.status = StepStatus::kInvalidInput;
-    res.rung = Rung::kBrake;
-    brakeCommand(model, bounds, dt, qdot_prev, nullptr, res.qdot);
-    return false;
-  }
-  res.status = StepStatus::kOk;
-  task.update(model, q, reference);
-  res.pose_error = task.error;
-  res.position_error = task.error.head<3>().norm();
-  res.orientation_error = task.error.tail<3>().norm();
-  res.task_velocity = task.xdot;
-  return true;
-}
-
 namespace {
-QpDimensions hardDims(int m, int n, int rows) { return {m, n, rows}; }
-QpDimensions relaxedDims(int m, int rows) { return {m, 0, rows}; }
-QpDimensions softenedDims(int m, int rows) { return {m + 1, 0, rows}; }
 int maxRows(const ControllerOptions& o) {
   return o.vpcm.max_rows + static_cast<int>(o.escapable_singularities.size());
 }
@@ -220,195 +133,236 @@ const ControllerOptions& validated(const RobotModel& model, const ControllerOpti
   options.validate(model);
   return options;
 }
+
+// One rung of the ladder: its problem and its solver, sized once.
+struct RungQp {
+  RungQp(const QpDimensions& dims, const QpSettings& settings) : problem(dims), solver(dims, settings) {}
+  QpProblem problem;
+  QpSolver solver;
+};
 }  // namespace
 
-Controller::Controller(const RobotModel& model, const ControllerOptions& options)
-    : model_(model),
-      options_(validated(model, options)),
-      task_(model, options.task),
-      vpcm_(model, options.vpcm),
-      bounds_(model.numJoints()),
-      hard_(hardDims(model.numJoints(), options.task.axes.count(), maxRows(options))),
-      relaxed_(relaxedDims(model.numJoints(), maxRows(options))),
-      softened_(softenedDims(model.numJoints(), maxRows(options))),
-      hard_solver_(hardDims(model.numJoints(), options.task.axes.count(), maxRows(options)),
-                   options.qp),
-      relaxed_solver_(relaxedDims(model.numJoints(), maxRows(options)), options.qp),
-      softened_solver_(softenedDims(model.numJoints(), maxRows(options)), options.qp) {
-  const int m = model.numJoints();
-  const int n = task_.n;
-  result_.qdot.setZero(m);
-  result_.task_velocity.setZero(n);
-  result_.task_velocity_modified.setZero(n);
-  obstacle_rows_.setZero(options.vpcm.max_rows, m);
-  obstacle_rhs_.setZero(options.vpcm.max_rows);
-  phi_.setZero(m);
-  weights_ = options.weights.size() ? options.weights : Eigen::VectorXd::Ones(m);
-  q_mid_.setZero(m);
-  inv_range2_.setZero(m);
-  for (int i = 0; i < m; ++i) {
-    const JointLimits& l = model.joints()[i].limits;
-    if (model.joints()[i].hasPositionLimits() && l.upper > l.lower) {
-      q_mid_[i] = 0.5 * (l.lower + l.upper);
-      inv_range2_[i] = 1.0 / ((l.upper - l.lower) * (l.upper - l.lower));
+using detail::TaskStage;
+
+// The method's step as named formulations (docs/method.md): one function forms each rung's QP,
+// one adds the rows every rung shares; step() runs them in the ladder's order.
+struct Controller::Impl {
+  Impl(const RobotModel& m, const ControllerOptions& o)
+      : model(m),
+        options(validated(m, o)),
+        task(m, o.task),
+        vpcm(m, o.vpcm),
+        bounds(m.numJoints()),
+        hard({m.numJoints(), o.task.axes.count(), maxRows(o)}, o.qp),
+        relaxed({m.numJoints(), 0, maxRows(o)}, o.qp),
+        softened({m.numJoints() + 1, 0, maxRows(o)}, o.qp) {
+    const int joints = m.numJoints();
+    result.qdot.setZero(joints);
+    result.task_velocity.setZero(task.n);
+    result.task_velocity_modified.setZero(task.n);
+    obstacle_rows.setZero(o.vpcm.max_rows, joints);
+    obstacle_rhs.setZero(o.vpcm.max_rows);
+    phi.setZero(joints);
+    weights = o.weights.size() ? o.weights : Eigen::VectorXd::Ones(joints);
+    q_mid.setZero(joints);
+    inv_range2.setZero(joints);
+    for (int i = 0; i < joints; ++i) {
+      const JointLimits& l = m.joints()[i].limits;
+      if (m.joints()[i].hasPositionLimits() && l.upper > l.lower) {
+        q_mid[i] = 0.5 * (l.lower + l.upper);
+        inv_range2[i] = 1.0 / ((l.upper - l.lower) * (l.upper - l.lower));
+      }
+    }
+    escape_dir.setZero(joints);
+    residual.setZero(task.n);
+  }
+
+  // φ (eq. 6's linear cost): the user's linear cost and the joint-centring term.
+  void formLinearCost(const Eigen::Ref<const Eigen::VectorXd>& q) {
+    if (options.linear_cost.size()) {
+      phi = options.linear_cost;
+    } else {
+      phi.setZero();
+    }
+    if (options.joint_centering_gain > 0.0) {
+      phi.array() += options.joint_centering_gain * (q - q_mid).array() * inv_range2.array();
     }
   }
-  escape_dir_.setZero(m);
-  residual_.setZero(n);
-}
+
+  // The rows every rung shares, as [row] ≥ rhs: the VPCM rows (eq. 19), then the escape rows
+  // (q − q_es)ᵀ q̇ ≥ 0; and the joint box (eq. 9–13 with the braking bound). With a slack column
+  // (the softened rung) every row gets + s.
+  void addSafetyRows(QpProblem& p, const Eigen::Ref<const Eigen::VectorXd>& q, int num_obstacle_rows,
+                     bool slack_column) {
+    const int m = model.numJoints();
+    p.num_inequalities = 0;
+    for (int k = 0; k < num_obstacle_rows; ++k) {
+      const int i = p.num_inequalities++;
+      p.C.row(i).head(m) = obstacle_rows.row(k);
+      if (slack_column) p.C(i, m) = 1.0;
+      p.c_lower[i] = obstacle_rhs[k];
+      p.c_upper[i] = kInf;
+    }
+    for (const Eigen::VectorXd& q_es : options.escapable_singularities) {
+      escape_dir = q - q_es;
+      if (escape_dir.norm() >= options.escape_radius || escape_dir.norm() == 0.0) continue;
+      const int i = p.num_inequalities++;
+      p.C.row(i).head(m) = escape_dir.transpose();
+      if (slack_column) p.C(i, m) = 1.0;
+      p.c_lower[i] = 0.0;
+      p.c_upper[i] = kInf;
+    }
+    p.lower.head(m) = bounds.lower;
+    p.upper.head(m) = bounds.upper;
+  }
+
+  // Rung kHard (eq. 6–8): min ½ q̇ᵀ W q̇ + φᵀ q̇ subject to J q̇ = ẋ_R (ẋ_R after OTMM, eq. 20–21).
+  void formHard() {
+    QpProblem& p = hard.problem;
+    const int n = task.n;
+    p.H.setZero();
+    p.H.diagonal() = weights;
+    p.g = phi;
+    p.num_equalities = n;
+    p.A.topRows(n) = task.J;
+    p.b.head(n) = result.task_velocity_modified;
+  }
+
+  // Rung kTaskRelaxed: the equality becomes ½ ρ_task |J q̇ − ẋ_R|²; safety rows and bounds hard.
+  void formTaskRelaxed() {
+    QpProblem& p = relaxed.problem;
+    const double rho = options.task_relaxation_weight;
+    p.H.noalias() = rho * task.J.transpose().lazyProduct(task.J);
+    p.H.diagonal() += weights;
+    p.g = phi;
+    p.g.noalias() -= rho * task.J.transpose() * result.task_velocity_modified;
+  }
+
+  // Rung kObstaclesSoftened: as kTaskRelaxed, and one shared slack s ≥ 0 on every safety row with
+  // cost ½ ρ_obs s² (the slack's bound is set after the shared rows); joint bounds hard.
+  void formObstaclesSoftened() {
+    QpProblem& p = softened.problem;
+    const int m = model.numJoints();
+    const double rho = options.task_relaxation_weight;
+    p.H.setZero();
+    p.H.topLeftCorner(m, m).noalias() = rho * task.J.transpose().lazyProduct(task.J);
+    p.H.diagonal().head(m) += weights;
+    p.H(m, m) = options.obstacle_softening_weight;
+    p.g.head(m) = phi;
+    p.g.head(m).noalias() -= rho * task.J.transpose() * result.task_velocity_modified;
+    p.g[m] = 0.0;
+  }
+
+  // Solves one rung; on success its solution (the first m variables) becomes the command.
+  bool solve(RungQp& rung_qp, Rung rung, int equality_rows, int num_obstacle_rows) {
+    const QpProblem& p = rung_qp.problem;
+    const QpResult& r = rung_qp.solver.solve(p, options.warm_start);
+    result.qp_iterations += r.iterations;
+    result.qp_status = r.status;
+    result.rows = equality_rows + p.num_inequalities;
+    if (r.status != QpStatus::kOptimal) return false;
+    result.rung = rung;
+    // The solver meets the bounds to its tolerance (~1e-11 in q̇, which is ~1e-8 in q̈ at 1 ms);
+    // projecting onto the box makes the joint limits hold to rounding after integration.
+    result.qdot = r.x.head(model.numJoints()).cwiseMax(bounds.lower).cwiseMin(bounds.upper);
+    result.binding = bindingOf(r, num_obstacle_rows, p.num_inequalities);
+    return true;
+  }
+
+  unsigned bindingOf(const QpResult& r, int escape_begin, int rows) const {
+    constexpr double tol = 1e-9;
+    unsigned flags = 0;
+    for (int j = 0; j < model.numJoints(); ++j) {
+      const double w = r.bound_multipliers[j];
+      if (w > tol) flags |= bindingFlag(bounds.lower_source[j]);
+      if (w < -tol) flags |= bindingFlag(bounds.upper_source[j]);
+    }
+    for (int k = 0; k < escape_begin; ++k) {
+      if (std::abs(r.inequality_multipliers[k]) > tol) flags |= kBindObstacle;
+    }
+    for (int k = escape_begin; k < rows; ++k) {
+      if (std::abs(r.inequality_multipliers[k]) > tol) flags |= kBindEscape;
+    }
+    return flags;
+  }
+
+  const RobotModel& model;
+  ControllerOptions options;
+  TaskStage task;
+  Otmm otmm;
+  Vpcm vpcm;
+  JointBounds bounds;
+  StepResult result;
+  RungQp hard, relaxed, softened;
+  Eigen::MatrixXd obstacle_rows;  // max_rows×m
+  Eigen::VectorXd obstacle_rhs;
+  Eigen::VectorXd phi, weights, q_mid, inv_range2, escape_dir, residual;
+};
+
+Controller::Controller(const RobotModel& model, const ControllerOptions& options)
+    : impl_(std::make_unique<Impl>(model, options)) {}
+Controller::~Controller() = default;
+Controller::Controller(Controller&&) noexcept = default;
+
+const KinematicsData& Controller::kinematics() const { return impl_->task.data; }
+const ControllerOptions& Controller::options() const { return impl_->options; }
+const JointBounds& Controller::jointBounds() const { return impl_->bounds; }
+const QpProblem& Controller::hardProblem() const { return impl_->hard.problem; }
 
 void Controller::reset() {
-  vpcm_.reset();
-  hard_solver_.clearWarmStart();
-  relaxed_solver_.clearWarmStart();
-  softened_solver_.clearWarmStart();
+  impl_->vpcm.reset();
+  impl_->hard.solver.clearWarmStart();
+  impl_->relaxed.solver.clearWarmStart();
+  impl_->softened.solver.clearWarmStart();
 }
 
-unsigned Controller::bindingOf(const QpResult& r, int obstacle_begin, int escape_begin,
-                               int rows) const {
-  constexpr double tol = 1e-9;
-  unsigned flags = 0;
-  for (int j = 0; j < model_.numJoints(); ++j) {
-    const double w = r.bound_multipliers[j];
-    if (w > tol) flags |= bindingFlag(bounds_.lower_source[j]);
-    if (w < -tol) flags |= bindingFlag(bounds_.upper_source[j]);
-  }
-  for (int k = obstacle_begin; k < escape_begin; ++k) {
-    if (std::abs(r.inequality_multipliers[k]) > tol) flags |= kBindObstacle;
-  }
-  for (int k = escape_begin; k < rows; ++k) {
-    if (std::abs(r.inequality_multipliers[k]) > tol) flags |= kBindEscape;
-  }
-  return flags;
-}
-
+// begin → OTMM → bounds → φ → VPCM rows → the first rung that solves → brake.
 const StepResult& Controller::step(const Eigen::Ref<const Eigen::VectorXd>& q,
                                    const Eigen::Ref<const Eigen::VectorXd>& qdot_prev,
                                    const TaskReference& reference,
                                    const std::vector<Witness>& witnesses) {
   const auto start = std::chrono::steady_clock::now();
-  const int m = model_.numJoints();
-  const int n = task_.n;
+  Impl& s = *impl_;
+  const int m = s.model.numJoints();
   checkSize(q.size(), m, "Controller::step: q");
   checkSize(qdot_prev.size(), m, "Controller::step: qdot_prev");
-  StepResult& res = result_;
-  auto finishTiming = [&] {
-    res.solve_time_us =
-        std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count();
-  };
-  if (!beginStep(model_, options_.bounds, options_.dt, task_, q, qdot_prev, reference, witnesses, res)) {
-    finishTiming();
-    return res;
-  }
-  otmm_.modify(options_.otmm, task_.J, task_.angular, task_.xdot, res.task_velocity_modified);
-  res.sigma_min = otmm_.sigmaMin();
-  res.singular_directions = otmm_.numModified();
-
-  computeJointBounds(model_, options_.bounds, options_.dt, q, qdot_prev, bounds_);
-  res.limits_recovering = !bounds_.allInside();
-
-  // φ: the user's linear cost and the joint-centring term.
-  if (options_.linear_cost.size()) {
-    phi_ = options_.linear_cost;
-  } else {
-    phi_.setZero();
-  }
-  if (options_.joint_centering_gain > 0.0) {
-    phi_.array() += options_.joint_centering_gain * (q - q_mid_).array() * inv_range2_.array();
-  }
-
-  const int obstacle_rows =
-      options_.vpcm.enabled
-          ? vpcm_.buildRows(model_, task_.data, witnesses, qdot_prev, obstacle_rows_, obstacle_rhs_)
-          : 0;
-  res.obstacle_rows = obstacle_rows;
-
-  // Rows shared by every rung: obstacles, then escape rows (as [row] ≥ rhs).
-  auto fillRows = [&](QpProblem& p, bool slack_column) {
-    p.num_inequalities = 0;
-    for (int k = 0; k < obstacle_rows; ++k) {
-      const int i = p.num_inequalities++;
-      p.C.row(i).head(m) = obstacle_rows_.row(k);
-      if (slack_column) p.C(i, m) = 1.0;
-      p.c_lower[i] = obstacle_rhs_[k];
-      p.c_upper[i] = kInf;
+  StepResult& res = s.result;
+  const ControllerOptions& o = s.options;
+  if (detail::beginStep(s.model, o.bounds, o.dt, s.task, q, qdot_prev, reference, witnesses, res)) {
+    s.otmm.modify(o.otmm, s.task.J, s.task.angular, s.task.xdot, res.task_velocity_modified);  // eq. 20–21
+    res.sigma_min = s.otmm.sigmaMin();
+    res.singular_directions = s.otmm.numModified();
+    computeJointBounds(s.model, o.bounds, o.dt, q, qdot_prev, s.bounds);  // eq. 9–13
+    res.limits_recovering = !s.bounds.allInside();
+    s.formLinearCost(q);
+    const int rows = o.vpcm.enabled ? s.vpcm.buildRows(s.model, s.task.data, witnesses, qdot_prev,
+                                                       s.obstacle_rows, s.obstacle_rhs)  // eq. 16–19
+                                    : 0;
+    res.obstacle_rows = rows;
+    s.formHard();
+    s.addSafetyRows(s.hard.problem, q, rows, false);
+    bool solved = s.solve(s.hard, Rung::kHard, s.task.n, rows);
+    if (!solved) {
+      s.formTaskRelaxed();
+      s.addSafetyRows(s.relaxed.problem, q, rows, false);
+      solved = s.solve(s.relaxed, Rung::kTaskRelaxed, 0, rows);
     }
-    for (const Eigen::VectorXd& q_es : options_.escapable_singularities) {
-      escape_dir_ = q - q_es;
-      if (escape_dir_.norm() >= options_.escape_radius || escape_dir_.norm() == 0.0) continue;
-      const int i = p.num_inequalities++;
-      p.C.row(i).head(m) = escape_dir_.transpose();
-      if (slack_column) p.C(i, m) = 1.0;
-      p.c_lower[i] = 0.0;
-      p.c_upper[i] = kInf;
+    if (!solved) {
+      s.formObstaclesSoftened();
+      s.addSafetyRows(s.softened.problem, q, rows, true);
+      s.softened.problem.lower[m] = 0.0;
+      s.softened.problem.upper[m] = kInf;
+      solved = s.solve(s.softened, Rung::kObstaclesSoftened, 0, rows);
     }
-    p.lower.head(m) = bounds_.lower;
-    p.upper.head(m) = bounds_.upper;
-  };
-
-  // Solves one rung; on success its solution (the first m variables) becomes the command.
-  auto trySolve = [&](QpSolver& solver, const QpProblem& p, Rung rung, int equality_rows) {
-    const QpResult& r = solver.solve(p, options_.warm_start);
-    res.qp_iterations += r.iterations;
-    res.qp_status = r.status;
-    res.rows = equality_rows + p.num_inequalities;
-    if (r.status == QpStatus::kOptimal) {
-      res.rung = rung;
-      // The solver meets the bounds to its tolerance (~1e-11 in q̇, which is ~1e-8 in q̈ at 1 ms);
-      // projecting onto the box makes the joint limits hold to rounding after integration.
-      res.qdot = r.x.head(m).cwiseMax(bounds_.lower).cwiseMin(bounds_.upper);
-      res.binding = bindingOf(r, 0, obstacle_rows, p.num_inequalities);
+    if (!solved || !res.qdot.allFinite()) {
+      res.rung = Rung::kBrake;
+      brakeCommand(s.model, o.bounds, o.dt, qdot_prev, &s.bounds, res.qdot);
     }
-  };
-
-  // Rung a: the task as a hard equality.
-  {
-    QpProblem& p = hard_;
-    p.H.setZero();
-    p.H.diagonal() = weights_;
-    p.g = phi_;
-    p.num_equalities = n;
-    p.A.topRows(n) = task_.J;
-    p.b.head(n) = res.task_velocity_modified;
-    fillRows(p, false);
-    trySolve(hard_solver_, p, Rung::kHard, n);
+    s.residual.noalias() = s.task.J * res.qdot;
+    s.residual -= res.task_velocity_modified;
+    res.task_residual = s.residual.lpNorm<Eigen::Infinity>();
   }
-  // Rung b: task relaxed, safety hard.
-  if (res.qp_status != QpStatus::kOptimal) {
-    QpProblem& p = relaxed_;
-    const double rho = options_.task_relaxation_weight;
-    p.H.noalias() = rho * task_.J.transpose().lazyProduct(task_.J);
-    p.H.diagonal() += weights_;
-    p.g = phi_;
-    p.g.noalias() -= rho * task_.J.transpose() * res.task_velocity_modified;
-    fillRows(p, false);
-    trySolve(relaxed_solver_, p, Rung::kTaskRelaxed, 0);
-  }
-  // Rung c: obstacle rows softened by one shared slack s ≥ 0; joint bounds hard.
-  if (res.qp_status != QpStatus::kOptimal) {
-    QpProblem& p = softened_;
-    const double rho = options_.task_relaxation_weight;
-    p.H.setZero();
-    p.H.topLeftCorner(m, m).noalias() = rho * task_.J.transpose().lazyProduct(task_.J);
-    p.H.diagonal().head(m) += weights_;
-    p.H(m, m) = options_.obstacle_softening_weight;
-    p.g.head(m) = phi_;
-    p.g.head(m).noalias() -= rho * task_.J.transpose() * res.task_velocity_modified;
-    p.g[m] = 0.0;
-    fillRows(p, true);
-    p.lower[m] = 0.0;
-    p.upper[m] = kInf;
-    trySolve(softened_solver_, p, Rung::kObstaclesSoftened, 0);
-  }
-  // Rung d: brake.
-  if (res.qp_status != QpStatus::kOptimal || !res.qdot.allFinite()) {
-    res.rung = Rung::kBrake;
-    brakeCommand(model_, options_.bounds, options_.dt, qdot_prev, &bounds_, res.qdot);
-  }
-  residual_.noalias() = task_.J * res.qdot;
-  residual_ -= res.task_velocity_modified;
-  res.task_residual = residual_.lpNorm<Eigen::Infinity>();
-  finishTiming();
+  res.solve_time_us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count();
   return res;
 }
 

@@ -5,7 +5,6 @@
 /// weighted-sum QP that the paper argues against.
 
 #include <Eigen/Core>
-#include <Eigen/SVD>
 #include <memory>
 #include <string>
 
@@ -55,36 +54,20 @@ class BaselineController : public VelocityController {
   /// @throws InputError when `common` or `options` do not validate.
   BaselineController(const RobotModel& model, BaselineKind kind, const ControllerOptions& common,
                      const BaselineOptions& options = {});
+  ~BaselineController() override;
+  BaselineController(BaselineController&&) noexcept;
 
   const StepResult& step(const Eigen::Ref<const Eigen::VectorXd>& q,
                          const Eigen::Ref<const Eigen::VectorXd>& qdot_prev,
                          const TaskReference& reference,
                          const std::vector<Witness>& witnesses) override;
   void reset() override {}
-  std::string name() const override { return name_; }
-  const KinematicsData& kinematics() const override { return task_.data; }
+  std::string name() const override;
+  const KinematicsData& kinematics() const override;
 
  private:
-  /// J⁺ rhs with the SVD of task_.J that step() computed this cycle.
-  void pseudoinverseSolve(const Eigen::VectorXd& rhs, Eigen::VectorXd& out);
-  void obstacleGradient(const std::vector<Witness>& witnesses, Eigen::VectorXd& grad);
-  void manipulabilityGradient(const Eigen::Ref<const Eigen::VectorXd>& q, Eigen::VectorXd& grad);
-
-  const RobotModel& model_;
-  BaselineKind kind_;
-  std::string name_;
-  BaselineOptions options_;
-  double dt_;
-  JointBoundOptions bounds_options_;
-  double influence_distance_;
-  TaskStage task_;
-  TaskStage probe_;  // for finite differences of manipulability
-  JointBounds bounds_;
-  StepResult result_;
-  Eigen::JacobiSVD<Eigen::MatrixXd> svd_;
-  Eigen::MatrixXd J_point_;
-  QpProblem qp_;
-  QpSolver solver_;
+  struct Impl;  // the formulas' workspaces, sized once (baselines.cpp)
+  std::unique_ptr<Impl> impl_;
 };
 
 /// Makes the method or a baseline by name: "irk", "irk_plain" (the method without OTMM and VPCM),

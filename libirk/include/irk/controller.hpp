@@ -18,7 +18,7 @@
 
 namespace irk {
 
-/// The rung of the fallback ladder that produced the command (DESIGN.md, step 8).
+/// The rung of the fallback ladder that produced the command (docs/method.md, step 8).
 enum class Rung : std::uint8_t {
   kHard,               ///< The QP with the task as a hard equality.
   kTaskRelaxed,        ///< Task as a heavily weighted least-squares term; safety rows and bounds hard.
@@ -123,46 +123,11 @@ struct ControllerOptions {
   void validate(const RobotModel& model) const;
 };
 
-/// Kinematics + task velocity for one step; shared by the method and the baselines.
-class TaskStage {
- public:
-  TaskStage(const RobotModel& model, const TaskOptions& options);
-  /// FK at q, task Jacobian J (n×m), pose error and ẋ = ẋ_d + K e on the selected axes.
-  void update(const RobotModel& model, const Eigen::Ref<const Eigen::VectorXd>& q,
-              const TaskReference& reference);
-  const TaskOptions& options() const { return options_; }
-  KinematicsData data;
-  int tip = 0;
-  int n = 0;                         ///< Task rows.
-  Eigen::Matrix<double, 6, Eigen::Dynamic> J_full;  ///< 6×m.
-  Eigen::MatrixXd J;                 ///< n×m, selected rows.
-  Eigen::VectorXd xdot;              ///< n.
-  Vector6d error = Vector6d::Zero();
-  bool angular[6] = {false, false, false, false, false, false};  ///< per selected row
-
- private:
-  TaskOptions options_;
-};
-
-/// True when every entry of the state, the reference and the witnesses is finite.
-bool finiteInputs(const Eigen::Ref<const Eigen::VectorXd>& q,
-                  const Eigen::Ref<const Eigen::VectorXd>& qdot_prev,
-                  const TaskReference& reference, const std::vector<Witness>& witnesses);
-
 /// The brake command: each joint decelerates toward 0 by at most γ q̈_max Δt (NaN entries → 0),
 /// then is clamped into the box when the box is valid.
 void brakeCommand(const RobotModel& model, const JointBoundOptions& options, double dt,
                   const Eigen::Ref<const Eigen::VectorXd>& qdot_prev, const JointBounds* bounds,
                   Eigen::Ref<Eigen::VectorXd> qdot);
-
-/// The start every method's step shares: clears the per-step fields of `result`, records the
-/// nearest witness distance, and either (bad input) writes the brake command with
-/// StepStatus::kInvalidInput and returns false, or updates `task` at q and fills the task error
-/// and ẋ into `result` and returns true.
-bool beginStep(const RobotModel& model, const JointBoundOptions& bounds, double dt, TaskStage& task,
-               const Eigen::Ref<const Eigen::VectorXd>& q,
-               const Eigen::Ref<const Eigen::VectorXd>& qdot_prev, const TaskReference& reference,
-               const std::vector<Witness>& witnesses, StepResult& result);
 
 /// The method: hard task equality with OTMM, joint bounds, VPCM rows, escape rows, in one QP;
 /// the fallback ladder kHard → kTaskRelaxed → kObstaclesSoftened → kBrake.
@@ -177,10 +142,15 @@ bool beginStep(const RobotModel& model, const JointBoundOptions& bounds, double 
 /// @endcode
 /// kTaskRelaxed replaces the equality by ½ ρ_task |J q̇ − ẋ_R|²; kObstaclesSoftened adds one slack
 /// s ≥ 0 to every VPCM row with cost ½ ρ_obs s². After the first step, step() allocates nothing.
+///
+/// `model` must outlive the controller (it is kept by reference), as it must outlive the
+/// baselines (baselines.hpp) and a geometry::Proximity.
 class Controller : public VelocityController {
  public:
   /// @throws InputError when options.validate(model) fails.
   Controller(const RobotModel& model, const ControllerOptions& options);
+  ~Controller() override;
+  Controller(Controller&&) noexcept;
 
   const StepResult& step(const Eigen::Ref<const Eigen::VectorXd>& q,
                          const Eigen::Ref<const Eigen::VectorXd>& qdot_prev,
@@ -189,30 +159,16 @@ class Controller : public VelocityController {
   void reset() override;
   std::string name() const override { return name_; }
   void setName(std::string name) { name_ = std::move(name); }
-  const KinematicsData& kinematics() const override { return task_.data; }
-  const ControllerOptions& options() const { return options_; }
-  const JointBounds& jointBounds() const { return bounds_; }
+  const KinematicsData& kinematics() const override;
+  const ControllerOptions& options() const;
+  const JointBounds& jointBounds() const;
   /// The hard rung's QP as the last step assembled it (for benchmarks and diagnostics).
-  const QpProblem& hardProblem() const { return hard_; }
+  const QpProblem& hardProblem() const;
 
  private:
-  void fillCommon(QpProblem& p, int m);
-  unsigned bindingOf(const QpResult& r, int obstacle_begin, int escape_begin, int rows) const;
-
-  const RobotModel& model_;
-  ControllerOptions options_;
+  struct Impl;  // the rungs' problems and solvers, sized once (controller.cpp)
+  std::unique_ptr<Impl> impl_;
   std::string name_ = "irk";
-  TaskStage task_;
-  Otmm otmm_;
-  Vpcm vpcm_;
-  JointBounds bounds_;
-  StepResult result_;
-  // Per-rung problems and solvers, sized once.
-  QpProblem hard_, relaxed_, softened_;
-  QpSolver hard_solver_, relaxed_solver_, softened_solver_;
-  Eigen::MatrixXd obstacle_rows_;  // max_rows×m
-  Eigen::VectorXd obstacle_rhs_;
-  Eigen::VectorXd phi_, weights_, q_mid_, inv_range2_, escape_dir_, residual_;
 };
 
 }  // namespace irk

@@ -1,0 +1,47 @@
+#pragma once
+// What every method's step shares (internal to libirk: the method in controller.cpp and the
+// baselines in baselines.cpp): kinematics and the task velocity, the input check, the start of a step.
+
+#include <Eigen/Core>
+#include <vector>
+
+#include "irk/controller.hpp"
+
+namespace irk::detail {
+
+/// Kinematics + task velocity for one step; shared by the method and the baselines.
+class TaskStage {
+ public:
+  TaskStage(const RobotModel& model, const TaskOptions& options);
+  /// FK at q, task Jacobian J (n×m), pose error and ẋ = ẋ_d + K e on the selected axes.
+  void update(const RobotModel& model, const Eigen::Ref<const Eigen::VectorXd>& q,
+              const TaskReference& reference);
+  const TaskOptions& options() const { return options_; }
+  KinematicsData data;
+  int tip = 0;
+  int n = 0;                         ///< Task rows.
+  Eigen::Matrix<double, 6, Eigen::Dynamic> J_full;  ///< 6×m.
+  Eigen::MatrixXd J;                 ///< n×m, selected rows.
+  Eigen::VectorXd xdot;              ///< n.
+  Vector6d error = Vector6d::Zero();
+  bool angular[6] = {false, false, false, false, false, false};  ///< per selected row
+
+ private:
+  TaskOptions options_;
+};
+
+/// True when every entry of the state, the reference and the witnesses is finite.
+bool finiteInputs(const Eigen::Ref<const Eigen::VectorXd>& q,
+                  const Eigen::Ref<const Eigen::VectorXd>& qdot_prev,
+                  const TaskReference& reference, const std::vector<Witness>& witnesses);
+
+/// The start every method's step shares: clears the per-step fields of `result`, records the
+/// nearest witness distance, and either (bad input) writes the brake command with
+/// StepStatus::kInvalidInput and returns false, or updates `task` at q and fills the task error
+/// and ẋ into `result` and returns true.
+bool beginStep(const RobotModel& model, const JointBoundOptions& bounds, double dt, TaskStage& task,
+               const Eigen::Ref<const Eigen::VectorXd>& q,
+               const Eigen::Ref<const Eigen::VectorXd>& qdot_prev, const TaskReference& reference,
+               const std::vector<Witness>& witnesses, StepResult& result);
+
+}  // namespace irk::detail
