@@ -32,6 +32,7 @@ add_library(irk_commands STATIC
   commands/inspect.cpp
   commands/text.cpp
   commands/output.cpp
+  commands/interrupt.cpp
   commands/run.cpp
   commands/replay.cpp
   commands/bench.cpp

@@ -10,6 +10,7 @@
 
 #include "bench.hpp"
 #include "inspect.hpp"
+#include "interrupt.hpp"
 #include "replay.hpp"
 #include "run.hpp"
 #include "soak.hpp"
@@ -139,7 +140,7 @@ int main(int argc, char** argv) {
     if (*bench_cmd) irk::apps::runBench(bench, std::cout);
     if (*replay_cmd) irk::apps::runReplay(replay, std::cout);
     if (*tune_cmd) irk::apps::tuneScenarios(tune, std::cout);
-    if (*soak_cmd && !irk::apps::runSoak(soak, std::cout)["passed"].get<bool>()) {
+    if (*soak_cmd && !irk::apps::runSoak(soak, std::cout).passed()) {
       std::cout.flush();
       std::cerr << "irk: failed: the soak found violations (see the report above)\n";
       return 1;
@@ -147,11 +148,7 @@ int main(int argc, char** argv) {
   } catch (const irk::InputError& e) {
     std::cerr << "irk: error: " << e.what() << "\n";
     return 2;
-  } catch (const irk::apps::TuneInterrupted& e) {
-    std::cout.flush();
-    std::cerr << "irk: " << e.what() << "\n";
-    return 130;
-  } catch (const irk::apps::RunInterrupted& e) {
+  } catch (const irk::apps::Interrupted& e) {
     std::cout.flush();
     std::cerr << "irk: " << e.what() << "\n";
     return 130;

@@ -4,15 +4,14 @@
 
 #include <nlohmann/json.hpp>
 
-#include <atomic>
 #include <chrono>
-#include <csignal>
 #include <cmath>
 #include <filesystem>
 #include <cstdint>
 #include <fstream>
 
 #include "irk/errors.hpp"
+#include "interrupt.hpp"
 #include "output.hpp"
 #include "scenario.hpp"
 #include "text.hpp"
@@ -22,27 +21,6 @@ namespace irk::apps {
 namespace fs = std::filesystem;
 
 namespace {
-
-std::atomic<bool> g_interrupted{false};
-extern "C" void onInterrupt(int) { g_interrupted = true; }
-
-// Ctrl-C, SIGTERM and SIGHUP stop a run between steps while this lives; the old handlers return after.
-class InterruptGuard {
- public:
-  InterruptGuard() {
-    g_interrupted = false;
-    for (int k = 0; k < 3; ++k) previous_[k] = std::signal(kSignals[k], onInterrupt);
-  }
-  ~InterruptGuard() {
-    for (int k = 0; k < 3; ++k) std::signal(kSignals[k], previous_[k]);
-  }
-  InterruptGuard(const InterruptGuard&) = delete;
-  InterruptGuard& operator=(const InterruptGuard&) = delete;
-
- private:
-  static constexpr int kSignals[3] = {SIGINT, SIGTERM, SIGHUP};
-  void (*previous_[3])(int);
-};
 
 std::string number(double v) {
   if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
@@ -149,10 +127,7 @@ nlohmann::json toJson(const Metrics& m, const RobotModel& model) {
   j["min_joint_range_margin"] = finite(m.min_joint_range_margin);
   j["jerk_rms"] = m.jerk_rms;
   j["sigma_min"] = finite(m.sigma_min);
-  j["steps_per_rung"] = {{"hard", m.steps_per_rung[0]},
-                         {"task_relaxed", m.steps_per_rung[1]},
-                         {"obstacles_softened", m.steps_per_rung[2]},
-                         {"brake", m.steps_per_rung[3]}};
+  for (int k = 0; k < 4; ++k) j["steps_per_rung"][to_string(static_cast<Rung>(k))] = m.steps_per_rung[static_cast<std::size_t>(k)];
   j["invalid_input_steps"] = m.invalid_input_steps;
   j["limit_recovery_steps"] = m.limit_recovery_steps;
   j["solve_time_us"] = {{"p50", m.solve_time_p50_us}, {"p99", m.solve_time_p99_us}, {"max", m.solve_time_max_us}};
@@ -210,8 +185,8 @@ void simulateAndWrite(Scenario& s, const WitnessProvider& witnesses, OutputFolde
   summary["duration"] = s.simulation.duration > 0 ? s.simulation.duration : s.trajectory->duration();
   std::vector<SimulationResult> results;
   // Ctrl-C stops the run between steps; what was computed is kept in the partial folder.
-  InterruptGuard interrupt_guard;
-  s.simulation.cancelled = [] { return g_interrupted.load(); };
+  InterruptScope interrupt_scope;
+  s.simulation.cancelled = [] { return InterruptScope::requested(); };
   s.simulation.keep_log = false;  // rows are streamed to the CSV; the figures keep a bounded share
   for (const std::string& method : s.methods) {
     auto controller = makeController(*s.model, method, s.controller, s.baseline);
@@ -237,9 +212,9 @@ void simulateAndWrite(Scenario& s, const WitnessProvider& witnesses, OutputFolde
     const nlohmann::json more = extra();  // kept alive for the loop (items() only refers to it)
     for (const auto& [key, value] : more.items()) summary[key] = value;
   }
-  if (g_interrupted) {
+  if (InterruptScope::requested()) {
     writeText(partial / "summary.json", jsonText(summary));
-    throw RunInterrupted("interrupted: kept " + partial.string() + " (" + std::to_string(results.size()) +
+    throw Interrupted("interrupted: kept " + partial.string() + " (" + std::to_string(results.size()) +
                          " of " + std::to_string(s.methods.size()) +
                          " methods, the last one cut short; it holds INCOMPLETE)");
   }

@@ -45,13 +45,7 @@ struct RunSize {
 ///         `max_steps` over all methods ("--max-steps" raises the limit).
 RunSize checkRunSize(const Scenario& scenario, std::int64_t max_steps);
 
-/// Thrown when Ctrl-C stopped a run; the message says what was kept.
-class RunInterrupted : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
-
-/// @throws InputError on bad input (nothing is written then); RunInterrupted after Ctrl-C.
+/// @throws InputError on bad input (nothing is written then); Interrupted (interrupt.hpp) after Ctrl-C, SIGTERM or SIGHUP.
 void runScenario(const RunArgs& args, std::ostream& out);
 
 /// Wraps each method's controller (replay's stale-data guard); may be empty.

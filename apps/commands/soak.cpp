@@ -60,7 +60,69 @@ Eigen::Vector3d randomPointInShell(const Eigen::Vector3d& centre, double r0, dou
 
 }  // namespace
 
-nlohmann::json runSoak(const SoakArgs& args, std::ostream& out) {
+bool clearanceDropIsReported(const StepResult& r, Rung previous_rung, double d, double previous_d) {
+  // Holding or recovering (the clearance does not shrink, at what the joint limits allow) counts as
+  // said: the step's result carries the clearance (min_distance) and its rows push outward. A dip
+  // below 10 um in one cycle is the row's linearization error (curvature of the distance over one
+  // step), not an approach.
+  return (r.min_distance <= d + 1e-12) &&
+         (r.rung == Rung::kObstaclesSoftened || r.rung == Rung::kBrake || previous_rung == Rung::kObstaclesSoftened ||
+          previous_rung == Rung::kBrake || (r.binding & kBindObstacle) != 0 || d > previous_d - 1e-5);
+}
+
+bool SoakReport::passed() const {
+  return nan_commands == 0 && max_position_excess <= 1e-9 && max_velocity_excess <= 1e-9 &&
+         max_acceleration_excess <= 1e-9 && steps_inside_safety_unreported == 0;
+}
+
+nlohmann::json SoakReport::toJson() const {
+  nlohmann::json j;
+  j["scenario"] = scenario;
+  j["robot"] = robot;
+  j["cycles"] = cycles;
+  j["seed"] = seed;
+  j["simulated_s"] = simulated_s;
+  j["wall_s"] = wall_s;
+  j["targets"] = targets;
+  j["acceleration_limit_added"] = acceleration_limit_added;
+  j["nan_commands"] = nan_commands;
+  j["max_position_excess"] = max_position_excess;
+  j["max_velocity_excess"] = max_velocity_excess;
+  j["max_acceleration_excess"] = max_acceleration_excess;
+  j["min_clearance"] = std::isfinite(min_clearance) ? min_clearance : -1.0;
+  j["safety_distance"] = safety_distance;
+  j["steps_inside_safety"] = steps_inside_safety;
+  j["steps_inside_safety_reported"] = steps_inside_safety_reported;
+  j["steps_inside_safety_unreported"] = steps_inside_safety_unreported;
+  for (int k = 0; k < 4; ++k) j["steps_per_rung"][to_string(static_cast<Rung>(k))] = steps_per_rung[static_cast<std::size_t>(k)];
+  j["resident_mib"] = {{"after_warmup", resident_mib_after_warmup},
+                       {"max_after_warmup", resident_mib_max},
+                       {"growth", resident_mib_max - resident_mib_after_warmup}};
+  j["step_us"] = {{"median", step_us_median}, {"p99", step_us_p99}, {"max", step_us_max}};
+  j["cycle_us"] = {{"median", cycle_us_median}, {"p99", cycle_us_p99}, {"max", cycle_us_max}};
+  j["passed"] = passed();
+  return j;
+}
+
+void SoakReport::print(std::ostream& out) const {
+  out << "soak " << scenario << " (" << robot << "): " << cycles << " cycles (" << fixed(simulated_s, 0)
+      << " s simulated) in " << fixed(wall_s, 1) << " s, " << targets << " targets, seed " << seed << "\n"
+      << "  NaN commands " << nan_commands << "; limit excess after integration: position " << max_position_excess
+      << ", velocity " << max_velocity_excess << ", acceleration " << max_acceleration_excess << " (allowed 1e-9)\n"
+      << "  min clearance " << fixed(min_clearance, 4) << " m (d_S " << safety_distance
+      << "); steps inside d_S by > 1 mm: " << steps_inside_safety << ", reported by the step "
+      << steps_inside_safety_reported << ", unreported " << steps_inside_safety_unreported << "\n"
+      << "  rungs hard/relaxed/softened/brake " << steps_per_rung[0] << "/" << steps_per_rung[1] << "/"
+      << steps_per_rung[2] << "/" << steps_per_rung[3] << "\n"
+      << "  resident memory after warm-up " << fixed(resident_mib_after_warmup, 1) << " MiB, max after "
+      << fixed(resident_mib_max, 1) << " MiB\n"
+      << "  step us: median " << fixed(step_us_median, 2) << ", p99 " << fixed(step_us_p99, 2) << ", max "
+      << fixed(step_us_max, 1) << "; full cycle (proximity + step) median " << fixed(cycle_us_median, 2) << ", p99 "
+      << fixed(cycle_us_p99, 2) << ", max " << fixed(cycle_us_max, 1) << "\n"
+      << (passed() ? "  passed\n" : "  FAILED\n");
+}
+
+SoakReport runSoak(const SoakArgs& args, std::ostream& out) {
   if (args.cycles < 100 || args.cycles > 100000000L) throw InputError("--cycles " + std::to_string(args.cycles) + ": expected 100..1e8");
   if (!(args.acceleration > 0.0 && std::isfinite(args.acceleration))) throw InputError("--acceleration: expected a value > 0");
   Scenario s = readScenario(args.scenario);
@@ -203,15 +265,7 @@ nlohmann::json runSoak(const SoakArgs& args, std::ostream& out) {
       // Inside d_S by more than a millimetre: the step must say so (softened rows, brake, or an
       // active obstacle row moving the arm out), in this step or the one before.
       ++below_ds;
-      // Holding or recovering (the clearance does not shrink, at what the joint limits allow)
-      // counts as said: the step's result carries the clearance (min_distance) and its rows push
-      // outward. A dip below 10 um in one cycle is the row's linearization error (curvature of the
-      // distance over one step), not an approach.
-      const bool said = (r.min_distance <= d + 1e-12) &&
-                        (r.rung == Rung::kObstaclesSoftened || r.rung == Rung::kBrake ||
-                         previous_rung == Rung::kObstaclesSoftened || previous_rung == Rung::kBrake ||
-                         (r.binding & kBindObstacle) != 0 || d > previous_d - 1e-5);
-      (said ? below_ds_reported : below_ds_unreported)++;
+      (clearanceDropIsReported(r, previous_rung, d, previous_d) ? below_ds_reported : below_ds_unreported)++;
     }
     previous_rung = r.rung;
     previous_d = d;
@@ -236,51 +290,38 @@ nlohmann::json runSoak(const SoakArgs& args, std::ostream& out) {
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   rss_max = std::max(rss_max, residentMiB());
 
-  nlohmann::json j;
-  j["scenario"] = s.name;
-  j["robot"] = model.name();
-  j["cycles"] = static_cast<long>(step_us->count());
-  j["seed"] = args.seed;
-  j["simulated_s"] = static_cast<double>(step_us->count()) * dt;
-  j["wall_s"] = wall;
-  j["targets"] = segments;
-  j["acceleration_limit_added"] = rebuilt;
-  j["nan_commands"] = nan_commands;
-  j["max_position_excess"] = max_position;
-  j["max_velocity_excess"] = max_velocity;
-  j["max_acceleration_excess"] = max_acceleration;
-  j["min_clearance"] = std::isfinite(min_clearance) ? min_clearance : -1.0;
-  j["safety_distance"] = d_s;
-  j["steps_inside_safety"] = below_ds;
-  j["steps_inside_safety_reported"] = below_ds_reported;
-  j["steps_inside_safety_unreported"] = below_ds_unreported;
-  j["steps_per_rung"] = {{"hard", rungs[0]}, {"task_relaxed", rungs[1]}, {"obstacles_softened", rungs[2]}, {"brake", rungs[3]}};
-  j["resident_mib"] = {{"after_warmup", rss_after_warmup}, {"max_after_warmup", rss_max}, {"growth", rss_max - rss_after_warmup}};
-  j["step_us"] = {{"median", step_us->percentile(0.5)}, {"p99", step_us->percentile(0.99)}, {"max", step_us->percentile(1.0)}};
-  j["cycle_us"] = {{"median", cycle_us->percentile(0.5)}, {"p99", cycle_us->percentile(0.99)}, {"max", cycle_us->percentile(1.0)}};
-  const bool ok = nan_commands == 0 && max_position <= 1e-9 && max_velocity <= 1e-9 && max_acceleration <= 1e-9 &&
-                  below_ds_unreported == 0;
-  j["passed"] = ok;
-
-  out << "soak " << s.name << " (" << model.name() << "): " << step_us->count() << " cycles (" << fixed(j["simulated_s"].get<double>(), 0)
-      << " s simulated) in " << fixed(wall, 1) << " s, " << segments << " targets, seed " << args.seed << "\n"
-      << "  NaN commands " << nan_commands << "; limit excess after integration: position " << max_position
-      << ", velocity " << max_velocity << ", acceleration " << max_acceleration << " (allowed 1e-9)\n"
-      << "  min clearance " << fixed(min_clearance, 4) << " m (d_S " << d_s << "); steps inside d_S by > 1 mm: " << below_ds
-      << ", reported by the step " << below_ds_reported << ", unreported " << below_ds_unreported << "\n"
-      << "  rungs hard/relaxed/softened/brake " << rungs[0] << "/" << rungs[1] << "/" << rungs[2] << "/" << rungs[3] << "\n"
-      << "  resident memory after warm-up " << fixed(rss_after_warmup, 1) << " MiB, max after " << fixed(rss_max, 1) << " MiB\n"
-      << "  step us: median " << fixed(j["step_us"]["median"].get<double>(), 2) << ", p99 " << fixed(j["step_us"]["p99"].get<double>(), 2)
-      << ", max " << fixed(j["step_us"]["max"].get<double>(), 1) << "; full cycle (proximity + step) median "
-      << fixed(j["cycle_us"]["median"].get<double>(), 2) << ", p99 " << fixed(j["cycle_us"]["p99"].get<double>(), 2) << ", max "
-      << fixed(j["cycle_us"]["max"].get<double>(), 1) << "\n"
-      << (ok ? "  passed\n" : "  FAILED\n");
+  SoakReport rep;
+  rep.scenario = s.name;
+  rep.robot = model.name();
+  rep.cycles = static_cast<long>(step_us->count());
+  rep.seed = args.seed;
+  rep.simulated_s = static_cast<double>(step_us->count()) * dt;
+  rep.wall_s = wall;
+  rep.targets = segments;
+  rep.acceleration_limit_added = rebuilt;
+  rep.nan_commands = nan_commands;
+  rep.max_position_excess = max_position;
+  rep.max_velocity_excess = max_velocity;
+  rep.max_acceleration_excess = max_acceleration;
+  rep.min_clearance = min_clearance;
+  rep.safety_distance = d_s;
+  rep.steps_inside_safety = below_ds;
+  rep.steps_inside_safety_reported = below_ds_reported;
+  rep.steps_inside_safety_unreported = below_ds_unreported;
+  rep.steps_per_rung = rungs;
+  rep.resident_mib_after_warmup = rss_after_warmup;
+  rep.resident_mib_max = rss_max;
+  rep.step_us_median = step_us->percentile(0.5), rep.step_us_p99 = step_us->percentile(0.99);
+  rep.step_us_max = step_us->percentile(1.0);
+  rep.cycle_us_median = cycle_us->percentile(0.5), rep.cycle_us_p99 = cycle_us->percentile(0.99);
+  rep.cycle_us_max = cycle_us->percentile(1.0);
+  rep.print(out);
   if (report) {
-    nlohmann::json file = j;
+    nlohmann::json file = rep.toJson();
     file["written_by"] = "irk soak";
     report->write(jsonText(file));
   }
-  return j;
+  return rep;
 }
 
 }  // namespace irk::apps

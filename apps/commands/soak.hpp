@@ -6,8 +6,11 @@
 
 #include <nlohmann/json.hpp>
 
+#include <array>
 #include <ostream>
 #include <string>
+
+#include "irk/controller.hpp"
 
 namespace irk::apps {
 
@@ -20,8 +23,40 @@ struct SoakArgs {
   bool force = false;             ///< Replace an existing report that irk soak wrote.
 };
 
-/// Runs the soak, prints the report and returns it. Exit status: the caller fails the run
-/// (std::runtime_error) when a check failed; the report says which.
-nlohmann::json runSoak(const SoakArgs& args, std::ostream& out);
+/// The soak's clearance rule for one cycle whose clearance d is inside d_S by more than 1 mm: the
+/// step must say so. It does when its result carries that clearance (min_distance ≤ d) and it, or
+/// the step before, used the softened or brake rung, or an obstacle row bound the command, or the
+/// clearance is held (it did not shrink by more than 10 µm since the last cycle, the linearisation
+/// error of one row over one step).
+bool clearanceDropIsReported(const StepResult& step, Rung previous_rung, double d, double previous_d);
+
+/// What a soak found: counts, limit excesses after integration, clearance, memory and times.
+struct SoakReport {
+  std::string scenario, robot;
+  long cycles = 0;
+  unsigned seed = 1;
+  double simulated_s = 0.0, wall_s = 0.0;
+  long targets = 0;
+  bool acceleration_limit_added = false;
+  long nan_commands = 0;
+  double max_position_excess = 0.0, max_velocity_excess = 0.0, max_acceleration_excess = 0.0;
+  double min_clearance = 0.0;  ///< Over all cycles (inf without a witness).
+  double safety_distance = 0.0;
+  long steps_inside_safety = 0, steps_inside_safety_reported = 0, steps_inside_safety_unreported = 0;
+  std::array<long, 4> steps_per_rung{{0, 0, 0, 0}};  ///< Indexed by Rung.
+  double resident_mib_after_warmup = 0.0, resident_mib_max = 0.0;
+  double step_us_median = 0.0, step_us_p99 = 0.0, step_us_max = 0.0;
+  double cycle_us_median = 0.0, cycle_us_p99 = 0.0, cycle_us_max = 0.0;
+
+  /// The pass rule: no NaN command, every limit kept after integration (to 1e-9), and every cycle
+  /// inside d_S reported by its step (clearanceDropIsReported).
+  bool passed() const;
+  nlohmann::json toJson() const;
+  void print(std::ostream& out) const;
+};
+
+/// Runs the soak, prints the report (and writes --json) and returns it; the tool exits with code 1
+/// when !passed().
+SoakReport runSoak(const SoakArgs& args, std::ostream& out);
 
 }  // namespace irk::apps

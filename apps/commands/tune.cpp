@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "irk/errors.hpp"
+#include "interrupt.hpp"
 #include "output.hpp"
 #include "run.hpp"
 #include "irk/geometry/proximity.hpp"
@@ -27,8 +28,6 @@ constexpr const char* kTuneMarker = "# written by irk tune";
 namespace fs = std::filesystem;
 namespace {
 
-std::atomic<bool> g_tune_interrupted{false};
-extern "C" void onTuneInterrupt(int) { g_tune_interrupted = true; }
 
 // Scales of the objective's terms (README, "irk tune").
 constexpr double kPositionScale = 0.005;    // 5 mm of RMS position error
@@ -83,7 +82,7 @@ TuneTerms runCase(Case& c, const ParameterSet* values) {
   auto controller = makeController(*s.model, "irk", s.controller, s.baseline);
   SimulationOptions options = s.simulation;
   options.keep_log = false;
-  options.cancelled = [] { return g_tune_interrupted.load(); };
+  options.cancelled = [] { return InterruptScope::requested(); };
   geometry::Proximity& proximity = *c.proximity;
   const WitnessProvider witnesses = [&](double t, const RobotModel&, const KinematicsData& data,
                                         std::vector<Witness>& w) { proximity.compute(data, t, w); };
@@ -128,7 +127,7 @@ class SimulationCost : public ceres::CostFunction {
     const int k = static_cast<int>(vars_.size()), n = num_residuals();
     std::vector<double> z(parameters[0], parameters[0] + k);
     evaluate(z.data(), residuals);
-    if (g_tune_interrupted) return false;
+    if (InterruptScope::requested()) return false;
     if (jacobians == nullptr || jacobians[0] == nullptr) return true;
     std::vector<double> plus(static_cast<std::size_t>(n)), minus(static_cast<std::size_t>(n));
     for (int j = 0; j < k; ++j) {
@@ -138,7 +137,7 @@ class SimulationCost : public ceres::CostFunction {
       zp[static_cast<std::size_t>(j)] = up, zm[static_cast<std::size_t>(j)] = down;
       evaluate(zp.data(), plus.data());
       evaluate(zm.data(), minus.data());
-      if (g_tune_interrupted) return false;
+      if (InterruptScope::requested()) return false;
       for (int i = 0; i < n; ++i) jacobians[0][i * k + j] = (plus[static_cast<std::size_t>(i)] - minus[static_cast<std::size_t>(i)]) / (up - down);
     }
     return true;
@@ -168,7 +167,7 @@ class Progress : public ceres::IterationCallback {
     const ParameterSet p = toParameters(vars_, z_.data(), start_);
     for (const auto& [name, v] : p) out_ << name << "=" << shortNumber(v) << " ";
     out_ << "\n" << std::flush;
-    return g_tune_interrupted ? ceres::SOLVER_ABORT : ceres::SOLVER_CONTINUE;
+    return InterruptScope::requested() ? ceres::SOLVER_ABORT : ceres::SOLVER_CONTINUE;
   }
   static std::string shortNumber(double v) {
     std::ostringstream s;
@@ -289,12 +288,7 @@ void tuneScenarios(const TuneArgs& args, std::ostream& out) {
     }
   }
 
-  g_tune_interrupted = false;
-  auto previous = std::signal(SIGINT, onTuneInterrupt);
-  struct Restore {
-    void (*handler)(int);
-    ~Restore() { std::signal(SIGINT, handler); }
-  } restore{previous};
+  InterruptScope interrupt_scope;  // Ctrl-C stops the fit between runs; nothing is written then
 
   for (auto* set : {&train, &held}) {
     for (Case& c : *set) buildGeometry(c, sigma2_max);
@@ -322,7 +316,7 @@ void tuneScenarios(const TuneArgs& args, std::ostream& out) {
       Row r{c.scenario.name, set == &train ? "train" : "held out", t, {}};
       r.before.smoothness = 1.0;
       rows.push_back(r);
-      if (g_tune_interrupted) throw TuneInterrupted("interrupted before the fit: nothing written");
+      if (InterruptScope::requested()) throw Interrupted("interrupted before the fit: nothing written");
     }
   }
 
@@ -350,7 +344,7 @@ void tuneScenarios(const TuneArgs& args, std::ostream& out) {
   options.callbacks.push_back(&progress);
   ceres::Solver::Summary summary;
   ceres::Solve(options, &problem, &summary);
-  if (g_tune_interrupted) throw TuneInterrupted("interrupted during the fit: nothing written");
+  if (InterruptScope::requested()) throw Interrupted("interrupted during the fit: nothing written");
   if (summary.termination_type == ceres::FAILURE) throw std::runtime_error("tune: Ceres failed: " + summary.message);
   out << "Ceres: " << ceres::TerminationTypeToString(summary.termination_type) << " after "
       << summary.iterations.size() - 1 << " iterations (" << summary.message << "), objective "

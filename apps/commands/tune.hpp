@@ -24,12 +24,6 @@ struct TuneArgs {
   std::int64_t max_steps = 20'000'000; ///< Refuse a scenario of more steps (all its methods).
 };
 
-/// Thrown when Ctrl-C stopped the fit; nothing is written then.
-class TuneInterrupted : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
-
 /// The residuals of one scenario's run (the objective is half their sum of squares over the
 /// training scenarios); see the README for the scales.
 struct TuneTerms {
@@ -40,7 +34,7 @@ struct TuneTerms {
   bool orientation_tracked = false;
 };
 
-/// @throws InputError on bad input (nothing written); TuneInterrupted after Ctrl-C.
+/// @throws InputError on bad input (nothing written); Interrupted (interrupt.hpp) after Ctrl-C.
 void tuneScenarios(const TuneArgs& args, std::ostream& out);
 
 }  // namespace irk::apps
