@@ -222,8 +222,9 @@ SoakReport runSoak(const SoakArgs& args, std::ostream& out) {
   double segment_start = 0.0, segment_end = -1.0, next_cloud = 0.0;
   auto step_us = std::make_unique<TimeHistogram>(), cycle_us = std::make_unique<TimeHistogram>();
   long nan_commands = 0, below_ds = 0, below_ds_reported = 0, below_ds_unreported = 0, segments = 0;
-  std::array<long, 4> rungs{{0, 0, 0, 0}};
-  double max_position = 0.0, max_velocity = 0.0, max_acceleration = 0.0, min_clearance = kInf;
+  // The metrics simulate() computes, from the same accumulator: rungs, clearance, limit use.
+  MetricsAccumulator metrics(model, dt, d_s, 0.0);
+  Eigen::VectorXd qdot_prev2 = qdot_prev;
   double rss_after_warmup = 0.0, rss_max = 0.0;
   const long warmup = std::max(1000L, args.cycles / 10);
   Rung previous_rung = Rung::kHard;
@@ -257,10 +258,9 @@ SoakReport runSoak(const SoakArgs& args, std::ostream& out) {
       ++nan_commands;
       break;
     }
-    ++rungs[static_cast<std::size_t>(r.rung)];
+    metrics.addCommand(r, qdot_prev, qdot_prev2, witnesses);
     double d = kInf;
     for (const Witness& w : witnesses) d = std::min(d, w.distance);
-    min_clearance = std::min(min_clearance, d);
     if (d < d_s - 1e-3) {
       // Inside d_S by more than a millimetre: the step must say so (softened rows, brake, or an
       // active obstacle row moving the arm out), in this step or the one before.
@@ -269,17 +269,10 @@ SoakReport runSoak(const SoakArgs& args, std::ostream& out) {
     }
     previous_rung = r.rung;
     previous_d = d;
-    for (int i = 0; i < m; ++i) {
-      const JointLimits& l = model.joints()[static_cast<std::size_t>(i)].limits;
-      max_velocity = std::max(max_velocity, std::abs(r.qdot[i]) - l.velocity);
-      max_acceleration = std::max(max_acceleration, std::abs(r.qdot[i] - qdot_prev[i]) / dt - l.acceleration);
-    }
     q += r.qdot * dt;
+    qdot_prev2 = qdot_prev;
     qdot_prev = r.qdot;
-    for (int i = 0; i < m; ++i) {
-      const Joint& j = model.joints()[static_cast<std::size_t>(i)];
-      if (j.hasPositionLimits()) max_position = std::max({max_position, j.limits.lower - q[i], q[i] - j.limits.upper});
-    }
+    metrics.addState(q);
     if (k == warmup) rss_after_warmup = residentMiB();
     if (k > warmup && k % 1000 == 0) rss_max = std::max(rss_max, residentMiB());
     if (k > 0 && k % std::max(1L, args.cycles / 10) == 0) {
@@ -300,15 +293,16 @@ SoakReport runSoak(const SoakArgs& args, std::ostream& out) {
   rep.targets = segments;
   rep.acceleration_limit_added = rebuilt;
   rep.nan_commands = nan_commands;
-  rep.max_position_excess = max_position;
-  rep.max_velocity_excess = max_velocity;
-  rep.max_acceleration_excess = max_acceleration;
-  rep.min_clearance = min_clearance;
+  const Metrics mt = metrics.finish();
+  rep.max_position_excess = mt.max_position_violation;
+  rep.max_velocity_excess = std::max(0.0, mt.max_velocity_excess);
+  rep.max_acceleration_excess = std::max(0.0, mt.max_acceleration_excess);
+  rep.min_clearance = mt.min_clearance;
   rep.safety_distance = d_s;
   rep.steps_inside_safety = below_ds;
   rep.steps_inside_safety_reported = below_ds_reported;
   rep.steps_inside_safety_unreported = below_ds_unreported;
-  rep.steps_per_rung = rungs;
+  for (std::size_t k = 0; k < 4; ++k) rep.steps_per_rung[k] = static_cast<long>(mt.steps_per_rung[k]);
   rep.resident_mib_after_warmup = rss_after_warmup;
   rep.resident_mib_max = rss_max;
   rep.step_us_median = step_us->percentile(0.5), rep.step_us_p99 = step_us->percentile(0.99);

@@ -56,6 +56,98 @@ void SimulationOptions::validate() const {
   }
 }
 
+MetricsAccumulator::MetricsAccumulator(const RobotModel& model, double dt, double safety_distance, double settle_time)
+    : model_(model), dt_(dt), safety_distance_(safety_distance), settle_time_(settle_time) {
+  const std::size_t num_links = model.links().size();
+  m_.min_clearance = kInf;
+  m_.min_clearance_per_link.assign(num_links, kInf);
+  m_.min_joint_range_margin = kInf;
+  m_.sigma_min = kInf;
+  m_.max_velocity_excess = -kInf;
+  m_.max_acceleration_excess = -kInf;
+  link_clearance_.assign(num_links, kInf);
+}
+
+void MetricsAccumulator::addCommand(const StepResult& r, const Eigen::Ref<const Eigen::VectorXd>& qdot_prev,
+                                    const Eigen::Ref<const Eigen::VectorXd>& qdot_prev2,
+                                    const std::vector<Witness>& witnesses) {
+  const int num_links = static_cast<int>(link_clearance_.size());
+  std::fill(link_clearance_.begin(), link_clearance_.end(), kInf);
+  for (const Witness& w : witnesses) {
+    if (w.link >= 0 && w.link < num_links) link_clearance_[w.link] = std::min(link_clearance_[w.link], w.distance);
+  }
+  for (int l = 0; l < num_links; ++l) {
+    m_.min_clearance_per_link[l] = std::min(m_.min_clearance_per_link[l], link_clearance_[l]);
+    m_.min_clearance = std::min(m_.min_clearance, link_clearance_[l]);
+  }
+  if (r.min_distance < kInf) {
+    m_.max_penetration_of_safety = std::max(m_.max_penetration_of_safety, safety_distance_ - r.min_distance);
+  }
+  m_.sigma_min = std::min(m_.sigma_min, r.sigma_min);
+  m_.steps_per_rung[static_cast<int>(r.rung)]++;
+  if (r.status == StepStatus::kInvalidInput) ++m_.invalid_input_steps;
+  if (r.limits_recovering) ++m_.limit_recovery_steps;
+  solve_times_.add(r.solve_time_us);
+  const Eigen::VectorXd& qdot = r.qdot;
+  for (int i = 0; i < model_.numJoints(); ++i) {
+    const JointLimits& l = model_.joints()[i].limits;
+    m_.max_velocity_ratio = std::max(m_.max_velocity_ratio, std::abs(qdot[i]) / l.velocity);
+    m_.max_velocity_excess = std::max(m_.max_velocity_excess, std::abs(qdot[i]) - l.velocity);
+    if (std::isfinite(l.acceleration)) {
+      const double acceleration = std::abs(qdot[i] - qdot_prev[i]) / dt_;
+      m_.max_acceleration_ratio = std::max(m_.max_acceleration_ratio, std::abs(qdot[i] - qdot_prev[i]) / dt_ / l.acceleration);
+      m_.max_acceleration_excess = std::max(m_.max_acceleration_excess, acceleration - l.acceleration);
+    }
+  }
+  if (commands_ >= 2) {
+    // Third difference of q is the second difference of q̇.
+    jerk_sq_ += (qdot - 2 * qdot_prev + qdot_prev2).squaredNorm() / (dt_ * dt_ * dt_ * dt_);
+    ++jerk_count_;
+  }
+  ++commands_;
+}
+
+void MetricsAccumulator::addTracking(double t, double pe, double oe) {
+  pos_sq_ += pe * pe;
+  ori_sq_ += oe * oe;
+  ++tracked_;
+  m_.position_error_max = std::max(m_.position_error_max, pe);
+  m_.orientation_error_max = std::max(m_.orientation_error_max, oe);
+  if (t >= settle_time_) {
+    ++m_.steps_after_settle;
+    m_.position_error_max_after_settle = std::max(m_.position_error_max_after_settle, pe);
+    m_.orientation_error_max_after_settle = std::max(m_.orientation_error_max_after_settle, oe);
+  }
+}
+
+void MetricsAccumulator::addState(const Eigen::Ref<const Eigen::VectorXd>& q) {
+  for (int i = 0; i < model_.numJoints(); ++i) {
+    const JointLimits& l = model_.joints()[i].limits;
+    if (!model_.joints()[i].hasPositionLimits()) continue;
+    m_.max_position_violation = std::max({m_.max_position_violation, l.lower - q[i], q[i] - l.upper});
+    if (l.upper > l.lower) {
+      m_.min_joint_range_margin =
+          std::min(m_.min_joint_range_margin, std::min(q[i] - l.lower, l.upper - q[i]) / (l.upper - l.lower));
+    }
+  }
+}
+
+Metrics MetricsAccumulator::finish() const {
+  Metrics out = m_;
+  out.steps = commands_;
+  if (tracked_ > 0) {
+    out.position_error_rms = std::sqrt(pos_sq_ / static_cast<double>(tracked_));
+    out.orientation_error_rms = std::sqrt(ori_sq_ / static_cast<double>(tracked_));
+  }
+  if (commands_ > 0) {
+    out.solve_time_p50_us = solve_times_.percentile(0.5);
+    out.solve_time_p99_us = solve_times_.percentile(0.99);
+    out.solve_time_max_us = solve_times_.percentile(1.0);
+  }
+  if (jerk_count_ > 0) out.jerk_rms = std::sqrt(jerk_sq_ / static_cast<double>(jerk_count_));
+  return out;
+}
+
 SimulationResult simulate(const RobotModel& model, VelocityController& controller,
                           const Trajectory& trajectory, const WitnessProvider& provider,
                           const Eigen::VectorXd& q0, const SimulationOptions& options) {
@@ -65,29 +157,19 @@ SimulationResult simulate(const RobotModel& model, VelocityController& controlle
   const double dt = options.dt;
   const double duration = options.duration > 0.0 ? options.duration : trajectory.duration();
   const std::int64_t steps = stepCount(duration, dt);
-  const int num_links = static_cast<int>(model.links().size());
 
   SimulationResult out;
   out.method = controller.name();
-  Metrics& mt = out.metrics;
-  mt.min_clearance = kInf;
-  mt.min_clearance_per_link.assign(num_links, kInf);
-  mt.min_joint_range_margin = kInf;
-  mt.sigma_min = kInf;
+  MetricsAccumulator metrics(model, dt, options.safety_distance, options.settle_time);
   if (options.keep_log) out.log.reserve(static_cast<std::size_t>(std::min<std::int64_t>(steps, 1 << 20)));
 
   Eigen::VectorXd q = q0, qdot = Eigen::VectorXd::Zero(m), qdot_prev = qdot;
   Eigen::VectorXd qdot_prev2 = qdot;
   std::vector<Witness> witnesses;
-  TimeHistogram solve_times;  // fixed memory, whatever the length of the run
-  std::vector<double> link_clearance(num_links);
   KinematicsData probe(model);
-  double pos_sq = 0, ori_sq = 0, jerk_sq = 0;
-  std::int64_t jerk_count = 0;
   controller.reset();
 
-  std::int64_t done = 0;
-  for (std::int64_t k = 0; k < steps; ++k, ++done) {
+  for (std::int64_t k = 0; k < steps; ++k) {
     if (options.cancelled && options.cancelled()) {
       out.interrupted = true;
       break;
@@ -106,57 +188,15 @@ SimulationResult simulate(const RobotModel& model, VelocityController& controlle
 
     const StepResult& r = controller.step(q, qdot_prev, reference, witnesses);
     qdot = r.qdot;
-
-    // Metrics at this step's state.
-    const TaskReference now = trajectory.sample(t);
-    std::fill(link_clearance.begin(), link_clearance.end(), kInf);
-    for (const Witness& w : witnesses) {
-      if (w.link >= 0 && w.link < num_links) {
-        link_clearance[w.link] = std::min(link_clearance[w.link], w.distance);
-      }
-    }
-    for (int l = 0; l < num_links; ++l) {
-      mt.min_clearance_per_link[l] = std::min(mt.min_clearance_per_link[l], link_clearance[l]);
-      mt.min_clearance = std::min(mt.min_clearance, link_clearance[l]);
-    }
-    if (r.min_distance < kInf) {
-      mt.max_penetration_of_safety =
-          std::max(mt.max_penetration_of_safety, options.safety_distance - r.min_distance);
-    }
+    metrics.addCommand(r, qdot_prev, qdot_prev2, witnesses);
     // Tracking error against the trajectory at t (for every form): the actual pose is the
     // reference the controller saw, less its error.
+    const TaskReference now = trajectory.sample(t);
     const Eigen::Vector3d p_actual = reference.pose.translation() - r.pose_error.head<3>();
-    const Eigen::Matrix3d R_actual =
-        expSO3(-r.pose_error.tail<3>()) * reference.pose.linear();
+    const Eigen::Matrix3d R_actual = expSO3(-r.pose_error.tail<3>()) * reference.pose.linear();
     const double pe = (now.pose.translation() - p_actual).norm();
     const double oe = logSO3(now.pose.linear() * R_actual.transpose()).norm();
-    pos_sq += pe * pe;
-    ori_sq += oe * oe;
-    mt.position_error_max = std::max(mt.position_error_max, pe);
-    mt.orientation_error_max = std::max(mt.orientation_error_max, oe);
-    if (t >= options.settle_time) {
-      ++mt.steps_after_settle;
-      mt.position_error_max_after_settle = std::max(mt.position_error_max_after_settle, pe);
-      mt.orientation_error_max_after_settle = std::max(mt.orientation_error_max_after_settle, oe);
-    }
-    mt.sigma_min = std::min(mt.sigma_min, r.sigma_min);
-    mt.steps_per_rung[static_cast<int>(r.rung)]++;
-    if (r.status == StepStatus::kInvalidInput) ++mt.invalid_input_steps;
-    if (r.limits_recovering) ++mt.limit_recovery_steps;
-    solve_times.add(r.solve_time_us);
-    for (int i = 0; i < m; ++i) {
-      const JointLimits& l = model.joints()[i].limits;
-      mt.max_velocity_ratio = std::max(mt.max_velocity_ratio, std::abs(qdot[i]) / l.velocity);
-      if (std::isfinite(l.acceleration)) {
-        mt.max_acceleration_ratio = std::max(
-            mt.max_acceleration_ratio, std::abs(qdot[i] - qdot_prev[i]) / dt / l.acceleration);
-      }
-    }
-    if (k >= 2) {
-      // Third difference of q is the second difference of q̇.
-      jerk_sq += (qdot - 2 * qdot_prev + qdot_prev2).squaredNorm() / (dt * dt * dt * dt);
-      ++jerk_count;
-    }
+    metrics.addTracking(t, pe, oe);
 
     if (options.keep_log || options.on_row) {
       LogRow row;
@@ -169,7 +209,7 @@ SimulationResult simulate(const RobotModel& model, VelocityController& controlle
       row.orientation_error = oe;
       row.sigma_min = r.sigma_min;
       row.min_distance = r.min_distance;
-      row.link_clearance = link_clearance;
+      row.link_clearance = metrics.linkClearance();
       row.rung = r.rung;
       row.status = r.status;
       row.binding = r.binding;
@@ -185,26 +225,9 @@ SimulationResult simulate(const RobotModel& model, VelocityController& controlle
     q += qdot * dt;
     qdot_prev2 = qdot_prev;
     qdot_prev = qdot;
-    for (int i = 0; i < m; ++i) {
-      const JointLimits& l = model.joints()[i].limits;
-      if (!model.joints()[i].hasPositionLimits()) continue;
-      mt.max_position_violation =
-          std::max({mt.max_position_violation, l.lower - q[i], q[i] - l.upper});
-      if (l.upper > l.lower) {
-        mt.min_joint_range_margin = std::min(
-            mt.min_joint_range_margin, std::min(q[i] - l.lower, l.upper - q[i]) / (l.upper - l.lower));
-      }
-    }
+    metrics.addState(q);
   }
-  mt.steps = done;
-  if (done > 0) {
-    mt.position_error_rms = std::sqrt(pos_sq / static_cast<double>(done));
-    mt.orientation_error_rms = std::sqrt(ori_sq / static_cast<double>(done));
-    mt.solve_time_p50_us = solve_times.percentile(0.5);
-    mt.solve_time_p99_us = solve_times.percentile(0.99);
-    mt.solve_time_max_us = solve_times.percentile(1.0);
-  }
-  if (jerk_count > 0) mt.jerk_rms = std::sqrt(jerk_sq / static_cast<double>(jerk_count));
+  out.metrics = metrics.finish();
   out.final_q = q;
   return out;
 }

@@ -95,6 +95,8 @@ struct Metrics {
   double max_penetration_of_safety = 0;     ///< max(d_S − d, 0).
   double max_velocity_ratio = 0;            ///< max |q̇_i| / q̇_max_i.
   double max_acceleration_ratio = 0;        ///< max |q̈_i| / q̈_max_i (finite limits only).
+  double max_velocity_excess = 0;           ///< max (|q̇_i| − q̇_max_i), ≤ 0 when the limits hold.
+  double max_acceleration_excess = 0;       ///< max (|q̈_i| − q̈_max_i) (finite limits only).
   double max_position_violation = 0;        ///< max distance outside [q_l, q_u] (rad or m).
   double min_joint_range_margin = 0;        ///< min distance to a position limit / range.
   double jerk_rms = 0;                      ///< RMS of the third difference of q / Δt³.
@@ -105,6 +107,36 @@ struct Metrics {
   /// From a TimeHistogram (0.25 % bins); the maximum is exact.
   double solve_time_p50_us = 0, solve_time_p99_us = 0, solve_time_max_us = 0;
   std::int64_t steps = 0;
+};
+
+/// The metrics accumulated step by step in fixed memory, for runs of any length: the one place
+/// they are computed (simulate() and irk soak). Per step, in any order: addCommand, addTracking
+/// (when there is a trajectory to compare with), addState (after integrating); then finish().
+class MetricsAccumulator {
+ public:
+  MetricsAccumulator(const RobotModel& model, double dt, double safety_distance, double settle_time);
+  /// The command `r` of a step from (q̇_prev, q̇_prev2, the commands of the two steps before; the
+  /// jerk counts from the third step), with the witnesses it saw: clearances, rung, status, σ_min,
+  /// velocity and acceleration use, jerk and solve time.
+  void addCommand(const StepResult& r, const Eigen::Ref<const Eigen::VectorXd>& qdot_prev,
+                  const Eigen::Ref<const Eigen::VectorXd>& qdot_prev2, const std::vector<Witness>& witnesses);
+  /// The tracking errors at time t against the trajectory.
+  void addTracking(double t, double position_error, double orientation_error);
+  /// The configuration after integrating the command: position limits and range margins.
+  void addState(const Eigen::Ref<const Eigen::VectorXd>& q);
+  /// Per model link, the clearance of the last addCommand (inf without a witness).
+  const std::vector<double>& linkClearance() const { return link_clearance_; }
+  /// The metrics over the steps added so far.
+  Metrics finish() const;
+
+ private:
+  const RobotModel& model_;
+  double dt_, safety_distance_, settle_time_;
+  Metrics m_;
+  std::vector<double> link_clearance_;
+  TimeHistogram solve_times_;
+  double pos_sq_ = 0, ori_sq_ = 0, jerk_sq_ = 0;
+  std::int64_t commands_ = 0, tracked_ = 0, jerk_count_ = 0;
 };
 
 struct SimulationResult {
