@@ -1,4 +1,4 @@
-// VPCM rows (eq. 16–19) and their smoothing laws.
+// VPCM rows (eq. 17–19) and their smoothing laws.
 
 #include "irk/vpcm.hpp"
 

@@ -220,6 +220,7 @@ void runReplay(const ReplayArgs& args, std::ostream& out) {
     while (next < frames.size() && frames[next].time <= t + 1e-12) {
       const Frame& frame = frames[next++];
       const auto start = std::chrono::steady_clock::now();
+      const char* kind = "unreadable";  // until the frame has been read
       try {
         std::shared_ptr<geometry::OccupancyMap> map;
         const std::string ext = frame.path.extension().string();
@@ -229,7 +230,10 @@ void runReplay(const ReplayArgs& args, std::ostream& out) {
           map = std::make_shared<geometry::OccupancyMap>(mo);
           map->insert(geometry::readPointCloud(frame.path.string()), X_WC);
         }
-        if (map->numOccupied() == 0) throw InputError(frame.path.string() + ": no valid points");
+        if (map->numOccupied() == 0) {
+          kind = "empty";
+          throw InputError(frame.path.string() + ": no valid points");
+        }
         proximity.setCloud(replay_index, map);
         last_good = frame.time;
         last_good_is_final = next == frames.size();
@@ -238,8 +242,7 @@ void runReplay(const ReplayArgs& args, std::ostream& out) {
         ++frames_used;
       } catch (const InputError& e) {
         // A bad frame (missing, truncated, corrupt, empty): keep the last good map and say so.
-        const std::string what = e.what();
-        report(fault(t, frame.path.filename().string(), what.find("no valid points") != std::string::npos ? "empty" : "unreadable", what));
+        report(fault(t, frame.path.filename().string(), kind, e.what()));
       }
     }
     // Stale data: the map is older than the limit, unless it came from the recording's last frame

@@ -46,6 +46,7 @@ Eigen::Vector3d anyPerpendicular(const Eigen::Vector3d& v) {
   return p.norm() > 0 ? Eigen::Vector3d(p.normalized()) : Eigen::Vector3d::UnitZ();
 }
 
+// eq. 16: the witness direction r = (p_c − p_o)/|p_c − p_o| (here of the cores' closest points).
 // Fills a witness from the nearest points of two round shapes: the cores' closest points q_link,
 // q_obs and the radii to subtract.
 void roundWitness(const Eigen::Vector3d& q_link, double r_link, const Eigen::Vector3d& q_obs, double r_obs,

@@ -18,7 +18,8 @@ namespace irk::geometry::detail {
 void segmentSegment(const Eigen::Vector3d& p1, const Eigen::Vector3d& q1, const Eigen::Vector3d& p2,
                     const Eigen::Vector3d& q2, double& s, double& t);
 
-/// The parameter u ∈ [0, 1] of the point of segment a + u (b − a) nearest to p (0 for a point).
+/// The parameter u ∈ [0, 1] of the point of segment a + u (b − a) nearest to p (0 for a point):
+/// the paper's critical point O_C of a link for an obstacle point (eq. 14–15 and its three cases).
 inline double closestOnSegment(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& p) {
   const Eigen::Vector3d ab = b - a;
   const double len2 = ab.squaredNorm();

@@ -150,7 +150,7 @@ Obstacle Obstacle::fromCloud(std::string name, std::shared_ptr<const OccupancyMa
 void Obstacle::validate() const {
   auto positive = [&](double v, const char* what) {
     if (!(v > 0.0 && std::isfinite(v))) {
-      throw InputError("obstacle '" + name + "': " + what + ": expected a finite value > 0, got " + formatNumber(v));
+      requirePositive(v, "obstacle '" + name + "': " + what);
     }
   };
   switch (shape) {

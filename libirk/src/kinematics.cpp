@@ -148,7 +148,11 @@ void forwardKinematics(const RobotModel& model, KinematicsData& data,
 }
 
 const Eigen::Isometry3d& linkPose(const KinematicsData& data, int link) {
-  return data.linkPoses().at(static_cast<std::size_t>(link));
+  if (link < 0 || static_cast<std::size_t>(link) >= data.linkPoses().size()) {
+    throw InputError("linkPose: link " + std::to_string(link) + " is not a link of the model (0.." +
+                     std::to_string(static_cast<long>(data.linkPoses().size()) - 1) + ")");
+  }
+  return data.linkPoses()[static_cast<std::size_t>(link)];
 }
 
 void frameJacobian(const RobotModel& model, const KinematicsData& data, int link,

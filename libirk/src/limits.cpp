@@ -93,9 +93,9 @@ void computeJointBounds(const RobotModel& model, const JointBoundOptions& option
     JointLimitState state = JointLimitState::kInside;
 
     // Velocity and acceleration: the hard part of the box.
-    double hard_lo = -v_max, hard_hi = v_max;
+    double hard_lo = -v_max, hard_hi = v_max;  // eq. 10: β q̇_l ≤ q̇ ≤ β q̇_u
     BoundSource hard_lo_src = BoundSource::kVelocity, hard_hi_src = BoundSource::kVelocity;
-    if (v_prev - step > hard_lo) {
+    if (v_prev - step > hard_lo) {  // eq. 11: q̇(t − Δt) + Δt γ q̈_l ≤ q̇ ≤ q̇(t − Δt) + Δt γ q̈_u
       hard_lo = v_prev - step;
       hard_lo_src = BoundSource::kAcceleration;
     }
@@ -124,7 +124,7 @@ void computeJointBounds(const RobotModel& model, const JointBoundOptions& option
         pos_hi = to_upper / recovery;
         state = JointLimitState::kOutsidePosition;
       } else {
-        pos_hi = options.braking ? brakingSpeed(to_upper, a_max, dt) : to_upper / dt;
+        pos_hi = options.braking ? brakingSpeed(to_upper, a_max, dt) : to_upper / dt;  // eq. 9 (h q_u − q)/Δt
       }
       if (to_lower < 0.0) {
         pos_lo = -to_lower / recovery;
@@ -135,6 +135,7 @@ void computeJointBounds(const RobotModel& model, const JointBoundOptions& option
       if (pos_lo > pos_hi) pos_lo = pos_hi = 0.5 * (pos_lo + pos_hi);  // range narrower than 0
     }
 
+    // eq. 12–13: the box is the max of the lower and the min of the upper bounds.
     double lo = hard_lo, hi = hard_hi;
     BoundSource lo_src = hard_lo_src, hi_src = hard_hi_src;
     if (pos_lo > lo) {

@@ -29,7 +29,8 @@ void Otmm::modify(const OtmmOptions& options, const Eigen::Ref<const Eigen::Matr
   checkSize(xdot_R.size(), n, "Otmm: xdot_R");
   scale_.resize(n);
   for (int i = 0; i < n; ++i) scale_[i] = angular_rows[i] ? options.characteristic_length : 1.0;
-  // M = (S J)(S J)ᵀ = S (J Jᵀ) S; its eigenvectors are the left singular vectors of S·J.
+  // eq. 20 (J = U Σ Vᵀ) through M = (S J)(S J)ᵀ = S (J Jᵀ) S: its eigenvectors are the left
+  // singular vectors of S·J, its eigenvalues the squared singular values.
   M_.resize(n, n);
   M_.noalias() = J * J.transpose();
   M_ = scale_.asDiagonal() * M_ * scale_.asDiagonal();
@@ -50,7 +51,7 @@ void Otmm::modify(const OtmmOptions& options, const Eigen::Ref<const Eigen::Matr
       if (sigma_[i] > options.sigma_s) break;  // ascending
       const double keep = otmmFactor(sigma_[i], options.sigma_s, options.kappa);
       const double component = U.col(i).dot(scaled_);
-      scaled_ -= (1.0 - keep) * component * U.col(i);
+      scaled_ -= (1.0 - keep) * component * U.col(i);  // eq. 21, for every σ_i ≤ σ_s
       ++modified_;
     }
   }

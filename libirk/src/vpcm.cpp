@@ -108,12 +108,13 @@ int Vpcm::buildRows(const RobotModel& model, const KinematicsData& data,
       J_point_ -= J_other_;
     }
     const Eigen::Vector3d& r = witness.normal_W;
-    // P = rᵀ (J q̇_prev − v_o): the measured rate of the distance.
+    // eq. 17: P = rᵀ (J_O q̇_prev − v_o), the measured rate of the distance.
     const double r_v = r.dot(witness.obstacle_velocity_W);
     Eigen::Vector3d v_link;
     v_link.noalias() = J_point_ * qdot_prev;
     const double P = r.dot(v_link) - r_v;
 
+    // eq. 18: the smoothing t (and two laws beyond the paper).
     bool has_row = true;
     double t = 0.0;
     switch (options_.law) {
@@ -148,6 +149,7 @@ int Vpcm::buildRows(const RobotModel& model, const KinematicsData& data,
       }
     }
     if (!has_row || count >= options_.max_rows) continue;
+    // eq. 19: rᵀ J_O q̇ ≥ t + rᵀ v_o, one row per witness.
     rows.row(count).noalias() = r.transpose() * J_point_;
     rhs[count] = t + r_v;
     row_witness_[count] = w;

@@ -1,7 +1,8 @@
 #pragma once
 /// @file
 /// The error type for bad user input. Numerical outcomes (infeasible, singular) are statuses, never
-/// exceptions; broken internal invariants are asserts.
+/// exceptions. There is no third channel: the code keeps no asserts (a release build would drop
+/// them); internal invariants are what the tests, the sanitizer build and the fuzz targets check.
 
 #include <stdexcept>
 #include <string>
@@ -20,7 +21,9 @@ class InputError : public std::invalid_argument {
 void checkSize(long actual, long expected, const char* what);
 
 /// Throws InputError("what: expected a finite value > 0, got VALUE") unless value is finite and > 0.
+/// (`what` is a C string so that a check in the control loop builds no string unless it fails.)
 void requirePositive(double value, const char* what);
+inline void requirePositive(double value, const std::string& what) { requirePositive(value, what.c_str()); }
 
 /// Formats a double for messages: shortest round-trip form, "nan", "inf", "-inf".
 std::string formatNumber(double value);

@@ -1,7 +1,7 @@
 #pragma once
 /// @file
 /// Closed-loop simulation with perfect velocity tracking (as in the paper), a per-step log and the
-/// metrics of DESIGN.md.
+/// metrics of docs/method.md.
 
 #include <Eigen/Core>
 #include <array>
@@ -84,7 +84,7 @@ struct LogRow {
   double solve_time_us = 0.0;
 };
 
-/// The metrics of DESIGN.md over one run.
+/// The metrics of docs/method.md over one run.
 struct Metrics {
   double position_error_rms = 0, position_error_max = 0;
   double orientation_error_rms = 0, orientation_error_max = 0;

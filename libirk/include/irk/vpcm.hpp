@@ -1,6 +1,7 @@
 #pragma once
 /// @file
-/// Obstacle avoidance as inequality rows on q̇ (VPCM, paper eq. 14–19). Knows no geometry library:
+/// Obstacle avoidance as inequality rows on q̇ (VPCM, paper eq. 17–19; the witnesses of eq. 14–16
+/// come from the geometry layer). Knows no geometry library:
 /// the geometry layer fills Witness structs.
 
 #include <Eigen/Core>
