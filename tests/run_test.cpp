@@ -579,3 +579,50 @@ TEST(ScenarioFile, AMovingCloudIsARigidBodyWithTheExactPointVelocity) {
 
 }  // namespace
 }  // namespace irk
+
+namespace irk {
+namespace {
+
+// FNV-1a (64 bits) of a CSV's text without its last column (solve_time_us, the only timing one).
+std::uint64_t digestWithoutTiming(const std::filesystem::path& csv) {
+  std::ifstream in(csv);
+  std::string line;
+  std::uint64_t h = 0xcbf29ce484222325ull;
+  while (std::getline(in, line)) {
+    const std::string kept = line.substr(0, line.rfind(',')) + "\n";
+    for (const unsigned char c : kept) h = (h ^ c) * 0x100000001b3ull;
+  }
+  return h;
+}
+
+// The restructuring into kernels, layers and named formulations changed no number: these digests
+// are of the runs of the code before it (commit 67fa319, the same compiler and flags). A change of
+// the method's numbers updates them deliberately, saying why in its commit.
+TEST(GoldenRuns, OutputsAreBitForBitThoseOfTheCodeBeforeTheRestructuringApartFromTiming) {
+  namespace fs = std::filesystem;
+#if defined(__clang__)
+  GTEST_SKIP() << "the digests are of the gcc Release build";
+#endif
+  const fs::path dir = fs::temp_directory_path() / ("irk_golden_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  const std::map<std::string, std::map<std::string, std::uint64_t>> expected = {
+      {"paper_example1",
+       {{"dls", 0x0a0920084f5b1b9cull}, {"irk", 0x0caf5dbeb5950b5full}, {"irk_plain", 0x1e00f5f284acc1e3ull},
+        {"weighted_sum", 0x462b492bbb0b3f3dull}}},
+      {"irk7_moving_sphere",
+       {{"dls", 0x36f72b56ec9e2ae8ull}, {"irk", 0x91b475f010409927ull}, {"irk_plain", 0xb3d8b418a35f6bc2ull}}},
+      {"irk7_shelf", {{"irk", 0x58138d519644e7c9ull}, {"irk_plain", 0xb698a2c39d3cc671ull}}},
+  };
+  for (const auto& [name, methods] : expected) {
+    const fs::path out = dir / name;
+    const auto r = irk({"run", test::projectDir() + "/data/scenarios/" + name + ".yaml", "-o", out.string()});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    for (const auto& [method, digest] : methods) {
+      EXPECT_EQ(digestWithoutTiming(out / (method + ".csv")), digest) << name << " " << method;
+    }
+  }
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace irk
