@@ -58,6 +58,135 @@ Eigen::Vector3d randomPointInShell(const Eigen::Vector3d& centre, double r0, dou
   return centre + std::uniform_real_distribution<double>(r0, r1)(rng) * d;
 }
 
+// The soak's world: two spheres, a box and a cylinder on random waypoints through the workspace
+// (they cross the arm at times), and a point-cloud blob that jumps every 0.5 s, never appearing
+// closer to the arm than its reach d_S + sigma2 (a sensor sees an obstacle come; a teleport inside
+// the reach would be no test of the method).
+class SoakScene {
+ public:
+  SoakScene(const RobotModel& model, const Scenario& s, const Eigen::Vector3d& base, double reach, double horizon,
+            std::mt19937_64& rng)
+      : model_(model),
+        probe_(model),
+        base_(base),
+        reach_(reach),
+        appear_(s.controller.vpcm.reach()),
+        rng_(rng),
+        proximity_(model, obstacles(horizon), withoutSelfPairs(s.proximity)) {}
+
+  /// Every 0.5 s a new blob, placed clear of the arm at configuration q.
+  void update(double t, const Eigen::VectorXd& q) {
+    if (t >= next_cloud_) newCloud(q), next_cloud_ += 0.5;
+  }
+  void witnesses(const KinematicsData& data, double t, std::vector<Witness>& out) { proximity_.compute(data, t, out); }
+
+ private:
+  static geometry::ProximityOptions withoutSelfPairs(geometry::ProximityOptions po) {
+    po.self_collision = false;
+    return po;
+  }
+  static geometry::OccupancyMapOptions cloudOptions() {
+    geometry::OccupancyMapOptions o;
+    o.resolution = 0.02;
+    o.mode = geometry::InsertMode::kOccupiedOnly;
+    return o;
+  }
+  // Random waypoints from well clear of the arm, then between r_lo and r_hi reaches of the base.
+  geometry::Motion path(double r_lo, double r_hi, double horizon) {
+    std::vector<double> times{0.0};
+    std::vector<Eigen::Isometry3d> poses;
+    Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+    X.translation() = randomPointInShell(base_, 1.3 * reach_, 1.6 * reach_, rng_);  // start well clear
+    poses.push_back(X);
+    while (times.back() < horizon) {
+      times.push_back(times.back() + std::uniform_real_distribution<double>(1.5, 3.0)(rng_));
+      X.translation() = randomPointInShell(base_, r_lo * reach_, r_hi * reach_, rng_);
+      poses.push_back(X);
+    }
+    return geometry::Motion::waypoints(times, poses);
+  }
+  std::vector<geometry::Obstacle> obstacles(double horizon) {
+    std::vector<geometry::Obstacle> out;
+    // One statement each, in this order: the seed's draws stay where they were.
+    out.push_back(geometry::Obstacle::sphere("sphere_a", 0.04 + 0.04 * u_(rng_), path(0.4, 1.2, horizon)));
+    out.push_back(geometry::Obstacle::sphere("sphere_b", 0.04 + 0.04 * u_(rng_), path(0.4, 1.2, horizon)));
+    out.push_back(geometry::Obstacle::box(
+        "box", Eigen::Vector3d(0.05 + 0.07 * u_(rng_), 0.05 + 0.07 * u_(rng_), 0.05 + 0.07 * u_(rng_)),
+        path(0.5, 1.3, horizon)));
+    out.push_back(
+        geometry::Obstacle::cylinder("cylinder", 0.03 + 0.03 * u_(rng_), 0.1 + 0.15 * u_(rng_), path(0.5, 1.3, horizon)));
+    out.push_back(geometry::Obstacle::fromCloud("cloud", std::make_shared<geometry::OccupancyMap>(map_options_),
+                                                geometry::Motion::fixed(Eigen::Isometry3d::Identity())));
+    cloud_index_ = static_cast<int>(out.size()) - 1;
+    return out;
+  }
+  void newCloud(const Eigen::VectorXd& q_now) {
+    forwardKinematics(model_, probe_, q_now);
+    for (int attempt = 0; attempt < 50; ++attempt) {
+      geometry::PointCloud cloud;
+      const Eigen::Vector3d c = randomPointInShell(base_, 0.6 * reach_, 1.3 * reach_, rng_);
+      for (int i = 0; i < 300; ++i) {
+        cloud.points.emplace_back((c + 0.06 * Eigen::Vector3d(u_(rng_) - 0.5, u_(rng_) - 0.5, u_(rng_) - 0.5)).cast<float>());
+      }
+      bool clear = true;  // every point outside every link capsule grown by d_S + sigma2 (+ a voxel)
+      for (const geometry::LinkCapsule& lc : proximity_.capsules()) {
+        const Eigen::Isometry3d& X = linkPose(probe_, lc.link);
+        const geometry::Capsule world{X * lc.capsule.a, X * lc.capsule.b, lc.capsule.radius};
+        for (const Eigen::Vector3f& p : cloud.points) {
+          clear = clear && world.distance(p.cast<double>()) > appear_ + map_options_.resolution;
+        }
+      }
+      if (!clear) continue;
+      auto map = std::make_shared<geometry::OccupancyMap>(map_options_);
+      map->insert(cloud, Eigen::Isometry3d::Identity());
+      proximity_.setCloud(cloud_index_, map);
+      return;
+    }
+    proximity_.setCloud(cloud_index_, std::make_shared<geometry::OccupancyMap>(map_options_));  // none this time
+  }
+
+  const RobotModel& model_;
+  KinematicsData probe_;
+  Eigen::Vector3d base_;
+  double reach_, appear_;
+  std::mt19937_64& rng_;
+  std::uniform_real_distribution<double> u_{0.0, 1.0};
+  geometry::OccupancyMapOptions map_options_ = cloudOptions();
+  int cloud_index_ = 0;
+  geometry::Proximity proximity_;  // after everything obstacles() uses
+  double next_cloud_ = 0.0;
+};
+
+// Random reachable targets: a random configuration inside the limits, reached by a minimum-jerk
+// segment of 1.5-3 s, then held for 0.5 s.
+class RandomTargets {
+ public:
+  RandomTargets(const RobotModel& model, std::mt19937_64& rng) : model_(model), probe_(model), rng_(rng) {}
+  /// The reference at time t; a new target when the last one is done (the arm is at q).
+  TaskReference at(double t, const Eigen::VectorXd& q) {
+    if (t >= end_) {
+      forwardKinematics(model_, probe_, q);
+      const Eigen::Isometry3d from = linkPose(probe_, model_.tipLink());
+      forwardKinematics(model_, probe_, randomQ(model_, rng_));
+      const double duration = std::uniform_real_distribution<double>(1.5, 3.0)(rng_);
+      segment_ = std::make_unique<WaypointTrajectory>(std::vector<double>{0.0, duration},
+                                                      std::vector<Eigen::Isometry3d>{from, linkPose(probe_, model_.tipLink())});
+      start_ = t, end_ = t + duration + 0.5;
+      ++count_;
+    }
+    return segment_->sample(t - start_);
+  }
+  long count() const { return count_; }
+
+ private:
+  const RobotModel& model_;
+  KinematicsData probe_;
+  std::mt19937_64& rng_;
+  std::unique_ptr<WaypointTrajectory> segment_;
+  double start_ = 0.0, end_ = -1.0;
+  long count_ = 0;
+};
+
 }  // namespace
 
 bool clearanceDropIsReported(const StepResult& r, Rung previous_rung, double d, double previous_d) {
@@ -158,70 +287,14 @@ SoakReport runSoak(const SoakArgs& args, std::ostream& out) {
     reach = std::max(reach, (linkPose(probe, model.tipLink()).translation() - base).norm());
   }
 
-  // Obstacles: two spheres and a box on random waypoints through the workspace (they cross the arm
-  // at times), and a point-cloud blob that jumps every 0.5 s.
-  const double horizon = static_cast<double>(args.cycles) * dt + 1.0;
-  auto path = [&](double r_lo, double r_hi) {
-    std::vector<double> times{0.0};
-    std::vector<Eigen::Isometry3d> poses;
-    Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-    X.translation() = randomPointInShell(base, 1.3 * reach, 1.6 * reach, rng);  // start well clear
-    poses.push_back(X);
-    while (times.back() < horizon) {
-      times.push_back(times.back() + std::uniform_real_distribution<double>(1.5, 3.0)(rng));
-      X.translation() = randomPointInShell(base, r_lo * reach, r_hi * reach, rng);
-      poses.push_back(X);
-    }
-    return geometry::Motion::waypoints(times, poses);
-  };
-  std::uniform_real_distribution<double> u(0.0, 1.0);
-  std::vector<geometry::Obstacle> obstacles;
-  obstacles.push_back(geometry::Obstacle::sphere("sphere_a", 0.04 + 0.04 * u(rng), path(0.4, 1.2)));
-  obstacles.push_back(geometry::Obstacle::sphere("sphere_b", 0.04 + 0.04 * u(rng), path(0.4, 1.2)));
-  obstacles.push_back(geometry::Obstacle::box("box", Eigen::Vector3d(0.05 + 0.07 * u(rng), 0.05 + 0.07 * u(rng), 0.05 + 0.07 * u(rng)), path(0.5, 1.3)));
-  obstacles.push_back(geometry::Obstacle::cylinder("cylinder", 0.03 + 0.03 * u(rng), 0.1 + 0.15 * u(rng), path(0.5, 1.3)));
-  geometry::OccupancyMapOptions map_options;
-  map_options.resolution = 0.02;
-  map_options.mode = geometry::InsertMode::kOccupiedOnly;
-  obstacles.push_back(geometry::Obstacle::fromCloud("cloud", std::make_shared<geometry::OccupancyMap>(map_options),
-                                                    geometry::Motion::fixed(Eigen::Isometry3d::Identity())));
-  const int cloud_index = static_cast<int>(obstacles.size()) - 1;
-  geometry::ProximityOptions po = s.proximity;
-  po.self_collision = false;
-  geometry::Proximity proximity(model, obstacles, po);
-  // A new blob of points every 0.5 s, never closer to the arm than d_S + sigma2 when it appears
-  // (a sensor sees an obstacle come; a teleport inside the reach would be no test of the method).
-  const double appear = s.controller.vpcm.reach();
-  auto newCloud = [&](const Eigen::VectorXd& q_now) {
-    forwardKinematics(model, probe, q_now);
-    for (int attempt = 0; attempt < 50; ++attempt) {
-      geometry::PointCloud cloud;
-      const Eigen::Vector3d c = randomPointInShell(base, 0.6 * reach, 1.3 * reach, rng);
-      for (int i = 0; i < 300; ++i) {
-        cloud.points.emplace_back((c + 0.06 * Eigen::Vector3d(u(rng) - 0.5, u(rng) - 0.5, u(rng) - 0.5)).cast<float>());
-      }
-      bool clear = true;  // every point outside every link capsule grown by d_S + sigma2 (+ a voxel)
-      for (const geometry::LinkCapsule& lc : proximity.capsules()) {
-        const Eigen::Isometry3d& X = linkPose(probe, lc.link);
-        const geometry::Capsule world{X * lc.capsule.a, X * lc.capsule.b, lc.capsule.radius};
-        for (const Eigen::Vector3f& p : cloud.points) clear = clear && world.distance(p.cast<double>()) > appear + map_options.resolution;
-      }
-      if (!clear) continue;
-      auto map = std::make_shared<geometry::OccupancyMap>(map_options);
-      map->insert(cloud, Eigen::Isometry3d::Identity());
-      proximity.setCloud(cloud_index, map);
-      return;
-    }
-    proximity.setCloud(cloud_index, std::make_shared<geometry::OccupancyMap>(map_options));  // none this time
-  };
+  SoakScene scene(model, s, base, reach, static_cast<double>(args.cycles) * dt + 1.0, rng);
+  RandomTargets targets(model, rng);
 
   auto controller = makeController(model, "irk", s.controller, s.baseline);
   Eigen::VectorXd q = s.initial_q, qdot_prev = Eigen::VectorXd::Zero(m);
   std::vector<Witness> witnesses;
-  std::unique_ptr<WaypointTrajectory> segment;
-  double segment_start = 0.0, segment_end = -1.0, next_cloud = 0.0;
   auto step_us = std::make_unique<TimeHistogram>(), cycle_us = std::make_unique<TimeHistogram>();
-  long nan_commands = 0, below_ds = 0, below_ds_reported = 0, below_ds_unreported = 0, segments = 0;
+  long nan_commands = 0, below_ds = 0, below_ds_reported = 0, below_ds_unreported = 0;
   // The metrics simulate() computes, from the same accumulator: rungs, clearance, limit use.
   MetricsAccumulator metrics(model, dt, d_s, 0.0);
   Eigen::VectorXd qdot_prev2 = qdot_prev;
@@ -232,22 +305,12 @@ SoakReport runSoak(const SoakArgs& args, std::ostream& out) {
   const auto t0 = std::chrono::steady_clock::now();
   for (long k = 0; k < args.cycles; ++k) {
     const double t = static_cast<double>(k) * dt;
-    if (t >= next_cloud) newCloud(q), next_cloud += 0.5;
-    if (t >= segment_end) {  // a new random reachable target, reached by a minimum-jerk segment
-      forwardKinematics(model, probe, q);
-      const Eigen::Isometry3d from = linkPose(probe, model.tipLink());
-      forwardKinematics(model, probe, randomQ(model, rng));
-      const double duration = std::uniform_real_distribution<double>(1.5, 3.0)(rng);
-      segment = std::make_unique<WaypointTrajectory>(std::vector<double>{0.0, duration},
-                                                     std::vector<Eigen::Isometry3d>{from, linkPose(probe, model.tipLink())});
-      segment_start = t, segment_end = t + duration + 0.5;
-      ++segments;
-    }
-    const TaskReference reference = segment->sample(t - segment_start);
+    scene.update(t, q);
+    const TaskReference reference = targets.at(t, q);
     const auto c0 = std::chrono::steady_clock::now();
     forwardKinematics(model, probe, q);
     witnesses.clear();
-    proximity.compute(probe, t, witnesses);
+    scene.witnesses(probe, t, witnesses);
     const auto c1 = std::chrono::steady_clock::now();
     const StepResult& r = controller->step(q, qdot_prev, reference, witnesses);
     const auto c2 = std::chrono::steady_clock::now();
@@ -290,7 +353,7 @@ SoakReport runSoak(const SoakArgs& args, std::ostream& out) {
   rep.seed = args.seed;
   rep.simulated_s = static_cast<double>(step_us->count()) * dt;
   rep.wall_s = wall;
-  rep.targets = segments;
+  rep.targets = targets.count();
   rep.acceleration_limit_added = rebuilt;
   rep.nan_commands = nan_commands;
   const Metrics mt = metrics.finish();
