@@ -69,7 +69,9 @@ foreach(kernel closest_points voxel_index fcl_bridge)
   irk_add_test(${kernel}_test irk::geometry)
   target_include_directories(${kernel}_test PRIVATE ${PROJECT_SOURCE_DIR}/geometry/src)
 endforeach()
-target_link_libraries(fcl_bridge_test PRIVATE fcl)
+# FCL's headers only: linking libfcl into the test would let its own instantiation of ~BVHModel
+# (built against another allocator) interpose on geometry's, an alloc-dealloc mismatch under ASan.
+target_include_directories(fcl_bridge_test SYSTEM PRIVATE $<TARGET_PROPERTY:fcl,INTERFACE_INCLUDE_DIRECTORIES>)
 
 # Packaging: install this build into a scratch prefix, then configure, build and run a consumer
 # project that finds irk with find_package(irk).

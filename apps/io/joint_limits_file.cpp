@@ -86,7 +86,7 @@ static void readJointLimitsFileUnguarded(const std::string& path, ModelOptions& 
         fail(key, node, "expected a number, got '" + node.Scalar() + "'");
       }
       if (!(std::isfinite(value) && value > 0.0)) {
-        fail(key, node, "expected a finite value > 0, got " + formatNumber(value));
+        fail(key, node, expectedPositive(value));
       }
       return value;
     };

@@ -30,7 +30,7 @@ void BaselineOptions::validate() const {
   auto positive = [](double v, const char* field) {
     if (!(v > 0.0 && std::isfinite(v))) {
       throw InputError(std::string("BaselineOptions.") + field +
-                       ": expected a finite value > 0, got " + formatNumber(v));
+                       ": " + expectedPositive(v));
     }
   };
   positive(pinv_tolerance, "pinv_tolerance");

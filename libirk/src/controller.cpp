@@ -91,7 +91,7 @@ void ControllerOptions::validate(const RobotModel& model) const {
     for (int i = 0; i < m; ++i) {
       if (!(weights[i] > 0.0 && std::isfinite(weights[i]))) {
         throw InputError("ControllerOptions.weights[" + std::to_string(i) +
-                         "]: expected a finite value > 0, got " + formatNumber(weights[i]));
+                         "]: " + expectedPositive(weights[i]));
       }
     }
   }

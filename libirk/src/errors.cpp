@@ -12,9 +12,11 @@ void checkSize(long actual, long expected, const char* what) {
   }
 }
 
+std::string expectedPositive(double value) { return "expected a finite value > 0, got " + formatNumber(value); }
+
 void requirePositive(double value, const char* what) {
   if (!(value > 0.0 && std::isfinite(value))) {
-    throw InputError(std::string(what) + ": expected a finite value > 0, got " + formatNumber(value));
+    throw InputError(std::string(what) + ": " + expectedPositive(value));
   }
 }
 

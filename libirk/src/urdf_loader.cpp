@@ -435,7 +435,7 @@ class UrdfLoader {
       };
       auto positive = [&](const char* what, double value) {
         if (!(std::isfinite(value) && value > 0.0)) {
-          fail(where + ": " + what + ": expected a finite value > 0, got " + formatNumber(value));
+          fail(where + ": " + what + ": " + expectedPositive(value));
         }
         return value;
       };
@@ -536,8 +536,7 @@ class UrdfLoader {
                "': no such joint in the URDF (chain joints: " + chain + ")");
         }
         if (!(std::isfinite(value) && value > 0.0)) {
-          fail(std::string(what) + " for joint '" + name + "': expected a finite value > 0, got " +
-               formatNumber(value));
+          fail(std::string(what) + " for joint '" + name + "': " + expectedPositive(value));
         }
         const int index = model.jointIndex(name);
         if (index >= 0) setter(model.joints_[index], value);

@@ -20,6 +20,10 @@ class InputError : public std::invalid_argument {
 /// Throws InputError("what: expected `expected` elements, got `actual`") unless actual == expected.
 void checkSize(long actual, long expected, const char* what);
 
+/// "expected a finite value > 0, got VALUE": the one wording of that check, for callers that name
+/// the element their own way.
+std::string expectedPositive(double value);
+
 /// Throws InputError("what: expected a finite value > 0, got VALUE") unless value is finite and > 0.
 /// (`what` is a C string so that a check in the control loop builds no string unless it fails.)
 void requirePositive(double value, const char* what);
