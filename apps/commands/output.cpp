@@ -259,15 +259,15 @@ OutputFile::OutputFile(const std::string& requested, const std::string& option, 
     if (!force) throw InputError(said + ": exists already, written by irk (use --force to replace it)");
   }
   // Try the temporary file now, so that a long run never ends in "cannot write".
-  const fs::path probe = target_.parent_path() / ("." + name + ".irk-" + std::to_string(::getpid()));
-  const int fd = ::open(probe.c_str(), O_WRONLY | O_CREAT | O_EXCL, 0666);
+  temp_ = target_.parent_path() / ("." + name + ".irk-" + std::to_string(::getpid()));
+  const int fd = ::open(temp_.c_str(), O_WRONLY | O_CREAT | O_EXCL, 0666);
   if (fd < 0) systemFail("cannot write in this folder", target_.parent_path(), errno);
   ::close(fd);
-  ::unlink(probe.c_str());
+  ::unlink(temp_.c_str());
 }
 
 void OutputFile::write(const std::string& contents) const {
-  const fs::path temp = target_.parent_path() / ("." + target_.filename().string() + ".irk-" + std::to_string(::getpid()));
+  const fs::path& temp = temp_;
   const int fd = ::open(temp.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0666);
   if (fd < 0) systemFail("cannot write", temp, errno);
   std::size_t done = 0;

@@ -71,6 +71,7 @@ class OutputFile {
 
  private:
   std::filesystem::path target_;
+  std::filesystem::path temp_;  ///< Beside the target: .NAME.irk-PID
   std::string marker_;
 };
 

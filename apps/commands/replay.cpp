@@ -69,7 +69,7 @@ std::vector<Frame> listFrames(const std::string& dir, double rate, std::vector<n
   std::vector<fs::path> files;
   for (const auto& entry : fs::directory_iterator(dir)) {
     const std::string ext = entry.path().extension().string();
-    if (ext == ".pcd" || ext == ".ply" || ext == ".xyz" || ext == ".txt" || ext == ".bt" || ext == ".ot") {
+    if (ext == ".pcd" || ext == ".ply" || ext == ".xyz" || ext == ".txt" || geometry::OccupancyMap::isMapFile(entry.path())) {
       files.push_back(entry.path());
     }
   }
@@ -223,8 +223,7 @@ void runReplay(const ReplayArgs& args, std::ostream& out) {
       const char* kind = "unreadable";  // until the frame has been read
       try {
         std::shared_ptr<geometry::OccupancyMap> map;
-        const std::string ext = frame.path.extension().string();
-        if (ext == ".bt" || ext == ".ot") {
+        if (geometry::OccupancyMap::isMapFile(frame.path.string())) {
           map = std::make_shared<geometry::OccupancyMap>(geometry::OccupancyMap::load(frame.path.string()));
         } else {
           map = std::make_shared<geometry::OccupancyMap>(mo);

@@ -134,12 +134,6 @@ void rejectOtherShapesKeys(const YamlMap& o, const std::string& shape) {
   }
 }
 
-std::string lowercaseExtension(const std::string& file) {
-  std::string ext = std::filesystem::path(file).extension().string();
-  for (char& ch : ext) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
-  return ext;
-}
-
 geometry::Obstacle readObstacle(const YamlMap& o) {
   const std::string name = o.text("name");
   const std::string shape =
@@ -175,13 +169,15 @@ geometry::Obstacle readObstacle(const YamlMap& o) {
   } else {
     const std::string file = o.path("file");
     std::shared_ptr<geometry::OccupancyMap> map;
-    const std::string ext = lowercaseExtension(file);
     geometry::Motion placed = motion;
-    if (ext == ".bt" || ext == ".ot") {
+    if (geometry::OccupancyMap::isMapFile(file)) {
       // An OctoMap file is a map in its own frame, at its own resolution: `pose` (and `motion`)
       // place it; there are no points to insert.
       for (const char* key : {"resolution", "insert"}) {
-        if (o.has(key)) o.fail(key, "an OctoMap file (" + ext + ") fixes its own resolution and has no points to insert: remove this key");
+        if (o.has(key)) {
+          o.fail(key, "an OctoMap file (" + std::filesystem::path(file).extension().string() +
+                          ") fixes its own resolution and has no points to insert: remove this key");
+        }
       }
       map = fromFile("file", [&] { return std::make_shared<geometry::OccupancyMap>(geometry::OccupancyMap::load(file)); });
     } else {

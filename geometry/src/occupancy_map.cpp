@@ -34,6 +34,11 @@ OccupancyMap::~OccupancyMap() = default;
 OccupancyMap::OccupancyMap(OccupancyMap&&) noexcept = default;
 OccupancyMap& OccupancyMap::operator=(OccupancyMap&&) noexcept = default;
 
+bool OccupancyMap::isMapFile(const std::string& path) {
+  const std::string ext = std::filesystem::path(path).extension().string();
+  return ext == ".bt" || ext == ".ot";
+}
+
 OccupancyMap OccupancyMap::load(const std::string& path) {
   requireRegularFile(path, FileLimits::kData, "an OctoMap");
   const std::string ext = std::filesystem::path(path).extension().string();

@@ -95,7 +95,7 @@ void MetricsAccumulator::addCommand(const StepResult& r, const Eigen::Ref<const 
     m_.max_velocity_excess = std::max(m_.max_velocity_excess, std::abs(qdot[i]) - l.velocity);
     if (std::isfinite(l.acceleration)) {
       const double acceleration = std::abs(qdot[i] - qdot_prev[i]) / dt_;
-      m_.max_acceleration_ratio = std::max(m_.max_acceleration_ratio, std::abs(qdot[i] - qdot_prev[i]) / dt_ / l.acceleration);
+      m_.max_acceleration_ratio = std::max(m_.max_acceleration_ratio, acceleration / l.acceleration);
       m_.max_acceleration_excess = std::max(m_.max_acceleration_excess, acceleration - l.acceleration);
     }
   }

@@ -33,6 +33,9 @@ class OccupancyMap {
   OccupancyMap(OccupancyMap&&) noexcept;
   OccupancyMap& operator=(OccupancyMap&&) noexcept;
 
+  /// True when `path` names an OctoMap file by its extension (.bt or .ot), the files load() reads.
+  static bool isMapFile(const std::string& path);
+
   /// Loads a .bt (binary) or .ot (full) OctoMap file. @throws InputError naming the file.
   static OccupancyMap load(const std::string& path);
 
