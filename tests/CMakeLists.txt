@@ -54,6 +54,7 @@ target_compile_definitions(run_test PRIVATE IRK_CLI_PATH="$<TARGET_FILE:irk_cli>
 add_dependencies(run_test irk_cli)
 irk_add_test(probe_test irk_commands)
 irk_add_test(soak_test irk_commands)
+irk_add_test(smoothness_test irk::geometry)
 target_compile_definitions(probe_test PRIVATE IRK_CLI_PATH="$<TARGET_FILE:irk_cli>")
 add_dependencies(probe_test irk_cli)
 irk_add_test(figures_test irk_plot)

@@ -80,7 +80,7 @@ TEST(Controller, RandomTargetsTrackedWithinEveryJointLimitAfterIntegration) {
       q_goal[i] = 0.5 * (l.lower + l.upper) + 0.7 * 0.5 * (l.upper - l.lower) * U(rng);
     }
     const TaskReference ref = referenceNear(model, q_goal, Eigen::Vector3d::Zero(), Vector6d::Zero());
-    for (int k = 0; k < 1500; ++k) {
+    for (int k = 0; k < 2500; ++k) {
       const StepResult& r = controller.step(q, qdot, ref, {});
       ASSERT_TRUE(r.qdot.allFinite());
       for (int i = 0; i < m; ++i) {
@@ -92,10 +92,10 @@ TEST(Controller, RandomTargetsTrackedWithinEveryJointLimitAfterIntegration) {
       }
       qdot = r.qdot;
       q += o.dt * qdot;
-      if (k == 1499) converged += r.position_error < 1e-3 && r.orientation_error < 1e-3;
+      if (k == 2499) converged += r.position_error < 1e-3 && r.orientation_error < 1e-3;
     }
   }
-  // A target can be cut off by a joint limit on the way; most are reached within 3 s.
+  // A target can be cut off by a joint limit on the way; most are reached within 5 s.
   EXPECT_GE(converged, 12) << converged;
 }
 
@@ -164,7 +164,11 @@ TEST(Controller, TheLadderRelaxesTheTaskThenSoftensObstaclesNeverNaN) {
   TaskReference ref = referenceNear(model, q, Eigen::Vector3d::Zero(), huge);
   const StepResult& relaxed = controller.step(q, Eigen::VectorXd::Zero(7), ref, {});
   EXPECT_EQ(relaxed.rung, Rung::kTaskRelaxed);
-  EXPECT_TRUE(relaxed.binding & (kBindVelocity | kBindAcceleration | kBindPosition));
+  // The relaxed step moves toward the task (a damped step within the acceleration box).
+  EXPECT_LT(relaxed.task_residual, 50.0);
+  const Eigen::VectorXd a_max = model.accelerationLimits();
+  EXPECT_GT((relaxed.qdot.array().abs() / (o.dt * a_max.array())).maxCoeff(), 0.1);
+  EXPECT_LE((relaxed.qdot.array().abs() / (o.dt * a_max.array())).maxCoeff(), 1.0 + 1e-9);
   EXPECT_TRUE(relaxed.qdot.allFinite());
   // An obstacle row no box velocity can satisfy: inside d_S with recovery demanding 10 m/s.
   ControllerOptions o2 = o;

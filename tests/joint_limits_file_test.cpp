@@ -41,8 +41,10 @@ TEST_F(JointLimitsFile, ReadsMoveItStyleLimits) {
   readJointLimitsFile(write("joint_limits:\n"
                             "  a:\n    has_acceleration_limits: true\n    max_acceleration: 6.5\n"
                             "  b:\n    has_velocity_limits: true\n    max_velocity: 0.5\n"
-                            "    has_acceleration_limits: false\n    max_acceleration: 99\n"),
+                            "    has_acceleration_limits: false\n    max_acceleration: 99\n"
+                            "  c:\n    has_jerk_limits: true\n    max_jerk: 3750\n"),
                       options);
+  EXPECT_DOUBLE_EQ(options.jerk_limits.at("c"), 3750.0);
   EXPECT_DOUBLE_EQ(options.acceleration_limits.at("a"), 6.5);
   EXPECT_DOUBLE_EQ(options.velocity_limits.at("b"), 0.5);
   EXPECT_EQ(options.acceleration_limits.count("b"), 0u);  // has_acceleration_limits: false
@@ -73,8 +75,12 @@ TEST_F(JointLimitsFile, ProjectRobotsFilesLoadAndApply) {
 TEST_F(JointLimitsFile, ErrorsNameTheKeyPathLineAndValue) {
   EXPECT_THAT(errorOf("joint_limits:\n  a:\n    max_acceleration: -2\n"),
               HasSubstr("joint_limits.a.max_acceleration (line 3): expected a finite value > 0, got -2"));
-  EXPECT_THAT(errorOf("joint_limits:\n  a:\n    max_jerk: 2\n"),
-              HasSubstr("joint_limits.a.max_jerk (line 3): unknown key"));
+  EXPECT_THAT(errorOf("joint_limits:\n  a:\n    max_jerk: 0\n"),
+              HasSubstr("joint_limits.a.max_jerk (line 3): expected a finite value > 0, got 0"));
+  EXPECT_THAT(errorOf("joint_limits:\n  a:\n    min_jerk: 2\n"),
+              HasSubstr("joint_limits.a.min_jerk (line 3): unknown key"));
+  EXPECT_THAT(errorOf("joint_limits:\n  a:\n    has_jerk_limits: true\n"),
+              HasSubstr("joint_limits.a.max_jerk"));
   EXPECT_THAT(errorOf("limits:\n  a: {}\n"), HasSubstr("limits (line 1): unknown key"));
   EXPECT_THAT(errorOf("joint_limits:\n  a:\n    has_acceleration_limits: maybe\n"),
               HasSubstr("expected true or false, got 'maybe'"));

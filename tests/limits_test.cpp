@@ -106,6 +106,105 @@ TEST(JointBounds, LongRandomRunsStayInsideForever) {
   }
 }
 
+// irk7 with jerk limits on every joint (rad/s³), besides its acceleration limits.
+RobotModel irk7WithJerkLimits(double jerk) {
+  ModelOptions options;
+  apps::readJointLimitsFile(test::projectDir() + "/robots/irk7/joint_limits.yaml", options);
+  for (const auto& [name, a] : options.acceleration_limits) options.jerk_limits[name] = jerk;
+  return RobotModel::fromUrdfFile(test::projectDir() + "/robots/irk7/irk7.urdf", options);
+}
+
+TEST(JointBounds, TheJerkLimitedStopMatchesItsStepByStepSimulation) {
+  // jerkLimitedStop's closed forms against the stop simulated one step at a time.
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> U(0.0, 1.0);
+  for (int trial = 0; trial < 20000; ++trial) {
+    const double dt = trial % 3 == 0 ? 0.001 : trial % 3 == 1 ? 0.004 : 0.0005;
+    const double A = 1.0 + 20.0 * U(rng);
+    const double jerk_step = A * (0.01 + 1.5 * U(rng));  // from 100 steps to under one for a full ramp
+    const double a0 = (2.0 * U(rng) - 1.0) * A;
+    const double v0 = (2.0 * U(rng) - 1.0) * 3.0;
+    double v = v0, a = a0, x = 0.0, peak_v = v0, peak_x = 0.0;
+    for (int k = 0; k < 100000 && (v > 0.0 || a > 0.0); ++k) {
+      a = std::max(a - jerk_step, -A);
+      v += a * dt;
+      x += v * dt;
+      peak_v = std::max(peak_v, v);
+      peak_x = std::max(peak_x, x);
+    }
+    const StopExcursion e = jerkLimitedStop(v0, a0, A, jerk_step, dt);
+    ASSERT_NEAR(e.peak_velocity, peak_v, 1e-9 * (1.0 + std::abs(peak_v))) << "trial " << trial;
+    ASSERT_NEAR(e.peak_distance, peak_x, 1e-9 * (1.0 + peak_x)) << "trial " << trial;
+  }
+}
+
+TEST(JointBounds, WithJerkLimitsLongRandomRunsKeepEveryLimitAndTheBoxNeverEmpties) {
+  // Random commands in each box, integrated, driven at the box's sides and so into the limits:
+  // position, velocity, acceleration and jerk hold at every step and every state stays inside.
+  for (const double jerk : {200.0, 2000.0, 50000.0}) {
+    const RobotModel model = irk7WithJerkLimits(jerk);
+    std::mt19937 rng(3);
+    std::uniform_real_distribution<double> U(0.0, 1.0);
+    const int m = model.numJoints();
+    JointBoundOptions o;
+    JointBounds bounds(m);
+    for (const double dt : {0.001, 0.004}) {
+      for (int run = 0; run < 8; ++run) {
+        Eigen::VectorXd q = model.neutralConfiguration(), qdot_prev = Eigen::VectorXd::Zero(m), qdot(m);
+        Eigen::VectorXd qddot_prev = Eigen::VectorXd::Zero(m);
+        for (int k = 0; k < 4000; ++k) {
+          computeJointBounds(model, o, dt, q, qdot_prev, qddot_prev, bounds);
+          ASSERT_TRUE(bounds.allInside()) << "jerk " << jerk << " run " << run << " step " << k;
+          for (int i = 0; i < m; ++i) {
+            ASSERT_LE(bounds.lower[i], bounds.upper[i]);
+            const double s = U(rng) < 0.45 ? 1.0 : U(rng) < 0.8 ? 0.0 : U(rng);
+            qdot[i] = bounds.lower[i] + ((run + i + k / 700) % 2 ? s : 1.0 - s) * (bounds.upper[i] - bounds.lower[i]);
+          }
+          expectStepKeepsEveryLimit(model, o, dt, q, qdot_prev, qdot);
+          for (int i = 0; i < m; ++i) {
+            const double a = (qdot[i] - qdot_prev[i]) / dt;
+            ASSERT_LE(std::abs(a - qddot_prev[i]), jerk * dt * (1.0 + 1e-9) + 1e-9)
+                << "jerk " << jerk << " joint " << i << " step " << k;
+            qddot_prev[i] = a;
+          }
+          q += dt * qdot;
+          qdot_prev = qdot;
+        }
+      }
+    }
+  }
+}
+
+TEST(JointBounds, AJerkLimitedJointAtFullSpeedTowardALimitStillStops) {
+  // At the velocity limit, full acceleration toward the upper limit, just far enough away: the
+  // box turns the acceleration around in time, and the stop ends before the limit.
+  const double jerk = 500.0;
+  const RobotModel model = irk7WithJerkLimits(jerk);
+  const int m = model.numJoints();
+  JointBoundOptions o;
+  JointBounds bounds(m);
+  const double dt = 0.001;
+  const JointLimits& l = model.joints()[0].limits;
+  Eigen::VectorXd q = model.neutralConfiguration(), qdot_prev = Eigen::VectorXd::Zero(m), qddot_prev = qdot_prev;
+  // Find the nearest start that the box accepts: full speed, zero acceleration.
+  qdot_prev[0] = 0.9 * l.velocity;
+  const StopExcursion e = jerkLimitedStop(qdot_prev[0], 0.0, l.acceleration, jerk * dt, dt);
+  q[0] = l.upper - e.peak_distance - 1.5 * qdot_prev[0] * dt;
+  double peak = q[0];
+  for (int k = 0; k < 5000; ++k) {
+    computeJointBounds(model, o, dt, q, qdot_prev, qddot_prev, bounds);
+    ASSERT_TRUE(bounds.allInside()) << "step " << k;
+    const double qd = bounds.upper[0];  // always the most toward the limit the box allows
+    qddot_prev[0] = (qd - qdot_prev[0]) / dt;
+    qdot_prev[0] = qd;
+    q[0] += qd * dt;
+    peak = std::max(peak, q[0]);
+    ASSERT_LE(q[0], l.upper + 1e-9) << "step " << k;
+  }
+  EXPECT_GT(peak, l.upper - 0.05);  // it did go close
+  EXPECT_LE(std::abs(qddot_prev[0]), l.acceleration + 1e-9);
+}
+
 TEST(JointBounds, AStartOutsideTheLimitsGetsAStatusAndAMotionBack) {
   const RobotModel model = test::loadIrk7();
   const int m = model.numJoints();

@@ -344,9 +344,12 @@ TEST_F(RunCommand, TuneWritesAParameterFileThatRunAcceptsAndThatDoesNotWorsenThe
   ASSERT_EQ(irk({"run", scenario("irk7_moving_sphere.yaml"), "-o", base, "--methods", "irk", "--duration", "2"}).exit_code, 0);
   ASSERT_EQ(irk({"run", scenario("irk7_moving_sphere.yaml"), "--params", soft, "-o", slow, "--methods", "irk", "--duration", "2"}).exit_code, 0);
   const auto rms = [](const std::string& folder) {
-    return nlohmann::json::parse(std::ifstream(fs::path(folder) / "summary.json"))["methods"]["irk"]["position_error_rms"].get<double>();
+    return nlohmann::json::parse(std::ifstream(fs::path(folder) / "summary.json"))["methods"]["irk"]
+        ["position_error_rms_after_settle"].get<double>();
   };
-  EXPECT_GT(rms(slow), 1.5 * rms(base));  // gain 2 instead of 10 tracks visibly worse
+  // Gain 2 instead of 10 tracks the moving circle visibly worse once the start is behind (settle
+  // 1 s; the first 0.3 s are bound by the acceleration limits whatever the gain).
+  EXPECT_GT(rms(slow), 1.5 * rms(base));
 
   // Bad parameter files: named key, value, and no output.
   const std::string unknown = write("unknown.yaml", "controller:\n  sigma3: 0.1\n");
@@ -595,9 +598,11 @@ std::uint64_t digestWithoutTiming(const std::filesystem::path& csv) {
   return h;
 }
 
-// The restructuring into kernels, layers and named formulations changed no number: these digests
-// are of the runs of the code before it (commit 67fa319, the same compiler and flags). A change of
-// the method's numbers updates them deliberately, saying why in its commit.
+// The restructuring into kernels, layers and named formulations changed no number: the digests
+// were those of the code before it (commit 67fa319, the same compiler and flags). A change of the
+// method's numbers updates them deliberately, saying why in its commit: the smoothing of the
+// relaxed rungs and of the hard rung's return (docs/method.md, "Smooth commands") changed the
+// method's CSVs (irk, irk_plain); the baselines' are still the original ones.
 TEST(GoldenRuns, OutputsAreBitForBitThoseOfTheCodeBeforeTheRestructuringApartFromTiming) {
   namespace fs = std::filesystem;
 #if defined(__clang__)
@@ -607,11 +612,11 @@ TEST(GoldenRuns, OutputsAreBitForBitThoseOfTheCodeBeforeTheRestructuringApartFro
   fs::remove_all(dir);
   const std::map<std::string, std::map<std::string, std::uint64_t>> expected = {
       {"paper_example1",
-       {{"dls", 0x0a0920084f5b1b9cull}, {"irk", 0x0caf5dbeb5950b5full}, {"irk_plain", 0x1e00f5f284acc1e3ull},
+       {{"dls", 0x0a0920084f5b1b9cull}, {"irk", 0xedd5566f5f1710c3ull}, {"irk_plain", 0xbbb5e551532ee5cbull},
         {"weighted_sum", 0x462b492bbb0b3f3dull}}},
       {"irk7_moving_sphere",
-       {{"dls", 0x36f72b56ec9e2ae8ull}, {"irk", 0x91b475f010409927ull}, {"irk_plain", 0xb3d8b418a35f6bc2ull}}},
-      {"irk7_shelf", {{"irk", 0x58138d519644e7c9ull}, {"irk_plain", 0xb698a2c39d3cc671ull}}},
+       {{"dls", 0x36f72b56ec9e2ae8ull}, {"irk", 0x460724d0c9de7055ull}, {"irk_plain", 0xa41b4805198f37cfull}}},
+      {"irk7_shelf", {{"irk", 0x25e878ff0d9c478cull}, {"irk_plain", 0xb698a2c39d3cc671ull}}},
   };
   for (const auto& [name, methods] : expected) {
     const fs::path out = dir / name;

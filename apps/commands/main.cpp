@@ -96,6 +96,7 @@ int main(int argc, char** argv) {
   soak_cmd->add_option("--cycles", soak.cycles, "Control cycles (default 1000000)");
   soak_cmd->add_option("--seed", soak.seed, "Random seed (default 1)");
   soak_cmd->add_option("--acceleration", soak.acceleration, "Acceleration limit for joints without one (default 10)");
+  soak_cmd->add_option("--jerk", soak.jerk, "Jerk limit for joints without one (rad/s^3; default none)");
   soak_cmd->add_option("--json", soak.json, "Also write the report to this file");
   soak_cmd->add_flag("--force", soak.force, "Replace an existing report that irk soak wrote (never anything else)");
 

@@ -110,10 +110,13 @@ nlohmann::json toJson(const Metrics& m, const RobotModel& model) {
   j["position_error_rms"] = m.position_error_rms;
   j["position_error_max"] = m.position_error_max;
   // null when the run ended before settle_time (nothing to measure "after settle")
-  j["position_error_max_after_settle"] =
-      m.steps_after_settle > 0 ? nlohmann::json(m.position_error_max_after_settle) : nlohmann::json(nullptr);
+  auto settled = [&](double v) { return m.steps_after_settle > 0 ? nlohmann::json(v) : nlohmann::json(nullptr); };
+  j["position_error_rms_after_settle"] = settled(m.position_error_rms_after_settle);
+  j["position_error_max_after_settle"] = settled(m.position_error_max_after_settle);
   j["orientation_error_rms"] = m.orientation_error_rms;
   j["orientation_error_max"] = m.orientation_error_max;
+  j["orientation_error_rms_after_settle"] = settled(m.orientation_error_rms_after_settle);
+  j["orientation_error_max_after_settle"] = settled(m.orientation_error_max_after_settle);
   j["min_clearance"] = finite(m.min_clearance);
   nlohmann::json per_link;
   for (std::size_t l = 0; l < m.min_clearance_per_link.size(); ++l) {
@@ -122,10 +125,20 @@ nlohmann::json toJson(const Metrics& m, const RobotModel& model) {
   j["min_clearance_per_link"] = per_link;
   j["max_penetration_of_safety_distance"] = m.max_penetration_of_safety;
   j["max_velocity_ratio"] = m.max_velocity_ratio;
-  j["max_acceleration_ratio"] = m.max_acceleration_ratio;
+  // null when no joint has an acceleration (jerk) limit: there is no ratio to report
+  const bool has_acceleration = model.accelerationLimits().array().isFinite().any();
+  const bool has_jerk = model.jerkLimits().array().isFinite().any();
+  j["max_acceleration_ratio"] = has_acceleration ? nlohmann::json(m.max_acceleration_ratio) : nlohmann::json(nullptr);
+  j["max_jerk_ratio"] = has_jerk ? nlohmann::json(m.max_jerk_ratio) : nlohmann::json(nullptr);
   j["max_position_violation"] = m.max_position_violation;
   j["min_joint_range_margin"] = finite(m.min_joint_range_margin);
   j["jerk_rms"] = m.jerk_rms;
+  j["jerk_rms_after_settle"] = settled(m.jerk_rms_after_settle);
+  j["jerk_max_after_settle"] = settled(m.jerk_max_after_settle);
+  j["acceleration_reversals"] = has_acceleration ? nlohmann::json(m.acceleration_reversals) : nlohmann::json(nullptr);
+  j["acceleration_reversals_unforced"] =
+      has_acceleration ? nlohmann::json(m.acceleration_reversals_unforced) : nlohmann::json(nullptr);
+  j["first_reversal_time"] = m.acceleration_reversals > 0 ? nlohmann::json(m.first_reversal_time) : nlohmann::json(nullptr);
   j["sigma_min"] = finite(m.sigma_min);
   for (int k = 0; k < 4; ++k) j["steps_per_rung"][to_string(static_cast<Rung>(k))] = m.steps_per_rung[static_cast<std::size_t>(k)];
   j["invalid_input_steps"] = m.invalid_input_steps;
@@ -233,13 +246,17 @@ void simulateAndWrite(Scenario& s, const WitnessProvider& witnesses, OutputFolde
 
   out << "\n" << padRight("method", 20) << padRight("pos err rms", 13) << padRight("pos err max", 13)
       << padRight("clearance", 11) << padRight("max |qd|/lim", 14) << padRight("max |qdd|/lim", 15)
-      << "hard/relaxed/soft/brake   p50 us\n";
+      << padRight("jerk max", 10) << padRight("reversals", 11) << "hard/relaxed/soft/brake   p50 us\n";
+  const bool has_acceleration = s.model->accelerationLimits().array().isFinite().any();
   for (const SimulationResult& r : results) {
     const Metrics& m = r.metrics;
     out << padRight(r.method, 20) << padRight(fixed(m.position_error_rms, 5), 13)
         << padRight(fixed(m.position_error_max, 5), 13)
         << padRight(std::isfinite(m.min_clearance) ? fixed(m.min_clearance, 4) : "-", 11)
-        << padRight(fixed(m.max_velocity_ratio, 3), 14) << padRight(fixed(m.max_acceleration_ratio, 3), 15)
+        << padRight(fixed(m.max_velocity_ratio, 3), 14)
+        << padRight(has_acceleration ? fixed(m.max_acceleration_ratio, 3) : "none", 15)
+        << padRight(m.steps_after_settle > 0 ? fixed(m.jerk_max_after_settle, 0) : "-", 10)
+        << padRight(has_acceleration ? std::to_string(m.acceleration_reversals) : "-", 11)
         << padRight(std::to_string(m.steps_per_rung[0]) + "/" + std::to_string(m.steps_per_rung[1]) + "/" +
                         std::to_string(m.steps_per_rung[2]) + "/" + std::to_string(m.steps_per_rung[3]),
                     25)

@@ -201,7 +201,7 @@ bool clearanceDropIsReported(const StepResult& r, Rung previous_rung, double d, 
 
 bool SoakReport::passed() const {
   return nan_commands == 0 && max_position_excess <= 1e-9 && max_velocity_excess <= 1e-9 &&
-         max_acceleration_excess <= 1e-9 && steps_inside_safety_unreported == 0;
+         max_acceleration_excess <= 1e-9 && max_jerk_excess <= 1e-6 && steps_inside_safety_unreported == 0;
 }
 
 nlohmann::json SoakReport::toJson() const {
@@ -218,6 +218,12 @@ nlohmann::json SoakReport::toJson() const {
   j["max_position_excess"] = max_position_excess;
   j["max_velocity_excess"] = max_velocity_excess;
   j["max_acceleration_excess"] = max_acceleration_excess;
+  j["jerk_limit_added"] = jerk_limit_added;
+  j["max_jerk_excess"] = max_jerk_excess;
+  j["jerk_rms"] = jerk_rms;
+  j["jerk_max"] = jerk_max;
+  j["acceleration_reversals"] = acceleration_reversals;
+  j["acceleration_reversals_unforced"] = acceleration_reversals_unforced;
   j["min_clearance"] = std::isfinite(min_clearance) ? min_clearance : -1.0;
   j["safety_distance"] = safety_distance;
   j["steps_inside_safety"] = steps_inside_safety;
@@ -237,7 +243,10 @@ void SoakReport::print(std::ostream& out) const {
   out << "soak " << scenario << " (" << robot << "): " << cycles << " cycles (" << fixed(simulated_s, 0)
       << " s simulated) in " << fixed(wall_s, 1) << " s, " << targets << " targets, seed " << seed << "\n"
       << "  NaN commands " << nan_commands << "; limit excess after integration: position " << max_position_excess
-      << ", velocity " << max_velocity_excess << ", acceleration " << max_acceleration_excess << " (allowed 1e-9)\n"
+      << ", velocity " << max_velocity_excess << ", acceleration " << max_acceleration_excess << " (allowed 1e-9)"
+      << ", jerk " << max_jerk_excess << " (allowed 1e-6)\n"
+      << "  jerk rms " << fixed(jerk_rms, 0) << ", max " << fixed(jerk_max, 0) << "; acceleration reversals "
+      << acceleration_reversals << " (" << acceleration_reversals_unforced << " neither a position bound nor a safety row forced)\n"
       << "  min clearance " << fixed(min_clearance, 4) << " m (d_S " << safety_distance
       << "); steps inside d_S by > 1 mm: " << steps_inside_safety << ", reported by the step "
       << steps_inside_safety_reported << ", unreported " << steps_inside_safety_unreported << "\n"
@@ -254,12 +263,16 @@ void SoakReport::print(std::ostream& out) const {
 SoakReport runSoak(const SoakArgs& args, std::ostream& out) {
   if (args.cycles < 100 || args.cycles > 100000000L) throw InputError("--cycles " + std::to_string(args.cycles) + ": expected 100..1e8");
   if (!(args.acceleration > 0.0 && std::isfinite(args.acceleration))) throw InputError("--acceleration: expected a value > 0");
+  if (args.jerk && !(*args.jerk > 0.0 && std::isfinite(*args.jerk))) {
+    throw InputError("--jerk " + formatNumber(*args.jerk) + ": " + expectedPositive(*args.jerk));
+  }
+  bool jerk_added = false;
   Scenario s = readScenario(args.scenario);
   // Checked before the cycles: a soak of minutes never ends in "cannot write" or replaces a user's file.
   std::optional<OutputFile> report;
   if (!args.json.empty()) report.emplace(args.json, "--json", kSoakMarker, args.force, s.inputs);
   // Joints without an acceleration limit get one, so that the acceleration check means something.
-  bool rebuilt = false;
+  bool rebuilt = false, acceleration_added = false;
   {
     ModelOptions mo;
     mo.base_link = s.model->links()[static_cast<std::size_t>(s.model->baseLink())].name;
@@ -267,8 +280,15 @@ SoakReport runSoak(const SoakArgs& args, std::ostream& out) {
     for (const Joint& j : s.model->joints()) {
       mo.acceleration_limits[j.name] = std::isfinite(j.limits.acceleration) ? j.limits.acceleration : args.acceleration;
       mo.velocity_limits[j.name] = j.limits.velocity;
-      rebuilt = rebuilt || !std::isfinite(j.limits.acceleration);
+      acceleration_added = acceleration_added || !std::isfinite(j.limits.acceleration);
+      if (std::isfinite(j.limits.jerk)) {
+        mo.jerk_limits[j.name] = j.limits.jerk;
+      } else if (args.jerk) {
+        mo.jerk_limits[j.name] = *args.jerk;
+        jerk_added = true;
+      }
     }
+    rebuilt = acceleration_added || jerk_added;
     if (rebuilt) s.model = std::make_unique<RobotModel>(RobotModel::fromUrdfFile(s.urdf, mo));
   }
   const RobotModel& model = *s.model;
@@ -354,12 +374,18 @@ SoakReport runSoak(const SoakArgs& args, std::ostream& out) {
   rep.simulated_s = static_cast<double>(step_us->count()) * dt;
   rep.wall_s = wall;
   rep.targets = targets.count();
-  rep.acceleration_limit_added = rebuilt;
+  rep.acceleration_limit_added = acceleration_added;
+  rep.jerk_limit_added = jerk_added;
   rep.nan_commands = nan_commands;
   const Metrics mt = metrics.finish();
   rep.max_position_excess = mt.max_position_violation;
   rep.max_velocity_excess = std::max(0.0, mt.max_velocity_excess);
   rep.max_acceleration_excess = std::max(0.0, mt.max_acceleration_excess);
+  rep.max_jerk_excess = std::max(0.0, mt.max_jerk_excess);
+  rep.jerk_rms = mt.jerk_rms;
+  rep.jerk_max = mt.jerk_max_after_settle;
+  rep.acceleration_reversals = static_cast<long>(mt.acceleration_reversals);
+  rep.acceleration_reversals_unforced = static_cast<long>(mt.acceleration_reversals_unforced);
   rep.min_clearance = mt.min_clearance;
   rep.safety_distance = d_s;
   rep.steps_inside_safety = below_ds;

@@ -8,6 +8,7 @@
 
 #include <array>
 #include <ostream>
+#include <optional>
 #include <string>
 
 #include "irk/controller.hpp"
@@ -19,6 +20,7 @@ struct SoakArgs {
   long cycles = 1000000;
   unsigned seed = 1;
   double acceleration = 10.0;     ///< For joints without an acceleration limit (rad/s², m/s²).
+  std::optional<double> jerk;     ///< A jerk limit for joints without one (rad/s³, m/s³).
   std::string json;               ///< Write the report here too.
   bool force = false;             ///< Replace an existing report that irk soak wrote.
 };
@@ -39,7 +41,11 @@ struct SoakReport {
   long targets = 0;
   bool acceleration_limit_added = false;
   long nan_commands = 0;
+  bool jerk_limit_added = false;
   double max_position_excess = 0.0, max_velocity_excess = 0.0, max_acceleration_excess = 0.0;
+  /// max (|q⃛| − q⃛_max) over the cycles (0 without jerk limits), and the smoothness measures.
+  double max_jerk_excess = 0.0, jerk_rms = 0.0, jerk_max = 0.0;
+  long acceleration_reversals = 0, acceleration_reversals_unforced = 0;
   double min_clearance = 0.0;  ///< Over all cycles (inf without a witness).
   double safety_distance = 0.0;
   long steps_inside_safety = 0, steps_inside_safety_reported = 0, steps_inside_safety_unreported = 0;
@@ -48,7 +54,8 @@ struct SoakReport {
   double step_us_median = 0.0, step_us_p99 = 0.0, step_us_max = 0.0;
   double cycle_us_median = 0.0, cycle_us_p99 = 0.0, cycle_us_max = 0.0;
 
-  /// The pass rule: no NaN command, every limit kept after integration (to 1e-9), and every cycle
+  /// The pass rule: no NaN command, every limit kept after integration (to 1e-9; jerk to 1e-6
+  /// relative, the rounding of a second difference), and every cycle
   /// inside d_S reported by its step (clearanceDropIsReported).
   bool passed() const;
   nlohmann::json toJson() const;

@@ -51,8 +51,8 @@ static void readJointLimitsFileUnguarded(const std::string& path, ModelOptions& 
     const YAML::Node& fields = joint_entry.second;
     if (!fields.IsMap()) fail(prefix, fields, "expected a map of limit keys");
     checkMapKeys(fields, path, prefix);
-    std::optional<bool> has_velocity, has_acceleration;
-    YAML::Node max_velocity, max_acceleration;  // null when absent
+    std::optional<bool> has_velocity, has_acceleration, has_jerk;
+    YAML::Node max_velocity, max_acceleration, max_jerk;  // null when absent
     for (const auto& field : fields) {
       const std::string key = field.first.as<std::string>();
       const std::string full = prefix + "." + key;
@@ -72,10 +72,14 @@ static void readJointLimitsFileUnguarded(const std::string& path, ModelOptions& 
         max_velocity = field.second;
       } else if (key == "max_acceleration") {
         max_acceleration = field.second;
+      } else if (key == "has_jerk_limits") {
+        has_jerk = boolean();
+      } else if (key == "max_jerk") {
+        max_jerk = field.second;
       } else {
         fail(full, field.first,
              "unknown key (expected has_velocity_limits, max_velocity, has_acceleration_limits, "
-             "max_acceleration)");
+             "max_acceleration, has_jerk_limits, max_jerk)");
       }
     }
     auto positive = [&](const YAML::Node& node, const std::string& key) {
@@ -102,6 +106,7 @@ static void readJointLimitsFileUnguarded(const std::string& path, ModelOptions& 
     };
     read(has_velocity, max_velocity, "max_velocity", options.velocity_limits);
     read(has_acceleration, max_acceleration, "max_acceleration", options.acceleration_limits);
+    read(has_jerk, max_jerk, "max_jerk", options.jerk_limits);
   }
 }
 

@@ -5,6 +5,7 @@ description: panda from ../shared, circle, passing sphere
 robot:
   urdf: ../../../shared/robots/panda/panda.urdf
   tip: panda_hand_tcp
+  joint_limits: ../limits/panda_joint_limits.yaml
   initial_q: [0, -0.785, 0, -2.356, 0, 1.571, 0.785]
 task:
   axes: [x, y, z, rx, ry, rz]

@@ -81,6 +81,7 @@ struct BaselineController::Impl {
   detail::TaskStage task_;
   detail::TaskStage probe_;  // for finite differences of manipulability
   JointBounds bounds_;
+  detail::AccelerationHistory history_;
   StepResult result_;
   Eigen::JacobiSVD<Eigen::MatrixXd> svd_;
   Eigen::MatrixXd J_point_;
@@ -99,6 +100,7 @@ BaselineController::Impl::Impl(const RobotModel& model, BaselineKind kind, const
       task_(model, common.task),
       probe_(model, common.task),
       bounds_(model.numJoints()),
+      history_(model.numJoints()),
       svd_(common.task.axes.count(), model.numJoints(), Eigen::ComputeThinU | Eigen::ComputeThinV),
       J_point_(3, model.numJoints()),
       qp_({model.numJoints(), 0, 0}),
@@ -169,7 +171,7 @@ const StepResult& BaselineController::Impl::step(const Eigen::Ref<const Eigen::V
   svd_.compute(task_.J);
   const Eigen::VectorXd& sv = svd_.singularValues();
   res.sigma_min = sv.size() ? sv[std::min<Eigen::Index>(sv.size(), m) - 1] : 0.0;
-  computeJointBounds(model_, bounds_options_, dt_, q, qdot_prev, bounds_);
+  computeJointBounds(model_, bounds_options_, dt_, q, qdot_prev, history_.update(qdot_prev, dt_), bounds_);
   res.limits_recovering = !bounds_.allInside();
 
   Eigen::VectorXd qdot(m);
@@ -254,6 +256,7 @@ const StepResult& BaselineController::step(const Eigen::Ref<const Eigen::VectorX
                                            const TaskReference& reference, const std::vector<Witness>& witnesses) {
   return impl_->step(q, qdot_prev, reference, witnesses);
 }
+void BaselineController::reset() { impl_->history_.reset(); }
 std::string BaselineController::name() const { return impl_->name_; }
 const KinematicsData& BaselineController::kinematics() const { return impl_->task_.data; }
 

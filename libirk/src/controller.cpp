@@ -1,5 +1,6 @@
 #include "irk/controller.hpp"
 
+#include <Eigen/Cholesky>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -11,6 +12,7 @@ namespace irk {
 
 namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kDampingShare = 0.5;
 
 }  // namespace
 
@@ -39,9 +41,9 @@ const char* to_string(StepStatus status) {
 }
 
 std::string bindingToString(unsigned binding) {
-  static const char* names[] = {"position", "velocity", "acceleration", "obstacle", "escape"};
+  static const char* names[] = {"position", "velocity", "acceleration", "obstacle", "escape", "jerk"};
   std::string out;
-  for (int k = 0; k < 5; ++k) {
+  for (int k = 0; k < 6; ++k) {
     if (binding & (1u << k)) out += (out.empty() ? "" : "+") + std::string(names[k]);
   }
   return out.empty() ? "none" : out;
@@ -55,6 +57,8 @@ unsigned bindingFlag(BoundSource source) {
       return kBindVelocity;
     case BoundSource::kAcceleration:
       return kBindAcceleration;
+    case BoundSource::kJerk:
+      return kBindJerk;
     case BoundSource::kNone:
       return 0;
   }
@@ -153,6 +157,7 @@ struct Controller::Impl {
         task(m, o.task),
         vpcm(m, o.vpcm),
         bounds(m.numJoints()),
+        history(m.numJoints()),
         hard({m.numJoints(), o.task.axes.count(), maxRows(o)}, o.qp),
         relaxed({m.numJoints(), 0, maxRows(o)}, o.qp),
         softened({m.numJoints() + 1, 0, maxRows(o)}, o.qp) {
@@ -175,6 +180,17 @@ struct Controller::Impl {
     }
     escape_dir.setZero(joints);
     residual.setZero(task.n);
+    gradient.setZero(joints);
+    step_size.setZero(joints);
+    for (int i = 0; i < joints; ++i) {
+      step_size[i] = o.bounds.acceleration_factor * m.joints()[i].limits.acceleration * o.dt;
+      any_acceleration_limit = any_acceleration_limit || std::isfinite(step_size[i]);
+    }
+    JWinv.setZero(task.n, joints);
+    gram.setZero(task.n, task.n);
+    gram_ldlt.compute(Eigen::MatrixXd::Identity(task.n, task.n));
+    multiplier.setZero(task.n);
+    unconstrained.setZero(joints);
   }
 
   // φ (eq. 6's linear cost): the user's linear cost and the joint-centring term.
@@ -217,7 +233,7 @@ struct Controller::Impl {
   }
 
   // Rung kHard (eq. 6–8): min ½ q̇ᵀ W q̇ + φᵀ q̇ subject to J q̇ = ẋ_R (ẋ_R after OTMM, eq. 20–21).
-  void formHard() {
+  void formHard(const Eigen::Ref<const Eigen::VectorXd>& qdot_prev) {
     QpProblem& p = hard.problem;
     const int n = task.n;
     p.H.setZero();
@@ -226,21 +242,78 @@ struct Controller::Impl {
     p.num_equalities = n;
     p.A.topRows(n) = task.J;
     p.b.head(n) = result.task_velocity_modified;
+    // The same near-vertex switching happens here when the minimiser of the task manifold lies
+    // beyond this step's acceleration reach: the damping fades in as that minimiser q̇* leaves the
+    // reach (r = maxᵢ |q̇*ᵢ − q̇_prev,ᵢ| / (q̈_max,ᵢ Δt) from 1 to 2), and is 0 inside it, where the
+    // command is the paper's minimum-norm solution.
+    reach_ratio = reachRatio(qdot_prev);
+    if (reach_ratio > 1.0) addAccelerationDamping(p.H, p.g, qdot_prev, std::min(reach_ratio - 1.0, 1.0));
+  }
+
+  // maxᵢ |q̇*ᵢ − q̇_prev,ᵢ| / (q̈_max,ᵢ Δt), q̇* = argmin ½ q̇ᵀ W q̇ + φᵀ q̇ subject to J q̇ = ẋ_R (no
+  // bounds): q̇* = W⁻¹ (Jᵀ λ − φ) with (J W⁻¹ Jᵀ) λ = ẋ_R + J W⁻¹ φ. 0 without acceleration limits.
+  double reachRatio(const Eigen::Ref<const Eigen::VectorXd>& qdot_prev) {
+    if (!any_acceleration_limit) return 0.0;
+    const int n = task.n;
+    JWinv = task.J * weights.cwiseInverse().asDiagonal();
+    gram.noalias() = JWinv * task.J.transpose();
+    gram.diagonal().array() += 1e-12 * (1.0 + gram.diagonal().maxCoeff());
+    multiplier = result.task_velocity_modified;
+    multiplier.noalias() += JWinv * phi;
+    gram_ldlt.compute(gram);
+    gram_ldlt.solveInPlace(multiplier);
+    unconstrained.noalias() = JWinv.transpose() * multiplier;
+    unconstrained -= phi.cwiseQuotient(weights);
+    double r = 0.0;
+    for (int i = 0; i < model.numJoints(); ++i) {
+      if (std::isfinite(step_size[i])) r = std::max(r, std::abs(unconstrained[i] - qdot_prev[i]) / step_size[i]);
+    }
+    (void)n;
+    return std::isfinite(r) ? r : 2.0;
   }
 
   // Rung kTaskRelaxed: the equality becomes ½ ρ_task |J q̇ − ẋ_R|²; safety rows and bounds hard.
-  void formTaskRelaxed() {
+  void formTaskRelaxed(const Eigen::Ref<const Eigen::VectorXd>& qdot_prev) {
     QpProblem& p = relaxed.problem;
     const double rho = options.task_relaxation_weight;
     p.H.noalias() = rho * task.J.transpose().lazyProduct(task.J);
     p.H.diagonal() += weights;
     p.g = phi;
     p.g.noalias() -= rho * task.J.transpose() * result.task_velocity_modified;
+    addAccelerationDamping(p.H.topLeftCorner(model.numJoints(), model.numJoints()), p.g.head(model.numJoints()),
+                           qdot_prev);
+  }
+
+  // The relaxed rungs run when the task cannot be met within this step's box. Then the task's
+  // velocity error is usually larger than one step of acceleration can close, the objective is
+  // nearly linear across the box and its minimiser is a vertex: each joint at ±q̈_max by the sign
+  // of its gradient, flipping from −q̈_max to +q̈_max in one step when that sign changes (the
+  // acceleration reversals of docs/method.md). The term ½ μ Σᵢ ((q̇ᵢ − q̇_prev,ᵢ)/(q̈_max,ᵢ Δt))²,
+  // with μ = maxᵢ |gᵢ| q̈_max,ᵢ Δt from the gradient g at q̇_prev, is as large at the box's edge as
+  // the linear part: the command becomes a damped gradient step, continuous in the data, reaching
+  // the box edge only along the steepest joint. Joints without an acceleration limit get none.
+  void addAccelerationDamping(Eigen::Ref<Eigen::MatrixXd> H, Eigen::Ref<Eigen::VectorXd> g,
+                              const Eigen::Ref<const Eigen::VectorXd>& qdot_prev, double scale = 1.0) {
+    const int m = model.numJoints();
+    gradient.noalias() = H * qdot_prev;
+    gradient += g;
+    double mu = 0.0;
+    for (int i = 0; i < m; ++i) {
+      if (std::isfinite(step_size[i])) mu = std::max(mu, std::abs(gradient[i]) * step_size[i]);
+    }
+    mu *= scale * kDampingShare;
+    if (!(mu > 0.0 && std::isfinite(mu))) return;
+    for (int i = 0; i < m; ++i) {
+      if (!std::isfinite(step_size[i])) continue;
+      const double w = mu / (step_size[i] * step_size[i]);
+      H(i, i) += w;
+      g[i] -= w * qdot_prev[i];
+    }
   }
 
   // Rung kObstaclesSoftened: as kTaskRelaxed, and one shared slack s ≥ 0 on every safety row with
   // cost ½ ρ_obs s² (the slack's bound is set after the shared rows); joint bounds hard.
-  void formObstaclesSoftened() {
+  void formObstaclesSoftened(const Eigen::Ref<const Eigen::VectorXd>& qdot_prev) {
     QpProblem& p = softened.problem;
     const int m = model.numJoints();
     const double rho = options.task_relaxation_weight;
@@ -251,6 +324,7 @@ struct Controller::Impl {
     p.g.head(m) = phi;
     p.g.head(m).noalias() -= rho * task.J.transpose() * result.task_velocity_modified;
     p.g[m] = 0.0;
+    addAccelerationDamping(p.H.topLeftCorner(m, m), p.g.head(m), qdot_prev);
   }
 
   // Solves one rung; on success its solution (the first m variables) becomes the command.
@@ -267,6 +341,15 @@ struct Controller::Impl {
     result.qdot = r.x.head(model.numJoints()).cwiseMax(bounds.lower).cwiseMin(bounds.upper);
     result.binding = bindingOf(r, num_obstacle_rows, p.num_inequalities);
     return true;
+  }
+
+  // maxᵢ |q̇ᵢ − q̇_prev,ᵢ| / (q̈_max,ᵢ Δt) of the command in result.qdot.
+  double accelerationShare(const Eigen::Ref<const Eigen::VectorXd>& qdot_prev) const {
+    double share = 0.0;
+    for (int i = 0; i < model.numJoints(); ++i) {
+      if (std::isfinite(step_size[i])) share = std::max(share, std::abs(result.qdot[i] - qdot_prev[i]) / step_size[i]);
+    }
+    return share;
   }
 
   unsigned bindingOf(const QpResult& r, int escape_begin, int rows) const {
@@ -292,11 +375,18 @@ struct Controller::Impl {
   Otmm otmm;
   Vpcm vpcm;
   JointBounds bounds;
+  detail::AccelerationHistory history;
   StepResult result;
   RungQp hard, relaxed, softened;
   Eigen::MatrixXd obstacle_rows;  // max_rows×m
   Eigen::VectorXd obstacle_rhs;
-  Eigen::VectorXd phi, weights, q_mid, inv_range2, escape_dir, residual;
+  Eigen::VectorXd phi, weights, q_mid, inv_range2, escape_dir, residual, gradient, step_size;
+  bool any_acceleration_limit = false;
+  double reach_ratio = 0.0;
+  Rung previous_rung = Rung::kHard;
+  Eigen::MatrixXd JWinv, gram;  // for the unconstrained minimiser of the hard rung
+  Eigen::LDLT<Eigen::MatrixXd> gram_ldlt;
+  Eigen::VectorXd multiplier, unconstrained;
 };
 
 Controller::Controller(const RobotModel& model, const ControllerOptions& options)
@@ -311,6 +401,8 @@ const QpProblem& Controller::hardProblem() const { return impl_->hard.problem; }
 
 void Controller::reset() {
   impl_->vpcm.reset();
+  impl_->previous_rung = Rung::kHard;
+  impl_->history.reset();
   impl_->hard.solver.clearWarmStart();
   impl_->relaxed.solver.clearWarmStart();
   impl_->softened.solver.clearWarmStart();
@@ -332,23 +424,30 @@ const StepResult& Controller::step(const Eigen::Ref<const Eigen::VectorXd>& q,
     s.otmm.modify(o.otmm, s.task.J, s.task.angular, s.task.xdot, res.task_velocity_modified);  // eq. 20–21
     res.sigma_min = s.otmm.sigmaMin();
     res.singular_directions = s.otmm.numModified();
-    computeJointBounds(s.model, o.bounds, o.dt, q, qdot_prev, s.bounds);  // eq. 9–13
+    computeJointBounds(s.model, o.bounds, o.dt, q, qdot_prev, s.history.update(qdot_prev, o.dt),
+                       s.bounds);  // eq. 9–13 (+ the jerk limits)
     res.limits_recovering = !s.bounds.allInside();
     s.formLinearCost(q);
     const int rows = o.vpcm.enabled ? s.vpcm.buildRows(s.model, s.task.data, witnesses, qdot_prev,
                                                        s.obstacle_rows, s.obstacle_rhs)  // eq. 16–19
                                     : 0;
     res.obstacle_rows = rows;
-    s.formHard();
+    s.formHard(qdot_prev);
     s.addSafetyRows(s.hard.problem, q, rows, false);
+    // Back from a relaxed rung, the hard rung is taken once its unconstrained minimiser is within
+    // this step's reach: at the edge of feasibility its solution is a vertex of the box, far from
+    // the relaxed rung's damped step, and a one-step visit would reverse accelerations.
     bool solved = s.solve(s.hard, Rung::kHard, s.task.n, rows);
+    if (solved && s.previous_rung != Rung::kHard && s.reach_ratio > 1.0 && s.accelerationShare(qdot_prev) > 0.5) {
+      solved = false;
+    }
     if (!solved) {
-      s.formTaskRelaxed();
+      s.formTaskRelaxed(qdot_prev);
       s.addSafetyRows(s.relaxed.problem, q, rows, false);
       solved = s.solve(s.relaxed, Rung::kTaskRelaxed, 0, rows);
     }
     if (!solved) {
-      s.formObstaclesSoftened();
+      s.formObstaclesSoftened(qdot_prev);
       s.addSafetyRows(s.softened.problem, q, rows, true);
       s.softened.problem.lower[m] = 0.0;
       s.softened.problem.upper[m] = kInf;
@@ -358,6 +457,7 @@ const StepResult& Controller::step(const Eigen::Ref<const Eigen::VectorXd>& q,
       res.rung = Rung::kBrake;
       brakeCommand(s.model, o.bounds, o.dt, qdot_prev, &s.bounds, res.qdot);
     }
+    s.previous_rung = res.rung;
     s.residual.noalias() = s.task.J * res.qdot;
     s.residual -= res.task_velocity_modified;
     res.task_residual = s.residual.lpNorm<Eigen::Infinity>();

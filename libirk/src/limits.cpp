@@ -37,6 +37,8 @@ const char* to_string(BoundSource source) {
       return "velocity";
     case BoundSource::kAcceleration:
       return "acceleration";
+    case BoundSource::kJerk:
+      return "jerk";
   }
   return "unknown";
 }
@@ -76,12 +78,144 @@ double brakingSpeed(double distance, double deceleration, double dt) {
   return -a_dt + std::sqrt(a_dt * a_dt + 2.0 * deceleration * distance);
 }
 
+StopExcursion jerkLimitedStop(double v0, double a0, double deceleration, double jerk_step, double dt) {
+  // Phase 1 (k = 1..K1): a_k = a0 − k δ; phase 2 (k > K1): a_k = −A. In phase 1
+  // v_k = v0 + Δt (k a0 − δ k(k+1)/2), concave in k; in phase 2 v falls by A Δt a step.
+  const double d = jerk_step;
+  const double K1 = std::isfinite(deceleration) ? std::max(0.0, std::floor((a0 + deceleration) / d)) : kInf;
+  auto v1 = [&](double k) { return v0 + dt * (k * a0 - 0.5 * d * k * (k + 1.0)); };
+  auto s1 = [&](double n) {  // Σ_{k=1..n} v_k Δt in phase 1
+    return dt * (n * v0 + dt * (a0 * n * (n + 1.0) / 2.0 - d * n * (n + 1.0) * (n + 2.0) / 6.0));
+  };
+  StopExcursion out;
+  // The velocity peaks where a_k last is ≥ 0: k* = floor(a0/δ) (phase 1 only; phase 2 falls).
+  const double k_peak = std::min(K1, std::max(0.0, std::floor(a0 / d)));
+  out.peak_velocity = std::max(v0, v1(k_peak));
+  if (out.peak_velocity <= 0.0) return out;  // never moves up: x stays at or below x_0
+  // N1: the last phase-1 step with v_k > 0 (at or after the peak): the larger root of v1(k) = 0.
+  const double b = a0 - 0.5 * d;  // v1(k) = v0 + Δt (b k − δ k²/2)
+  const double root = (b + std::sqrt(std::max(0.0, b * b + 2.0 * d * v0 / dt))) / d;
+  double n1 = std::min(K1, std::max(k_peak, std::floor(root)));
+  while (n1 > k_peak && v1(n1) <= 0.0) n1 -= 1.0;  // rounding of the root
+  while (n1 < K1 && v1(n1 + 1.0) > 0.0) n1 += 1.0;
+  double distance = s1(n1);
+  if (n1 == K1 && std::isfinite(K1)) {
+    // Phase 2 from v_{K1} > 0: v_{K1+j} = v_{K1} − j A Δt > 0 for j ≤ J2.
+    const double vk = v1(K1);
+    if (vk > 0.0) {
+      const double step = deceleration * dt;
+      double j2 = std::ceil(vk / step) - 1.0;
+      while (j2 > 0.0 && vk - j2 * step <= 0.0) j2 -= 1.0;
+      while (vk - (j2 + 1.0) * step > 0.0) j2 += 1.0;
+      distance += dt * (j2 * vk - step * j2 * (j2 + 1.0) / 2.0);
+    }
+  }
+  // With v0 < 0 the first steps move down: the largest excursion is max(0, the sum to the last
+  // positive step), as v_k rises then falls.
+  out.peak_distance = std::max(0.0, distance);
+  return out;
+}
+
+namespace {
+
+// One side of a jerk-limited joint: is the state after an acceleration a' of this step safe on the
+// upper side (the stop toward it keeps v ≤ v_max and q ≤ q_hi)? Mirrored for the lower side.
+struct JerkSide {
+  double v, q_hi, v_max, a_max, jerk_step, dt;
+  // 0: safe; 1: the velocity limit fails; 2: the position limit fails.
+  // `slack` forgives rounding: the state a box produced passes at its own continuation.
+  int failure(double a_next, double slack = 0.0) const {
+    const double v_next = v + a_next * dt;
+    const StopExcursion e = jerkLimitedStop(v_next, a_next, a_max, jerk_step, dt);
+    if (e.peak_velocity > v_max + slack * (1.0 + v_max)) return 1;
+    if (std::isfinite(q_hi) && e.peak_distance + v_next * dt > q_hi + slack * (1.0 + std::abs(q_hi))) return 2;
+    return 0;
+  }
+  // The largest a' in [lo, hi] that is safe (lo itself when none is: the caller checks), and what
+  // fails above it.
+  double largestSafe(double lo, double hi, BoundSource& source) const {
+    const int at_hi = failure(hi);
+    if (at_hi == 0) return hi;
+    source = at_hi == 1 ? BoundSource::kVelocity : BoundSource::kPosition;
+    if (failure(lo) != 0) return lo;
+    for (int it = 0; it < 60 && hi - lo > 1e-12 * (1.0 + std::abs(lo)); ++it) {
+      const double mid = 0.5 * (lo + hi);
+      if (failure(mid) == 0) {
+        lo = mid;
+      } else {
+        hi = mid;
+      }
+    }
+    return lo;
+  }
+};
+
+// The box of a joint with a finite jerk limit, from inside its position range (see limits.hpp).
+void jerkLimitedBox(const JointLimits& limits, const JointBoundOptions& options, double dt, double q_lo,
+                    double q_hi, double q, double v, double a, int i, JointBounds& bounds) {
+  const double v_max = options.velocity_factor * limits.velocity;
+  const double a_max = options.acceleration_factor * limits.acceleration;
+  const double jerk_step = limits.jerk * dt;
+  // The acceleration a' of this step: jerk and acceleration limits.
+  double lo = a - jerk_step, hi = a + jerk_step;
+  BoundSource lo_src = BoundSource::kJerk, hi_src = BoundSource::kJerk;
+  if (-a_max > lo) {
+    lo = -a_max;
+    lo_src = BoundSource::kAcceleration;
+  }
+  if (a_max < hi) {
+    hi = a_max;
+    hi_src = BoundSource::kAcceleration;
+  }
+  JointLimitState state = JointLimitState::kInside;
+  if (lo > hi) {  // |q̈_prev| beyond the limit by more than a jerk step: bring it back
+    state = JointLimitState::kTooFast;
+    lo = hi = a > 0 ? a - jerk_step : a + jerk_step;
+  } else {
+    // Upper side in the joint's own sense; lower side mirrored (v → −v, a → −a, q → −q).
+    const JerkSide upper{v, q_hi - q, v_max, a_max, jerk_step, dt};
+    const JerkSide lower{-v, q - q_lo, v_max, a_max, jerk_step, dt};
+    constexpr double kRounding = 1e-9;
+    const bool upper_ok = upper.failure(lo, kRounding) == 0;   // the upward stop continues from lo
+    const bool lower_ok = lower.failure(-hi, kRounding) == 0;  // the downward stop continues from hi
+    if (!upper_ok || !lower_ok) {
+      state = JointLimitState::kTooFast;
+      lo = hi = !upper_ok ? lo : hi;  // brake toward the failing side
+    } else {
+      const double top = upper.largestSafe(lo, hi, hi_src);
+      const double bottom = -lower.largestSafe(-hi, -lo, lo_src);
+      if (bottom > top) {  // a range narrower than the two stops need
+        state = JointLimitState::kTooFast;
+        lo = hi = 0.5 * (bottom + top);
+      } else {
+        lo = bottom;
+        hi = top;
+      }
+    }
+  }
+  bounds.lower[i] = v + lo * dt;
+  bounds.upper[i] = v + hi * dt;
+  bounds.lower_source[i] = lo_src;
+  bounds.upper_source[i] = hi_src;
+  bounds.state[i] = state;
+}
+
+}  // namespace
+
 void computeJointBounds(const RobotModel& model, const JointBoundOptions& options, double dt,
                         const Eigen::Ref<const Eigen::VectorXd>& q,
                         const Eigen::Ref<const Eigen::VectorXd>& qdot_prev, JointBounds& bounds) {
+  computeJointBounds(model, options, dt, q, qdot_prev, Eigen::VectorXd::Zero(model.numJoints()), bounds);
+}
+
+void computeJointBounds(const RobotModel& model, const JointBoundOptions& options, double dt,
+                        const Eigen::Ref<const Eigen::VectorXd>& q,
+                        const Eigen::Ref<const Eigen::VectorXd>& qdot_prev,
+                        const Eigen::Ref<const Eigen::VectorXd>& qddot_prev, JointBounds& bounds) {
   const int m = model.numJoints();
   checkSize(q.size(), m, "computeJointBounds: q");
   checkSize(qdot_prev.size(), m, "computeJointBounds: qdot_prev");
+  checkSize(qddot_prev.size(), m, "computeJointBounds: qddot_prev");
   checkSize(bounds.lower.size(), m, "computeJointBounds: bounds");
   requirePositive(dt, "computeJointBounds: dt");
   for (int i = 0; i < m; ++i) {
@@ -91,6 +225,19 @@ void computeJointBounds(const RobotModel& model, const JointBoundOptions& option
     const double step = std::isfinite(a_max) ? a_max * dt : kInf;
     const double v_prev = qdot_prev[i];
     JointLimitState state = JointLimitState::kInside;
+    if (std::isfinite(limits.jerk)) {
+      const bool limited = model.joints()[i].hasPositionLimits();
+      const double mid = limited ? 0.5 * (limits.lower + limits.upper) : 0.0;
+      const double q_lo = limited ? mid + options.position_factor_lower * (limits.lower - mid) : -kInf;
+      const double q_hi = limited ? mid + options.position_factor_upper * (limits.upper - mid) : kInf;
+      // A state the boxes produced may sit past a limit by rounding (q + q̇ Δt): still inside.
+      const double rounding = 1e-12 * (1.0 + std::abs(q[i]));
+      if (q[i] >= q_lo - rounding && q[i] <= q_hi + rounding) {
+        jerkLimitedBox(limits, options, dt, q_lo, q_hi, q[i], v_prev, qddot_prev[i], i, bounds);
+        continue;
+      }
+      // Outside its range: the way back below (acceleration-limited), as without a jerk limit.
+    }
 
     // Velocity and acceleration: the hard part of the box.
     double hard_lo = -v_max, hard_hi = v_max;  // eq. 10: β q̇_l ≤ q̇ ≤ β q̇_u

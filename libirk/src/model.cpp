@@ -77,6 +77,10 @@ Eigen::VectorXd RobotModel::accelerationLimits() const {
   return collect(joints_, [](const Joint& j) { return j.limits.acceleration; });
 }
 
+Eigen::VectorXd RobotModel::jerkLimits() const {
+  return collect(joints_, [](const Joint& j) { return j.limits.jerk; });
+}
+
 Eigen::VectorXd RobotModel::neutralConfiguration() const {
   return collect(joints_, [](const Joint& j) {
     if (!j.hasPositionLimits() || (j.limits.lower <= 0.0 && 0.0 <= j.limits.upper)) return 0.0;

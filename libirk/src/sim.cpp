@@ -65,6 +65,7 @@ MetricsAccumulator::MetricsAccumulator(const RobotModel& model, double dt, doubl
   m_.sigma_min = kInf;
   m_.max_velocity_excess = -kInf;
   m_.max_acceleration_excess = -kInf;
+  m_.max_jerk_excess = -kInf;
   link_clearance_.assign(num_links, kInf);
 }
 
@@ -89,6 +90,10 @@ void MetricsAccumulator::addCommand(const StepResult& r, const Eigen::Ref<const 
   if (r.limits_recovering) ++m_.limit_recovery_steps;
   solve_times_.add(r.solve_time_us);
   const Eigen::VectorXd& qdot = r.qdot;
+  const double t = static_cast<double>(commands_) * dt_;
+  const bool settled = t >= settle_time_;
+  bool reversal = false;
+  double jerk_sq = 0.0;
   for (int i = 0; i < model_.numJoints(); ++i) {
     const JointLimits& l = model_.joints()[i].limits;
     m_.max_velocity_ratio = std::max(m_.max_velocity_ratio, std::abs(qdot[i]) / l.velocity);
@@ -97,12 +102,35 @@ void MetricsAccumulator::addCommand(const StepResult& r, const Eigen::Ref<const 
       const double acceleration = std::abs(qdot[i] - qdot_prev[i]) / dt_;
       m_.max_acceleration_ratio = std::max(m_.max_acceleration_ratio, acceleration / l.acceleration);
       m_.max_acceleration_excess = std::max(m_.max_acceleration_excess, acceleration - l.acceleration);
+      if (commands_ >= 1) {
+        const double a = (qdot[i] - qdot_prev[i]) / dt_, a_prev = (qdot_prev[i] - qdot_prev2[i]) / dt_;
+        const double half = 0.5 * l.acceleration;
+        if ((a > half && a_prev < -half) || (a < -half && a_prev > half)) reversal = true;
+      }
+    }
+    if (commands_ >= 2) {
+      // The third difference of q is the second difference of q̇.
+      const double jerk = std::abs(qdot[i] - 2 * qdot_prev[i] + qdot_prev2[i]) / (dt_ * dt_);
+      jerk_sq += jerk * jerk;
+      if (settled) m_.jerk_max_after_settle = std::max(m_.jerk_max_after_settle, jerk);
+      if (std::isfinite(l.jerk)) {
+        m_.max_jerk_ratio = std::max(m_.max_jerk_ratio, jerk / l.jerk);
+        m_.max_jerk_excess = std::max(m_.max_jerk_excess, jerk - l.jerk);
+      }
     }
   }
   if (commands_ >= 2) {
-    // Third difference of q is the second difference of q̇.
-    jerk_sq_ += (qdot - 2 * qdot_prev + qdot_prev2).squaredNorm() / (dt_ * dt_ * dt_ * dt_);
+    jerk_sq_ += jerk_sq;
     ++jerk_count_;
+    if (settled) {
+      jerk_sq_settled_ += jerk_sq;
+      ++jerk_count_settled_;
+    }
+  }
+  if (reversal) {
+    if (m_.acceleration_reversals == 0) m_.first_reversal_time = t;
+    ++m_.acceleration_reversals;
+    if (!(r.binding & (kBindPosition | kBindObstacle | kBindEscape))) ++m_.acceleration_reversals_unforced;
   }
   ++commands_;
 }
@@ -115,6 +143,8 @@ void MetricsAccumulator::addTracking(double t, double pe, double oe) {
   m_.orientation_error_max = std::max(m_.orientation_error_max, oe);
   if (t >= settle_time_) {
     ++m_.steps_after_settle;
+    pos_sq_settled_ += pe * pe;
+    ori_sq_settled_ += oe * oe;
     m_.position_error_max_after_settle = std::max(m_.position_error_max_after_settle, pe);
     m_.orientation_error_max_after_settle = std::max(m_.orientation_error_max_after_settle, oe);
   }
@@ -139,12 +169,20 @@ Metrics MetricsAccumulator::finish() const {
     out.position_error_rms = std::sqrt(pos_sq_ / static_cast<double>(tracked_));
     out.orientation_error_rms = std::sqrt(ori_sq_ / static_cast<double>(tracked_));
   }
+  if (m_.steps_after_settle > 0) {
+    const auto n = static_cast<double>(m_.steps_after_settle);
+    out.position_error_rms_after_settle = std::sqrt(pos_sq_settled_ / n);
+    out.orientation_error_rms_after_settle = std::sqrt(ori_sq_settled_ / n);
+  }
   if (commands_ > 0) {
     out.solve_time_p50_us = solve_times_.percentile(0.5);
     out.solve_time_p99_us = solve_times_.percentile(0.99);
     out.solve_time_max_us = solve_times_.percentile(1.0);
   }
   if (jerk_count_ > 0) out.jerk_rms = std::sqrt(jerk_sq_ / static_cast<double>(jerk_count_));
+  if (jerk_count_settled_ > 0) {
+    out.jerk_rms_after_settle = std::sqrt(jerk_sq_settled_ / static_cast<double>(jerk_count_settled_));
+  }
   return out;
 }
 

@@ -30,6 +30,29 @@ class TaskStage {
   TaskOptions options_;
 };
 
+/// The acceleration of the previous command, q̈_prev = (q̇_prev − the q̇_prev of the step before)/Δt,
+/// for the jerk limits: 0 on the first step after reset() (a start from a steady velocity).
+class AccelerationHistory {
+ public:
+  explicit AccelerationHistory(int joints) : last_(Eigen::VectorXd::Zero(joints)), acceleration_(last_) {}
+  /// q̈_prev for this step; remembers q̇_prev for the next. Allocates nothing.
+  const Eigen::VectorXd& update(const Eigen::Ref<const Eigen::VectorXd>& qdot_prev, double dt) {
+    if (valid_) {
+      acceleration_ = (qdot_prev - last_) / dt;
+    } else {
+      acceleration_.setZero();
+    }
+    last_ = qdot_prev;
+    valid_ = true;
+    return acceleration_;
+  }
+  void reset() { valid_ = false; }
+
+ private:
+  Eigen::VectorXd last_, acceleration_;
+  bool valid_ = false;
+};
+
 /// True when every entry of the state, the reference and the witnesses is finite.
 bool finiteInputs(const Eigen::Ref<const Eigen::VectorXd>& q,
                   const Eigen::Ref<const Eigen::VectorXd>& qdot_prev,

@@ -544,6 +544,7 @@ class UrdfLoader {
     };
     apply(options_.acceleration_limits, "acceleration limit",
           [](Joint& joint, double value) { joint.limits.acceleration = value; });
+    apply(options_.jerk_limits, "jerk limit", [](Joint& joint, double value) { joint.limits.jerk = value; });
     apply(options_.velocity_limits, "velocity limit", [&](Joint& joint, double value) {
       if (value > joint.limits.velocity) {
         fail("velocity limit for joint '" + joint.name + "': " + formatNumber(value) +

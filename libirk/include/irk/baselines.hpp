@@ -61,7 +61,7 @@ class BaselineController : public VelocityController {
                          const Eigen::Ref<const Eigen::VectorXd>& qdot_prev,
                          const TaskReference& reference,
                          const std::vector<Witness>& witnesses) override;
-  void reset() override {}
+  void reset() override;  ///< Forgets the previous command (for the jerk limits).
   std::string name() const override;
   const KinematicsData& kinematics() const override;
 

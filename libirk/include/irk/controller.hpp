@@ -41,6 +41,7 @@ enum BindingFamily : unsigned {
   kBindAcceleration = 1u << 2,  ///< A joint's acceleration bound.
   kBindObstacle = 1u << 3,      ///< A VPCM row.
   kBindEscape = 1u << 4,        ///< An escapable-singularity row.
+  kBindJerk = 1u << 5,          ///< A joint's jerk bound.
 };
 /// The BindingFamily flag of a joint-bound side.
 unsigned bindingFlag(BoundSource source);

@@ -28,7 +28,7 @@ struct JointBoundOptions {
 };
 
 /// Which limit defines one side of a joint's velocity box.
-enum class BoundSource : std::uint8_t { kNone, kPosition, kVelocity, kAcceleration };
+enum class BoundSource : std::uint8_t { kNone, kPosition, kVelocity, kAcceleration, kJerk };
 const char* to_string(BoundSource source);
 
 /// State of one joint with respect to its limits, as seen by the bounds.
@@ -61,6 +61,31 @@ struct JointBounds {
 void computeJointBounds(const RobotModel& model, const JointBoundOptions& options, double dt,
                         const Eigen::Ref<const Eigen::VectorXd>& q,
                         const Eigen::Ref<const Eigen::VectorXd>& qdot_prev, JointBounds& bounds);
+
+/// The same with the acceleration of the previous command, q̈_prev = (q̇_prev − q̇_prev2)/Δt, for
+/// joints with a jerk limit q⃛_max (the 6-argument form takes q̈_prev = 0). For such a joint the new
+/// acceleration a = (q̇ − q̇_prev)/Δt lies in [q̈_prev − q⃛_max Δt, q̈_prev + q⃛_max Δt] ∩ [−γ q̈_max,
+/// γ q̈_max], and in the part of it from which the jerk-limited stop stays inside the limits: the
+/// stop toward the upper side lowers the acceleration by q⃛_max Δt a step down to −γ q̈_max and
+/// holds it there; from the state after this step it must neither pass β q̇_max nor the upper
+/// position limit (and likewise toward the lower side). That stop's own next state passes the same
+/// test (it is the rest of the same stop), so a box built from a state the boxes produced always
+/// holds the command that continues the stop: the box is never empty and stopping stays possible.
+/// Only for a range narrower than the two stops' excursions can both sides fail at once; such a
+/// joint is reported kTooFast and brakes toward the nearer failing side.
+void computeJointBounds(const RobotModel& model, const JointBoundOptions& options, double dt,
+                        const Eigen::Ref<const Eigen::VectorXd>& q,
+                        const Eigen::Ref<const Eigen::VectorXd>& qdot_prev,
+                        const Eigen::Ref<const Eigen::VectorXd>& qddot_prev, JointBounds& bounds);
+
+/// Where the jerk-limited stop toward the upper side goes, from velocity v0 and acceleration a0
+/// (after a step): the acceleration falls by `jerk_step` (= q⃛_max Δt) a step until
+/// −`deceleration`, then stays; v_k = v_{k−1} + a_k Δt, x_k = x_{k−1} + v_k Δt.
+struct StopExcursion {
+  double peak_velocity = 0.0;  ///< max_k v_k (k ≥ 0).
+  double peak_distance = 0.0;  ///< max_k x_k − x_0 ≥ 0.
+};
+StopExcursion jerkLimitedStop(double v0, double a0, double deceleration, double jerk_step, double dt);
 
 /// The largest speed toward a limit at distance `distance` ≥ 0 from which a joint braking at
 /// `deceleration` per second (applied in steps of dt) stops before the limit, after this step.

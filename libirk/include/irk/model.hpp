@@ -26,6 +26,9 @@ struct JointLimits {
   double effort = std::numeric_limits<double>::infinity();    ///< max |τ|; informational.
   /// max |q̈| > 0. URDF has none: +inf unless supplied through ModelOptions::acceleration_limits.
   double acceleration = std::numeric_limits<double>::infinity();
+  /// max |q⃛| > 0 (rad/s³ or m/s³). URDF has none: +inf unless supplied through
+  /// ModelOptions::jerk_limits.
+  double jerk = std::numeric_limits<double>::infinity();
 };
 
 /// One actuated joint of the chain, in chain order (joint i moves body i).
@@ -80,6 +83,8 @@ struct ModelOptions {
   /// Acceleration limits by joint name (> 0). Joints of the URDF outside the chain are ignored;
   /// a name the URDF does not have is an error.
   std::map<std::string, double> acceleration_limits;
+  /// Jerk limits by joint name (> 0), as acceleration_limits.
+  std::map<std::string, double> jerk_limits;
   /// Velocity limits by joint name that tighten the URDF's (0 < value ≤ URDF's velocity).
   std::map<std::string, double> velocity_limits;
   /// Folder against which relative mesh paths resolve. Empty: the URDF file's folder (or the
@@ -139,11 +144,12 @@ class RobotModel {
   int baseLink() const { return base_link_; }  ///< Index of the base link in links().
   int tipLink() const { return tip_link_; }    ///< Index of the tip link in links().
 
-  /// Position, velocity and acceleration limit vectors (size m).
+  /// Position, velocity, acceleration and jerk limit vectors (size m).
   Eigen::VectorXd lowerPositionLimits() const;
   Eigen::VectorXd upperPositionLimits() const;
   Eigen::VectorXd velocityLimits() const;
   Eigen::VectorXd accelerationLimits() const;
+  Eigen::VectorXd jerkLimits() const;
 
   /// A sample configuration: each joint at 0, or at the middle of its range when 0 is outside it.
   Eigen::VectorXd neutralConfiguration() const;

@@ -89,6 +89,7 @@ struct Metrics {
   double position_error_rms = 0, position_error_max = 0;
   double orientation_error_rms = 0, orientation_error_max = 0;
   double position_error_max_after_settle = 0, orientation_error_max_after_settle = 0;
+  double position_error_rms_after_settle = 0, orientation_error_rms_after_settle = 0;
   std::int64_t steps_after_settle = 0;      ///< Steps at t >= settle_time (the maxima above are over these).
   double min_clearance = 0;                 ///< Over the run (inf without obstacles).
   std::vector<double> min_clearance_per_link;
@@ -99,7 +100,18 @@ struct Metrics {
   double max_acceleration_excess = 0;       ///< max (|q̈_i| − q̈_max_i) (finite limits only).
   double max_position_violation = 0;        ///< max distance outside [q_l, q_u] (rad or m).
   double min_joint_range_margin = 0;        ///< min distance to a position limit / range.
-  double jerk_rms = 0;                      ///< RMS of the third difference of q / Δt³.
+  double jerk_rms = 0;                      ///< RMS over the run of |q⃛| (third difference of q / Δt³; rad/s³).
+  double jerk_rms_after_settle = 0;         ///< The same over the steps at t >= settle_time.
+  double jerk_max_after_settle = 0;         ///< max_i |q⃛_i| over the steps at t >= settle_time.
+  double max_jerk_ratio = 0;                ///< max |q⃛_i| / q⃛_max_i over the run (finite jerk limits only).
+  double max_jerk_excess = 0;               ///< max (|q⃛_i| − q⃛_max_i) (finite jerk limits only; ≤ 0 when kept).
+  /// Steps at which some joint's acceleration reverses: q̈ of this step and of the step before have
+  /// opposite signs and both exceed 50 % of q̈_max (finite acceleration limits only).
+  std::int64_t acceleration_reversals = 0;
+  /// Of those, the steps whose command was bound by neither a position bound nor a safety row
+  /// (obstacle or escape): a reversal nothing forced.
+  std::int64_t acceleration_reversals_unforced = 0;
+  double first_reversal_time = -1;          ///< t of the first reversal (s); −1 when none.
   double sigma_min = 0;                     ///< Smallest σ_min seen.
   std::array<std::int64_t, 4> steps_per_rung{{0, 0, 0, 0}};  ///< Indexed by Rung.
   std::int64_t invalid_input_steps = 0;
@@ -117,7 +129,8 @@ class MetricsAccumulator {
   MetricsAccumulator(const RobotModel& model, double dt, double safety_distance, double settle_time);
   /// The command `r` of a step from (q̇_prev, q̇_prev2, the commands of the two steps before; the
   /// jerk counts from the third step), with the witnesses it saw: clearances, rung, status, σ_min,
-  /// velocity and acceleration use, jerk and solve time.
+  /// velocity, acceleration and jerk use, acceleration reversals and solve time. The k-th command
+  /// (from 0) is at t = k Δt.
   void addCommand(const StepResult& r, const Eigen::Ref<const Eigen::VectorXd>& qdot_prev,
                   const Eigen::Ref<const Eigen::VectorXd>& qdot_prev2, const std::vector<Witness>& witnesses);
   /// The tracking errors at time t against the trajectory.
@@ -135,8 +148,8 @@ class MetricsAccumulator {
   Metrics m_;
   std::vector<double> link_clearance_;
   TimeHistogram solve_times_;
-  double pos_sq_ = 0, ori_sq_ = 0, jerk_sq_ = 0;
-  std::int64_t commands_ = 0, tracked_ = 0, jerk_count_ = 0;
+  double pos_sq_ = 0, ori_sq_ = 0, pos_sq_settled_ = 0, ori_sq_settled_ = 0, jerk_sq_ = 0, jerk_sq_settled_ = 0;
+  std::int64_t commands_ = 0, tracked_ = 0, jerk_count_ = 0, jerk_count_settled_ = 0;
 };
 
 struct SimulationResult {

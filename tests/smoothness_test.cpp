@@ -1,0 +1,109 @@
+// Smooth commands on every shipped obstacle scenario: no acceleration reversal that neither a
+// position bound nor a safety row forced, and, with jerk limits, every command within them while
+// the safety distance and every other limit hold.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+
+#include "irk/baselines.hpp"
+#include "irk/geometry/proximity.hpp"
+#include "scenario.hpp"
+#include "support/test_support.hpp"
+
+namespace irk::apps {
+namespace {
+
+namespace fs = std::filesystem;
+
+// The shipped scenarios with obstacles (the shared-robot ones only where ../shared is present).
+std::vector<std::string> obstacleScenarios() {
+  std::vector<std::string> out;
+  for (const auto& entry : fs::directory_iterator(test::projectDir() + "/data/scenarios")) {
+    const std::string name = entry.path().filename().string();
+    if (entry.path().extension() != ".yaml" || name.find("replay") != std::string::npos) continue;
+    if (name.rfind("shared_", 0) == 0 && test::sharedDir().empty()) continue;
+    if (readScenario(entry.path().string()).obstacles.empty()) continue;
+    out.push_back(entry.path().string());
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+// The clearance irk must keep: d_S, or the start's clearance when the scene starts inside d_S
+// (paper_example2); none without VPCM (the *_no_avoidance scenarios).
+double clearanceToKeep(const Scenario& s) {
+  if (!s.controller.vpcm.enabled) return -1e9;
+  geometry::Proximity proximity(*s.model, s.obstacles, s.proximity);
+  KinematicsData data(*s.model);
+  forwardKinematics(*s.model, data, s.initial_q);
+  std::vector<Witness> w;
+  proximity.compute(data, 0.0, w);
+  double start = 1e9;
+  for (const Witness& x : w) start = std::min(start, x.distance);
+  return std::min(s.controller.vpcm.safety_distance, start) - 1e-3;
+}
+
+Metrics runIrk(const Scenario& s, const RobotModel& model) {
+  geometry::Proximity proximity(model, s.obstacles, s.proximity);
+  const WitnessProvider witnesses = [&](double t, const RobotModel&, const KinematicsData& data,
+                                        std::vector<Witness>& w) { proximity.compute(data, t, w); };
+  auto irk = makeController(model, "irk", s.controller, s.baseline);
+  SimulationOptions options = s.simulation;
+  options.keep_log = false;
+  return simulate(model, *irk, *s.trajectory, witnesses, s.initial_q, options).metrics;
+}
+
+TEST(Smoothness, NoShippedObstacleScenarioHasAnAccelerationReversalNothingForced) {
+  const std::vector<std::string> files = obstacleScenarios();
+  ASSERT_GE(files.size(), 5u);
+  for (const std::string& file : files) {
+    const Scenario s = readScenario(file);
+    const Metrics m = runIrk(s, *s.model);
+    // A reversal: q̈ of two consecutive steps of opposite signs, both above 50 % of the limit.
+    EXPECT_EQ(m.acceleration_reversals_unforced, 0) << file << " first at t = " << m.first_reversal_time;
+    // Those a position bound or a safety row forced are rare (irk7_shelf: its goal is inside the
+    // safety margin, and the arm enters and leaves the softened rung a few times).
+    EXPECT_LE(m.acceleration_reversals, 12) << file;
+    EXPECT_GE(m.min_clearance, clearanceToKeep(s)) << file;
+  }
+}
+
+// The scenario's robot again, with a jerk limit on every joint: `per_acceleration` times its
+// acceleration limit (rad/s³ per rad/s²), or `fallback` where it has none.
+RobotModel withJerkLimits(const Scenario& s, double per_acceleration, double fallback) {
+  const RobotModel& model = *s.model;
+  ModelOptions options;
+  options.base_link = model.links()[static_cast<std::size_t>(model.baseLink())].name;
+  options.tip_link = model.links()[static_cast<std::size_t>(model.tipLink())].name;
+  for (const Joint& j : model.joints()) {
+    options.velocity_limits[j.name] = j.limits.velocity;
+    if (std::isfinite(j.limits.acceleration)) options.acceleration_limits[j.name] = j.limits.acceleration;
+    options.jerk_limits[j.name] =
+        std::isfinite(j.limits.acceleration) ? per_acceleration * j.limits.acceleration : fallback;
+  }
+  return RobotModel::fromUrdfFile(s.urdf, options);
+}
+
+TEST(Smoothness, WithJerkLimitsEveryCommandKeepsThemAndEveryOtherLimitAndTheSafetyDistance) {
+  for (const std::string& file : obstacleScenarios()) {
+    const Scenario s = readScenario(file);
+    for (const double per_acceleration : {100.0, 500.0}) {
+      const RobotModel model = withJerkLimits(s, per_acceleration, 2000.0);
+      const Metrics m = runIrk(s, model);
+      const std::string what = file + " jerk " + std::to_string(per_acceleration) + " q̈_max";
+      EXPECT_LE(m.max_jerk_ratio, 1.0 + 1e-6) << what;
+      EXPECT_EQ(m.acceleration_reversals, 0) << what;  // a reversal needs a jerk of q̈_max/Δt
+      EXPECT_LE(m.max_velocity_excess, 1e-9) << what;
+      EXPECT_LE(m.max_acceleration_excess, 1e-6) << what;
+      EXPECT_LE(m.max_position_violation, 1e-9) << what;
+      EXPECT_GE(m.min_clearance, clearanceToKeep(s)) << what;
+      EXPECT_EQ(m.invalid_input_steps, 0) << what;
+      EXPECT_EQ(m.steps_per_rung[static_cast<int>(Rung::kBrake)], 0) << what;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace irk::apps
