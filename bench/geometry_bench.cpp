@@ -25,9 +25,11 @@ RobotModel loadModel() {
 
 Eigen::VectorXd sampleQ() { return irk::reference::irk7SampleQ(); }
 
-void runProximity(benchmark::State& state, std::vector<Obstacle> obstacles, CloudQuery query) {
+void runProximity(benchmark::State& state, std::vector<Obstacle> obstacles, CloudQuery query,
+                  LinkGeometry link_geometry = LinkGeometry::kCapsule) {
   const RobotModel model = loadModel();
   ProximityOptions options;
+  options.link_geometry = link_geometry;
   options.query_distance = 0.4;
   options.self_collision = false;
   options.cloud_query = query;
@@ -94,7 +96,25 @@ void BM_FrameUpdate640x480(benchmark::State& state) {
   state.SetLabel(state.range(0) == 0 ? "ray casting" : "occupied only");
 }
 
+// The same two scenes with each kind of link shape (Arg: 0 capsule, 1 capsules, 2 convex, 3 mesh).
+LinkGeometry kindOf(std::int64_t arg) {
+  return arg == 0 ? LinkGeometry::kCapsule : arg == 1 ? LinkGeometry::kCapsules : arg == 2 ? LinkGeometry::kConvex : LinkGeometry::kExactMeshes;
+}
+void BM_LinkShapes_EightPrimitives(benchmark::State& state) {
+  state.SetLabel(to_string(kindOf(state.range(0))));
+  runProximity(state, irk::reference::benchPrimitives(), CloudQuery::kVoxelIndex, kindOf(state.range(0)));
+}
+void BM_LinkShapes_Cloud10k(benchmark::State& state) {
+  state.SetLabel(to_string(kindOf(state.range(0))));
+  auto map = irk::reference::benchCloud(0.31f);
+  runProximity(state, {Obstacle::fromCloud("cloud", map, Motion::fixed(Eigen::Isometry3d::Identity()))},
+               CloudQuery::kVoxelIndex, kindOf(state.range(0)));
+}
+
 BENCHMARK(BM_EightPrimitives);
+BENCHMARK(BM_LinkShapes_EightPrimitives)->DenseRange(0, 3)->Unit(benchmark::kMicrosecond);
+// The mesh kind measures clouds through FCL's octree (milliseconds): 0-2 only here.
+BENCHMARK(BM_LinkShapes_Cloud10k)->DenseRange(0, 2)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Cloud10k_VoxelIndex);
 BENCHMARK(BM_Cloud10k_FclOctree)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_FrameUpdate640x480)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);

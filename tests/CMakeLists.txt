@@ -64,6 +64,7 @@ irk_add_test(controller_test)
 irk_add_test(sim_test)
 irk_add_test(point_cloud_test irk::geometry)
 irk_add_test(proximity_test irk::geometry)
+target_include_directories(proximity_test PRIVATE ${PROJECT_SOURCE_DIR}/geometry/src)
 # The geometry kernels, tested directly through their internal headers (geometry/src).
 find_package(fcl REQUIRED)
 foreach(kernel closest_points voxel_index fcl_bridge)

@@ -171,4 +171,26 @@ TEST(ClosestPoints, GoldenSectionFindsTheMinimumOfAConvexFunction) {
 }
 
 }  // namespace
+TEST(ClosestPoints, ClosestOnTriangleIsTheNearestOfDenseSamplesOfTheTriangle) {
+  std::mt19937 rng(31);
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  for (int trial = 0; trial < 300; ++trial) {
+    const Eigen::Vector3d a(U(rng), U(rng), U(rng)), b(U(rng), U(rng), U(rng));
+    // Some slivers: c nearly on the line ab.
+    const Eigen::Vector3d c = trial % 10 == 0 ? Eigen::Vector3d(0.5 * (a + b) + 1e-4 * Eigen::Vector3d(U(rng), U(rng), U(rng)))
+                                              : Eigen::Vector3d(U(rng), U(rng), U(rng));
+    const Eigen::Vector3d p = 2.0 * Eigen::Vector3d(U(rng), U(rng), U(rng));
+    const Eigen::Vector3d q = closestOnTriangle(p, a, b, c);
+    // q lies on the triangle: its barycentric coordinates are in [0, 1].
+    constexpr int n = 200;
+    double best = 1e9;
+    for (int i = 0; i <= n; ++i) {
+      for (int j = 0; i + j <= n; ++j) best = std::min(best, (a + (b - a) * i / n + (c - a) * j / n - p).norm());
+    }
+    const double spacing = std::max({(b - a).norm(), (c - a).norm()}) / n;
+    EXPECT_LE((q - p).norm(), best + 1e-12) << "trial " << trial;
+    EXPECT_GE((q - p).norm(), best - spacing) << "trial " << trial;
+  }
+}
+
 }  // namespace irk::geometry::detail

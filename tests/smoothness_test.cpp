@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <map>
 
 #include "irk/baselines.hpp"
 #include "irk/geometry/proximity.hpp"
@@ -103,6 +104,23 @@ TEST(Smoothness, WithJerkLimitsEveryCommandKeepsThemAndEveryOtherLimitAndTheSafe
       EXPECT_EQ(m.steps_per_rung[static_cast<int>(Rung::kBrake)], 0) << what;
     }
   }
+}
+
+TEST(LinkShapes, OnTheShelfCloudTheConvexHullsGiveWayLessThanOneCapsulePerLink) {
+  // irk7_shelf: the goal lies inside d_S of the shelf, so the arm stops short of it; how short
+  // depends on how loosely its link shapes enclose the links.
+  Scenario s = readScenario(test::projectDir() + "/data/scenarios/irk7_shelf.yaml");
+  std::map<geometry::LinkGeometry, double> give_way;
+  for (const auto kind : {geometry::LinkGeometry::kCapsule, geometry::LinkGeometry::kCapsules, geometry::LinkGeometry::kConvex}) {
+    s.proximity.link_geometry = kind;
+    const Metrics m = runIrk(s, *s.model);
+    give_way[kind] = m.position_error_max;
+    EXPECT_GE(m.min_clearance, s.controller.vpcm.safety_distance - 1e-3) << geometry::to_string(kind);
+    EXPECT_EQ(m.steps_per_rung[static_cast<int>(Rung::kBrake)], 0) << geometry::to_string(kind);
+  }
+  // Measured: capsule 85 mm, convex 55 mm.
+  EXPECT_LT(give_way[geometry::LinkGeometry::kConvex], give_way[geometry::LinkGeometry::kCapsule] - 0.01);
+  EXPECT_LT(give_way[geometry::LinkGeometry::kCapsules], give_way[geometry::LinkGeometry::kCapsule] + 1e-3);
 }
 
 }  // namespace

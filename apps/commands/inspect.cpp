@@ -1,9 +1,11 @@
 #include "inspect.hpp"
 
 #include <Eigen/SVD>
+#include <cmath>
 #include <sstream>
 
 #include "irk/errors.hpp"
+#include "irk/geometry/proximity.hpp"
 #include "irk/geometry/shapes.hpp"
 #include "irk/kinematics.hpp"
 #include "irk/model.hpp"
@@ -12,6 +14,44 @@
 #include "text.hpp"
 
 namespace irk::apps {
+
+namespace {
+// A limit column: "none" for an infinite limit.
+std::string limit(double value, int decimals) {
+  return std::isfinite(value) ? fixed(value, decimals, 10) : "      none";
+}
+
+// The volume inside a link's collision elements (their sum; primitives exactly, meshes by the
+// divergence theorem over their triangles, as closed surfaces).
+double linkMeshVolume(const Link& link) {
+  double total = 0.0;
+  for (const CollisionElement& e : link.collisions) {
+    const Eigen::Vector3d& d = e.size;
+    switch (e.type) {
+      case GeometryType::kSphere:
+        total += 4.0 / 3.0 * M_PI * d.x() * d.x() * d.x();
+        break;
+      case GeometryType::kBox:
+        total += d.x() * d.y() * d.z();
+        break;
+      case GeometryType::kCylinder:
+        total += M_PI * d.x() * d.x() * d.y();
+        break;
+      case GeometryType::kMesh: {
+        const geometry::Mesh mesh = geometry::loadMesh(e.mesh_path, e.mesh_scale);
+        double v = 0.0;
+        for (const Eigen::Vector3i& t : mesh.triangles) {
+          v += mesh.vertices[t[0]].dot(mesh.vertices[t[1]].cross(mesh.vertices[t[2]])) / 6.0;
+        }
+        total += std::abs(v);
+        break;
+      }
+    }
+  }
+  return total;
+}
+}  // namespace
+
 namespace {
 
 std::string vec3(const Eigen::Vector3d& v, int decimals = 4) {
@@ -74,15 +114,18 @@ void runInspect(const InspectArgs& args, std::ostream& out) {
   s << "chain " << links[model.baseLink()].name << " -> " << links[model.tipLink()].name << ": "
     << m << " actuated joints, " << links.size() << " links\n\n";
 
-  s << "joints (chain order; rad or m, rad/s or m/s, rad/s^2 or m/s^2)\n";
+  s << "joints (chain order; rad or m, rad/s or m/s, rad/s^2 or m/s^2, rad/s^3 or m/s^3)\n";
+  if (!model.accelerationLimits().array().isFinite().any()) {
+    s << "  note: no joint has an acceleration limit (URDF has none: give them with --limits)\n";
+  }
   s << "   # " << padRight("name", 24) << padRight("type", 11) << padRight("axis", 26)
-    << "     lower     upper  velocity     accel    effort\n";
+    << "     lower     upper  velocity     accel      jerk    effort\n";
   for (int i = 0; i < m; ++i) {
     const Joint& j = model.joints()[i];
     s << fixed(i, 0, 4) << " " << padRight(j.name, 24) << padRight(to_string(j.type), 11)
       << padRight(vec3(j.axis, 3), 26) << fixed(j.limits.lower, 4, 10)
       << fixed(j.limits.upper, 4, 10) << fixed(j.limits.velocity, 3, 10)
-      << fixed(j.limits.acceleration, 2, 10) << fixed(j.limits.effort, 1, 10) << "\n";
+      << limit(j.limits.acceleration, 2) << limit(j.limits.jerk, 0) << fixed(j.limits.effort, 1, 10) << "\n";
   }
   s << "\nlinks (body = the joint that moves the link, - for the base)\n";
   for (const Link& link : links) {
@@ -97,18 +140,41 @@ void runInspect(const InspectArgs& args, std::ostream& out) {
     s << "\n";
   }
 
-  s << "\nlink capsules (one per link, containing all of its collision geometry; link frame)\n";
-  s << "  " << padRight("link", 28) << "  radius  length   volume m^3  hull m^3  capsule/hull\n";
-  for (const geometry::LinkCapsule& c : geometry::linkCapsules(model)) {
-    s << "  " << padRight(links[c.link].name, 28) << fixed(c.capsule.radius, 4, 8)
-      << fixed((c.capsule.b - c.capsule.a).norm(), 4, 8) << fixed(c.capsule_volume, 6, 13)
-      << fixed(c.hull_volume, 6, 10);
-    if (c.hull_volume > 0.0) {
-      s << fixed(c.capsule_volume / c.hull_volume, 2, 14);
+  geometry::LinkGeometry kind;
+  try {
+    kind = geometry::linkGeometryFromString(args.link_geometry);
+  } catch (const InputError& e) {
+    throw InputError(std::string("--link-geometry: ") + e.what());
+  }
+  const std::vector<geometry::LinkCapsule> capsules = kind == geometry::LinkGeometry::kCapsules
+                                                          ? geometry::linkCapsuleParts(model)
+                                                          : geometry::linkCapsules(model);
+  s << "\nlink shapes: " << geometry::to_string(kind) << " (each contains all of its link's collision geometry; "
+    << "volume against the link's convex hull" << (kind == geometry::LinkGeometry::kExactMeshes ? "; mesh: the elements' volumes summed" : "")
+    << ")\n";
+  s << "  " << padRight("link", 28) << padRight("shapes", 8) << "volume m^3  hull m^3  volume/hull\n";
+  for (std::size_t k = 0; k < capsules.size();) {
+    const geometry::LinkCapsule& first = capsules[k];
+    double volume = 0.0;
+    std::string shapes = "1";
+    if (kind == geometry::LinkGeometry::kConvex) {
+      volume = first.hull_volume;
+    } else if (kind == geometry::LinkGeometry::kExactMeshes) {
+      volume = linkMeshVolume(links[first.link]);
     } else {
-      s << "             -";
+      for (int p = 0; p < first.parts; ++p) volume += capsules[k + p].capsule_volume;  // overlaps counted twice
+      shapes = std::to_string(first.parts);
     }
-    s << "\n";
+    s << "  " << padRight(links[first.link].name, 28) << padRight(shapes, 8) << fixed(volume, 6, 10)
+      << fixed(first.hull_volume, 6, 10);
+    s << (first.hull_volume > 0.0 ? fixed(volume / first.hull_volume, 2, 13) : std::string("            -")) << "\n";
+    if (kind == geometry::LinkGeometry::kCapsule || kind == geometry::LinkGeometry::kCapsules) {
+      for (int p = 0; p < first.parts; ++p) {
+        const geometry::Capsule& c = capsules[k + p].capsule;
+        s << "      capsule r " << fixed(c.radius, 4) << " m, a " << vec3(c.a, 4) << ", b " << vec3(c.b, 4) << "\n";
+      }
+    }
+    k += static_cast<std::size_t>(first.parts);
   }
 
   KinematicsData data(model);

@@ -13,6 +13,7 @@ struct InspectArgs {
   std::string q;            ///< "v1,v2,...": empty: the model's neutral configuration.
   std::string limits_file;  ///< joint_limits.yaml; empty: none.
   bool jacobian = false;    ///< Also print the tip Jacobian and its singular values.
+  std::string link_geometry = "capsule";  ///< capsule | capsules | convex | mesh: the shapes listed.
 };
 
 /// Writes the report to `out` only once all of it is computed.

@@ -65,6 +65,9 @@ int main(int argc, char** argv) {
                           "Joint positions v1,v2,... in chain order (default: neutral)");
   inspect_cmd->add_option("--limits", inspect.limits_file,
                           "joint_limits.yaml (MoveIt format) with acceleration limits");
+  inspect_cmd->add_option("--link-geometry", inspect.link_geometry,
+                          "Link shapes to list with their volume against the convex hull: capsule (default), "
+                          "capsules, convex or mesh");
   inspect_cmd->add_flag("--jacobian", inspect.jacobian,
                         "Also print the tip Jacobian and its singular values");
 

@@ -232,6 +232,8 @@ Scenario readScenarioFile(const std::string& path) {
     }
   }
   const int m = s.model->numJoints();
+  const std::string link_geometry = robot.choice("link_geometry", "capsule", {"capsule", "capsules", "convex", "mesh"});
+  s.proximity.link_geometry = geometry::linkGeometryFromString(link_geometry);
   s.initial_q = robot.vector("initial_q", s.model->neutralConfiguration(), m);
   // A start outside the limits is allowed: the joint bounds bring it back and say so.
   robot.rejectUnknown();

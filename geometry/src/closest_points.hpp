@@ -26,6 +26,10 @@ inline double closestOnSegment(const Eigen::Vector3d& a, const Eigen::Vector3d& 
   return len2 > 0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
 }
 
+/// The point of the triangle abc nearest to p (by the Voronoi regions of its vertices, edges and face).
+Eigen::Vector3d closestOnTriangle(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                                  const Eigen::Vector3d& c);
+
 /// A unit vector perpendicular to v (v ≠ 0), for touching shapes with no defined direction.
 Eigen::Vector3d anyPerpendicular(const Eigen::Vector3d& v);
 

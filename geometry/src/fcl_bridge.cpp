@@ -1,5 +1,7 @@
 #include "fcl_bridge.hpp"
 
+#include <fcl/geometry/shape/convex.h>
+
 #include <fcl/geometry/bvh/BVH_model.h>
 #include <fcl/geometry/octree/octree.h>
 #include <fcl/narrowphase/collision.h>
@@ -118,6 +120,14 @@ std::shared_ptr<fcl::CollisionGeometryd> linkMeshGeometry(const Link& link) {
   bvh->addSubModel(vertices, triangles);
   bvh->endModel();
   return bvh;
+}
+
+std::shared_ptr<fcl::CollisionGeometryd> linkHullGeometry(const ConvexHull& hull) {
+  auto vertices = std::make_shared<std::vector<Eigen::Vector3d>>(hull.vertices);
+  auto faces = std::make_shared<std::vector<int>>();
+  faces->reserve(4 * hull.triangles.size());
+  for (const Eigen::Vector3i& t : hull.triangles) faces->insert(faces->end(), {3, t[0], t[1], t[2]});
+  return std::make_shared<fcl::Convexd>(vertices, static_cast<int>(hull.triangles.size()), faces);
 }
 
 std::shared_ptr<fcl::CollisionGeometryd> obstacleGeometry(const Obstacle& o) {

@@ -12,6 +12,7 @@
 #include <memory>
 
 #include "irk/geometry/obstacles.hpp"
+#include "irk/geometry/shapes.hpp"
 #include "irk/model.hpp"
 #include "irk/vpcm.hpp"
 
@@ -27,6 +28,9 @@ std::shared_ptr<fcl::CollisionGeometryd> capsuleGeometry(double radius, double l
 
 /// The collision elements of `link` as one BVH mesh in the link's frame (primitives tessellated).
 std::shared_ptr<fcl::CollisionGeometryd> linkMeshGeometry(const Link& link);
+
+/// A convex hull (in the link's frame) as an FCL convex polytope: GJK/EPA through libccd.
+std::shared_ptr<fcl::CollisionGeometryd> linkHullGeometry(const ConvexHull& hull);
 
 /// The obstacle in its own frame as an FCL geometry (a point cloud: FCL's OcTree of its map).
 std::shared_ptr<fcl::CollisionGeometryd> obstacleGeometry(const Obstacle& obstacle);

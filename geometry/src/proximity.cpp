@@ -7,6 +7,7 @@
 #include "closest_points.hpp"
 #include "fcl_bridge.hpp"
 #include "irk/errors.hpp"
+#include "hull_distance.hpp"
 #include "voxel_index.hpp"
 #include "witness_ids.hpp"
 
@@ -32,8 +33,37 @@ struct WorldCapsule {
 
 using namespace detail;
 
+const char* to_string(LinkGeometry geometry) {
+  switch (geometry) {
+    case LinkGeometry::kCapsule:
+      return "capsule";
+    case LinkGeometry::kCapsules:
+      return "capsules";
+    case LinkGeometry::kConvex:
+      return "convex";
+    case LinkGeometry::kExactMeshes:
+      return "mesh";
+  }
+  return "unknown";
+}
+
+LinkGeometry linkGeometryFromString(const std::string& name) {
+  for (const LinkGeometry g : {LinkGeometry::kCapsule, LinkGeometry::kCapsules, LinkGeometry::kConvex, LinkGeometry::kExactMeshes}) {
+    if (name == to_string(g)) return g;
+  }
+  throw InputError("link geometry '" + name + "': expected capsule, capsules, convex or mesh");
+}
+
 void ProximityOptions::validate() const {
   requirePositive(query_distance, "ProximityOptions.query_distance");
+  if (max_capsules_per_link < 1 || max_capsules_per_link > kMaxCapsulesPerLink) {
+    throw InputError("ProximityOptions.max_capsules_per_link: expected 1.." + std::to_string(kMaxCapsulesPerLink) +
+                     ", got " + std::to_string(max_capsules_per_link));
+  }
+  if (!(capsules_volume_ratio > 1.0 && std::isfinite(capsules_volume_ratio))) {
+    throw InputError("ProximityOptions.capsules_volume_ratio: expected a finite value > 1, got " +
+                     formatNumber(capsules_volume_ratio));
+  }
   if (cloud_sections < 1 || cloud_sections > 16) {
     throw InputError("ProximityOptions.cloud_sections: expected 1..16, got " + std::to_string(cloud_sections));
   }
@@ -50,6 +80,7 @@ struct Proximity::Impl {
   std::vector<std::shared_ptr<fcl::CollisionGeometryd>> fcl_shapes;  // per obstacle
   std::vector<std::shared_ptr<fcl::CollisionGeometryd>> fcl_capsules;  // per link capsule
   std::vector<std::shared_ptr<fcl::CollisionGeometryd>> link_meshes;   // per link, kExactMeshes
+  std::vector<HullDistance> hulls;                                     // per link, kConvex
   std::vector<Eigen::Isometry3d> link_poses;                           // per link, this query
   ProximityStats stats;
   std::vector<ObstacleState> states;     // of the obstacles at the time of the query
@@ -58,13 +89,20 @@ struct Proximity::Impl {
   Impl(const RobotModel& m, std::vector<Obstacle> obs, const ProximityOptions& o)
       : model(m), options(o), obstacles(std::move(obs)) {
     options.validate();
-    capsules = linkCapsules(model);
+    capsules = options.link_geometry == LinkGeometry::kCapsules
+                   ? linkCapsuleParts(model, options.max_capsules_per_link, options.capsules_volume_ratio)
+                   : linkCapsules(model);
     world.resize(capsules.size());
     for (const LinkCapsule& c : capsules) {
       fcl_capsules.push_back(capsuleGeometry(c.capsule.radius, (c.capsule.b - c.capsule.a).norm()));
     }
     if (options.link_geometry == LinkGeometry::kExactMeshes) {
       for (const LinkCapsule& c : capsules) link_meshes.push_back(linkMeshGeometry(model.links()[c.link]));
+    } else if (options.link_geometry == LinkGeometry::kConvex) {
+      for (const LinkCapsule& c : capsules) {
+        hulls.emplace_back(convexHull(linkBoundingPoints(model, c.link, kHullSegments)));
+        link_meshes.push_back(linkHullGeometry(hulls.back().hull()));
+      }
     }
     for (const Obstacle& o : obstacles) o.validate();
     indices.resize(obstacles.size());
@@ -83,7 +121,7 @@ struct Proximity::Impl {
   void checkFclSupports(std::size_t k) {
     const Obstacle& o = obstacles[k];
     if (o.shape == ObstacleShape::kPointCloud) return;
-    const bool exact = options.link_geometry == LinkGeometry::kExactMeshes;
+    const bool exact = !link_meshes.empty();
     if (!exact && o.shape != ObstacleShape::kMesh) return;  // closed forms
     std::vector<int> checked;  // FCL node types of the link geometries already probed
     for (std::size_t i = 0; i < capsules.size(); ++i) {
@@ -151,10 +189,26 @@ struct Proximity::Impl {
     fcl_shapes[k] = obstacleGeometry(o);
   }
 
+  // A witness from a point on the hull's surface and a voxel ball (centre, radius) at `distance`
+  // (negative: the centre is inside the hull, and the normal is the nearest face's outward one).
+  static void hullWitness(const Eigen::Vector3d& on_hull, const Eigen::Vector3d& voxel, double half, double distance,
+                          Witness& w) {
+    const Eigen::Vector3d d = on_hull - voxel;  // from the obstacle to the link
+    const double norm = d.norm();
+    const double sign = distance + half >= 0.0 ? 1.0 : -1.0;  // the centre outside, or inside
+    w.normal_W = norm > 1e-12 ? Eigen::Vector3d(sign * d / norm) : Eigen::Vector3d::UnitZ();
+    w.p_link_W = on_hull;
+    w.p_obstacle_W = voxel + half * w.normal_W;
+    w.distance = distance;
+  }
+
+  // The section number of a witness of capsule i: its part and the section of that part (< 100).
+  int partSection(std::size_t i, int section) const { return capsules[i].part * 20 + section; }
+
   // Link capsule i against an FCL shape at pose X (the capsule itself, or the link's exact mesh).
   bool fclPair(int i, const fcl::CollisionGeometryd& shape, const Eigen::Isometry3d& X, Witness& w) const {
     const WorldCapsule& c = world[i];
-    const bool exact = options.link_geometry == LinkGeometry::kExactMeshes;
+    const bool exact = !link_meshes.empty();
     const fcl::CollisionGeometryd& link_geometry = exact ? *link_meshes[i] : *fcl_capsules[i];
     const fcl::Transform3d Tc = exact ? toFcl(link_poses[i]) : capsulePose(c.a, c.b);
     return fclWitness(link_geometry, Tc, shape, X, c.a, c.b, c.radius, w);
@@ -166,14 +220,23 @@ struct Proximity::Impl {
     const ObstacleState& state = states[k];
     const double thinning = options.cloud_thinning >= 0 ? options.cloud_thinning : 2.0 * indices[k].resolution;
     SectionWitness found[16];
-    const int n = querySections(indices[k], c.a, c.b, c.radius, state.X, options.query_distance, options.cloud_sections,
-                                thinning, found, stats.voxels_visited);
+    const bool hull = !hulls.empty();
+    const int n = hull ? querySectionsHull(indices[k], hulls[i], link_poses[i], c.a, c.b, c.radius, state.X,
+                                           options.query_distance, options.cloud_sections, thinning, found,
+                                           stats.voxels_visited)
+                       : querySections(indices[k], c.a, c.b, c.radius, state.X, options.query_distance,
+                                       options.cloud_sections, thinning, found, stats.voxels_visited);
     const double half = 0.5 * indices[k].resolution;
     for (int s = 0; s < n; ++s) {
       Witness w;
       w.link = capsules[i].link;
-      w.pair_id = obstaclePairId(capsules[i].link, static_cast<std::size_t>(k), found[s].section);
-      roundWitness(found[s].on_axis_W, c.radius, found[s].voxel_W, half, c.b - c.a, w);
+      w.pair_id = obstaclePairId(capsules[i].link, static_cast<std::size_t>(k), partSection(i, found[s].section));
+      if (hull) {
+        // The hull's surface point against the voxel's ball; inside the hull, out along the face.
+        hullWitness(found[s].on_link_W, found[s].voxel_W, half, found[s].distance, w);
+      } else {
+        roundWitness(found[s].on_link_W, c.radius, found[s].voxel_W, half, c.b - c.a, w);
+      }
       w.obstacle_velocity_W = state.velocityAt(w.p_obstacle_W);
       out.push_back(w);
     }
@@ -211,9 +274,13 @@ struct Proximity::Impl {
         ++stats.pairs_tested;
         Witness w;
         w.link = capsules[i].link;
-        w.pair_id = obstaclePairId(capsules[i].link, k);
+        w.pair_id = obstaclePairId(capsules[i].link, k, partSection(i, 0));
         bool ok = true;
-        if (options.link_geometry == LinkGeometry::kExactMeshes) {
+        if (!hulls.empty() && o.shape == ObstacleShape::kPointCloud && options.cloud_query == CloudQuery::kVoxelIndex) {
+          cloudWitnesses(static_cast<int>(i), static_cast<int>(k), out);
+          continue;
+        }
+        if (!link_meshes.empty()) {  // convex hulls or meshes: FCL for every shape
           ok = fclPair(static_cast<int>(i), *fcl_shapes[k], X, w);
           if (!ok || w.distance > options.query_distance) continue;
           w.obstacle_velocity_W = states[k].velocityAt(w.p_obstacle_W);
@@ -290,7 +357,7 @@ struct Proximity::Impl {
       Witness w;
       w.link = capsules[i].link;
       w.other_link = capsules[j].link;
-      w.pair_id = selfPairId(capsules[i].link, capsules[j].link);
+      w.pair_id = selfPairId(static_cast<int>(i), static_cast<int>(j));  // capsule indices: one id per pair of parts
       roundWitness(ci.a + s * (ci.b - ci.a), ci.radius, cj.a + u * (cj.b - cj.a), cj.radius, ci.b - ci.a, w);
       if (w.distance > options.query_distance) continue;
       out.push_back(w);

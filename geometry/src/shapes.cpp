@@ -71,12 +71,13 @@ double Capsule::distance(const Eigen::Vector3d& p) const {
   return (p - (a + detail::closestOnSegment(a, b, p) * (b - a))).norm() - radius;
 }
 
-std::vector<Eigen::Vector3d> boundingPoints(const CollisionElement& element) {
+std::vector<Eigen::Vector3d> boundingPoints(const CollisionElement& element, int n) {
   std::vector<Eigen::Vector3d> local;
   const Eigen::Vector3d& s = element.size;
-  // Sampling: 64 points around a circle bound it to within r (1 − cos(π/64)) < 0.13 % of r; the
-  // fit grows its radius by that much for primitives with curved surfaces.
-  const int n = 64;
+  // Sampling: n points around a circle on a circumscribed polygon contain it, and lie within
+  // r (1/cos(π/n) − 1) of it (0.12 % of r at 64, 0.9 % at 24).
+  if (n < 8 || n > 1024) throw InputError("boundingPoints: expected 8..1024 segments, got " + std::to_string(n));
+  const int rings = n / 2;
   switch (element.type) {
     case GeometryType::kBox:
       for (int i = 0; i < 8; ++i) {
@@ -93,14 +94,14 @@ std::vector<Eigen::Vector3d> boundingPoints(const CollisionElement& element) {
       break;
     case GeometryType::kSphere: {
       // Points of a circumscribed polyhedron-like cover: latitude rings.
-      const double r = s.x() / (std::cos(M_PI / n) * std::cos(M_PI / 16));
-      for (int i = 0; i <= 16; ++i) {
-        const double theta = M_PI * i / 16;
+      const double r = s.x() / (std::cos(M_PI / n) * std::cos(M_PI / rings));
+      for (int i = 0; i <= rings; ++i) {
+        const double theta = M_PI * i / rings;
         for (int j = 0; j < n; ++j) {
           const double phi = 2 * M_PI * j / n;
           local.emplace_back(r * std::sin(theta) * std::cos(phi), r * std::sin(theta) * std::sin(phi),
                              r * std::cos(theta));
-          if (i == 0 || i == 16) break;
+          if (i == 0 || i == rings) break;
         }
       }
       break;
@@ -213,28 +214,161 @@ double convexHullVolume(const std::vector<Eigen::Vector3d>& input) {
   return volume;
 }
 
-std::vector<LinkCapsule> linkCapsules(const RobotModel& model) {
-  std::vector<LinkCapsule> out;
-  for (int k = 0; k < static_cast<int>(model.links().size()); ++k) {
-    const Link& link = model.links()[k];
-    if (link.collisions.empty()) continue;
-    std::vector<Eigen::Vector3d> points;
-    for (std::size_t e = 0; e < link.collisions.size(); ++e) {
-      try {
-        const std::vector<Eigen::Vector3d> p = boundingPoints(link.collisions[e]);
-        points.insert(points.end(), p.begin(), p.end());
-      } catch (const InputError& error) {
-        throw InputError(model.source() + ": link '" + link.name + "' <collision> #" +
-                         std::to_string(e + 1) + ": " + error.what());
+std::vector<Eigen::Vector3d> linkBoundingPoints(const RobotModel& model, int k, int segments) {
+  const Link& link = model.links()[static_cast<std::size_t>(k)];
+  std::vector<Eigen::Vector3d> points;
+  for (std::size_t e = 0; e < link.collisions.size(); ++e) {
+    try {
+      const std::vector<Eigen::Vector3d> p = boundingPoints(link.collisions[e], segments);
+      points.insert(points.end(), p.begin(), p.end());
+    } catch (const InputError& error) {
+      throw InputError(model.source() + ": link '" + link.name + "' <collision> #" + std::to_string(e + 1) + ": " +
+                       error.what());
+    }
+  }
+  return points;
+}
+
+std::vector<LinkCapsule> linkCapsules(const RobotModel& model) { return linkCapsuleParts(model, 1); }
+
+ConvexHull convexHull(const std::vector<Eigen::Vector3d>& input) {
+  if (input.size() < 4) {
+    throw InputError("convexHull: expected at least 4 points, got " + std::to_string(input.size()));
+  }
+  std::vector<coordT> coordinates;
+  coordinates.reserve(3 * input.size());
+  for (const Eigen::Vector3d& p : input) coordinates.insert(coordinates.end(), {p.x(), p.y(), p.z()});
+  FILE* sink = std::fopen("/dev/null", "w");
+  qhT qh_storage;
+  qhT* qh = &qh_storage;
+  qh_zero(qh, sink);
+  char options[] = "qhull Qt QJ Pp";  // triangulated facets; joggle degenerate (flat) input
+  const int code = qh_new_qhull(qh, 3, static_cast<int>(input.size()), coordinates.data(), False, options, nullptr, sink);
+  ConvexHull hull;
+  if (code == 0) {
+    // Vertices: the input points themselves (joggling moved Qhull's copies by ~1e-11).
+    std::vector<int> index_of(input.size(), -1);
+    vertexT* vertex;
+    FORALLvertices {
+      const int id = qh_pointid(qh, vertex->point);
+      if (id >= 0 && id < static_cast<int>(input.size()) && index_of[id] < 0) {
+        index_of[id] = static_cast<int>(hull.vertices.size());
+        hull.vertices.push_back(input[static_cast<std::size_t>(id)]);
       }
     }
-    LinkCapsule lc;
-    lc.link = k;
-    lc.points = points.size();
-    lc.capsule = fitCapsule(points);
-    lc.capsule_volume = lc.capsule.volume();
-    lc.hull_volume = convexHullVolume(points);
-    out.push_back(lc);
+    Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+    for (const Eigen::Vector3d& v : hull.vertices) centroid += v;
+    centroid /= static_cast<double>(std::max<std::size_t>(1, hull.vertices.size()));
+    facetT* facet;
+    FORALLfacets {
+      int ids[3], n = 0;
+      vertexT** vertexp;
+      FOREACHvertex_(facet->vertices) {
+        if (n < 3) ids[n] = index_of[static_cast<std::size_t>(qh_pointid(qh, vertex->point))];
+        ++n;
+      }
+      if (n != 3 || ids[0] < 0 || ids[1] < 0 || ids[2] < 0) continue;
+      Eigen::Vector3i t(ids[0], ids[1], ids[2]);
+      const Eigen::Vector3d& a = hull.vertices[ids[0]];
+      if ((hull.vertices[ids[1]] - a).cross(hull.vertices[ids[2]] - a).dot(a - centroid) < 0) std::swap(t[1], t[2]);
+      hull.triangles.push_back(t);
+    }
+  }
+  qh_freeqhull(qh, !qh_ALL);
+  int current_long = 0, total_long = 0;
+  qh_memfreeshort(qh, &current_long, &total_long);
+  if (sink) std::fclose(sink);
+  if (hull.triangles.empty()) throw InputError("convexHull: Qhull found no hull of the " + std::to_string(input.size()) + " points");
+  for (const Eigen::Vector3i& t : hull.triangles) {  // divergence theorem
+    hull.volume += hull.vertices[t[0]].dot(hull.vertices[t[1]].cross(hull.vertices[t[2]])) / 6.0;
+  }
+  return hull;
+}
+
+namespace {
+
+// Capsules for the hull cut into `parts` slabs across `axis` (unit), each containing the hull's
+// part in its slab: the vertices inside and the crossings of the hull's edges with its faces.
+std::vector<Capsule> slabCapsules(const ConvexHull& hull, const Eigen::Vector3d& axis, int parts) {
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  for (const Eigen::Vector3d& v : hull.vertices) {
+    lo = std::min(lo, v.dot(axis));
+    hi = std::max(hi, v.dot(axis));
+  }
+  std::vector<std::pair<int, int>> edges;
+  for (const Eigen::Vector3i& t : hull.triangles) {
+    for (int e = 0; e < 3; ++e) {
+      const int i = t[e], j = t[(e + 1) % 3];
+      if (i < j) edges.emplace_back(i, j);  // each edge once (the other triangle has it as j, i)
+    }
+  }
+  std::vector<Capsule> out;
+  for (int p = 0; p < parts; ++p) {
+    const double s0 = lo + (hi - lo) * p / parts, s1 = p + 1 == parts ? hi : lo + (hi - lo) * (p + 1) / parts;
+    std::vector<Eigen::Vector3d> points;
+    for (const Eigen::Vector3d& v : hull.vertices) {
+      const double s = v.dot(axis);
+      if (s >= s0 && s <= s1) points.push_back(v);
+    }
+    for (const auto& [i, j] : edges) {
+      const Eigen::Vector3d& a = hull.vertices[i];
+      const Eigen::Vector3d& b = hull.vertices[j];
+      const double sa = a.dot(axis), sb = b.dot(axis);
+      for (const double plane : {s0, s1}) {
+        if ((sa - plane) * (sb - plane) < 0.0) points.push_back(a + (plane - sa) / (sb - sa) * (b - a));
+      }
+    }
+    if (!points.empty()) out.push_back(fitCapsule(points));
+  }
+  return out;
+}
+
+}  // namespace
+
+std::vector<LinkCapsule> linkCapsuleParts(const RobotModel& model, int max_parts, double volume_ratio) {
+  if (max_parts < 1 || max_parts > kMaxCapsulesPerLink) {
+    throw InputError("linkCapsuleParts: expected 1.." + std::to_string(kMaxCapsulesPerLink) + " capsules per link, got " +
+                     std::to_string(max_parts));
+  }
+  if (!(volume_ratio > 1.0 && std::isfinite(volume_ratio))) {
+    throw InputError("linkCapsuleParts: volume_ratio: expected a finite value > 1, got " + formatNumber(volume_ratio));
+  }
+  std::vector<LinkCapsule> out;
+  for (int k = 0; k < static_cast<int>(model.links().size()); ++k) {
+    if (model.links()[static_cast<std::size_t>(k)].collisions.empty()) continue;
+    const std::vector<Eigen::Vector3d> points = linkBoundingPoints(model, k);
+    LinkCapsule one;
+    one.link = k;
+    one.points = points.size();
+    one.capsule = fitCapsule(points);
+    one.capsule_volume = one.capsule.volume();
+    one.hull_volume = convexHullVolume(points);
+    std::vector<Capsule> best{one.capsule};
+    if (max_parts > 1 && one.hull_volume > 0.0 && one.capsule_volume > volume_ratio * one.hull_volume) {
+      const ConvexHull hull = convexHull(points);
+      // The cut goes across the one capsule's axis (the link's long direction).
+      const Eigen::Vector3d ab = one.capsule.b - one.capsule.a;
+      const Eigen::Vector3d axis = ab.norm() > 1e-9 ? Eigen::Vector3d(ab.normalized()) : Eigen::Vector3d::UnitZ();
+      double best_volume = one.capsule_volume;
+      for (int parts = 2; parts <= max_parts; ++parts) {
+        const std::vector<Capsule> cut = slabCapsules(hull, axis, parts);
+        double volume = 0.0;
+        for (const Capsule& c : cut) volume += c.volume();
+        if (volume < best_volume) {
+          best_volume = volume;
+          best = cut;
+        }
+        if (best_volume <= volume_ratio * one.hull_volume) break;
+      }
+    }
+    for (std::size_t p = 0; p < best.size(); ++p) {
+      LinkCapsule lc = one;
+      lc.part = static_cast<int>(p);
+      lc.parts = static_cast<int>(best.size());
+      lc.capsule = best[p];
+      lc.capsule_volume = best[p].volume();
+      out.push_back(lc);
+    }
   }
   return out;
 }

@@ -57,16 +57,25 @@ void VoxelIndex::build(const OccupancyMap& map) {
   bands.resize(cells.size());
 }
 
-int querySections(VoxelIndex& index, const Eigen::Vector3d& a_W, const Eigen::Vector3d& b_W, double radius,
-                const Eigen::Isometry3d& X, double reach, int sections, double thinning, SectionWitness* out,
-                int& voxels_visited) {
+namespace {
+
+// One section's nearest voxel so far: the voxel (cloud frame), the witness point on the link
+// (cloud frame) and their distance less the radii.
+struct Best {
+  double distance = kInf;
+  Eigen::Vector3d voxel, on_link;
+};
+
+// The traversal both queries share: cells bounded by their distance to the capsule a–b of radius
+// r (a lower bound for any shape inside it), nearest bands first; `measure(v, s, a, ab, best,
+// best_core2)` measures voxel v for section s. `measure` may only lower best[s].distance.
+template <class Measure>
+int querySectionsWith(VoxelIndex& index, const Eigen::Vector3d& a_W, const Eigen::Vector3d& b_W, double radius,
+                      const Eigen::Isometry3d& X, double reach, int sections, double thinning, SectionWitness* out,
+                      int& voxels_visited, Measure&& measure) {
   const Eigen::Isometry3d Xinv = X.inverse();
   const Eigen::Vector3d a = Xinv * a_W, b = Xinv * b_W;  // the capsule in the cloud's frame
   const double half = 0.5 * index.resolution;
-  struct Best {
-    double distance = kInf;
-    Eigen::Vector3d voxel, on_axis;
-  };
   Best best[16];
   float best_core2[16];
   std::fill(best_core2, best_core2 + 16, std::numeric_limits<float>::infinity());
@@ -148,16 +157,7 @@ int querySections(VoxelIndex& index, const Eigen::Vector3d& a_W, const Eigen::Ve
       const float u = std::clamp(pa.dot(ab_f) * inv_len2_f, 0.0f, 1.0f);
       const float core2 = (pa - u * ab_f).squaredNorm();
       const int s = std::min(sections - 1, static_cast<int>(u * static_cast<float>(sections)));
-      if (core2 < best_core2[s]) {
-        // Recomputed in double for the witness.
-        const Eigen::Vector3d p = index.centres[v].cast<double>();
-        double u_d;
-        const Eigen::Vector3d q = closest(p, u_d);
-        best_core2[s] = core2;
-        best[s].voxel = p;
-        best[s].on_axis = q;
-        best[s].distance = (p - q).norm() - radius - half;
-      }
+      measure(v, s, core2, best[s], best_core2[s]);
     }
   }
   // Nearest section first; later sections whose voxel is close to a kept one are dropped.
@@ -172,10 +172,53 @@ int querySections(VoxelIndex& index, const Eigen::Vector3d& a_W, const Eigen::Ve
     bool near = false;
     for (int j = 0; j < num_kept; ++j) near |= (kept[j] - bs.voxel).norm() < thinning;
     if (near) continue;
-    out[num_kept] = {order[r], X * bs.on_axis, X * bs.voxel, bs.distance};
+    out[num_kept] = {order[r], X * bs.on_link, X * bs.voxel, bs.distance};
     kept[num_kept++] = bs.voxel;
   }
   return num_kept;
+}
+
+}  // namespace
+
+int querySections(VoxelIndex& index, const Eigen::Vector3d& a_W, const Eigen::Vector3d& b_W, double radius,
+                  const Eigen::Isometry3d& X, double reach, int sections, double thinning, SectionWitness* out,
+                  int& voxels_visited) {
+  const Eigen::Isometry3d Xinv = X.inverse();
+  const Eigen::Vector3d a = Xinv * a_W, ab = Xinv * b_W - a;
+  const double len2 = ab.squaredNorm(), half = 0.5 * index.resolution;
+  return querySectionsWith(index, a_W, b_W, radius, X, reach, sections, thinning, out, voxels_visited,
+                           [&](int v, int, float core2, Best& best, float& best_core2) {
+                             if (core2 >= best_core2) return;
+                             // Recomputed in double for the witness.
+                             const Eigen::Vector3d p = index.centres[v].cast<double>();
+                             const double u = len2 > 0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+                             const Eigen::Vector3d q = a + u * ab;
+                             best_core2 = core2;
+                             best.voxel = p;
+                             best.on_link = q;
+                             best.distance = (p - q).norm() - radius - half;
+                           });
+}
+
+int querySectionsHull(VoxelIndex& index, const HullDistance& hull, const Eigen::Isometry3d& X_link,
+                      const Eigen::Vector3d& a_W, const Eigen::Vector3d& b_W, double radius, const Eigen::Isometry3d& X,
+                      double reach, int sections, double thinning, SectionWitness* out, int& voxels_visited) {
+  // Voxel centres to the link frame: X_link⁻¹ X.
+  const Eigen::Isometry3d to_link = X_link.inverse() * X;
+  const double half = 0.5 * index.resolution;
+  return querySectionsWith(index, a_W, b_W, radius, X, reach, sections, thinning, out, voxels_visited,
+                           [&](int v, int, float core2, Best& best, float&) {
+                             // The capsule contains the hull: its distance bounds the hull's below.
+                             const double lower = std::sqrt(static_cast<double>(core2)) - radius - half;
+                             if (lower >= best.distance) return;
+                             const Eigen::Vector3d p = to_link * index.centres[v].cast<double>();
+                             Eigen::Vector3d on_hull;
+                             const double d = hull.distance(p, best.distance + half, on_hull) - half;
+                             if (d >= best.distance) return;
+                             best.distance = d;
+                             best.voxel = index.centres[v].cast<double>();
+                             best.on_link = to_link.inverse() * on_hull;
+                           });
 }
 
 }  // namespace irk::geometry::detail

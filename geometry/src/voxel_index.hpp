@@ -8,6 +8,7 @@
 #include <utility>
 #include <vector>
 
+#include "hull_distance.hpp"
 #include "irk/geometry/occupancy_map.hpp"
 
 namespace irk::geometry::detail {
@@ -30,12 +31,12 @@ struct VoxelIndex {
   void build(const OccupancyMap& map);
 };
 
-/// The nearest voxel of one section of a capsule's axis: the voxel centre, the point of the axis
-/// nearest to it (both in the world) and its distance (axis to centre, less the capsule radius and
-/// half a voxel).
+/// The nearest voxel of one section of a capsule's axis: the voxel centre, the witness point on the
+/// link (the point of the axis nearest to it, or of the hull) and their distance (less the capsule
+/// radius, and half a voxel), in the world.
 struct SectionWitness {
   int section = 0;
-  Eigen::Vector3d on_axis_W, voxel_W;
+  Eigen::Vector3d on_link_W, voxel_W;
   double distance = 0.0;
 };
 
@@ -47,5 +48,12 @@ struct SectionWitness {
 int querySections(VoxelIndex& index, const Eigen::Vector3d& a_W, const Eigen::Vector3d& b_W, double radius,
                   const Eigen::Isometry3d& X, double reach, int sections, double thinning, SectionWitness* out,
                   int& voxels_visited);
+
+/// querySections for a convex hull inside the capsule a–b of radius r (which bounds the search):
+/// each section's voxel is the one nearest the hull (link frame X_link), the witness point on the
+/// hull's surface (or, inside, the nearest face's point).
+int querySectionsHull(VoxelIndex& index, const HullDistance& hull, const Eigen::Isometry3d& X_link,
+                      const Eigen::Vector3d& a_W, const Eigen::Vector3d& b_W, double radius, const Eigen::Isometry3d& X,
+                      double reach, int sections, double thinning, SectionWitness* out, int& voxels_visited);
 
 }  // namespace irk::geometry::detail

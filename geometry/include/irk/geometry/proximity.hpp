@@ -24,12 +24,23 @@ enum class CloudQuery {
 
 /// What stands for a link in the queries.
 enum class LinkGeometry {
-  kCapsules,     ///< One fitted capsule per link (closed forms where possible; the default).
+  kCapsule,      ///< One fitted capsule per link (closed forms where possible; the default).
+  kCapsules,     ///< Up to kMaxCapsulesPerLink capsules per link (linkCapsuleParts; closed forms).
+  kConvex,       ///< The convex hull of each link's collision geometry (GJK through FCL/libccd).
   kExactMeshes,  ///< The link's collision elements as one FCL BVH mesh (primitives tessellated).
 };
 
+/// "capsule", "capsules", "convex" or "mesh".
+const char* to_string(LinkGeometry geometry);
+/// The inverse of to_string. @throws InputError listing the names for any other text.
+LinkGeometry linkGeometryFromString(const std::string& name);
+
 struct ProximityOptions {
-  LinkGeometry link_geometry = LinkGeometry::kCapsules;
+  LinkGeometry link_geometry = LinkGeometry::kCapsule;
+  /// For kCapsules: at most this many capsules per link (1..kMaxCapsulesPerLink), as few as bring
+  /// their total volume within capsules_volume_ratio (> 1) of the link's convex hull.
+  int max_capsules_per_link = kMaxCapsulesPerLink;
+  double capsules_volume_ratio = 1.3;
   /// Pairs farther apart than this are not reported: the method's reach, VpcmOptions::reach()
   /// (the default is that of the default VpcmOptions).
   double query_distance = VpcmOptions{}.reach();
@@ -71,6 +82,8 @@ class Proximity {
   /// Replaces the map of point-cloud obstacle `index` (a new frame) and rebuilds its index.
   void setCloud(int index, std::shared_ptr<const OccupancyMap> map);
 
+  /// The capsules that stand for the links (several per link with kCapsules; with kConvex and
+  /// kExactMeshes they bound the link's geometry for the broad phase and the point-cloud index).
   const std::vector<LinkCapsule>& capsules() const;
   const std::vector<Obstacle>& obstacles() const;
   const std::vector<std::pair<int, int>>& selfPairs() const;

@@ -34,9 +34,13 @@ struct Capsule {
 };
 
 /// The points that bound a collision element, in its link's frame: mesh vertices; box corners;
-/// cylinder rims and sphere surfaces sampled finely enough that the fitted capsule, grown by
-/// the sampling error bound, contains the primitive.
-std::vector<Eigen::Vector3d> boundingPoints(const CollisionElement& element);
+/// cylinder rims and sphere surfaces on circumscribed polygons of `segments` sides (8..1024; a
+/// sphere in segments/2 latitude rings), so that their convex hull contains the primitive.
+std::vector<Eigen::Vector3d> boundingPoints(const CollisionElement& element, int segments = 64);
+
+/// The segments of the primitives' polygons for the convex-hull link shapes: fewer vertices (and
+/// faster GJK) for at most 0.9 % of a cylinder's and 4.4 % of a sphere's radius.
+inline constexpr int kHullSegments = 24;
 
 /// A small capsule containing every point: axis from the principal directions (the best of the
 /// three), radius the largest distance to the axis, segment shortened as far as the points allow.
@@ -46,9 +50,23 @@ Capsule fitCapsule(const std::vector<Eigen::Vector3d>& points);
 /// Volume of the convex hull of `points` (Qhull; 0 when it has no volume).
 double convexHullVolume(const std::vector<Eigen::Vector3d>& points);
 
-/// The capsule of one link, in its frame, and how tight it is.
+/// A convex hull: its vertices (points of the input, unchanged) and outward triangles.
+struct ConvexHull {
+  std::vector<Eigen::Vector3d> vertices;
+  std::vector<Eigen::Vector3i> triangles;
+  double volume = 0.0;
+};
+
+/// The convex hull of `points` (Qhull). Flat or degenerate input: the hull of the points grown by
+/// 1e-9 m in its thin directions (still a solid).
+/// @throws InputError when there are fewer than 4 points.
+ConvexHull convexHull(const std::vector<Eigen::Vector3d>& points);
+
+/// The capsule of one link (or of one part of it), in its frame, and how tight it is.
 struct LinkCapsule {
   int link = -1;
+  int part = 0;   ///< Which of the link's capsules (0 ... parts − 1).
+  int parts = 1;  ///< How many capsules stand for the link.
   Capsule capsule;
   double capsule_volume = 0.0;
   double hull_volume = 0.0;  ///< Convex hull of the link's collision geometry.
@@ -58,5 +76,20 @@ struct LinkCapsule {
 /// One capsule per link that has collision geometry (meshes loaded from their resolved paths).
 /// @throws InputError naming the link and the mesh file when a mesh cannot be read.
 std::vector<LinkCapsule> linkCapsules(const RobotModel& model);
+
+/// The most capsules linkCapsuleParts() fits to one link.
+inline constexpr int kMaxCapsulesPerLink = 4;
+
+/// Up to `max_parts` (1..kMaxCapsulesPerLink) capsules per link whose union contains the convex
+/// hull of the link's collision geometry: the hull is cut across its longest axis into equal
+/// slabs, and each slab's capsule contains the hull's vertices in it and the points where the
+/// hull's edges cross its faces. The number is the smallest whose total volume is within
+/// `volume_ratio` (> 1) of the hull's, else the one with the smallest total volume.
+std::vector<LinkCapsule> linkCapsuleParts(const RobotModel& model, int max_parts = kMaxCapsulesPerLink,
+                                          double volume_ratio = 1.3);
+
+/// The points of a link's collision geometry that bound it (boundingPoints of every element, in
+/// the link frame). @throws InputError naming the link and the element as linkCapsules.
+std::vector<Eigen::Vector3d> linkBoundingPoints(const RobotModel& model, int link, int segments = 64);
 
 }  // namespace irk::geometry
