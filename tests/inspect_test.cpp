@@ -43,7 +43,7 @@ TEST(InspectCommand, PrintsJointsLinksCollisionsAndTipPose) {
   // Straight up at q = 0: the flange is 0.36 + 0.42 + 0.40 + 0.126 m above the base.
   EXPECT_THAT(r.out, HasSubstr("position    (0.000000, 0.000000, 1.306000) m"));
   EXPECT_THAT(r.out, HasSubstr("singular values:"));
-  EXPECT_THAT(r.out, HasSubstr("link capsules"));
+  EXPECT_THAT(r.out, HasSubstr("link shapes: capsule"));
   // The acceleration limits from the file (joint 1: 8 rad/s^2) appear in the joint table.
   EXPECT_THAT(r.out, HasSubstr("8.00"));
 }
@@ -53,9 +53,31 @@ TEST(InspectCommand, RealRobotWithMeshes) {
   const auto r = irk({"inspect", test::sharedDir() + "/robots/ur5/ur5_robot.urdf", "--tip", "tool0"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_THAT(r.out, HasSubstr("collision mesh meshes/collision/upperarm.stl"));
-  EXPECT_THAT(r.out, HasSubstr("capsule/hull"));
+  EXPECT_THAT(r.out, HasSubstr("volume/hull"));
   EXPECT_THAT(r.out, HasSubstr("upper_arm_link"));
   EXPECT_THAT(r.out, HasSubstr("(neutral configuration)"));
+  // No acceleration limit anywhere: said, and the table prints none, not a number.
+  EXPECT_THAT(r.out, HasSubstr("no joint has an acceleration limit"));
+  EXPECT_THAT(r.out, HasSubstr("      none      none"));
+}
+
+TEST(InspectCommand, EveryLinkGeometryListsItsVolumeAgainstTheHull) {
+  IRK_REQUIRE_SHARED();
+  const std::string urdf = test::sharedDir() + "/robots/panda/panda.urdf";
+  for (const std::string kind : {"capsule", "capsules", "convex", "mesh"}) {
+    const auto r = irk({"inspect", urdf, "--tip", "panda_hand", "--link-geometry", kind});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_THAT(r.out, HasSubstr("link shapes: " + kind + " ("));
+    EXPECT_THAT(r.out, HasSubstr("panda_link3"));
+  }
+  // convex is the hull itself: every ratio is 1.00.
+  const auto convex = irk({"inspect", urdf, "--tip", "panda_hand", "--link-geometry", "convex"});
+  EXPECT_THAT(convex.out, HasSubstr("1.00\n"));
+  // Several capsules: some link gets more than one.
+  EXPECT_THAT(irk({"inspect", urdf, "--tip", "panda_hand", "--link-geometry", "capsules"}).out, HasSubstr("      capsule r"));
+  const auto bad = irk({"inspect", urdf, "--tip", "panda_hand", "--link-geometry", "cone"});
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_THAT(bad.err, HasSubstr("--link-geometry: link geometry 'cone': expected capsule, capsules, convex or mesh"));
 }
 
 TEST(InspectCommand, AmbiguousTipIsBadInput) {

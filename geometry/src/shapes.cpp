@@ -77,7 +77,7 @@ std::vector<Eigen::Vector3d> boundingPoints(const CollisionElement& element, int
   // Sampling: n points around a circle on a circumscribed polygon contain it, and lie within
   // r (1/cos(π/n) − 1) of it (0.12 % of r at 64, 0.9 % at 24).
   if (n < 8 || n > 1024) throw InputError("boundingPoints: expected 8..1024 segments, got " + std::to_string(n));
-  const int rings = n / 2;
+  const int rings = 16;  // latitude steps of a sphere: within 1/cos(π/16) − 1 = 2 % of r
   switch (element.type) {
     case GeometryType::kBox:
       for (int i = 0; i < 8; ++i) {

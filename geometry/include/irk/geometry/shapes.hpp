@@ -35,11 +35,11 @@ struct Capsule {
 
 /// The points that bound a collision element, in its link's frame: mesh vertices; box corners;
 /// cylinder rims and sphere surfaces on circumscribed polygons of `segments` sides (8..1024; a
-/// sphere in segments/2 latitude rings), so that their convex hull contains the primitive.
+/// sphere in 16 latitude steps), so that their convex hull contains the primitive.
 std::vector<Eigen::Vector3d> boundingPoints(const CollisionElement& element, int segments = 64);
 
 /// The segments of the primitives' polygons for the convex-hull link shapes: fewer vertices (and
-/// faster GJK) for at most 0.9 % of a cylinder's and 4.4 % of a sphere's radius.
+/// faster GJK) for at most 0.9 % of a cylinder's and 2.9 % of a sphere's radius.
 inline constexpr int kHullSegments = 24;
 
 /// A small capsule containing every point: axis from the principal directions (the best of the
