@@ -1,4 +1,4 @@
-# libirk: the method. Depends on Eigen (public) and urdfdom (private: no urdfdom type in a public header).
+# libirk: the method. Depends on Eigen (public), urdfdom and tinyxml2 (private: neither in a public header).
 add_library(irk SHARED
   src/errors.cpp
   src/files.cpp
@@ -18,5 +18,6 @@ add_library(irk SHARED
 )
 irk_library(irk irk)
 set_target_properties(irk PROPERTIES OUTPUT_NAME irk)
-target_link_libraries(irk PUBLIC Eigen3::Eigen PRIVATE ${urdfdom_LIBRARIES})
+find_package(tinyxml2 REQUIRED)
+target_link_libraries(irk PUBLIC Eigen3::Eigen PRIVATE ${urdfdom_LIBRARIES} tinyxml2::tinyxml2)
 target_include_directories(irk SYSTEM PRIVATE ${urdfdom_INCLUDE_DIRS})

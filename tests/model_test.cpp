@@ -334,6 +334,21 @@ TEST(RobotModel, AccelerationAndVelocityLimitOptions) {
                    {"joint 'j1'", "got -1"});
 }
 
+TEST(RobotModel, DrakeAccelerationLimitsAreReadAndOptionsOverrideThem) {
+  const std::string drake = R"(<limit lower="-1" upper="1" velocity="2" effort="3" drake:acceleration="7.5"/>)";
+  EXPECT_DOUBLE_EQ(RobotModel::fromUrdfString(twoLinkUrdf("revolute", "", drake)).joints()[0].limits.acceleration, 7.5);
+  ModelOptions options;
+  options.acceleration_limits = {{"j1", 4.0}};
+  EXPECT_DOUBLE_EQ(RobotModel::fromUrdfString(twoLinkUrdf("revolute", "", drake), options).joints()[0].limits.acceleration,
+                   4.0);
+  expectInputError([&] {
+    RobotModel::fromUrdfString(twoLinkUrdf("revolute", "", R"(<limit lower="-1" upper="1" velocity="2" effort="3" drake:acceleration="-2"/>)"));
+  }, {"joint 'j1'", "drake:acceleration=\"-2\"", "got -2", "line 5"});
+  expectInputError([&] {
+    RobotModel::fromUrdfString(twoLinkUrdf("revolute", "", R"(<limit lower="-1" upper="1" velocity="2" effort="3" drake:acceleration="fast"/>)"));
+  }, {"joint 'j1'", "expected a number"});
+}
+
 TEST(RobotModel, ZeroAxisIsAnError) {
   const std::string urdf = R"(<robot name="z"><link name="a"/>
     <joint name="j" type="continuous"><parent link="a"/><child link="b"/><axis xyz="0 0 0"/></joint>

@@ -17,6 +17,7 @@
 #include <sstream>
 #include <filesystem>
 #include <fstream>
+#include <regex>
 #include <thread>
 
 #include "irk/geometry/proximity.hpp"
@@ -112,7 +113,11 @@ TEST_F(RunCommand, CtrlCStopsTheRunAndKeepsAnIncompleteFolderThatSaysSo) {
     execl(cli.c_str(), cli.c_str(), "run", file.c_str(), "-o", out.c_str(), "--duration", "3600", nullptr);
     _exit(127);
   }
-  std::this_thread::sleep_for(std::chrono::milliseconds(700));
+  // Signal once the run is under way (its partial folder exists), however loaded the machine is.
+  for (int k = 0; k < 400 && !fs::exists(out + ".partial/INCOMPLETE"); ++k) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
   kill(pid, SIGINT);
   int status = 0;
   waitpid(pid, &status, 0);
@@ -190,6 +195,19 @@ TEST_F(RunCommand, BadScenariosNameTheKeyPathLineAndValueAndWriteNothing) {
       {robot + "  initial_q: [0, 0, 0, 0]\n" + task + controller +
            "obstacles:\n  - {name: rock, shape: sphere, radius: 0.1, pose: {position: [0.3, 0, 0]}}\n",
        {"obstacles[0] 'rock'", "inside link", "robot.initial_q", "depth"}},
+      // Degrees where radians belong.
+      {robot + task + controller + "obstacles:\n  - {name: b, shape: box, size: [1, 1, 1], pose: {position: [9, 0, 0], rpy: [0, 0, 90]}}\n",
+       {"obstacles[0].pose.rpy", "item 3: 90 is beyond ±2π rad"}},
+      {robot + "task:\n  axes: [x, y]\n  trajectory: {type: line, from: [2, 0, 0], to: [2, 1, 0], hold: 1}\n" + controller,
+       {"task.trajectory.hold", "not shorter than controller.duration"}},
+      {robot + task + controller + "baselines:\n  damping: -1\n", {"baselines.damping", "-1"}},
+      {robot + task + controller + "baselines:\n  gain: 2\n", {"baselines.gain", "unknown key"}},
+      {robot + task + controller + "baselines:\n  gpm_criterion: fastest\n", {"baselines.gpm_criterion", "'fastest'"}},
+      {robot + "  link_geometry: spheres\n" + task + controller, {"robot.link_geometry", "'spheres'"}},
+      // A first pose out of the arm's reach (4 links of 1 m): no start on it.
+      {robot + "  initial_q: auto\n" + "task:\n  axes: [x, y]\n  trajectory: {type: line, from: [9, 0, 0], to: [2, 1, 0]}\n" +
+           controller,
+       {"robot.initial_q", "auto: no start found", "first pose"}},
   };
   for (std::size_t k = 0; k < cases.size(); ++k) {
     const std::string file = write("bad" + std::to_string(k) + ".yaml", cases[k].text);
@@ -211,6 +229,33 @@ namespace {
 
 // Every shipped scenario reads and runs (briefly) with every method it lists, without a brake or a
 // NaN; the ones that use ../shared skip without it.
+TEST_F(RunCommand, AStartOnTheTrajectoryIsSolvedForAndAStartOffItIsSaid) {
+  const std::string robot = "robot:\n  urdf: " + test::projectDir() + "/robots/planar4/planar4.urdf\n  tip: tip\n";
+  const std::string rest = "task:\n  axes: [x, y]\n  trajectory: {type: line, from: [2.2, 0.3, 0], to: [2.0, -0.4, 0], hold: 0.5}\n"
+                           "controller:\n  duration: 1.5\n  settle_time: 0.1\nbaselines:\n  damping: 0.05\nmethods: [irk, dls]\n";
+  const std::string solved = (dir / "auto").string(), off = (dir / "off").string();
+  const auto a = irk({"run", write("auto.yaml", robot + "  initial_q: auto\n" + rest), "-o", solved});
+  ASSERT_EQ(a.exit_code, 0) << a.err;
+  EXPECT_THAT(a.out, Not(HasSubstr("warning")));
+  const nlohmann::json sa = nlohmann::json::parse(std::ifstream(fs::path(solved) / "summary.json"));
+  // On the first pose from the first step: the error stays that of tracking (the line's start is at rest).
+  EXPECT_LT(sa["methods"]["irk"]["position_error_max"].get<double>(), 1e-3);
+  // The last 0.5 s hold the end of the line: the tip is there at the end.
+  EXPECT_LT(sa["methods"]["irk"]["position_error_max_after_settle"].get<double>(), 1e-3);
+  const auto b = irk({"run", write("off.yaml", robot + "  initial_q: [0.1, 0.2, 0.3, 0.4]\n" + rest), "-o", off});
+  ASSERT_EQ(b.exit_code, 0) << b.err;
+  EXPECT_THAT(b.out, HasSubstr("warning: "));
+  EXPECT_THAT(b.out, HasSubstr("robot.initial_q puts the tip"));
+  EXPECT_THAT(b.out, HasSubstr("from the trajectory's first pose"));
+  // The baselines section reaches DLS: another damping, another run.
+  const std::string more = (dir / "damped").string();
+  ASSERT_EQ(irk({"run", write("damped.yaml", robot + "  initial_q: auto\n" +
+                                                  std::regex_replace(rest, std::regex("damping: 0.05"), "damping: 0.5")),
+                 "-o", more}).exit_code, 0);
+  const nlohmann::json sm = nlohmann::json::parse(std::ifstream(fs::path(more) / "summary.json"));
+  EXPECT_NE(sm["methods"]["dls"]["position_error_rms"].get<double>(), sa["methods"]["dls"]["position_error_rms"].get<double>());
+}
+
 TEST(ShippedScenarios, AllReadAndRun) {
   namespace fs = std::filesystem;
   const fs::path dir = fs::path(test::projectDir()) / "data" / "scenarios";

@@ -180,6 +180,7 @@ void runScenario(const RunArgs& args, std::ostream& out) {
   Scenario s = readScenario(args.scenario);
   overrideScenario(s, args.methods, args.duration, args.params);
   const RunSize size = checkRunSize(s, args.max_steps);
+  for (const std::string& warning : s.warnings) out << "warning: " << warning << "\n";
   geometry::Proximity proximity(*s.model, s.obstacles, s.proximity);
   OutputFolder folder(args.output, "run", args.force, s.inputs, size.bytes);
   const WitnessProvider witnesses = [&](double t, const RobotModel&, const KinematicsData& data,

@@ -8,6 +8,7 @@
 #include <cctype>
 #include <filesystem>
 #include <map>
+#include <random>
 #include <sstream>
 
 #include "irk/errors.hpp"
@@ -19,10 +20,22 @@ namespace irk::apps {
 
 namespace {
 
+// Roll, pitch and yaw in radians: a value beyond ±2π was almost surely meant in degrees.
+Eigen::Matrix3d readRpy(const YamlMap& m, const std::string& key) {
+  const Eigen::Vector3d rpy = m.vector(key, Eigen::Vector3d::Zero(), 3);
+  for (int k = 0; k < 3; ++k) {
+    if (std::abs(rpy[k]) > 2.0 * M_PI) {
+      m.fail(key, "item " + std::to_string(k + 1) + ": " + formatNumber(rpy[k]) +
+                      " is beyond ±2π rad (degrees? rpy is in radians)");
+    }
+  }
+  return rotationFromRpy(rpy);
+}
+
 Eigen::Isometry3d readPose(const YamlMap& m) {
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
   X.translation() = m.vector("position", Eigen::Vector3d::Zero(), 3);
-  X.linear() = rotationFromRpy(m.vector("rpy", Eigen::Vector3d::Zero(), 3));
+  X.linear() = readRpy(m, "rpy");
   m.rejectUnknown();
   return X;
 }
@@ -60,8 +73,18 @@ std::unique_ptr<Trajectory> readTrajectory(const YamlMap& t, const RobotModel& m
     Eigen::Isometry3d A = start, B = start;
     A.translation() = t.vector("from", 3);
     B.translation() = t.vector("to", 3);
-    out = std::make_unique<WaypointTrajectory>(std::vector<double>{0.0, duration},
-                                               std::vector<Eigen::Isometry3d>{A, B});
+    // hold: the last part of the run at `to` (the line takes duration − hold).
+    const double hold = t.number("hold", 0.0, 0.0, kMaxDuration);
+    if (hold >= duration) {
+      t.fail("hold", "is " + formatNumber(hold) + " s, not shorter than controller.duration (" + formatNumber(duration) + " s)");
+    }
+    std::vector<double> times{0.0, duration - hold};
+    std::vector<Eigen::Isometry3d> poses{A, B};
+    if (hold > 0.0) {
+      times.push_back(duration);
+      poses.push_back(B);
+    }
+    out = std::make_unique<WaypointTrajectory>(times, poses);
   } else {
     std::vector<double> times;
     std::vector<Eigen::Isometry3d> poses;
@@ -69,9 +92,15 @@ std::unique_ptr<Trajectory> readTrajectory(const YamlMap& t, const RobotModel& m
       times.push_back(w.number("time"));
       Eigen::Isometry3d X = start;
       X.translation() = w.vector("position", 3);
-      if (w.has("rpy")) X.linear() = rotationFromRpy(w.vector("rpy", 3));
+      if (w.has("rpy")) X.linear() = readRpy(w, "rpy");
       w.rejectUnknown();
       poses.push_back(X);
+    }
+    // hold: the last point's pose for this long after its time.
+    const double hold = t.number("hold", 0.0, 0.0, kMaxDuration);
+    if (hold > 0.0 && !times.empty()) {
+      times.push_back(times.back() + hold);
+      poses.push_back(poses.back());
     }
     try {
       out = std::make_unique<WaypointTrajectory>(times, poses);
@@ -209,6 +238,112 @@ geometry::Obstacle readObstacle(const YamlMap& o) {
 }  // namespace
 
 namespace {
+
+std::string fixedText(double v, int decimals) {
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, "%.*f", decimals, v);
+  return buffer;
+}
+
+// The baselines' parameters (BaselineOptions), each in its range.
+void readBaselines(const YamlMap& b, BaselineOptions& o) {
+  o.damping = b.number("damping", o.damping, 1e-9, 1e3);
+  o.max_damping = b.number("max_damping", o.max_damping, 1e-9, 1e3);
+  o.sigma_s = b.number("sigma_s", o.sigma_s, 1e-9, 1e3);
+  o.pinv_tolerance = b.number("pinv_tolerance", o.pinv_tolerance, 1e-15, 1.0);
+  o.gpm_gain = b.number("gpm_gain", o.gpm_gain, 0.0, 1e6);
+  const std::string criterion = b.choice("gpm_criterion", "obstacle_distance", {"obstacle_distance", "manipulability"});
+  o.gpm_criterion = criterion == "manipulability" ? GpmCriterion::kManipulability : GpmCriterion::kObstacleDistance;
+  o.influence_distance = b.number("influence_distance", o.influence_distance, 0.0, 100.0);
+  o.task_weight = b.number("task_weight", o.task_weight, 1e-9, 1e12);
+  o.velocity_weight = b.number("velocity_weight", o.velocity_weight, 1e-9, 1e12);
+  o.obstacle_weight = b.number("obstacle_weight", o.obstacle_weight, 0.0, 1e12);
+  o.clip_to_bounds = b.boolean("clip_to_bounds", o.clip_to_bounds);
+  b.rejectUnknown();
+  try {
+    o.validate();
+  } catch (const InputError& e) {
+    throw InputError(b.file() + ": baselines: " + e.what());
+  }
+}
+
+// The error of the tip against the trajectory's first pose on the controlled axes: distance (m)
+// and angle (rad).
+std::pair<double, double> startError(const Scenario& s, const Eigen::VectorXd& q) {
+  KinematicsData data(*s.model);
+  forwardKinematics(*s.model, data, q);
+  const int tip = s.controller.task.tip_link < 0 ? s.model->tipLink() : s.controller.task.tip_link;
+  Eigen::Isometry3d X = linkPose(data, tip);
+  X.translation() = X * s.controller.task.tip_offset;
+  const Vector6d e = poseError(s.trajectory->sample(0.0).pose, X);
+  Eigen::Vector3d p = Eigen::Vector3d::Zero(), r = Eigen::Vector3d::Zero();
+  const TaskAxes& axes = s.controller.task.axes;
+  for (int k = 0; k < 3; ++k) {
+    if (axes.enabled[k]) p[k] = e[k];
+    if (axes.enabled[k + 3]) r[k] = e[k + 3];
+  }
+  return {p.norm(), r.norm()};
+}
+
+// initial_q given: a start off the trajectory's first pose is allowed (the closed loop converges)
+// but said.
+void startWarning(Scenario& s) {
+  const auto [distance, angle] = startError(s, s.initial_q);
+  if (distance > 1e-3 || angle > 1e-2) {
+    s.warnings.push_back(s.file + ": robot.initial_q puts the tip " + fixedText(distance, 3) + " m and " +
+                         fixedText(angle * 180.0 / M_PI, 1) +
+                         " deg from the trajectory's first pose (the run starts by closing that gap; "
+                         "initial_q: auto starts on it)");
+  }
+}
+
+// initial_q: auto: a configuration inside the limits with the tip on the trajectory's first pose,
+// found by the method itself (its QP with the joint bounds, no obstacles) holding the first pose
+// until the error is below 1e-6 m and 1e-6 rad: from the neutral configuration turned by 0.1 rad
+// (off its singularities: a stretched arm cannot shorten), then from seeded random configurations
+// in the middle of the ranges, up to 8 tries of 20 s of simulated time.
+Eigen::VectorXd solveStart(const Scenario& s, const YamlMap& robot) {
+  ControllerOptions o = s.controller;
+  o.vpcm.enabled = false;
+  Controller controller(*s.model, o);
+  const int m = s.model->numJoints();
+  TaskReference reference = s.trajectory->sample(0.0);
+  reference.twist.setZero();
+  const std::vector<Witness> none;
+  const auto steps = static_cast<long>(std::ceil(20.0 / o.dt));
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> U(-0.3, 0.3);
+  double best_distance = std::numeric_limits<double>::infinity(), best_angle = 0.0;
+  for (int attempt = 0; attempt < 8; ++attempt) {
+    Eigen::VectorXd q = s.model->neutralConfiguration(), qdot = Eigen::VectorXd::Zero(m);
+    for (int i = 0; i < m; ++i) {
+      const JointLimits& l = s.model->joints()[i].limits;
+      const bool limited = s.model->joints()[i].hasPositionLimits();
+      if (attempt == 0) {
+        q[i] = limited ? std::clamp(q[i] + 0.1, l.lower + 0.25 * (l.upper - l.lower), l.upper - 0.25 * (l.upper - l.lower))
+                       : q[i] + 0.1;
+      } else {
+        q[i] = limited ? 0.5 * (l.lower + l.upper) + U(rng) * (l.upper - l.lower) : U(rng) * M_PI;
+      }
+    }
+    controller.reset();
+    for (long k = 0; k < steps; ++k) {
+      const StepResult& r = controller.step(q, qdot, reference, none);
+      qdot = r.qdot;
+      q += o.dt * qdot;
+      if (k % 100 == 99) {
+        const auto [distance, angle] = startError(s, q);
+        if (distance < 1e-6 && angle < 1e-6 && qdot.norm() < 1e-6 && s.model->jointsOutsideLimits(q).empty()) return q;
+      }
+    }
+    const auto [distance, angle] = startError(s, q);
+    if (distance < best_distance) best_distance = distance, best_angle = angle;
+  }
+  robot.fail("initial_q", "auto: no start found within the joint limits in 8 tries: the tip stays " +
+                              fixedText(best_distance, 4) + " m and " + fixedText(best_angle * 180.0 / M_PI, 2) +
+                              " deg from the trajectory's first pose at best (out of reach?)");
+}
+
 Scenario readScenarioFile(const std::string& path) {
   const YAML::Node root = loadYamlFile(path);
   YamlMap top(root, path, "");
@@ -234,7 +369,10 @@ Scenario readScenarioFile(const std::string& path) {
   const int m = s.model->numJoints();
   const std::string link_geometry = robot.choice("link_geometry", "capsule", {"capsule", "capsules", "convex", "mesh"});
   s.proximity.link_geometry = geometry::linkGeometryFromString(link_geometry);
-  s.initial_q = robot.vector("initial_q", s.model->neutralConfiguration(), m);
+  const bool auto_start = robot.has("initial_q") && robot.node("initial_q").IsScalar() &&
+                          robot.node("initial_q").Scalar() == "auto";
+  s.initial_q = auto_start ? s.model->neutralConfiguration()
+                           : robot.vector("initial_q", s.model->neutralConfiguration(), m);
   // A start outside the limits is allowed: the joint bounds bring it back and say so.
   robot.rejectUnknown();
 
@@ -297,6 +435,11 @@ Scenario readScenarioFile(const std::string& path) {
   }
   s.trajectory = readTrajectory(task.map("trajectory"), *s.model, s.initial_q, duration);
   task.rejectUnknown();
+  if (auto_start) {
+    s.initial_q = solveStart(s, robot);
+  } else {
+    startWarning(s);
+  }
 
   // The effective duration: the controller's, or the trajectory's own (waypoints).
   const double run_duration = duration > 0.0 ? duration : s.trajectory->duration();
@@ -323,6 +466,8 @@ Scenario readScenarioFile(const std::string& path) {
   s.proximity.query_distance = o.vpcm.reach();
   s.proximity.self_collision = top.boolean("self_collision", false);
   s.simulation.safety_distance = o.vpcm.safety_distance;
+
+  if (top.has("baselines")) readBaselines(top.map("baselines"), s.baseline);
 
   s.methods = top.has("methods") ? top.texts("methods") : std::vector<std::string>{"irk"};
   if (s.methods.empty()) top.fail("methods", "expected at least one method, got an empty list");

@@ -31,6 +31,8 @@ struct Scenario {
   /// Every file the scenario made irk read (itself, the URDF and its meshes, limits, obstacle
   /// files, a parameter file): no output may be, hold or replace one of them.
   std::vector<std::string> inputs;
+  /// What the reader noticed but allowed (a start off the trajectory's first pose): one line each.
+  std::vector<std::string> warnings;
 };
 
 /// The range of controller.duration and --duration (s).

@@ -12,6 +12,7 @@
 #include <map>
 #include <set>
 #include <sstream>
+#include <tinyxml2.h>
 #include <urdf_parser/urdf_parser.h>
 
 #include "irk/errors.hpp"
@@ -185,6 +186,7 @@ class UrdfLoader {
     const urdf::LinkConstSharedPtr tip = findTip(*urdf, base);
     buildChain(model, base, tip);
     buildLinks(model, *urdf, base, tip);
+    applyDrakeAccelerations(model, xml);
     applyLimitOptions(model, *urdf);
     return model;
   }
@@ -524,6 +526,30 @@ class UrdfLoader {
       tried += (tried.empty() ? "" : ", ") + candidate.lexically_normal().string();
     }
     fail(where + ": <mesh filename> '" + uri + "' does not resolve to a file (tried: " + tried + ")");
+  }
+
+  // Drake's URDF extension /robot/joint/limit/@drake:acceleration (urdfdom skips it): the joint's
+  // acceleration limit, unless ModelOptions gives one (applied after).
+  void applyDrakeAccelerations(RobotModel& model, const std::string& xml) const {
+    if (xml.find("drake:acceleration") == std::string::npos) return;
+    tinyxml2::XMLDocument doc;
+    if (doc.Parse(xml.c_str(), xml.size()) != tinyxml2::XML_SUCCESS || !doc.RootElement()) return;  // urdfdom read it
+    for (const tinyxml2::XMLElement* joint = doc.RootElement()->FirstChildElement("joint"); joint;
+         joint = joint->NextSiblingElement("joint")) {
+      const tinyxml2::XMLElement* limit = joint->FirstChildElement("limit");
+      const char* text = limit ? limit->Attribute("drake:acceleration") : nullptr;
+      if (!text) continue;
+      const std::string name = joint->Attribute("name") ? joint->Attribute("name") : "";
+      const std::string where = "line " + std::to_string(limit->GetLineNum()) + ": joint '" + name +
+                                "' <limit drake:acceleration=\"" + text + "\">";
+      char* end = nullptr;
+      const double value = std::strtod(text, &end);
+      if (end == text || *end != '\0' || !(std::isfinite(value) && value > 0.0)) {
+        fail(where + ": " + (end == text || *end != '\0' ? std::string("expected a number") : expectedPositive(value)));
+      }
+      const int index = model.jointIndex(name);
+      if (index >= 0) model.joints_[index].limits.acceleration = value;
+    }
   }
 
   void applyLimitOptions(RobotModel& model, const urdf::ModelInterface& urdf) const {
