@@ -202,7 +202,8 @@ TEST_F(RunCommand, BadScenariosNameTheKeyPathLineAndValueAndWriteNothing) {
        {"task.trajectory.hold", "not shorter than controller.duration"}},
       {robot + task + controller + "baselines:\n  damping: -1\n", {"baselines.damping", "-1"}},
       {robot + task + controller + "baselines:\n  gain: 2\n", {"baselines.gain", "unknown key"}},
-      {robot + task + controller + "baselines:\n  gpm_criterion: fastest\n", {"baselines.gpm_criterion", "'fastest'"}},
+      // The method's name (gpm_obstacle, gpm_manipulability) picks the criterion: no key for it.
+      {robot + task + controller + "baselines:\n  gpm_criterion: manipulability\n", {"baselines.gpm_criterion", "unknown key"}},
       {robot + "  link_geometry: spheres\n" + task + controller, {"robot.link_geometry", "'spheres'"}},
       // A first pose out of the arm's reach (4 links of 1 m): no start on it.
       {robot + "  initial_q: auto\n" + "task:\n  axes: [x, y]\n  trajectory: {type: line, from: [9, 0, 0], to: [2, 1, 0]}\n" +

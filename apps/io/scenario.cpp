@@ -252,8 +252,6 @@ void readBaselines(const YamlMap& b, BaselineOptions& o) {
   o.sigma_s = b.number("sigma_s", o.sigma_s, 1e-9, 1e3);
   o.pinv_tolerance = b.number("pinv_tolerance", o.pinv_tolerance, 1e-15, 1.0);
   o.gpm_gain = b.number("gpm_gain", o.gpm_gain, 0.0, 1e6);
-  const std::string criterion = b.choice("gpm_criterion", "obstacle_distance", {"obstacle_distance", "manipulability"});
-  o.gpm_criterion = criterion == "manipulability" ? GpmCriterion::kManipulability : GpmCriterion::kObstacleDistance;
   o.influence_distance = b.number("influence_distance", o.influence_distance, 0.0, 100.0);
   o.task_weight = b.number("task_weight", o.task_weight, 1e-9, 1e12);
   o.velocity_weight = b.number("velocity_weight", o.velocity_weight, 1e-9, 1e12);

@@ -52,12 +52,20 @@ void dataRange(const std::vector<const std::vector<double>*>& values, double& lo
 
 struct Legend {
   std::vector<std::pair<std::string, Rgb>> entries;
+  std::vector<const Series*> series;  // the first series of each entry (its line pattern)
   void add(const Series& s) {
     if (s.label.empty()) return;
     for (const auto& e : entries) {
       if (e.first == s.label) return;
     }
     entries.emplace_back(s.label, s.color);
+    series.push_back(&s);
+  }
+  const Series* seriesOf(const std::string& label) const {
+    for (std::size_t k = 0; k < entries.size(); ++k) {
+      if (entries[k].first == label) return series[k];
+    }
+    return nullptr;
   }
 };
 
@@ -114,6 +122,36 @@ std::string tickLabel(double value, double step) {
   return buffer;
 }
 
+void methodPattern(std::size_t k, Series& s) {
+  static const double patterns[][2] = {{0, 0}, {16, 7}, {5, 5}, {24, 5}, {2, 5}, {10, 10}, {30, 10}, {8, 3}};
+  const std::size_t n = sizeof patterns / sizeof patterns[0];
+  s.dash_on = patterns[k % n][0];
+  s.dash_off = patterns[k % n][1];
+  s.width = std::max(1.2, 2.8 - 0.35 * static_cast<double>(k));
+}
+
+namespace {
+// A segment of a patterned curve: the phase (px along the curve) carries over from segment to
+// segment, so that the dashes run along the curve however finely it is sampled.
+void patternedSegment(Image& image, double ax, double ay, double bx, double by, const Series& s, double& phase) {
+  const double length = std::hypot(bx - ax, by - ay);
+  if (!(length > 0.0)) return;
+  const double period = s.dash_on + s.dash_off;
+  double at = 0.0;
+  while (at < length) {
+    const double in_period = std::fmod(phase + at, period);
+    const bool on = in_period < s.dash_on;
+    const double step = std::min(length - at, on ? s.dash_on - in_period : period - in_period);
+    if (on) {
+      const double u0 = at / length, u1 = (at + step) / length;
+      image.line(ax + (bx - ax) * u0, ay + (by - ay) * u0, ax + (bx - ax) * u1, ay + (by - ay) * u1, s.color, s.width);
+    }
+    at += std::max(step, 1e-9);
+  }
+  phase += length;
+}
+}  // namespace
+
 Image renderChart(const Chart& chart) {
   Legend legend;
   for (const Panel& p : chart.panels) {
@@ -138,7 +176,15 @@ Image renderChart(const Chart& chart) {
     int x = kLeft;
     const int y = kTitle + static_cast<int>(r) * kLegendRow;
     for (const auto& [label, color] : rows[r]) {
-      image.line(x, y + 7, x + 30, y + 7, color, 3.0);
+      const Series* pattern = legend.seriesOf(label);
+      if (pattern && pattern->dash_on > 0.0) {
+        double phase = 0.0;
+        Series sample = *pattern;
+        sample.width = 3.0;
+        patternedSegment(image, x, y + 7, x + 30, y + 7, sample, phase);
+      } else {
+        image.line(x, y + 7, x + 30, y + 7, color, 3.0);
+      }
       image.text(x + 38, y, label, kInk);
       x += 40 + Image::textWidth(label) + 24;
     }
@@ -188,18 +234,36 @@ Image renderChart(const Chart& chart) {
     // Series, clipped to the panel.
     for (const Series& s : p.series) {
       const std::size_t n = std::min(s.x.size(), s.y.size());
+      double phase = 0.0;
       for (std::size_t i = 1; i < n; ++i) {
         if (!std::isfinite(s.y[i - 1]) || !std::isfinite(s.y[i])) continue;
         double ax = X(s.x[i - 1]), ay = Y(s.y[i - 1]), bx = X(s.x[i]), by = Y(s.y[i]);
         if (!clip(ax, ay, bx, by, px0, py0, px1, py1)) continue;
         if (s.dashed) image.dashedLine(ax, ay, bx, by, s.color, s.width, 8.0, 6.0);
+        else if (s.dash_on > 0.0) patternedSegment(image, ax, ay, bx, by, s, phase);
         else image.line(ax, ay, bx, by, s.color, s.width);
       }
     }
     image.line(px0, py0, px1, py0, kFrame), image.line(px0, py1, px1, py1, kFrame);
     image.line(px0, py0, px0, py1, kFrame), image.line(px1, py0, px1, py1, kFrame);
-    image.textVertical(12, (py0 + py1) / 2, p.ylabel, kInk);
-    if (!p.note.empty()) image.text(px0 + 8, py0 + 6, p.note, p.series.empty() ? kInk : p.series.front().color);
+    // The label up the left side; one longer than the panel goes on two lines (at the space
+    // nearest its middle, else smaller), so that neighbouring panels' labels never run together.
+    if (Image::textWidth(p.ylabel) <= chart.panel_height) {
+      image.textVertical(12, (py0 + py1) / 2, p.ylabel, kInk);
+    } else {
+      const std::size_t mid = p.ylabel.size() / 2;
+      std::size_t cut = std::string::npos;
+      for (std::size_t d = 0; d <= mid && cut == std::string::npos; ++d) {
+        if (mid + d < p.ylabel.size() && p.ylabel[mid + d] == ' ') cut = mid + d;
+        else if (d <= mid && p.ylabel[mid - d] == ' ') cut = mid - d;
+      }
+      const std::string a = cut == std::string::npos ? p.ylabel : p.ylabel.substr(0, cut);
+      const std::string b = cut == std::string::npos ? "" : p.ylabel.substr(cut + 1);
+      const int scale = std::max(Image::textWidth(a), Image::textWidth(b)) <= chart.panel_height ? 2 : 1;
+      image.textVertical(4, (py0 + py1) / 2, a, kInk, scale);
+      if (!b.empty()) image.textVertical(4 + 8 * scale, (py0 + py1) / 2, b, kInk, scale);
+    }
+    if (!p.note.empty()) image.text(px0 + 8, py0 + 6, p.note, p.note_color);
   }
   const int axis_y = top + panels * chart.panel_height + (panels - 1) * kGap;
   for (double v : xticks) {

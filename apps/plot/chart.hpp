@@ -14,12 +14,20 @@ struct Series {
   Rgb color;
   std::vector<double> x, y;  ///< Non-finite y breaks the line.
   double width = 1.6;
-  bool dashed = false;
+  bool dashed = false;  ///< A reference line: short dashes.
+  /// A dash pattern along the whole curve (px on, px off; 0: solid), so that curves that coincide
+  /// stay told apart (methodPattern).
+  double dash_on = 0.0, dash_off = 0.0;
 };
+
+/// The line of method k: solid for the first, then dash patterns and thinner lines, so that a
+/// later method drawn over an earlier one it equals leaves both visible.
+void methodPattern(std::size_t k, Series& s);
 
 struct Panel {
   std::string ylabel;  ///< Written up the left side.
   std::string note;    ///< Written inside the panel's top left corner.
+  Rgb note_color{40, 40, 40};
   std::vector<Series> series;
   /// Fixed y ticks with their labels (the rung axis); empty: 1-2-5 ticks from the data.
   std::vector<std::pair<double, std::string>> yticks;

@@ -25,6 +25,7 @@ Series series(const SimulationResult& r, std::size_t k, const Column& value) {
   Series s;
   s.label = r.method;
   s.color = methodColour(k);
+  methodPattern(k, s);
   s.x.reserve(r.log.size()), s.y.reserve(r.log.size());
   for (const LogRow& row : r.log) {
     s.x.push_back(row.t);
@@ -49,10 +50,36 @@ Series level(const std::vector<SimulationResult>& results, double y, Rgb colour)
   return s;
 }
 
+// "identical: a = b, c = d" for the methods whose curves in this panel coincide (each is drawn,
+// dashed over the other, and the note says so); empty when none do.
+std::string identicalNote(const std::vector<Series>& curves) {
+  std::string note;
+  std::vector<bool> listed(curves.size(), false);
+  for (std::size_t a = 0; a < curves.size(); ++a) {
+    if (listed[a]) continue;
+    std::string group = curves[a].label;
+    for (std::size_t b = a + 1; b < curves.size(); ++b) {
+      const Series &x = curves[a], &y = curves[b];
+      bool same = x.x == y.x && x.y.size() == y.y.size() && !x.y.empty();
+      for (std::size_t i = 0; same && i < x.y.size(); ++i) {
+        const double u = x.y[i], v = y.y[i];
+        same = (std::isnan(u) && std::isnan(v)) || std::abs(u - v) <= 1e-9 * (1.0 + std::abs(u));
+      }
+      if (same) {
+        group += " = " + y.label;
+        listed[b] = true;
+      }
+    }
+    if (group != curves[a].label) note += (note.empty() ? "identical: " : ", ") + group;
+  }
+  return note;
+}
+
 Panel panelOf(const std::vector<SimulationResult>& results, std::string ylabel, const Column& value) {
   Panel p;
   p.ylabel = std::move(ylabel);
   for (std::size_t k = 0; k < results.size(); ++k) p.series.push_back(series(results[k], k, value));
+  p.note = identicalNote(p.series);
   return p;
 }
 
@@ -285,6 +312,7 @@ std::vector<std::string> writeFigures(const FigureInput& in, const fs::path& fol
   for (std::size_t k = 0; k < results.size(); ++k) {
     Panel p;
     p.note = results[k].method;
+    p.note_color = methodColour(k);
     p.series.push_back(series(results[k], k, [](const LogRow& r) { return static_cast<double>(r.rung); }));
     p.yticks = {{0, "hard"}, {1, "relaxed"}, {2, "soft"}, {3, "brake"}};
     p.ymin = -0.4, p.ymax = 3.4;
