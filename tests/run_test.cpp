@@ -237,7 +237,9 @@ TEST_F(RunCommand, AStartOnTheTrajectoryIsSolvedForAndAStartOffItIsSaid) {
   const std::string solved = (dir / "auto").string(), off = (dir / "off").string();
   const auto a = irk({"run", write("auto.yaml", robot + "  initial_q: auto\n" + rest), "-o", solved});
   ASSERT_EQ(a.exit_code, 0) << a.err;
-  EXPECT_THAT(a.out, Not(HasSubstr("warning")));
+  EXPECT_THAT(a.out, Not(HasSubstr("puts the tip")));
+  EXPECT_THAT(a.out, HasSubstr("warning: " ));  // planar4 without its joint_limits.yaml: no acceleration limit
+  EXPECT_THAT(a.out, HasSubstr("has an acceleration limit (URDF has none)"));
   const nlohmann::json sa = nlohmann::json::parse(std::ifstream(fs::path(solved) / "summary.json"));
   // On the first pose from the first step: the error stays that of tracking (the line's start is at rest).
   EXPECT_LT(sa["methods"]["irk"]["position_error_max"].get<double>(), 1e-3);
@@ -508,12 +510,17 @@ namespace {
 
 // The short soak: 100 000 cycles (100 s simulated) of random reachable targets and random moving
 // obstacles on irk7 and on the Panda of ../shared. The full million is a documented command.
-void expectSoakPasses(const std::string& scenario, const std::string& json) {
-  const auto r = irk({"soak", scenario, "--cycles", "100000", "--seed", "5", "--json", json});
-  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+nlohmann::json expectSoakPasses(const std::string& scenario, const std::string& json,
+                                std::vector<std::string> extra = {}) {
+  std::vector<std::string> args = {"soak", scenario, "--cycles", "100000", "--seed", "5", "--json", json};
+  args.insert(args.end(), extra.begin(), extra.end());
+  const auto r = irk(args);
+  EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
+  if (r.exit_code != 0) return {};
   const nlohmann::json s = nlohmann::json::parse(std::ifstream(json));
   EXPECT_TRUE(s["passed"].get<bool>());
   EXPECT_EQ(s["cycles"].get<long>(), 100000);
+  EXPECT_LE(s["max_jerk_excess"].get<double>(), 1e-6);
   EXPECT_EQ(s["nan_commands"].get<long>(), 0);
   EXPECT_LE(s["max_position_excess"].get<double>(), 1e-9);
   EXPECT_LE(s["max_velocity_excess"].get<double>(), 1e-9);
@@ -527,6 +534,7 @@ void expectSoakPasses(const std::string& scenario, const std::string& json) {
   if (test::allocationCountingAvailable()) EXPECT_LT(s["resident_mib"]["growth"].get<double>(), 1.0);
   EXPECT_GT(s["step_us"]["max"].get<double>(), 0.0);
   EXPECT_LE(s["step_us"]["median"].get<double>(), s["step_us"]["p99"].get<double>());
+  return s;
 }
 
 TEST(SoakCommand, ShortSoakOnTheSevenJointArm) {
@@ -534,10 +542,26 @@ TEST(SoakCommand, ShortSoakOnTheSevenJointArm) {
                    (std::filesystem::temp_directory_path() / ("irk_soak_irk7_" + std::to_string(::getpid()) + ".json")).string());
 }
 
-TEST(SoakCommand, ShortSoakOnThePanda) {
+TEST(SoakCommand, ShortSoakOnThePandaKeepsItsDocumentedJerkLimits) {
   IRK_REQUIRE_SHARED();
-  expectSoakPasses(test::projectDir() + "/data/scenarios/shared_panda_circle.yaml",
-                   (std::filesystem::temp_directory_path() / ("irk_soak_panda_" + std::to_string(::getpid()) + ".json")).string());
+  const nlohmann::json s =
+      expectSoakPasses(test::projectDir() + "/data/scenarios/shared_panda_circle.yaml",
+                       (std::filesystem::temp_directory_path() / ("irk_soak_panda_" + std::to_string(::getpid()) + ".json")).string());
+  ASSERT_FALSE(s.is_null());
+  EXPECT_FALSE(s["jerk_limit_added"].get<bool>());  // data/limits/panda_joint_limits.yaml carries them
+  EXPECT_LE(s["jerk_max"].get<double>(), 10000.0 * (1.0 + 1e-6));  // the largest, joints 6 and 7
+  EXPECT_EQ(s["acceleration_reversals"].get<long>(), 0);
+}
+
+TEST(SoakCommand, WithAJerkLimitEveryCommandKeepsIt) {
+  const nlohmann::json s = expectSoakPasses(
+      test::projectDir() + "/data/scenarios/irk7_moving_sphere.yaml",
+      (std::filesystem::temp_directory_path() / ("irk_soak_jerk_" + std::to_string(::getpid()) + ".json")).string(),
+      {"--jerk", "3000"});
+  ASSERT_FALSE(s.is_null());
+  EXPECT_TRUE(s["jerk_limit_added"].get<bool>());
+  EXPECT_LE(s["jerk_max"].get<double>(), 3000.0 * (1.0 + 1e-6));
+  EXPECT_EQ(s["acceleration_reversals"].get<long>(), 0);
 }
 
 TEST(SoakCommand, BadArgumentsAreInputErrors) {

@@ -180,9 +180,10 @@ void runScenario(const RunArgs& args, std::ostream& out) {
   Scenario s = readScenario(args.scenario);
   overrideScenario(s, args.methods, args.duration, args.params);
   const RunSize size = checkRunSize(s, args.max_steps);
-  for (const std::string& warning : s.warnings) out << "warning: " << warning << "\n";
   geometry::Proximity proximity(*s.model, s.obstacles, s.proximity);
   OutputFolder folder(args.output, "run", args.force, s.inputs, size.bytes);
+  // Once nothing refuses the run (a refused one prints its one error line only).
+  for (const std::string& warning : s.warnings) out << "warning: " << warning << "\n";
   const WitnessProvider witnesses = [&](double t, const RobotModel&, const KinematicsData& data,
                                         std::vector<Witness>& w) { proximity.compute(data, t, w); };
   simulateAndWrite(s, witnesses, folder, nullptr, out);

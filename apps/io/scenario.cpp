@@ -369,6 +369,10 @@ Scenario readScenarioFile(const std::string& path) {
   s.proximity.link_geometry = geometry::linkGeometryFromString(link_geometry);
   const bool auto_start = robot.has("initial_q") && robot.node("initial_q").IsScalar() &&
                           robot.node("initial_q").Scalar() == "auto";
+  if (!auto_start && robot.has("initial_q") && robot.node("initial_q").IsScalar()) {
+    robot.fail("initial_q", "expected a list of " + std::to_string(m) + " numbers or auto, got '" +
+                                robot.node("initial_q").Scalar() + "'");
+  }
   s.initial_q = auto_start ? s.model->neutralConfiguration()
                            : robot.vector("initial_q", s.model->neutralConfiguration(), m);
   // A start outside the limits is allowed: the joint bounds bring it back and say so.
@@ -437,6 +441,11 @@ Scenario readScenarioFile(const std::string& path) {
     s.initial_q = solveStart(s, robot);
   } else {
     startWarning(s);
+  }
+  if (!s.model->accelerationLimits().array().isFinite().any()) {
+    s.warnings.push_back(s.file + ": no joint of " + s.model->name() +
+                         " has an acceleration limit (URDF has none): the commands may change by any amount "
+                         "from one step to the next; give them in robot.joint_limits");
   }
 
   // The effective duration: the controller's, or the trajectory's own (waypoints).
