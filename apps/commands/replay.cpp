@@ -187,6 +187,7 @@ void runReplay(const ReplayArgs& args, std::ostream& out) {
   std::vector<std::string> inputs = s.inputs;
   inputs.push_back(args.clouds);
   OutputFolder folder(args.output, "replay", args.force, inputs, checkRunSize(s, args.max_steps).bytes);
+  for (const std::string& warning : s.warnings) out << "warning: " << warning << "\n";
   out << "replaying " << frames.size() << " frames over " << fixed(frames.back().time, 3) << " s from "
       << args.clouds << "; maps older than " << fixed(stale_after, 3) << " s brake the arm\n";
 

@@ -8,51 +8,52 @@
 namespace irk::geometry::detail {
 
 HullDistance::HullDistance(const ConvexHull& hull) : hull_(hull) {
-  for (const Eigen::Vector3i& t : hull_.triangles) {
+  box_lo_ = box_hi_ = hull_.vertices.empty() ? Eigen::Vector3d::Zero() : hull_.vertices.front();
+  for (const Eigen::Vector3d& v : hull_.vertices) {
+    box_lo_ = box_lo_.cwiseMin(v);
+    box_hi_ = box_hi_.cwiseMax(v);
+  }
+  const auto faces = static_cast<Eigen::Index>(hull_.triangles.size());
+  normals_.setZero(faces, 3);
+  offsets_.setZero(faces);
+  heights_.setZero(faces);
+  for (Eigen::Index f = 0; f < faces; ++f) {
+    const Eigen::Vector3i& t = hull_.triangles[static_cast<std::size_t>(f)];
     const Eigen::Vector3d& a = hull_.vertices[t[0]];
-    Eigen::Vector3d n = (hull_.vertices[t[1]] - a).cross(hull_.vertices[t[2]] - a);
+    const Eigen::Vector3d n = (hull_.vertices[t[1]] - a).cross(hull_.vertices[t[2]] - a);
     const double norm = n.norm();
-    n = norm > 0 ? Eigen::Vector3d(n / norm) : Eigen::Vector3d::Zero();  // a sliver: no plane
-    normals_.push_back(n);
-    offsets_.push_back(n.dot(a));
+    if (!(norm > 0.0)) continue;  // a sliver: no plane (height 0 everywhere)
+    normals_.row(f) = (n / norm).transpose();
+    offsets_[f] = normals_.row(f).dot(a);
   }
 }
 
 double HullDistance::distance(const Eigen::Vector3d& p, double upper, Eigen::Vector3d& nearest) const {
-  // Inside (every plane value ≤ 0): the nearest face's plane. Outside: the nearest point of the
-  // faces p sees (plane value > 0); a face's plane value bounds its distance below.
-  double deepest = -std::numeric_limits<double>::infinity();
-  std::size_t deepest_face = 0;
-  for (std::size_t f = 0; f < normals_.size(); ++f) {
-    const double h = normals_[f].dot(p) - offsets_[f];
-    if (h > deepest) {
-      deepest = h;
-      deepest_face = f;
-    }
-  }
-  if (deepest <= 0.0) {
-    nearest = p - deepest * normals_[deepest_face];
+  // Every face's plane value at p (one matrix-vector product). Inside (all ≤ 0): the nearest
+  // face's plane. Outside: the nearest point of the faces p sees (value > 0); a face's value
+  // bounds its distance below, so the face of the largest value is measured first and bounds
+  // the rest.
+  heights_.noalias() = normals_ * p;
+  heights_ -= offsets_;
+  Eigen::Index top = 0;
+  const double deepest = heights_.maxCoeff(&top);
+  if (deepest <= 0.0 || deepest >= upper) {
+    nearest = p - deepest * normals_.row(top).transpose();
     return deepest;
   }
-  if (deepest >= upper) {
-    nearest = p - deepest * normals_[deepest_face];
-    return deepest;
-  }
-  double best = std::numeric_limits<double>::infinity();
-  for (std::size_t f = 0; f < normals_.size(); ++f) {
-    const double h = normals_[f].dot(p) - offsets_[f];
-    if (h <= 0.0 || h >= std::min(best, upper)) continue;
-    const Eigen::Vector3i& t = hull_.triangles[f];
+  auto measure = [&](Eigen::Index f, double& best) {
+    const Eigen::Vector3i& t = hull_.triangles[static_cast<std::size_t>(f)];
     const Eigen::Vector3d q = closestOnTriangle(p, hull_.vertices[t[0]], hull_.vertices[t[1]], hull_.vertices[t[2]]);
     const double d = (p - q).norm();
     if (d < best) {
       best = d;
       nearest = q;
     }
-  }
-  if (!std::isfinite(best)) {  // every seen face beyond `upper`
-    nearest = p - deepest * normals_[deepest_face];
-    return deepest;
+  };
+  double best = std::numeric_limits<double>::infinity();
+  measure(top, best);
+  for (Eigen::Index f = 0; f < heights_.size(); ++f) {
+    if (f != top && heights_[f] > 0.0 && heights_[f] < best) measure(f, best);
   }
   return best;
 }

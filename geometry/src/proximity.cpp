@@ -280,6 +280,17 @@ struct Proximity::Impl {
           cloudWitnesses(static_cast<int>(i), static_cast<int>(k), out);
           continue;
         }
+        if (!hulls.empty() && o.shape == ObstacleShape::kSphere) {
+          // A sphere against a hull: its centre's exact distance to the hull, less its radius.
+          const Eigen::Vector3d centre = X.translation();
+          Eigen::Vector3d on_hull;
+          const double d = hulls[i].distance(link_poses[i].inverse() * centre, kInf, on_hull) - o.size.x();
+          hullWitness(link_poses[i] * on_hull, centre, o.size.x(), d, w);
+          if (w.distance > options.query_distance) continue;
+          w.obstacle_velocity_W = states[k].velocityAt(w.p_obstacle_W);
+          out.push_back(w);
+          continue;
+        }
         if (!link_meshes.empty()) {  // convex hulls or meshes: FCL for every shape
           ok = fclPair(static_cast<int>(i), *fcl_shapes[k], X, w);
           if (!ok || w.distance > options.query_distance) continue;

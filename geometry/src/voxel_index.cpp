@@ -212,6 +212,7 @@ int querySectionsHull(VoxelIndex& index, const HullDistance& hull, const Eigen::
                              const double lower = std::sqrt(static_cast<double>(core2)) - radius - half;
                              if (lower >= best.distance) return;
                              const Eigen::Vector3d p = to_link * index.centres[v].cast<double>();
+                             if (hull.boxLowerBound(p) - half >= best.distance) return;
                              Eigen::Vector3d on_hull;
                              const double d = hull.distance(p, best.distance + half, on_hull) - half;
                              if (d >= best.distance) return;
