@@ -77,6 +77,8 @@ TEST_F(JointLimitsFile, ErrorsNameTheKeyPathLineAndValue) {
               HasSubstr("joint_limits.a.max_acceleration (line 3): expected a finite value > 0, got -2"));
   EXPECT_THAT(errorOf("joint_limits:\n  a:\n    max_jerk: 0\n"),
               HasSubstr("joint_limits.a.max_jerk (line 3): expected a finite value > 0, got 0"));
+  EXPECT_THAT(errorOf("joint_limits:\n  a:\n    max_jerk: .inf\n"),
+              HasSubstr("joint_limits.a.max_jerk (line 3): expected a finite value > 0, got inf"));
   EXPECT_THAT(errorOf("joint_limits:\n  a:\n    min_jerk: 2\n"),
               HasSubstr("joint_limits.a.min_jerk (line 3): unknown key"));
   EXPECT_THAT(errorOf("joint_limits:\n  a:\n    has_jerk_limits: true\n"),

@@ -347,6 +347,12 @@ TEST(RobotModel, DrakeAccelerationLimitsAreReadAndOptionsOverrideThem) {
   expectInputError([&] {
     RobotModel::fromUrdfString(twoLinkUrdf("revolute", "", R"(<limit lower="-1" upper="1" velocity="2" effort="3" drake:acceleration="fast"/>)"));
   }, {"joint 'j1'", "expected a number"});
+  expectInputError([&] {
+    RobotModel::fromUrdfString(twoLinkUrdf("revolute", "", R"(<limit lower="-1" upper="1" velocity="2" effort="3" drake:acceleration="0"/>)"));
+  }, {"joint 'j1'", "got 0"});
+  expectInputError([&] {
+    RobotModel::fromUrdfString(twoLinkUrdf("revolute", "", R"(<limit lower="-1" upper="1" velocity="2" effort="3" drake:acceleration="1e999"/>)"));
+  }, {"joint 'j1'", "drake:acceleration"});
 }
 
 TEST(RobotModel, ZeroAxisIsAnError) {

@@ -205,6 +205,10 @@ TEST_F(RunCommand, BadScenariosNameTheKeyPathLineAndValueAndWriteNothing) {
       // The method's name (gpm_obstacle, gpm_manipulability) picks the criterion: no key for it.
       {robot + task + controller + "baselines:\n  gpm_criterion: manipulability\n", {"baselines.gpm_criterion", "unknown key"}},
       {robot + "  link_geometry: spheres\n" + task + controller, {"robot.link_geometry", "'spheres'"}},
+      {robot + "  initial_q: AUTO\n" + task + controller, {"robot.initial_q", "expected a list of 4 numbers or auto, got 'AUTO'"}},
+      {robot + "task:\n  axes: [x, y]\n  trajectory: {type: circle, center: [1.8, 0, 0], radius: 0.6, period: 12, hold: 1}\n" +
+           controller,
+       {"task.trajectory.hold", "unknown key"}},
       // A first pose out of the arm's reach (4 links of 1 m): no start on it.
       {robot + "  initial_q: auto\n" + "task:\n  axes: [x, y]\n  trajectory: {type: line, from: [9, 0, 0], to: [2, 1, 0]}\n" +
            controller,

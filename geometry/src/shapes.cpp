@@ -346,19 +346,29 @@ std::vector<LinkCapsule> linkCapsuleParts(const RobotModel& model, int max_parts
     std::vector<Capsule> best{one.capsule};
     if (max_parts > 1 && one.hull_volume > 0.0 && one.capsule_volume > volume_ratio * one.hull_volume) {
       const ConvexHull hull = convexHull(points);
-      // The cut goes across the one capsule's axis (the link's long direction).
+      // The cut goes across the one capsule's axis (the link's long direction) or across one of
+      // the hull's principal directions, whichever gives the least volume.
+      std::vector<Eigen::Vector3d> axes;
       const Eigen::Vector3d ab = one.capsule.b - one.capsule.a;
-      const Eigen::Vector3d axis = ab.norm() > 1e-9 ? Eigen::Vector3d(ab.normalized()) : Eigen::Vector3d::UnitZ();
+      if (ab.norm() > 1e-9) axes.push_back(ab.normalized());
+      Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+      for (const Eigen::Vector3d& v : hull.vertices) mean += v;
+      mean /= static_cast<double>(hull.vertices.size());
+      Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+      for (const Eigen::Vector3d& v : hull.vertices) cov += (v - mean) * (v - mean).transpose();
+      const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);
+      for (int k = 0; k < 3; ++k) axes.push_back(eig.eigenvectors().col(k).normalized());
       double best_volume = one.capsule_volume;
-      for (int parts = 2; parts <= max_parts; ++parts) {
-        const std::vector<Capsule> cut = slabCapsules(hull, axis, parts);
-        double volume = 0.0;
-        for (const Capsule& c : cut) volume += c.volume();
-        if (volume < best_volume) {
-          best_volume = volume;
-          best = cut;
+      for (int parts = 2; parts <= max_parts && best_volume > volume_ratio * one.hull_volume; ++parts) {
+        for (const Eigen::Vector3d& axis : axes) {
+          const std::vector<Capsule> cut = slabCapsules(hull, axis, parts);
+          double volume = 0.0;
+          for (const Capsule& c : cut) volume += c.volume();
+          if (volume < best_volume) {
+            best_volume = volume;
+            best = cut;
+          }
         }
-        if (best_volume <= volume_ratio * one.hull_volume) break;
       }
     }
     for (std::size_t p = 0; p < best.size(); ++p) {
