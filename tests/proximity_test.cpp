@@ -602,9 +602,12 @@ TEST(LinkShapes, SeveralCapsulesPerLinkContainTheHullAndAreTighterThanOne) {
         if (p.link != single.link) continue;
         mine.push_back(&p);
         total += p.capsule_volume;
-        EXPECT_EQ(p.parts, static_cast<int>(mine.size() <= 1 ? p.parts : p.parts));
       }
       ASSERT_FALSE(mine.empty());
+      for (std::size_t k = 0; k < mine.size(); ++k) {  // numbered 0..parts−1, each knowing the count
+        EXPECT_EQ(mine[k]->parts, static_cast<int>(mine.size()));
+        EXPECT_EQ(mine[k]->part, static_cast<int>(k));
+      }
       ASSERT_LE(mine.size(), static_cast<std::size_t>(kMaxCapsulesPerLink));
       EXPECT_LE(total, single.capsule_volume * (1.0 + 1e-12)) << model.links()[single.link].name;
       split += mine.size() > 1;
@@ -630,7 +633,6 @@ TEST(LinkShapes, ConvexWitnessesMatchBruteForceAndTheirNormalsAreTheDistanceGrad
   const Eigen::Isometry3d X_link = linkPose(data, link);
   const ConvexHull hull = convexHull(linkBoundingPoints(model, link, kHullSegments));  // as Proximity's
   const detail::HullDistance distance(hull);
-  const LinkCapsule lc = linkCapsules(model)[0];
   std::mt19937 rng(8);
   std::uniform_real_distribution<double> U(-1.0, 1.0);
   ProximityOptions convex;
@@ -676,7 +678,6 @@ TEST(LinkShapes, ConvexWitnessesMatchBruteForceAndTheirNormalsAreTheDistanceGrad
     }
   }
   EXPECT_GT(compared, 20);
-  (void)lc;
 }
 
 }  // namespace

@@ -74,13 +74,8 @@ TEST(Smoothness, NoShippedObstacleScenarioHasAnAccelerationReversalNothingForced
 // The scenario's robot again, with a jerk limit on every joint: `per_acceleration` times its
 // acceleration limit (rad/s³ per rad/s²), or `fallback` where it has none.
 RobotModel withJerkLimits(const Scenario& s, double per_acceleration, double fallback) {
-  const RobotModel& model = *s.model;
-  ModelOptions options;
-  options.base_link = model.links()[static_cast<std::size_t>(model.baseLink())].name;
-  options.tip_link = model.links()[static_cast<std::size_t>(model.tipLink())].name;
-  for (const Joint& j : model.joints()) {
-    options.velocity_limits[j.name] = j.limits.velocity;
-    if (std::isfinite(j.limits.acceleration)) options.acceleration_limits[j.name] = j.limits.acceleration;
+  ModelOptions options = chainAndLimitOptions(*s.model);
+  for (const Joint& j : s.model->joints()) {
     options.jerk_limits[j.name] =
         std::isfinite(j.limits.acceleration) ? per_acceleration * j.limits.acceleration : fallback;
   }

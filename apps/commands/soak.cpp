@@ -272,24 +272,20 @@ SoakReport runSoak(const SoakArgs& args, std::ostream& out) {
   std::optional<OutputFile> report;
   if (!args.json.empty()) report.emplace(args.json, "--json", kSoakMarker, args.force, s.inputs);
   // Joints without an acceleration limit get one, so that the acceleration check means something.
-  bool rebuilt = false, acceleration_added = false;
+  bool acceleration_added = false;
   {
-    ModelOptions mo;
-    mo.base_link = s.model->links()[static_cast<std::size_t>(s.model->baseLink())].name;
-    mo.tip_link = s.model->links()[static_cast<std::size_t>(s.model->tipLink())].name;
+    ModelOptions mo = chainAndLimitOptions(*s.model);
     for (const Joint& j : s.model->joints()) {
-      mo.acceleration_limits[j.name] = std::isfinite(j.limits.acceleration) ? j.limits.acceleration : args.acceleration;
-      mo.velocity_limits[j.name] = j.limits.velocity;
-      acceleration_added = acceleration_added || !std::isfinite(j.limits.acceleration);
-      if (std::isfinite(j.limits.jerk)) {
-        mo.jerk_limits[j.name] = j.limits.jerk;
-      } else if (args.jerk) {
+      if (!std::isfinite(j.limits.acceleration)) {
+        mo.acceleration_limits[j.name] = args.acceleration;
+        acceleration_added = true;
+      }
+      if (!std::isfinite(j.limits.jerk) && args.jerk) {
         mo.jerk_limits[j.name] = *args.jerk;
         jerk_added = true;
       }
     }
-    rebuilt = acceleration_added || jerk_added;
-    if (rebuilt) s.model = std::make_unique<RobotModel>(RobotModel::fromUrdfFile(s.urdf, mo));
+    if (acceleration_added || jerk_added) s.model = std::make_unique<RobotModel>(RobotModel::fromUrdfFile(s.urdf, mo));
   }
   const RobotModel& model = *s.model;
   const int m = model.numJoints();

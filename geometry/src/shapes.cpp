@@ -187,30 +187,47 @@ Capsule fitCapsule(const std::vector<Eigen::Vector3d>& points) {
   return best;
 }
 
+namespace {
+
+// One Qhull run over `input` with `options` (its diagnostics go nowhere: the callers report what
+// they need), freed on scope exit. `qh` holds the result while the session lives; `ok` is false
+// when Qhull failed.
+class QhullSession {
+ public:
+  QhullSession(const std::vector<Eigen::Vector3d>& input, const char* options) : sink_(std::fopen("/dev/null", "w")) {
+    for (const Eigen::Vector3d& p : input) coordinates_.insert(coordinates_.end(), {p.x(), p.y(), p.z()});
+    qh_zero(qh, sink_);
+    std::string text = options;
+    ok = qh_new_qhull(qh, 3, static_cast<int>(input.size()), coordinates_.data(), False, text.data(), nullptr, sink_) == 0;
+  }
+  ~QhullSession() {
+    qh_freeqhull(qh, !qh_ALL);
+    int current_long = 0, total_long = 0;
+    qh_memfreeshort(qh, &current_long, &total_long);
+    if (sink_) std::fclose(sink_);
+  }
+  QhullSession(const QhullSession&) = delete;
+  QhullSession& operator=(const QhullSession&) = delete;
+
+  qhT storage;
+  qhT* qh = &storage;
+  bool ok = false;
+
+ private:
+  FILE* sink_;
+  std::vector<coordT> coordinates_;
+};
+
+}  // namespace
+
 double convexHullVolume(const std::vector<Eigen::Vector3d>& input) {
   if (input.size() < 4) return 0.0;
-  std::vector<coordT> coordinates;
-  coordinates.reserve(3 * input.size());
-  for (const Eigen::Vector3d& p : input) {
-    coordinates.insert(coordinates.end(), {p.x(), p.y(), p.z()});
-  }
-  // Qhull prints its diagnostics to the error stream given; send them nowhere, we report 0.
-  FILE* sink = std::fopen("/dev/null", "w");
-  qhT qh_storage;
-  qhT* qh = &qh_storage;
-  qh_zero(qh, sink);
-  char options[] = "qhull FA QJ Pp";  // total area and volume; joggle degenerate (flat) input
-  const int code = qh_new_qhull(qh, 3, static_cast<int>(input.size()), coordinates.data(), False,
-                                options, nullptr, sink);
-  double volume = code == 0 ? qh->totvol : 0.0;
+  const QhullSession session(input, "qhull FA QJ Pp");  // total area and volume; joggle flat input
+  double volume = session.ok ? session.qh->totvol : 0.0;
   // Joggled flat input has a volume of rounding size only.
   double extent = 0.0;
   for (const Eigen::Vector3d& p : input) extent = std::max(extent, (p - input[0]).norm());
   if (extent < 1e-9 || !(volume > 1e-9 * extent * extent * extent)) volume = 0.0;
-  qh_freeqhull(qh, !qh_ALL);
-  int current_long = 0, total_long = 0;
-  qh_memfreeshort(qh, &current_long, &total_long);
-  if (sink) std::fclose(sink);
   return volume;
 }
 
@@ -235,17 +252,10 @@ ConvexHull convexHull(const std::vector<Eigen::Vector3d>& input) {
   if (input.size() < 4) {
     throw InputError("convexHull: expected at least 4 points, got " + std::to_string(input.size()));
   }
-  std::vector<coordT> coordinates;
-  coordinates.reserve(3 * input.size());
-  for (const Eigen::Vector3d& p : input) coordinates.insert(coordinates.end(), {p.x(), p.y(), p.z()});
-  FILE* sink = std::fopen("/dev/null", "w");
-  qhT qh_storage;
-  qhT* qh = &qh_storage;
-  qh_zero(qh, sink);
-  char options[] = "qhull Qt QJ Pp";  // triangulated facets; joggle degenerate (flat) input
-  const int code = qh_new_qhull(qh, 3, static_cast<int>(input.size()), coordinates.data(), False, options, nullptr, sink);
+  QhullSession session(input, "qhull Qt QJ Pp");  // triangulated facets; joggle flat input
+  qhT* qh = session.qh;  // the FORALL macros name it
   ConvexHull hull;
-  if (code == 0) {
+  if (session.ok) {
     // Vertices: the input points themselves (joggling moved Qhull's copies by ~1e-11).
     std::vector<int> index_of(input.size(), -1);
     vertexT* vertex;
@@ -274,10 +284,6 @@ ConvexHull convexHull(const std::vector<Eigen::Vector3d>& input) {
       hull.triangles.push_back(t);
     }
   }
-  qh_freeqhull(qh, !qh_ALL);
-  int current_long = 0, total_long = 0;
-  qh_memfreeshort(qh, &current_long, &total_long);
-  if (sink) std::fclose(sink);
   if (hull.triangles.empty()) throw InputError("convexHull: Qhull found no hull of the " + std::to_string(input.size()) + " points");
   for (const Eigen::Vector3i& t : hull.triangles) {  // divergence theorem
     hull.volume += hull.vertices[t[0]].dot(hull.vertices[t[1]].cross(hull.vertices[t[2]])) / 6.0;

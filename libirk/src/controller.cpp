@@ -254,7 +254,6 @@ struct Controller::Impl {
   // bounds): q̇* = W⁻¹ (Jᵀ λ − φ) with (J W⁻¹ Jᵀ) λ = ẋ_R + J W⁻¹ φ. 0 without acceleration limits.
   double reachRatio(const Eigen::Ref<const Eigen::VectorXd>& qdot_prev) {
     if (!any_acceleration_limit) return 0.0;
-    const int n = task.n;
     JWinv = task.J * weights.cwiseInverse().asDiagonal();
     gram.noalias() = JWinv * task.J.transpose();
     gram.diagonal().array() += 1e-12 * (1.0 + gram.diagonal().maxCoeff());
@@ -264,12 +263,18 @@ struct Controller::Impl {
     gram_ldlt.solveInPlace(multiplier);
     unconstrained.noalias() = JWinv.transpose() * multiplier;
     unconstrained -= phi.cwiseQuotient(weights);
+    const double r = reachOf(unconstrained, qdot_prev);
+    return std::isfinite(r) ? r : 2.0;
+  }
+
+  // maxᵢ |q̇ᵢ − q̇_prev,ᵢ| / (q̈_max,ᵢ Δt) over the joints with an acceleration limit: how much of
+  // this step's acceleration reach the velocity q̇ uses (> 1: beyond it).
+  double reachOf(const Eigen::Ref<const Eigen::VectorXd>& qdot, const Eigen::Ref<const Eigen::VectorXd>& qdot_prev) const {
     double r = 0.0;
     for (int i = 0; i < model.numJoints(); ++i) {
-      if (std::isfinite(step_size[i])) r = std::max(r, std::abs(unconstrained[i] - qdot_prev[i]) / step_size[i]);
+      if (std::isfinite(step_size[i])) r = std::max(r, std::abs(qdot[i] - qdot_prev[i]) / step_size[i]);
     }
-    (void)n;
-    return std::isfinite(r) ? r : 2.0;
+    return r;
   }
 
   // Rung kTaskRelaxed: the equality becomes ½ ρ_task |J q̇ − ẋ_R|²; safety rows and bounds hard.
@@ -289,9 +294,9 @@ struct Controller::Impl {
   // nearly linear across the box and its minimiser is a vertex: each joint at ±q̈_max by the sign
   // of its gradient, flipping from −q̈_max to +q̈_max in one step when that sign changes (the
   // acceleration reversals of docs/method.md). The term ½ μ Σᵢ ((q̇ᵢ − q̇_prev,ᵢ)/(q̈_max,ᵢ Δt))²,
-  // with μ = maxᵢ |gᵢ| q̈_max,ᵢ Δt from the gradient g at q̇_prev, is as large at the box's edge as
-  // the linear part: the command becomes a damped gradient step, continuous in the data, reaching
-  // the box edge only along the steepest joint. Joints without an acceleration limit get none.
+  // with μ = kDampingShare · maxᵢ |gᵢ| q̈_max,ᵢ Δt from the gradient g at q̇_prev (times `scale`),
+  // is of the linear part's size at the box's edge: the command becomes a damped gradient step,
+  // continuous in the data. Joints without an acceleration limit get none.
   void addAccelerationDamping(Eigen::Ref<Eigen::MatrixXd> H, Eigen::Ref<Eigen::VectorXd> g,
                               const Eigen::Ref<const Eigen::VectorXd>& qdot_prev, double scale = 1.0) {
     const int m = model.numJoints();
@@ -341,15 +346,6 @@ struct Controller::Impl {
     result.qdot = r.x.head(model.numJoints()).cwiseMax(bounds.lower).cwiseMin(bounds.upper);
     result.binding = bindingOf(r, num_obstacle_rows, p.num_inequalities);
     return true;
-  }
-
-  // maxᵢ |q̇ᵢ − q̇_prev,ᵢ| / (q̈_max,ᵢ Δt) of the command in result.qdot.
-  double accelerationShare(const Eigen::Ref<const Eigen::VectorXd>& qdot_prev) const {
-    double share = 0.0;
-    for (int i = 0; i < model.numJoints(); ++i) {
-      if (std::isfinite(step_size[i])) share = std::max(share, std::abs(result.qdot[i] - qdot_prev[i]) / step_size[i]);
-    }
-    return share;
   }
 
   unsigned bindingOf(const QpResult& r, int escape_begin, int rows) const {
@@ -434,11 +430,12 @@ const StepResult& Controller::step(const Eigen::Ref<const Eigen::VectorXd>& q,
     res.obstacle_rows = rows;
     s.formHard(qdot_prev);
     s.addSafetyRows(s.hard.problem, q, rows, false);
-    // Back from a relaxed rung, the hard rung is taken once its unconstrained minimiser is within
-    // this step's reach: at the edge of feasibility its solution is a vertex of the box, far from
-    // the relaxed rung's damped step, and a one-step visit would reverse accelerations.
+    // Back from a relaxed rung, while the hard rung's unconstrained minimiser is beyond this step's
+    // reach, a hard solution that needs more than half of a joint's acceleration limit is not
+    // taken: at the edge of feasibility it is a vertex of the box, far from the relaxed rung's
+    // damped step, and a one-step visit would reverse accelerations.
     bool solved = s.solve(s.hard, Rung::kHard, s.task.n, rows);
-    if (solved && s.previous_rung != Rung::kHard && s.reach_ratio > 1.0 && s.accelerationShare(qdot_prev) > 0.5) {
+    if (solved && s.previous_rung != Rung::kHard && s.reach_ratio > 1.0 && s.reachOf(res.qdot, qdot_prev) > 0.5) {
       solved = false;
     }
     if (!solved) {

@@ -118,6 +118,20 @@ StopExcursion jerkLimitedStop(double v0, double a0, double deceleration, double 
 
 namespace {
 
+// The (factored) position range used: mid + ℓ (q_l − mid) .. mid + h (q_u − mid); ±inf for a
+// joint without position limits.
+void factoredRange(const Joint& joint, const JointBoundOptions& options, double& q_lo, double& q_hi) {
+  if (!joint.hasPositionLimits()) {
+    q_lo = -kInf;
+    q_hi = kInf;
+    return;
+  }
+  const JointLimits& limits = joint.limits;
+  const double mid = 0.5 * (limits.lower + limits.upper);
+  q_lo = mid + options.position_factor_lower * (limits.lower - mid);
+  q_hi = mid + options.position_factor_upper * (limits.upper - mid);
+}
+
 // One side of a jerk-limited joint: is the state after an acceleration a' of this step safe on the
 // upper side (the stop toward it keeps v ≤ v_max and q ≤ q_hi)? Mirrored for the lower side.
 struct JerkSide {
@@ -225,11 +239,9 @@ void computeJointBounds(const RobotModel& model, const JointBoundOptions& option
     const double step = std::isfinite(a_max) ? a_max * dt : kInf;
     const double v_prev = qdot_prev[i];
     JointLimitState state = JointLimitState::kInside;
+    double q_lo, q_hi;
+    factoredRange(model.joints()[i], options, q_lo, q_hi);
     if (std::isfinite(limits.jerk)) {
-      const bool limited = model.joints()[i].hasPositionLimits();
-      const double mid = limited ? 0.5 * (limits.lower + limits.upper) : 0.0;
-      const double q_lo = limited ? mid + options.position_factor_lower * (limits.lower - mid) : -kInf;
-      const double q_hi = limited ? mid + options.position_factor_upper * (limits.upper - mid) : kInf;
       // A state the boxes produced may sit past a limit by rounding (q + q̇ Δt): still inside.
       const double rounding = 1e-12 * (1.0 + std::abs(q[i]));
       if (q[i] >= q_lo - rounding && q[i] <= q_hi + rounding) {
@@ -261,9 +273,6 @@ void computeJointBounds(const RobotModel& model, const JointBoundOptions& option
     // Position: the braking bound (or the paper's eq. 9), or a way back from outside.
     double pos_lo = -kInf, pos_hi = kInf;
     if (model.joints()[i].hasPositionLimits()) {
-      const double mid = 0.5 * (limits.lower + limits.upper);
-      const double q_lo = mid + options.position_factor_lower * (limits.lower - mid);
-      const double q_hi = mid + options.position_factor_upper * (limits.upper - mid);
       const double to_upper = q_hi - q[i];
       const double to_lower = q[i] - q_lo;
       const double recovery = std::max(options.recovery_time, dt);

@@ -99,4 +99,16 @@ std::vector<std::string> RobotModel::jointsOutsideLimits(
   return outside;
 }
 
+ModelOptions chainAndLimitOptions(const RobotModel& model) {
+  ModelOptions options;
+  options.base_link = model.links()[static_cast<std::size_t>(model.baseLink())].name;
+  options.tip_link = model.links()[static_cast<std::size_t>(model.tipLink())].name;
+  for (const Joint& j : model.joints()) {
+    options.velocity_limits[j.name] = j.limits.velocity;
+    if (std::isfinite(j.limits.acceleration)) options.acceleration_limits[j.name] = j.limits.acceleration;
+    if (std::isfinite(j.limits.jerk)) options.jerk_limits[j.name] = j.limits.jerk;
+  }
+  return options;
+}
+
 }  // namespace irk

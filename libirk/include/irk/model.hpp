@@ -171,4 +171,9 @@ class RobotModel {
   int tip_link_ = 0;
 };
 
+/// The options that load `model`'s chain again from its URDF with the limits it has now: its base
+/// and tip links, and every joint's velocity and finite acceleration and jerk limits (to be changed
+/// before loading, as irk soak and the tests do).
+ModelOptions chainAndLimitOptions(const RobotModel& model);
+
 }  // namespace irk
