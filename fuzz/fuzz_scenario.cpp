@@ -7,7 +7,7 @@
 
 #include "fuzz_input.hpp"
 #include "irk/errors.hpp"
-#include "scenario.hpp"
+#include "irk/scenario/scenario.hpp"
 
 #ifndef IRK_PROJECT_DIR
 #error "IRK_PROJECT_DIR must name the source tree"
@@ -33,8 +33,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const std::string path = scenarioPath();
   irk::fuzz::writeFile(path, std::string(reinterpret_cast<const char*>(data), size));
   try {
-    irk::apps::Scenario s = irk::apps::readScenario(path);
-    irk::apps::overrideScenario(s, "", std::nullopt);
+    irk::Scenario s = irk::readScenario(path);
+    irk::overrideScenario(s, "", std::nullopt);
   } catch (const irk::InputError&) {
   }
   return 0;

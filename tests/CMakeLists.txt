@@ -11,9 +11,9 @@ add_library(irk_test_support STATIC
   support/planar_scene.cpp
 )
 target_include_directories(irk_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-# The fixtures read joint_limits.yaml (irk_io) and use the KDL reference and the sample
+# The fixtures read joint_limits.yaml (irk::scenario) and use the KDL reference and the sample
 # configuration (irk_reference): the tests of libirk and geometry link no Ceres, libpng or CLI11.
-target_link_libraries(irk_test_support PUBLIC irk::irk GTest::gtest GTest::gmock irk_io irk_reference)
+target_link_libraries(irk_test_support PUBLIC irk::irk GTest::gtest GTest::gmock irk::scenario irk_reference)
 target_compile_definitions(irk_test_support PRIVATE IRK_COUNT_ALLOCATIONS=$<NOT:$<BOOL:${IRK_SANITIZE}>>)
 target_compile_definitions(irk_test_support PUBLIC
   IRK_SHARED_DIR_DEFAULT="${IRK_SHARED_DIR}"
@@ -58,7 +58,7 @@ irk_add_test(smoothness_test irk::geometry)
 irk_add_test(docs_test)
 target_compile_definitions(probe_test PRIVATE IRK_CLI_PATH="$<TARGET_FILE:irk_cli>")
 add_dependencies(probe_test irk_cli)
-irk_add_test(figures_test irk_plot)
+irk_add_test(figures_test irk::scenario)
 irk_add_test(paper_examples_test)
 irk_add_test(limits_test)
 irk_add_test(controller_test)

@@ -50,7 +50,7 @@ TEST(Docs, ScenarioMdNamesEveryKeyAndChoiceTheReadersAccept) {
   const std::string doc = readText(test::projectDir() + "/docs/scenario.md");
   ASSERT_FALSE(doc.empty());
   std::set<std::string> keys;
-  for (const char* file : {"/apps/io/scenario.cpp", "/apps/io/joint_limits_file.cpp"}) {
+  for (const char* file : {"/scenario/src/scenario.cpp", "/scenario/src/joint_limits_file.cpp"}) {
     const std::set<std::string> found = keysOf(readText(test::projectDir() + file));
     ASSERT_GT(found.size(), 5u) << file;
     keys.insert(found.begin(), found.end());

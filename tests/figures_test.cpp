@@ -7,10 +7,10 @@
 #include <filesystem>
 #include <limits>
 
-#include "chart.hpp"
-#include "figures.hpp"
+#include "irk/scenario/chart.hpp"
+#include "irk/scenario/figures.hpp"
 #include "irk/errors.hpp"
-#include "raster.hpp"
+#include "irk/scenario/raster.hpp"
 #include "robots.hpp"
 #include "support/test_support.hpp"
 

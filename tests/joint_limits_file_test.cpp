@@ -1,4 +1,4 @@
-#include "joint_limits_file.hpp"
+#include "irk/scenario/joint_limits_file.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>

@@ -8,7 +8,7 @@
 #include <random>
 
 #include "irk/errors.hpp"
-#include "joint_limits_file.hpp"
+#include "irk/scenario/joint_limits_file.hpp"
 #include "robots.hpp"
 
 namespace irk {
@@ -109,7 +109,7 @@ TEST(JointBounds, LongRandomRunsStayInsideForever) {
 // irk7 with jerk limits on every joint (rad/s³), besides its acceleration limits.
 RobotModel irk7WithJerkLimits(double jerk) {
   ModelOptions options;
-  apps::readJointLimitsFile(test::projectDir() + "/robots/irk7/joint_limits.yaml", options);
+  readJointLimitsFile(test::projectDir() + "/robots/irk7/joint_limits.yaml", options);
   for (const auto& [name, a] : options.acceleration_limits) options.jerk_limits[name] = jerk;
   return RobotModel::fromUrdfFile(test::projectDir() + "/robots/irk7/irk7.urdf", options);
 }

@@ -8,7 +8,7 @@
 
 #include "irk/baselines.hpp"
 #include "irk/sim.hpp"
-#include "joint_limits_file.hpp"
+#include "irk/scenario/joint_limits_file.hpp"
 #include "support/planar_scene.hpp"
 #include "support/test_support.hpp"
 
@@ -19,7 +19,7 @@ RobotModel loadPlanar(const std::string& name) {
   ModelOptions options;
   options.tip_link = "tip";
   const std::string dir = test::projectDir() + "/robots/" + name + "/";
-  apps::readJointLimitsFile(dir + "joint_limits.yaml", options);
+  readJointLimitsFile(dir + "joint_limits.yaml", options);
   return RobotModel::fromUrdfFile(dir + name + ".urdf", options);
 }
 

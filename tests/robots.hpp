@@ -5,7 +5,7 @@
 #include <vector>
 
 #include "irk/model.hpp"
-#include "joint_limits_file.hpp"
+#include "irk/scenario/joint_limits_file.hpp"
 #include "scenes.hpp"
 #include "support/test_support.hpp"
 
@@ -46,7 +46,7 @@ inline std::vector<RobotCase> sharedRobots() {
 inline RobotModel loadIrk7() {
   ModelOptions options;
   options.tip_link = "irk7_tool0";
-  apps::readJointLimitsFile(projectDir() + "/robots/irk7/joint_limits.yaml", options);
+  readJointLimitsFile(projectDir() + "/robots/irk7/joint_limits.yaml", options);
   return RobotModel::fromUrdfFile(projectDir() + "/robots/irk7/irk7.urdf", options);
 }
 

@@ -22,8 +22,8 @@
 
 #include "irk/geometry/proximity.hpp"
 #include "irk/kinematics.hpp"
-#include "raster.hpp"
-#include "scenario.hpp"
+#include "irk/scenario/raster.hpp"
+#include "irk/scenario/scenario.hpp"
 #include "support/run_command.hpp"
 #include "support/test_support.hpp"
 
@@ -85,11 +85,11 @@ TEST_F(RunCommand, PaperExample1ThroughTheFilesKeepsTheSafetyDistanceWhileThePla
   // The figures: each a readable PNG with drawing on it; the planar arm also gets its stroboscope.
   EXPECT_THAT(r.out, HasSubstr("plots: " + (fs::path(out) / "plots").string()));
   for (const char* name : {"joint_velocities", "tracking_error", "clearance", "sigma_min", "rung", "stroboscope"}) {
-    const apps::Image png = apps::Image::readPng((fs::path(out) / "plots" / (std::string(name) + ".png")).string());
+    const Image png = Image::readPng((fs::path(out) / "plots" / (std::string(name) + ".png")).string());
     int coloured = 0;  // pixels of a method's colour (not grey, not white)
     for (int y = 0; y < png.height(); y += 2) {
       for (int x = 0; x < png.width(); x += 2) {
-        const apps::Rgb c = png.at(x, y);
+        const Rgb c = png.at(x, y);
         coloured += (std::max({c.r, c.g, c.b}) - std::min({c.r, c.g, c.b}) > 60) ? 1 : 0;
       }
     }
@@ -629,7 +629,7 @@ TEST(ScenarioFile, AMovingCloudIsARigidBodyWithTheExactPointVelocity) {
                                 << "    pose: {position: [1.0, 0.5, 0]}\n"
                                 << "    motion: {type: constant_velocity, linear: [0.1, -0.05, 0], angular: [0, 0, 0.2]}\n"
                                 << "controller:\n  duration: 2\n  safety_distance: 0.05\n  sigma1: 0.1\n  sigma2: 0.6\n";
-  apps::Scenario s = apps::readScenario((dir / "s.yaml").string());
+  Scenario s = readScenario((dir / "s.yaml").string());
   ASSERT_EQ(s.obstacles.size(), 1u);
   const geometry::Motion& motion = s.obstacles[0].motion;
   EXPECT_FALSE(motion.isStatic());

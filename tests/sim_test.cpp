@@ -9,7 +9,7 @@
 #include "irk/baselines.hpp"
 #include "irk/errors.hpp"
 #include "irk/rotation.hpp"
-#include "joint_limits_file.hpp"
+#include "irk/scenario/joint_limits_file.hpp"
 #include "robots.hpp"
 #include "support/planar_scene.hpp"
 

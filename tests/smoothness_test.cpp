@@ -10,7 +10,7 @@
 
 #include "irk/baselines.hpp"
 #include "irk/geometry/proximity.hpp"
-#include "scenario.hpp"
+#include "irk/scenario/scenario.hpp"
 #include "support/test_support.hpp"
 
 namespace irk::apps {

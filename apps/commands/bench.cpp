@@ -12,10 +12,10 @@
 #include "irk/controller.hpp"
 #include "irk/errors.hpp"
 #include "irk/geometry/proximity.hpp"
-#include "joint_limits_file.hpp"
+#include "irk/scenario/joint_limits_file.hpp"
 #include "kdl_chain.hpp"
 #include "scenes.hpp"
-#include "text.hpp"
+#include "irk/scenario/text.hpp"
 
 namespace irk::apps {
 

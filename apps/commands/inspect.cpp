@@ -10,8 +10,8 @@
 #include "irk/kinematics.hpp"
 #include "irk/model.hpp"
 #include "irk/rotation.hpp"
-#include "joint_limits_file.hpp"
-#include "text.hpp"
+#include "irk/scenario/joint_limits_file.hpp"
+#include "irk/scenario/text.hpp"
 
 namespace irk::apps {
 

@@ -10,10 +10,10 @@
 
 #include "irk/errors.hpp"
 #include "irk/rotation.hpp"
-#include "output.hpp"
+#include "irk/scenario/output.hpp"
 #include "run.hpp"
-#include "scenario.hpp"
-#include "text.hpp"
+#include "irk/scenario/scenario.hpp"
+#include "irk/scenario/text.hpp"
 
 namespace irk::apps {
 

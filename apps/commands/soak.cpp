@@ -18,10 +18,10 @@
 #include "irk/geometry/proximity.hpp"
 #include "irk/geometry/shapes.hpp"
 #include "irk/kinematics.hpp"
-#include "output.hpp"
+#include "irk/scenario/output.hpp"
 #include "run.hpp"
-#include "scenario.hpp"
-#include "text.hpp"
+#include "irk/scenario/scenario.hpp"
+#include "irk/scenario/text.hpp"
 
 namespace irk::apps {
 namespace {

@@ -12,12 +12,12 @@
 
 #include "irk/errors.hpp"
 #include "interrupt.hpp"
-#include "output.hpp"
+#include "irk/scenario/output.hpp"
 #include "run.hpp"
 #include "irk/geometry/proximity.hpp"
-#include "params.hpp"
-#include "scenario.hpp"
-#include "text.hpp"
+#include "irk/scenario/params.hpp"
+#include "irk/scenario/scenario.hpp"
+#include "irk/scenario/text.hpp"
 
 namespace irk::apps {
 

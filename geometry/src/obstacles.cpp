@@ -147,6 +147,16 @@ Obstacle Obstacle::fromCloud(std::string name, std::shared_ptr<const OccupancyMa
   return o;
 }
 
+Obstacle Obstacle::fromPoints(std::string name, const PointCloud& cloud, const OccupancyMapOptions& options,
+                              const Eigen::Isometry3d& pose, const Motion* motion) {
+  auto map = std::make_shared<OccupancyMap>(options);
+  map->insert(cloud, motion ? Eigen::Isometry3d::Identity() : pose);
+  Obstacle o{std::move(name), ObstacleShape::kPointCloud, {0, 0, 0}, nullptr, std::move(map),
+             motion ? *motion : Motion::fixed(Eigen::Isometry3d::Identity())};
+  o.validate();
+  return o;
+}
+
 void Obstacle::validate() const {
   auto positive = [&](double v, const char* what) {
     if (!(v > 0.0 && std::isfinite(v))) {

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "irk/geometry/occupancy_map.hpp"
+#include "irk/geometry/point_cloud.hpp"
 #include "irk/geometry/shapes.hpp"
 
 namespace irk::geometry {
@@ -62,6 +63,11 @@ struct Obstacle {
   static Obstacle capsule(std::string name, double radius, double length, Motion motion);
   static Obstacle fromMesh(std::string name, std::shared_ptr<const Mesh> mesh, Motion motion);
   static Obstacle fromCloud(std::string name, std::shared_ptr<const OccupancyMap> map, Motion motion);
+  /// A point cloud voxelised into a new map of `options`. Standing still at `pose` (no `motion`),
+  /// it is voxelised in the world frame, where it stands; moving, it is a rigid body voxelised in
+  /// its own frame and carried by `motion`. The map may be empty (callers say why that is wrong).
+  static Obstacle fromPoints(std::string name, const PointCloud& cloud, const OccupancyMapOptions& options,
+                             const Eigen::Isometry3d& pose, const Motion* motion);
   /// @throws InputError naming the obstacle when a size is not finite and > 0.
   void validate() const;
 };

@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-namespace irk::apps {
+namespace irk {
 
 struct Rgb {
   std::uint8_t r = 0, g = 0, b = 0;
@@ -54,4 +54,4 @@ class Image {
   std::vector<std::uint8_t> pixels_;  // RGB, row-major
 };
 
-}  // namespace irk::apps
+}  // namespace irk

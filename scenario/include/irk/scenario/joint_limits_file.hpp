@@ -15,11 +15,11 @@
 
 #include "irk/model.hpp"
 
-namespace irk::apps {
+namespace irk {
 
 /// Reads `path` and adds its limits to options.acceleration_limits, jerk_limits and velocity_limits.
 /// @throws InputError naming the file, the key path (joint_limits.NAME.KEY), the line and the value
 ///         for unknown keys, wrong types and values that are not finite and > 0.
 void readJointLimitsFile(const std::string& path, ModelOptions& options);
 
-}  // namespace irk::apps
+}  // namespace irk

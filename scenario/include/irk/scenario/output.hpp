@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-namespace irk::apps {
+namespace irk {
 
 /// The marker file in every folder irk writes; its first line names the command that wrote it.
 inline constexpr const char* kOutputMarker = ".irk-output";
@@ -75,4 +75,4 @@ class OutputFile {
   std::string marker_;
 };
 
-}  // namespace irk::apps
+}  // namespace irk

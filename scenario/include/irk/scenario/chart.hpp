@@ -5,9 +5,9 @@
 #include <utility>
 #include <vector>
 
-#include "raster.hpp"
+#include "irk/scenario/raster.hpp"
 
-namespace irk::apps {
+namespace irk {
 
 struct Series {
   std::string label;   ///< Shown in the chart's legend when not empty (once per label).
@@ -54,4 +54,4 @@ std::string tickLabel(double value, double step);
 
 Image renderChart(const Chart& chart);
 
-}  // namespace irk::apps
+}  // namespace irk

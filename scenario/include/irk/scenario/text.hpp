@@ -4,7 +4,7 @@
 #include <Eigen/Core>
 #include <string>
 
-namespace irk::apps {
+namespace irk {
 
 /// Parses "v1,v2,..." into finite doubles. `what` names the argument in error messages.
 /// @throws InputError naming the argument and the offending item.
@@ -16,4 +16,4 @@ std::string fixed(double value, int decimals, int width = 0);
 /// Pads or leaves `text` to at least `width` characters (left-aligned).
 std::string padRight(const std::string& text, std::size_t width);
 
-}  // namespace irk::apps
+}  // namespace irk

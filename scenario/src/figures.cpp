@@ -1,4 +1,4 @@
-#include "figures.hpp"
+#include "irk/scenario/figures.hpp"
 
 #include <algorithm>
 #include <array>
@@ -6,12 +6,12 @@
 #include <functional>
 #include <limits>
 
-#include "chart.hpp"
+#include "irk/scenario/chart.hpp"
 #include "irk/geometry/occupancy_map.hpp"
 #include "irk/geometry/shapes.hpp"
 #include "irk/kinematics.hpp"
 
-namespace irk::apps {
+namespace irk {
 namespace fs = std::filesystem;
 namespace {
 
@@ -326,4 +326,4 @@ std::vector<std::string> writeFigures(const FigureInput& in, const fs::path& fol
   return written;
 }
 
-}  // namespace irk::apps
+}  // namespace irk

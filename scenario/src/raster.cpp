@@ -1,4 +1,4 @@
-#include "raster.hpp"
+#include "irk/scenario/raster.hpp"
 
 #include <png.h>
 
@@ -8,7 +8,7 @@
 
 #include "irk/errors.hpp"
 
-namespace irk::apps {
+namespace irk {
 namespace {
 
 // The project's 5x7 font, printable ASCII 32..126, one string of 35 cells per glyph (row by row,
@@ -252,4 +252,4 @@ Image Image::readPng(const std::string& path) {
   return out;
 }
 
-}  // namespace irk::apps
+}  // namespace irk

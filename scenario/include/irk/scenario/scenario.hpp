@@ -12,7 +12,7 @@
 #include "irk/geometry/proximity.hpp"
 #include "irk/sim.hpp"
 
-namespace irk::apps {
+namespace irk {
 
 struct Scenario {
   std::string file;
@@ -51,4 +51,4 @@ Scenario readScenario(const std::string& path);
 void overrideScenario(Scenario& scenario, const std::string& methods, const std::optional<double>& duration,
                       const std::string& params_file = "");
 
-}  // namespace irk::apps
+}  // namespace irk

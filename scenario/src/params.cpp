@@ -1,4 +1,4 @@
-#include "params.hpp"
+#include "irk/scenario/params.hpp"
 
 #include <yaml-cpp/yaml.h>
 
@@ -6,10 +6,10 @@
 #include <sstream>
 
 #include "irk/errors.hpp"
-#include "scenario.hpp"
+#include "irk/scenario/scenario.hpp"
 #include "yaml_reader.hpp"
 
-namespace irk::apps {
+namespace irk {
 
 const TunableParameter& tunableParameter(const std::string& name) {
   for (const TunableParameter& p : tunableParameters()) {
@@ -129,4 +129,4 @@ std::string parameterFileText(const ParameterSet& values, const std::vector<std:
   return out.str();
 }
 
-}  // namespace irk::apps
+}  // namespace irk

@@ -9,7 +9,7 @@
 
 #include "irk/controller.hpp"
 
-namespace irk::apps {
+namespace irk {
 
 struct Scenario;
 
@@ -50,4 +50,4 @@ ParameterSet readParameterFile(const std::string& path);
 /// The text of a parameter file of `values`, with `comment` lines (each prefixed "# ") on top.
 std::string parameterFileText(const ParameterSet& values, const std::vector<std::string>& comment);
 
-}  // namespace irk::apps
+}  // namespace irk

@@ -7,7 +7,7 @@
 #include "irk/errors.hpp"
 #include "irk/files.hpp"
 
-namespace irk::apps {
+namespace irk {
 
 namespace {
 std::string lineOf(const YAML::Node& node) {
@@ -239,4 +239,4 @@ void YamlMap::rejectUnknown() const {
   }
 }
 
-}  // namespace irk::apps
+}  // namespace irk

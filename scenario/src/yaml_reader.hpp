@@ -11,7 +11,7 @@
 
 #include "irk/errors.hpp"
 
-namespace irk::apps {
+namespace irk {
 
 /// Loads a YAML file: a regular file of at most FileLimits::kYaml bytes, UTF-8, one document.
 /// @throws InputError naming the file (and the line) when it is missing, too large, not UTF-8,
@@ -79,4 +79,4 @@ class YamlMap {
   std::vector<std::string>* paths_ = nullptr;
 };
 
-}  // namespace irk::apps
+}  // namespace irk

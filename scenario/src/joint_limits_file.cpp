@@ -1,4 +1,4 @@
-#include "joint_limits_file.hpp"
+#include "irk/scenario/joint_limits_file.hpp"
 
 #include <yaml-cpp/yaml.h>
 
@@ -9,7 +9,7 @@
 #include "irk/errors.hpp"
 #include "yaml_reader.hpp"
 
-namespace irk::apps {
+namespace irk {
 namespace {
 
 std::string at(const YAML::Node& node) {
@@ -110,4 +110,4 @@ static void readJointLimitsFileUnguarded(const std::string& path, ModelOptions& 
   }
 }
 
-}  // namespace irk::apps
+}  // namespace irk

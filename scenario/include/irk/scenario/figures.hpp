@@ -9,9 +9,9 @@
 
 #include "irk/geometry/obstacles.hpp"
 #include "irk/sim.hpp"
-#include "raster.hpp"
+#include "irk/scenario/raster.hpp"
 
-namespace irk::apps {
+namespace irk {
 
 struct FigureInput {
   const RobotModel* model = nullptr;
@@ -32,4 +32,4 @@ bool isPlanar(const RobotModel& model, const Eigen::VectorXd& q);
 /// @throws InputError when a file cannot be written.
 std::vector<std::string> writeFigures(const FigureInput& input, const std::filesystem::path& folder);
 
-}  // namespace irk::apps
+}  // namespace irk

@@ -1,8 +1,8 @@
-#include "scenario.hpp"
+#include "irk/scenario/scenario.hpp"
 
 #include "irk/kinematics.hpp"
 
-#include "params.hpp"
+#include "irk/scenario/params.hpp"
 
 #include <algorithm>
 #include <cctype>
@@ -13,10 +13,10 @@
 
 #include "irk/errors.hpp"
 #include "irk/rotation.hpp"
-#include "joint_limits_file.hpp"
+#include "irk/scenario/joint_limits_file.hpp"
 #include "yaml_reader.hpp"
 
-namespace irk::apps {
+namespace irk {
 
 namespace {
 
@@ -197,8 +197,6 @@ geometry::Obstacle readObstacle(const YamlMap& o) {
     out = geometry::Obstacle::fromMesh(name, std::move(mesh), motion);
   } else {
     const std::string file = o.path("file");
-    std::shared_ptr<geometry::OccupancyMap> map;
-    geometry::Motion placed = motion;
     if (geometry::OccupancyMap::isMapFile(file)) {
       // An OctoMap file is a map in its own frame, at its own resolution: `pose` (and `motion`)
       // place it; there are no points to insert.
@@ -208,7 +206,8 @@ geometry::Obstacle readObstacle(const YamlMap& o) {
                           ") fixes its own resolution and has no points to insert: remove this key");
         }
       }
-      map = fromFile("file", [&] { return std::make_shared<geometry::OccupancyMap>(geometry::OccupancyMap::load(file)); });
+      auto map = fromFile("file", [&] { return std::make_shared<geometry::OccupancyMap>(geometry::OccupancyMap::load(file)); });
+      out = geometry::Obstacle::fromCloud(name, std::move(map), motion);
     } else {
       geometry::OccupancyMapOptions mo;
       mo.resolution = o.number("resolution", 0.02, 1e-3, 1.0);
@@ -216,20 +215,11 @@ geometry::Obstacle readObstacle(const YamlMap& o) {
                     ? geometry::InsertMode::kRayCasting
                     : geometry::InsertMode::kOccupiedOnly;
       const geometry::PointCloud cloud = fromFile("file", [&] { return geometry::readPointCloud(file); });
-      map = std::make_shared<geometry::OccupancyMap>(mo);
-      if (o.has("motion")) {
-        // A moving cloud is a rigid body: voxels in the cloud's own frame, carried by the motion.
-        map->insert(cloud, Eigen::Isometry3d::Identity());
-      } else {
-        // A still cloud is voxelised in the world frame, where it stands at `pose`.
-        map->insert(cloud, pose);
-        placed = geometry::Motion::fixed(Eigen::Isometry3d::Identity());
-      }
+      out = geometry::Obstacle::fromPoints(name, cloud, mo, pose, o.has("motion") ? &motion : nullptr);
     }
-    if (map->numOccupied() == 0) {
+    if (out.cloud->numOccupied() == 0) {
       o.fail("file", file + ": no valid point (the cloud is empty, or every point is NaN or infinite)");
     }
-    out = geometry::Obstacle::fromCloud(name, map, placed);
   }
   o.rejectUnknown();
   return out;
@@ -550,4 +540,4 @@ void overrideScenario(Scenario& s, const std::string& methods, const std::option
   }
 }
 
-}  // namespace irk::apps
+}  // namespace irk

@@ -1,11 +1,11 @@
-#include "chart.hpp"
+#include "irk/scenario/chart.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
 
-namespace irk::apps {
+namespace irk {
 namespace {
 
 constexpr Rgb kInk{30, 30, 30};
@@ -275,4 +275,4 @@ Image renderChart(const Chart& chart) {
   return image;
 }
 
-}  // namespace irk::apps
+}  // namespace irk

@@ -1,4 +1,4 @@
-#include "output.hpp"
+#include "irk/scenario/output.hpp"
 
 #include <fcntl.h>
 #include <stdio.h>  // renameat2 (glibc >= 2.28)
@@ -14,7 +14,7 @@
 
 #include "irk/errors.hpp"
 
-namespace irk::apps {
+namespace irk {
 
 namespace fs = std::filesystem;
 
@@ -294,4 +294,4 @@ void OutputFile::write(const std::string& contents) const {
   }
 }
 
-}  // namespace irk::apps
+}  // namespace irk

@@ -1,4 +1,4 @@
-#include "text.hpp"
+#include "irk/scenario/text.hpp"
 
 #include <cerrno>
 #include <cmath>
@@ -8,7 +8,7 @@
 
 #include "irk/errors.hpp"
 
-namespace irk::apps {
+namespace irk {
 
 Eigen::VectorXd parseVectorList(const std::string& text, const std::string& what) {
   std::vector<double> values;
@@ -47,4 +47,4 @@ std::string padRight(const std::string& text, std::size_t width) {
   return text.size() >= width ? text : text + std::string(width - text.size(), ' ');
 }
 
-}  // namespace irk::apps
+}  // namespace irk

@@ -1,0 +1,57 @@
+# The Python package `irk`: the compiled module irk._irk (pybind11) and the thin pure-Python layer
+# in irk/ with its type stubs. Built into <build>/python/irk (PYTHONPATH=<build>/python) and
+# installed into <prefix>/lib/python3.X/site-packages/irk.
+# Debian's interpreter, where python3-numpy and python3-pytest put their packages, unless another is
+# named with -DPython_EXECUTABLE=...
+if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "The Python the irk module is built for")
+endif()
+find_package(Python 3.7 COMPONENTS Interpreter Development.Module)
+if(Python_FOUND)
+  find_package(pybind11 2.6 CONFIG)
+endif()
+if(NOT Python_FOUND OR NOT pybind11_FOUND)
+  message(STATUS "irk: the Python module is not built (needs Python 3 with its headers and pybind11: "
+                 "Debian's python3-dev and pybind11-dev)")
+  set(IRK_PYTHON_BUILT OFF PARENT_SCOPE)
+  return()
+endif()
+set(IRK_PYTHON_BUILT ON PARENT_SCOPE)
+set(IRK_PYTHON_EXECUTABLE ${Python_EXECUTABLE} PARENT_SCOPE)
+
+pybind11_add_module(irk_python MODULE
+  src/module.cpp
+  src/arrays.cpp
+  src/bind_model.cpp
+  src/bind_control.cpp
+  src/bind_geometry.cpp
+  src/bind_scenario.cpp
+)
+set(IRK_PYTHON_PACKAGE_DIR ${PROJECT_BINARY_DIR}/python/irk)
+set_target_properties(irk_python PROPERTIES
+  OUTPUT_NAME _irk
+  LIBRARY_OUTPUT_DIRECTORY ${IRK_PYTHON_PACKAGE_DIR}
+  # Installed beside the libraries: site-packages/irk -> ../../.. is the prefix's lib folder.
+  INSTALL_RPATH "$ORIGIN/../../..")
+target_link_libraries(irk_python PRIVATE irk::irk irk::geometry irk::scenario)
+target_compile_options(irk_python PRIVATE -Wall -Wextra)
+
+# The pure-Python files, copied into the build tree's package at build time.
+set(IRK_PYTHON_FILES __init__.py __init__.pyi py.typed)
+foreach(file ${IRK_PYTHON_FILES})
+  add_custom_command(TARGET irk_python POST_BUILD
+    COMMAND ${CMAKE_COMMAND} -E copy_if_different ${CMAKE_CURRENT_SOURCE_DIR}/irk/${file}
+            ${IRK_PYTHON_PACKAGE_DIR}/${file})
+endforeach()
+# Re-copy when a pure-Python file changes even if the module does not.
+add_custom_target(irk_python_files ALL
+  COMMAND ${CMAKE_COMMAND} -E copy_directory ${CMAKE_CURRENT_SOURCE_DIR}/irk ${IRK_PYTHON_PACKAGE_DIR}
+  COMMENT "irk Python package files")
+
+if(IRK_INSTALL)
+  set(IRK_PYTHON_INSTALL_DIR
+      "${CMAKE_INSTALL_LIBDIR}/python${Python_VERSION_MAJOR}.${Python_VERSION_MINOR}/site-packages/irk" CACHE STRING
+      "Where cmake --install puts the Python package (relative to the prefix)")
+  install(TARGETS irk_python LIBRARY DESTINATION ${IRK_PYTHON_INSTALL_DIR})
+  install(FILES ${IRK_PYTHON_FILES} DESTINATION ${IRK_PYTHON_INSTALL_DIR})
+endif()

@@ -1,0 +1,1 @@
+# generated at build time

@@ -1,0 +1,343 @@
+// The controller's options, trajectories and references, witnesses, the step result, and the
+// method and every baseline behind one interface.
+
+#include <pybind11/stl_bind.h>
+
+#include "common.hpp"
+
+#include "irk/baselines.hpp"
+#include "irk/controller.hpp"
+#include "irk/task.hpp"
+
+namespace irk::python {
+
+namespace {
+
+// `Options(**fields)`: each keyword sets the field of that name; another name is an InputError
+// naming it and listing the fields.
+template <class T>
+T fromKeywords(const py::kwargs& kwargs) {
+  py::object object = py::cast(T{});
+  const py::object type = py::type::of(object);
+  for (const auto& [key, value] : kwargs) {
+    const std::string name = py::str(key);
+    if (name.rfind('_', 0) == 0 || !py::hasattr(type, name.c_str()) ||
+        !py::isinstance(type.attr(name.c_str()), py::module_::import("builtins").attr("property"))) {
+      std::string fields;
+      for (const py::handle& attribute : type.attr("__dict__").attr("keys")()) {
+        const std::string a = py::str(attribute);
+        if (a.rfind('_', 0) != 0 && py::isinstance(type.attr(a.c_str()), py::module_::import("builtins").attr("property"))) {
+          fields += (fields.empty() ? "" : ", ") + a;
+        }
+      }
+      throw InputError(std::string(py::str(type.attr("__name__"))) + ": unknown field '" + name +
+                       "' (fields: " + fields + ")");
+    }
+    object.attr(name.c_str()) = value;
+  }
+  return object.cast<T>();
+}
+
+template <class T, class... Extra>
+py::class_<T> optionsClass(py::module_& m, const char* name, const char* doc) {
+  py::class_<T> cls(m, name, doc);
+  cls.def(py::init([](const py::kwargs& kwargs) { return fromKeywords<T>(kwargs); }),
+          "Defaults, with the fields given as keywords set (an unknown one is an InputError).");
+  cls.def("__copy__", [](const T& self) { return T(self); });
+  cls.def("__deepcopy__", [](const T& self, const py::dict&) { return T(self); }, py::arg("memo"));
+  return cls;
+}
+
+int numJoints(const VelocityController& controller) { return static_cast<int>(controller.kinematics().q().size()); }
+
+// One step from NumPy arguments: q and qdot_prev pass without a copy when they are float64 arrays.
+StepResult step(VelocityController& controller, const py::handle& q, const py::handle& qdot_prev,
+                const TaskReference& reference, const std::vector<Witness>& witnesses) {
+  const int m = numJoints(controller);
+  py::array_t<double, py::array::c_style> keep_q, keep_v;
+  const auto q_map = vectorArg(q, "q", m, keep_q);
+  const auto v_map = vectorArg(qdot_prev, "qdot_prev", m, keep_v);
+  py::gil_scoped_release release;  // two controllers step in two threads at once
+  return controller.step(q_map, v_map, reference, witnesses);
+}
+
+std::vector<std::string> bindingNames(unsigned binding) {
+  std::vector<std::string> names;
+  const std::pair<unsigned, const char*> families[] = {
+      {kBindPosition, "position"}, {kBindVelocity, "velocity"}, {kBindAcceleration, "acceleration"},
+      {kBindObstacle, "obstacle"}, {kBindEscape, "escape"},     {kBindJerk, "jerk"}};
+  for (const auto& [flag, name] : families) {
+    if (binding & flag) names.emplace_back(name);
+  }
+  return names;
+}
+
+const char* kStepDoc = R"doc(One control step.
+
+q, qdot_prev: joint positions and the previous command (arrays of num_joints float64; other real
+    dtypes are converted, a wrong size is an InputError naming the argument).
+reference: the TaskReference (desired pose and twist) at this instant.
+witnesses: the obstacle witnesses at q (a WitnessList, e.g. from Proximity.compute, or a list of
+    Witness).
+
+Returns a StepResult (a copy: it stays valid after the next step). Releases the GIL while it runs.)doc";
+
+}  // namespace
+
+void bindControl(py::module_& m) {
+  py::enum_<Rung>(m, "Rung", "The rung of the fallback ladder that produced the command.")
+      .value("HARD", Rung::kHard)
+      .value("TASK_RELAXED", Rung::kTaskRelaxed)
+      .value("OBSTACLES_SOFTENED", Rung::kObstaclesSoftened)
+      .value("BRAKE", Rung::kBrake);
+  py::enum_<StepStatus>(m, "StepStatus", "Outcome of a step: OK, or INVALID_INPUT (NaN input: brake command).")
+      .value("OK", StepStatus::kOk)
+      .value("INVALID_INPUT", StepStatus::kInvalidInput);
+  py::enum_<QpStatus>(m, "QpStatus", "Outcome of a QP solve.")
+      .value("OPTIMAL", QpStatus::kOptimal)
+      .value("INFEASIBLE", QpStatus::kInfeasible)
+      .value("MAX_ITERATIONS", QpStatus::kMaxIterations)
+      .value("INVALID_INPUT", QpStatus::kInvalidInput);
+  py::enum_<BindingFamily>(m, "BindingFamily", "Bit flags of StepResult.binding.", py::arithmetic())
+      .value("POSITION", kBindPosition)
+      .value("VELOCITY", kBindVelocity)
+      .value("ACCELERATION", kBindAcceleration)
+      .value("OBSTACLE", kBindObstacle)
+      .value("ESCAPE", kBindEscape)
+      .value("JERK", kBindJerk);
+  py::enum_<BoundSource>(m, "BoundSource", "Which limit defines one side of a joint's velocity box.")
+      .value("NONE", BoundSource::kNone)
+      .value("POSITION", BoundSource::kPosition)
+      .value("VELOCITY", BoundSource::kVelocity)
+      .value("ACCELERATION", BoundSource::kAcceleration)
+      .value("JERK", BoundSource::kJerk);
+  py::enum_<JointLimitState>(m, "JointLimitState")
+      .value("INSIDE", JointLimitState::kInside)
+      .value("OUTSIDE_POSITION", JointLimitState::kOutsidePosition)
+      .value("TOO_FAST", JointLimitState::kTooFast);
+  py::enum_<SmoothingLaw>(m, "SmoothingLaw", "How the bound on the distance rate depends on the distance.")
+      .value("PAPER", SmoothingLaw::kPaper)
+      .value("VELOCITY_DAMPER", SmoothingLaw::kVelocityDamper)
+      .value("PAPER_WITH_RECOVERY", SmoothingLaw::kPaperWithRecovery);
+  py::enum_<GpmCriterion>(m, "GpmCriterion")
+      .value("OBSTACLE_DISTANCE", GpmCriterion::kObstacleDistance)
+      .value("MANIPULABILITY", GpmCriterion::kManipulability);
+  py::enum_<BaselineKind>(m, "BaselineKind")
+      .value("PSEUDOINVERSE", BaselineKind::kPseudoinverse)
+      .value("DAMPED_LEAST_SQUARES", BaselineKind::kDampedLeastSquares)
+      .value("ADAPTIVE_DLS", BaselineKind::kAdaptiveDls)
+      .value("GRADIENT_PROJECTION", BaselineKind::kGradientProjection)
+      .value("WEIGHTED_SUM_QP", BaselineKind::kWeightedSumQp);
+
+  // ---- task axes, references, trajectories ----
+  py::class_<TaskAxes>(m, "TaskAxes", "The controlled task axes, a subset of x, y, z, rx, ry, rz (world frame).")
+      .def(py::init<>(), "All six axes.")
+      .def(py::init(&TaskAxes::parse), py::arg("axes"), "From text such as \"x,y,z\" (any subset, any order).")
+      .def_readwrite("enabled", &TaskAxes::enabled, "Six booleans: x, y, z, rx, ry, rz.")
+      .def_property_readonly("count", &TaskAxes::count)
+      .def("__str__", &TaskAxes::toString)
+      .def("__repr__", [](const TaskAxes& a) { return "TaskAxes('" + a.toString() + "')"; });
+  py::implicitly_convertible<std::string, TaskAxes>();
+
+  py::class_<TaskReference>(m, "TaskReference", "A desired pose (4x4) and twist [v; w] (world frame) at one instant.")
+      .def(py::init([](const py::object& pose, const py::object& twist) {
+             TaskReference r;
+             if (!pose.is_none()) r.pose = poseArg(pose, "pose");
+             if (!twist.is_none()) r.twist = vectorValue(twist, "twist", 6);
+             return r;
+           }),
+           py::arg("pose") = py::none(), py::arg("twist") = py::none())
+      .def_property(
+          "pose", [](const TaskReference& r) { return poseArray(r.pose); },
+          [](TaskReference& r, const py::handle& pose) { r.pose = poseArg(pose, "pose"); })
+      .def_property(
+          "twist", [](const TaskReference& r) { return Vector6d(r.twist); },
+          [](TaskReference& r, const py::handle& twist) { r.twist = vectorValue(twist, "twist", 6); });
+
+  py::class_<Trajectory>(m, "Trajectory", "End-effector poses over [0, duration].")
+      .def("sample", &Trajectory::sample, py::arg("t"), "The TaskReference at time t (clamped to [0, duration]).")
+      .def_property_readonly("duration", &Trajectory::duration);
+  py::class_<CircleTrajectory, Trajectory>(m, "CircleTrajectory", "A circle at constant speed, orientation held.")
+      .def(py::init([](const py::handle& center, double radius, double period, const py::handle& normal,
+                       const py::handle& x_axis, double start_angle, bool counter_clockwise,
+                       const py::handle& orientation, double duration) {
+             const auto R = matrixValue(orientation, "orientation", 3, 3);
+             return CircleTrajectory(vector3Arg(center, "center"), radius, period, vector3Arg(normal, "normal"),
+                                     vector3Arg(x_axis, "x_axis"), start_angle, counter_clockwise,
+                                     Eigen::Matrix3d(R), duration);
+           }),
+           py::arg("center"), py::arg("radius"), py::arg("period"), py::arg("normal") = Eigen::Vector3d::UnitZ(),
+           py::arg("x_axis") = Eigen::Vector3d::UnitX(), py::arg("start_angle") = 0.0,
+           py::arg("counter_clockwise") = true, py::arg("orientation") = Eigen::Matrix3d::Identity(),
+           py::arg("duration") = 0.0,
+           "center (3), radius (m), period (s), the plane's normal and x axis, the start angle from x_axis, "
+           "the orientation held (3x3), duration (s; 0: one period).");
+  py::class_<WaypointTrajectory, Trajectory>(
+      m, "WaypointTrajectory", "Timed poses; straight lines and geodesics between them with minimum-jerk timing.")
+      .def(py::init([](const std::vector<double>& times, const py::sequence& poses) {
+             std::vector<Eigen::Isometry3d> p;
+             for (std::size_t k = 0; k < poses.size(); ++k) {
+               p.push_back(poseArg(poses[k], ("poses[" + std::to_string(k) + "]").c_str()));
+             }
+             return WaypointTrajectory(times, std::move(p));
+           }),
+           py::arg("times"), py::arg("poses"), "times strictly increasing from 0; poses 4x4, one per time.");
+
+  // ---- witnesses ----
+  py::class_<Witness>(m, "Witness", "The nearest points of one (link shape, obstacle) pair, in the world frame.")
+      .def(py::init([](const py::kwargs& kwargs) { return fromKeywords<Witness>(kwargs); }))
+      .def_readwrite("link", &Witness::link, "Index into RobotModel.links.")
+      .def_readwrite("p_link_W", &Witness::p_link_W)
+      .def_readwrite("p_obstacle_W", &Witness::p_obstacle_W)
+      .def_readwrite("normal_W", &Witness::normal_W, "Unit direction from the obstacle to the link.")
+      .def_readwrite("distance", &Witness::distance, "Signed (< 0 in penetration).")
+      .def_readwrite("obstacle_velocity_W", &Witness::obstacle_velocity_W)
+      .def_readwrite("pair_id", &Witness::pair_id, "Identifies the pair across cycles.")
+      .def_readwrite("other_link", &Witness::other_link, "For self-collision: the other link (-1: an obstacle).")
+      .def("__repr__", [](const Witness& w) {
+        return "Witness(link=" + std::to_string(w.link) + ", distance=" + formatNumber(w.distance) +
+               ", pair_id=" + std::to_string(w.pair_id) + ")";
+      });
+  py::bind_vector<std::vector<Witness>>(m, "WitnessList", "A list of Witness held in C++ (no conversion per step).");
+  py::implicitly_convertible<py::list, std::vector<Witness>>();
+
+  // ---- options ----
+  optionsClass<TaskOptions>(m, "TaskOptions", "Which frame, which axes, which gains.")
+      .def_readwrite("tip_link", &TaskOptions::tip_link, "Index into model.links (-1: the model's tip).")
+      .def_readwrite("tip_offset", &TaskOptions::tip_offset, "Task point in the tip link frame (3).")
+      .def_readwrite("axes", &TaskOptions::axes)
+      .def_readwrite("position_gain", &TaskOptions::position_gain)
+      .def_readwrite("orientation_gain", &TaskOptions::orientation_gain)
+      .def("validate", &TaskOptions::validate, py::arg("model"));
+  optionsClass<JointBoundOptions>(m, "JointBoundOptions", "Factors and policies of the joint bounds.")
+      .def_readwrite("position_factor_lower", &JointBoundOptions::position_factor_lower)
+      .def_readwrite("position_factor_upper", &JointBoundOptions::position_factor_upper)
+      .def_readwrite("velocity_factor", &JointBoundOptions::velocity_factor)
+      .def_readwrite("acceleration_factor", &JointBoundOptions::acceleration_factor)
+      .def_readwrite("braking", &JointBoundOptions::braking)
+      .def_readwrite("recovery_time", &JointBoundOptions::recovery_time)
+      .def("validate", &JointBoundOptions::validate);
+  optionsClass<OtmmOptions>(m, "OtmmOptions", "Singularity avoidance by online task modification.")
+      .def_readwrite("enabled", &OtmmOptions::enabled)
+      .def_readwrite("sigma_s", &OtmmOptions::sigma_s)
+      .def_readwrite("kappa", &OtmmOptions::kappa)
+      .def_readwrite("characteristic_length", &OtmmOptions::characteristic_length)
+      .def("validate", &OtmmOptions::validate);
+  optionsClass<VpcmOptions>(m, "VpcmOptions", "Obstacle avoidance rows (safety distance d_S, buffers sigma1 < sigma2).")
+      .def_readwrite("enabled", &VpcmOptions::enabled)
+      .def_readwrite("safety_distance", &VpcmOptions::safety_distance)
+      .def_readwrite("sigma1", &VpcmOptions::sigma1)
+      .def_readwrite("sigma2", &VpcmOptions::sigma2)
+      .def_readwrite("law", &VpcmOptions::law)
+      .def_readwrite("damper_speed", &VpcmOptions::damper_speed)
+      .def_readwrite("recovery_gain", &VpcmOptions::recovery_gain)
+      .def_readwrite("max_rows", &VpcmOptions::max_rows)
+      .def("reach", &VpcmOptions::reach, "d_S + sigma2: pairs farther apart get no row.")
+      .def("validate", &VpcmOptions::validate);
+  optionsClass<QpSettings>(m, "QpSettings", "Tolerances and iteration limit of the QP solver.")
+      .def_readwrite("feasibility_tolerance", &QpSettings::feasibility_tolerance)
+      .def_readwrite("dependency_tolerance", &QpSettings::dependency_tolerance)
+      .def_readwrite("max_iterations", &QpSettings::max_iterations)
+      .def("validate", &QpSettings::validate);
+  optionsClass<ControllerOptions>(m, "ControllerOptions",
+                                  "Parameters of the method's step (validated by validate(model) and by Controller).")
+      .def_readwrite("dt", &ControllerOptions::dt, "Control period (s) > 0.")
+      .def_readwrite("task", &ControllerOptions::task)
+      .def_readwrite("bounds", &ControllerOptions::bounds)
+      .def_readwrite("otmm", &ControllerOptions::otmm)
+      .def_readwrite("vpcm", &ControllerOptions::vpcm)
+      .def_readwrite("weights", &ControllerOptions::weights, "Diagonal of W (m, > 0); empty: identity.")
+      .def_readwrite("linear_cost", &ControllerOptions::linear_cost, "phi (m); empty: none.")
+      .def_readwrite("joint_centering_gain", &ControllerOptions::joint_centering_gain)
+      .def_readwrite("escapable_singularities", &ControllerOptions::escapable_singularities)
+      .def_readwrite("escape_radius", &ControllerOptions::escape_radius)
+      .def_readwrite("task_relaxation_weight", &ControllerOptions::task_relaxation_weight)
+      .def_readwrite("obstacle_softening_weight", &ControllerOptions::obstacle_softening_weight)
+      .def_readwrite("warm_start", &ControllerOptions::warm_start)
+      .def_readwrite("qp", &ControllerOptions::qp)
+      .def("validate", &ControllerOptions::validate, py::arg("model"));
+  optionsClass<BaselineOptions>(m, "BaselineOptions", "What only the baselines have.")
+      .def_readwrite("clip_to_bounds", &BaselineOptions::clip_to_bounds)
+      .def_readwrite("pinv_tolerance", &BaselineOptions::pinv_tolerance)
+      .def_readwrite("damping", &BaselineOptions::damping)
+      .def_readwrite("max_damping", &BaselineOptions::max_damping)
+      .def_readwrite("sigma_s", &BaselineOptions::sigma_s)
+      .def_readwrite("gpm_criterion", &BaselineOptions::gpm_criterion)
+      .def_readwrite("gpm_gain", &BaselineOptions::gpm_gain)
+      .def_readwrite("influence_distance", &BaselineOptions::influence_distance)
+      .def_readwrite("task_weight", &BaselineOptions::task_weight)
+      .def_readwrite("velocity_weight", &BaselineOptions::velocity_weight)
+      .def_readwrite("obstacle_weight", &BaselineOptions::obstacle_weight)
+      .def("validate", &BaselineOptions::validate);
+
+  // ---- results ----
+  py::class_<JointBounds>(m, "JointBounds", "The box lower <= qdot <= upper of one step, and where each side comes from.")
+      .def_readonly("lower", &JointBounds::lower)
+      .def_readonly("upper", &JointBounds::upper)
+      .def_readonly("lower_source", &JointBounds::lower_source)
+      .def_readonly("upper_source", &JointBounds::upper_source)
+      .def_readonly("state", &JointBounds::state)
+      .def("all_inside", &JointBounds::allInside);
+
+  py::class_<StepResult>(m, "StepResult", "Everything a step reports.")
+      .def_readonly("status", &StepResult::status)
+      .def_readonly("rung", &StepResult::rung)
+      .def_readonly("binding", &StepResult::binding, "BindingFamily flags.")
+      .def_property_readonly("binding_families", [](const StepResult& r) { return bindingNames(r.binding); },
+                             "The binding families by name ('position', 'obstacle', ...).")
+      .def_readonly("qdot", &StepResult::qdot, "The command (m), always finite.")
+      .def_readonly("task_velocity", &StepResult::task_velocity)
+      .def_readonly("task_velocity_modified", &StepResult::task_velocity_modified)
+      .def_readonly("pose_error", &StepResult::pose_error)
+      .def_readonly("position_error", &StepResult::position_error)
+      .def_readonly("orientation_error", &StepResult::orientation_error)
+      .def_readonly("task_residual", &StepResult::task_residual)
+      .def_readonly("sigma_min", &StepResult::sigma_min)
+      .def_readonly("singular_directions", &StepResult::singular_directions)
+      .def_readonly("obstacle_rows", &StepResult::obstacle_rows)
+      .def_readonly("rows", &StepResult::rows)
+      .def_readonly("qp_iterations", &StepResult::qp_iterations)
+      .def_readonly("qp_status", &StepResult::qp_status)
+      .def_readonly("min_distance", &StepResult::min_distance)
+      .def_readonly("limits_recovering", &StepResult::limits_recovering)
+      .def_readonly("solve_time_us", &StepResult::solve_time_us)
+      .def("__repr__", [](const StepResult& r) {
+        return std::string("StepResult(rung=") + to_string(r.rung) + ", status=" + to_string(r.status) +
+               ", binding=" + bindingToString(r.binding) + ")";
+      });
+
+  // ---- controllers ----
+  py::class_<VelocityController>(m, "VelocityController", "The interface the method and every baseline share.")
+      .def("step", &step, py::arg("q"), py::arg("qdot_prev"), py::arg("reference"),
+           py::arg("witnesses") = std::vector<Witness>{}, kStepDoc)
+      .def("reset", &VelocityController::reset, "Forgets state carried between steps (latches, warm start).")
+      .def_property_readonly("name", &VelocityController::name)
+      .def_property_readonly("num_joints", &numJoints);
+  py::class_<Controller, VelocityController>(
+      m, "Controller",
+      "The method: the task as a hard equality after OTMM, joint bounds, VPCM and escape rows in one QP,\n"
+      "with the fallback ladder HARD -> TASK_RELAXED -> OBSTACLES_SOFTENED -> BRAKE.\n"
+      "After the first step, step() allocates nothing in C++.")
+      .def(py::init<const RobotModel&, const ControllerOptions&>(), py::arg("model"),
+           py::arg("options") = ControllerOptions{}, py::keep_alive<1, 2>(),
+           "Raises InputError when options.validate(model) fails.")
+      .def_property_readonly("options", &Controller::options, py::return_value_policy::copy)
+      .def_property_readonly("joint_bounds", &Controller::jointBounds, py::return_value_policy::copy,
+                             "The joint box of the last step.");
+  py::class_<BaselineController, VelocityController>(m, "BaselineController",
+                                                     "A baseline: pseudoinverse, DLS, adaptive DLS, gradient "
+                                                     "projection or the weighted-sum QP.")
+      .def(py::init<const RobotModel&, BaselineKind, const ControllerOptions&, const BaselineOptions&>(),
+           py::arg("model"), py::arg("kind"), py::arg("options") = ControllerOptions{},
+           py::arg("baseline_options") = BaselineOptions{}, py::keep_alive<1, 2>());
+  m.def(
+      "make_controller",
+      [](const RobotModel& model, const std::string& name, const ControllerOptions& options,
+         const BaselineOptions& baseline_options) { return makeController(model, name, options, baseline_options); },
+      py::arg("model"), py::arg("name"), py::arg("options") = ControllerOptions{},
+      py::arg("baseline_options") = BaselineOptions{}, py::keep_alive<0, 1>(),
+      "The method or a baseline by name: irk, irk_plain, pinv, dls, adaptive_dls, gpm_obstacle, "
+      "gpm_manipulability, weighted_sum.");
+}
+
+}  // namespace irk::python

@@ -1,0 +1,375 @@
+// Obstacles of every shape with their motion, point clouds and occupancy maps as arrays, link
+// capsules, and Proximity: the witnesses for a configuration and a time.
+
+#include "common.hpp"
+
+#include "irk/geometry/obstacles.hpp"
+#include "irk/geometry/occupancy_map.hpp"
+#include "irk/geometry/point_cloud.hpp"
+#include "irk/geometry/proximity.hpp"
+#include "irk/geometry/shapes.hpp"
+#include "irk/kinematics.hpp"
+
+namespace irk::python {
+
+namespace {
+
+using namespace irk::geometry;
+
+// A Proximity with a kinematics workspace of its own, so that compute() can take q.
+struct PyProximity {
+  PyProximity(const RobotModel& m, std::vector<Obstacle> obstacles, const ProximityOptions& options)
+      : model(&m), proximity(m, std::move(obstacles), options), data(m) {}
+  const RobotModel* model;
+  Proximity proximity;
+  KinematicsData data;
+};
+
+// Points from an N x 3 array (float64 or float32; non-finite rows are dropped and counted).
+PointCloud cloudFromArray(const py::handle& points, const char* name) {
+  const auto P = matrixValue(points, name, -1, 3);
+  PointCloud cloud;
+  cloud.points.reserve(static_cast<std::size_t>(P.rows()));
+  for (Eigen::Index r = 0; r < P.rows(); ++r) {
+    if (P.row(r).allFinite()) {
+      cloud.points.emplace_back(P.row(r).transpose().cast<float>());
+    } else {
+      ++cloud.dropped;
+    }
+  }
+  cloud.width = cloud.points.size();
+  cloud.source = "<array>";
+  return cloud;
+}
+
+// A PointCloud, an N x 3 array, or a file path.
+PointCloud cloudArg(const py::handle& object, const char* name) {
+  if (py::isinstance<PointCloud>(object)) return object.cast<PointCloud>();
+  if (py::isinstance<py::str>(object) || py::hasattr(object, "__fspath__")) return readPointCloud(pathArg(object));
+  return cloudFromArray(object, name);
+}
+
+py::array_t<float> pointsArray(const std::vector<Eigen::Vector3f>& points) {
+  py::array_t<float> out({static_cast<py::ssize_t>(points.size()), py::ssize_t{3}});
+  auto a = out.mutable_unchecked<2>();
+  for (std::size_t k = 0; k < points.size(); ++k) {
+    for (int c = 0; c < 3; ++c) a(static_cast<py::ssize_t>(k), c) = points[k][c];
+  }
+  return out;
+}
+
+Motion motionArg(const py::object& motion) {
+  if (motion.is_none()) return Motion::fixed(Eigen::Isometry3d::Identity());
+  if (py::isinstance<Motion>(motion)) return motion.cast<Motion>();
+  return Motion::fixed(poseArg(motion, "motion"));  // a 4x4 pose stands for a fixed motion
+}
+
+OccupancyMapOptions mapOptions(double resolution, double max_range, InsertMode mode) {
+  OccupancyMapOptions options;
+  options.resolution = resolution;
+  options.max_range = max_range;
+  options.mode = mode;
+  options.validate();
+  return options;
+}
+
+}  // namespace
+
+void bindGeometry(py::module_& m) {
+  py::class_<Motion>(m, "Motion", "How an obstacle moves (poses of its frame in the world).")
+      .def_static("fixed", [](const py::handle& pose) { return Motion::fixed(poseArg(pose, "pose")); },
+                  py::arg("pose") = Eigen::Matrix4d::Identity(), "Standing still at pose (4x4).")
+      .def_static(
+          "constant_velocity",
+          [](const py::handle& pose, const py::handle& v, const py::handle& omega) {
+            return Motion::constantVelocity(poseArg(pose, "pose"), vector3Arg(v, "velocity"),
+                                            vector3Arg(omega, "angular_velocity"));
+          },
+          py::arg("pose"), py::arg("velocity"), py::arg("angular_velocity") = Eigen::Vector3d::Zero(),
+          "From pose at t = 0 with constant linear velocity (of the frame origin) and angular velocity.")
+      .def_static(
+          "waypoints",
+          [](const std::vector<double>& times, const py::sequence& poses) {
+            std::vector<Eigen::Isometry3d> p;
+            for (std::size_t k = 0; k < poses.size(); ++k) {
+              p.push_back(poseArg(poses[k], ("poses[" + std::to_string(k) + "]").c_str()));
+            }
+            return Motion::waypoints(times, std::move(p));
+          },
+          py::arg("times"), py::arg("poses"), "Through timed poses at constant twist between two of them.")
+      .def("pose", [](const Motion& motion, double t) { return poseArray(motion.pose(t)); }, py::arg("t"))
+      .def("point_velocity",
+           [](const Motion& motion, const py::handle& p, double t) { return motion.pointVelocity(vector3Arg(p, "p"), t); },
+           py::arg("p"), py::arg("t"), "Velocity at time t of the obstacle point that is at p then.")
+      .def_property_readonly("is_static", &Motion::isStatic);
+
+  py::enum_<ObstacleShape>(m, "ObstacleShape")
+      .value("SPHERE", ObstacleShape::kSphere)
+      .value("BOX", ObstacleShape::kBox)
+      .value("CYLINDER", ObstacleShape::kCylinder)
+      .value("CAPSULE", ObstacleShape::kCapsule)
+      .value("MESH", ObstacleShape::kMesh)
+      .value("POINT_CLOUD", ObstacleShape::kPointCloud);
+  py::enum_<InsertMode>(m, "InsertMode", "How a cloud enters an occupancy map.")
+      .value("RAY_CASTING", InsertMode::kRayCasting)
+      .value("OCCUPIED_ONLY", InsertMode::kOccupiedOnly);
+
+  py::class_<PointCloud>(m, "PointCloud", "A point cloud as its file gives it (finite points only).")
+      .def(py::init([](const py::handle& points) { return cloudFromArray(points, "points"); }), py::arg("points"),
+           "From an N x 3 array; rows with a NaN or an infinity are dropped (and counted).")
+      .def_property_readonly("points", [](const PointCloud& c) { return pointsArray(c.points); },
+                             "N x 3 float32 array (a copy).")
+      .def_readonly("width", &PointCloud::width)
+      .def_readonly("height", &PointCloud::height)
+      .def_readonly("dropped", &PointCloud::dropped, "Points dropped for NaN or infinite coordinates.")
+      .def_readonly("sensor_origin", &PointCloud::sensor_origin)
+      .def_property_readonly("sensor_orientation",
+                             [](const PointCloud& c) {
+                               const Eigen::Quaterniond& q = c.sensor_orientation;
+                               return Eigen::Vector4d(q.w(), q.x(), q.y(), q.z());
+                             },
+                             "The viewpoint's rotation as a quaternion (w, x, y, z).")
+      .def_readonly("source", &PointCloud::source)
+      .def_property_readonly("organized", &PointCloud::organized)
+      .def("__len__", [](const PointCloud& c) { return c.points.size(); });
+  m.def("read_pcd", [](const py::object& path) { return readPcd(pathArg(path)); }, py::arg("path"),
+        "Reads a PCD file (ascii, binary, binary_compressed).");
+  m.def("read_ply", [](const py::object& path) { return readPly(pathArg(path)); }, py::arg("path"),
+        "Reads the vertices of a PLY file (ascii or binary).");
+  m.def("read_xyz", [](const py::object& path) { return readXyz(pathArg(path)); }, py::arg("path"),
+        "Reads 'x y z' text, one point a line.");
+  m.def("read_point_cloud", [](const py::object& path) { return readPointCloud(pathArg(path)); }, py::arg("path"),
+        "Reads a cloud by its extension: .pcd, .ply, .xyz or .txt.");
+
+  py::class_<OccupancyMap, std::shared_ptr<OccupancyMap>>(m, "OccupancyMap",
+                                                          "An occupancy map (OctoMap) of voxels, from clouds or files.")
+      .def(py::init([](double resolution, double max_range, InsertMode mode) {
+             return std::make_shared<OccupancyMap>(mapOptions(resolution, max_range, mode));
+           }),
+           py::arg("resolution") = 0.02, py::arg("max_range") = -1.0, py::arg("mode") = InsertMode::kRayCasting)
+      .def_static("load", [](const py::object& path) { return std::make_shared<OccupancyMap>(OccupancyMap::load(pathArg(path))); },
+                  py::arg("path"), "Loads a .bt or .ot OctoMap file.")
+      .def("save", [](const OccupancyMap& map, const py::object& path) { map.save(pathArg(path)); }, py::arg("path"))
+      .def(
+          "insert",
+          [](OccupancyMap& map, const py::handle& cloud, const py::handle& pose) {
+            const PointCloud c = cloudArg(cloud, "cloud");
+            const Eigen::Isometry3d X = poseArg(pose, "pose");
+            py::gil_scoped_release release;
+            map.insert(c, X);
+          },
+          py::arg("cloud"), py::arg("pose") = Eigen::Matrix4d::Identity(),
+          "Inserts a cloud (PointCloud, N x 3 array or file) whose frame stands at pose in the world.")
+      .def("clear", &OccupancyMap::clear)
+      .def_property_readonly("resolution", &OccupancyMap::resolution)
+      .def_property_readonly("num_occupied", &OccupancyMap::numOccupied)
+      .def(
+          "occupied_centres",
+          [](const OccupancyMap& map) {
+            const auto centres = map.occupiedCentres();
+            py::array_t<double> out({static_cast<py::ssize_t>(centres.size()), py::ssize_t{3}});
+            auto a = out.mutable_unchecked<2>();
+            for (std::size_t k = 0; k < centres.size(); ++k) {
+              for (int c = 0; c < 3; ++c) a(static_cast<py::ssize_t>(k), c) = centres[k][c];
+            }
+            return out;
+          },
+          "N x 3 array of the occupied voxels' centres.")
+      .def("is_occupied", [](const OccupancyMap& map, const py::handle& p) { return map.isOccupied(vector3Arg(p, "p")); },
+           py::arg("p"));
+
+  py::class_<Mesh, std::shared_ptr<Mesh>>(m, "Mesh", "A triangle mesh in metres.")
+      .def(py::init([](const py::handle& vertices, const py::handle& triangles) {
+             const auto V = matrixValue(vertices, "vertices", -1, 3);
+             const auto F = matrixValue(triangles, "triangles", -1, 3);
+             auto mesh = std::make_shared<Mesh>();
+             for (Eigen::Index r = 0; r < V.rows(); ++r) mesh->vertices.emplace_back(V.row(r).transpose());
+             for (Eigen::Index r = 0; r < F.rows(); ++r) {
+               for (int c = 0; c < 3; ++c) {
+                 const double i = F(r, c);
+                 if (!(i >= 0 && i < static_cast<double>(V.rows())) || i != std::floor(i)) {
+                   throw InputError("triangles[" + std::to_string(r) + "]: expected vertex indices in [0, " +
+                                    std::to_string(V.rows()) + "), got " + formatNumber(i));
+                 }
+               }
+               mesh->triangles.emplace_back(F.row(r).transpose().cast<int>());
+             }
+             if (mesh->triangles.empty()) throw InputError("triangles: expected at least one triangle");
+             return mesh;
+           }),
+           py::arg("vertices"), py::arg("triangles"))
+      .def_static("load",
+                  [](const py::object& path, const py::handle& scale) {
+                    return std::make_shared<Mesh>(loadMesh(pathArg(path), vector3Arg(scale, "scale")));
+                  },
+                  py::arg("path"), py::arg("scale") = Eigen::Vector3d::Ones(),
+                  "Loads STL, OBJ, DAE, glTF, PLY... (assimp), z up as URDF has it.")
+      .def_property_readonly("vertices",
+                             [](const Mesh& mesh) {
+                               Eigen::MatrixX3d V(mesh.vertices.size(), 3);
+                               for (std::size_t k = 0; k < mesh.vertices.size(); ++k) V.row(static_cast<Eigen::Index>(k)) = mesh.vertices[k];
+                               return V;
+                             })
+      .def_property_readonly("triangles", [](const Mesh& mesh) {
+        Eigen::MatrixX3i F(mesh.triangles.size(), 3);
+        for (std::size_t k = 0; k < mesh.triangles.size(); ++k) F.row(static_cast<Eigen::Index>(k)) = mesh.triangles[k];
+        return F;
+      });
+
+  py::class_<Obstacle>(m, "Obstacle",
+                       "One obstacle: sphere, box, cylinder, capsule, mesh or point cloud, with its motion.\n"
+                       "Make one with the static constructors; motion may be a Motion or a 4x4 pose.")
+      .def_readonly("name", &Obstacle::name)
+      .def_readonly("shape", &Obstacle::shape)
+      .def_readonly("size", &Obstacle::size, "sphere (r); box (x, y, z); cylinder, capsule (r, length).")
+      .def_readonly("motion", &Obstacle::motion)
+      .def_property_readonly("cloud", [](const Obstacle& o) { return std::const_pointer_cast<OccupancyMap>(o.cloud); },
+                             "The occupancy map of a point cloud (None for other shapes).")
+      .def_static("sphere",
+                  [](std::string name, double radius, const py::object& motion) {
+                    return Obstacle::sphere(std::move(name), radius, motionArg(motion));
+                  },
+                  py::arg("name"), py::arg("radius"), py::arg("motion") = py::none())
+      .def_static("box",
+                  [](std::string name, const py::handle& size, const py::object& motion) {
+                    return Obstacle::box(std::move(name), vector3Arg(size, "size"), motionArg(motion));
+                  },
+                  py::arg("name"), py::arg("size"), py::arg("motion") = py::none())
+      .def_static("cylinder",
+                  [](std::string name, double radius, double length, const py::object& motion) {
+                    return Obstacle::cylinder(std::move(name), radius, length, motionArg(motion));
+                  },
+                  py::arg("name"), py::arg("radius"), py::arg("length"), py::arg("motion") = py::none())
+      .def_static("capsule",
+                  [](std::string name, double radius, double length, const py::object& motion) {
+                    return Obstacle::capsule(std::move(name), radius, length, motionArg(motion));
+                  },
+                  py::arg("name"), py::arg("radius"), py::arg("length"), py::arg("motion") = py::none())
+      .def_static("mesh",
+                  [](std::string name, const py::object& mesh, const py::object& motion) {
+                    std::shared_ptr<Mesh> shared = py::isinstance<Mesh>(mesh)
+                                                       ? mesh.cast<std::shared_ptr<Mesh>>()
+                                                       : std::make_shared<Mesh>(loadMesh(pathArg(mesh)));
+                    return Obstacle::fromMesh(std::move(name), shared, motionArg(motion));
+                  },
+                  py::arg("name"), py::arg("mesh"), py::arg("motion") = py::none(),
+                  "mesh: a Mesh or a mesh file.")
+      .def_static(
+          "point_cloud",
+          [](std::string name, const py::object& cloud, double resolution, InsertMode mode, const py::object& pose,
+             const py::object& motion) {
+            if (py::isinstance<OccupancyMap>(cloud)) {
+              return Obstacle::fromCloud(std::move(name), cloud.cast<std::shared_ptr<OccupancyMap>>(), motionArg(motion));
+            }
+            const PointCloud points = cloudArg(cloud, "cloud");
+            const Eigen::Isometry3d X = pose.is_none() ? Eigen::Isometry3d::Identity() : poseArg(pose, "pose");
+            const Motion moving = motionArg(motion);
+            Obstacle o = Obstacle::fromPoints(name, points, mapOptions(resolution, -1.0, mode), X,
+                                              motion.is_none() ? nullptr : &moving);
+            if (o.cloud->numOccupied() == 0) {
+              throw InputError(name + ": no valid point (the cloud is empty, or every point is NaN or infinite)");
+            }
+            return o;
+          },
+          py::arg("name"), py::arg("cloud"), py::arg("resolution") = 0.02,
+          py::arg("insert") = InsertMode::kOccupiedOnly, py::arg("pose") = py::none(), py::arg("motion") = py::none(),
+          "cloud: an N x 3 array, a PointCloud, a cloud file (.pcd, .ply, .xyz) or an OccupancyMap.\n"
+          "Standing still (no motion) it is voxelised in the world frame where pose puts it; moving, in its\n"
+          "own frame, carried by motion (as scenario files do).")
+      .def_static(
+          "from_file",
+          [](std::string name, const py::object& path, double resolution, const py::object& motion) {
+            const std::string file = pathArg(path);
+            if (OccupancyMap::isMapFile(file)) {
+              return Obstacle::fromCloud(std::move(name), std::make_shared<OccupancyMap>(OccupancyMap::load(file)),
+                                         motionArg(motion));
+            }
+            const PointCloud points = readPointCloud(file);
+            const Motion moving = motionArg(motion);
+            return Obstacle::fromPoints(std::move(name), points, mapOptions(resolution, -1.0, InsertMode::kOccupiedOnly),
+                                        Eigen::Isometry3d::Identity(), motion.is_none() ? nullptr : &moving);
+          },
+          py::arg("name"), py::arg("path"), py::arg("resolution") = 0.02, py::arg("motion") = py::none(),
+          "A point-cloud obstacle from a .pcd, .ply, .xyz or OctoMap (.bt, .ot) file.")
+      .def("__repr__", [](const Obstacle& o) { return "Obstacle('" + o.name + "', " + to_string(o.shape) + ")"; });
+
+  py::enum_<LinkGeometry>(m, "LinkGeometry", "What stands for a link in the distance queries.")
+      .value("CAPSULE", LinkGeometry::kCapsule)
+      .value("CAPSULES", LinkGeometry::kCapsules)
+      .value("CONVEX", LinkGeometry::kConvex)
+      .value("EXACT_MESHES", LinkGeometry::kExactMeshes);
+  py::enum_<CloudQuery>(m, "CloudQuery")
+      .value("VOXEL_INDEX", CloudQuery::kVoxelIndex)
+      .value("FCL_OCTREE", CloudQuery::kFclOctree);
+
+  py::class_<ProximityOptions>(m, "ProximityOptions", "How the distance queries are made.")
+      .def(py::init<>())
+      .def_readwrite("link_geometry", &ProximityOptions::link_geometry)
+      .def_readwrite("max_capsules_per_link", &ProximityOptions::max_capsules_per_link)
+      .def_readwrite("capsules_volume_ratio", &ProximityOptions::capsules_volume_ratio)
+      .def_readwrite("query_distance", &ProximityOptions::query_distance,
+                     "Pairs farther apart are not reported: set it to the controller's vpcm.reach().")
+      .def_readwrite("cloud_sections", &ProximityOptions::cloud_sections)
+      .def_readwrite("cloud_thinning", &ProximityOptions::cloud_thinning)
+      .def_readwrite("cloud_query", &ProximityOptions::cloud_query)
+      .def_readwrite("self_collision", &ProximityOptions::self_collision)
+      .def_readwrite("disabled_pairs", &ProximityOptions::disabled_pairs)
+      .def("validate", &ProximityOptions::validate);
+  m.def("read_srdf_disabled_pairs", [](const py::object& path) { return readSrdfDisabledPairs(pathArg(path)); },
+        py::arg("path"), "The disable_collisions pairs of an SRDF file.");
+
+  py::class_<Capsule>(m, "Capsule", "The points within radius of the segment [a, b].")
+      .def_readonly("a", &Capsule::a)
+      .def_readonly("b", &Capsule::b)
+      .def_readonly("radius", &Capsule::radius)
+      .def("volume", &Capsule::volume)
+      .def("distance", [](const Capsule& c, const py::handle& p) { return c.distance(vector3Arg(p, "p")); }, py::arg("p"));
+  py::class_<LinkCapsule>(m, "LinkCapsule", "A capsule of one link (or of one part of it), in the link frame.")
+      .def_readonly("link", &LinkCapsule::link)
+      .def_readonly("part", &LinkCapsule::part)
+      .def_readonly("parts", &LinkCapsule::parts)
+      .def_readonly("capsule", &LinkCapsule::capsule)
+      .def_readonly("capsule_volume", &LinkCapsule::capsule_volume)
+      .def_readonly("hull_volume", &LinkCapsule::hull_volume);
+  py::class_<ProximityStats>(m, "ProximityStats")
+      .def_readonly("pairs_tested", &ProximityStats::pairs_tested)
+      .def_readonly("pairs_culled", &ProximityStats::pairs_culled)
+      .def_readonly("voxels_visited", &ProximityStats::voxels_visited);
+
+  py::class_<PyProximity>(m, "Proximity",
+                          "Distance queries between the arm's link shapes and the obstacles (and between links),\n"
+                          "as the witnesses Controller.step takes.")
+      .def(py::init([](const RobotModel& model, std::vector<Obstacle> obstacles, const ProximityOptions& options) {
+             return std::make_unique<PyProximity>(model, std::move(obstacles), options);
+           }),
+           py::arg("model"), py::arg("obstacles"), py::arg("options") = ProximityOptions{}, py::keep_alive<1, 2>())
+      .def(
+          "compute",
+          [](PyProximity& p, const py::handle& q, double t, std::vector<Witness>* out) {
+            py::array_t<double, py::array::c_style> keep;
+            const auto q_map = vectorArg(q, "q", p.model->numJoints(), keep);
+            std::vector<Witness> fresh;
+            std::vector<Witness>& witnesses = out ? *out : fresh;
+            {
+              py::gil_scoped_release release;
+              forwardKinematics(*p.model, p.data, q_map);
+              witnesses.clear();
+              p.proximity.compute(p.data, t, witnesses);
+            }
+            return out ? py::cast(out, py::return_value_policy::reference) : py::cast(std::move(fresh));
+          },
+          py::arg("q"), py::arg("t") = 0.0, py::arg("out") = nullptr,
+          "The witnesses at configuration q and time t. With out (a WitnessList) it is filled in place\n"
+          "and returned, so that a loop allocates nothing.")
+      .def("set_cloud",
+           [](PyProximity& p, int index, const std::shared_ptr<OccupancyMap>& map) { p.proximity.setCloud(index, map); },
+           py::arg("index"), py::arg("map"), "Replaces the map of point-cloud obstacle index (a new frame).")
+      .def_property_readonly("capsules", [](const PyProximity& p) { return p.proximity.capsules(); })
+      .def_property_readonly("obstacles", [](const PyProximity& p) { return p.proximity.obstacles(); })
+      .def_property_readonly("self_pairs", [](const PyProximity& p) { return p.proximity.selfPairs(); })
+      .def_property_readonly("stats", [](const PyProximity& p) { return p.proximity.stats(); });
+
+  m.def("link_capsules", &linkCapsules, py::arg("model"), "One capsule per link that has collision geometry.");
+}
+
+}  // namespace irk::python

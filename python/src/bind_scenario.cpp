@@ -1,0 +1,235 @@
+// Scenario files and scenarios built in Python, their runs (logs as NumPy arrays keyed by the CSV's
+// column names, the summary as summary.json has it), and parameter files.
+
+#include "common.hpp"
+
+#include <optional>
+
+#include "irk/scenario/output.hpp"
+#include "irk/scenario/params.hpp"
+#include "irk/scenario/run.hpp"
+#include "irk/scenario/scenario.hpp"
+
+namespace irk::python {
+
+namespace {
+
+using namespace pybind11::literals;
+
+// A copy of a trajectory of a known kind (a Scenario owns its own).
+std::unique_ptr<Trajectory> cloneTrajectory(const Trajectory& trajectory) {
+  if (auto* circle = dynamic_cast<const CircleTrajectory*>(&trajectory)) return std::make_unique<CircleTrajectory>(*circle);
+  if (auto* line = dynamic_cast<const WaypointTrajectory*>(&trajectory)) return std::make_unique<WaypointTrajectory>(*line);
+  throw InputError("trajectory: expected a CircleTrajectory or a WaypointTrajectory");
+}
+
+// The log of one method: column name -> array (float64, or str for rung, binding and status).
+py::dict logArrays(const RobotModel& model, const std::vector<LogRow>& rows) {
+  const std::vector<std::string> names = logColumns(model);
+  const std::size_t n = rows.size();
+  std::vector<std::vector<double>> numbers(names.size());
+  std::vector<py::list> texts(names.size());
+  std::vector<char> is_text(names.size(), 0);
+  for (const LogRow& row : rows) {
+    std::size_t column = 0;
+    visitLogRow(
+        row, [&](double v) { numbers[column++].push_back(v); },
+        [&](const char* s) {
+          is_text[column] = 1;
+          texts[column++].append(py::str(s));
+        });
+  }
+  const py::object np_array = py::module_::import("numpy").attr("array");
+  py::dict out;
+  for (std::size_t c = 0; c < names.size(); ++c) {
+    if (is_text[c]) {
+      out[py::str(names[c])] = np_array(texts[c], "dtype"_a = "str");
+    } else {
+      py::array_t<double> a(static_cast<py::ssize_t>(n));
+      std::copy(numbers[c].begin(), numbers[c].end(), a.mutable_data());
+      out[py::str(names[c])] = a;
+    }
+  }
+  return out;
+}
+
+py::object jsonObject(const nlohmann::json& j) { return py::module_::import("json").attr("loads")(jsonText(j)); }
+
+struct PyRun {
+  py::dict logs;     // method -> {column -> array}
+  py::object summary;
+  bool interrupted = false;
+  std::string folder;
+  std::vector<std::string> figures;
+  std::vector<Eigen::VectorXd> final_q;
+  std::vector<std::string> methods;
+};
+
+PyRun runScenario(Scenario& s, const py::object& output, bool force, std::int64_t max_steps) {
+  // What scenario files derive from the controller, derived the same way.
+  s.simulation.dt = s.controller.dt;
+  s.simulation.safety_distance = s.controller.vpcm.safety_distance;
+  s.proximity.query_distance = s.controller.vpcm.reach();
+  for (const std::string& method : s.methods) makeController(*s.model, method, s.controller, s.baseline);
+  const RunSize size = checkRunSize(s, max_steps);
+  geometry::Proximity proximity(*s.model, s.obstacles, s.proximity);
+  std::unique_ptr<OutputFolder> folder;
+  if (!output.is_none()) folder = std::make_unique<OutputFolder>(pathArg(output), "run", force, s.inputs, size.bytes);
+
+  bool signalled = false;
+  std::int64_t polls = 0;
+  RunHooks hooks;
+  hooks.cancelled = [&] {
+    if ((++polls & 1023) != 0) return signalled;
+    py::gil_scoped_acquire gil;  // Ctrl-C in the interpreter stops the run between steps
+    if (PyErr_CheckSignals() != 0) signalled = true;
+    return signalled;
+  };
+  ScenarioRun run;
+  {
+    py::gil_scoped_release release;
+    run = folder ? writeScenarioRun(s, proximityWitnesses(proximity), *folder, nullptr, hooks)
+                 : runScenarioMethods(s, proximityWitnesses(proximity), hooks);
+  }
+  if (signalled) throw py::error_already_set();  // the KeyboardInterrupt (a folder run keeps its partial folder)
+  PyRun out;
+  for (const SimulationResult& r : run.results) {
+    out.logs[py::str(r.method)] = logArrays(*s.model, r.log);
+    out.final_q.push_back(r.final_q);
+    out.methods.push_back(r.method);
+  }
+  out.summary = jsonObject(run.summary);
+  out.interrupted = run.interrupted;
+  out.folder = run.folder.string();
+  out.figures = run.figures;
+  return out;
+}
+
+const char* kRunDoc = R"doc(Runs every method of the scenario.
+
+output: a folder to write as `irk run -o` does (one CSV per method, summary.json, plots/); None
+    keeps everything in memory. An existing folder is replaced only when irk wrote it and force is set.
+max_steps: refuse runs of more control steps (all methods together).
+
+Returns a Run: logs (method -> {CSV column name -> array}; a folder run keeps every row up to 32768
+steps, then a thinned share: the CSV has them all) and summary (the dict summary.json holds).
+Ctrl-C stops the run between steps (KeyboardInterrupt).)doc";
+
+}  // namespace
+
+void bindScenario(py::module_& m) {
+  using namespace pybind11::literals;
+  py::enum_<TaskVelocityForm>(m, "TaskVelocityForm", "How the task velocity is formed from the trajectory.")
+      .value("FEEDFORWARD_GAIN", TaskVelocityForm::kFeedforwardGain)
+      .value("PAPER_FINITE_DIFFERENCE", TaskVelocityForm::kPaperFiniteDifference);
+
+  py::class_<SimulationOptions>(m, "SimulationOptions",
+                                "The simulated run: duration (0: the trajectory's), task velocity form, settle time. "
+                                "dt and safety_distance follow the scenario's controller.")
+      .def_readonly("dt", &SimulationOptions::dt)
+      .def_readwrite("duration", &SimulationOptions::duration)
+      .def_readwrite("form", &SimulationOptions::form)
+      .def_readwrite("settle_time", &SimulationOptions::settle_time)
+      .def_readonly("safety_distance", &SimulationOptions::safety_distance);
+
+  py::class_<PyRun>(m, "Run", "What a scenario run produced.")
+      .def_readonly("logs", &PyRun::logs, "method -> {CSV column name -> NumPy array}.")
+      .def_readonly("summary", &PyRun::summary, "The dict summary.json holds.")
+      .def_readonly("interrupted", &PyRun::interrupted)
+      .def_readonly("folder", &PyRun::folder, "The output folder ('' for a run in memory).")
+      .def_readonly("figures", &PyRun::figures, "PNG file names in folder/plots.")
+      .def_readonly("methods", &PyRun::methods)
+      .def_property_readonly("final_q", [](const PyRun& r) {
+        py::dict out;
+        for (std::size_t k = 0; k < r.methods.size(); ++k) out[py::str(r.methods[k])] = r.final_q[k];
+        return out;
+      }, "method -> the configuration at the end of the run.");
+
+  py::class_<Scenario>(m, "Scenario",
+                       "A robot, a task, obstacles, controller parameters and the methods to run: read from a\n"
+                       "scenario file (Scenario.load) or built here. Fields keep the file's meaning.")
+      .def(py::init([](const RobotModel& model, const Trajectory& trajectory, const py::object& initial_q,
+                       std::vector<std::string> methods, const ControllerOptions& controller,
+                       const BaselineOptions& baseline, std::vector<geometry::Obstacle> obstacles,
+                       const geometry::ProximityOptions& proximity, std::string name, double duration,
+                       double settle_time, TaskVelocityForm form) {
+             auto s = std::make_unique<Scenario>();
+             s->name = std::move(name);
+             s->model = std::make_unique<RobotModel>(model);
+             s->urdf = model.source();
+             s->trajectory = cloneTrajectory(trajectory);
+             s->initial_q = initial_q.is_none() ? model.neutralConfiguration()
+                                                : vectorValue(initial_q, "initial_q", model.numJoints());
+             s->methods = std::move(methods);
+             s->controller = controller;
+             s->baseline = baseline;
+             s->obstacles = std::move(obstacles);
+             s->proximity = proximity;
+             s->simulation.duration = duration;
+             s->simulation.settle_time = settle_time;
+             s->simulation.form = form;
+             return s;
+           }),
+           py::arg("model"), py::arg("trajectory"), py::kw_only(), py::arg("initial_q") = py::none(),
+           py::arg("methods") = std::vector<std::string>{"irk"}, py::arg("controller") = ControllerOptions{},
+           py::arg("baseline") = BaselineOptions{}, py::arg("obstacles") = std::vector<geometry::Obstacle>{},
+           py::arg("proximity") = geometry::ProximityOptions{}, py::arg("name") = "python", py::arg("duration") = 0.0,
+           py::arg("settle_time") = 0.0, py::arg("form") = TaskVelocityForm::kFeedforwardGain,
+           "A scenario from Python objects (the model and the trajectory are copied).")
+      .def_static("load", [](const py::object& path) { return readScenario(pathArg(path)); }, py::arg("path"),
+                  "Reads and validates a scenario file; raises InputError naming the file, key, line and value.")
+      .def(
+          "override",
+          [](Scenario& s, const std::string& methods, const std::optional<double>& duration, const py::object& params) {
+            overrideScenario(s, methods, duration, params.is_none() ? std::string() : pathArg(params));
+          },
+          py::kw_only(), py::arg("methods") = "", py::arg("duration") = py::none(), py::arg("params") = py::none(),
+          "As irk run's --methods \"a,b\", --duration and --params (a parameter file from irk tune).")
+      .def("run", &runScenario, py::kw_only(), py::arg("output") = py::none(), py::arg("force") = false,
+           py::arg("max_steps") = kDefaultMaxSteps, kRunDoc)
+      .def_readonly("file", &Scenario::file)
+      .def_readwrite("name", &Scenario::name)
+      .def_readonly("description", &Scenario::description)
+      .def_readonly("urdf", &Scenario::urdf)
+      .def_property_readonly("model", [](const Scenario& s) -> const RobotModel& { return *s.model; },
+                             py::return_value_policy::reference_internal)
+      .def_property_readonly("trajectory", [](const Scenario& s) -> const Trajectory& { return *s.trajectory; },
+                             py::return_value_policy::reference_internal)
+      .def_property(
+          "initial_q", [](const Scenario& s) { return Eigen::VectorXd(s.initial_q); },
+          [](Scenario& s, const py::handle& q) { s.initial_q = vectorValue(q, "initial_q", s.model->numJoints()); })
+      .def_readwrite("controller", &Scenario::controller)
+      .def_readwrite("baseline", &Scenario::baseline)
+      .def_readwrite("simulation", &Scenario::simulation)
+      .def_readwrite("obstacles", &Scenario::obstacles)
+      .def_readwrite("proximity", &Scenario::proximity)
+      .def_readwrite("methods", &Scenario::methods)
+      .def_readonly("inputs", &Scenario::inputs, "Every file the scenario made irk read.")
+      .def_readonly("warnings", &Scenario::warnings, "What the reader noticed but allowed.")
+      .def("log_columns", [](const Scenario& s) { return logColumns(*s.model); }, "The CSV's column names.")
+      .def("current_parameters", [](const Scenario& s) { return currentParameters(s); },
+           "The scenario's value of each tunable parameter.")
+      .def(
+          "apply_parameters",
+          [](Scenario& s, const ParameterSet& values, const std::string& origin) { applyParameters(s, values, origin); },
+          py::arg("values"), py::arg("origin") = "apply_parameters",
+          "Lays parameters (name -> value, as a parameter file holds them) over the scenario.");
+
+  m.def("log_columns", &logColumns, py::arg("model"), "The column names of a method's CSV for this model.");
+  m.def("read_parameter_file", [](const py::object& path) { return readParameterFile(pathArg(path)); }, py::arg("path"),
+        "A parameter file (irk tune's output) as a dict name -> value.");
+  m.def(
+      "tunable_parameters",
+      [] {
+        py::list out;
+        for (const TunableParameter& p : tunableParameters()) {
+          out.append(py::dict("name"_a = p.name, "section"_a = p.section, "lo"_a = p.lo, "hi"_a = p.hi,
+                              "meaning"_a = p.meaning));
+        }
+        return out;
+      },
+      "Every parameter a parameter file may hold, with its section and range.");
+  m.attr("DEFAULT_MAX_STEPS") = kDefaultMaxSteps;
+}
+
+}  // namespace irk::python

@@ -1,0 +1,44 @@
+// The compiled part of the Python package `irk` (irk._irk). irk/__init__.py re-exports it.
+
+#include "common.hpp"
+
+#include "irk/errors.hpp"
+
+namespace irk::python {
+
+std::string pathArg(const py::handle& object) {
+  const py::object path = py::module_::import("os").attr("fspath")(object);
+  if (py::isinstance<py::bytes>(path)) return path.cast<std::string>();
+  return path.cast<std::string>();
+}
+
+int linkArg(const RobotModel& model, const py::handle& object, const char* name) {
+  const int count = static_cast<int>(model.links().size());
+  if (py::isinstance<py::str>(object)) return model.requireLink(object.cast<std::string>());
+  if (py::isinstance<py::bool_>(object) || !py::isinstance<py::int_>(object)) {
+    throw InputError(std::string(name) + ": expected a link name or index, got " +
+                     std::string(py::str(py::type::handle_of(object).attr("__name__"))));
+  }
+  const long long index = object.cast<long long>();
+  if (index < -count || index >= count) {
+    throw InputError(std::string(name) + ": expected a link index in [-" + std::to_string(count) + ", " +
+                     std::to_string(count) + "), got " + std::to_string(index));
+  }
+  return static_cast<int>(index < 0 ? index + count : index);
+}
+
+}  // namespace irk::python
+
+PYBIND11_MODULE(_irk, m) {
+  namespace py = pybind11;
+  m.doc() =
+      "irk: inverse redundant kinematics for robot arms, one quadratic program per control cycle.\n\n"
+      "Load a robot (RobotModel.from_urdf), make a Controller, and call step() in your own loop with\n"
+      "the obstacle witnesses of a Proximity; or load a scenario file and run its methods.";
+  // InputError is a ValueError carrying the C++ message exactly (file, key, line and value).
+  py::register_exception<irk::InputError>(m, "InputError", PyExc_ValueError);
+  irk::python::bindModel(m);
+  irk::python::bindControl(m);
+  irk::python::bindGeometry(m);
+  irk::python::bindScenario(m);
+}

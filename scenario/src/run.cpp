@@ -1,0 +1,277 @@
+#include "irk/scenario/run.hpp"
+
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <stdexcept>
+
+#include "irk/errors.hpp"
+#include "irk/scenario/figures.hpp"
+#include "irk/scenario/output.hpp"
+#include "irk/scenario/scenario.hpp"
+#include "irk/scenario/text.hpp"
+
+namespace irk {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+void writeNumber(std::ofstream& file, double v) {
+  if (std::isinf(v)) {
+    file << (v > 0 ? "inf" : "-inf");
+    return;
+  }
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.9g", v);
+  file << buffer;
+}
+
+// One method's CSV, a row at a time as the run computes them (memory does not grow with the run).
+class CsvLog {
+ public:
+  CsvLog(const fs::path& path, const RobotModel& model) : path_(path), file_(path) {
+    const std::vector<std::string> columns = logColumns(model);
+    for (std::size_t k = 0; k < columns.size(); ++k) file_ << (k ? "," : "") << columns[k];
+    file_ << '\n';
+    check();
+  }
+  void add(const LogRow& row) {
+    bool first = true;
+    auto separate = [&] {
+      if (!first) file_ << ',';
+      first = false;
+    };
+    visitLogRow(
+        row, [&](double v) { separate(), writeNumber(file_, v); }, [&](const char* s) { separate(), file_ << s; });
+    file_ << '\n';
+    if ((++rows_ & 4095) == 0) check();
+  }
+  void close() {
+    file_.flush();
+    check();
+    file_.close();
+  }
+
+ private:
+  void check() {
+    if (!file_) throw std::runtime_error(path_.string() + ": cannot write (disk full?)");
+  }
+  fs::path path_;
+  std::ofstream file_;
+  std::int64_t rows_ = 0;
+};
+
+// The rows the figures are drawn from, in bounded memory: every row of a run up to kCapacity
+// steps; beyond, every k-th (k doubling each time the store fills).
+class FigureLog {
+ public:
+  static constexpr std::size_t kCapacity = 1u << 15;
+  void add(const LogRow& row) {
+    if (seen_++ % stride_ == 0) rows_.push_back(row);
+    if (rows_.size() > kCapacity) {
+      std::size_t kept = 0;
+      for (std::size_t i = 0; i < rows_.size(); i += 2) rows_[kept++] = std::move(rows_[i]);
+      rows_.resize(kept);
+      stride_ *= 2;
+    }
+  }
+  std::vector<LogRow> take() { return std::move(rows_); }
+
+ private:
+  std::vector<LogRow> rows_;
+  std::int64_t seen_ = 0, stride_ = 1;
+};
+
+void writeText(const fs::path& path, const std::string& text) {
+  std::ofstream f(path);
+  f << text;
+  f.flush();
+  if (!f) throw std::runtime_error(path.string() + ": cannot write (disk full?)");
+}
+
+int csvColumnCount(const RobotModel& model) {
+  return 1 + 2 * model.numJoints() + 6 + 4 + static_cast<int>(model.links().size()) + 7;
+}
+
+nlohmann::json summaryHead(const Scenario& s) {
+  nlohmann::json summary;
+  summary["scenario"] = s.name;
+  summary["file"] = s.file.empty() ? std::string() : fs::absolute(s.file).string();
+  summary["dt"] = s.controller.dt;
+  summary["duration"] = s.simulation.duration > 0 ? s.simulation.duration : s.trajectory->duration();
+  return summary;
+}
+
+// The one loop over the methods: `row_sink(method)` gives each method's row handler (or none, to
+// keep every row in the log), `after(result)` runs once a method is done.
+ScenarioRun runMethods(const Scenario& s, const WitnessProvider& witnesses, const RunHooks& hooks,
+                       const std::function<std::function<void(const LogRow&)>(const std::string&)>& row_sink,
+                       const std::function<void(SimulationResult&)>& after) {
+  if (!s.model || !s.trajectory) throw InputError(s.file + ": the scenario has no robot or no trajectory");
+  ScenarioRun run;
+  run.summary = summaryHead(s);
+  for (const std::string& method : s.methods) {
+    auto controller = makeController(*s.model, method, s.controller, s.baseline);
+    if (hooks.wrap) controller = hooks.wrap(std::move(controller));
+    if (hooks.started) hooks.started(method);
+    const auto start = std::chrono::steady_clock::now();
+    SimulationOptions options = s.simulation;
+    options.cancelled = hooks.cancelled;
+    options.on_row = row_sink ? row_sink(method) : nullptr;
+    options.keep_log = !options.on_row;
+    run.results.push_back(simulate(*s.model, *controller, *s.trajectory, witnesses, s.initial_q, options));
+    SimulationResult& result = run.results.back();
+    if (after) after(result);
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (hooks.finished) hooks.finished(result, seconds);
+    run.summary["methods"][method] = metricsJson(result.metrics, *s.model);
+    if (result.interrupted) {
+      run.interrupted = true;
+      break;
+    }
+  }
+  return run;
+}
+
+}  // namespace
+
+std::vector<std::string> logColumns(const RobotModel& model) {
+  std::vector<std::string> names{"t"};
+  for (int i = 0; i < model.numJoints(); ++i) names.push_back("q" + std::to_string(i));
+  for (int i = 0; i < model.numJoints(); ++i) names.push_back("qdot" + std::to_string(i));
+  for (const char* name : {"x_d", "y_d", "z_d", "x", "y", "z", "position_error", "orientation_error", "sigma_min",
+                           "min_distance"}) {
+    names.emplace_back(name);
+  }
+  for (const Link& link : model.links()) names.push_back("clearance_" + link.name);
+  for (const char* name : {"rung", "binding", "status", "rows", "obstacle_rows", "singular_directions", "solve_time_us"}) {
+    names.emplace_back(name);
+  }
+  return names;
+}
+
+nlohmann::json metricsJson(const Metrics& m, const RobotModel& model) {
+  auto finite = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
+  nlohmann::json j;
+  j["steps"] = m.steps;
+  j["position_error_rms"] = m.position_error_rms;
+  j["position_error_max"] = m.position_error_max;
+  // null when the run ended before settle_time (nothing to measure "after settle")
+  auto settled = [&](double v) { return m.steps_after_settle > 0 ? nlohmann::json(v) : nlohmann::json(nullptr); };
+  j["position_error_rms_after_settle"] = settled(m.position_error_rms_after_settle);
+  j["position_error_max_after_settle"] = settled(m.position_error_max_after_settle);
+  j["orientation_error_rms"] = m.orientation_error_rms;
+  j["orientation_error_max"] = m.orientation_error_max;
+  j["orientation_error_rms_after_settle"] = settled(m.orientation_error_rms_after_settle);
+  j["orientation_error_max_after_settle"] = settled(m.orientation_error_max_after_settle);
+  j["min_clearance"] = finite(m.min_clearance);
+  nlohmann::json per_link;  // null when no link has a clearance (as summary.json has always said)
+  for (std::size_t l = 0; l < m.min_clearance_per_link.size(); ++l) {
+    if (std::isfinite(m.min_clearance_per_link[l])) per_link[model.links()[l].name] = m.min_clearance_per_link[l];
+  }
+  j["min_clearance_per_link"] = per_link;
+  j["max_penetration_of_safety_distance"] = m.max_penetration_of_safety;
+  j["max_velocity_ratio"] = m.max_velocity_ratio;
+  // null when no joint has an acceleration (jerk) limit: there is no ratio to report
+  const bool has_acceleration = model.accelerationLimits().array().isFinite().any();
+  const bool has_jerk = model.jerkLimits().array().isFinite().any();
+  j["max_acceleration_ratio"] = has_acceleration ? nlohmann::json(m.max_acceleration_ratio) : nlohmann::json(nullptr);
+  j["max_jerk_ratio"] = has_jerk ? nlohmann::json(m.max_jerk_ratio) : nlohmann::json(nullptr);
+  j["max_position_violation"] = m.max_position_violation;
+  j["min_joint_range_margin"] = finite(m.min_joint_range_margin);
+  j["jerk_rms"] = m.jerk_rms;
+  j["jerk_rms_after_settle"] = settled(m.jerk_rms_after_settle);
+  j["jerk_max_after_settle"] = settled(m.jerk_max_after_settle);
+  j["acceleration_reversals"] = has_acceleration ? nlohmann::json(m.acceleration_reversals) : nlohmann::json(nullptr);
+  j["acceleration_reversals_unforced"] =
+      has_acceleration ? nlohmann::json(m.acceleration_reversals_unforced) : nlohmann::json(nullptr);
+  j["first_reversal_time"] = m.acceleration_reversals > 0 ? nlohmann::json(m.first_reversal_time) : nlohmann::json(nullptr);
+  j["sigma_min"] = finite(m.sigma_min);
+  for (int k = 0; k < 4; ++k) j["steps_per_rung"][to_string(static_cast<Rung>(k))] = m.steps_per_rung[static_cast<std::size_t>(k)];
+  j["invalid_input_steps"] = m.invalid_input_steps;
+  j["limit_recovery_steps"] = m.limit_recovery_steps;
+  j["solve_time_us"] = {{"p50", m.solve_time_p50_us}, {"p99", m.solve_time_p99_us}, {"max", m.solve_time_max_us}};
+  return j;
+}
+
+std::string jsonText(const nlohmann::json& j) {
+  return j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
+}
+
+WitnessProvider proximityWitnesses(geometry::Proximity& proximity) {
+  return [&proximity](double t, const RobotModel&, const KinematicsData& data, std::vector<Witness>& w) {
+    proximity.compute(data, t, w);
+  };
+}
+
+RunSize checkRunSize(const Scenario& s, std::int64_t max_steps) {
+  const double dt = s.simulation.dt;
+  const double duration = s.simulation.duration > 0 ? s.simulation.duration : s.trajectory->duration();
+  const std::string what = "controller.dt " + formatNumber(dt) + " s, duration " + formatNumber(duration) + " s";
+  RunSize size;
+  size.steps_per_method = stepCount(duration, dt);
+  if (size.steps_per_method < 1) throw InputError(s.file + ": " + what + ": no control step to run");
+  const auto methods = static_cast<std::int64_t>(s.methods.size());
+  const double total = static_cast<double>(size.steps_per_method) * static_cast<double>(methods);
+  // About 12 bytes a number and a few words per row.
+  const double row_bytes = 12.0 * csvColumnCount(*s.model) + 40.0;
+  const double csv = total * row_bytes;
+  if (total > static_cast<double>(max_steps)) {
+    throw InputError(s.file + ": " + what + ": " + formatNumber(static_cast<double>(size.steps_per_method)) +
+                     " steps x " + std::to_string(methods) + " methods = " + formatNumber(total) +
+                     " steps (about " + fixed(csv / 1e9, 1) + " GB of CSV), over the limit of " +
+                     std::to_string(max_steps) + " (--max-steps raises it)");
+  }
+  size.csv_bytes = static_cast<std::uintmax_t>(csv);
+  size.bytes = size.csv_bytes + (4u << 20);  // summary and figures
+  return size;
+}
+
+ScenarioRun runScenarioMethods(const Scenario& s, const WitnessProvider& witnesses, const RunHooks& hooks) {
+  return runMethods(s, witnesses, hooks, nullptr, nullptr);
+}
+
+ScenarioRun writeScenarioRun(const Scenario& s, const WitnessProvider& witnesses, OutputFolder& folder,
+                             const std::function<nlohmann::json()>& extra, const RunHooks& hooks) {
+  const fs::path& partial = folder.partial();
+  std::unique_ptr<CsvLog> csv;
+  FigureLog figure_rows;
+  auto sink = [&](const std::string& method) -> std::function<void(const LogRow&)> {
+    csv = std::make_unique<CsvLog>(partial / (method + ".csv"), *s.model);
+    figure_rows = FigureLog();
+    return [&](const LogRow& row) {
+      csv->add(row);
+      figure_rows.add(row);
+    };
+  };
+  auto after = [&](SimulationResult& result) {
+    result.log = figure_rows.take();
+    csv->close();
+  };
+  ScenarioRun run = runMethods(s, witnesses, hooks, sink, after);
+  if (extra) {
+    const nlohmann::json more = extra();  // kept alive for the loop (items() only refers to it)
+    for (const auto& [key, value] : more.items()) run.summary[key] = value;
+  }
+  writeText(partial / "summary.json", jsonText(run.summary));
+  if (run.interrupted || (hooks.cancelled && hooks.cancelled())) {
+    run.interrupted = true;
+    run.folder = partial;
+    return run;
+  }
+  if (hooks.drawing) hooks.drawing();
+  FigureInput figures;
+  figures.model = s.model.get();
+  figures.results = &run.results;
+  figures.obstacles = &s.obstacles;
+  figures.safety_distance = s.controller.vpcm.safety_distance;
+  figures.title = s.name;
+  fs::create_directories(partial / "plots");
+  run.figures = writeFigures(figures, partial / "plots");
+  folder.commit();
+  run.folder = folder.target();
+  return run;
+}
+
+}  // namespace irk
