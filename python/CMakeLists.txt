@@ -55,3 +55,20 @@ if(IRK_INSTALL)
   install(TARGETS irk_python LIBRARY DESTINATION ${IRK_PYTHON_INSTALL_DIR})
   install(FILES ${IRK_PYTHON_FILES} DESTINATION ${IRK_PYTHON_INSTALL_DIR})
 endif()
+
+if(IRK_BUILD_TESTS)
+  # The C++ side of the kinematics comparison, and one ctest entry per pytest file (they run in
+  # parallel). The tests write nothing into the source tree (no .pyc, no pytest cache).
+  find_package(nlohmann_json REQUIRED)
+  add_executable(irk_python_reference tests/kinematics_reference.cpp)
+  target_link_libraries(irk_python_reference PRIVATE irk::irk nlohmann_json::nlohmann_json)
+  file(GLOB IRK_PYTHON_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_*.py)
+  foreach(test_file ${IRK_PYTHON_TESTS})
+    get_filename_component(test_name ${test_file} NAME_WE)
+    add_test(NAME python.${test_name}
+             COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${test_file}
+             WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/tests)
+    set_tests_properties(python.${test_name} PROPERTIES LABELS python ENVIRONMENT
+      "PYTHONPATH=${PROJECT_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1;IRK_PROJECT_DIR=${PROJECT_SOURCE_DIR};IRK_SHARED_DIR=${IRK_SHARED_DIR};IRK_CLI=$<TARGET_FILE:irk_cli>;IRK_PYTHON_REFERENCE=$<TARGET_FILE:irk_python_reference>;IRK_BUILD_DIR=${PROJECT_BINARY_DIR}")
+  endforeach()
+endif()

@@ -660,13 +660,29 @@ TEST(ScenarioFile, AMovingCloudIsARigidBodyWithTheExactPointVelocity) {
 namespace irk {
 namespace {
 
-// FNV-1a (64 bits) of a CSV's text without its last column (solve_time_us, the only timing one).
+// A CSV cell as the CSV wrote it before it held every digit: a number in 9 significant digits.
+std::string nineDigits(const std::string& cell) {
+  char* end = nullptr;
+  const double v = std::strtod(cell.c_str(), &end);
+  if (cell.empty() || *end != '\0') return cell;  // text (rung, binding, status, the header)
+  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.9g", v);
+  return buffer;
+}
+
+// FNV-1a (64 bits) of a CSV's text without its last column (solve_time_us, the only timing one),
+// its numbers in 9 significant digits: the digests span the change to round-trip numbers.
 std::uint64_t digestWithoutTiming(const std::filesystem::path& csv) {
   std::ifstream in(csv);
   std::string line;
   std::uint64_t h = 0xcbf29ce484222325ull;
   while (std::getline(in, line)) {
-    const std::string kept = line.substr(0, line.rfind(',')) + "\n";
+    std::string kept;
+    std::stringstream cells(line.substr(0, line.rfind(',')));
+    std::string cell;
+    for (bool first = true; std::getline(cells, cell, ','); first = false) kept += (first ? "" : ",") + nineDigits(cell);
+    kept += "\n";
     for (const unsigned char c : kept) h = (h ^ c) * 0x100000001b3ull;
   }
   return h;

@@ -1,5 +1,6 @@
 #include "irk/scenario/run.hpp"
 
+#include <charconv>
 #include <chrono>
 #include <cstdio>
 #include <fstream>
@@ -17,14 +18,12 @@ namespace fs = std::filesystem;
 
 namespace {
 
+// The shortest text that reads back as the same double (inf, -inf and nan as such): the CSV holds
+// exactly the numbers the run computed.
 void writeNumber(std::ofstream& file, double v) {
-  if (std::isinf(v)) {
-    file << (v > 0 ? "inf" : "-inf");
-    return;
-  }
   char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.9g", v);
-  file << buffer;
+  const auto end = std::to_chars(buffer, buffer + sizeof buffer, v).ptr;
+  file.write(buffer, end - buffer);
 }
 
 // One method's CSV, a row at a time as the run computes them (memory does not grow with the run).
@@ -214,8 +213,8 @@ RunSize checkRunSize(const Scenario& s, std::int64_t max_steps) {
   if (size.steps_per_method < 1) throw InputError(s.file + ": " + what + ": no control step to run");
   const auto methods = static_cast<std::int64_t>(s.methods.size());
   const double total = static_cast<double>(size.steps_per_method) * static_cast<double>(methods);
-  // About 12 bytes a number and a few words per row.
-  const double row_bytes = 12.0 * csvColumnCount(*s.model) + 40.0;
+  // About 20 bytes a number (17 digits, sign, point, comma) and a few words per row.
+  const double row_bytes = 20.0 * csvColumnCount(*s.model) + 40.0;
   const double csv = total * row_bytes;
   if (total > static_cast<double>(max_steps)) {
     throw InputError(s.file + ": " + what + ": " + formatNumber(static_cast<double>(size.steps_per_method)) +

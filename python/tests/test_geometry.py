@@ -1,0 +1,104 @@
+"""Obstacles, clouds and witnesses from Python: a cloud from an array gives the witnesses of its
+file, a sphere's witness is its analytic distance, readers return arrays."""
+
+import numpy as np
+import pytest
+
+import irk
+from conftest import IRK7_Q
+
+
+def pose(x, y, z):
+    X = np.eye(4)
+    X[:3, 3] = [x, y, z]
+    return X
+
+
+def witness_key(w):
+    return (w.link, w.other_link, w.pair_id, round(w.distance, 12))
+
+
+def test_a_cloud_from_an_array_gives_the_witnesses_of_its_file(shared, irk7):
+    path = shared / "pointclouds/pcl_table_scene_mug_stereo/table_scene_mug_stereo_textured.pcd"
+    cloud = irk.read_point_cloud(path)
+    points = cloud.points
+    assert points.dtype == np.float32 and points.shape[1] == 3 and len(points) == len(cloud)
+    # Put the cloud where the arm can reach it.
+    place = pose(0.3, -0.2, 0.0)
+    from_file = irk.Obstacle.point_cloud("mug", path, resolution=0.02, pose=place)
+    from_array = irk.Obstacle.point_cloud("mug", points, resolution=0.02, pose=place)
+    from_reader = irk.Obstacle.point_cloud("mug", cloud, resolution=0.02, pose=place)
+    assert from_file.cloud.num_occupied == from_array.cloud.num_occupied == from_reader.cloud.num_occupied > 0
+    options = irk.ProximityOptions()
+    options.query_distance = 1.0
+    options.self_collision = False
+    for q in (IRK7_Q, np.zeros(7)):
+        sets = [sorted(map(witness_key, irk.Proximity(irk7, [o], options).compute(q, 0.0)))
+                for o in (from_file, from_array, from_reader)]
+        assert sets[0] and sets[0] == sets[1] == sets[2]
+
+
+def test_a_sphere_witness_is_the_analytic_distance(irk7):
+    centre = np.array([0.5, 0.3, 0.7])
+    sphere = irk.Obstacle.sphere("ball", 0.1, irk.Motion.constant_velocity(pose(*centre), [0.1, 0, 0]))
+    options = irk.ProximityOptions()
+    options.query_distance = 5.0
+    options.self_collision = False
+    proximity = irk.Proximity(irk7, [sphere], options)
+    t = 0.5
+    witnesses = proximity.compute(IRK7_Q, t)
+    assert len(witnesses) > 0
+    moved = centre + [0.05, 0, 0]
+    for w in witnesses:
+        # the obstacle point lies on the sphere, the normal points from it to the link point
+        assert abs(np.linalg.norm(w.p_obstacle_W - moved) - 0.1) < 1e-9
+        d = np.linalg.norm(w.p_link_W - w.p_obstacle_W)
+        assert abs(d - w.distance) < 1e-9
+        np.testing.assert_allclose(w.normal_W, (w.p_link_W - w.p_obstacle_W) / d, atol=1e-9)
+        np.testing.assert_allclose(w.obstacle_velocity_W, [0.1, 0, 0], atol=1e-12)
+    # A WitnessList is filled in place.
+    out = irk.WitnessList()
+    same = proximity.compute(IRK7_Q, t, out=out)
+    assert same is out and len(out) == len(witnesses)
+
+
+def test_every_shape_motion_and_map(tmp_path, irk7):
+    obstacles = [
+        irk.Obstacle.sphere("s", 0.05, pose(0.4, 0, 0.5)),
+        irk.Obstacle.box("b", [0.2, 0.2, 0.02], irk.Motion.fixed(pose(0.0, 0.5, 0.1))),
+        irk.Obstacle.cylinder("c", 0.03, 0.4, irk.Motion.waypoints([0, 1], [pose(0, -0.5, 0.5), pose(0.2, -0.5, 0.5)])),
+        irk.Obstacle.capsule("k", 0.03, 0.2),
+        irk.Obstacle.mesh("m", irk.Mesh(np.array([[0, 0, 0], [0.1, 0, 0], [0, 0.1, 0], [0, 0, 0.1]]) + [0.3, 0.3, 0.3],
+                                        np.array([[0, 2, 1], [0, 1, 3], [0, 3, 2], [1, 2, 3]]))),
+    ]
+    assert [o.shape for o in obstacles] == [irk.ObstacleShape.SPHERE, irk.ObstacleShape.BOX, irk.ObstacleShape.CYLINDER,
+                                            irk.ObstacleShape.CAPSULE, irk.ObstacleShape.MESH]
+    np.testing.assert_allclose(obstacles[2].motion.pose(0.5)[:3, 3], [0.1, -0.5, 0.5])
+    prox = irk.Proximity(irk7, obstacles)
+    prox.compute(IRK7_Q, 0.25)
+    assert prox.stats.pairs_tested >= 0 and len(prox.capsules) > 0
+    # Occupancy maps: points in, a .bt out and back.
+    points = np.random.default_rng(1).uniform(-0.2, 0.2, (500, 3))
+    grid = irk.OccupancyMap(resolution=0.05, mode=irk.InsertMode.OCCUPIED_ONLY)
+    grid.insert(points)
+    path = tmp_path / "map.bt"
+    grid.save(path)
+    again = irk.OccupancyMap.load(path)
+    assert again.num_occupied == grid.num_occupied > 0
+    np.testing.assert_allclose(np.sort(again.occupied_centres(), axis=0), np.sort(grid.occupied_centres(), axis=0))
+    assert grid.is_occupied(grid.occupied_centres()[0])
+    # A cloud whose points are all NaN is refused, naming it.
+    with pytest.raises(irk.InputError, match="nans: no valid point"):
+        irk.Obstacle.point_cloud("nans", np.full((4, 3), np.nan))
+
+
+def test_readers_return_arrays(shared):
+    for path in (shared / "pointclouds/pcl_grabber_sequence").glob("*.pcd"):
+        cloud = irk.read_pcd(path)
+        assert cloud.points.shape == (len(cloud), 3) and cloud.organized
+        assert np.all(np.isfinite(cloud.points)) and cloud.dropped > 0
+        np.testing.assert_array_equal(irk.read_points(path), cloud.points)
+    octomap = irk.OccupancyMap.load(shared / "pointclouds/octomap_fr079/geb079.bt")
+    assert octomap.num_occupied > 1000
+    obstacle = irk.Obstacle.from_file("fr079", shared / "pointclouds/octomap_fr079/geb079.bt")
+    assert obstacle.cloud.num_occupied == octomap.num_occupied

@@ -1,0 +1,112 @@
+"""Scenarios from Python: the summary is summary.json's, the logs are keyed by the CSV's columns,
+a folder run writes what `irk run` writes and refuses what irk run refuses, and a scenario built in
+Python runs as the file it mirrors."""
+
+import json
+
+import numpy as np
+import pytest
+
+import irk
+from conftest import run_cli
+
+TIMINGS = {"solve_time_us"}
+
+
+def without_timings(summary):
+    out = json.loads(json.dumps(summary))
+    for metrics in out["methods"].values():
+        for key in TIMINGS:
+            metrics.pop(key)
+    return out
+
+
+def test_the_summary_is_summary_json_and_the_logs_the_csv(project, cli, tmp_path):
+    path = project / "data/scenarios/irk7_moving_sphere.yaml"
+    code, _, err = run_cli(cli, "run", path, "-o", tmp_path / "cli", "--duration", "1.5")
+    assert code == 0, err
+    on_disk = json.loads((tmp_path / "cli/summary.json").read_text())
+    run = irk.run_scenario(path, duration=1.5)
+    assert without_timings(run.summary) == without_timings(on_disk)
+    assert set(run.summary["methods"]["irk"]["solve_time_us"]) == {"p50", "p99", "max"}
+    for method in run.methods:
+        header = (tmp_path / "cli" / f"{method}.csv").read_text().split("\n", 1)[0].split(",")
+        log = run.logs[method]
+        assert list(log) == header
+        csv = np.genfromtxt(tmp_path / "cli" / f"{method}.csv", delimiter=",", names=True, dtype=None, encoding="utf-8")
+        assert len(log["t"]) == len(csv) == 1500
+        for column in header:
+            if column in ("rung", "binding", "status"):
+                assert log[column].dtype.kind == "U"
+                assert list(log[column]) == [str(v) for v in csv[column]]
+            elif column != "solve_time_us":
+                assert log[column].dtype == np.float64
+                np.testing.assert_allclose(log[column], csv[column], rtol=2e-9, atol=1e-12)
+
+
+def test_a_folder_run_writes_what_irk_run_writes_and_keeps_its_promises(project, tmp_path):
+    path = project / "data/scenarios/paper_example1.yaml"
+    out = tmp_path / "out"
+    run = irk.run_scenario(path, out, methods="irk,dls", duration=0.5)
+    assert run.folder == str(out) and not run.interrupted
+    assert sorted(p.name for p in out.iterdir()) == sorted([".irk-output", "dls.csv", "irk.csv", "plots", "summary.json"])
+    assert run.figures and all((out / "plots" / f).is_file() for f in run.figures)
+    assert json.loads((out / "summary.json").read_text())["methods"].keys() == {"irk", "dls"}
+    # Again without force: refused, nothing changed.
+    before = (out / "irk.csv").read_bytes()
+    with pytest.raises(irk.InputError, match="force"):
+        irk.run_scenario(path, out, methods="irk", duration=0.5)
+    assert (out / "irk.csv").read_bytes() == before
+    irk.run_scenario(path, out, methods="irk", duration=0.25, force=True)
+    assert not (out / "dls.csv").exists()
+    # A folder irk did not write is never replaced, force or not.
+    mine = tmp_path / "mine"
+    mine.mkdir()
+    (mine / "notes.txt").write_text("keep me")
+    with pytest.raises(irk.InputError):
+        irk.run_scenario(path, mine, force=True)
+    assert (mine / "notes.txt").read_text() == "keep me"
+    # The output may not be one of the scenario's inputs.
+    with pytest.raises(irk.InputError):
+        irk.run_scenario(path, project / "robots/planar4", force=True)
+
+
+def test_a_scenario_built_in_python_runs_as_the_file(project):
+    loaded = irk.Scenario.load(project / "data/scenarios/paper_example1.yaml")
+    built = irk.Scenario(loaded.model, loaded.trajectory, initial_q=loaded.initial_q, methods=["irk"],
+                         controller=loaded.controller, obstacles=loaded.obstacles, proximity=loaded.proximity,
+                         name="mirror", settle_time=loaded.simulation.settle_time, form=loaded.simulation.form)
+    loaded.methods = ["irk"]
+    a, b = loaded.run(), built.run()
+    assert b.summary["scenario"] == "mirror"
+    np.testing.assert_array_equal(a.logs["irk"]["q0"], b.logs["irk"]["q0"])
+    assert without_timings(a.summary)["methods"] == without_timings(b.summary)["methods"]
+    np.testing.assert_array_equal(a.final_q["irk"], b.final_q["irk"])
+
+
+def test_overrides_parameters_and_warnings(project, tmp_path):
+    s = irk.Scenario.load(project / "data/scenarios/paper_example1.yaml")
+    assert s.inputs[0].endswith("paper_example1.yaml")
+    assert s.log_columns()[:3] == ["t", "q0", "q1"]
+    params = s.current_parameters()
+    assert params["sigma1"] == 0.2
+    names = {p["name"] for p in irk.tunable_parameters()}
+    assert set(params) <= names
+    s.apply_parameters({"sigma1": 0.15})
+    assert s.controller.vpcm.sigma1 == 0.15
+    with pytest.raises(irk.InputError, match="sigma1"):
+        s.apply_parameters({"sigma1": -1.0})
+    with pytest.raises(irk.InputError, match="twice"):
+        s.override(methods="irk,irk")
+    with pytest.raises(irk.InputError, match="--duration"):
+        s.override(duration=1e9)
+    s.override(methods="dls", duration=0.1)
+    assert s.methods == ["dls"]
+    run = s.run()
+    assert list(run.logs) == ["dls"] and len(run.logs["dls"]["t"]) == 100
+    p = tmp_path / "p.yaml"
+    p.write_text("controller:\n  sigma1: 0.1\n  sigma2: 0.3\n")
+    assert irk.read_parameter_file(p) == {"sigma1": 0.1, "sigma2": 0.3}
+    p.write_text("controller:\n  sigma9: 0.1\n")
+    with pytest.raises(irk.InputError, match="sigma9"):
+        irk.read_parameter_file(p)
