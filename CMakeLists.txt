@@ -68,6 +68,9 @@ function(irk_library target export_name)
   endif()
 endfunction()
 
+if(IRK_BUILD_TESTS)
+  enable_testing()  # before any folder adds its tests (python/ does)
+endif()
 add_subdirectory(libirk)
 add_subdirectory(geometry)
 add_subdirectory(scenario)
@@ -83,8 +86,12 @@ if(IRK_BUILD_PYTHON AND NOT IRK_SANITIZE)
 endif()
 
 if(IRK_BUILD_TESTS)
-  enable_testing()
   add_subdirectory(tests)
+  add_subdirectory(examples/cpp)
+  # The examples, run as a new user would (skipped without the shared folder's robots).
+  add_test(NAME examples.cpp_follow_circle COMMAND follow_circle ${IRK_SHARED_DIR} ${PROJECT_SOURCE_DIR})
+  set_tests_properties(examples.cpp_follow_circle PROPERTIES LABELS examples SKIP_RETURN_CODE 77
+                       PASS_REGULAR_EXPRESSION "closest approach to the ball")
 endif()
 if(IRK_BUILD_BENCHMARKS)
   add_subdirectory(bench)

@@ -36,17 +36,17 @@ set_target_properties(irk_python PROPERTIES
 target_link_libraries(irk_python PRIVATE irk::irk irk::geometry irk::scenario)
 target_compile_options(irk_python PRIVATE -Wall -Wextra)
 
-# The pure-Python files, copied into the build tree's package at build time.
-set(IRK_PYTHON_FILES __init__.py __init__.pyi py.typed)
-foreach(file ${IRK_PYTHON_FILES})
-  add_custom_command(TARGET irk_python POST_BUILD
-    COMMAND ${CMAKE_COMMAND} -E copy_if_different ${CMAKE_CURRENT_SOURCE_DIR}/irk/${file}
-            ${IRK_PYTHON_PACKAGE_DIR}/${file})
-endforeach()
-# Re-copy when a pure-Python file changes even if the module does not.
-add_custom_target(irk_python_files ALL
+# The pure-Python files, copied into the build tree's package; then the type stubs of the compiled
+# module, generated from its own signatures and docstrings (python/stubgen.py).
+set(IRK_PYTHON_FILES __init__.py py.typed)
+add_custom_target(irk_python_files
   COMMAND ${CMAKE_COMMAND} -E copy_directory ${CMAKE_CURRENT_SOURCE_DIR}/irk ${IRK_PYTHON_PACKAGE_DIR}
   COMMENT "irk Python package files")
+add_dependencies(irk_python irk_python_files)
+add_custom_command(TARGET irk_python POST_BUILD
+  COMMAND ${CMAKE_COMMAND} -E env PYTHONPATH=${PROJECT_BINARY_DIR}/python PYTHONDONTWRITEBYTECODE=1
+          ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/stubgen.py ${IRK_PYTHON_PACKAGE_DIR}/_irk.pyi
+  COMMENT "irk Python type stubs")
 
 if(IRK_INSTALL)
   set(IRK_PYTHON_INSTALL_DIR
@@ -54,6 +54,7 @@ if(IRK_INSTALL)
       "Where cmake --install puts the Python package (relative to the prefix)")
   install(TARGETS irk_python LIBRARY DESTINATION ${IRK_PYTHON_INSTALL_DIR})
   install(FILES ${IRK_PYTHON_FILES} DESTINATION ${IRK_PYTHON_INSTALL_DIR})
+  install(FILES ${IRK_PYTHON_PACKAGE_DIR}/_irk.pyi DESTINATION ${IRK_PYTHON_INSTALL_DIR})
 endif()
 
 if(IRK_BUILD_TESTS)
@@ -69,6 +70,6 @@ if(IRK_BUILD_TESTS)
              COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${test_file}
              WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/tests)
     set_tests_properties(python.${test_name} PROPERTIES LABELS python ENVIRONMENT
-      "PYTHONPATH=${PROJECT_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1;IRK_PROJECT_DIR=${PROJECT_SOURCE_DIR};IRK_SHARED_DIR=${IRK_SHARED_DIR};IRK_CLI=$<TARGET_FILE:irk_cli>;IRK_PYTHON_REFERENCE=$<TARGET_FILE:irk_python_reference>;IRK_BUILD_DIR=${PROJECT_BINARY_DIR}")
+      "PYTHONPATH=${PROJECT_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1;IRK_PROJECT_DIR=${PROJECT_SOURCE_DIR};IRK_SHARED_DIR=${IRK_SHARED_DIR};IRK_CLI=$<TARGET_FILE:irk_cli>;IRK_PYTHON_REFERENCE=$<TARGET_FILE:irk_python_reference>;IRK_FOLLOW_CIRCLE=$<TARGET_FILE:follow_circle>;IRK_BUILD_DIR=${PROJECT_BINARY_DIR}")
   endforeach()
 endif()

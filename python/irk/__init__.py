@@ -29,6 +29,7 @@ __version__ = "0.1.0"
 
 __all__ = [name for name in dir(_irk) if not name.startswith("_")] + [
     "read_points",
+    "pose",
     "run_scenario",
     "fields",
 ]
@@ -56,6 +57,17 @@ for _cls in (_irk.TaskOptions, _irk.JointBoundOptions, _irk.OtmmOptions, _irk.Vp
              _irk.ControllerOptions, _irk.BaselineOptions, _irk.ProximityOptions):
     _cls.__repr__ = _options_repr
 del _cls
+
+
+def pose(position=(0.0, 0.0, 0.0), rotation=None):
+    """A 4x4 homogeneous transform from a position (3) and a rotation matrix (3x3, default identity)."""
+    import numpy as np
+
+    X = np.eye(4)
+    X[:3, 3] = position
+    if rotation is not None:
+        X[:3, :3] = rotation
+    return X
 
 
 def read_points(path: _Union[str, "_os.PathLike[str]"]):

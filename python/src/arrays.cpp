@@ -34,6 +34,18 @@ py::array_t<double, py::array::c_style> realArray(const py::handle& object, cons
 
 Eigen::Map<const Eigen::VectorXd> vectorArg(const py::handle& object, const char* name, Eigen::Index size,
                                             py::array_t<double, py::array::c_style>& keep) {
+  // The fast path of the control loop: a 1-D float64 array of the right size, contiguous and
+  // aligned, read in place (no dtype object is made to compare with).
+  using py::detail::npy_api;
+  const npy_api& api = npy_api::get();
+  if (api.PyArray_Check_(object.ptr())) {
+    const auto* a = py::detail::array_proxy(object.ptr());
+    const int flags = npy_api::NPY_ARRAY_C_CONTIGUOUS_ | npy_api::NPY_ARRAY_ALIGNED_;
+    if (a->nd == 1 && (a->flags & flags) == flags && py::detail::array_descriptor_proxy(a->descr)->type_num == npy_api::NPY_DOUBLE_ &&
+        py::detail::array_descriptor_proxy(a->descr)->byteorder != '>' && (size < 0 || a->dimensions[0] == size)) {
+      return {reinterpret_cast<const double*>(a->data), static_cast<Eigen::Index>(a->dimensions[0])};
+    }
+  }
   keep = realArray(object, name);
   if (keep.ndim() != 1 || (size >= 0 && keep.shape(0) != size)) {
     throw InputError(std::string(name) + ": expected an array of " +

@@ -3,6 +3,9 @@
 
 #include <pybind11/stl_bind.h>
 
+#include <chrono>
+#include <optional>
+
 #include "common.hpp"
 
 #include "irk/baselines.hpp"
@@ -12,41 +15,6 @@
 namespace irk::python {
 
 namespace {
-
-// `Options(**fields)`: each keyword sets the field of that name; another name is an InputError
-// naming it and listing the fields.
-template <class T>
-T fromKeywords(const py::kwargs& kwargs) {
-  py::object object = py::cast(T{});
-  const py::object type = py::type::of(object);
-  for (const auto& [key, value] : kwargs) {
-    const std::string name = py::str(key);
-    if (name.rfind('_', 0) == 0 || !py::hasattr(type, name.c_str()) ||
-        !py::isinstance(type.attr(name.c_str()), py::module_::import("builtins").attr("property"))) {
-      std::string fields;
-      for (const py::handle& attribute : type.attr("__dict__").attr("keys")()) {
-        const std::string a = py::str(attribute);
-        if (a.rfind('_', 0) != 0 && py::isinstance(type.attr(a.c_str()), py::module_::import("builtins").attr("property"))) {
-          fields += (fields.empty() ? "" : ", ") + a;
-        }
-      }
-      throw InputError(std::string(py::str(type.attr("__name__"))) + ": unknown field '" + name +
-                       "' (fields: " + fields + ")");
-    }
-    object.attr(name.c_str()) = value;
-  }
-  return object.cast<T>();
-}
-
-template <class T, class... Extra>
-py::class_<T> optionsClass(py::module_& m, const char* name, const char* doc) {
-  py::class_<T> cls(m, name, doc);
-  cls.def(py::init([](const py::kwargs& kwargs) { return fromKeywords<T>(kwargs); }),
-          "Defaults, with the fields given as keywords set (an unknown one is an InputError).");
-  cls.def("__copy__", [](const T& self) { return T(self); });
-  cls.def("__deepcopy__", [](const T& self, const py::dict&) { return T(self); }, py::arg("memo"));
-  return cls;
-}
 
 int numJoints(const VelocityController& controller) { return static_cast<int>(controller.kinematics().q().size()); }
 
@@ -146,7 +114,8 @@ void bindControl(py::module_& m) {
              if (!twist.is_none()) r.twist = vectorValue(twist, "twist", 6);
              return r;
            }),
-           py::arg("pose") = py::none(), py::arg("twist") = py::none())
+           py::arg("pose") = py::none(), py::arg("twist") = py::none(),
+           "pose: 4x4 homogeneous transform (default identity); twist: [v; w] (default 0).")
       .def_property(
           "pose", [](const TaskReference& r) { return poseArray(r.pose); },
           [](TaskReference& r, const py::handle& pose) { r.pose = poseArg(pose, "pose"); })
@@ -160,18 +129,18 @@ void bindControl(py::module_& m) {
   py::class_<CircleTrajectory, Trajectory>(m, "CircleTrajectory", "A circle at constant speed, orientation held.")
       .def(py::init([](const py::handle& center, double radius, double period, const py::handle& normal,
                        const py::handle& x_axis, double start_angle, bool counter_clockwise,
-                       const py::handle& orientation, double duration) {
+                       const py::handle& orientation, const std::optional<double>& duration) {
              const auto R = matrixValue(orientation, "orientation", 3, 3);
              return CircleTrajectory(vector3Arg(center, "center"), radius, period, vector3Arg(normal, "normal"),
                                      vector3Arg(x_axis, "x_axis"), start_angle, counter_clockwise,
-                                     Eigen::Matrix3d(R), duration);
+                                     Eigen::Matrix3d(R), duration.value_or(period));
            }),
            py::arg("center"), py::arg("radius"), py::arg("period"), py::arg("normal") = Eigen::Vector3d::UnitZ(),
            py::arg("x_axis") = Eigen::Vector3d::UnitX(), py::arg("start_angle") = 0.0,
            py::arg("counter_clockwise") = true, py::arg("orientation") = Eigen::Matrix3d::Identity(),
-           py::arg("duration") = 0.0,
+           py::arg("duration") = py::none(),
            "center (3), radius (m), period (s), the plane's normal and x axis, the start angle from x_axis, "
-           "the orientation held (3x3), duration (s; 0: one period).");
+           "the orientation held (3x3), duration (s; default: one period).");
   py::class_<WaypointTrajectory, Trajectory>(
       m, "WaypointTrajectory", "Timed poses; straight lines and geodesics between them with minimum-jerk timing.")
       .def(py::init([](const std::vector<double>& times, const py::sequence& poses) {
@@ -185,7 +154,8 @@ void bindControl(py::module_& m) {
 
   // ---- witnesses ----
   py::class_<Witness>(m, "Witness", "The nearest points of one (link shape, obstacle) pair, in the world frame.")
-      .def(py::init([](const py::kwargs& kwargs) { return fromKeywords<Witness>(kwargs); }))
+      .def(py::init([](const py::kwargs& kwargs) { return fromKeywords<Witness>(kwargs); }),
+           "A witness with the fields given as keywords (an unknown one is an InputError).")
       .def_readwrite("link", &Witness::link, "Index into RobotModel.links.")
       .def_readwrite("p_link_W", &Witness::p_link_W)
       .def_readwrite("p_obstacle_W", &Witness::p_obstacle_W)
@@ -208,7 +178,7 @@ void bindControl(py::module_& m) {
       .def_readwrite("axes", &TaskOptions::axes)
       .def_readwrite("position_gain", &TaskOptions::position_gain)
       .def_readwrite("orientation_gain", &TaskOptions::orientation_gain)
-      .def("validate", &TaskOptions::validate, py::arg("model"));
+      .def("validate", &TaskOptions::validate, py::arg("model"), "Raises InputError naming the field when a value does not fit model.");
   optionsClass<JointBoundOptions>(m, "JointBoundOptions", "Factors and policies of the joint bounds.")
       .def_readwrite("position_factor_lower", &JointBoundOptions::position_factor_lower)
       .def_readwrite("position_factor_upper", &JointBoundOptions::position_factor_upper)
@@ -216,13 +186,13 @@ void bindControl(py::module_& m) {
       .def_readwrite("acceleration_factor", &JointBoundOptions::acceleration_factor)
       .def_readwrite("braking", &JointBoundOptions::braking)
       .def_readwrite("recovery_time", &JointBoundOptions::recovery_time)
-      .def("validate", &JointBoundOptions::validate);
+      .def("validate", &JointBoundOptions::validate, "Raises InputError naming the field when a value is out of range.");
   optionsClass<OtmmOptions>(m, "OtmmOptions", "Singularity avoidance by online task modification.")
       .def_readwrite("enabled", &OtmmOptions::enabled)
       .def_readwrite("sigma_s", &OtmmOptions::sigma_s)
       .def_readwrite("kappa", &OtmmOptions::kappa)
       .def_readwrite("characteristic_length", &OtmmOptions::characteristic_length)
-      .def("validate", &OtmmOptions::validate);
+      .def("validate", &OtmmOptions::validate, "Raises InputError naming the field when a value is out of range.");
   optionsClass<VpcmOptions>(m, "VpcmOptions", "Obstacle avoidance rows (safety distance d_S, buffers sigma1 < sigma2).")
       .def_readwrite("enabled", &VpcmOptions::enabled)
       .def_readwrite("safety_distance", &VpcmOptions::safety_distance)
@@ -233,12 +203,12 @@ void bindControl(py::module_& m) {
       .def_readwrite("recovery_gain", &VpcmOptions::recovery_gain)
       .def_readwrite("max_rows", &VpcmOptions::max_rows)
       .def("reach", &VpcmOptions::reach, "d_S + sigma2: pairs farther apart get no row.")
-      .def("validate", &VpcmOptions::validate);
+      .def("validate", &VpcmOptions::validate, "Raises InputError naming the field when a value is out of range.");
   optionsClass<QpSettings>(m, "QpSettings", "Tolerances and iteration limit of the QP solver.")
       .def_readwrite("feasibility_tolerance", &QpSettings::feasibility_tolerance)
       .def_readwrite("dependency_tolerance", &QpSettings::dependency_tolerance)
       .def_readwrite("max_iterations", &QpSettings::max_iterations)
-      .def("validate", &QpSettings::validate);
+      .def("validate", &QpSettings::validate, "Raises InputError naming the field when a value is out of range.");
   optionsClass<ControllerOptions>(m, "ControllerOptions",
                                   "Parameters of the method's step (validated by validate(model) and by Controller).")
       .def_readwrite("dt", &ControllerOptions::dt, "Control period (s) > 0.")
@@ -255,7 +225,8 @@ void bindControl(py::module_& m) {
       .def_readwrite("obstacle_softening_weight", &ControllerOptions::obstacle_softening_weight)
       .def_readwrite("warm_start", &ControllerOptions::warm_start)
       .def_readwrite("qp", &ControllerOptions::qp)
-      .def("validate", &ControllerOptions::validate, py::arg("model"));
+      .def("validate", &ControllerOptions::validate, py::arg("model"),
+           "Raises InputError naming the field (ControllerOptions.vpcm.sigma2: ...) when a value is out of range or does not fit model.");
   optionsClass<BaselineOptions>(m, "BaselineOptions", "What only the baselines have.")
       .def_readwrite("clip_to_bounds", &BaselineOptions::clip_to_bounds)
       .def_readwrite("pinv_tolerance", &BaselineOptions::pinv_tolerance)
@@ -268,7 +239,7 @@ void bindControl(py::module_& m) {
       .def_readwrite("task_weight", &BaselineOptions::task_weight)
       .def_readwrite("velocity_weight", &BaselineOptions::velocity_weight)
       .def_readwrite("obstacle_weight", &BaselineOptions::obstacle_weight)
-      .def("validate", &BaselineOptions::validate);
+      .def("validate", &BaselineOptions::validate, "Raises InputError naming the field when a value is out of range.");
 
   // ---- results ----
   py::class_<JointBounds>(m, "JointBounds", "The box lower <= qdot <= upper of one step, and where each side comes from.")
@@ -277,7 +248,7 @@ void bindControl(py::module_& m) {
       .def_readonly("lower_source", &JointBounds::lower_source)
       .def_readonly("upper_source", &JointBounds::upper_source)
       .def_readonly("state", &JointBounds::state)
-      .def("all_inside", &JointBounds::allInside);
+      .def("all_inside", &JointBounds::allInside, "True when every joint is INSIDE its limits.");
 
   py::class_<StepResult>(m, "StepResult", "Everything a step reports.")
       .def_readonly("status", &StepResult::status)
@@ -329,7 +300,23 @@ void bindControl(py::module_& m) {
                                                      "projection or the weighted-sum QP.")
       .def(py::init<const RobotModel&, BaselineKind, const ControllerOptions&, const BaselineOptions&>(),
            py::arg("model"), py::arg("kind"), py::arg("options") = ControllerOptions{},
-           py::arg("baseline_options") = BaselineOptions{}, py::keep_alive<1, 2>());
+           py::arg("baseline_options") = BaselineOptions{}, py::keep_alive<1, 2>(),
+           "Delta t, the task and the joint bounds come from options; raises InputError when they do not validate.");
+  // Benchmark support (bench/python/step_overhead.py): n steps in a C++ loop, each from the last
+  // command, as the Python loop it is compared with does; the seconds they took.
+  m.def(
+      "_time_cpp_steps",
+      [](VelocityController& controller, const py::handle& q, const py::handle& qdot_prev,
+         const TaskReference& reference, const std::vector<Witness>& witnesses, long n) {
+        Eigen::VectorXd qdot = vectorValue(qdot_prev, "qdot_prev", numJoints(controller));
+        const Eigen::VectorXd q_value = vectorValue(q, "q", numJoints(controller));
+        py::gil_scoped_release release;
+        const auto start = std::chrono::steady_clock::now();
+        for (long k = 0; k < n; ++k) qdot = controller.step(q_value, qdot, reference, witnesses).qdot;
+        return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      },
+      py::arg("controller"), py::arg("q"), py::arg("qdot_prev"), py::arg("reference"), py::arg("witnesses"),
+      py::arg("n"));
   m.def(
       "make_controller",
       [](const RobotModel& model, const std::string& name, const ControllerOptions& options,

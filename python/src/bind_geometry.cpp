@@ -97,7 +97,8 @@ void bindGeometry(py::module_& m) {
             return Motion::waypoints(times, std::move(p));
           },
           py::arg("times"), py::arg("poses"), "Through timed poses at constant twist between two of them.")
-      .def("pose", [](const Motion& motion, double t) { return poseArray(motion.pose(t)); }, py::arg("t"))
+      .def("pose", [](const Motion& motion, double t) { return poseArray(motion.pose(t)); }, py::arg("t"),
+           "4x4 pose at time t.")
       .def("point_velocity",
            [](const Motion& motion, const py::handle& p, double t) { return motion.pointVelocity(vector3Arg(p, "p"), t); },
            py::arg("p"), py::arg("t"), "Velocity at time t of the obstacle point that is at p then.")
@@ -146,10 +147,12 @@ void bindGeometry(py::module_& m) {
       .def(py::init([](double resolution, double max_range, InsertMode mode) {
              return std::make_shared<OccupancyMap>(mapOptions(resolution, max_range, mode));
            }),
-           py::arg("resolution") = 0.02, py::arg("max_range") = -1.0, py::arg("mode") = InsertMode::kRayCasting)
+           py::arg("resolution") = 0.02, py::arg("max_range") = -1.0, py::arg("mode") = InsertMode::kRayCasting,
+           "An empty map: voxel edge (m), longest ray kept (m; < 0: all), how clouds enter it.")
       .def_static("load", [](const py::object& path) { return std::make_shared<OccupancyMap>(OccupancyMap::load(pathArg(path))); },
                   py::arg("path"), "Loads a .bt or .ot OctoMap file.")
-      .def("save", [](const OccupancyMap& map, const py::object& path) { map.save(pathArg(path)); }, py::arg("path"))
+      .def("save", [](const OccupancyMap& map, const py::object& path) { map.save(pathArg(path)); }, py::arg("path"),
+           "Writes a .bt (occupancy only) or .ot (full) OctoMap file.")
       .def(
           "insert",
           [](OccupancyMap& map, const py::handle& cloud, const py::handle& pose) {
@@ -160,7 +163,7 @@ void bindGeometry(py::module_& m) {
           },
           py::arg("cloud"), py::arg("pose") = Eigen::Matrix4d::Identity(),
           "Inserts a cloud (PointCloud, N x 3 array or file) whose frame stands at pose in the world.")
-      .def("clear", &OccupancyMap::clear)
+      .def("clear", &OccupancyMap::clear, "Empties the map (for a replay that rebuilds each frame).")
       .def_property_readonly("resolution", &OccupancyMap::resolution)
       .def_property_readonly("num_occupied", &OccupancyMap::numOccupied)
       .def(
@@ -176,7 +179,7 @@ void bindGeometry(py::module_& m) {
           },
           "N x 3 array of the occupied voxels' centres.")
       .def("is_occupied", [](const OccupancyMap& map, const py::handle& p) { return map.isOccupied(vector3Arg(p, "p")); },
-           py::arg("p"));
+           py::arg("p"), "True when the voxel at p is known and occupied.");
 
   py::class_<Mesh, std::shared_ptr<Mesh>>(m, "Mesh", "A triangle mesh in metres.")
       .def(py::init([](const py::handle& vertices, const py::handle& triangles) {
@@ -197,7 +200,8 @@ void bindGeometry(py::module_& m) {
              if (mesh->triangles.empty()) throw InputError("triangles: expected at least one triangle");
              return mesh;
            }),
-           py::arg("vertices"), py::arg("triangles"))
+           py::arg("vertices"), py::arg("triangles"),
+           "From an N x 3 array of vertices (m) and an M x 3 array of vertex indices.")
       .def_static("load",
                   [](const py::object& path, const py::handle& scale) {
                     return std::make_shared<Mesh>(loadMesh(pathArg(path), vector3Arg(scale, "scale")));
@@ -229,22 +233,24 @@ void bindGeometry(py::module_& m) {
                   [](std::string name, double radius, const py::object& motion) {
                     return Obstacle::sphere(std::move(name), radius, motionArg(motion));
                   },
-                  py::arg("name"), py::arg("radius"), py::arg("motion") = py::none())
+                  py::arg("name"), py::arg("radius"), py::arg("motion") = py::none(), "A sphere of radius (m).")
       .def_static("box",
                   [](std::string name, const py::handle& size, const py::object& motion) {
                     return Obstacle::box(std::move(name), vector3Arg(size, "size"), motionArg(motion));
                   },
-                  py::arg("name"), py::arg("size"), py::arg("motion") = py::none())
+                  py::arg("name"), py::arg("size"), py::arg("motion") = py::none(), "A box of full sizes (x, y, z) (m).")
       .def_static("cylinder",
                   [](std::string name, double radius, double length, const py::object& motion) {
                     return Obstacle::cylinder(std::move(name), radius, length, motionArg(motion));
                   },
-                  py::arg("name"), py::arg("radius"), py::arg("length"), py::arg("motion") = py::none())
+                  py::arg("name"), py::arg("radius"), py::arg("length"), py::arg("motion") = py::none(),
+                  "A cylinder along its frame's z (m).")
       .def_static("capsule",
                   [](std::string name, double radius, double length, const py::object& motion) {
                     return Obstacle::capsule(std::move(name), radius, length, motionArg(motion));
                   },
-                  py::arg("name"), py::arg("radius"), py::arg("length"), py::arg("motion") = py::none())
+                  py::arg("name"), py::arg("radius"), py::arg("length"), py::arg("motion") = py::none(),
+                  "A capsule along its frame's z: the points within radius of a segment of length (m).")
       .def_static("mesh",
                   [](std::string name, const py::object& mesh, const py::object& motion) {
                     std::shared_ptr<Mesh> shared = py::isinstance<Mesh>(mesh)
@@ -302,8 +308,9 @@ void bindGeometry(py::module_& m) {
       .value("VOXEL_INDEX", CloudQuery::kVoxelIndex)
       .value("FCL_OCTREE", CloudQuery::kFclOctree);
 
-  py::class_<ProximityOptions>(m, "ProximityOptions", "How the distance queries are made.")
-      .def(py::init<>())
+  optionsClass<ProximityOptions>(m, "ProximityOptions",
+                                 "How the distance queries are made (default: one capsule per link, self-collision "
+                                 "on, the voxel index for clouds).")
       .def_readwrite("link_geometry", &ProximityOptions::link_geometry)
       .def_readwrite("max_capsules_per_link", &ProximityOptions::max_capsules_per_link)
       .def_readwrite("capsules_volume_ratio", &ProximityOptions::capsules_volume_ratio)
@@ -314,7 +321,7 @@ void bindGeometry(py::module_& m) {
       .def_readwrite("cloud_query", &ProximityOptions::cloud_query)
       .def_readwrite("self_collision", &ProximityOptions::self_collision)
       .def_readwrite("disabled_pairs", &ProximityOptions::disabled_pairs)
-      .def("validate", &ProximityOptions::validate);
+      .def("validate", &ProximityOptions::validate, "Raises InputError naming the field when a value is out of range.");
   m.def("read_srdf_disabled_pairs", [](const py::object& path) { return readSrdfDisabledPairs(pathArg(path)); },
         py::arg("path"), "The disable_collisions pairs of an SRDF file.");
 
@@ -322,8 +329,9 @@ void bindGeometry(py::module_& m) {
       .def_readonly("a", &Capsule::a)
       .def_readonly("b", &Capsule::b)
       .def_readonly("radius", &Capsule::radius)
-      .def("volume", &Capsule::volume)
-      .def("distance", [](const Capsule& c, const py::handle& p) { return c.distance(vector3Arg(p, "p")); }, py::arg("p"));
+      .def("volume", &Capsule::volume, "Its volume (m^3).")
+      .def("distance", [](const Capsule& c, const py::handle& p) { return c.distance(vector3Arg(p, "p")); }, py::arg("p"),
+           "Signed distance from p to its surface (negative inside).");
   py::class_<LinkCapsule>(m, "LinkCapsule", "A capsule of one link (or of one part of it), in the link frame.")
       .def_readonly("link", &LinkCapsule::link)
       .def_readonly("part", &LinkCapsule::part)
@@ -331,7 +339,7 @@ void bindGeometry(py::module_& m) {
       .def_readonly("capsule", &LinkCapsule::capsule)
       .def_readonly("capsule_volume", &LinkCapsule::capsule_volume)
       .def_readonly("hull_volume", &LinkCapsule::hull_volume);
-  py::class_<ProximityStats>(m, "ProximityStats")
+  py::class_<ProximityStats>(m, "ProximityStats", "Counts of the last query: pairs tested and culled, voxels visited.")
       .def_readonly("pairs_tested", &ProximityStats::pairs_tested)
       .def_readonly("pairs_culled", &ProximityStats::pairs_culled)
       .def_readonly("voxels_visited", &ProximityStats::voxels_visited);
@@ -342,7 +350,9 @@ void bindGeometry(py::module_& m) {
       .def(py::init([](const RobotModel& model, std::vector<Obstacle> obstacles, const ProximityOptions& options) {
              return std::make_unique<PyProximity>(model, std::move(obstacles), options);
            }),
-           py::arg("model"), py::arg("obstacles"), py::arg("options") = ProximityOptions{}, py::keep_alive<1, 2>())
+           py::arg("model"), py::arg("obstacles"), py::arg("options") = ProximityOptions{}, py::keep_alive<1, 2>(),
+           "Raises InputError when a mesh of the model cannot be read, an obstacle is invalid or a disabled pair\n"
+           "names an unknown link. Set options.query_distance to the controller's vpcm.reach().")
       .def(
           "compute",
           [](PyProximity& p, const py::handle& q, double t, std::vector<Witness>* out) {

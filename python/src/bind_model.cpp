@@ -122,7 +122,7 @@ void bindModel(py::module_& m) {
       .def_property_readonly("X_parent_joint", [](const Joint& j) { return poseArray(j.X_parent_joint); },
                              "4x4 pose of the joint frame (at q = 0) in the frame of the body before it.")
       .def_readonly("limits", &Joint::limits)
-      .def("has_position_limits", &Joint::hasPositionLimits)
+      .def("has_position_limits", &Joint::hasPositionLimits, "True when the joint has finite position limits.")
       .def("__repr__", [](const Joint& j) { return "Joint('" + j.name + "', " + to_string(j.type) + ")"; });
 
   py::class_<CollisionElement>(m, "CollisionElement", "One URDF <collision> element, in its link's frame.")
@@ -268,7 +268,7 @@ void bindModel(py::module_& m) {
   py::class_<Kinematics>(m, "Kinematics",
                          "A kinematics workspace for one model, for loops that should not allocate: "
                          "update(q), then read poses and Jacobians.")
-      .def(py::init<const RobotModel&>(), py::arg("model"), py::keep_alive<1, 2>())
+      .def(py::init<const RobotModel&>(), py::arg("model"), py::keep_alive<1, 2>(), "A workspace sized for model.")
       .def("update", &Kinematics::update, py::arg("q"), "Forward kinematics at q.")
       .def_property_readonly("q", [](const Kinematics& k) { return Eigen::VectorXd(k.data.q()); })
       .def(
@@ -277,7 +277,7 @@ void bindModel(py::module_& m) {
             k.requireValid();
             return poseArray(linkPose(k.data, linkArg(*k.model, link)));
           },
-          py::arg("link"))
+          py::arg("link"), "4x4 pose in the world frame of a link (name or index) at the last update.")
       .def_property_readonly("joint_axes", [](const Kinematics& k) { return Eigen::Matrix3Xd(k.data.jointAxes()); },
                              "3 x m: the world-frame axis of each joint.")
       .def_property_readonly("joint_origins",
@@ -288,14 +288,16 @@ void bindModel(py::module_& m) {
             k.requireValid();
             return jacobian(*k.model, k.data, 6, linkArg(*k.model, link), vector3Arg(offset, "offset"), 0);
           },
-          py::arg("link"), py::arg("offset") = Eigen::Vector3d::Zero())
+          py::arg("link"), py::arg("offset") = Eigen::Vector3d::Zero(),
+          "6 x m Jacobian [linear; angular] of the frame on link at offset (link frame), at the last update.")
       .def(
           "point_jacobian",
           [](const Kinematics& k, const py::handle& link, const py::handle& point) {
             k.requireValid();
             return jacobian(*k.model, k.data, 3, linkArg(*k.model, link), vector3Arg(point, "point"), 1);
           },
-          py::arg("link"), py::arg("point") = Eigen::Vector3d::Zero())
+          py::arg("link"), py::arg("point") = Eigen::Vector3d::Zero(),
+          "3 x m Jacobian of a point on link (given in the link frame), at the last update.")
       .def(
           "point_jacobian_world",
           [](const Kinematics& k, const py::handle& link, const py::handle& point) {

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "arrays.hpp"
+#include "irk/errors.hpp"
 #include "irk/model.hpp"
 #include "irk/vpcm.hpp"
 
@@ -24,6 +25,44 @@ std::string pathArg(const py::handle& object);
 /// A link of `model` by index (negative counts from the end, as Python does) or by name.
 /// @throws InputError naming `name` for an index out of range or an unknown link.
 int linkArg(const RobotModel& model, const py::handle& object, const char* name = "link");
+
+// `Options(**fields)`: each keyword sets the field of that name; another name is an InputError
+// naming it and listing the fields.
+template <class T>
+T fromKeywords(const py::kwargs& kwargs) {
+  py::object object = py::cast(T{});
+  const py::object type = py::type::of(object);
+  const py::object property = py::module_::import("builtins").attr("property");
+  auto isField = [&](const std::string& name) {
+    return name.rfind('_', 0) != 0 && py::hasattr(type, name.c_str()) &&
+           py::isinstance(type.attr(name.c_str()), property);
+  };
+  for (const auto& [key, value] : kwargs) {
+    const std::string name = py::str(key);
+    if (!isField(name)) {
+      std::string fields;
+      for (const py::handle& attribute : type.attr("__dict__").attr("keys")()) {
+        const std::string a = py::str(attribute);
+        if (isField(a)) fields += (fields.empty() ? "" : ", ") + a;
+      }
+      throw InputError(std::string(py::str(type.attr("__name__"))) + ": unknown field '" + name + "' (fields: " +
+                       fields + ")");
+    }
+    object.attr(name.c_str()) = value;
+  }
+  return object.cast<T>();
+}
+
+/// A class of options: constructed from keywords (fromKeywords), copyable with copy.copy.
+template <class T>
+py::class_<T> optionsClass(py::module_& m, const char* name, const char* doc) {
+  py::class_<T> cls(m, name, doc);
+  cls.def(py::init([](const py::kwargs& kwargs) { return fromKeywords<T>(kwargs); }),
+          "Defaults, with the fields given as keywords set (an unknown one is an InputError).");
+  cls.def("__copy__", [](const T& self) { return T(self); });
+  cls.def("__deepcopy__", [](const T& self, const py::dict&) { return T(self); }, py::arg("memo"));
+  return cls;
+}
 
 void bindModel(py::module_& m);     // bind_model.cpp: joints, links, RobotModel, Kinematics
 void bindControl(py::module_& m);   // bind_control.cpp: options, trajectories, witnesses, controllers

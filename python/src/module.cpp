@@ -37,6 +37,9 @@ PYBIND11_MODULE(_irk, m) {
       "the obstacle witnesses of a Proximity; or load a scenario file and run its methods.";
   // InputError is a ValueError carrying the C++ message exactly (file, key, line and value).
   py::register_exception<irk::InputError>(m, "InputError", PyExc_ValueError);
+  m.attr("InputError").attr("__doc__") =
+      "Bad input: a malformed file, a wrong size or dtype, a NaN, contradicting limits. The message is the\n"
+      "C++ library's, naming the file (or argument), the key, the line and the value.";
   irk::python::bindModel(m);
   irk::python::bindControl(m);
   irk::python::bindGeometry(m);

@@ -1,1 +1,0 @@
-# generated at build time
