@@ -49,11 +49,12 @@ add_custom_command(TARGET irk_python POST_BUILD
   COMMENT "irk Python type stubs")
 
 if(IRK_INSTALL)
-  set(IRK_PYTHON_INSTALL_DIR
-      "${CMAKE_INSTALL_LIBDIR}/python${Python_VERSION_MAJOR}.${Python_VERSION_MINOR}/site-packages/irk" CACHE STRING
-      "Where cmake --install puts the Python package (relative to the prefix)")
+  set(IRK_PYTHON_SITE_DIR "${CMAKE_INSTALL_LIBDIR}/python${Python_VERSION_MAJOR}.${Python_VERSION_MINOR}/site-packages"
+      CACHE STRING "The site-packages folder cmake --install puts the package irk in (relative to the prefix)")
+  set(IRK_PYTHON_INSTALL_DIR ${IRK_PYTHON_SITE_DIR}/irk)
   install(TARGETS irk_python LIBRARY DESTINATION ${IRK_PYTHON_INSTALL_DIR})
-  install(FILES ${IRK_PYTHON_FILES} DESTINATION ${IRK_PYTHON_INSTALL_DIR})
+  list(TRANSFORM IRK_PYTHON_FILES PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/irk/ OUTPUT_VARIABLE IRK_PYTHON_SOURCES)
+  install(FILES ${IRK_PYTHON_SOURCES} DESTINATION ${IRK_PYTHON_INSTALL_DIR})
   install(FILES ${IRK_PYTHON_PACKAGE_DIR}/_irk.pyi DESTINATION ${IRK_PYTHON_INSTALL_DIR})
 endif()
 

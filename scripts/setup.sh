@@ -26,6 +26,7 @@ IRK_PACKAGES=(
   libtinyxml2-dev
   libpng-dev
   libceres-dev
+  python3-dev pybind11-dev python3-numpy python3-pytest
   clang libclang-rt-14-dev llvm
 )
 

@@ -85,5 +85,8 @@ if(IRK_INSTALL AND NOT IRK_SANITIZE)  # the consumer is an ordinary (uninstrumen
                    -DCONSUMER_SOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/packaging/consumer
                    -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/packaging
                    -DROBOT=${PROJECT_SOURCE_DIR}/robots/planar4/planar4.urdf
+                   -DEXAMPLE_SOURCE_DIR=${PROJECT_SOURCE_DIR}/examples/cpp
+                   "-DPYTHON=$<$<BOOL:${IRK_PYTHON_BUILT}>:${IRK_PYTHON_EXECUTABLE}>"
+                   -DPYTHON_SITE=${IRK_PYTHON_SITE_DIR}
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/packaging/run_packaging_test.cmake)
 endif()
