@@ -4,6 +4,7 @@
 #include <pybind11/stl_bind.h>
 
 #include <chrono>
+#include <cmath>
 #include <optional>
 
 #include "common.hpp"
@@ -26,6 +27,7 @@ StepResult step(VelocityController& controller, const py::handle& q, const py::h
   const auto q_map = vectorArg(q, "q", m, keep_q);
   const auto v_map = vectorArg(qdot_prev, "qdot_prev", m, keep_v);
   py::gil_scoped_release release;  // two controllers step in two threads at once
+  const std::lock_guard<std::mutex> guard(objectLock(&controller));  // one controller, one step at a time
   return controller.step(q_map, v_map, reference, witnesses);
 }
 
@@ -46,7 +48,7 @@ q, qdot_prev: joint positions and the previous command (arrays of num_joints flo
     dtypes are converted, a wrong size is an InputError naming the argument).
 reference: the TaskReference (desired pose and twist) at this instant.
 witnesses: the obstacle witnesses at q (a WitnessList, e.g. from Proximity.compute, or a list of
-    Witness).
+    Witness). Another thread may not change this list while the step runs.
 
 Returns a StepResult (a copy: it stays valid after the next step). Releases the GIL while it runs.)doc";
 
@@ -124,7 +126,13 @@ void bindControl(py::module_& m) {
           [](TaskReference& r, const py::handle& twist) { r.twist = vectorValue(twist, "twist", 6); });
 
   py::class_<Trajectory>(m, "Trajectory", "End-effector poses over [0, duration].")
-      .def("sample", &Trajectory::sample, py::arg("t"), "The TaskReference at time t (clamped to [0, duration]).")
+      .def(
+          "sample",
+          [](const Trajectory& trajectory, double t) {
+            if (!std::isfinite(t)) throw InputError("t: expected a finite time, got " + formatNumber(t));
+            return trajectory.sample(t);
+          },
+          py::arg("t"), "The TaskReference at time t (clamped to [0, duration]).")
       .def_property_readonly("duration", &Trajectory::duration);
   py::class_<CircleTrajectory, Trajectory>(m, "CircleTrajectory", "A circle at constant speed, orientation held.")
       .def(py::init([](const py::handle& center, double radius, double period, const py::handle& normal,
@@ -281,7 +289,14 @@ void bindControl(py::module_& m) {
   py::class_<VelocityController>(m, "VelocityController", "The interface the method and every baseline share.")
       .def("step", &step, py::arg("q"), py::arg("qdot_prev"), py::arg("reference"),
            py::arg("witnesses") = std::vector<Witness>{}, kStepDoc)
-      .def("reset", &VelocityController::reset, "Forgets state carried between steps (latches, warm start).")
+      .def(
+          "reset",
+          [](VelocityController& c) {
+            py::gil_scoped_release release;
+            const std::lock_guard<std::mutex> guard(objectLock(&c));
+            c.reset();
+          },
+          "Forgets state carried between steps (latches, warm start).")
       .def_property_readonly("name", &VelocityController::name)
       .def_property_readonly("num_joints", &numJoints);
   py::class_<Controller, VelocityController>(
@@ -293,8 +308,14 @@ void bindControl(py::module_& m) {
            py::arg("options") = ControllerOptions{}, py::keep_alive<1, 2>(),
            "Raises InputError when options.validate(model) fails.")
       .def_property_readonly("options", &Controller::options, py::return_value_policy::copy)
-      .def_property_readonly("joint_bounds", &Controller::jointBounds, py::return_value_policy::copy,
-                             "The joint box of the last step.");
+      .def_property_readonly(
+          "joint_bounds",
+          [](const Controller& c) {
+            py::gil_scoped_release release;
+            const std::lock_guard<std::mutex> guard(objectLock(static_cast<const VelocityController*>(&c)));
+            return JointBounds(c.jointBounds());
+          },
+          "The joint box of the last step.");
   py::class_<BaselineController, VelocityController>(m, "BaselineController",
                                                      "A baseline: pseudoinverse, DLS, adaptive DLS, gradient "
                                                      "projection or the weighted-sum QP.")
@@ -311,6 +332,7 @@ void bindControl(py::module_& m) {
         Eigen::VectorXd qdot = vectorValue(qdot_prev, "qdot_prev", numJoints(controller));
         const Eigen::VectorXd q_value = vectorValue(q, "q", numJoints(controller));
         py::gil_scoped_release release;
+        const std::lock_guard<std::mutex> guard(objectLock(&controller));
         const auto start = std::chrono::steady_clock::now();
         for (long k = 0; k < n; ++k) qdot = controller.step(q_value, qdot, reference, witnesses).qdot;
         return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -158,11 +158,11 @@ void bindGeometry(py::module_& m) {
           [](OccupancyMap& map, const py::handle& cloud, const py::handle& pose) {
             const PointCloud c = cloudArg(cloud, "cloud");
             const Eigen::Isometry3d X = poseArg(pose, "pose");
-            py::gil_scoped_release release;
             map.insert(c, X);
           },
           py::arg("cloud"), py::arg("pose") = Eigen::Matrix4d::Identity(),
-          "Inserts a cloud (PointCloud, N x 3 array or file) whose frame stands at pose in the world.")
+          "Inserts a cloud (PointCloud, N x 3 array or file) whose frame stands at pose in the world.\n"
+          "A map a Proximity computes with is not to be changed meanwhile: fill a new one, then set_cloud it.")
       .def("clear", &OccupancyMap::clear, "Empties the map (for a replay that rebuilds each frame).")
       .def_property_readonly("resolution", &OccupancyMap::resolution)
       .def_property_readonly("num_occupied", &OccupancyMap::numOccupied)
@@ -362,6 +362,7 @@ void bindGeometry(py::module_& m) {
             std::vector<Witness>& witnesses = out ? *out : fresh;
             {
               py::gil_scoped_release release;
+              const std::lock_guard<std::mutex> guard(objectLock(&p));  // its kinematics and caches are its own
               forwardKinematics(*p.model, p.data, q_map);
               witnesses.clear();
               p.proximity.compute(p.data, t, witnesses);
@@ -372,7 +373,11 @@ void bindGeometry(py::module_& m) {
           "The witnesses at configuration q and time t. With out (a WitnessList) it is filled in place\n"
           "and returned, so that a loop allocates nothing.")
       .def("set_cloud",
-           [](PyProximity& p, int index, const std::shared_ptr<OccupancyMap>& map) { p.proximity.setCloud(index, map); },
+           [](PyProximity& p, int index, const std::shared_ptr<OccupancyMap>& map) {
+             py::gil_scoped_release release;
+             const std::lock_guard<std::mutex> guard(objectLock(&p));
+             p.proximity.setCloud(index, map);
+           },
            py::arg("index"), py::arg("map"), "Replaces the map of point-cloud obstacle index (a new frame).")
       .def_property_readonly("capsules", [](const PyProximity& p) { return p.proximity.capsules(); })
       .def_property_readonly("obstacles", [](const PyProximity& p) { return p.proximity.obstacles(); })

@@ -23,6 +23,27 @@ std::unique_ptr<Trajectory> cloneTrajectory(const Trajectory& trajectory) {
   throw InputError("trajectory: expected a CircleTrajectory or a WaypointTrajectory");
 }
 
+// A copy of every field (the model and the trajectory too), for a run that reads it without the GIL.
+Scenario snapshotOf(const Scenario& s) {
+  Scenario copy;
+  copy.file = s.file;
+  copy.name = s.name;
+  copy.description = s.description;
+  copy.urdf = s.urdf;
+  copy.model = std::make_unique<RobotModel>(*s.model);
+  copy.initial_q = s.initial_q;
+  copy.trajectory = cloneTrajectory(*s.trajectory);
+  copy.controller = s.controller;
+  copy.baseline = s.baseline;
+  copy.simulation = s.simulation;
+  copy.obstacles = s.obstacles;
+  copy.proximity = s.proximity;
+  copy.methods = s.methods;
+  copy.inputs = s.inputs;
+  copy.warnings = s.warnings;
+  return copy;
+}
+
 // The log of one method: column name -> array (float64, or str for rung, binding and status).
 py::dict logArrays(const RobotModel& model, const std::vector<LogRow>& rows) {
   const std::vector<std::string> names = logColumns(model);
@@ -70,9 +91,12 @@ PyRun runScenario(Scenario& s, const py::object& output, bool force, std::int64_
   s.simulation.dt = s.controller.dt;
   s.simulation.safety_distance = s.controller.vpcm.safety_distance;
   s.proximity.query_distance = s.controller.vpcm.reach();
+  if (s.methods.empty()) throw InputError("methods: expected at least one method");
   for (const std::string& method : s.methods) makeController(*s.model, method, s.controller, s.baseline);
   const RunSize size = checkRunSize(s, max_steps);
-  geometry::Proximity proximity(*s.model, s.obstacles, s.proximity);
+  // The run reads a snapshot: another thread may change the scenario meanwhile.
+  Scenario snapshot = snapshotOf(s);
+  geometry::Proximity proximity(*snapshot.model, snapshot.obstacles, snapshot.proximity);
   std::unique_ptr<OutputFolder> folder;
   if (!output.is_none()) folder = std::make_unique<OutputFolder>(pathArg(output), "run", force, s.inputs, size.bytes);
 
@@ -88,10 +112,19 @@ PyRun runScenario(Scenario& s, const py::object& output, bool force, std::int64_
   ScenarioRun run;
   {
     py::gil_scoped_release release;
-    run = folder ? writeScenarioRun(s, proximityWitnesses(proximity), *folder, nullptr, hooks)
-                 : runScenarioMethods(s, proximityWitnesses(proximity), hooks);
+    run = folder ? writeScenarioRun(snapshot, proximityWitnesses(proximity), *folder, nullptr, hooks)
+                 : runScenarioMethods(snapshot, proximityWitnesses(proximity), hooks);
   }
-  if (signalled) throw py::error_already_set();  // the KeyboardInterrupt (a folder run keeps its partial folder)
+  if (signalled) {
+    if (!folder) throw py::error_already_set();  // the KeyboardInterrupt
+    // A folder run keeps its partial folder: the KeyboardInterrupt says where, as irk run does.
+    PyErr_Clear();
+    PyErr_SetString(PyExc_KeyboardInterrupt,
+                    ("interrupted: kept " + run.folder.string() + " (" + std::to_string(run.results.size()) + " of " +
+                     std::to_string(snapshot.methods.size()) + " methods, the last one cut short; it holds INCOMPLETE)")
+                        .c_str());
+    throw py::error_already_set();
+  }
   PyRun out;
   for (const SimulationResult& r : run.results) {
     out.logs[py::str(r.method)] = logArrays(*s.model, r.log);

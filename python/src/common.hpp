@@ -7,6 +7,7 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -18,6 +19,11 @@
 PYBIND11_MAKE_OPAQUE(std::vector<irk::Witness>)
 
 namespace irk::python {
+
+/// The lock of one C++ object whose method runs without the GIL (a controller, a map, a proximity):
+/// two Python threads that share the object take turns instead of racing; two objects never share a
+/// lock. Take it after releasing the GIL (never the other way round).
+std::mutex& objectLock(const void* object);
 
 /// A path from a str or an os.PathLike (bytes paths are taken as they are).
 std::string pathArg(const py::handle& object);

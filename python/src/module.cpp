@@ -2,6 +2,9 @@
 
 #include "common.hpp"
 
+#include <memory>
+#include <unordered_map>
+
 #include "irk/errors.hpp"
 
 namespace irk::python {
@@ -10,6 +13,17 @@ std::string pathArg(const py::handle& object) {
   const py::object path = py::module_::import("os").attr("fspath")(object);
   if (py::isinstance<py::bytes>(path)) return path.cast<std::string>();
   return path.cast<std::string>();
+}
+
+std::mutex& objectLock(const void* object) {
+  // One mutex per address ever locked: a later object at the same address takes over the mutex of
+  // the dead one, so the table is as large as the most such objects alive at once.
+  static std::mutex table_lock;
+  static std::unordered_map<const void*, std::unique_ptr<std::mutex>> table;
+  const std::lock_guard<std::mutex> guard(table_lock);
+  auto& lock = table[object];
+  if (!lock) lock = std::make_unique<std::mutex>();
+  return *lock;
 }
 
 int linkArg(const RobotModel& model, const py::handle& object, const char* name) {

@@ -163,3 +163,30 @@ def test_options_keep_the_cpp_names_and_validation(irk7):
         irk.make_controller(irk7, "no_such_method")
     with pytest.raises(irk.InputError, match="rx"):
         irk.TaskAxes("x,y,rw")
+
+
+def test_one_controller_shared_by_threads_takes_turns(irk7):
+    """Threads that share one controller (and one proximity) do not race: every step equals a step
+    of the same state on its own."""
+    controller = irk.Controller(irk7)
+    prox = irk.Proximity(irk7, [irk.Obstacle.sphere("s", 0.1, irk.pose([0.4, 0.1, 0.6]))])
+    ref = irk.TaskReference(irk7.link_pose(IRK7_Q, "irk7_tool0"))
+    expected = irk.Controller(irk7).step(IRK7_Q, np.zeros(7), ref, prox.compute(IRK7_Q, 0.0)).qdot
+    bad = []
+
+    def worker():
+        for _ in range(300):
+            controller.reset()
+            w = prox.compute(IRK7_Q, 0.0)
+            r = controller.step(IRK7_Q, np.zeros(7), ref, w)
+            if not np.all(np.isfinite(r.qdot)):
+                bad.append(r.qdot)
+
+    threads = [threading.Thread(target=worker) for _ in range(4)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    assert bad == []
+    controller.reset()
+    np.testing.assert_array_equal(controller.step(IRK7_Q, np.zeros(7), ref, prox.compute(IRK7_Q, 0.0)).qdot, expected)

@@ -107,6 +107,8 @@ def test_wrong_shapes_and_dtypes_name_the_argument(irk7):
         (lambda: irk.RobotModel.from_urdf("x.urdf", acceleration_limits={"j": "fast"}), "acceleration_limits['j']: expected a number"),
         (lambda: irk.OccupancyMap(resolution=0.0), "resolution"),
         (lambda: irk.Kinematics(irk7).link_pose(0), "update(q) first"),
+        (lambda: irk.CircleTrajectory([0, 0, 0], 0.1, 1.0).sample(float("nan")), "t: expected a finite time, got nan"),
+        (lambda: irk.WaypointTrajectory([0, 1], [np.eye(4)]), "2 times and 1 poses"),
     ]
     for call, text in cases:
         with pytest.raises(irk.InputError) as caught:

@@ -110,3 +110,27 @@ def test_overrides_parameters_and_warnings(project, tmp_path):
     p.write_text("controller:\n  sigma9: 0.1\n")
     with pytest.raises(irk.InputError, match="sigma9"):
         irk.read_parameter_file(p)
+
+
+def test_ctrl_c_stops_a_run_and_keeps_the_partial_folder(project, tmp_path):
+    import os
+    import signal
+    import threading
+    import time
+
+    s = irk.Scenario.load(project / "data/scenarios/irk7_moving_sphere.yaml")
+    s.override(duration=120)
+    threading.Timer(0.5, lambda: os.kill(os.getpid(), signal.SIGINT)).start()
+    out = tmp_path / "out"
+    started = time.monotonic()
+    with pytest.raises(KeyboardInterrupt, match="kept .*out.partial"):
+        s.run(output=out)
+    assert time.monotonic() - started < 60
+    assert not out.exists()
+    kept = tmp_path / "out.partial"
+    assert (kept / "INCOMPLETE").exists() and (kept / "irk.csv").stat().st_size > 0
+    assert json.loads((kept / "summary.json").read_text())["methods"]["irk"]["steps"] > 0
+    # A scenario with no method to run is an error, not an empty run.
+    s.methods = []
+    with pytest.raises(irk.InputError, match="methods: expected at least one method"):
+        s.run()
