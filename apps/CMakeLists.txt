@@ -1,8 +1,7 @@
-# The irk command line tool: commands/ holds inspect, run, replay, tune, soak, bench and main (CLI11,
-# Ceres; the KDL reference through bench/support). What they read, run and write is the scenario
+# The irk command line tool: commands/ holds inspect, run, replay, tune, soak, bench and main (CLI11;
+# the KDL reference through bench/support). What they read, run and write is the scenario
 # library's (scenario/, irk::scenario), which the Python module uses too.
 find_package(CLI11 REQUIRED)
-find_package(Ceres REQUIRED)       # `irk tune`
 
 add_library(irk_commands STATIC
   commands/inspect.cpp
@@ -15,7 +14,7 @@ add_library(irk_commands STATIC
 )
 target_include_directories(irk_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/commands)
 target_link_libraries(irk_commands PUBLIC irk::scenario
-                      PRIVATE irk_reference Ceres::ceres)
+                      PRIVATE irk_reference)
 target_compile_options(irk_commands PRIVATE -Wall -Wextra -Wpedantic)
 target_compile_definitions(irk_commands PRIVATE IRK_PROJECT_DIR="${PROJECT_SOURCE_DIR}")
 

@@ -19,7 +19,7 @@ endif()
 set(IRK_PYTHON_BUILT ON PARENT_SCOPE)
 set(IRK_PYTHON_EXECUTABLE ${Python_EXECUTABLE} PARENT_SCOPE)
 
-pybind11_add_module(irk_python MODULE
+pybind11_add_module(irk_python MODULE NO_EXTRAS  # no LTO: the binding calls into the shared libraries anyway
   src/module.cpp
   src/arrays.cpp
   src/bind_model.cpp

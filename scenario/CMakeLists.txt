@@ -1,10 +1,12 @@
 # irk::scenario: what the irk tool and the Python module share. Scenario files, joint_limits.yaml and
 # parameter files (strict YAML through yaml-cpp, private), running a scenario's methods in memory or
 # into an output folder that is never lost or mis-replaced (CSV, summary.json through nlohmann-json,
-# public), and the PNG figures (our raster and font; libpng, private).
+# public), the PNG figures (our raster and font; libpng, private) and the fit of parameters (Ceres,
+# private).
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(PNG REQUIRED)
+find_package(Ceres REQUIRED)  # the fit of irk tune and irk.tune
 
 add_library(irk_scenario SHARED
   src/yaml_reader.cpp
@@ -17,8 +19,9 @@ add_library(irk_scenario SHARED
   src/chart.cpp
   src/figures.cpp
   src/run.cpp
+  src/tune.cpp
 )
 irk_library(irk_scenario scenario)
 set_target_properties(irk_scenario PROPERTIES OUTPUT_NAME irk_scenario)
 target_link_libraries(irk_scenario PUBLIC irk::irk irk::geometry nlohmann_json::nlohmann_json
-                      PRIVATE yaml-cpp PNG::PNG)
+                      PRIVATE yaml-cpp PNG::PNG Ceres::ceres)

@@ -1,220 +1,35 @@
 #include "tune.hpp"
 
-#include <ceres/ceres.h>
-
-#include <atomic>
-#include <chrono>
 #include <cmath>
-#include <csignal>
 #include <filesystem>
-#include <memory>
 #include <sstream>
 
-#include "irk/errors.hpp"
 #include "interrupt.hpp"
 #include "irk/scenario/output.hpp"
-#include "run.hpp"
-#include "irk/geometry/proximity.hpp"
-#include "irk/scenario/params.hpp"
-#include "irk/scenario/scenario.hpp"
 #include "irk/scenario/text.hpp"
+#include "irk/scenario/tune.hpp"
 
 namespace irk::apps {
 
 namespace {
-// The first line of every parameter file irk tune writes: only such a file may be replaced.
-constexpr const char* kTuneMarker = "# written by irk tune";
-}  // namespace
-namespace fs = std::filesystem;
-namespace {
 
-
-// Scales of the objective's terms (README, "irk tune").
-constexpr double kPositionScale = 0.005;    // 5 mm of RMS position error
-constexpr double kOrientationScale = 0.05;  // 0.05 rad of RMS orientation error
-constexpr double kClearanceScale = 0.001;   // each mm inside d_S
-constexpr double kModificationWeight = 3.0; // all steps off the hard rung
-constexpr double kFdStep = 0.02;            // central differences, in the unit box of the variables
-
-struct Case {
-  Scenario scenario;
-  std::unique_ptr<geometry::Proximity> proximity;
-  double jerk_reference = 1.0;  // jerk RMS with the scenario's own parameters
-  bool orientation = false;
-};
-
-// One fitted parameter, mapped from z in [0, 1]: log-scaled between lo and hi, linear for kappa,
-// and sigma1 as the fraction sigma1/sigma2 in [0.1, 0.9] (so that sigma1 < sigma2 always holds).
-struct Variable {
-  std::string name;
-  double lo, hi;
-  bool logarithmic;
-  double value(double z) const {
-    z = std::clamp(z, 0.0, 1.0);
-    return logarithmic ? lo * std::pow(hi / lo, z) : lo + (hi - lo) * z;
-  }
-  double unit(double v) const {
-    const double z = logarithmic ? std::log(v / lo) / std::log(hi / lo) : (v - lo) / (hi - lo);
-    return std::clamp(z, 0.0, 1.0);
-  }
-};
-
-ParameterSet toParameters(const std::vector<Variable>& vars, const double* z, const ParameterSet& start) {
-  ParameterSet p;
-  double sigma2 = start.at("sigma2");
-  for (std::size_t i = 0; i < vars.size(); ++i) {
-    if (vars[i].name == "sigma2") sigma2 = vars[i].value(z[i]);
-  }
-  double ratio = start.at("sigma1") / start.at("sigma2");
-  for (std::size_t i = 0; i < vars.size(); ++i) {
-    if (vars[i].name == "sigma1") ratio = vars[i].value(z[i]);
-    else p[vars[i].name] = vars[i].value(z[i]);
-  }
-  // sigma1 follows sigma2 at the fitted (or the starting) ratio, so that sigma1 < sigma2 holds.
-  if (p.count("sigma2") != 0 || ratio != start.at("sigma1") / start.at("sigma2")) p["sigma1"] = ratio * sigma2;
-  return p;
+std::string shortNumber(double v) {
+  std::ostringstream s;
+  s.precision(4);
+  s << v;
+  return s.str();
 }
 
-TuneTerms runCase(Case& c, const ParameterSet* values) {
-  Scenario& s = c.scenario;
-  const ParameterSet saved = currentParameters(s);
-  if (values != nullptr) applyParameters(s, *values, "irk tune");
-  auto controller = makeController(*s.model, "irk", s.controller, s.baseline);
-  SimulationOptions options = s.simulation;
-  options.keep_log = false;
-  options.cancelled = [] { return InterruptScope::requested(); };
-  geometry::Proximity& proximity = *c.proximity;
-  const WitnessProvider witnesses = [&](double t, const RobotModel&, const KinematicsData& data,
-                                        std::vector<Witness>& w) { proximity.compute(data, t, w); };
-  const SimulationResult r = simulate(*s.model, *controller, *s.trajectory, witnesses, s.initial_q, options);
-  if (values != nullptr) {
-    ParameterSet restore;
-    for (const auto& [name, v] : *values) restore[name] = saved.at(name);
-    applyParameters(s, restore, "irk tune");
-  }
-  const Metrics& m = r.metrics;
-  TuneTerms t;
-  t.tracking_position = m.position_error_rms / kPositionScale;
-  t.tracking_orientation = c.orientation ? m.orientation_error_rms / kOrientationScale : 0.0;
-  t.smoothness = std::isfinite(m.jerk_rms) ? m.jerk_rms / c.jerk_reference : 1e3;
-  const double d_s = s.controller.vpcm.safety_distance;
-  t.clearance = std::isfinite(m.min_clearance) ? std::max(0.0, d_s - m.min_clearance) / kClearanceScale : 0.0;
-  const double steps = static_cast<double>(std::max<std::int64_t>(1, m.steps));
-  t.modification = kModificationWeight *
-                   (m.steps_per_rung[1] + 2.0 * m.steps_per_rung[2] + 4.0 * m.steps_per_rung[3]) / steps;
-  t.position_rms = m.position_error_rms, t.orientation_rms = m.orientation_error_rms, t.jerk_rms = m.jerk_rms;
-  t.min_clearance = m.min_clearance;
-  t.orientation_tracked = c.orientation;
-  t.off_hard = 1.0 - static_cast<double>(m.steps_per_rung[0]) / steps;
-  if (!std::isfinite(t.tracking_position)) t.tracking_position = 1e3;
-  if (!std::isfinite(t.tracking_orientation)) t.tracking_orientation = 1e3;
-  return t;
-}
-
-void residualsOf(const TuneTerms& t, double* r) {
-  r[0] = t.tracking_position, r[1] = t.tracking_orientation, r[2] = t.smoothness, r[3] = t.clearance, r[4] = t.modification;
-}
-
-class SimulationCost : public ceres::CostFunction {
- public:
-  SimulationCost(std::vector<Case>& cases, const std::vector<Variable>& vars, const ParameterSet& start, int& evaluations)
-      : cases_(cases), vars_(vars), start_(start), evaluations_(evaluations) {
-    mutable_parameter_block_sizes()->push_back(static_cast<int>(vars.size()));
-    set_num_residuals(5 * static_cast<int>(cases.size()));
-  }
-
-  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override {
-    const int k = static_cast<int>(vars_.size()), n = num_residuals();
-    std::vector<double> z(parameters[0], parameters[0] + k);
-    evaluate(z.data(), residuals);
-    if (InterruptScope::requested()) return false;
-    if (jacobians == nullptr || jacobians[0] == nullptr) return true;
-    std::vector<double> plus(static_cast<std::size_t>(n)), minus(static_cast<std::size_t>(n));
-    for (int j = 0; j < k; ++j) {
-      // Central where the box allows, one-sided at its faces.
-      const double up = std::min(1.0, z[static_cast<std::size_t>(j)] + kFdStep), down = std::max(0.0, z[static_cast<std::size_t>(j)] - kFdStep);
-      std::vector<double> zp = z, zm = z;
-      zp[static_cast<std::size_t>(j)] = up, zm[static_cast<std::size_t>(j)] = down;
-      evaluate(zp.data(), plus.data());
-      evaluate(zm.data(), minus.data());
-      if (InterruptScope::requested()) return false;
-      for (int i = 0; i < n; ++i) jacobians[0][i * k + j] = (plus[static_cast<std::size_t>(i)] - minus[static_cast<std::size_t>(i)]) / (up - down);
-    }
-    return true;
-  }
-
- private:
-  void evaluate(const double* z, double* r) const {
-    const ParameterSet p = toParameters(vars_, z, start_);
-    for (std::size_t c = 0; c < cases_.size(); ++c) residualsOf(runCase(cases_[c], &p), r + 5 * c);
-    ++evaluations_;
-  }
-  std::vector<Case>& cases_;
-  const std::vector<Variable>& vars_;
-  const ParameterSet& start_;
-  int& evaluations_;
-};
-
-class Progress : public ceres::IterationCallback {
- public:
-  Progress(const std::vector<Variable>& vars, const std::vector<double>& z, const ParameterSet& start,
-           const int& evaluations, std::ostream& out)
-      : vars_(vars), z_(z), start_(start), evaluations_(evaluations), out_(out), start_time_(std::chrono::steady_clock::now()) {}
-  ceres::CallbackReturnType operator()(const ceres::IterationSummary& s) override {
-    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_time_).count();
-    out_ << "iteration " << s.iteration << (s.step_is_successful ? "  objective " : "  step rejected, its objective ")
-         << fixed(s.cost, 5) << "  simulations " << evaluations_ << "  " << fixed(seconds, 1) << " s  ";
-    const ParameterSet p = toParameters(vars_, z_.data(), start_);
-    for (const auto& [name, v] : p) out_ << name << "=" << shortNumber(v) << " ";
-    out_ << "\n" << std::flush;
-    return InterruptScope::requested() ? ceres::SOLVER_ABORT : ceres::SOLVER_CONTINUE;
-  }
-  static std::string shortNumber(double v) {
-    std::ostringstream s;
-    s.precision(4);
-    s << v;
-    return s.str();
-  }
-
- private:
-  const std::vector<Variable>& vars_;
-  const std::vector<double>& z_;
-  const ParameterSet& start_;
-  const int& evaluations_;
-  std::ostream& out_;
-  std::chrono::steady_clock::time_point start_time_;
-};
-
-Case readCase(const std::string& path, const std::optional<double>& duration) {
-  Case c{readScenario(path), nullptr, 1.0, false};
-  overrideScenario(c.scenario, "", duration);
-  for (int a = 3; a < 6; ++a) c.orientation = c.orientation || c.scenario.controller.task.axes.enabled[static_cast<std::size_t>(a)];
-  return c;
-}
-
-// One geometry per scenario, reaching as far as the largest sigma2 the fit may try.
-void buildGeometry(Case& c, double sigma2_max) {
-  geometry::ProximityOptions po = c.scenario.proximity;
-  VpcmOptions widest = c.scenario.controller.vpcm;
-  widest.sigma2 = std::max(sigma2_max, widest.sigma2);
-  po.query_distance = widest.reach();
-  c.proximity = std::make_unique<geometry::Proximity>(*c.scenario.model, c.scenario.obstacles, po);
-}
-
-struct Row {
-  std::string name, role;
-  TuneTerms before, after;
-};
-
-void printTable(const std::vector<Row>& rows, std::ostream& out) {
+void printTable(const std::vector<TuneRow>& rows, std::ostream& out) {
   out << "\n" << padRight("scenario", 32) << padRight("", 8) << padRight("objective", 11) << padRight("pos rms mm", 12)
       << padRight("ori rms deg", 13) << padRight("jerk rms", 11) << padRight("clearance m", 13) << "off hard rung\n";
-  for (const Row& r : rows) {
+  for (const TuneRow& r : rows) {
     for (int k = 0; k < 2; ++k) {
       const TuneTerms& t = k == 0 ? r.before : r.after;
       out << padRight(k == 0 ? r.name + " (" + r.role + ")" : "", 32) << padRight(k == 0 ? "before" : "after", 8)
           << padRight(fixed(t.objective(), 4), 11) << padRight(fixed(1e3 * t.position_rms, 3), 12)
-          << padRight(t.orientation_tracked ? fixed(t.orientation_rms * 180.0 / M_PI, 3) : "-", 13) << padRight(fixed(t.jerk_rms, 1), 11)
+          << padRight(t.orientation_tracked ? fixed(t.orientation_rms * 180.0 / M_PI, 3) : "-", 13)
+          << padRight(fixed(t.jerk_rms, 1), 11)
           << padRight(std::isfinite(t.min_clearance) ? fixed(t.min_clearance, 4) : "-", 13)
           << fixed(100.0 * t.off_hard, 1) << " %\n";
     }
@@ -223,148 +38,41 @@ void printTable(const std::vector<Row>& rows, std::ostream& out) {
 
 }  // namespace
 
-double TuneTerms::objective() const {
-  return 0.5 * (tracking_position * tracking_position + tracking_orientation * tracking_orientation +
-                smoothness * smoothness + clearance * clearance + modification * modification);
-}
-
 void tuneScenarios(const TuneArgs& args, std::ostream& out) {
-  if (args.scenarios.empty()) throw InputError("tune: expected at least one training scenario");
-  if (args.iterations < 1 || args.iterations > 1000) throw InputError("--iterations " + std::to_string(args.iterations) + ": expected 1..1000");
-
-  std::vector<Case> train, held;
-  for (const std::string& f : args.scenarios) train.push_back(readCase(f, args.duration));
-  for (const std::string& f : args.held_out) held.push_back(readCase(f, args.duration));
-  std::vector<std::string> inputs;
-  for (auto* set : {&train, &held}) {
-    for (const Case& c : *set) {
-      checkRunSize(c.scenario, args.max_steps);  // each evaluation runs every training scenario once
-      inputs.insert(inputs.end(), c.scenario.inputs.begin(), c.scenario.inputs.end());
-    }
-  }
+  TuneOptions options;
+  options.scenarios = args.scenarios;
+  options.held_out = args.held_out;
+  options.params = args.params;
+  options.iterations = args.iterations;
+  options.duration = args.duration;
+  options.max_steps = args.max_steps;
+  TunePlan plan(options);
   // Checked before the fit: a fit of minutes never ends in "cannot write" or replaces a user's file.
-  const OutputFile output(args.output, "-o", kTuneMarker, args.force, inputs);
-  const fs::path& target = output.target();
-  // The first training scenario's parameters are the start; bounds follow from them.
-  const ParameterSet start = currentParameters(train.front().scenario);
-  std::vector<std::string> names;
-  if (args.params.empty()) {
-    for (const TunableParameter& p : tunableParameters()) {
-      if (p.name == "characteristic_length") continue;  // fixed by the task's units, not a tuning knob
-      bool matters = false;
-      for (const Case& c : train) matters = matters || parameterMatters(c.scenario, p.name);
-      if (matters) names.push_back(p.name);
-    }
-  } else {
-    std::stringstream list(args.params);
-    std::string name;
-    while (std::getline(list, name, ',')) {
-      try {
-        tunableParameter(name);
-      } catch (const InputError& e) {
-        throw InputError(std::string("--params: ") + e.what());
-      }
-      if (std::find(names.begin(), names.end(), name) != names.end()) {
-        throw InputError("--params: '" + name + "' is listed twice");
-      }
-      names.push_back(name);
-    }
-  }
-  if (names.empty()) throw InputError("tune: none of the parameters matters for these scenarios (no obstacles, OTMM off, paper velocity)");
-  std::vector<Variable> vars;
-  double sigma2_max = start.at("sigma2");
-  for (const std::string& n : names) {
-    const TunableParameter* p = &tunableParameter(n);
-    const double v = start.at(n);
-    if (n == "sigma1") {
-      vars.push_back({n, 0.1, 0.9, false});
-    } else if (n == "kappa") {
-      vars.push_back({n, std::min(1.0, v), std::max(5.0, v), false});
-    } else {
-      const double lo = std::max(p->lo > 0.0 ? p->lo : 1e-6, v / 4.0), hi = std::min(p->hi, v * 4.0);
-      if (!(v > 0.0) || !(hi > lo)) throw InputError("--params: " + n + " = " + std::to_string(v) + " cannot be fitted (it must be > 0)");
-      vars.push_back({n, lo, hi, true});
-      if (n == "sigma2") sigma2_max = hi;
-    }
-  }
+  const OutputFile output(args.output, "-o", kTuneMarker, args.force, plan.inputs());
 
   InterruptScope interrupt_scope;  // Ctrl-C stops the fit between runs; nothing is written then
-
-  for (auto* set : {&train, &held}) {
-    for (Case& c : *set) buildGeometry(c, sigma2_max);
-  }
-  // Every scenario must accept the parameters being fitted (a gain on a paper-velocity scenario does not).
-  for (auto* set : {&train, &held}) {
-    for (Case& c : *set) {
-      ParameterSet p;
-      for (const std::string& n : names) p[n] = currentParameters(c.scenario).at(n);
-      applyParameters(c.scenario, p, "--params");
-    }
-  }
-  out << "fitting " << names.size() << " parameters (";
-  for (std::size_t i = 0; i < names.size(); ++i) out << (i ? ", " : "") << names[i];
-  out << ") to " << train.size() << " scenario(s); " << held.size() << " held out\n";
-
-  // Before: each scenario with its own parameters; this also fixes the jerk reference.
-  std::vector<Row> rows;
-  for (auto* set : {&train, &held}) {
-    for (Case& c : *set) {
-      c.jerk_reference = 1.0;
-      const TuneTerms t = runCase(c, nullptr);
-      // jerk term is relative to this run: recompute it as 1 by construction.
-      c.jerk_reference = t.smoothness > 0.0 ? t.smoothness : 1.0;
-      Row r{c.scenario.name, set == &train ? "train" : "held out", t, {}};
-      r.before.smoothness = 1.0;
-      rows.push_back(r);
-      if (InterruptScope::requested()) throw Interrupted("interrupted before the fit: nothing written");
-    }
-  }
-
-  std::vector<double> z(vars.size());
-  for (std::size_t i = 0; i < vars.size(); ++i) {
-    const double v = vars[i].name == "sigma1" ? start.at("sigma1") / start.at("sigma2") : start.at(vars[i].name);
-    z[i] = vars[i].unit(v);
-  }
-  int evaluations = 0;
-  ceres::Problem problem;
-  problem.AddResidualBlock(new SimulationCost(train, vars, start, evaluations), nullptr, z.data());
-  for (int i = 0; i < static_cast<int>(vars.size()); ++i) {
-    problem.SetParameterLowerBound(z.data(), i, 0.0);
-    problem.SetParameterUpperBound(z.data(), i, 1.0);
-  }
-  ceres::Solver::Options options;
-  options.linear_solver_type = ceres::DENSE_QR;
-  options.max_num_iterations = args.iterations;
-  options.minimizer_progress_to_stdout = false;
-  options.logging_type = ceres::SILENT;
-  options.update_state_every_iteration = true;
-  options.function_tolerance = 1e-4;
-  options.num_threads = 1;
-  Progress progress(vars, z, start, evaluations, out);
-  options.callbacks.push_back(&progress);
-  ceres::Solver::Summary summary;
-  ceres::Solve(options, &problem, &summary);
-  if (InterruptScope::requested()) throw Interrupted("interrupted during the fit: nothing written");
-  if (summary.termination_type == ceres::FAILURE) throw std::runtime_error("tune: Ceres failed: " + summary.message);
-  out << "Ceres: " << ceres::TerminationTypeToString(summary.termination_type) << " after "
-      << summary.iterations.size() - 1 << " iterations (" << summary.message << "), objective "
-      << fixed(summary.initial_cost, 5) << " -> " << fixed(summary.final_cost, 5) << "\n";
-
-  const ParameterSet fitted = toParameters(vars, z.data(), start);
-  std::size_t k = 0;
-  for (auto* set : {&train, &held}) {
-    for (Case& c : *set) rows[k++].after = runCase(c, &fitted);
-  }
-  printTable(rows, out);
-
-  std::vector<std::string> comment = {std::string(kTuneMarker + 2) + " (Ceres " + std::string(CERES_VERSION_STRING) + ")",
-                                      "training scenarios:"};
-  for (const std::string& f : args.scenarios) comment.push_back("  " + fs::absolute(f).string());
-  for (const std::string& f : args.held_out) comment.push_back("  held out: " + fs::absolute(f).string());
-  comment.push_back("objective " + fixed(summary.initial_cost, 5) + " -> " + fixed(summary.final_cost, 5) +
-                    " (README, irk tune); use with: irk run SCENARIO --params " + target.filename().string());
-  output.write(parameterFileText(fitted, comment));
-  out << "\nwrote " << target.string() << "\n";
+  TuneHooks hooks;
+  hooks.cancelled = [] { return InterruptScope::requested(); };
+  hooks.started = [&](const std::vector<std::string>& names, std::size_t training, std::size_t held_out) {
+    out << "fitting " << names.size() << " parameters (";
+    for (std::size_t i = 0; i < names.size(); ++i) out << (i ? ", " : "") << names[i];
+    out << ") to " << training << " scenario(s); " << held_out << " held out\n";
+  };
+  hooks.iteration = [&](int iteration, bool successful, double cost, int simulations, double seconds,
+                        const ParameterSet& values) {
+    out << "iteration " << iteration << (successful ? "  objective " : "  step rejected, its objective ")
+        << fixed(cost, 5) << "  simulations " << simulations << "  " << fixed(seconds, 1) << " s  ";
+    for (const auto& [name, v] : values) out << name << "=" << shortNumber(v) << " ";
+    out << "\n" << std::flush;
+  };
+  const TuneResult result = plan.fit(hooks);
+  if (!result.interrupted.empty()) throw Interrupted("interrupted " + result.interrupted + ": nothing written");
+  out << "Ceres: " << result.termination << " after " << result.iterations << " iterations (" << result.message
+      << "), objective "
+      << fixed(result.initial_cost, 5) << " -> " << fixed(result.final_cost, 5) << "\n";
+  printTable(result.rows, out);
+  output.write(tuneFileText(result, options, output.target().filename().string()));
+  out << "\nwrote " << output.target().string() << "\n";
 }
 
 }  // namespace irk::apps

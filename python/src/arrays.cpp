@@ -97,6 +97,14 @@ Eigen::Isometry3d poseArg(const py::handle& object, const char* name) {
   return pose;
 }
 
+std::vector<Eigen::Isometry3d> posesArg(const py::sequence& poses, const char* name) {
+  std::vector<Eigen::Isometry3d> out;
+  for (std::size_t k = 0; k < poses.size(); ++k) {
+    out.push_back(poseArg(poses[k], (std::string(name) + "[" + std::to_string(k) + "]").c_str()));
+  }
+  return out;
+}
+
 py::array_t<double> poseArray(const Eigen::Isometry3d& pose) {
   py::array_t<double> out({4, 4});
   auto a = out.mutable_unchecked<2>();

@@ -9,6 +9,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <string>
+#include <vector>
 
 #include "irk/errors.hpp"
 
@@ -39,6 +40,9 @@ Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> matrixVal
 
 /// A 4x4 homogeneous transform: the last row must be 0 0 0 1 and the rotation orthonormal (to 1e-6).
 Eigen::Isometry3d poseArg(const py::handle& object, const char* name);
+
+/// A sequence of 4x4 transforms (errors name NAME[k]).
+std::vector<Eigen::Isometry3d> posesArg(const py::sequence& poses, const char* name);
 
 /// The 4x4 array of a pose.
 py::array_t<double> poseArray(const Eigen::Isometry3d& pose);

@@ -152,11 +152,7 @@ void bindControl(py::module_& m) {
   py::class_<WaypointTrajectory, Trajectory>(
       m, "WaypointTrajectory", "Timed poses; straight lines and geodesics between them with minimum-jerk timing.")
       .def(py::init([](const std::vector<double>& times, const py::sequence& poses) {
-             std::vector<Eigen::Isometry3d> p;
-             for (std::size_t k = 0; k < poses.size(); ++k) {
-               p.push_back(poseArg(poses[k], ("poses[" + std::to_string(k) + "]").c_str()));
-             }
-             return WaypointTrajectory(times, std::move(p));
+             return WaypointTrajectory(times, posesArg(poses, "poses"));
            }),
            py::arg("times"), py::arg("poses"), "times strictly increasing from 0; poses 4x4, one per time.");
 

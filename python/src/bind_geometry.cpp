@@ -90,11 +90,7 @@ void bindGeometry(py::module_& m) {
       .def_static(
           "waypoints",
           [](const std::vector<double>& times, const py::sequence& poses) {
-            std::vector<Eigen::Isometry3d> p;
-            for (std::size_t k = 0; k < poses.size(); ++k) {
-              p.push_back(poseArg(poses[k], ("poses[" + std::to_string(k) + "]").c_str()));
-            }
-            return Motion::waypoints(times, std::move(p));
+            return Motion::waypoints(times, posesArg(poses, "poses"));
           },
           py::arg("times"), py::arg("poses"), "Through timed poses at constant twist between two of them.")
       .def("pose", [](const Motion& motion, double t) { return poseArray(motion.pose(t)); }, py::arg("t"),

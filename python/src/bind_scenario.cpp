@@ -9,6 +9,7 @@
 #include "irk/scenario/params.hpp"
 #include "irk/scenario/run.hpp"
 #include "irk/scenario/scenario.hpp"
+#include "irk/scenario/tune.hpp"
 
 namespace irk::python {
 
@@ -76,6 +77,19 @@ py::dict logArrays(const RobotModel& model, const std::vector<LogRow>& rows) {
 
 py::object jsonObject(const nlohmann::json& j) { return py::module_::import("json").attr("loads")(jsonText(j)); }
 
+// Ctrl-C polling for C++ work that runs without the GIL: every 1024 calls, the GIL is taken for a
+// moment to ask the interpreter whether a signal came.
+struct SignalPoll {
+  bool signalled = false;
+  std::int64_t polls = 0;
+  bool operator()() {
+    if ((++polls & 1023) != 0) return signalled;
+    py::gil_scoped_acquire gil;
+    if (PyErr_CheckSignals() != 0) signalled = true;
+    return signalled;
+  }
+};
+
 struct PyRun {
   py::dict logs;     // method -> {column -> array}
   py::object summary;
@@ -100,22 +114,16 @@ PyRun runScenario(Scenario& s, const py::object& output, bool force, std::int64_
   std::unique_ptr<OutputFolder> folder;
   if (!output.is_none()) folder = std::make_unique<OutputFolder>(pathArg(output), "run", force, s.inputs, size.bytes);
 
-  bool signalled = false;
-  std::int64_t polls = 0;
+  SignalPoll poll;  // Ctrl-C in the interpreter stops the run between steps
   RunHooks hooks;
-  hooks.cancelled = [&] {
-    if ((++polls & 1023) != 0) return signalled;
-    py::gil_scoped_acquire gil;  // Ctrl-C in the interpreter stops the run between steps
-    if (PyErr_CheckSignals() != 0) signalled = true;
-    return signalled;
-  };
+  hooks.cancelled = std::ref(poll);
   ScenarioRun run;
   {
     py::gil_scoped_release release;
     run = folder ? writeScenarioRun(snapshot, proximityWitnesses(proximity), *folder, nullptr, hooks)
                  : runScenarioMethods(snapshot, proximityWitnesses(proximity), hooks);
   }
-  if (signalled) {
+  if (poll.signalled) {
     if (!folder) throw py::error_already_set();  // the KeyboardInterrupt
     // A folder run keeps its partial folder: the KeyboardInterrupt says where, as irk run does.
     PyErr_Clear();
@@ -137,6 +145,83 @@ PyRun runScenario(Scenario& s, const py::object& output, bool force, std::int64_
   out.figures = run.figures;
   return out;
 }
+
+py::dict termsDict(const TuneTerms& t) {
+  return py::dict("objective"_a = t.objective(), "tracking_position"_a = t.tracking_position,
+                  "tracking_orientation"_a = t.tracking_orientation, "smoothness"_a = t.smoothness,
+                  "clearance"_a = t.clearance, "modification"_a = t.modification, "position_rms"_a = t.position_rms,
+                  "orientation_rms"_a = t.orientation_rms, "orientation_tracked"_a = t.orientation_tracked,
+                  "jerk_rms"_a = t.jerk_rms, "min_clearance"_a = t.min_clearance, "off_hard"_a = t.off_hard);
+}
+
+std::vector<std::string> pathList(const py::object& paths) {
+  std::vector<std::string> out;
+  if (paths.is_none()) return out;
+  if (py::isinstance<py::str>(paths) || py::hasattr(paths, "__fspath__")) return {pathArg(paths)};
+  for (const py::handle& p : paths) out.push_back(pathArg(p));
+  return out;
+}
+
+py::dict tune(const py::object& scenarios, const py::object& held_out, const std::string& params, int iterations,
+              const std::optional<double>& duration, const py::object& output, bool force, bool progress,
+              std::int64_t max_steps) {
+  TuneOptions options;
+  options.scenarios = pathList(scenarios);
+  options.held_out = pathList(held_out);
+  options.params = params;
+  options.iterations = iterations;
+  options.duration = duration;
+  options.max_steps = max_steps;
+  TunePlan plan(options);
+  std::unique_ptr<OutputFile> file;
+  if (!output.is_none()) file = std::make_unique<OutputFile>(pathArg(output), "output", kTuneMarker, force, plan.inputs());
+  SignalPoll poll;
+  TuneHooks hooks;
+  hooks.cancelled = std::ref(poll);
+  if (progress) {
+    hooks.iteration = [](int iteration, bool successful, double cost, int simulations, double seconds,
+                         const ParameterSet& values) {
+      py::gil_scoped_acquire gil;
+      py::print("iteration", iteration, successful ? "objective" : "step rejected, its objective", cost,
+                "simulations", simulations, "seconds", seconds, py::cast(values), "flush"_a = true);
+    };
+  }
+  TuneResult result;
+  {
+    py::gil_scoped_release release;
+    result = plan.fit(hooks);
+  }
+  if (!result.interrupted.empty()) {
+    if (!poll.signalled) throw std::runtime_error("tune: stopped " + result.interrupted);
+    PyErr_Clear();
+    PyErr_SetString(PyExc_KeyboardInterrupt, ("interrupted " + result.interrupted + ": nothing written").c_str());
+    throw py::error_already_set();
+  }
+  if (file) file->write(tuneFileText(result, options, file->target().filename().string()));
+  py::list rows;
+  for (const TuneRow& r : result.rows) {
+    rows.append(py::dict("scenario"_a = r.name, "role"_a = r.role, "before"_a = termsDict(r.before),
+                         "after"_a = termsDict(r.after)));
+  }
+  return py::dict("parameters"_a = result.parameters, "start"_a = result.start, "fitted"_a = result.fitted,
+                  "rows"_a = rows, "termination"_a = result.termination, "message"_a = result.message,
+                  "iterations"_a = result.iterations, "objective_before"_a = result.initial_cost,
+                  "objective_after"_a = result.final_cost,
+                  "file"_a = file ? py::object(py::str(file->target().string())) : py::object(py::none()));
+}
+
+const char* kTuneDoc = R"doc(Fits the method's parameters to scenarios, as `irk tune` does (Ceres, bounded
+Levenberg-Marquardt over whole closed-loop runs; the objective's terms are in the README).
+
+scenarios: the training scenario files (one path or several); held_out: scenarios evaluated before
+    and after, never fitted; params: "a,b" (default: every parameter that matters);
+    iterations: at most this many Ceres iterations; duration: simulated time per scenario.
+output: a parameter file to write (irk run --params reads it); an existing one is replaced only
+    when irk tune wrote it and force is set. progress: print each iteration.
+
+Returns a dict: parameters, start, fitted, rows (each scenario's terms before and after),
+termination, message, iterations, objective_before, objective_after, file.
+Ctrl-C stops the fit (KeyboardInterrupt; nothing is written).)doc";
 
 const char* kRunDoc = R"doc(Runs every method of the scenario.
 
@@ -262,6 +347,9 @@ void bindScenario(py::module_& m) {
         return out;
       },
       "Every parameter a parameter file may hold, with its section and range.");
+  m.def("tune", &tune, py::arg("scenarios"), py::kw_only(), py::arg("held_out") = py::none(), py::arg("params") = "",
+        py::arg("iterations") = 12, py::arg("duration") = py::none(), py::arg("output") = py::none(),
+        py::arg("force") = false, py::arg("progress") = true, py::arg("max_steps") = kDefaultMaxSteps, kTuneDoc);
   m.attr("DEFAULT_MAX_STEPS") = kDefaultMaxSteps;
 }
 

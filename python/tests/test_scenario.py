@@ -134,3 +134,26 @@ def test_ctrl_c_stops_a_run_and_keeps_the_partial_folder(project, tmp_path):
     s.methods = []
     with pytest.raises(irk.InputError, match="methods: expected at least one method"):
         s.run()
+
+
+def test_tune_fits_as_irk_tune_does(project, cli, tmp_path):
+    scenario = project / "data/scenarios/paper_example1.yaml"
+    args = ["--params", "sigma2", "--iterations", "2", "--duration", "1.5"]
+    code, out, err = run_cli(cli, "tune", scenario, "-o", tmp_path / "cli.yaml", *args)
+    assert code == 0, err
+    result = irk.tune(scenario, params="sigma2", iterations=2, duration=1.5, output=tmp_path / "py.yaml",
+                      progress=False)
+    assert result["parameters"] == ["sigma2"]
+    assert irk.read_parameter_file(tmp_path / "py.yaml") == irk.read_parameter_file(tmp_path / "cli.yaml")
+    assert result["fitted"] == irk.read_parameter_file(tmp_path / "py.yaml")
+    assert result["objective_after"] <= result["objective_before"]
+    assert [r["role"] for r in result["rows"]] == ["train"]
+    assert result["file"] == str(tmp_path / "py.yaml")
+    # A file irk tune did not write is never replaced.
+    mine = tmp_path / "mine.yaml"
+    mine.write_text("controller:\n  sigma1: 0.1\n")
+    with pytest.raises(irk.InputError):
+        irk.tune(scenario, params="sigma2", iterations=1, duration=0.2, output=mine, force=True, progress=False)
+    assert mine.read_text() == "controller:\n  sigma1: 0.1\n"
+    with pytest.raises(irk.InputError, match="nope"):
+        irk.tune(scenario, params="nope", progress=False)

@@ -1,0 +1,98 @@
+#pragma once
+/// @file
+/// Fitting the method's smoothing, singularity and gain parameters to scenarios with Ceres
+/// (bounded Levenberg-Marquardt over whole closed-loop simulations): the objective, the plan read
+/// and checked before the fit, and the fit. `irk tune` and the Python module's irk.tune print and
+/// write what it returns.
+
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "irk/scenario/params.hpp"
+#include "irk/scenario/run.hpp"
+
+namespace irk {
+
+/// The first line of every parameter file a fit writes: only such a file may be replaced.
+inline constexpr const char* kTuneMarker = "# written by irk tune";
+
+/// What to fit, to what.
+struct TuneOptions {
+  std::vector<std::string> scenarios;  ///< Training scenario files (at least one).
+  std::vector<std::string> held_out;   ///< Evaluated before and after, never fitted.
+  std::string params;                  ///< "a,b": the parameters to fit; empty: every one that matters.
+  int iterations = 12;                 ///< Ceres iterations at most (1..1000).
+  std::optional<double> duration;      ///< Simulated time per scenario (default: each one's).
+  std::int64_t max_steps = kDefaultMaxSteps;  ///< Refuse a scenario of more steps (all its methods).
+};
+
+/// The residuals of one scenario's run (the objective is half their sum of squares over the
+/// training scenarios); see the README for the scales.
+struct TuneTerms {
+  double tracking_position = 0, tracking_orientation = 0, smoothness = 0, clearance = 0, modification = 0;
+  double objective() const;
+  // The metrics behind them, as measured.
+  double position_rms = 0, orientation_rms = 0, jerk_rms = 0, min_clearance = 0, off_hard = 0;
+  bool orientation_tracked = false;
+};
+
+/// One scenario before and after the fit.
+struct TuneRow {
+  std::string name, role;  ///< The scenario's name; "train" or "held out".
+  TuneTerms before, after;
+};
+
+/// What a fit produced.
+struct TuneResult {
+  std::vector<std::string> parameters;  ///< The names fitted.
+  ParameterSet start, fitted;           ///< The first training scenario's values, and the fit's.
+  std::vector<TuneRow> rows;            ///< Training scenarios first, then the held-out ones.
+  std::string termination;              ///< Ceres' termination type ("CONVERGENCE", ...).
+  std::string message;                  ///< Ceres' word on it.
+  int iterations = 0;
+  double initial_cost = 0, final_cost = 0;
+  /// `cancelled` stopped it: "before the fit" or "during the fit" (nothing else is then valid).
+  std::string interrupted;
+};
+
+/// What the caller may watch or stop. Every member may be empty.
+struct TuneHooks {
+  /// Once the plan is built and the "before" runs are about to start.
+  std::function<void(const std::vector<std::string>& parameters, std::size_t training, std::size_t held_out)> started;
+  /// After each Ceres iteration: its number, whether its step was taken, the objective, the
+  /// simulations so far, the seconds so far and the parameters of the iterate.
+  std::function<void(int iteration, bool successful, double objective, int simulations, double seconds,
+                     const ParameterSet& values)>
+      iteration;
+  std::function<bool()> cancelled;  ///< Polled every step of every simulation.
+};
+
+/// A fit read and checked (the scenarios, the parameters and their bounds) before it runs: a fit of
+/// minutes never ends in bad input.
+class TunePlan {
+ public:
+  /// @throws InputError for a bad option, scenario or parameter name, or when no parameter matters.
+  explicit TunePlan(const TuneOptions& options);
+  ~TunePlan();
+  TunePlan(TunePlan&&) noexcept;
+  /// Every file the scenarios made irk read (an output may be none of them).
+  const std::vector<std::string>& inputs() const;
+  /// The names of the parameters to fit.
+  const std::vector<std::string>& parameters() const;
+  /// Runs every scenario with its own parameters, fits, runs every scenario with the fitted ones.
+  /// @throws std::runtime_error when Ceres fails.
+  TuneResult fit(const TuneHooks& hooks = {});
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// The text of the parameter file of `result` (irk run --params reads it), whose comment names the
+/// training and held-out scenarios and the objective; `file_name` is the name it is written as.
+std::string tuneFileText(const TuneResult& result, const TuneOptions& options, const std::string& file_name);
+
+}  // namespace irk
