@@ -9,10 +9,12 @@ endif()
 find_package(Python 3.7 COMPONENTS Interpreter Development.Module)
 if(Python_FOUND)
   find_package(pybind11 2.6 CONFIG)
+  execute_process(COMMAND ${Python_EXECUTABLE} -c "import numpy" RESULT_VARIABLE IRK_NUMPY_MISSING
+                  OUTPUT_QUIET ERROR_QUIET)
 endif()
-if(NOT Python_FOUND OR NOT pybind11_FOUND)
-  message(STATUS "irk: the Python module is not built (needs Python 3 with its headers and pybind11: "
-                 "Debian's python3-dev and pybind11-dev)")
+if(NOT Python_FOUND OR NOT pybind11_FOUND OR IRK_NUMPY_MISSING)
+  message(STATUS "irk: the Python module is not built (needs Python 3 with its headers, pybind11 and NumPy: "
+                 "Debian's python3-dev, pybind11-dev and python3-numpy)")
   set(IRK_PYTHON_BUILT OFF PARENT_SCOPE)
   return()
 endif()
