@@ -12,7 +12,7 @@ add_library(irk_test_support STATIC
 )
 target_include_directories(irk_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 # The fixtures read joint_limits.yaml (irk::scenario) and use the KDL reference and the sample
-# configuration (irk_reference): the tests of libirk and geometry link no Ceres, libpng or CLI11.
+# configuration (irk_reference): the tests of libirk and geometry link no CLI11.
 target_link_libraries(irk_test_support PUBLIC irk::irk GTest::gtest GTest::gmock irk::scenario irk_reference)
 target_compile_definitions(irk_test_support PRIVATE IRK_COUNT_ALLOCATIONS=$<NOT:$<BOOL:${IRK_SANITIZE}>>)
 target_compile_definitions(irk_test_support PUBLIC

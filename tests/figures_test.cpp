@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <limits>
 
 #include "irk/scenario/chart.hpp"
@@ -49,6 +50,26 @@ TEST(Raster, PngRoundTripKeepsEveryPixel) {
   fs::remove(path);
 }
 
+TEST(Raster, SvgHoldsTheSameDrawingAsVectors) {
+  Image image(120, 80);
+  image.line(10, 10, 110, 70, {200, 0, 0}, 2.0);
+  image.text(10, 40, "clearance \xc3\xa9 \xff", {0, 0, 0}, 2);  // UTF-8, and a byte that is not
+  const fs::path path = fs::temp_directory_path() / "irk_raster.svg";
+  image.writeSvg(path.string());
+  std::ifstream in(path);
+  const std::string svg((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_EQ(svg.rfind("<?xml", 0), 0u);
+  EXPECT_NE(svg.find("viewBox=\"0 0 120 80\""), std::string::npos);
+  EXPECT_NE(svg.find("<path"), std::string::npos);
+  EXPECT_NE(svg.find("rgb(78.431373%,0%,0%)"), std::string::npos);  // the red line
+  fs::remove(path);
+  EXPECT_THROW(image.writeSvg("/nonexistent-folder/x.svg"), InputError);
+  // The text inked pixels (the invalid byte drew as '?', and the drawing stayed usable after it).
+  EXPECT_GT(inkedPixels(image, 10, 40, 110, 55), 40);
+  image.line(0, 79.5, 119, 79.5, {0, 0, 0}, 1.0);
+  EXPECT_EQ(image.at(60, 79).r, 0);
+}
+
 TEST(Raster, BadPathsAndSizesAreInputErrors) {
   Image image(4, 4);
   EXPECT_THROW(image.writePng("/nonexistent-folder/x.png"), InputError);
@@ -69,11 +90,14 @@ TEST(Raster, ThickLineCoversItsWidthAndNothingFar) {
   Image d(60, 60);
   d.line(5, 5, 55, 55, {0, 0, 0}, 1.0);
   for (int y = 8; y <= 52; ++y) EXPECT_GT(inkedPixels(d, y - 1, y, y + 1, y), 0) << y;
-  // Non-finite and far-off end points draw nothing and do not hang.
+  // A non-finite end point draws nothing; a far-off one draws the part inside the image (cut off
+  // first: no hang, no overflow).
   Image e(10, 10);
   e.line(0, 0, std::numeric_limits<double>::quiet_NaN(), 5, {0, 0, 0}, 2.0);
-  e.line(0, 0, 1e300, 5, {0, 0, 0}, 2.0);
   EXPECT_EQ(inkedPixels(e, 0, 0, 9, 9), 0);
+  e.line(0, 0.5, 1e300, 0.5, {0, 0, 0}, 1.0);
+  EXPECT_EQ(inkedPixels(e, 0, 2, 9, 9), 0);
+  EXPECT_EQ(inkedPixels(e, 1, 0, 9, 0), 9);
 }
 
 TEST(Raster, TextInksInsideItsBox) {

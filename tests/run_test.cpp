@@ -53,6 +53,29 @@ class RunCommand : public ::testing::Test {
   fs::path dir;
 };
 
+TEST_F(RunCommand, FiguresComeAsPngSvgOrBothAndAnotherFormatIsRefused) {
+  const std::string out = (dir / "svg").string();
+  const auto r = irk({"run", scenario("paper_example1.yaml"), "-o", out, "--duration", "0.3", "--figures", "svg"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::vector<std::string> names;
+  for (const auto& entry : fs::directory_iterator(fs::path(out) / "plots")) names.push_back(entry.path().filename().string());
+  std::sort(names.begin(), names.end());
+  EXPECT_EQ(names, (std::vector<std::string>{"joint_velocities.svg", "rung.svg", "sigma_min.svg", "stroboscope.svg",
+                                             "tracking_error.svg"}));  // no clearance yet in 0.3 s
+  std::ifstream svg(fs::path(out) / "plots" / "rung.svg");
+  std::string head(200, '\0');
+  svg.read(head.data(), 200);
+  EXPECT_THAT(head, HasSubstr("<svg"));
+  for (const char* bad : {"pdf", "png,png", "", "png,", ",svg", "PNG"}) {
+    const std::string none = (dir / "none").string();
+    const auto refused = irk({"run", scenario("paper_example1.yaml"), "-o", none, "--figures", bad});
+    EXPECT_EQ(refused.exit_code, 2) << bad;
+    EXPECT_THAT(refused.err, HasSubstr("--figures")) << bad;
+    EXPECT_EQ(std::count(refused.err.begin(), refused.err.end(), '\n'), 1) << refused.err;
+    EXPECT_FALSE(fs::exists(none)) << bad;
+  }
+}
+
 TEST_F(RunCommand, PaperExample1ThroughTheFilesKeepsTheSafetyDistanceWhileThePlainQpCollides) {
   const std::string out = (dir / "example1").string();
   const auto r = irk({"run", scenario("paper_example1.yaml"), "-o", out, "--methods", "irk,irk_plain"});

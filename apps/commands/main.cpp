@@ -36,13 +36,14 @@ void addDurationOption(CLI::App* cmd, std::optional<double>& duration, const std
 
 // The options `run` and `replay` share: which methods, how long, replace the output, parameters.
 void addScenarioOptions(CLI::App* cmd, std::string& methods, std::optional<double>& duration, bool& force,
-                        std::string& params, std::int64_t& max_steps) {
+                        std::string& params, std::int64_t& max_steps, std::string& figures) {
   cmd->add_option("--methods", methods,
                   "Methods a,b,... (irk, irk_plain, pinv, dls, adaptive_dls, gpm_obstacle, "
                   "gpm_manipulability, weighted_sum); default: the scenario's");
   addDurationOption(cmd, duration, "Simulated time (s), in [0.001, 3600]; default: the scenario's");
   cmd->add_flag("--force", force, "Replace an existing output folder that irk wrote (never anything else)");
   cmd->add_option("--params", params, "Parameter file (irk tune's output) laid over the scenario");
+  cmd->add_option("--figures", figures, "Figure files: png, svg or png,svg (default png)");
   cmd->add_option("--max-steps", max_steps, "Refuse runs of more control steps, over all methods (default 2e7)")
       ->check(CLI::Range(static_cast<std::int64_t>(1), static_cast<std::int64_t>(1) << 50));
 }
@@ -76,7 +77,7 @@ int main(int argc, char** argv) {
       "run", "Simulate every method a scenario asks for; write per-step CSV files, summary.json and PNG figures");
   run_cmd->add_option("scenario", run.scenario, "Scenario file (YAML)")->required();
   run_cmd->add_option("-o,--output", run.output, "Output folder (written whole or not at all)")->required();
-  addScenarioOptions(run_cmd, run.methods, run.duration, run.force, run.params, run.max_steps);
+  addScenarioOptions(run_cmd, run.methods, run.duration, run.force, run.params, run.max_steps, run.figures);
 
   irk::apps::ReplayArgs replay;
   CLI::App* replay_cmd = app.add_subcommand(
@@ -90,7 +91,8 @@ int main(int argc, char** argv) {
   replay_cmd->add_flag("--ray-casting", replay.ray_casting, "Build maps by ray casting (default: occupied only)");
   replay_cmd->add_option("--stale-after", replay.stale_after,
                          "Brake while the map is older than this (s); default four frame intervals, at least 0.5");
-  addScenarioOptions(replay_cmd, replay.methods, replay.duration, replay.force, replay.params, replay.max_steps);
+  addScenarioOptions(replay_cmd, replay.methods, replay.duration, replay.force, replay.params, replay.max_steps,
+                     replay.figures);
 
   irk::apps::SoakArgs soak;
   CLI::App* soak_cmd = app.add_subcommand(

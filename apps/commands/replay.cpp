@@ -158,6 +158,7 @@ double percentile(std::vector<double> v, double p) {
 }  // namespace
 
 void runReplay(const ReplayArgs& args, std::ostream& out) {
+  const FigureFormats formats = FigureFormats::parse(args.figures, "--figures");
   // The range a scenario's point-cloud obstacle allows.
   if (!(args.resolution >= 1e-3 && args.resolution <= 1.0)) {
     throw InputError("--resolution: expected a voxel size in [0.001, 1] m, got " + formatNumber(args.resolution));
@@ -279,7 +280,7 @@ void runReplay(const ReplayArgs& args, std::ostream& out) {
   const ControllerWrapper guard = [&](std::unique_ptr<VelocityController> inner) -> std::unique_ptr<VelocityController> {
     return std::make_unique<StaleGuard>(std::move(inner), *s.model, s.controller, stale, braking);
   };
-  simulateAndWrite(s, witnesses, folder, extra, out, guard);
+  simulateAndWrite(s, witnesses, folder, extra, out, guard, formats);
   out << "frame updates (load + map + index): median " << fixed(median(update_ms), 1) << " ms, max "
       << fixed(percentile(update_ms, 1.0), 1) << " ms over " << update_ms.size() << " loads\n";
   out << "proximity per cycle: median " << fixed(median(proximity_us), 1) << " us, p99 "

@@ -24,6 +24,7 @@ struct ReplayArgs {
   bool force = false;
   std::int64_t max_steps = kDefaultMaxSteps;
   std::string params;          ///< A parameter file (from `irk tune`) laid over the scenario.
+  std::string figures = "png";  ///< "png", "svg" or "png,svg".
   double stale_after = 0.0;    ///< Brake while the map is older (s); 0: four frame intervals, >= 0.5 s.
 };
 

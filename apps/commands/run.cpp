@@ -11,6 +11,7 @@
 namespace irk::apps {
 
 void runScenario(const RunArgs& args, std::ostream& out) {
+  const FigureFormats formats = FigureFormats::parse(args.figures, "--figures");
   Scenario s = readScenario(args.scenario);
   overrideScenario(s, args.methods, args.duration, args.params);
   const RunSize size = checkRunSize(s, args.max_steps);
@@ -18,11 +19,12 @@ void runScenario(const RunArgs& args, std::ostream& out) {
   OutputFolder folder(args.output, "run", args.force, s.inputs, size.bytes);
   // Once nothing refuses the run (a refused one prints its one error line only).
   for (const std::string& warning : s.warnings) out << "warning: " << warning << "\n";
-  simulateAndWrite(s, proximityWitnesses(proximity), folder, nullptr, out);
+  simulateAndWrite(s, proximityWitnesses(proximity), folder, nullptr, out, nullptr, formats);
 }
 
 void simulateAndWrite(Scenario& s, const WitnessProvider& witnesses, OutputFolder& folder,
-                      const std::function<nlohmann::json()>& extra, std::ostream& out, const ControllerWrapper& wrap) {
+                      const std::function<nlohmann::json()>& extra, std::ostream& out, const ControllerWrapper& wrap,
+                      const FigureFormats& formats) {
   InterruptScope interrupt_scope;
   RunHooks hooks;
   hooks.wrap = wrap;
@@ -32,13 +34,13 @@ void simulateAndWrite(Scenario& s, const WitnessProvider& witnesses, OutputFolde
     out << r.metrics.steps << " steps in " << fixed(seconds, 2) << " s\n";
   };
   hooks.drawing = [&] { out << "drawing figures ... " << std::flush; };
-  const ScenarioRun run = writeScenarioRun(s, witnesses, folder, extra, hooks);
+  const ScenarioRun run = writeScenarioRun(s, witnesses, folder, extra, hooks, formats);
   if (run.interrupted) {
     throw Interrupted("interrupted: kept " + run.folder.string() + " (" + std::to_string(run.results.size()) +
                       " of " + std::to_string(s.methods.size()) +
                       " methods, the last one cut short; it holds INCOMPLETE)");
   }
-  out << run.figures.size() << " PNG files\n";
+  out << run.figures.size() << " files\n";
 
   out << "\n" << padRight("method", 20) << padRight("pos err rms", 13) << padRight("pos err max", 13)
       << padRight("clearance", 11) << padRight("max |qd|/lim", 14) << padRight("max |qdd|/lim", 15)

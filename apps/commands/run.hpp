@@ -22,6 +22,7 @@ struct RunArgs {
   bool force = false;                ///< Replace an existing output folder that irk wrote.
   std::string params;                ///< A parameter file (from `irk tune`) laid over the scenario.
   std::int64_t max_steps = kDefaultMaxSteps;  ///< Refuse runs of more steps (all methods).
+  std::string figures = "png";       ///< "png", "svg" or "png,svg".
 };
 
 /// @throws InputError on bad input (nothing is written then); Interrupted (interrupt.hpp) after Ctrl-C, SIGTERM or SIGHUP.
@@ -32,6 +33,6 @@ void runScenario(const RunArgs& args, std::ostream& out);
 /// and replay.
 void simulateAndWrite(Scenario& scenario, const WitnessProvider& witnesses, OutputFolder& output,
                       const std::function<nlohmann::json()>& extra, std::ostream& out,
-                      const ControllerWrapper& wrap = nullptr);
+                      const ControllerWrapper& wrap = nullptr, const FigureFormats& formats = {});
 
 }  // namespace irk::apps

@@ -78,12 +78,13 @@ def read_points(path: _Union[str, "_os.PathLike[str]"]):
 def run_scenario(path: _Union[str, "_os.PathLike[str]"], output: _Optional[_Union[str, "_os.PathLike[str]"]] = None, *,
                  force: bool = False, methods: str = "", duration: _Optional[float] = None,
                  params: _Optional[_Union[str, "_os.PathLike[str]"]] = None,
-                 max_steps: int = _irk.DEFAULT_MAX_STEPS) -> "_irk.Run":
+                 max_steps: int = _irk.DEFAULT_MAX_STEPS, figures: str = "png") -> "_irk.Run":
     """Reads a scenario file and runs it, as `irk run PATH -o OUTPUT` does (in memory without output).
 
     methods ("a,b"), duration and params (a parameter file) override the file's, as irk run's
-    --methods, --duration and --params do. Returns a Run (logs and summary).
+    --methods, --duration and --params do; figures ("png", "svg", "png,svg") as --figures.
+    Returns a Run (logs and summary).
     """
     scenario = _irk.Scenario.load(path)
     scenario.override(methods=methods, duration=duration, params=params)
-    return scenario.run(output=output, force=force, max_steps=max_steps)
+    return scenario.run(output=output, force=force, max_steps=max_steps, figures=figures)

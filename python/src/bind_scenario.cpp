@@ -100,7 +100,8 @@ struct PyRun {
   std::vector<std::string> methods;
 };
 
-PyRun runScenario(Scenario& s, const py::object& output, bool force, std::int64_t max_steps) {
+PyRun runScenario(Scenario& s, const py::object& output, bool force, std::int64_t max_steps, const std::string& figures) {
+  const FigureFormats formats = FigureFormats::parse(figures, "figures");
   // What scenario files derive from the controller, derived the same way.
   s.simulation.dt = s.controller.dt;
   s.simulation.safety_distance = s.controller.vpcm.safety_distance;
@@ -120,7 +121,7 @@ PyRun runScenario(Scenario& s, const py::object& output, bool force, std::int64_
   ScenarioRun run;
   {
     py::gil_scoped_release release;
-    run = folder ? writeScenarioRun(snapshot, proximityWitnesses(proximity), *folder, nullptr, hooks)
+    run = folder ? writeScenarioRun(snapshot, proximityWitnesses(proximity), *folder, nullptr, hooks, formats)
                  : runScenarioMethods(snapshot, proximityWitnesses(proximity), hooks);
   }
   if (poll.signalled) {
@@ -228,6 +229,7 @@ const char* kRunDoc = R"doc(Runs every method of the scenario.
 output: a folder to write as `irk run -o` does (one CSV per method, summary.json, plots/); None
     keeps everything in memory. An existing folder is replaced only when irk wrote it and force is set.
 max_steps: refuse runs of more control steps (all methods together).
+figures: the figure files of a folder run: "png", "svg" or "png,svg".
 
 Returns a Run: logs (method -> {CSV column name -> array}; a folder run keeps every row up to 32768
 steps, then a thinned share: the CSV has them all) and summary (the dict summary.json holds).
@@ -304,7 +306,7 @@ void bindScenario(py::module_& m) {
           py::kw_only(), py::arg("methods") = "", py::arg("duration") = py::none(), py::arg("params") = py::none(),
           "As irk run's --methods \"a,b\", --duration and --params (a parameter file from irk tune).")
       .def("run", &runScenario, py::kw_only(), py::arg("output") = py::none(), py::arg("force") = false,
-           py::arg("max_steps") = kDefaultMaxSteps, kRunDoc)
+           py::arg("max_steps") = kDefaultMaxSteps, py::arg("figures") = "png", kRunDoc)
       .def_readonly("file", &Scenario::file)
       .def_readwrite("name", &Scenario::name)
       .def_readonly("description", &Scenario::description)

@@ -13,27 +13,6 @@ constexpr Rgb kGrid{225, 225, 225};
 constexpr Rgb kFrame{120, 120, 120};
 constexpr int kLeft = 110, kRight = 30, kTitle = 34, kLegendRow = 22, kBottom = 56, kGap = 14;
 
-// Clips the segment to [x0, x1] x [y0, y1] (Liang–Barsky); false when nothing is left.
-bool clip(double& ax, double& ay, double& bx, double& by, double x0, double y0, double x1, double y1) {
-  double t0 = 0.0, t1 = 1.0;
-  const double dx = bx - ax, dy = by - ay;
-  const double p[4] = {-dx, dx, -dy, dy};
-  const double q[4] = {ax - x0, x1 - ax, ay - y0, y1 - ay};
-  for (int i = 0; i < 4; ++i) {
-    if (p[i] == 0.0) {
-      if (q[i] < 0.0) return false;
-      continue;
-    }
-    const double t = q[i] / p[i];
-    if (p[i] < 0.0) t0 = std::max(t0, t);
-    else t1 = std::min(t1, t);
-    if (t0 > t1) return false;
-  }
-  const double sx = ax, sy = ay;
-  ax = sx + t0 * dx, ay = sy + t0 * dy;
-  bx = sx + t1 * dx, by = sy + t1 * dy;
-  return true;
-}
 
 void dataRange(const std::vector<const std::vector<double>*>& values, double& lo, double& hi) {
   lo = std::numeric_limits<double>::infinity();
@@ -131,25 +110,6 @@ void methodPattern(std::size_t k, Series& s) {
 }
 
 namespace {
-// A segment of a patterned curve: the phase (px along the curve) carries over from segment to
-// segment, so that the dashes run along the curve however finely it is sampled.
-void patternedSegment(Image& image, double ax, double ay, double bx, double by, const Series& s, double& phase) {
-  const double length = std::hypot(bx - ax, by - ay);
-  if (!(length > 0.0)) return;
-  const double period = s.dash_on + s.dash_off;
-  double at = 0.0;
-  while (at < length) {
-    const double in_period = std::fmod(phase + at, period);
-    const bool on = in_period < s.dash_on;
-    const double step = std::min(length - at, on ? s.dash_on - in_period : period - in_period);
-    if (on) {
-      const double u0 = at / length, u1 = (at + step) / length;
-      image.line(ax + (bx - ax) * u0, ay + (by - ay) * u0, ax + (bx - ax) * u1, ay + (by - ay) * u1, s.color, s.width);
-    }
-    at += std::max(step, 1e-9);
-  }
-  phase += length;
-}
 }  // namespace
 
 Image renderChart(const Chart& chart) {
@@ -177,14 +137,8 @@ Image renderChart(const Chart& chart) {
     const int y = kTitle + static_cast<int>(r) * kLegendRow;
     for (const auto& [label, color] : rows[r]) {
       const Series* pattern = legend.seriesOf(label);
-      if (pattern && pattern->dash_on > 0.0) {
-        double phase = 0.0;
-        Series sample = *pattern;
-        sample.width = 3.0;
-        patternedSegment(image, x, y + 7, x + 30, y + 7, sample, phase);
-      } else {
-        image.line(x, y + 7, x + 30, y + 7, color, 3.0);
-      }
+      const double on = pattern ? pattern->dash_on : 0.0, off = pattern ? pattern->dash_off : 0.0;
+      image.dashedLine(x, y + 7, x + 30, y + 7, color, 3.0, on, off);
       image.text(x + 38, y, label, kInk);
       x += 40 + Image::textWidth(label) + 24;
     }
@@ -234,15 +188,10 @@ Image renderChart(const Chart& chart) {
     // Series, clipped to the panel.
     for (const Series& s : p.series) {
       const std::size_t n = std::min(s.x.size(), s.y.size());
-      double phase = 0.0;
-      for (std::size_t i = 1; i < n; ++i) {
-        if (!std::isfinite(s.y[i - 1]) || !std::isfinite(s.y[i])) continue;
-        double ax = X(s.x[i - 1]), ay = Y(s.y[i - 1]), bx = X(s.x[i]), by = Y(s.y[i]);
-        if (!clip(ax, ay, bx, by, px0, py0, px1, py1)) continue;
-        if (s.dashed) image.dashedLine(ax, ay, bx, by, s.color, s.width, 8.0, 6.0);
-        else if (s.dash_on > 0.0) patternedSegment(image, ax, ay, bx, by, s, phase);
-        else image.line(ax, ay, bx, by, s.color, s.width);
-      }
+      std::vector<double> xs(n), ys(n);
+      for (std::size_t i = 0; i < n; ++i) xs[i] = X(s.x[i]), ys[i] = std::isfinite(s.y[i]) ? Y(s.y[i]) : s.y[i];
+      const double on = s.dashed ? 8.0 : s.dash_on, off = s.dashed ? 6.0 : s.dash_off;
+      image.polyline(xs, ys, s.color, s.width, on, off, px0, py0, px1, py1);
     }
     image.line(px0, py0, px1, py0, kFrame), image.line(px0, py1, px1, py1, kFrame);
     image.line(px0, py0, px0, py1, kFrame), image.line(px1, py0, px1, py1, kFrame);

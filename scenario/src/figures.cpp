@@ -1,5 +1,7 @@
 #include "irk/scenario/figures.hpp"
 
+#include <sstream>
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -7,6 +9,7 @@
 #include <limits>
 
 #include "irk/scenario/chart.hpp"
+#include "irk/errors.hpp"
 #include "irk/geometry/occupancy_map.hpp"
 #include "irk/geometry/shapes.hpp"
 #include "irk/kinematics.hpp"
@@ -83,9 +86,17 @@ Panel panelOf(const std::vector<SimulationResult>& results, std::string ylabel, 
   return p;
 }
 
-void save(const Chart& chart, const fs::path& folder, const std::string& name, std::vector<std::string>& written) {
-  renderChart(chart).writePng((folder / name).string());
-  written.push_back(name);
+// Writes `image` as STEM.png and / or STEM.svg, as `formats` asks.
+void saveImage(const Image& image, const fs::path& folder, const std::string& stem, const FigureFormats& formats,
+               std::vector<std::string>& written) {
+  if (formats.png) {
+    image.writePng((folder / (stem + ".png")).string());
+    written.push_back(stem + ".png");
+  }
+  if (formats.svg) {
+    image.writeSvg((folder / (stem + ".svg")).string());
+    written.push_back(stem + ".svg");
+  }
 }
 
 // ---- the stroboscopic drawing of a planar arm ----
@@ -215,10 +226,14 @@ void writeStroboscope(const FigureInput& in, const fs::path& folder, std::vector
         drawObstacle(image, v, (*in.obstacles)[o], r.log[i].t, mix({200, 60, 40}, {255, 255, 255}, 0.3 + 0.55 * shade), centres[o]);
       }
     }
-    // Desired path (grey) and the tip's path (the method's colour).
-    for (std::size_t i = 1; i < r.log.size(); ++i) {
-      image.line(v.X(r.log[i - 1].p_desired.x()), v.Y(r.log[i - 1].p_desired.y()), v.X(r.log[i].p_desired.x()), v.Y(r.log[i].p_desired.y()), {170, 170, 170}, 1.5);
+    // Desired path (grey) and the tip's path (the method's colour), each one path.
+    std::vector<double> xd, yd, xa, ya;
+    for (const LogRow& row : r.log) {
+      xd.push_back(v.X(row.p_desired.x())), yd.push_back(v.Y(row.p_desired.y()));
+      xa.push_back(v.X(row.p_actual.x())), ya.push_back(v.Y(row.p_actual.y()));
     }
+    const double w = image.width(), h = image.height();
+    image.polyline(xd, yd, {170, 170, 170}, 1.5, 0.0, 0.0, 0.0, 0.0, w, h);
     for (std::size_t f = 0; f <= frames; ++f) {
       const std::size_t i = std::min(r.log.size() - 1, f * (r.log.size() - 1) / frames);
       const double shade = 1.0 - static_cast<double>(f) / frames;
@@ -227,12 +242,9 @@ void writeStroboscope(const FigureInput& in, const fs::path& folder, std::vector
       for (std::size_t p = 1; p < pts.size(); ++p) image.line(v.X(pts[p - 1].x()), v.Y(pts[p - 1].y()), v.X(pts[p].x()), v.Y(pts[p].y()), c, 2.5);
       for (std::size_t p = 0; p + 1 < pts.size(); ++p) image.fillCircle(v.X(pts[p].x()), v.Y(pts[p].y()), 3.0, c);
     }
-    for (std::size_t i = 1; i < r.log.size(); ++i) {
-      image.line(v.X(r.log[i - 1].p_actual.x()), v.Y(r.log[i - 1].p_actual.y()), v.X(r.log[i].p_actual.x()), v.Y(r.log[i].p_actual.y()), methodColour(k), 1.5);
-    }
+    image.polyline(xa, ya, methodColour(k), 1.5, 0.0, 0.0, 0.0, 0.0, w, h);
   }
-  image.writePng((folder / "stroboscope.png").string());
-  written.push_back("stroboscope.png");
+  saveImage(image, folder, "stroboscope", in.formats, written);
 }
 
 }  // namespace
@@ -254,6 +266,21 @@ bool isPlanar(const RobotModel& model, const Eigen::VectorXd& q) {
   return model.numJoints() > 0;
 }
 
+FigureFormats FigureFormats::parse(const std::string& text, const std::string& option) {
+  FigureFormats formats{false, false};
+  if (text.empty() || text.back() == ',') throw InputError(option + " '" + text + "': expected png, svg or png,svg");
+  std::stringstream list(text);
+  std::string name;
+  while (std::getline(list, name, ',')) {
+    bool* flag = name == "png" ? &formats.png : name == "svg" ? &formats.svg : nullptr;
+    if (!flag) throw InputError(option + " '" + text + "': '" + name + "' is not a figure format (png, svg)");
+    if (*flag) throw InputError(option + " '" + text + "': '" + name + "' is listed twice");
+    *flag = true;
+  }
+  if (!formats.png && !formats.svg) throw InputError(option + " '" + text + "': expected png, svg or png,svg");
+  return formats;
+}
+
 std::vector<std::string> writeFigures(const FigureInput& in, const fs::path& folder) {
   const RobotModel& model = *in.model;
   const auto& results = *in.results;
@@ -271,12 +298,12 @@ std::vector<std::string> writeFigures(const FigureInput& in, const fs::path& fol
     }
     velocities.panels.push_back(std::move(p));
   }
-  save(velocities, folder, "joint_velocities.png", written);
+  saveImage(renderChart(velocities), folder, "joint_velocities", in.formats, written);
 
   Chart tracking{title + "tracking error", "t [s]", {}};
   tracking.panels.push_back(panelOf(results, "position mm", [](const LogRow& r) { return 1e3 * r.position_error; }));
   tracking.panels.push_back(panelOf(results, "orientation deg", [](const LogRow& r) { return r.orientation_error * 180.0 / M_PI; }));
-  save(tracking, folder, "tracking_error.png", written);
+  saveImage(renderChart(tracking), folder, "tracking_error", in.formats, written);
 
   // Clearance: the links that come nearest (at most six), each method overlaid, d_S dashed.
   std::vector<std::pair<double, int>> nearest;
@@ -301,12 +328,12 @@ std::vector<std::string> writeFigures(const FigureInput& in, const fs::path& fol
       p.series.push_back(level(results, in.safety_distance, {200, 40, 50}));
       clearance.panels.push_back(std::move(p));
     }
-    save(clearance, folder, "clearance.png", written);
+    saveImage(renderChart(clearance), folder, "clearance", in.formats, written);
   }
 
   Chart sigma{title + "smallest singular value of the task Jacobian", "t [s]", {}, 1200, 260};
   sigma.panels.push_back(panelOf(results, "sigma_min", [](const LogRow& r) { return r.sigma_min; }));
-  save(sigma, folder, "sigma_min.png", written);
+  saveImage(renderChart(sigma), folder, "sigma_min", in.formats, written);
 
   Chart rungs{title + "rung of the fallback ladder", "t [s]", {}, 1200, 90};
   for (std::size_t k = 0; k < results.size(); ++k) {
@@ -318,7 +345,7 @@ std::vector<std::string> writeFigures(const FigureInput& in, const fs::path& fol
     p.ymin = -0.4, p.ymax = 3.4;
     rungs.panels.push_back(std::move(p));
   }
-  save(rungs, folder, "rung.png", written);
+  saveImage(renderChart(rungs), folder, "rung", in.formats, written);
 
   if (in.obstacles != nullptr && !results.front().log.empty() && isPlanar(model, results.front().log.front().q)) {
     writeStroboscope(in, folder, written);

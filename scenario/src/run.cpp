@@ -232,7 +232,8 @@ ScenarioRun runScenarioMethods(const Scenario& s, const WitnessProvider& witness
 }
 
 ScenarioRun writeScenarioRun(const Scenario& s, const WitnessProvider& witnesses, OutputFolder& folder,
-                             const std::function<nlohmann::json()>& extra, const RunHooks& hooks) {
+                             const std::function<nlohmann::json()>& extra, const RunHooks& hooks,
+                             const FigureFormats& formats) {
   const fs::path& partial = folder.partial();
   std::unique_ptr<CsvLog> csv;
   FigureLog figure_rows;
@@ -266,6 +267,7 @@ ScenarioRun writeScenarioRun(const Scenario& s, const WitnessProvider& witnesses
   figures.obstacles = &s.obstacles;
   figures.safety_distance = s.controller.vpcm.safety_distance;
   figures.title = s.name;
+  figures.formats = formats;
   fs::create_directories(partial / "plots");
   run.figures = writeFigures(figures, partial / "plots");
   folder.commit();

@@ -13,12 +13,21 @@
 
 namespace irk {
 
+/// Which files each figure is written as.
+struct FigureFormats {
+  bool png = true;
+  bool svg = false;
+  /// Parses "png", "svg" or "png,svg" (either order, each once). @throws InputError naming `option`.
+  static FigureFormats parse(const std::string& text, const std::string& option);
+};
+
 struct FigureInput {
   const RobotModel* model = nullptr;
   const std::vector<SimulationResult>* results = nullptr;
   const std::vector<geometry::Obstacle>* obstacles = nullptr;  ///< For the stroboscopic drawing.
   double safety_distance = 0.0;                               ///< d_S, drawn on the clearance plots.
   std::string title;                                          ///< The scenario's name.
+  FigureFormats formats;
 };
 
 /// The colour of the k-th method (irk first, as the scenario lists them).
@@ -28,7 +37,7 @@ Rgb methodColour(std::size_t k);
 /// (the paper's planar arms).
 bool isPlanar(const RobotModel& model, const Eigen::VectorXd& q);
 
-/// Writes the figures into `folder` and returns their file names.
+/// Writes the figures into `folder` (each as PNG and / or SVG) and returns their file names.
 /// @throws InputError when a file cannot be written.
 std::vector<std::string> writeFigures(const FigureInput& input, const std::filesystem::path& folder);
 

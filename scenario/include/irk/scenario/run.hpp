@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "irk/geometry/proximity.hpp"
+#include "irk/scenario/figures.hpp"
 #include "irk/sim.hpp"
 
 namespace irk {
@@ -86,11 +87,12 @@ ScenarioRun runScenarioMethods(const Scenario& scenario, const WitnessProvider& 
 
 /// Runs every method of `scenario` into `output`'s partial folder, each method's CSV streamed as it
 /// runs, adds what `extra` returns (called once the runs are done) to summary.json, draws the
-/// figures and commits the folder. When `hooks.cancelled` stops it, the partial folder (with
+/// figures (in `formats`) and commits the folder. When `hooks.cancelled` stops it, the partial folder (with
 /// summary.json) is kept uncommitted and the result says `interrupted`.
 /// @throws InputError as runScenarioMethods; std::runtime_error when the disk refuses a write.
 ScenarioRun writeScenarioRun(const Scenario& scenario, const WitnessProvider& witnesses, OutputFolder& output,
-                             const std::function<nlohmann::json()>& extra = nullptr, const RunHooks& hooks = {});
+                             const std::function<nlohmann::json()>& extra = nullptr, const RunHooks& hooks = {},
+                             const FigureFormats& formats = {});
 
 // ---- implementation of the template ----
 
