@@ -24,7 +24,7 @@ IRK_PACKAGES=(
   liblzf-dev
   libqhull-dev
   libtinyxml2-dev
-  libcairo2-dev
+  libcairo2-dev fonts-dejavu-core
   libceres-dev
   python3-dev pybind11-dev python3-numpy python3-pytest
   clang libclang-rt-14-dev llvm
