@@ -3,6 +3,7 @@
 
 #include "common.hpp"
 
+#include <map>
 #include <optional>
 
 #include "irk/scenario/output.hpp"
@@ -45,35 +46,80 @@ Scenario snapshotOf(const Scenario& s) {
   return copy;
 }
 
-// The log of one method: column name -> array (float64, or str for rung, binding and status).
-py::dict logArrays(const RobotModel& model, const std::vector<LogRow>& rows) {
-  const std::vector<std::string> names = logColumns(model);
-  const std::size_t n = rows.size();
-  std::vector<std::vector<double>> numbers(names.size());
-  std::vector<py::list> texts(names.size());
-  std::vector<char> is_text(names.size(), 0);
-  for (const LogRow& row : rows) {
-    std::size_t column = 0;
+// One method's log, column by column, filled as the run computes its rows (without the GIL): the
+// numbers straight into float64 arrays made (with the GIL) for the run's steps, the text cells as
+// indices into the few distinct texts seen. Its arrays are released with the GIL held.
+class LogTable {
+ public:
+  LogTable(const RobotModel& model, std::int64_t steps) : names_(logColumns(model)), capacity_(steps) {
+    LogRow probe;  // which columns are text: visit a row of the model's sizes
+    probe.q = probe.qdot = Eigen::VectorXd::Zero(model.numJoints());
+    probe.link_clearance.assign(model.links().size(), 0.0);
     visitLogRow(
-        row, [&](double v) { numbers[column++].push_back(v); },
-        [&](const char* s) {
-          is_text[column] = 1;
-          texts[column++].append(py::str(s));
-        });
-  }
-  const py::object np_array = py::module_::import("numpy").attr("array");
-  py::dict out;
-  for (std::size_t c = 0; c < names.size(); ++c) {
-    if (is_text[c]) {
-      out[py::str(names[c])] = np_array(texts[c], "dtype"_a = "str");
-    } else {
-      py::array_t<double> a(static_cast<py::ssize_t>(n));
-      std::copy(numbers[c].begin(), numbers[c].end(), a.mutable_data());
-      out[py::str(names[c])] = a;
+        probe, [&](double) { kinds_.push_back(-1); },
+        [&](const char*) { kinds_.push_back(static_cast<int>(codes_.size())), codes_.emplace_back(); });
+    for (std::size_t c = 0; c < names_.size(); ++c) {
+      if (kinds_[c] < 0) {
+        arrays_.emplace_back(static_cast<py::ssize_t>(capacity_));
+        data_.push_back(arrays_.back().mutable_data());
+      } else {
+        arrays_.emplace_back();
+        data_.push_back(nullptr);
+      }
     }
+    for (auto& codes : codes_) codes.reserve(static_cast<std::size_t>(capacity_));
+    texts_.resize(codes_.size());
   }
-  return out;
-}
+  void add(const LogRow& row) {
+    if (rows_ >= capacity_) return;  // never: the run has as many steps as checkRunSize counted
+    std::size_t c = 0;
+    visitLogRow(
+        row, [&](double v) { data_[c++][rows_] = v; },
+        [&](const char* text) {
+          std::vector<std::string>& seen = texts_[static_cast<std::size_t>(kinds_[c])];
+          std::size_t k = 0;
+          while (k < seen.size() && seen[k] != text) ++k;
+          if (k == seen.size()) seen.emplace_back(text);
+          codes_[static_cast<std::size_t>(kinds_[c++])].push_back(static_cast<std::uint16_t>(k));
+        });
+    ++rows_;
+  }
+  /// The table of rows kept in a result's log (a folder run's thinned share).
+  static py::dict of(const RobotModel& model, const std::vector<LogRow>& rows) {
+    LogTable table(model, static_cast<std::int64_t>(rows.size()));
+    for (const LogRow& row : rows) table.add(row);
+    return table.take();
+  }
+  /// Column name -> array (float64, or str for the text columns), of the rows added.
+  py::dict take() {
+    const py::object np = py::module_::import("numpy");
+    py::dict out;
+    for (std::size_t c = 0; c < names_.size(); ++c) {
+      if (kinds_[c] < 0) {
+        out[py::str(names_[c])] = rows_ == capacity_ ? py::object(arrays_[c])
+                                                     : arrays_[c][py::slice(0, static_cast<py::ssize_t>(rows_), 1)];
+      } else {
+        const auto k = static_cast<std::size_t>(kinds_[c]);
+        py::array_t<std::uint16_t> codes(static_cast<py::ssize_t>(codes_[k].size()));
+        std::copy(codes_[k].begin(), codes_[k].end(), codes.mutable_data());
+        py::list distinct;
+        for (const std::string& t : texts_[k]) distinct.append(py::str(t));
+        if (texts_[k].empty()) distinct.append(py::str(""));
+        out[py::str(names_[c])] = np.attr("array")(distinct, "dtype"_a = "str")[codes];
+      }
+    }
+    return out;
+  }
+
+ private:
+  std::vector<std::string> names_;
+  std::int64_t capacity_, rows_ = 0;
+  std::vector<int> kinds_;  // per column: -1 a number, else the index of its text column
+  std::vector<py::array_t<double>> arrays_;
+  std::vector<double*> data_;
+  std::vector<std::vector<std::uint16_t>> codes_;
+  std::vector<std::vector<std::string>> texts_;  // per text column, the distinct texts seen
+};
 
 py::object jsonObject(const nlohmann::json& j) { return py::module_::import("json").attr("loads")(jsonText(j)); }
 
@@ -118,6 +164,17 @@ PyRun runScenario(Scenario& s, const py::object& output, bool force, std::int64_
   SignalPoll poll;  // Ctrl-C in the interpreter stops the run between steps
   RunHooks hooks;
   hooks.cancelled = std::ref(poll);
+  // In memory, every row goes straight into its method's arrays, made here for the run's steps.
+  std::map<std::string, std::unique_ptr<LogTable>> tables;
+  if (!folder) {
+    for (const std::string& method : snapshot.methods) {
+      tables[method] = std::make_unique<LogTable>(*snapshot.model, size.steps_per_method);
+    }
+    hooks.rows = [&tables](const std::string& method) -> std::function<void(const LogRow&)> {
+      LogTable* table = tables.at(method).get();
+      return [table](const LogRow& row) { table->add(row); };
+    };
+  }
   ScenarioRun run;
   {
     py::gil_scoped_release release;
@@ -136,7 +193,7 @@ PyRun runScenario(Scenario& s, const py::object& output, bool force, std::int64_
   }
   PyRun out;
   for (const SimulationResult& r : run.results) {
-    out.logs[py::str(r.method)] = logArrays(*s.model, r.log);
+    out.logs[py::str(r.method)] = folder ? LogTable::of(*s.model, r.log) : tables.at(r.method)->take();
     out.final_q.push_back(r.final_q);
     out.methods.push_back(r.method);
   }

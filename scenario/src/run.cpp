@@ -228,7 +228,7 @@ RunSize checkRunSize(const Scenario& s, std::int64_t max_steps) {
 }
 
 ScenarioRun runScenarioMethods(const Scenario& s, const WitnessProvider& witnesses, const RunHooks& hooks) {
-  return runMethods(s, witnesses, hooks, nullptr, nullptr);
+  return runMethods(s, witnesses, hooks, hooks.rows, nullptr);
 }
 
 ScenarioRun writeScenarioRun(const Scenario& s, const WitnessProvider& witnesses, OutputFolder& folder,

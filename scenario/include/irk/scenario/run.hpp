@@ -67,13 +67,17 @@ struct RunHooks {
   std::function<void(const SimulationResult& result, double seconds)> finished;  ///< After it.
   std::function<void()> drawing;    ///< Before the figures are drawn (folder runs only).
   std::function<bool()> cancelled;  ///< Polled every step: true stops the run there.
+  /// In-memory runs: the handler of each method's rows, as they are computed (given, the rows are
+  /// not kept in the result's log).
+  std::function<std::function<void(const LogRow&)>(const std::string& method)> rows;
   ControllerWrapper wrap;
 };
 
 /// What a run produced.
 struct ScenarioRun {
-  /// One per method that ran, in the scenario's order. In memory every row is in `log`; in a folder
-  /// run `log` holds a bounded share of them (every row up to 32768 steps, then every k-th).
+  /// One per method that ran, in the scenario's order. In memory every row is in `log` (unless
+  /// RunHooks::rows takes them); in a folder run `log` holds a bounded share of them (every row up
+  /// to 32768 steps, then every k-th).
   std::vector<SimulationResult> results;
   nlohmann::json summary;               ///< What summary.json holds.
   bool interrupted = false;             ///< `cancelled` stopped it (the last method is cut short).
