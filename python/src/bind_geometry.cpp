@@ -73,6 +73,41 @@ OccupancyMapOptions mapOptions(double resolution, double max_range, InsertMode m
   return options;
 }
 
+// The one rule for a point-cloud obstacle from Python (Obstacle.point_cloud and .from_file).
+Obstacle cloudObstacle(std::string name, const py::object& cloud, const py::object& resolution,
+                       const py::object& insert, const py::object& pose, const py::object& motion) {
+  if (!pose.is_none() && !motion.is_none()) {
+    throw InputError(name + ": pose: a moving cloud is placed by its motion (give the pose to the Motion)");
+  }
+  const Eigen::Isometry3d X = pose.is_none() ? Eigen::Isometry3d::Identity() : poseArg(pose, "pose");
+  std::shared_ptr<OccupancyMap> map;
+  if (py::isinstance<OccupancyMap>(cloud)) {
+    map = cloud.cast<std::shared_ptr<OccupancyMap>>();
+  } else if ((py::isinstance<py::str>(cloud) || py::hasattr(cloud, "__fspath__")) &&
+             OccupancyMap::isMapFile(pathArg(cloud))) {
+    map = std::make_shared<OccupancyMap>(OccupancyMap::load(pathArg(cloud)));
+  }
+  const Motion moving = motionArg(motion);
+  Obstacle o;
+  if (map) {
+    for (const auto& [key, value] : {std::pair{"resolution", &resolution}, std::pair{"insert", &insert}}) {
+      if (!value->is_none()) {
+        throw InputError(name + ": " + key + ": a map fixes its own resolution and has no points to insert: leave it out");
+      }
+    }
+    o = Obstacle::fromCloud(name, map, motion.is_none() ? Motion::fixed(X) : moving);
+  } else {
+    const double r = resolution.is_none() ? 0.02 : resolution.cast<double>();
+    const InsertMode mode = insert.is_none() ? InsertMode::kOccupiedOnly : insert.cast<InsertMode>();
+    o = Obstacle::fromPoints(name, cloudArg(cloud, "cloud"), mapOptions(r, -1.0, mode), X,
+                             motion.is_none() ? nullptr : &moving);
+  }
+  if (o.cloud->numOccupied() == 0) {
+    throw InputError(name + ": no valid point (the cloud is empty, or every point is NaN or infinite)");
+  }
+  return o;
+}
+
 }  // namespace
 
 void bindGeometry(py::module_& m) {
@@ -256,43 +291,20 @@ void bindGeometry(py::module_& m) {
                   },
                   py::arg("name"), py::arg("mesh"), py::arg("motion") = py::none(),
                   "mesh: a Mesh or a mesh file.")
-      .def_static(
-          "point_cloud",
-          [](std::string name, const py::object& cloud, double resolution, InsertMode mode, const py::object& pose,
-             const py::object& motion) {
-            if (py::isinstance<OccupancyMap>(cloud)) {
-              return Obstacle::fromCloud(std::move(name), cloud.cast<std::shared_ptr<OccupancyMap>>(), motionArg(motion));
-            }
-            const PointCloud points = cloudArg(cloud, "cloud");
-            const Eigen::Isometry3d X = pose.is_none() ? Eigen::Isometry3d::Identity() : poseArg(pose, "pose");
-            const Motion moving = motionArg(motion);
-            Obstacle o = Obstacle::fromPoints(name, points, mapOptions(resolution, -1.0, mode), X,
-                                              motion.is_none() ? nullptr : &moving);
-            if (o.cloud->numOccupied() == 0) {
-              throw InputError(name + ": no valid point (the cloud is empty, or every point is NaN or infinite)");
-            }
-            return o;
-          },
-          py::arg("name"), py::arg("cloud"), py::arg("resolution") = 0.02,
-          py::arg("insert") = InsertMode::kOccupiedOnly, py::arg("pose") = py::none(), py::arg("motion") = py::none(),
-          "cloud: an N x 3 array, a PointCloud, a cloud file (.pcd, .ply, .xyz) or an OccupancyMap.\n"
-          "Standing still (no motion) it is voxelised in the world frame where pose puts it; moving, in its\n"
-          "own frame, carried by motion (as scenario files do).")
+      .def_static("point_cloud", &cloudObstacle, py::arg("name"), py::arg("cloud"), py::arg("resolution") = py::none(),
+                  py::arg("insert") = py::none(), py::arg("pose") = py::none(), py::arg("motion") = py::none(),
+                  "cloud: an N x 3 array, a PointCloud, a cloud file (.pcd, .ply, .xyz), an OctoMap file (.bt, .ot)\n"
+                  "or an OccupancyMap. Points standing still (no motion) are voxelised in the world frame where\n"
+                  "pose puts them; moving, in their own frame, carried by motion (as scenario files do).\n"
+                  "resolution (default 0.02 m) and insert (default OCCUPIED_ONLY) are for points: a map has its own.\n"
+                  "A map stands at pose, or moves with motion.")
       .def_static(
           "from_file",
-          [](std::string name, const py::object& path, double resolution, const py::object& motion) {
-            const std::string file = pathArg(path);
-            if (OccupancyMap::isMapFile(file)) {
-              return Obstacle::fromCloud(std::move(name), std::make_shared<OccupancyMap>(OccupancyMap::load(file)),
-                                         motionArg(motion));
-            }
-            const PointCloud points = readPointCloud(file);
-            const Motion moving = motionArg(motion);
-            return Obstacle::fromPoints(std::move(name), points, mapOptions(resolution, -1.0, InsertMode::kOccupiedOnly),
-                                        Eigen::Isometry3d::Identity(), motion.is_none() ? nullptr : &moving);
+          [](std::string name, const py::object& path, const py::object& resolution, const py::object& motion) {
+            return cloudObstacle(std::move(name), py::str(pathArg(path)), resolution, py::none(), py::none(), motion);
           },
-          py::arg("name"), py::arg("path"), py::arg("resolution") = 0.02, py::arg("motion") = py::none(),
-          "A point-cloud obstacle from a .pcd, .ply, .xyz or OctoMap (.bt, .ot) file.")
+          py::arg("name"), py::arg("path"), py::arg("resolution") = py::none(), py::arg("motion") = py::none(),
+          "A point-cloud obstacle from a .pcd, .ply, .xyz or OctoMap (.bt, .ot) file (point_cloud's rules).")
       .def("__repr__", [](const Obstacle& o) { return "Obstacle('" + o.name + "', " + to_string(o.shape) + ")"; });
 
   py::enum_<LinkGeometry>(m, "LinkGeometry", "What stands for a link in the distance queries.")

@@ -102,3 +102,12 @@ def test_readers_return_arrays(shared):
     assert octomap.num_occupied > 1000
     obstacle = irk.Obstacle.from_file("fr079", shared / "pointclouds/octomap_fr079/geb079.bt")
     assert obstacle.cloud.num_occupied == octomap.num_occupied
+    # point_cloud takes the same file, placed where pose puts it; what a map fixes itself is refused.
+    placed = irk.Obstacle.point_cloud("fr079", shared / "pointclouds/octomap_fr079/geb079.bt", pose=pose(1, 2, 3))
+    assert placed.cloud.num_occupied == octomap.num_occupied
+    np.testing.assert_allclose(placed.motion.pose(0.0)[:3, 3], [1, 2, 3])
+    with pytest.raises(irk.InputError, match="fr079: resolution: a map fixes its own resolution"):
+        irk.Obstacle.point_cloud("fr079", octomap, resolution=0.05)
+    with pytest.raises(irk.InputError, match="m: pose: a moving cloud is placed by its motion"):
+        irk.Obstacle.point_cloud("m", np.zeros((3, 3)), pose=pose(1, 0, 0),
+                                 motion=irk.Motion.constant_velocity(np.eye(4), [0.1, 0, 0]))
