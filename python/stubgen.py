@@ -145,7 +145,6 @@ def class_stub(name, cls):
             continue
         if isinstance(value, property):
             fget = value.fget
-            _, ret = signature((fget.__doc__ or "").split("\n")[0], "") if fget else ("", "typing.Any")
             ret = re.sub(r"^.*-> ", "", (fget.__doc__ or "").split("\n")[0]) if fget and "->" in (fget.__doc__ or "") else "typing.Any"
             out.append("    @property")
             out.append(f"    def {attr}(self) -> {clean_type(ret)}:")

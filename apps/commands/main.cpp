@@ -108,16 +108,16 @@ int main(int argc, char** argv) {
   irk::apps::TuneArgs tune;
   CLI::App* tune_cmd = app.add_subcommand(
       "tune", "Fit the smoothing, singularity and gain parameters to scenarios with Ceres; write a parameter file");
-  tune_cmd->add_option("scenarios", tune.scenarios, "Training scenario files (YAML)")->required();
+  tune_cmd->add_option("scenarios", tune.options.scenarios, "Training scenario files (YAML)")->required();
   tune_cmd->add_option("-o,--output", tune.output, "Parameter file to write (YAML)")->required();
-  tune_cmd->add_option("--held-out", tune.held_out, "Scenarios evaluated before and after, not fitted");
-  tune_cmd->add_option("--params", tune.params,
+  tune_cmd->add_option("--held-out", tune.options.held_out, "Scenarios evaluated before and after, not fitted");
+  tune_cmd->add_option("--params", tune.options.params,
                        "Parameters a,b,... (sigma1, sigma2, damper_speed, recovery_gain, sigma_s, kappa, "
                        "characteristic_length, position_gain, orientation_gain); default: every one that matters");
-  tune_cmd->add_option("--iterations", tune.iterations, "Ceres iterations at most (default 12)");
-  addDurationOption(tune_cmd, tune.duration, "Simulated time per scenario (s), in [0.001, 3600]; default: each one's");
+  tune_cmd->add_option("--iterations", tune.options.iterations, "Ceres iterations at most (default 12)");
+  addDurationOption(tune_cmd, tune.options.duration, "Simulated time per scenario (s), in [0.001, 3600]; default: each one's");
   tune_cmd->add_flag("--force", tune.force, "Replace an existing parameter file that irk tune wrote (never anything else)");
-  tune_cmd->add_option("--max-steps", tune.max_steps, "Refuse scenarios of more control steps (default 2e7)")
+  tune_cmd->add_option("--max-steps", tune.options.max_steps, "Refuse scenarios of more control steps (default 2e7)")
       ->check(CLI::Range(static_cast<std::int64_t>(1), static_cast<std::int64_t>(1) << 50));
 
   irk::apps::BenchArgs bench;

@@ -39,13 +39,7 @@ void printTable(const std::vector<TuneRow>& rows, std::ostream& out) {
 }  // namespace
 
 void tuneScenarios(const TuneArgs& args, std::ostream& out) {
-  TuneOptions options;
-  options.scenarios = args.scenarios;
-  options.held_out = args.held_out;
-  options.params = args.params;
-  options.iterations = args.iterations;
-  options.duration = args.duration;
-  options.max_steps = args.max_steps;
+  const TuneOptions& options = args.options;
   TunePlan plan(options);
   // Checked before the fit: a fit of minutes never ends in "cannot write" or replaces a user's file.
   const OutputFile output(args.output, "-o", kTuneMarker, args.force, plan.inputs());

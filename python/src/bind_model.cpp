@@ -14,8 +14,8 @@ struct Kinematics {
   explicit Kinematics(const RobotModel& m) : model(&m), data(m) {}
   const RobotModel* model;
   KinematicsData data;
-  py::array_t<double, py::array::c_style> keep;  // the last q's buffer while it is converted
   void update(const py::handle& q) {
+    py::array_t<double, py::array::c_style> keep;  // q's buffer while it is read
     forwardKinematics(*model, data, vectorArg(q, "q", model->numJoints(), keep));
   }
   void requireValid() const {
@@ -49,13 +49,7 @@ ModelOptions modelOptions(const py::object& base, const py::object& tip, const p
   options.acceleration_limits = limits(acceleration_limits, "acceleration_limits");
   options.jerk_limits = limits(jerk_limits, "jerk_limits");
   options.velocity_limits = limits(velocity_limits, "velocity_limits");
-  if (!package_paths.is_none()) {
-    if (py::isinstance<py::str>(package_paths)) {
-      options.package_paths.push_back(pathArg(package_paths));
-    } else {
-      for (const py::handle& p : package_paths) options.package_paths.push_back(pathArg(p));
-    }
-  }
+  options.package_paths = pathListArg(package_paths);
   if (!mesh_base_dir.is_none()) options.mesh_base_dir = pathArg(mesh_base_dir);
   options.require_mesh_files = require_mesh_files;
   // A joint_limits.yaml adds to (and is checked against) the dicts' limits, as in scenario files.
@@ -63,13 +57,14 @@ ModelOptions modelOptions(const py::object& base, const py::object& tip, const p
   return options;
 }
 
+// frameJacobian, pointJacobian or pointJacobianWorld, into a new rows x m array.
+using JacobianFunction = void (*)(const RobotModel&, const KinematicsData&, int, const Eigen::Vector3d&,
+                                  Eigen::Ref<Eigen::MatrixXd>);
 py::array_t<double> jacobian(const RobotModel& model, const KinematicsData& data, int rows, int link,
-                             const Eigen::Vector3d& point, int kind) {
+                             const Eigen::Vector3d& point, JacobianFunction function) {
   py::array_t<double, py::array::f_style> out({rows, model.numJoints()});
   Eigen::Map<Eigen::MatrixXd> J(out.mutable_data(), rows, model.numJoints());
-  if (kind == 0) frameJacobian(model, data, link, point, J);
-  if (kind == 1) pointJacobian(model, data, link, point, J);
-  if (kind == 2) pointJacobianWorld(model, data, link, point, J);
+  function(model, data, link, point, J);
   return out;
 }
 
@@ -246,7 +241,7 @@ void bindModel(py::module_& m) {
           [](const RobotModel& model, const py::handle& q, const py::handle& link, const py::handle& offset) {
             Kinematics k(model);
             k.update(q);
-            return jacobian(model, k.data, 6, linkArg(model, link), vector3Arg(offset, "offset"), 0);
+            return jacobian(model, k.data, 6, linkArg(model, link), vector3Arg(offset, "offset"), &frameJacobian);
           },
           py::arg("q"), py::arg("link"), py::arg("offset") = Eigen::Vector3d::Zero(),
           "6 x m geometric Jacobian [linear; angular] in the world frame of the frame on `link` at `offset` "
@@ -256,7 +251,7 @@ void bindModel(py::module_& m) {
           [](const RobotModel& model, const py::handle& q, const py::handle& link, const py::handle& point) {
             Kinematics k(model);
             k.update(q);
-            return jacobian(model, k.data, 3, linkArg(model, link), vector3Arg(point, "point"), 1);
+            return jacobian(model, k.data, 3, linkArg(model, link), vector3Arg(point, "point"), &pointJacobian);
           },
           py::arg("q"), py::arg("link"), py::arg("point") = Eigen::Vector3d::Zero(),
           "3 x m Jacobian in the world frame of a point on `link` (given in the link frame).")
@@ -286,7 +281,7 @@ void bindModel(py::module_& m) {
           "frame_jacobian",
           [](const Kinematics& k, const py::handle& link, const py::handle& offset) {
             k.requireValid();
-            return jacobian(*k.model, k.data, 6, linkArg(*k.model, link), vector3Arg(offset, "offset"), 0);
+            return jacobian(*k.model, k.data, 6, linkArg(*k.model, link), vector3Arg(offset, "offset"), &frameJacobian);
           },
           py::arg("link"), py::arg("offset") = Eigen::Vector3d::Zero(),
           "6 x m Jacobian [linear; angular] of the frame on link at offset (link frame), at the last update.")
@@ -294,7 +289,7 @@ void bindModel(py::module_& m) {
           "point_jacobian",
           [](const Kinematics& k, const py::handle& link, const py::handle& point) {
             k.requireValid();
-            return jacobian(*k.model, k.data, 3, linkArg(*k.model, link), vector3Arg(point, "point"), 1);
+            return jacobian(*k.model, k.data, 3, linkArg(*k.model, link), vector3Arg(point, "point"), &pointJacobian);
           },
           py::arg("link"), py::arg("point") = Eigen::Vector3d::Zero(),
           "3 x m Jacobian of a point on link (given in the link frame), at the last update.")
@@ -302,7 +297,7 @@ void bindModel(py::module_& m) {
           "point_jacobian_world",
           [](const Kinematics& k, const py::handle& link, const py::handle& point) {
             k.requireValid();
-            return jacobian(*k.model, k.data, 3, linkArg(*k.model, link), vector3Arg(point, "point"), 2);
+            return jacobian(*k.model, k.data, 3, linkArg(*k.model, link), vector3Arg(point, "point"), &pointJacobianWorld);
           },
           py::arg("link"), py::arg("point"), "As point_jacobian, the point given in the world frame.");
 }

@@ -25,27 +25,6 @@ std::unique_ptr<Trajectory> cloneTrajectory(const Trajectory& trajectory) {
   throw InputError("trajectory: expected a CircleTrajectory or a WaypointTrajectory");
 }
 
-// A copy of every field (the model and the trajectory too), for a run that reads it without the GIL.
-Scenario snapshotOf(const Scenario& s) {
-  Scenario copy;
-  copy.file = s.file;
-  copy.name = s.name;
-  copy.description = s.description;
-  copy.urdf = s.urdf;
-  copy.model = std::make_unique<RobotModel>(*s.model);
-  copy.initial_q = s.initial_q;
-  copy.trajectory = cloneTrajectory(*s.trajectory);
-  copy.controller = s.controller;
-  copy.baseline = s.baseline;
-  copy.simulation = s.simulation;
-  copy.obstacles = s.obstacles;
-  copy.proximity = s.proximity;
-  copy.methods = s.methods;
-  copy.inputs = s.inputs;
-  copy.warnings = s.warnings;
-  return copy;
-}
-
 // One method's log, column by column, filled as the run computes its rows (without the GIL): the
 // numbers straight into float64 arrays made (with the GIL) for the run's steps, the text cells as
 // indices into the few distinct texts seen. Its arrays are released with the GIL held.
@@ -155,8 +134,9 @@ PyRun runScenario(Scenario& s, const py::object& output, bool force, std::int64_
   if (s.methods.empty()) throw InputError("methods: expected at least one method");
   for (const std::string& method : s.methods) makeController(*s.model, method, s.controller, s.baseline);
   const RunSize size = checkRunSize(s, max_steps);
-  // The run reads a snapshot: another thread may change the scenario meanwhile.
-  Scenario snapshot = snapshotOf(s);
+  // The run reads a copy (sharing the immutable model and trajectory): another thread may change
+  // the scenario meanwhile.
+  const Scenario snapshot = s;
   geometry::Proximity proximity(*snapshot.model, snapshot.obstacles, snapshot.proximity);
   std::unique_ptr<OutputFolder> folder;
   if (!output.is_none()) folder = std::make_unique<OutputFolder>(pathArg(output), "run", force, s.inputs, size.bytes);
@@ -184,12 +164,9 @@ PyRun runScenario(Scenario& s, const py::object& output, bool force, std::int64_
   if (poll.signalled) {
     if (!folder) throw py::error_already_set();  // the KeyboardInterrupt
     // A folder run keeps its partial folder: the KeyboardInterrupt says where, as irk run does.
-    PyErr_Clear();
-    PyErr_SetString(PyExc_KeyboardInterrupt,
-                    ("interrupted: kept " + run.folder.string() + " (" + std::to_string(run.results.size()) + " of " +
-                     std::to_string(snapshot.methods.size()) + " methods, the last one cut short; it holds INCOMPLETE)")
-                        .c_str());
-    throw py::error_already_set();
+    raiseKeyboardInterrupt("interrupted: kept " + run.folder.string() + " (" + std::to_string(run.results.size()) +
+                           " of " + std::to_string(snapshot.methods.size()) +
+                           " methods, the last one cut short; it holds INCOMPLETE)");
   }
   PyRun out;
   for (const SimulationResult& r : run.results) {
@@ -212,20 +189,12 @@ py::dict termsDict(const TuneTerms& t) {
                   "jerk_rms"_a = t.jerk_rms, "min_clearance"_a = t.min_clearance, "off_hard"_a = t.off_hard);
 }
 
-std::vector<std::string> pathList(const py::object& paths) {
-  std::vector<std::string> out;
-  if (paths.is_none()) return out;
-  if (py::isinstance<py::str>(paths) || py::hasattr(paths, "__fspath__")) return {pathArg(paths)};
-  for (const py::handle& p : paths) out.push_back(pathArg(p));
-  return out;
-}
-
 py::dict tune(const py::object& scenarios, const py::object& held_out, const std::string& params, int iterations,
               const std::optional<double>& duration, const py::object& output, bool force, bool progress,
               std::int64_t max_steps) {
   TuneOptions options;
-  options.scenarios = pathList(scenarios);
-  options.held_out = pathList(held_out);
+  options.scenarios = pathListArg(scenarios);
+  options.held_out = pathListArg(held_out);
   options.params = params;
   options.iterations = iterations;
   options.duration = duration;
@@ -251,9 +220,7 @@ py::dict tune(const py::object& scenarios, const py::object& held_out, const std
   }
   if (!result.interrupted.empty()) {
     if (!poll.signalled) throw std::runtime_error("tune: stopped " + result.interrupted);
-    PyErr_Clear();
-    PyErr_SetString(PyExc_KeyboardInterrupt, ("interrupted " + result.interrupted + ": nothing written").c_str());
-    throw py::error_already_set();
+    raiseKeyboardInterrupt("interrupted " + result.interrupted + ": nothing written");
   }
   if (file) file->write(tuneFileText(result, options, file->target().filename().string()));
   py::list rows;

@@ -28,6 +28,12 @@ std::mutex& objectLock(const void* object);
 /// A path from a str or an os.PathLike (bytes paths are taken as they are).
 std::string pathArg(const py::handle& object);
 
+/// One path or several (a str or os.PathLike, or an iterable of them); None: none.
+std::vector<std::string> pathListArg(const py::handle& paths);
+
+/// Raises KeyboardInterrupt with `message` in place of the pending one (what a stopped run kept).
+[[noreturn]] void raiseKeyboardInterrupt(const std::string& message);
+
 /// A link of `model` by index (negative counts from the end, as Python does) or by name.
 /// @throws InputError naming `name` for an index out of range or an unknown link.
 int linkArg(const RobotModel& model, const py::handle& object, const char* name = "link");

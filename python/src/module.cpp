@@ -10,9 +10,8 @@
 namespace irk::python {
 
 std::string pathArg(const py::handle& object) {
-  const py::object path = py::module_::import("os").attr("fspath")(object);
-  if (py::isinstance<py::bytes>(path)) return path.cast<std::string>();
-  return path.cast<std::string>();
+  // os.fspath gives a str or, for a bytes path, bytes: both cast to the path's bytes.
+  return py::module_::import("os").attr("fspath")(object).cast<std::string>();
 }
 
 std::mutex& objectLock(const void* object) {
@@ -24,6 +23,22 @@ std::mutex& objectLock(const void* object) {
   auto& lock = table[object];
   if (!lock) lock = std::make_unique<std::mutex>();
   return *lock;
+}
+
+std::vector<std::string> pathListArg(const py::handle& paths) {
+  if (paths.is_none()) return {};
+  if (py::isinstance<py::str>(paths) || py::isinstance<py::bytes>(paths) || py::hasattr(paths, "__fspath__")) {
+    return {pathArg(paths)};
+  }
+  std::vector<std::string> out;
+  for (const py::handle& p : paths) out.push_back(pathArg(p));
+  return out;
+}
+
+void raiseKeyboardInterrupt(const std::string& message) {
+  PyErr_Clear();
+  PyErr_SetString(PyExc_KeyboardInterrupt, message.c_str());
+  throw py::error_already_set();
 }
 
 int linkArg(const RobotModel& model, const py::handle& object, const char* name) {

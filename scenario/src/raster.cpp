@@ -244,7 +244,7 @@ int Image::textWidth(const std::string& s, int scale) {
 
 void Image::text(int x, int y, const std::string& s, Rgb c, int scale, Align align) {
   const std::string t = validUtf8(s);
-  const int w = textWidth(t, scale);
+  const int w = align == Align::kLeft ? 0 : textWidth(t, scale);  // measured only where it places the text
   const double left = align == Align::kLeft ? x : align == Align::kCentre ? x - w / 2.0 : x - w;
   cairo_t* cr = impl_->cr;
   cairo_save(cr);

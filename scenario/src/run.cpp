@@ -89,10 +89,6 @@ void writeText(const fs::path& path, const std::string& text) {
   if (!f) throw std::runtime_error(path.string() + ": cannot write (disk full?)");
 }
 
-int csvColumnCount(const RobotModel& model) {
-  return 1 + 2 * model.numJoints() + 6 + 4 + static_cast<int>(model.links().size()) + 7;
-}
-
 nlohmann::json summaryHead(const Scenario& s) {
   nlohmann::json summary;
   summary["scenario"] = s.name;
@@ -214,7 +210,7 @@ RunSize checkRunSize(const Scenario& s, std::int64_t max_steps) {
   const auto methods = static_cast<std::int64_t>(s.methods.size());
   const double total = static_cast<double>(size.steps_per_method) * static_cast<double>(methods);
   // About 20 bytes a number (17 digits, sign, point, comma) and a few words per row.
-  const double row_bytes = 20.0 * csvColumnCount(*s.model) + 40.0;
+  const double row_bytes = 20.0 * static_cast<double>(logColumns(*s.model).size()) + 40.0;
   const double csv = total * row_bytes;
   if (total > static_cast<double>(max_steps)) {
     throw InputError(s.file + ": " + what + ": " + formatNumber(static_cast<double>(size.steps_per_method)) +

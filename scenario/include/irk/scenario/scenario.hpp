@@ -19,9 +19,10 @@ struct Scenario {
   std::string name;
   std::string description;
   std::string urdf;
-  std::unique_ptr<RobotModel> model;
+  /// Immutable once read, so that a copy of the scenario shares it (a run reads its own copy).
+  std::shared_ptr<const RobotModel> model;
   Eigen::VectorXd initial_q;
-  std::unique_ptr<Trajectory> trajectory;
+  std::shared_ptr<const Trajectory> trajectory;
   ControllerOptions controller;
   BaselineOptions baseline;
   SimulationOptions simulation;
