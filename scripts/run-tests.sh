@@ -5,7 +5,7 @@
 # Extra arguments go to the first ctest.
 set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/setup.sh"
-irk_install_packages
+irk_install_packages tests
 irk_build
 jobs=$(nproc 2>/dev/null || echo 2)
 (cd "$IRK_BUILD_DIR" && ctest --output-on-failure --parallel "$jobs" "$@")

@@ -29,19 +29,45 @@ IRK_PACKAGES=(
   python3-dev pybind11-dev python3-numpy python3-pytest
   clang libclang-rt-14-dev llvm
 )
+# Packages wanted for their command, whichever package brings it (Node.js from elsewhere brings its own
+# npm, which conflicts with Debian's): command:package.
+IRK_COMMAND_PACKAGES=(node:nodejs npm:npm)
+# Only the tests need these: the browser the viewer's tests drive.
+IRK_TEST_PACKAGES=(chromium)
 
+# Prints the missing packages; with "tests", also those the tests need.
 irk_missing_packages() {
-  local pkg
-  for pkg in "${IRK_PACKAGES[@]}"; do
+  local pkg entry packages=("${IRK_PACKAGES[@]}")
+  [ "${1:-}" = tests ] && packages+=("${IRK_TEST_PACKAGES[@]}")
+  for pkg in "${packages[@]}"; do
     if ! dpkg-query -W -f='${Status}' "$pkg" 2>/dev/null | grep -q "install ok installed"; then
       echo "$pkg"
     fi
   done
+  for entry in "${IRK_COMMAND_PACKAGES[@]}"; do
+    command -v "${entry%%:*}" >/dev/null || echo "${entry#*:}"
+  done
 }
 
+# Installs what is missing: the Debian packages (with "tests", also the tests' ones), then the
+# viewer's npm packages exactly as viewer/package-lock.json pins them.
 irk_install_packages() {
+  irk_install_debian_packages "$@"
+  irk_install_npm_packages
+}
+
+irk_install_npm_packages() {
+  local stamp="$IRK_ROOT/viewer/node_modules/.irk-lock" want
+  want=$(sha256sum "$IRK_ROOT/viewer/package-lock.json" | cut -d' ' -f1)
+  [ -f "$stamp" ] && [ "$(cat "$stamp")" = "$want" ] && return 0
+  echo "setup: installing the viewer's npm packages (npm ci, from viewer/package-lock.json)"
+  (cd "$IRK_ROOT/viewer" && npm ci --no-audit --no-fund --loglevel=error)
+  echo "$want" >"$stamp"
+}
+
+irk_install_debian_packages() {
   local missing
-  missing=$(irk_missing_packages)
+  missing=$(irk_missing_packages "$@")
   [ -z "$missing" ] && return 0
   local sudo=""
   if [ "$(id -u)" -ne 0 ]; then

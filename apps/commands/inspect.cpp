@@ -2,6 +2,7 @@
 
 #include <Eigen/SVD>
 #include <cmath>
+#include <optional>
 #include <sstream>
 
 #include "irk/errors.hpp"
@@ -11,7 +12,9 @@
 #include "irk/model.hpp"
 #include "irk/rotation.hpp"
 #include "irk/scenario/joint_limits_file.hpp"
+#include "irk/scenario/output.hpp"
 #include "irk/scenario/text.hpp"
+#include "irk/scenario/view.hpp"
 
 namespace irk::apps {
 
@@ -96,6 +99,21 @@ void runInspect(const InspectArgs& args, std::ostream& out) {
   if (!args.limits_file.empty()) readJointLimitsFile(args.limits_file, options);
   const RobotModel model = RobotModel::fromUrdfFile(args.urdf, options);
   const int m = model.numJoints();
+  std::optional<OutputFile> html;
+  if (!args.html.empty()) {
+    if (!viewerAvailable()) throw InputError("--html " + args.html + ": irk was built without the viewer (node and viewer/node_modules)");
+    std::vector<std::string> inputs{args.urdf};
+    if (!args.limits_file.empty()) inputs.push_back(args.limits_file);
+    for (const Link& link : model.links()) {
+      for (const CollisionElement& c : link.collisions) {
+        if (!c.mesh_path.empty()) inputs.push_back(c.mesh_path);
+      }
+      for (const VisualElement& v : link.visuals) {
+        if (!v.geometry.mesh_path.empty()) inputs.push_back(v.geometry.mesh_path);
+      }
+    }
+    html.emplace(args.html, "--html", kViewMarker, args.force, inputs);
+  }
 
   Eigen::VectorXd q = model.neutralConfiguration();
   if (!args.q.empty()) {
@@ -206,6 +224,16 @@ void runInspect(const InspectArgs& args, std::ostream& out) {
     s << "singular values:";
     for (int i = 0; i < sigma.size(); ++i) s << " " << fixed(sigma[i], 5);
     s << "\nmanipulability sqrt(det(J J^T)) = " << fixed(sigma.prod(), 6) << "\n";
+  }
+  if (html) {
+    geometry::ProximityOptions proximity;
+    proximity.link_geometry = kind;
+    std::vector<std::string> notes;
+    const std::string page = inspectViewPage(model, q, proximity, model.name() + " at q", notes);
+    html->write(page);
+    s << "\nwrote " << html->target().string() << " (" << fixed(static_cast<double>(page.size()) / 1e6, 1)
+      << " MB): the robot at q, its collision shapes (" << geometry::to_string(kind) << ") and link frames\n";
+    for (const std::string& note : notes) s << "  note: " << note << "\n";
   }
   out << s.str();
 }

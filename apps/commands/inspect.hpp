@@ -14,6 +14,8 @@ struct InspectArgs {
   std::string limits_file;  ///< joint_limits.yaml; empty: none.
   bool jacobian = false;    ///< Also print the tip Jacobian and its singular values.
   std::string link_geometry = "capsule";  ///< capsule | capsules | convex | mesh: the shapes listed.
+  std::string html;         ///< Also write the viewer of the robot at q to this file; empty: none.
+  bool force = false;       ///< Replace an existing html file that irk wrote.
 };
 
 /// Writes the report to `out` only once all of it is computed.

@@ -71,6 +71,9 @@ int main(int argc, char** argv) {
                           "capsules, convex or mesh");
   inspect_cmd->add_flag("--jacobian", inspect.jacobian,
                         "Also print the tip Jacobian and its singular values");
+  inspect_cmd->add_option("--html", inspect.html,
+                          "Also write a 3-D view of the robot at q (its collision shapes and link frames) to this file");
+  inspect_cmd->add_flag("--force", inspect.force, "Replace an existing --html file that irk wrote (never anything else)");
 
   irk::apps::RunArgs run;
   CLI::App* run_cmd = app.add_subcommand(

@@ -208,12 +208,14 @@ void runReplay(const ReplayArgs& args, std::ostream& out) {
   double last_good = -std::numeric_limits<double>::infinity();  // time of the frame the map came from
   bool last_good_is_final = false, stale = false;
   std::map<std::string, int> braking;
+  std::shared_ptr<const geometry::OccupancyMap> live_map;  // what the proximity has now (for the viewer)
   const WitnessProvider witnesses = [&](double t, const RobotModel&, const KinematicsData& data,
                                         std::vector<Witness>& w) {
     if (t == 0.0) {  // a new method starts the sequence again, with an empty map
       next = 0, ++pass, stale = false, last_good_is_final = false;
       last_good = -std::numeric_limits<double>::infinity();
-      proximity.setCloud(replay_index, std::make_shared<geometry::OccupancyMap>(mo));
+      live_map = std::make_shared<geometry::OccupancyMap>(mo);
+      proximity.setCloud(replay_index, live_map);
     }
     // Faults are the same for every method: recorded on the first pass only.
     const auto report = [&](nlohmann::json f) {
@@ -236,6 +238,7 @@ void runReplay(const ReplayArgs& args, std::ostream& out) {
           throw InputError(frame.path.string() + ": no valid points");
         }
         proximity.setCloud(replay_index, map);
+        live_map = map;
         last_good = frame.time;
         last_good_is_final = next == frames.size();
         update_ms.push_back(
@@ -280,7 +283,7 @@ void runReplay(const ReplayArgs& args, std::ostream& out) {
   const ControllerWrapper guard = [&](std::unique_ptr<VelocityController> inner) -> std::unique_ptr<VelocityController> {
     return std::make_unique<StaleGuard>(std::move(inner), *s.model, s.controller, stale, braking);
   };
-  simulateAndWrite(s, witnesses, folder, extra, out, guard, formats);
+  simulateAndWrite(s, witnesses, folder, extra, out, guard, formats, [&] { return live_map; });
   out << "frame updates (load + map + index): median " << fixed(median(update_ms), 1) << " ms, max "
       << fixed(percentile(update_ms, 1.0), 1) << " ms over " << update_ms.size() << " loads\n";
   out << "proximity per cycle: median " << fixed(median(proximity_us), 1) << " us, p99 "

@@ -24,10 +24,12 @@ void runScenario(const RunArgs& args, std::ostream& out) {
 
 void simulateAndWrite(Scenario& s, const WitnessProvider& witnesses, OutputFolder& folder,
                       const std::function<nlohmann::json()>& extra, std::ostream& out, const ControllerWrapper& wrap,
-                      const FigureFormats& formats) {
+                      const FigureFormats& formats,
+                      const std::function<std::shared_ptr<const geometry::OccupancyMap>()>& live_cloud) {
   InterruptScope interrupt_scope;
   RunHooks hooks;
   hooks.wrap = wrap;
+  hooks.live_cloud = live_cloud;
   hooks.cancelled = [] { return InterruptScope::requested(); };
   hooks.started = [&](const std::string& method) { out << "running " << method << " ... " << std::flush; };
   hooks.finished = [&](const SimulationResult& r, double seconds) {
@@ -41,6 +43,13 @@ void simulateAndWrite(Scenario& s, const WitnessProvider& witnesses, OutputFolde
                       " methods, the last one cut short; it holds INCOMPLETE)");
   }
   out << run.figures.size() << " files\n";
+  if (run.view) {
+    out << "view.html: " << fixed(static_cast<double>(run.view->bytes) / 1e6, 1) << " MB, " << run.view->frames
+        << " frames a method (one every " << run.view->stride << " control steps)\n";
+    for (const std::string& note : run.view->notes) out << "view.html: " << note << "\n";
+  } else {
+    out << "view.html not written: irk was built without the viewer (node and viewer/node_modules)\n";
+  }
 
   out << "\n" << padRight("method", 20) << padRight("pos err rms", 13) << padRight("pos err max", 13)
       << padRight("clearance", 11) << padRight("max |qd|/lim", 14) << padRight("max |qdd|/lim", 15)

@@ -33,6 +33,7 @@ void runScenario(const RunArgs& args, std::ostream& out);
 /// and replay.
 void simulateAndWrite(Scenario& scenario, const WitnessProvider& witnesses, OutputFolder& output,
                       const std::function<nlohmann::json()>& extra, std::ostream& out,
-                      const ControllerWrapper& wrap = nullptr, const FigureFormats& formats = {});
+                      const ControllerWrapper& wrap = nullptr, const FigureFormats& formats = {},
+                      const std::function<std::shared_ptr<const geometry::OccupancyMap>()>& live_cloud = nullptr);
 
 }  // namespace irk::apps

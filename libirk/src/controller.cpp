@@ -163,6 +163,7 @@ struct Controller::Impl {
         softened({m.numJoints() + 1, 0, maxRows(o)}, o.qp) {
     const int joints = m.numJoints();
     result.qdot.setZero(joints);
+    result.binding_links.assign(m.links().size(), 0);
     result.task_velocity.setZero(task.n);
     result.task_velocity_modified.setZero(task.n);
     obstacle_rows.setZero(o.vpcm.max_rows, joints);
@@ -348,7 +349,9 @@ struct Controller::Impl {
     return true;
   }
 
-  unsigned bindingOf(const QpResult& r, int escape_begin, int rows) const {
+  // The binding families of solution r, and (into result.binding_links) the links whose safety
+  // rows bind.
+  unsigned bindingOf(const QpResult& r, int escape_begin, int rows) {
     constexpr double tol = 1e-9;
     unsigned flags = 0;
     for (int j = 0; j < model.numJoints(); ++j) {
@@ -356,8 +359,13 @@ struct Controller::Impl {
       if (w > tol) flags |= bindingFlag(bounds.lower_source[j]);
       if (w < -tol) flags |= bindingFlag(bounds.upper_source[j]);
     }
+    std::fill(result.binding_links.begin(), result.binding_links.end(), std::uint8_t{0});
     for (int k = 0; k < escape_begin; ++k) {
-      if (std::abs(r.inequality_multipliers[k]) > tol) flags |= kBindObstacle;
+      if (std::abs(r.inequality_multipliers[k]) <= tol) continue;
+      flags |= kBindObstacle;
+      const Witness& w = (*witnesses)[vpcm.witnessOfRow(k)];
+      result.binding_links[w.link] = 1;
+      if (w.other_link >= 0) result.binding_links[w.other_link] = 1;
     }
     for (int k = escape_begin; k < rows; ++k) {
       if (std::abs(r.inequality_multipliers[k]) > tol) flags |= kBindEscape;
@@ -367,6 +375,7 @@ struct Controller::Impl {
 
   const RobotModel& model;
   ControllerOptions options;
+  const std::vector<Witness>* witnesses = nullptr;  // This step's (for binding_links).
   TaskStage task;
   Otmm otmm;
   Vpcm vpcm;
@@ -416,6 +425,8 @@ const StepResult& Controller::step(const Eigen::Ref<const Eigen::VectorXd>& q,
   checkSize(qdot_prev.size(), m, "Controller::step: qdot_prev");
   StepResult& res = s.result;
   const ControllerOptions& o = s.options;
+  s.witnesses = &witnesses;
+  std::fill(res.binding_links.begin(), res.binding_links.end(), std::uint8_t{0});
   if (detail::beginStep(s.model, o.bounds, o.dt, s.task, q, qdot_prev, reference, witnesses, res)) {
     s.otmm.modify(o.otmm, s.task.J, s.task.angular, s.task.xdot, res.task_velocity_modified);  // eq. 20–21
     res.sigma_min = s.otmm.sigmaMin();

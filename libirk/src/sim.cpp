@@ -251,6 +251,7 @@ SimulationResult simulate(const RobotModel& model, VelocityController& controlle
       row.rung = r.rung;
       row.status = r.status;
       row.binding = r.binding;
+      row.binding_links = r.binding_links;
       row.rows = r.rows;
       row.obstacle_rows = r.obstacle_rows;
       row.singular_directions = r.singular_directions;

@@ -396,7 +396,7 @@ class UrdfLoader {
       link.name = item.link->name;
       link.body = item.body;
       link.X_body_link = item.X_body_link;
-      readCollisions(*item.link, link);
+      readElements(*item.link, link);
       model.links_.push_back(std::move(link));
       modelled.insert(item.link->name);
       for (std::size_t i = item.link->child_joints.size(); i-- > 0;) {
@@ -419,69 +419,90 @@ class UrdfLoader {
     model.tip_link_ = model.linkIndex(tip->name);
   }
 
-  void readCollisions(const urdf::Link& ulink, Link& link) const {
+  void readElements(const urdf::Link& ulink, Link& link) const {
     for (std::size_t k = 0; k < ulink.collision_array.size(); ++k) {
       const urdf::Collision& uc = *ulink.collision_array[k];
-      const std::string where = "link '" + ulink.name + "': <collision> #" + std::to_string(k + 1) +
-                                (uc.name.empty() ? "" : " ('" + uc.name + "')");
-      if (!uc.geometry) fail(where + ": expected a <geometry>, got none");
-      CollisionElement element;
-      element.name = uc.name;
-      element.X_link_geometry = toIsometry(uc.origin);
-      // Sizes may be 0 (a degenerate element: a point or a disc; real files have them).
-      auto size = [&](const char* what, double value) {
-        if (!(std::isfinite(value) && value >= 0.0)) {
-          fail(where + ": " + what + ": expected a finite value >= 0, got " + formatNumber(value));
-        }
-        return value;
-      };
-      auto positive = [&](const char* what, double value) {
-        if (!(std::isfinite(value) && value > 0.0)) {
-          fail(where + ": " + what + ": " + expectedPositive(value));
-        }
-        return value;
-      };
-      switch (uc.geometry->type) {
-        case urdf::Geometry::SPHERE: {
-          const auto& s = static_cast<const urdf::Sphere&>(*uc.geometry);
-          element.type = GeometryType::kSphere;
-          element.size = {size("<sphere radius>", s.radius), 0.0, 0.0};
-          break;
-        }
-        case urdf::Geometry::BOX: {
-          const auto& b = static_cast<const urdf::Box&>(*uc.geometry);
-          element.type = GeometryType::kBox;
-          element.size = {size("<box size> x", b.dim.x), size("<box size> y", b.dim.y),
-                          size("<box size> z", b.dim.z)};
-          break;
-        }
-        case urdf::Geometry::CYLINDER: {
-          const auto& c = static_cast<const urdf::Cylinder&>(*uc.geometry);
-          element.type = GeometryType::kCylinder;
-          element.size = {size("<cylinder radius>", c.radius),
-                          size("<cylinder length>", c.length), 0.0};
-          break;
-        }
-        case urdf::Geometry::MESH: {
-          const auto& m = static_cast<const urdf::Mesh&>(*uc.geometry);
-          element.type = GeometryType::kMesh;
-          element.mesh_uri = m.filename;
-          element.mesh_scale = {positive("<mesh scale> x", m.scale.x),
-                                positive("<mesh scale> y", m.scale.y),
-                                positive("<mesh scale> z", m.scale.z)};
-          element.mesh_path = resolveMesh(m.filename, where);
-          break;
-        }
-        default:
-          fail(where + ": unsupported geometry type");
-      }
-      link.collisions.push_back(std::move(element));
+      link.collisions.push_back(readGeometry(ulink, "<collision>", k, uc.name, uc.origin, uc.geometry.get(), true));
     }
+    for (std::size_t k = 0; k < ulink.visual_array.size(); ++k) {
+      const urdf::Visual& uv = *ulink.visual_array[k];
+      VisualElement visual;
+      visual.geometry = readGeometry(ulink, "<visual>", k, uv.name, uv.origin, uv.geometry.get(), false);
+      if (uv.material) {
+        const urdf::Color& c = uv.material->color;
+        const Eigen::Vector4d rgba(c.r, c.g, c.b, c.a);
+        if (rgba.allFinite() && rgba.minCoeff() >= 0.0 && rgba.maxCoeff() <= 1.0 && rgba.any()) {
+          visual.rgba = rgba;
+          visual.has_color = true;
+        }
+      }
+      link.visuals.push_back(std::move(visual));
+    }
+  }
+
+  // The geometry of one <collision> or <visual> element (`kind`, the k-th of its link). A visual's
+  // mesh that does not resolve is kept with an empty path (the controller never uses it).
+  CollisionElement readGeometry(const urdf::Link& ulink, const char* kind, std::size_t k, const std::string& name,
+                                const urdf::Pose& origin, const urdf::Geometry* geometry, bool collision) const {
+    const std::string where = "link '" + ulink.name + "': " + kind + " #" + std::to_string(k + 1) +
+                              (name.empty() ? "" : " ('" + name + "')");
+    if (!geometry) fail(where + ": expected a <geometry>, got none");
+    CollisionElement element;
+    element.name = name;
+    element.X_link_geometry = toIsometry(origin);
+    // Sizes may be 0 (a degenerate element: a point or a disc; real files have them).
+    auto size = [&](const char* what, double value) {
+      if (!(std::isfinite(value) && value >= 0.0)) {
+        fail(where + ": " + what + ": expected a finite value >= 0, got " + formatNumber(value));
+      }
+      return value;
+    };
+    auto positive = [&](const char* what, double value) {
+      if (!(std::isfinite(value) && value > 0.0)) {
+        fail(where + ": " + what + ": " + expectedPositive(value));
+      }
+      return value;
+    };
+    switch (geometry->type) {
+      case urdf::Geometry::SPHERE: {
+        const auto& s = static_cast<const urdf::Sphere&>(*geometry);
+        element.type = GeometryType::kSphere;
+        element.size = {size("<sphere radius>", s.radius), 0.0, 0.0};
+        break;
+      }
+      case urdf::Geometry::BOX: {
+        const auto& b = static_cast<const urdf::Box&>(*geometry);
+        element.type = GeometryType::kBox;
+        element.size = {size("<box size> x", b.dim.x), size("<box size> y", b.dim.y),
+                        size("<box size> z", b.dim.z)};
+        break;
+      }
+      case urdf::Geometry::CYLINDER: {
+        const auto& c = static_cast<const urdf::Cylinder&>(*geometry);
+        element.type = GeometryType::kCylinder;
+        element.size = {size("<cylinder radius>", c.radius),
+                        size("<cylinder length>", c.length), 0.0};
+        break;
+      }
+      case urdf::Geometry::MESH: {
+        const auto& m = static_cast<const urdf::Mesh&>(*geometry);
+        element.type = GeometryType::kMesh;
+        element.mesh_uri = m.filename;
+        element.mesh_scale = {positive("<mesh scale> x", m.scale.x),
+                              positive("<mesh scale> y", m.scale.y),
+                              positive("<mesh scale> z", m.scale.z)};
+        element.mesh_path = resolveMesh(m.filename, where, collision && options_.require_mesh_files);
+        break;
+      }
+      default:
+        fail(where + ": unsupported geometry type");
+    }
+    return element;
   }
 
   // Resolves a mesh filename: a relative path (against the URDF's folder), an absolute path,
   // file://PATH, or package://NAME/REST (searched in the package roots and the URDF's ancestors).
-  std::string resolveMesh(const std::string& uri, const std::string& where) const {
+  std::string resolveMesh(const std::string& uri, const std::string& where, bool required) const {
     std::vector<fs::path> candidates;
     const std::string package_scheme = "package://";
     const std::string file_scheme = "file://";
@@ -520,7 +541,7 @@ class UrdfLoader {
     for (const fs::path& candidate : candidates) {
       if (isRegularFile(candidate)) return fs::absolute(candidate).lexically_normal().string();
     }
-    if (!options_.require_mesh_files) return {};
+    if (!required) return {};
     std::string tried;
     for (const fs::path& candidate : candidates) {
       tried += (tried.empty() ? "" : ", ") + candidate.lexically_normal().string();

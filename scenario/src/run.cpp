@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cstdio>
 #include <fstream>
+#include <limits>
 #include <stdexcept>
 
 #include "irk/errors.hpp"
@@ -17,6 +18,8 @@ namespace irk {
 namespace fs = std::filesystem;
 
 namespace {
+
+constexpr std::int64_t kNoStepLimit = std::numeric_limits<std::int64_t>::max();
 
 // The shortest text that reads back as the same double (inf, -inf and nan as such): the CSV holds
 // exactly the numbers the run computed.
@@ -219,7 +222,12 @@ RunSize checkRunSize(const Scenario& s, std::int64_t max_steps) {
                      std::to_string(max_steps) + " (--max-steps raises it)");
   }
   size.csv_bytes = static_cast<std::uintmax_t>(csv);
-  size.bytes = size.csv_bytes + (4u << 20);  // summary and figures
+  // summary and figures; the viewer: its bundle and meshes, and per frame the link poses, the
+  // witnesses and the series
+  const double frames = std::min<double>(static_cast<double>(size.steps_per_method), kMaxViewFrames) *
+                        static_cast<double>(methods);
+  const double view = (8u << 20) + frames * (40.0 * static_cast<double>(s.model->links().size()) + 1200.0);
+  size.bytes = size.csv_bytes + (4u << 20) + static_cast<std::uintmax_t>(view);
   return size;
 }
 
@@ -233,19 +241,23 @@ ScenarioRun writeScenarioRun(const Scenario& s, const WitnessProvider& witnesses
   const fs::path& partial = folder.partial();
   std::unique_ptr<CsvLog> csv;
   FigureLog figure_rows;
+  std::unique_ptr<ViewRecorder> view;
+  if (viewerAvailable()) view = std::make_unique<ViewRecorder>(s, checkRunSize(s, kNoStepLimit).steps_per_method, hooks.live_cloud);
   auto sink = [&](const std::string& method) -> std::function<void(const LogRow&)> {
     csv = std::make_unique<CsvLog>(partial / (method + ".csv"), *s.model);
     figure_rows = FigureLog();
+    if (view) view->startMethod(method);
     return [&](const LogRow& row) {
       csv->add(row);
       figure_rows.add(row);
+      if (view) view->add(row);
     };
   };
   auto after = [&](SimulationResult& result) {
     result.log = figure_rows.take();
     csv->close();
   };
-  ScenarioRun run = runMethods(s, witnesses, hooks, sink, after);
+  ScenarioRun run = runMethods(s, view ? view->wrap(witnesses) : witnesses, hooks, sink, after);
   if (extra) {
     const nlohmann::json more = extra();  // kept alive for the loop (items() only refers to it)
     for (const auto& [key, value] : more.items()) run.summary[key] = value;
@@ -266,6 +278,7 @@ ScenarioRun writeScenarioRun(const Scenario& s, const WitnessProvider& witnesses
   figures.formats = formats;
   fs::create_directories(partial / "plots");
   run.figures = writeFigures(figures, partial / "plots");
+  if (view) run.view = writeRunView(s, *view, partial / "view.html");
   folder.commit();
   run.folder = folder.target();
   return run;

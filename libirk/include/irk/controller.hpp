@@ -54,6 +54,9 @@ struct StepResult {
   StepStatus status = StepStatus::kOk;
   Rung rung = Rung::kHard;
   unsigned binding = 0;        ///< BindingFamily flags.
+  /// Per model link: 1 while a safety row of that link (an obstacle row, or a self-collision row
+  /// of either link of the pair) binds the command, else 0. Empty for methods without such rows.
+  std::vector<std::uint8_t> binding_links;
   Eigen::VectorXd qdot;        ///< The command (m), always finite.
   Eigen::VectorXd task_velocity;           ///< ẋ before OTMM (n).
   Eigen::VectorXd task_velocity_modified;  ///< ẋ_R after OTMM (n).

@@ -63,6 +63,15 @@ struct CollisionElement {
   Eigen::Vector3d mesh_scale = Eigen::Vector3d::Ones();
 };
 
+/// One URDF <visual> element of a link: its geometry, as a collision element's (a mesh that does
+/// not resolve to a file has an empty mesh_path: visuals are drawn, never used by the controller),
+/// and its material colour.
+struct VisualElement {
+  CollisionElement geometry;
+  Eigen::Vector4d rgba = Eigen::Vector4d(0.7, 0.7, 0.72, 1.0);  ///< <material><color>, else grey.
+  bool has_color = false;  ///< The URDF gave the colour.
+};
+
 /// A link rigidly attached to the base or to one body of the chain.
 struct Link {
   std::string name;
@@ -71,6 +80,7 @@ struct Link {
   /// Pose of the link frame in the frame of its body (joint `body` after its motion, or the base).
   Eigen::Isometry3d X_body_link = Eigen::Isometry3d::Identity();
   std::vector<CollisionElement> collisions;
+  std::vector<VisualElement> visuals;
 };
 
 /// How to build a RobotModel from URDF. All fields are optional.

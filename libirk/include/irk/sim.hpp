@@ -80,6 +80,7 @@ struct LogRow {
   Rung rung = Rung::kHard;
   StepStatus status = StepStatus::kOk;
   unsigned binding = 0;
+  std::vector<std::uint8_t> binding_links;  ///< StepResult::binding_links (not in the CSV).
   int rows = 0, obstacle_rows = 0, singular_directions = 0;
   double solve_time_us = 0.0;
 };

@@ -11,11 +11,13 @@
 #include <filesystem>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "irk/geometry/proximity.hpp"
 #include "irk/scenario/figures.hpp"
+#include "irk/scenario/view.hpp"
 #include "irk/sim.hpp"
 
 namespace irk {
@@ -71,6 +73,8 @@ struct RunHooks {
   /// not kept in the result's log).
   std::function<std::function<void(const LogRow&)>(const std::string& method)> rows;
   ControllerWrapper wrap;
+  /// Folder runs of a replay: the map it feeds the controller now (the viewer shows it per frame).
+  std::function<std::shared_ptr<const geometry::OccupancyMap>()> live_cloud;
 };
 
 /// What a run produced.
@@ -83,6 +87,8 @@ struct ScenarioRun {
   bool interrupted = false;             ///< `cancelled` stopped it (the last method is cut short).
   std::vector<std::string> figures;     ///< PNG file names in folder/plots (folder runs only).
   std::filesystem::path folder;         ///< Where it was written (folder runs only).
+  /// view.html (folder runs, when irk was built with the viewer).
+  std::optional<ViewFile> view;
 };
 
 /// Runs every method of `scenario` with `witnesses` and keeps every row in memory.
@@ -91,7 +97,7 @@ ScenarioRun runScenarioMethods(const Scenario& scenario, const WitnessProvider& 
 
 /// Runs every method of `scenario` into `output`'s partial folder, each method's CSV streamed as it
 /// runs, adds what `extra` returns (called once the runs are done) to summary.json, draws the
-/// figures (in `formats`) and commits the folder. When `hooks.cancelled` stops it, the partial folder (with
+/// figures (in `formats`) and the viewer (view.html) and commits the folder. When `hooks.cancelled` stops it, the partial folder (with
 /// summary.json) is kept uncommitted and the result says `interrupted`.
 /// @throws InputError as runScenarioMethods; std::runtime_error when the disk refuses a write.
 ScenarioRun writeScenarioRun(const Scenario& scenario, const WitnessProvider& witnesses, OutputFolder& output,

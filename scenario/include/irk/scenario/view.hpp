@@ -1,0 +1,105 @@
+#pragma once
+/// @file
+/// The 3-D viewer of a run: `view.html`, one self-contained page (three.js and uPlot bundled in,
+/// the run's data embedded) that opens from disk in a browser, with no server and no network.
+///
+/// A run is shown at frames: every k-th control step, k chosen so that frames are at least
+/// kViewFramePeriod apart and a method has at most kMaxViewFrames of them (docs/viewer.md).
+
+#include <Eigen/Core>
+
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "irk/geometry/occupancy_map.hpp"
+#include "irk/geometry/proximity.hpp"
+#include "irk/sim.hpp"
+
+namespace irk {
+
+struct Scenario;
+
+/// The least time between two frames of the viewer (s): 50 frames a second of simulated time.
+inline constexpr double kViewFramePeriod = 0.02;
+/// The most frames of one method in the viewer.
+inline constexpr std::int64_t kMaxViewFrames = 3000;
+/// The most witness pairs a frame shows (the nearest).
+inline constexpr int kMaxViewWitnesses = 24;
+/// The most distinct replay maps a page holds (beyond, a frame shows the last one kept).
+inline constexpr std::size_t kMaxViewClouds = 400;
+
+/// False when irk was built without the viewer (no Node.js at build time): no view.html is written.
+bool viewerAvailable();
+
+/// The step stride of the frames of a run of `steps` control steps at `dt`.
+std::int64_t viewStride(std::int64_t steps, double dt);
+
+/// Gathers, while the methods run, what the viewer shows at each frame: the state, the nearest
+/// witnesses, the links whose rows bind, and the live map of a replay.
+class ViewRecorder {
+ public:
+  /// `live_cloud`, when given, returns the map a replay currently feeds the controller.
+  ViewRecorder(const Scenario& scenario, std::int64_t steps_per_method,
+               std::function<std::shared_ptr<const geometry::OccupancyMap>()> live_cloud = nullptr);
+
+  /// `inner`, which also lets the recorder see each step's witnesses.
+  WitnessProvider wrap(WitnessProvider inner);
+  /// A method starts (its frames follow).
+  void startMethod(const std::string& name);
+  /// A logged row of the current method (kept when it falls on a frame).
+  void add(const LogRow& row);
+
+  struct Frame {
+    double t = 0.0;
+    Eigen::VectorXd q;
+    Eigen::Vector3f p_desired, p_actual;
+    float position_error = 0, orientation_error = 0, sigma_min = 0, min_distance = 0;
+    std::uint8_t rung = 0;
+    std::vector<std::uint8_t> binding_links;
+    std::vector<float> witnesses;  ///< 8 per pair: link point, obstacle point, distance, link.
+    int cloud = -1;                ///< Index into clouds(), −1 when not a replay.
+  };
+  struct Method {
+    std::string name;
+    std::vector<Frame> frames;
+  };
+  const std::vector<Method>& methods() const { return methods_; }
+  const std::vector<std::shared_ptr<const geometry::OccupancyMap>>& clouds() const { return clouds_; }
+  std::int64_t stride() const { return stride_; }
+
+ private:
+  const Scenario& scenario_;
+  std::int64_t stride_ = 1, step_ = 0;
+  std::function<std::shared_ptr<const geometry::OccupancyMap>()> live_cloud_;
+  const std::vector<Witness>* last_witnesses_ = nullptr;
+  std::vector<Method> methods_;
+  std::vector<std::shared_ptr<const geometry::OccupancyMap>> clouds_;
+};
+
+/// What a view file holds.
+struct ViewFile {
+  std::uintmax_t bytes = 0;
+  std::int64_t frames = 0;  ///< Per method.
+  std::int64_t stride = 1;  ///< Control steps per frame.
+  std::vector<std::string> notes;  ///< What could not be drawn as written (a visual mesh not found).
+};
+
+/// Writes the viewer of a recorded run to `path`.
+/// @throws InputError when a mesh of the model cannot be read; std::runtime_error when the disk
+///         refuses the write.
+ViewFile writeRunView(const Scenario& scenario, const ViewRecorder& recorder, const std::filesystem::path& path);
+
+/// The viewer page of one configuration `q` of `model`: its visual shapes, the collision shapes of
+/// `proximity.link_geometry` and the link frames (`irk inspect --html`). `notes` gets what could not
+/// be drawn as written.
+/// @throws InputError when a mesh of the model cannot be read.
+std::string inspectViewPage(const RobotModel& model, const Eigen::VectorXd& q, const geometry::ProximityOptions& proximity,
+                            const std::string& title, std::vector<std::string>& notes);
+
+/// Text that every page holds (so that irk knows a view.html as its own).
+inline constexpr const char* kViewMarker = "\"format\": \"irk-view 1\"";
+
+}  // namespace irk
