@@ -184,6 +184,56 @@ TEST(RobotModel, RevolutePrismaticAndFixedJointsFromAString) {
   EXPECT_EQ(model.tipLink(), model.requireLink("l3"));
 }
 
+TEST(RobotModel, VisualElementsKeepTheirShapeAndColourAndAMissingVisualMeshDoesNotStopTheModel) {
+  const std::string urdf = R"(<robot name="painted">
+  <material name="blue"><color rgba="0 0 0.8 1"/></material>
+  <link name="base">
+    <visual><origin xyz="0 0 0.05"/><geometry><box size="0.1 0.2 0.3"/></geometry><material name="blue"/></visual>
+    <visual name="cap"><geometry><sphere radius="0.04"/></geometry>
+      <material name="own"><color rgba="1 0.5 0 0.5"/></material></visual>
+  </link>
+  <joint name="j" type="revolute"><parent link="base"/><child link="arm"/><axis xyz="0 0 1"/>
+    <limit lower="-1" upper="1" velocity="1" effort="1"/></joint>
+  <link name="arm">
+    <visual><geometry><mesh filename="package://nowhere/arm.dae" scale="2 2 2"/></geometry></visual>
+    <collision><geometry><cylinder radius="0.03" length="0.4"/></geometry></collision>
+  </link>
+</robot>)";
+  const RobotModel model = RobotModel::fromUrdfString(urdf, {}, "painted.urdf");
+  const Link& base = model.links()[model.requireLink("base")];
+  ASSERT_EQ(base.visuals.size(), 2u);
+  EXPECT_EQ(base.visuals[0].geometry.type, GeometryType::kBox);
+  EXPECT_TRUE(base.visuals[0].geometry.X_link_geometry.translation().isApprox(Eigen::Vector3d(0, 0, 0.05)));
+  EXPECT_TRUE(base.visuals[0].has_color);  // the robot's material, by name
+  EXPECT_LT((base.visuals[0].rgba - Eigen::Vector4d(0, 0, 0.8, 1)).norm(), 1e-6);  // urdfdom keeps floats
+  EXPECT_EQ(base.visuals[1].geometry.name, "cap");
+  EXPECT_LT((base.visuals[1].rgba - Eigen::Vector4d(1, 0.5, 0, 0.5)).norm(), 1e-6);
+  EXPECT_TRUE(base.collisions.empty());
+  const Link& arm = model.links()[model.requireLink("arm")];
+  ASSERT_EQ(arm.visuals.size(), 1u);
+  EXPECT_FALSE(arm.visuals[0].has_color);
+  EXPECT_EQ(arm.visuals[0].geometry.mesh_uri, "package://nowhere/arm.dae");
+  EXPECT_EQ(arm.visuals[0].geometry.mesh_path, "");  // drawn from its collision shapes instead
+  EXPECT_TRUE(arm.visuals[0].geometry.mesh_scale.isApprox(Eigen::Vector3d(2, 2, 2)));
+  // An element urdfdom cannot read is an error naming its link and line, not an element gone.
+  for (const char* kind : {"visual", "collision"}) {
+    std::string bad = urdf;
+    if (std::string(kind) == "visual") {
+      bad.replace(bad.find("radius=\"0.04\""), 13, "radius=\"nan\"");
+    } else {
+      bad.replace(bad.find("radius=\"0.03\""), 13, "radius=\"1e\"");
+    }
+    expectInputError([&] { RobotModel::fromUrdfString(bad, {}, "painted.urdf"); },
+                     {"painted.urdf", "malformed URDF", kind == std::string("visual") ? "(line 3, link 'base')" : "(line 10, link 'arm')",
+                      kind == std::string("visual") ? "radius [nan]" : "radius [1e]", kind});
+  }
+  // A negative size urdfdom takes is refused here, for a visual as for a collision element.
+  std::string negative = urdf;
+  negative.replace(negative.find("radius=\"0.04\""), 13, "radius=\"-1\"");
+  expectInputError([&] { RobotModel::fromUrdfString(negative, {}, "painted.urdf"); },
+                   {"painted.urdf", "link 'base'", "<visual> #2 ('cap')", "<sphere radius>", "-1"});
+}
+
 TEST(RobotModel, FloatingAndPlanarJointsInsideTheChainAreRejected) {
   for (const char* type : {"floating", "planar"}) {
     expectInputError([&] { RobotModel::fromUrdfString(twoLinkUrdf(type), {}, "mem.urdf"); },

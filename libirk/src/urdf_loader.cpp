@@ -30,8 +30,10 @@ class CapturingOutputHandler : public console_bridge::OutputHandler {
  public:
   void log(const std::string& text, console_bridge::LogLevel level, const char*, int) override {
     if (level >= console_bridge::CONSOLE_BRIDGE_LOG_WARN) messages.push_back(text);
+    if (level >= console_bridge::CONSOLE_BRIDGE_LOG_ERROR) errors.push_back(text);
   }
   std::vector<std::string> messages;
+  std::vector<std::string> errors;  ///< What urdfdom refused, even where it went on without it.
 };
 
 std::string trimmed(std::string text) {
@@ -214,7 +216,30 @@ class UrdfLoader {
       }
       fail("malformed URDF: " + (reason.empty() ? std::string("urdfdom rejected it") : reason));
     }
+    // urdfdom drops a <collision> or <visual> it cannot read (a size "nan", a bad number) and goes
+    // on: the element would vanish without a word. It is an error here, at the link's line.
+    if (!handler.errors.empty()) {
+      std::string reason;
+      for (const std::string& message : handler.errors) reason += (reason.empty() ? "" : "; ") + trimmed(message);
+      fail("malformed URDF" + linkLineOf(xml, reason) + ": " + reason);
+    }
     return urdf;
+  }
+
+  // " (line N, link 'NAME')" for the first "Link [NAME]" that urdfdom's messages name, else "".
+  static std::string linkLineOf(const std::string& xml, const std::string& messages) {
+    const std::size_t at = messages.find("Link [");
+    const std::size_t end = at == std::string::npos ? at : messages.find(']', at);
+    if (end == std::string::npos) return {};
+    const std::string name = messages.substr(at + 6, end - at - 6);
+    tinyxml2::XMLDocument doc;
+    if (doc.Parse(xml.c_str(), xml.size()) != tinyxml2::XML_SUCCESS || !doc.RootElement()) return {};
+    for (const tinyxml2::XMLElement* link = doc.RootElement()->FirstChildElement("link"); link;
+         link = link->NextSiblingElement("link")) {
+      const char* n = link->Attribute("name");
+      if (n && name == n) return " (line " + std::to_string(link->GetLineNum()) + ", link '" + name + "')";
+    }
+    return {};
   }
 
   std::string linkList(const urdf::ModelInterface& urdf) const {

@@ -86,7 +86,7 @@ export class Charts {
         cursor: { sync: { key: 'irk' }, drag: { x: false, y: false } },
         legend: { show: spec.id === 'position_error' },
         scales: { x: { time: false }, y: spec.range ? { range: spec.range } : {} },
-        axes: [{}, { size: 56, ...(spec.axis ?? {}) }],
+        axes: [{}, { size: 70, ...(spec.axis ?? {}) }],
         series,
         plugins: [cursorPlugin],
       };
