@@ -18,6 +18,7 @@
 
 #include "irk/kinematics.hpp"
 #include "irk/scenario/scenario.hpp"
+#include "irk/geometry/point_cloud.hpp"
 #include "irk/scenario/view.hpp"
 #include "support/run_command.hpp"
 #include "support/test_support.hpp"
@@ -298,6 +299,41 @@ TEST_F(ViewPage, AReplayShowsTheCloudOfEachFrame) {
       last = k;
     }
   }
+}
+
+}  // namespace
+}  // namespace irk
+
+namespace irk {
+namespace {
+
+// A replay of more maps than a page holds: the first kMaxViewClouds are kept, the rest counted,
+// and the time of the first map not kept is known (the page and the output say it).
+TEST(ViewRecorder, AReplayOfMoreMapsThanAPageHoldsSaysFromWhenItShowsAnOldOne) {
+  const Scenario s = readScenario(test::projectDir() + "/data/scenarios/irk7_moving_sphere.yaml");
+  std::shared_ptr<const geometry::OccupancyMap> live;
+  ViewRecorder recorder(s, 100000, [&] { return live; });
+  ASSERT_EQ(recorder.stride(), 34);  // 100000 steps in at most 3000 frames
+  recorder.startMethod("irk");
+  LogRow row;
+  row.q = Eigen::VectorXd::Zero(s.model->numJoints());
+  row.qdot = row.q;
+  const std::size_t maps = kMaxViewClouds + 7;
+  for (std::size_t k = 0; k < maps; ++k) {
+    auto map = std::make_shared<geometry::OccupancyMap>();
+    geometry::PointCloud cloud;
+    cloud.points.push_back(Eigen::Vector3f(0.1f * static_cast<float>(k % 10), 0.0f, 1.0f));
+    map->insert(cloud);
+    live = map;
+    for (int step = 0; step < 34; ++step, row.t += 0.001) recorder.add(row);
+  }
+  EXPECT_EQ(recorder.clouds().size(), kMaxViewClouds);
+  EXPECT_EQ(recorder.droppedClouds(), 7);
+  EXPECT_NEAR(recorder.firstDroppedCloud(), 0.001 * 34 * kMaxViewClouds, 1e-9);
+  const auto& frames = recorder.methods().at(0).frames;
+  ASSERT_EQ(frames.size(), maps);
+  EXPECT_EQ(frames.back().cloud, static_cast<int>(kMaxViewClouds) - 1);
+  EXPECT_EQ(frames[10].cloud, 10);
 }
 
 }  // namespace

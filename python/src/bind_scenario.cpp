@@ -121,6 +121,7 @@ struct PyRun {
   bool interrupted = false;
   std::string folder;
   std::vector<std::string> figures;
+  std::string view;  // folder/view.html, '' when none
   std::vector<Eigen::VectorXd> final_q;
   std::vector<std::string> methods;
 };
@@ -178,6 +179,7 @@ PyRun runScenario(Scenario& s, const py::object& output, bool force, std::int64_
   out.interrupted = run.interrupted;
   out.folder = run.folder.string();
   out.figures = run.figures;
+  if (run.view) out.view = (run.folder / "view.html").string();
   return out;
 }
 
@@ -282,6 +284,8 @@ void bindScenario(py::module_& m) {
       .def_readonly("interrupted", &PyRun::interrupted)
       .def_readonly("folder", &PyRun::folder, "The output folder ('' for a run in memory).")
       .def_readonly("figures", &PyRun::figures, "PNG file names in folder/plots.")
+      .def_readonly("view", &PyRun::view,
+                    "The 3-D viewer folder/view.html ('' for a run in memory, or an irk built without the viewer).")
       .def_readonly("methods", &PyRun::methods)
       .def_property_readonly("final_q", [](const PyRun& r) {
         py::dict out;

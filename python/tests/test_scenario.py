@@ -51,6 +51,7 @@ def test_a_folder_run_writes_what_irk_run_writes_and_keeps_its_promises(project,
     assert run.folder == str(out) and not run.interrupted
     assert sorted(p.name for p in out.iterdir()) == sorted([".irk-output", "dls.csv", "irk.csv", "plots", "summary.json", "view.html"])
     assert run.figures and all((out / "plots" / f).is_file() for f in run.figures)
+    assert run.view == str(out / "view.html") and '"format": "irk-view 1"' in (out / "view.html").read_text()
     assert json.loads((out / "summary.json").read_text())["methods"].keys() == {"irk", "dls"}
     # Again without force: refused, nothing changed.
     before = (out / "irk.csv").read_bytes()

@@ -14,6 +14,7 @@
 #include "irk/kinematics.hpp"
 #include "irk/scenario/run.hpp"
 #include "irk/scenario/scenario.hpp"
+#include "irk/scenario/text.hpp"
 #include "viewer_bundle.hpp"
 
 namespace irk {
@@ -81,7 +82,16 @@ void ViewRecorder::add(const LogRow& row) {
   }
   if (live_cloud_) {
     std::shared_ptr<const geometry::OccupancyMap> map = live_cloud_();
-    if (map && (clouds_.empty() || clouds_.back() != map) && clouds_.size() < kMaxViewClouds) clouds_.push_back(map);
+    if (map && map != last_seen_) {
+      last_seen_ = map;
+      const std::size_t points = map->numOccupied();
+      if (clouds_.size() < kMaxViewClouds && cloud_points_ + points <= kMaxViewCloudPoints) {
+        clouds_.push_back(map);
+        cloud_points_ += points;
+      } else if (dropped_clouds_++ == 0) {
+        first_dropped_cloud_ = row.t;
+      }
+    }
     f.cloud = map && !clouds_.empty() ? static_cast<int>(clouds_.size()) - 1 : -1;
   }
   methods_.back().frames.push_back(std::move(f));
@@ -390,6 +400,12 @@ ViewFile writeRunView(const Scenario& s, const ViewRecorder& recorder, const fs:
   for (const geometry::Obstacle& o : s.obstacles) data["obstacles"].push_back(obstacleJson(o, times, meshes));
   data["replay_clouds"] = json::array();
   for (const auto& map : recorder.clouds()) data["replay_clouds"].push_back(cloudJson(*map));
+  if (recorder.droppedClouds() > 0) {
+    notes.push_back("the page holds the first " + std::to_string(recorder.clouds().size()) + " replay maps (" +
+                    std::to_string(kMaxViewClouds) + " maps or " + std::to_string(kMaxViewCloudPoints) +
+                    " voxels at most): from t = " + fixed(recorder.firstDroppedCloud(), 3) +
+                    " s on, frames show the last of them (" + std::to_string(recorder.droppedClouds()) + " not kept)");
+  }
   data["meshes"] = meshes.take();
   data["notes"] = notes;
   ViewFile file = writePage(data, s.name, path);

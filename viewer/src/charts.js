@@ -41,7 +41,7 @@ export class Charts {
       },
       {
         id: 'rung', title: 'rung', values: methods.map((m) => Array.from(m.rungs)), stepped: true,
-        axis: { values: (u, ticks) => ticks.map((t) => rungs[t] ?? ''), splits: () => [0, 1, 2, 3] },
+        axis: { values: (u, ticks) => ticks.map((t) => (rungs[t] ?? '').split('_').pop()), splits: () => [0, 1, 2, 3] },
         range: [-0.2, 3.2],
       },
       { id: 'sigma_min', title: 'σ_min', values: methods.map((m) => column(m, 3, 1)) },

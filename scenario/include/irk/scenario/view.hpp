@@ -28,8 +28,10 @@ inline constexpr double kViewFramePeriod = 0.02;
 inline constexpr std::int64_t kMaxViewFrames = 3000;
 /// The most witness pairs a frame shows (the nearest).
 inline constexpr int kMaxViewWitnesses = 24;
-/// The most distinct replay maps a page holds (beyond, a frame shows the last one kept).
+/// The most distinct replay maps a page holds, and the most voxels over all of them: beyond, a
+/// frame shows the last map kept, and the page and the command's output say from when.
 inline constexpr std::size_t kMaxViewClouds = 400;
+inline constexpr std::size_t kMaxViewCloudPoints = 1'500'000;
 
 /// False when irk was built without the viewer (no Node.js at build time): no view.html is written.
 bool viewerAvailable();
@@ -69,6 +71,9 @@ class ViewRecorder {
   const std::vector<Method>& methods() const { return methods_; }
   const std::vector<std::shared_ptr<const geometry::OccupancyMap>>& clouds() const { return clouds_; }
   std::int64_t stride() const { return stride_; }
+  /// Replay maps not kept (over kMaxViewClouds or kMaxViewCloudPoints), and the time of the first.
+  std::int64_t droppedClouds() const { return dropped_clouds_; }
+  double firstDroppedCloud() const { return first_dropped_cloud_; }
 
  private:
   const Scenario& scenario_;
@@ -77,6 +82,10 @@ class ViewRecorder {
   const std::vector<Witness>* last_witnesses_ = nullptr;
   std::vector<Method> methods_;
   std::vector<std::shared_ptr<const geometry::OccupancyMap>> clouds_;
+  std::shared_ptr<const geometry::OccupancyMap> last_seen_;
+  std::size_t cloud_points_ = 0;
+  std::int64_t dropped_clouds_ = 0;
+  double first_dropped_cloud_ = 0.0;
 };
 
 /// What a view file holds.
