@@ -45,7 +45,8 @@ void simulateAndWrite(Scenario& s, const WitnessProvider& witnesses, OutputFolde
   out << run.figures.size() << " files\n";
   if (run.view) {
     out << "view.html: " << fixed(static_cast<double>(run.view->bytes) / 1e6, 1) << " MB, " << run.view->frames
-        << " frames a method (one every " << run.view->stride << " control steps)\n";
+        << (run.view->frames == 1 ? " frame" : " frames") << " a method (one every " << run.view->stride
+        << " control steps)\n";
     for (const std::string& note : run.view->notes) out << "view.html: " << note << "\n";
   } else {
     out << "view.html not written: irk was built without the viewer (node and viewer/node_modules)\n";

@@ -66,7 +66,7 @@ function start() {
     lines.push(`${data.robot}: ${data.links} links, collision shapes: ${data.link_geometry}`);
     lines.push(`q = [${data.q.map((v) => v.toFixed(4)).join(', ')}]`);
   } else {
-    lines.push(`${data.methods.length} method(s), ${times.length} frames of ${duration.toFixed(3)} s ` +
+    lines.push(`${data.methods.length} method(s), ${times.length} frame${times.length === 1 ? '' : 's'} of ${duration.toFixed(3)} s ` +
       `(every ${data.stride} control steps of ${data.dt} s)`);
     lines.push(`d_S = ${(data.safety_distance * 1000).toFixed(0)} mm, σ2 = ${(data.sigma2 * 1000).toFixed(0)} mm; ` +
       'witness segments red at d_S, green at d_S+σ2; a link glows red while a row of its binds');
@@ -85,9 +85,6 @@ function start() {
   const sun = new THREE.DirectionalLight(0xffffff, 1.6);
   sun.position.set(2, -3, 4);
   scene.add(sun);
-  const grid = new THREE.GridHelper(2, 20, 0x9aa0a8, 0xd0d4da);
-  grid.rotateX(Math.PI / 2);
-  scene.add(grid);
 
   const camera = new THREE.PerspectiveCamera(45, 1, 0.01, 100);
   const controls = new OrbitControls(camera, renderer.domElement);
@@ -120,7 +117,19 @@ function start() {
   const centre = box.getCenter(new THREE.Vector3());
   const size = Math.max(box.getSize(new THREE.Vector3()).length(), 0.2);
   controls.target.copy(centre);
-  camera.position.copy(centre).add(new THREE.Vector3(0.9, -1.2, 0.6).multiplyScalar(size * 0.85));
+  // A flat scene (a planar arm) is seen from above, tilted a little; any other from the front
+  // right, above.
+  const extent = box.getSize(new THREE.Vector3());
+  const flat = extent.z < 0.05 * Math.max(extent.x, extent.y);
+  const direction = flat ? new THREE.Vector3(0, -0.35, 1.2) : new THREE.Vector3(0.9, -1.2, 0.6);
+  camera.position.copy(centre).add(direction.multiplyScalar(size * 0.85));
+  // The floor grid: 10 cm squares under a robot of a metre or so, wider ones under a larger scene.
+  const cell = Math.pow(10, Math.floor(Math.log10(size / 2)));
+  const cells = 2 * Math.ceil(size / cell);
+  const grid = new THREE.GridHelper(cells * cell, cells, 0x9aa0a8, 0xd0d4da);
+  grid.rotateX(Math.PI / 2);
+  grid.position.set(Math.round(centre.x / cell) * cell, Math.round(centre.y / cell) * cell, 0);
+  scene.add(grid);
   camera.near = size / 200;
   camera.far = size * 50;
   controls.update();
