@@ -80,7 +80,7 @@ TEST_F(RunCommand, PaperExample1ThroughTheFilesKeepsTheSafetyDistanceWhileThePla
   const std::string out = (dir / "example1").string();
   const auto r = irk({"run", scenario("paper_example1.yaml"), "-o", out, "--methods", "irk,irk_plain"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_THAT(r.out, HasSubstr("running irk"));
+  EXPECT_THAT(r.out, ::testing::AnyOf(HasSubstr("running irk ... "), HasSubstr("ran irk: ")));
   EXPECT_THAT(r.out, HasSubstr("wrote"));
   const nlohmann::json summary = nlohmann::json::parse(std::ifstream(fs::path(out) / "summary.json"));
   const auto& irk_m = summary["methods"]["irk"];
@@ -739,6 +739,89 @@ TEST(GoldenRuns, OutputsAreBitForBitThoseOfTheCodeBeforeTheRestructuringApartFro
       EXPECT_EQ(digestWithoutTiming(out / (method + ".csv")), digest) << name << " " << method;
     }
   }
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace irk
+
+namespace irk {
+namespace {
+
+// The cells of a method's CSV without its timing column (solve_time_us, the last), line by line.
+std::string csvWithoutTiming(const fs::path& path) {
+  std::ifstream f(path);
+  std::string line, out;
+  while (std::getline(f, line)) out += line.substr(0, line.rfind(',')) + "\n";
+  return out;
+}
+
+// summary.json without the solve times (wall-clock figures).
+nlohmann::json summaryWithoutTiming(const fs::path& path) {
+  nlohmann::json j = nlohmann::json::parse(std::ifstream(path));
+  for (auto& [method, metrics] : j["methods"].items()) metrics.erase("solve_time_us");
+  return j;
+}
+
+TEST(RunJobs, MethodsOnSeveralThreadsGiveTheSameResultsBitForBitAsOneAfterAnother) {
+  const fs::path dir = fs::temp_directory_path() / ("irk_jobs_test_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  const std::string file = test::projectDir() + "/data/scenarios/irk7_moving_sphere.yaml";
+  std::map<int, test::CommandResult> runs;
+  for (int jobs : {1, 3}) {
+    const fs::path out = dir / std::to_string(jobs);
+    runs[jobs] = irk({"run", file, "-o", out.string(), "--duration", "3", "--jobs", std::to_string(jobs)});
+    ASSERT_EQ(runs[jobs].exit_code, 0) << runs[jobs].err;
+  }
+  EXPECT_THAT(runs[1].out, HasSubstr("running irk ... 3000 steps in"));
+  EXPECT_THAT(runs[3].out, HasSubstr("running 3 methods, 3 at a time"));
+  EXPECT_THAT(runs[3].out, HasSubstr("ran dls: 3000 steps in"));
+  for (const char* method : {"irk", "irk_plain", "dls"}) {
+    const std::string one = csvWithoutTiming(dir / "1" / (std::string(method) + ".csv"));
+    EXPECT_EQ(std::count(one.begin(), one.end(), '\n'), 3001);
+    EXPECT_TRUE(one == csvWithoutTiming(dir / "3" / (std::string(method) + ".csv"))) << method;
+  }
+  EXPECT_EQ(summaryWithoutTiming(dir / "1" / "summary.json"), summaryWithoutTiming(dir / "3" / "summary.json"));
+  std::ifstream a(dir / "1" / "view.html"), b(dir / "3" / "view.html");
+  const std::string page_one((std::istreambuf_iterator<char>(a)), {}), page_three((std::istreambuf_iterator<char>(b)), {});
+  EXPECT_TRUE(page_one == page_three) << "the viewer pages differ";
+  // A bad count is refused by name.
+  const auto bad = irk({"run", file, "-o", (dir / "0").string(), "--jobs", "0"});
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_THAT(bad.err, HasSubstr("--jobs"));
+  EXPECT_FALSE(fs::exists(dir / "0"));
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace irk
+
+namespace irk {
+namespace {
+
+TEST(TuneJobs, TheFitOnSeveralThreadsIsTheFitOnOneBitForBit) {
+  const fs::path dir = fs::temp_directory_path() / ("irk_tune_jobs_test_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string file = test::projectDir() + "/data/scenarios/irk7_moving_sphere.yaml";
+  std::map<int, std::string> fitted;
+  for (int jobs : {1, 2}) {
+    const fs::path out = dir / ("p" + std::to_string(jobs) + ".yaml");
+    const auto r = irk({"tune", file, "-o", out.string(), "--iterations", "2", "--duration", "1", "--params",
+                        "position_gain,sigma2", "--jobs", std::to_string(jobs)});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    std::ifstream f(out);
+    std::string line, text;
+    while (std::getline(f, line)) {
+      if (line.find("use with:") == std::string::npos) text += line + "\n";  // that line names the file
+    }
+    fitted[jobs] = text;
+  }
+  EXPECT_THAT(fitted[1], HasSubstr("position_gain: "));
+  EXPECT_EQ(fitted[1], fitted[2]);
+  const auto bad = irk({"tune", file, "-o", (dir / "p0.yaml").string(), "--jobs", "0"});
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_THAT(bad.err, HasSubstr("--jobs 0: expected 1..256"));
   fs::remove_all(dir);
 }
 

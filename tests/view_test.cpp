@@ -277,6 +277,28 @@ TEST_F(ViewPage, InspectHtmlKeepsTheOutputRules) {
   EXPECT_EQ(r.out, "");
 }
 
+TEST_F(ViewPage, AVisualMeshMissingOrUnreadableIsDrawnFromTheCollisionElementsAndSaid) {
+  if (!viewerAvailable()) GTEST_SKIP() << "irk was built without the viewer";
+  std::ofstream(dir / "bad.stl") << "this is not a mesh\n";
+  const fs::path urdf = dir / "two.urdf";
+  std::ofstream(urdf) << R"(<robot name="two">
+  <link name="base"><visual><geometry><mesh filename="gone.dae"/></geometry></visual>
+    <collision><geometry><box size="0.2 0.2 0.1"/></geometry></collision></link>
+  <joint name="j" type="revolute"><parent link="base"/><child link="arm"/><axis xyz="0 0 1"/>
+    <limit lower="-1" upper="1" velocity="1" effort="1"/></joint>
+  <link name="arm"><visual><geometry><mesh filename="bad.stl"/></geometry></visual>
+    <collision><geometry><cylinder radius="0.03" length="0.4"/></geometry></collision></link>
+</robot>)";
+  const auto r = irk({"inspect", urdf.string(), "--html", (dir / "two.html").string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("note: link 'base': visual mesh 'gone.dae' not found: its collision elements are drawn instead"));
+  EXPECT_THAT(r.out, HasSubstr("note: link 'arm': visual mesh 'bad.stl' unreadable ("));
+  const json data = pageData(readFile(dir / "two.html"));
+  ASSERT_EQ(data["notes"].size(), 2u);
+  EXPECT_EQ(data["robot_links"][0]["visual"][0]["type"], "box");
+  EXPECT_EQ(data["robot_links"][1]["visual"][0]["type"], "cylinder");
+}
+
 TEST_F(ViewPage, AReplayShowsTheCloudOfEachFrame) {
   if (!viewerAvailable()) GTEST_SKIP() << "irk was built without the viewer";
   const std::string clouds = test::sharedDir() + "/pointclouds/pcl_grabber_sequence";
@@ -314,7 +336,6 @@ TEST(ViewRecorder, AReplayOfMoreMapsThanAPageHoldsSaysFromWhenItShowsAnOldOne) {
   std::shared_ptr<const geometry::OccupancyMap> live;
   ViewRecorder recorder(s, 100000, [&] { return live; });
   ASSERT_EQ(recorder.stride(), 34);  // 100000 steps in at most 3000 frames
-  recorder.startMethod("irk");
   LogRow row;
   row.q = Eigen::VectorXd::Zero(s.model->numJoints());
   row.qdot = row.q;
@@ -325,7 +346,7 @@ TEST(ViewRecorder, AReplayOfMoreMapsThanAPageHoldsSaysFromWhenItShowsAnOldOne) {
     cloud.points.push_back(Eigen::Vector3f(0.1f * static_cast<float>(k % 10), 0.0f, 1.0f));
     map->insert(cloud);
     live = map;
-    for (int step = 0; step < 34; ++step, row.t += 0.001) recorder.add(row);
+    for (int step = 0; step < 34; ++step, row.t += 0.001) recorder.add(0, row);
   }
   EXPECT_EQ(recorder.clouds().size(), kMaxViewClouds);
   EXPECT_EQ(recorder.droppedClouds(), 7);

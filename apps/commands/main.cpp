@@ -1,12 +1,14 @@
 // The irk command line tool. Exit codes: 0 success, 2 bad input (one line on stderr), 1 failure.
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <cstdint>
 #include <cstdlib>
 #include <exception>
 #include <optional>
 #include <iostream>
 #include <string>
+#include <thread>
 
 #include "bench.hpp"
 #include "inspect.hpp"
@@ -75,12 +77,18 @@ int main(int argc, char** argv) {
                           "Also write a 3-D view of the robot at q (its collision shapes and link frames) to this file");
   inspect_cmd->add_flag("--force", inspect.force, "Replace an existing --html file that irk wrote (never anything else)");
 
+  const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   irk::apps::RunArgs run;
+  run.jobs = cores;
   CLI::App* run_cmd = app.add_subcommand(
       "run", "Simulate every method a scenario asks for; write per-step CSV files, summary.json and PNG figures");
   run_cmd->add_option("scenario", run.scenario, "Scenario file (YAML)")->required();
   run_cmd->add_option("-o,--output", run.output, "Output folder (written whole or not at all)")->required();
   addScenarioOptions(run_cmd, run.methods, run.duration, run.force, run.params, run.max_steps, run.figures);
+  run_cmd->add_option("--jobs", run.jobs,
+                      "Methods run at once, each on its own thread (default: the cores there are); results are "
+                      "the same for any number")
+      ->check(CLI::Range(1, 256));
 
   irk::apps::ReplayArgs replay;
   CLI::App* replay_cmd = app.add_subcommand(
@@ -109,6 +117,7 @@ int main(int argc, char** argv) {
   soak_cmd->add_flag("--force", soak.force, "Replace an existing report that irk soak wrote (never anything else)");
 
   irk::apps::TuneArgs tune;
+  tune.options.jobs = cores;
   CLI::App* tune_cmd = app.add_subcommand(
       "tune", "Fit the smoothing, singularity and gain parameters to scenarios with Ceres; write a parameter file");
   tune_cmd->add_option("scenarios", tune.options.scenarios, "Training scenario files (YAML)")->required();
@@ -118,6 +127,9 @@ int main(int argc, char** argv) {
                        "Parameters a,b,... (sigma1, sigma2, damper_speed, recovery_gain, sigma_s, kappa, "
                        "characteristic_length, position_gain, orientation_gain); default: every one that matters");
   tune_cmd->add_option("--iterations", tune.options.iterations, "Ceres iterations at most (default 12)");
+  tune_cmd->add_option("--jobs", tune.options.jobs,
+                       "Simulations run at once, each on its own thread (default: the cores there are); the fit "
+                       "is the same for any number");
   addDurationOption(tune_cmd, tune.options.duration, "Simulated time per scenario (s), in [0.001, 3600]; default: each one's");
   tune_cmd->add_flag("--force", tune.force, "Replace an existing parameter file that irk tune wrote (never anything else)");
   tune_cmd->add_option("--max-steps", tune.options.max_steps, "Refuse scenarios of more control steps (default 2e7)")

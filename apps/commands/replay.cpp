@@ -283,7 +283,10 @@ void runReplay(const ReplayArgs& args, std::ostream& out) {
   const ControllerWrapper guard = [&](std::unique_ptr<VelocityController> inner) -> std::unique_ptr<VelocityController> {
     return std::make_unique<StaleGuard>(std::move(inner), *s.model, s.controller, stale, braking);
   };
-  simulateAndWrite(s, witnesses, folder, extra, out, guard, formats, [&] { return live_map; });
+  RunHooks hooks;  // the methods one after another: they share the replay's frames and its map
+  hooks.wrap = guard;
+  hooks.live_cloud = [&] { return live_map; };
+  simulateAndWrite(s, witnesses, folder, extra, out, std::move(hooks), formats);
   out << "frame updates (load + map + index): median " << fixed(median(update_ms), 1) << " ms, max "
       << fixed(percentile(update_ms, 1.0), 1) << " ms over " << update_ms.size() << " loads\n";
   out << "proximity per cycle: median " << fixed(median(proximity_us), 1) << " us, p99 "

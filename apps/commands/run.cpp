@@ -1,6 +1,8 @@
 #include "run.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <memory>
 #include <string>
 
 #include "interrupt.hpp"
@@ -19,22 +21,36 @@ void runScenario(const RunArgs& args, std::ostream& out) {
   OutputFolder folder(args.output, "run", args.force, s.inputs, size.bytes);
   // Once nothing refuses the run (a refused one prints its one error line only).
   for (const std::string& warning : s.warnings) out << "warning: " << warning << "\n";
-  simulateAndWrite(s, proximityWitnesses(proximity), folder, nullptr, out, nullptr, formats);
+  RunHooks hooks;
+  hooks.jobs = args.jobs;
+  // Each job measures with a proximity of its own (built from the same obstacles, so the same witnesses).
+  hooks.job_witnesses = [&s]() -> WitnessProvider {
+    auto own = std::make_shared<geometry::Proximity>(*s.model, s.obstacles, s.proximity);
+    return [own](double t, const RobotModel&, const KinematicsData& data, std::vector<Witness>& w) {
+      own->compute(data, t, w);
+    };
+  };
+  simulateAndWrite(s, proximityWitnesses(proximity), folder, nullptr, out, std::move(hooks), formats);
 }
 
 void simulateAndWrite(Scenario& s, const WitnessProvider& witnesses, OutputFolder& folder,
-                      const std::function<nlohmann::json()>& extra, std::ostream& out, const ControllerWrapper& wrap,
-                      const FigureFormats& formats,
-                      const std::function<std::shared_ptr<const geometry::OccupancyMap>()>& live_cloud) {
+                      const std::function<nlohmann::json()>& extra, std::ostream& out, RunHooks hooks,
+                      const FigureFormats& formats) {
   InterruptScope interrupt_scope;
-  RunHooks hooks;
-  hooks.wrap = wrap;
-  hooks.live_cloud = live_cloud;
   hooks.cancelled = [] { return InterruptScope::requested(); };
-  hooks.started = [&](const std::string& method) { out << "running " << method << " ... " << std::flush; };
-  hooks.finished = [&](const SimulationResult& r, double seconds) {
-    out << r.metrics.steps << " steps in " << fixed(seconds, 2) << " s\n";
-  };
+  const bool parallel = hooks.jobs > 1 && hooks.job_witnesses && s.methods.size() > 1;
+  if (parallel) {  // a line a method as it ends (the jobs end in any order)
+    out << "running " << s.methods.size() << " methods, " << std::min<std::size_t>(hooks.jobs, s.methods.size())
+        << " at a time\n";
+    hooks.finished = [&](const SimulationResult& r, double seconds) {
+      out << "ran " << r.method << ": " << r.metrics.steps << " steps in " << fixed(seconds, 2) << " s\n" << std::flush;
+    };
+  } else {
+    hooks.started = [&](const std::string& method) { out << "running " << method << " ... " << std::flush; };
+    hooks.finished = [&](const SimulationResult& r, double seconds) {
+      out << r.metrics.steps << " steps in " << fixed(seconds, 2) << " s\n";
+    };
+  }
   hooks.drawing = [&] { out << "drawing figures ... " << std::flush; };
   const ScenarioRun run = writeScenarioRun(s, witnesses, folder, extra, hooks, formats);
   if (run.interrupted) {
@@ -70,7 +86,7 @@ void simulateAndWrite(Scenario& s, const WitnessProvider& witnesses, OutputFolde
                     25)
         << fixed(m.solve_time_p50_us, 2) << "\n";
   }
-  out << "\nwrote " << run.folder.string() << " (summary.json and one CSV per method)\n";
+  out << "\nwrote " << run.folder.string() << " (summary.json, one CSV per method" << (run.view ? ", view.html" : "") << ")\n";
   out << "plots: " << (run.folder / "plots").string() << "/{";
   for (std::size_t k = 0; k < run.figures.size(); ++k) out << (k ? "," : "") << run.figures[k];
   out << "}\n";

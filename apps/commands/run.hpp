@@ -23,6 +23,7 @@ struct RunArgs {
   std::string params;                ///< A parameter file (from `irk tune`) laid over the scenario.
   std::int64_t max_steps = kDefaultMaxSteps;  ///< Refuse runs of more steps (all methods).
   std::string figures = "png";       ///< "png", "svg" or "png,svg".
+  int jobs = 1;                      ///< Methods run at once, each on its own thread (the command: the cores).
 };
 
 /// @throws InputError on bad input (nothing is written then); Interrupted (interrupt.hpp) after Ctrl-C, SIGTERM or SIGHUP.
@@ -30,10 +31,9 @@ void runScenario(const RunArgs& args, std::ostream& out);
 
 /// writeScenarioRun with the command's progress lines, Ctrl-C (or SIGTERM, SIGHUP) stopping between
 /// steps (the partial folder is kept: Interrupted says so) and the comparison table. Shared by run
-/// and replay.
+/// and replay; `hooks` brings the caller's wrap, live_cloud, jobs and job_witnesses.
 void simulateAndWrite(Scenario& scenario, const WitnessProvider& witnesses, OutputFolder& output,
-                      const std::function<nlohmann::json()>& extra, std::ostream& out,
-                      const ControllerWrapper& wrap = nullptr, const FigureFormats& formats = {},
-                      const std::function<std::shared_ptr<const geometry::OccupancyMap>()>& live_cloud = nullptr);
+                      const std::function<nlohmann::json()>& extra, std::ostream& out, RunHooks hooks = {},
+                      const FigureFormats& formats = {});
 
 }  // namespace irk::apps

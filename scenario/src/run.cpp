@@ -3,8 +3,11 @@
 #include <charconv>
 #include <chrono>
 #include <cstdio>
+#include <atomic>
 #include <fstream>
 #include <limits>
+#include <mutex>
+#include <optional>
 #include <stdexcept>
 
 #include "irk/errors.hpp"
@@ -12,6 +15,7 @@
 #include "irk/scenario/output.hpp"
 #include "irk/scenario/scenario.hpp"
 #include "irk/scenario/text.hpp"
+#include "parallel.hpp"
 
 namespace irk {
 
@@ -101,33 +105,73 @@ nlohmann::json summaryHead(const Scenario& s) {
   return summary;
 }
 
-// The one loop over the methods: `row_sink(method)` gives each method's row handler (or none, to
-// keep every row in the log), `after(result)` runs once a method is done.
-ScenarioRun runMethods(const Scenario& s, const WitnessProvider& witnesses, const RunHooks& hooks,
-                       const std::function<std::function<void(const LogRow&)>(const std::string&)>& row_sink,
-                       const std::function<void(SimulationResult&)>& after) {
+// What one method's run streams or keeps as it goes (a folder run: its CSV, figure rows and
+// viewer frames). Each member may be empty: no handler keeps every row in the log.
+struct MethodSinks {
+  std::function<void(const LogRow&)> rows;
+  std::function<WitnessProvider(const WitnessProvider&)> witnesses;
+  std::function<void(SimulationResult&)> done;
+};
+using SinkFactory = std::function<MethodSinks(std::size_t method)>;
+
+// The one loop over the methods, one after another or on RunHooks::jobs threads: `sinks(k)` gives
+// method k's handlers (none: hooks.rows, or every row in the log).
+ScenarioRun runMethods(const Scenario& s, const WitnessProvider& witnesses, const RunHooks& hooks, const SinkFactory& sinks) {
   if (!s.model || !s.trajectory) throw InputError(s.file + ": the scenario has no robot or no trajectory");
-  ScenarioRun run;
-  run.summary = summaryHead(s);
-  for (const std::string& method : s.methods) {
+  const std::size_t n = s.methods.size();
+  std::vector<std::optional<SimulationResult>> results(n);
+  std::mutex hook_mutex;
+  std::atomic<bool> stop{false}, failed{false};
+  const std::function<bool()> cancelled = [&] { return failed.load() || (hooks.cancelled && hooks.cancelled()); };
+  auto runOne = [&](std::size_t k, const WitnessProvider& provider) {
+    const std::string& method = s.methods[k];
     auto controller = makeController(*s.model, method, s.controller, s.baseline);
     if (hooks.wrap) controller = hooks.wrap(std::move(controller));
-    if (hooks.started) hooks.started(method);
-    const auto start = std::chrono::steady_clock::now();
-    SimulationOptions options = s.simulation;
-    options.cancelled = hooks.cancelled;
-    options.on_row = row_sink ? row_sink(method) : nullptr;
-    options.keep_log = !options.on_row;
-    run.results.push_back(simulate(*s.model, *controller, *s.trajectory, witnesses, s.initial_q, options));
-    SimulationResult& result = run.results.back();
-    if (after) after(result);
-    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    if (hooks.finished) hooks.finished(result, seconds);
-    run.summary["methods"][method] = metricsJson(result.metrics, *s.model);
-    if (result.interrupted) {
-      run.interrupted = true;
-      break;
+    if (hooks.started) {
+      std::lock_guard<std::mutex> lock(hook_mutex);
+      hooks.started(method);
     }
+    const auto start = std::chrono::steady_clock::now();
+    MethodSinks sink = sinks ? sinks(k) : MethodSinks{};
+    if (!sink.rows && hooks.rows) sink.rows = hooks.rows(method);
+    SimulationOptions options = s.simulation;
+    options.cancelled = cancelled;
+    options.on_row = sink.rows;
+    options.keep_log = !options.on_row;
+    results[k] = simulate(*s.model, *controller, *s.trajectory, sink.witnesses ? sink.witnesses(provider) : provider,
+                          s.initial_q, options);
+    SimulationResult& result = *results[k];
+    if (sink.done) sink.done(result);
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (hooks.finished) {
+      std::lock_guard<std::mutex> lock(hook_mutex);
+      hooks.finished(result, seconds);
+    }
+    if (result.interrupted) stop = true;
+  };
+  const int jobs = hooks.job_witnesses && !hooks.live_cloud ? hooks.jobs : 1;
+  if (jobs <= 1 || n < 2) {
+    for (std::size_t k = 0; k < n && !stop; ++k) runOne(k, witnesses);
+  } else {
+    // Each thread measures with its own provider, made on first use.
+    std::vector<WitnessProvider> own(static_cast<std::size_t>(jobs));
+    detail::parallelFor(n, jobs, [&](std::size_t k, std::size_t job) {
+      try {
+        if (!own[job]) own[job] = hooks.job_witnesses();
+        runOne(k, own[job]);
+      } catch (...) {
+        failed = true;  // the other methods stop at their next step
+        throw;
+      }
+    }, [&] { return stop.load(); });
+  }
+  ScenarioRun run;
+  run.summary = summaryHead(s);
+  for (std::size_t k = 0; k < n; ++k) {
+    if (!results[k]) continue;
+    run.summary["methods"][s.methods[k]] = metricsJson(results[k]->metrics, *s.model);
+    run.interrupted = run.interrupted || results[k]->interrupted;
+    run.results.push_back(std::move(*results[k]));
   }
   return run;
 }
@@ -232,32 +276,34 @@ RunSize checkRunSize(const Scenario& s, std::int64_t max_steps) {
 }
 
 ScenarioRun runScenarioMethods(const Scenario& s, const WitnessProvider& witnesses, const RunHooks& hooks) {
-  return runMethods(s, witnesses, hooks, hooks.rows, nullptr);
+  return runMethods(s, witnesses, hooks, nullptr);
 }
 
 ScenarioRun writeScenarioRun(const Scenario& s, const WitnessProvider& witnesses, OutputFolder& folder,
                              const std::function<nlohmann::json()>& extra, const RunHooks& hooks,
                              const FigureFormats& formats) {
   const fs::path& partial = folder.partial();
-  std::unique_ptr<CsvLog> csv;
-  FigureLog figure_rows;
+  const std::size_t n = s.methods.size();
+  std::vector<std::unique_ptr<CsvLog>> csv(n);
+  std::vector<FigureLog> figure_rows(n);
   std::unique_ptr<ViewRecorder> view;
   if (viewerAvailable()) view = std::make_unique<ViewRecorder>(s, checkRunSize(s, kNoStepLimit).steps_per_method, hooks.live_cloud);
-  auto sink = [&](const std::string& method) -> std::function<void(const LogRow&)> {
-    csv = std::make_unique<CsvLog>(partial / (method + ".csv"), *s.model);
-    figure_rows = FigureLog();
-    if (view) view->startMethod(method);
-    return [&](const LogRow& row) {
-      csv->add(row);
-      figure_rows.add(row);
-      if (view) view->add(row);
+  const SinkFactory sinks = [&](std::size_t k) {
+    csv[k] = std::make_unique<CsvLog>(partial / (s.methods[k] + ".csv"), *s.model);
+    MethodSinks sink;
+    sink.rows = [&, k](const LogRow& row) {
+      csv[k]->add(row);
+      figure_rows[k].add(row);
+      if (view) view->add(k, row);
     };
+    if (view) sink.witnesses = [&, k](const WitnessProvider& inner) { return view->wrap(inner, k); };
+    sink.done = [&, k](SimulationResult& result) {
+      result.log = figure_rows[k].take();
+      csv[k]->close();
+    };
+    return sink;
   };
-  auto after = [&](SimulationResult& result) {
-    result.log = figure_rows.take();
-    csv->close();
-  };
-  ScenarioRun run = runMethods(s, view ? view->wrap(witnesses) : witnesses, hooks, sink, after);
+  ScenarioRun run = runMethods(s, witnesses, hooks, sinks);
   if (extra) {
     const nlohmann::json more = extra();  // kept alive for the loop (items() only refers to it)
     for (const auto& [key, value] : more.items()) run.summary[key] = value;

@@ -13,6 +13,7 @@
 #include "irk/geometry/proximity.hpp"
 #include "irk/scenario/scenario.hpp"
 #include "irk/scenario/text.hpp"
+#include "parallel.hpp"
 
 namespace irk {
 
@@ -28,7 +29,8 @@ constexpr double kFdStep = 0.02;            // central differences, in the unit 
 
 struct Case {
   Scenario scenario;
-  std::unique_ptr<geometry::Proximity> proximity;
+  std::unique_ptr<geometry::Proximity> proximity;  // job 0's
+  std::vector<std::unique_ptr<geometry::Proximity>> job_proximity;  // jobs 1, 2, ...
   double jerk_reference = 1.0;  // jerk RMS with the scenario's own parameters
   bool orientation = false;
 };
@@ -65,21 +67,18 @@ ParameterSet toParameters(const std::vector<Variable>& vars, const double* z, co
   return p;
 }
 
-TuneTerms runCase(Case& c, const ParameterSet* values, const std::function<bool()>& cancelled) {
-  Scenario& s = c.scenario;
-  const ParameterSet saved = currentParameters(s);
+// One run of a scenario with `values` laid over its parameters (none: its own), measured with the
+// geometry of job `job` (each thread has its own; the scenario itself is not changed).
+TuneTerms runCase(const Case& c, const ParameterSet* values, const std::function<bool()>& cancelled, std::size_t job = 0) {
+  Scenario s = c.scenario;  // shares the model and trajectory
   if (values != nullptr) applyParameters(s, *values, "irk tune");
   auto controller = makeController(*s.model, "irk", s.controller, s.baseline);
   SimulationOptions options = s.simulation;
   options.keep_log = false;
   options.cancelled = cancelled;
+  geometry::Proximity& proximity = job == 0 ? *c.proximity : *c.job_proximity.at(job - 1);
   const SimulationResult r =
-      simulate(*s.model, *controller, *s.trajectory, proximityWitnesses(*c.proximity), s.initial_q, options);
-  if (values != nullptr) {
-    ParameterSet restore;
-    for (const auto& [name, v] : *values) restore[name] = saved.at(name);
-    applyParameters(s, restore, "irk tune");
-  }
+      simulate(*s.model, *controller, *s.trajectory, proximityWitnesses(proximity), s.initial_q, options);
   const Metrics& m = r.metrics;
   TuneTerms t;
   t.tracking_position = m.position_error_rms / kPositionScale;
@@ -106,44 +105,56 @@ void residualsOf(const TuneTerms& t, double* r) {
 class SimulationCost : public ceres::CostFunction {
  public:
   SimulationCost(std::vector<Case>& cases, const std::vector<Variable>& vars, const ParameterSet& start, int& evaluations,
-                 const std::function<bool()>& cancelled)
-      : cases_(cases), vars_(vars), start_(start), evaluations_(evaluations), cancelled_(cancelled) {
+                 const std::function<bool()>& cancelled, int jobs)
+      : cases_(cases), vars_(vars), start_(start), evaluations_(evaluations), cancelled_(cancelled), jobs_(jobs) {
     mutable_parameter_block_sizes()->push_back(static_cast<int>(vars.size()));
     set_num_residuals(5 * static_cast<int>(cases.size()));
   }
 
   bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override {
     const int k = static_cast<int>(vars_.size()), n = num_residuals();
-    std::vector<double> z(parameters[0], parameters[0] + k);
-    evaluate(z.data(), residuals);
+    const std::vector<double> z(parameters[0], parameters[0] + k);
+    // The points to simulate: z, then for a Jacobian z ± the step along each variable (central
+    // where the box allows, one-sided at its faces). Every (point, scenario) run is independent.
+    std::vector<std::vector<double>> points{z};
+    std::vector<double> up(static_cast<std::size_t>(k)), down(static_cast<std::size_t>(k));
+    const bool jacobian = jacobians != nullptr && jacobians[0] != nullptr;
+    for (int j = 0; jacobian && j < k; ++j) {
+      const auto u = static_cast<std::size_t>(j);
+      up[u] = std::min(1.0, z[u] + kFdStep), down[u] = std::max(0.0, z[u] - kFdStep);
+      points.push_back(z), points.back()[u] = up[u];
+      points.push_back(z), points.back()[u] = down[u];
+    }
+    std::vector<std::vector<double>> values(points.size(), std::vector<double>(static_cast<std::size_t>(n)));
+    std::vector<ParameterSet> sets;
+    for (const std::vector<double>& p : points) sets.push_back(toParameters(vars_, p.data(), start_));
+    const std::size_t cases = cases_.size();
+    detail::parallelFor(points.size() * cases, jobs_, [&](std::size_t task, std::size_t job) {
+      const std::size_t point = task / cases, c = task % cases;
+      residualsOf(runCase(cases_[c], &sets[point], cancelled_, job), values[point].data() + 5 * c);
+    }, [&] { return stopped(); });
+    evaluations_ += static_cast<int>(points.size());
     if (stopped()) return false;
-    if (jacobians == nullptr || jacobians[0] == nullptr) return true;
-    std::vector<double> plus(static_cast<std::size_t>(n)), minus(static_cast<std::size_t>(n));
-    for (int j = 0; j < k; ++j) {
-      // Central where the box allows, one-sided at its faces.
-      const double up = std::min(1.0, z[static_cast<std::size_t>(j)] + kFdStep), down = std::max(0.0, z[static_cast<std::size_t>(j)] - kFdStep);
-      std::vector<double> zp = z, zm = z;
-      zp[static_cast<std::size_t>(j)] = up, zm[static_cast<std::size_t>(j)] = down;
-      evaluate(zp.data(), plus.data());
-      evaluate(zm.data(), minus.data());
-      if (stopped()) return false;
-      for (int i = 0; i < n; ++i) jacobians[0][i * k + j] = (plus[static_cast<std::size_t>(i)] - minus[static_cast<std::size_t>(i)]) / (up - down);
+    std::copy(values[0].begin(), values[0].end(), residuals);
+    for (int j = 0; jacobian && j < k; ++j) {
+      const auto u = static_cast<std::size_t>(j);
+      const std::vector<double>& plus = values[1 + 2 * u];
+      const std::vector<double>& minus = values[2 + 2 * u];
+      for (int i = 0; i < n; ++i) {
+        jacobians[0][i * k + j] = (plus[static_cast<std::size_t>(i)] - minus[static_cast<std::size_t>(i)]) / (up[u] - down[u]);
+      }
     }
     return true;
   }
 
  private:
   bool stopped() const { return cancelled_ && cancelled_(); }
-  void evaluate(const double* z, double* r) const {
-    const ParameterSet p = toParameters(vars_, z, start_);
-    for (std::size_t c = 0; c < cases_.size(); ++c) residualsOf(runCase(cases_[c], &p, cancelled_), r + 5 * c);
-    ++evaluations_;
-  }
   std::vector<Case>& cases_;
   const std::vector<Variable>& vars_;
   const ParameterSet& start_;
   int& evaluations_;
   const std::function<bool()>& cancelled_;
+  int jobs_;
 };
 
 // Hands each Ceres iteration to the caller's hook, and stops the solver when the caller cancels.
@@ -172,19 +183,23 @@ class Progress : public ceres::IterationCallback {
 };
 
 Case readCase(const std::string& path, const std::optional<double>& duration) {
-  Case c{readScenario(path), nullptr, 1.0, false};
+  Case c{readScenario(path), nullptr, {}, 1.0, false};
   overrideScenario(c.scenario, "", duration);
   for (int a = 3; a < 6; ++a) c.orientation = c.orientation || c.scenario.controller.task.axes.enabled[static_cast<std::size_t>(a)];
   return c;
 }
 
-// One geometry per scenario, reaching as far as the largest sigma2 the fit may try.
-void buildGeometry(Case& c, double sigma2_max) {
+// One geometry per scenario and job, reaching as far as the largest sigma2 the fit may try.
+void buildGeometry(Case& c, double sigma2_max, int jobs) {
   geometry::ProximityOptions po = c.scenario.proximity;
   VpcmOptions widest = c.scenario.controller.vpcm;
   widest.sigma2 = std::max(sigma2_max, widest.sigma2);
   po.query_distance = widest.reach();
   c.proximity = std::make_unique<geometry::Proximity>(*c.scenario.model, c.scenario.obstacles, po);
+  c.job_proximity.clear();
+  for (int j = 1; j < jobs; ++j) {
+    c.job_proximity.push_back(std::make_unique<geometry::Proximity>(*c.scenario.model, c.scenario.obstacles, po));
+  }
 }
 
 }  // namespace
@@ -207,6 +222,7 @@ TunePlan::TunePlan(const TuneOptions& args) : impl_(std::make_unique<Impl>()) {
   plan.options = args;
   if (args.scenarios.empty()) throw InputError("tune: expected at least one training scenario");
   if (args.iterations < 1 || args.iterations > 1000) throw InputError("--iterations " + std::to_string(args.iterations) + ": expected 1..1000");
+  if (args.jobs < 1 || args.jobs > 256) throw InputError("--jobs " + std::to_string(args.jobs) + ": expected 1..256");
 
   std::vector<Case>& train = plan.train;
   std::vector<Case>& held = plan.held;
@@ -262,7 +278,7 @@ TunePlan::TunePlan(const TuneOptions& args) : impl_(std::make_unique<Impl>()) {
   }
 
   for (auto* set : {&train, &held}) {
-    for (Case& c : *set) buildGeometry(c, sigma2_max);
+    for (Case& c : *set) buildGeometry(c, sigma2_max, args.jobs);
   }
   // Every scenario must accept the parameters being fitted (a gain on a paper-velocity scenario does not).
   for (auto* set : {&train, &held}) {
@@ -315,7 +331,7 @@ TuneResult TunePlan::fit(const TuneHooks& hooks) {
   }
   int evaluations = 0;
   ceres::Problem problem;
-  problem.AddResidualBlock(new SimulationCost(train, vars, start, evaluations, hooks.cancelled), nullptr, z.data());
+  problem.AddResidualBlock(new SimulationCost(train, vars, start, evaluations, hooks.cancelled, plan.options.jobs), nullptr, z.data());
   for (int i = 0; i < static_cast<int>(vars.size()); ++i) {
     problem.SetParameterLowerBound(z.data(), i, 0.0);
     problem.SetParameterUpperBound(z.data(), i, 1.0);

@@ -34,24 +34,21 @@ ViewRecorder::ViewRecorder(const Scenario& scenario, std::int64_t steps_per_meth
                            std::function<std::shared_ptr<const geometry::OccupancyMap>()> live_cloud)
     : scenario_(scenario),
       stride_(viewStride(steps_per_method, scenario.simulation.dt)),
-      live_cloud_(std::move(live_cloud)) {}
+      live_cloud_(std::move(live_cloud)) {
+  for (const std::string& name : scenario.methods) methods_.push_back({name, {}, 0, nullptr});
+}
 
-WitnessProvider ViewRecorder::wrap(WitnessProvider inner) {
-  return [this, inner = std::move(inner)](double t, const RobotModel& model, const KinematicsData& data,
-                                          std::vector<Witness>& out) {
+WitnessProvider ViewRecorder::wrap(WitnessProvider inner, std::size_t method) {
+  return [this, method, inner = std::move(inner)](double t, const RobotModel& model, const KinematicsData& data,
+                                                  std::vector<Witness>& out) {
     inner(t, model, data, out);
-    last_witnesses_ = &out;  // valid until the next call: the row of this step comes first
+    methods_[method].witnesses = &out;  // valid until the next call: the row of this step comes first
   };
 }
 
-void ViewRecorder::startMethod(const std::string& name) {
-  methods_.push_back({name, {}});
-  step_ = 0;
-  last_witnesses_ = nullptr;
-}
-
-void ViewRecorder::add(const LogRow& row) {
-  if (methods_.empty() || step_++ % stride_ != 0) return;
+void ViewRecorder::add(std::size_t method, const LogRow& row) {
+  Method& m = methods_.at(method);
+  if (m.step++ % stride_ != 0) return;
   Frame f;
   f.t = row.t;
   f.q = row.q;
@@ -63,10 +60,10 @@ void ViewRecorder::add(const LogRow& row) {
   f.min_distance = static_cast<float>(row.min_distance);
   f.rung = static_cast<std::uint8_t>(row.rung);
   f.binding_links = row.binding_links;
-  if (last_witnesses_) {
+  if (m.witnesses) {
     std::vector<const Witness*> nearest;
     const double reach = scenario_.controller.vpcm.reach();
-    for (const Witness& w : *last_witnesses_) {
+    for (const Witness& w : *m.witnesses) {
       if (w.distance <= reach && std::isfinite(w.distance)) nearest.push_back(&w);
     }
     const std::size_t keep = std::min<std::size_t>(nearest.size(), kMaxViewWitnesses);
@@ -94,7 +91,7 @@ void ViewRecorder::add(const LogRow& row) {
     }
     f.cloud = map && !clouds_.empty() ? static_cast<int>(clouds_.size()) - 1 : -1;
   }
-  methods_.back().frames.push_back(std::move(f));
+  m.frames.push_back(std::move(f));
 }
 
 namespace {
@@ -232,10 +229,16 @@ json robotJson(const RobotModel& model, const geometry::ProximityOptions& proxim
     json visual = json::array();
     bool complete = true;
     for (const VisualElement& v : link.visuals) {
-      json j = elementJson(v.geometry, meshes);
+      json j;
+      std::string problem = "not found";
+      try {
+        j = elementJson(v.geometry, meshes);
+      } catch (const InputError& e) {  // a visual mesh that is there but cannot be read
+        problem = std::string("unreadable (") + e.what() + ")";
+      }
       if (j.is_null()) {
-        notes.push_back("link '" + link.name + "': visual mesh '" + v.geometry.mesh_uri +
-                        "' not found: its collision elements are drawn instead");
+        notes.push_back("link '" + link.name + "': visual mesh '" + v.geometry.mesh_uri + "' " + problem +
+                        ": its collision elements are drawn instead");
         complete = false;
         break;
       }

@@ -63,17 +63,25 @@ WitnessProvider proximityWitnesses(geometry::Proximity& proximity);
 /// Wraps each method's controller (replay's stale-data guard).
 using ControllerWrapper = std::function<std::unique_ptr<VelocityController>(std::unique_ptr<VelocityController>)>;
 
-/// What a caller may watch or change while the methods run. Every member may be empty.
+/// What a caller may watch or change while the methods run. Every member may be empty. With
+/// `jobs` > 1 the hooks are called from the jobs' threads, one at a time (`cancelled` and `rows`'
+/// handlers excepted: those must be safe to call from any thread).
 struct RunHooks {
   std::function<void(const std::string& method)> started;                   ///< Before a method.
   std::function<void(const SimulationResult& result, double seconds)> finished;  ///< After it.
+  /// The methods run on up to `jobs` threads at once, each with its own witnesses from
+  /// `job_witnesses` (a proximity is not shared between threads), when both are given; else one
+  /// after another with the witnesses given to the run. Every method's result is the same either way.
+  int jobs = 1;
+  std::function<WitnessProvider()> job_witnesses;
   std::function<void()> drawing;    ///< Before the figures are drawn (folder runs only).
   std::function<bool()> cancelled;  ///< Polled every step: true stops the run there.
   /// In-memory runs: the handler of each method's rows, as they are computed (given, the rows are
   /// not kept in the result's log).
   std::function<std::function<void(const LogRow&)>(const std::string& method)> rows;
   ControllerWrapper wrap;
-  /// Folder runs of a replay: the map it feeds the controller now (the viewer shows it per frame).
+  /// Folder runs of a replay: the map it feeds the controller now (the viewer shows it per frame;
+  /// the methods then run one after another).
   std::function<std::shared_ptr<const geometry::OccupancyMap>()> live_cloud;
 };
 

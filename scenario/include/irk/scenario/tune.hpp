@@ -27,6 +27,9 @@ struct TuneOptions {
   int iterations = 12;                 ///< Ceres iterations at most (1..1000).
   std::optional<double> duration;      ///< Simulated time per scenario (default: each one's).
   std::int64_t max_steps = kDefaultMaxSteps;  ///< Refuse a scenario of more steps (all its methods).
+  /// Simulations run at once (each on its own thread, with its own geometry), 1..256: the
+  /// finite-difference runs of each Jacobian. The fit is the same for any number.
+  int jobs = 1;
 };
 
 /// The residuals of one scenario's run (the objective is half their sum of squares over the

@@ -10,6 +10,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -40,19 +41,20 @@ bool viewerAvailable();
 std::int64_t viewStride(std::int64_t steps, double dt);
 
 /// Gathers, while the methods run, what the viewer shows at each frame: the state, the nearest
-/// witnesses, the links whose rows bind, and the live map of a replay.
+/// witnesses, the links whose rows bind, and the live map of a replay. Each of the scenario's
+/// methods has its own slot, so that methods may run on threads of their own (one thread a
+/// method at a time); `live_cloud` is for methods that run one after another.
 class ViewRecorder {
  public:
   /// `live_cloud`, when given, returns the map a replay currently feeds the controller.
   ViewRecorder(const Scenario& scenario, std::int64_t steps_per_method,
                std::function<std::shared_ptr<const geometry::OccupancyMap>()> live_cloud = nullptr);
 
-  /// `inner`, which also lets the recorder see each step's witnesses.
-  WitnessProvider wrap(WitnessProvider inner);
-  /// A method starts (its frames follow).
-  void startMethod(const std::string& name);
-  /// A logged row of the current method (kept when it falls on a frame).
-  void add(const LogRow& row);
+  /// `inner` for method number `method` (in the scenario's order), which also lets the recorder
+  /// see each step's witnesses.
+  WitnessProvider wrap(WitnessProvider inner, std::size_t method);
+  /// A logged row of method number `method` (kept when it falls on a frame).
+  void add(std::size_t method, const LogRow& row);
 
   struct Frame {
     double t = 0.0;
@@ -67,7 +69,10 @@ class ViewRecorder {
   struct Method {
     std::string name;
     std::vector<Frame> frames;
+    std::int64_t step = 0;                          ///< Rows seen.
+    const std::vector<Witness>* witnesses = nullptr;  ///< This step's, from the wrapped provider.
   };
+  /// Every method of the scenario, in its order (a method that did not run has no frames).
   const std::vector<Method>& methods() const { return methods_; }
   const std::vector<std::shared_ptr<const geometry::OccupancyMap>>& clouds() const { return clouds_; }
   std::int64_t stride() const { return stride_; }
@@ -77,9 +82,8 @@ class ViewRecorder {
 
  private:
   const Scenario& scenario_;
-  std::int64_t stride_ = 1, step_ = 0;
+  std::int64_t stride_ = 1;
   std::function<std::shared_ptr<const geometry::OccupancyMap>()> live_cloud_;
-  const std::vector<Witness>* last_witnesses_ = nullptr;
   std::vector<Method> methods_;
   std::vector<std::shared_ptr<const geometry::OccupancyMap>> clouds_;
   std::shared_ptr<const geometry::OccupancyMap> last_seen_;
