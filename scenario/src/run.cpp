@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <atomic>
 #include <fstream>
+#include <future>
 #include <limits>
 #include <mutex>
 #include <optional>
@@ -323,8 +324,12 @@ ScenarioRun writeScenarioRun(const Scenario& s, const WitnessProvider& witnesses
   figures.title = s.name;
   figures.formats = formats;
   fs::create_directories(partial / "plots");
+  // With jobs to spare, the page is written while the figures are drawn.
+  std::future<ViewFile> page;
+  if (view && hooks.jobs > 1) page = std::async(std::launch::async, [&] { return writeRunView(s, *view, partial / "view.html"); });
   run.figures = writeFigures(figures, partial / "plots");
-  if (view) run.view = writeRunView(s, *view, partial / "view.html");
+  if (page.valid()) run.view = page.get();
+  else if (view) run.view = writeRunView(s, *view, partial / "view.html");
   folder.commit();
   run.folder = folder.target();
   return run;
