@@ -9,6 +9,7 @@ add_library(irk_commands STATIC
   commands/run.cpp
   commands/replay.cpp
   commands/bench.cpp
+  commands/growth.cpp
   commands/tune.cpp
   commands/soak.cpp
 )

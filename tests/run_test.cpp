@@ -191,6 +191,33 @@ TEST(BenchCommand, JsonHasEveryStageAndThePeers) {
   EXPECT_EQ(irk({"bench", "--seconds", "0"}).exit_code, 2);
 }
 
+TEST_F(RunCommand, BenchGrowthTimesTheStepAgainstJointsAndRowsAndWritesItsChartsIntoAFolder) {
+  const fs::path out = dir / "growth";
+  const auto r = irk({"bench", "--growth", "--seconds", "0.001", "-o", out.string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("exponent (time ~ joints^exponent): irk "));
+  const nlohmann::json j = nlohmann::json::parse(std::ifstream(out / "growth.json"));
+  EXPECT_EQ(j["joints"]["joints"], nlohmann::json({6, 12, 18, 24, 30}));
+  EXPECT_EQ(j["obstacle_rows"]["rows"], nlohmann::json({0, 8, 16, 32, 64})) << "each witness within reach is a row";
+  for (const char* curve : {"joints", "obstacle_rows"}) {
+    for (const nlohmann::json& c : j[curve]["costs"]) {
+      EXPECT_GT(c["step_ns"].get<double>(), 0.0);
+      EXPECT_GT(c["step_ns"].get<double>(), 0.5 * c["qp_alone_ns"].get<double>()) << "the QP is part of the step";
+    }
+  }
+  EXPECT_TRUE(std::isfinite(j["joints"]["exponent_irk"].get<double>()));
+  EXPECT_TRUE(std::isfinite(j["obstacle_rows"]["exponent_8_to_64"].get<double>()));
+  for (const char* png : {"growth_joints.png", "growth_rows.png"}) {
+    const Image image = Image::readPng((out / png).string());
+    EXPECT_EQ(image.width(), 900) << png;
+  }
+  // Again without --force: refused; -o without --growth: refused.
+  EXPECT_EQ(irk({"bench", "--growth", "--seconds", "0.001", "-o", out.string()}).exit_code, 2);
+  const auto bad = irk({"bench", "-o", (dir / "x").string()});
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_THAT(bad.err, HasSubstr("only with --growth"));
+}
+
 TEST_F(RunCommand, BadScenariosNameTheKeyPathLineAndValueAndWriteNothing) {
   const std::string robot = "robot:\n  urdf: " + test::projectDir() + "/robots/planar4/planar4.urdf\n  tip: tip\n";
   const std::string task = "task:\n  axes: [x, y]\n  trajectory: {type: circle, center: [1.8, 0, 0], radius: 0.6, period: 12}\n";

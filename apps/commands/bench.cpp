@@ -19,11 +19,8 @@
 
 namespace irk::apps {
 
-namespace {
-
 using Clock = std::chrono::steady_clock;
 
-// Median over 7 batches of the time per call (ns), each batch about `seconds` long.
 double medianNs(const std::function<void()>& call, double seconds) {
   // Calibrate the batch size.
   long n = 1;
@@ -46,8 +43,6 @@ double medianNs(const std::function<void()>& call, double seconds) {
   std::sort(batches.begin(), batches.end());
   return batches[3];
 }
-
-}  // namespace
 
 void runBench(const BenchArgs& args, std::ostream& out) {
   if (!(args.seconds > 0.0 && args.seconds <= 10.0)) {

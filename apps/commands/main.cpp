@@ -141,6 +141,10 @@ int main(int argc, char** argv) {
   bench_cmd->add_flag("--json", bench.json, "Write the figures as JSON");
   bench_cmd->add_option("--seconds", bench.seconds, "Time per measurement batch (default 0.2 s)");
   bench_cmd->add_option("--robots", bench.robots_dir, "The robots folder (default: the source tree's)");
+  bench_cmd->add_flag("--growth", bench.growth,
+                      "Time the step against the number of joints (6..30) and of obstacle rows (0..64) instead");
+  bench_cmd->add_option("-o,--output", bench.output, "--growth: also write growth.json and two PNG charts here");
+  bench_cmd->add_flag("--force", bench.force, "Replace an output folder that irk wrote (never anything else)");
 
   try {
     app.parse(argc, argv);
@@ -158,7 +162,12 @@ int main(int argc, char** argv) {
   try {
     if (*inspect_cmd) irk::apps::runInspect(inspect, std::cout);
     if (*run_cmd) irk::apps::runScenario(run, std::cout);
-    if (*bench_cmd) irk::apps::runBench(bench, std::cout);
+    if (*bench_cmd) {
+      if (!bench.growth && (!bench.output.empty() || bench.force)) {
+        throw irk::InputError(std::string(bench.force ? "--force" : "-o " + bench.output) + ": only with --growth");
+      }
+      bench.growth ? irk::apps::runGrowth(bench, std::cout) : irk::apps::runBench(bench, std::cout);
+    }
     if (*replay_cmd) irk::apps::runReplay(replay, std::cout);
     if (*tune_cmd) irk::apps::tuneScenarios(tune, std::cout);
     if (*soak_cmd && !irk::apps::runSoak(soak, std::cout).passed()) {

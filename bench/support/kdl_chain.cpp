@@ -15,10 +15,25 @@ KDL::Frame toFrame(const urdf::Pose& pose) {
 
 }  // namespace
 
+namespace {
+KDL::Chain chainOf(const urdf::ModelInterfaceSharedPtr& urdf, const std::string& base, const std::string& tip);
+}  // namespace
+
 KDL::Chain kdlChainFromUrdf(const std::string& urdf_path, const std::string& base,
                             const std::string& tip) {
   const urdf::ModelInterfaceSharedPtr urdf = urdf::parseURDFFile(urdf_path);
   if (!urdf) throw std::runtime_error("urdfdom could not parse " + urdf_path);
+  return chainOf(urdf, base, tip);
+}
+
+KDL::Chain kdlChainFromUrdfString(const std::string& urdf_xml, const std::string& base, const std::string& tip) {
+  const urdf::ModelInterfaceSharedPtr urdf = urdf::parseURDF(urdf_xml);
+  if (!urdf) throw std::runtime_error("urdfdom could not parse the URDF text");
+  return chainOf(urdf, base, tip);
+}
+
+namespace {
+KDL::Chain chainOf(const urdf::ModelInterfaceSharedPtr& urdf, const std::string& base, const std::string& tip) {
   std::vector<urdf::JointConstSharedPtr> path;
   for (urdf::LinkConstSharedPtr link = urdf->getLink(tip); link && link->name != base;
        link = link->getParent()) {
@@ -48,5 +63,6 @@ KDL::Chain kdlChainFromUrdf(const std::string& urdf_path, const std::string& bas
   }
   return chain;
 }
+}  // namespace
 
 }  // namespace irk::reference

@@ -11,4 +11,7 @@ namespace irk::reference {
 KDL::Chain kdlChainFromUrdf(const std::string& urdf_path, const std::string& base,
                             const std::string& tip);
 
+/// The same from URDF text.
+KDL::Chain kdlChainFromUrdfString(const std::string& urdf_xml, const std::string& base, const std::string& tip);
+
 }  // namespace irk::reference
