@@ -15,3 +15,22 @@ add_executable(geometry_bench geometry_bench.cpp)
 target_link_libraries(geometry_bench PRIVATE irk::geometry irk_reference benchmark::benchmark)
 target_compile_definitions(geometry_bench PRIVATE
   IRK_PROJECT_DIR="${PROJECT_SOURCE_DIR}" IRK_SHARED_DIR_DEFAULT="${IRK_SHARED_DIR}")
+
+# irk's QP beside DAQP and eiquadprog (qp_bench.cpp), built from the shared folder's peers/ when it
+# is there: for this benchmark only, never linked into irk's libraries or the irk tool.
+set(IRK_PEERS_DIR "${IRK_SHARED_DIR}/peers")
+if(EXISTS "${IRK_PEERS_DIR}/daqp/src/daqp.c" AND EXISTS "${IRK_PEERS_DIR}/eiquadprog/src/eiquadprog-fast.cpp")
+  enable_language(C)
+  file(GLOB daqp_sources "${IRK_PEERS_DIR}/daqp/src/*.c")
+  add_library(irk_peer_daqp STATIC ${daqp_sources})
+  target_include_directories(irk_peer_daqp PUBLIC "${IRK_PEERS_DIR}/daqp/include")
+  target_compile_options(irk_peer_daqp PRIVATE -O3 -w)
+  add_library(irk_peer_eiquadprog STATIC "${IRK_PEERS_DIR}/eiquadprog/src/eiquadprog-fast.cpp")
+  target_include_directories(irk_peer_eiquadprog PUBLIC "${IRK_PEERS_DIR}/eiquadprog/include")
+  target_link_libraries(irk_peer_eiquadprog PUBLIC Eigen3::Eigen)
+  target_compile_options(irk_peer_eiquadprog PRIVATE -O3 -w)
+  add_executable(qp_bench qp_bench.cpp)
+  target_link_libraries(qp_bench PRIVATE irk::irk irk_peer_daqp irk_peer_eiquadprog benchmark::benchmark)
+else()
+  message(STATUS "irk: qp_bench is not built: no peer QP solvers at ${IRK_PEERS_DIR} (DAQP, eiquadprog)")
+endif()
