@@ -820,12 +820,6 @@ TEST(RunJobs, MethodsOnSeveralThreadsGiveTheSameResultsBitForBitAsOneAfterAnothe
   fs::remove_all(dir);
 }
 
-}  // namespace
-}  // namespace irk
-
-namespace irk {
-namespace {
-
 TEST(TuneJobs, TheFitOnSeveralThreadsIsTheFitOnOneBitForBit) {
   const fs::path dir = fs::temp_directory_path() / ("irk_tune_jobs_test_" + std::to_string(::getpid()));
   fs::remove_all(dir);

@@ -54,9 +54,11 @@ void simulateAndWrite(Scenario& s, const WitnessProvider& witnesses, OutputFolde
   hooks.drawing = [&] { out << "drawing figures ... " << std::flush; };
   const ScenarioRun run = writeScenarioRun(s, witnesses, folder, extra, hooks, formats);
   if (run.interrupted) {
+    const auto cut = std::count_if(run.results.begin(), run.results.end(), [](const SimulationResult& r) { return r.interrupted; });
     throw Interrupted("interrupted: kept " + run.folder.string() + " (" + std::to_string(run.results.size()) +
-                      " of " + std::to_string(s.methods.size()) +
-                      " methods, the last one cut short; it holds INCOMPLETE)");
+                      " of " + std::to_string(s.methods.size()) + " methods, " +
+                      (cut == 1 ? std::string("the last one") : std::to_string(cut) + " of them") +
+                      " cut short; it holds INCOMPLETE)");
   }
   out << run.figures.size() << " files\n";
   if (run.view) {
