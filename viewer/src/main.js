@@ -196,15 +196,20 @@ function start() {
     }
     hashNote.textContent = problems.join('; ');
     applyLook();
+    if (v.t !== undefined) pause();
     showFrame(v.t !== undefined ? nearestFrame(times, v.t) : state.frame);
   }
 
   const charts = inspect || !times.length ? null : new Charts(chartBox, data, (t) => {
-    state.playing = false;
-    play.textContent = '▶';
+    pause();
     showFrame(nearestFrame(times, t));
     writeHash();
   });
+
+  function pause() {
+    state.playing = false;
+    play.textContent = '▶';
+  }
 
   play.addEventListener('click', () => {
     state.playing = !state.playing;
@@ -212,7 +217,7 @@ function start() {
     play.textContent = state.playing ? '❚❚' : '▶';
     if (!state.playing) writeHash();
   });
-  slider.addEventListener('input', () => { showFrame(Number(slider.value)); writeHash(); });
+  slider.addEventListener('input', () => { pause(); showFrame(Number(slider.value)); writeHash(); });
   speed.addEventListener('change', () => { state.speed = Number(speed.value); });
   methodSelect.addEventListener('change', () => {
     state.method = data.methods.findIndex((m) => m.name === methodSelect.value);
@@ -241,7 +246,13 @@ function start() {
   }
 
   resize();
+  // Opened plainly, the run plays once from the start; a hash names an instant to look at.
+  const autoplay = !inspect && times.length > 1 && !location.hash;
   readHash();
+  if (autoplay) {
+    state.playing = true;
+    play.textContent = '❚❚';
+  }
   renderer.render(scene, camera);
 
   const world = (o) => o.getWorldPosition(new THREE.Vector3()).toArray();
@@ -253,7 +264,14 @@ function start() {
     time: () => times[state.frame] ?? 0,
     frame: () => state.frame,
     method: () => method().name,
-    setTime: (t) => { showFrame(nearestFrame(times, t)); writeHash(); renderer.render(scene, camera); return times[state.frame]; },
+    setTime: (t) => {
+      pause();
+      showFrame(nearestFrame(times, t));
+      writeHash();
+      renderer.render(scene, camera);
+      return times[state.frame];
+    },
+    playing: () => state.playing,
     setMethod: (name) => { methodSelect.value = name; methodSelect.dispatchEvent(new Event('change')); },
     // World positions of every link frame of a method's robot (the selected one by default), as drawn.
     linkPositions: (name) => {

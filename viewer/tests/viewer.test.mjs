@@ -104,6 +104,9 @@ test('the run page opens from disk with no error and reports ready', async () =>
   assert.deepEqual(methods, ['irk', 'irk_plain', 'dls']);
   const times = await page.evaluate(() => window.irkView.times());
   assert.ok(times.length > 100, `only ${times.length} frames`);
+  // Opened without a hash, the run plays: the arm moves past the sphere by itself.
+  assert.equal(await page.evaluate(() => window.irkView.playing()), true);
+  await page.waitForFunction(() => window.irkView.time() > 0.3, { timeout: 20000 });
   assert.deepEqual(problems, []);
   await page.close();
 });
