@@ -299,6 +299,29 @@ TEST_F(ViewPage, AVisualMeshMissingOrUnreadableIsDrawnFromTheCollisionElementsAn
   EXPECT_EQ(data["robot_links"][1]["visual"][0]["type"], "cylinder");
 }
 
+TEST_F(ViewPage, AVisualMeshTheViewerReadsIsAnInputNoOutputMayReplace) {
+  if (!viewerAvailable()) GTEST_SKIP() << "irk was built without the viewer";
+  const std::string ur5 = test::projectDir() + "/data/scenarios/shared_ur5_circle.yaml";
+  if (!fs::exists(test::sharedDir() + "/robots/ur5")) GTEST_SKIP() << "no shared folder at " << test::sharedDir();
+  const Scenario s = readScenario(ur5);
+  std::string visual;
+  for (const Link& link : s.model->links()) {
+    for (const VisualElement& v : link.visuals) {
+      if (!v.geometry.mesh_path.empty() && visual.empty()) visual = v.geometry.mesh_path;
+    }
+  }
+  ASSERT_FALSE(visual.empty()) << "the UR5 has visual meshes";
+  EXPECT_NE(std::find(s.inputs.begin(), s.inputs.end(), visual), s.inputs.end()) << visual;
+  const std::vector<std::string> meshes = meshFiles(*s.model);
+  EXPECT_NE(std::find(meshes.begin(), meshes.end(), visual), meshes.end());
+  // inspect --html onto that mesh: refused, the mesh untouched.
+  const std::string before = readFile(visual);
+  const auto r = irk({"inspect", test::sharedDir() + "/robots/ur5/ur5_robot.urdf", "--html", visual, "--force"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr(": is an input (" + visual + ")"));
+  EXPECT_EQ(readFile(visual), before);
+}
+
 TEST_F(ViewPage, AReplayShowsTheCloudOfEachFrame) {
   if (!viewerAvailable()) GTEST_SKIP() << "irk was built without the viewer";
   const std::string clouds = test::sharedDir() + "/pointclouds/pcl_grabber_sequence";

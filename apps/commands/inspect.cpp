@@ -102,16 +102,9 @@ void runInspect(const InspectArgs& args, std::ostream& out) {
   std::optional<OutputFile> html;
   if (!args.html.empty()) {
     if (!viewerAvailable()) throw InputError("--html " + args.html + ": irk was built without the viewer (node and viewer/node_modules)");
-    std::vector<std::string> inputs{args.urdf};
+    std::vector<std::string> inputs = meshFiles(model);
+    inputs.push_back(args.urdf);
     if (!args.limits_file.empty()) inputs.push_back(args.limits_file);
-    for (const Link& link : model.links()) {
-      for (const CollisionElement& c : link.collisions) {
-        if (!c.mesh_path.empty()) inputs.push_back(c.mesh_path);
-      }
-      for (const VisualElement& v : link.visuals) {
-        if (!v.geometry.mesh_path.empty()) inputs.push_back(v.geometry.mesh_path);
-      }
-    }
     html.emplace(args.html, "--html", kViewMarker, args.force, inputs);
   }
 

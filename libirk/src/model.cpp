@@ -111,4 +111,17 @@ ModelOptions chainAndLimitOptions(const RobotModel& model) {
   return options;
 }
 
+std::vector<std::string> meshFiles(const RobotModel& model) {
+  std::vector<std::string> files;
+  for (const Link& link : model.links()) {
+    for (const CollisionElement& c : link.collisions) {
+      if (!c.mesh_path.empty()) files.push_back(c.mesh_path);
+    }
+    for (const VisualElement& v : link.visuals) {
+      if (!v.geometry.mesh_path.empty()) files.push_back(v.geometry.mesh_path);
+    }
+  }
+  return files;
+}
+
 }  // namespace irk

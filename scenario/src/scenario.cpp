@@ -349,11 +349,7 @@ Scenario readScenarioFile(const std::string& path) {
   mo.tip_link = robot.text("tip", "");
   if (robot.has("joint_limits")) readJointLimitsFile(robot.path("joint_limits"), mo);
   s.model = std::make_unique<RobotModel>(RobotModel::fromUrdfFile(s.urdf, mo));
-  for (const Link& link : s.model->links()) {
-    for (const CollisionElement& element : link.collisions) {
-      if (!element.mesh_path.empty()) s.inputs.push_back(element.mesh_path);
-    }
-  }
+  for (const std::string& mesh : meshFiles(*s.model)) s.inputs.push_back(mesh);  // the viewer reads the visual ones
   const int m = s.model->numJoints();
   const std::string link_geometry = robot.choice("link_geometry", "capsule", {"capsule", "capsules", "convex", "mesh"});
   s.proximity.link_geometry = geometry::linkGeometryFromString(link_geometry);

@@ -181,6 +181,10 @@ class RobotModel {
   int tip_link_ = 0;
 };
 
+/// The mesh files `model` read or will read (its collision and visual elements' resolved paths, in
+/// link order): inputs that no output may be, hold or replace.
+std::vector<std::string> meshFiles(const RobotModel& model);
+
 /// The options that load `model`'s chain again from its URDF with the limits it has now: its base
 /// and tip links, and every joint's velocity and finite acceleration and jerk limits (to be changed
 /// before loading, as irk soak and the tests do).
