@@ -44,23 +44,48 @@ double medianNs(const std::function<void()>& call, double seconds) {
   return batches[3];
 }
 
-void runBench(const BenchArgs& args, std::ostream& out) {
+void checkBenchSeconds(const BenchArgs& args) {
   if (!(args.seconds > 0.0 && args.seconds <= 10.0)) {
     throw InputError("--seconds: expected a value in (0, 10], got " + formatNumber(args.seconds));
   }
-  const std::string dir = args.robots_dir.empty() ? std::string(IRK_PROJECT_DIR) + "/robots" : args.robots_dir;
-  const std::string urdf = dir + "/irk7/irk7.urdf";
+}
+
+namespace {
+std::string robotsDir(const BenchArgs& args) {
+  return args.robots_dir.empty() ? std::string(IRK_PROJECT_DIR) + "/robots" : args.robots_dir;
+}
+}  // namespace
+
+RobotModel benchIrk7(const BenchArgs& args) {
+  const std::string dir = robotsDir(args);
   ModelOptions mo;
   mo.tip_link = "irk7_tool0";
   readJointLimitsFile(dir + "/irk7/joint_limits.yaml", mo);
-  const RobotModel model = RobotModel::fromUrdfFile(urdf, mo);
-  const Eigen::VectorXd q = reference::irk7SampleQ();
+  return RobotModel::fromUrdfFile(dir + "/irk7/irk7.urdf", mo);
+}
+
+ControllerOptions benchControllerOptions() {
   ControllerOptions co;
-  // A scene the arm is clear of (every witness beyond d_S), so the step stays on the hard rung.
   co.vpcm.safety_distance = 0.0;
   co.vpcm.sigma1 = 0.1;
   co.vpcm.sigma2 = 0.25;
   co.vpcm.law = SmoothingLaw::kVelocityDamper;
+  return co;
+}
+
+Vector6d benchTwist() {
+  Vector6d twist;
+  twist << 0.05, -0.02, 0.03, 0.1, 0.0, -0.05;
+  return twist;
+}
+
+void runBench(const BenchArgs& args, std::ostream& out) {
+  checkBenchSeconds(args);
+  const std::string urdf = robotsDir(args) + "/irk7/irk7.urdf";
+  const RobotModel model = benchIrk7(args);
+  const Eigen::VectorXd q = reference::irk7SampleQ();
+  // A scene the arm is clear of (every witness beyond d_S), so the step stays on the hard rung.
+  const ControllerOptions co = benchControllerOptions();
   geometry::ProximityOptions po;
   po.query_distance = co.vpcm.reach();
   po.self_collision = false;
@@ -75,7 +100,7 @@ void runBench(const BenchArgs& args, std::ostream& out) {
   forwardKinematics(model, data, q);
   TaskReference ref;
   ref.pose = linkPose(data, model.tipLink());
-  ref.twist << 0.05, -0.02, 0.03, 0.1, 0.0, -0.05;
+  ref.twist = benchTwist();
   std::vector<Witness> witnesses;
   witnesses.reserve(512);
   Eigen::MatrixXd J(6, 7);
@@ -147,7 +172,8 @@ void runBench(const BenchArgs& args, std::ostream& out) {
   KDL::ChainIkSolverVel_wdls wdls(chain);
   KDL::JntArray kq(7), kqdot(7);
   kq.data = q;
-  const KDL::Twist twist(KDL::Vector(0.05, -0.02, 0.03), KDL::Vector(0.1, 0.0, -0.05));
+  const Vector6d v = benchTwist();
+  const KDL::Twist twist(KDL::Vector(v[0], v[1], v[2]), KDL::Vector(v[3], v[4], v[5]));
   measure("KDL ChainIkSolverVel_pinv (unconstrained)", [&] { pinv.CartToJnt(kq, twist, kqdot); });
   measure("KDL ChainIkSolverVel_wdls (unconstrained)", [&] { wdls.CartToJnt(kq, twist, kqdot); });
 

@@ -7,6 +7,9 @@
 #include <functional>
 #include <ostream>
 #include <string>
+
+#include "irk/controller.hpp"
+#include "irk/model.hpp"
 #include <vector>
 
 #include "irk/geometry/obstacles.hpp"
@@ -30,5 +33,16 @@ void runGrowth(const BenchArgs& args, std::ostream& out);
 
 /// Median over 7 batches of the time per call (ns), each batch about `seconds` long.
 double medianNs(const std::function<void()>& call, double seconds);
+
+// What runBench and runGrowth share.
+
+/// @throws InputError naming --seconds when it is not in (0, 10].
+void checkBenchSeconds(const BenchArgs& args);
+/// irk7 with its tip and joint limits, from args.robots_dir (default: the source tree's robots/).
+RobotModel benchIrk7(const BenchArgs& args);
+/// The benchmarks' controller: every witness beyond d_S = 0, so that the step stays on the hard rung.
+ControllerOptions benchControllerOptions();
+/// The task twist every benchmark asks for: [v; w] in the world frame.
+Vector6d benchTwist();
 
 }  // namespace irk::apps

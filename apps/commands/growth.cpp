@@ -17,7 +17,6 @@
 #include "irk/otmm.hpp"
 #include "irk/qp.hpp"
 #include "irk/scenario/chart.hpp"
-#include "irk/scenario/joint_limits_file.hpp"
 #include "irk/scenario/output.hpp"
 #include "irk/scenario/run.hpp"
 #include "irk/scenario/text.hpp"
@@ -56,16 +55,6 @@ double exponent(const std::vector<double>& size, const std::vector<double>& time
   return (n * sxy - sx * sy) / (n * sxx - sx * sx);
 }
 
-ControllerOptions benchOptions() {
-  ControllerOptions co;
-  co.vpcm.safety_distance = 0.0;  // the witnesses below are all outside d_S: the hard rung solves
-  co.vpcm.sigma1 = 0.1;
-  co.vpcm.sigma2 = 0.25;
-  co.vpcm.law = SmoothingLaw::kVelocityDamper;
-  co.vpcm.max_rows = 64;
-  return co;
-}
-
 // Where a step's time goes: the step, and alone its hard-rung QP (warm-started), OTMM on the 6 x m
 // task Jacobian, and FK with the tip Jacobian (ns, medians).
 struct StepCost {
@@ -76,13 +65,14 @@ struct StepCost {
 
 // The costs of the step of `model` at q with `witnesses`, after 50 steps to settle.
 StepCost stepCost(const RobotModel& model, const Eigen::VectorXd& q, const std::vector<Witness>& witnesses, double seconds) {
-  const ControllerOptions co = benchOptions();
+  ControllerOptions co = benchControllerOptions();
+  co.vpcm.max_rows = 64;  // every witness of the rows curve a row
   Controller controller(model, co);
   KinematicsData data(model);
   forwardKinematics(model, data, q);
   TaskReference ref;
   ref.pose = linkPose(data, model.tipLink());
-  ref.twist << 0.05, -0.02, 0.03, 0.1, 0.0, -0.05;
+  ref.twist = benchTwist();
   Eigen::VectorXd qdot = Eigen::VectorXd::Zero(model.numJoints());
   for (int k = 0; k < 50; ++k) qdot = controller.step(q, qdot, ref, witnesses).qdot;
   StepCost cost;
@@ -156,9 +146,7 @@ Image growthChart(const std::string& title, const std::string& xlabel, const std
 }  // namespace
 
 void runGrowth(const BenchArgs& args, std::ostream& out) {
-  if (!(args.seconds > 0.0 && args.seconds <= 10.0)) {
-    throw InputError("--seconds: expected a value in (0, 10], got " + formatNumber(args.seconds));
-  }
+  checkBenchSeconds(args);
   std::optional<OutputFolder> folder;
   if (!args.output.empty()) folder.emplace(args.output, "bench", args.force, std::vector<std::string>{}, 1u << 20);
 
@@ -180,16 +168,13 @@ void runGrowth(const BenchArgs& args, std::ostream& out) {
     KDL::ChainIkSolverVel_pinv pinv(chain);
     KDL::JntArray kq(static_cast<unsigned>(n)), kqdot(static_cast<unsigned>(n));
     kq.data = q;
-    const KDL::Twist twist(KDL::Vector(0.05, -0.02, 0.03), KDL::Vector(0.1, 0.0, -0.05));
+    const Vector6d v = benchTwist();
+    const KDL::Twist twist(KDL::Vector(v[0], v[1], v[2]), KDL::Vector(v[3], v[4], v[5]));
     kdl_ns.push_back(medianNs([&] { pinv.CartToJnt(kq, twist, kqdot); }, args.seconds));
   }
 
   // Against the number of obstacle rows, on irk7.
-  const std::string dir = args.robots_dir.empty() ? std::string(IRK_PROJECT_DIR) + "/robots" : args.robots_dir;
-  ModelOptions mo;
-  mo.tip_link = "irk7_tool0";
-  readJointLimitsFile(dir + "/irk7/joint_limits.yaml", mo);
-  const RobotModel irk7 = RobotModel::fromUrdfFile(dir + "/irk7/irk7.urdf", mo);
+  const RobotModel irk7 = benchIrk7(args);
   const Eigen::VectorXd q7 = reference::irk7SampleQ();
   const std::vector<int> counts{0, 8, 16, 32, 64};
   std::vector<double> n_rows, rows_ns;
@@ -250,7 +235,10 @@ void runGrowth(const BenchArgs& args, std::ostream& out) {
       return qp;
     };
     const std::filesystem::path& partial = folder->partial();
-    std::ofstream(partial / "growth.json") << j.dump(2) << "\n";
+    std::ofstream json_file(partial / "growth.json");
+    json_file << j.dump(2) << "\n";
+    json_file.flush();
+    if (!json_file) throw std::runtime_error((partial / "growth.json").string() + ": cannot write (disk full?)");
     growthChart("irk bench --growth: the step against the number of joints (serial chains, 6-D task)", "joints",
                 n_joints, {{"irk step", irk_ns}, {"KDL ChainIkSolverVel_pinv", kdl_ns}, {"irk's hard-rung QP alone", qpOf(joint_costs)}},
                 "exponent: irk " + fixed(e_irk, 2) + ", KDL " + fixed(e_kdl, 2))

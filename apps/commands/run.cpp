@@ -23,7 +23,8 @@ void runScenario(const RunArgs& args, std::ostream& out) {
   for (const std::string& warning : s.warnings) out << "warning: " << warning << "\n";
   RunHooks hooks;
   hooks.jobs = args.jobs;
-  // Each job measures with a proximity of its own (built from the same obstacles, so the same witnesses).
+  // Each further job measures with a proximity of its own (built from the same obstacles, so the same
+  // witnesses); the first uses the one above.
   hooks.job_witnesses = [&s]() -> WitnessProvider {
     auto own = std::make_shared<geometry::Proximity>(*s.model, s.obstacles, s.proximity);
     return [own](double t, const RobotModel&, const KinematicsData& data, std::vector<Witness>& w) {
@@ -38,10 +39,9 @@ void simulateAndWrite(Scenario& s, const WitnessProvider& witnesses, OutputFolde
                       const FigureFormats& formats) {
   InterruptScope interrupt_scope;
   hooks.cancelled = [] { return InterruptScope::requested(); };
-  const bool parallel = hooks.jobs > 1 && hooks.job_witnesses && s.methods.size() > 1;
-  if (parallel) {  // a line a method as it ends (the jobs end in any order)
-    out << "running " << s.methods.size() << " methods, " << std::min<std::size_t>(hooks.jobs, s.methods.size())
-        << " at a time\n";
+  const int jobs = methodJobs(s, hooks);
+  if (jobs > 1) {  // a line a method as it ends (the jobs end in any order)
+    out << "running " << s.methods.size() << " methods, " << jobs << " at a time\n";
     hooks.finished = [&](const SimulationResult& r, double seconds) {
       out << "ran " << r.method << ": " << r.metrics.steps << " steps in " << fixed(seconds, 2) << " s\n" << std::flush;
     };

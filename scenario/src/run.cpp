@@ -1,9 +1,10 @@
 #include "irk/scenario/run.hpp"
 
+#include <algorithm>
+#include <atomic>
 #include <charconv>
 #include <chrono>
 #include <cstdio>
-#include <atomic>
 #include <fstream>
 #include <future>
 #include <limits>
@@ -150,12 +151,14 @@ ScenarioRun runMethods(const Scenario& s, const WitnessProvider& witnesses, cons
     }
     if (result.interrupted) stop = true;
   };
-  const int jobs = hooks.job_witnesses && !hooks.live_cloud ? hooks.jobs : 1;
-  if (jobs <= 1 || n < 2) {
+  const int jobs = methodJobs(s, hooks);
+  if (jobs <= 1) {
     for (std::size_t k = 0; k < n && !stop; ++k) runOne(k, witnesses);
   } else {
-    // Each thread measures with its own provider, made on first use.
+    // Each thread measures with its own provider: the first thread the run's, the others one made on
+    // first use.
     std::vector<WitnessProvider> own(static_cast<std::size_t>(jobs));
+    own[0] = witnesses;
     detail::parallelFor(n, jobs, [&](std::size_t k, std::size_t job) {
       try {
         if (!own[job]) own[job] = hooks.job_witnesses();
@@ -274,6 +277,11 @@ RunSize checkRunSize(const Scenario& s, std::int64_t max_steps) {
   const double view = (8u << 20) + frames * (40.0 * static_cast<double>(s.model->links().size()) + 1200.0);
   size.bytes = size.csv_bytes + (4u << 20) + static_cast<std::uintmax_t>(view);
   return size;
+}
+
+int methodJobs(const Scenario& s, const RunHooks& hooks) {
+  if (!hooks.job_witnesses || hooks.live_cloud) return 1;
+  return static_cast<int>(std::min<std::size_t>(static_cast<std::size_t>(std::max(hooks.jobs, 1)), s.methods.size()));
 }
 
 ScenarioRun runScenarioMethods(const Scenario& s, const WitnessProvider& witnesses, const RunHooks& hooks) {

@@ -29,8 +29,7 @@ constexpr double kFdStep = 0.02;            // central differences, in the unit 
 
 struct Case {
   Scenario scenario;
-  std::unique_ptr<geometry::Proximity> proximity;  // job 0's
-  std::vector<std::unique_ptr<geometry::Proximity>> job_proximity;  // jobs 1, 2, ...
+  std::vector<std::unique_ptr<geometry::Proximity>> proximity;  // one a job
   double jerk_reference = 1.0;  // jerk RMS with the scenario's own parameters
   bool orientation = false;
 };
@@ -76,9 +75,8 @@ TuneTerms runCase(const Case& c, const ParameterSet* values, const std::function
   SimulationOptions options = s.simulation;
   options.keep_log = false;
   options.cancelled = cancelled;
-  geometry::Proximity& proximity = job == 0 ? *c.proximity : *c.job_proximity.at(job - 1);
   const SimulationResult r =
-      simulate(*s.model, *controller, *s.trajectory, proximityWitnesses(proximity), s.initial_q, options);
+      simulate(*s.model, *controller, *s.trajectory, proximityWitnesses(*c.proximity.at(job)), s.initial_q, options);
   const Metrics& m = r.metrics;
   TuneTerms t;
   t.tracking_position = m.position_error_rms / kPositionScale;
@@ -183,7 +181,7 @@ class Progress : public ceres::IterationCallback {
 };
 
 Case readCase(const std::string& path, const std::optional<double>& duration) {
-  Case c{readScenario(path), nullptr, {}, 1.0, false};
+  Case c{readScenario(path), {}, 1.0, false};
   overrideScenario(c.scenario, "", duration);
   for (int a = 3; a < 6; ++a) c.orientation = c.orientation || c.scenario.controller.task.axes.enabled[static_cast<std::size_t>(a)];
   return c;
@@ -195,10 +193,9 @@ void buildGeometry(Case& c, double sigma2_max, int jobs) {
   VpcmOptions widest = c.scenario.controller.vpcm;
   widest.sigma2 = std::max(sigma2_max, widest.sigma2);
   po.query_distance = widest.reach();
-  c.proximity = std::make_unique<geometry::Proximity>(*c.scenario.model, c.scenario.obstacles, po);
-  c.job_proximity.clear();
-  for (int j = 1; j < jobs; ++j) {
-    c.job_proximity.push_back(std::make_unique<geometry::Proximity>(*c.scenario.model, c.scenario.obstacles, po));
+  c.proximity.clear();
+  for (int j = 0; j < jobs; ++j) {
+    c.proximity.push_back(std::make_unique<geometry::Proximity>(*c.scenario.model, c.scenario.obstacles, po));
   }
 }
 

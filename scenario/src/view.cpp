@@ -412,7 +412,7 @@ ViewFile writeRunView(const Scenario& s, const ViewRecorder& recorder, const fs:
   data["meshes"] = meshes.take();
   data["notes"] = notes;
   ViewFile file = writePage(data, s.name, path);
-  file.frames = times.empty() ? 0 : static_cast<std::int64_t>(times.size());
+  file.frames = static_cast<std::int64_t>(times.size());
   file.stride = recorder.stride();
   file.notes = std::move(notes);
   return file;

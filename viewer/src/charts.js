@@ -76,7 +76,7 @@ export class Charts {
           paths: spec.stepped ? uPlot.paths.stepped({ align: 1 }) : undefined, spanGaps: false,
         });
       });
-      columns.push(...aligned(data, spec.values.map((v) => Array.from(v))));
+      columns.push(...aligned(data, spec.values));
       for (const e of spec.extra ?? []) {
         series.push({ label: e.label, stroke: e.stroke, dash: [5, 4], width: 1, points: { show: false } });
         columns.push(x.map(() => e.value));

@@ -57,6 +57,8 @@ function start() {
   const witnessBox = checkbox('witnesses', 'witnesses', true);
   const paths = checkbox('paths', 'tip paths', true);
   const cloudBox = checkbox('clouds', 'clouds', true);
+  // Every toggle by the name the hash and setLook use.
+  const toggles = { ghosts, visual, collision, frames, witnesses: witnessBox, paths, clouds: cloudBox };
   if (!inspect) bar.append(play, slider, clock, speed, methodSelect, ghosts.node);
   bar.append(visual.node, collision.node, frames.node);
   if (!inspect) bar.append(witnessBox.node, paths.node, cloudBox.node);
@@ -192,7 +194,7 @@ function start() {
     }
     if (v.speed !== undefined) { state.speed = v.speed; speed.value = String(v.speed); }
     for (const key of ['ghosts', 'collision', 'frames']) {
-      if (v[key] !== undefined) ({ ghosts, collision, frames })[key].input.checked = v[key];
+      if (v[key] !== undefined) toggles[key].input.checked = v[key];
     }
     hashNote.textContent = problems.join('; ');
     applyLook();
@@ -225,7 +227,7 @@ function start() {
     showFrame(state.frame);
     writeHash();
   });
-  for (const c of [ghosts, visual, collision, frames, witnessBox, paths, cloudBox]) c.input.addEventListener('change', applyLook);
+  for (const c of Object.values(toggles)) c.input.addEventListener('change', applyLook);
   window.addEventListener('hashchange', readHash);
   window.addEventListener('resize', resize);
 
@@ -283,7 +285,7 @@ function start() {
     witnessPairs: () => witnesses.pairs.map((p) => ({ link: Array.from(p.link), obstacle: Array.from(p.obstacle), distance: p.distance })),
     setLook: (look) => {
       for (const [k, v] of Object.entries(look)) {
-        const box = { ghosts, visual, collision, frames, witnesses: witnessBox, paths, clouds: cloudBox }[k];
+        const box = toggles[k];
         if (!box) throw new Error(`setLook: no toggle '${k}'`);
         box.input.checked = !!v;
       }

@@ -156,7 +156,7 @@ export class Obstacles {
         object = cloudPoints(o.cloud);
         if (o.pose) setPose(object, o.pose);
       } else {
-        object = shapeObject({ ...o, pose: o.pose }, mat, cache);
+        object = shapeObject(o, mat, cache);
       }
       if (!object) continue;
       object.name = `obstacle:${o.name}`;

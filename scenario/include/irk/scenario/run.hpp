@@ -85,6 +85,9 @@ struct RunHooks {
   std::function<std::shared_ptr<const geometry::OccupancyMap>()> live_cloud;
 };
 
+/// How many threads the methods of `scenario` run on with `hooks` (1: one after another).
+int methodJobs(const Scenario& scenario, const RunHooks& hooks);
+
 /// What a run produced.
 struct ScenarioRun {
   /// One per method that ran, in the scenario's order. In memory every row is in `log` (unless
