@@ -742,7 +742,9 @@ std::uint64_t digestWithoutTiming(const std::filesystem::path& csv) {
 // were those of the code before it (commit 67fa319, the same compiler and flags). A change of the
 // method's numbers updates them deliberately, saying why in its commit: the smoothing of the
 // relaxed rungs and of the hard rung's return (docs/method.md, "Smooth commands") changed the
-// method's CSVs (irk, irk_plain); the baselines' are still the original ones.
+// method's CSVs (irk, irk_plain); the QP's faster kernels (reflections instead of rotations, rows
+// read in place) changed their last digits (≤ 1e-13 rad/s in q̇), and the weighted-sum baseline's
+// binding column now comes from the QP's bound multipliers instead of the rounding of its clip.
 TEST(GoldenRuns, OutputsAreBitForBitThoseOfTheCodeBeforeTheRestructuringApartFromTiming) {
   namespace fs = std::filesystem;
 #if defined(__clang__)
@@ -752,11 +754,11 @@ TEST(GoldenRuns, OutputsAreBitForBitThoseOfTheCodeBeforeTheRestructuringApartFro
   fs::remove_all(dir);
   const std::map<std::string, std::map<std::string, std::uint64_t>> expected = {
       {"paper_example1",
-       {{"dls", 0x0a0920084f5b1b9cull}, {"irk", 0xedd5566f5f1710c3ull}, {"irk_plain", 0xbbb5e551532ee5cbull},
-        {"weighted_sum", 0x462b492bbb0b3f3dull}}},
+       {{"dls", 0x0a0920084f5b1b9cull}, {"irk", 0xc9533cb0e75f112eull}, {"irk_plain", 0x5835b252c117624bull},
+        {"weighted_sum", 0x2165ad5b84e2be43ull}}},
       {"irk7_moving_sphere",
-       {{"dls", 0x36f72b56ec9e2ae8ull}, {"irk", 0x460724d0c9de7055ull}, {"irk_plain", 0xa41b4805198f37cfull}}},
-      {"irk7_shelf", {{"irk", 0x25e878ff0d9c478cull}, {"irk_plain", 0xb698a2c39d3cc671ull}}},
+       {{"dls", 0x36f72b56ec9e2ae8ull}, {"irk", 0x2b8c0d8c30f4d7c5ull}, {"irk_plain", 0xe0e48f2fd6169a0aull}}},
+      {"irk7_shelf", {{"irk", 0x0c4842b2dc4a2382ull}, {"irk_plain", 0x55c5584dbafbe979ull}}},
   };
   for (const auto& [name, methods] : expected) {
     const fs::path out = dir / name;

@@ -10,7 +10,9 @@
 ///               lower ≤ x ≤ upper            (bounds)
 /// @endcode
 /// with H symmetric positive definite. Infinite entries of c_lower, c_upper, lower, upper mean "no
-/// constraint on that side". Sized once for the largest problem; a solve allocates nothing.
+/// constraint on that side". Sized once for the largest problem; a solve allocates nothing. The
+/// rows of C are read where they are (scaled by 1/‖row‖ on the fly); 6, 7 and 8 variables run
+/// loops of fixed length, other sizes the same code at run-time size.
 
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
@@ -111,14 +113,23 @@ class QpSolver {
   const QpSettings& settings() const { return settings_; }
 
  private:
-  // Internal row identity: kind and index, and the side (+1 lower / "≥", −1 upper).
+  // This solve's constraints, each side of each row a "≥" row with an id: the equalities first
+  // (rows of A, rows of C with equal sides, fixed bounds), then side s (0: lower, 1: upper) of row i
+  // of C as num_eq_ + 2i + s, then side s of the bound on x_j as num_eq_ + 2·num_in_ + 2j + s.
   enum RowKind : int { kEq = 0, kIneq = 1, kBound = 2 };
 
-  void buildRows(const QpProblem& p);
-  bool addToActive(int row);
-  void dropFromActive(int position);
-  void subproblemSolution(const Eigen::VectorXd& g);
-  bool checkInput(const QpProblem& p) const;
+  // The solve for n = N variables (N = 0: n_ at run time); the fixed sizes let loops unroll.
+  template <int N> void solveFor(const QpProblem& p, bool warm_start);
+  template <int N> QpStatus prepare(const QpProblem& p);
+  template <int N> int takeAsEquality(int id);
+  template <int N> bool projectNormal(int id);
+  template <int N> void stepDirections();
+  template <int N> bool dependent() const;
+  template <int N> void addToActive(int id, double* also, int also_columns);
+  template <int N> void dropFromActive(int position);
+  template <int N> void subproblemSolution(const QpProblem& p);
+  template <int N> double dotNormal(int id, const double* v) const;
+  double rhsOf(int id) const;
   void finish(const QpProblem& p, QpStatus status);
 
   QpDimensions dims_;
@@ -126,19 +137,33 @@ class QpSolver {
   QpResult result_;
 
   int n_ = 0;
-  int max_rows_ = 0;
-  // Rows nᵢᵀx ≥ bᵢ (or = for equalities), unit-norm: N (n × rows), rhs, scale = 1/‖original row‖.
-  Eigen::MatrixXd N_;
-  Eigen::VectorXd rhs_;
-  Eigen::VectorXd scale_;
-  std::vector<int> kind_, index_, side_;
-  int num_rows_ = 0, num_eq_rows_ = 0;
+  int max_ids_ = 0;
+  // Equality rows, scaled to unit norm (columns of eq_normal_), with their right-hand sides, the
+  // scale 1/‖row‖ that maps their multipliers back, and where they came from.
+  Eigen::MatrixXd eq_normal_;
+  Eigen::MatrixXd eq_products_;  // JᵀN_E while the equalities enter
+  Eigen::VectorXd eq_rhs_, eq_scale_;
+  std::vector<int> eq_kind_, eq_index_;
+  int num_eq_ = 0;
+  // The rows of C are read in place (c_data_, leading dimension c_ld_), scaled by in_scale_ =
+  // 1/‖row‖; in_lower_, in_upper_ are the scaled sides, ∓∞ where a side does not constrain
+  // (infinite, or the row is an equality or zero).
+  const double* c_data_ = nullptr;
+  int c_ld_ = 0;
+  Eigen::VectorXd in_lower_, in_upper_, in_scale_;
+  Eigen::VectorXd row_, row_values_;  // one scaled row; C x
+  int num_in_ = 0;
+  // The bounds, with ∓∞ for a fixed variable (an equality then).
+  Eigen::VectorXd bound_lower_, bound_upper_;
+  bool h_diagonal_ = false;
+  int num_sides_ = 0;  // equalities plus finite sides: the iteration limit's size
 
   Eigen::LLT<Eigen::MatrixXd> llt_;
-  Eigen::MatrixXd J_;        // n×n: the first q columns span the active normals (in G⁻¹ metric)
+  Eigen::MatrixXd J_;        // n×n: the first q columns span the active normals (in H⁻¹ metric)
   Eigen::MatrixXd R_;        // n×n upper triangular (top-left q×q used)
+  Eigen::VectorXd r_inv_;    // 1 / R's diagonal
   Eigen::VectorXd x_, u_, d_, z_, r_, x_unc_, tmp_;
-  std::vector<int> active_;  // rows in the active set, in order; q = active_.size()
+  std::vector<int> active_;  // ids in the active set, in order; q = active_.size()
   std::vector<char> is_active_;
   int q_ = 0;
 
