@@ -14,6 +14,7 @@
 #include <unistd.h>
 
 #include "irk/errors.hpp"
+#include "irk/files.hpp"
 #include "robots.hpp"
 
 namespace irk {
@@ -530,6 +531,25 @@ TEST(RobotModel, FilesThatAreNotRegularAreRefusedByKind) {
   fs::remove(fifo);
   expectInputError([] { RobotModel::fromUrdfFile("/dev/zero"); }, {"/dev/zero", "character device"});
   expectInputError([] { RobotModel::fromUrdfFile("/tmp"); }, {"/tmp", "folder"});
+}
+
+// Files are read whole and exactly, whatever their size, and the limit holds; reading costs the
+// file's size, not the limit's (the reader once filled a buffer of the limit for every URDF).
+TEST(ReadFileText, ReadsEveryByteOfFilesOfAnySizeAndHoldsTheLimit) {
+  const fs::path dir = fs::temp_directory_path() / ("irk_read_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  for (const std::size_t size : {0u, 1u, 4095u, 4096u, 4097u, 300000u}) {
+    std::string content(size, '\0');
+    for (std::size_t i = 0; i < size; ++i) content[i] = static_cast<char>((i * 131 + 7) % 256);
+    const fs::path path = dir / ("f" + std::to_string(size));
+    std::ofstream(path, std::ios::binary).write(content.data(), static_cast<std::streamsize>(size));
+    EXPECT_EQ(readFileText(path.string(), 300000, "a test"), content) << size;
+    if (size > 0) {
+      const std::string name = path.string();
+      expectInputError([&] { readFileText(name, size - 1, "a test"); }, {name.c_str(), "over the limit", "a test"});
+    }
+  }
+  fs::remove_all(dir);
 }
 
 }  // namespace

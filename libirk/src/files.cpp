@@ -2,6 +2,7 @@
 
 #include <sys/stat.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -76,18 +77,24 @@ std::uintmax_t requireRegularFile(const std::string& path, std::uintmax_t max_by
 }
 
 std::string readFileText(const std::string& path, std::uintmax_t max_bytes, const std::string& kind) {
-  requireRegularFile(path, max_bytes, kind);
+  const std::uintmax_t size = requireRegularFile(path, max_bytes, kind);
   std::ifstream file(path, std::ios::binary);
   if (!file) throw InputError(path + ": cannot be read");
+  // Read as much as the file held when checked, plus one byte to see whether it grew since; a file
+  // that grew is read on in doubling chunks, bounded again by the limit.
+  const std::size_t limit = static_cast<std::size_t>(max_bytes) + 1;
   std::string text;
-  // Bounded again while reading: the file may grow between the check and the read.
-  text.resize(static_cast<std::size_t>(max_bytes) + 1);
-  file.read(text.data(), static_cast<std::streamsize>(text.size()));
-  if (file.bad()) throw InputError(path + ": cannot be read");
-  const auto got = static_cast<std::size_t>(file.gcount());
+  std::size_t got = 0;
+  for (std::size_t want = std::min<std::size_t>(static_cast<std::size_t>(size) + 1, limit);;
+       want = std::min(2 * want, limit)) {
+    text.resize(want);
+    file.read(text.data() + got, static_cast<std::streamsize>(want - got));
+    if (file.bad()) throw InputError(path + ": cannot be read");
+    got += static_cast<std::size_t>(file.gcount());
+    if (got < want || want == limit) break;
+  }
   if (got > max_bytes) throw InputError(path + ": over the limit of " + mib(max_bytes) + " for " + kind + " file");
   text.resize(got);
-  text.shrink_to_fit();
   return text;
 }
 
