@@ -44,6 +44,14 @@ void VoxelIndex::build(const OccupancyMap& map) {
     centres.push_back(raw[keyed[i].second].cast<float>());
     cells.back().end = static_cast<int>(i + 1);
   }
+  xs.resize(centres.size());
+  ys.resize(centres.size());
+  zs.resize(centres.size());
+  for (std::size_t v = 0; v < centres.size(); ++v) {
+    xs[v] = centres[v].x();
+    ys[v] = centres[v].y();
+    zs[v] = centres[v].z();
+  }
   candidates.clear();
   // Tight spheres: the centroid of each cell's voxels and the farthest of them.
   for (Group& g : cells) {
@@ -84,6 +92,10 @@ int querySectionsWith(VoxelIndex& index, const Eigen::Vector3d& a_W, const Eigen
   const double inv_len2 = len2 > 0 ? 1.0 / len2 : 0.0;
   const Eigen::Vector3f a_f = a.cast<float>(), ab_f = ab.cast<float>();
   const float inv_len2_f = static_cast<float>(inv_len2);
+  const float sections_f = static_cast<float>(sections);
+  constexpr int kChunk = 64;  // a cell's 4×4×4 voxels
+  float core2_of[kChunk], u_of[kChunk];
+  int section_of[kChunk];
   auto closest = [&](const Eigen::Vector3d& p, double& u) {
     u = len2 > 0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
     return a + u * ab;
@@ -151,13 +163,26 @@ int querySectionsWith(VoxelIndex& index, const Eigen::Vector3d& a_W, const Eigen
     for (int s = s_lo; s <= s_hi; ++s) local = std::max(local, best[s].distance);
     if (lower > std::min(local, reach)) continue;
     // Squared core distances here; a section's best is kept as its squared core distance too.
-    voxels_visited += index.cells[j].end - index.cells[j].begin;
-    for (int v = index.cells[j].begin; v < index.cells[j].end; ++v) {
-      const Eigen::Vector3f pa = index.centres[v] - a_f;
-      const float u = std::clamp(pa.dot(ab_f) * inv_len2_f, 0.0f, 1.0f);
-      const float core2 = (pa - u * ab_f).squaredNorm();
-      const int s = std::min(sections - 1, static_cast<int>(u * static_cast<float>(sections)));
-      measure(v, s, core2, best[s], best_core2[s]);
+    // The cell's squared core distances and sections in one vectorisable pass (coordinates in
+    // separate arrays), then the comparisons.
+    const int begin = index.cells[j].begin, count = index.cells[j].end - begin;
+    voxels_visited += count;
+    for (int first = 0; first < count; first += kChunk) {
+      const int length = std::min(kChunk, count - first);
+      using Floats = Eigen::Map<const Eigen::ArrayXf>;
+      const Floats xs(index.xs.data() + begin + first, length), ys(index.ys.data() + begin + first, length),
+          zs(index.zs.data() + begin + first, length);
+      Eigen::Map<Eigen::ArrayXf> core2(core2_of, length), u(u_of, length);
+      u = (((xs - a_f.x()) * ab_f.x() + (ys - a_f.y()) * ab_f.y() + (zs - a_f.z()) * ab_f.z()) * inv_len2_f)
+              .max(0.0f)
+              .min(1.0f);
+      core2 = (xs - a_f.x() - u * ab_f.x()).square() + (ys - a_f.y() - u * ab_f.y()).square() +
+              (zs - a_f.z() - u * ab_f.z()).square();
+      Eigen::Map<Eigen::ArrayXi>(section_of, length) = (u * sections_f).cast<int>().min(sections - 1);
+      for (int v = 0; v < length; ++v) {
+        const int s = section_of[v];
+        if (core2_of[v] < best_core2[s]) measure(begin + first + v, s, core2_of[v], best[s], best_core2[s]);
+      }
     }
   }
   // Nearest section first; later sections whose voxel is close to a kept one are dropped.

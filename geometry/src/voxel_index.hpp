@@ -24,6 +24,7 @@ struct VoxelIndex {
   };
   double cell = 0.08, resolution = 0.02;
   std::vector<Eigen::Vector3f> centres;  // float: half the memory traffic of the inner loop
+  std::vector<float> xs, ys, zs;          // the same by coordinate, for the vectorised distances
   std::vector<Group> cells, blocks;
   std::vector<std::pair<double, int>> candidates, ordered;  // scratch for queries, sized at build
   std::vector<int> bands;
