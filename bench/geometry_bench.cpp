@@ -6,6 +6,8 @@
 
 #include <benchmark/benchmark.h>
 
+#include <octomap/octomap.h>
+
 #include <cstdlib>
 #include <filesystem>
 
@@ -66,26 +68,40 @@ void BM_Cloud10k_FclOctree(benchmark::State& state) {
                CloudQuery::kFclOctree);
 }
 
-// A new 640×480 frame into the map (ray casting) and the voxel index rebuilt for it.
-void BM_FrameUpdate640x480(benchmark::State& state) {
+// The 640×480 frame of the shared captures (empty when absent) and where the camera sits.
+std::string framePath() {
   const char* env = std::getenv("IRK_SHARED_DIR");
   const std::string shared = env && *env ? env : IRK_SHARED_DIR_DEFAULT;
   const std::string path = shared + "/pointclouds/pcl_grabber_sequence/frame_20121214T142255.814212.pcd";
-  if (!std::filesystem::exists(path)) {
-    state.SkipWithError(("missing " + path).c_str());
+  return std::filesystem::exists(path) ? path : std::string();
+}
+Eigen::Isometry3d cameraPose() {
+  Eigen::Isometry3d X_WC = Eigen::Isometry3d::Identity();
+  X_WC.linear() << 0, 0, -1, 1, 0, 0, 0, -1, 0;
+  X_WC.translation() << 1.9, 0.0, 0.5;
+  return X_WC;
+}
+OccupancyMapOptions frameMapOptions(InsertMode mode) {
+  OccupancyMapOptions mo;
+  mo.resolution = 0.02;
+  mo.max_range = 3.0;
+  mo.mode = mode;
+  return mo;
+}
+
+// A new 640×480 frame into the map (ray casting, or occupied only) and the voxel index rebuilt for it.
+void BM_FrameUpdate640x480(benchmark::State& state) {
+  const std::string path = framePath();
+  if (path.empty()) {
+    state.SkipWithError("missing the shared folder's pointclouds/pcl_grabber_sequence");
     return;
   }
   const PointCloud cloud = readPcd(path);
   const RobotModel model = loadModel();
   ProximityOptions options;
   options.self_collision = false;
-  OccupancyMapOptions mo;
-  mo.resolution = 0.02;
-  mo.max_range = 3.0;
-  mo.mode = static_cast<InsertMode>(state.range(0));
-  Eigen::Isometry3d X_WC = Eigen::Isometry3d::Identity();
-  X_WC.linear() << 0, 0, -1, 1, 0, 0, 0, -1, 0;
-  X_WC.translation() << 1.9, 0.0, 0.5;
+  const OccupancyMapOptions mo = frameMapOptions(static_cast<InsertMode>(state.range(0)));
+  const Eigen::Isometry3d X_WC = cameraPose();
   Proximity proximity(model, {Obstacle::fromCloud("scene", std::make_shared<OccupancyMap>(mo), Motion::fixed(Eigen::Isometry3d::Identity()))}, options);
   for (auto _ : state) {
     auto map = std::make_shared<OccupancyMap>(mo);
@@ -94,6 +110,48 @@ void BM_FrameUpdate640x480(benchmark::State& state) {
   }
   state.counters["points"] = static_cast<double>(cloud.points.size());
   state.SetLabel(state.range(0) == 0 ? "ray casting" : "occupied only");
+}
+
+// The reference: the same frame through OctoMap's own ray-casting insertion, one ray per point
+// (OcTree::insertPointCloud with its defaults), without an index. Counts how the occupied voxels of
+// irk's ray casting differ from OctoMap's.
+void BM_FrameOctomapRays640x480(benchmark::State& state) {
+  const std::string path = framePath();
+  if (path.empty()) {
+    state.SkipWithError("missing the shared folder's pointclouds/pcl_grabber_sequence");
+    return;
+  }
+  const PointCloud cloud = readPcd(path);
+  const Eigen::Isometry3d X_WC = cameraPose();
+  octomap::Pointcloud scan;
+  for (const Eigen::Vector3f& p : cloud.points) {
+    const Eigen::Vector3d w = X_WC * p.cast<double>();
+    scan.push_back(static_cast<float>(w.x()), static_cast<float>(w.y()), static_cast<float>(w.z()));
+  }
+  const Eigen::Vector3d o = X_WC * cloud.sensor_origin;
+  const octomap::point3d origin(o.x(), o.y(), o.z());
+  for (auto _ : state) {
+    octomap::OcTree tree(0.02);
+    tree.insertPointCloud(scan, origin, 3.0);
+    benchmark::DoNotOptimize(tree.size());
+  }
+  octomap::OcTree reference(0.02);
+  reference.insertPointCloud(scan, origin, 3.0);
+  reference.expand();
+  octomap::KeySet theirs, ours;
+  for (auto it = reference.begin_leafs(), end = reference.end_leafs(); it != end; ++it) {
+    if (reference.isNodeOccupied(*it)) theirs.insert(it.getKey());
+  }
+  OccupancyMap map(frameMapOptions(InsertMode::kRayCasting));
+  map.insert(cloud, X_WC);
+  for (const Eigen::Vector3d& c : map.occupiedCentres()) ours.insert(reference.coordToKey(c.x(), c.y(), c.z()));
+  std::size_t only_ours = 0, only_theirs = 0;
+  for (const auto& k : ours) only_ours += theirs.count(k) == 0;
+  for (const auto& k : theirs) only_theirs += ours.count(k) == 0;
+  state.counters["occupied_octomap"] = static_cast<double>(theirs.size());
+  state.counters["occupied_irk"] = static_cast<double>(ours.size());
+  state.counters["only_irk"] = static_cast<double>(only_ours);
+  state.counters["only_octomap"] = static_cast<double>(only_theirs);
 }
 
 // The same two scenes with each kind of link shape (Arg: 0 capsule, 1 capsules, 2 convex, 3 mesh).
@@ -118,6 +176,7 @@ BENCHMARK(BM_LinkShapes_Cloud10k)->DenseRange(0, 2)->Unit(benchmark::kMicrosecon
 BENCHMARK(BM_Cloud10k_VoxelIndex);
 BENCHMARK(BM_Cloud10k_FclOctree)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_FrameUpdate640x480)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_FrameOctomapRays640x480)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

@@ -5,6 +5,12 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <array>
+
+#include <random>
+
+#include <set>
+
 #include <filesystem>
 #include <fstream>
 
@@ -200,6 +206,40 @@ TEST(OccupancyMap, RayCastingFreesWhatTheSensorSeesThrough) {
   X.translation() << 1, 0, 0;
   occupied.insert(wall, X);
   EXPECT_TRUE(occupied.isOccupied({1.0, 0.0, 1.0}));
+}
+
+// Both insertions occupy exactly the voxels that hold a point, whatever the order and repetition
+// of the points (brute force: each point's voxel by floor division); the random cloud repeats
+// voxels many times, in runs and scattered, as a camera frame does.
+TEST(OccupancyMap, AFreshMapOccupiesExactlyTheVoxelsThatHoldAPoint) {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<float> U(-0.3f, 0.3f);
+  PointCloud cloud;
+  for (int i = 0; i < 4000; ++i) {
+    const Eigen::Vector3f p(U(rng), U(rng), 1.0f + 0.2f * U(rng));
+    for (int r = 0; r < 1 + i % 3; ++r) cloud.points.push_back(p);  // runs of the same point
+  }
+  for (int i = 0; i < 500; ++i) cloud.points.push_back(cloud.points[(i * 7919) % cloud.points.size()]);
+  const double res = 0.02;
+  std::set<std::array<long, 3>> expected;
+  for (const Eigen::Vector3f& p : cloud.points) {
+    expected.insert({std::lround(std::floor(p.x() / res)), std::lround(std::floor(p.y() / res)),
+                     std::lround(std::floor(p.z() / res))});
+  }
+  for (const InsertMode mode : {InsertMode::kOccupiedOnly, InsertMode::kRayCasting}) {
+    OccupancyMapOptions o;
+    o.resolution = res;
+    o.mode = mode;
+    OccupancyMap map(o);
+    map.insert(cloud);
+    std::set<std::array<long, 3>> got;
+    for (const Eigen::Vector3d& c : map.occupiedCentres()) {
+      got.insert({std::lround(std::floor(c.x() / res)), std::lround(std::floor(c.y() / res)),
+                  std::lround(std::floor(c.z() / res))});
+    }
+    // A ray to a far point may cross a near point's voxel: occupied wins within one frame.
+    EXPECT_EQ(got, expected) << (mode == InsertMode::kOccupiedOnly ? "occupied only" : "ray casting");
+  }
 }
 
 }  // namespace

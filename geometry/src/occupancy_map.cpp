@@ -16,6 +16,7 @@ namespace irk::geometry {
 
 struct OccupancyMap::Impl {
   std::shared_ptr<octomap::OcTree> tree;
+  octomap::KeySet keys;  // scratch of insert(): a frame's voxels
 };
 
 std::shared_ptr<const octomap::OcTree> OccupancyMapAccess::tree(const OccupancyMap& map) {
@@ -86,10 +87,22 @@ void OccupancyMap::save(const std::string& path) const {
 void OccupancyMap::insert(const PointCloud& cloud, const Eigen::Isometry3d& X_WC) {
   octomap::OcTree& tree = *impl_->tree;
   if (options_.mode == InsertMode::kOccupiedOnly) {
+    // One hit per voxel and frame, as OctoMap's own scan insertion counts them: the points' keys
+    // first (many points share a voxel), then one update each. Points outside the tree's range
+    // are left out, as updateNode would.
+    octomap::KeySet& keys = impl_->keys;
+    keys.clear();
+    octomap::OcTreeKey key, last;
+    bool any = false;
     for (const Eigen::Vector3f& p : cloud.points) {
       const Eigen::Vector3d w = X_WC * p.cast<double>();
-      tree.updateNode(octomap::point3d(w.x(), w.y(), w.z()), true, true);
+      if (!tree.coordToKeyChecked(w.x(), w.y(), w.z(), key)) continue;
+      if (any && key == last) continue;  // neighbouring pixels often share a voxel: no hash then
+      keys.insert(key);
+      last = key;
+      any = true;
     }
+    for (const octomap::OcTreeKey& k : keys) tree.updateNode(k, true, true);
     tree.updateInnerOccupancy();
     return;
   }
@@ -100,7 +113,9 @@ void OccupancyMap::insert(const PointCloud& cloud, const Eigen::Isometry3d& X_WC
     scan.push_back(static_cast<float>(w.x()), static_cast<float>(w.y()), static_cast<float>(w.z()));
   }
   const Eigen::Vector3d o = X_WC * cloud.sensor_origin;  // the rays start at the sensor
-  tree.insertPointCloud(scan, octomap::point3d(o.x(), o.y(), o.z()), options_.max_range, false, true);
+  // discretize: one ray per end-point voxel (from the sensor to the voxel's centre), not per point.
+  tree.insertPointCloud(scan, octomap::point3d(o.x(), o.y(), o.z()), options_.max_range, /*lazy_eval=*/false,
+                        /*discretize=*/true);
 }
 
 void OccupancyMap::clear() { impl_->tree->clear(); }
