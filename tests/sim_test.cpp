@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
+#include <vector>
 
 #include "irk/baselines.hpp"
 #include "irk/errors.hpp"
@@ -104,6 +106,29 @@ TEST(Simulation, BadOptionsAreErrors) {
   EXPECT_THROW(simulate(model, controller, path, nullptr, Eigen::VectorXd::Zero(7), sim), InputError);
   sim.dt = 0.001;
   EXPECT_THROW(simulate(model, controller, path, nullptr, Eigen::VectorXd::Zero(3), sim), InputError);
+}
+
+// The fixed-memory histogram of step times against the sorted times themselves: its percentiles
+// are good to its bin width, its maximum exact, its counts above a time exact away from a bin edge.
+TEST(TimeHistogram, PercentilesAndCountsAgreeWithTheSortedTimes) {
+  TimeHistogram h;
+  std::vector<double> times;
+  for (int i = 0; i < 20000; ++i) {
+    const double t = 3.0 + 4.0 * std::abs(std::sin(0.37 * i)) + (i % 997 == 0 ? 400.0 + i * 0.01 : 0.0);
+    h.add(t);
+    times.push_back(t);
+  }
+  std::sort(times.begin(), times.end());
+  for (const double p : {0.5, 0.9, 0.99}) {
+    const double exact = times[static_cast<std::size_t>(p * (times.size() - 1))];
+    EXPECT_NEAR(h.percentile(p), exact, 0.006 * exact) << p;
+  }
+  EXPECT_DOUBLE_EQ(h.percentile(1.0), times.back());
+  const auto above = [&](double us) { return static_cast<std::int64_t>(times.end() - std::upper_bound(times.begin(), times.end(), us)); };
+  EXPECT_EQ(h.countAbove(100.0), above(100.0));
+  EXPECT_EQ(h.countAbove(100.0), 21);
+  EXPECT_EQ(h.countAbove(1e7), 0);
+  EXPECT_EQ(h.countAbove(0.0), h.count());
 }
 
 }  // namespace

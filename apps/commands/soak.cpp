@@ -10,6 +10,7 @@
 #include <limits>
 #include <random>
 #include <stdexcept>
+#include <utility>
 #include <unistd.h>
 
 #include "irk/errors.hpp"
@@ -233,7 +234,13 @@ nlohmann::json SoakReport::toJson() const {
   j["resident_mib"] = {{"after_warmup", resident_mib_after_warmup},
                        {"max_after_warmup", resident_mib_max},
                        {"growth", resident_mib_max - resident_mib_after_warmup}};
-  j["step_us"] = {{"median", step_us_median}, {"p99", step_us_p99}, {"max", step_us_max}};
+  j["step_us"] = {{"median", step_us_median}, {"p99", step_us_p99}, {"max", step_us_max},
+                  {"over_20x_median", steps_over_20x_median}};
+  for (int k = 0; k < 4; ++k) {
+    j["step_us"]["by_rung"][to_string(static_cast<Rung>(k))] = {
+        {"median", step_us_median_by_rung[static_cast<std::size_t>(k)]},
+        {"p99", step_us_p99_by_rung[static_cast<std::size_t>(k)]}};
+  }
   j["cycle_us"] = {{"median", cycle_us_median}, {"p99", cycle_us_p99}, {"max", cycle_us_max}};
   j["passed"] = passed();
   return j;
@@ -257,6 +264,14 @@ void SoakReport::print(std::ostream& out) const {
       << "  step us: median " << fixed(step_us_median, 2) << ", p99 " << fixed(step_us_p99, 2) << ", max "
       << fixed(step_us_max, 1) << "; full cycle (proximity + step) median " << fixed(cycle_us_median, 2) << ", p99 "
       << fixed(cycle_us_p99, 2) << ", max " << fixed(cycle_us_max, 1) << "\n"
+      << "  step us by rung, median / p99:";
+  const char* separator = " ";
+  for (std::size_t k = 0; k < 4; ++k) {
+    if (steps_per_rung[k] == 0) continue;
+    out << std::exchange(separator, ", ") << to_string(static_cast<Rung>(k)) << " " << fixed(step_us_median_by_rung[k], 2) << " / "
+        << fixed(step_us_p99_by_rung[k], 2);
+  }
+  out << "; steps over 20x the median " << steps_over_20x_median << "\n"
       << (passed() ? "  passed\n" : "  FAILED\n");
 }
 
@@ -310,6 +325,7 @@ SoakReport runSoak(const SoakArgs& args, std::ostream& out) {
   Eigen::VectorXd q = s.initial_q, qdot_prev = Eigen::VectorXd::Zero(m);
   std::vector<Witness> witnesses;
   auto step_us = std::make_unique<TimeHistogram>(), cycle_us = std::make_unique<TimeHistogram>();
+  auto step_us_by_rung = std::make_unique<std::array<TimeHistogram, 4>>();
   long nan_commands = 0, below_ds = 0, below_ds_reported = 0, below_ds_unreported = 0;
   // The metrics simulate() computes, from the same accumulator: rungs, clearance, limit use.
   MetricsAccumulator metrics(model, dt, d_s, 0.0);
@@ -331,6 +347,7 @@ SoakReport runSoak(const SoakArgs& args, std::ostream& out) {
     const StepResult& r = controller->step(q, qdot_prev, reference, witnesses);
     const auto c2 = std::chrono::steady_clock::now();
     step_us->add(std::chrono::duration<double, std::micro>(c2 - c1).count());
+    (*step_us_by_rung)[static_cast<std::size_t>(r.rung)].add(std::chrono::duration<double, std::micro>(c2 - c1).count());
     cycle_us->add(std::chrono::duration<double, std::micro>(c2 - c0).count());
 
     if (!r.qdot.allFinite()) {
@@ -392,6 +409,11 @@ SoakReport runSoak(const SoakArgs& args, std::ostream& out) {
   rep.resident_mib_max = rss_max;
   rep.step_us_median = step_us->percentile(0.5), rep.step_us_p99 = step_us->percentile(0.99);
   rep.step_us_max = step_us->percentile(1.0);
+  for (std::size_t k = 0; k < 4; ++k) {
+    rep.step_us_median_by_rung[k] = (*step_us_by_rung)[k].percentile(0.5);
+    rep.step_us_p99_by_rung[k] = (*step_us_by_rung)[k].percentile(0.99);
+  }
+  rep.steps_over_20x_median = static_cast<long>(step_us->countAbove(20.0 * rep.step_us_median));
   rep.cycle_us_median = cycle_us->percentile(0.5), rep.cycle_us_p99 = cycle_us->percentile(0.99);
   rep.cycle_us_max = cycle_us->percentile(1.0);
   rep.print(out);

@@ -52,6 +52,10 @@ struct SoakReport {
   std::array<long, 4> steps_per_rung{{0, 0, 0, 0}};  ///< Indexed by Rung.
   double resident_mib_after_warmup = 0.0, resident_mib_max = 0.0;
   double step_us_median = 0.0, step_us_p99 = 0.0, step_us_max = 0.0;
+  /// The step's time by the rung it ended on (Rung's order): each rung solves one more QP.
+  std::array<double, 4> step_us_median_by_rung{}, step_us_p99_by_rung{};
+  /// Steps over 20× the median step: the far tail (preemption of the process, page faults).
+  long steps_over_20x_median = 0;
   double cycle_us_median = 0.0, cycle_us_p99 = 0.0, cycle_us_max = 0.0;
 
   /// The pass rule: no NaN command, every limit kept after integration (to 1e-9; jerk to 1e-6

@@ -37,6 +37,14 @@ double TimeHistogram::percentile(double p) const {
   return max_;
 }
 
+std::int64_t TimeHistogram::countAbove(double us) const {
+  const double b = std::log(std::max(us, kLow) / kLow) / std::log(kRatio);
+  const auto first = static_cast<std::size_t>(std::min(b, static_cast<double>(kBins - 1))) + 1;
+  std::int64_t n = 0;
+  for (std::size_t k = first; k < kBins; ++k) n += bins_[k];
+  return n;
+}
+
 std::int64_t stepCount(double duration, double dt) {
   requirePositive(dt, "dt");
   requirePositive(duration, "duration");

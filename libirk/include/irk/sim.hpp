@@ -38,6 +38,8 @@ class TimeHistogram {
   void add(double us);
   /// The p-quantile (p in [0, 1]; 1 is the maximum); 0 when empty.
   double percentile(double p) const;
+  /// How many times were above `us` (to the bin width: a time within 0.5 % of it may count).
+  std::int64_t countAbove(double us) const;
   std::int64_t count() const { return count_; }
 
  private:
