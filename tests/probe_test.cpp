@@ -656,16 +656,18 @@ TEST_P(ProbeSignal, MidRunLeavesTheOldResultWholeAndAClearlyNamedIncompleteFolde
 INSTANTIATE_TEST_SUITE_P(Signals, ProbeSignal, ::testing::Values(SIGINT, SIGTERM, SIGHUP, SIGKILL),
                          [](const ::testing::TestParamInfo<int>& info) { return "signal" + std::to_string(info.param); });
 
-// Memory stays flat in the duration: the per-step log is streamed to the CSV. 10x the steps may
-// not add more than a few MiB of resident memory (the rows alone would be ~60 MiB).
+// Memory stays flat in the duration: the per-step log is streamed to the CSV. 5x the steps may
+// not add more than a few MiB of resident memory (the rows alone would be ~50 MiB). Both runs are
+// long enough for the viewer's frames to be at their cap (3000 a method, at most 50 a second), so
+// that the page, which is bounded, does not count as growth.
 TEST(ProbeRunSize, ResidentMemoryIsFlatInTheDuration) {
   Sandbox box;
-  const auto short_run = irkIn(box, {"run", "@base.yaml", "-o", "@short", "--duration", "20"});
+  const auto short_run = irkIn(box, {"run", "@base.yaml", "-o", "@short", "--duration", "60"});
   ASSERT_EQ(short_run.exit_code, 0) << short_run.err;
-  const auto long_run = irkIn(box, {"run", "@base.yaml", "-o", "@long", "--duration", "200"});
+  const auto long_run = irkIn(box, {"run", "@base.yaml", "-o", "@long", "--duration", "300"});
   ASSERT_EQ(long_run.exit_code, 0) << long_run.err;
   expectCompleteResult(box.root / "long");
-  EXPECT_EQ(nlohmann::json::parse(readFile(box.root / "long/summary.json"))["methods"]["irk"]["steps"].get<long>(), 200000);
+  EXPECT_EQ(nlohmann::json::parse(readFile(box.root / "long/summary.json"))["methods"]["irk"]["steps"].get<long>(), 300000);
   EXPECT_LT(long_run.max_rss_kib - short_run.max_rss_kib, 8 * 1024)
       << "short " << short_run.max_rss_kib << " KiB, long " << long_run.max_rss_kib << " KiB";
 }

@@ -744,7 +744,10 @@ std::uint64_t digestWithoutTiming(const std::filesystem::path& csv) {
 // relaxed rungs and of the hard rung's return (docs/method.md, "Smooth commands") changed the
 // method's CSVs (irk, irk_plain); the QP's faster kernels (reflections instead of rotations, rows
 // read in place) changed their last digits (≤ 1e-13 rad/s in q̇), and the weighted-sum baseline's
-// binding column now comes from the QP's bound multipliers instead of the rounding of its clip.
+// binding column now comes from the QP's bound multipliers instead of the rounding of its clip;
+// the voxel index now orders a cell's voxels by their coordinates (ties between equidistant voxels
+// no longer depend on how OctoMap pruned the map), which moves irk7_shelf's irk run from step 1023
+// on, where one witness of the shelf is thinned away one step later (same clearance to 1 mm).
 TEST(GoldenRuns, OutputsAreBitForBitThoseOfTheCodeBeforeTheRestructuringApartFromTiming) {
   namespace fs = std::filesystem;
 #if defined(__clang__)
@@ -758,7 +761,7 @@ TEST(GoldenRuns, OutputsAreBitForBitThoseOfTheCodeBeforeTheRestructuringApartFro
         {"weighted_sum", 0x2165ad5b84e2be43ull}}},
       {"irk7_moving_sphere",
        {{"dls", 0x36f72b56ec9e2ae8ull}, {"irk", 0x2b8c0d8c30f4d7c5ull}, {"irk_plain", 0xe0e48f2fd6169a0aull}}},
-      {"irk7_shelf", {{"irk", 0x0c4842b2dc4a2382ull}, {"irk_plain", 0x55c5584dbafbe979ull}}},
+      {"irk7_shelf", {{"irk", 0xa2d000c4cd35d3bbull}, {"irk_plain", 0x55c5584dbafbe979ull}}},
   };
   for (const auto& [name, methods] : expected) {
     const fs::path out = dir / name;

@@ -65,8 +65,10 @@ TEST(Smoothness, NoShippedObstacleScenarioHasAnAccelerationReversalNothingForced
     // A reversal: q̈ of two consecutive steps of opposite signs, both above 50 % of the limit.
     EXPECT_EQ(m.acceleration_reversals_unforced, 0) << file << " first at t = " << m.first_reversal_time;
     // Those a position bound or a safety row forced are rare (irk7_shelf: its goal is inside the
-    // safety margin, and the arm enters and leaves the softened rung a few times).
-    EXPECT_LE(m.acceleration_reversals, 12) << file;
+    // safety margin, and the arm enters and leaves the softened rung a few times: 10 to 14 of them,
+    // depending on which of two equidistant shelf voxels a witness takes, as the index's order of
+    // voxels changed).
+    EXPECT_LE(m.acceleration_reversals, 16) << file;
     EXPECT_GE(m.min_clearance, clearanceToKeep(s)) << file;
   }
 }

@@ -15,13 +15,16 @@ void VoxelIndex::build(const OccupancyMap& map) {
   resolution = map.resolution();
   cell = 4.0 * resolution;
   const std::vector<Eigen::Vector3d> raw = map.occupiedCentres();
-  // (block, cell, voxel) keys, sorted so that each block's cells and each cell's voxels are runs.
-  std::vector<std::pair<std::array<int, 6>, int>> keyed;
+  // (block, cell, voxel) keys, sorted so that each block's cells and each cell's voxels are runs,
+  // a cell's voxels by their coordinates: the order (which decides between equidistant voxels)
+  // depends on the occupied set only, not on how the map's tree was pruned or read.
+  std::vector<std::pair<std::array<int, 9>, int>> keyed;
   keyed.reserve(raw.size());
   auto floorDiv = [](int x, int d) { return x >= 0 ? x / d : -((-x + d - 1) / d); };
   for (int i = 0; i < static_cast<int>(raw.size()); ++i) {
     const Eigen::Vector3i c = (raw[i] / cell).array().floor().cast<int>();
-    keyed.push_back({{floorDiv(c.x(), 4), floorDiv(c.y(), 4), floorDiv(c.z(), 4), c.x(), c.y(), c.z()}, i});
+    const Eigen::Vector3i v = (raw[i] / resolution).array().floor().cast<int>();
+    keyed.push_back({{floorDiv(c.x(), 4), floorDiv(c.y(), 4), floorDiv(c.z(), 4), c.x(), c.y(), c.z(), v.x(), v.y(), v.z()}, i});
   }
   std::sort(keyed.begin(), keyed.end());
   centres.clear();
@@ -31,7 +34,7 @@ void VoxelIndex::build(const OccupancyMap& map) {
   for (std::size_t i = 0; i < keyed.size(); ++i) {
     const auto& k = keyed[i].first;
     const bool new_block = i == 0 || !std::equal(k.begin(), k.begin() + 3, keyed[i - 1].first.begin());
-    const bool new_cell = new_block || !std::equal(k.begin() + 3, k.end(), keyed[i - 1].first.begin() + 3);
+    const bool new_cell = new_block || !std::equal(k.begin() + 3, k.begin() + 6, keyed[i - 1].first.begin() + 3);
     if (new_block) {
       blocks.push_back({(Eigen::Vector3d(k[0], k[1], k[2]).array() + 0.5) * 4.0 * cell,
                         static_cast<int>(cells.size()), static_cast<int>(cells.size())});
