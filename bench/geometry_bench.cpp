@@ -75,6 +75,16 @@ std::string framePath() {
   const std::string path = shared + "/pointclouds/pcl_grabber_sequence/frame_20121214T142255.814212.pcd";
   return std::filesystem::exists(path) ? path : std::string();
 }
+// Reads that frame into `cloud`, or says it is missing and skips the benchmark.
+bool loadFrame(benchmark::State& state, PointCloud& cloud) {
+  const std::string path = framePath();
+  if (path.empty()) {
+    state.SkipWithError("missing the shared folder's pointclouds/pcl_grabber_sequence");
+    return false;
+  }
+  cloud = readPcd(path);
+  return true;
+}
 Eigen::Isometry3d cameraPose() {
   Eigen::Isometry3d X_WC = Eigen::Isometry3d::Identity();
   X_WC.linear() << 0, 0, -1, 1, 0, 0, 0, -1, 0;
@@ -91,12 +101,8 @@ OccupancyMapOptions frameMapOptions(InsertMode mode) {
 
 // A new 640×480 frame into the map (ray casting, or occupied only) and the voxel index rebuilt for it.
 void BM_FrameUpdate640x480(benchmark::State& state) {
-  const std::string path = framePath();
-  if (path.empty()) {
-    state.SkipWithError("missing the shared folder's pointclouds/pcl_grabber_sequence");
-    return;
-  }
-  const PointCloud cloud = readPcd(path);
+  PointCloud cloud;
+  if (!loadFrame(state, cloud)) return;
   const RobotModel model = loadModel();
   ProximityOptions options;
   options.self_collision = false;
@@ -116,12 +122,8 @@ void BM_FrameUpdate640x480(benchmark::State& state) {
 // (OcTree::insertPointCloud with its defaults), without an index. Counts how the occupied voxels of
 // irk's ray casting differ from OctoMap's.
 void BM_FrameOctomapRays640x480(benchmark::State& state) {
-  const std::string path = framePath();
-  if (path.empty()) {
-    state.SkipWithError("missing the shared folder's pointclouds/pcl_grabber_sequence");
-    return;
-  }
-  const PointCloud cloud = readPcd(path);
+  PointCloud cloud;
+  if (!loadFrame(state, cloud)) return;
   const Eigen::Isometry3d X_WC = cameraPose();
   octomap::Pointcloud scan;
   for (const Eigen::Vector3f& p : cloud.points) {
