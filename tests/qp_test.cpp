@@ -308,6 +308,14 @@ TEST(QpSolver, InfeasibleProblemsSayInfeasible) {
   p.reset();
   p.addInequality(Eigen::RowVector2d(0, 0), -1.0, kInf);
   EXPECT_EQ(solver.solve(p).status, QpStatus::kOptimal);
+  // Equal infinite sides ask for a value no x reaches: on a row, on a bound.
+  p.reset();
+  p.addInequality(Eigen::RowVector2d(1, 0), kInf, kInf);
+  EXPECT_EQ(solver.solve(p).status, QpStatus::kInfeasible);
+  p.reset();
+  p.lower[1] = -kInf;
+  p.upper[1] = -kInf;
+  EXPECT_EQ(solver.solve(p).status, QpStatus::kInfeasible);
 }
 
 TEST(QpSolver, EqualSidesActAsEqualities) {
@@ -336,6 +344,18 @@ TEST(QpSolver, InvalidInputs) {
   EXPECT_EQ(solver.solve(p).status, QpStatus::kInvalidInput);
   p.reset();
   p.addInequality(Eigen::RowVector2d(1, 0), NAN, 1.0);
+  EXPECT_EQ(solver.solve(p).status, QpStatus::kInvalidInput);
+  // A row too large to scale (its squared norm overflows): invalid when it has a side, ignored
+  // when it has none.
+  p.reset();
+  p.addInequality(Eigen::RowVector2d(1e200, 1), 0.0, kInf);
+  EXPECT_EQ(solver.solve(p).status, QpStatus::kInvalidInput);
+  p.reset();
+  p.addInequality(Eigen::RowVector2d(1e200, 1), -kInf, kInf);
+  EXPECT_EQ(solver.solve(p).status, QpStatus::kOptimal);
+  // An infinite entry is invalid whether or not the row has a side.
+  p.reset();
+  p.addInequality(Eigen::RowVector2d(kInf, 1), -kInf, kInf);
   EXPECT_EQ(solver.solve(p).status, QpStatus::kInvalidInput);
   p.reset();
   p.addEquality(Eigen::RowVector2d(1, 0), 0.0);
