@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <random>
 
 #include "irk/geometry/occupancy_map.hpp"
@@ -101,6 +102,40 @@ TEST(VoxelIndex, TheNearestSectionIsTheBruteForceNearestVoxelAndKeptVoxelsAreThi
       }
       EXPECT_GT(visited, 0);
     }
+  }
+}
+
+// Of voxels at the same distance, a section takes the first in the index's order, whatever the
+// order the cells are visited in. Two voxels mirror each other across the axis (the same squared
+// distance to the last bit) in two cells; the cell of the later one also holds a voxel right under
+// the axis (in the next section), so it is visited first.
+TEST(VoxelIndex, TiesGoToTheFirstVoxelInTheIndexWhateverTheOrderOfCells) {
+  OccupancyMapOptions options;
+  options.resolution = 0.02;
+  options.mode = InsertMode::kOccupiedOnly;
+  OccupancyMap map(options);
+  PointCloud cloud;
+  cloud.points = {{-0.13f, -0.05f, 0.01f}, {-0.13f, 0.05f, 0.01f}, {-0.11f, 0.01f, 0.01f}};
+  map.insert(cloud);
+  VoxelIndex index;
+  index.build(map);
+  ASSERT_EQ(index.centres.size(), 3u);
+  const Vector3d a(-0.25, 0.0, 0.2), b(0.27, 0.0, 0.2);
+  SectionWitness out[16];
+  int visited = 0;
+  const int n = querySections(index, a, b, 0.0, Eigen::Isometry3d::Identity(), 0.3, 4, 0.0, out, visited);
+  ASSERT_EQ(n, 2);
+  // The voxel of section 0 is the first of the mirrored pair in the index.
+  int first = -1;
+  for (int v = 0; v < 3 && first < 0; ++v) {
+    if (std::abs(index.centres[v].x() + 0.13f) < 1e-6f) first = v;
+  }
+  ASSERT_GE(first, 0);
+  EXPECT_LT(index.centres[first].y(), 0.0f);  // its cell sorts before the other's
+  for (int k = 0; k < n; ++k) {
+    if (out[k].section != 0) continue;
+    EXPECT_LT((out[k].voxel_W - index.centres[first].cast<double>()).norm(), 1e-9)
+        << "took " << out[k].voxel_W.transpose();
   }
 }
 

@@ -79,7 +79,9 @@ struct Best {
 
 // The traversal both queries share: cells bounded by their distance to the capsule a–b of radius
 // r (a lower bound for any shape inside it), nearest bands first; `measure(v, s, a, ab, best,
-// best_core2)` measures voxel v for section s. `measure` may only lower best[s].distance.
+// best_core2)` measures voxel v for section s, called only when v is nearer than the section's
+// best by the squared core distance (or as near and first in the index). `measure` may only lower
+// best[s].distance.
 template <class Measure>
 int querySectionsWith(VoxelIndex& index, const Eigen::Vector3d& a_W, const Eigen::Vector3d& b_W, double radius,
                       const Eigen::Isometry3d& X, double reach, int sections, double thinning, SectionWitness* out,
@@ -99,6 +101,10 @@ int querySectionsWith(VoxelIndex& index, const Eigen::Vector3d& a_W, const Eigen
   constexpr int kChunk = 64;  // a cell's 4×4×4 voxels
   float core2_of[kChunk], u_of[kChunk];
   int section_of[kChunk];
+  // Per section, the index of its voxel: of two at the same distance, the one first in the index
+  // wins, whatever the order the cells are visited in.
+  int best_voxel[16];
+  std::fill(best_voxel, best_voxel + 16, std::numeric_limits<int>::max());
   auto closest = [&](const Eigen::Vector3d& p, double& u) {
     u = len2 > 0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
     return a + u * ab;
@@ -183,8 +189,11 @@ int querySectionsWith(VoxelIndex& index, const Eigen::Vector3d& a_W, const Eigen
               (zs - a_f.z() - u * ab_f.z()).square();
       Eigen::Map<Eigen::ArrayXi>(section_of, length) = (u * sections_f).cast<int>().min(sections - 1);
       for (int v = 0; v < length; ++v) {
-        const int s = section_of[v];
-        if (core2_of[v] < best_core2[s]) measure(begin + first + v, s, core2_of[v], best[s], best_core2[s]);
+        const int s = section_of[v], voxel = begin + first + v;
+        if (core2_of[v] < best_core2[s] || (core2_of[v] == best_core2[s] && voxel < best_voxel[s])) {
+          measure(voxel, s, core2_of[v], best[s], best_core2[s]);
+          best_voxel[s] = voxel;
+        }
       }
     }
   }
@@ -216,7 +225,6 @@ int querySections(VoxelIndex& index, const Eigen::Vector3d& a_W, const Eigen::Ve
   const double len2 = ab.squaredNorm(), half = 0.5 * index.resolution;
   return querySectionsWith(index, a_W, b_W, radius, X, reach, sections, thinning, out, voxels_visited,
                            [&](int v, int, float core2, Best& best, float& best_core2) {
-                             if (core2 >= best_core2) return;
                              // Recomputed in double for the witness.
                              const Eigen::Vector3d p = index.centres[v].cast<double>();
                              const double u = len2 > 0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
