@@ -201,8 +201,11 @@ TEST_F(RunCommand, BenchGrowthTimesTheStepAgainstJointsAndRowsAndWritesItsCharts
   EXPECT_EQ(j["obstacle_rows"]["rows"], nlohmann::json({0, 8, 16, 32, 64})) << "each witness within reach is a row";
   for (const char* curve : {"joints", "obstacle_rows"}) {
     for (const nlohmann::json& c : j[curve]["costs"]) {
-      EXPECT_GT(c["step_ns"].get<double>(), 0.0);
-      EXPECT_GT(c["step_ns"].get<double>(), 0.5 * c["qp_alone_ns"].get<double>()) << "the QP is part of the step";
+      // Times only: positive and finite (no comparison of two times: a loaded machine reorders them).
+      for (const char* key : {"step_ns", "qp_alone_ns"}) {
+        EXPECT_GT(c[key].get<double>(), 0.0) << key;
+        EXPECT_TRUE(std::isfinite(c[key].get<double>())) << key;
+      }
     }
   }
   EXPECT_TRUE(std::isfinite(j["joints"]["exponent_irk"].get<double>()));
