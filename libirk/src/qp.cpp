@@ -122,7 +122,6 @@ QpSolver::QpSolver(const QpDimensions& dims, const QpSettings& settings)
   QpProblem check(dims);  // validates the dimensions
   n_ = dims.variables;
   const int max_eq = dims.max_equalities + dims.max_inequalities + n_;
-  max_ids_ = max_eq + 2 * dims.max_inequalities + 2 * n_;
   eq_normal_.resize(n_, max_eq);
   eq_products_.resize(n_, max_eq);
   eq_rhs_.resize(max_eq);
@@ -147,7 +146,7 @@ QpSolver::QpSolver(const QpDimensions& dims, const QpSettings& settings)
   x_unc_.resize(n_);
   tmp_.resize(n_);
   active_.reserve(n_ + 1);
-  is_active_.resize(max_ids_);
+  is_active_.resize(max_eq + 2 * dims.max_inequalities + 2 * n_);  // every id
   previous_kind_.reserve(n_);
   previous_index_.reserve(n_);
   previous_side_.reserve(n_);
@@ -164,7 +163,7 @@ void QpSolver::clearWarmStart() {
 }
 
 namespace {
-// The squared norm of n entries a stride apart, and whether they are all finite.
+// The squared norm of n entries a stride apart; whether they are all finite.
 inline double squaredNorm(const double* v, int n, int stride) {
   double s = 0.0;
   for (int k = 0; k < n; ++k) s += v[k * stride] * v[k * stride];
@@ -339,28 +338,27 @@ QpStatus QpSolver::prepare(const QpProblem& p) {
 
 double QpSolver::rhsOf(int id) const {
   if (id < num_eq_) return eq_rhs_[id];
-  id -= num_eq_;
-  if (id < 2 * num_in_) return id % 2 == 0 ? in_lower_[id / 2] : -in_upper_[id / 2];
-  id -= 2 * num_in_;
-  return id % 2 == 0 ? bound_lower_[id / 2] : -bound_upper_[id / 2];
+  const Side s = sideOf(id);
+  if (s.bound) return s.upper ? -bound_upper_[s.index] : bound_lower_[s.index];
+  return s.upper ? -in_upper_[s.index] : in_lower_[s.index];
 }
 
 // n_idᵀ v.
 template <int N>
 double QpSolver::dotNormal(int id, const double* v) const {
   if (id < num_eq_) return dot<N>(eq_normal_.col(id).data(), v, n_);
-  id -= num_eq_;
-  if (id < 2 * num_in_) {
+  const Side s = sideOf(id);
+  double value;
+  if (s.bound) {
+    value = v[s.index];
+  } else {
     const int n = N > 0 ? N : n_;
-    const int i = id / 2;
-    const double* row = c_data_ + i;
-    double s = 0.0;
-    for (int k = 0; k < n; ++k) s += row[k * c_ld_] * v[k];
-    s *= in_scale_[i];
-    return id % 2 == 0 ? s : -s;
+    const double* row = c_data_ + s.index;
+    value = 0.0;
+    for (int k = 0; k < n; ++k) value += row[k * c_ld_] * v[k];
+    value *= in_scale_[s.index];
   }
-  id -= 2 * num_in_;
-  return id % 2 == 0 ? v[id / 2] : -v[id / 2];
+  return s.upper ? -value : value;
 }
 
 // For the row `id`: d = Jᵀn. Returns true when n depends on the active rows (d's tail, after the
@@ -370,25 +368,20 @@ bool QpSolver::projectNormal(int id) {
   const int n = N > 0 ? N : n_;
   const double* J = J_.data();
   double* d = d_.data();
-  if (id >= num_eq_ + 2 * num_in_) {  // a bound: d is a row of J
-    const int b = id - num_eq_ - 2 * num_in_;
-    const int j = b / 2;
-    const double sign = b % 2 == 0 ? 1.0 : -1.0;
-    for (int k = 0; k < n; ++k) d[k] = sign * J[j + k * n];
+  if (id < num_eq_) {
+    const double* v = eq_normal_.col(id).data();
+    for (int k = 0; k < n; ++k) d[k] = dot<N>(J + k * n, v, n);
+    return dependent<N>();
+  }
+  const Side s = sideOf(id);
+  const double sign = s.upper ? -1.0 : 1.0;
+  if (s.bound) {  // d is a row of J
+    for (int k = 0; k < n; ++k) d[k] = sign * J[s.index + k * n];
   } else {
-    const double* v;
-    double sign = 1.0;
-    if (id < num_eq_) {
-      v = eq_normal_.col(id).data();
-    } else {
-      const int i = (id - num_eq_) / 2;
-      double* row = row_.data();
-      const double* c = c_data_ + i;
-      for (int k = 0; k < n; ++k) row[k] = c[k * c_ld_] * in_scale_[i];
-      v = row;
-      if ((id - num_eq_) % 2 != 0) sign = -1.0;
-    }
-    for (int k = 0; k < n; ++k) d[k] = sign * dot<N>(J + k * n, v, n);
+    double* row = row_.data();
+    const double* c = c_data_ + s.index;
+    for (int k = 0; k < n; ++k) row[k] = c[k * c_ld_] * in_scale_[s.index];
+    for (int k = 0; k < n; ++k) d[k] = sign * dot<N>(J + k * n, row, n);
   }
   return dependent<N>();
 }
@@ -539,22 +532,21 @@ void QpSolver::subproblemSolution(const QpProblem& p) {
   }
 }
 
-// Takes row `id` as an equality with a full primal step. Returns 1 when it joined the active set,
-// 0 when it depends on the active rows and holds already, −1 when it depends on them and does not.
+// Takes row `id` as an equality with a full primal step. Returns false, changing nothing, when it
+// depends on the active rows.
 template <int N>
-int QpSolver::takeAsEquality(int id) {
+bool QpSolver::takeAsEquality(int id) {
   const int n = N > 0 ? N : n_;
   const int q = q_;
-  const bool dependent = projectNormal<N>(id);
+  if (projectNormal<N>(id)) return false;
   stepDirections<N>();
   const double residual = rhsOf(id) - dotNormal<N>(id, x_.data());
-  if (dependent) return std::abs(residual) <= settings_.feasibility_tolerance ? 0 : -1;
   const double t = residual / dotNormal<N>(id, z_.data());
   for (int i = 0; i < n; ++i) x_[i] += t * z_[i];
   for (int k = 0; k < q; ++k) u_[k] -= t * r_[k];
   addToActive<N>(id, nullptr, 0);
   u_[q] = t;
-  return 1;
+  return true;
 }
 
 void QpSolver::finish(const QpProblem& p, QpStatus status) {
@@ -590,18 +582,13 @@ void QpSolver::finish(const QpProblem& p, QpStatus status) {
       continue;
     }
     ++result_.active_inequalities;
-    int kind = kIneq, index = id - num_eq_;
-    if (index >= 2 * num_in_) {
-      kind = kBound;
-      index -= 2 * num_in_;
-    }
-    const int side = index % 2 == 0 ? 1 : -1;
-    index /= 2;
-    const double value = u_[k] * side * (kind == kIneq ? in_scale_[index] : 1.0);
-    (kind == kIneq ? result_.inequality_multipliers : result_.bound_multipliers)[index] += value;
+    const Side s = sideOf(id);
+    const int side = s.upper ? -1 : 1;
+    const double value = u_[k] * side * (s.bound ? 1.0 : in_scale_[s.index]);
+    (s.bound ? result_.bound_multipliers : result_.inequality_multipliers)[s.index] += value;
     if (status == QpStatus::kOptimal) {
-      previous_kind_.push_back(kind);
-      previous_index_.push_back(index);
+      previous_kind_.push_back(s.bound ? kBound : kIneq);
+      previous_index_.push_back(s.index);
       previous_side_.push_back(side);
     }
   }
@@ -701,7 +688,7 @@ void QpSolver::solveFor(const QpProblem& p, bool warm_start) {
                  std::isfinite(s == 0 ? bound_lower_[index] : bound_upper_[index])) {
         id = bound_base + 2 * index + s;
       }
-      if (id >= 0 && !is_active_[id] && takeAsEquality<N>(id) > 0) added = true;
+      if (id >= 0 && !is_active_[id] && takeAsEquality<N>(id)) added = true;
     }
     // The full steps leave x and u the solution of the subproblem with these rows as equalities.
     // Rows whose multiplier came out negative leave, the most negative first, each time re-solving.

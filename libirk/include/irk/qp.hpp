@@ -121,7 +121,7 @@ class QpSolver {
   // The solve for n = N variables (N = 0: n_ at run time); the fixed sizes let loops unroll.
   template <int N> void solveFor(const QpProblem& p, bool warm_start);
   template <int N> QpStatus prepare(const QpProblem& p);
-  template <int N> int takeAsEquality(int id);
+  template <int N> bool takeAsEquality(int id);
   template <int N> bool projectNormal(int id);
   template <int N> void stepDirections();
   template <int N> bool dependent() const;
@@ -130,6 +130,18 @@ class QpSolver {
   template <int N> void subproblemSolution(const QpProblem& p);
   template <int N> double dotNormal(int id, const double* v) const;
   double rhsOf(int id) const;
+  // The side behind an id ≥ num_eq_: of a bound or of a row of C, its index, and which side.
+  struct Side {
+    bool bound;
+    int index;
+    bool upper;
+  };
+  Side sideOf(int id) const {
+    id -= num_eq_;
+    const bool bound = id >= 2 * num_in_;
+    if (bound) id -= 2 * num_in_;
+    return {bound, id / 2, id % 2 != 0};
+  }
   void finish(const QpProblem& p, QpStatus status);
 
   QpDimensions dims_;
@@ -137,7 +149,6 @@ class QpSolver {
   QpResult result_;
 
   int n_ = 0;
-  int max_ids_ = 0;
   // Equality rows, scaled to unit norm (columns of eq_normal_), with their right-hand sides, the
   // scale 1/‖row‖ that maps their multipliers back, and where they came from.
   Eigen::MatrixXd eq_normal_;
