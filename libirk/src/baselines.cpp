@@ -215,13 +215,8 @@ const StepResult& BaselineController::Impl::step(const Eigen::Ref<const Eigen::V
       res.qp_iterations = r.iterations;
       res.qp_status = r.status;
       if (r.status == QpStatus::kOptimal) {
-        // A bound binds where its multiplier is not zero (as in the controller); the solver meets
-        // the bounds to its tolerance, and projecting onto the box is not a binding of its own.
-        constexpr double tol = 1e-9;
-        for (int i = 0; i < m; ++i) {
-          if (r.bound_multipliers[i] > tol) res.binding |= bindingFlag(bounds_.lower_source[i]);
-          if (r.bound_multipliers[i] < -tol) res.binding |= bindingFlag(bounds_.upper_source[i]);
-        }
+        // Projecting onto the box removes the solver's rounding; it is not a binding of its own.
+        res.binding |= detail::boundBindings(r.bound_multipliers, bounds_);
         qdot = r.x.cwiseMax(bounds_.lower).cwiseMin(bounds_.upper);
       } else {
         res.rung = Rung::kBrake;

@@ -352,13 +352,8 @@ struct Controller::Impl {
   // The binding families of solution r, and (into result.binding_links) the links whose safety
   // rows bind.
   unsigned bindingOf(const QpResult& r, int escape_begin, int rows) {
-    constexpr double tol = 1e-9;
-    unsigned flags = 0;
-    for (int j = 0; j < model.numJoints(); ++j) {
-      const double w = r.bound_multipliers[j];
-      if (w > tol) flags |= bindingFlag(bounds.lower_source[j]);
-      if (w < -tol) flags |= bindingFlag(bounds.upper_source[j]);
-    }
+    constexpr double tol = detail::kBindingTolerance;
+    unsigned flags = detail::boundBindings(r.bound_multipliers, bounds);
     std::fill(result.binding_links.begin(), result.binding_links.end(), std::uint8_t{0});
     for (int k = 0; k < escape_begin; ++k) {
       if (std::abs(r.inequality_multipliers[k]) <= tol) continue;

@@ -98,5 +98,15 @@ bool beginStep(const RobotModel& model, const JointBoundOptions& bounds, double 
   return true;
 }
 
+unsigned boundBindings(const Eigen::VectorXd& bound_multipliers, const JointBounds& bounds) {
+  unsigned flags = 0;
+  for (std::size_t j = 0; j < bounds.lower_source.size(); ++j) {
+    const double w = bound_multipliers[static_cast<Eigen::Index>(j)];
+    if (w > kBindingTolerance) flags |= bindingFlag(bounds.lower_source[j]);
+    if (w < -kBindingTolerance) flags |= bindingFlag(bounds.upper_source[j]);
+  }
+  return flags;
+}
+
 }  // namespace detail
 }  // namespace irk

@@ -67,4 +67,12 @@ bool beginStep(const RobotModel& model, const JointBoundOptions& bounds, double 
                const Eigen::Ref<const Eigen::VectorXd>& qdot_prev, const TaskReference& reference,
                const std::vector<Witness>& witnesses, StepResult& result);
 
+/// A QP's multipliers count as non-zero (a row or bound binds) beyond this.
+constexpr double kBindingTolerance = 1e-9;
+
+/// The binding flags of the joint bounds at a QP solution whose first variables are the joints: a
+/// bound binds where its multiplier is not zero (the solver meets a bound only to its tolerance,
+/// so where q̇ sits is no test).
+unsigned boundBindings(const Eigen::VectorXd& bound_multipliers, const JointBounds& bounds);
+
 }  // namespace irk::detail
