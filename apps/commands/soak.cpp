@@ -346,8 +346,9 @@ SoakReport runSoak(const SoakArgs& args, std::ostream& out) {
     const auto c1 = std::chrono::steady_clock::now();
     const StepResult& r = controller->step(q, qdot_prev, reference, witnesses);
     const auto c2 = std::chrono::steady_clock::now();
-    step_us->add(std::chrono::duration<double, std::micro>(c2 - c1).count());
-    (*step_us_by_rung)[static_cast<std::size_t>(r.rung)].add(std::chrono::duration<double, std::micro>(c2 - c1).count());
+    const double step_time_us = std::chrono::duration<double, std::micro>(c2 - c1).count();
+    step_us->add(step_time_us);
+    (*step_us_by_rung)[static_cast<std::size_t>(r.rung)].add(step_time_us);
     cycle_us->add(std::chrono::duration<double, std::micro>(c2 - c0).count());
 
     if (!r.qdot.allFinite()) {
