@@ -41,9 +41,9 @@ TEST(VoxelIndex, HoldsEveryOccupiedVoxelOnceInCellsThatBoundThem) {
   const OccupancyMap map = randomMap(rng, 3000, 0.02);
   VoxelIndex index;
   index.build(map);
-  ASSERT_EQ(index.centres.size(), map.numOccupied());
+  ASSERT_EQ(index.xs.size(), map.numOccupied());
   std::vector<Vector3d> expected = map.occupiedCentres(), got;
-  for (const Eigen::Vector3f& c : index.centres) got.push_back(c.cast<double>());
+  for (int v = 0; v < index.size(); ++v) got.push_back(index.centre(v).cast<double>());
   auto order = [](const Vector3d& x, const Vector3d& y) {
     return std::lexicographical_compare(x.data(), x.data() + 3, y.data(), y.data() + 3);
   };
@@ -58,12 +58,12 @@ TEST(VoxelIndex, HoldsEveryOccupiedVoxelOnceInCellsThatBoundThem) {
       const auto& cell = index.cells[static_cast<std::size_t>(j)];
       voxels += cell.end - cell.begin;
       for (int v = cell.begin; v < cell.end; ++v) {
-        EXPECT_LE((index.centres[static_cast<std::size_t>(v)].cast<double>() - cell.centre).norm(), cell.radius + 1e-9);
+        EXPECT_LE((index.centre(v).cast<double>() - cell.centre).norm(), cell.radius + 1e-9);
       }
     }
   }
   EXPECT_EQ(cells, static_cast<int>(index.cells.size()));
-  EXPECT_EQ(voxels, static_cast<int>(index.centres.size()));
+  EXPECT_EQ(voxels, index.size());
 }
 
 TEST(VoxelIndex, TheNearestSectionIsTheBruteForceNearestVoxelAndKeptVoxelsAreThinned) {
@@ -119,7 +119,7 @@ TEST(VoxelIndex, TiesGoToTheFirstVoxelInTheIndexWhateverTheOrderOfCells) {
   map.insert(cloud);
   VoxelIndex index;
   index.build(map);
-  ASSERT_EQ(index.centres.size(), 3u);
+  ASSERT_EQ(index.xs.size(), 3u);
   const Vector3d a(-0.25, 0.0, 0.2), b(0.27, 0.0, 0.2);
   SectionWitness out[16];
   int visited = 0;
@@ -128,13 +128,13 @@ TEST(VoxelIndex, TiesGoToTheFirstVoxelInTheIndexWhateverTheOrderOfCells) {
   // The voxel of section 0 is the first of the mirrored pair in the index.
   int first = -1;
   for (int v = 0; v < 3 && first < 0; ++v) {
-    if (std::abs(index.centres[v].x() + 0.13f) < 1e-6f) first = v;
+    if (std::abs(index.centre(v).x() + 0.13f) < 1e-6f) first = v;
   }
   ASSERT_GE(first, 0);
-  EXPECT_LT(index.centres[first].y(), 0.0f);  // its cell sorts before the other's
+  EXPECT_LT(index.centre(first).y(), 0.0f);  // its cell sorts before the other's
   for (int k = 0; k < n; ++k) {
     if (out[k].section != 0) continue;
-    EXPECT_LT((out[k].voxel_W - index.centres[first].cast<double>()).norm(), 1e-9)
+    EXPECT_LT((out[k].voxel_W - index.centre(first).cast<double>()).norm(), 1e-9)
         << "took " << out[k].voxel_W.transpose();
   }
 }

@@ -27,10 +27,14 @@ void VoxelIndex::build(const OccupancyMap& map) {
     keyed.push_back({{floorDiv(c.x(), 4), floorDiv(c.y(), 4), floorDiv(c.z(), 4), c.x(), c.y(), c.z(), v.x(), v.y(), v.z()}, i});
   }
   std::sort(keyed.begin(), keyed.end());
-  centres.clear();
+  xs.clear();
+  ys.clear();
+  zs.clear();
   cells.clear();
   blocks.clear();
-  centres.reserve(keyed.size());
+  xs.reserve(keyed.size());
+  ys.reserve(keyed.size());
+  zs.reserve(keyed.size());
   for (std::size_t i = 0; i < keyed.size(); ++i) {
     const auto& k = keyed[i].first;
     const bool new_block = i == 0 || !std::equal(k.begin(), k.begin() + 3, keyed[i - 1].first.begin());
@@ -44,24 +48,19 @@ void VoxelIndex::build(const OccupancyMap& map) {
                        static_cast<int>(i)});
       blocks.back().end = static_cast<int>(cells.size());
     }
-    centres.push_back(raw[keyed[i].second].cast<float>());
+    const Eigen::Vector3f centre = raw[keyed[i].second].cast<float>();
+    xs.push_back(centre.x());
+    ys.push_back(centre.y());
+    zs.push_back(centre.z());
     cells.back().end = static_cast<int>(i + 1);
-  }
-  xs.resize(centres.size());
-  ys.resize(centres.size());
-  zs.resize(centres.size());
-  for (std::size_t v = 0; v < centres.size(); ++v) {
-    xs[v] = centres[v].x();
-    ys[v] = centres[v].y();
-    zs[v] = centres[v].z();
   }
   candidates.clear();
   // Tight spheres: the centroid of each cell's voxels and the farthest of them.
   for (Group& g : cells) {
     Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-    for (int v = g.begin; v < g.end; ++v) mean += centres[v].cast<double>();
+    for (int v = g.begin; v < g.end; ++v) mean += centre(v).cast<double>();
     g.centre = mean / static_cast<double>(g.end - g.begin);
-    for (int v = g.begin; v < g.end; ++v) g.radius = std::max(g.radius, (centres[v].cast<double>() - g.centre).norm());
+    for (int v = g.begin; v < g.end; ++v) g.radius = std::max(g.radius, (centre(v).cast<double>() - g.centre).norm());
   }
   candidates.reserve(cells.size());
   ordered.resize(cells.size());
@@ -226,7 +225,7 @@ int querySections(VoxelIndex& index, const Eigen::Vector3d& a_W, const Eigen::Ve
   return querySectionsWith(index, a_W, b_W, radius, X, reach, sections, thinning, out, voxels_visited,
                            [&](int v, int, float core2, Best& best, float& best_core2) {
                              // Recomputed in double for the witness.
-                             const Eigen::Vector3d p = index.centres[v].cast<double>();
+                             const Eigen::Vector3d p = index.centre(v).cast<double>();
                              const double u = len2 > 0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
                              const Eigen::Vector3d q = a + u * ab;
                              best_core2 = core2;
@@ -247,13 +246,13 @@ int querySectionsHull(VoxelIndex& index, const HullDistance& hull, const Eigen::
                              // The capsule contains the hull: its distance bounds the hull's below.
                              const double lower = std::sqrt(static_cast<double>(core2)) - radius - half;
                              if (lower >= best.distance) return;
-                             const Eigen::Vector3d p = to_link * index.centres[v].cast<double>();
+                             const Eigen::Vector3d p = to_link * index.centre(v).cast<double>();
                              if (hull.boxLowerBound(p) - half >= best.distance) return;
                              Eigen::Vector3d on_hull;
                              const double d = hull.distance(p, best.distance + half, on_hull) - half;
                              if (d >= best.distance) return;
                              best.distance = d;
-                             best.voxel = index.centres[v].cast<double>();
+                             best.voxel = index.centre(v).cast<double>();
                              best.on_link = to_link.inverse() * on_hull;
                            });
 }

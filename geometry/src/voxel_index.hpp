@@ -23,8 +23,11 @@ struct VoxelIndex {
     double radius = 0;   // of a sphere about centre holding every voxel centre of the group
   };
   double cell = 0.08, resolution = 0.02;
-  std::vector<Eigen::Vector3f> centres;  // float: half the memory traffic of the inner loop
-  std::vector<float> xs, ys, zs;          // the same by coordinate, for the vectorised distances
+  // The voxel centres by coordinate (float: half the memory traffic of the inner loop; separate
+  // arrays: the distances of a cell's voxels are computed four at a time).
+  std::vector<float> xs, ys, zs;
+  int size() const { return static_cast<int>(xs.size()); }
+  Eigen::Vector3f centre(int v) const { return {xs[v], ys[v], zs[v]}; }
   std::vector<Group> cells, blocks;
   std::vector<std::pair<double, int>> candidates, ordered;  // scratch for queries, sized at build
   std::vector<int> bands;
