@@ -18,11 +18,15 @@ void paperTaskGains(TaskOptions& task, double dt) {
   task.orientation_gain = 1.0 / dt;
 }
 
+std::size_t TimeHistogram::binOf(double us) {
+  const double b = std::log(std::max(us, kLow) / kLow) / std::log(kRatio);
+  return static_cast<std::size_t>(std::min(b, static_cast<double>(kBins - 1)));
+}
+
 void TimeHistogram::add(double us) {
   ++count_;
   max_ = std::max(max_, us);
-  const double b = std::log(std::max(us, kLow) / kLow) / std::log(kRatio);
-  ++bins_[static_cast<std::size_t>(std::min(b, static_cast<double>(kBins - 1)))];
+  ++bins_[binOf(us)];
 }
 
 double TimeHistogram::percentile(double p) const {
@@ -38,10 +42,8 @@ double TimeHistogram::percentile(double p) const {
 }
 
 std::int64_t TimeHistogram::countAbove(double us) const {
-  const double b = std::log(std::max(us, kLow) / kLow) / std::log(kRatio);
-  const auto first = static_cast<std::size_t>(std::min(b, static_cast<double>(kBins - 1))) + 1;
   std::int64_t n = 0;
-  for (std::size_t k = first; k < kBins; ++k) n += bins_[k];
+  for (std::size_t k = binOf(us) + 1; k < kBins; ++k) n += bins_[k];
   return n;
 }
 

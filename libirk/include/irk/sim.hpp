@@ -45,6 +45,7 @@ class TimeHistogram {
  private:
   static constexpr double kLow = 0.1, kRatio = 1.005;
   static constexpr std::size_t kBins = 3300;  // 0.1 µs · 1.005^3300 > 1 s
+  static std::size_t binOf(double us);
   std::array<std::int64_t, kBins> bins_{};
   std::int64_t count_ = 0;
   double max_ = 0.0;
