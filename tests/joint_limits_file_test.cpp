@@ -20,11 +20,12 @@ namespace fs = std::filesystem;
 class JointLimitsFile : public ::testing::Test {
  protected:
   std::string write(const std::string& text) {
-    // One file per process: ctest runs the tests of this file in parallel processes.
-    const fs::path path = fs::temp_directory_path() / ("irk_joint_limits_test_" + std::to_string(::getpid()) + ".yaml");
-    std::ofstream(path) << text;
-    return path.string();
+    std::ofstream(path_) << text;
+    return path_.string();
   }
+  void TearDown() override { fs::remove(path_); }
+  // One file per process: ctest runs the tests of this file in parallel processes.
+  const fs::path path_ = fs::temp_directory_path() / ("irk_joint_limits_test_" + std::to_string(::getpid()) + ".yaml");
   std::string errorOf(const std::string& text) {
     ModelOptions options;
     try {

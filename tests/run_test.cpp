@@ -571,10 +571,14 @@ nlohmann::json expectSoakPasses(const std::string& scenario, const std::string& 
                                 std::vector<std::string> extra = {}) {
   std::vector<std::string> args = {"soak", scenario, "--cycles", "100000", "--seed", "5", "--json", json};
   args.insert(args.end(), extra.begin(), extra.end());
+  // The name holds the test's pid, which a later run can get again: a file left by a run that
+  // stopped early would make this soak refuse to replace it.
+  std::filesystem::remove(json);
   const auto r = irk(args);
   EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
   if (r.exit_code != 0) return {};
   const nlohmann::json s = nlohmann::json::parse(std::ifstream(json));
+  std::filesystem::remove(json);
   EXPECT_TRUE(s["passed"].get<bool>());
   EXPECT_EQ(s["cycles"].get<long>(), 100000);
   EXPECT_LE(s["max_jerk_excess"].get<double>(), 1e-6);
