@@ -368,6 +368,14 @@ std::vector<Refused> refusedProbes() {
                scenario("name: " + std::string(100000, '[') + std::string(100000, ']') + "\n")});
   p.push_back({"an alias that repeats an obstacle", {"run", "@s.yaml", "-o", "@out"}, {"obstacles[1].name", "'disc'"},
                scenario(edited("obstacles:\n" + kDisc, "obstacles:\n  - &o {name: disc, shape: sphere, radius: 0.1, pose: {position: [3.1, -0.65, 0]}}\n  - *o\n"))});
+  // yaml-cpp 0.7's LoadAll never ends on a stray ',' in block context, filling memory (found by
+  // fuzzing): the reader counts documents itself.
+  p.push_back({"a stray comma", {"run", "@s.yaml", "-o", "@out"}, {"s.yaml", "malformed YAML", "line 1", "unexpected ','"},
+               scenario(",\n")});
+  p.push_back({"a stray comma before the keys", {"run", "@s.yaml", "-o", "@out"}, {"s.yaml", "malformed YAML", "line 2", "','"},
+               scenario("# a comment\n ,\n" + kBase)});
+  p.push_back({"a stray comma in a second document", {"run", "@s.yaml", "-o", "@out"}, {"s.yaml", "line 4", "second YAML document"},
+               scenario("name: a\nrobot: b\ncontroller: {}\n---\n,\n")});
   p.push_back({"malformed YAML", {"run", "@s.yaml", "-o", "@out"}, {"s.yaml", "malformed YAML"}, scenario("name: [unclosed\n")});
   p.push_back({"1001 obstacles", {"run", "@s.yaml", "-o", "@out"}, {"obstacles", "1001", "1000"},
                scenario(edited("obstacles:\n" + kDisc, "obstacles:\n" + [] {

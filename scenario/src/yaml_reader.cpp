@@ -1,8 +1,12 @@
 #include "yaml_reader.hpp"
 
+#include <yaml-cpp/eventhandler.h>
+
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <optional>
+#include <sstream>
 
 #include "irk/errors.hpp"
 #include "irk/files.hpp"
@@ -20,6 +24,56 @@ std::string shown(const YAML::Node& node) {
   if (node.IsMap()) return "a map";
   return "nothing";
 }
+
+// Counts documents without building them, and stops at the second one. yaml-cpp 0.7's LoadAll
+// never ends on a stray ',' in block context (found by fuzzing; jbeder/yaml-cpp#1040): the parser
+// reports the same empty document at the same place again and again, a null node each time, until
+// memory runs out. A document that starts where the one before it started is that case.
+class DocumentCounter : public YAML::EventHandler {
+ public:
+  struct Second {
+    YAML::Mark mark;
+  };
+  explicit DocumentCounter(const std::string& text) : text_(text) {}
+  void OnDocumentStart(const YAML::Mark& mark) override {
+    if (first_ && first_->pos == mark.pos) {
+      const auto at = static_cast<std::size_t>(mark.pos);
+      const bool printable = at < text_.size() && text_[at] > ' ' && text_[at] < 127;
+      throw YAML::ParserException(
+          mark, printable ? "unexpected '" + std::string(1, text_[at]) + "' (outside a [list] or a {map})"
+                          : std::string("unexpected text"));
+    }
+    if (first_) throw Second{mark};
+    first_ = mark;
+  }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnAlias(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t, const std::string&) override {}
+  void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {}
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {}
+  void OnMapEnd() override {}
+
+ private:
+  const std::string& text_;
+  std::optional<YAML::Mark> first_;
+};
+
+// Where the second document of `text` starts, if it has one.
+// @throws YAML::ParserException on a document yaml-cpp cannot get past.
+std::optional<YAML::Mark> secondDocumentStart(const std::string& text) {
+  std::istringstream stream(text);
+  YAML::Parser parser(stream);
+  DocumentCounter counter(text);
+  try {
+    while (parser.HandleNextDocument(counter)) {
+    }
+  } catch (const DocumentCounter::Second& s) {
+    return s.mark;
+  }
+  return std::nullopt;
+}
 }  // namespace
 
 YAML::Node loadYamlFile(const std::string& path) {
@@ -29,17 +83,19 @@ YAML::Node loadYamlFile(const std::string& path) {
     const auto line = 1 + std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(bad), '\n');
     throw InputError(path + ": line " + std::to_string(line) + ": not valid UTF-8 text");
   }
-  std::vector<YAML::Node> documents;
+  YAML::Node document;
+  std::optional<YAML::Mark> second;
   try {
-    documents = YAML::LoadAll(text);
+    document = YAML::Load(text);  // the first document only
+    second = secondDocumentStart(text);
   } catch (const YAML::Exception& e) {
     throw InputError(path + ": malformed YAML: " + e.what());
   }
-  if (documents.size() > 1) {
-    throw InputError(path + lineOf(documents[1]) +
-                     ": a second YAML document (after '---'): expected one document per file");
+  if (second) {
+    throw InputError(path + " (line " + std::to_string(second->line + 1) +
+                     "): a second YAML document (after '---'): expected one document per file");
   }
-  return documents.empty() ? YAML::Node() : documents.front();
+  return document;
 }
 
 void checkMapKeys(const YAML::Node& node, const std::string& file, const std::string& path) {
