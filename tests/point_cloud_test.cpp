@@ -208,6 +208,49 @@ TEST(OccupancyMap, RayCastingFreesWhatTheSensorSeesThrough) {
   EXPECT_TRUE(occupied.isOccupied({1.0, 0.0, 1.0}));
 }
 
+// The map reaches 2^15 voxels from the origin along each axis. A point beyond is left out and
+// counted, in both modes (also one at the float range, which OctoMap's int cast cannot take); a
+// ray cast from beyond the reach is an error; the points within are inserted as before.
+TEST(OccupancyMap, PointsBeyondTheReachAreLeftOutAndCounted) {
+  for (const InsertMode mode : {InsertMode::kOccupiedOnly, InsertMode::kRayCasting}) {
+    OccupancyMapOptions o;
+    o.resolution = 0.02;
+    o.mode = mode;
+    OccupancyMap map(o);
+    const double reach = map.reach();
+    EXPECT_DOUBLE_EQ(reach, 0.02 * 32768);
+    EXPECT_TRUE(map.reaches({-reach, 0, 0}));
+    EXPECT_TRUE(map.reaches({reach - 1e-6, 0, 0}));
+    EXPECT_FALSE(map.reaches({reach, 0, 0}));
+    EXPECT_FALSE(map.reaches({0, -reach - 0.02, 0}));
+    EXPECT_FALSE(map.reaches({0, 0, 1e300}));
+    PointCloud cloud;
+    cloud.points = {{0.5f, 0, 1}, {700.0f, 0, 1}, {0, -3.0e38f, 1}, {0.55f, 0, 1}, {0, 0, -656.0f}};
+    EXPECT_EQ(map.insert(cloud), 3u) << static_cast<int>(mode);
+    EXPECT_TRUE(map.isOccupied({0.5, 0, 1}));
+    EXPECT_TRUE(map.isOccupied({0.55, 0, 1}));
+    EXPECT_FALSE(map.isOccupied({700, 0, 1}));  // beyond: not occupied, and no undefined cast
+    EXPECT_EQ(map.numOccupied(), 2u);
+    // Placed by the pose: the same cloud shifted by 600 m leaves one more point out.
+    Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+    X.translation() << -600, 0, 0;
+    EXPECT_EQ(map.insert(cloud, X), 2u);  // 700 - 600 is within; 0.5 - 600 too; the float range and -656 m are not
+  }
+  OccupancyMapOptions o;
+  o.mode = InsertMode::kRayCasting;
+  OccupancyMap map(o);
+  PointCloud cloud;
+  cloud.points = {{0.5f, 0, 1}};
+  cloud.sensor_origin << 0, 0, 800;
+  try {
+    map.insert(cloud);
+    ADD_FAILURE() << "a sensor origin beyond the reach was accepted";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("the sensor origin (0, 0, 800) m lies beyond the map's reach"));
+  }
+  EXPECT_EQ(map.numOccupied(), 0u);
+}
+
 // Both insertions occupy exactly the voxels that hold a point, whatever the order and repetition
 // of the points (brute force: each point's voxel by floor division); the random cloud repeats
 // voxels many times, in runs and scattered, as a camera frame does.

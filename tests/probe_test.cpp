@@ -447,6 +447,18 @@ std::vector<Refused> refusedProbes() {
                both(obstacle("  - {name: c, shape: point_cloud, file: n.xyz}\n"), scenario("nan nan nan\nnan 1 2\n", "n.xyz"))});
   p.push_back({"a point cloud that is garbage", {"run", "@s.yaml", "-o", "@out"}, {"obstacles[0].file", "g.pcd"},
                both(obstacle("  - {name: c, shape: point_cloud, file: g.pcd}\n"), scenario("VERSION x\n", "g.pcd"))});
+  p.push_back({"a point cloud in millimetres", {"run", "@s.yaml", "-o", "@out"},
+               {"obstacles[0].file", "mm.xyz", "obstacle 'c': 2 of 3 points lie beyond the map's reach", "point 2"},
+               both(obstacle("  - {name: c, shape: point_cloud, file: mm.xyz}\n"),
+                    scenario("3.0 -1.0 0.0\n3000 -1000 0\n3020 -1000 0\n", "mm.xyz"))});
+  p.push_back({"a point cloud placed 1000 km away", {"run", "@s.yaml", "-o", "@out"}, {"obstacles[0].file", "3 of 3 points"},
+               obstacle("  - {name: c, shape: point_cloud, file: cloud.xyz, pose: {position: [1e6, 0, 0]}}\n")});
+  p.push_back({"a cloud's rays cast from beyond the reach", {"run", "@s.yaml", "-o", "@out"},
+               {"obstacles[0].file", "v.pcd", "sensor origin (0, 0, 9000) m"},
+               both(obstacle("  - {name: c, shape: point_cloud, file: v.pcd, insert: ray_casting}\n"),
+                    scenario("VERSION .7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 1\nHEIGHT 1\n"
+                             "VIEWPOINT 0 0 9000 1 0 0 0\nPOINTS 1\nDATA ascii\n3.0 -1.0 0.0\n",
+                             "v.pcd"))});
   p.push_back({"a cloud resolution of 1e-300", {"run", "@s.yaml", "-o", "@out"}, {"obstacles[0].resolution"},
                obstacle("  - {name: c, shape: point_cloud, file: cloud.xyz, resolution: 1e-300}\n")});
   p.push_back({"an OctoMap with a resolution", {"run", "@s.yaml", "-o", "@out"}, {"obstacles[0].resolution", "fixes its own resolution"},

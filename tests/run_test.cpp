@@ -409,6 +409,29 @@ TEST(ReplayCommand, ABadFrameKeepsTheLastGoodMapAndIsReported) {
   fs::remove_all(dir);
 }
 
+// A frame with points beyond the map's reach (a sensor's far sentinel, a wrong unit) is used
+// without them and says how many it left out; a frame with nothing else is a bad frame.
+TEST(ReplayCommand, PointsBeyondTheMapsReachAreReportedNotDroppedSilently) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / ("irk_replay_far_" + std::to_string(::getpid()));
+  const fs::path clouds = dir / "clouds";
+  fs::create_directories(clouds);
+  std::ofstream(clouds / "f0.xyz") << "-0.75 -0.3 0.6\n9000 0 0\n-0.75 -0.28 0.6\n";
+  std::ofstream(clouds / "f1.xyz") << "0 -9000 0\n";
+  std::ofstream(clouds / "f2.xyz") << "-0.76 -0.3 0.6\n";
+  const fs::path out = dir / "out";
+  const auto r = irk({"replay", test::projectDir() + "/data/scenarios/irk7_replay.yaml", "--clouds", clouds.string(),
+                      "-o", out.string(), "--methods", "irk", "--duration", "0.5"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("[beyond_reach] f0.xyz: 1 of 3 points lie beyond the map's reach (655.36 m"));
+  EXPECT_THAT(r.out, HasSubstr("[beyond_reach] f1.xyz"));
+  EXPECT_THAT(r.out, HasSubstr("every point lies beyond the map's reach"));
+  const nlohmann::json s = nlohmann::json::parse(std::ifstream(out / "summary.json"));
+  ASSERT_EQ(s["replay"]["faults"].size(), 2u) << s["replay"]["faults"].dump(1);
+  EXPECT_EQ(s["replay"]["loads"].get<int>(), 2) << s["replay"].dump(1);  // f0 and f2
+  fs::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace irk
 

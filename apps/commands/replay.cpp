@@ -230,8 +230,20 @@ void runReplay(const ReplayArgs& args, std::ostream& out) {
         if (geometry::OccupancyMap::isMapFile(frame.path.string())) {
           map = std::make_shared<geometry::OccupancyMap>(geometry::OccupancyMap::load(frame.path.string()));
         } else {
+          const geometry::PointCloud cloud = geometry::readPointCloud(frame.path.string());
           map = std::make_shared<geometry::OccupancyMap>(mo);
-          map->insert(geometry::readPointCloud(frame.path.string()), X_WC);
+          kind = "beyond_reach";  // the sensor origin, when rays are cast
+          const std::size_t beyond = map->insert(cloud, X_WC);
+          if (beyond > 0 && beyond < cloud.points.size()) {
+            report(fault(t, frame.path.filename().string(), kind,
+                         std::to_string(beyond) + " of " + std::to_string(cloud.points.size()) +
+                             " points lie beyond the map's reach (" + formatNumber(map->reach()) +
+                             " m from the world origin along each axis): left out, the others used"));
+          }
+          if (beyond > 0 && beyond == cloud.points.size()) {
+            throw InputError(frame.path.string() + ": every point lies beyond the map's reach (" +
+                             formatNumber(map->reach()) + " m from the world origin along each axis)");
+          }
         }
         if (map->numOccupied() == 0) {
           kind = "empty";

@@ -1,6 +1,7 @@
 #include "irk/geometry/obstacles.hpp"
 
 #include <cmath>
+#include <sstream>
 
 #include "irk/errors.hpp"
 #include "irk/rotation.hpp"
@@ -150,7 +151,23 @@ Obstacle Obstacle::fromCloud(std::string name, std::shared_ptr<const OccupancyMa
 Obstacle Obstacle::fromPoints(std::string name, const PointCloud& cloud, const OccupancyMapOptions& options,
                               const Eigen::Isometry3d& pose, const Motion* motion) {
   auto map = std::make_shared<OccupancyMap>(options);
-  map->insert(cloud, motion ? Eigen::Isometry3d::Identity() : pose);
+  const Eigen::Isometry3d X_WC = motion ? Eigen::Isometry3d::Identity() : pose;
+  // A point the map cannot hold is an error here, not a point quietly left out: a cloud in the
+  // wrong unit or placed by a wrong pose would otherwise lose its far part without a word.
+  std::size_t beyond = 0, first = 0;
+  for (std::size_t i = cloud.points.size(); i-- > 0;) {
+    if (!map->reaches(X_WC * cloud.points[i].cast<double>())) ++beyond, first = i;
+  }
+  if (beyond > 0) {
+    const Eigen::Vector3d w = X_WC * cloud.points[first].cast<double>();
+    std::ostringstream what;
+    what << "obstacle '" << name << "': " << beyond << " of " << cloud.points.size()
+         << " points lie beyond the map's reach (" << map->reach() << " m from the world origin along each axis at "
+         << "resolution " << map->resolution() << " m); the first is point " << first + 1 << ", at (" << w.x() << ", "
+         << w.y() << ", " << w.z() << ") m in the world (a cloud in millimetres, or a pose too far?)";
+    throw InputError(what.str());
+  }
+  map->insert(cloud, X_WC);
   Obstacle o{std::move(name), ObstacleShape::kPointCloud, {0, 0, 0}, nullptr, std::move(map),
              motion ? *motion : Motion::fixed(Eigen::Isometry3d::Identity())};
   o.validate();

@@ -14,6 +14,16 @@
 
 namespace irk::geometry {
 
+namespace {
+// The key of the voxel holding world point w, when w lies within the tree's reach. The bound is
+// checked first: OctoMap casts the scaled coordinate to int, undefined beyond int's range.
+bool keyOf(const octomap::OcTree& tree, const Eigen::Vector3d& w, octomap::OcTreeKey& key) {
+  const double bound = 2.0 * 32768.0 * tree.getResolution();
+  if (!(std::abs(w.x()) < bound && std::abs(w.y()) < bound && std::abs(w.z()) < bound)) return false;
+  return tree.coordToKeyChecked(w.x(), w.y(), w.z(), key);
+}
+}  // namespace
+
 struct OccupancyMap::Impl {
   std::shared_ptr<octomap::OcTree> tree;
   octomap::KeySet keys;  // scratch of insert(): a frame's voxels
@@ -84,19 +94,23 @@ void OccupancyMap::save(const std::string& path) const {
   if (!ok) throw InputError(path + ": cannot write the OctoMap file");
 }
 
-void OccupancyMap::insert(const PointCloud& cloud, const Eigen::Isometry3d& X_WC) {
+std::size_t OccupancyMap::insert(const PointCloud& cloud, const Eigen::Isometry3d& X_WC) {
   octomap::OcTree& tree = *impl_->tree;
+  std::size_t beyond = 0;
+  octomap::OcTreeKey key;
   if (options_.mode == InsertMode::kOccupiedOnly) {
     // One hit per voxel and frame, as OctoMap's own scan insertion counts them: the points' keys
-    // first (many points share a voxel), then one update each. Points outside the tree's range
-    // are left out, as updateNode would.
+    // first (many points share a voxel), then one update each.
     octomap::KeySet& keys = impl_->keys;
     keys.clear();
-    octomap::OcTreeKey key, last;
+    octomap::OcTreeKey last;
     bool any = false;
     for (const Eigen::Vector3f& p : cloud.points) {
       const Eigen::Vector3d w = X_WC * p.cast<double>();
-      if (!tree.coordToKeyChecked(w.x(), w.y(), w.z(), key)) continue;
+      if (!keyOf(tree, w, key)) {
+        ++beyond;
+        continue;
+      }
       if (any && key == last) continue;  // neighbouring pixels often share a voxel: no hash then
       keys.insert(key);
       last = key;
@@ -104,18 +118,38 @@ void OccupancyMap::insert(const PointCloud& cloud, const Eigen::Isometry3d& X_WC
     }
     for (const octomap::OcTreeKey& k : keys) tree.updateNode(k, true, true);
     tree.updateInnerOccupancy();
-    return;
+    return beyond;
   }
+  const Eigen::Vector3d o = X_WC * cloud.sensor_origin;  // the rays start at the sensor
+  if (!reaches(o)) {
+    throw InputError("the sensor origin (" + formatNumber(o.x()) + ", " + formatNumber(o.y()) + ", " +
+                     formatNumber(o.z()) + ") m lies beyond the map's reach (" + formatNumber(reach()) +
+                     " m from the world origin along each axis at resolution " + formatNumber(resolution()) +
+                     " m): no ray can be cast from it");
+  }
+  // The points beyond the reach are left out here: OctoMap would skip their rays with a warning
+  // on std::cerr each. A ray between two points within the reach stays within it.
   octomap::Pointcloud scan;
   scan.reserve(cloud.points.size());
   for (const Eigen::Vector3f& p : cloud.points) {
     const Eigen::Vector3d w = X_WC * p.cast<double>();
+    if (!keyOf(tree, w, key)) {
+      ++beyond;
+      continue;
+    }
     scan.push_back(static_cast<float>(w.x()), static_cast<float>(w.y()), static_cast<float>(w.z()));
   }
-  const Eigen::Vector3d o = X_WC * cloud.sensor_origin;  // the rays start at the sensor
   // discretize: one ray per end-point voxel (from the sensor to the voxel's centre), not per point.
   tree.insertPointCloud(scan, octomap::point3d(o.x(), o.y(), o.z()), options_.max_range, /*lazy_eval=*/false,
                         /*discretize=*/true);
+  return beyond;
+}
+
+double OccupancyMap::reach() const { return impl_->tree->getResolution() * 32768.0; }
+
+bool OccupancyMap::reaches(const Eigen::Vector3d& p) const {
+  octomap::OcTreeKey key;
+  return keyOf(*impl_->tree, p, key);
 }
 
 void OccupancyMap::clear() { impl_->tree->clear(); }
@@ -148,6 +182,7 @@ std::vector<Eigen::Vector3d> OccupancyMap::occupiedCentres() const {
 }
 
 bool OccupancyMap::isOccupied(const Eigen::Vector3d& p) const {
+  if (!reaches(p)) return false;
   const octomap::OcTreeNode* node = impl_->tree->search(p.x(), p.y(), p.z());
   return node && impl_->tree->isNodeOccupied(node);
 }

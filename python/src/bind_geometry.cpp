@@ -189,13 +189,16 @@ void bindGeometry(py::module_& m) {
           [](OccupancyMap& map, const py::handle& cloud, const py::handle& pose) {
             const PointCloud c = cloudArg(cloud, "cloud");
             const Eigen::Isometry3d X = poseArg(pose, "pose");
-            map.insert(c, X);
+            return map.insert(c, X);
           },
           py::arg("cloud"), py::arg("pose") = Eigen::Matrix4d::Identity(),
           "Inserts a cloud (PointCloud, N x 3 array or file) whose frame stands at pose in the world.\n"
+          "Returns the number of points left out because they lie beyond the map's reach (see reach).\n"
           "A map a Proximity computes with is not to be changed meanwhile: fill a new one, then set_cloud it.")
       .def("clear", &OccupancyMap::clear, "Empties the map (for a replay that rebuilds each frame).")
       .def_property_readonly("resolution", &OccupancyMap::resolution)
+      .def_property_readonly("reach", &OccupancyMap::reach,
+                             "How far the map reaches from the world origin along each axis (m).")
       .def_property_readonly("num_occupied", &OccupancyMap::numOccupied)
       .def(
           "occupied_centres",

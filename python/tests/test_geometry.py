@@ -80,7 +80,12 @@ def test_every_shape_motion_and_map(tmp_path, irk7):
     # Occupancy maps: points in, a .bt out and back.
     points = np.random.default_rng(1).uniform(-0.2, 0.2, (500, 3))
     grid = irk.OccupancyMap(resolution=0.05, mode=irk.InsertMode.OCCUPIED_ONLY)
-    grid.insert(points)
+    assert grid.insert(points) == 0
+    # A point beyond the map's reach is left out and counted; as an obstacle's cloud it is refused.
+    assert grid.reach == pytest.approx(0.05 * 32768)
+    assert irk.OccupancyMap(resolution=0.05).insert(np.array([[0.1, 0, 0], [2000.0, 0, 0]])) == 1
+    with pytest.raises(irk.InputError, match="obstacle 'far': 1 of 2 points lie beyond the map's reach"):
+        irk.Obstacle.point_cloud("far", np.array([[0.1, 0, 0], [0, -2000.0, 0]]), resolution=0.05)
     path = tmp_path / "map.bt"
     grid.save(path)
     again = irk.OccupancyMap.load(path)

@@ -215,7 +215,13 @@ geometry::Obstacle readObstacle(const YamlMap& o) {
                     ? geometry::InsertMode::kRayCasting
                     : geometry::InsertMode::kOccupiedOnly;
       const geometry::PointCloud cloud = fromFile("file", [&] { return geometry::readPointCloud(file); });
-      out = geometry::Obstacle::fromPoints(name, cloud, mo, pose, o.has("motion") ? &motion : nullptr);
+      out = fromFile("file", [&] {
+        try {
+          return geometry::Obstacle::fromPoints(name, cloud, mo, pose, o.has("motion") ? &motion : nullptr);
+        } catch (const InputError& e) {
+          throw InputError(file + ": " + e.what());
+        }
+      });
     }
     if (out.cloud->numOccupied() == 0) {
       o.fail("file", file + ": no valid point (the cloud is empty, or every point is NaN or infinite)");

@@ -66,6 +66,8 @@ struct Obstacle {
   /// A point cloud voxelised into a new map of `options`. Standing still at `pose` (no `motion`),
   /// it is voxelised in the world frame, where it stands; moving, it is a rigid body voxelised in
   /// its own frame and carried by `motion`. The map may be empty (callers say why that is wrong).
+  /// @throws InputError naming the obstacle when a point lies beyond the map's reach
+  ///         (OccupancyMap::reaches) or, casting rays, the sensor origin does.
   static Obstacle fromPoints(std::string name, const PointCloud& cloud, const OccupancyMapOptions& options,
                              const Eigen::Isometry3d& pose, const Motion* motion);
   /// @throws InputError naming the obstacle when a size is not finite and > 0.

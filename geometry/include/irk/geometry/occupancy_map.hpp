@@ -45,7 +45,15 @@ class OccupancyMap {
 
   /// Inserts a cloud whose frame sits at X_WC in the world. Its points are in that frame (as PCD
   /// stores them); rays start from its sensor_origin (PCD VIEWPOINT), also in that frame.
-  void insert(const PointCloud& cloud, const Eigen::Isometry3d& X_WC = Eigen::Isometry3d::Identity());
+  /// @returns the number of points left out because they lie beyond the map's reach (reaches()).
+  /// @throws InputError when rays are cast and the sensor origin lies beyond the map's reach.
+  std::size_t insert(const PointCloud& cloud, const Eigen::Isometry3d& X_WC = Eigen::Isometry3d::Identity());
+
+  /// How far the map reaches from the world origin along each axis (m): 2^15 voxels (OctoMap's
+  /// keys have 16 bits), 655.36 m at 2 cm.
+  double reach() const;
+  /// True when the world point p lies within the map's reach, each coordinate in [-reach(), reach()).
+  bool reaches(const Eigen::Vector3d& p) const;
 
   /// Clears the map (for a replay that rebuilds each frame).
   void clear();
