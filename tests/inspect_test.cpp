@@ -16,10 +16,7 @@ using ::testing::HasSubstr;
 using ::testing::Not;
 namespace fs = std::filesystem;
 
-test::CommandResult irk(std::vector<std::string> args) {
-  args.insert(args.begin(), IRK_CLI_PATH);
-  return test::runCommand(args);
-}
+using test::irk;
 
 // A bad input: exit code 2, one line on stderr containing every part, nothing on stdout.
 void expectBadInput(const test::CommandResult& r, std::initializer_list<const char*> parts) {

@@ -33,10 +33,7 @@ namespace {
 using ::testing::HasSubstr;
 namespace fs = std::filesystem;
 
-test::CommandResult irk(std::vector<std::string> args) {
-  args.insert(args.begin(), IRK_CLI_PATH);
-  return test::runCommand(args);
-}
+using test::irk;
 
 class RunCommand : public ::testing::Test {
  protected:

@@ -30,10 +30,7 @@ using ::testing::HasSubstr;
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-test::CommandResult irk(std::vector<std::string> args) {
-  args.insert(args.begin(), IRK_CLI_PATH);
-  return test::runCommand(args);
-}
+using test::irk;
 
 std::string readFile(const fs::path& path) {
   std::ifstream f(path, std::ios::binary);

@@ -17,4 +17,12 @@ struct CommandResult {
 /// after `timeout_s` seconds.
 CommandResult runCommand(const std::vector<std::string>& argv, const std::string& cwd = "", int timeout_s = 300);
 
+#ifdef IRK_CLI_PATH
+/// Runs the irk binary under test (IRK_CLI_PATH, set by the test's CMake target) with `args`.
+inline CommandResult irk(std::vector<std::string> args) {
+  args.insert(args.begin(), IRK_CLI_PATH);
+  return runCommand(args);
+}
+#endif
+
 }  // namespace irk::test
