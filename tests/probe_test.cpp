@@ -277,6 +277,15 @@ std::vector<Refused> refusedProbes() {
                controller("methods: [irk]", "methods: [irk, dls, irk]")});
   p.push_back({"--methods with a method twice", {"run", "@base.yaml", "-o", "@out", "--methods", "dls,dls"}, {"--methods", "twice"}});
   p.push_back({"--methods with an empty name", {"run", "@base.yaml", "-o", "@out", "--methods", ",irk"}, {"--methods", "empty"}});
+  // A list is read one way everywhere (splitNames): a ',' at either end is an empty name, not
+  // nothing; and a text option given "" is an error, not the option left out (it was ignored).
+  p.push_back({"--methods with a trailing comma", {"run", "@base.yaml", "-o", "@out", "--methods", "irk,"}, {"--methods 'irk,'", "name 2 is empty"}});
+  p.push_back({"--methods ''", {"run", "@base.yaml", "-o", "@out", "--methods", ""}, {"--methods", "empty"}});
+  p.push_back({"--params ''", {"run", "@base.yaml", "-o", "@out", "--params", ""}, {"--params", "empty"}});
+  p.push_back({"replay --pose ''", {"replay", "@base.yaml", "--clouds", "@clouds", "-o", "@out", "--pose", ""}, {"--pose", "empty"}});
+  p.push_back({"inspect --html ''", {"inspect", "@robot/planar4.urdf", "--html", ""}, {"--html", "empty"}});
+  p.push_back({"tune --params with a trailing comma", {"tune", "@base.yaml", "-o", "@p.yaml", "--params", "sigma1,"}, {"--params 'sigma1,'", "empty"}});
+  p.push_back({"tune --jobs 0", {"tune", "@base.yaml", "-o", "@p.yaml", "--jobs", "0"}, {"--jobs", "0", "1 to 256"}});
   p.push_back({"--methods unknown", {"run", "@base.yaml", "-o", "@out", "--methods", "irk,magic"}, {"magic"}});
   p.push_back({"an unknown option", {"run", "@base.yaml", "-o", "@out", "--colour"}, {"--colour"}});
   // --- File kinds and sizes: only regular files, of a bounded size.

@@ -34,6 +34,30 @@ TEST(Task, AxesParseAndReportErrors) {
   EXPECT_THROW(TaskAxes::parse(""), InputError);
 }
 
+// One reading of comma lists for every option and key: spaces around a name are dropped; an empty
+// name anywhere (a ',' at either end too, which getline used to swallow), a name given twice and
+// an empty list are errors that quote the list.
+TEST(Task, NameListsAreReadOneWay) {
+  EXPECT_EQ(splitNames(" irk ,\tdls", "--methods"), (std::vector<std::string>{"irk", "dls"}));
+  EXPECT_EQ(splitNames("a", "x"), (std::vector<std::string>{"a"}));
+  const auto message = [](const std::string& text) {
+    try {
+      splitNames(text, "--methods");
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  EXPECT_EQ(message("irk,"), "--methods 'irk,': name 2 is empty");
+  EXPECT_EQ(message(",irk"), "--methods ',irk': name 1 is empty");
+  EXPECT_EQ(message("a,,b"), "--methods 'a,,b': name 2 is empty");
+  EXPECT_EQ(message(" "), "--methods ' ': expected at least one name, got none");
+  EXPECT_EQ(message(""), "--methods '': expected at least one name, got none");
+  EXPECT_EQ(message("a, b,a"), "--methods 'a, b,a': 'a' is listed twice");
+  EXPECT_EQ(message(","), "--methods ',': name 1 is empty");
+  EXPECT_THROW(TaskAxes::parse("x,y,"), InputError);
+}
+
 TEST(Task, PoseErrorIsTranslationAndRotationLog) {
   Eigen::Isometry3d A = Eigen::Isometry3d::Identity(), B = A;
   B.translation() << 1, 2, 3;

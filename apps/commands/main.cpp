@@ -129,7 +129,8 @@ int main(int argc, char** argv) {
   tune_cmd->add_option("--iterations", tune.options.iterations, "Ceres iterations at most (default 12)");
   tune_cmd->add_option("--jobs", tune.options.jobs,
                        "Simulations run at once, each on its own thread (default: the cores there are); the fit "
-                       "is the same for any number");
+                       "is the same for any number")
+      ->check(CLI::Range(1, 256));
   addDurationOption(tune_cmd, tune.options.duration, "Simulated time per scenario (s), in [0.001, 3600]; default: each one's");
   tune_cmd->add_flag("--force", tune.force, "Replace an existing parameter file that irk tune wrote (never anything else)");
   tune_cmd->add_option("--max-steps", tune.options.max_steps, "Refuse scenarios of more control steps (default 2e7)")
@@ -146,6 +147,15 @@ int main(int argc, char** argv) {
   bench_cmd->add_option("-o,--output", bench.output, "--growth: also write growth.json and two PNG charts here");
   bench_cmd->add_flag("--force", bench.force, "Replace an output folder that irk wrote (never anything else)");
 
+  // A text option given an empty value ("") would read as not given: each one refuses it.
+  const CLI::Validator not_empty(
+      [](std::string& value) { return value.empty() ? std::string("expected a value, got an empty one") : std::string(); },
+      "");
+  for (CLI::App* cmd : {inspect_cmd, run_cmd, replay_cmd, soak_cmd, tune_cmd, bench_cmd}) {
+    for (CLI::Option* option : cmd->get_options(std::function<bool(CLI::Option*)>())) {
+      if (option->get_type_name().rfind("TEXT", 0) == 0) option->check(not_empty);
+    }
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

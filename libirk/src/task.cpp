@@ -15,15 +15,10 @@ const char* kAxisNames[6] = {"x", "y", "z", "rx", "ry", "rz"};
 TaskAxes TaskAxes::parse(const std::string& text) {
   TaskAxes axes;
   axes.enabled.fill(false);
-  std::stringstream stream(text);
-  std::string item;
-  while (std::getline(stream, item, ',')) {
-    while (!item.empty() && item.front() == ' ') item.erase(item.begin());
-    while (!item.empty() && item.back() == ' ') item.pop_back();
+  for (const std::string& item : splitNames(text, "task axes")) {
     bool found = false;
     for (int k = 0; k < 6; ++k) {
       if (item == kAxisNames[k]) {
-        if (axes.enabled[k]) throw InputError("task axes: '" + item + "' appears twice");
         axes.enabled[k] = true;
         found = true;
       }

@@ -268,16 +268,11 @@ bool isPlanar(const RobotModel& model, const Eigen::VectorXd& q) {
 
 FigureFormats FigureFormats::parse(const std::string& text, const std::string& option) {
   FigureFormats formats{false, false};
-  if (text.empty() || text.back() == ',') throw InputError(option + " '" + text + "': expected png, svg or png,svg");
-  std::stringstream list(text);
-  std::string name;
-  while (std::getline(list, name, ',')) {
+  for (const std::string& name : splitNames(text, option)) {
     bool* flag = name == "png" ? &formats.png : name == "svg" ? &formats.svg : nullptr;
     if (!flag) throw InputError(option + " '" + text + "': '" + name + "' is not a figure format (png, svg)");
-    if (*flag) throw InputError(option + " '" + text + "': '" + name + "' is listed twice");
     *flag = true;
   }
-  if (!formats.png && !formats.svg) throw InputError(option + " '" + text + "': expected png, svg or png,svg");
   return formats;
 }
 

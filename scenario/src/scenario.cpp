@@ -519,13 +519,7 @@ void overrideScenario(Scenario& s, const std::string& methods, const std::option
   }
   if (!methods.empty()) {
     s.methods.clear();
-    std::stringstream list(methods);
-    std::string name;
-    while (std::getline(list, name, ',')) {
-      if (name.empty()) throw InputError("--methods '" + methods + "': an empty name in the list");
-      if (std::find(s.methods.begin(), s.methods.end(), name) != s.methods.end()) {
-        throw InputError("--methods '" + methods + "': '" + name + "' is listed twice");
-      }
+    for (const std::string& name : splitNames(methods, "--methods")) {
       makeController(*s.model, name, s.controller, s.baseline);  // validates the name
       s.methods.push_back(name);
     }

@@ -242,16 +242,11 @@ TunePlan::TunePlan(const TuneOptions& args) : impl_(std::make_unique<Impl>()) {
       if (matters) names.push_back(p.name);
     }
   } else {
-    std::stringstream list(args.params);
-    std::string name;
-    while (std::getline(list, name, ',')) {
+    for (const std::string& name : splitNames(args.params, "--params")) {
       try {
         tunableParameter(name);
       } catch (const InputError& e) {
         throw InputError(std::string("--params: ") + e.what());
-      }
-      if (std::find(names.begin(), names.end(), name) != names.end()) {
-        throw InputError("--params: '" + name + "' is listed twice");
       }
       names.push_back(name);
     }

@@ -6,6 +6,7 @@
 
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace irk {
 
@@ -28,6 +29,13 @@ std::string expectedPositive(double value);
 /// (`what` is a C string so that a check in the control loop builds no string unless it fails.)
 void requirePositive(double value, const char* what);
 inline void requirePositive(double value, const std::string& what) { requirePositive(value, what.c_str()); }
+
+/// The names of a comma-separated list such as "irk,dls" (spaces around a name are dropped): the
+/// one reading of such lists (methods, parameters, task axes, figure formats); callers check the
+/// names themselves.
+/// @throws InputError("WHAT 'TEXT': ...") for no name at all, an empty name (",," or a ',' at
+///         either end) or a name given twice.
+std::vector<std::string> splitNames(const std::string& text, const std::string& what);
 
 /// Formats a double for messages: shortest round-trip form, "nan", "inf", "-inf".
 std::string formatNumber(double value);
