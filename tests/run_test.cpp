@@ -384,49 +384,51 @@ TEST(ReplayCommand, RealGrabberSequenceInFrontOfTheArm) {
   fs::remove_all(out);
 }
 
-TEST(ReplayCommand, ABadFrameKeepsTheLastGoodMapAndIsReported) {
+// Replays irk7_replay.yaml with `frames` (unstamped names f0.xyz, f1.xyz, ...: 10 frames per
+// second) for 0.5 s, irk only, in a fresh folder below /tmp named by `name`, removed afterwards.
+struct FrameReplay {
+  test::CommandResult result;
+  nlohmann::json summary;
+};
+FrameReplay replayFrames(const std::string& name, const std::vector<std::string>& frames) {
   namespace fs = std::filesystem;
-  const fs::path dir = fs::temp_directory_path() / ("irk_replay_frames_" + std::to_string(::getpid()));
+  const fs::path dir = fs::temp_directory_path() / ("irk_replay_" + name + "_" + std::to_string(::getpid()));
   const fs::path clouds = dir / "clouds";
   fs::create_directories(clouds);
-  // Unstamped names: 10 frames per second; frame 1 is corrupt.
-  std::ofstream(clouds / "f0.xyz") << "-0.75 -0.3 0.6\n-0.75 -0.28 0.6\n";
-  std::ofstream(clouds / "f1.xyz") << "garbage\n";
-  std::ofstream(clouds / "f2.xyz") << "-0.76 -0.3 0.6\n";
+  for (std::size_t k = 0; k < frames.size(); ++k) std::ofstream(clouds / ("f" + std::to_string(k) + ".xyz")) << frames[k];
   const fs::path out = dir / "out";
-  const auto r = irk({"replay", test::projectDir() + "/data/scenarios/irk7_replay.yaml", "--clouds", clouds.string(),
-                      "-o", out.string(), "--methods", "irk", "--duration", "0.5"});
+  FrameReplay r;
+  r.result = irk({"replay", test::projectDir() + "/data/scenarios/irk7_replay.yaml", "--clouds", clouds.string(), "-o",
+                  out.string(), "--methods", "irk", "--duration", "0.5"});
+  if (r.result.exit_code == 0) r.summary = nlohmann::json::parse(std::ifstream(out / "summary.json"));
+  fs::remove_all(dir);
+  return r;
+}
+
+TEST(ReplayCommand, ABadFrameKeepsTheLastGoodMapAndIsReported) {
+  // Frame 1 is corrupt.
+  const auto [r, s] = replayFrames("frames", {"-0.75 -0.3 0.6\n-0.75 -0.28 0.6\n", "garbage\n", "-0.76 -0.3 0.6\n"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_THAT(r.out, HasSubstr("[unreadable] f1.xyz"));
-  const nlohmann::json s = nlohmann::json::parse(std::ifstream(out / "summary.json"));
   EXPECT_EQ(s["replay"]["faults"].size(), 1u);
   EXPECT_EQ(s["methods"]["irk"]["steps_per_rung"]["brake"].get<int>(), 0);
+  const std::string none = (std::filesystem::temp_directory_path() / "irk_replay_none").string();
   EXPECT_EQ(irk({"replay", test::projectDir() + "/data/scenarios/irk7_replay.yaml", "--clouds", "/no/such/dir",
-                 "-o", (dir / "x").string()}).exit_code, 2);
-  fs::remove_all(dir);
+                 "-o", none}).exit_code, 2);
+  EXPECT_FALSE(std::filesystem::exists(none));
 }
 
 // A frame with points beyond the map's reach (a sensor's far sentinel, a wrong unit) is used
 // without them and says how many it left out; a frame with nothing else is a bad frame.
 TEST(ReplayCommand, PointsBeyondTheMapsReachAreReportedNotDroppedSilently) {
-  namespace fs = std::filesystem;
-  const fs::path dir = fs::temp_directory_path() / ("irk_replay_far_" + std::to_string(::getpid()));
-  const fs::path clouds = dir / "clouds";
-  fs::create_directories(clouds);
-  std::ofstream(clouds / "f0.xyz") << "-0.75 -0.3 0.6\n9000 0 0\n-0.75 -0.28 0.6\n";
-  std::ofstream(clouds / "f1.xyz") << "0 -9000 0\n";
-  std::ofstream(clouds / "f2.xyz") << "-0.76 -0.3 0.6\n";
-  const fs::path out = dir / "out";
-  const auto r = irk({"replay", test::projectDir() + "/data/scenarios/irk7_replay.yaml", "--clouds", clouds.string(),
-                      "-o", out.string(), "--methods", "irk", "--duration", "0.5"});
+  const auto [r, s] =
+      replayFrames("far", {"-0.75 -0.3 0.6\n9000 0 0\n-0.75 -0.28 0.6\n", "0 -9000 0\n", "-0.76 -0.3 0.6\n"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_THAT(r.out, HasSubstr("[beyond_reach] f0.xyz: 1 of 3 points lie beyond the map's reach (655.36 m"));
   EXPECT_THAT(r.out, HasSubstr("[beyond_reach] f1.xyz"));
   EXPECT_THAT(r.out, HasSubstr("every point lies beyond the map's reach"));
-  const nlohmann::json s = nlohmann::json::parse(std::ifstream(out / "summary.json"));
   ASSERT_EQ(s["replay"]["faults"].size(), 2u) << s["replay"]["faults"].dump(1);
   EXPECT_EQ(s["replay"]["loads"].get<int>(), 2) << s["replay"].dump(1);  // f0 and f2
-  fs::remove_all(dir);
 }
 
 }  // namespace
