@@ -16,6 +16,7 @@
 
 #include "irk/errors.hpp"
 #include "irk/geometry/occupancy_map.hpp"
+#include "irk/geometry/shapes.hpp"
 #include "support/test_support.hpp"
 
 namespace irk::geometry {
@@ -167,6 +168,48 @@ TEST(PointCloud, ValuesBeyondTheFloatRangeAreDroppedLikeNaN) {
   ASSERT_EQ(c.points.size(), 1u);
   EXPECT_EQ(c.dropped, 2u);
   for (const Eigen::Vector3f& p : c.points) EXPECT_TRUE(p.allFinite());
+}
+
+// Mesh files go to assimp, whose readers trust a file's header and indices: each of these took
+// gigabytes or minutes, or handed back a face index past the vertices, before loadMesh checked.
+TEST(MeshFile, HostileFilesAreErrorsNotGigabytesOrMinutes) {
+  TempDir dir;
+  const auto meshError = [](const std::string& path) {
+    try {
+      loadMesh(path);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  const std::string header = "element vertex 250000000\nproperty float x\nproperty float y\nproperty float z\n"
+                             "element face 1\nproperty list uchar int vertex_indices\nend_header\n";
+  // 3 GB (ascii) and 12 GB (binary) of RSS for a 200-byte file, in assimp.
+  EXPECT_THAT(meshError(dir.write("a.ply", "ply\nformat ascii 1.0\n" + header + "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n")),
+              HasSubstr("a.ply: header: element 'vertex' promises 250000000 items, at least 6 bytes each, but the data hold 26 bytes"));
+  EXPECT_THAT(meshError(dir.write("b.ply", "ply\nformat binary_little_endian 1.0\n" + header + std::string(36, '\0') +
+                                               "\x03" + std::string(12, '\0'))),
+              HasSubstr("b.ply: header: element 'vertex' promises 250000000 items, at least 12 bytes each"));
+  // A face index past the vertices: assimp's PLY reader keeps it.
+  EXPECT_THAT(meshError(dir.write("c.ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+                                           "property float z\nelement face 1\nproperty list uchar int vertex_indices\n"
+                                           "end_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 7\n")),
+              HasSubstr("out of range"));
+  // One polygon of 20 001 corners: assimp's triangulation is quadratic in them (200 000: 25 s).
+  std::string polygon = "v 0 0 0\nv 1 0 0\nv 0 1 0\nf";
+  for (int i = 0; i < 20001; ++i) polygon += i % 2 ? " 2" : " 1";
+  EXPECT_THAT(meshError(dir.write("d.obj", polygon + " 3\n")), HasSubstr("too large to triangulate"));
+  // OFF (sized by its header, as PLY) and the other formats of assimp are not read.
+  EXPECT_THAT(meshError(dir.write("e.off", "OFF\n250000000 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n")),
+              HasSubstr("mesh format '.off' is not one irk reads"));
+  EXPECT_THAT(meshError(dir.write("f.3ds", "x")), HasSubstr("'.3ds'"));
+  // The same files, well formed, are read; an upper-case extension too.
+  const Mesh ply = loadMesh(dir.write("g.PLY", "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\n"
+                                               "property float y\nproperty float z\nelement face 1\nproperty list "
+                                               "uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2"));
+  EXPECT_EQ(ply.triangles.size(), 1u);
+  const Mesh quad = loadMesh(dir.write("h.obj", "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3 4\n"));
+  EXPECT_EQ(quad.triangles.size(), 2u);
 }
 
 TEST(OccupancyMap, LoadsTheRealOctoMapFiles) {

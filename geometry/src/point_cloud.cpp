@@ -13,6 +13,7 @@
 
 #include "irk/errors.hpp"
 #include "irk/files.hpp"
+#include "ply_header.hpp"
 
 namespace irk::geometry {
 
@@ -314,12 +315,10 @@ PointCloud readPcd(const std::string& path) {
   return cloud;
 }
 
-PointCloud readPly(const std::string& path) {
-  const std::string data = readAll(path);
-  PointCloud cloud;
-  cloud.source = path;
-  std::size_t pos = 0;
-  int line_number = 0;
+PlyHeader readPlyHeader(const std::string& path, const std::string& data) {
+  PlyHeader header;
+  std::size_t& pos = header.data_start;
+  int& line_number = header.lines;
   auto nextLine = [&]() {
     const std::size_t eol = data.find('\n', pos);
     if (eol == std::string::npos) fail(path, "header ends before end_header");
@@ -330,19 +329,8 @@ PointCloud readPly(const std::string& path) {
     return line;
   };
   if (nextLine() != "ply") fail(path, "line 1: expected 'ply', not a PLY file");
-  std::string format;
-  struct Property {
-    std::string name;
-    int size;
-    char kind;
-    bool list;
-  };
-  struct Element {
-    std::string name;
-    std::size_t count;
-    std::vector<Property> properties;
-  };
-  std::vector<Element> elements;
+  std::string& format = header.format;
+  std::vector<PlyHeader::Element>& elements = header.elements;
   auto typeOf = [&](const std::string& t, int& size, char& kind) {
     static const struct {
       const char* name;
@@ -374,10 +362,10 @@ PointCloud readPly(const std::string& path) {
     } else if (t[0] == "element" && t.size() == 3) {
       elements.push_back({t[1], parseCount(path, "element", t[2]), {}});
     } else if (t[0] == "property" && !elements.empty()) {
-      Property p{};
+      PlyHeader::Property p{};
       if (t.size() == 5 && t[1] == "list") {
         p.list = true;
-        typeOf(t[3], p.size, p.kind);
+        typeOf(t[3], p.size, p.kind);  // the list's count type (its items' type is not kept)
         p.name = t[4];
       } else if (t.size() == 3) {
         typeOf(t[1], p.size, p.kind);
@@ -391,13 +379,42 @@ PointCloud readPly(const std::string& path) {
     }
   }
   if (format.empty()) fail(path, "header: no format line");
+  return header;
+}
+
+void checkPlyCountsFit(const std::string& path, const PlyHeader& header, std::uintmax_t bytes) {
+  // The fewest bytes an element can take: binary, its scalars and each list's count; ascii, one
+  // digit and one separator a value (the file's last value needs no separator).
+  const bool ascii = header.format == "ascii";
+  if (ascii) ++bytes;
+  for (const PlyHeader::Element& e : header.elements) {
+    std::uintmax_t least = 0;
+    for (const PlyHeader::Property& p : e.properties) least += ascii ? 2 : static_cast<std::uintmax_t>(p.size);
+    if (least > 0 && e.count > bytes / least) {
+      fail(path, "header: element '" + e.name + "' promises " + std::to_string(e.count) + " items, at least " +
+                     std::to_string(least) + " bytes each, but the data hold " + std::to_string(bytes - (ascii ? 1 : 0)) +
+                     " bytes: truncated or corrupt");
+    }
+    bytes -= e.count * least;
+  }
+}
+
+PointCloud readPly(const std::string& path) {
+  const std::string data = readAll(path);
+  PointCloud cloud;
+  cloud.source = path;
+  const PlyHeader header = readPlyHeader(path, data);
+  const std::string& format = header.format;
+  const std::vector<PlyHeader::Element>& elements = header.elements;
+  const std::size_t pos = header.data_start;
+  int line_number = header.lines;
   if (elements.empty() || elements[0].name != "vertex") fail(path, "header: the first element must be 'vertex'");
-  const Element& vertex = elements[0];
+  const PlyHeader::Element& vertex = elements[0];
   int ix = -1, iy = -1, iz = -1;
   std::size_t record = 0;
   std::vector<std::size_t> offset;
   for (std::size_t k = 0; k < vertex.properties.size(); ++k) {
-    const Property& p = vertex.properties[k];
+    const PlyHeader::Property& p = vertex.properties[k];
     if (p.list) fail(path, "vertex property '" + p.name + "': lists are not supported in vertices");
     if (p.name == "x") ix = static_cast<int>(k);
     if (p.name == "y") iy = static_cast<int>(k);
@@ -447,9 +464,9 @@ PointCloud readPly(const std::string& path) {
   }
   for (std::size_t i = 0; i < vertex.count; ++i) {
     const unsigned char* p = bytes + i * record;
-    const Property& px = vertex.properties[ix];
-    const Property& py = vertex.properties[iy];
-    const Property& pz = vertex.properties[iz];
+    const PlyHeader::Property& px = vertex.properties[ix];
+    const PlyHeader::Property& py = vertex.properties[iy];
+    const PlyHeader::Property& pz = vertex.properties[iz];
     addPoint(cloud, readScalar(p + offset[ix], px.size, px.kind, swap),
              readScalar(p + offset[iy], py.size, py.kind, swap), readScalar(p + offset[iz], pz.size, pz.kind, swap));
   }

@@ -14,25 +14,63 @@ extern "C" {
 #include <cstdint>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <limits>
 
 #include "closest_points.hpp"
 #include "irk/errors.hpp"
 #include "irk/files.hpp"
+#include "ply_header.hpp"
 
 namespace irk::geometry {
 
 Mesh loadMesh(const std::string& path, const Eigen::Vector3d& scale) {
   requireRegularFile(path, FileLimits::kData, "a mesh");
+  std::string ext = std::filesystem::path(path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  // The formats of robot descriptions. assimp reads forty more, and several of its readers size
+  // their arrays by a header's counts before reading the data (OFF, PLY: a 200-byte file took
+  // gigabytes); the ones kept here are checked or bounded by their data.
+  static const char* const kFormats[] = {".stl", ".dae", ".obj", ".ply", ".gltf", ".glb"};
+  if (std::find(std::begin(kFormats), std::end(kFormats), ext) == std::end(kFormats)) {
+    throw InputError(path + ": mesh format '" + ext + "' is not one irk reads (STL, COLLADA .dae, OBJ, PLY, glTF .gltf or .glb)");
+  }
+  if (ext == ".ply") {
+    std::ifstream file(path, std::ios::binary);
+    std::string head(1u << 20, '\0');
+    file.read(head.data(), static_cast<std::streamsize>(head.size()));
+    head.resize(static_cast<std::size_t>(file.gcount()));
+    const PlyHeader header = readPlyHeader(path, head);  // fails when the header is longer than 1 MiB
+    checkPlyCountsFit(path, header, std::filesystem::file_size(path) - header.data_start);
+  }
   Assimp::Importer importer;
-  const aiScene* scene = importer.ReadFile(
-      path, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_PreTransformVertices |
-                aiProcess_SortByPType);
+  // Read and validated first (assimp keeps a face index past the vertices, and its later steps
+  // read through it); then the faces are counted before they are triangulated, which costs
+  // assimp the square of a polygon's corners (a 200 000-corner face took 25 s).
+  const aiScene* scene = importer.ReadFile(path, aiProcess_ValidateDataStructure);
   if (!scene || !scene->mRootNode) {
     throw InputError(path + ": cannot read mesh: " + std::string(importer.GetErrorString()));
   }
-  std::string ext = std::filesystem::path(path).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  constexpr double kTriangulationBudget = 4e8;  // corners squared, over the faces beyond triangles
+  double work = 0.0;
+  for (unsigned int k = 0; k < scene->mNumMeshes; ++k) {
+    const aiMesh* m = scene->mMeshes[k];
+    for (unsigned int f = 0; f < m->mNumFaces; ++f) {
+      const double n = m->mFaces[f].mNumIndices;
+      if (n > 3) work += n * n;
+      if (work > kTriangulationBudget) {
+        throw InputError(path + ": mesh " + std::to_string(k) + ", face " + std::to_string(f) + " (" +
+                         std::to_string(m->mFaces[f].mNumIndices) +
+                         " corners): the polygons are too large to triangulate (their corners squared add up to "
+                         "more than 4e8)");
+      }
+    }
+  }
+  scene = importer.ApplyPostProcessing(aiProcess_Triangulate | aiProcess_JoinIdenticalVertices |
+                                       aiProcess_PreTransformVertices | aiProcess_SortByPType);
+  if (!scene || !scene->mRootNode) {
+    throw InputError(path + ": cannot read mesh: " + std::string(importer.GetErrorString()));
+  }
   // assimp hands COLLADA back in y-up axes (after applying <up_axis> and <unit>); glTF is y-up by
   // specification. Both turn to z-up: (x, y, z) → (x, −z, y).
   const bool y_up = ext == ".dae" || ext == ".gltf" || ext == ".glb";
