@@ -199,6 +199,19 @@ TEST(MeshFile, HostileFilesAreErrorsNotGigabytesOrMinutes) {
   std::string polygon = "v 0 0 0\nv 1 0 0\nv 0 1 0\nf";
   for (int i = 0; i < 20001; ++i) polygon += i % 2 ? " 2" : " 1";
   EXPECT_THAT(meshError(dir.write("d.obj", polygon + " 3\n")), HasSubstr("too large to triangulate"));
+  // assimp tries its other readers on a file its name's reader turns down: a PLY named .gltf
+  // reached the PLY reader, which hung on this header (found by fuzz_mesh); one that starts with
+  // white space and "PLY" is taken by that reader too.
+  EXPECT_THAT(meshError(dir.write("h.gltf", "ply\nformat ascii 1/0\nelement vertex 3\nproheader\n0 0 0\n")),
+              HasSubstr("h.gltf: header line 4: unknown line 'proheader'"));
+  EXPECT_THAT(meshError(dir.write("i.glb", "\n PLY\nformat ascii 1.0\n" + header + "0 0 0\n")),
+              HasSubstr("i.glb: line 1: expected 'ply'"));
+  // A face with no corners (a vertical tab for a line break): assimp validates it, then its
+  // triangulation aborts the process (found by fuzz_mesh).
+  EXPECT_THAT(meshError(dir.write("k.ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+                                           "property float z\nelement face 1\nproperty list uchar int vertex_indices\n"
+                                           "end_header\n0 0 0\n1 0 0\n0 1 0\v3 0 1 2\n")),
+              HasSubstr("k.ply: mesh 0, face 0: a face with no corners"));
   // OFF (sized by its header, as PLY) and the other formats of assimp are not read.
   EXPECT_THAT(meshError(dir.write("e.off", "OFF\n250000000 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n")),
               HasSubstr("mesh format '.off' is not one irk reads"));
@@ -208,7 +221,7 @@ TEST(MeshFile, HostileFilesAreErrorsNotGigabytesOrMinutes) {
                                                "property float y\nproperty float z\nelement face 1\nproperty list "
                                                "uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2"));
   EXPECT_EQ(ply.triangles.size(), 1u);
-  const Mesh quad = loadMesh(dir.write("h.obj", "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3 4\n"));
+  const Mesh quad = loadMesh(dir.write("j.obj", "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3 4\n"));
   EXPECT_EQ(quad.triangles.size(), 2u);
 }
 

@@ -9,6 +9,7 @@ extern "C" {
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <assimp/BaseImporter.h>
 #include <assimp/Importer.hpp>
 #include <cmath>
 #include <cstdint>
@@ -16,6 +17,7 @@ extern "C" {
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <set>
 
 #include "closest_points.hpp"
 #include "irk/errors.hpp"
@@ -24,6 +26,34 @@ extern "C" {
 
 namespace irk::geometry {
 
+namespace {
+
+// The formats of robot descriptions. assimp reads forty more, and several of its readers size
+// their arrays by a header's counts before reading the data (OFF, PLY: a 200-byte file took
+// gigabytes); the ones kept here are checked or bounded by their data.
+const char* const kFormats[] = {".stl", ".dae", ".obj", ".ply", ".gltf", ".glb"};
+
+// Unregisters (and deletes: assimp leaves that to the caller) every reader of `importer` that
+// reads none of `formats`, so that assimp's fallback, which tries each reader on a file its
+// name's reader rejects, cannot reach the others.
+template <std::size_t N>
+void keepOnlyReadersOf(Assimp::Importer& importer, const char* const (&formats)[N]) {
+  std::vector<Assimp::BaseImporter*> others;
+  for (std::size_t i = 0; i < importer.GetImporterCount(); ++i) {
+    Assimp::BaseImporter* reader = importer.GetImporter(i);
+    std::set<std::string> extensions;
+    reader->GetExtensionList(extensions);
+    const bool wanted = std::any_of(std::begin(formats), std::end(formats),
+                                    [&](const char* f) { return extensions.count(f + 1) > 0; });
+    if (!wanted) others.push_back(reader);
+  }
+  for (Assimp::BaseImporter* reader : others) {
+    if (importer.UnregisterLoader(reader) == aiReturn_SUCCESS) delete reader;
+  }
+}
+
+}  // namespace
+
 Mesh loadMesh(const std::string& path, const Eigen::Vector3d& scale) {
   requireRegularFile(path, FileLimits::kData, "a mesh");
   std::string ext = std::filesystem::path(path).extension().string();
@@ -31,19 +61,25 @@ Mesh loadMesh(const std::string& path, const Eigen::Vector3d& scale) {
   // The formats of robot descriptions. assimp reads forty more, and several of its readers size
   // their arrays by a header's counts before reading the data (OFF, PLY: a 200-byte file took
   // gigabytes); the ones kept here are checked or bounded by their data.
-  static const char* const kFormats[] = {".stl", ".dae", ".obj", ".ply", ".gltf", ".glb"};
   if (std::find(std::begin(kFormats), std::end(kFormats), ext) == std::end(kFormats)) {
     throw InputError(path + ": mesh format '" + ext + "' is not one irk reads (STL, COLLADA .dae, OBJ, PLY, glTF .gltf or .glb)");
   }
-  if (ext == ".ply") {
-    std::ifstream file(path, std::ios::binary);
-    std::string head(1u << 20, '\0');
-    file.read(head.data(), static_cast<std::streamsize>(head.size()));
-    head.resize(static_cast<std::size_t>(file.gcount()));
+  // By content, not by name: assimp tries every reader it has on a file its name's reader turns
+  // down (a PLY named .gltf reached the PLY reader, which then hung on a bad header), and its PLY
+  // reader takes "ply" or "PLY" after white space.
+  std::ifstream file(path, std::ios::binary);
+  std::string head(1u << 20, '\0');
+  file.read(head.data(), static_cast<std::streamsize>(head.size()));
+  head.resize(static_cast<std::size_t>(file.gcount()));
+  const std::size_t first = std::min(head.find_first_not_of(" \t\r\n\v\f"), head.size());
+  std::string magic = head.substr(first, 3);
+  std::transform(magic.begin(), magic.end(), magic.begin(), [](unsigned char c) { return std::tolower(c); });
+  if (magic == "ply") {
     const PlyHeader header = readPlyHeader(path, head);  // fails when the header is longer than 1 MiB
     checkPlyCountsFit(path, header, std::filesystem::file_size(path) - header.data_start);
   }
   Assimp::Importer importer;
+  keepOnlyReadersOf(importer, kFormats);
   // Read and validated first (assimp keeps a face index past the vertices, and its later steps
   // read through it); then the faces are counted before they are triangulated, which costs
   // assimp the square of a polygon's corners (a 200 000-corner face took 25 s).
@@ -57,6 +93,9 @@ Mesh loadMesh(const std::string& path, const Eigen::Vector3d& scale) {
     const aiMesh* m = scene->mMeshes[k];
     for (unsigned int f = 0; f < m->mNumFaces; ++f) {
       const double n = m->mFaces[f].mNumIndices;
+      if (n == 0) {  // passes assimp's validation, then its triangulation aborts the process
+        throw InputError(path + ": mesh " + std::to_string(k) + ", face " + std::to_string(f) + ": a face with no corners");
+      }
       if (n > 3) work += n * n;
       if (work > kTriangulationBudget) {
         throw InputError(path + ": mesh " + std::to_string(k) + ", face " + std::to_string(f) + " (" +

@@ -17,11 +17,14 @@ struct Mesh {
   std::vector<Eigen::Vector3i> triangles;
 };
 
-/// Loads a mesh (STL, OBJ, DAE, glTF, PLY and what else assimp reads) and scales it.
+/// Loads a mesh (STL, OBJ, COLLADA .dae, PLY, glTF .gltf/.glb: the formats of robot descriptions;
+/// assimp's other formats are refused by name) and scales it.
 /// Axes follow the URDF convention (z up, as ROS and Drake read these files): a COLLADA file is
 /// taken in the axes its <up_axis> declares, converted to z up; a glTF file (y up by its
 /// specification) is turned to z up; other formats are used as written. COLLADA <unit> is honoured.
-/// @throws InputError naming the file when it is missing, unreadable or holds no triangles.
+/// @throws InputError naming the file when it is missing, unreadable, of another format, holds no
+///         triangles, a face index past its vertices, more than its size can hold (PLY) or
+///         polygons too large to triangulate.
 Mesh loadMesh(const std::string& path, const Eigen::Vector3d& scale = Eigen::Vector3d::Ones());
 
 /// A capsule: the points within `radius` of the segment [a, b].
