@@ -20,6 +20,7 @@ endfunction()
 
 irk_fuzz_target(urdf irk::irk)
 irk_fuzz_target(point_cloud irk::geometry)
+irk_fuzz_target(mesh irk::geometry)
 irk_fuzz_target(scenario irk::scenario)
 irk_fuzz_target(qp irk::irk)
 irk_fuzz_target(controller irk::irk)

@@ -23,6 +23,16 @@ case $name in
     if [ -d "$shared/robots" ]; then find "$shared/robots" -name '*.urdf' -exec cp {} "$seeds/" \; ; fi ;;
   scenario)
     cp "$root"/data/scenarios/*.yaml "$seeds/" ;;
+  mesh)  # the first byte picks the extension: 00 .stl, 01 .obj, 02 .ply, 03 .dae, 04 .gltf
+    for f in "$root"/data/meshes/*.obj; do prefix 01 "$f" "$seeds/$(basename "$f")"; done
+    if [ -d "$shared/robots" ]; then
+      while IFS= read -r f; do
+        case ${f,,} in
+          *.stl) b=00 ;; *.obj) b=01 ;; *.dae) b=03 ;; *.gltf) b=04 ;; *) continue ;;
+        esac
+        prefix $b "$f" "$seeds/$(basename "$f")"
+      done < <(find "$shared/robots" -type f \( -iname '*.stl' -o -iname '*.obj' -o -iname '*.dae' -o -iname '*.gltf' \))
+    fi ;;
   point_cloud)
     for f in "$root"/data/pointclouds/*.ply; do prefix 01 "$f" "$seeds/$(basename "$f")"; done
     if [ -d "$shared/pointclouds" ]; then
