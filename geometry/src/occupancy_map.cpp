@@ -15,10 +15,13 @@
 namespace irk::geometry {
 
 namespace {
+// Voxels from the origin to the tree's edge along each axis: OctoMap's keys have 16 bits.
+constexpr double kVoxelsEachWay = 32768.0;
+
 // The key of the voxel holding world point w, when w lies within the tree's reach. The bound is
 // checked first: OctoMap casts the scaled coordinate to int, undefined beyond int's range.
 bool keyOf(const octomap::OcTree& tree, const Eigen::Vector3d& w, octomap::OcTreeKey& key) {
-  const double bound = 2.0 * 32768.0 * tree.getResolution();
+  const double bound = 2.0 * kVoxelsEachWay * tree.getResolution();
   if (!(std::abs(w.x()) < bound && std::abs(w.y()) < bound && std::abs(w.z()) < bound)) return false;
   return tree.coordToKeyChecked(w.x(), w.y(), w.z(), key);
 }
@@ -145,7 +148,7 @@ std::size_t OccupancyMap::insert(const PointCloud& cloud, const Eigen::Isometry3
   return beyond;
 }
 
-double OccupancyMap::reach() const { return impl_->tree->getResolution() * 32768.0; }
+double OccupancyMap::reach() const { return impl_->tree->getResolution() * kVoxelsEachWay; }
 
 bool OccupancyMap::reaches(const Eigen::Vector3d& p) const {
   octomap::OcTreeKey key;

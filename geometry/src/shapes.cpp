@@ -58,9 +58,6 @@ Mesh loadMesh(const std::string& path, const Eigen::Vector3d& scale) {
   requireRegularFile(path, FileLimits::kData, "a mesh");
   std::string ext = std::filesystem::path(path).extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
-  // The formats of robot descriptions. assimp reads forty more, and several of its readers size
-  // their arrays by a header's counts before reading the data (OFF, PLY: a 200-byte file took
-  // gigabytes); the ones kept here are checked or bounded by their data.
   if (std::find(std::begin(kFormats), std::end(kFormats), ext) == std::end(kFormats)) {
     throw InputError(path + ": mesh format '" + ext + "' is not one irk reads (STL, COLLADA .dae, OBJ, PLY, glTF .gltf or .glb)");
   }
