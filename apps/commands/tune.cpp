@@ -50,7 +50,7 @@ void tuneScenarios(const TuneArgs& args, std::ostream& out) {
   hooks.started = [&](const std::vector<std::string>& names, std::size_t training, std::size_t held_out) {
     out << "fitting " << names.size() << " parameters (";
     for (std::size_t i = 0; i < names.size(); ++i) out << (i ? ", " : "") << names[i];
-    out << ") to " << training << " scenario(s); " << held_out << " held out\n";
+    out << ") to " << training << " scenario(s); " << held_out << " held out\n" << std::flush;
   };
   hooks.iteration = [&](int iteration, bool successful, double cost, int simulations, double seconds,
                         const ParameterSet& values) {

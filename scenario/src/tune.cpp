@@ -1,12 +1,14 @@
 #include "irk/scenario/tune.hpp"
 
 #include <ceres/ceres.h>
+#include <glog/logging.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <memory>
+#include <mutex>
 #include <sstream>
 
 #include "irk/errors.hpp"
@@ -163,12 +165,15 @@ class Progress : public ceres::IterationCallback {
       : vars_(vars), z_(z), start_(start), evaluations_(evaluations), hooks_(hooks),
         start_time_(std::chrono::steady_clock::now()) {}
   ceres::CallbackReturnType operator()(const ceres::IterationSummary& s) override {
+    // A cancel fails the evaluation under way, which Ceres reports as a rejected step of cost
+    // DBL_MAX: that is no iteration, and the caller hears of the cancel instead.
+    if (hooks_.cancelled && hooks_.cancelled()) return ceres::SOLVER_ABORT;
     if (hooks_.iteration) {
       const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_time_).count();
       hooks_.iteration(s.iteration, s.step_is_successful, s.cost, evaluations_, seconds,
                        toParameters(vars_, z_.data(), start_));
     }
-    return hooks_.cancelled && hooks_.cancelled() ? ceres::SOLVER_ABORT : ceres::SOLVER_CONTINUE;
+    return ceres::SOLVER_CONTINUE;
   }
 
  private:
@@ -178,6 +183,44 @@ class Progress : public ceres::IterationCallback {
   const int& evaluations_;
   const TuneHooks& hooks_;
   std::chrono::steady_clock::time_point start_time_;
+};
+
+// Ceres logs through glog whatever Solver::Options::logging_type says: a residual evaluation that
+// fails (as a cancelled one does) gives "Terminating: Residual and Jacobian evaluation failed." at
+// ERROR from trust_region_minimizer.cc, and glog, never initialised by irk, adds "Logging before
+// InitGoogleLogging() is written to STDERR". The fit reports what Ceres says itself (TuneResult::
+// message, a cancelled fit's `interrupted`), so while a fit runs glog drops everything below FATAL
+// (a FATAL is a failed CHECK, which aborts anyway). The flag is the process's: fits on several
+// threads share one lowering, and the last to end restores the caller's level.
+class QuietGlog {
+ public:
+  QuietGlog() {
+    const std::lock_guard<std::mutex> lock(mutex());
+    if (count()++ == 0) {
+      saved() = FLAGS_minloglevel;
+      FLAGS_minloglevel = std::max(FLAGS_minloglevel, static_cast<int>(google::GLOG_FATAL));
+    }
+  }
+  ~QuietGlog() {
+    const std::lock_guard<std::mutex> lock(mutex());
+    if (--count() == 0) FLAGS_minloglevel = saved();
+  }
+  QuietGlog(const QuietGlog&) = delete;
+  QuietGlog& operator=(const QuietGlog&) = delete;
+
+ private:
+  static std::mutex& mutex() {
+    static std::mutex m;
+    return m;
+  }
+  static int& count() {
+    static int n = 0;
+    return n;
+  }
+  static int& saved() {
+    static int level = 0;
+    return level;
+  }
 };
 
 Case readCase(const std::string& path, const std::optional<double>& duration) {
@@ -339,7 +382,10 @@ TuneResult TunePlan::fit(const TuneHooks& hooks) {
   Progress progress(vars, z, start, evaluations, hooks);
   options.callbacks.push_back(&progress);
   ceres::Solver::Summary summary;
-  ceres::Solve(options, &problem, &summary);
+  {
+    const QuietGlog quiet;
+    ceres::Solve(options, &problem, &summary);
+  }
   if (cancelled()) {
     result.interrupted = "during the fit";
     return result;

@@ -1,0 +1,105 @@
+// Probes of the smaller commands' edges through the real binary: an interrupted `irk tune` speaks
+// once, `irk replay` orders frames by their stamps, and every shipped scenario starts on its
+// trajectory.
+
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <fcntl.h>
+#include <thread>
+
+#include "support/probe_support.hpp"
+
+namespace irk::probe {
+namespace {
+
+using ::testing::HasSubstr;
+using ::testing::Not;
+
+// A child running irk with `args`, its stdout and stderr in files.
+struct Child {
+  pid_t pid = -1;
+  fs::path out, err;
+};
+
+Child spawnIrk(const Sandbox& box, const std::vector<std::string>& args, const std::string& tag) {
+  Child c{-1, box.root / (tag + ".out"), box.root / (tag + ".err")};
+  const std::vector<std::string> argv = box.expand(args);
+  c.pid = ::fork();
+  if (c.pid == 0) {
+    const int in = ::open("/dev/null", O_RDONLY), out = ::open(c.out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644),
+              err = ::open(c.err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    ::dup2(in, 0), ::dup2(out, 1), ::dup2(err, 2);
+    if (::chdir(box.path("work").c_str()) != 0) ::_exit(127);
+    std::vector<char*> raw;
+    for (const std::string& a : argv) raw.push_back(const_cast<char*>(a.c_str()));
+    raw.push_back(nullptr);
+    ::execv(raw[0], raw.data());
+    ::_exit(127);
+  }
+  return c;
+}
+
+// Waits (up to a minute, however loaded the machine) until the child's stdout holds `text`.
+bool waitForOutput(const Child& c, const std::string& text) {
+  for (int k = 0; k < 12000; ++k) {
+    if (readFile(c.out).find(text) != std::string::npos) return true;
+    int status = 0;
+    if (::waitpid(c.pid, &status, WNOHANG) == c.pid) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  return false;
+}
+
+int exitCodeOf(const Child& c) {
+  int status = 0;
+  ::waitpid(c.pid, &status, 0);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+std::vector<std::string> linesOf(const std::string& text) {
+  std::vector<std::string> out;
+  std::stringstream s(text);
+  for (std::string line; std::getline(s, line);) out.push_back(line);
+  return out;
+}
+
+// Ctrl-C during `irk tune`: stderr holds irk's one line and nothing of Ceres or glog (a cancelled
+// first evaluation made Ceres log "Terminating: Residual and Jacobian evaluation failed." through
+// an uninitialised glog), stdout no iteration of the cancelled evaluation (Ceres reports it as a
+// rejected step of cost DBL_MAX), exit 130 (README, "How irk writes"), nothing written. The
+// signal comes ever later after the fit's first line, doubling the delay until the fit has printed
+// an iteration: the delays cover the "before" run, the first evaluation (13 runs of the 1 of the
+// "before" run: a window wider than a doubling) and later ones.
+TEST(ProbeTune, AnInterruptedFitSaysOneLineAndNothingOfCeres) {
+  Sandbox box;
+  const std::string scenario = test::projectDir() + "/data/scenarios/irk7_moving_sphere.yaml";
+  bool first_evaluation = false, past_it = false;
+  for (int delay_ms = 10; !past_it && delay_ms <= 20000; delay_ms *= 2) {
+    SCOPED_TRACE("SIGINT " + std::to_string(delay_ms) + " ms after the first line");
+    const Child c = spawnIrk(box, {"tune", scenario, "-o", "@work/P.yaml", "--iterations", "3", "--duration", "3",
+                                   "--jobs", "1"},
+                             "tune" + std::to_string(delay_ms));
+    ASSERT_TRUE(waitForOutput(c, "fitting ")) << readFile(c.err);
+    std::this_thread::sleep_for(std::chrono::milliseconds(delay_ms));
+    const bool had_iteration = readFile(c.out).find("iteration 0") != std::string::npos;
+    ::kill(c.pid, SIGINT);
+    const int code = exitCodeOf(c);
+    const std::string out = readFile(c.out), err = readFile(c.err);
+    if (code == 0) break;  // the fit ended before the signal: nothing more to learn
+    EXPECT_EQ(code, 130) << err;
+    const std::vector<std::string> lines = linesOf(err);
+    ASSERT_EQ(lines.size(), 1u) << err;
+    EXPECT_THAT(lines[0], ::testing::MatchesRegex("irk: interrupted (before|during) the fit: nothing written"));
+    EXPECT_THAT(out, Not(HasSubstr("1797693134862315")));  // DBL_MAX as an objective
+    EXPECT_FALSE(fs::exists(box.root / "work/P.yaml"));
+    first_evaluation = first_evaluation || (!had_iteration && lines[0].find("during") != std::string::npos);
+    past_it = had_iteration;
+  }
+  EXPECT_TRUE(first_evaluation) << "no delay landed in the fit's first evaluation";
+}
+
+}  // namespace
+}  // namespace irk::probe
