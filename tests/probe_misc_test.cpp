@@ -2,12 +2,16 @@
 // once, `irk replay` orders frames by their stamps, and every shipped scenario starts on its
 // trajectory.
 
+#include <fcntl.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <nlohmann/json.hpp>
+
 #include <chrono>
-#include <fcntl.h>
+#include <cmath>
+#include <cstdio>
 #include <thread>
 
 #include "support/probe_support.hpp"
@@ -99,6 +103,47 @@ TEST(ProbeTune, AnInterruptedFitSaysOneLineAndNothingOfCeres) {
     past_it = had_iteration;
   }
   EXPECT_TRUE(first_evaluation) << "no delay landed in the fit's first evaluation";
+}
+
+}  // namespace
+}  // namespace irk::probe
+
+namespace irk::probe {
+namespace {
+
+// A frame name with a stamp t seconds after 2026-01-01 00:00:00 (PCL's grabber form).
+std::string stamped(const std::string& prefix, double t, const std::string& ext = ".xyz") {
+  char b[64];
+  std::snprintf(b, sizeof b, "%s_20260101T0000%02d.%06d%s", prefix.c_str(), static_cast<int>(t),
+                static_cast<int>(std::lround((t - std::floor(t)) * 1e6)), ext.c_str());
+  return b;
+}
+
+// Two cameras' frames interleave in time but not by name (a_… sort before b_…): replay takes them
+// in the order of their stamps, all of them. Of two frames with one stamp the first by name is
+// used and the other skipped as `same_stamp`; a file without a stamp among stamped ones is no
+// frame, and the run says which.
+TEST(ProbeReplay, FramesAreOrderedByTheirStampsNotTheirNames) {
+  Sandbox box;
+  fs::create_directories(box.root / "cams");
+  for (int k = 0; k < 6; ++k) box.write("cams/" + stamped(k % 2 == 0 ? "a" : "b", 0.1 * k), "3.0 -1.0 0.0\n");
+  box.write("cams/" + stamped("a", 0.6), "3.0 -1.0 0.0\n");
+  box.write("cams/" + stamped("b", 0.6), "3.0 -1.02 0.0\n");
+  box.write("cams/notes.txt", "what the cameras saw\n");
+  const auto r = irkIn(box, {"replay", "@base.yaml", "--clouds", "@cams", "-o", "@work/out", "--duration", "0.8"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("replaying 7 frames over 0.600 s"));
+  EXPECT_THAT(r.out, HasSubstr("not frames (no time stamp in the name, where others have one): 1 file(s), notes.txt"));
+  const nlohmann::json s = nlohmann::json::parse(readFile(box.root / "work/out/summary.json"));
+  EXPECT_EQ(s["replay"]["frames"].get<int>(), 7);
+  EXPECT_EQ(s["replay"]["loads"].get<int>(), 7);  // one method, every frame
+  EXPECT_EQ(s["replay"]["unstamped_files"], nlohmann::json::array({"notes.txt"}));
+  ASSERT_EQ(s["replay"]["faults"].size(), 1u) << s["replay"]["faults"].dump(1);
+  const nlohmann::json& f = s["replay"]["faults"][0];
+  EXPECT_EQ(f["kind"], "same_stamp");
+  EXPECT_EQ(f["frame"], stamped("b", 0.6));
+  EXPECT_THAT(f["what"].get<std::string>(), HasSubstr(stamped("a", 0.6)));
+  EXPECT_NEAR(f["t"].get<double>(), 0.6, 1e-9);
 }
 
 }  // namespace

@@ -375,7 +375,7 @@ TEST(ReplayCommand, RealGrabberSequenceInFrontOfTheArm) {
   EXPECT_EQ(s["replay"]["frames"].get<int>(), 3);
   // The one fault is the duplicate stamp; the recording's last map is held, so nothing brakes.
   ASSERT_EQ(s["replay"]["faults"].size(), 1u) << s["replay"]["faults"].dump(1);
-  EXPECT_EQ(s["replay"]["faults"][0]["kind"], "out_of_order");
+  EXPECT_EQ(s["replay"]["faults"][0]["kind"], "same_stamp");
   EXPECT_EQ(s["methods"]["irk"]["steps_per_rung"]["brake"].get<int>(), 0);
   EXPECT_GT(s["replay"]["frame_update_ms"]["median"].get<double>(), 0.0);
   // The cloud is within reach of the arm: witnesses came from it, and irk kept d_S.
@@ -549,7 +549,7 @@ TEST(ReplayCommand, FaultsKeepTheLastGoodMapAndStaleDataBrakesTheArm) {
   for (const auto& fault : s["replay"]["faults"]) ++kinds[fault["kind"].get<std::string>()];
   EXPECT_EQ(kinds["unreadable"], 3) << s["replay"]["faults"].dump(1);  // missing, truncated, corrupt
   EXPECT_EQ(kinds["empty"], 1);
-  EXPECT_EQ(kinds["out_of_order"], 1);
+  EXPECT_EQ(kinds["same_stamp"], 1);
   EXPECT_EQ(kinds["gap"], 1);
   EXPECT_EQ(kinds["stale"], 1);  // once, not once per method
   EXPECT_EQ(kinds["fresh"], 1);

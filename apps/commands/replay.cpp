@@ -63,38 +63,44 @@ nlohmann::json fault(double t, const std::string& frame, const std::string& kind
   return {{"t", t}, {"frame", frame}, {"kind", kind}, {"what", what}};
 }
 
-std::vector<Frame> listFrames(const std::string& dir, double rate, std::vector<nlohmann::json>& faults) {
+// A frame's time: the stamp in its name when any name in the folder has one (files without one are
+// then no frames: a folder may hold notes or a licence), else the name's place at --rate. Stamped
+// frames are taken in the order of their stamps (two cameras' frames interleave by time whatever
+// their names); of frames with the same stamp the first by name is used and the others skipped.
+// Unstamped frames are taken in the order of their names.
+std::vector<Frame> listFrames(const std::string& dir, double rate, std::vector<nlohmann::json>& faults,
+                              std::vector<std::string>& unstamped) {
   std::error_code ec;
   if (!fs::is_directory(dir, ec)) throw InputError(dir + ": no such folder (--clouds)");
-  std::vector<fs::path> files;
+  std::vector<std::pair<std::optional<std::int64_t>, fs::path>> files;
   for (const auto& entry : fs::directory_iterator(dir)) {
     const std::string ext = entry.path().extension().string();
     if (ext == ".pcd" || ext == ".ply" || ext == ".xyz" || ext == ".txt" || geometry::OccupancyMap::isMapFile(entry.path())) {
-      files.push_back(entry.path());
+      files.emplace_back(stampOf(entry.path().filename().string()), entry.path());
     }
   }
-  std::sort(files.begin(), files.end());
-  // Where some names carry a time stamp, only those are frames (a folder may hold notes too).
-  const bool stamped = std::any_of(files.begin(), files.end(),
-                                   [](const fs::path& p) { return stampOf(p.filename().string()).has_value(); });
+  const bool stamped = std::any_of(files.begin(), files.end(), [](const auto& f) { return f.first.has_value(); });
   if (stamped) {
-    files.erase(std::remove_if(files.begin(), files.end(),
-                               [](const fs::path& p) { return !stampOf(p.filename().string()).has_value(); }),
+    for (const auto& f : files) {
+      if (!f.first) unstamped.push_back(f.second.filename().string());
+    }
+    std::sort(unstamped.begin(), unstamped.end());
+    files.erase(std::remove_if(files.begin(), files.end(), [](const auto& f) { return !f.first.has_value(); }),
                 files.end());
   }
+  std::sort(files.begin(), files.end());  // by stamp, then name (unstamped: by name)
   if (files.empty()) throw InputError(dir + ": no point-cloud frames (.pcd, .ply, .xyz, .txt, .bt, .ot)");
   std::vector<Frame> frames;
-  const std::int64_t first = stamped ? *stampOf(files[0].filename().string()) : 0;
+  const std::int64_t first = stamped ? *files[0].first : 0;
   for (std::size_t k = 0; k < files.size(); ++k) {
-    const double t = stamped ? 1e-6 * static_cast<double>(*stampOf(files[k].filename().string()) - first)
-                             : static_cast<double>(k) / rate;
-    if (!frames.empty() && t <= frames.back().time) {
-      faults.push_back(fault(frames.back().time, files[k].filename().string(), "out_of_order",
-                             "time stamp " + formatNumber(t) + " s is not after the previous frame's (" +
-                                 formatNumber(frames.back().time) + " s): skipped"));
+    const std::string name = files[k].second.filename().string();
+    if (stamped && !frames.empty() && files[k].first == files[k - 1].first) {
+      faults.push_back(fault(frames.back().time, name, "same_stamp",
+                             "the same time stamp as " + frames.back().path.filename().string() + ": skipped"));
       continue;
     }
-    frames.push_back({files[k], t});
+    const double t = stamped ? 1e-6 * static_cast<double>(*files[k].first - first) : static_cast<double>(k) / rate;
+    frames.push_back({files[k].second, t});
   }
   return frames;
 }
@@ -173,7 +179,8 @@ void runReplay(const ReplayArgs& args, std::ostream& out) {
   overrideScenario(s, args.methods, args.duration, args.params);
   const Eigen::Isometry3d X_WC = parsePose(args.pose);
   std::vector<nlohmann::json> faults;
-  const std::vector<Frame> frames = listFrames(args.clouds, args.rate, faults);
+  std::vector<std::string> unstamped;
+  const std::vector<Frame> frames = listFrames(args.clouds, args.rate, faults, unstamped);
   std::vector<double> gaps;
   for (std::size_t k = 1; k < frames.size(); ++k) gaps.push_back(frames[k].time - frames[k - 1].time);
   // Default limit: four frame intervals (the median), at least 0.5 s.
@@ -191,6 +198,10 @@ void runReplay(const ReplayArgs& args, std::ostream& out) {
   for (const std::string& warning : s.warnings) out << "warning: " << warning << "\n";
   out << "replaying " << frames.size() << " frames over " << fixed(frames.back().time, 3) << " s from "
       << args.clouds << "; maps older than " << fixed(stale_after, 3) << " s brake the arm\n";
+  if (!unstamped.empty()) {
+    out << "not frames (no time stamp in the name, where others have one): " << unstamped.size() << " file(s), "
+        << unstamped.front() << (unstamped.size() > 1 ? ", ..." : "") << "\n";
+  }
 
   geometry::OccupancyMapOptions mo;
   mo.resolution = args.resolution;
@@ -283,6 +294,7 @@ void runReplay(const ReplayArgs& args, std::ostream& out) {
     nlohmann::json j;
     j["replay"] = {{"folder", fs::absolute(args.clouds).string()},
                    {"frames", frames.size()},
+                   {"unstamped_files", unstamped},
                    {"loads", frames_used},
                    {"faults", faults},
                    {"stale_after_s", stale_after},
