@@ -12,6 +12,7 @@ add_library(irk_commands STATIC
   commands/growth.cpp
   commands/tune.cpp
   commands/soak.cpp
+  commands/soak_scene.cpp
 )
 target_include_directories(irk_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/commands)
 target_link_libraries(irk_commands PUBLIC irk::scenario

@@ -56,6 +56,7 @@ irk_add_test(view_test irk_commands)
 target_compile_definitions(view_test PRIVATE IRK_CLI_PATH="$<TARGET_FILE:irk_cli>")
 add_dependencies(view_test irk_cli)
 irk_add_test(soak_test irk_commands)
+irk_add_test(soak_scene_test irk_commands)
 irk_add_test(smoothness_test irk::geometry)
 irk_add_test(docs_test)
 # The probe suite: hostile inputs through the irk binary (support/probe_support.hpp), one file a class.

@@ -14,15 +14,12 @@
 #include <unistd.h>
 
 #include "irk/errors.hpp"
-#include "irk/geometry/occupancy_map.hpp"
-#include "irk/geometry/point_cloud.hpp"
-#include "irk/geometry/proximity.hpp"
-#include "irk/geometry/shapes.hpp"
 #include "irk/kinematics.hpp"
 #include "irk/scenario/output.hpp"
 #include "run.hpp"
 #include "irk/scenario/scenario.hpp"
 #include "irk/scenario/text.hpp"
+#include "soak_scene.hpp"
 
 namespace irk::apps {
 namespace {
@@ -38,155 +35,6 @@ double residentMiB() {
   statm >> size >> resident;
   return static_cast<double>(resident) * static_cast<double>(::sysconf(_SC_PAGESIZE)) / (1024.0 * 1024.0);
 }
-
-// A random configuration inside the limits (shrunk by 10 % of each range); continuous joints anywhere.
-Eigen::VectorXd randomQ(const RobotModel& model, std::mt19937_64& rng) {
-  Eigen::VectorXd q(model.numJoints());
-  for (int i = 0; i < model.numJoints(); ++i) {
-    const JointLimits& l = model.joints()[static_cast<std::size_t>(i)].limits;
-    const bool bounded = std::isfinite(l.lower) && std::isfinite(l.upper);
-    const double lo = bounded ? l.lower + 0.1 * (l.upper - l.lower) : -M_PI;
-    const double hi = bounded ? l.upper - 0.1 * (l.upper - l.lower) : M_PI;
-    q[i] = std::uniform_real_distribution<double>(lo, hi)(rng);
-  }
-  return q;
-}
-
-Eigen::Vector3d randomPointInShell(const Eigen::Vector3d& centre, double r0, double r1, std::mt19937_64& rng) {
-  std::normal_distribution<double> n(0.0, 1.0);
-  Eigen::Vector3d d(n(rng), n(rng), std::abs(n(rng)) * 0.8 + 0.1);  // mostly above the base
-  d.normalize();
-  return centre + std::uniform_real_distribution<double>(r0, r1)(rng) * d;
-}
-
-// The soak's world: two spheres, a box and a cylinder on random waypoints through the workspace
-// (they cross the arm at times), and a point-cloud blob that jumps every 0.5 s, never appearing
-// closer to the arm than its reach d_S + sigma2 (a sensor sees an obstacle come; a teleport inside
-// the reach would be no test of the method).
-class SoakScene {
- public:
-  SoakScene(const RobotModel& model, const Scenario& s, const Eigen::Vector3d& base, double reach, double horizon,
-            std::mt19937_64& rng)
-      : model_(model),
-        probe_(model),
-        base_(base),
-        reach_(reach),
-        appear_(s.controller.vpcm.reach()),
-        rng_(rng),
-        proximity_(model, obstacles(horizon), withoutSelfPairs(s.proximity)) {}
-
-  /// Every 0.5 s a new blob, placed clear of the arm at configuration q.
-  void update(double t, const Eigen::VectorXd& q) {
-    if (t >= next_cloud_) newCloud(q), next_cloud_ += 0.5;
-  }
-  void witnesses(const KinematicsData& data, double t, std::vector<Witness>& out) { proximity_.compute(data, t, out); }
-
- private:
-  static geometry::ProximityOptions withoutSelfPairs(geometry::ProximityOptions po) {
-    po.self_collision = false;
-    return po;
-  }
-  static geometry::OccupancyMapOptions cloudOptions() {
-    geometry::OccupancyMapOptions o;
-    o.resolution = 0.02;
-    o.mode = geometry::InsertMode::kOccupiedOnly;
-    return o;
-  }
-  // Random waypoints from well clear of the arm, then between r_lo and r_hi reaches of the base.
-  geometry::Motion path(double r_lo, double r_hi, double horizon) {
-    std::vector<double> times{0.0};
-    std::vector<Eigen::Isometry3d> poses;
-    Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-    X.translation() = randomPointInShell(base_, 1.3 * reach_, 1.6 * reach_, rng_);  // start well clear
-    poses.push_back(X);
-    while (times.back() < horizon) {
-      times.push_back(times.back() + std::uniform_real_distribution<double>(1.5, 3.0)(rng_));
-      X.translation() = randomPointInShell(base_, r_lo * reach_, r_hi * reach_, rng_);
-      poses.push_back(X);
-    }
-    return geometry::Motion::waypoints(times, poses);
-  }
-  std::vector<geometry::Obstacle> obstacles(double horizon) {
-    std::vector<geometry::Obstacle> out;
-    // One statement each, in this order: the seed's draws stay where they were.
-    out.push_back(geometry::Obstacle::sphere("sphere_a", 0.04 + 0.04 * u_(rng_), path(0.4, 1.2, horizon)));
-    out.push_back(geometry::Obstacle::sphere("sphere_b", 0.04 + 0.04 * u_(rng_), path(0.4, 1.2, horizon)));
-    out.push_back(geometry::Obstacle::box(
-        "box", Eigen::Vector3d(0.05 + 0.07 * u_(rng_), 0.05 + 0.07 * u_(rng_), 0.05 + 0.07 * u_(rng_)),
-        path(0.5, 1.3, horizon)));
-    out.push_back(
-        geometry::Obstacle::cylinder("cylinder", 0.03 + 0.03 * u_(rng_), 0.1 + 0.15 * u_(rng_), path(0.5, 1.3, horizon)));
-    out.push_back(geometry::Obstacle::fromCloud("cloud", std::make_shared<geometry::OccupancyMap>(map_options_),
-                                                geometry::Motion::fixed(Eigen::Isometry3d::Identity())));
-    cloud_index_ = static_cast<int>(out.size()) - 1;
-    return out;
-  }
-  void newCloud(const Eigen::VectorXd& q_now) {
-    forwardKinematics(model_, probe_, q_now);
-    for (int attempt = 0; attempt < 50; ++attempt) {
-      geometry::PointCloud cloud;
-      const Eigen::Vector3d c = randomPointInShell(base_, 0.6 * reach_, 1.3 * reach_, rng_);
-      for (int i = 0; i < 300; ++i) {
-        cloud.points.emplace_back((c + 0.06 * Eigen::Vector3d(u_(rng_) - 0.5, u_(rng_) - 0.5, u_(rng_) - 0.5)).cast<float>());
-      }
-      bool clear = true;  // every point outside every link capsule grown by d_S + sigma2 (+ a voxel)
-      for (const geometry::LinkCapsule& lc : proximity_.capsules()) {
-        const Eigen::Isometry3d& X = linkPose(probe_, lc.link);
-        const geometry::Capsule world{X * lc.capsule.a, X * lc.capsule.b, lc.capsule.radius};
-        for (const Eigen::Vector3f& p : cloud.points) {
-          clear = clear && world.distance(p.cast<double>()) > appear_ + map_options_.resolution;
-        }
-      }
-      if (!clear) continue;
-      auto map = std::make_shared<geometry::OccupancyMap>(map_options_);
-      map->insert(cloud, Eigen::Isometry3d::Identity());
-      proximity_.setCloud(cloud_index_, map);
-      return;
-    }
-    proximity_.setCloud(cloud_index_, std::make_shared<geometry::OccupancyMap>(map_options_));  // none this time
-  }
-
-  const RobotModel& model_;
-  KinematicsData probe_;
-  Eigen::Vector3d base_;
-  double reach_, appear_;
-  std::mt19937_64& rng_;
-  std::uniform_real_distribution<double> u_{0.0, 1.0};
-  geometry::OccupancyMapOptions map_options_ = cloudOptions();
-  int cloud_index_ = 0;
-  geometry::Proximity proximity_;  // after everything obstacles() uses
-  double next_cloud_ = 0.0;
-};
-
-// Random reachable targets: a random configuration inside the limits, reached by a minimum-jerk
-// segment of 1.5-3 s, then held for 0.5 s.
-class RandomTargets {
- public:
-  RandomTargets(const RobotModel& model, std::mt19937_64& rng) : model_(model), probe_(model), rng_(rng) {}
-  /// The reference at time t; a new target when the last one is done (the arm is at q).
-  TaskReference at(double t, const Eigen::VectorXd& q) {
-    if (t >= end_) {
-      forwardKinematics(model_, probe_, q);
-      const Eigen::Isometry3d from = linkPose(probe_, model_.tipLink());
-      forwardKinematics(model_, probe_, randomQ(model_, rng_));
-      const double duration = std::uniform_real_distribution<double>(1.5, 3.0)(rng_);
-      segment_ = std::make_unique<WaypointTrajectory>(std::vector<double>{0.0, duration},
-                                                      std::vector<Eigen::Isometry3d>{from, linkPose(probe_, model_.tipLink())});
-      start_ = t, end_ = t + duration + 0.5;
-      ++count_;
-    }
-    return segment_->sample(t - start_);
-  }
-  long count() const { return count_; }
-
- private:
-  const RobotModel& model_;
-  KinematicsData probe_;
-  std::mt19937_64& rng_;
-  std::unique_ptr<WaypointTrajectory> segment_;
-  double start_ = 0.0, end_ = -1.0;
-  long count_ = 0;
-};
 
 }  // namespace
 
@@ -227,6 +75,8 @@ nlohmann::json SoakReport::toJson() const {
   j["acceleration_reversals_unforced"] = acceleration_reversals_unforced;
   j["min_clearance"] = std::isfinite(min_clearance) ? min_clearance : -1.0;
   j["safety_distance"] = safety_distance;
+  j["obstacles_start_clearance"] = start_clearance;
+  j["obstacle_reach"] = obstacle_reach;
   j["steps_inside_safety"] = steps_inside_safety;
   j["steps_inside_safety_reported"] = steps_inside_safety_reported;
   j["steps_inside_safety_unreported"] = steps_inside_safety_unreported;
@@ -255,7 +105,8 @@ void SoakReport::print(std::ostream& out) const {
       << "  jerk rms " << fixed(jerk_rms, 0) << ", max " << fixed(jerk_max, 0) << "; acceleration reversals "
       << acceleration_reversals << " (" << acceleration_reversals_unforced << " neither a position bound nor a safety row forced)\n"
       << "  min clearance " << fixed(min_clearance, 4) << " m (d_S " << safety_distance
-      << "); steps inside d_S by > 1 mm: " << steps_inside_safety << ", reported by the step "
+      << "); the moving obstacles start " << fixed(start_clearance, 3) << " m or more from the arm (d_S + sigma2 "
+      << obstacle_reach << "); steps inside d_S by > 1 mm: " << steps_inside_safety << ", reported by the step "
       << steps_inside_safety_reported << ", unreported " << steps_inside_safety_unreported << "\n"
       << "  rungs hard/relaxed/softened/brake " << steps_per_rung[0] << "/" << steps_per_rung[1] << "/"
       << steps_per_rung[2] << "/" << steps_per_rung[3] << "\n"
@@ -309,17 +160,14 @@ SoakReport runSoak(const SoakArgs& args, std::ostream& out) {
   std::mt19937_64 rng(args.seed);
 
   KinematicsData probe(model);
-  // Reach: the farthest tip over random configurations, from the first joint.
+  // The scene's scale: the reach from the first joint, and how far the arm extends at its start.
   forwardKinematics(model, probe, s.initial_q);
   const Eigen::Vector3d base = probe.jointOrigins().col(0);
-  double reach = 0.0;
-  for (int k = 0; k < 200; ++k) {
-    forwardKinematics(model, probe, randomQ(model, rng));
-    reach = std::max(reach, (linkPose(probe, model.tipLink()).translation() - base).norm());
-  }
-
-  SoakScene scene(model, s, base, reach, static_cast<double>(args.cycles) * dt + 1.0, rng);
+  const double reach = tipReach(model, base, rng);
+  SoakScene scene(model, s, base, reach, armExtent(model, s.initial_q, base),
+                  static_cast<double>(args.cycles) * dt + 1.0, rng);
   RandomTargets targets(model, rng);
+  const double start_clearance = scene.clearanceBound(probe, 0.0);
 
   auto controller = makeController(model, "irk", s.controller, s.baseline);
   Eigen::VectorXd q = s.initial_q, qdot_prev = Eigen::VectorXd::Zero(m);
@@ -402,6 +250,8 @@ SoakReport runSoak(const SoakArgs& args, std::ostream& out) {
   rep.acceleration_reversals_unforced = static_cast<long>(mt.acceleration_reversals_unforced);
   rep.min_clearance = mt.min_clearance;
   rep.safety_distance = d_s;
+  rep.obstacle_reach = s.controller.vpcm.reach();
+  rep.start_clearance = start_clearance;
   rep.steps_inside_safety = below_ds;
   rep.steps_inside_safety_reported = below_ds_reported;
   rep.steps_inside_safety_unreported = below_ds_unreported;

@@ -48,6 +48,9 @@ struct SoakReport {
   long acceleration_reversals = 0, acceleration_reversals_unforced = 0;
   double min_clearance = 0.0;  ///< Over all cycles (inf without a witness).
   double safety_distance = 0.0;
+  /// d_S + σ2, and a lower bound of the clearance between the arm at its start and the moving
+  /// obstacles at t = 0 (each as its bounding sphere): the scene starts them beyond that reach.
+  double obstacle_reach = 0.0, start_clearance = 0.0;
   long steps_inside_safety = 0, steps_inside_safety_reported = 0, steps_inside_safety_unreported = 0;
   std::array<long, 4> steps_per_rung{{0, 0, 0, 0}};  ///< Indexed by Rung.
   double resident_mib_after_warmup = 0.0, resident_mib_max = 0.0;
