@@ -9,11 +9,13 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <thread>
 
+#include "irk/scenario/scenario.hpp"
 #include "support/probe_support.hpp"
 
 namespace irk::probe {
@@ -144,6 +146,54 @@ TEST(ProbeReplay, FramesAreOrderedByTheirStampsNotTheirNames) {
   EXPECT_EQ(f["frame"], stamped("b", 0.6));
   EXPECT_THAT(f["what"].get<std::string>(), HasSubstr(stamped("a", 0.6)));
   EXPECT_NEAR(f["t"].get<double>(), 0.6, 1e-9);
+}
+
+}  // namespace
+}  // namespace irk::probe
+
+namespace irk::probe {
+namespace {
+
+std::vector<std::string> shippedScenarios() {
+  std::vector<std::string> names;
+  for (const auto& entry : fs::directory_iterator(test::projectDir() + "/data/scenarios")) {
+    if (entry.path().extension() == ".yaml") names.push_back(entry.path().stem().string());
+  }
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+// The paper's examples keep its stated start, which is not on its stated circle (each file says
+// so): they reproduce the paper's run, which begins by closing that 0.4 m gap.
+bool startsOffByTheBook(const std::string& name) { return name.rfind("paper_example1", 0) == 0; }
+
+class ShippedScenario : public ::testing::TestWithParam<std::string> {};
+
+// Every shipped scenario starts on its trajectory: reading it warns of no start off the first pose
+// (a new scenario that starts off fails here). The paper's first example is the one exception, and
+// it must still say so.
+TEST_P(ShippedScenario, StartsOnItsTrajectory) {
+  const std::string name = GetParam();
+  if (name.rfind("shared_", 0) == 0) IRK_REQUIRE_SHARED();
+  const Scenario s = readScenario(test::projectDir() + "/data/scenarios/" + name + ".yaml");
+  const auto off = std::find_if(s.warnings.begin(), s.warnings.end(),
+                                [](const std::string& w) { return w.find("robot.initial_q puts the tip") != std::string::npos; });
+  if (startsOffByTheBook(name)) {
+    EXPECT_NE(off, s.warnings.end());
+  } else {
+    EXPECT_EQ(off, s.warnings.end()) << *off;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Data, ShippedScenario, ::testing::ValuesIn(shippedScenarios()),
+                         [](const ::testing::TestParamInfo<std::string>& p) { return p.param; });
+
+// The default job (scripts/run-default.sh's last command) prints no warning on a fresh clone.
+TEST(ProbeDefaultJob, RunsWithoutAWarning) {
+  Sandbox box;
+  const auto r = irkIn(box, {"run", test::projectDir() + "/data/scenarios/irk7_moving_sphere.yaml", "-o", "@work/out"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.out + r.err, Not(HasSubstr("warning")));
 }
 
 }  // namespace

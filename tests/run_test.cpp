@@ -776,7 +776,9 @@ std::uint64_t digestWithoutTiming(const std::filesystem::path& csv) {
 // binding column now comes from the QP's bound multipliers instead of the rounding of its clip;
 // the voxel index now orders a cell's voxels by their coordinates (ties between equidistant voxels
 // no longer depend on how OctoMap pruned the map), which moves irk7_shelf's irk run from step 1023
-// on, where one witness of the shelf is thinned away one step later (same clearance to 1 mm).
+// on, where one witness of the shelf is thinned away one step later (same clearance to 1 mm);
+// irk7_moving_sphere now starts on its circle (its initial_q put the tip 48 mm off it), which
+// changes every method's run of it.
 TEST(GoldenRuns, OutputsAreBitForBitThoseOfTheCodeBeforeTheRestructuringApartFromTiming) {
   namespace fs = std::filesystem;
 #if defined(__clang__)
@@ -789,7 +791,7 @@ TEST(GoldenRuns, OutputsAreBitForBitThoseOfTheCodeBeforeTheRestructuringApartFro
        {{"dls", 0x0a0920084f5b1b9cull}, {"irk", 0xc9533cb0e75f112eull}, {"irk_plain", 0x5835b252c117624bull},
         {"weighted_sum", 0x2165ad5b84e2be43ull}}},
       {"irk7_moving_sphere",
-       {{"dls", 0x36f72b56ec9e2ae8ull}, {"irk", 0x2b8c0d8c30f4d7c5ull}, {"irk_plain", 0xe0e48f2fd6169a0aull}}},
+       {{"dls", 0xb4d4a7b8879c5b30ull}, {"irk", 0xf2e7e238f752effaull}, {"irk_plain", 0xb9d7a9f9c3bbef8dull}}},
       {"irk7_shelf", {{"irk", 0xa2d000c4cd35d3bbull}, {"irk_plain", 0x55c5584dbafbe979ull}}},
   };
   for (const auto& [name, methods] : expected) {

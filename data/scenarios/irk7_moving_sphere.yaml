@@ -6,7 +6,7 @@ robot:
   urdf: ../../robots/irk7/irk7.urdf
   tip: irk7_tool0
   joint_limits: ../../robots/irk7/joint_limits.yaml
-  initial_q: [0.3, -0.6, 0.2, 1.4, -0.3, 0.8, 0.1]
+  initial_q: [0.279547, -0.522095, 0.192923, 1.570280, -0.329540, 0.863955, 0.1]  # the tip on the circle's first point
 task:
   axes: [x, y, z, rx, ry, rz]
   position_gain: 10
