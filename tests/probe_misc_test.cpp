@@ -16,6 +16,7 @@
 #include <thread>
 
 #include "irk/scenario/scenario.hpp"
+#include "irk/scenario/tune.hpp"
 #include "support/probe_support.hpp"
 
 namespace irk::probe {
@@ -98,13 +99,35 @@ TEST(ProbeTune, AnInterruptedFitSaysOneLineAndNothingOfCeres) {
     EXPECT_EQ(code, 130) << err;
     const std::vector<std::string> lines = linesOf(err);
     ASSERT_EQ(lines.size(), 1u) << err;
-    EXPECT_THAT(lines[0], ::testing::MatchesRegex("irk: interrupted (before|during) the fit: nothing written"));
+    EXPECT_THAT(lines[0], ::testing::MatchesRegex("irk: interrupted (before|during|after) the fit: nothing written"));
     EXPECT_THAT(out, Not(HasSubstr("1797693134862315")));  // DBL_MAX as an objective
     EXPECT_FALSE(fs::exists(box.root / "work/P.yaml"));
     first_evaluation = first_evaluation || (!had_iteration && lines[0].find("during") != std::string::npos);
     past_it = had_iteration;
   }
   EXPECT_TRUE(first_evaluation) << "no delay landed in the fit's first evaluation";
+}
+
+// A cancel that comes in the runs with the fitted values (after Ceres is done) stops the fit as one
+// before or during it does: those runs were cut short, so their table and the file would be
+// wrong. The cancel is placed by counting its polls (one a simulation step, the same in every fit
+// on one thread): the last 500 of a whole fit are in the last "after" run.
+TEST(ProbeTune, ACancelInTheRunsAfterTheFitIsAnInterruptedFit) {
+  TuneOptions options;
+  options.scenarios = {test::projectDir() + "/data/scenarios/paper_example2.yaml"};
+  options.iterations = 1;
+  options.duration = 1.0;
+  options.params = "position_gain";
+  long polls = 0;
+  TuneHooks count;
+  count.cancelled = [&] { return ++polls < 0; };
+  TunePlan(options).fit(count);
+  ASSERT_GT(polls, 2000);
+  long left = polls - 500;
+  TuneHooks late;
+  late.cancelled = [&] { return --left < 0; };
+  const TuneResult r = TunePlan(options).fit(late);
+  EXPECT_EQ(r.interrupted, "after the fit");
 }
 
 }  // namespace

@@ -402,6 +402,7 @@ TuneResult TunePlan::fit(const TuneHooks& hooks) {
   for (auto* set : {&train, &held}) {
     for (Case& c : *set) result.rows[k++].after = runCase(c, &result.fitted, hooks.cancelled);
   }
+  if (cancelled()) result.interrupted = "after the fit";  // its "after" runs cut short
   return result;
 }
 

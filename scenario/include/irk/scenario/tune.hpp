@@ -57,7 +57,8 @@ struct TuneResult {
   std::string message;                  ///< Ceres' word on it.
   int iterations = 0;
   double initial_cost = 0, final_cost = 0;
-  /// `cancelled` stopped it: "before the fit" or "during the fit" (nothing else is then valid).
+  /// `cancelled` stopped it: "before the fit", "during the fit" or "after the fit" (in the runs
+  /// with the fitted values); nothing else is then valid.
   std::string interrupted;
 };
 
