@@ -19,24 +19,33 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// A serial arm of `joints` revolute joints (about z, y, z, ...), links of 15 cm along x, each a
-// 2 cm cylinder, 5 cm above the base; and a scenario for it with the controller of irk7's.
-std::string writeSmallArm(const fs::path& dir, int joints) {
+struct Arm {
+  int joints;
+  bool along_axis;  // one joint about z with its link along z: it cannot move out of the way
+};
+void PrintTo(const Arm& arm, std::ostream* os) { *os << arm.joints << " joints" << (arm.along_axis ? ", link on its axis" : ""); }
+
+// A serial arm of `joints` revolute joints (about z, y, z, ...), links of 15 cm along x (or z),
+// each a 2 cm cylinder, 5 cm above the base; and a scenario for it with the controller of irk7's.
+std::string writeSmallArm(const fs::path& dir, const Arm& arm) {
+  const int joints = arm.joints;
+  const char* along = arm.along_axis ? "0 0 0.15" : "0.15 0 0";
   std::ostringstream urdf;
   urdf << "<?xml version=\"1.0\"?>\n<robot name=\"small" << joints << "\">\n  <link name=\"base_link\"/>\n";
   std::string parent = "base_link";
   for (int i = 0; i < joints; ++i) {
     const std::string link = "l" + std::to_string(i);
     urdf << "  <joint name=\"j" << i << "\" type=\"revolute\"><parent link=\"" << parent << "\"/><child link=\"" << link
-         << "\"/><origin xyz=\"" << (i == 0 ? "0 0 0.05" : "0.15 0 0") << "\"/><axis xyz=\""
+         << "\"/><origin xyz=\"" << (i == 0 ? "0 0 0.05" : along) << "\"/><axis xyz=\""
          << (i % 2 == 0 ? "0 0 1" : "0 1 0") << "\"/><limit lower=\"-2.5\" upper=\"2.5\" velocity=\"1.5\" effort=\"10\"/></joint>\n"
-         << "  <link name=\"" << link << "\"><collision><origin xyz=\"0.075 0 0\" rpy=\"0 1.5707963267948966 0\"/>"
+         << "  <link name=\"" << link << "\"><collision>"
+         << (arm.along_axis ? "<origin xyz=\"0 0 0.075\"/>" : "<origin xyz=\"0.075 0 0\" rpy=\"0 1.5707963267948966 0\"/>")
          << "<geometry><cylinder radius=\"0.02\" length=\"0.15\"/></geometry></collision></link>\n";
     parent = link;
   }
   urdf << "  <joint name=\"tip_joint\" type=\"fixed\"><parent link=\"" << parent
-       << "\"/><child link=\"tip\"/><origin xyz=\"0.15 0 0\"/></joint>\n  <link name=\"tip\"/>\n</robot>\n";
-  const std::string name = "small" + std::to_string(joints);
+       << "\"/><child link=\"tip\"/><origin xyz=\"" << along << "\"/></joint>\n  <link name=\"tip\"/>\n</robot>\n";
+  const std::string name = "small" + std::to_string(joints) + (arm.along_axis ? "z" : "x");
   std::ofstream(dir / (name + ".urdf")) << urdf.str();
   std::string q = "0.3";
   for (int i = 1; i < joints; ++i) q += ", 0.3";
@@ -48,10 +57,11 @@ std::string writeSmallArm(const fs::path& dir, int joints) {
   return (dir / (name + ".yaml")).string();
 }
 
-class SmallArm : public ::testing::TestWithParam<int> {
+class SmallArm : public ::testing::TestWithParam<Arm> {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("irk_soak_scene_" + std::to_string(::getpid()) + "_" + std::to_string(GetParam()));
+    dir_ = fs::temp_directory_path() /
+           ("irk_soak_scene_" + std::to_string(::getpid()) + "_" + std::to_string(GetParam().joints) + (GetParam().along_axis ? "z" : "x"));
     fs::create_directories(dir_);
     file_ = writeSmallArm(dir_, GetParam());
   }
@@ -93,7 +103,9 @@ TEST_P(SmallArm, TheSoaksObstaclesStartBeyondTheMethodsReachOfEveryLink) {
   }
 }
 
-// The soak itself: not failed, and its report says where the obstacles started.
+// The soak itself: not failed, and its report says where the obstacles started. (The arm whose
+// link lies on its joint's axis failed when the obstacles started inside d_S of it: its first step
+// inside d_S could not be reported by a row, since no row moves that link.)
 TEST_P(SmallArm, ASoakPassesAndReportsTheObstaclesStartClearance) {
   for (unsigned seed = 1; seed <= 3; ++seed) {
     SoakArgs args;
@@ -110,8 +122,10 @@ TEST_P(SmallArm, ASoakPassesAndReportsTheObstaclesStartClearance) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Joints, SmallArm, ::testing::Values(1, 3),
-                         [](const ::testing::TestParamInfo<int>& p) { return std::to_string(p.param) + "Joints"; });
+INSTANTIATE_TEST_SUITE_P(Joints, SmallArm, ::testing::Values(Arm{1, false}, Arm{3, false}, Arm{1, true}),
+                         [](const ::testing::TestParamInfo<Arm>& p) {
+                           return std::to_string(p.param.joints) + "Joints" + (p.param.along_axis ? "LinkOnItsAxis" : "");
+                         });
 
 }  // namespace
 }  // namespace irk::apps
