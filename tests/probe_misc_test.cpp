@@ -86,9 +86,9 @@ TEST(ProbeTune, AnInterruptedFitSaysOneLineAndNothingOfCeres) {
   bool first_evaluation = false, past_it = false;
   for (int delay_ms = 10; !past_it && delay_ms <= 20000; delay_ms *= 2) {
     SCOPED_TRACE("SIGINT " + std::to_string(delay_ms) + " ms after the first line");
-    const Child c = spawnIrk(box, {"tune", scenario, "-o", "@work/P.yaml", "--iterations", "3", "--duration", "3",
-                                   "--jobs", "1"},
-                             "tune" + std::to_string(delay_ms));
+    const Child c =
+        spawnIrk(box, {"tune", scenario, "-o", "@work/P.yaml", "--iterations", "3", "--duration", "3", "--jobs", "1"},
+                 "tune" + std::to_string(delay_ms));
     ASSERT_TRUE(waitForOutput(c, "fitting ")) << readFile(c.err);
     std::this_thread::sleep_for(std::chrono::milliseconds(delay_ms));
     const bool had_iteration = readFile(c.out).find("iteration 0") != std::string::npos;
@@ -199,8 +199,9 @@ TEST_P(ShippedScenario, StartsOnItsTrajectory) {
   const std::string name = GetParam();
   if (name.rfind("shared_", 0) == 0) IRK_REQUIRE_SHARED();
   const Scenario s = readScenario(test::projectDir() + "/data/scenarios/" + name + ".yaml");
-  const auto off = std::find_if(s.warnings.begin(), s.warnings.end(),
-                                [](const std::string& w) { return w.find("robot.initial_q puts the tip") != std::string::npos; });
+  const auto off = std::find_if(s.warnings.begin(), s.warnings.end(), [](const std::string& w) {
+    return w.find("robot.initial_q puts the tip") != std::string::npos;
+  });
   if (startsOffByTheBook(name)) {
     EXPECT_NE(off, s.warnings.end());
   } else {

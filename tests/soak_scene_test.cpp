@@ -23,7 +23,9 @@ struct Arm {
   int joints;
   bool along_axis;  // one joint about z with its link along z: it cannot move out of the way
 };
-void PrintTo(const Arm& arm, std::ostream* os) { *os << arm.joints << " joints" << (arm.along_axis ? ", link on its axis" : ""); }
+void PrintTo(const Arm& arm, std::ostream* os) {
+  *os << arm.joints << " joints" << (arm.along_axis ? ", link on its axis" : "");
+}
 
 // A serial arm of `joints` revolute joints (about z, y, z, ...), links of 15 cm along x (or z),
 // each a 2 cm cylinder, 5 cm above the base; and a scenario for it with the controller of irk7's.
@@ -37,9 +39,11 @@ std::string writeSmallArm(const fs::path& dir, const Arm& arm) {
     const std::string link = "l" + std::to_string(i);
     urdf << "  <joint name=\"j" << i << "\" type=\"revolute\"><parent link=\"" << parent << "\"/><child link=\"" << link
          << "\"/><origin xyz=\"" << (i == 0 ? "0 0 0.05" : along) << "\"/><axis xyz=\""
-         << (i % 2 == 0 ? "0 0 1" : "0 1 0") << "\"/><limit lower=\"-2.5\" upper=\"2.5\" velocity=\"1.5\" effort=\"10\"/></joint>\n"
+         << (i % 2 == 0 ? "0 0 1" : "0 1 0")
+         << "\"/><limit lower=\"-2.5\" upper=\"2.5\" velocity=\"1.5\" effort=\"10\"/></joint>\n"
          << "  <link name=\"" << link << "\"><collision>"
-         << (arm.along_axis ? "<origin xyz=\"0 0 0.075\"/>" : "<origin xyz=\"0.075 0 0\" rpy=\"0 1.5707963267948966 0\"/>")
+         << (arm.along_axis ? "<origin xyz=\"0 0 0.075\"/>"
+                            : "<origin xyz=\"0.075 0 0\" rpy=\"0 1.5707963267948966 0\"/>")
          << "<geometry><cylinder radius=\"0.02\" length=\"0.15\"/></geometry></collision></link>\n";
     parent = link;
   }
@@ -49,19 +53,20 @@ std::string writeSmallArm(const fs::path& dir, const Arm& arm) {
   std::ofstream(dir / (name + ".urdf")) << urdf.str();
   std::string q = "0.3";
   for (int i = 1; i < joints; ++i) q += ", 0.3";
-  std::ofstream(dir / (name + ".yaml")) << "name: " << name << "\nrobot:\n  urdf: " << name << ".urdf\n  tip: tip\n  initial_q: [" << q
-                                        << "]\ntask:\n  axes: [x, y, z]\n  position_gain: 10\n"
-                                        << "  trajectory: {type: circle, center: [0.1, 0, 0.3], radius: 0.02, period: 6}\n"
-                                        << "controller:\n  dt: 0.001\n  duration: 1\n  safety_distance: 0.05\n  sigma1: 0.1\n"
-                                        << "  sigma2: 0.2\nmethods: [irk]\n";
+  std::ofstream(dir / (name + ".yaml"))
+      << "name: " << name << "\nrobot:\n  urdf: " << name << ".urdf\n  tip: tip\n  initial_q: [" << q
+      << "]\ntask:\n  axes: [x, y, z]\n  position_gain: 10\n"
+      << "  trajectory: {type: circle, center: [0.1, 0, 0.3], radius: 0.02, period: 6}\n"
+      << "controller:\n  dt: 0.001\n  duration: 1\n  safety_distance: 0.05\n  sigma1: 0.1\n"
+      << "  sigma2: 0.2\nmethods: [irk]\n";
   return (dir / (name + ".yaml")).string();
 }
 
 class SmallArm : public ::testing::TestWithParam<Arm> {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("irk_soak_scene_" + std::to_string(::getpid()) + "_" + std::to_string(GetParam().joints) + (GetParam().along_axis ? "z" : "x"));
+    dir_ = fs::temp_directory_path() / ("irk_soak_scene_" + std::to_string(::getpid()) + "_" +
+                                        std::to_string(GetParam().joints) + (GetParam().along_axis ? "z" : "x"));
     fs::create_directories(dir_);
     file_ = writeSmallArm(dir_, GetParam());
   }
@@ -96,8 +101,7 @@ TEST_P(SmallArm, TheSoaksObstaclesStartBeyondTheMethodsReachOfEveryLink) {
     geometry::Proximity all(model, moving, po);
     std::vector<Witness> w;
     all.compute(at_start, 0.0, w);
-    ASSERT_EQ(w.size(), moving.size() * all.capsules().size())
-        << "every (link, obstacle) pair measured";
+    ASSERT_EQ(w.size(), moving.size() * all.capsules().size()) << "every (link, obstacle) pair measured";
     for (const Witness& x : w) EXPECT_GE(x.distance, reach_of_rows) << "link " << x.link;
     EXPECT_GE(scene.clearanceBound(at_start, 0.0), reach_of_rows);
   }
@@ -124,7 +128,8 @@ TEST_P(SmallArm, ASoakPassesAndReportsTheObstaclesStartClearance) {
 
 INSTANTIATE_TEST_SUITE_P(Joints, SmallArm, ::testing::Values(Arm{1, false}, Arm{3, false}, Arm{1, true}),
                          [](const ::testing::TestParamInfo<Arm>& p) {
-                           return std::to_string(p.param.joints) + "Joints" + (p.param.along_axis ? "LinkOnItsAxis" : "");
+                           return std::to_string(p.param.joints) + "Joints" +
+                                  (p.param.along_axis ? "LinkOnItsAxis" : "");
                          });
 
 }  // namespace

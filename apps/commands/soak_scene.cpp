@@ -161,7 +161,8 @@ void SoakScene::newCloud(const Eigen::VectorXd& q_now) {
     geometry::PointCloud cloud;
     const Eigen::Vector3d c = randomPointInShell(base_, 0.6 * reach_, 1.3 * reach_, rng_);
     for (int i = 0; i < 300; ++i) {
-      cloud.points.emplace_back((c + 0.06 * Eigen::Vector3d(u_(rng_) - 0.5, u_(rng_) - 0.5, u_(rng_) - 0.5)).cast<float>());
+      cloud.points.emplace_back(
+          (c + 0.06 * Eigen::Vector3d(u_(rng_) - 0.5, u_(rng_) - 0.5, u_(rng_) - 0.5)).cast<float>());
     }
     bool clear = true;  // every point outside every link capsule grown by d_S + sigma2 (+ a voxel)
     for (const geometry::LinkCapsule& lc : proximity_.capsules()) {
@@ -186,8 +187,8 @@ TaskReference RandomTargets::at(double t, const Eigen::VectorXd& q) {
     const Eigen::Isometry3d from = linkPose(probe_, model_.tipLink());
     forwardKinematics(model_, probe_, randomQ(model_, rng_));
     const double duration = std::uniform_real_distribution<double>(1.5, 3.0)(rng_);
-    segment_ = std::make_unique<WaypointTrajectory>(std::vector<double>{0.0, duration},
-                                                    std::vector<Eigen::Isometry3d>{from, linkPose(probe_, model_.tipLink())});
+    segment_ = std::make_unique<WaypointTrajectory>(
+        std::vector<double>{0.0, duration}, std::vector<Eigen::Isometry3d>{from, linkPose(probe_, model_.tipLink())});
     start_ = t, end_ = t + duration + 0.5;
     ++count_;
   }
