@@ -60,7 +60,7 @@ irk_add_test(soak_scene_test irk_commands)
 irk_add_test(smoothness_test irk::geometry)
 irk_add_test(docs_test)
 # The probe suite: hostile inputs through the irk binary (support/probe_support.hpp), one file a class.
-foreach(probe probe_test probe_misc_test)
+foreach(probe probe_test probe_misc_test probe_signal_test)
   irk_add_test(${probe} irk_commands)
   target_compile_definitions(${probe} PRIVATE IRK_CLI_PATH="$<TARGET_FILE:irk_cli>")
   add_dependencies(${probe} irk_cli)

@@ -1,7 +1,8 @@
 #pragma once
 // Stopping a long command (run, replay, tune) cleanly: while an InterruptScope lives, SIGINT,
 // SIGTERM and SIGHUP set a flag that the command polls between steps; it then throws Interrupted,
-// whose message says what was kept, and the tool exits with code 130.
+// whose message says what was kept, and the tool exits with code 130. A signal ignored when the
+// scope begins (nohup's SIGHUP) is left ignored.
 
 #include <stdexcept>
 
@@ -24,7 +25,8 @@ class InterruptScope {
   static bool requested();
 
  private:
-  void (*previous_[3])(int);
+  void (*previous_[3])(int) = {};
+  bool ignored_[3] = {};
 };
 
 }  // namespace irk::apps
