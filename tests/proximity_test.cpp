@@ -450,18 +450,43 @@ TEST(Proximity, RealRobotAgainstARealCloudGivesWitnessesThatBruteForceConfirms) 
     }
     FAIL() << "no witness; nearest voxel at " << nearest;
   }
-  for (const Witness& w : out) {
-    expectConsistent(w);
-    // No voxel centre is nearer to the link's capsule than the witness says (brute force).
-    for (const LinkCapsule& lc : proximity.capsules()) {
-      if (lc.link != w.link) continue;
-      const Eigen::Isometry3d& X = linkPose(data, lc.link);
-      const Capsule world{X * lc.capsule.a, X * lc.capsule.b, lc.capsule.radius};
-      double brute = 1e9;
-      for (const Eigen::Vector3d& c : centres) brute = std::min(brute, world.distance(c) - 0.01);
-      EXPECT_GE(w.distance, brute - 1e-9);
+  // Each voxel is a ball of half the resolution about its centre, the model the index measures
+  // (distance = capsule to centre − half), so the brute force below is the same quantity and must
+  // agree both ways: the only slack is the index's float copy of the centres (|x| < 4 m: under
+  // 5e-7 m). A witness that overstates the clearance (the unsafe direction) fails as surely as
+  // one that understates it.
+  const double half = 0.5 * map->resolution(), tol = 1e-6;
+  int links_compared = 0;
+  for (const LinkCapsule& lc : proximity.capsules()) {
+    const Eigen::Isometry3d& X = linkPose(data, lc.link);
+    const Capsule world{X * lc.capsule.a, X * lc.capsule.b, lc.capsule.radius};
+    double brute = 1e9;
+    for (const Eigen::Vector3d& c : centres) brute = std::min(brute, world.distance(c) - half);
+    double reported = 1e9;
+    for (const Witness& w : out) {
+      if (w.link != lc.link) continue;
+      reported = std::min(reported, w.distance);
+      expectConsistent(w);
+      // The link's point on its capsule, the obstacle's on the ball of an occupied voxel whose
+      // distance is the witness's, the two the distance apart.
+      EXPECT_NEAR(world.distance(w.p_link_W), 0.0, tol) << panda.links()[lc.link].name;
+      double ball = 1e9, voxel_distance = 1e9;
+      for (const Eigen::Vector3d& c : centres) {
+        const double off = std::abs((w.p_obstacle_W - c).norm() - half);
+        if (off < ball) ball = off, voxel_distance = world.distance(c) - half;
+      }
+      EXPECT_LE(ball, tol) << panda.links()[lc.link].name << ": the obstacle point lies on no voxel";
+      EXPECT_NEAR(w.distance, voxel_distance, tol) << panda.links()[lc.link].name;
+      EXPECT_NEAR((w.p_link_W - w.p_obstacle_W).norm(), std::abs(w.distance), tol) << panda.links()[lc.link].name;
     }
+    if (panda.links()[lc.link].body < 0 || brute > po.query_distance) {  // never reported, or out of reach
+      EXPECT_EQ(reported, 1e9) << panda.links()[lc.link].name;
+      continue;
+    }
+    ++links_compared;
+    EXPECT_NEAR(reported, brute, tol) << panda.links()[lc.link].name;
   }
+  EXPECT_GE(links_compared, 3);
 }
 
 }  // namespace
