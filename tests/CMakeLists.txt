@@ -25,7 +25,7 @@ include(GoogleTest)
 # sanitizer build of scripts/run-tests.sh runs those and the "fuzz" tests); the others "apps".
 set(IRK_CORE_TESTS rotation_test model_test kinematics_test qp_test otmm_test vpcm_test task_test
     limits_test controller_test sim_test paper_examples_test point_cloud_test proximity_test
-    closest_points_test voxel_index_test fcl_bridge_test)
+    closest_points_test voxel_index_test fcl_bridge_test proximity_witness_test)
 function(irk_add_test name)
   add_executable(${name} ${name}.cpp)
   target_link_libraries(${name} PRIVATE irk_test_support GTest::gtest_main ${ARGN})
@@ -73,6 +73,8 @@ irk_add_test(sim_test)
 irk_add_test(point_cloud_test irk::geometry)
 irk_add_test(proximity_test irk::geometry)
 target_include_directories(proximity_test PRIVATE ${PROJECT_SOURCE_DIR}/geometry/src)
+irk_add_test(proximity_witness_test irk::geometry)
+target_include_directories(proximity_witness_test PRIVATE ${PROJECT_SOURCE_DIR}/geometry/src)
 # The geometry kernels, tested directly through their internal headers (geometry/src).
 find_package(fcl REQUIRED)
 foreach(kernel closest_points voxel_index fcl_bridge)
@@ -82,6 +84,10 @@ endforeach()
 # FCL's headers only: linking libfcl into the test would let its own instantiation of ~BVHModel
 # (built against another allocator) interpose on geometry's, an alloc-dealloc mismatch under ASan.
 target_include_directories(fcl_bridge_test SYSTEM PRIVATE $<TARGET_PROPERTY:fcl,INTERFACE_INCLUDE_DIRECTORIES>)
+# A pair FCL does not measure needs an FCL geometry made by the test: its own binary, linking FCL
+# (not in the sanitizer build, for the reason above).
+irk_add_test(fcl_support_test irk::geometry fcl)
+target_include_directories(fcl_support_test PRIVATE ${PROJECT_SOURCE_DIR}/geometry/src)
 
 # Packaging: install this build into a scratch prefix, then configure, build and run a consumer
 # project that finds irk with find_package(irk).

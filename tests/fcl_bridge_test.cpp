@@ -10,11 +10,13 @@
 
 #include "closest_points.hpp"
 #include "irk/geometry/shapes.hpp"
+#include "support/test_support.hpp"
 
 namespace irk::geometry::detail {
 namespace {
 
 using Eigen::Vector3d;
+using test::CompareMatrices;
 
 // A box as a mesh obstacle (12 triangles), to compare FCL's mesh path with the closed form.
 Obstacle boxMesh(const Vector3d& size) {
@@ -59,14 +61,31 @@ TEST(FclBridge, CapsuleAgainstABoxAndAMeshBoxAgreesWithTheClosedForm) {
   }
 }
 
-TEST(FclBridge, PenetrationGivesADepthAndAUnitNormal) {
-  const auto box = obstacleGeometry(Obstacle::box("b", Vector3d(0.4, 0.4, 0.4), Motion::fixed(Eigen::Isometry3d::Identity())));
-  const Vector3d a(-0.1, 0.0, 0.15), b(0.1, 0.0, 0.15);  // 5 cm inside the top face
-  const double r = 0.02;
+// The capsule a–b of radius r against the 0.4 m cube at the origin, the capsule moved by `shift`.
+Witness capsuleInCube(const Vector3d& a, const Vector3d& b, double r, const Vector3d& shift = Vector3d::Zero()) {
+  const auto cube = obstacleGeometry(Obstacle::box("b", Vector3d(0.4, 0.4, 0.4), Motion::fixed(Eigen::Isometry3d::Identity())));
   Witness w;
-  ASSERT_TRUE(fclWitness(*capsuleGeometry(r, 0.2), capsulePose(a, b), *box, Eigen::Isometry3d::Identity(), a, b, r, w));
-  EXPECT_LT(w.distance, 0.0);
-  EXPECT_NEAR(w.normal_W.norm(), 1.0, 1e-12);
+  EXPECT_TRUE(fclWitness(*capsuleGeometry(r, (b - a).norm()), capsulePose(a + shift, b + shift), *cube,
+                         Eigen::Isometry3d::Identity(), a + shift, b + shift, r, w));
+  return w;
+}
+
+TEST(FclBridge, PenetrationGivesTheDepthAndTheNormalThatPushesTheLinkOut) {
+  // A capsule along x under the cube's top face (z = 0.2), its axis at z: it leaves the cube
+  // fastest upward, by the depth 0.2 − z + r (the other faces are 0.08 m or more farther).
+  const double r = 0.02;
+  for (const double z : {0.15, 0.17, 0.19, 0.205, 0.215}) {
+    const Vector3d a(-0.1, 0.03, z), b(0.1, 0.03, z);
+    const Witness w = capsuleInCube(a, b, r);
+    const double depth = 0.2 - z + r;
+    EXPECT_NEAR(w.distance, -depth, 1e-6) << "z " << z;
+    EXPECT_NEAR(w.normal_W.norm(), 1.0, 1e-12);
+    EXPECT_GT(w.normal_W.z(), 0.999) << "z " << z << ": normal " << w.normal_W.transpose();
+    // Moved a little along the normal, the link is less deep by as much; moved against it, deeper.
+    const double e = 1e-3;
+    EXPECT_NEAR(capsuleInCube(a, b, r, e * w.normal_W).distance - w.distance, e, 1e-6) << "z " << z;
+    EXPECT_NEAR(capsuleInCube(a, b, r, -e * w.normal_W).distance - w.distance, -e, 1e-6) << "z " << z;
+  }
 }
 
 TEST(FclBridge, ThePairsFclMeasuresAreKnownBeforeARun) {
@@ -75,6 +94,28 @@ TEST(FclBridge, ThePairsFclMeasuresAreKnownBeforeARun) {
   EXPECT_TRUE(fclSupportsPair(*capsule, *obstacleGeometry(Obstacle::box("b", Vector3d(0.1, 0.2, 0.3),
                                                                           Motion::fixed(Eigen::Isometry3d::Identity())))));
   EXPECT_TRUE(fclSupportsPair(*capsuleGeometry(0.02, 0.0), *obstacleGeometry(boxMesh(Vector3d(0.1, 0.1, 0.1)))));
+  // (The pair FCL does not measure: fcl_support_test, which links FCL itself.)
+}
+
+TEST(FclBridge, ASphereLinkAgainstAMeshGetsWorldPoints) {
+  // A link whose capsule has no length is an FCL sphere; FCL 0.7 answers a sphere against a mesh
+  // in each object's own frame.
+  const auto mesh = obstacleGeometry(boxMesh(Vector3d(0.2, 0.1, 0.3)));
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.linear() = Eigen::AngleAxisd(0.6, Vector3d(1, 2, 0.5).normalized()).toRotationMatrix();
+  X.translation() = Vector3d(0.3, -0.2, 0.1);
+  const Vector3d c(0.7, 0.1, 0.3);
+  const double r = 0.04;
+  Witness w;
+  ASSERT_TRUE(fclWitness(*capsuleGeometry(r, 0.0), capsulePose(c, c), *mesh, X, c, c, r, w));
+  double s;
+  Vector3d on_box;
+  const double closed = segmentToBox(X.inverse() * c, X.inverse() * c, Vector3d(0.1, 0.05, 0.15), s, on_box) - r;
+  EXPECT_NEAR(w.distance, closed, 1e-9);
+  EXPECT_TRUE(CompareMatrices(w.p_obstacle_W, X * on_box, 1e-9));
+  EXPECT_NEAR((w.p_link_W - c).norm(), r, 1e-9);
+  EXPECT_NEAR((w.p_link_W - w.p_obstacle_W).norm(), w.distance, 1e-9);
+  EXPECT_TRUE(CompareMatrices(w.normal_W, (w.p_link_W - w.p_obstacle_W).normalized(), 1e-9));
 }
 
 }  // namespace

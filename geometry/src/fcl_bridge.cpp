@@ -162,8 +162,36 @@ bool fclSupportsPair(const fcl::CollisionGeometryd& link_geometry, const fcl::Co
   request.gjk_solver_type = fcl::GST_INDEP;
   fcl::DistanceResultd result;
   fcl::distance(&link_geometry, fcl::Transform3d::Identity(), &shape, far, request, result);
-  return result.min_distance >= 0.0;
+  // An unsupported pair leaves the distance at its largest double (no error, no -1).
+  return result.min_distance > 0.0 && result.min_distance < 2e4;
 }
+
+namespace {
+
+// FCL 0.7 measures a sphere against a mesh (BVH), in either order, with its own sphere–triangle
+// routine, which leaves the nearest points in each object's own frame, the mesh's point first;
+// every other pair answers in the world.
+bool sphereAgainstMesh(const fcl::CollisionGeometryd& x, const fcl::CollisionGeometryd& y) {
+  auto sphere = [](const fcl::CollisionGeometryd& g) { return g.getNodeType() == fcl::GEOM_SPHERE; };
+  auto mesh = [](const fcl::CollisionGeometryd& g) { return g.getObjectType() == fcl::OT_BVH; };
+  return (sphere(x) && mesh(y)) || (mesh(x) && sphere(y));
+}
+
+// The world's witness points of a sphere and a mesh from the mesh's point in its own frame: that
+// point through the mesh's pose, and the sphere's surface point toward it.
+void sphereMeshPoints(const fcl::CollisionGeometryd& link_geometry, const fcl::Transform3d& Tc,
+                      const fcl::CollisionGeometryd& shape, const fcl::Transform3d& To,
+                      const Eigen::Vector3d& on_mesh_local, Witness& w) {
+  const bool link_is_mesh = link_geometry.getObjectType() == fcl::OT_BVH;
+  const Eigen::Vector3d on_mesh = (link_is_mesh ? Tc : To) * on_mesh_local;
+  const Eigen::Vector3d centre = (link_is_mesh ? To : Tc).translation();
+  const double radius = static_cast<const fcl::Sphered&>(link_is_mesh ? shape : link_geometry).radius;
+  const Eigen::Vector3d on_sphere = centre + radius * (on_mesh - centre).normalized();
+  w.p_link_W = link_is_mesh ? on_mesh : on_sphere;
+  w.p_obstacle_W = link_is_mesh ? on_sphere : on_mesh;
+}
+
+}  // namespace
 
 bool fclWitness(const fcl::CollisionGeometryd& link_geometry, const fcl::Transform3d& Tc,
                 const fcl::CollisionGeometryd& shape, const Eigen::Isometry3d& X, const Eigen::Vector3d& a,
@@ -178,13 +206,17 @@ bool fclWitness(const fcl::CollisionGeometryd& link_geometry, const fcl::Transfo
   fcl::distance(&link_geometry, Tc, &shape, To, request, result);
   if (result.min_distance > 1e-9) {
     w.distance = result.min_distance;
-    w.p_link_W = result.nearest_points[0];
-    w.p_obstacle_W = result.nearest_points[1];
-    // FCL 0.7 hands back the nearest points of a shape against a mesh (BVH) swapped. The point on
-    // the link lies in its capsule (which contains all of the link); put them back in order.
-    const Capsule world_capsule{a, b, r};
-    if (world_capsule.distance(w.p_link_W) > world_capsule.distance(w.p_obstacle_W)) {
-      std::swap(w.p_link_W, w.p_obstacle_W);
+    if (sphereAgainstMesh(link_geometry, shape)) {
+      sphereMeshPoints(link_geometry, Tc, shape, To, result.nearest_points[0], w);
+    } else {
+      w.p_link_W = result.nearest_points[0];
+      w.p_obstacle_W = result.nearest_points[1];
+      // FCL 0.7 hands back the nearest points of a shape against a mesh (BVH) swapped. The point on
+      // the link lies in its capsule (which contains all of the link); put them back in order.
+      const Capsule world_capsule{a, b, r};
+      if (world_capsule.distance(w.p_link_W) > world_capsule.distance(w.p_obstacle_W)) {
+        std::swap(w.p_link_W, w.p_obstacle_W);
+      }
     }
     const Eigen::Vector3d n = w.p_link_W - w.p_obstacle_W;
     w.normal_W = n.norm() > 1e-12 ? Eigen::Vector3d(n.normalized()) : anyPerpendicular(b - a);

@@ -1,8 +1,8 @@
 #pragma once
 // The bridge to FCL (internal to geometry): shapes of obstacles and links as FCL geometries, and
 // the witness of a link against an FCL shape, with FCL's workarounds in one place (a tight GJK
-// tolerance, the nearest points FCL 0.7 swaps for shapes against meshes, libccd contacts for
-// penetration).
+// tolerance, the nearest points FCL 0.7 swaps for shapes against meshes or leaves in local frames
+// for a sphere against a mesh, libccd contacts for penetration).
 
 #include <fcl/common/types.h>
 #include <fcl/geometry/collision_geometry.h>
@@ -35,8 +35,9 @@ std::shared_ptr<fcl::CollisionGeometryd> linkHullGeometry(const ConvexHull& hull
 /// The obstacle in its own frame as an FCL geometry (a point cloud: FCL's OcTree of its map).
 std::shared_ptr<fcl::CollisionGeometryd> obstacleGeometry(const Obstacle& obstacle);
 
-/// Whether FCL measures distances between these two geometries (it answers −1 for pairs it does
-/// not support): decided when a Proximity is built, not in the control loop.
+/// Whether FCL measures distances between these two geometries (for a pair it does not support it
+/// leaves the distance at its largest double): decided when a Proximity is built, not in the
+/// control loop.
 bool fclSupportsPair(const fcl::CollisionGeometryd& link_geometry, const fcl::CollisionGeometryd& shape);
 
 /// The witness of a link (geometry at T_link; its capsule a–b of radius r in the world, which
