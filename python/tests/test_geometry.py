@@ -38,6 +38,13 @@ def test_a_cloud_from_an_array_gives_the_witnesses_of_its_file(shared, irk7):
         assert sets[0] and sets[0] == sets[1] == sets[2]
 
 
+def segment_distance(a, b, p):
+    """Distance from p to the segment a-b (numpy, independent of irk's closed forms)."""
+    ab = b - a
+    u = np.clip(np.dot(p - a, ab) / np.dot(ab, ab), 0.0, 1.0)
+    return np.linalg.norm(a + u * ab - p)
+
+
 def test_a_sphere_witness_is_the_analytic_distance(irk7):
     centre = np.array([0.5, 0.3, 0.7])
     sphere = irk.Obstacle.sphere("ball", 0.1, irk.Motion.constant_velocity(pose(*centre), [0.1, 0, 0]))
@@ -47,9 +54,21 @@ def test_a_sphere_witness_is_the_analytic_distance(irk7):
     proximity = irk.Proximity(irk7, [sphere], options)
     t = 0.5
     witnesses = proximity.compute(IRK7_Q, t)
-    assert len(witnesses) > 0
     moved = centre + [0.05, 0, 0]
+    # The analytic distance of each link capsule that moves with q: its axis (in the world at q)
+    # to the sphere's centre at t, less both radii.
+    other_q = IRK7_Q + 0.3
+    expected = {}
+    for c in proximity.capsules:
+        X = irk7.link_pose(IRK7_Q, c.link)
+        if np.allclose(X, irk7.link_pose(other_q, c.link)):
+            continue  # fixed to the base: no obstacle rows
+        a, b = X[:3, :3] @ c.capsule.a + X[:3, 3], X[:3, :3] @ c.capsule.b + X[:3, 3]
+        expected[c.link] = segment_distance(a, b, moved) - c.capsule.radius - 0.1
+    assert len(expected) >= 6
+    assert sorted(w.link for w in witnesses) == sorted(expected)
     for w in witnesses:
+        assert abs(w.distance - expected[w.link]) < 1e-9, (w.link, w.distance, expected[w.link])
         # the obstacle point lies on the sphere, the normal points from it to the link point
         assert abs(np.linalg.norm(w.p_obstacle_W - moved) - 0.1) < 1e-9
         d = np.linalg.norm(w.p_link_W - w.p_obstacle_W)
@@ -63,20 +82,44 @@ def test_a_sphere_witness_is_the_analytic_distance(irk7):
 
 
 def test_every_shape_motion_and_map(tmp_path, irk7):
+    tetrahedron = np.array([[0, 0, 0], [0.1, 0, 0], [0, 0.1, 0], [0, 0, 0.1]]) + [0.3, 0.3, 0.3]
     obstacles = [
         irk.Obstacle.sphere("s", 0.05, pose(0.4, 0, 0.5)),
         irk.Obstacle.box("b", [0.2, 0.2, 0.02], irk.Motion.fixed(pose(0.0, 0.5, 0.1))),
         irk.Obstacle.cylinder("c", 0.03, 0.4, irk.Motion.waypoints([0, 1], [pose(0, -0.5, 0.5), pose(0.2, -0.5, 0.5)])),
         irk.Obstacle.capsule("k", 0.03, 0.2),
-        irk.Obstacle.mesh("m", irk.Mesh(np.array([[0, 0, 0], [0.1, 0, 0], [0, 0.1, 0], [0, 0, 0.1]]) + [0.3, 0.3, 0.3],
-                                        np.array([[0, 2, 1], [0, 1, 3], [0, 3, 2], [1, 2, 3]]))),
+        irk.Obstacle.mesh("m", irk.Mesh(tetrahedron, np.array([[0, 2, 1], [0, 1, 3], [0, 3, 2], [1, 2, 3]]))),
     ]
     assert [o.shape for o in obstacles] == [irk.ObstacleShape.SPHERE, irk.ObstacleShape.BOX, irk.ObstacleShape.CYLINDER,
                                             irk.ObstacleShape.CAPSULE, irk.ObstacleShape.MESH]
     np.testing.assert_allclose(obstacles[2].motion.pose(0.5)[:3, 3], [0.1, -0.5, 0.5])
     prox = irk.Proximity(irk7, obstacles)
-    prox.compute(IRK7_Q, 0.25)
-    assert prox.stats.pairs_tested >= 0 and len(prox.capsules) > 0
+    witnesses = prox.compute(IRK7_Q, 0.25)
+    # Every pair of a moving link and an obstacle, and every self pair, is either culled by the
+    # bounding spheres or measured; the count of each follows from the spheres (the obstacles'
+    # bounds about their origins: sphere r, box half diagonal, cylinder hypot(r, l/2), capsule
+    # l/2 + r, mesh farthest vertex).
+    reach = irk.ProximityOptions().query_distance
+    bounds = [0.05, 0.5 * np.linalg.norm([0.2, 0.2, 0.02]), np.hypot(0.03, 0.2), 0.1 + 0.03,
+              np.linalg.norm(tetrahedron, axis=1).max()]
+    spheres = {}
+    for i, c in enumerate(prox.capsules):
+        X = irk7.link_pose(IRK7_Q, c.link)
+        a, b = X[:3, :3] @ c.capsule.a + X[:3, 3], X[:3, :3] @ c.capsule.b + X[:3, 3]
+        spheres[i] = (0.5 * (a + b), 0.5 * np.linalg.norm(b - a) + c.capsule.radius,
+                      np.allclose(X, irk7.link_pose(IRK7_Q + 0.3, c.link)))
+    tested = culled = 0
+    for centre, bound, fixed in spheres.values():
+        if fixed:
+            continue
+        for o, ob in zip(obstacles, bounds):
+            apart = np.linalg.norm(centre - o.motion.pose(0.25)[:3, 3]) - bound - ob > reach
+            culled, tested = culled + apart, tested + (not apart)
+    for i, j in prox.self_pairs:
+        apart = np.linalg.norm(spheres[i][0] - spheres[j][0]) - spheres[i][1] - spheres[j][1] > reach
+        culled, tested = culled + apart, tested + (not apart)
+    assert (prox.stats.pairs_tested, prox.stats.pairs_culled) == (tested, culled)
+    assert tested > 0 and culled > 0 and 0 < len(witnesses) <= tested
     # Occupancy maps: points in, a .bt out and back.
     points = np.random.default_rng(1).uniform(-0.2, 0.2, (500, 3))
     grid = irk.OccupancyMap(resolution=0.05, mode=irk.InsertMode.OCCUPIED_ONLY)
