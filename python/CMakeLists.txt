@@ -62,7 +62,9 @@ endif()
 
 if(IRK_BUILD_TESTS)
   # The C++ side of the kinematics comparison, and one ctest entry per pytest file (they run in
-  # parallel). The tests write nothing into the source tree (no .pyc, no pytest cache).
+  # parallel). The tests write nothing into the source tree (no .pyc, no pytest cache). A file
+  # whose tests pass but some skip (no ../shared, a program not built) exits with 77 (conftest.py),
+  # which ctest shows as skipped; -rs names what was skipped and why.
   find_package(nlohmann_json REQUIRED)
   add_executable(irk_python_reference tests/kinematics_reference.cpp)
   target_link_libraries(irk_python_reference PRIVATE irk::irk nlohmann_json::nlohmann_json)
@@ -70,9 +72,9 @@ if(IRK_BUILD_TESTS)
   foreach(test_file ${IRK_PYTHON_TESTS})
     get_filename_component(test_name ${test_file} NAME_WE)
     add_test(NAME python.${test_name}
-             COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${test_file}
+             COMMAND ${Python_EXECUTABLE} -m pytest -q -rs -p no:cacheprovider ${test_file}
              WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/tests)
-    set_tests_properties(python.${test_name} PROPERTIES LABELS python ENVIRONMENT
-      "PYTHONPATH=${PROJECT_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1;IRK_PROJECT_DIR=${PROJECT_SOURCE_DIR};IRK_SHARED_DIR=${IRK_SHARED_DIR};IRK_CLI=$<TARGET_FILE:irk_cli>;IRK_PYTHON_REFERENCE=$<TARGET_FILE:irk_python_reference>;IRK_FOLLOW_CIRCLE=$<TARGET_FILE:follow_circle>;IRK_BUILD_DIR=${PROJECT_BINARY_DIR}")
+    set_tests_properties(python.${test_name} PROPERTIES LABELS python SKIP_RETURN_CODE 77 ENVIRONMENT
+      "IRK_PYTEST_SKIP_CODE=77;PYTHONPATH=${PROJECT_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1;IRK_PROJECT_DIR=${PROJECT_SOURCE_DIR};IRK_SHARED_DIR_DEFAULT=${IRK_SHARED_DIR};IRK_CLI=$<TARGET_FILE:irk_cli>;IRK_PYTHON_REFERENCE=$<TARGET_FILE:irk_python_reference>;IRK_FOLLOW_CIRCLE=$<TARGET_FILE:follow_circle>;IRK_BUILD_DIR=${PROJECT_BINARY_DIR}")
   endforeach()
 endif()

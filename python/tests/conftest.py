@@ -1,6 +1,8 @@
 """Shared fixtures of the Python tests. ctest runs them with PYTHONPATH at the build tree's package
-and these variables: IRK_PROJECT_DIR (the source tree), IRK_SHARED_DIR (the real robots and clouds,
-may be absent), IRK_CLI (the irk binary), IRK_PYTHON_REFERENCE (the C++ kinematics printer)."""
+and these variables: IRK_PROJECT_DIR (the source tree), IRK_SHARED_DIR_DEFAULT (the build's folder
+of the real robots and clouds, may be absent; IRK_SHARED_DIR in the environment overrides it), IRK_CLI (the irk binary), IRK_PYTHON_REFERENCE (the C++ kinematics printer),
+IRK_PYTEST_SKIP_CODE (the exit code of a run that passed but skipped some tests, which ctest
+reports as skipped)."""
 
 import os
 import pathlib
@@ -12,7 +14,24 @@ import pytest
 import irk
 
 PROJECT = pathlib.Path(os.environ.get("IRK_PROJECT_DIR", pathlib.Path(__file__).resolve().parents[2]))
-SHARED = pathlib.Path(os.environ.get("IRK_SHARED_DIR", PROJECT.parent / "shared"))
+# As the C++ tests find it: IRK_SHARED_DIR from the environment, else the build's default.
+SHARED = pathlib.Path(os.environ.get("IRK_SHARED_DIR") or os.environ.get("IRK_SHARED_DIR_DEFAULT", PROJECT.parent / "shared"))
+
+
+_skipped = []
+
+
+def pytest_runtest_logreport(report):
+    if report.skipped:
+        _skipped.append(report.nodeid)
+
+
+def pytest_sessionfinish(session, exitstatus):
+    """A run with no failure but some skipped tests exits with IRK_PYTEST_SKIP_CODE (when set), so
+    that ctest shows it as skipped, not passed."""
+    code = os.environ.get("IRK_PYTEST_SKIP_CODE")
+    if code and exitstatus == 0 and _skipped:
+        session.exitstatus = int(code)
 
 
 @pytest.fixture
