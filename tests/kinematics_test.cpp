@@ -83,6 +83,7 @@ TEST(Kinematics, JacobiansMatchCentralFiniteDifferencesOnEveryRobot) {
       EXPECT_TRUE(CompareMatrices(J3w, J3, 1e-12));
     }
   }
+  IRK_SKIPPED_WITHOUT_SHARED("the real robots");
 }
 
 TEST(Kinematics, JacobianTimesVelocityIsTheFrameTwist) {
@@ -108,6 +109,7 @@ TEST(Kinematics, JacobianTimesVelocityIsTheFrameTwist) {
     frameJacobian(model, mid, model.tipLink(), Eigen::Vector3d::Zero(), J);
     EXPECT_TRUE(CompareMatrices(J * qdot, twist, 1e-6));
   }
+  IRK_SKIPPED_WITHOUT_SHARED("the real robots");
 }
 
 TEST(Kinematics, AgreesWithOrocosKdlOnTheRealRobots) {
@@ -207,6 +209,7 @@ TEST(Kinematics, LinksOffTheJointAxisMoveWithTheirBody) {
       if (body >= 0) EXPECT_GT(J.leftCols(body + 1).norm(), 0.0) << model.links()[k].name;
     }
   }
+  IRK_SKIPPED_WITHOUT_SHARED("the real robots");
 }
 
 TEST(Kinematics, AllocationCounterSeesAllocations) {
@@ -239,6 +242,7 @@ TEST(Kinematics, UpdateAndJacobiansDoNotAllocate) {
     }
     EXPECT_EQ(test::endCountingAllocations(), 0);
   }
+  IRK_SKIPPED_WITHOUT_SHARED("the real robots");
 }
 
 TEST(Kinematics, BadSizesAndIndicesThrow) {

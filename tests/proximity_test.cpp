@@ -70,6 +70,7 @@ TEST(LinkCapsules, ContainEveryCollisionPointOfEveryRobot) {
       EXPECT_GE(lc.capsule_volume, lc.hull_volume * 0.999) << link.name;
     }
   }
+  IRK_SKIPPED_WITHOUT_SHARED("the real robots");
 }
 
 TEST(LinkCapsules, CylinderFitsItsOwnCapsuleAndMeshesAreTakenInUrdfAxes) {
@@ -645,6 +646,7 @@ TEST(LinkShapes, SeveralCapsulesPerLinkContainTheHullAndAreTighterThanOne) {
       }
     }
   }
+  IRK_SKIPPED_WITHOUT_SHARED("the real robots");  // irk7's links need no split: the count is of the real robots'
   EXPECT_GT(split, 2);
 }
 

@@ -335,6 +335,7 @@ TEST(ShippedScenarios, AllReadAndRun) {
   }
   fs::remove_all(out);
   EXPECT_GE(ran, 7);
+  IRK_SKIPPED_WITHOUT_SHARED("the shared_ scenarios");
 }
 
 // The spatial scenarios keep their safety distance with irk where the plain QP does not.

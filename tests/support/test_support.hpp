@@ -45,3 +45,14 @@ long endCountingAllocations();
                       "real-robot checks skipped";                                        \
     }                                                                                     \
   } while (0)
+
+/// At the end of a test that loops over the robots or scenarios of ../shared as well as the
+/// project's: when ../shared is absent the project's checks have run, and the test is marked
+/// skipped naming what was not checked, so that ctest shows a skip rather than a pass.
+#define IRK_SKIPPED_WITHOUT_SHARED(what)                                                     \
+  do {                                                                                       \
+    if (::irk::test::sharedDir().empty()) {                                                  \
+      GTEST_SKIP() << "the shared data folder (../shared, or IRK_SHARED_DIR) is absent: "    \
+                   << what << " not checked (the project's were)";                           \
+    }                                                                                        \
+  } while (0)
