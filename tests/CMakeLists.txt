@@ -9,6 +9,7 @@ add_library(irk_test_support STATIC
   support/alloc_counter.cpp
   support/run_command.cpp
   support/planar_scene.cpp
+  support/log_smoothness.cpp
 )
 target_include_directories(irk_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 # The fixtures read joint_limits.yaml (irk::scenario) and use the KDL reference and the sample

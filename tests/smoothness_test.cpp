@@ -11,6 +11,7 @@
 #include "irk/baselines.hpp"
 #include "irk/geometry/proximity.hpp"
 #include "irk/scenario/scenario.hpp"
+#include "support/log_smoothness.hpp"
 #include "support/test_support.hpp"
 
 namespace irk::apps {
@@ -46,22 +47,44 @@ double clearanceToKeep(const Scenario& s) {
   return std::min(s.controller.vpcm.safety_distance, start) - 1e-3;
 }
 
+// The run's own counters against the same measures recomputed from its per-step commands (the
+// q̇ the CSV holds): a counter that missed reversals or mismeasured the jerk would pass the checks
+// below on its word alone.
+void expectCountersMatchTheLog(const SimulationResult& run, const RobotModel& model, double dt, double settle_time,
+                               const std::string& what) {
+  std::vector<Eigen::VectorXd> qdot;
+  std::vector<unsigned> binding;
+  for (const LogRow& row : run.log) qdot.push_back(row.qdot), binding.push_back(row.binding);
+  const test::LogSmoothness log = test::smoothnessOf(qdot, binding, model, dt, settle_time);
+  const Metrics& m = run.metrics;
+  EXPECT_EQ(m.acceleration_reversals, log.reversals) << what;
+  EXPECT_EQ(m.acceleration_reversals_unforced, log.reversals_unforced) << what;
+  EXPECT_NEAR(m.first_reversal_time, log.first_reversal_time, 1e-12) << what;
+  EXPECT_NEAR(m.max_jerk_ratio, log.max_jerk_ratio, 1e-9 * std::max(1.0, log.max_jerk_ratio)) << what;
+  EXPECT_NEAR(m.jerk_max_after_settle, log.jerk_max_after_settle, 1e-9 * std::max(1.0, log.jerk_max_after_settle)) << what;
+}
+
 Metrics runIrk(const Scenario& s, const RobotModel& model) {
   geometry::Proximity proximity(model, s.obstacles, s.proximity);
   const WitnessProvider witnesses = [&](double t, const RobotModel&, const KinematicsData& data,
                                         std::vector<Witness>& w) { proximity.compute(data, t, w); };
   auto irk = makeController(model, "irk", s.controller, s.baseline);
   SimulationOptions options = s.simulation;
-  options.keep_log = false;
-  return simulate(model, *irk, *s.trajectory, witnesses, s.initial_q, options).metrics;
+  options.keep_log = true;
+  const SimulationResult run = simulate(model, *irk, *s.trajectory, witnesses, s.initial_q, options);
+  EXPECT_EQ(static_cast<std::int64_t>(run.log.size()), run.metrics.steps) << s.name;
+  expectCountersMatchTheLog(run, model, options.dt, options.settle_time, s.name);
+  return run.metrics;
 }
 
 TEST(Smoothness, NoShippedObstacleScenarioHasAnAccelerationReversalNothingForced) {
   const std::vector<std::string> files = obstacleScenarios();
   ASSERT_GE(files.size(), 5u);
+  std::int64_t reversals = 0;  // some, so that the log's count was compared with something
   for (const std::string& file : files) {
     const Scenario s = readScenario(file);
     const Metrics m = runIrk(s, *s.model);
+    reversals += m.acceleration_reversals;
     // A reversal: q̈ of two consecutive steps of opposite signs, both above 50 % of the limit.
     EXPECT_EQ(m.acceleration_reversals_unforced, 0) << file << " first at t = " << m.first_reversal_time;
     // Those a position bound or a safety row forced are rare (irk7_shelf: its goal is inside the
@@ -71,6 +94,8 @@ TEST(Smoothness, NoShippedObstacleScenarioHasAnAccelerationReversalNothingForced
     EXPECT_LE(m.acceleration_reversals, 16) << file;
     EXPECT_GE(m.min_clearance, clearanceToKeep(s)) << file;
   }
+  EXPECT_GT(reversals, 0);
+  IRK_SKIPPED_WITHOUT_SHARED("the shared_ scenarios");
 }
 
 // The scenario's robot again, with a jerk limit on every joint: `per_acceleration` times its
@@ -101,6 +126,7 @@ TEST(Smoothness, WithJerkLimitsEveryCommandKeepsThemAndEveryOtherLimitAndTheSafe
       EXPECT_EQ(m.steps_per_rung[static_cast<int>(Rung::kBrake)], 0) << what;
     }
   }
+  IRK_SKIPPED_WITHOUT_SHARED("the shared_ scenarios");
 }
 
 TEST(LinkShapes, OnTheShelfCloudTheConvexHullsGiveWayLessThanOneCapsulePerLink) {
