@@ -73,6 +73,23 @@ function pixel(png, [x, y]) {
   return [png.data[i], png.data[i + 1], png.data[i + 2]];
 }
 
+// The README's witness colour (three.js's linear RGB, shown in sRGB, 8 bits a channel): red at or
+// inside d_S, to yellow halfway through sigma2, to green at d_S + sigma2 and beyond.
+function witnessRgb(d, dS, sigma2) {
+  const s = Math.min(Math.max((d - dS) / sigma2, 0), 1);
+  const linear = d <= dS ? [1, 0, 0] : [Math.min(1, 2 - 2 * s), Math.min(1, 2 * s), 0];
+  const srgb = (c) => (c <= 0.0031308 ? 12.92 * c : 1.055 * c ** (1 / 2.4) - 0.055);
+  return linear.map((c) => Math.round(255 * srgb(c)));
+}
+
+// Distance in pixels from a point to the segment between two pixel positions.
+function segmentPixels(p, [a, b]) {
+  const ab = [b[0] - a[0], b[1] - a[1]];
+  const len2 = ab[0] ** 2 + ab[1] ** 2;
+  const u = len2 > 0 ? Math.min(Math.max(((p[0] - a[0]) * ab[0] + (p[1] - a[1]) * ab[1]) / len2, 0), 1) : 0;
+  return Math.hypot(a[0] + u * ab[0] - p[0], a[1] + u * ab[1] - p[1]);
+}
+
 const isBackground = (c) => c.every((v, i) => Math.abs(v - BACKGROUND[i]) <= 3);
 const near = (a, b, tol) => a.every((v, i) => Math.abs(v - b[i]) <= tol);
 
@@ -223,6 +240,32 @@ test('witness segments are drawn near the ball, coloured against d_S and sigma2'
     const length = Math.hypot(...p.link.map((v, i) => v - p.obstacle[i]));
     assert.ok(Math.abs(length - Math.abs(p.distance)) < 1e-5, `segment ${length} m for distance ${p.distance}`);
   }
+  // The colours drawn: each pair's end points (6 px squares drawn over everything) in the colour
+  // the README gives for its distance, red at d_S to green at d_S + sigma2 through yellow.
+  const { dS, sigma2 } = await page.evaluate(() => ({ dS: window.irkView.data.safety_distance, sigma2: window.irkView.data.sigma2 }));
+  assert.ok(dS > 0 && sigma2 > 0, `d_S ${dS}, sigma2 ${sigma2}`);
+  // Without the see-through shapes (ghosts, collision shapes), which are drawn after and over them.
+  await page.evaluate(() => window.irkView.setLook({ ghosts: false, collision: false, witnesses: true }));
+  const cam = await page.evaluate(() => window.irkView.camera());
+  const png = await screenshot(page);
+  const expected = pairs.map((p) => witnessRgb(p.distance, dS, sigma2));
+  const ends = pairs.map((p) => [project(p.link, cam), project(p.obstacle, cam)]);
+  let checked = 0;
+  const seen = new Set();
+  pairs.forEach((p, k) => {
+    for (const at of ends[k]) {
+      // Only where no pair of another colour is drawn within 6 px (the one drawn last would show).
+      const crowded = ends.some((other, j) => j !== k && !near(expected[j], expected[k], 6) && segmentPixels(at, other) < 6);
+      if (crowded || at[0] < 3 || at[1] < 3 || at[0] > WIDTH - 3 || at[1] > HEIGHT - 3) continue;
+      const c = pixel(png, at);
+      assert.ok(near(c, expected[k], 6), `pair at ${p.distance.toFixed(4)} m (d_S ${dS}, sigma2 ${sigma2}): ` +
+        `pixel ${at.map(Math.round)} is ${c}, expected ${expected[k]}`);
+      seen.add(expected[k].join(','));
+      ++checked;
+    }
+  });
+  assert.ok(checked >= 4, `only ${checked} witness end points checked`);
+  assert.ok(seen.size >= 2, `the pairs checked were all one colour (${[...seen]}): the colour rule is not exercised`);
   // The README's picture: the default camera at this instant.
   if (process.env.IRK_SCREENSHOT_OUT) {
     await page.setViewport({ width: 1100, height: 620, deviceScaleFactor: 1 });
