@@ -59,6 +59,8 @@ add_dependencies(view_test irk_cli)
 irk_add_test(soak_test irk_commands)
 irk_add_test(soak_scene_test irk_commands)
 irk_add_test(smoothness_test irk::geometry)
+target_compile_definitions(smoothness_test PRIVATE IRK_CLI_PATH="$<TARGET_FILE:irk_cli>")
+add_dependencies(smoothness_test irk_cli)
 irk_add_test(docs_test)
 # The probe suite: hostile inputs through the irk binary (support/probe_support.hpp), one file a class.
 foreach(probe probe_test probe_misc_test probe_signal_test)

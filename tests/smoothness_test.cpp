@@ -4,14 +4,20 @@
 
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <map>
+#include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "irk/baselines.hpp"
 #include "irk/geometry/proximity.hpp"
 #include "irk/scenario/scenario.hpp"
 #include "support/log_smoothness.hpp"
+#include "support/run_command.hpp"
 #include "support/test_support.hpp"
 
 namespace irk::apps {
@@ -144,6 +150,57 @@ TEST(LinkShapes, OnTheShelfCloudTheConvexHullsGiveWayLessThanOneCapsulePerLink) 
   // Measured: capsule 85 mm, convex 55 mm.
   EXPECT_LT(give_way[geometry::LinkGeometry::kConvex], give_way[geometry::LinkGeometry::kCapsule] - 0.01);
   EXPECT_LT(give_way[geometry::LinkGeometry::kCapsules], give_way[geometry::LinkGeometry::kCapsule] + 1e-3);
+}
+
+// The binding bits of a CSV `binding` cell ("none", "velocity+obstacle", ...: README).
+unsigned bindingOf(const std::string& cell) {
+  static const char* names[] = {"position", "velocity", "acceleration", "obstacle", "escape", "jerk"};
+  unsigned bits = 0;
+  std::stringstream parts(cell);
+  for (std::string part; std::getline(parts, part, '+');) {
+    for (unsigned k = 0; k < 6; ++k) bits |= part == names[k] ? 1u << k : 0u;
+  }
+  return bits;
+}
+
+TEST(Smoothness, TheSummaryCountersAreThoseOfTheCsvCommands) {
+  // irk run on the shelf (its reversals are forced ones): summary.json's jerk and reversal figures
+  // against the CSV's q̇ and binding columns.
+  const std::string file = test::projectDir() + "/data/scenarios/irk7_shelf.yaml";
+  const Scenario s = readScenario(file);
+  const fs::path out = fs::temp_directory_path() / ("irk_smoothness_" + std::to_string(::getpid()));
+  const auto r = test::irk({"run", file, "-o", out.string(), "--methods", "irk", "--force"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::ifstream csv(out / "irk.csv");
+  std::string line, cell;
+  std::getline(csv, line);
+  std::vector<std::string> header;
+  for (std::stringstream h(line); std::getline(h, cell, ',');) header.push_back(cell);
+  const auto column = [&](const std::string& name) {
+    return static_cast<std::size_t>(std::find(header.begin(), header.end(), name) - header.begin());
+  };
+  const int m = s.model->numJoints();
+  std::vector<Eigen::VectorXd> qdot;
+  std::vector<unsigned> binding;
+  while (std::getline(csv, line)) {
+    std::vector<std::string> cells;
+    for (std::stringstream row(line); std::getline(row, cell, ',');) cells.push_back(cell);
+    ASSERT_EQ(cells.size(), header.size());
+    Eigen::VectorXd v(m);
+    for (int i = 0; i < m; ++i) v[i] = std::stod(cells.at(column("qdot" + std::to_string(i))));
+    qdot.push_back(v);
+    binding.push_back(bindingOf(cells.at(column("binding"))));
+  }
+  const nlohmann::json summary = nlohmann::json::parse(std::ifstream(out / "summary.json"))["methods"]["irk"];
+  const test::LogSmoothness log = test::smoothnessOf(qdot, binding, *s.model, s.controller.dt, s.simulation.settle_time);
+  EXPECT_EQ(summary["steps"].get<std::size_t>(), qdot.size());
+  EXPECT_GT(log.reversals, 0);
+  EXPECT_EQ(summary["acceleration_reversals"].get<std::int64_t>(), log.reversals);
+  EXPECT_EQ(summary["acceleration_reversals_unforced"].get<std::int64_t>(), log.reversals_unforced);
+  EXPECT_NEAR(summary["first_reversal_time"].get<double>(), log.first_reversal_time, 1e-12);
+  EXPECT_NEAR(summary["jerk_max_after_settle"].get<double>(), log.jerk_max_after_settle, 1e-9 * log.jerk_max_after_settle);
+  EXPECT_TRUE(summary["max_jerk_ratio"].is_null());  // irk7 has no jerk limits
+  fs::remove_all(out);
 }
 
 }  // namespace
