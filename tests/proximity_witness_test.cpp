@@ -2,7 +2,8 @@
 // points lie on the link and on the obstacle, the distance apart, its normal is the unit vector
 // from the obstacle's point to the link's, and the distance is the brute force's over sampled
 // surface points. (FCL 0.7 answers a sphere against a mesh in each object's own frame: a
-// witness there had its points decimetres off both shapes.)
+// witness there had its points decimetres off both shapes.) And a ball pressed into a link's
+// face: the depth and the way out.
 
 #include <gtest/gtest.h>
 
@@ -296,6 +297,40 @@ INSTANTIATE_TEST_SUITE_P(Proximity, WitnessOfEveryPair,
                          ::testing::Values(LinkGeometry::kCapsule, LinkGeometry::kCapsules, LinkGeometry::kConvex,
                                            LinkGeometry::kExactMeshes),
                          [](const ::testing::TestParamInfo<LinkGeometry>& info) { return std::string(to_string(info.param)); });
+
+TEST(Proximity, ASpherePressedIntoAFaceOfAMeshOrHullGivesItsDepthAndThePushOut) {
+  // A ball pressed 2 or 5 mm into the middle of each face's first triangle (5 mm: its contact
+  // patch crosses the face's diagonal, into the other triangle): distance −depth, normal the face's
+  // inward direction (the way the link leaves the ball). A mesh gives FCL's contact per triangle;
+  // the first found is not the deepest.
+  const FrustumRobot robot;
+  KinematicsData data(robot.model);
+  forwardKinematics(robot.model, data, Eigen::VectorXd::Zero(1));
+  const Triangles link = robot.world();
+  const double R = 0.02;
+  for (const LinkGeometry kind : {LinkGeometry::kExactMeshes, LinkGeometry::kConvex}) {
+    ProximityOptions options;
+    options.link_geometry = kind;
+    options.self_collision = false;
+    for (std::size_t f = 0; f < link.faces.size(); f += 2) {
+      const Vector3d &a = link.vertices[link.faces[f].x()], &b = link.vertices[link.faces[f].y()],
+                     &c = link.vertices[link.faces[f].z()];
+      const Vector3d centre = (a + b + c) / 3;
+      Vector3d out = (b - a).cross(c - a).normalized();
+      if (out.dot(centre - robot.X_link_mesh.translation()) < 0) out = -out;
+      for (const double depth : {0.002, 0.005}) {
+        const std::string what = std::string(to_string(kind)) + " face " + std::to_string(f) + " depth " + std::to_string(depth);
+        Proximity proximity(robot.model, {Obstacle::sphere("s", R, Motion::fixed(at(centre + (R - depth) * out, Vector3d::Zero())))},
+                            options);
+        std::vector<Witness> ws;
+        proximity.compute(data, 0.0, ws);
+        ASSERT_EQ(ws.size(), 1u) << what;
+        EXPECT_NEAR(ws[0].distance, -depth, 1e-6) << what;
+        EXPECT_TRUE(test::CompareMatrices(ws[0].normal_W, -out, 1e-6)) << what;
+      }
+    }
+  }
+}
 
 }  // namespace
 }  // namespace irk::geometry

@@ -224,15 +224,22 @@ bool fclWitness(const fcl::CollisionGeometryd& link_geometry, const fcl::Transfo
   }
   // Touching or penetrating: the deepest contact gives depth and direction. (A pair FCL does not
   // support answers −1 with no contact; Proximity refuses those pairs when it is built.)
-  fcl::CollisionRequestd creq(1, true);
+  // A mesh (BVH) gives a contact per triangle it crosses, each with that triangle's depth: the
+  // deepest of them, not the first found.
+  fcl::CollisionRequestd creq(32, true);
   creq.gjk_solver_type = fcl::GST_LIBCCD;
   fcl::CollisionResultd cres;
   fcl::collide(&link_geometry, Tc, &shape, To, creq, cres);
   Eigen::Vector3d normal = 0.5 * (a + b) - X.translation();  // fallback: away from the obstacle centre
   double depth = 0.0;
   Eigen::Vector3d point = 0.5 * (a + b);
+  std::size_t deepest = 0;
+  for (std::size_t k = 1; k < cres.numContacts(); ++k) {
+    const double d = std::abs(cres.getContact(k).penetration_depth);
+    if (std::isfinite(d) && d > std::abs(cres.getContact(deepest).penetration_depth)) deepest = k;
+  }
   if (cres.numContacts() > 0) {
-    const fcl::Contactd& contact = cres.getContact(0);
+    const fcl::Contactd& contact = cres.getContact(deepest);
     // FCL's normal points from o1 (the link) to o2 (the obstacle).
     if (contact.normal.allFinite() && contact.normal.norm() > 1e-12) normal = -contact.normal;
     if (std::isfinite(contact.penetration_depth)) depth = contact.penetration_depth;
