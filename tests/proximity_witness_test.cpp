@@ -231,21 +231,18 @@ Target cloudTarget(const Eigen::Isometry3d& X, bool cubes) {
   return t;
 }
 
-class WitnessOfEveryPair : public ::testing::TestWithParam<LinkGeometry> {};
-
-TEST_P(WitnessOfEveryPair, LiesOnBothShapesTheDistanceApartAndMatchesTheBruteForce) {
-  const FrustumRobot robot;
-  const LinkGeometry kind = GetParam();
-  const Triangles link_triangles = robot.world();
+// Every obstacle shape, placed around `centre` at random, against the link of `model` as `kind`
+// measures it: its capsules, or (convex, mesh) `link_triangles`, a convex mesh that is its own hull.
+void expectWitnessesOfEveryShape(const RobotModel& model, const Vector3d& centre, LinkGeometry kind,
+                                 const Triangles& link_triangles) {
   ProximityOptions options;
   options.link_geometry = kind;
   options.self_collision = false;
   options.query_distance = 1.0;
-  KinematicsData data(robot.model);
-  forwardKinematics(robot.model, data, Eigen::VectorXd::Zero(1));
+  KinematicsData data(model);
+  forwardKinematics(model, data, Eigen::VectorXd::Zero(1));
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> U(-1.0, 1.0);
-  const Vector3d centre = robot.X_link_mesh.translation();
   std::map<std::string, int> checked;
   for (int trial = 0; trial < 8; ++trial) {
     const Vector3d direction = Vector3d(U(rng), U(rng), 0.6 * U(rng)).normalized();
@@ -253,7 +250,7 @@ TEST_P(WitnessOfEveryPair, LiesOnBothShapesTheDistanceApartAndMatchesTheBruteFor
     for (const Target& target : {sphereTarget(X), boxTarget(X), cylinderTarget(X), capsuleTarget(X), meshTarget(X),
                                  cloudTarget(X, kind == LinkGeometry::kExactMeshes)}) {
       const std::string what = std::string(to_string(kind)) + " x " + target.obstacle.name + ", trial " + std::to_string(trial);
-      Proximity proximity(robot.model, {target.obstacle}, options);
+      Proximity proximity(model, {target.obstacle}, options);
       std::vector<Witness> ws;
       proximity.compute(data, 0.0, ws);
       // The link as measured: its capsules, or its triangles (its hull is itself).
@@ -291,6 +288,25 @@ TEST_P(WitnessOfEveryPair, LiesOnBothShapesTheDistanceApartAndMatchesTheBruteFor
     }
   }
   for (const char* name : {"sphere", "box", "cylinder", "capsule", "mesh", "cloud"}) EXPECT_GE(checked[name], 5) << name;
+}
+
+class WitnessOfEveryPair : public ::testing::TestWithParam<LinkGeometry> {};
+
+TEST_P(WitnessOfEveryPair, LiesOnBothShapesTheDistanceApartAndMatchesTheBruteForce) {
+  const FrustumRobot robot;
+  expectWitnessesOfEveryShape(robot.model, robot.X_link_mesh.translation(), GetParam(), robot.world());
+}
+
+TEST(Proximity, ABallLinkWhoseCapsuleIsASphereHasTheWitnessesOfEveryShape) {
+  // A link of one sphere: its capsule has no length, an FCL sphere against meshes.
+  const RobotModel ball = RobotModel::fromUrdfString(R"(<robot name="ball"><link name="base"/>
+      <joint name="j" type="prismatic"><parent link="base"/><child link="bar"/><axis xyz="1 0 0"/>
+        <limit lower="-1" upper="1" velocity="1" effort="1"/></joint>
+      <link name="bar"><collision><origin xyz="0.01 -0.02 0.2"/><geometry><sphere radius="0.05"/></geometry></collision></link></robot>)");
+  for (const LinkGeometry kind : {LinkGeometry::kCapsule, LinkGeometry::kCapsules}) {
+    SCOPED_TRACE(to_string(kind));
+    expectWitnessesOfEveryShape(ball, Vector3d(0.01, -0.02, 0.2), kind, {});
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(Proximity, WitnessOfEveryPair,
