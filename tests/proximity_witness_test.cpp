@@ -233,10 +233,12 @@ Target cloudTarget(const Eigen::Isometry3d& X, bool cubes) {
 
 // Every obstacle shape, placed around `centre` at random, against the link of `model` as `kind`
 // measures it: its capsules, or (convex, mesh) `link_triangles`, a convex mesh that is its own hull.
+// Clouds through `cloud_query` (FCL's octree measures voxels as cubes).
 void expectWitnessesOfEveryShape(const RobotModel& model, const Vector3d& centre, LinkGeometry kind,
-                                 const Triangles& link_triangles) {
+                                 const Triangles& link_triangles, CloudQuery cloud_query = CloudQuery::kVoxelIndex) {
   ProximityOptions options;
   options.link_geometry = kind;
+  options.cloud_query = cloud_query;
   options.self_collision = false;
   options.query_distance = 1.0;
   KinematicsData data(model);
@@ -248,7 +250,7 @@ void expectWitnessesOfEveryShape(const RobotModel& model, const Vector3d& centre
     const Vector3d direction = Vector3d(U(rng), U(rng), 0.6 * U(rng)).normalized();
     const Eigen::Isometry3d X = at(centre + (0.16 + 0.06 * U(rng)) * direction, {2 * U(rng), 2 * U(rng), 2 * U(rng)});
     for (const Target& target : {sphereTarget(X), boxTarget(X), cylinderTarget(X), capsuleTarget(X), meshTarget(X),
-                                 cloudTarget(X, kind == LinkGeometry::kExactMeshes)}) {
+                                 cloudTarget(X, kind == LinkGeometry::kExactMeshes || cloud_query == CloudQuery::kFclOctree)}) {
       const std::string what = std::string(to_string(kind)) + " x " + target.obstacle.name + ", trial " + std::to_string(trial);
       Proximity proximity(model, {target.obstacle}, options);
       std::vector<Witness> ws;
@@ -295,6 +297,14 @@ class WitnessOfEveryPair : public ::testing::TestWithParam<LinkGeometry> {};
 TEST_P(WitnessOfEveryPair, LiesOnBothShapesTheDistanceApartAndMatchesTheBruteForce) {
   const FrustumRobot robot;
   expectWitnessesOfEveryShape(robot.model, robot.X_link_mesh.translation(), GetParam(), robot.world());
+}
+
+TEST(Proximity, TheFclOctreeReferenceForCloudsHasTheWitnessesOfEveryShape) {
+  const FrustumRobot robot;
+  for (const LinkGeometry kind : {LinkGeometry::kCapsule, LinkGeometry::kCapsules, LinkGeometry::kConvex}) {
+    SCOPED_TRACE(to_string(kind));
+    expectWitnessesOfEveryShape(robot.model, robot.X_link_mesh.translation(), kind, robot.world(), CloudQuery::kFclOctree);
+  }
 }
 
 TEST(Proximity, ABallLinkWhoseCapsuleIsASphereHasTheWitnessesOfEveryShape) {
