@@ -37,3 +37,9 @@ if(EXISTS "${IRK_PEERS_DIR}/daqp/src/daqp.c" AND EXISTS "${IRK_PEERS_DIR}/eiquad
 else()
   message(STATUS "irk: qp_bench is not built: no peer QP solvers at ${IRK_PEERS_DIR} (DAQP, eiquadprog)")
 endif()
+
+# A 1 M-triangle link mesh, made at run time: where its load spends time (README, "Link shapes").
+add_executable(link_mesh_bench link_mesh_bench.cpp)
+target_include_directories(link_mesh_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+find_package(fcl REQUIRED)  # its BVH build, measured directly
+target_link_libraries(link_mesh_bench PRIVATE irk::geometry fcl benchmark::benchmark)

@@ -12,6 +12,9 @@ add_library(irk_geometry SHARED
   src/point_cloud.cpp
   src/occupancy_map.cpp
   src/shapes.cpp
+  src/mesh_check.cpp
+  src/mesh_simplify.cpp
+  src/link_meshes.cpp
   src/obstacles.cpp
   src/closest_points.cpp
   src/voxel_index.cpp

@@ -96,7 +96,7 @@ irk_build_sanitized() {
     -DIRK_FUZZ=ON -DIRK_BUILD_BENCHMARKS=OFF -DIRK_INSTALL=OFF "$@" >/dev/null
   targets="rotation_test model_test kinematics_test qp_test otmm_test vpcm_test task_test limits_test
            controller_test sim_test paper_examples_test point_cloud_test proximity_test
-           closest_points_test voxel_index_test fcl_bridge_test proximity_witness_test
+           closest_points_test voxel_index_test fcl_bridge_test proximity_witness_test link_mesh_test
            fuzz_urdf fuzz_point_cloud fuzz_mesh fuzz_scenario fuzz_qp fuzz_controller"
   # shellcheck disable=SC2086
   cmake --build "$IRK_SAN_BUILD_DIR" --parallel "$jobs" --target $targets

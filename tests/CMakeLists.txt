@@ -26,7 +26,7 @@ include(GoogleTest)
 # sanitizer build of scripts/run-tests.sh runs those and the "fuzz" tests); the others "apps".
 set(IRK_CORE_TESTS rotation_test model_test kinematics_test qp_test otmm_test vpcm_test task_test
     limits_test controller_test sim_test paper_examples_test point_cloud_test proximity_test
-    closest_points_test voxel_index_test fcl_bridge_test proximity_witness_test)
+    closest_points_test voxel_index_test fcl_bridge_test proximity_witness_test link_mesh_test)
 function(irk_add_test name)
   add_executable(${name} ${name}.cpp)
   target_link_libraries(${name} PRIVATE irk_test_support GTest::gtest_main ${ARGN})
@@ -63,7 +63,7 @@ target_compile_definitions(smoothness_test PRIVATE IRK_CLI_PATH="$<TARGET_FILE:i
 add_dependencies(smoothness_test irk_cli)
 irk_add_test(docs_test)
 # The probe suite: hostile inputs through the irk binary (support/probe_support.hpp), one file a class.
-foreach(probe probe_test probe_misc_test probe_signal_test)
+foreach(probe probe_test probe_misc_test probe_signal_test probe_mesh_test)
   irk_add_test(${probe} irk_commands)
   target_compile_definitions(${probe} PRIVATE IRK_CLI_PATH="$<TARGET_FILE:irk_cli>")
   add_dependencies(${probe} irk_cli)
@@ -75,6 +75,7 @@ irk_add_test(controller_test)
 irk_add_test(sim_test)
 irk_add_test(point_cloud_test irk::geometry)
 irk_add_test(proximity_test irk::geometry)
+irk_add_test(link_mesh_test irk::geometry)
 target_include_directories(proximity_test PRIVATE ${PROJECT_SOURCE_DIR}/geometry/src)
 irk_add_test(proximity_witness_test irk::geometry)
 target_include_directories(proximity_witness_test PRIVATE ${PROJECT_SOURCE_DIR}/geometry/src)

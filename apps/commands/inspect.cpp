@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "irk/errors.hpp"
+#include "irk/geometry/link_meshes.hpp"
 #include "irk/geometry/proximity.hpp"
 #include "irk/geometry/shapes.hpp"
 #include "irk/kinematics.hpp"
@@ -41,7 +42,7 @@ double linkMeshVolume(const Link& link) {
         total += M_PI * d.x() * d.x() * d.y();
         break;
       case GeometryType::kMesh: {
-        const geometry::Mesh mesh = geometry::loadMesh(e.mesh_path, e.mesh_scale);
+        const geometry::Mesh& mesh = geometry::linkMesh(e.mesh_path, e.mesh_scale)->original();
         double v = 0.0;
         for (const Eigen::Vector3i& t : mesh.triangles) {
           v += mesh.vertices[t[0]].dot(mesh.vertices[t[1]].cross(mesh.vertices[t[2]])) / 6.0;
@@ -60,6 +61,36 @@ namespace {
 std::string vec3(const Eigen::Vector3d& v, int decimals = 4) {
   return "(" + fixed(v.x(), decimals) + ", " + fixed(v.y(), decimals) + ", " +
          fixed(v.z(), decimals) + ")";
+}
+
+// What stands for each of a link's collision mesh files above the triangle budget: the hull's
+// vertices (capsule, capsules, convex) or the simplified mesh and its error bound (mesh).
+std::string largeMeshNotes(const Link& link, geometry::LinkGeometry kind) {
+  std::ostringstream s;
+  for (std::size_t e = 0; e < link.collisions.size(); ++e) {
+    const CollisionElement& c = link.collisions[e];
+    if (c.type != GeometryType::kMesh || c.mesh_path.empty()) continue;
+    const std::shared_ptr<const geometry::LinkMesh> mesh = geometry::linkMesh(c.mesh_path, c.mesh_scale);
+    const std::size_t n = mesh->original().triangles.size();
+    if (n <= geometry::kLinkMeshTriangleBudget) continue;
+    s << "      collision #" << e + 1 << " " << c.mesh_uri << ": " << n << " triangles, more than "
+      << geometry::kLinkMeshTriangleBudget << ": ";
+    if (kind == geometry::LinkGeometry::kExactMeshes) {
+      const geometry::SimplifiedMesh& simplified = mesh->collision();
+      s << "simplified to " << simplified.mesh.triangles.size() << " triangles (cells of "
+        << fixed(1e3 * simplified.cell, 2) << " mm), error bound " << fixed(1e3 * simplified.error, 2)
+        << " mm (every point of the original lies within it of the simplified surface; distances are taken that much "
+           "shorter)\n";
+    } else {
+      s << "bounded by a hull of " << mesh->boundingPoints().size() << " vertices";
+      if (mesh->boundingError() > 0.0) {
+        s << " that contains the mesh's own hull and lies within " << fixed(1e3 * mesh->boundingError(), 2) << " mm of it\n";
+      } else {
+        s << " (the mesh's own hull)\n";
+      }
+    }
+  }
+  return s.str();
 }
 
 std::string describe(const CollisionElement& c) {
@@ -185,6 +216,10 @@ void runInspect(const InspectArgs& args, std::ostream& out) {
         s << "      capsule r " << fixed(c.radius, 4) << " m, a " << vec3(c.a, 4) << ", b " << vec3(c.b, 4) << "\n";
       }
     }
+    if (kind == geometry::LinkGeometry::kConvex && !(first.hull_volume > 0.0)) {
+      s << "      flat: its hull is a plate " << fixed(2e6 * geometry::kFlatHullHalfThickness, 0) << " um thick\n";
+    }
+    s << largeMeshNotes(links[first.link], kind);
     k += static_cast<std::size_t>(first.parts);
   }
 

@@ -7,10 +7,12 @@
 #include <fcl/narrowphase/collision.h>
 #include <fcl/narrowphase/distance.h>
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
 #include "closest_points.hpp"
+#include "irk/geometry/link_meshes.hpp"
 #include "irk/geometry/shapes.hpp"
 #include "octomap_access.hpp"
 
@@ -20,13 +22,16 @@ namespace {
 
 // The triangles of one collision element, in its link's frame (primitives tessellated finely).
 void appendTriangles(const CollisionElement& e, std::vector<Eigen::Vector3d>& vertices,
-                     std::vector<fcl::Triangle>& triangles) {
+                     std::vector<fcl::Triangle>& triangles, double& error) {
   const int base = static_cast<int>(vertices.size());
   auto add = [&](const Eigen::Vector3d& p) { vertices.push_back(e.X_link_geometry * p); };
   const int n = 32;
   switch (e.type) {
     case GeometryType::kMesh: {
-      const Mesh mesh = loadMesh(e.mesh_path, e.mesh_scale);
+      const std::shared_ptr<const LinkMesh> link_mesh = linkMesh(e.mesh_path, e.mesh_scale);
+      const SimplifiedMesh& simplified = link_mesh->collision();  // the original within the budget
+      error = std::max(error, simplified.error);
+      const Mesh& mesh = simplified.mesh;
       for (const Eigen::Vector3d& v : mesh.vertices) add(v);
       for (const Eigen::Vector3i& t : mesh.triangles) triangles.emplace_back(base + t.x(), base + t.y(), base + t.z());
       return;
@@ -111,10 +116,12 @@ std::shared_ptr<fcl::CollisionGeometryd> capsuleGeometry(double radius, double l
                        : std::shared_ptr<fcl::CollisionGeometryd>(new fcl::Sphered(radius));
 }
 
-std::shared_ptr<fcl::CollisionGeometryd> linkMeshGeometry(const Link& link) {
+std::shared_ptr<fcl::CollisionGeometryd> linkMeshGeometry(const Link& link, double* simplification_error) {
   std::vector<Eigen::Vector3d> vertices;
   std::vector<fcl::Triangle> triangles;
-  for (const CollisionElement& e : link.collisions) appendTriangles(e, vertices, triangles);
+  double error = 0.0;
+  for (const CollisionElement& e : link.collisions) appendTriangles(e, vertices, triangles, error);
+  if (simplification_error) *simplification_error = error;
   auto bvh = std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>();
   bvh->beginModel();
   bvh->addSubModel(vertices, triangles);

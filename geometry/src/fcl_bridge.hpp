@@ -26,8 +26,10 @@ fcl::Transform3d capsulePose(const Eigen::Vector3d& a, const Eigen::Vector3d& b)
 /// An FCL capsule of radius r for a segment of `length` (a sphere when the length is ~0).
 std::shared_ptr<fcl::CollisionGeometryd> capsuleGeometry(double radius, double length);
 
-/// The collision elements of `link` as one BVH mesh in the link's frame (primitives tessellated).
-std::shared_ptr<fcl::CollisionGeometryd> linkMeshGeometry(const Link& link);
+/// The collision elements of `link` as one BVH mesh in the link's frame (primitives tessellated;
+/// a mesh file above kLinkMeshTriangleBudget simplified, the largest SimplifiedMesh::error of its
+/// files in `simplification_error`).
+std::shared_ptr<fcl::CollisionGeometryd> linkMeshGeometry(const Link& link, double* simplification_error = nullptr);
 
 /// A convex hull (in the link's frame) as an FCL convex polytope: GJK/EPA through libccd.
 std::shared_ptr<fcl::CollisionGeometryd> linkHullGeometry(const ConvexHull& hull);

@@ -195,7 +195,12 @@ void Obstacle::validate() const {
       positive(size.y(), "length");
       break;
     case ObstacleShape::kMesh:
-      if (!mesh || mesh->triangles.empty()) throw InputError("obstacle '" + name + "': expected a mesh with triangles");
+      if (!mesh) throw InputError("obstacle '" + name + "': expected a mesh, got none");
+      try {
+        checkMesh(*mesh);
+      } catch (const InputError& e) {
+        throw InputError("obstacle '" + name + "': mesh: " + e.what());
+      }
       break;
     case ObstacleShape::kPointCloud:
       if (!cloud) throw InputError("obstacle '" + name + "': expected a point cloud map");

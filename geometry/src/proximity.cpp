@@ -1,6 +1,7 @@
 #include "irk/geometry/proximity.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <limits>
 
@@ -81,6 +82,7 @@ struct Proximity::Impl {
   std::vector<std::shared_ptr<fcl::CollisionGeometryd>> fcl_capsules;  // per link capsule
   std::vector<std::shared_ptr<fcl::CollisionGeometryd>> link_meshes;   // per link, kExactMeshes
   std::vector<HullDistance> hulls;                                     // per link, kConvex
+  std::vector<double> margins;  // per link, kExactMeshes: a simplified mesh's error, taken off its distances
   std::vector<Eigen::Isometry3d> link_poses;                           // per link, this query
   ProximityStats stats;
   std::vector<ObstacleState> states;     // of the obstacles at the time of the query
@@ -97,7 +99,10 @@ struct Proximity::Impl {
       fcl_capsules.push_back(capsuleGeometry(c.capsule.radius, (c.capsule.b - c.capsule.a).norm()));
     }
     if (options.link_geometry == LinkGeometry::kExactMeshes) {
-      for (const LinkCapsule& c : capsules) link_meshes.push_back(linkMeshGeometry(model.links()[c.link]));
+      for (const LinkCapsule& c : capsules) {
+        margins.push_back(0.0);
+        link_meshes.push_back(linkMeshGeometry(model.links()[c.link], &margins.back()));
+      }
     } else if (options.link_geometry == LinkGeometry::kConvex) {
       for (const LinkCapsule& c : capsules) {
         hulls.emplace_back(convexHull(linkBoundingPoints(model, c.link, kHullSegments)));
@@ -211,7 +216,11 @@ struct Proximity::Impl {
     const bool exact = !link_meshes.empty();
     const fcl::CollisionGeometryd& link_geometry = exact ? *link_meshes[i] : *fcl_capsules[i];
     const fcl::Transform3d Tc = exact ? toFcl(link_poses[i]) : capsulePose(c.a, c.b);
-    return fclWitness(link_geometry, Tc, shape, X, c.a, c.b, c.radius, w);
+    const bool ok = fclWitness(link_geometry, Tc, shape, X, c.a, c.b, c.radius, w);
+    // A simplified link mesh's surface may lie up to its error inside the original's: the
+    // distance less the error is never more than the original's (the safe side).
+    if (!margins.empty()) w.distance -= margins[static_cast<std::size_t>(i)];
+    return ok;
   }
 
   // The section witnesses of link capsule i against the cloud of obstacle k (voxel index).
@@ -397,5 +406,20 @@ const std::vector<LinkCapsule>& Proximity::capsules() const { return impl_->caps
 const std::vector<Obstacle>& Proximity::obstacles() const { return impl_->obstacles; }
 const std::vector<std::pair<int, int>>& Proximity::selfPairs() const { return impl_->self_pairs; }
 const ProximityStats& Proximity::stats() const { return impl_->stats; }
+
+double queryCost(Proximity& proximity, const KinematicsData& data) {
+  using Clock = std::chrono::steady_clock;
+  std::vector<Witness> out;
+  double least = kInf, total = 0.0;
+  for (int k = 0; k < 5 && total < 1.0; ++k) {
+    out.clear();
+    const Clock::time_point start = Clock::now();
+    proximity.compute(data, 0.0, out);
+    const double s = std::chrono::duration<double>(Clock::now() - start).count();
+    least = std::min(least, s);
+    total += s;
+  }
+  return least;
+}
 
 }  // namespace irk::geometry

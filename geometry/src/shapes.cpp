@@ -22,6 +22,7 @@ extern "C" {
 #include "closest_points.hpp"
 #include "irk/errors.hpp"
 #include "irk/files.hpp"
+#include "irk/geometry/link_meshes.hpp"
 #include "ply_header.hpp"
 
 namespace irk::geometry {
@@ -55,6 +56,11 @@ void keepOnlyReadersOf(Assimp::Importer& importer, const char* const (&formats)[
 }  // namespace
 
 Mesh loadMesh(const std::string& path, const Eigen::Vector3d& scale) {
+  try {
+    checkMeshScale(scale);
+  } catch (const InputError& e) {
+    throw InputError(path + ": " + e.what());
+  }
   requireRegularFile(path, FileLimits::kData, "a mesh");
   std::string ext = std::filesystem::path(path).extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
@@ -129,9 +135,11 @@ Mesh loadMesh(const std::string& path, const Eigen::Vector3d& scale) {
                                   base + static_cast<int>(face.mIndices[2]));
     }
   }
-  if (mesh.triangles.empty()) throw InputError(path + ": the mesh holds no triangles");
-  for (const Eigen::Vector3d& v : mesh.vertices) {
-    if (!v.allFinite()) throw InputError(path + ": the mesh has a vertex that is not finite");
+  try {
+    checkMesh(mesh);
+  } catch (const InputError& e) {
+    throw InputError(path + ": " + e.what() + (scale.isOnes() ? "" : " (scaled by " + formatNumber(scale.x()) + " " +
+                                                                     formatNumber(scale.y()) + " " + formatNumber(scale.z()) + ")"));
   }
   return mesh;
 }
@@ -152,6 +160,12 @@ std::vector<Eigen::Vector3d> boundingPoints(const CollisionElement& element, int
   // r (1/cos(π/n) − 1) of it (0.12 % of r at 64, 0.9 % at 24).
   if (n < 8 || n > 1024) throw InputError("boundingPoints: expected 8..1024 segments, got " + std::to_string(n));
   const int rings = 16;  // latitude steps of a sphere: within 1/cos(π/16) − 1 = 2 % of r
+  // A primitive with no surface (URDF allows sizes of 0): no distance to it means anything.
+  const bool flat_box = element.type == GeometryType::kBox && (s.array() > 0.0).count() < 2;
+  if (flat_box || ((element.type == GeometryType::kSphere || element.type == GeometryType::kCylinder) && !(s.x() > 0.0))) {
+    throw InputError(std::string(to_string(element.type)) + " of size " + formatNumber(s.x()) + " " + formatNumber(s.y()) +
+                     " " + formatNumber(s.z()) + ": it has no surface (a box needs two sizes > 0, a sphere or cylinder a radius > 0)");
+  }
   switch (element.type) {
     case GeometryType::kBox:
       for (int i = 0; i < 8; ++i) {
@@ -184,7 +198,7 @@ std::vector<Eigen::Vector3d> boundingPoints(const CollisionElement& element, int
       if (element.mesh_path.empty()) {
         throw InputError("mesh '" + element.mesh_uri + "': no resolved file to read");
       }
-      local = loadMesh(element.mesh_path, element.mesh_scale).vertices;
+      local = linkMesh(element.mesh_path, element.mesh_scale)->boundingPoints();
       break;
     }
   }
@@ -322,10 +336,46 @@ std::vector<Eigen::Vector3d> linkBoundingPoints(const RobotModel& model, int k, 
 
 std::vector<LinkCapsule> linkCapsules(const RobotModel& model) { return linkCapsuleParts(model, 1); }
 
-ConvexHull convexHull(const std::vector<Eigen::Vector3d>& input) {
-  if (input.size() < 4) {
-    throw InputError("convexHull: expected at least 4 points, got " + std::to_string(input.size()));
+namespace {
+
+// The points with, when they are flat (thinner than the plate of a flat hull), their copies
+// kFlatHullHalfThickness to either side of their plane. @throws InputError when they lie on one
+// line or at one point.
+std::vector<Eigen::Vector3d> thickenedIfFlat(const std::vector<Eigen::Vector3d>& input) {
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (const Eigen::Vector3d& p : input) mean += p;
+  mean /= static_cast<double>(std::max<std::size_t>(1, input.size()));
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  double extent = 0.0;
+  for (const Eigen::Vector3d& p : input) {
+    cov += (p - mean) * (p - mean).transpose();
+    extent = std::max(extent, (p - mean).norm());
   }
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);  // eigenvalues in increasing order
+  auto spread = [&](int k) {
+    double s = 0.0;
+    for (const Eigen::Vector3d& p : input) s = std::max(s, std::abs(eig.eigenvectors().col(k).dot(p - mean)));
+    return s;
+  };
+  if (input.size() < 3 || !(spread(1) > 1e-9 * std::max(extent, 1e-3))) {
+    throw InputError("convexHull: the " + std::to_string(input.size()) +
+                     " points lie on one line or at one point: they have no hull, not even a flat one");
+  }
+  if (input.size() >= 4 && spread(0) >= kFlatHullHalfThickness) return input;
+  std::vector<Eigen::Vector3d> plate;
+  plate.reserve(2 * input.size());
+  const Eigen::Vector3d normal = eig.eigenvectors().col(0).normalized();
+  for (const Eigen::Vector3d& p : input) {
+    plate.push_back(p + kFlatHullHalfThickness * normal);
+    plate.push_back(p - kFlatHullHalfThickness * normal);
+  }
+  return plate;
+}
+
+}  // namespace
+
+ConvexHull convexHull(const std::vector<Eigen::Vector3d>& points) {
+  const std::vector<Eigen::Vector3d> input = thickenedIfFlat(points);
   QhullSession session(input, "qhull Qt QJ Pp");  // triangulated facets; joggle flat input
   qhT* qh = session.qh;  // the FORALL macros name it
   ConvexHull hull;

@@ -231,7 +231,7 @@ void bindGeometry(py::module_& m) {
                }
                mesh->triangles.emplace_back(F.row(r).transpose().cast<int>());
              }
-             if (mesh->triangles.empty()) throw InputError("triangles: expected at least one triangle");
+             checkMesh(*mesh);  // the check of every door (mesh files, obstacles)
              return mesh;
            }),
            py::arg("vertices"), py::arg("triangles"),

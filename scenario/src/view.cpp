@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "irk/errors.hpp"
+#include "irk/geometry/link_meshes.hpp"
 #include "irk/geometry/shapes.hpp"
 #include "irk/kinematics.hpp"
 #include "irk/scenario/run.hpp"
@@ -154,12 +155,13 @@ class MeshTable {
     meshes_.push_back({{"positions", base64(positions)}, {"indices", base64(indices)}});
     return static_cast<int>(meshes_.size()) - 1;
   }
-  // A mesh file at a scale (loaded once).
+  // A mesh file at a scale (loaded once), simplified above geometry::kLinkMeshTriangleBudget
+  // triangles: the page's size stays bounded whatever the robot's meshes.
   int file(const std::string& path, const Eigen::Vector3d& scale) {
     const std::string key = path + "|" + std::to_string(scale.x()) + "," + std::to_string(scale.y()) + "," +
                             std::to_string(scale.z());
     if (auto it = files_.find(key); it != files_.end()) return it->second;
-    const geometry::Mesh mesh = geometry::loadMesh(path, scale);
+    const geometry::Mesh& mesh = geometry::linkMesh(path, scale)->collision().mesh;
     return files_[key] = add(mesh.vertices, mesh.triangles);
   }
   json take() { return std::move(meshes_); }

@@ -94,4 +94,8 @@ class Proximity {
   std::unique_ptr<Impl> impl_;
 };
 
+/// The cost of one query (s): the least wall time of a few compute() calls at `data` (at most 5,
+/// fewer once they have taken a second), for the check that a scene can run at the control rate.
+double queryCost(Proximity& proximity, const KinematicsData& data);
+
 }  // namespace irk::geometry

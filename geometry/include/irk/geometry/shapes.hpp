@@ -24,8 +24,22 @@ struct Mesh {
 /// specification) is turned to z up; other formats are used as written. COLLADA <unit> is honoured.
 /// @throws InputError naming the file when it is missing, unreadable, of another format, holds no
 ///         triangles, a face index past its vertices, more than its size can hold (PLY) or
-///         polygons too large to triangulate.
+///         polygons too large to triangulate; when `scale` fails checkMeshScale or the scaled mesh
+///         fails checkMesh.
 Mesh loadMesh(const std::string& path, const Eigen::Vector3d& scale = Eigen::Vector3d::Ones());
+
+/// The one check of a triangle mesh, run by every door (loadMesh, irk.Mesh in Python,
+/// Obstacle::fromMesh): at least one triangle, vertex indices in range, finite vertices, and a
+/// surface: a non-zero extent and some triangle of non-zero area (a flat mesh, a plate, passes:
+/// distances to a surface are well defined; all vertices at one point, or every triangle with its
+/// corners on one line, does not: it has no surface to measure to).
+/// @throws InputError("vertex 2 (of 3, counting from 0): expected finite coordinates, got (nan, 0, 0)") and the like;
+///         the callers put the source (file, obstacle) in front.
+void checkMesh(const Mesh& mesh);
+
+/// The check of a mesh's scale factors (URDF <mesh scale>, a scenario's `scale`, Mesh.load in
+/// Python): each finite and > 0. @throws InputError("scale y: expected a finite value > 0, got 0").
+void checkMeshScale(const Eigen::Vector3d& scale);
 
 /// A capsule: the points within `radius` of the segment [a, b].
 struct Capsule {
@@ -35,6 +49,9 @@ struct Capsule {
   /// Signed distance from p to the capsule's surface (negative inside).
   double distance(const Eigen::Vector3d& p) const;
 };
+
+/// The half thickness of the hull of a flat link (convexHull): 1 µm, far below any clearance.
+inline constexpr double kFlatHullHalfThickness = 1e-6;
 
 /// The points that bound a collision element, in its link's frame: mesh vertices; box corners;
 /// cylinder rims and sphere surfaces on circumscribed polygons of `segments` sides (8..1024; a
@@ -60,9 +77,10 @@ struct ConvexHull {
   double volume = 0.0;
 };
 
-/// The convex hull of `points` (Qhull). Flat or degenerate input: the hull of the points grown by
-/// 1e-9 m in its thin directions (still a solid).
-/// @throws InputError when there are fewer than 4 points.
+/// The convex hull of `points` (Qhull). Flat input (a plate, one triangle): the hull of the points
+/// and their copies kFlatHullHalfThickness to either side of their plane, a plate that thin (a
+/// solid, which GJK and the face planes need). @throws InputError when the points lie on one line
+/// or at one point (no polygon).
 ConvexHull convexHull(const std::vector<Eigen::Vector3d>& points);
 
 /// The capsule of one link (or of one part of it), in its frame, and how tight it is.

@@ -1,0 +1,222 @@
+// Link collision meshes that are not solids (a point, a line, a plate) and that are large (a CAD
+// export of a million triangles): each is refused naming the URDF, the link and the element, or used
+// in a way whose distances are right, against brute force.
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <random>
+
+#include "irk/errors.hpp"
+#include "irk/geometry/link_meshes.hpp"
+#include "irk/geometry/proximity.hpp"
+#include "support/big_mesh.hpp"
+
+namespace {
+
+using namespace irk;
+using namespace irk::geometry;
+using ::testing::AllOf;
+using ::testing::HasSubstr;
+namespace fs = std::filesystem;
+
+class Folder {
+ public:
+  Folder() : path_(fs::temp_directory_path() / ("irk_link_mesh_test_" + std::to_string(::getpid()))) {
+    fs::create_directories(path_);
+  }
+  ~Folder() { fs::remove_all(path_); }
+  std::string write(const std::string& name, const std::string& text) const {
+    std::ofstream(path_ / name, std::ios::binary) << text;
+    return (path_ / name).string();
+  }
+  std::string path(const std::string& name) const { return (path_ / name).string(); }
+
+  // A one-joint arm whose link "arm" has `collision` (URDF text) as its collision element.
+  RobotModel arm(const std::string& collision) const {
+    const std::string urdf = write("arm.urdf", R"(<robot name="a"><link name="base"/>
+<joint name="j" type="revolute"><parent link="base"/><child link="arm"/><axis xyz="0 0 1"/>
+<limit lower="-3" upper="3" velocity="1" effort="1"/></joint>
+<link name="arm"><collision><geometry>)" + collision + R"(</geometry></collision></link>
+<joint name="t" type="fixed"><parent link="arm"/><child link="tip"/><origin xyz="0.6 0 0"/></joint>
+<link name="tip"/></robot>)");
+    ModelOptions options;
+    options.tip_link = "tip";
+    return RobotModel::fromUrdfFile(urdf, options);
+  }
+
+ private:
+  fs::path path_;
+};
+
+std::string proximityError(const RobotModel& model, LinkGeometry kind) {
+  ProximityOptions options;
+  options.link_geometry = kind;
+  try {
+    Proximity p(model, {Obstacle::sphere("s", 0.05, Motion::fixed(Eigen::Isometry3d(Eigen::Translation3d(0.3, 0.3, 0))))}, options);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+// The least distance of a link's witnesses to a sphere at `centre` (radius 0.05).
+double sphereClearance(const RobotModel& model, LinkGeometry kind, const Eigen::Vector3d& centre) {
+  ProximityOptions options;
+  options.link_geometry = kind;
+  options.query_distance = 10.0;
+  Proximity p(model, {Obstacle::sphere("s", 0.05, Motion::fixed(Eigen::Isometry3d(Eigen::Translation3d(centre))))}, options);
+  KinematicsData data(model);
+  forwardKinematics(model, data, Eigen::VectorXd::Zero(1));
+  std::vector<Witness> out;
+  p.compute(data, 0.0, out);
+  double least = INFINITY;
+  for (const Witness& w : out) least = std::min(least, w.distance);
+  return least;
+}
+
+const LinkGeometry kKinds[] = {LinkGeometry::kCapsule, LinkGeometry::kCapsules, LinkGeometry::kConvex,
+                               LinkGeometry::kExactMeshes};
+
+// All vertices at one point gave clearance −0 on every step (mesh) or "convexHull: expected at
+// least 4 points" naming nothing (convex); collinear ones a penetration of 0.1 m. Every link shape
+// now refuses them, naming the URDF, the link, the element and the mesh file.
+TEST(LinkMesh, AMeshWithNoSurfaceIsRefusedNamingTheUrdfLinkAndElement) {
+  Folder folder;
+  folder.write("point.obj", "v 0.3 0 0\nv 0.3 0 0\nv 0.3 0 0\nf 1 2 3\n");
+  folder.write("line.obj", "v 0 0 0\nv 0.3 0 0\nv 0.6 0 0\nf 1 2 3\n");
+  for (const std::string& name : {"point.obj", "line.obj"}) {
+    const RobotModel model = folder.arm("<mesh filename=\"" + name + "\"/>");
+    for (const LinkGeometry kind : kKinds) {
+      EXPECT_THAT(proximityError(model, kind),
+                  AllOf(HasSubstr("arm.urdf"), HasSubstr("link 'arm'"), HasSubstr("<collision> #1"), HasSubstr(name),
+                        HasSubstr("no surface")))
+          << to_string(kind);
+    }
+  }
+}
+
+TEST(LinkMesh, APrimitiveWithNoSurfaceIsRefused) {
+  Folder folder;
+  for (const std::string& geometry : {"<box size=\"0 0 0.2\"/>", "<sphere radius=\"0\"/>", "<cylinder radius=\"0\" length=\"0.5\"/>"}) {
+    EXPECT_THAT(proximityError(folder.arm(geometry), LinkGeometry::kExactMeshes),
+                AllOf(HasSubstr("link 'arm'"), HasSubstr("no surface")))
+        << geometry;
+  }
+}
+
+// A plate (one triangle) is a surface: every link shape measures it, and the distances match the
+// brute-force distance to the triangle (the convex hull is a plate 2 µm thick; the capsules contain
+// it, so they may only be nearer).
+TEST(LinkMesh, AFlatMeshIsMeasuredByEveryLinkShape) {
+  Folder folder;
+  folder.write("plate.obj", "v 0 -0.05 0\nv 0.6 -0.05 0\nv 0.3 0.05 0\nf 1 2 3\n");
+  const RobotModel model = folder.arm("<mesh filename=\"plate.obj\"/>");
+  Mesh plate;
+  plate.vertices = {{0, -0.05, 0}, {0.6, -0.05, 0}, {0.3, 0.05, 0}};
+  plate.triangles = {{0, 1, 2}};
+  for (const Eigen::Vector3d& centre : {Eigen::Vector3d(0.3, 0.0, 0.2), Eigen::Vector3d(0.3, 0.3, 0.0),
+                                        Eigen::Vector3d(-0.2, -0.1, 0.05)}) {
+    const double truth = bruteForceDistance(plate, centre) - 0.05;
+    EXPECT_NEAR(sphereClearance(model, LinkGeometry::kExactMeshes, centre), truth, 1e-6) << centre.transpose();
+    EXPECT_NEAR(sphereClearance(model, LinkGeometry::kConvex, centre), truth, 2e-6) << centre.transpose();
+    EXPECT_LE(sphereClearance(model, LinkGeometry::kCapsule, centre), truth + 1e-9) << centre.transpose();
+  }
+}
+
+// Every door to a mesh runs the one check: a file, an obstacle made from a Mesh, a scale.
+TEST(LinkMesh, NonFiniteVerticesAndBadScalesAreRefusedAtEveryDoor) {
+  Folder folder;
+  Mesh nan;
+  nan.vertices = {{0, 0, 0}, {1, 0, 0}, {0, NAN, 0}};
+  nan.triangles = {{0, 1, 2}};
+  EXPECT_THAT([&] { Obstacle::fromMesh("m", std::make_shared<Mesh>(nan), Motion::fixed(Eigen::Isometry3d::Identity())); },
+              ::testing::ThrowsMessage<InputError>(
+                  HasSubstr("obstacle 'm': mesh: vertex 2 (of 3, counting from 0): expected finite coordinates, got (0, nan, 0)")));
+  Mesh past = nan;
+  past.vertices[2].y() = 1.0;
+  past.triangles = {{0, 1, 3}};
+  EXPECT_THAT([&] { checkMesh(past); }, ::testing::ThrowsMessage<InputError>(HasSubstr("vertex index 3 is not one of the 3")));
+  const std::string file = folder.write("t.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+  for (const Eigen::Vector3d& scale : {Eigen::Vector3d(0, 1, 1), Eigen::Vector3d(1, -1, 1), Eigen::Vector3d(1, 1, INFINITY)}) {
+    EXPECT_THAT([&] { loadMesh(file, scale); }, ::testing::ThrowsMessage<InputError>(
+                                                    AllOf(HasSubstr("t.obj: scale "), HasSubstr("expected a finite value > 0"))));
+  }
+  // A finite scale that overflows a coordinate.
+  const std::string huge = folder.write("h.obj", "v 0 0 0\nv 1e300 0 0\nv 0 1 0\nf 1 2 3\n");
+  EXPECT_THAT([&] { loadMesh(huge, Eigen::Vector3d(1e300, 1, 1)); },
+              ::testing::ThrowsMessage<InputError>(HasSubstr("expected finite coordinates")));
+}
+
+// The simplified mesh's bound holds: sample points of the original surface, each no farther from
+// the simplified surface (brute force over all its triangles) than the reported error; and the
+// bound is a useful one, below 2 % of the part's size.
+TEST(LinkMesh, TheSimplifiedMeshsErrorBoundHoldsAgainstBruteForce) {
+  Folder folder;
+  const Mesh original = loadMesh(test::writeBumpyEllipsoidStl(folder.path("e.stl"), 200));  // 80 000 triangles
+  const SimplifiedMesh simplified = simplifyMesh(original, 5000);
+  ASSERT_TRUE(simplified.simplified());
+  EXPECT_LE(simplified.mesh.triangles.size(), 5000u);
+  EXPECT_GT(simplified.mesh.triangles.size(), 1000u);
+  EXPECT_NO_THROW(checkMesh(simplified.mesh));
+  EXPECT_GT(simplified.error, 0.0);
+  EXPECT_LT(simplified.error, 0.02 * 0.2);  // the ellipsoid is 0.2 m long
+  std::mt19937 random(7);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  double worst = 0.0;
+  for (int k = 0; k < 3000; ++k) {
+    const Eigen::Vector3i& t = original.triangles[random() % original.triangles.size()];
+    double u = unit(random), v = unit(random);
+    if (u + v > 1.0) u = 1.0 - u, v = 1.0 - v;
+    const Eigen::Vector3d& a = original.vertices[static_cast<std::size_t>(t[0])];
+    const Eigen::Vector3d p = a + u * (original.vertices[static_cast<std::size_t>(t[1])] - a) +
+                              v * (original.vertices[static_cast<std::size_t>(t[2])] - a);
+    worst = std::max(worst, bruteForceDistance(simplified.mesh, p));
+  }
+  EXPECT_LE(worst, simplified.error);
+  // A mesh within the budget is kept as it is.
+  const SimplifiedMesh kept = simplifyMesh(simplified.mesh, 5000);
+  EXPECT_FALSE(kept.simplified());
+  EXPECT_EQ(kept.error, 0.0);
+  EXPECT_EQ(kept.mesh.triangles.size(), simplified.mesh.triangles.size());
+}
+
+// A 1 M-triangle link (a CAD export): read once however many shapes and checks use it, its hull's
+// vertices bound it (not its 500 000 vertices), the `mesh` shape measures at most the budget of
+// triangles, and its distances are never more than the original's (the error is taken off).
+TEST(LinkMesh, AMillionTriangleLinkIsSimplifiedWithinTheBudget) {
+  Folder folder;
+  test::writeBumpyEllipsoidStl(folder.path("big.stl"), 708);
+  const RobotModel model = folder.arm("<mesh filename=\"big.stl\"/>");
+  const std::shared_ptr<const LinkMesh> mesh = linkMesh(folder.path("big.stl"), Eigen::Vector3d::Ones());
+  ASSERT_GT(mesh->original().triangles.size(), 1000000u);
+  EXPECT_EQ(linkMesh(folder.path("big.stl"), Eigen::Vector3d::Ones()).get(), mesh.get());  // read once
+  EXPECT_LE(mesh->boundingPoints().size(), kLinkHullVertexBudget);
+  EXPECT_GT(mesh->boundingError(), 0.0);
+  EXPECT_LT(mesh->boundingError(), 0.01);
+  const SimplifiedMesh& simplified = mesh->collision();
+  EXPECT_LE(simplified.mesh.triangles.size(), kLinkMeshTriangleBudget);
+  EXPECT_GT(simplified.error, 0.0);
+  const ConvexHull hull = convexHull(mesh->original().vertices);
+  Mesh own_hull;
+  own_hull.vertices = hull.vertices;
+  own_hull.triangles = hull.triangles;
+  for (const Eigen::Vector3d& centre : {Eigen::Vector3d(0.3, 0.0, 0.15), Eigen::Vector3d(0.5, 0.1, 0.0)}) {
+    const double truth = bruteForceDistance(mesh->original(), centre) - 0.05;
+    const double measured = sphereClearance(model, LinkGeometry::kExactMeshes, centre);
+    EXPECT_LE(measured, truth + 1e-9);
+    EXPECT_GE(measured, truth - 2.0 * simplified.error - 1e-9);
+    // The convex shape's hull contains the mesh's hull: never farther than it, at most the bound nearer.
+    const double convex = sphereClearance(model, LinkGeometry::kConvex, centre);
+    const double to_hull = bruteForceDistance(own_hull, centre) - 0.05;
+    EXPECT_LE(convex, to_hull + 1e-9);
+    EXPECT_GE(convex, to_hull - mesh->boundingError() - 1e-6);
+  }
+}
+
+}  // namespace
