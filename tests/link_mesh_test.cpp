@@ -37,9 +37,12 @@ class Folder {
   }
   std::string path(const std::string& name) const { return (path_ / name).string(); }
 
-  // A one-joint arm whose link "arm" has `collision` (URDF text) as its collision element.
-  RobotModel arm(const std::string& collision) const {
-    const std::string urdf = write("arm.urdf", R"(<robot name="a"><link name="base"/>
+  // A one-joint arm whose link "arm" has `collision` (URDF text) as its collision element, and
+  // whose base has `base` (none when empty).
+  RobotModel arm(const std::string& collision, const std::string& base = "") const {
+    const std::string base_link =
+        base.empty() ? "<link name=\"base\"/>" : "<link name=\"base\"><collision><geometry>" + base + "</geometry></collision></link>";
+    const std::string urdf = write("arm.urdf", R"(<robot name="a">)" + base_link + R"(
 <joint name="j" type="revolute"><parent link="base"/><child link="arm"/><axis xyz="0 0 1"/>
 <limit lower="-3" upper="3" velocity="1" effort="1"/></joint>
 <link name="arm"><collision><geometry>)" + collision + R"(</geometry></collision></link>
@@ -101,13 +104,21 @@ TEST(LinkMesh, AMeshWithNoSurfaceIsRefusedNamingTheUrdfLinkAndElement) {
   }
 }
 
-TEST(LinkMesh, APrimitiveWithNoSurfaceIsRefused) {
+// Primitives of size 0 (URDF allows them) are a point or a line: a moving link made only of them has
+// nothing for the convex and mesh shapes to measure (mesh gave −0), and is refused naming it; a
+// link fixed to the base may be one (the Jaco 2's base is a sphere of radius 0): it gets no
+// obstacle rows, and every shape builds.
+TEST(LinkMesh, APrimitiveWithNoSurfaceIsRefusedOnAMovingLinkOnly) {
   Folder folder;
   for (const std::string& geometry : {"<box size=\"0 0 0.2\"/>", "<sphere radius=\"0\"/>", "<cylinder radius=\"0\" length=\"0.5\"/>"}) {
-    EXPECT_THAT(proximityError(folder.arm(geometry), LinkGeometry::kExactMeshes),
-                AllOf(HasSubstr("link 'arm'"), HasSubstr("no surface")))
-        << geometry;
+    for (const LinkGeometry kind : {LinkGeometry::kConvex, LinkGeometry::kExactMeshes}) {
+      EXPECT_THAT(proximityError(folder.arm(geometry), kind),
+                  AllOf(HasSubstr("arm.urdf: link 'arm'"), HasSubstr("none of its collision elements has a surface")))
+          << geometry;
+    }
   }
+  const RobotModel jaco_like = folder.arm("<box size=\"0.6 0.05 0.05\"/>", "<sphere radius=\"0\"/>");
+  for (const LinkGeometry kind : kKinds) EXPECT_EQ(proximityError(jaco_like, kind), "no error") << to_string(kind);
 }
 
 // A plate (one triangle) is a surface: every link shape measures it, and the distances match the

@@ -58,7 +58,7 @@ std::vector<Refused> meshProbes() {
   p.push_back({"inspect a link mesh at one point", {"inspect", "@robot/planar4.urdf", "--tip", "tip"},
                {"planar4.urdf", "link 'link4'", "point.obj", "lies at one point"},
                both(mesh("robot/point.obj", kPoint), link4Collision("<mesh filename=\"point.obj\"/>"))});
-  p.push_back({"a link box of no surface", {"run", "@s.yaml", "-o", "@out"}, {"link 'link4'", "box", "no surface"},
+  p.push_back({"a link box of no surface", {"run", "@s.yaml", "-o", "@out"}, {"link 'link4'", "box of size 0 0 0.3", "none of its collision elements has a surface"},
                both(scenario(withShape("mesh")), link4Collision("<box size=\"0 0 0.3\"/>"))});
   p.push_back({"a URDF mesh scaled by zero", {"inspect", "@robot/planar4.urdf", "--tip", "tip"}, {"<mesh scale> x", "got 0"},
                both(mesh("robot/plate.obj", kPlate), link4Collision("<mesh filename=\"plate.obj\" scale=\"0 1 1\"/>"))});

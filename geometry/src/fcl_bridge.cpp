@@ -26,6 +26,7 @@ void appendTriangles(const CollisionElement& e, std::vector<Eigen::Vector3d>& ve
   const int base = static_cast<int>(vertices.size());
   auto add = [&](const Eigen::Vector3d& p) { vertices.push_back(e.X_link_geometry * p); };
   const int n = 32;
+  if (!hasSurface(e)) return;  // a point or a line (URDF sizes of 0): no triangles to measure
   switch (e.type) {
     case GeometryType::kMesh: {
       const std::shared_ptr<const LinkMesh> link_mesh = linkMesh(e.mesh_path, e.mesh_scale);
@@ -122,6 +123,7 @@ std::shared_ptr<fcl::CollisionGeometryd> linkMeshGeometry(const Link& link, doub
   double error = 0.0;
   for (const CollisionElement& e : link.collisions) appendTriangles(e, vertices, triangles, error);
   if (simplification_error) *simplification_error = error;
+  if (triangles.empty()) return nullptr;
   auto bvh = std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>();
   bvh->beginModel();
   bvh->addSubModel(vertices, triangles);

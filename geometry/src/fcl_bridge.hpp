@@ -29,6 +29,7 @@ std::shared_ptr<fcl::CollisionGeometryd> capsuleGeometry(double radius, double l
 /// The collision elements of `link` as one BVH mesh in the link's frame (primitives tessellated;
 /// a mesh file above kLinkMeshTriangleBudget simplified, the largest SimplifiedMesh::error of its
 /// files in `simplification_error`).
+/// Null when no element has a surface (hasSurface).
 std::shared_ptr<fcl::CollisionGeometryd> linkMeshGeometry(const Link& link, double* simplification_error = nullptr);
 
 /// A convex hull (in the link's frame) as an FCL convex polytope: GJK/EPA through libccd.

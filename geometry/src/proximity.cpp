@@ -99,13 +99,20 @@ struct Proximity::Impl {
       fcl_capsules.push_back(capsuleGeometry(c.capsule.radius, (c.capsule.b - c.capsule.a).norm()));
     }
     if (options.link_geometry == LinkGeometry::kExactMeshes) {
-      for (const LinkCapsule& c : capsules) {
+      for (std::size_t i = 0; i < capsules.size(); ++i) {
         margins.push_back(0.0);
-        link_meshes.push_back(linkMeshGeometry(model.links()[c.link], &margins.back()));
+        std::shared_ptr<fcl::CollisionGeometryd> mesh = linkMeshGeometry(linkWithSurface(i), &margins.back());
+        link_meshes.push_back(mesh ? mesh : fcl_capsules[i]);  // none: a link fixed to the base, never measured
       }
     } else if (options.link_geometry == LinkGeometry::kConvex) {
-      for (const LinkCapsule& c : capsules) {
-        hulls.emplace_back(convexHull(linkBoundingPoints(model, c.link, kHullSegments)));
+      for (std::size_t i = 0; i < capsules.size(); ++i) {
+        const Link& link = linkWithSurface(i);
+        std::vector<Eigen::Vector3d> points = linkBoundingPoints(model, capsules[i].link, kHullSegments);
+        if (std::none_of(link.collisions.begin(), link.collisions.end(), hasSurface)) {
+          points = {Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitY(), Eigen::Vector3d::UnitZ()};
+          for (Eigen::Vector3d& p : points) p = capsules[i].capsule.a + 1e-6 * p;  // a placeholder, never measured
+        }
+        hulls.emplace_back(convexHull(points));
         link_meshes.push_back(linkHullGeometry(hulls.back().hull()));
       }
     }
@@ -118,6 +125,20 @@ struct Proximity::Impl {
       checkFclSupports(k);
     }
     buildSelfPairs();
+  }
+
+  // The link of capsule i, when its collision elements have a surface to measure (hasSurface) or
+  // it is fixed to the base (no obstacle rows: its shape is never measured).
+  const Link& linkWithSurface(std::size_t i) const {
+    const Link& link = model.links()[static_cast<std::size_t>(capsules[i].link)];
+    if (link.body >= 0 && std::none_of(link.collisions.begin(), link.collisions.end(), hasSurface)) {
+      throw InputError(model.source() + ": link '" + link.name + "': none of its collision elements has a surface (" +
+                       to_string(link.collisions[0].type) + " of size " + formatNumber(link.collisions[0].size.x()) + " " +
+                       formatNumber(link.collisions[0].size.y()) + " " + formatNumber(link.collisions[0].size.z()) +
+                       "; a box needs two sizes > 0, a sphere or cylinder a radius > 0): the " + to_string(options.link_geometry) +
+                       " link shape has nothing to measure");
+    }
+    return link;
   }
 
   // Which pairs go to FCL is known now: refuse those FCL cannot measure here, not during a run.

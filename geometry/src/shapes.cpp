@@ -144,6 +144,19 @@ Mesh loadMesh(const std::string& path, const Eigen::Vector3d& scale) {
   return mesh;
 }
 
+bool hasSurface(const CollisionElement& e) {
+  switch (e.type) {
+    case GeometryType::kMesh:
+      return true;
+    case GeometryType::kBox:
+      return (e.size.array() > 0.0).count() >= 2;
+    case GeometryType::kSphere:
+    case GeometryType::kCylinder:
+      return e.size.x() > 0.0;
+  }
+  return false;
+}
+
 double Capsule::volume() const {
   const double length = (b - a).norm();
   return M_PI * radius * radius * length + 4.0 / 3.0 * M_PI * radius * radius * radius;
@@ -160,12 +173,6 @@ std::vector<Eigen::Vector3d> boundingPoints(const CollisionElement& element, int
   // r (1/cos(π/n) − 1) of it (0.12 % of r at 64, 0.9 % at 24).
   if (n < 8 || n > 1024) throw InputError("boundingPoints: expected 8..1024 segments, got " + std::to_string(n));
   const int rings = 16;  // latitude steps of a sphere: within 1/cos(π/16) − 1 = 2 % of r
-  // A primitive with no surface (URDF allows sizes of 0): no distance to it means anything.
-  const bool flat_box = element.type == GeometryType::kBox && (s.array() > 0.0).count() < 2;
-  if (flat_box || ((element.type == GeometryType::kSphere || element.type == GeometryType::kCylinder) && !(s.x() > 0.0))) {
-    throw InputError(std::string(to_string(element.type)) + " of size " + formatNumber(s.x()) + " " + formatNumber(s.y()) +
-                     " " + formatNumber(s.z()) + ": it has no surface (a box needs two sizes > 0, a sphere or cylinder a radius > 0)");
-  }
   switch (element.type) {
     case GeometryType::kBox:
       for (int i = 0; i < 8; ++i) {

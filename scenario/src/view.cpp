@@ -210,7 +210,8 @@ json robotJson(const RobotModel& model, const geometry::ProximityOptions& proxim
     }
     case geometry::LinkGeometry::kConvex:
       for (std::size_t l = 0; l < links.size(); ++l) {
-        if (links[l].collisions.empty()) continue;
+        // A link of no surface (primitives of size 0, on the base: Proximity's rule) has no hull to draw.
+        if (std::none_of(links[l].collisions.begin(), links[l].collisions.end(), geometry::hasSurface)) continue;
         const geometry::ConvexHull hull =
             geometry::convexHull(geometry::linkBoundingPoints(model, static_cast<int>(l), geometry::kHullSegments));
         shapes[l].push_back({{"type", "mesh"}, {"mesh", meshes.add(hull.vertices, hull.triangles)},

@@ -50,6 +50,11 @@ struct Capsule {
   double distance(const Eigen::Vector3d& p) const;
 };
 
+/// Whether a collision element has a surface: a mesh (checkMesh makes sure), a sphere or cylinder
+/// of radius > 0, a box with two sizes > 0. URDF allows sizes of 0 (a sphere of radius 0 is a
+/// placeholder of some vendors' base links); such an element is a point or a line.
+bool hasSurface(const CollisionElement& element);
+
 /// The half thickness of the hull of a flat link (convexHull): 1 µm, far below any clearance.
 inline constexpr double kFlatHullHalfThickness = 1e-6;
 
