@@ -158,6 +158,10 @@ TEST(LinkMesh, NonFiniteVerticesAndBadScalesAreRefusedAtEveryDoor) {
     EXPECT_THAT([&] { loadMesh(file, scale); }, ::testing::ThrowsMessage<InputError>(
                                                     AllOf(HasSubstr("t.obj: scale "), HasSubstr("expected a finite value > 0"))));
   }
+  // Coordinates near the double's range are a surface still (the area test divides by the extent).
+  Mesh far = nan;
+  far.vertices = {{0, 0, 0}, {1e300, 0, 0}, {0, 1e300, 0}};
+  EXPECT_NO_THROW(checkMesh(far));
   // A finite scale that overflows a coordinate.
   const std::string huge = folder.write("h.obj", "v 0 0 0\nv 1e300 0 0\nv 0 1 0\nf 1 2 3\n");
   EXPECT_THAT([&] { loadMesh(huge, Eigen::Vector3d(1e300, 1, 1)); },

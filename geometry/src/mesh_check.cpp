@@ -44,15 +44,17 @@ void checkMesh(const Mesh& mesh) {
     throw InputError("its " + std::to_string(n) + (n == 1 ? " vertex lies" : " vertices all lie") + " at one point " + point(lo) +
                      ": the mesh has no surface to measure distances to");
   }
-  // Twice a triangle's area against the extent squared: 1e-12 is a sliver of 1e-12 rad.
+  // Twice a triangle's area with its edges divided by the bounding box's sides (no overflow near
+  // the double range; a zero area stays zero): 1e-12 is a sliver of 1e-12 rad.
+  const Eigen::Vector3d box = (hi - lo).cwiseMax(1e-300);
   double largest = 0.0;
   for (const Eigen::Vector3i& t : mesh.triangles) {
     const Eigen::Vector3d& a = mesh.vertices[static_cast<std::size_t>(t[0])];
-    largest = std::max(largest, (mesh.vertices[static_cast<std::size_t>(t[1])] - a)
-                                    .cross(mesh.vertices[static_cast<std::size_t>(t[2])] - a)
-                                    .norm());
+    const Eigen::Vector3d u = (mesh.vertices[static_cast<std::size_t>(t[1])] - a).cwiseQuotient(box);
+    const Eigen::Vector3d v = (mesh.vertices[static_cast<std::size_t>(t[2])] - a).cwiseQuotient(box);
+    largest = std::max(largest, u.cross(v).norm());
   }
-  if (!(largest > 1e-12 * extent * extent)) {
+  if (!(largest > 1e-12)) {
     const std::size_t m = mesh.triangles.size();
     throw InputError((m == 1 ? std::string("its one triangle has") : "every one of its " + std::to_string(m) + " triangles has") +
                      " its corners on one line (no area): the mesh has no surface to measure distances to");
