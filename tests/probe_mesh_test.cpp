@@ -66,6 +66,17 @@ std::vector<Refused> meshProbes() {
                both(scenario(edited(kDisc, "  - {name: m, shape: mesh, file: line.obj}\n")), mesh("line.obj", kLine))});
   p.push_back({"a mesh obstacle scaled by -1", {"run", "@s.yaml", "-o", "@out"}, {"obstacles[0].scale", "scale y", "got -1"},
                scenario(edited(kDisc, "  - {name: m, shape: mesh, file: mesh.obj, scale: [1, -1, 1]}\n"))});
+  p.push_back({"a mesh obstacle with a NaN vertex (binary STL)", {"run", "@s.yaml", "-o", "@out"},
+               {"obstacles[0].file", "nan.stl", "vertex 2", "expected finite coordinates, got (nan, 1, 0)"},
+               both(scenario(edited(kDisc, "  - {name: m, shape: mesh, file: nan.stl}\n")), [](Sandbox& b) {
+                 std::string stl(80, '\0');
+                 const std::uint32_t one = 1;
+                 stl.append(reinterpret_cast<const char*>(&one), 4);
+                 const float record[12] = {0, 0, 0, 0, 0, 0, 1, 0, 0, NAN, 1, 0};
+                 stl.append(reinterpret_cast<const char*>(record), sizeof record);
+                 stl.append(2, '\0');
+                 b.write("nan.stl", stl);
+               })});
   return p;
 }
 

@@ -94,6 +94,16 @@ Mesh loadMesh(const std::string& path, const Eigen::Vector3d& scale) {
   double work = 0.0;
   for (unsigned int k = 0; k < scene->mNumMeshes; ++k) {
     const aiMesh* m = scene->mMeshes[k];
+    // Before assimp joins identical vertices: a NaN compares unequal to itself, and the join
+    // merged one into another vertex, leaving a triangle with no area.
+    for (unsigned int v = 0; v < m->mNumVertices; ++v) {
+      const aiVector3D& p = m->mVertices[v];
+      if (!Eigen::Vector3d(p.x, p.y, p.z).allFinite()) {
+        throw InputError(path + ": mesh " + std::to_string(k) + ", vertex " + std::to_string(v) + " (of " +
+                         std::to_string(m->mNumVertices) + ", counting from 0): expected finite coordinates, got (" +
+                         formatNumber(p.x) + ", " + formatNumber(p.y) + ", " + formatNumber(p.z) + ")");
+      }
+    }
     for (unsigned int f = 0; f < m->mNumFaces; ++f) {
       const double n = m->mFaces[f].mNumIndices;
       if (n == 0) {  // passes assimp's validation, then its triangulation aborts the process
