@@ -53,6 +53,8 @@ add_library(irk_scenario SHARED
   src/params.cpp
   src/text.cpp
   src/output.cpp
+  src/output_lock.cpp
+  src/output_manifest.cpp
   src/raster.cpp
   src/chart.cpp
   src/figures.cpp

@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "irk/errors.hpp"
+#include "output_files.hpp"
 
 namespace irk {
 
@@ -47,34 +48,43 @@ fs::path existingAncestor(fs::path path) {
   return path;
 }
 
-std::size_t nameMax(const fs::path& folder) {
-  const long n = ::pathconf(folder.c_str(), _PC_NAME_MAX);
-  return n > 0 ? static_cast<std::size_t>(n) : 255;
-}
-
 // Did irk write this folder? Its marker file's first line names an irk command.
 bool irkWrote(const fs::path& folder) {
   std::error_code ec;
   if (!fs::is_directory(folder, ec) || fs::is_symlink(folder, ec)) return false;
   const fs::path marker = folder / kOutputMarker;
-  if (!fs::is_regular_file(marker, ec) || fs::file_size(marker, ec) > 4096) return false;
+  if (!fs::is_regular_file(fs::symlink_status(marker, ec)) || fs::file_size(marker, ec) > (1u << 20)) return false;
   std::ifstream f(marker);
   std::string line;
   std::getline(f, line);
   return line.rfind("irk ", 0) == 0;
 }
 
-[[noreturn]] void systemFail(const std::string& what, const fs::path& path, int error) {
-  throw InputError(path.string() + ": " + what + " (" + std::strerror(error) + ")");
-}
-
 void writeMarker(const fs::path& folder, const std::string& command) {
   std::ofstream marker(folder / kOutputMarker);
   marker << "irk " << command << "\n"
-         << "This folder was written by irk; `irk " << command << " --force` may replace it.\n";
+         << "This folder is an unfinished result of irk; `irk " << command << " --force` may replace it.\n";
   std::ofstream incomplete(folder / kIncompleteMarker);
   incomplete << "irk " << command << " was interrupted or failed, or is still running: this folder is not a result.\n";
-  if (!marker || !incomplete) systemFail("cannot write", folder, errno);
+  if (!marker || !incomplete) detail::systemFail("cannot write", folder, errno);
+}
+
+// A name longer than the file system takes is refused.
+void checkNameFits(const std::string& name, std::size_t limit, const std::string& said) {
+  if (name.size() > limit) {
+    throw InputError(said + ": the name is " + std::to_string(name.size()) + " bytes long, over the file system's " +
+                     std::to_string(limit));
+  }
+}
+
+// An existing folder of irk's, to be replaced or reused, must hold nothing but irk's files;
+// `where` names it after `said` ("" for the target itself).
+void checkOnlyIrkFiles(const fs::path& folder, const std::string& said, const std::string& where) {
+  const std::string foreign = detail::firstForeignEntry(folder);
+  if (foreign.empty()) return;
+  throw InputError(said + ": " + where + "holds " + foreign +
+                   ": irk replaces only a folder that holds nothing but its own files; move that out, or choose a new "
+                   "folder");
 }
 
 // The folder above must be a writable folder (or not exist yet below one); returns the nearest
@@ -93,7 +103,79 @@ fs::path checkWritableParent(const fs::path& target, const std::string& option) 
   return existing;
 }
 
+// The folder above must have room for what the output will hold.
+void checkFreeSpace(const fs::path& existing, std::uintmax_t expected_bytes, const std::string& said) {
+  struct statvfs fs_info {};
+  if (::statvfs(existing.c_str(), &fs_info) != 0) return;
+  const std::uintmax_t free_bytes = static_cast<std::uintmax_t>(fs_info.f_bavail) * fs_info.f_frsize;
+  if (expected_bytes > free_bytes) {
+    throw InputError(said + ": the output would take about " + mib(expected_bytes) + ", but " + existing.string() +
+                     " has " + mib(free_bytes) + " free");
+  }
+}
+
+// Is there a result at `target` to replace? Only irk's, with --force, holding only irk's files.
+bool replacesTarget(const fs::path& target, bool force, const std::string& said) {
+  std::error_code ec;
+  if (!fs::exists(fs::symlink_status(target, ec))) return false;
+  if (!irkWrote(target)) {
+    throw InputError(said + ": exists and was not written by irk (no " + std::string(kOutputMarker) +
+                     " in it): irk replaces only its own results; choose a new folder");
+  }
+  if (!force) throw InputError(said + ": exists already, written by irk (use --force to replace it)");
+  checkOnlyIrkFiles(target, said, "");
+  return true;
+}
+
+// An earlier run's unfinished folder at `partial` is deleted, with --force, when it is irk's:
+// its marker, INCOMPLETE (a complete result that is merely named so is left alone), and nothing
+// but irk's files.
+void clearPartial(const fs::path& partial, bool force, const std::string& said) {
+  std::error_code ec;
+  if (!fs::exists(fs::symlink_status(partial, ec))) return;
+  if (!irkWrote(partial)) {
+    throw InputError(said + ": " + partial.string() + " exists and was not written by irk: move it away first");
+  }
+  if (!fs::is_regular_file(fs::symlink_status(partial / kIncompleteMarker, ec))) {
+    throw InputError(said + ": " + partial.string() +
+                     " is a complete result of irk (it has no INCOMPLETE), not an unfinished one: irk leaves it; "
+                     "move it away or choose another name");
+  }
+  if (!force) {
+    throw InputError(said + ": " + partial.string() +
+                     " holds an incomplete result of an earlier run (use --force to reuse that folder)");
+  }
+  checkOnlyIrkFiles(partial, said, partial.string() + " ");
+  if (!detail::removeOwnEntries(partial)) {
+    throw InputError(said + ": " + partial.string() + " cannot be emptied of the earlier run's files (" +
+                     detail::firstForeignEntry(partial) + ")");
+  }
+}
+
 }  // namespace
+
+namespace detail {
+
+std::size_t nameMax(const fs::path& folder) {
+  const long n = ::pathconf(folder.c_str(), _PC_NAME_MAX);
+  return n > 0 ? static_cast<std::size_t>(n) : 255;
+}
+
+std::string siblingName(const std::string& name, const std::string& prefix, const std::string& suffix,
+                        std::size_t limit) {
+  std::string whole = prefix + name + suffix;
+  if (whole.size() <= limit) return whole;
+  char hash[24];
+  std::snprintf(hash, sizeof hash, "-%016zx", std::hash<std::string>{}(name));
+  const std::size_t room = limit - prefix.size() - suffix.size() - 17;
+  return prefix + name.substr(0, room) + hash + suffix;
+}
+
+void systemFail(const std::string& what, const fs::path& path, int error) {
+  throw InputError(path.string() + ": " + what + " (" + std::strerror(error) + ")");
+}
+
+}  // namespace detail
 
 fs::path normalisedPath(const std::string& path) {
   std::string p = path;
@@ -136,95 +218,59 @@ OutputFolder::OutputFolder(const std::string& requested, const std::string& comm
   checkNotAnInput(target_, inputs, "-o");
   const fs::path existing = checkWritableParent(target_, "-o");
   const std::string name = target_.filename().string();
-  const std::size_t limit = nameMax(existing);
-  if (name.size() > limit) {
-    throw InputError(said + ": the name is " + std::to_string(name.size()) + " bytes long, over the file system's " +
-                     std::to_string(limit));
-  }
+  const std::size_t limit = detail::nameMax(existing);
+  checkNameFits(name, limit, said);
   // NAME.partial, or for a name too long for the suffix a shortened one with a hash of the whole.
-  std::string partial_name = name + ".partial";
-  if (partial_name.size() > limit) {
-    char hash[24];
-    std::snprintf(hash, sizeof hash, "-%016zx", std::hash<std::string>{}(name));
-    partial_name = name.substr(0, limit - 8 - 17) + hash + ".partial";
-  }
-  partial_ = target_.parent_path() / partial_name;
-  std::error_code ec;
-  const fs::file_status target_status = fs::symlink_status(target_, ec);
-  if (fs::exists(target_status)) {
-    if (!irkWrote(target_)) {
-      throw InputError(said + ": exists and was not written by irk (no " + std::string(kOutputMarker) +
-                       " in it): irk replaces only its own results; choose a new folder");
-    }
-    if (!force) throw InputError(said + ": exists already, written by irk (use --force to replace it)");
-    replace_ = true;
-  }
-  if (fs::exists(fs::symlink_status(partial_, ec))) {
-    if (!irkWrote(partial_)) {
-      throw InputError(said + ": " + partial_.string() + " exists and was not written by irk: move it away first");
-    }
-    if (!force) {
-      throw InputError(said + ": " + partial_.string() +
-                       " holds an incomplete result of an earlier run (use --force to reuse that folder)");
-    }
-  }
-  // Free space for what the run will write (checked against the nearest existing folder).
-  struct statvfs fs_info {};
-  if (::statvfs(existing.c_str(), &fs_info) == 0) {
-    const std::uintmax_t free_bytes = static_cast<std::uintmax_t>(fs_info.f_bavail) * fs_info.f_frsize;
-    if (expected_bytes > free_bytes) {
-      throw InputError(said + ": the run would write about " + mib(expected_bytes) + ", but " + existing.string() +
-                       " has " + mib(free_bytes) + " free");
-    }
-  }
-  // Create the partial folder now: a run never ends in "cannot write".
-  if (fs::exists(fs::symlink_status(partial_, ec))) {  // irk's, with --force
-    fs::remove_all(partial_, ec);
-    if (ec) systemFail("cannot remove the earlier incomplete folder", partial_, ec.value());
-  }
-  ec.clear();
-  fs::create_directories(target_.parent_path(), ec);
-  if (ec) systemFail("cannot create the folder", target_.parent_path(), ec.value());
-  if (::mkdir(partial_.c_str(), 0777) != 0) systemFail("cannot create the folder", partial_, errno);
+  partial_ = target_.parent_path() / detail::siblingName(name, "", ".partial", limit);
+  checkFreeSpace(existing, expected_bytes, said);
+  // From here to the end of commit(), one irk at a time (the folders above made for the lock file
+  // are removed again when the output is refused).
+  created_.make(target_.parent_path());
+  lock_.emplace(target_, said, command_);
+  replace_ = replacesTarget(target_, force, said);
+  clearPartial(partial_, force, said);
+  if (::mkdir(partial_.c_str(), 0777) != 0) detail::systemFail("cannot create the folder", partial_, errno);
   writeMarker(partial_, command_);
+  created_.keep();
 }
-
 void OutputFolder::commit() {
+  detail::writeManifest(partial_, command_);
   std::error_code ec;
   fs::remove(partial_ / kIncompleteMarker, ec);
+  // The new result stays in the partial folder, saying so, when it cannot be moved into place.
+  const auto kept = [&](const std::string& why) {
+    std::ofstream(partial_ / kIncompleteMarker) << "irk " << command_ << ": the result could not be moved into place\n";
+    return std::runtime_error(why + "; the result is kept in " + partial_.string());
+  };
+  if (replace_ && !fs::exists(fs::symlink_status(target_, ec))) replace_ = false;  // removed during the run
   if (!replace_) {
     // RENAME_NOREPLACE: never over something that appeared meanwhile.
     if (::renameat2(AT_FDCWD, partial_.c_str(), AT_FDCWD, target_.c_str(), RENAME_NOREPLACE) == 0) return;
     if (errno != EINVAL && errno != ENOSYS) {
-      const int error = errno;
-      std::ofstream(partial_ / kIncompleteMarker) << "the result could not be moved into place\n";
-      throw std::runtime_error(partial_.string() + ": cannot be renamed to " + target_.string() + " (" +
-                               std::strerror(error) + "); the result is kept here");
+      throw kept(partial_.string() + ": cannot be renamed to " + target_.string() + " (" + std::strerror(errno) + ")");
     }
-    if (fs::exists(fs::symlink_status(target_, ec))) {
-      throw std::runtime_error(target_.string() + " appeared during the run; the result is kept in " + partial_.string());
-    }
+    if (fs::exists(fs::symlink_status(target_, ec))) throw kept(target_.string() + " appeared during the run");
     fs::rename(partial_, target_);
     return;
   }
-  // Swap the new result and the old one in one step, then delete the old one (irk's own).
+  // A file put into the old result during the run is not irk's to delete.
+  const std::string foreign = detail::firstForeignEntry(target_);
+  if (!foreign.empty()) throw kept(target_.string() + " gained " + foreign + " during the run, so irk leaves it");
+  // Swap the new result and the old one in one step, then delete the old one's files.
   if (::renameat2(AT_FDCWD, partial_.c_str(), AT_FDCWD, target_.c_str(), RENAME_EXCHANGE) == 0) {
-    std::ofstream(partial_ / kIncompleteMarker) << "the previous result, being deleted\n";
-    fs::remove_all(partial_, ec);
+    std::ofstream(partial_ / kIncompleteMarker) << "irk " << command_ << ": the previous result, being deleted\n";
+    detail::removeOwnEntries(partial_);
     return;
   }
   if (errno != EINVAL && errno != ENOSYS) {
-    const int error = errno;
-    std::ofstream(partial_ / kIncompleteMarker) << "the result could not be moved into place\n";
-    throw std::runtime_error(partial_.string() + ": cannot be swapped with " + target_.string() + " (" +
-                             std::strerror(error) + "); the result is kept here");
+    throw kept(partial_.string() + ": cannot be swapped with " + target_.string() + " (" + std::strerror(errno) + ")");
   }
   // A file system without exchange: the old result steps aside under a clear name first.
   const fs::path old = partial_.string() + ".old";
-  fs::remove_all(old, ec);
+  if (fs::exists(fs::symlink_status(old, ec))) throw kept(old.string() + " is in the way of the old result");
   fs::rename(target_, old);
   fs::rename(partial_, target_);
-  fs::remove_all(old, ec);
+  detail::removeOwnEntries(old);
 }
 
 OutputFile::OutputFile(const std::string& requested, const std::string& option, const std::string& marker, bool force,
@@ -235,33 +281,25 @@ OutputFile::OutputFile(const std::string& requested, const std::string& option, 
   target_ = normalisedPath(requested);
   const std::string said = option + " " + target_.string();
   checkNotAnInput(target_, inputs, option);
+  const fs::path folder = target_.parent_path();
   std::error_code ec;
-  if (!fs::is_directory(target_.parent_path(), ec)) {
-    throw InputError(said + ": the folder " + target_.parent_path().string() + " does not exist");
-  }
+  if (!fs::is_directory(folder, ec)) throw InputError(said + ": the folder " + folder.string() + " does not exist");
   checkWritableParent(target_, option);
   const std::string name = target_.filename().string();
-  if (name.size() + 16 > nameMax(target_.parent_path())) {
-    throw InputError(said + ": the name is " + std::to_string(name.size()) + " bytes long, too long for this file system");
-  }
+  const std::size_t limit = detail::nameMax(folder);
+  checkNameFits(name, limit, said);
+  lock_.emplace(target_, said, option);  // to the end of the command
   const fs::file_status status = fs::symlink_status(target_, ec);
   if (fs::exists(status)) {
-    bool ours = false;
-    if (fs::is_regular_file(status) && fs::file_size(target_, ec) <= (16u << 20)) {
-      std::ifstream f(target_, std::ios::binary);
-      std::stringstream text;
-      text << f.rdbuf();
-      ours = text.str().find(marker_) != std::string::npos;
-    }
-    if (!ours) {
+    if (!detail::fileHasMarker(target_, marker_)) {
       throw InputError(said + ": exists and was not written by irk: irk replaces only its own files; choose another name");
     }
     if (!force) throw InputError(said + ": exists already, written by irk (use --force to replace it)");
   }
   // Try the temporary file now, so that a long run never ends in "cannot write".
-  temp_ = target_.parent_path() / ("." + name + ".irk-" + std::to_string(::getpid()));
+  temp_ = folder / detail::siblingName(name, ".", ".irk-" + std::to_string(::getpid()), limit);
   const int fd = ::open(temp_.c_str(), O_WRONLY | O_CREAT | O_EXCL, 0666);
-  if (fd < 0) systemFail("cannot write in this folder", target_.parent_path(), errno);
+  if (fd < 0) detail::systemFail("cannot write in this folder", folder, errno);
   ::close(fd);
   ::unlink(temp_.c_str());
 }
@@ -269,7 +307,7 @@ OutputFile::OutputFile(const std::string& requested, const std::string& option, 
 void OutputFile::write(const std::string& contents) const {
   const fs::path& temp = temp_;
   const int fd = ::open(temp.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0666);
-  if (fd < 0) systemFail("cannot write", temp, errno);
+  if (fd < 0) detail::systemFail("cannot write", temp, errno);
   std::size_t done = 0;
   while (done < contents.size()) {
     const ssize_t n = ::write(fd, contents.data() + done, contents.size() - done);
@@ -278,19 +316,19 @@ void OutputFile::write(const std::string& contents) const {
       const int error = errno;
       ::close(fd);
       ::unlink(temp.c_str());
-      systemFail("cannot write", target_, error);
+      detail::systemFail("cannot write", target_, error);
     }
     done += static_cast<std::size_t>(n);
   }
   if (::fsync(fd) != 0 || ::close(fd) != 0) {
     const int error = errno;
     ::unlink(temp.c_str());
-    systemFail("cannot write", target_, error);
+    detail::systemFail("cannot write", target_, error);
   }
   if (::rename(temp.c_str(), target_.c_str()) != 0) {
     const int error = errno;
     ::unlink(temp.c_str());
-    systemFail("cannot be replaced", target_, error);
+    detail::systemFail("cannot be replaced", target_, error);
   }
 }
 

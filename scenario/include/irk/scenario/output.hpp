@@ -1,16 +1,19 @@
 #pragma once
 // Where the commands write. Two promises: nothing irk did not write is ever deleted or replaced,
 // and a result is never lost: an old result stays whole until the new one is complete, then the
-// two are swapped in one step. Every check that can be made before a run is made before it.
+// two are swapped in one step. Every check that can be made before a run is made before it, and
+// one irk at a time writes an output (OutputLock).
 
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
 namespace irk {
 
-/// The marker file in every folder irk writes; its first line names the command that wrote it.
+/// The marker file in every folder irk writes; its first line names the command that wrote it,
+/// and, once the result is complete, it lists the files irk wrote there (the manifest).
 inline constexpr const char* kOutputMarker = ".irk-output";
 /// The file in a folder that is not (yet) a result.
 inline constexpr const char* kIncompleteMarker = "INCOMPLETE";
@@ -25,13 +28,53 @@ std::filesystem::path normalisedPath(const std::string& path);
 void checkNotAnInput(const std::filesystem::path& output, const std::vector<std::string>& inputs,
                      const std::string& option);
 
+/// One writer per output: an advisory lock (flock) on the file ".NAME.irk-lock" beside the target
+/// (shortened with a hash for a long NAME), held while the object lives. A second writer is refused
+/// at once, naming the first one's pid, which the file holds. The file is removed when the lock is
+/// released; one left by a killed irk (whose flock died with it) is taken over. A file of that name
+/// that is not irk's lock file is never touched.
+class OutputLock {
+ public:
+  /// `said` begins every error line (the option and the target).
+  /// @throws InputError when another irk holds the lock, or the name is taken by a file not irk's.
+  OutputLock(const std::filesystem::path& target, const std::string& said, const std::string& command);
+  ~OutputLock();
+  OutputLock(const OutputLock&) = delete;
+  OutputLock& operator=(const OutputLock&) = delete;
+
+  const std::filesystem::path& path() const { return path_; }
+
+ private:
+  std::filesystem::path path_;
+  int fd_ = -1;
+};
+
+/// Folders created for an output (the missing ones above it); removed again, when still empty,
+/// unless keep() is called.
+class CreatedFolders {
+ public:
+  CreatedFolders() = default;
+  ~CreatedFolders();
+  /// Creates `folder` and the missing folders above it. @throws InputError when one cannot be.
+  void make(const std::filesystem::path& folder);
+  CreatedFolders(const CreatedFolders&) = delete;
+  CreatedFolders& operator=(const CreatedFolders&) = delete;
+  void keep() { created_.clear(); }
+
+ private:
+  std::vector<std::filesystem::path> created_;  ///< Outermost first.
+};
+
 /// An output folder: written as a sibling "NAME.partial" (holding INCOMPLETE and the marker), then
-/// swapped into place by commit(). The constructor makes every check and creates the partial
-/// folder, so that a run never ends in "cannot write":
+/// swapped into place by commit(). The constructor takes the lock and makes every check and
+/// creates the partial folder, so that a run never ends in "cannot write":
 /// - the output may not be an input or hold one (checkNotAnInput);
-/// - an existing folder is replaced only when irk wrote it (its marker) and `force` is set; any
-///   other file or folder there is refused whatever the flags;
-/// - an existing partial folder is reused only with `force`, and only when irk wrote it;
+/// - an existing folder is replaced only when irk wrote it (its marker), `force` is set and it
+///   holds nothing but the files irk listed in its marker (or, for a marker without a list, files
+///   named as irk names its outputs); any other file or folder there is refused whatever the flags;
+/// - an existing partial folder is reused only with `force`, only when irk wrote it, it holds
+///   INCOMPLETE (a complete result that happens to be named NAME.partial is left alone) and
+///   nothing but irk's files;
 /// - the name must fit the file system, the folder above must be writable and hold
 ///   `expected_bytes` more.
 class OutputFolder {
@@ -46,19 +89,26 @@ class OutputFolder {
   /// Where to write until commit().
   const std::filesystem::path& partial() const { return partial_; }
 
-  /// Removes INCOMPLETE and puts the partial folder in the target's place in one step (the old
-  /// result, if any, is then deleted). @throws std::runtime_error when the file system refuses.
+  /// Lists the files in the marker, removes INCOMPLETE and puts the partial folder in the target's
+  /// place in one step (the old result, if any, is then deleted, file by file of its own).
+  /// @throws std::runtime_error when the file system refuses, or the old result gained a file irk
+  ///         did not write (the new result is then kept in the partial folder).
   void commit();
 
  private:
   std::filesystem::path target_, partial_;
   std::string command_;
   bool replace_ = false;
+  CreatedFolders created_;  // destroyed after the lock (the lock file lies in them)
+  std::optional<OutputLock> lock_;
 };
 
 /// An output file, written whole by write(): to a temporary file beside it, then renamed over the
 /// target in one step. An existing file is replaced only when `force` is set and it holds
-/// `marker` (irk wrote it). The constructor makes every check (and tries a temporary file).
+/// `marker` where irk puts it: a marker starting with `#` is the start of the first line (followed
+/// by the line's end or a space); a marker `"key": "value"` is a member of the file's top-level
+/// JSON object or, for an HTML page, of the JSON object in its `<script id="irk-data">` element.
+/// The constructor takes the lock and makes every check (and tries a temporary file).
 class OutputFile {
  public:
   /// @throws InputError (one line naming the path) when any check fails; nothing is written then.
@@ -71,8 +121,9 @@ class OutputFile {
 
  private:
   std::filesystem::path target_;
-  std::filesystem::path temp_;  ///< Beside the target: .NAME.irk-PID
+  std::filesystem::path temp_;  ///< Beside the target: .NAME.irk-PID (shortened for a long NAME)
   std::string marker_;
+  std::optional<OutputLock> lock_;
 };
 
 }  // namespace irk
