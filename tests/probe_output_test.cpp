@@ -1,16 +1,19 @@
 // Probes of what irk may replace and where it writes, through the real binary: --force replaces a
 // folder only when it holds nothing but the files irk listed in its marker; file markers count only
 // where the README puts them; a NAME.partial is irk's unfinished folder only by irk's own marks; the
-// lock file's name is never taken from a user; long names for every file door. (Concurrent writers:
-// output_test.)
+// lock file's name is never taken from a user; options that said one thing and meant another; long
+// names for every file door; a small run on a small file system. (Concurrent writers: output_test.)
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
 
+#include <sys/mount.h>
 #include <unistd.h>
 
+#include <cerrno>
+#include <cstring>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -81,6 +84,14 @@ std::vector<Refused> refusedProbes() {
   p.push_back({"inspect --html a user's page quoting the viewer's format",
                {"inspect", "@robot/planar4.urdf", "--html", "@n.html", "--force"}, {"n.html", "not written by irk"},
                file("n.html", "<!DOCTYPE html>\n<p>irk pages hold \"format\": \"irk-view 1\"</p>\n")});
+  // --- Options that meant something other than they said.
+  p.push_back({"replay --stale-after 0", {"replay", "@base.yaml", "--clouds", "@clouds", "-o", "@out", "--stale-after", "0"},
+               {"--stale-after 0", "(0, 3600]"}});
+  for (const char* jobs : {"1.5", "2.0", "1e1", "3x"}) {
+    p.push_back({std::string("run --jobs ") + jobs, {"run", "@base.yaml", "-o", "@out", "--jobs", jobs},
+                 {"--jobs", jobs, "not a whole number"}});
+  }
+  p.push_back({"tune --jobs 0.5", {"tune", "@base.yaml", "-o", "@p.yaml", "--jobs", "0.5"}, {"--jobs", "not a whole number"}});
   return p;
 }
 
@@ -150,6 +161,26 @@ TEST(ProbeOutput, ALegal250ByteNameIsWrittenByEveryFileDoor) {
     EXPECT_EQ(readFile(box.root / name).rfind(c.starts, 0), 0u) << c.args[0];
     EXPECT_EQ(namesIn(box.root), with(kSandboxEntries, name)) << c.args[0];
   }
+}
+
+// The free-space check is in proportion to what the run writes: a small run fits a file system of
+// 8 MiB (it was refused against a fixed 12 MiB). Needs a tmpfs mount (root).
+TEST(ProbeOutput, ASmallRunFitsAnEightMiBFileSystem) {
+  Sandbox box;
+  const fs::path small = box.root / "small";
+  fs::create_directories(small);
+  if (::mount("tmpfs", small.c_str(), "tmpfs", 0, "size=8m") != 0) {
+    GTEST_SKIP() << "cannot mount a tmpfs of 8 MiB here (" << std::strerror(errno) << "): needs root";
+  }
+  const auto r = irkIn(box, {"run", "@base.yaml", "-o", "@small/res"});
+  const auto size = [&] {
+    std::uintmax_t bytes = 0;
+    for (const auto& e : fs::recursive_directory_iterator(small)) bytes += e.is_regular_file() ? e.file_size() : 0;
+    return bytes;
+  }();
+  ::umount(small.c_str());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_LT(size, 4u << 20);  // what it wrote: well below the file system
 }
 
 }  // namespace

@@ -2,6 +2,7 @@
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
+#include <cerrno>
 #include <cstdint>
 #include <cstdlib>
 #include <exception>
@@ -21,17 +22,41 @@
 
 namespace {
 
-// A --duration option: set only when given (so that 0, -5, nan and inf given are errors, not "unset").
-void addDurationOption(CLI::App* cmd, std::optional<double>& duration, const std::string& help) {
+// A time option (--duration, --stale-after): set only when given, so that 0, -5, nan and inf given
+// are errors of the command's range check, not "unset".
+void addSecondsOption(CLI::App* cmd, const std::string& name, std::optional<double>& seconds, const std::string& help) {
   cmd->add_option_function<std::string>(
-      "--duration",
-      [&duration](const std::string& text) {
+      name,
+      [&seconds, name](const std::string& text) {
         char* end = nullptr;
         const double value = std::strtod(text.c_str(), &end);
         if (text.empty() || end == nullptr || *end != '\0') {
-          throw CLI::ValidationError("--duration", "'" + text + "': expected a time in seconds");
+          throw CLI::ValidationError(name, "'" + text + "': expected a time in seconds");
         }
-        duration = value;
+        seconds = value;
+      },
+      help);
+}
+
+void addDurationOption(CLI::App* cmd, std::optional<double>& duration, const std::string& help) {
+  addSecondsOption(cmd, "--duration", duration, help);
+}
+
+// A --jobs option: a whole number from 1 to 256 (a fraction is not one, and says so).
+void addJobsOption(CLI::App* cmd, int& jobs, const std::string& help) {
+  cmd->add_option_function<std::string>(
+      "--jobs",
+      [&jobs](const std::string& text) {
+        char* end = nullptr;
+        errno = 0;
+        const long value = std::strtol(text.c_str(), &end, 10);
+        if (text.empty() || end == nullptr || *end != '\0' || errno != 0) {
+          throw CLI::ValidationError("--jobs", "'" + text + "' is not a whole number: expected one from 1 to 256");
+        }
+        if (value < 1 || value > 256) {
+          throw CLI::ValidationError("--jobs", "Value " + text + " not in range 1 to 256");  // CLI11's words
+        }
+        jobs = static_cast<int>(value);
       },
       help);
 }
@@ -85,10 +110,9 @@ int main(int argc, char** argv) {
   run_cmd->add_option("scenario", run.scenario, "Scenario file (YAML)")->required();
   run_cmd->add_option("-o,--output", run.output, "Output folder (written whole or not at all)")->required();
   addScenarioOptions(run_cmd, run.methods, run.duration, run.force, run.params, run.max_steps, run.figures);
-  run_cmd->add_option("--jobs", run.jobs,
-                      "Methods run at once, each on its own thread (default: the cores there are); results are "
-                      "the same for any number")
-      ->check(CLI::Range(1, 256));
+  addJobsOption(run_cmd, run.jobs,
+                "Methods run at once, each on its own thread (default: the cores there are); results are the same "
+                "for any number");
 
   irk::apps::ReplayArgs replay;
   CLI::App* replay_cmd = app.add_subcommand(
@@ -100,8 +124,9 @@ int main(int argc, char** argv) {
   replay_cmd->add_option("--resolution", replay.resolution, "Voxel size (m), default 0.02");
   replay_cmd->add_option("--rate", replay.rate, "Frames per second when names carry no timestamp (default 10)");
   replay_cmd->add_flag("--ray-casting", replay.ray_casting, "Build maps by ray casting (default: occupied only)");
-  replay_cmd->add_option("--stale-after", replay.stale_after,
-                         "Brake while the map is older than this (s); default four frame intervals, at least 0.5");
+  addSecondsOption(replay_cmd, "--stale-after", replay.stale_after,
+                   "Brake while the map is older than this (s), in (0, 3600]; default four frame intervals, at "
+                   "least 0.5");
   addScenarioOptions(replay_cmd, replay.methods, replay.duration, replay.force, replay.params, replay.max_steps,
                      replay.figures);
 
@@ -127,10 +152,9 @@ int main(int argc, char** argv) {
                        "Parameters a,b,... (sigma1, sigma2, damper_speed, recovery_gain, sigma_s, kappa, "
                        "characteristic_length, position_gain, orientation_gain); default: every one that matters");
   tune_cmd->add_option("--iterations", tune.options.iterations, "Ceres iterations at most (default 12)");
-  tune_cmd->add_option("--jobs", tune.options.jobs,
-                       "Simulations run at once, each on its own thread (default: the cores there are); the fit "
-                       "is the same for any number")
-      ->check(CLI::Range(1, 256));
+  addJobsOption(tune_cmd, tune.options.jobs,
+                "Simulations run at once, each on its own thread (default: the cores there are); the fit is the "
+                "same for any number");
   addDurationOption(tune_cmd, tune.options.duration, "Simulated time per scenario (s), in [0.001, 3600]; default: each one's");
   tune_cmd->add_flag("--force", tune.force, "Replace an existing parameter file that irk tune wrote (never anything else)");
   tune_cmd->add_option("--max-steps", tune.options.max_steps, "Refuse scenarios of more control steps (default 2e7)")

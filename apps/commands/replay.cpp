@@ -172,8 +172,9 @@ void runReplay(const ReplayArgs& args, std::ostream& out) {
   if (!(args.rate > 0.0 && args.rate <= 1000.0)) {
     throw InputError("--rate: expected a value in (0, 1000], got " + formatNumber(args.rate));
   }
-  if (!(args.stale_after >= 0.0 && args.stale_after <= 3600.0)) {
-    throw InputError("--stale-after: expected a time in [0, 3600] s, got " + formatNumber(args.stale_after));
+  if (args.stale_after && !(*args.stale_after > 0.0 && *args.stale_after <= 3600.0)) {
+    throw InputError("--stale-after " + formatNumber(*args.stale_after) +
+                     ": expected a time in (0, 3600] s (leave it out for the default, four frame intervals)");
   }
   Scenario s = readScenario(args.scenario);
   overrideScenario(s, args.methods, args.duration, args.params);
@@ -184,7 +185,7 @@ void runReplay(const ReplayArgs& args, std::ostream& out) {
   std::vector<double> gaps;
   for (std::size_t k = 1; k < frames.size(); ++k) gaps.push_back(frames[k].time - frames[k - 1].time);
   // Default limit: four frame intervals (the median), at least 0.5 s.
-  const double stale_after = args.stale_after > 0.0 ? args.stale_after : std::max(0.5, 4.0 * median(gaps));
+  const double stale_after = args.stale_after ? *args.stale_after : std::max(0.5, 4.0 * median(gaps));
   for (std::size_t k = 1; k < frames.size(); ++k) {
     if (gaps[k - 1] > stale_after) {
       faults.push_back(fault(frames[k - 1].time, frames[k].path.filename().string(), "gap",

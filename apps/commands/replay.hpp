@@ -25,7 +25,7 @@ struct ReplayArgs {
   std::int64_t max_steps = kDefaultMaxSteps;
   std::string params;          ///< A parameter file (from `irk tune`) laid over the scenario.
   std::string figures = "png";  ///< "png", "svg" or "png,svg".
-  double stale_after = 0.0;    ///< Brake while the map is older (s); 0: four frame intervals, >= 0.5 s.
+  std::optional<double> stale_after;  ///< Brake while the map is older (s); unset: four frame intervals, >= 0.5 s.
 };
 
 void runReplay(const ReplayArgs& args, std::ostream& out);

@@ -251,6 +251,32 @@ WitnessProvider proximityWitnesses(geometry::Proximity& proximity) {
   };
 }
 
+namespace {
+
+// What a run writes beside its CSV files, in proportion to what it holds (no fixed floor, so that a
+// small run fits a small disk): the summary (a few KiB a method); the figures (each file drawn
+// from at most 32 768 points a curve: 256 KiB for each of six, in PNG and SVG, is above what they
+// take); the viewer's page: its bundle, the meshes (twice their files: base64 and indices) and per
+// frame the link poses, the witnesses and the series.
+double summaryFiguresAndViewBytes(const Scenario& s, std::int64_t steps_per_method) {
+  const auto methods = static_cast<double>(s.methods.size());
+  const double summary = 16384.0 + 8192.0 * methods;
+  const double figures = 6.0 * 2.0 * 262144.0;
+  if (!viewerAvailable()) return summary + figures;
+  double meshes = 0.0;
+  std::error_code ec;
+  for (const std::string& mesh : meshFiles(*s.model)) {
+    const std::uintmax_t bytes = std::filesystem::file_size(mesh, ec);
+    if (!ec) meshes += 2.0 * static_cast<double>(bytes);
+  }
+  const double frames = std::min<double>(static_cast<double>(steps_per_method), kMaxViewFrames) * methods;
+  const double view = static_cast<double>(viewerBundleBytes()) + meshes +
+                      frames * (40.0 * static_cast<double>(s.model->links().size()) + 1200.0);
+  return summary + figures + view;
+}
+
+}  // namespace
+
 RunSize checkRunSize(const Scenario& s, std::int64_t max_steps) {
   const double dt = s.simulation.dt;
   const double duration = s.simulation.duration > 0 ? s.simulation.duration : s.trajectory->duration();
@@ -270,12 +296,7 @@ RunSize checkRunSize(const Scenario& s, std::int64_t max_steps) {
                      std::to_string(max_steps) + " (--max-steps raises it)");
   }
   size.csv_bytes = static_cast<std::uintmax_t>(csv);
-  // summary and figures; the viewer: its bundle and meshes, and per frame the link poses, the
-  // witnesses and the series
-  const double frames = std::min<double>(static_cast<double>(size.steps_per_method), kMaxViewFrames) *
-                        static_cast<double>(methods);
-  const double view = (8u << 20) + frames * (40.0 * static_cast<double>(s.model->links().size()) + 1200.0);
-  size.bytes = size.csv_bytes + (4u << 20) + static_cast<std::uintmax_t>(view);
+  size.bytes = size.csv_bytes + static_cast<std::uintmax_t>(summaryFiguresAndViewBytes(s, size.steps_per_method));
   return size;
 }
 

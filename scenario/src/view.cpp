@@ -24,6 +24,7 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 bool viewerAvailable() { return viewer_bundle::kAvailable; }
+std::size_t viewerBundleBytes() { return viewer_bundle::kScriptSize + viewer_bundle::kStyleSize; }
 
 std::int64_t viewStride(std::int64_t steps, double dt) {
   std::int64_t stride = std::max<std::int64_t>(1, static_cast<std::int64_t>(std::ceil(kViewFramePeriod / dt - 1e-9)));

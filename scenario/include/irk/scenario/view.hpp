@@ -36,6 +36,8 @@ inline constexpr std::size_t kMaxViewCloudPoints = 1'500'000;
 
 /// False when irk was built without the viewer (no Node.js at build time): no view.html is written.
 bool viewerAvailable();
+/// The bytes of the viewer's script and style that every page holds (0 without the viewer).
+std::size_t viewerBundleBytes();
 
 /// The step stride of the frames of a run of `steps` control steps at `dt`.
 std::int64_t viewStride(std::int64_t steps, double dt);
