@@ -219,7 +219,10 @@ INSTANTIATE_TEST_SUITE_P(
                       Door{"tune", {"tune", "@base.yaml", "-o", "@p.yaml", "--iterations", "1"}, "p.yaml"},
                       Door{"soak", {"soak", "@base.yaml", "--cycles", "100", "--json", "@r.json"}, "r.json"},
                       Door{"inspect", {"inspect", "@robot/planar4.urdf", "--html", "@v.html"}, "v.html"},
-                      Door{"bench_growth", {"bench", "--growth", "-o", "@g"}, "g"}),
+                      Door{"bench_growth", {"bench", "--growth", "-o", "@g"}, "g"},
+                      // The same output by another spelling, and by a door of the other kind.
+                      Door{"run_spelled_otherwise", {"run", "@base.yaml", "-o", "@robot/.././res/"}, "res"},
+                      Door{"tune_into_a_run_folder_name", {"tune", "@base.yaml", "-o", "@res", "--iterations", "1"}, "res"}),
     [](const ::testing::TestParamInfo<Door>& info) { return info.param.name; });
 
 // SIGKILL leaves the lock file, but its flock died with the process: the next irk takes it over

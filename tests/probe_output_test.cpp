@@ -48,6 +48,10 @@ std::vector<Refused> refusedProbes() {
                both(result("res"), [](Sandbox& b) { fs::create_directories(b.path("res/plots/mine")); })});
   p.push_back({"a link inside an irk result", force_res, {"data", "irk did not write"},
                both(result("res"), [](Sandbox& b) { fs::create_symlink(b.path("work/mine.txt"), b.path("res/data")); })});
+  p.push_back({"a file with a line break in its name in an irk result", force_res, {"a\\x0ab", "irk did not write"},
+               both(result("res"), file("res/a\nb", "mine\n"))});
+  p.push_back({"a FIFO in an irk result", force_res, {"pipe", "irk writes only files and folders"},
+               both(result("res"), fifo("res/pipe"))});
   p.push_back({"a user's file named as irk names its files, in an irk result", force_res, {"dls.csv", "irk did not write"},
                both(result("res"), file("res/dls.csv", "t,q0\n"))});
   // A marker without a list (an irk before it): only the names irk gives its outputs are irk's.

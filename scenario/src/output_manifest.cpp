@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <array>
 #include <fstream>
 #include <map>
@@ -139,12 +140,27 @@ std::string notOurs(const Manifest& m, const fs::path& folder, const std::string
   return "";
 }
 
+// A name as one line of an error: control characters as \xNN.
+std::string oneLine(const std::string& name) {
+  std::string out;
+  for (const char c : name) {
+    if (static_cast<unsigned char>(c) >= 0x20 && c != 0x7f) {
+      out += c;
+    } else {
+      char hex[8];
+      std::snprintf(hex, sizeof hex, "\\x%02x", static_cast<unsigned char>(c));
+      out += hex;
+    }
+  }
+  return out;
+}
+
 std::string firstForeignBelow(const Manifest& m, const fs::path& folder, const std::string& prefix) {
   for (const std::string& name : namesIn(folder / prefix)) {
     if (prefix.empty() && (name == kOutputMarker || name == kIncompleteMarker)) continue;
     const std::string rel = prefix + name;
     const std::string why = notOurs(m, folder, rel);
-    if (!why.empty()) return rel + ", " + why;
+    if (!why.empty()) return oneLine(rel) + ", " + why;
     if (fs::is_directory(fs::symlink_status(folder / rel))) {
       std::string below = firstForeignBelow(m, folder, rel + "/");
       if (!below.empty()) return below;
