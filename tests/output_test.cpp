@@ -129,14 +129,15 @@ void expectWholeRun(const fs::path& out, long steps) {
 void expectNothingBeside(const fs::path& target) {
   EXPECT_FALSE(fs::exists(target.string() + ".partial"));
   EXPECT_FALSE(fs::exists(lockOf(target)));
+  EXPECT_FALSE(fs::exists(lockOf(target.string() + ".partial")));
 }
 
 // A result "res" (of 50 steps), and a run over it of `duration` s with --force, stopped while it
-// holds the lock (its output to LOG "first"); its pid, or 0 when it could not be stopped.
-pid_t stoppedRunOverAResult(Sandbox& box, const std::string& duration) {
+// holds the lock of `locked` (its output to LOG "first"); its pid, or 0 when it could not be stopped.
+pid_t stoppedRunOverAResult(Sandbox& box, const std::string& duration, const std::string& locked = "res") {
   result("res")(box);
   const pid_t first = startIrk(box, {"run", "@base.yaml", "-o", "@res", "--force", "--duration", duration}, "first");
-  if (stopWhenLocked(first, box.root / "res")) return first;
+  if (stopWhenLocked(first, box.root / locked)) return first;
   ADD_FAILURE() << "the run ended before it was seen holding the lock: " << logOf(box, "first", "err");
   return 0;
 }
@@ -152,6 +153,21 @@ TEST(OutputLock, ASecondRunIntoTheSameFolderIsRefusedAtOnceAndTheFirstIsWhole) {
   kill(first, SIGCONT);
   EXPECT_EQ(waitExit(first), 0) << logOf(box, "first", "err");
   expectWholeRun(res, 20000);
+  expectNothingBeside(res);
+}
+
+// The partial folder of a run being written is not an output another irk may write by naming it:
+// a run holds the lock of that name too.
+TEST(OutputLock, ARunIntoTheNameOfAnotherRunsPartialFolderIsRefused) {
+  Sandbox box;
+  const fs::path res = box.root / "res";
+  const pid_t first = stoppedRunOverAResult(box, "2", "res.partial");
+  ASSERT_NE(first, 0);
+  const auto second = irkIn(box, {"run", "@base.yaml", "-o", "@res.partial", "--force", "--duration", "0.03"});
+  expectBusy(second.exit_code, second.out, second.err, first);
+  kill(first, SIGCONT);
+  EXPECT_EQ(waitExit(first), 0) << logOf(box, "first", "err");
+  expectWholeRun(res, 2000);
   expectNothingBeside(res);
 }
 

@@ -69,6 +69,12 @@ std::vector<Refused> refusedProbes() {
                  b.write("res.partial/INCOMPLETE", "interrupted\n");
                  b.write("res.partial/notes.txt", "mine\n");
                }});
+  p.push_back({"an unfinished folder of irk's named as the output", {"run", "@base.yaml", "-o", "@res.partial", "--force"},
+               {"res.partial: holds INCOMPLETE", "unfinished"}, [](Sandbox& b) {
+                 result("res")(b);
+                 fs::rename(b.path("res"), b.path("res.partial"));
+                 b.write("res.partial/INCOMPLETE", "irk run was interrupted\n");
+               }});
   // --- The lock file's name is irk's only when irk's lock file is there.
   p.push_back({"a user's file at the lock file's name", {"run", "@base.yaml", "-o", "@res"}, {".res.irk-lock", "not irk's lock file"},
                file(".res.irk-lock", "my notes\n")});

@@ -123,6 +123,11 @@ bool replacesTarget(const fs::path& target, bool force, const std::string& said)
                      " in it): irk replaces only its own results; choose a new folder");
   }
   if (!force) throw InputError(said + ": exists already, written by irk (use --force to replace it)");
+  // An unfinished folder (another irk's NAME.partial, being written or deleted) is no result.
+  if (fs::exists(fs::symlink_status(target / kIncompleteMarker, ec))) {
+    throw InputError(said + ": holds INCOMPLETE: it is an unfinished folder of irk, which another irk may be writing; "
+                     "irk replaces only complete results (give the name without .partial to reuse it)");
+  }
   checkOnlyIrkFiles(target, said, "");
   return true;
 }
@@ -227,6 +232,7 @@ OutputFolder::OutputFolder(const std::string& requested, const std::string& comm
   // are removed again when the output is refused).
   created_.make(target_.parent_path());
   lock_.emplace(target_, said, command_);
+  partial_lock_.emplace(partial_, said, command_);
   replace_ = replacesTarget(target_, force, said);
   clearPartial(partial_, force, said);
   if (::mkdir(partial_.c_str(), 0777) != 0) detail::systemFail("cannot create the folder", partial_, errno);

@@ -66,7 +66,8 @@ class CreatedFolders {
 };
 
 /// An output folder: written as a sibling "NAME.partial" (holding INCOMPLETE and the marker), then
-/// swapped into place by commit(). The constructor takes the lock and makes every check and
+/// swapped into place by commit(). The constructor takes the locks (of the target and of the partial
+/// folder's name, which another irk could give as its output) and makes every check and
 /// creates the partial folder, so that a run never ends in "cannot write":
 /// - the output may not be an input or hold one (checkNotAnInput);
 /// - an existing folder is replaced only when irk wrote it (its marker), `force` is set and it
@@ -99,8 +100,9 @@ class OutputFolder {
   std::filesystem::path target_, partial_;
   std::string command_;
   bool replace_ = false;
-  CreatedFolders created_;  // destroyed after the lock (the lock file lies in them)
+  CreatedFolders created_;  // destroyed after the locks (the lock files lie in them)
   std::optional<OutputLock> lock_;
+  std::optional<OutputLock> partial_lock_;  ///< NAME.partial's own, for an irk that names it as its output
 };
 
 /// An output file, written whole by write(): to a temporary file beside it, then renamed over the
