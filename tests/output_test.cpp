@@ -142,33 +142,27 @@ pid_t stoppedRunOverAResult(Sandbox& box, const std::string& duration, const std
   return 0;
 }
 
-TEST(OutputLock, ASecondRunIntoTheSameFolderIsRefusedAtOnceAndTheFirstIsWhole) {
+// A run of `seconds` over "res", held still once it holds the lock of `locked`: a second irk into
+// `output` is refused at once naming its pid, and the first then writes a whole result.
+void expectASecondRunRefused(int seconds, const std::string& locked, const std::string& output) {
   Sandbox box;
-  const fs::path res = box.root / "res";
-  const pid_t first = stoppedRunOverAResult(box, "20");
+  const pid_t first = stoppedRunOverAResult(box, std::to_string(seconds), locked);
   ASSERT_NE(first, 0);
-  const auto second = irkIn(box, {"run", "@base.yaml", "-o", "@res", "--force", "--duration", "0.03"});
+  const auto second = irkIn(box, {"run", "@base.yaml", "-o", "@" + output, "--force", "--duration", "0.03"});
   expectBusy(second.exit_code, second.out, second.err, first);
   EXPECT_FALSE(second.timed_out);
   kill(first, SIGCONT);
   EXPECT_EQ(waitExit(first), 0) << logOf(box, "first", "err");
-  expectWholeRun(res, 20000);
-  expectNothingBeside(res);
+  expectWholeRun(box.root / "res", 1000L * seconds);
+  expectNothingBeside(box.root / "res");
 }
+
+TEST(OutputLock, ASecondRunIntoTheSameFolderIsRefusedAtOnceAndTheFirstIsWhole) { expectASecondRunRefused(20, "res", "res"); }
 
 // The partial folder of a run being written is not an output another irk may write by naming it:
 // a run holds the lock of that name too.
 TEST(OutputLock, ARunIntoTheNameOfAnotherRunsPartialFolderIsRefused) {
-  Sandbox box;
-  const fs::path res = box.root / "res";
-  const pid_t first = stoppedRunOverAResult(box, "2", "res.partial");
-  ASSERT_NE(first, 0);
-  const auto second = irkIn(box, {"run", "@base.yaml", "-o", "@res.partial", "--force", "--duration", "0.03"});
-  expectBusy(second.exit_code, second.out, second.err, first);
-  kill(first, SIGCONT);
-  EXPECT_EQ(waitExit(first), 0) << logOf(box, "first", "err");
-  expectWholeRun(res, 2000);
-  expectNothingBeside(res);
+  expectASecondRunRefused(2, "res.partial", "res.partial");
 }
 
 TEST(OutputLock, ASecondTuneIntoTheSameFileIsRefusedAndTheFirstWritesItsFile) {
