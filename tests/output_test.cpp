@@ -178,6 +178,20 @@ TEST(OutputLock, ASecondTuneIntoTheSameFileIsRefusedAndTheFirstWritesItsFile) {
   expectNothingBeside(params);
 }
 
+// A file that appears at the output while irk works (an editor saving it) is not replaced: the
+// result is kept beside it, and irk says where.
+TEST(OutputLock, AFileThatAppearsAtAnOutputFileDuringTheRunIsKept) {
+  Sandbox box;
+  const fs::path params = box.root / "p.yaml";
+  const pid_t first = startIrk(box, {"tune", "@base.yaml", "-o", "@p.yaml", "--iterations", "1", "--jobs", "1"}, "first");
+  ASSERT_TRUE(stopWhenLocked(first, params)) << logOf(box, "first", "err");
+  box.write("p.yaml", "my own parameters\n");
+  kill(first, SIGCONT);
+  EXPECT_EQ(waitExit(first), 1);
+  EXPECT_THAT(logOf(box, "first", "err"), HasSubstr("p.yaml appeared during the run, so irk leaves it"));
+  EXPECT_EQ(readFile(params), "my own parameters\n");
+}
+
 TEST(OutputLock, ASecondSoakIntoTheSameReportIsRefusedAndTheFirstWritesItsReport) {
   Sandbox box;
   const fs::path report = box.root / "r.json";

@@ -301,6 +301,7 @@ OutputFile::OutputFile(const std::string& requested, const std::string& option, 
       throw InputError(said + ": exists and was not written by irk: irk replaces only its own files; choose another name");
     }
     if (!force) throw InputError(said + ": exists already, written by irk (use --force to replace it)");
+    replace_ = true;
   }
   // Try the temporary file now, so that a long run never ends in "cannot write".
   temp_ = folder / detail::siblingName(name, ".", ".irk-" + std::to_string(::getpid()), limit);
@@ -331,8 +332,23 @@ void OutputFile::write(const std::string& contents) const {
     ::unlink(temp.c_str());
     detail::systemFail("cannot write", target_, error);
   }
-  if (::rename(temp.c_str(), target_.c_str()) != 0) {
+  // A file that appeared, or became a user's, since the checks is left as it is (the result kept).
+  const auto kept = [&](const std::string& why) {
+    return std::runtime_error(target_.string() + " " + why + ", so irk leaves it; the result is kept in " + temp.string());
+  };
+  std::error_code ec;
+  if (replace_ && !detail::fileHasMarker(target_, marker_) && fs::exists(fs::symlink_status(target_, ec))) {
+    throw kept("was changed during the run and is no longer irk's");
+  }
+  int done_rename = replace_ ? ::rename(temp.c_str(), target_.c_str())
+                             : ::renameat2(AT_FDCWD, temp.c_str(), AT_FDCWD, target_.c_str(), RENAME_NOREPLACE);
+  if (done_rename != 0 && !replace_ && (errno == EINVAL || errno == ENOSYS)) {  // no RENAME_NOREPLACE here
+    if (fs::exists(fs::symlink_status(target_, ec))) throw kept("appeared during the run");
+    done_rename = ::rename(temp.c_str(), target_.c_str());
+  }
+  if (done_rename != 0) {
     const int error = errno;
+    if (error == EEXIST) throw kept("appeared during the run");
     ::unlink(temp.c_str());
     detail::systemFail("cannot be replaced", target_, error);
   }

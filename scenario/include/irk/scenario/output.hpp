@@ -118,13 +118,16 @@ class OutputFile {
              const std::vector<std::string>& inputs);
 
   const std::filesystem::path& target() const { return target_; }
-  /// @throws InputError when the file cannot be written (nothing is replaced then).
+  /// @throws InputError when the file cannot be written (nothing is replaced then);
+  ///         std::runtime_error when a file appeared at the target since the checks, or the irk file
+  ///         there is no longer irk's: it is left, and the result kept in the temporary file.
   void write(const std::string& contents) const;
 
  private:
   std::filesystem::path target_;
   std::filesystem::path temp_;  ///< Beside the target: .NAME.irk-PID (shortened for a long NAME)
   std::string marker_;
+  bool replace_ = false;  ///< An irk file was there at the checks.
   std::optional<OutputLock> lock_;
 };
 
