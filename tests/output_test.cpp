@@ -18,6 +18,7 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <string>
 #include <thread>
 #include <vector>
@@ -71,12 +72,10 @@ int waitExit(pid_t pid) {
 // The lock file irk keeps beside `target` while it writes there.
 fs::path lockOf(const fs::path& target) { return target.parent_path() / ("." + target.filename().string() + ".irk-lock"); }
 
-// Waits until `pid` holds the lock of `target` (the lock file names it), then stops it there.
-// False when it ended first.
-bool stopWhenLocked(pid_t pid, const fs::path& target) {
-  const std::string says = "irk lock: pid " + std::to_string(pid) + ",";
+// Waits until `ready()`, then stops `pid` there (SIGSTOP). False when it ended first.
+bool stopWhen(pid_t pid, const std::function<bool()>& ready) {
   for (int k = 0; k < 20000; ++k) {
-    if (readFile(lockOf(target)).rfind(says, 0) == 0) {
+    if (ready()) {
       kill(pid, SIGSTOP);
       return true;
     }
@@ -85,6 +84,12 @@ bool stopWhenLocked(pid_t pid, const fs::path& target) {
     std::this_thread::sleep_for(std::chrono::microseconds(500));
   }
   return false;
+}
+
+// Waits until `pid` holds the lock of `target` (the lock file names it), then stops it there.
+bool stopWhenLocked(pid_t pid, const fs::path& target) {
+  const std::string says = "irk lock: pid " + std::to_string(pid) + ",";
+  return stopWhen(pid, [&] { return readFile(lockOf(target)).rfind(says, 0) == 0; });
 }
 
 // The refusal of a second writer: exit 2, one line naming the other's pid, nothing on stdout.
@@ -182,14 +187,17 @@ TEST(OutputLock, ASecondTuneIntoTheSameFileIsRefusedAndTheFirstWritesItsFile) {
 // result is kept beside it, and irk says where.
 TEST(OutputLock, AFileThatAppearsAtAnOutputFileDuringTheRunIsKept) {
   Sandbox box;
-  const fs::path params = box.root / "p.yaml";
-  const pid_t first = startIrk(box, {"tune", "@base.yaml", "-o", "@p.yaml", "--iterations", "1", "--jobs", "1"}, "first");
-  ASSERT_TRUE(stopWhenLocked(first, params)) << logOf(box, "first", "err");
-  box.write("p.yaml", "my own parameters\n");
+  const fs::path report = box.root / "r.json";
+  const pid_t first = startIrk(box, {"soak", "@base.yaml", "--cycles", "100000", "--json", "@r.json"}, "first");
+  // Past the checks: the soak reports its first tenth.
+  const fs::path out = box.root.string() + ".first.out";
+  ASSERT_TRUE(stopWhen(first, [&] { return readFile(out).find(" cycles, ") != std::string::npos; }))
+      << logOf(box, "first", "err");
+  box.write("r.json", "my own notes\n");
   kill(first, SIGCONT);
   EXPECT_EQ(waitExit(first), 1);
-  EXPECT_THAT(logOf(box, "first", "err"), HasSubstr("p.yaml appeared during the run, so irk leaves it"));
-  EXPECT_EQ(readFile(params), "my own parameters\n");
+  EXPECT_THAT(logOf(box, "first", "err"), HasSubstr("r.json appeared during the run, so irk leaves it"));
+  EXPECT_EQ(readFile(report), "my own notes\n");
 }
 
 TEST(OutputLock, ASecondSoakIntoTheSameReportIsRefusedAndTheFirstWritesItsReport) {
@@ -270,8 +278,11 @@ TEST(OutputLock, AKilledIrkLeavesNoLockThatBlocksTheNextRun) {
 TEST(OutputLock, AFileAddedToTheOldResultDuringARunIsKept) {
   Sandbox box;
   const fs::path res = box.root / "res";
-  const pid_t first = stoppedRunOverAResult(box, "2");
-  ASSERT_NE(first, 0);
+  result("res")(box);
+  const pid_t first = startIrk(box, {"run", "@base.yaml", "-o", "@res", "--force", "--duration", "2"}, "first");
+  // Past the checks: the partial folder is there.
+  ASSERT_TRUE(stopWhen(first, [&] { return fs::exists(box.root / "res.partial/INCOMPLETE"); }))
+      << logOf(box, "first", "err");
   box.write("res/notebook.ipynb", "{}\n");
   kill(first, SIGCONT);
   EXPECT_EQ(waitExit(first), 1);

@@ -138,10 +138,12 @@ bool replacesTarget(const fs::path& target, bool force, const std::string& said)
 void clearPartial(const fs::path& partial, bool force, const std::string& said) {
   std::error_code ec;
   if (!fs::exists(fs::symlink_status(partial, ec))) return;
-  if (!irkWrote(partial)) {
+  // A run killed between making the folder and writing its marker leaves it empty (or nearly).
+  const bool unwritten = detail::isUnwrittenPartial(partial);
+  if (!unwritten && !irkWrote(partial)) {
     throw InputError(said + ": " + partial.string() + " exists and was not written by irk: move it away first");
   }
-  if (!fs::is_regular_file(fs::symlink_status(partial / kIncompleteMarker, ec))) {
+  if (!unwritten && !fs::is_regular_file(fs::symlink_status(partial / kIncompleteMarker, ec))) {
     throw InputError(said + ": " + partial.string() +
                      " is a complete result of irk (it has no INCOMPLETE), not an unfinished one: irk leaves it; "
                      "move it away or choose another name");

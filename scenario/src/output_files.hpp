@@ -33,6 +33,10 @@ std::string firstForeignEntry(const std::filesystem::path& folder);
 /// and the folder when nothing else is left. Returns whether the folder is gone.
 bool removeOwnEntries(const std::filesystem::path& folder);
 
+/// Is `folder` what a run killed while it made its partial folder leaves: a folder holding nothing
+/// but a marker and INCOMPLETE, each empty or irk's ("irk ..."), or nothing at all?
+bool isUnwrittenPartial(const std::filesystem::path& folder);
+
 /// Does the file at `path` hold `marker` where irk puts it (OutputFile)? Reads at most 16 MiB.
 bool fileHasMarker(const std::filesystem::path& path, const std::string& marker);
 

@@ -232,6 +232,22 @@ bool removeOwnEntries(const fs::path& folder) {
   return ::rmdir(folder.c_str()) == 0;
 }
 
+bool isUnwrittenPartial(const fs::path& folder) {
+  std::error_code ec;
+  if (!fs::is_directory(fs::symlink_status(folder, ec))) return false;
+  for (const std::string& name : namesIn(folder)) {
+    const fs::path path = folder / name;
+    if ((name != kOutputMarker && name != kIncompleteMarker) || !fs::is_regular_file(fs::symlink_status(path, ec)) ||
+        fs::file_size(path, ec) > 4096) {
+      return false;
+    }
+    std::ifstream f(path);
+    std::string line;
+    if (std::getline(f, line) && line.rfind("irk ", 0) != 0) return false;
+  }
+  return true;
+}
+
 bool fileHasMarker(const fs::path& path, const std::string& marker) {
   std::error_code ec;
   if (!fs::is_regular_file(fs::symlink_status(path, ec)) || fs::file_size(path, ec) > (16u << 20)) return false;
