@@ -54,6 +54,21 @@ pid_t startIrk(const Sandbox& box, const std::vector<std::string>& args, const s
   return pid;
 }
 
+// The logs of startIrk that no test read are removed when the tests end.
+class RemoveLogs : public ::testing::Environment {
+ public:
+  void TearDown() override {
+    const std::string mine = "irk_probe_" + std::to_string(::getpid()) + "_";
+    std::error_code ec;
+    for (const auto& e : fs::directory_iterator(fs::temp_directory_path(), ec)) {
+      const std::string name = e.path().filename().string();
+      const bool log = name.size() > 4 && (name.substr(name.size() - 4) == ".out" || name.substr(name.size() - 4) == ".err");
+      if (name.rfind(mine, 0) == 0 && log) fs::remove(e.path(), ec);
+    }
+  }
+};
+const auto* const kRemoveLogs = ::testing::AddGlobalTestEnvironment(new RemoveLogs);
+
 std::string logOf(const Sandbox& box, const std::string& log, const char* stream) {
   const fs::path path = box.root.string() + "." + log + "." + stream;
   std::string text = readFile(path);
