@@ -171,6 +171,24 @@ TEST(ProbeReplay, FramesAreOrderedByTheirStampsNotTheirNames) {
   EXPECT_NEAR(f["t"].get<double>(), 0.6, 1e-9);
 }
 
+// --rate sets the times of frames without stamps; given for stamped frames it would change nothing,
+// so it is refused naming it (it was silently ignored), and the sandbox is left as it was.
+TEST(ProbeReplay, ARateGivenForStampedFramesIsAnError) {
+  Refused probe{"--rate with stamped frames",
+                {"replay", "@base.yaml", "--clouds", "@cams", "-o", "@work/out", "--rate", "30"},
+                {"--rate 30", "cams", "time stamps", "leave it out"},
+                [](Sandbox& box) {
+                  fs::create_directories(box.root / "cams");
+                  for (int k = 0; k < 3; ++k) box.write("cams/" + stamped("a", 0.1 * k), "3.0 -1.0 0.0\n");
+                }};
+  expectRefused(probe);
+  // Frames without stamps take it.
+  Sandbox box;
+  const auto r = irkIn(box, {"replay", "@base.yaml", "--clouds", "@clouds", "-o", "@work/out", "--rate", "20"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("replaying 2 frames over 0.050 s"));
+}
+
 }  // namespace
 }  // namespace irk::probe
 

@@ -122,7 +122,9 @@ int main(int argc, char** argv) {
   replay_cmd->add_option("-o,--output", replay.output, "Output folder (written whole or not at all)")->required();
   replay_cmd->add_option("--pose", replay.pose, "Pose of the clouds' frame: x,y,z,roll,pitch,yaw");
   replay_cmd->add_option("--resolution", replay.resolution, "Voxel size (m), default 0.02");
-  replay_cmd->add_option("--rate", replay.rate, "Frames per second when names carry no timestamp (default 10)");
+  replay_cmd->add_option_function<double>(
+      "--rate", [&replay](double rate) { replay.rate = rate; },
+      "Frames per second when names carry no timestamp (default 10; an error when they carry one)");
   replay_cmd->add_flag("--ray-casting", replay.ray_casting, "Build maps by ray casting (default: occupied only)");
   addSecondsOption(replay_cmd, "--stale-after", replay.stale_after,
                    "Brake while the map is older than this (s), in (0, 3600]; default four frame intervals, at "

@@ -67,8 +67,9 @@ nlohmann::json fault(double t, const std::string& frame, const std::string& kind
 // then no frames: a folder may hold notes or a licence), else the name's place at --rate. Stamped
 // frames are taken in the order of their stamps (two cameras' frames interleave by time whatever
 // their names); of frames with the same stamp the first by name is used and the others skipped.
-// Unstamped frames are taken in the order of their names.
-std::vector<Frame> listFrames(const std::string& dir, double rate, std::vector<nlohmann::json>& faults,
+// Unstamped frames are taken in the order of their names. A --rate given for stamped frames would
+// change nothing: it is an error naming it.
+std::vector<Frame> listFrames(const std::string& dir, std::optional<double> rate, std::vector<nlohmann::json>& faults,
                               std::vector<std::string>& unstamped) {
   std::error_code ec;
   if (!fs::is_directory(dir, ec)) throw InputError(dir + ": no such folder (--clouds)");
@@ -80,6 +81,11 @@ std::vector<Frame> listFrames(const std::string& dir, double rate, std::vector<n
     }
   }
   const bool stamped = std::any_of(files.begin(), files.end(), [](const auto& f) { return f.first.has_value(); });
+  if (stamped && rate) {
+    throw InputError("--rate " + formatNumber(*rate) + ": the frames in " + dir +
+                     " carry time stamps in their names, which give their times; --rate is for frames without "
+                     "stamps: leave it out");
+  }
   if (stamped) {
     for (const auto& f : files) {
       if (!f.first) unstamped.push_back(f.second.filename().string());
@@ -99,7 +105,7 @@ std::vector<Frame> listFrames(const std::string& dir, double rate, std::vector<n
                              "the same time stamp as " + frames.back().path.filename().string() + ": skipped"));
       continue;
     }
-    const double t = stamped ? 1e-6 * static_cast<double>(*files[k].first - first) : static_cast<double>(k) / rate;
+    const double t = stamped ? 1e-6 * static_cast<double>(*files[k].first - first) : static_cast<double>(k) / rate.value_or(10.0);
     frames.push_back({files[k].second, t});
   }
   return frames;
@@ -169,8 +175,8 @@ void runReplay(const ReplayArgs& args, std::ostream& out) {
   if (!(args.resolution >= 1e-3 && args.resolution <= 1.0)) {
     throw InputError("--resolution: expected a voxel size in [0.001, 1] m, got " + formatNumber(args.resolution));
   }
-  if (!(args.rate > 0.0 && args.rate <= 1000.0)) {
-    throw InputError("--rate: expected a value in (0, 1000], got " + formatNumber(args.rate));
+  if (args.rate && !(*args.rate > 0.0 && *args.rate <= 1000.0)) {
+    throw InputError("--rate: expected a value in (0, 1000], got " + formatNumber(*args.rate));
   }
   if (args.stale_after && !(*args.stale_after > 0.0 && *args.stale_after <= 3600.0)) {
     throw InputError("--stale-after " + formatNumber(*args.stale_after) +

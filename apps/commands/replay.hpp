@@ -17,7 +17,7 @@ struct ReplayArgs {
   std::string output;
   std::string pose;            ///< "x,y,z,roll,pitch,yaw" of the clouds' frame in the world.
   double resolution = 0.02;    ///< Voxel size of the maps built from the frames (m).
-  double rate = 10.0;          ///< Frames per second when the names carry no timestamps.
+  std::optional<double> rate;  ///< Frames per second when the names carry no timestamps; unset: 10.
   bool ray_casting = false;    ///< Build the maps by ray casting (default: occupied only).
   std::string methods;
   std::optional<double> duration;
