@@ -229,6 +229,141 @@ TEST(Controller, NaNOrInfAnywhereGivesInvalidInputAndAFiniteBrake) {
   EXPECT_THROW(controller.step(Eigen::VectorXd::Zero(6), qdot, ref, {}), InputError);
 }
 
+// A witness within d_S whose row would bind, at the sample configuration of irk7.
+Witness closeWitness(const RobotModel& model, const Eigen::VectorXd& q) {
+  KinematicsData data(model);
+  forwardKinematics(model, data, q);
+  Witness w;
+  w.link = model.requireLink("irk7_link4");
+  w.p_link_W = linkPose(data, w.link).translation();
+  w.normal_W = Eigen::Vector3d::UnitX();
+  w.p_obstacle_W = w.p_link_W - 0.01 * w.normal_W;
+  w.distance = 0.01;
+  w.pair_id = 7;
+  return w;
+}
+
+TEST(Controller, AWitnessNormalThatIsNotAUnitVectorIsRefusedNamingTheWitness) {
+  // A zero normal makes its safety row 0 ≥ t: it never binds, and the arm would drive into the
+  // obstacle with status OK. A short one scales the row down the same way.
+  const RobotModel model = test::loadIrk7();
+  const Eigen::VectorXd q = test::irk7SampleQ();
+  const TaskReference ref = referenceNear(model, q, Eigen::Vector3d::Zero(), Vector6d::Zero());
+  const Eigen::VectorXd qdot = Eigen::VectorXd::Constant(7, 0.2);
+  const Witness good = closeWitness(model, q);
+  for (const Eigen::Vector3d& normal : {Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(0.5, 0, 0), Eigen::Vector3d(2, 0, 0),
+                                        Eigen::Vector3d(NAN, 0, 0), Eigen::Vector3d(0, INFINITY, 0)}) {
+    for (const char* method : {"irk", "dls", "gpm_obstacle"}) {
+      const auto controller = makeController(model, method, ControllerOptions{}, BaselineOptions{});
+      Witness bad = good;
+      bad.normal_W = normal;
+      bad.pair_id = 8;
+      const StepResult& r = controller->step(q, qdot, ref, {good, bad});
+      EXPECT_EQ(r.status, StepStatus::kInvalidInput) << method << " normal " << normal.transpose();
+      EXPECT_EQ(r.invalid_input, StepInput::kWitnessNormal) << method;
+      EXPECT_EQ(r.invalid_index, 1) << method;
+      EXPECT_EQ(r.rung, Rung::kBrake) << method;
+      EXPECT_TRUE(r.qdot.allFinite());
+      EXPECT_EQ(describeInvalidInput(r.invalid_input, r.invalid_index),
+                "witnesses[1].normal_W: expected a finite unit vector (||n| - 1| <= 0.001)");
+    }
+  }
+  // A unit normal within the tolerance passes, and the step names nothing.
+  Controller controller(model, ControllerOptions{});
+  Witness unit = good;
+  unit.normal_W = Eigen::Vector3d(0.6, 0.8, 0.0) * (1.0 + 0.5 * kUnitTolerance);
+  const StepResult& r = controller.step(q, qdot, ref, {good, unit});
+  EXPECT_EQ(r.status, StepStatus::kOk);
+  EXPECT_EQ(r.invalid_input, StepInput::kNone);
+  EXPECT_EQ(r.invalid_index, -1);
+  EXPECT_EQ(describeInvalidInput(r.invalid_input, r.invalid_index), "");
+}
+
+TEST(Controller, AnAbsurdPreviousVelocityIsRefusedAndNeverEchoedAsTheCommand) {
+  const RobotModel model = test::loadIrk7();
+  const Eigen::VectorXd q = test::irk7SampleQ();
+  const TaskReference ref = referenceNear(model, q, Eigen::Vector3d::Zero(), Vector6d::Zero());
+  const Eigen::VectorXd v_max = model.velocityLimits();
+  for (const double value : {1e308, -1e308, -(kMaxVelocityPerLimit + 1.0) * v_max[2]}) {
+    for (const char* method : {"irk", "pinv", "weighted_sum"}) {
+      const auto controller = makeController(model, method, ControllerOptions{}, BaselineOptions{});
+      Eigen::VectorXd qdot = Eigen::VectorXd::Zero(7);
+      qdot[2] = value;
+      const StepResult& r = controller->step(q, qdot, ref, {});
+      EXPECT_EQ(r.status, StepStatus::kInvalidInput) << method << " " << value;
+      EXPECT_EQ(r.invalid_input, StepInput::kQdotPrev) << method;
+      EXPECT_EQ(r.invalid_index, 2) << method;
+      ASSERT_TRUE(r.qdot.allFinite()) << method;
+      // Braked from the velocity limit, toward 0: within the limit, never the garbage.
+      for (int i = 0; i < 7; ++i) EXPECT_LE(std::abs(r.qdot[i]), v_max[i] + 1e-12) << method << " joint " << i;
+      EXPECT_GE(r.qdot[2] * std::copysign(1.0, value), 0.0) << method;  // slowing down, not reversing
+    }
+  }
+  // Too fast within the factor is not garbage: the joint bounds bring it back (status OK).
+  Controller controller(model, ControllerOptions{});
+  Eigen::VectorXd fast = Eigen::VectorXd::Zero(7);
+  fast[2] = 2.0 * v_max[2];
+  const StepResult& r = controller.step(q, fast, ref, {});
+  EXPECT_EQ(r.status, StepStatus::kOk);
+  EXPECT_TRUE(r.limits_recovering);
+  EXPECT_LT(std::abs(r.qdot[2]), 2.0 * v_max[2]);
+}
+
+TEST(Controller, EachRefusedInputIsNamedWithItsEntry) {
+  const RobotModel model = test::loadIrk7();
+  Controller controller(model, ControllerOptions{});
+  const Eigen::VectorXd q = test::irk7SampleQ();
+  const Eigen::VectorXd qdot = Eigen::VectorXd::Zero(7);
+  const TaskReference ref = referenceNear(model, q, Eigen::Vector3d::Zero(), Vector6d::Zero());
+  const Witness good = closeWitness(model, q);
+  auto refused = [&](const Eigen::VectorXd& q_in, const Eigen::VectorXd& v_in, const TaskReference& r_in,
+                     const std::vector<Witness>& w_in) {
+    const StepResult& r = controller.step(q_in, v_in, r_in, w_in);
+    EXPECT_EQ(r.status, StepStatus::kInvalidInput);
+    return describeInvalidInput(r.invalid_input, r.invalid_index);
+  };
+  Eigen::VectorXd bad_q = q;
+  bad_q[3] = NAN;
+  EXPECT_EQ(refused(bad_q, qdot, ref, {}), "q[3]: expected a finite number");
+  Eigen::VectorXd bad_v = qdot;
+  bad_v[6] = -INFINITY;
+  EXPECT_EQ(refused(q, bad_v, ref, {}).rfind("qdot_prev[6]: expected a finite velocity within 10 times", 0), 0u);
+  TaskReference bad_ref = ref;
+  bad_ref.pose.translation().y() = INFINITY;
+  EXPECT_EQ(refused(q, qdot, bad_ref, {}), "reference.pose: expected finite numbers (entry 13 is not)");
+  bad_ref = ref;
+  bad_ref.twist[4] = NAN;
+  EXPECT_EQ(refused(q, qdot, bad_ref, {}), "reference.twist[4]: expected a finite number");
+  Witness w = good;
+  w.p_obstacle_W.z() = NAN;
+  EXPECT_EQ(refused(q, qdot, ref, {good, good, w}), "witnesses[2].p_link_W, p_obstacle_W: expected finite points");
+  w = good;
+  w.distance = INFINITY;
+  EXPECT_EQ(refused(q, qdot, ref, {w}), "witnesses[0].distance: expected a finite number");
+  w = good;
+  w.obstacle_velocity_W.x() = NAN;
+  EXPECT_EQ(refused(q, qdot, ref, {good, w}), "witnesses[1].obstacle_velocity_W: expected a finite velocity");
+  // The next good step is OK again and names nothing.
+  const StepResult& r = controller.step(q, qdot, ref, {good});
+  EXPECT_EQ(r.status, StepStatus::kOk);
+  EXPECT_EQ(r.invalid_input, StepInput::kNone);
+}
+
+TEST(Kinematics, ANonFiniteConfigurationIsAnInputErrorNamingTheJoint) {
+  const RobotModel model = test::loadIrk7();
+  KinematicsData data(model);
+  Eigen::VectorXd q = test::irk7SampleQ();
+  q[4] = NAN;
+  try {
+    forwardKinematics(model, data, q);
+    ADD_FAILURE() << "no error for a NaN q";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), "q: item 5 (joint '" + model.joints()[4].name + "'): expected a finite number, got nan");
+  }
+  EXPECT_EQ(model.configurationProblem(Eigen::VectorXd::Zero(3)), "expected 7 numbers, got 3");
+  EXPECT_EQ(model.configurationProblem(test::irk7SampleQ()), "");
+}
+
 TEST(Controller, SecondaryObjectiveCentresTheJointsWithoutTouchingTheTask) {
   const RobotModel model = test::loadIrk7();
   ControllerOptions o;
@@ -297,6 +432,11 @@ TEST(Controller, StepDoesNotAllocateAfterTheFirstCycle) {
   bad[0] = NAN;
   Vector6d huge = Vector6d::Zero();
   huge[0] = 50.0;  // infeasible: exercises the lower rungs
+  ASSERT_FALSE(witnesses.empty());
+  std::vector<Witness> flat = witnesses;
+  flat.back().normal_W.setZero();
+  Eigen::VectorXd absurd = qdot;
+  absurd[1] = 1e308;
   test::beginCountingAllocations();
   int rows = 0;
   for (int k = 0; k < 200; ++k) {
@@ -310,6 +450,8 @@ TEST(Controller, StepDoesNotAllocateAfterTheFirstCycle) {
   ref.twist = huge;
   for (int k = 0; k < 20; ++k) controller.step(q, qdot, ref, witnesses);
   controller.step(bad, qdot, ref, witnesses);
+  controller.step(q, absurd, ref, witnesses);  // refused inputs are named without a string
+  controller.step(q, qdot, ref, flat);
   EXPECT_EQ(in_hard, 0);
   EXPECT_EQ(test::endCountingAllocations(), 0);
   EXPECT_GT(rows, 0);

@@ -286,9 +286,15 @@ std::unique_ptr<VelocityController> makeController(const RobotModel& model, cons
     return make(BaselineKind::kGradientProjection);
   }
   if (name == "weighted_sum") return make(BaselineKind::kWeightedSumQp);
-  throw InputError("method '" + name +
-                   "': expected one of irk, irk_plain, pinv, dls, adaptive_dls, gpm_obstacle, "
-                   "gpm_manipulability, weighted_sum");
+  std::string list;
+  for (const std::string& known : methodNames()) list += (list.empty() ? "" : ", ") + known;
+  throw InputError("method '" + name + "': expected one of " + list);
+}
+
+const std::vector<std::string>& methodNames() {
+  static const std::vector<std::string> names = {"irk", "irk_plain", "pinv", "dls", "adaptive_dls",
+                                                 "gpm_obstacle", "gpm_manipulability", "weighted_sum"};
+  return names;
 }
 
 }  // namespace irk

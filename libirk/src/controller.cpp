@@ -40,6 +40,57 @@ const char* to_string(StepStatus status) {
   return "unknown";
 }
 
+const char* to_string(StepInput input) {
+  switch (input) {
+    case StepInput::kNone:
+      return "none";
+    case StepInput::kQ:
+      return "q";
+    case StepInput::kQdotPrev:
+      return "qdot_prev";
+    case StepInput::kReferencePose:
+      return "reference.pose";
+    case StepInput::kReferenceTwist:
+      return "reference.twist";
+    case StepInput::kWitnessPoint:
+      return "witness_point";
+    case StepInput::kWitnessNormal:
+      return "witness_normal";
+    case StepInput::kWitnessDistance:
+      return "witness_distance";
+    case StepInput::kWitnessVelocity:
+      return "witness_velocity";
+  }
+  return "unknown";
+}
+
+std::string describeInvalidInput(StepInput input, int index) {
+  const std::string at = "[" + std::to_string(index) + "]";
+  const std::string witness = "witnesses" + at;
+  switch (input) {
+    case StepInput::kNone:
+      return "";
+    case StepInput::kQ:
+      return "q" + at + ": expected a finite number";
+    case StepInput::kQdotPrev:
+      return "qdot_prev" + at + ": expected a finite velocity within " + formatNumber(kMaxVelocityPerLimit) +
+             " times the joint's velocity limit (" + formatNumber(kMaxUnlimitedVelocity) + " without one)";
+    case StepInput::kReferencePose:
+      return "reference.pose: expected finite numbers (entry " + std::to_string(index) + " is not)";
+    case StepInput::kReferenceTwist:
+      return "reference.twist" + at + ": expected a finite number";
+    case StepInput::kWitnessPoint:
+      return witness + ".p_link_W, p_obstacle_W: expected finite points";
+    case StepInput::kWitnessNormal:
+      return witness + ".normal_W: expected a finite unit vector (||n| - 1| <= " + formatNumber(kUnitTolerance) + ")";
+    case StepInput::kWitnessDistance:
+      return witness + ".distance: expected a finite number";
+    case StepInput::kWitnessVelocity:
+      return witness + ".obstacle_velocity_W: expected a finite velocity";
+  }
+  return "unknown input";
+}
+
 std::string bindingToString(unsigned binding) {
   static const char* names[] = {"position", "velocity", "acceleration", "obstacle", "escape", "jerk"};
   std::string out;

@@ -99,7 +99,7 @@ void fillColumns(const RobotModel& model, const KinematicsData& data, int body,
 
 void forwardKinematics(const RobotModel& model, KinematicsData& data,
                        const Eigen::Ref<const Eigen::VectorXd>& q) {
-  checkSize(q.size(), model.numJoints(), "q");
+  if (const std::string problem = model.configurationProblem(q); !problem.empty()) throw InputError("q: " + problem);
   checkFits(model, data);
   data.q_ = q;
   const auto& joints = model.joints();

@@ -99,6 +99,19 @@ std::vector<std::string> RobotModel::jointsOutsideLimits(
   return outside;
 }
 
+std::string RobotModel::configurationProblem(const Eigen::Ref<const Eigen::VectorXd>& q) const {
+  if (q.size() != numJoints()) {
+    return "expected " + std::to_string(numJoints()) + " numbers, got " + std::to_string(q.size());
+  }
+  for (int i = 0; i < numJoints(); ++i) {
+    if (!std::isfinite(q[i])) {
+      return "item " + std::to_string(i + 1) + " (joint '" + joints_[i].name + "'): expected a finite number, got " +
+             formatNumber(q[i]);
+    }
+  }
+  return {};
+}
+
 ModelOptions chainAndLimitOptions(const RobotModel& model) {
   ModelOptions options;
   options.base_link = model.links()[static_cast<std::size_t>(model.baseLink())].name;

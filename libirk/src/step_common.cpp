@@ -9,15 +9,26 @@ namespace irk {
 
 namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
-bool finite(const Eigen::Isometry3d& X) { return X.matrix().allFinite(); }
 }  // namespace
+
+bool plausibleVelocity(const JointLimits& limits, double v) {
+  const double most = std::isfinite(limits.velocity) ? kMaxVelocityPerLimit * limits.velocity : kMaxUnlimitedVelocity;
+  return std::abs(v) <= most;  // false for NaN
+}
 
 void brakeCommand(const RobotModel& model, const JointBoundOptions& options, double dt,
                   const Eigen::Ref<const Eigen::VectorXd>& qdot_prev, const JointBounds* bounds,
                   Eigen::Ref<Eigen::VectorXd> qdot) {
   for (int i = 0; i < model.numJoints(); ++i) {
-    const double v = std::isfinite(qdot_prev[i]) ? qdot_prev[i] : 0.0;
-    const double a = options.acceleration_factor * model.joints()[i].limits.acceleration;
+    const JointLimits& limits = model.joints()[i].limits;
+    double v = qdot_prev[i];
+    if (!std::isfinite(v)) {
+      v = 0.0;
+    } else if (!plausibleVelocity(limits, v)) {
+      const double most = std::isfinite(limits.velocity) ? limits.velocity : kMaxUnlimitedVelocity;
+      v = std::copysign(most, v);
+    }
+    const double a = options.acceleration_factor * limits.acceleration;
     const double step = std::isfinite(a) ? a * dt : kInf;
     qdot[i] = v > 0 ? std::max(v - step, 0.0) : std::min(v + step, 0.0);
     if (bounds && bounds->lower[i] <= bounds->upper[i]) {
@@ -55,20 +66,42 @@ void TaskStage::update(const RobotModel& model, const Eigen::Ref<const Eigen::Ve
   }
 }
 
-bool finiteInputs(const Eigen::Ref<const Eigen::VectorXd>& q,
-                  const Eigen::Ref<const Eigen::VectorXd>& qdot_prev,
-                  const TaskReference& reference, const std::vector<Witness>& witnesses) {
-  if (!q.allFinite() || !qdot_prev.allFinite() || !finite(reference.pose) ||
-      !reference.twist.allFinite()) {
-    return false;
+namespace {
+
+// The first entry of v that is not finite, or −1.
+template <class V>
+int firstNonFinite(const V& v) {
+  for (Eigen::Index i = 0; i < v.size(); ++i) {
+    if (!std::isfinite(v.data()[i])) return static_cast<int>(i);
   }
-  for (const Witness& w : witnesses) {
-    if (!w.p_link_W.allFinite() || !w.p_obstacle_W.allFinite() || !w.normal_W.allFinite() ||
-        !std::isfinite(w.distance) || !w.obstacle_velocity_W.allFinite()) {
-      return false;
-    }
+  return -1;
+}
+
+// The input refused in a witness, or kNone.
+StepInput witnessFault(const Witness& w) {
+  if (!w.p_link_W.allFinite() || !w.p_obstacle_W.allFinite()) return StepInput::kWitnessPoint;
+  if (!(std::abs(w.normal_W.norm() - 1.0) <= kUnitTolerance)) return StepInput::kWitnessNormal;  // NaN too
+  if (!std::isfinite(w.distance)) return StepInput::kWitnessDistance;
+  if (!w.obstacle_velocity_W.allFinite()) return StepInput::kWitnessVelocity;
+  return StepInput::kNone;
+}
+
+}  // namespace
+
+InputFault checkInputs(const RobotModel& model, const Eigen::Ref<const Eigen::VectorXd>& q,
+                       const Eigen::Ref<const Eigen::VectorXd>& qdot_prev, const TaskReference& reference,
+                       const std::vector<Witness>& witnesses) {
+  if (const int i = firstNonFinite(q); i >= 0) return {StepInput::kQ, i};
+  for (int i = 0; i < model.numJoints(); ++i) {
+    if (!plausibleVelocity(model.joints()[i].limits, qdot_prev[i])) return {StepInput::kQdotPrev, i};
   }
-  return true;
+  if (const int i = firstNonFinite(reference.pose.matrix()); i >= 0) return {StepInput::kReferencePose, i};
+  if (const int i = firstNonFinite(reference.twist); i >= 0) return {StepInput::kReferenceTwist, i};
+  for (std::size_t k = 0; k < witnesses.size(); ++k) {
+    const StepInput fault = witnessFault(witnesses[k]);
+    if (fault != StepInput::kNone) return {fault, static_cast<int>(k)};
+  }
+  return {};
 }
 
 bool beginStep(const RobotModel& model, const JointBoundOptions& bounds, double dt, TaskStage& task,
@@ -83,7 +116,10 @@ bool beginStep(const RobotModel& model, const JointBoundOptions& bounds, double 
   res.singular_directions = 0;
   res.min_distance = kInf;
   for (const Witness& w : witnesses) res.min_distance = std::min(res.min_distance, w.distance);
-  if (!finiteInputs(q, qdot_prev, reference, witnesses)) {
+  const InputFault fault = checkInputs(model, q, qdot_prev, reference, witnesses);
+  res.invalid_input = fault.input;
+  res.invalid_index = fault.index;
+  if (fault.input != StepInput::kNone) {
     res.status = StepStatus::kInvalidInput;
     res.rung = Rung::kBrake;
     brakeCommand(model, bounds, dt, qdot_prev, nullptr, res.qdot);

@@ -53,14 +53,22 @@ class AccelerationHistory {
   bool valid_ = false;
 };
 
-/// True when every entry of the state, the reference and the witnesses is finite.
-bool finiteInputs(const Eigen::Ref<const Eigen::VectorXd>& q,
-                  const Eigen::Ref<const Eigen::VectorXd>& qdot_prev,
-                  const TaskReference& reference, const std::vector<Witness>& witnesses);
+/// An input a step refuses and its entry (StepResult::invalid_input, invalid_index).
+struct InputFault {
+  StepInput input = StepInput::kNone;
+  int index = -1;
+};
+
+/// The first input of the step that is refused (StepInput's list, in its order): a NaN or an
+/// infinity anywhere, an implausible q̇_prev (plausibleVelocity), a witness normal that is not a
+/// unit vector. Allocates nothing.
+InputFault checkInputs(const RobotModel& model, const Eigen::Ref<const Eigen::VectorXd>& q,
+                       const Eigen::Ref<const Eigen::VectorXd>& qdot_prev, const TaskReference& reference,
+                       const std::vector<Witness>& witnesses);
 
 /// The start every method's step shares: clears the per-step fields of `result`, records the
-/// nearest witness distance, and either (bad input) writes the brake command with
-/// StepStatus::kInvalidInput and returns false, or updates `task` at q and fills the task error
+/// nearest witness distance, and either (an input checkInputs refuses) writes the brake command with
+/// StepStatus::kInvalidInput and the input named and returns false, or updates `task` at q and fills the task error
 /// and ẋ into `result` and returns true.
 bool beginStep(const RobotModel& model, const JointBoundOptions& bounds, double dt, TaskStage& task,
                const Eigen::Ref<const Eigen::VectorXd>& q,

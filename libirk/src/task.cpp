@@ -88,6 +88,18 @@ CircleTrajectory::CircleTrajectory(const Eigen::Vector3d& center, double radius,
   requirePositive(radius, "circle radius");
   requirePositive(period, "circle period");
   requirePositive(duration, "circle duration");
+  if (!center.allFinite()) throw InputError("circle center: expected finite numbers");
+  // The words of the scenario file's task.trajectory.normal and x_axis.
+  if (!(normal.norm() > 1e-9)) throw InputError("circle normal: expected a direction, got the zero vector");
+  if (!(x_axis.norm() > 1e-9)) throw InputError("circle x_axis: expected a direction, got the zero vector");
+  if (!std::isfinite(start_angle)) {
+    throw InputError("circle start_angle: expected a finite number, got " + formatNumber(start_angle));
+  }
+  const double off = (orientation.transpose() * orientation - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
+  if (!(off <= 1e-6) || orientation.determinant() < 0.0) {
+    throw InputError("circle orientation: expected a rotation matrix (orthonormal, determinant 1), got |R'R - I| = " +
+                     formatNumber(off));
+  }
   const Eigen::Vector3d n = normal.normalized();
   e1_ = x_axis - x_axis.dot(n) * n;
   if (!(e1_.norm() > 1e-9) || !n.allFinite()) {

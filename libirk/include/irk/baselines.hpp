@@ -70,6 +70,9 @@ class BaselineController : public VelocityController {
   std::unique_ptr<Impl> impl_;
 };
 
+/// The names makeController takes, in that order.
+const std::vector<std::string>& methodNames();
+
 /// Makes the method or a baseline by name: "irk", "irk_plain" (the method without OTMM and VPCM),
 /// "pinv", "dls", "adaptive_dls", "gpm_obstacle", "gpm_manipulability", "weighted_sum".
 /// `model` must outlive what it returns. @throws InputError listing the names for another one.

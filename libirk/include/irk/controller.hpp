@@ -30,9 +30,41 @@ const char* to_string(Rung rung);
 /// Outcome of a step. Numerical trouble is reported through the rung, not here.
 enum class StepStatus : std::uint8_t {
   kOk,            ///< A command from the QP ladder (or from the baseline's formula).
-  kInvalidInput,  ///< NaN or Inf in q, q̇_prev, the reference or a witness: brake command.
+  /// An input the step refuses (StepResult::invalid_input and invalid_index name it): the brake
+  /// command, from q̇_prev with each refused entry replaced by 0 (not finite) or by the joint's
+  /// velocity limit (finite but beyond kMaxVelocityPerLimit times it).
+  kInvalidInput,
 };
 const char* to_string(StepStatus status);
+
+/// The input a kInvalidInput step refused; StepResult::invalid_index says which entry. The checks
+/// allocate nothing; describeInvalidInput() turns the pair into text for a message.
+enum class StepInput : std::uint8_t {
+  kNone,             ///< Nothing refused (status kOk).
+  kQ,                ///< q[index] is NaN or infinite.
+  kQdotPrev,         ///< q̇_prev[index] is NaN, infinite or beyond kMaxVelocityPerLimit × its limit.
+  kReferencePose,    ///< The reference pose holds a NaN or an infinity (index: its entry, column-major).
+  kReferenceTwist,   ///< The reference twist[index] is NaN or infinite.
+  kWitnessPoint,     ///< witnesses[index]: p_link_W or p_obstacle_W is not finite.
+  kWitnessNormal,    ///< witnesses[index].normal_W is not finite or not a unit vector (to kUnitTolerance).
+  kWitnessDistance,  ///< witnesses[index].distance is NaN or infinite.
+  kWitnessVelocity,  ///< witnesses[index].obstacle_velocity_W is not finite.
+};
+const char* to_string(StepInput input);
+
+/// A previous command beyond this many times its joint's velocity limit is refused (kQdotPrev),
+/// not braked from: no arm moves that fast, the value is garbage (a unit error, an uninitialised
+/// buffer, 1e308). Between 1 and this factor the joint bounds bring the joint back (TOO_FAST).
+inline constexpr double kMaxVelocityPerLimit = 10.0;
+/// The same refusal for a joint without a velocity limit (rad/s or m/s).
+inline constexpr double kMaxUnlimitedVelocity = 1e6;
+/// A witness normal is refused unless ||n| − 1| ≤ this: a zero or short normal would scale its
+/// safety row down to nothing (the row would never bind).
+inline constexpr double kUnitTolerance = 1e-3;
+
+/// True when |v| is a velocity joint `limits` can have come from: finite and at most
+/// kMaxVelocityPerLimit × the velocity limit (kMaxUnlimitedVelocity without one).
+bool plausibleVelocity(const JointLimits& limits, double v);
 
 /// Constraint families that bound the solution (bit flags of StepResult::binding).
 enum BindingFamily : unsigned {
@@ -52,6 +84,8 @@ std::string bindingToString(unsigned binding);
 /// Everything a step reports, every cycle.
 struct StepResult {
   StepStatus status = StepStatus::kOk;
+  StepInput invalid_input = StepInput::kNone;  ///< With kInvalidInput: the input refused (the first found).
+  int invalid_index = -1;                      ///< Its entry: the joint, the witness or the twist component.
   Rung rung = Rung::kHard;
   unsigned binding = 0;        ///< BindingFamily flags.
   /// Per model link: 1 while a safety row of that link (an obstacle row, or a self-collision row
@@ -127,8 +161,14 @@ struct ControllerOptions {
   void validate(const RobotModel& model) const;
 };
 
-/// The brake command: each joint decelerates toward 0 by at most γ q̈_max Δt (NaN entries → 0),
-/// then is clamped into the box when the box is valid.
+/// "witnesses[3].normal_W: expected a finite unit vector (||n| - 1| <= 0.001)": the input a
+/// kInvalidInput result refused and what it should be; "" when nothing was refused. Allocates: for
+/// messages and logs, not for the control loop.
+std::string describeInvalidInput(StepInput input, int index);
+
+/// The brake command: each joint decelerates toward 0 by at most γ q̈_max Δt from q̇_prev, an entry
+/// that is not finite taken as 0 and one beyond plausibleVelocity() as the joint's velocity limit
+/// (so the command never echoes a garbage velocity), then is clamped into the box when the box is valid.
 void brakeCommand(const RobotModel& model, const JointBoundOptions& options, double dt,
                   const Eigen::Ref<const Eigen::VectorXd>& qdot_prev, const JointBounds* bounds,
                   Eigen::Ref<Eigen::VectorXd> qdot);

@@ -51,8 +51,9 @@ class KinematicsData {
 /// Forward kinematics of every body and link at q.
 /// @param[in] model the robot.
 /// @param[in,out] data sized from `model`; receives the poses.
-/// @param[in] q joint positions (size m). Not checked for NaN (the controller does that).
-/// @throws InputError when q or data do not match the model.
+/// @param[in] q joint positions (size m, finite).
+/// @throws InputError when data does not match the model, or q is no configuration of it
+///         ("q: " + RobotModel::configurationProblem(q), naming the joint of a NaN or an infinity).
 void forwardKinematics(const RobotModel& model, KinematicsData& data,
                        const Eigen::Ref<const Eigen::VectorXd>& q);
 

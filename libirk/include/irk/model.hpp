@@ -168,6 +168,12 @@ class RobotModel {
   /// @throws InputError when q has the wrong size.
   std::vector<std::string> jointsOutsideLimits(const Eigen::Ref<const Eigen::VectorXd>& q) const;
 
+  /// What makes q no configuration of this model: "expected 7 numbers, got 5", or "item 3 (joint
+  /// 'elbow'): expected a finite number, got nan" (items count from 1, as in a scenario file); ""
+  /// when it is one. The one check of a configuration, whichever door it comes through (a
+  /// scenario's initial_q, forward kinematics, the Python module); allocates only for a bad q.
+  std::string configurationProblem(const Eigen::Ref<const Eigen::VectorXd>& q) const;
+
  private:
   friend class UrdfLoader;
   RobotModel() = default;
