@@ -50,6 +50,7 @@ add_library(irk_scenario SHARED
   src/yaml_reader.cpp
   src/joint_limits_file.cpp
   src/scenario.cpp
+  src/scenario_checks.cpp
   src/params.cpp
   src/text.cpp
   src/output.cpp

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "irk/errors.hpp"
+#include "irk/scenario/checks.hpp"
 #include "irk/scenario/scenario.hpp"
 #include "yaml_reader.hpp"
 
@@ -71,9 +72,9 @@ bool parameterMatters(const Scenario& s, const std::string& name) {
 void applyParameters(Scenario& s, const ParameterSet& values, const std::string& origin) {
   for (const auto& [name, value] : values) {
     const TunableParameter& p = tunableParameter(name);
-    if (!(value >= p.lo && value <= p.hi)) {
-      throw InputError(origin + ": " + p.section + "." + name + ": " + std::to_string(value) + " is outside [" +
-                       std::to_string(p.lo) + ", " + std::to_string(p.hi) + "]");
+    // The scenario file's check of the key, in its words.
+    if (const std::string problem = rangeProblem(value, p.lo, p.hi); !problem.empty()) {
+      throw InputError(origin + ": " + p.section + "." + name + ": " + problem);
     }
     if (p.section == "task" && s.simulation.form == TaskVelocityForm::kPaperFiniteDifference) {
       throw InputError(origin + ": task." + name + ": the scenario " + s.file +

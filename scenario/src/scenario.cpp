@@ -13,6 +13,7 @@
 
 #include "irk/errors.hpp"
 #include "irk/rotation.hpp"
+#include "irk/scenario/checks.hpp"
 #include "irk/scenario/joint_limits_file.hpp"
 #include "yaml_reader.hpp"
 
@@ -357,6 +358,33 @@ void rateWarning(Scenario& s) {
                        " times slower than real time (capsule and capsules are the fastest link shapes)");
 }
 
+// A value read from map key `key`, with a check of checks.hpp (the one every door runs): its
+// problem, if any, is the key's error.
+template <class T, class Check>
+T checked(const YamlMap& map, const std::string& key, T value, Check check) {
+  if (const std::string problem = check(value); !problem.empty()) map.fail(key, problem);
+  return value;
+}
+
+// robot.initial_q as a list: a list of numbers goes through the check every door runs on a
+// configuration (its size, and a NaN or an infinity named with its joint); anything else through
+// the list's own reading.
+Eigen::VectorXd readInitialQ(const YamlMap& robot, const RobotModel& model) {
+  if (!robot.has("initial_q")) return model.neutralConfiguration();
+  const YAML::Node list = robot.node("initial_q");
+  if (list.IsSequence()) {
+    Eigen::VectorXd q(static_cast<Eigen::Index>(list.size()));
+    bool numbers = true;
+    for (std::size_t i = 0; i < list.size() && numbers; ++i) {
+      numbers = list[i].IsScalar() && YAML::convert<double>::decode(list[i], q[static_cast<Eigen::Index>(i)]);
+    }
+    if (numbers) {
+      return checked(robot, "initial_q", q, [&](const Eigen::VectorXd& v) { return model.configurationProblem(v); });
+    }
+  }
+  return robot.vector("initial_q", model.numJoints());
+}
+
 Scenario readScenarioFile(const std::string& path) {
   const YAML::Node root = loadYamlFile(path);
   YamlMap top(root, path, "");
@@ -384,8 +412,7 @@ Scenario readScenarioFile(const std::string& path) {
     robot.fail("initial_q", "expected a list of " + std::to_string(m) + " numbers or auto, got '" +
                                 robot.node("initial_q").Scalar() + "'");
   }
-  s.initial_q = auto_start ? s.model->neutralConfiguration()
-                           : robot.vector("initial_q", s.model->neutralConfiguration(), m);
+  s.initial_q = auto_start ? s.model->neutralConfiguration() : readInitialQ(robot, *s.model);
   // A start outside the limits is allowed: the joint bounds bring it back and say so.
   robot.rejectUnknown();
 
@@ -393,9 +420,9 @@ Scenario readScenarioFile(const std::string& path) {
   ControllerOptions& o = s.controller;
   o.dt = c.number("dt", 0.001, 1e-5, 0.1);
   s.simulation.dt = o.dt;
-  const double duration = c.number("duration", 0.0, kMinDuration, kMaxDuration);
+  const double duration = c.has("duration") ? checked(c, "duration", c.number("duration"), durationProblem) : 0.0;
   s.simulation.duration = duration;
-  s.simulation.settle_time = c.number("settle_time", 0.0, 0.0, 3600.0);
+  s.simulation.settle_time = c.number("settle_time", 0.0);  // checked against the run's duration below
   o.vpcm.enabled = c.boolean("vpcm", true);
   o.vpcm.safety_distance = c.number("safety_distance", o.vpcm.safety_distance, 0.0, 10.0);
   // The tunable parameters take their ranges from the one table (params.cpp).
@@ -460,24 +487,17 @@ Scenario readScenarioFile(const std::string& path) {
   }
 
   // The effective duration: the controller's, or the trajectory's own (waypoints).
-  const double run_duration = duration > 0.0 ? duration : s.trajectory->duration();
-  if (s.simulation.settle_time > run_duration) {
-    c.fail("settle_time", "is " + formatNumber(s.simulation.settle_time) + " s, longer than the run (" +
-                              formatNumber(run_duration) + " s)");
+  if (const std::string problem = settleTimeProblem(s.simulation.settle_time, runDuration(s)); !problem.empty()) {
+    c.fail("settle_time", problem);
   }
 
   if (top.has("obstacles")) {
     const std::vector<YamlMap> items = top.maps("obstacles");
-    if (items.size() > kMaxObstacles) {
-      top.fail("obstacles", std::to_string(items.size()) + " obstacles, more than the " +
-                                std::to_string(kMaxObstacles) + " a scenario may have");
-    }
+    if (const std::string problem = obstacleCountProblem(items.size()); !problem.empty()) top.fail("obstacles", problem);
     for (const YamlMap& ob : items) {
       s.obstacles.push_back(readObstacle(ob));
-      for (std::size_t k = 0; k + 1 < s.obstacles.size(); ++k) {
-        if (s.obstacles[k].name == s.obstacles.back().name) {
-          ob.fail("name", "'" + s.obstacles.back().name + "' is the name of obstacles[" + std::to_string(k) + "] too");
-        }
+      if (const std::string problem = obstacleNameProblem(s.obstacles, s.obstacles.size() - 1); !problem.empty()) {
+        ob.fail("name", problem);
       }
     }
   }
@@ -488,33 +508,10 @@ Scenario readScenarioFile(const std::string& path) {
   if (top.has("baselines")) readBaselines(top.map("baselines"), s.baseline);
 
   s.methods = top.has("methods") ? top.texts("methods") : std::vector<std::string>{"irk"};
-  if (s.methods.empty()) top.fail("methods", "expected at least one method, got an empty list");
-  for (std::size_t i = 0; i < s.methods.size(); ++i) {
-    for (std::size_t k = 0; k < i; ++k) {
-      if (s.methods[k] == s.methods[i]) top.fail("methods", "'" + s.methods[i] + "' is listed twice");
-    }
-  }
+  if (const std::string problem = methodsProblem(s.methods); !problem.empty()) top.fail("methods", problem);
   top.rejectUnknown();
-  // An obstacle inside a link at the start cannot be undone by any method (and penetration
-  // keeps every step on the softened rung): the scene is wrong, say where.
-  if (s.initial_q.allFinite()) {
-    KinematicsData start(*s.model);
-    forwardKinematics(*s.model, start, s.initial_q);
-    for (std::size_t k = 0; k < s.obstacles.size(); ++k) {
-      geometry::ProximityOptions po = s.proximity;
-      po.self_collision = false;
-      geometry::Proximity one(*s.model, {s.obstacles[k]}, po);
-      std::vector<Witness> w;
-      one.compute(start, 0.0, w);
-      for (const Witness& x : w) {
-        if (x.distance < 0.0) {
-          throw InputError(path + ": obstacles[" + std::to_string(k) + "] '" + s.obstacles[k].name + "' is inside link '" +
-                           s.model->links()[static_cast<std::size_t>(x.link)].name + "' at robot.initial_q (depth " +
-                           formatNumber(-x.distance) + " m): start the scene clear of the obstacles");
-        }
-      }
-    }
-  }
+  // An obstacle inside a link at the start: the scene is wrong, say where.
+  if (const std::string problem = startInsideProblem(s); !problem.empty()) throw InputError(path + ": " + problem);
   if (s.initial_q.allFinite() && !s.obstacles.empty()) rateWarning(s);
   try {
     o.validate(*s.model);

@@ -1,0 +1,112 @@
+#include "irk/scenario/checks.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "irk/baselines.hpp"
+#include "irk/errors.hpp"
+#include "irk/kinematics.hpp"
+
+namespace irk {
+
+std::string rangeProblem(double value, double lo, double hi) {
+  if (!std::isfinite(value)) return "expected a finite number, got " + formatNumber(value);
+  if (!(value >= lo && value <= hi)) {
+    return "expected a value in [" + formatNumber(lo) + ", " + formatNumber(hi) + "], got " + formatNumber(value);
+  }
+  return {};
+}
+
+std::string methodsProblem(const std::vector<std::string>& methods) {
+  if (methods.empty()) return "expected at least one method, got an empty list";
+  const std::vector<std::string>& known = methodNames();
+  for (std::size_t i = 0; i < methods.size(); ++i) {
+    if (std::find(known.begin(), known.end(), methods[i]) == known.end()) {
+      std::string list;
+      for (const std::string& name : known) list += (list.empty() ? "" : ", ") + name;
+      return "method '" + methods[i] + "': expected one of " + list;
+    }
+    for (std::size_t k = 0; k < i; ++k) {
+      if (methods[k] == methods[i]) return "'" + methods[i] + "' is listed twice";
+    }
+  }
+  return {};
+}
+
+std::string durationProblem(double duration) { return rangeProblem(duration, kMinDuration, kMaxDuration); }
+
+std::string settleTimeProblem(double settle_time, double run_duration) {
+  if (std::string range = rangeProblem(settle_time, 0.0, kMaxSettleTime); !range.empty()) return range;
+  if (settle_time > run_duration) {
+    return "is " + formatNumber(settle_time) + " s, longer than the run (" + formatNumber(run_duration) + " s)";
+  }
+  return {};
+}
+
+std::string obstacleCountProblem(std::size_t count) {
+  if (count <= kMaxObstacles) return {};
+  return std::to_string(count) + " obstacles, more than the " + std::to_string(kMaxObstacles) +
+         " a scenario may have";
+}
+
+std::string obstacleNameProblem(const std::vector<geometry::Obstacle>& obstacles, std::size_t k) {
+  for (std::size_t j = 0; j < k; ++j) {
+    if (obstacles[j].name == obstacles[k].name) {
+      return "'" + obstacles[k].name + "' is the name of obstacles[" + std::to_string(j) + "] too";
+    }
+  }
+  return {};
+}
+
+std::string startInsideProblem(const Scenario& s) {
+  if (!s.model->configurationProblem(s.initial_q).empty()) return {};  // initial_q's own check says so
+  KinematicsData start(*s.model);
+  forwardKinematics(*s.model, start, s.initial_q);
+  for (std::size_t k = 0; k < s.obstacles.size(); ++k) {
+    geometry::ProximityOptions po = s.proximity;
+    po.self_collision = false;
+    geometry::Proximity one(*s.model, {s.obstacles[k]}, po);
+    std::vector<Witness> w;
+    one.compute(start, 0.0, w);
+    for (const Witness& x : w) {
+      if (x.distance < 0.0) {
+        return "obstacles[" + std::to_string(k) + "] '" + s.obstacles[k].name + "' is inside link '" +
+               s.model->links()[static_cast<std::size_t>(x.link)].name + "' at robot.initial_q (depth " +
+               formatNumber(-x.distance) + " m): start the scene clear of the obstacles";
+      }
+    }
+  }
+  return {};
+}
+
+double runDuration(const Scenario& s) {
+  return s.simulation.duration > 0.0 ? s.simulation.duration : s.trajectory->duration();
+}
+
+namespace {
+
+// Throws InputError("FIELD: PROBLEM") for a problem that is not "".
+void require(const std::string& field, const std::string& problem) {
+  if (!problem.empty()) throw InputError(field + ": " + problem);
+}
+
+}  // namespace
+
+void checkScenario(const Scenario& s) {
+  if (!s.model || !s.trajectory) throw InputError("Scenario: expected a model and a trajectory, got none");
+  require("initial_q", s.model->configurationProblem(s.initial_q));
+  require("methods", methodsProblem(s.methods));
+  if (s.simulation.duration != 0.0) require("simulation.duration", durationProblem(s.simulation.duration));
+  // Not against the run's duration: a shorter --duration (Scenario.override) is a quick look, its
+  // metrics "after settle" null.
+  require("simulation.settle_time", rangeProblem(s.simulation.settle_time, 0.0, kMaxSettleTime));
+  require("obstacles", obstacleCountProblem(s.obstacles.size()));
+  for (std::size_t k = 0; k < s.obstacles.size(); ++k) {
+    require("obstacles[" + std::to_string(k) + "].name", obstacleNameProblem(s.obstacles, k));
+  }
+  s.controller.validate(*s.model);
+  for (const std::string& name : s.methods) makeController(*s.model, name, s.controller, s.baseline);
+  require("obstacles", startInsideProblem(s));
+}
+
+}  // namespace irk
