@@ -485,6 +485,16 @@ TEST(Controller, OptionsAreValidatedWithTheFieldName) {
   o = {};
   o.obstacle_softening_weight = 1.0;
   EXPECT_NE(message(o).find("obstacle_softening_weight"), std::string::npos);
+  // An infinite escape radius kept an escape row at every distance; a NaN escapable configuration
+  // made a row of NaN.
+  o = {};
+  o.escape_radius = INFINITY;
+  EXPECT_EQ(message(o), "ControllerOptions.escape_radius: expected a finite value > 0, got inf");
+  o = {};
+  o.escapable_singularities = {Eigen::VectorXd::Zero(7)};
+  o.escapable_singularities[0][2] = NAN;
+  EXPECT_EQ(message(o), "ControllerOptions.escapable_singularities[0]: item 3 (joint '" + model.joints()[2].name +
+                            "'): expected a finite number, got nan");
 }
 
 TEST(Baselines, PseudoinverseDlsAndGradientProjectionFollowTheirFormulas) {

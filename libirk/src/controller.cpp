@@ -159,13 +159,13 @@ void ControllerOptions::validate(const RobotModel& model) const {
                      formatNumber(joint_centering_gain));
   }
   for (std::size_t k = 0; k < escapable_singularities.size(); ++k) {
-    checkSize(escapable_singularities[k].size(), m,
-              ("ControllerOptions.escapable_singularities[" + std::to_string(k) + "]").c_str());
+    const std::string what = "ControllerOptions.escapable_singularities[" + std::to_string(k) + "]";
+    checkSize(escapable_singularities[k].size(), m, what.c_str());
+    if (const std::string problem = model.configurationProblem(escapable_singularities[k]); !problem.empty()) {
+      throw InputError(what + ": " + problem);
+    }
   }
-  if (!(escape_radius > 0.0)) {
-    throw InputError("ControllerOptions.escape_radius: expected a value > 0, got " +
-                     formatNumber(escape_radius));
-  }
+  requirePositive(escape_radius, "ControllerOptions.escape_radius");
   if (!(task_relaxation_weight > 1.0 && std::isfinite(task_relaxation_weight))) {
     throw InputError("ControllerOptions.task_relaxation_weight: expected a finite value > 1, got " +
                      formatNumber(task_relaxation_weight));
