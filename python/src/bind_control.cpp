@@ -19,6 +19,17 @@ namespace {
 
 int numJoints(const VelocityController& controller) { return static_cast<int>(controller.kinematics().q().size()); }
 
+// A 3-vector field as a property: read as an array, written through vector3Arg (a wrong size or
+// dtype is an InputError naming the field).
+template <class T>
+auto vector3Getter(Eigen::Vector3d T::*field) {
+  return [field](const T& object) { return Eigen::Vector3d(object.*field); };
+}
+template <class T>
+auto vector3Setter(Eigen::Vector3d T::*field, const char* name) {
+  return [field, name](T& object, const py::handle& value) { object.*field = vector3Arg(value, name); };
+}
+
 // One step from NumPy arguments: q and qdot_prev pass without a copy when they are float64 arrays.
 StepResult step(VelocityController& controller, const py::handle& q, const py::handle& qdot_prev,
                 const TaskReference& reference, const std::vector<Witness>& witnesses) {
@@ -50,7 +61,10 @@ reference: the TaskReference (desired pose and twist) at this instant.
 witnesses: the obstacle witnesses at q (a WitnessList, e.g. from Proximity.compute, or a list of
     Witness). Another thread may not change this list while the step runs.
 
-Returns a StepResult (a copy: it stays valid after the next step). Releases the GIL while it runs.)doc";
+Returns a StepResult (a copy: it stays valid after the next step). Releases the GIL while it runs.
+An input the step refuses (a NaN or an infinity anywhere, a qdot_prev entry beyond MAX_VELOCITY_PER_LIMIT
+times its joint's velocity limit, a witness normal that is not a unit vector) gives status INVALID_INPUT,
+invalid_input and invalid_index naming it, and the brake command; it raises nothing.)doc";
 
 }  // namespace
 
@@ -60,9 +74,24 @@ void bindControl(py::module_& m) {
       .value("TASK_RELAXED", Rung::kTaskRelaxed)
       .value("OBSTACLES_SOFTENED", Rung::kObstaclesSoftened)
       .value("BRAKE", Rung::kBrake);
-  py::enum_<StepStatus>(m, "StepStatus", "Outcome of a step: OK, or INVALID_INPUT (NaN input: brake command).")
+  py::enum_<StepStatus>(m, "StepStatus",
+                        "Outcome of a step: OK, or INVALID_INPUT (an input refused, named by StepResult.invalid_input "
+                        "and invalid_index: brake command).")
       .value("OK", StepStatus::kOk)
       .value("INVALID_INPUT", StepStatus::kInvalidInput);
+  py::enum_<StepInput>(m, "StepInput", "The input an INVALID_INPUT step refused (StepResult.invalid_input).")
+      .value("NONE", StepInput::kNone)
+      .value("Q", StepInput::kQ)
+      .value("QDOT_PREV", StepInput::kQdotPrev)
+      .value("REFERENCE_POSE", StepInput::kReferencePose)
+      .value("REFERENCE_TWIST", StepInput::kReferenceTwist)
+      .value("WITNESS_POINT", StepInput::kWitnessPoint)
+      .value("WITNESS_NORMAL", StepInput::kWitnessNormal)
+      .value("WITNESS_DISTANCE", StepInput::kWitnessDistance)
+      .value("WITNESS_VELOCITY", StepInput::kWitnessVelocity);
+  m.attr("MAX_VELOCITY_PER_LIMIT") = kMaxVelocityPerLimit;
+  m.attr("MAX_UNLIMITED_VELOCITY") = kMaxUnlimitedVelocity;
+  m.attr("UNIT_TOLERANCE") = kUnitTolerance;
   py::enum_<QpStatus>(m, "QpStatus", "Outcome of a QP solve.")
       .value("OPTIMAL", QpStatus::kOptimal)
       .value("INFEASIBLE", QpStatus::kInfeasible)
@@ -161,11 +190,14 @@ void bindControl(py::module_& m) {
       .def(py::init([](const py::kwargs& kwargs) { return fromKeywords<Witness>(kwargs); }),
            "A witness with the fields given as keywords (an unknown one is an InputError).")
       .def_readwrite("link", &Witness::link, "Index into RobotModel.links.")
-      .def_readwrite("p_link_W", &Witness::p_link_W)
-      .def_readwrite("p_obstacle_W", &Witness::p_obstacle_W)
-      .def_readwrite("normal_W", &Witness::normal_W, "Unit direction from the obstacle to the link.")
+      .def_property("p_link_W", vector3Getter(&Witness::p_link_W), vector3Setter(&Witness::p_link_W, "p_link_W"))
+      .def_property("p_obstacle_W", vector3Getter(&Witness::p_obstacle_W),
+                    vector3Setter(&Witness::p_obstacle_W, "p_obstacle_W"))
+      .def_property("normal_W", vector3Getter(&Witness::normal_W), vector3Setter(&Witness::normal_W, "normal_W"),
+                    "Unit direction from the obstacle to the link (a step refuses another: WITNESS_NORMAL).")
       .def_readwrite("distance", &Witness::distance, "Signed (< 0 in penetration).")
-      .def_readwrite("obstacle_velocity_W", &Witness::obstacle_velocity_W)
+      .def_property("obstacle_velocity_W", vector3Getter(&Witness::obstacle_velocity_W),
+                    vector3Setter(&Witness::obstacle_velocity_W, "obstacle_velocity_W"))
       .def_readwrite("pair_id", &Witness::pair_id, "Identifies the pair across cycles.")
       .def_readwrite("other_link", &Witness::other_link, "For self-collision: the other link (-1: an obstacle).")
       .def("__repr__", [](const Witness& w) {
@@ -178,7 +210,8 @@ void bindControl(py::module_& m) {
   // ---- options ----
   optionsClass<TaskOptions>(m, "TaskOptions", "Which frame, which axes, which gains.")
       .def_readwrite("tip_link", &TaskOptions::tip_link, "Index into model.links (-1: the model's tip).")
-      .def_readwrite("tip_offset", &TaskOptions::tip_offset, "Task point in the tip link frame (3).")
+      .def_property("tip_offset", vector3Getter(&TaskOptions::tip_offset),
+                    vector3Setter(&TaskOptions::tip_offset, "TaskOptions.tip_offset"), "Task point in the tip link frame (3).")
       .def_readwrite("axes", &TaskOptions::axes)
       .def_readwrite("position_gain", &TaskOptions::position_gain)
       .def_readwrite("orientation_gain", &TaskOptions::orientation_gain)
@@ -256,6 +289,12 @@ void bindControl(py::module_& m) {
 
   py::class_<StepResult>(m, "StepResult", "Everything a step reports.")
       .def_readonly("status", &StepResult::status)
+      .def_readonly("invalid_input", &StepResult::invalid_input, "With INVALID_INPUT: the input refused (NONE when OK).")
+      .def_readonly("invalid_index", &StepResult::invalid_index,
+                    "Its entry: the joint (Q, QDOT_PREV), the witness (WITNESS_*) or the component (REFERENCE_*); -1 when OK.")
+      .def_property_readonly(
+          "invalid_input_text", [](const StepResult& r) { return describeInvalidInput(r.invalid_input, r.invalid_index); },
+          "What was refused and what it should be ('witnesses[0].normal_W: expected a finite unit vector ...'); '' when OK.")
       .def_readonly("rung", &StepResult::rung)
       .def_readonly("binding", &StepResult::binding, "BindingFamily flags.")
       .def_property_readonly("binding_families", [](const StepResult& r) { return bindingNames(r.binding); },
@@ -277,8 +316,9 @@ void bindControl(py::module_& m) {
       .def_readonly("limits_recovering", &StepResult::limits_recovering)
       .def_readonly("solve_time_us", &StepResult::solve_time_us)
       .def("__repr__", [](const StepResult& r) {
+        const std::string refused = describeInvalidInput(r.invalid_input, r.invalid_index);
         return std::string("StepResult(rung=") + to_string(r.rung) + ", status=" + to_string(r.status) +
-               ", binding=" + bindingToString(r.binding) + ")";
+               (refused.empty() ? "" : " (" + refused + ")") + ", binding=" + bindingToString(r.binding) + ")";
       });
 
   // ---- controllers ----

@@ -6,6 +6,7 @@
 #include <map>
 #include <optional>
 
+#include "irk/scenario/checks.hpp"
 #include "irk/scenario/output.hpp"
 #include "irk/scenario/params.hpp"
 #include "irk/scenario/run.hpp"
@@ -23,6 +24,27 @@ std::unique_ptr<Trajectory> cloneTrajectory(const Trajectory& trajectory) {
   if (auto* circle = dynamic_cast<const CircleTrajectory*>(&trajectory)) return std::make_unique<CircleTrajectory>(*circle);
   if (auto* line = dynamic_cast<const WaypointTrajectory*>(&trajectory)) return std::make_unique<WaypointTrajectory>(*line);
   throw InputError("trajectory: expected a CircleTrajectory or a WaypointTrajectory");
+}
+
+// Raises InputError("ARGUMENT: PROBLEM") for a problem of checks.hpp that is not "": the text the
+// scenario file gives after its key, for the same value.
+void requireArg(const std::string& argument, const std::string& problem) {
+  if (!problem.empty()) throw InputError(argument + ": " + problem);
+}
+
+// A configuration argument of `model`: any 1-D array, then the check every door runs on one.
+Eigen::VectorXd configurationArg(const RobotModel& model, const py::handle& q, const char* name) {
+  Eigen::VectorXd value = vectorValue(q, name);
+  requireArg(name, model.configurationProblem(value));
+  return value;
+}
+
+// The obstacles of a scenario: as many as one may have, no name twice.
+void checkObstacles(const std::vector<geometry::Obstacle>& obstacles) {
+  requireArg("obstacles", obstacleCountProblem(obstacles.size()));
+  for (std::size_t k = 0; k < obstacles.size(); ++k) {
+    requireArg("obstacles[" + std::to_string(k) + "].name", obstacleNameProblem(obstacles, k));
+  }
 }
 
 // One method's log, column by column, filled as the run computes its rows (without the GIL): the
@@ -128,12 +150,12 @@ struct PyRun {
 
 PyRun runScenario(Scenario& s, const py::object& output, bool force, std::int64_t max_steps, const std::string& figures) {
   const FigureFormats formats = FigureFormats::parse(figures, "figures");
+  // Fields may have changed in place since the scenario was made (s.simulation.settle_time = ...).
+  checkScenario(s);
   // What scenario files derive from the controller, derived the same way.
   s.simulation.dt = s.controller.dt;
   s.simulation.safety_distance = s.controller.vpcm.safety_distance;
   s.proximity.query_distance = s.controller.vpcm.reach();
-  if (s.methods.empty()) throw InputError("methods: expected at least one method");
-  for (const std::string& method : s.methods) makeController(*s.model, method, s.controller, s.baseline);
   const RunSize size = checkRunSize(s, max_steps);
   // The run reads a copy (sharing the immutable model and trajectory): another thread may change
   // the scenario meanwhile.
@@ -273,9 +295,22 @@ void bindScenario(py::module_& m) {
                                 "The simulated run: duration (0: the trajectory's), task velocity form, settle time. "
                                 "dt and safety_distance follow the scenario's controller.")
       .def_readonly("dt", &SimulationOptions::dt)
-      .def_readwrite("duration", &SimulationOptions::duration)
+      .def_property(
+          "duration", [](const SimulationOptions& o) { return o.duration; },
+          [](SimulationOptions& o, double duration) {
+            if (duration != 0.0) requireArg("simulation.duration", durationProblem(duration));
+            o.duration = duration;
+          },
+          "Simulated time (s): 0 (the trajectory's) or in [MIN_DURATION, MAX_DURATION].")
       .def_readwrite("form", &SimulationOptions::form)
-      .def_readwrite("settle_time", &SimulationOptions::settle_time)
+      .def_property(
+          "settle_time", [](const SimulationOptions& o) { return o.settle_time; },
+          [](SimulationOptions& o, double settle_time) {
+            // Its run's duration is checked by Scenario.run (the options do not know their scenario).
+            requireArg("simulation.settle_time", rangeProblem(settle_time, 0.0, kMaxSettleTime));
+            o.settle_time = settle_time;
+          },
+          "Time (s) before the metrics 'after settle' count: in [0, 3600], not beyond the run.")
       .def_readonly("safety_distance", &SimulationOptions::safety_distance);
 
   py::class_<PyRun>(m, "Run", "What a scenario run produced.")
@@ -301,21 +336,27 @@ void bindScenario(py::module_& m) {
                        const BaselineOptions& baseline, std::vector<geometry::Obstacle> obstacles,
                        const geometry::ProximityOptions& proximity, std::string name, double duration,
                        double settle_time, TaskVelocityForm form) {
+             // Each argument as the file checks its key (checks.hpp), then the whole as a run checks it.
              auto s = std::make_unique<Scenario>();
              s->name = std::move(name);
              s->model = std::make_unique<RobotModel>(model);
              s->urdf = model.source();
              s->trajectory = cloneTrajectory(trajectory);
              s->initial_q = initial_q.is_none() ? model.neutralConfiguration()
-                                                : vectorValue(initial_q, "initial_q", model.numJoints());
+                                                : configurationArg(model, initial_q, "initial_q");
+             requireArg("methods", methodsProblem(methods));
              s->methods = std::move(methods);
              s->controller = controller;
              s->baseline = baseline;
+             checkObstacles(obstacles);
              s->obstacles = std::move(obstacles);
              s->proximity = proximity;
+             if (duration != 0.0) requireArg("duration", durationProblem(duration));
              s->simulation.duration = duration;
+             requireArg("settle_time", settleTimeProblem(settle_time, runDuration(*s)));
              s->simulation.settle_time = settle_time;
              s->simulation.form = form;
+             checkScenario(*s);
              return s;
            }),
            py::arg("model"), py::arg("trajectory"), py::kw_only(), py::arg("initial_q") = py::none(),
@@ -343,15 +384,48 @@ void bindScenario(py::module_& m) {
                              py::return_value_policy::reference_internal)
       .def_property_readonly("trajectory", [](const Scenario& s) -> const Trajectory& { return *s.trajectory; },
                              py::return_value_policy::reference_internal)
+      // The setters check what they set as the constructor does; run() checks the whole again
+      // (a field of s.simulation or s.controller may be changed in place).
       .def_property(
           "initial_q", [](const Scenario& s) { return Eigen::VectorXd(s.initial_q); },
-          [](Scenario& s, const py::handle& q) { s.initial_q = vectorValue(q, "initial_q", s.model->numJoints()); })
-      .def_readwrite("controller", &Scenario::controller)
-      .def_readwrite("baseline", &Scenario::baseline)
-      .def_readwrite("simulation", &Scenario::simulation)
-      .def_readwrite("obstacles", &Scenario::obstacles)
+          [](Scenario& s, const py::handle& q) { s.initial_q = configurationArg(*s.model, q, "initial_q"); })
+      .def_property(
+          "controller", [](Scenario& s) -> ControllerOptions& { return s.controller; },
+          [](Scenario& s, const ControllerOptions& o) {
+            o.validate(*s.model);
+            s.controller = o;
+          },
+          py::return_value_policy::reference_internal)
+      .def_property(
+          "baseline", [](Scenario& s) -> BaselineOptions& { return s.baseline; },
+          [](Scenario& s, const BaselineOptions& o) {
+            o.validate();
+            s.baseline = o;
+          },
+          py::return_value_policy::reference_internal)
+      .def_property(
+          "simulation", [](Scenario& s) -> SimulationOptions& { return s.simulation; },
+          [](Scenario& s, const SimulationOptions& o) {
+            Scenario probe = s;  // the cross checks (settle time within the run) on the new value
+            probe.simulation = o;
+            if (o.duration != 0.0) requireArg("simulation.duration", durationProblem(o.duration));
+            requireArg("simulation.settle_time", settleTimeProblem(o.settle_time, runDuration(probe)));
+            s.simulation = o;
+          },
+          py::return_value_policy::reference_internal)
+      .def_property(
+          "obstacles", [](const Scenario& s) { return s.obstacles; },
+          [](Scenario& s, const std::vector<geometry::Obstacle>& obstacles) {
+            checkObstacles(obstacles);
+            s.obstacles = obstacles;
+          })
       .def_readwrite("proximity", &Scenario::proximity)
-      .def_readwrite("methods", &Scenario::methods)
+      .def_property(
+          "methods", [](const Scenario& s) { return s.methods; },
+          [](Scenario& s, const std::vector<std::string>& methods) {
+            requireArg("methods", methodsProblem(methods));
+            s.methods = methods;
+          })
       .def_readonly("inputs", &Scenario::inputs, "Every file the scenario made irk read.")
       .def_readonly("warnings", &Scenario::warnings, "What the reader noticed but allowed.")
       .def("log_columns", [](const Scenario& s) { return logColumns(*s.model); }, "The CSV's column names.")
@@ -381,6 +455,12 @@ void bindScenario(py::module_& m) {
         py::arg("iterations") = 12, py::arg("duration") = py::none(), py::arg("output") = py::none(),
         py::arg("force") = false, py::arg("progress") = true, py::arg("max_steps") = kDefaultMaxSteps, kTuneDoc);
   m.attr("DEFAULT_MAX_STEPS") = kDefaultMaxSteps;
+  m.attr("MIN_DURATION") = kMinDuration;
+  m.attr("MAX_DURATION") = kMaxDuration;
+  m.attr("MAX_SETTLE_TIME") = kMaxSettleTime;
+  m.def(
+      "check_scenario", [](const Scenario& s) { checkScenario(s); }, py::arg("scenario"),
+      "Every check a scenario file's values get, on a scenario as it is now (run() does it first); raises InputError.");
 }
 
 }  // namespace irk::python

@@ -131,10 +131,10 @@ def test_ctrl_c_stops_a_run_and_keeps_the_partial_folder(project, tmp_path):
     kept = tmp_path / "out.partial"
     assert (kept / "INCOMPLETE").exists() and (kept / "irk.csv").stat().st_size > 0
     assert json.loads((kept / "summary.json").read_text())["methods"]["irk"]["steps"] > 0
-    # A scenario with no method to run is an error, not an empty run.
-    s.methods = []
+    # A scenario with no method to run is an error (when it is set), not an empty run.
     with pytest.raises(irk.InputError, match="methods: expected at least one method"):
-        s.run()
+        s.methods = []
+    assert s.methods == ["irk", "irk_plain", "dls"]
 
 
 def test_tune_fits_as_irk_tune_does(project, cli, tmp_path):
