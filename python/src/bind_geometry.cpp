@@ -9,6 +9,7 @@
 #include "irk/geometry/proximity.hpp"
 #include "irk/geometry/shapes.hpp"
 #include "irk/kinematics.hpp"
+#include "irk/scenario/checks.hpp"
 
 namespace irk::python {
 
@@ -106,6 +107,11 @@ Obstacle cloudObstacle(std::string name, const py::object& cloud, const py::obje
     throw InputError(name + ": no valid point (the cloud is empty, or every point is NaN or infinite)");
   }
   return o;
+}
+
+// "obstacle 'NAME': KEY: PROBLEM" for a size a scenario file would refuse (checks.hpp, its words).
+void requireSize(const std::string& name, const char* key, const std::string& problem) {
+  if (!problem.empty()) throw InputError("obstacle '" + name + "': " + key + ": " + problem);
 }
 
 }  // namespace
@@ -265,22 +271,29 @@ void bindGeometry(py::module_& m) {
                              "The occupancy map of a point cloud (None for other shapes).")
       .def_static("sphere",
                   [](std::string name, double radius, const py::object& motion) {
+                    requireSize(name, "radius", obstacleSizeProblem(radius));
                     return Obstacle::sphere(std::move(name), radius, motionArg(motion));
                   },
                   py::arg("name"), py::arg("radius"), py::arg("motion") = py::none(), "A sphere of radius (m).")
       .def_static("box",
                   [](std::string name, const py::handle& size, const py::object& motion) {
-                    return Obstacle::box(std::move(name), vector3Arg(size, "size"), motionArg(motion));
+                    const Eigen::Vector3d box = vector3Arg(size, "size");
+                    requireSize(name, "size", boxSizeProblem(box));
+                    return Obstacle::box(std::move(name), box, motionArg(motion));
                   },
                   py::arg("name"), py::arg("size"), py::arg("motion") = py::none(), "A box of full sizes (x, y, z) (m).")
       .def_static("cylinder",
                   [](std::string name, double radius, double length, const py::object& motion) {
+                    requireSize(name, "radius", obstacleSizeProblem(radius));
+                    requireSize(name, "length", obstacleSizeProblem(length));
                     return Obstacle::cylinder(std::move(name), radius, length, motionArg(motion));
                   },
                   py::arg("name"), py::arg("radius"), py::arg("length"), py::arg("motion") = py::none(),
                   "A cylinder along its frame's z (m).")
       .def_static("capsule",
                   [](std::string name, double radius, double length, const py::object& motion) {
+                    requireSize(name, "radius", obstacleSizeProblem(radius));
+                    requireSize(name, "length", obstacleSizeProblem(length));
                     return Obstacle::capsule(std::move(name), radius, length, motionArg(motion));
                   },
                   py::arg("name"), py::arg("radius"), py::arg("length"), py::arg("motion") = py::none(),

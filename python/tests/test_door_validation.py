@@ -43,19 +43,24 @@ task:
 obstacles:
   - name: disc
     shape: sphere
-    radius: 0.1
+    radius: {disc_radius}
     pose: {{position: [3.1, -0.65, 0]}}
   - name: {second_name}
     shape: sphere
     radius: 0.1
     pose: {{position: [3.1, 0.65, 0]}}
+  - name: crate
+    shape: box
+    size: {box_size}
+    pose: {{position: [3.1, 1.65, 0]}}
 controller:
   duration: {duration}
   settle_time: {settle_time}
   sigma1: {sigma1}
 methods: {methods}
 """
-FILE_DEFAULTS = dict(initial_q=PLANAR_Q, radius=0.6, normal=[0, 0, 1], second_name="plate", duration=12.0,
+FILE_DEFAULTS = dict(initial_q=PLANAR_Q, radius=0.6, normal=[0, 0, 1], second_name="plate", disc_radius=0.1,
+                     box_size=[0.1, 0.1, 0.1], duration=12.0,
                      settle_time=2.0, sigma1=0.2, methods=["irk", "dls"])
 
 
@@ -137,6 +142,10 @@ def file_door_cases():
          lambda m, v: scenario(m, initial_q=v)),
         ("second_name", "obstacles[1].name", ["disc"],
          lambda m, v: scenario(m, obstacles=two_discs(v))),
+        ("disc_radius", "obstacle 'disc': radius", [NAN, INF, 0.0, -1.0, 1e4],
+         lambda m, v: irk.Obstacle.sphere("disc", v)),
+        ("box_size", "obstacle 'crate': size", [[NAN, 1.0, 1.0], [1.0, 0.0, 1.0], [1.0, 1.0, -INF], [-1.0, 1.0, 1.0]],
+         lambda m, v: irk.Obstacle.box("crate", v)),
         ("normal", "circle normal", [[0, 0, 0], [0.0, 0.0, 1e-12]],
          lambda m, v: circle(normal=v)),
         ("sigma1", "apply_parameters: controller.sigma1", [NAN, INF, -1.0, 0.0, 1e9],
@@ -479,9 +488,10 @@ CONSTRUCTOR_BAD = {
                  lambda m: scenario(m, obstacles=two_discs("disc")),
                  lambda m: scenario(m, obstacles=[irk.Obstacle.sphere("in", 0.05, m.link_poses(PLANAR_Q)[3])])],
     "Scenario.load": [lambda m: irk.Scenario.load(PROJECT / "no/such.yaml")],
-    "Obstacle.sphere": [lambda m, v=v: irk.Obstacle.sphere("s", v) for v in [NAN, INF, 0.0, -1.0]],
+    "Obstacle.sphere": [lambda m, v=v: irk.Obstacle.sphere("s", v) for v in [NAN, INF, 0.0, -1.0, 1e4]],
     "Obstacle.box": [lambda m, v=v: irk.Obstacle.box("b", v) for v in [[NAN, 1, 1], [0, 1, 1], [-1, 1, 1], [1, 1]]],
-    "Obstacle.cylinder": [lambda m, r=r, l=l: irk.Obstacle.cylinder("c", r, l) for r, l in [(NAN, 1), (1, INF), (0, 1), (1, -1)]],
+    "Obstacle.cylinder": [lambda m, r=r, l=l: irk.Obstacle.cylinder("c", r, l)
+                          for r, l in [(NAN, 1), (1, INF), (0, 1), (1, -1), (1, 1e9)]],
     "Obstacle.capsule": [lambda m, r=r, l=l: irk.Obstacle.capsule("c", r, l) for r, l in [(NAN, 1), (1, INF), (-1, 1), (1, 0)]],
     "Obstacle.point_cloud": [lambda m: irk.Obstacle.point_cloud("p", np.full((5, 3), NAN)),
                              lambda m: irk.Obstacle.point_cloud("p", np.zeros((5, 2))),

@@ -21,6 +21,14 @@ namespace irk {
 
 namespace {
 
+// A value read from map key `key`, with a check of checks.hpp (the one every door runs): its
+// problem, if any, is the key's error.
+template <class T, class Check>
+T checked(const YamlMap& map, const std::string& key, T value, Check check) {
+  if (const std::string problem = check(value); !problem.empty()) map.fail(key, problem);
+  return value;
+}
+
 // Roll, pitch and yaw in radians: a value beyond ±2π was almost surely meant in degrees.
 Eigen::Matrix3d readRpy(const YamlMap& m, const std::string& key) {
   const Eigen::Vector3d rpy = m.vector(key, Eigen::Vector3d::Zero(), 3);
@@ -179,15 +187,17 @@ geometry::Obstacle readObstacle(const YamlMap& o) {
       o.fail(key, e.what());
     }
   };
+  // A radius or a length: required, and checked as every door checks it (checks.hpp).
+  const auto size = [&](const char* key) { return checked(o, key, o.number(key), obstacleSizeProblem); };
   geometry::Obstacle out;
   if (shape == "sphere") {
-    out = geometry::Obstacle::sphere(name, o.number("radius", 0.0, 1e-6, 1e3), motion);
+    out = geometry::Obstacle::sphere(name, size("radius"), motion);
   } else if (shape == "box") {
-    const Eigen::Vector3d size = o.vector("size", 3);
-    if ((size.array() <= 0.0).any()) o.fail("size", "expected three sizes > 0");
-    out = geometry::Obstacle::box(name, size, motion);
+    const Eigen::Vector3d box = o.vector("size", 3);
+    if (const std::string problem = boxSizeProblem(box); !problem.empty()) o.fail("size", problem);
+    out = geometry::Obstacle::box(name, box, motion);
   } else if (shape == "cylinder" || shape == "capsule") {
-    const double r = o.number("radius", 0.0, 1e-6, 1e3), l = o.number("length", 0.0, 1e-6, 1e3);
+    const double r = size("radius"), l = size("length");
     out = shape == "cylinder" ? geometry::Obstacle::cylinder(name, r, l, motion)
                               : geometry::Obstacle::capsule(name, r, l, motion);
   } else if (shape == "mesh") {
@@ -356,14 +366,6 @@ void rateWarning(Scenario& s) {
                        " ms at robot.initial_q, more than the control step (controller.dt " +
                        fixedText(1e3 * s.simulation.dt, 2) + " ms): the run is about " + fixedText(cost / s.simulation.dt, 0) +
                        " times slower than real time (capsule and capsules are the fastest link shapes)");
-}
-
-// A value read from map key `key`, with a check of checks.hpp (the one every door runs): its
-// problem, if any, is the key's error.
-template <class T, class Check>
-T checked(const YamlMap& map, const std::string& key, T value, Check check) {
-  if (const std::string problem = check(value); !problem.empty()) map.fail(key, problem);
-  return value;
 }
 
 // robot.initial_q as a list: a list of numbers goes through the check every door runs on a

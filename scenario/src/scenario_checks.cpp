@@ -43,6 +43,18 @@ std::string settleTimeProblem(double settle_time, double run_duration) {
   return {};
 }
 
+std::string obstacleSizeProblem(double size) { return rangeProblem(size, kMinObstacleSize, kMaxObstacleSize); }
+
+std::string boxSizeProblem(const Eigen::Vector3d& size) {
+  for (int k = 0; k < 3; ++k) {
+    if (!std::isfinite(size[k])) {
+      return "item " + std::to_string(k + 1) + ": expected a finite number, got " + formatNumber(size[k]);
+    }
+  }
+  if ((size.array() <= 0.0).any()) return "expected three sizes > 0";
+  return {};
+}
+
 std::string obstacleCountProblem(std::size_t count) {
   if (count <= kMaxObstacles) return {};
   return std::to_string(count) + " obstacles, more than the " + std::to_string(kMaxObstacles) +

@@ -4,6 +4,7 @@
 // module (the argument's name before it) and C++ code (checkScenario). Each returns "" for a good
 // value, else what is wrong, in the words that follow the key in the file reader's message.
 
+#include <Eigen/Core>
 #include <cstddef>
 #include <string>
 #include <vector>
@@ -28,6 +29,15 @@ std::string durationProblem(double duration);
 
 /// The settle time (s): in [0, kMaxSettleTime] and not longer than the run (run_duration s).
 std::string settleTimeProblem(double settle_time, double run_duration);
+
+/// The range of an obstacle's radius and length (m).
+inline constexpr double kMinObstacleSize = 1e-6, kMaxObstacleSize = 1e3;
+
+/// A sphere's, cylinder's or capsule's radius or length: in [kMinObstacleSize, kMaxObstacleSize].
+std::string obstacleSizeProblem(double size);
+
+/// A box's three full sizes: finite and > 0.
+std::string boxSizeProblem(const Eigen::Vector3d& size);
 
 /// The number of obstacles: at most kMaxObstacles.
 std::string obstacleCountProblem(std::size_t count);
