@@ -343,6 +343,11 @@ TEST(Controller, EachRefusedInputIsNamedWithItsEntry) {
   w = good;
   w.obstacle_velocity_W.x() = NAN;
   EXPECT_EQ(refused(q, qdot, ref, {good, w}), "witnesses[1].obstacle_velocity_W: expected a finite velocity");
+  // A self-collision pair of one link: its row rᵀ (J(p_link) − J(p_other)) is zero on a rigid body.
+  w = good;
+  w.other_link = w.link;
+  EXPECT_EQ(refused(q, qdot, ref, {good, w}),
+            "witnesses[1].other_link: expected -1 (an obstacle) or another link than its link");
   // The next good step is OK again and names nothing.
   const StepResult& r = controller.step(q, qdot, ref, {good});
   EXPECT_EQ(r.status, StepStatus::kOk);

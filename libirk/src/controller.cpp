@@ -60,6 +60,8 @@ const char* to_string(StepInput input) {
       return "witness_distance";
     case StepInput::kWitnessVelocity:
       return "witness_velocity";
+    case StepInput::kWitnessOtherLink:
+      return "witness_other_link";
   }
   return "unknown";
 }
@@ -87,6 +89,8 @@ std::string describeInvalidInput(StepInput input, int index) {
       return witness + ".distance: expected a finite number";
     case StepInput::kWitnessVelocity:
       return witness + ".obstacle_velocity_W: expected a finite velocity";
+    case StepInput::kWitnessOtherLink:
+      return witness + ".other_link: expected -1 (an obstacle) or another link than its link";
   }
   return "unknown input";
 }

@@ -83,6 +83,7 @@ StepInput witnessFault(const Witness& w) {
   if (!(std::abs(w.normal_W.norm() - 1.0) <= kUnitTolerance)) return StepInput::kWitnessNormal;  // NaN too
   if (!std::isfinite(w.distance)) return StepInput::kWitnessDistance;
   if (!w.obstacle_velocity_W.allFinite()) return StepInput::kWitnessVelocity;
+  if (w.other_link >= 0 && w.other_link == w.link) return StepInput::kWitnessOtherLink;
   return StepInput::kNone;
 }
 

@@ -88,7 +88,8 @@ void bindControl(py::module_& m) {
       .value("WITNESS_POINT", StepInput::kWitnessPoint)
       .value("WITNESS_NORMAL", StepInput::kWitnessNormal)
       .value("WITNESS_DISTANCE", StepInput::kWitnessDistance)
-      .value("WITNESS_VELOCITY", StepInput::kWitnessVelocity);
+      .value("WITNESS_VELOCITY", StepInput::kWitnessVelocity)
+      .value("WITNESS_OTHER_LINK", StepInput::kWitnessOtherLink);
   m.attr("MAX_VELOCITY_PER_LIMIT") = kMaxVelocityPerLimit;
   m.attr("MAX_UNLIMITED_VELOCITY") = kMaxUnlimitedVelocity;
   m.attr("UNIT_TOLERANCE") = kUnitTolerance;
