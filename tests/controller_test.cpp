@@ -151,6 +151,20 @@ TEST(Controller, ObstacleRowsHoldAtEveryStepAndKeepTheSafetyDistance) {
   EXPECT_GE(min_distance, o.vpcm.safety_distance - 1e-3);
 }
 
+// A witness of irk7_link4 at q, the obstacle `distance` away along x.
+Witness closeWitness(const RobotModel& model, const Eigen::VectorXd& q, double distance = 0.01, std::int64_t pair_id = 7) {
+  KinematicsData data(model);
+  forwardKinematics(model, data, q);
+  Witness w;
+  w.link = model.requireLink("irk7_link4");
+  w.p_link_W = linkPose(data, w.link).translation();
+  w.normal_W = Eigen::Vector3d::UnitX();
+  w.p_obstacle_W = w.p_link_W - distance * w.normal_W;
+  w.distance = distance;
+  w.pair_id = pair_id;
+  return w;
+}
+
 TEST(Controller, TheLadderRelaxesTheTaskThenSoftensObstaclesNeverNaN) {
   const RobotModel model = test::loadIrk7();
   ControllerOptions o;
@@ -175,13 +189,7 @@ TEST(Controller, TheLadderRelaxesTheTaskThenSoftensObstaclesNeverNaN) {
   o2.vpcm.law = SmoothingLaw::kPaperWithRecovery;
   o2.vpcm.recovery_gain = 1000.0;
   Controller controller2(model, o2);
-  Witness w;
-  w.link = model.requireLink("irk7_link4");
-  w.p_link_W = linkPose(data, w.link).translation();
-  w.normal_W = Eigen::Vector3d::UnitX();
-  w.p_obstacle_W = w.p_link_W - 0.19 * w.normal_W;
-  w.distance = 0.19;
-  w.pair_id = 1;
+  const Witness w = closeWitness(model, q, 0.19, 1);
   ref = referenceNear(model, q, Eigen::Vector3d::Zero(), Vector6d::Zero());
   const StepResult& softened = controller2.step(q, Eigen::VectorXd::Zero(7), ref, {w});
   EXPECT_EQ(softened.rung, Rung::kObstaclesSoftened);
@@ -227,20 +235,6 @@ TEST(Controller, NaNOrInfAnywhereGivesInvalidInputAndAFiniteBrake) {
   expectBrake(controller.step(q, qdot, ref, {w}), qdot);
   // Wrong sizes are a usage error.
   EXPECT_THROW(controller.step(Eigen::VectorXd::Zero(6), qdot, ref, {}), InputError);
-}
-
-// A witness within d_S whose row would bind, at the sample configuration of irk7.
-Witness closeWitness(const RobotModel& model, const Eigen::VectorXd& q) {
-  KinematicsData data(model);
-  forwardKinematics(model, data, q);
-  Witness w;
-  w.link = model.requireLink("irk7_link4");
-  w.p_link_W = linkPose(data, w.link).translation();
-  w.normal_W = Eigen::Vector3d::UnitX();
-  w.p_obstacle_W = w.p_link_W - 0.01 * w.normal_W;
-  w.distance = 0.01;
-  w.pair_id = 7;
-  return w;
 }
 
 TEST(Controller, AWitnessNormalThatIsNotAUnitVectorIsRefusedNamingTheWitness) {
