@@ -48,6 +48,14 @@ void checkLink(const RobotModel& model, int link) {
   }
 }
 
+// A point of a Jacobian: a NaN or an infinity would fill the Jacobian with NaN without a word.
+void checkPoint(const Eigen::Vector3d& p, const char* name) {
+  if (!p.allFinite()) {
+    throw InputError(std::string(name) + ": expected a finite point, got (" + formatNumber(p.x()) + ", " +
+                     formatNumber(p.y()) + ", " + formatNumber(p.z()) + ")");
+  }
+}
+
 void checkJacobian(const Eigen::Ref<Eigen::MatrixXd>& J, int rows, int cols) {
   if (J.rows() != rows || J.cols() != cols) {
     throw InputError("Jacobian: expected a " + std::to_string(rows) + "x" + std::to_string(cols) +
@@ -158,6 +166,7 @@ const Eigen::Isometry3d& linkPose(const KinematicsData& data, int link) {
 void frameJacobian(const RobotModel& model, const KinematicsData& data, int link,
                    const Eigen::Vector3d& p_L, Eigen::Ref<Eigen::MatrixXd> J_W) {
   checkLink(model, link);
+  checkPoint(p_L, "offset");
   checkJacobian(J_W, 6, model.numJoints());
   const Eigen::Vector3d p_W = data.linkPoses()[link] * p_L;
   fillColumns(model, data, model.links()[link].body, p_W, J_W, true);
@@ -166,12 +175,14 @@ void frameJacobian(const RobotModel& model, const KinematicsData& data, int link
 void pointJacobian(const RobotModel& model, const KinematicsData& data, int link,
                    const Eigen::Vector3d& p_L, Eigen::Ref<Eigen::MatrixXd> J_W) {
   checkLink(model, link);
+  checkPoint(p_L, "point");
   pointJacobianWorld(model, data, link, data.linkPoses()[link] * p_L, J_W);
 }
 
 void pointJacobianWorld(const RobotModel& model, const KinematicsData& data, int link,
                         const Eigen::Vector3d& p_W, Eigen::Ref<Eigen::MatrixXd> J_W) {
   checkLink(model, link);
+  checkPoint(p_W, "point");
   checkJacobian(J_W, 3, model.numJoints());
   fillColumns(model, data, model.links()[link].body, p_W, J_W, false);
 }

@@ -487,6 +487,8 @@ CONSTRUCTOR_BAD = {
                  lambda m: scenario(m, methods=["irk", "irk"]), lambda m: scenario(m, duration=-1.0),
                  lambda m: scenario(m, controller=irk.ControllerOptions(dt=NAN)),
                  lambda m: scenario(m, obstacles=two_discs("disc")),
+                 lambda m: scenario(m, obstacles=[irk.Obstacle.sphere(f"s{k}", 0.01, irk.pose([10.0 + k, 10, 0]))
+                                                  for k in range(1001)]),
                  lambda m: scenario(m, obstacles=[irk.Obstacle.sphere("in", 0.05, m.link_poses(PLANAR_Q)[3])])],
     "Scenario.load": [lambda m: irk.Scenario.load(PROJECT / "no/such.yaml")],
     "Obstacle.sphere": [lambda m, v=v: irk.Obstacle.sphere("s", v) for v in [NAN, INF, 0.0, -1.0, 1e4]],
@@ -530,6 +532,18 @@ def test_every_constructor_refuses_its_bad_arguments(planar, name):
         with pytest.raises((irk.InputError, TypeError)) as caught:
             call(planar)
         assert str(caught.value), (name, k)
+
+
+def test_a_nan_point_of_a_jacobian_raises_naming_it(irk7m):
+    k = irk.Kinematics(irk7m)
+    k.update(IRK7_Q)
+    for call, name in [(lambda p: irk7m.frame_jacobian(IRK7_Q, 3, p), "offset"),
+                       (lambda p: irk7m.point_jacobian(IRK7_Q, 3, p), "point"),
+                       (lambda p: k.frame_jacobian(3, p), "offset"), (lambda p: k.point_jacobian(3, p), "point"),
+                       (lambda p: k.point_jacobian_world(3, p), "point")]:
+        for bad in ([NAN, 0, 0], [0, 0, -INF]):
+            with pytest.raises(irk.InputError, match=f"^{name}: expected a finite point, got "):
+                call(bad)
 
 
 def test_wrong_sizes_are_input_errors_naming_the_field():

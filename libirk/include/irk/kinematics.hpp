@@ -63,12 +63,12 @@ const Eigen::Isometry3d& linkPose(const KinematicsData& data, int link);
 /// Geometric Jacobian (6×m, [linear; angular], in W) of the frame rigidly attached to `link` at
 /// `p_L` (an offset in the link frame; the frame's velocity reference point). Columns of joints that
 /// do not move the link are zero.
-/// @param[out] J_W 6×m. @pre forwardKinematics. @throws InputError on a bad index or size.
+/// @param[out] J_W 6×m. @pre forwardKinematics. @throws InputError on a bad index or size, or a point (offset) that is not finite.
 void frameJacobian(const RobotModel& model, const KinematicsData& data, int link,
                    const Eigen::Vector3d& p_L, Eigen::Ref<Eigen::MatrixXd> J_W);
 
 /// Jacobian (3×m, in W) of the point p_L (in the link frame) rigidly attached to `link`.
-/// @param[out] J_W 3×m. @pre forwardKinematics. @throws InputError on a bad index or size.
+/// @param[out] J_W 3×m. @pre forwardKinematics. @throws InputError on a bad index or size, or a point (offset) that is not finite.
 void pointJacobian(const RobotModel& model, const KinematicsData& data, int link,
                    const Eigen::Vector3d& p_L, Eigen::Ref<Eigen::MatrixXd> J_W);
 
