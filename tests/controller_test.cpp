@@ -341,7 +341,24 @@ TEST(Controller, EachRefusedInputIsNamedWithItsEntry) {
   w = good;
   w.other_link = w.link;
   EXPECT_EQ(refused(q, qdot, ref, {good, w}),
-            "witnesses[1].other_link: expected -1 (an obstacle) or another link than its link");
+            "witnesses[1].other_link: expected -1 (an obstacle) or a link of the model other than its link");
+  // A link the model does not have: refused by every method (a baseline that uses no witness
+  // took it silently; the method threw from inside the step).
+  for (const int link : {-1, static_cast<int>(model.links().size())}) {
+    w = good;
+    w.link = link;
+    for (const char* method : {"irk", "pinv", "dls"}) {
+      const auto c = makeController(model, method, ControllerOptions{}, BaselineOptions{});
+      const StepResult& r = c->step(q, qdot, ref, {good, w});
+      EXPECT_EQ(r.status, StepStatus::kInvalidInput) << method;
+      EXPECT_EQ(describeInvalidInput(r.invalid_input, r.invalid_index),
+                "witnesses[1].link: expected a link of the model (an index into its links)");
+    }
+    w = good;
+    w.other_link = link == -1 ? -2 : link;
+    EXPECT_EQ(refused(q, qdot, ref, {w}),
+              "witnesses[0].other_link: expected -1 (an obstacle) or a link of the model other than its link");
+  }
   // The next good step is OK again and names nothing.
   const StepResult& r = controller.step(q, qdot, ref, {good});
   EXPECT_EQ(r.status, StepStatus::kOk);

@@ -62,6 +62,8 @@ const char* to_string(StepInput input) {
       return "witness_velocity";
     case StepInput::kWitnessOtherLink:
       return "witness_other_link";
+    case StepInput::kWitnessLink:
+      return "witness_link";
   }
   return "unknown";
 }
@@ -90,7 +92,9 @@ std::string describeInvalidInput(StepInput input, int index) {
     case StepInput::kWitnessVelocity:
       return witness + ".obstacle_velocity_W: expected a finite velocity";
     case StepInput::kWitnessOtherLink:
-      return witness + ".other_link: expected -1 (an obstacle) or another link than its link";
+      return witness + ".other_link: expected -1 (an obstacle) or a link of the model other than its link";
+    case StepInput::kWitnessLink:
+      return witness + ".link: expected a link of the model (an index into its links)";
   }
   return "unknown input";
 }

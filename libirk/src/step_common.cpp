@@ -77,13 +77,14 @@ int firstNonFinite(const V& v) {
   return -1;
 }
 
-// The input refused in a witness, or kNone.
-StepInput witnessFault(const Witness& w) {
+// The input refused in a witness of a model of `links` links, or kNone.
+StepInput witnessFault(const Witness& w, int links) {
+  if (w.link < 0 || w.link >= links) return StepInput::kWitnessLink;
+  if (w.other_link < -1 || w.other_link >= links || w.other_link == w.link) return StepInput::kWitnessOtherLink;
   if (!w.p_link_W.allFinite() || !w.p_obstacle_W.allFinite()) return StepInput::kWitnessPoint;
   if (!(std::abs(w.normal_W.norm() - 1.0) <= kUnitTolerance)) return StepInput::kWitnessNormal;  // NaN too
   if (!std::isfinite(w.distance)) return StepInput::kWitnessDistance;
   if (!w.obstacle_velocity_W.allFinite()) return StepInput::kWitnessVelocity;
-  if (w.other_link >= 0 && w.other_link == w.link) return StepInput::kWitnessOtherLink;
   return StepInput::kNone;
 }
 
@@ -99,7 +100,7 @@ InputFault checkInputs(const RobotModel& model, const Eigen::Ref<const Eigen::Ve
   if (const int i = firstNonFinite(reference.pose.matrix()); i >= 0) return {StepInput::kReferencePose, i};
   if (const int i = firstNonFinite(reference.twist); i >= 0) return {StepInput::kReferenceTwist, i};
   for (std::size_t k = 0; k < witnesses.size(); ++k) {
-    const StepInput fault = witnessFault(witnesses[k]);
+    const StepInput fault = witnessFault(witnesses[k], static_cast<int>(model.links().size()));
     if (fault != StepInput::kNone) return {fault, static_cast<int>(k)};
   }
   return {};

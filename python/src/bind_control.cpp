@@ -63,7 +63,8 @@ witnesses: the obstacle witnesses at q (a WitnessList, e.g. from Proximity.compu
 
 Returns a StepResult (a copy: it stays valid after the next step). Releases the GIL while it runs.
 An input the step refuses (a NaN or an infinity anywhere, a qdot_prev entry beyond MAX_VELOCITY_PER_LIMIT
-times its joint's velocity limit, a witness normal that is not a unit vector) gives status INVALID_INPUT,
+times its joint's velocity limit, a witness normal that is not a unit vector, a witness link the model does
+not have) gives status INVALID_INPUT,
 invalid_input and invalid_index naming it, and the brake command; it raises nothing.)doc";
 
 }  // namespace
@@ -89,7 +90,8 @@ void bindControl(py::module_& m) {
       .value("WITNESS_NORMAL", StepInput::kWitnessNormal)
       .value("WITNESS_DISTANCE", StepInput::kWitnessDistance)
       .value("WITNESS_VELOCITY", StepInput::kWitnessVelocity)
-      .value("WITNESS_OTHER_LINK", StepInput::kWitnessOtherLink);
+      .value("WITNESS_OTHER_LINK", StepInput::kWitnessOtherLink)
+      .value("WITNESS_LINK", StepInput::kWitnessLink);
   m.attr("MAX_VELOCITY_PER_LIMIT") = kMaxVelocityPerLimit;
   m.attr("MAX_UNLIMITED_VELOCITY") = kMaxUnlimitedVelocity;
   m.attr("UNIT_TOLERANCE") = kUnitTolerance;

@@ -250,6 +250,9 @@ def test_a_witness_the_step_cannot_use_is_refused_by_name(irk7m, method):
         (dict(distance=-INF), irk.StepInput.WITNESS_DISTANCE, "distance"),
         (dict(obstacle_velocity_W=[0, 0, INF]), irk.StepInput.WITNESS_VELOCITY, "obstacle_velocity_W"),
         (dict(other_link=irk7m.link_index("irk7_link4")), irk.StepInput.WITNESS_OTHER_LINK, "other_link"),
+        (dict(other_link=len(irk7m.links)), irk.StepInput.WITNESS_OTHER_LINK, "other_link"),
+        (dict(link=-1), irk.StepInput.WITNESS_LINK, "link"),
+        (dict(link=len(irk7m.links)), irk.StepInput.WITNESS_LINK, "link"),
     ]
     for fields, which, word in cases:
         bad = close_witness(irk7m, IRK7_Q, pair_id=4, **fields)

@@ -114,10 +114,10 @@ def test_wrong_shapes_and_dtypes_name_the_argument(irk7):
         with pytest.raises(irk.InputError) as caught:
             call()
         assert text in str(caught.value), (text, str(caught.value))
-    # A witness naming a link the model does not have is an error, not a crash.
+    # A witness naming a link the model does not have is refused by the step, not a crash.
     w = irk.Witness(link=42, distance=0.01, p_link_W=np.zeros(3), p_obstacle_W=np.ones(3))
-    with pytest.raises(irk.InputError):
-        c.step(IRK7_Q, np.zeros(7), ref, [w])
+    r = c.step(IRK7_Q, np.zeros(7), ref, [w])
+    assert (r.status, r.invalid_input, r.invalid_index) == (irk.StepStatus.INVALID_INPUT, irk.StepInput.WITNESS_LINK, 0)
 
 
 def test_nothing_crashes_the_interpreter(project):

@@ -49,9 +49,10 @@ enum class StepInput : std::uint8_t {
   kWitnessNormal,    ///< witnesses[index].normal_W is not finite or not a unit vector (to kUnitTolerance).
   kWitnessDistance,  ///< witnesses[index].distance is NaN or infinite.
   kWitnessVelocity,  ///< witnesses[index].obstacle_velocity_W is not finite.
-  /// witnesses[index].other_link is its link: two points of one rigid body keep their distance, so
-  /// the pair's row would be zero (never binding).
+  /// witnesses[index].other_link is its link (two points of one rigid body keep their distance, so
+  /// the pair's row would be zero, never binding), or neither −1 nor a link of the model.
   kWitnessOtherLink,
+  kWitnessLink,  ///< witnesses[index].link is not a link of the model (every method refuses it, used or not).
 };
 const char* to_string(StepInput input);
 
