@@ -365,6 +365,31 @@ TEST(Controller, EachRefusedInputIsNamedWithItsEntry) {
   EXPECT_EQ(r.invalid_input, StepInput::kNone);
 }
 
+TEST(Trajectories, TheCppDoorRefusesWhatTheOthersRefuse) {
+  // Python checks poses and vectors before it builds a trajectory, a scenario file reads finite
+  // numbers: the constructors check too, for C++ callers.
+  Eigen::Isometry3d bad = Eigen::Isometry3d::Identity();
+  bad.translation().x() = NAN;
+  EXPECT_THROW(WaypointTrajectory({0.0, 1.0}, {Eigen::Isometry3d::Identity(), bad}), InputError);
+  const Eigen::Vector3d z = Eigen::Vector3d::UnitZ(), x = Eigen::Vector3d::UnitX(), o = Eigen::Vector3d::Zero();
+  const Eigen::Matrix3d I = Eigen::Matrix3d::Identity();
+  auto circleMessage = [&](const Eigen::Vector3d& centre, const Eigen::Vector3d& normal, const Eigen::Vector3d& x_axis,
+                           double start, const Eigen::Matrix3d& R) {
+    try {
+      CircleTrajectory(centre, 0.1, 1.0, normal, x_axis, start, true, R, 1.0);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  EXPECT_EQ(circleMessage(o, o, x, 0.0, I), "circle normal: expected a direction, got the zero vector");
+  EXPECT_EQ(circleMessage(o, z, o, 0.0, I), "circle x_axis: expected a direction, got the zero vector");
+  EXPECT_EQ(circleMessage(Eigen::Vector3d(NAN, 0, 0), z, x, 0.0, I), "circle center: expected finite numbers");
+  EXPECT_EQ(circleMessage(o, z, x, NAN, I), "circle start_angle: expected a finite number, got nan");
+  EXPECT_EQ(circleMessage(o, z, x, 0.0, 2.0 * I).rfind("circle orientation: expected a rotation matrix", 0), 0u);
+  EXPECT_EQ(circleMessage(o, z, x, 0.0, I), "accepted");
+}
+
 TEST(Kinematics, ANonFiniteConfigurationIsAnInputErrorNamingTheJoint) {
   const RobotModel model = test::loadIrk7();
   KinematicsData data(model);

@@ -132,6 +132,11 @@ WaypointTrajectory::WaypointTrajectory(std::vector<double> times,
   if (times_[0] != 0.0) {
     throw InputError("waypoints: expected the first time to be 0, got " + formatNumber(times_[0]));
   }
+  for (std::size_t k = 0; k < poses_.size(); ++k) {
+    if (!poses_[k].matrix().allFinite()) {
+      throw InputError("waypoints: pose " + std::to_string(k) + " holds a NaN or an infinity");
+    }
+  }
   for (std::size_t k = 1; k < times_.size(); ++k) {
     if (!(times_[k] > times_[k - 1]) || !std::isfinite(times_[k])) {
       throw InputError("waypoints: times must increase strictly; time " + std::to_string(k) +
