@@ -68,6 +68,11 @@ void ProximityOptions::validate() const {
   if (cloud_sections < 1 || cloud_sections > 16) {
     throw InputError("ProximityOptions.cloud_sections: expected 1..16, got " + std::to_string(cloud_sections));
   }
+  // < 0 means two voxels; a NaN (which no comparison takes) or a distance past a metre is no thinning.
+  if (!(std::isfinite(cloud_thinning) && cloud_thinning <= 1.0)) {
+    throw InputError("ProximityOptions.cloud_thinning: expected a distance up to 1 m (< 0: two voxels), got " +
+                     formatNumber(cloud_thinning));
+  }
 }
 
 struct Proximity::Impl {

@@ -309,14 +309,6 @@ BAD_NUMBERS = [NAN, INF, -INF]
 BAD_VECTOR3 = [[NAN, 0, 0], [0, INF, 0], [0, 0], [0, 0, 0, 0], [[0, 0, 0]]]
 BAD_POSE = [np.full((4, 4), NAN), np.eye(3), np.diag([1.0, 1.0, 2.0, 1.0]), np.zeros((4, 4))]
 
-# Fields whose bad values are still taken, in code this file's owner does not own: each is reported,
-# and the test below fails the day one is fixed (then move it into SETTER_BAD).
-KNOWN_GAPS = {
-    # geometry/src/proximity.cpp: ProximityOptions::validate has no check of cloud_thinning; a NaN
-    # (NaN >= 0 is false) silently means the default, two voxels.
-    ("ProximityOptions", "cloud_thinning"): [NAN],
-}
-
 # Settable fields with no bad number: an enum, a bool, a name, or a field whose every value is
 # valid by itself and is checked with the others (a list checked by validate()).
 NO_BAD_VALUE = {
@@ -354,7 +346,8 @@ SETTER_BAD = {
     "TaskOptions": {"tip_link": [-2, 99], "tip_offset": BAD_VECTOR3, "position_gain": BAD_NUMBERS + [-1.0],
                     "orientation_gain": BAD_NUMBERS + [-1.0]},
     "ProximityOptions": {"max_capsules_per_link": [0, -1], "capsules_volume_ratio": BAD_NUMBERS + [0.0, -1.0],
-                         "query_distance": [NAN, -1.0], "cloud_sections": [0, -1]},
+                         "query_distance": [NAN, -1.0], "cloud_sections": [0, -1],
+                         "cloud_thinning": BAD_NUMBERS + [2.0]},
     "TaskReference": {"pose": BAD_POSE, "twist": [[NAN] + [0] * 5, [0] * 5 + [INF], [0] * 5, [0] * 7]},
     "Witness": {"link": [-1, 99], "other_link": [-2, 99], "p_link_W": BAD_VECTOR3, "p_obstacle_W": BAD_VECTOR3,
                 "normal_W": BAD_VECTOR3 + [[0, 0, 0], [0.5, 0, 0]], "distance": BAD_NUMBERS,
@@ -384,7 +377,7 @@ def public_classes():
 
 
 def test_every_setter_and_constructor_has_a_row():
-    rows = {(c, f) for c, fields in SETTER_BAD.items() for f in fields} | NO_BAD_VALUE | set(KNOWN_GAPS)
+    rows = {(c, f) for c, fields in SETTER_BAD.items() for f in fields} | NO_BAD_VALUE
     fields = {(name, f) for name, c in public_classes().items() for f in settable(c)}
     assert fields - rows == set(), "setters without a row here"
     assert rows - fields == set(), "rows for setters the module does not have"
@@ -451,12 +444,6 @@ def test_every_setter_refuses_its_bad_values(planar, cls_name):
     for field, values in SETTER_BAD[cls_name].items():
         for value in values:
             assert refused(planar, cls_name, field, value), f"{cls_name}.{field} = {value!r} was taken"
-
-
-@pytest.mark.parametrize("gap", sorted(KNOWN_GAPS))
-def test_the_known_gaps_are_still_gaps(planar, gap):
-    for value in KNOWN_GAPS[gap]:
-        assert not refused(planar, *gap, value), f"{gap} is refused now: move it into SETTER_BAD"
 
 
 # constructor -> calls with one bad argument each; every one must raise InputError (or TypeError for

@@ -48,7 +48,7 @@ struct ProximityOptions {
   /// each), so that a link near several parts of a cloud gets several rows, each of a stable pair.
   int cloud_sections = 3;
   /// Section witnesses whose voxels lie closer than this to a nearer one are dropped (m);
-  /// < 0: two voxels.
+  /// < 0: two voxels; at most 1 m, finite.
   double cloud_thinning = -1.0;
   CloudQuery cloud_query = CloudQuery::kVoxelIndex;
   /// Link pairs too: non-adjacent links (bodies more than one joint apart), less the disabled pairs.
