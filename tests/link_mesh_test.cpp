@@ -16,6 +16,7 @@
 #include "irk/geometry/link_meshes.hpp"
 #include "irk/geometry/proximity.hpp"
 #include "support/big_mesh.hpp"
+#include "support/test_support.hpp"
 
 namespace {
 
@@ -25,17 +26,9 @@ using ::testing::AllOf;
 using ::testing::HasSubstr;
 namespace fs = std::filesystem;
 
-class Folder {
+class Folder : public test::TempFolder {
  public:
-  Folder() : path_(fs::temp_directory_path() / ("irk_link_mesh_test_" + std::to_string(::getpid()))) {
-    fs::create_directories(path_);
-  }
-  ~Folder() { fs::remove_all(path_); }
-  std::string write(const std::string& name, const std::string& text) const {
-    std::ofstream(path_ / name, std::ios::binary) << text;
-    return (path_ / name).string();
-  }
-  std::string path(const std::string& name) const { return (path_ / name).string(); }
+  Folder() : TempFolder("irk_link_mesh_test") {}
 
   // A one-joint arm whose link "arm" has `collision` (URDF text) as its collision element, and
   // whose base has `base` (none when empty).
@@ -52,9 +45,6 @@ class Folder {
     options.tip_link = "tip";
     return RobotModel::fromUrdfFile(urdf, options);
   }
-
- private:
-  fs::path path_;
 };
 
 std::string proximityError(const RobotModel& model, LinkGeometry kind) {

@@ -39,20 +39,9 @@ std::string errorOf(const std::string& path) {
   return "no error";
 }
 
-class TempDir {
+class TempDir : public test::TempFolder {
  public:
-  TempDir() : path_(fs::temp_directory_path() / ("irk_cloud_test_" + std::to_string(::getpid()))) {
-    fs::create_directories(path_);
-  }
-  ~TempDir() { fs::remove_all(path_); }
-  std::string write(const std::string& name, const std::string& bytes) const {
-    const fs::path p = path_ / name;
-    std::ofstream(p, std::ios::binary) << bytes;
-    return p.string();
-  }
-
- private:
-  fs::path path_;
+  TempDir() : TempFolder("irk_cloud_test") {}
 };
 
 TEST(PointCloud, RealCompressedAndUncompressedFramesAgree) {

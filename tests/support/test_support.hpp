@@ -3,8 +3,11 @@
 
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <Eigen/Core>
 #include <filesystem>
+#include <fstream>
 #include <string>
 
 namespace irk::test {
@@ -26,6 +29,31 @@ std::string projectDir();
 bool allocationCountingAvailable();
 void beginCountingAllocations();
 long endCountingAllocations();
+
+/// A fresh folder in the temporary folder, named by `prefix` and the process, removed with all it
+/// holds when the object goes.
+class TempFolder {
+ public:
+  explicit TempFolder(const std::string& prefix)
+      : path_(std::filesystem::temp_directory_path() / (prefix + "_" + std::to_string(::getpid()))) {
+    std::filesystem::create_directories(path_);
+  }
+  ~TempFolder() {
+    std::error_code ec;
+    std::filesystem::remove_all(path_, ec);
+  }
+  TempFolder(const TempFolder&) = delete;
+  TempFolder& operator=(const TempFolder&) = delete;
+  /// Writes `bytes` to the file `name` in the folder; returns its path.
+  std::string write(const std::string& name, const std::string& bytes) const {
+    std::ofstream(path_ / name, std::ios::binary) << bytes;
+    return path(name);
+  }
+  std::string path(const std::string& name) const { return (path_ / name).string(); }
+
+ private:
+  std::filesystem::path path_;
+};
 
 }  // namespace irk::test
 
