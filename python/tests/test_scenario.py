@@ -72,6 +72,23 @@ def test_a_folder_run_writes_what_irk_run_writes_and_keeps_its_promises(project,
         irk.run_scenario(path, project / "robots/planar4", force=True)
 
 
+def test_a_folder_run_past_the_figures_row_store_keeps_whole_rows(project, tmp_path):
+    # Past 32 768 steps the figures' row store keeps every k-th row; halving it moved row 0 onto
+    # itself, which emptied its link clearances, and the log table of those rows crashed the process.
+    path = project / "data/scenarios/paper_example1.yaml"
+    run = irk.run_scenario(path, tmp_path / "long", methods="irk", duration=33.0)
+    log = run.logs["irk"]
+    lengths = {column: len(values) for column, values in log.items()}
+    assert len(set(lengths.values())) == 1, lengths
+    assert 16384 <= len(log["t"]) <= 32768
+    assert log["t"][0] == 0.0 and np.all(np.diff(log["t"]) > 0)
+    first = irk.run_scenario(path, methods="irk", duration=0.01).logs["irk"]
+    assert any(c.startswith("clearance_") for c in log)
+    for column in log:
+        if column != "solve_time_us":
+            assert log[column][0] == first[column][0], column
+
+
 def test_a_scenario_built_in_python_runs_as_the_file(project):
     loaded = irk.Scenario.load(project / "data/scenarios/paper_example1.yaml")
     built = irk.Scenario(loaded.model, loaded.trajectory, initial_q=loaded.initial_q, methods=["irk"],

@@ -78,8 +78,10 @@ class FigureLog {
   void add(const LogRow& row) {
     if (seen_++ % stride_ == 0) rows_.push_back(row);
     if (rows_.size() > kCapacity) {
-      std::size_t kept = 0;
-      for (std::size_t i = 0; i < rows_.size(); i += 2) rows_[kept++] = std::move(rows_[i]);
+      // Row 0 stays where it is: moving it onto itself would empty its vectors (std::vector's
+      // self-move leaves it empty), and a row with no link clearances misaligns every column.
+      std::size_t kept = 1;
+      for (std::size_t i = 2; i < rows_.size(); i += 2) rows_[kept++] = std::move(rows_[i]);
       rows_.resize(kept);
       stride_ *= 2;
     }
