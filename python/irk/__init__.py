@@ -76,7 +76,7 @@ def read_points(path: _Union[str, "_os.PathLike[str]"]):
 
 
 def run_scenario(path: _Union[str, "_os.PathLike[str]"], output: _Optional[_Union[str, "_os.PathLike[str]"]] = None, *,
-                 force: bool = False, methods: str = "", duration: _Optional[float] = None,
+                 force: bool = False, methods: _Optional[str] = None, duration: _Optional[float] = None,
                  params: _Optional[_Union[str, "_os.PathLike[str]"]] = None,
                  max_steps: int = _irk.DEFAULT_MAX_STEPS, figures: str = "png") -> "_irk.Run":
     """Reads a scenario file and runs it, as `irk run PATH -o OUTPUT` does (in memory without output).

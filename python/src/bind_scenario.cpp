@@ -369,11 +369,17 @@ void bindScenario(py::module_& m) {
                   "Reads and validates a scenario file; raises InputError naming the file, key, line and value.")
       .def(
           "override",
-          [](Scenario& s, const std::string& methods, const std::optional<double>& duration, const py::object& params) {
-            overrideScenario(s, methods, duration, params.is_none() ? std::string() : pathArg(params));
+          [](Scenario& s, const std::optional<std::string>& methods, const std::optional<double>& duration,
+             const py::object& params) {
+            // None is "not given"; an empty text is an error, as irk run's --methods '' and --params '' are.
+            if (methods && methods->empty()) throw InputError("methods: expected a value, got an empty one");
+            const std::string params_file = params.is_none() ? std::string() : pathArg(params);
+            if (!params.is_none() && params_file.empty()) throw InputError("params: expected a value, got an empty one");
+            overrideScenario(s, methods.value_or(std::string()), duration, params_file);
           },
-          py::kw_only(), py::arg("methods") = "", py::arg("duration") = py::none(), py::arg("params") = py::none(),
-          "As irk run's --methods \"a,b\", --duration and --params (a parameter file from irk tune).")
+          py::kw_only(), py::arg("methods") = py::none(), py::arg("duration") = py::none(), py::arg("params") = py::none(),
+          "As irk run's --methods \"a,b\", --duration and --params (a parameter file from irk tune); None leaves "
+          "the file's.")
       .def("run", &runScenario, py::kw_only(), py::arg("output") = py::none(), py::arg("force") = false,
            py::arg("max_steps") = kDefaultMaxSteps, py::arg("figures") = "png", kRunDoc)
       .def_readonly("file", &Scenario::file)

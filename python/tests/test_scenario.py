@@ -89,6 +89,15 @@ def test_a_folder_run_past_the_figures_row_store_keeps_whole_rows(project, tmp_p
             assert log[column][0] == first[column][0], column
 
 
+def test_an_empty_methods_or_params_text_is_an_error_as_on_the_command_line(project):
+    path = project / "data/scenarios/paper_example1.yaml"
+    with pytest.raises(irk.InputError, match="methods: expected a value, got an empty one"):
+        irk.run_scenario(path, methods="", duration=0.01)
+    with pytest.raises(irk.InputError, match="params: expected a value, got an empty one"):
+        irk.run_scenario(path, params="", duration=0.01)
+    assert irk.run_scenario(path, methods=None, duration=0.01).methods == irk.Scenario.load(path).methods
+
+
 def test_a_scenario_built_in_python_runs_as_the_file(project):
     loaded = irk.Scenario.load(project / "data/scenarios/paper_example1.yaml")
     built = irk.Scenario(loaded.model, loaded.trajectory, initial_q=loaded.initial_q, methods=["irk"],
