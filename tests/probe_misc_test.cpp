@@ -171,6 +171,19 @@ TEST(ProbeReplay, FramesAreOrderedByTheirStampsNotTheirNames) {
   EXPECT_NEAR(f["t"].get<double>(), 0.6, 1e-9);
 }
 
+// A frame's kind is read from its extension whatever its case: a stamped "q_....XYZ" among ".xyz"
+// frames is a frame (it was left out without a word).
+TEST(ProbeReplay, AFrameWithAnUpperCaseExtensionIsAFrame) {
+  Sandbox box;
+  fs::create_directories(box.root / "cams");
+  box.write("cams/" + stamped("a", 0.0), "3.0 -1.0 0.0\n");
+  box.write("cams/" + stamped("a", 0.2), "3.0 -1.0 0.0\n");
+  box.write("cams/" + stamped("q", 0.1, ".XYZ"), "3.0 -1.02 0.0\n");
+  const auto r = irkIn(box, {"replay", "@base.yaml", "--clouds", "@cams", "-o", "@work/out", "--duration", "0.3"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("replaying 3 frames over 0.200 s"));
+}
+
 // --rate sets the times of frames without stamps; given for stamped frames it would change nothing,
 // so it is refused naming it (it was silently ignored), and the sandbox is left as it was.
 TEST(ProbeReplay, ARateGivenForStampedFramesIsAnError) {

@@ -9,6 +9,7 @@
 #include <regex>
 
 #include "irk/errors.hpp"
+#include "irk/files.hpp"
 #include "irk/rotation.hpp"
 #include "irk/scenario/output.hpp"
 #include "run.hpp"
@@ -75,7 +76,7 @@ std::vector<Frame> listFrames(const std::string& dir, std::optional<double> rate
   if (!fs::is_directory(dir, ec)) throw InputError(dir + ": no such folder (--clouds)");
   std::vector<std::pair<std::optional<std::int64_t>, fs::path>> files;
   for (const auto& entry : fs::directory_iterator(dir)) {
-    const std::string ext = entry.path().extension().string();
+    const std::string ext = lowerExtension(entry.path().string());
     if (ext == ".pcd" || ext == ".ply" || ext == ".xyz" || ext == ".txt" || geometry::OccupancyMap::isMapFile(entry.path())) {
       files.emplace_back(stampOf(entry.path().filename().string()), entry.path());
     }

@@ -49,13 +49,13 @@ OccupancyMap::OccupancyMap(OccupancyMap&&) noexcept = default;
 OccupancyMap& OccupancyMap::operator=(OccupancyMap&&) noexcept = default;
 
 bool OccupancyMap::isMapFile(const std::string& path) {
-  const std::string ext = std::filesystem::path(path).extension().string();
+  const std::string ext = lowerExtension(path);
   return ext == ".bt" || ext == ".ot";
 }
 
 OccupancyMap OccupancyMap::load(const std::string& path) {
   requireRegularFile(path, FileLimits::kData, "an OctoMap");
-  const std::string ext = std::filesystem::path(path).extension().string();
+  const std::string ext = lowerExtension(path);
   OccupancyMap map;
   // OctoMap reports its progress on std::cout and std::cerr: keep our output clean while it reads.
   struct Quiet {
@@ -85,7 +85,7 @@ OccupancyMap OccupancyMap::load(const std::string& path) {
 }
 
 void OccupancyMap::save(const std::string& path) const {
-  const std::string ext = std::filesystem::path(path).extension().string();
+  const std::string ext = lowerExtension(path);
   bool ok = false;
   if (ext == ".bt") {
     ok = impl_->tree->writeBinaryConst(path);

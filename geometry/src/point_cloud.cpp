@@ -503,8 +503,7 @@ PointCloud readXyz(const std::string& path) {
 }
 
 PointCloud readPointCloud(const std::string& path) {
-  std::string ext = std::filesystem::path(path).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  const std::string ext = lowerExtension(path);
   if (ext == ".pcd") return readPcd(path);
   if (ext == ".ply") return readPly(path);
   if (ext == ".xyz" || ext == ".txt") return readXyz(path);

@@ -62,8 +62,7 @@ Mesh loadMesh(const std::string& path, const Eigen::Vector3d& scale) {
     throw InputError(path + ": " + e.what());
   }
   requireRegularFile(path, FileLimits::kData, "a mesh");
-  std::string ext = std::filesystem::path(path).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  const std::string ext = lowerExtension(path);
   if (std::find(std::begin(kFormats), std::end(kFormats), ext) == std::end(kFormats)) {
     throw InputError(path + ": mesh format '" + ext + "' is not one irk reads (STL, COLLADA .dae, OBJ, PLY, glTF .gltf or .glb)");
   }

@@ -6,6 +6,7 @@
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -96,6 +97,12 @@ std::string readFileText(const std::string& path, std::uintmax_t max_bytes, cons
   if (got > max_bytes) throw InputError(path + ": over the limit of " + mib(max_bytes) + " for " + kind + " file");
   text.resize(got);
   return text;
+}
+
+std::string lowerExtension(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return ext;
 }
 
 std::size_t firstInvalidUtf8(std::string_view text) {

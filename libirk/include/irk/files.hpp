@@ -26,6 +26,10 @@ std::uintmax_t requireRegularFile(const std::string& path, std::uintmax_t max_by
 /// @throws InputError as requireRegularFile, or "PATH: cannot be read".
 std::string readFileText(const std::string& path, std::uintmax_t max_bytes, const std::string& kind);
 
+/// The extension of `path` (".stl", ".pcd", ...) in lower case: irk reads a file's kind from its
+/// extension whatever its case (a camera's "frame.XYZ", a CAD export's "link.STL").
+std::string lowerExtension(const std::string& path);
+
 /// The offset of the first byte of `text` that is not part of well-formed UTF-8 (overlong forms,
 /// surrogates and code points past U+10FFFF are not), or std::string_view::npos.
 std::size_t firstInvalidUtf8(std::string_view text);
