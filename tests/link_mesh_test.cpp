@@ -15,6 +15,7 @@
 #include "irk/errors.hpp"
 #include "irk/geometry/link_meshes.hpp"
 #include "irk/geometry/proximity.hpp"
+#include "irk/geometry/shapes.hpp"
 #include "support/big_mesh.hpp"
 #include "support/test_support.hpp"
 
@@ -131,6 +132,26 @@ TEST(LinkMesh, AFlatMeshIsMeasuredByEveryLinkShape) {
 }
 
 // Every door to a mesh runs the one check: a file, an obstacle made from a Mesh, a scale.
+// A vertex 1e10 m out (a box at scale 1e10) passed: FCL's distances there missed an arm that
+// started inside the obstacle, and qhull and FCL printed "too many iterations" on stderr.
+TEST(LinkMesh, AVertexFarPastAnyRobotCellIsRefused) {
+  Mesh mesh;
+  mesh.vertices = {Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(1, 0, 0), Eigen::Vector3d(0, 1, 0)};
+  mesh.triangles = {Eigen::Vector3i(0, 1, 2)};
+  EXPECT_NO_THROW(checkMesh(mesh));
+  mesh.vertices[1].x() = 2 * kMaxMeshCoordinate;
+  try {
+    checkMesh(mesh);
+    ADD_FAILURE() << "a vertex at 2e5 m was taken";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), AllOf(HasSubstr("vertex 1 (of 3"), HasSubstr("within 100000 m"), HasSubstr("scale")));
+  }
+  Folder folder;
+  const std::string file = folder.write("t.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+  EXPECT_NO_THROW(loadMesh(file, Eigen::Vector3d::Constant(1e4)));
+  EXPECT_THROW(loadMesh(file, Eigen::Vector3d::Constant(1e10)), InputError);
+}
+
 TEST(LinkMesh, NonFiniteVerticesAndBadScalesAreRefusedAtEveryDoor) {
   Folder folder;
   Mesh nan;
@@ -148,10 +169,10 @@ TEST(LinkMesh, NonFiniteVerticesAndBadScalesAreRefusedAtEveryDoor) {
     EXPECT_THAT([&] { loadMesh(file, scale); }, ::testing::ThrowsMessage<InputError>(
                                                     AllOf(HasSubstr("t.obj: scale "), HasSubstr("expected a finite value > 0"))));
   }
-  // Coordinates near the double's range are a surface still (the area test divides by the extent).
+  // Coordinates near the double's range are far past any robot cell: refused by name.
   Mesh far = nan;
   far.vertices = {{0, 0, 0}, {1e300, 0, 0}, {0, 1e300, 0}};
-  EXPECT_NO_THROW(checkMesh(far));
+  EXPECT_THAT([&] { checkMesh(far); }, ::testing::ThrowsMessage<InputError>(HasSubstr("within 100000 m")));
   // A finite scale that overflows a coordinate.
   const std::string huge = folder.write("h.obj", "v 0 0 0\nv 1e300 0 0\nv 0 1 0\nf 1 2 3\n");
   EXPECT_THAT([&] { loadMesh(huge, Eigen::Vector3d(1e300, 1, 1)); },

@@ -26,6 +26,13 @@ void checkMesh(const Mesh& mesh) {
       throw InputError("vertex " + std::to_string(v) + " (of " + std::to_string(n) +
                        ", counting from 0): expected finite coordinates, got " + point(mesh.vertices[v]));
     }
+    // Far past any robot cell: FCL's and qhull's arithmetic fails there without an error (a start
+    // inside such an obstacle went unseen).
+    if (mesh.vertices[v].cwiseAbs().maxCoeff() > kMaxMeshCoordinate) {
+      throw InputError("vertex " + std::to_string(v) + " (of " + std::to_string(n) + ", counting from 0) at " +
+                       point(mesh.vertices[v]) + " m: expected coordinates within " + formatNumber(kMaxMeshCoordinate) +
+                       " m of the mesh's origin (a scale or unit mix-up?)");
+    }
   }
   for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
     for (int c = 0; c < 3; ++c) {
@@ -41,8 +48,8 @@ void checkMesh(const Mesh& mesh) {
   for (const Eigen::Vector3d& v : mesh.vertices) lo = lo.cwiseMin(v), hi = hi.cwiseMax(v);
   const double extent = (hi - lo).norm();
   if (!(extent > 1e-9)) {
-    throw InputError("its " + std::to_string(n) + (n == 1 ? " vertex lies" : " vertices all lie") + " at one point " + point(lo) +
-                     ": the mesh has no surface to measure distances to");
+    throw InputError("its " + std::to_string(n) + (n == 1 ? " vertex lies" : " vertices all lie") + " at one point (within 1e-09 m of " +
+                     point(lo) + "): the mesh has no surface to measure distances to");
   }
   // Twice a triangle's area with its edges divided by the bounding box's sides (no overflow near
   // the double range; a zero area stays zero): 1e-12 is a sliver of 1e-12 rad.

@@ -32,10 +32,15 @@ Mesh loadMesh(const std::string& path, const Eigen::Vector3d& scale = Eigen::Vec
 /// Obstacle::fromMesh): at least one triangle, vertex indices in range, finite vertices, and a
 /// surface: a non-zero extent and some triangle of non-zero area (a flat mesh, a plate, passes:
 /// distances to a surface are well defined; all vertices at one point, or every triangle with its
-/// corners on one line, does not: it has no surface to measure to).
+/// corners on one line, does not: it has no surface to measure to); every coordinate within
+/// kMaxMeshCoordinate of the origin.
 /// @throws InputError("vertex 2 (of 3, counting from 0): expected finite coordinates, got (nan, 0, 0)") and the like;
 ///         the callers put the source (file, obstacle) in front.
 void checkMesh(const Mesh& mesh);
+
+/// The largest coordinate a mesh may have (m), after its scale: far past any robot cell (a mesh in
+/// micrometres read as metres, a scale of 1e10), where FCL's and qhull's arithmetic fails silently.
+inline constexpr double kMaxMeshCoordinate = 1e5;
 
 /// The check of a mesh's scale factors (URDF <mesh scale>, a scenario's `scale`, Mesh.load in
 /// Python): each finite and > 0. @throws InputError("scale y: expected a finite value > 0, got 0").
