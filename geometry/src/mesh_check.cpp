@@ -51,8 +51,8 @@ void checkMesh(const Mesh& mesh) {
     throw InputError("its " + std::to_string(n) + (n == 1 ? " vertex lies" : " vertices all lie") + " at one point (within 1e-09 m of " +
                      point(lo) + "): the mesh has no surface to measure distances to");
   }
-  // Twice a triangle's area with its edges divided by the bounding box's sides (no overflow near
-  // the double range; a zero area stays zero): 1e-12 is a sliver of 1e-12 rad.
+  // Twice a triangle's area with its edges divided by the bounding box's sides, so that the test
+  // does not depend on the mesh's size (a zero area stays zero): 1e-12 is a sliver of 1e-12 rad.
   const Eigen::Vector3d box = (hi - lo).cwiseMax(1e-300);
   double largest = 0.0;
   for (const Eigen::Vector3i& t : mesh.triangles) {
