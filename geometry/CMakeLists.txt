@@ -21,6 +21,7 @@ add_library(irk_geometry SHARED
   src/hull_distance.cpp
   src/fcl_bridge.cpp
   src/srdf.cpp
+  src/self_pairs.cpp
   src/proximity.cpp
 )
 irk_library(irk_geometry geometry)

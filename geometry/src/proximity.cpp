@@ -8,6 +8,7 @@
 #include "closest_points.hpp"
 #include "fcl_bridge.hpp"
 #include "irk/errors.hpp"
+#include "irk/geometry/self_pairs.hpp"
 #include "hull_distance.hpp"
 #include "voxel_index.hpp"
 #include "witness_ids.hpp"
@@ -64,6 +65,10 @@ void ProximityOptions::validate() const {
   if (!(capsules_volume_ratio > 1.0 && std::isfinite(capsules_volume_ratio))) {
     throw InputError("ProximityOptions.capsules_volume_ratio: expected a finite value > 1, got " +
                      formatNumber(capsules_volume_ratio));
+  }
+  if (!(self_collision_distance >= 0.0 && self_collision_distance <= 10.0)) {
+    throw InputError("ProximityOptions.self_collision_distance: expected a distance in [0, 10] m, got " +
+                     formatNumber(self_collision_distance));
   }
   if (cloud_sections < 1 || cloud_sections > 16) {
     throw InputError("ProximityOptions.cloud_sections: expected 1..16, got " + std::to_string(cloud_sections));
@@ -166,8 +171,11 @@ struct Proximity::Impl {
     }
   }
 
-  // Self pairs: bodies more than one joint apart, and not disabled.
+  // Self pairs: bodies more than one joint apart, and not disabled (given, or generated).
   void buildSelfPairs() {
+    if (options.self_collision && options.generate_disabled_pairs && options.disabled_pairs.empty()) {
+      options.disabled_pairs = pairNames(generateDisabledPairs(model, options));
+    }
     for (const auto& [a, b] : options.disabled_pairs) {
       for (const std::string& name : {a, b}) {
         if (model.linkIndex(name) < 0 &&
@@ -431,6 +439,9 @@ void Proximity::setCloud(int index, std::shared_ptr<const OccupancyMap> map) {
 const std::vector<LinkCapsule>& Proximity::capsules() const { return impl_->capsules; }
 const std::vector<Obstacle>& Proximity::obstacles() const { return impl_->obstacles; }
 const std::vector<std::pair<int, int>>& Proximity::selfPairs() const { return impl_->self_pairs; }
+const std::vector<std::pair<std::string, std::string>>& Proximity::disabledPairs() const {
+  return impl_->options.disabled_pairs;
+}
 const ProximityStats& Proximity::stats() const { return impl_->stats; }
 
 double queryCost(Proximity& proximity, const KinematicsData& data) {

@@ -1,14 +1,21 @@
-// SRDF files: the disable_collisions pairs (tinyxml2 stays in this file).
+// SRDF files: the disable_collisions pairs, read and written (tinyxml2 stays in this file).
 
 #include <tinyxml2.h>
+
+#include <algorithm>
 
 #include "irk/errors.hpp"
 #include "irk/files.hpp"
 #include "irk/geometry/proximity.hpp"
+#include "irk/geometry/self_pairs.hpp"
 
 namespace irk::geometry {
 
-std::vector<std::pair<std::string, std::string>> readSrdfDisabledPairs(const std::string& path) {
+namespace {
+
+// Each <disable_collisions> element of the file with its link names; `visit` sees the element too.
+template <typename Visit>
+std::vector<std::pair<std::string, std::string>> readPairs(const std::string& path, const Visit& visit) {
   const std::string text = readFileText(path, FileLimits::kUrdf, "an SRDF");
   tinyxml2::XMLDocument doc;
   if (doc.Parse(text.data(), text.size()) != tinyxml2::XML_SUCCESS) {
@@ -23,13 +30,63 @@ std::vector<std::pair<std::string, std::string>> readSrdfDisabledPairs(const std
     ++index;
     const char* a = e->Attribute("link1");
     const char* b = e->Attribute("link2");
-    if (!a || !b) {
-      throw InputError(path + ": <disable_collisions> #" + std::to_string(index) + " (line " +
-                       std::to_string(e->GetLineNum()) + "): expected attributes link1 and link2");
-    }
+    const std::string where = path + ": <disable_collisions> #" + std::to_string(index) + " (line " +
+                              std::to_string(e->GetLineNum()) + ")";
+    if (!a || !b) throw InputError(where + ": expected attributes link1 and link2");
+    visit(where, a);
+    visit(where, b);
     pairs.emplace_back(a, b);
   }
   return pairs;
+}
+
+// The text with &, <, > and " as XML entities (an attribute's value).
+std::string xmlEscaped(const std::string& text) {
+  std::string out;
+  for (const char c : text) {
+    switch (c) {
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+std::vector<std::pair<std::string, std::string>> readSrdfDisabledPairs(const std::string& path) {
+  return readPairs(path, [](const std::string&, const char*) {});
+}
+
+std::vector<std::pair<std::string, std::string>> readSrdfDisabledPairs(const std::string& path, const RobotModel& model) {
+  const auto& unmodelled = model.unmodelledLinks();
+  return readPairs(path, [&](const std::string& where, const char* name) {
+    if (model.linkIndex(name) < 0 && std::find(unmodelled.begin(), unmodelled.end(), name) == unmodelled.end()) {
+      throw InputError(where + ": no link '" + std::string(name) + "' in " + model.source());
+    }
+  });
+}
+
+std::string srdfText(const std::string& robot, const std::vector<DisabledPair>& pairs) {
+  std::string s = std::string(kSrdfMarker) + "\n<!-- The self-collision pairs irk skips, with MoveIt's reasons. -->\n";
+  s += "<robot name=\"" + xmlEscaped(robot) + "\">\n";
+  for (const DisabledPair& p : pairs) {
+    s += "  <disable_collisions link1=\"" + xmlEscaped(p.link1) + "\" link2=\"" + xmlEscaped(p.link2) + "\" reason=\"" +
+         to_string(p.reason) + "\"/>\n";
+  }
+  return s + "</robot>\n";
 }
 
 }  // namespace irk::geometry

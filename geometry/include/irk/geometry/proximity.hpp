@@ -55,6 +55,13 @@ struct ProximityOptions {
   bool self_collision = true;
   /// Link pairs never checked (for example an SRDF's disable_collisions).
   std::vector<std::pair<std::string, std::string>> disabled_pairs;
+  /// With self_collision and no disabled_pairs, the Proximity computes them as MoveIt's Setup
+  /// Assistant does (generateDisabledPairs, irk/geometry/self_pairs.hpp); false: every pair of
+  /// links more than one joint apart is checked.
+  bool generate_disabled_pairs = true;
+  /// For generateDisabledPairs: link shapes closer than this are "in collision" (m; d_S, the
+  /// distance inside which a row allows no approach; 0: touching).
+  double self_collision_distance = VpcmOptions{}.safety_distance;
   void validate() const;
 };
 
@@ -87,6 +94,8 @@ class Proximity {
   const std::vector<LinkCapsule>& capsules() const;
   const std::vector<Obstacle>& obstacles() const;
   const std::vector<std::pair<int, int>>& selfPairs() const;
+  /// The pairs skipped: options.disabled_pairs, or those generated (generate_disabled_pairs).
+  const std::vector<std::pair<std::string, std::string>>& disabledPairs() const;
   const ProximityStats& stats() const;
 
  private:
