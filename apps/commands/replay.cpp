@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <filesystem>
+#include <iostream>
 #include <limits>
 #include <map>
 #include <optional>
@@ -204,6 +205,7 @@ void runReplay(const ReplayArgs& args, std::ostream& out) {
   inputs.push_back(args.clouds);
   OutputFolder folder(args.output, "replay", args.force, inputs, checkRunSize(s, args.max_steps).bytes);
   for (const std::string& warning : s.warnings) out << "warning: " << warning << "\n";
+  for (const std::string& note : s.notes) std::cerr << "irk: " << note << "\n";
   out << "replaying " << frames.size() << " frames over " << fixed(frames.back().time, 3) << " s from "
       << args.clouds << "; maps older than " << fixed(stale_after, 3) << " s brake the arm\n";
   if (!unstamped.empty()) {

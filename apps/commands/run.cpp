@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iostream>
 #include <memory>
 #include <string>
 
@@ -21,6 +22,7 @@ void runScenario(const RunArgs& args, std::ostream& out) {
   OutputFolder folder(args.output, "run", args.force, s.inputs, size.bytes);
   // Once nothing refuses the run (a refused one prints its one error line only).
   for (const std::string& warning : s.warnings) out << "warning: " << warning << "\n";
+  for (const std::string& note : s.notes) std::cerr << "irk: " << note << "\n";
   RunHooks hooks;
   hooks.jobs = args.jobs;
   // Each further job measures with a proximity of its own (built from the same obstacles, so the same

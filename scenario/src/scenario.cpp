@@ -387,6 +387,27 @@ Eigen::VectorXd readInitialQ(const YamlMap& robot, const RobotModel& model) {
   return robot.vector("initial_q", model.numJoints());
 }
 
+// The self-collision pairs to skip: robot.srdf's, or those generateDisabledPairs computes (and
+// the lines that say how many and why).
+void readSelfPairs(Scenario& s, const YamlMap& robot, const std::string& srdf) {
+  if (!srdf.empty() && !s.proximity.self_collision) {
+    robot.fail("srdf", "'" + srdf + "' is only read with self_collision: true (its disabled pairs are for self-collision)");
+  }
+  if (!s.proximity.self_collision) return;
+  s.proximity.generate_disabled_pairs = false;
+  if (!srdf.empty()) {
+    try {
+      s.proximity.disabled_pairs = geometry::readSrdfDisabledPairs(srdf, *s.model);
+    } catch (const InputError& e) {
+      robot.fail("srdf", e.what());
+    }
+    return;
+  }
+  s.disabled_pairs = geometry::generateDisabledPairs(*s.model, s.proximity);
+  s.proximity.disabled_pairs = geometry::pairNames(s.disabled_pairs);
+  s.notes = geometry::disabledPairsReport(*s.model, s.disabled_pairs, s.proximity.self_collision_distance);
+}
+
 Scenario readScenarioFile(const std::string& path) {
   const YAML::Node root = loadYamlFile(path);
   YamlMap top(root, path, "");
@@ -415,6 +436,7 @@ Scenario readScenarioFile(const std::string& path) {
                                 robot.node("initial_q").Scalar() + "'");
   }
   s.initial_q = auto_start ? s.model->neutralConfiguration() : readInitialQ(robot, *s.model);
+  const std::string srdf = robot.has("srdf") ? robot.path("srdf") : "";
   // A start outside the limits is allowed: the joint bounds bring it back and say so.
   robot.rejectUnknown();
 
@@ -505,6 +527,8 @@ Scenario readScenarioFile(const std::string& path) {
   }
   s.proximity.query_distance = o.vpcm.reach();
   s.proximity.self_collision = top.boolean("self_collision", false);
+  s.proximity.self_collision_distance = o.vpcm.safety_distance;
+  readSelfPairs(s, robot, srdf);
   s.simulation.safety_distance = o.vpcm.safety_distance;
 
   if (top.has("baselines")) readBaselines(top.map("baselines"), s.baseline);

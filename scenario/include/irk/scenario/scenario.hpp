@@ -10,6 +10,7 @@
 
 #include "irk/baselines.hpp"
 #include "irk/geometry/proximity.hpp"
+#include "irk/geometry/self_pairs.hpp"
 #include "irk/sim.hpp"
 
 namespace irk {
@@ -34,6 +35,10 @@ struct Scenario {
   std::vector<std::string> inputs;
   /// What the reader noticed but allowed (a start off the trajectory's first pose): one line each.
   std::vector<std::string> warnings;
+  /// With self_collision and no robot.srdf: the pairs skipped, with their reasons
+  /// (generateDisabledPairs), and the lines that say how many and why (printed on stderr at load).
+  std::vector<geometry::DisabledPair> disabled_pairs;
+  std::vector<std::string> notes;
 };
 
 /// The range of controller.duration and --duration (s).
