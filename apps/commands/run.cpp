@@ -73,7 +73,7 @@ void simulateAndWrite(Scenario& s, const WitnessProvider& witnesses, OutputFolde
   }
 
   out << "\n" << padRight("method", 20) << padRight("pos err rms", 13) << padRight("pos err max", 13)
-      << padRight("clearance", 11) << padRight("max |qd|/lim", 14) << padRight("max |qdd|/lim", 15)
+      << padRight("clearance", 11) << padRight("self clr", 10) << padRight("max |qd|/lim", 14) << padRight("max |qdd|/lim", 15)
       << padRight("jerk max", 10) << padRight("reversals", 11) << "hard/relaxed/soft/brake   p50 us\n";
   const bool has_acceleration = s.model->accelerationLimits().array().isFinite().any();
   for (const SimulationResult& r : run.results) {
@@ -81,6 +81,7 @@ void simulateAndWrite(Scenario& s, const WitnessProvider& witnesses, OutputFolde
     out << padRight(r.method, 20) << padRight(fixed(m.position_error_rms, 5), 13)
         << padRight(fixed(m.position_error_max, 5), 13)
         << padRight(std::isfinite(m.min_clearance) ? fixed(m.min_clearance, 4) : "-", 11)
+        << padRight(std::isfinite(m.min_self_clearance) ? fixed(m.min_self_clearance, 4) : "-", 10)
         << padRight(fixed(m.max_velocity_ratio, 3), 14)
         << padRight(has_acceleration ? fixed(m.max_acceleration_ratio, 3) : "none", 15)
         << padRight(m.steps_after_settle > 0 ? fixed(m.jerk_max_after_settle, 0) : "-", 10)

@@ -71,6 +71,7 @@ MetricsAccumulator::MetricsAccumulator(const RobotModel& model, double dt, doubl
   const std::size_t num_links = model.links().size();
   m_.min_clearance = kInf;
   m_.min_clearance_per_link.assign(num_links, kInf);
+  m_.min_self_clearance = kInf;
   m_.min_joint_range_margin = kInf;
   m_.sigma_min = kInf;
   m_.max_velocity_excess = -kInf;
@@ -84,8 +85,17 @@ void MetricsAccumulator::addCommand(const StepResult& r, const Eigen::Ref<const 
                                     const std::vector<Witness>& witnesses) {
   const int num_links = static_cast<int>(link_clearance_.size());
   std::fill(link_clearance_.begin(), link_clearance_.end(), kInf);
+  self_clearance_ = kInf;
   for (const Witness& w : witnesses) {
-    if (w.link >= 0 && w.link < num_links) link_clearance_[w.link] = std::min(link_clearance_[w.link], w.distance);
+    if (w.other_link >= 0) {  // a pair of links: self clearance, not an obstacle's
+      self_clearance_ = std::min(self_clearance_, w.distance);
+      if (w.distance < m_.min_self_clearance) {
+        m_.min_self_clearance = w.distance;
+        m_.min_self_clearance_link = w.link, m_.min_self_clearance_other = w.other_link;
+      }
+    } else if (w.link >= 0 && w.link < num_links) {
+      link_clearance_[w.link] = std::min(link_clearance_[w.link], w.distance);
+    }
   }
   for (int l = 0; l < num_links; ++l) {
     m_.min_clearance_per_link[l] = std::min(m_.min_clearance_per_link[l], link_clearance_[l]);
@@ -258,6 +268,7 @@ SimulationResult simulate(const RobotModel& model, VelocityController& controlle
       row.sigma_min = r.sigma_min;
       row.min_distance = r.min_distance;
       row.link_clearance = metrics.linkClearance();
+      row.self_clearance = metrics.selfClearance();
       row.rung = r.rung;
       row.status = r.status;
       row.binding = r.binding;

@@ -311,7 +311,10 @@ std::vector<std::string> writeFigures(const FigureInput& in, const fs::path& fol
     }
     if (std::isfinite(d)) nearest.emplace_back(d, l);
   }
-  if (!nearest.empty()) {
+  const bool self = std::any_of(results.begin(), results.end(), [](const SimulationResult& r) {
+    return std::any_of(r.log.begin(), r.log.end(), [](const LogRow& row) { return std::isfinite(row.self_clearance); });
+  });
+  if (!nearest.empty() || self) {
     std::sort(nearest.begin(), nearest.end());
     nearest.resize(std::min<std::size_t>(nearest.size(), 6));
     Chart clearance{title + "clearance per link (dashed: d_S)", "t [s]", {}};
@@ -320,6 +323,11 @@ std::vector<std::string> writeFigures(const FigureInput& in, const fs::path& fol
       Panel p = panelOf(results, model.links()[static_cast<std::size_t>(l)].name + " m", [l](const LogRow& row) {
         return static_cast<std::size_t>(l) < row.link_clearance.size() ? row.link_clearance[static_cast<std::size_t>(l)] : kInf;
       });
+      p.series.push_back(level(results, in.safety_distance, {200, 40, 50}));
+      clearance.panels.push_back(std::move(p));
+    }
+    if (self) {  // the links' distance to each other, apart from the obstacles'
+      Panel p = panelOf(results, "self (nearest link pair) m", [](const LogRow& row) { return row.self_clearance; });
       p.series.push_back(level(results, in.safety_distance, {200, 40, 50}));
       clearance.panels.push_back(std::move(p));
     }

@@ -219,6 +219,13 @@ nlohmann::json metricsJson(const Metrics& m, const RobotModel& model) {
     if (std::isfinite(m.min_clearance_per_link[l])) per_link[model.links()[l].name] = m.min_clearance_per_link[l];
   }
   j["min_clearance_per_link"] = per_link;
+  // The links' distances to each other (self-collision), apart from those to the obstacles.
+  j["min_self_clearance"] = finite(m.min_self_clearance);
+  j["min_self_clearance_pair"] =
+      m.min_self_clearance_link >= 0
+          ? nlohmann::json::array({model.links()[static_cast<std::size_t>(m.min_self_clearance_link)].name,
+                                   model.links()[static_cast<std::size_t>(m.min_self_clearance_other)].name})
+          : nlohmann::json(nullptr);
   j["max_penetration_of_safety_distance"] = m.max_penetration_of_safety;
   j["max_velocity_ratio"] = m.max_velocity_ratio;
   // null when no joint has an acceleration (jerk) limit: there is no ratio to report

@@ -79,7 +79,8 @@ struct LogRow {
   double position_error = 0.0, orientation_error = 0.0;
   double sigma_min = 0.0;
   double min_distance = 0.0;              ///< Over all witnesses (inf when none).
-  std::vector<double> link_clearance;     ///< Per model link (inf when none).
+  std::vector<double> link_clearance;     ///< Per model link, to the obstacles (inf when none).
+  double self_clearance = 0.0;            ///< Nearest pair of links (self-collision; inf when none).
   Rung rung = Rung::kHard;
   StepStatus status = StepStatus::kOk;
   unsigned binding = 0;
@@ -95,8 +96,12 @@ struct Metrics {
   double position_error_max_after_settle = 0, orientation_error_max_after_settle = 0;
   double position_error_rms_after_settle = 0, orientation_error_rms_after_settle = 0;
   std::int64_t steps_after_settle = 0;      ///< Steps at t >= settle_time (the maxima above are over these).
-  double min_clearance = 0;                 ///< Over the run (inf without obstacles).
+  double min_clearance = 0;                 ///< Link to obstacle, over the run (inf without obstacles).
   std::vector<double> min_clearance_per_link;
+  /// Link to link (self-collision pairs), over the run (inf without one within reach), and the
+  /// pair's model links where it was smallest (−1 without one).
+  double min_self_clearance = 0;
+  int min_self_clearance_link = -1, min_self_clearance_other = -1;
   double max_penetration_of_safety = 0;     ///< max(d_S − d, 0).
   double max_velocity_ratio = 0;            ///< max |q̇_i| / q̇_max_i.
   double max_acceleration_ratio = 0;        ///< max |q̈_i| / q̈_max_i (finite limits only).
@@ -141,8 +146,10 @@ class MetricsAccumulator {
   void addTracking(double t, double position_error, double orientation_error);
   /// The configuration after integrating the command: position limits and range margins.
   void addState(const Eigen::Ref<const Eigen::VectorXd>& q);
-  /// Per model link, the clearance of the last addCommand (inf without a witness).
+  /// Per model link, the obstacle clearance of the last addCommand (inf without a witness).
   const std::vector<double>& linkClearance() const { return link_clearance_; }
+  /// The nearest self-collision pair's distance at the last addCommand (inf without one).
+  double selfClearance() const { return self_clearance_; }
   /// The metrics over the steps added so far.
   Metrics finish() const;
 
@@ -151,6 +158,7 @@ class MetricsAccumulator {
   double dt_, safety_distance_, settle_time_;
   Metrics m_;
   std::vector<double> link_clearance_;
+  double self_clearance_ = 0.0;
   TimeHistogram solve_times_;
   double pos_sq_ = 0, ori_sq_ = 0, pos_sq_settled_ = 0, ori_sq_settled_ = 0, jerk_sq_ = 0, jerk_sq_settled_ = 0;
   std::int64_t commands_ = 0, tracked_ = 0, jerk_count_ = 0, jerk_count_settled_ = 0;
