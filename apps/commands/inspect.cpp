@@ -8,6 +8,7 @@
 #include "irk/errors.hpp"
 #include "irk/geometry/link_meshes.hpp"
 #include "irk/geometry/proximity.hpp"
+#include "irk/geometry/self_pairs.hpp"
 #include "irk/geometry/shapes.hpp"
 #include "irk/kinematics.hpp"
 #include "irk/model.hpp"
@@ -121,6 +122,40 @@ std::string describe(const CollisionElement& c) {
   return s.str();
 }
 
+// The self-collision pairs skipped: the SRDF's, or those generated (with their reasons), and the
+// SRDF written when asked.
+std::string selfPairsSection(const InspectArgs& args, const RobotModel& model, geometry::LinkGeometry kind,
+                             const std::optional<OutputFile>& srdf_out) {
+  std::ostringstream s;
+  if (!args.srdf.empty()) {
+    const auto pairs = geometry::readSrdfDisabledPairs(args.srdf, model);
+    s << "\nself-collision pairs skipped: " << pairs.size() << " from " << args.srdf << "\n";
+    for (const auto& [a, b] : pairs) s << "  " << padRight(a, 28) << b << "\n";
+    return s.str();
+  }
+  geometry::ProximityOptions options;
+  options.link_geometry = kind;
+  if (args.safety_distance) options.self_collision_distance = *args.safety_distance;
+  try {
+    options.validate();
+  } catch (const InputError& e) {
+    throw InputError("--safety-distance: " + std::string(e.what()));
+  }
+  const std::vector<geometry::DisabledPair> pairs = geometry::generateDisabledPairs(model, options);
+  s << "\n";
+  for (const std::string& line : geometry::disabledPairsReport(model, pairs, options.self_collision_distance)) {
+    s << line << "\n";
+  }
+  for (const geometry::DisabledPair& p : pairs) {
+    s << "  " << padRight(p.link1, 28) << padRight(p.link2, 28) << geometry::to_string(p.reason) << "\n";
+  }
+  if (srdf_out) {
+    srdf_out->write(geometry::srdfText(model.name(), pairs));
+    s << "wrote " << srdf_out->target().string() << " (" << pairs.size() << " disable_collisions)\n";
+  }
+  return s.str();
+}
+
 }  // namespace
 
 void runInspect(const InspectArgs& args, std::ostream& out) {
@@ -137,6 +172,14 @@ void runInspect(const InspectArgs& args, std::ostream& out) {
     inputs.push_back(args.urdf);
     if (!args.limits_file.empty()) inputs.push_back(args.limits_file);
     html.emplace(args.html, "--html", kViewMarker, args.force, inputs);
+  }
+  std::optional<OutputFile> srdf_out;
+  if (!args.write_srdf.empty()) {
+    if (!args.srdf.empty()) throw InputError("--write-srdf " + args.write_srdf + ": not with --srdf (it writes the generated pairs)");
+    std::vector<std::string> inputs = meshFiles(model);
+    inputs.push_back(args.urdf);
+    if (!args.limits_file.empty()) inputs.push_back(args.limits_file);
+    srdf_out.emplace(args.write_srdf, "--write-srdf", geometry::kSrdfMarker, args.force, inputs);
   }
 
   Eigen::VectorXd q = model.neutralConfiguration();
@@ -222,6 +265,7 @@ void runInspect(const InspectArgs& args, std::ostream& out) {
     s << largeMeshNotes(links[first.link], kind);
     k += static_cast<std::size_t>(first.parts);
   }
+  s << selfPairsSection(args, model, kind, srdf_out);
 
   KinematicsData data(model);
   forwardKinematics(model, data, q);

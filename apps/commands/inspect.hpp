@@ -1,6 +1,7 @@
 #pragma once
 // `irk inspect`: a robot's chain, limits, collision elements and tip kinematics at q.
 
+#include <optional>
 #include <ostream>
 #include <string>
 
@@ -15,7 +16,11 @@ struct InspectArgs {
   bool jacobian = false;    ///< Also print the tip Jacobian and its singular values.
   std::string link_geometry = "capsule";  ///< capsule | capsules | convex | mesh: the shapes listed.
   std::string html;         ///< Also write the viewer of the robot at q to this file; empty: none.
-  bool force = false;       ///< Replace an existing html file that irk wrote.
+  bool force = false;       ///< Replace an existing html (or --write-srdf) file that irk wrote.
+  std::string srdf;         ///< An SRDF whose disabled pairs are listed; empty: the generated ones.
+  std::string write_srdf;   ///< Also write the generated disabled pairs as an SRDF; empty: none.
+  /// "In collision" for the generated pairs (m; d_S); empty: VpcmOptions' default.
+  std::optional<double> safety_distance;
 };
 
 /// Writes the report to `out` only once all of it is computed.

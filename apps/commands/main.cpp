@@ -100,7 +100,16 @@ int main(int argc, char** argv) {
                         "Also print the tip Jacobian and its singular values");
   inspect_cmd->add_option("--html", inspect.html,
                           "Also write a 3-D view of the robot at q (its collision shapes and link frames) to this file");
-  inspect_cmd->add_flag("--force", inspect.force, "Replace an existing --html file that irk wrote (never anything else)");
+  inspect_cmd->add_option("--srdf", inspect.srdf,
+                          "An SRDF whose disable_collisions to list (default: the pairs irk computes as MoveIt's "
+                          "Setup Assistant does)");
+  inspect_cmd->add_option("--write-srdf", inspect.write_srdf,
+                          "Also write the computed self-collision pairs to skip to this SRDF file");
+  inspect_cmd->add_option_function<double>(
+      "--safety-distance", [&inspect](double d) { inspect.safety_distance = d; },
+      "Closer than this (m, d_S) counts as in collision for the computed pairs (default 0.2, the default d_S)");
+  inspect_cmd->add_flag("--force", inspect.force,
+                        "Replace an existing --html or --write-srdf file that irk wrote (never anything else)");
 
   const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   irk::apps::RunArgs run;

@@ -255,7 +255,7 @@ bool fileHasMarker(const fs::path& path, const std::string& marker) {
   std::stringstream buffer;
   buffer << f.rdbuf();
   const std::string text = buffer.str();
-  if (marker.rfind('#', 0) == 0) {  // the start of the first line
+  if (marker.rfind('#', 0) == 0 || marker.rfind("<!--", 0) == 0) {  // the start of the first line
     const std::string first = text.substr(0, text.find('\n'));
     return first.rfind(marker, 0) == 0 &&
            (first.size() == marker.size() || first[marker.size()] == ' ' || first[marker.size()] == '\r');

@@ -107,7 +107,7 @@ class OutputFolder {
 
 /// An output file, written whole by write(): to a temporary file beside it, then renamed over the
 /// target in one step. An existing file is replaced only when `force` is set and it holds
-/// `marker` where irk puts it: a marker starting with `#` is the start of the first line (followed
+/// `marker` where irk puts it: a marker starting with `#` (or `<!--`, an XML file's) is the start of the first line (followed
 /// by the line's end or a space); a marker `"key": "value"` is a member of the file's top-level
 /// JSON object or, for an HTML page, of the JSON object in its `<script id="irk-data">` element.
 /// The constructor takes the lock and makes every check (and tries a temporary file).
