@@ -7,6 +7,7 @@
 #include "irk/geometry/occupancy_map.hpp"
 #include "irk/geometry/point_cloud.hpp"
 #include "irk/geometry/proximity.hpp"
+#include "irk/geometry/self_pairs.hpp"
 #include "irk/geometry/shapes.hpp"
 #include "irk/kinematics.hpp"
 #include "irk/scenario/checks.hpp"
@@ -345,9 +346,24 @@ void bindGeometry(py::module_& m) {
       .def_readwrite("cloud_query", &ProximityOptions::cloud_query)
       .def_readwrite("self_collision", &ProximityOptions::self_collision)
       .def_readwrite("disabled_pairs", &ProximityOptions::disabled_pairs)
+      .def_readwrite("generate_disabled_pairs", &ProximityOptions::generate_disabled_pairs,
+                     "With self_collision and no disabled_pairs, compute them as a scenario file without robot.srdf\n"
+                     "does (generate_disabled_pairs()); False: every pair more than one joint apart is checked.")
+      .def_readwrite("self_collision_distance", &ProximityOptions::self_collision_distance,
+                     "Closer than this (m) is 'in collision' for the computed pairs: set it to vpcm.safety_distance.")
       .def("validate", &ProximityOptions::validate, "Raises InputError naming the field when a value is out of range.");
   m.def("read_srdf_disabled_pairs", [](const py::object& path) { return readSrdfDisabledPairs(pathArg(path)); },
         py::arg("path"), "The disable_collisions pairs of an SRDF file.");
+  m.def(
+      "generate_disabled_pairs",
+      [](const RobotModel& model, const ProximityOptions& options) {
+        std::vector<std::tuple<std::string, std::string, std::string>> out;
+        for (const DisabledPair& p : generateDisabledPairs(model, options)) out.emplace_back(p.link1, p.link2, to_string(p.reason));
+        return out;
+      },
+      py::arg("model"), py::arg("options") = ProximityOptions{},
+      "The self-collision pairs to skip as (link1, link2, reason), reason Adjacent, Default, Always or Never:\n"
+      "what a scenario without robot.srdf and a Proximity without disabled_pairs use (the same function).");
 
   py::class_<Capsule>(m, "Capsule", "The points within radius of the segment [a, b].")
       .def_readonly("a", &Capsule::a)
@@ -406,6 +422,8 @@ void bindGeometry(py::module_& m) {
       .def_property_readonly("capsules", [](const PyProximity& p) { return p.proximity.capsules(); })
       .def_property_readonly("obstacles", [](const PyProximity& p) { return p.proximity.obstacles(); })
       .def_property_readonly("self_pairs", [](const PyProximity& p) { return p.proximity.selfPairs(); })
+      .def_property_readonly("disabled_pairs", [](const PyProximity& p) { return p.proximity.disabledPairs(); },
+                             "The pairs skipped: options.disabled_pairs, or those computed.")
       .def_property_readonly("stats", [](const PyProximity& p) { return p.proximity.stats(); });
 
   m.def("link_capsules", &linkCapsules, py::arg("model"), "One capsule per link that has collision geometry.");

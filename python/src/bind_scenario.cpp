@@ -351,6 +351,8 @@ void bindScenario(py::module_& m) {
              checkObstacles(obstacles);
              s->obstacles = std::move(obstacles);
              s->proximity = proximity;
+             // Pairs computed when none are given: "in collision" is closer than the controller's d_S, as in a file.
+             s->proximity.self_collision_distance = controller.vpcm.safety_distance;
              if (duration != 0.0) requireArg("duration", durationProblem(duration));
              s->simulation.duration = duration;
              requireArg("settle_time", settleTimeProblem(settle_time, runDuration(*s)));
@@ -434,6 +436,9 @@ void bindScenario(py::module_& m) {
           })
       .def_readonly("inputs", &Scenario::inputs, "Every file the scenario made irk read.")
       .def_readonly("warnings", &Scenario::warnings, "What the reader noticed but allowed.")
+      .def_readonly("notes", &Scenario::notes,
+                    "With self_collision and no robot.srdf: how many link pairs were disabled and why (as irk run\n"
+                    "prints on stderr).")
       .def("log_columns", [](const Scenario& s) { return logColumns(*s.model); }, "The CSV's column names.")
       .def("current_parameters", [](const Scenario& s) { return currentParameters(s); },
            "The scenario's value of each tunable parameter.")

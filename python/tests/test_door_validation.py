@@ -317,7 +317,7 @@ NO_BAD_VALUE = {
     ("ControllerOptions", "vpcm"), ("ControllerOptions", "qp"), ("ControllerOptions", "warm_start"),
     ("JointBoundOptions", "braking"), ("OtmmOptions", "enabled"), ("VpcmOptions", "enabled"), ("VpcmOptions", "law"),
     ("ProximityOptions", "link_geometry"), ("ProximityOptions", "cloud_query"), ("ProximityOptions", "self_collision"),
-    ("ProximityOptions", "disabled_pairs"), ("TaskOptions", "axes"), ("TaskAxes", "enabled"),
+    ("ProximityOptions", "disabled_pairs"), ("ProximityOptions", "generate_disabled_pairs"), ("TaskOptions", "axes"), ("TaskAxes", "enabled"),
     ("Scenario", "name"), ("Scenario", "controller"), ("Scenario", "baseline"), ("Scenario", "proximity"),
     ("SimulationOptions", "form"), ("Witness", "pair_id"),
 }
@@ -347,7 +347,7 @@ SETTER_BAD = {
                     "orientation_gain": BAD_NUMBERS + [-1.0]},
     "ProximityOptions": {"max_capsules_per_link": [0, -1], "capsules_volume_ratio": BAD_NUMBERS + [0.0, -1.0],
                          "query_distance": [NAN, -1.0], "cloud_sections": [0, -1],
-                         "cloud_thinning": BAD_NUMBERS + [2.0]},
+                         "cloud_thinning": BAD_NUMBERS + [2.0], "self_collision_distance": BAD_NUMBERS + [-1.0, 11.0]},
     "TaskReference": {"pose": BAD_POSE, "twist": [[NAN] + [0] * 5, [0] * 5 + [INF], [0] * 5, [0] * 7]},
     "Witness": {"link": [-1, 99], "other_link": [-2, 99], "p_link_W": BAD_VECTOR3, "p_obstacle_W": BAD_VECTOR3,
                 "normal_W": BAD_VECTOR3 + [[0, 0, 0], [0.5, 0, 0]], "distance": BAD_NUMBERS,

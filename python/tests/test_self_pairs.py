@@ -1,0 +1,48 @@
+"""Self-collision pairs from Python: a scenario file without robot.srdf, a Proximity without
+disabled_pairs and generate_disabled_pairs() skip the same pairs (one C++ function), and an SRDF
+the file names replaces them."""
+
+import irk
+
+
+def scenario_text(project, extra_robot=""):
+    irk7 = project / "robots/irk7"
+    return f"""robot:
+  urdf: {irk7 / 'irk7.urdf'}
+  tip: irk7_tool0
+  joint_limits: {irk7 / 'joint_limits.yaml'}
+{extra_robot}task:
+  axes: [x, y, z]
+  trajectory: {{type: circle, center: [0.3, 0.0, 0.9], radius: 0.05, period: 4}}
+controller:
+  duration: 0.01
+  safety_distance: 0.05
+self_collision: true
+"""
+
+
+def test_the_file_the_proximity_and_the_function_skip_the_same_pairs(project, tmp_path):
+    path = tmp_path / "s.yaml"
+    path.write_text(scenario_text(project))
+    s = irk.Scenario.load(path)
+    assert s.notes and "link pairs of" in s.notes[0] and len(s.notes) == 5
+    options = irk.ProximityOptions()
+    options.self_collision_distance = 0.05
+    generated = irk.generate_disabled_pairs(s.model, options)
+    assert [(a, b) for a, b, _ in generated] == s.proximity.disabled_pairs
+    assert {r for _, _, r in generated} <= {"Adjacent", "Default", "Always", "Never"}
+    assert irk.Proximity(s.model, [], options).disabled_pairs == s.proximity.disabled_pairs
+    # A scenario built in Python computes them with its controller's d_S, as the file does.
+    controller = irk.ControllerOptions()
+    controller.vpcm.safety_distance = 0.05
+    built = irk.Scenario(s.model, s.trajectory, controller=controller)
+    assert built.proximity.self_collision_distance == 0.05
+
+
+def test_a_named_srdf_replaces_the_computed_pairs(project, tmp_path):
+    (tmp_path / "irk7.srdf").write_text('<robot name="irk7"><disable_collisions link1="irk7_link1" link2="irk7_link3"/></robot>')
+    path = tmp_path / "s.yaml"
+    path.write_text(scenario_text(project, "  srdf: irk7.srdf\n"))
+    s = irk.Scenario.load(path)
+    assert s.proximity.disabled_pairs == [("irk7_link1", "irk7_link3")]
+    assert not s.notes
