@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <cmath>
 #include <fstream>
 
 #include "irk/errors.hpp"
@@ -131,6 +132,43 @@ TEST_F(Column, AnSrdfLinkTheModelDoesNotKnowIsAnErrorNamingFileLineAndLink) {
     EXPECT_THAT(e.what(), HasSubstr("#2 (line 3)"));
     EXPECT_THAT(e.what(), HasSubstr("no link 'elbow'"));
   }
+}
+
+TEST_F(Column, ADefaultConfigurationOfAnotherSizeOrWithANaNIsAnErrorNamingIt) {
+  options.default_configuration = Eigen::VectorXd::Zero(3);
+  EXPECT_THROW(generateDisabledPairs(model, options), InputError);
+  options.default_configuration = Eigen::VectorXd::Zero(4);
+  options.default_configuration[1] = std::nan("");
+  try {
+    generateDisabledPairs(model, options);
+    FAIL() << "accepted";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("ProximityOptions.default_configuration"));
+  }
+}
+
+// The UR5 of shared_ur5_circle starts with its forearm 36 mm from wrist_3 (d_S 5 cm): "default" is
+// the start (the scenario's initial_q), where the neutral configuration has them apart, so that no
+// pair is inside d_S when the run begins.
+TEST(SelfPairs, TheDefaultConfigurationIsTheStartGiven) {
+  IRK_REQUIRE_SHARED();
+  ModelOptions mo;
+  mo.tip_link = "tool0";
+  const RobotModel ur5 = RobotModel::fromUrdfFile(test::sharedDir() + "/robots/ur5/ur5_robot.urdf", mo);
+  ProximityOptions options;
+  options.self_collision_distance = 0.05;
+  EXPECT_FALSE(disabled(generateDisabledPairs(ur5, options), "forearm_link", "wrist_3_link"));
+  Eigen::VectorXd start(6);
+  start << 0, -1.2, 1.4, -1.8, -1.57, 0;
+  options.default_configuration = start;
+  const std::vector<DisabledPair> pairs = generateDisabledPairs(ur5, options);
+  EXPECT_EQ(reasonOf(pairs, "forearm_link", "wrist_3_link"), DisableReason::kDefault);
+  Proximity proximity(ur5, {}, options);
+  KinematicsData data(ur5);
+  forwardKinematics(ur5, data, start);
+  std::vector<Witness> out;
+  proximity.compute(data, 0.0, out);
+  for (const Witness& w : out) EXPECT_GE(w.distance, 0.05) << ur5.links()[w.link].name << " / " << ur5.links()[w.other_link].name;
 }
 
 // The shared Panda with self_collision on and no SRDF: before, link pairs inside d_S at every

@@ -124,8 +124,8 @@ std::string describe(const CollisionElement& c) {
 
 // The self-collision pairs skipped: the SRDF's, or those generated (with their reasons), and the
 // SRDF written when asked.
-std::string selfPairsSection(const InspectArgs& args, const RobotModel& model, geometry::LinkGeometry kind,
-                             const std::optional<OutputFile>& srdf_out) {
+std::string selfPairsSection(const InspectArgs& args, const RobotModel& model, const Eigen::VectorXd& q,
+                             geometry::LinkGeometry kind, const std::optional<OutputFile>& srdf_out) {
   std::ostringstream s;
   if (!args.srdf.empty()) {
     const auto pairs = geometry::readSrdfDisabledPairs(args.srdf, model);
@@ -135,6 +135,7 @@ std::string selfPairsSection(const InspectArgs& args, const RobotModel& model, g
   }
   geometry::ProximityOptions options;
   options.link_geometry = kind;
+  options.default_configuration = q;
   if (args.safety_distance) options.self_collision_distance = *args.safety_distance;
   try {
     options.validate();
@@ -265,7 +266,8 @@ void runInspect(const InspectArgs& args, std::ostream& out) {
     s << largeMeshNotes(links[first.link], kind);
     k += static_cast<std::size_t>(first.parts);
   }
-  s << selfPairsSection(args, model, kind, srdf_out);
+
+  s << selfPairsSection(args, model, q, kind, srdf_out);
 
   KinematicsData data(model);
   forwardKinematics(model, data, q);

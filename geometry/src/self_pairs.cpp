@@ -63,6 +63,18 @@ void closePairs(const RobotModel& model, Proximity& proximity, KinematicsData& d
   }
 }
 
+// The configuration of the "default" reason: the options', or the neutral one.
+Eigen::VectorXd defaultConfiguration(const RobotModel& model, const ProximityOptions& options) {
+  const Eigen::VectorXd& q = options.default_configuration;
+  if (q.size() == 0) return model.neutralConfiguration();
+  if (q.size() != model.numJoints() || !q.allFinite()) {
+    throw InputError("ProximityOptions.default_configuration: expected " + std::to_string(model.numJoints()) +
+                     " finite values (or none: the neutral configuration), got " + std::to_string(q.size()) +
+                     (q.allFinite() ? "" : " with a NaN or an infinity"));
+  }
+  return q;
+}
+
 }  // namespace
 
 const char* to_string(DisableReason reason) {
@@ -85,6 +97,7 @@ int linkPairCount(const RobotModel& model) {
 }
 
 std::vector<DisabledPair> generateDisabledPairs(const RobotModel& model, const ProximityOptions& options) {
+  const Eigen::VectorXd q_default = defaultConfiguration(model, options);
   const std::vector<int> shaped = shapedLinks(model);
   ProximityOptions sampling = options;
   sampling.self_collision = true;
@@ -97,7 +110,7 @@ std::vector<DisabledPair> generateDisabledPairs(const RobotModel& model, const P
   std::vector<Witness> witnesses;
   const std::size_t n = model.links().size();
   std::vector<char> close(n * n, 0), at_default;
-  closePairs(model, proximity, data, model.neutralConfiguration(), options.self_collision_distance, witnesses, close);
+  closePairs(model, proximity, data, q_default, options.self_collision_distance, witnesses, close);
   at_default = close;
   std::vector<int> counts(n * n, 0);
   std::mt19937_64 rng(kDisabledPairSeed);
@@ -146,7 +159,7 @@ std::vector<std::string> disabledPairsReport(const RobotModel& model, const std:
           model.name() + " disabled, " + std::to_string(total - static_cast<int>(pairs.size())) +
           " checked (no robot.srdf: computed as MoveIt's Setup Assistant does)",
       "  adjacent: " + count(DisableReason::kAdjacent) + " (one body, or no link with geometry between them)",
-      "  default: " + count(DisableReason::kDefault) + " (closer than " + d + " at the neutral configuration)",
+      "  default: " + count(DisableReason::kDefault) + " (closer than " + d + " at the start: the scenario's initial_q, inspect's --q)",
       "  always: " + count(DisableReason::kAlways) + " (closer than " + d + " in at least " +
           formatNumber(100.0 * kAlwaysFraction) + " % of " + std::to_string(kDisabledPairSamples) +
           " random configurations, seed " + std::to_string(kDisabledPairSeed) + ")",

@@ -351,6 +351,9 @@ void bindGeometry(py::module_& m) {
                      "does (generate_disabled_pairs()); False: every pair more than one joint apart is checked.")
       .def_readwrite("self_collision_distance", &ProximityOptions::self_collision_distance,
                      "Closer than this (m) is 'in collision' for the computed pairs: set it to vpcm.safety_distance.")
+      .def_readwrite("default_configuration", &ProximityOptions::default_configuration,
+                     "Where a pair closer than self_collision_distance is disabled as 'Default' (a scenario's\n"
+                     "initial_q; empty: the neutral configuration).")
       .def("validate", &ProximityOptions::validate, "Raises InputError naming the field when a value is out of range.");
   m.def("read_srdf_disabled_pairs", [](const py::object& path) { return readSrdfDisabledPairs(pathArg(path)); },
         py::arg("path"), "The disable_collisions pairs of an SRDF file.");

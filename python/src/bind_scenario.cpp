@@ -351,8 +351,10 @@ void bindScenario(py::module_& m) {
              checkObstacles(obstacles);
              s->obstacles = std::move(obstacles);
              s->proximity = proximity;
-             // Pairs computed when none are given: "in collision" is closer than the controller's d_S, as in a file.
+             // Pairs computed when none are given: "in collision" is closer than the controller's d_S, "default"
+             // at initial_q, as in a file.
              s->proximity.self_collision_distance = controller.vpcm.safety_distance;
+             if (s->proximity.default_configuration.size() == 0) s->proximity.default_configuration = s->initial_q;
              if (duration != 0.0) requireArg("duration", durationProblem(duration));
              s->simulation.duration = duration;
              requireArg("settle_time", settleTimeProblem(settle_time, runDuration(*s)));

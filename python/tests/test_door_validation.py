@@ -317,7 +317,8 @@ NO_BAD_VALUE = {
     ("ControllerOptions", "vpcm"), ("ControllerOptions", "qp"), ("ControllerOptions", "warm_start"),
     ("JointBoundOptions", "braking"), ("OtmmOptions", "enabled"), ("VpcmOptions", "enabled"), ("VpcmOptions", "law"),
     ("ProximityOptions", "link_geometry"), ("ProximityOptions", "cloud_query"), ("ProximityOptions", "self_collision"),
-    ("ProximityOptions", "disabled_pairs"), ("ProximityOptions", "generate_disabled_pairs"), ("TaskOptions", "axes"), ("TaskAxes", "enabled"),
+    ("ProximityOptions", "disabled_pairs"), ("ProximityOptions", "generate_disabled_pairs"),
+    ("ProximityOptions", "default_configuration"), ("TaskOptions", "axes"), ("TaskAxes", "enabled"),
     ("Scenario", "name"), ("Scenario", "controller"), ("Scenario", "baseline"), ("Scenario", "proximity"),
     ("SimulationOptions", "form"), ("Witness", "pair_id"),
 }

@@ -37,6 +37,7 @@ def test_the_file_the_proximity_and_the_function_skip_the_same_pairs(project, tm
     controller.vpcm.safety_distance = 0.05
     built = irk.Scenario(s.model, s.trajectory, controller=controller)
     assert built.proximity.self_collision_distance == 0.05
+    assert list(built.proximity.default_configuration) == list(built.initial_q)
 
 
 def test_a_named_srdf_replaces_the_computed_pairs(project, tmp_path):

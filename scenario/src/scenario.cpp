@@ -403,6 +403,7 @@ void readSelfPairs(Scenario& s, const YamlMap& robot, const std::string& srdf) {
     }
     return;
   }
+  s.proximity.default_configuration = s.initial_q;  // a pair inside d_S at the start would hold the task all run
   s.disabled_pairs = geometry::generateDisabledPairs(*s.model, s.proximity);
   s.proximity.disabled_pairs = geometry::pairNames(s.disabled_pairs);
   s.notes = geometry::disabledPairsReport(*s.model, s.disabled_pairs, s.proximity.self_collision_distance);

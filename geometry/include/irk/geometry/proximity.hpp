@@ -62,6 +62,9 @@ struct ProximityOptions {
   /// For generateDisabledPairs: link shapes closer than this are "in collision" (m; d_S, the
   /// distance inside which a row allows no approach; 0: touching).
   double self_collision_distance = VpcmOptions{}.safety_distance;
+  /// For generateDisabledPairs: the "default" configuration, where a pair closer than
+  /// self_collision_distance is disabled (a scenario's initial_q; empty: the neutral configuration).
+  Eigen::VectorXd default_configuration;
   void validate() const;
 };
 

@@ -18,7 +18,7 @@ namespace irk::geometry {
 /// Why a link pair is skipped (MoveIt's reason attribute of <disable_collisions>).
 enum class DisableReason {
   kAdjacent,  ///< Links on one body, or on bodies with no link of collision geometry between them.
-  kDefault,   ///< Closer than the threshold at the neutral configuration (RobotModel::neutralConfiguration).
+  kDefault,   ///< Closer than the threshold at options.default_configuration (empty: the neutral one).
   kAlways,    ///< Closer than the threshold in at least kAlwaysFraction of the samples.
   kNever,     ///< Never closer than the threshold in any sample.
 };
@@ -41,6 +41,7 @@ inline constexpr double kAlwaysFraction = 0.95;
 /// The pairs of links with collision geometry to skip, each with its reason (first that applies,
 /// in the order of DisableReason). "In collision" is "the link shapes of the self rows (the link
 /// capsules) closer than options.self_collision_distance" (d_S). Ordered by link index.
+/// @throws InputError when options.default_configuration is not empty, finite and of the model's size.
 std::vector<DisabledPair> generateDisabledPairs(const RobotModel& model, const ProximityOptions& options);
 
 /// The number of pairs of distinct links with collision geometry (what the pairs are out of).
