@@ -103,6 +103,9 @@ std::vector<DisabledPair> generateDisabledPairs(const RobotModel& model, const P
   sampling.self_collision = true;
   sampling.generate_disabled_pairs = false;
   sampling.disabled_pairs.clear();
+  // The self rows measure the link capsules whatever the obstacles see (several with kCapsules):
+  // no hulls or meshes to build.
+  if (sampling.link_geometry != LinkGeometry::kCapsules) sampling.link_geometry = LinkGeometry::kCapsule;
   // Witnesses out to the threshold (a query distance of at least a micrometre: 0 means touching).
   sampling.query_distance = std::max(options.self_collision_distance, 1e-6);
   Proximity proximity(model, {}, sampling);
@@ -115,7 +118,8 @@ std::vector<DisabledPair> generateDisabledPairs(const RobotModel& model, const P
   std::vector<int> counts(n * n, 0);
   std::mt19937_64 rng(kDisabledPairSeed);
   for (int s = 0; s < kDisabledPairSamples; ++s) {
-    closePairs(model, proximity, data, randomConfiguration(model, rng), options.self_collision_distance, witnesses, close);
+    closePairs(model, proximity, data, randomConfiguration(model, rng), options.self_collision_distance, witnesses,
+               close);
     for (std::size_t k = 0; k < close.size(); ++k) counts[k] += close[k];
   }
   std::vector<DisabledPair> pairs;
@@ -150,7 +154,8 @@ std::vector<std::pair<std::string, std::string>> pairNames(const std::vector<Dis
 std::vector<std::string> disabledPairsReport(const RobotModel& model, const std::vector<DisabledPair>& pairs,
                                              double threshold) {
   const auto count = [&](DisableReason r) {
-    return std::to_string(std::count_if(pairs.begin(), pairs.end(), [r](const DisabledPair& p) { return p.reason == r; }));
+    return std::to_string(
+        std::count_if(pairs.begin(), pairs.end(), [r](const DisabledPair& p) { return p.reason == r; }));
   };
   const int total = linkPairCount(model);
   const std::string d = formatNumber(threshold) + " m";
@@ -159,7 +164,8 @@ std::vector<std::string> disabledPairsReport(const RobotModel& model, const std:
           model.name() + " disabled, " + std::to_string(total - static_cast<int>(pairs.size())) +
           " checked (no robot.srdf: computed as MoveIt's Setup Assistant does)",
       "  adjacent: " + count(DisableReason::kAdjacent) + " (one body, or no link with geometry between them)",
-      "  default: " + count(DisableReason::kDefault) + " (closer than " + d + " at the start: the scenario's initial_q, inspect's --q)",
+      "  default: " + count(DisableReason::kDefault) + " (closer than " + d +
+          " at the start: the scenario's initial_q, inspect's --q)",
       "  always: " + count(DisableReason::kAlways) + " (closer than " + d + " in at least " +
           formatNumber(100.0 * kAlwaysFraction) + " % of " + std::to_string(kDisabledPairSamples) +
           " random configurations, seed " + std::to_string(kDisabledPairSeed) + ")",

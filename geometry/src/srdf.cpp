@@ -30,8 +30,8 @@ std::vector<std::pair<std::string, std::string>> readPairs(const std::string& pa
     ++index;
     const char* a = e->Attribute("link1");
     const char* b = e->Attribute("link2");
-    const std::string where = path + ": <disable_collisions> #" + std::to_string(index) + " (line " +
-                              std::to_string(e->GetLineNum()) + ")";
+    const std::string where =
+        path + ": <disable_collisions> #" + std::to_string(index) + " (line " + std::to_string(e->GetLineNum()) + ")";
     if (!a || !b) throw InputError(where + ": expected attributes link1 and link2");
     visit(where, a);
     visit(where, b);
@@ -70,7 +70,8 @@ std::vector<std::pair<std::string, std::string>> readSrdfDisabledPairs(const std
   return readPairs(path, [](const std::string&, const char*) {});
 }
 
-std::vector<std::pair<std::string, std::string>> readSrdfDisabledPairs(const std::string& path, const RobotModel& model) {
+std::vector<std::pair<std::string, std::string>> readSrdfDisabledPairs(const std::string& path,
+                                                                       const RobotModel& model) {
   const auto& unmodelled = model.unmodelledLinks();
   return readPairs(path, [&](const std::string& where, const char* name) {
     if (model.linkIndex(name) < 0 && std::find(unmodelled.begin(), unmodelled.end(), name) == unmodelled.end()) {

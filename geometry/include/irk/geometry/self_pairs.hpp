@@ -62,6 +62,7 @@ std::string srdfText(const std::string& robot, const std::vector<DisabledPair>& 
 
 /// The disable_collisions pairs of an SRDF for `model`: as readSrdfDisabledPairs, and a link name the
 /// model does not know is an error naming the file, the line and the link.
-std::vector<std::pair<std::string, std::string>> readSrdfDisabledPairs(const std::string& path, const RobotModel& model);
+std::vector<std::pair<std::string, std::string>> readSrdfDisabledPairs(const std::string& path,
+                                                                       const RobotModel& model);
 
 }  // namespace irk::geometry
