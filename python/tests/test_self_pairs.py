@@ -47,3 +47,25 @@ def test_a_named_srdf_replaces_the_computed_pairs(project, tmp_path):
     s = irk.Scenario.load(path)
     assert s.proximity.disabled_pairs == [("irk7_link1", "irk7_link3")]
     assert not s.notes
+
+
+def test_a_file_without_self_collision_turned_on_in_python_computes_them_as_the_file_would(project, tmp_path):
+    path = tmp_path / "s.yaml"
+    path.write_text(scenario_text(project).replace("self_collision: true", "self_collision: false"))
+    s = irk.Scenario.load(path)
+    assert not s.notes and s.proximity.disabled_pairs == []
+    s.proximity.self_collision = True
+    on = tmp_path / "on.yaml"
+    on.write_text(scenario_text(project))
+    assert irk.Proximity(s.model, [], s.proximity).disabled_pairs == irk.Scenario.load(on).proximity.disabled_pairs
+
+
+def test_a_default_configuration_of_another_size_is_refused_naming_it(irk7):
+    options = irk.ProximityOptions()
+    options.default_configuration = [0.0] * 3
+    try:
+        irk.Proximity(irk7, [], options)
+    except irk.InputError as e:
+        assert "ProximityOptions.default_configuration" in str(e)
+    else:
+        raise AssertionError("accepted")

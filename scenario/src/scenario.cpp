@@ -393,7 +393,8 @@ void readSelfPairs(Scenario& s, const YamlMap& robot, const std::string& srdf) {
   if (!srdf.empty() && !s.proximity.self_collision) {
     robot.fail("srdf", "'" + srdf + "' is only read with self_collision: true (its disabled pairs are for self-collision)");
   }
-  if (!s.proximity.self_collision) return;
+  s.proximity.default_configuration = s.initial_q;  // a pair inside d_S at the start would hold the task all run
+  if (!s.proximity.self_collision) return;  // pairs computed by the Proximity if Python turns it on
   s.proximity.generate_disabled_pairs = false;
   if (!srdf.empty()) {
     try {
@@ -403,7 +404,6 @@ void readSelfPairs(Scenario& s, const YamlMap& robot, const std::string& srdf) {
     }
     return;
   }
-  s.proximity.default_configuration = s.initial_q;  // a pair inside d_S at the start would hold the task all run
   s.disabled_pairs = geometry::generateDisabledPairs(*s.model, s.proximity);
   s.proximity.disabled_pairs = geometry::pairNames(s.disabled_pairs);
   s.notes = geometry::disabledPairsReport(*s.model, s.disabled_pairs, s.proximity.self_collision_distance);
