@@ -35,6 +35,8 @@ std::vector<Refused> selfPairProbes() {
                                        "<disable_collisions link1=\"link1\" link2=\"elbow\"/>\n</robot>\n"))});
   p.push_back({"robot.srdf without link2", {"run", "@s.yaml", "-o", "@out"}, {"r.srdf", "#1 (line 1)", "link1 and link2"},
                both(scenario(withSrdf("r.srdf")), srdfFile("r.srdf", "<robot><disable_collisions link1=\"link1\"/></robot>"))});
+  p.push_back({"robot.srdf naming the URDF", {"run", "@s.yaml", "-o", "@out"}, {"robot.srdf", "planar4.urdf", "this is a URDF"},
+               scenario(withSrdf("robot/planar4.urdf"))});
   p.push_back({"robot.srdf with self_collision false", {"run", "@s.yaml", "-o", "@out"},
                {"robot.srdf", "only read with self_collision: true"},
                both(scenario(withSrdf("r.srdf", false)), srdfFile("r.srdf", "<robot name=\"planar4\"/>"))});

@@ -23,6 +23,11 @@ std::vector<std::pair<std::string, std::string>> readPairs(const std::string& pa
   }
   const tinyxml2::XMLElement* robot = doc.FirstChildElement("robot");
   if (!robot) throw InputError(path + ": expected a <robot> root element (SRDF)");
+  // A URDF has the same root: read as an SRDF it would disable nothing, without a word.
+  if (const tinyxml2::XMLElement* link = robot->FirstChildElement("link")) {
+    throw InputError(path + ": <link> (line " + std::to_string(link->GetLineNum()) +
+                     "): this is a URDF, expected an SRDF (its <disable_collisions>)");
+  }
   std::vector<std::pair<std::string, std::string>> pairs;
   int index = 0;
   for (const tinyxml2::XMLElement* e = robot->FirstChildElement("disable_collisions"); e;
