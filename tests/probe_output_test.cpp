@@ -152,20 +152,6 @@ TEST(ProbeOutput, AnOldResultWithOnlyIrksNamesIsReplacedWithForceAndSoIsOneMissi
   EXPECT_EQ(namesIn(box.root), with(kSandboxEntries, "res"));
 }
 
-// A run killed between making its partial folder and writing the marker leaves the folder empty
-// (or with an empty marker): irk's, reused with --force (nothing in it to lose).
-TEST(ProbeOutput, APartialFolderLeftEmptyByAKilledRunIsReusedWithForce) {
-  Sandbox box;
-  fs::create_directories(box.root / "res.partial");
-  box.write("res.partial/.irk-output", "");
-  auto r = irkIn(box, {"run", "@base.yaml", "-o", "@res"});
-  EXPECT_EQ(r.exit_code, 2);
-  EXPECT_THAT(r.err, HasSubstr("--force"));
-  r = irkIn(box, {"run", "@base.yaml", "-o", "@res", "--force"});
-  ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_EQ(namesIn(box.root), with(kSandboxEntries, "res"));
-}
-
 // A legal name of 250 bytes for every file door: written, and nothing else left beside it (the
 // temporary file and the lock file get shortened names with a hash).
 TEST(ProbeOutput, ALegal250ByteNameIsWrittenByEveryFileDoor) {

@@ -52,12 +52,7 @@ fs::path existingAncestor(fs::path path) {
 bool irkWrote(const fs::path& folder) {
   std::error_code ec;
   if (!fs::is_directory(folder, ec) || fs::is_symlink(folder, ec)) return false;
-  const fs::path marker = folder / kOutputMarker;
-  if (!fs::is_regular_file(fs::symlink_status(marker, ec)) || fs::file_size(marker, ec) > (1u << 20)) return false;
-  std::ifstream f(marker);
-  std::string line;
-  std::getline(f, line);
-  return line.rfind("irk ", 0) == 0;
+  return detail::firstLineIsIrks(folder / kOutputMarker, 1u << 20, false);
 }
 
 void writeMarker(const fs::path& folder, const std::string& command) {
@@ -66,6 +61,8 @@ void writeMarker(const fs::path& folder, const std::string& command) {
          << "This folder is an unfinished result of irk; `irk " << command << " --force` may replace it.\n";
   std::ofstream incomplete(folder / kIncompleteMarker);
   incomplete << "irk " << command << " was interrupted or failed, or is still running: this folder is not a result.\n";
+  marker.flush();
+  incomplete.flush();
   if (!marker || !incomplete) detail::systemFail("cannot write", folder, errno);
 }
 
@@ -134,16 +131,18 @@ bool replacesTarget(const fs::path& target, bool force, const std::string& said)
 
 // An earlier run's unfinished folder at `partial` is deleted, with --force, when it is irk's:
 // its marker, INCOMPLETE (a complete result that is merely named so is left alone), and nothing
-// but irk's files.
-void clearPartial(const fs::path& partial, bool force, const std::string& said) {
+// but irk's files; or, when the lock file of its name says a killed irk was making, moving or
+// removing it, whatever of irk's it holds, an empty folder included (else an empty folder is a
+// user's).
+void clearPartial(const fs::path& partial, bool force, const std::string& said, OutputLock& lock) {
   std::error_code ec;
   if (!fs::exists(fs::symlink_status(partial, ec))) return;
-  // A run killed between making the folder and writing its marker leaves it empty (or nearly).
-  const bool unwritten = detail::isUnwrittenPartial(partial);
-  if (!unwritten && !irkWrote(partial)) {
+  const bool unmarked = lock.unmarked();
+  const bool only_marks = unmarked && detail::holdsOnlyMarks(partial);
+  if (!only_marks && !irkWrote(partial)) {
     throw InputError(said + ": " + partial.string() + " exists and was not written by irk: move it away first");
   }
-  if (!unwritten && !fs::is_regular_file(fs::symlink_status(partial / kIncompleteMarker, ec))) {
+  if (!unmarked && !fs::is_regular_file(fs::symlink_status(partial / kIncompleteMarker, ec))) {
     throw InputError(said + ": " + partial.string() +
                      " is a complete result of irk (it has no INCOMPLETE), not an unfinished one: irk leaves it; "
                      "move it away or choose another name");
@@ -153,6 +152,7 @@ void clearPartial(const fs::path& partial, bool force, const std::string& said) 
                      " holds an incomplete result of an earlier run (use --force to reuse that folder)");
   }
   checkOnlyIrkFiles(partial, said, partial.string() + " ");
+  lock.setUnmarked(true);
   if (!detail::removeOwnEntries(partial)) {
     throw InputError(said + ": " + partial.string() + " cannot be emptied of the earlier run's files (" +
                      detail::firstForeignEntry(partial) + ")");
@@ -236,18 +236,24 @@ OutputFolder::OutputFolder(const std::string& requested, const std::string& comm
   lock_.emplace(target_, said, command_);
   partial_lock_.emplace(partial_, said, command_);
   replace_ = replacesTarget(target_, force, said);
-  clearPartial(partial_, force, said);
+  clearPartial(partial_, force, said, *partial_lock_);
+  // From mkdir to its marks, the folder is without them: the lock file says so meanwhile.
+  partial_lock_->setUnmarked(true);
   if (::mkdir(partial_.c_str(), 0777) != 0) detail::systemFail("cannot create the folder", partial_, errno);
   writeMarker(partial_, command_);
+  partial_lock_->setUnmarked(false);
   created_.keep();
 }
 void OutputFolder::commit() {
   detail::writeManifest(partial_, command_);
+  // From here the partial folder is a result without INCOMPLETE, then the old result being deleted.
+  partial_lock_->setUnmarked(true);
   std::error_code ec;
   fs::remove(partial_ / kIncompleteMarker, ec);
   // The new result stays in the partial folder, saying so, when it cannot be moved into place.
   const auto kept = [&](const std::string& why) {
     std::ofstream(partial_ / kIncompleteMarker) << "irk " << command_ << ": the result could not be moved into place\n";
+    partial_lock_->setUnmarked(false);
     return std::runtime_error(why + "; the result is kept in " + partial_.string());
   };
   if (replace_ && !fs::exists(fs::symlink_status(target_, ec))) replace_ = false;  // removed during the run

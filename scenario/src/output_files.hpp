@@ -3,6 +3,7 @@
 // names beside a target, and which files in a folder irk wrote.
 
 #include <cstddef>
+#include <cstdint>
 #include <filesystem>
 #include <string>
 
@@ -23,6 +24,11 @@ std::string siblingName(const std::string& name, const std::string& prefix, cons
 /// (its size and modification time), so that --force can tell irk's files from a user's.
 void writeManifest(const std::filesystem::path& folder, const std::string& command);
 
+/// Writes `text` over the start of the open file `fd` and cuts the file to its length: a file that
+/// began with the same line never lacks it, not even when irk is killed between. False on a failure
+/// (errno says which).
+bool overwrite(int fd, const std::string& text);
+
 /// The first entry of `folder` (in name order, depth first) that irk did not write, with why, as
 /// "NAME, which irk did not write (...)"; empty when every entry is irk's: listed in the manifest
 /// with the same size and time, or, for a marker without a manifest (a run that was killed, or an
@@ -33,9 +39,14 @@ std::string firstForeignEntry(const std::filesystem::path& folder);
 /// and the folder when nothing else is left. Returns whether the folder is gone.
 bool removeOwnEntries(const std::filesystem::path& folder);
 
-/// Is `folder` what a run killed while it made its partial folder leaves: a folder holding nothing
-/// but a marker and INCOMPLETE, each empty or irk's ("irk ..."), or nothing at all?
-bool isUnwrittenPartial(const std::filesystem::path& folder);
+/// Is `path` a regular file (not a link) of at most `max_bytes` whose first line starts with "irk "
+/// (irk's marker and INCOMPLETE start so)? An empty file counts only when `empty_ok`.
+bool firstLineIsIrks(const std::filesystem::path& path, std::uintmax_t max_bytes, bool empty_ok);
+
+/// Does `folder` hold nothing but a marker and INCOMPLETE, each empty or irk's (of at most 4 KiB),
+/// or nothing at all? That is what a run killed as it made, moved or removed its partial folder
+/// leaves; irk takes it as its own only when its lock file says a run was doing so.
+bool holdsOnlyMarks(const std::filesystem::path& folder);
 
 /// Does the file at `path` hold `marker` where irk puts it (OutputFile)? Reads at most 16 MiB.
 bool fileHasMarker(const std::filesystem::path& path, const std::string& marker);

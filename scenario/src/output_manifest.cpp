@@ -1,10 +1,12 @@
 // Which files in an output irk wrote: the manifest in a folder's marker, the names irk gives its
 // outputs (for a marker without one), and the markers of output files.
 
+#include <fcntl.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cstdio>
 #include <array>
 #include <fstream>
@@ -209,17 +211,34 @@ nlohmann::json documentOf(const std::string& text) {
 void writeManifest(const fs::path& folder, const std::string& command) {
   std::map<std::string, Entry> entries;
   listEntries(folder, "", entries);
-  std::ofstream marker(folder / kOutputMarker, std::ios::trunc);
-  marker << "irk " << command << "\n"
-         << "This folder was written by irk; `irk " << command
-         << " --force` may replace it while it holds nothing but the files listed here.\n"
-         << kFilesLine << "\n";
+  std::ostringstream text;
+  text << "irk " << command << "\n"
+       << "This folder was written by irk; `irk " << command
+       << " --force` may replace it while it holds nothing but the files listed here.\n"
+       << kFilesLine << "\n";
   for (const auto& [path, e] : entries) {
-    if (e.folder) marker << "folder " << path << "\n";
-    else marker << "file " << e.size << " " << e.time << " " << path << "\n";
+    if (e.folder) text << "folder " << path << "\n";
+    else text << "file " << e.size << " " << e.time << " " << path << "\n";
   }
-  marker.flush();
-  if (!marker) systemFail("cannot write", folder / kOutputMarker, errno);
+  // Over the marker in place: its first line, the same before and after, is never missing.
+  const fs::path marker = folder / kOutputMarker;
+  const int fd = ::open(marker.c_str(), O_WRONLY | O_CREAT | O_NOFOLLOW | O_CLOEXEC, 0666);
+  if (fd < 0) systemFail("cannot write", marker, errno);
+  const bool written = overwrite(fd, text.str());
+  const int error = errno;
+  ::close(fd);
+  if (!written) systemFail("cannot write", marker, error);
+}
+
+bool overwrite(int fd, const std::string& text) {
+  std::size_t done = 0;
+  while (done < text.size()) {
+    const ssize_t n = ::pwrite(fd, text.data() + done, text.size() - done, static_cast<off_t>(done));
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) return false;
+    done += static_cast<std::size_t>(n);
+  }
+  return ::ftruncate(fd, static_cast<off_t>(text.size())) == 0;
 }
 
 std::string firstForeignEntry(const fs::path& folder) { return firstForeignBelow(readManifest(folder), folder, ""); }
@@ -232,18 +251,23 @@ bool removeOwnEntries(const fs::path& folder) {
   return ::rmdir(folder.c_str()) == 0;
 }
 
-bool isUnwrittenPartial(const fs::path& folder) {
+bool firstLineIsIrks(const fs::path& path, std::uintmax_t max_bytes, bool empty_ok) {
+  std::error_code ec;
+  if (!fs::is_regular_file(fs::symlink_status(path, ec))) return false;
+  const std::uintmax_t size = fs::file_size(path, ec);
+  if (ec || size > max_bytes) return false;
+  if (size == 0) return empty_ok;
+  std::ifstream f(path);
+  std::string line;
+  return std::getline(f, line) && line.rfind("irk ", 0) == 0;
+}
+
+bool holdsOnlyMarks(const fs::path& folder) {
   std::error_code ec;
   if (!fs::is_directory(fs::symlink_status(folder, ec))) return false;
   for (const std::string& name : namesIn(folder)) {
-    const fs::path path = folder / name;
-    if ((name != kOutputMarker && name != kIncompleteMarker) || !fs::is_regular_file(fs::symlink_status(path, ec)) ||
-        fs::file_size(path, ec) > 4096) {
-      return false;
-    }
-    std::ifstream f(path);
-    std::string line;
-    if (std::getline(f, line) && line.rfind("irk ", 0) != 0) return false;
+    if (name != kOutputMarker && name != kIncompleteMarker) return false;
+    if (!firstLineIsIrks(folder / name, 4096, true)) return false;
   }
   return true;
 }

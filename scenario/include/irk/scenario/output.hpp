@@ -30,9 +30,17 @@ void checkNotAnInput(const std::filesystem::path& output, const std::vector<std:
 
 /// One writer per output: an advisory lock (flock) on the file ".NAME.irk-lock" beside the target
 /// (shortened with a hash for a long NAME), held while the object lives. A second writer is refused
-/// at once, naming the first one's pid, which the file holds. The file is removed when the lock is
-/// released; one left by a killed irk (whose flock died with it) is taken over. A file of that name
-/// that is not irk's lock file is never touched.
+/// at once, naming the first one's pid, which the file holds. The lock file is born whole: made
+/// unnamed (O_TMPFILE), its line written and locked, then linked at its name, so that irk's lock
+/// file always starts with "irk lock: pid "; a file of that name that does not (an empty one
+/// included), a link or a folder is a user's: refused, never touched. The file is removed when the
+/// lock is released; one left by a killed irk (whose flock died with it) is taken over.
+///
+/// While the folder the lock guards may be without irk's marks (being made, moved into place or
+/// removed), setUnmarked(true) says so in the file's second line, and the file then stays when the
+/// holder ends with the folder still there: the irk that takes the lock over next reads it
+/// (unmarked()) and takes over the folder it finds there when it holds nothing but irk's files,
+/// an empty folder included. Without that line an empty folder there is a user's.
 class OutputLock {
  public:
   /// `said` begins every error line (the option and the target).
@@ -44,9 +52,19 @@ class OutputLock {
 
   const std::filesystem::path& path() const { return path_; }
 
+  /// Whether the target may now be without irk's marks: taken over so from a killed irk, or set.
+  bool unmarked() const { return unmarked_; }
+  /// Says in the lock file whether the target may be without irk's marks from now on.
+  /// @throws InputError when the lock file cannot be written.
+  void setUnmarked(bool unmarked);
+
  private:
-  std::filesystem::path path_;
+  void writeText();
+
+  std::filesystem::path path_, target_;
+  std::string command_;
   int fd_ = -1;
+  bool unmarked_ = false;
 };
 
 /// Folders created for an output (the missing ones above it); removed again, when still empty,
