@@ -35,6 +35,14 @@ inline Setup file(const std::string& name, const std::string& text) {
 inline Setup folder(const std::string& name) {
   return [=](Sandbox& b) { fs::create_directories(b.path(name)); };
 }
+std::string withStart(const std::string& q) { return edited("initial_q: [-1.2763, 1.1927, 0.7517, 0.4086]", "initial_q: " + q); }
+
+const std::vector<std::string> kReplay = {"replay", "@base.yaml", "--clouds", "@clouds", "-o", "@out", "--pose"};
+std::vector<std::string> replayPose(const std::string& pose) {
+  std::vector<std::string> args = kReplay;
+  args.push_back(pose);
+  return args;
+}
 
 std::vector<Refused> refusedProbes() {
   std::vector<Refused> p;
@@ -59,6 +67,21 @@ std::vector<Refused> refusedProbes() {
   p.push_back({"a user's folder NAME.partial holding an empty marker and INCOMPLETE", force_res,
                {"res.partial", "not written by irk"},
                both(folder("res.partial"), both(file("res.partial/.irk-output", ""), file("res.partial/INCOMPLETE", "")))});
+  // --- replay --pose: rpy in radians, checked as the scenario file checks a pose's rpy.
+  p.push_back({"replay --pose with a roll of 90 (degrees)", replayPose("0,0,0,90,0,0"),
+               {"--pose 0,0,0,90,0,0", "item 1: 90 is beyond ±2π rad (degrees? rpy is in radians)"}});
+  p.push_back({"replay --pose with a yaw of 180 (degrees)", replayPose("0,0,0,0,0,180"),
+               {"--pose", "item 3: 180 is beyond ±2π rad (degrees? rpy is in radians)"}});
+  p.push_back({"replay --pose with a pitch of -7", replayPose("1,2,3,0,-7,0"), {"--pose", "item 2: -7 is beyond ±2π"}});
+  // --- A start farther outside a joint's limits than their width (±3 rad: 6).
+  for (const char* q : {"100", "1e300", "-9.1"}) {
+    p.push_back({std::string("initial_q ") + q + " on a joint of limits [-3, 3]", {"run", "@s.yaml", "-o", "@out"},
+                 {"robot.initial_q", "line 6", "item 1 (joint 'joint1')", "at most their width (6)"},
+                 scenario(withStart(std::string("[") + q + ", 1.1927, 0.7517, 0.4086]"))});
+  }
+  p.push_back({"initial_q in degrees on the last joint", {"run", "@s.yaml", "-o", "@out"},
+               {"robot.initial_q", "item 4 (joint 'joint4')", "got 90"},
+               scenario(withStart("[-1.2763, 1.1927, 0.7517, 90]"))});
   return p;
 }
 
@@ -230,6 +253,57 @@ TEST(ProbeLeftovers, FirstLineIsIrksReadsTheFirstLineWithinTheBoundAndTakesAnEmp
   fs::remove(box.root / "p/INCOMPLETE");
   box.write("p/x", "");
   EXPECT_FALSE(detail::holdsOnlyMarks(box.root / "p"));
+}
+
+// replay --pose and a pose in the scenario file say the same words after their own names.
+TEST(ProbeLeftovers, ReplayPoseAndTheScenarioFileRefuseDegreesInTheSameWords) {
+  Sandbox box;
+  box.write("s.yaml", edited("pose: {position: [3.1, -0.65, 0]}", "pose: {position: [3.1, -0.65, 0], rpy: [0, 0, 180]}"));
+  const auto file = irkIn(box, {"run", "@s.yaml", "-o", "@out"});
+  const auto pose = irkIn(box, replayPose("0,0,0,0,0,180"));
+  const std::string words = "item 3: 180 is beyond ±2π rad (degrees? rpy is in radians)\n";
+  EXPECT_THAT(file.err, HasSubstr("rpy (line ")) << file.err;
+  EXPECT_EQ(file.err.substr(file.err.size() - std::min(file.err.size(), words.size())), words) << file.err;
+  EXPECT_EQ(pose.err.substr(pose.err.size() - std::min(pose.err.size(), words.size())), words) << pose.err;
+  // 2π itself, and the same in replay, are angles.
+  EXPECT_EQ(irkIn(box, replayPose("0,0,0,6.28,-6.28,0")).exit_code, 0);
+}
+
+// A start slightly outside the limits runs (the bounds bring the joint back) and is said among the
+// warnings, naming the joint, its value and its limits.
+TEST(ProbeLeftovers, AStartSlightlyOutsideTheLimitsRunsAndIsSaid) {
+  Sandbox box;
+  box.write("s.yaml", withStart("[-3.1, 1.1927, 0.7517, 0.4086]"));
+  const auto r = irkIn(box, {"run", "@s.yaml", "-o", "@out"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("robot.initial_q: joint 'joint1' starts at -3.1, outside its limits [-3, 3]: the joint "
+                               "bounds bring it back first (step status limits_recovering)"));
+  // Within the width outside: -9 is 6 below -3.
+  box.write("s.yaml", withStart("[-9, 1.1927, 0.7517, 0.4086]"));
+  EXPECT_EQ(irkIn(box, {"run", "@s.yaml", "-o", "@out2"}).exit_code, 0);
+}
+
+// The C++ door: checkScenario refuses what the file refuses, in the same words after the field.
+TEST(ProbeLeftovers, CheckScenarioRefusesAStartFarOutsideTheLimitsInTheFilesWords) {
+  Sandbox box;
+  box.write("s.yaml", withStart("[100, 1.1927, 0.7517, 0.4086]"));
+  const auto file = irkIn(box, {"run", "@s.yaml", "-o", "@out"});
+  Scenario s = readScenario(box.path("base.yaml"));
+  EXPECT_NO_THROW(checkScenario(s));
+  s.initial_q[0] = 100.0;
+  try {
+    checkScenario(s);
+    ADD_FAILURE() << "checkScenario took initial_q[0] = 100";
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    ASSERT_EQ(what.rfind("initial_q: ", 0), 0u) << what;
+    EXPECT_THAT(file.err, HasSubstr(what.substr(std::string("initial_q: ").size()))) << file.err;
+  }
+  s.initial_q[0] = 1e300;
+  EXPECT_THROW(checkScenario(s), InputError);
+  s.initial_q[0] = -3.1;  // outside, within the bound: said, not refused
+  EXPECT_NO_THROW(checkScenario(s));
+  EXPECT_THAT(initialQOutsideNote(*s.model, s.initial_q), HasSubstr("joint 'joint1' starts at -3.1"));
 }
 
 }  // namespace

@@ -11,6 +11,7 @@
 #include "irk/errors.hpp"
 #include "irk/files.hpp"
 #include "irk/rotation.hpp"
+#include "irk/scenario/checks.hpp"
 #include "irk/scenario/output.hpp"
 #include "run.hpp"
 #include "irk/scenario/scenario.hpp"
@@ -120,6 +121,9 @@ Eigen::Isometry3d parsePose(const std::string& text) {
     throw InputError("--pose: expected 6 values (x,y,z,roll,pitch,yaw), got " + std::to_string(v.size()));
   }
   X.translation() = v.head<3>();
+  if (const std::string problem = rpyProblem(v.tail<3>()); !problem.empty()) {
+    throw InputError("--pose " + text + ": roll, pitch, yaw: " + problem);
+  }
   X.linear() = rotationFromRpy(v.tail<3>());
   return X;
 }

@@ -3,6 +3,7 @@
 
 #include "common.hpp"
 
+#include <algorithm>
 #include <map>
 #include <optional>
 
@@ -32,10 +33,17 @@ void requireArg(const std::string& argument, const std::string& problem) {
   if (!problem.empty()) throw InputError(argument + ": " + problem);
 }
 
-// A configuration argument of `model`: any 1-D array, then the check every door runs on one.
-Eigen::VectorXd configurationArg(const RobotModel& model, const py::handle& q, const char* name) {
-  Eigen::VectorXd value = vectorValue(q, name);
-  requireArg(name, model.configurationProblem(value));
+// A scenario's start: any 1-D array, then the check every door runs on one (initialQProblem); a
+// start outside the limits is said in the scenario's warnings (in place of what an earlier start
+// set there), as the file reader says it.
+Eigen::VectorXd initialQArg(Scenario& s, const RobotModel& model, const py::handle& q) {
+  Eigen::VectorXd value = vectorValue(q, "initial_q");
+  requireArg("initial_q", initialQProblem(model, value));
+  const auto earlier = [](const std::string& w) { return w.rfind("initial_q: ", 0) == 0; };
+  s.warnings.erase(std::remove_if(s.warnings.begin(), s.warnings.end(), earlier), s.warnings.end());
+  if (const std::string note = initialQOutsideNote(model, value); !note.empty()) {
+    s.warnings.push_back("initial_q: " + note);
+  }
   return value;
 }
 
@@ -342,8 +350,7 @@ void bindScenario(py::module_& m) {
              s->model = std::make_unique<RobotModel>(model);
              s->urdf = model.source();
              s->trajectory = cloneTrajectory(trajectory);
-             s->initial_q = initial_q.is_none() ? model.neutralConfiguration()
-                                                : configurationArg(model, initial_q, "initial_q");
+             s->initial_q = initial_q.is_none() ? model.neutralConfiguration() : initialQArg(*s, model, initial_q);
              requireArg("methods", methodsProblem(methods));
              s->methods = std::move(methods);
              s->controller = controller;
@@ -394,7 +401,7 @@ void bindScenario(py::module_& m) {
       // (a field of s.simulation or s.controller may be changed in place).
       .def_property(
           "initial_q", [](const Scenario& s) { return Eigen::VectorXd(s.initial_q); },
-          [](Scenario& s, const py::handle& q) { s.initial_q = configurationArg(*s.model, q, "initial_q"); })
+          [](Scenario& s, const py::handle& q) { s.initial_q = initialQArg(s, *s.model, q); })
       .def_property(
           "controller", [](Scenario& s) -> ControllerOptions& { return s.controller; },
           [](Scenario& s, const ControllerOptions& o) {

@@ -138,7 +138,8 @@ def file_door_cases():
          lambda m, v: scenario(m, duration=v, settle_time=0.0)),
         ("methods", "methods", [[], ["irk", "irk"], ["irk", "nope"], ["dls", "irk", "dls"]],
          lambda m, v: scenario(m, methods=v)),
-        ("initial_q", "initial_q", [[NAN] * 4, [0.1, INF, 0.0, 0.0], [0.0, 0.0, 0.0], [0.0] * 5, [0.0, 0.0, 0.0, -INF]],
+        ("initial_q", "initial_q", [[NAN] * 4, [0.1, INF, 0.0, 0.0], [0.0, 0.0, 0.0], [0.0] * 5, [0.0, 0.0, 0.0, -INF],
+                                    [100.0, 0.0, 0.0, 0.0], [0.0, 0.0, 1e300, 0.0], [0.0, -9.5, 0.0, 0.0]],
          lambda m, v: scenario(m, initial_q=v)),
         ("second_name", "obstacles[1].name", ["disc"],
          lambda m, v: scenario(m, obstacles=two_discs(v))),
@@ -163,7 +164,7 @@ def test_the_python_door_says_what_the_file_says(planar, tmp_path, key, argument
 def test_the_setters_of_a_scenario_say_what_the_file_says(planar, tmp_path):
     s = scenario(planar)
     before = (s.initial_q.copy(), list(s.methods), s.simulation.settle_time, s.simulation.duration)
-    for value in [[NAN] * 4, [0.0] * 3, [0.0, 0.0, INF, 0.0]]:
+    for value in [[NAN] * 4, [0.0] * 3, [0.0, 0.0, INF, 0.0], [0.0, 0.0, 0.0, 90.0]]:
         def set_q(v=value):
             s.initial_q = v
         assert python_words(set_q, "initial_q") == file_words(tmp_path, "initial_q", value)
@@ -194,6 +195,25 @@ def test_the_setters_of_a_scenario_say_what_the_file_says(planar, tmp_path):
     # Nothing was changed by a refused value.
     assert np.array_equal(s.initial_q, before[0]) and s.methods == before[1]
     assert (sim.settle_time, sim.duration) == before[2:]
+
+
+def test_a_start_outside_the_limits_is_said_in_the_warnings_as_the_file_says_it(planar, tmp_path):
+    """Outside the limits by less than their width: allowed (the bounds bring the joint back), and said."""
+    start = [-3.1, 1.1927, 0.7517, 0.4086]
+    words = ("joint 'joint1' starts at -3.1, outside its limits [-3, 3]: the joint bounds bring it back first "
+             "(step status limits_recovering)")
+    assert irk.Scenario(planar, circle(), initial_q=start).warnings == ["initial_q: " + words]
+    s = irk.Scenario(planar, circle(), initial_q=PLANAR_Q)
+    assert s.warnings == []
+    s.initial_q = start
+    assert s.warnings == ["initial_q: " + words]
+    s.initial_q = start
+    assert s.warnings == ["initial_q: " + words]  # said once
+    s.initial_q = PLANAR_Q
+    assert s.warnings == []
+    path = tmp_path / "outside.yaml"
+    path.write_text(TEMPLATE.format(robots=ROBOTS, **{k: yaml_value(v) for k, v in dict(FILE_DEFAULTS, initial_q=start).items()}))
+    assert any(w.endswith(": robot.initial_q: " + words) for w in irk.Scenario.load(path).warnings)
 
 
 def test_a_scenario_changed_in_place_is_checked_again_before_it_runs(planar):

@@ -29,16 +29,9 @@ T checked(const YamlMap& map, const std::string& key, T value, Check check) {
   return value;
 }
 
-// Roll, pitch and yaw in radians: a value beyond ±2π was almost surely meant in degrees.
+// Roll, pitch and yaw in radians (rpyProblem: a value beyond ±2π was almost surely in degrees).
 Eigen::Matrix3d readRpy(const YamlMap& m, const std::string& key) {
-  const Eigen::Vector3d rpy = m.vector(key, Eigen::Vector3d::Zero(), 3);
-  for (int k = 0; k < 3; ++k) {
-    if (std::abs(rpy[k]) > 2.0 * M_PI) {
-      m.fail(key, "item " + std::to_string(k + 1) + ": " + formatNumber(rpy[k]) +
-                      " is beyond ±2π rad (degrees? rpy is in radians)");
-    }
-  }
-  return rotationFromRpy(rpy);
+  return rotationFromRpy(checked(m, key, m.vector(key, Eigen::Vector3d::Zero(), 3), rpyProblem));
 }
 
 Eigen::Isometry3d readPose(const YamlMap& m) {
@@ -368,9 +361,9 @@ void rateWarning(Scenario& s) {
                        " times slower than real time (capsule and capsules are the fastest link shapes)");
 }
 
-// robot.initial_q as a list: a list of numbers goes through the check every door runs on a
-// configuration (its size, and a NaN or an infinity named with its joint); anything else through
-// the list's own reading.
+// robot.initial_q as a list: a list of numbers goes through the check every door runs on a start
+// (initialQProblem: its size, a NaN or an infinity named with its joint, a joint far outside its
+// limits); anything else through the list's own reading.
 Eigen::VectorXd readInitialQ(const YamlMap& robot, const RobotModel& model) {
   if (!robot.has("initial_q")) return model.neutralConfiguration();
   const YAML::Node list = robot.node("initial_q");
@@ -381,7 +374,7 @@ Eigen::VectorXd readInitialQ(const YamlMap& robot, const RobotModel& model) {
       numbers = list[i].IsScalar() && YAML::convert<double>::decode(list[i], q[static_cast<Eigen::Index>(i)]);
     }
     if (numbers) {
-      return checked(robot, "initial_q", q, [&](const Eigen::VectorXd& v) { return model.configurationProblem(v); });
+      return checked(robot, "initial_q", q, [&](const Eigen::VectorXd& v) { return initialQProblem(model, v); });
     }
   }
   return robot.vector("initial_q", model.numJoints());
@@ -416,6 +409,9 @@ Scenario readScenarioFile(const std::string& path) {
   }
   s.initial_q = auto_start ? s.model->neutralConfiguration() : readInitialQ(robot, *s.model);
   // A start outside the limits is allowed: the joint bounds bring it back and say so.
+  if (const std::string note = initialQOutsideNote(*s.model, s.initial_q); !note.empty()) {
+    s.warnings.push_back(path + ": robot.initial_q: " + note);
+  }
   robot.rejectUnknown();
 
   const YamlMap c = top.map("controller");

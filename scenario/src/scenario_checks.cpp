@@ -17,6 +17,62 @@ std::string rangeProblem(double value, double lo, double hi) {
   return {};
 }
 
+std::string rpyProblem(const Eigen::Vector3d& rpy) {
+  for (int k = 0; k < 3; ++k) {
+    if (!(std::abs(rpy[k]) <= 2.0 * M_PI)) {
+      return "item " + std::to_string(k + 1) + ": " + formatNumber(rpy[k]) +
+             " is beyond ±2π rad (degrees? rpy is in radians)";
+    }
+  }
+  return {};
+}
+
+namespace {
+
+// "item K (joint 'NAME')": joint i of q, as configurationProblem names it.
+std::string jointItem(const RobotModel& model, int i) {
+  return "item " + std::to_string(i + 1) + " (joint '" + model.joints()[static_cast<std::size_t>(i)].name + "')";
+}
+
+}  // namespace
+
+std::string initialQProblem(const RobotModel& model, const Eigen::VectorXd& q) {
+  if (std::string problem = model.configurationProblem(q); !problem.empty()) return problem;
+  for (int i = 0; i < model.numJoints(); ++i) {
+    const JointLimits& l = model.joints()[static_cast<std::size_t>(i)].limits;
+    if (!model.joints()[static_cast<std::size_t>(i)].hasPositionLimits()) {
+      if (std::abs(q[i]) > kMaxUnlimitedStart) {
+        return jointItem(model, i) + ": expected a value in [" + formatNumber(-kMaxUnlimitedStart) + ", " +
+               formatNumber(kMaxUnlimitedStart) + "] (the joint has no limits), got " + formatNumber(q[i]);
+      }
+      continue;
+    }
+    const double width = l.upper - l.lower;
+    if (q[i] < l.lower - width || q[i] > l.upper + width) {
+      return jointItem(model, i) + ": expected a value inside the limits [" + formatNumber(l.lower) + ", " +
+             formatNumber(l.upper) + "] or outside them by at most their width (" + formatNumber(width) + "), got " +
+             formatNumber(q[i]) + " (degrees? a joint's position is in rad or m)";
+    }
+  }
+  return {};
+}
+
+std::string initialQOutsideNote(const RobotModel& model, const Eigen::VectorXd& q) {
+  std::string first;
+  int outside = 0;
+  for (int i = 0; i < model.numJoints(); ++i) {
+    const Joint& j = model.joints()[static_cast<std::size_t>(i)];
+    if (q[i] >= j.limits.lower && q[i] <= j.limits.upper) continue;
+    if (outside++ == 0) {
+      first = "joint '" + j.name + "' starts at " + formatNumber(q[i]) + ", outside its limits [" +
+              formatNumber(j.limits.lower) + ", " + formatNumber(j.limits.upper) + "]";
+    }
+  }
+  if (outside == 0) return {};
+  return first + (outside > 1 ? " (and " + std::to_string(outside - 1) + " more joints)" : std::string()) +
+         ": the joint bounds bring it back first (step status limits_recovering)";
+}
+
 std::string methodsProblem(const std::vector<std::string>& methods) {
   if (methods.empty()) return "expected at least one method, got an empty list";
   const std::vector<std::string>& known = methodNames();
@@ -106,7 +162,7 @@ void require(const std::string& field, const std::string& problem) {
 
 void checkScenario(const Scenario& s) {
   if (!s.model || !s.trajectory) throw InputError("Scenario: expected a model and a trajectory, got none");
-  require("initial_q", s.model->configurationProblem(s.initial_q));
+  require("initial_q", initialQProblem(*s.model, s.initial_q));
   require("methods", methodsProblem(s.methods));
   if (s.simulation.duration != 0.0) require("simulation.duration", durationProblem(s.simulation.duration));
   // Not against the run's duration: a shorter --duration (Scenario.override) is a quick look, its

@@ -21,6 +21,25 @@ inline constexpr double kMaxSettleTime = 3600.0;
 /// numbers with a range are checked); "" inside [lo, hi].
 std::string rangeProblem(double value, double lo, double hi);
 
+/// Roll, pitch and yaw (rad), of a pose in a scenario file or of replay's --pose: each within ±2π
+/// (a value beyond was almost surely meant in degrees). "item K: ..." names the angle (1 to 3).
+std::string rpyProblem(const Eigen::Vector3d& rpy);
+
+/// The most a joint without position limits (continuous) may start from 0 (rad): beyond, the steps
+/// of a run no longer change its value in a double.
+inline constexpr double kMaxUnlimitedStart = 1e4;
+
+/// A given start configuration (robot.initial_q): a configuration of the model
+/// (RobotModel::configurationProblem), each joint inside its limits or outside them by at most
+/// their width (farther is a typo or degrees, not a start the bounds should bring back), a joint
+/// without limits within ±kMaxUnlimitedStart.
+std::string initialQProblem(const RobotModel& model, const Eigen::VectorXd& q);
+
+/// What a start outside the limits (but within initialQProblem's bound) does, naming the first
+/// such joint; "" when every joint is inside. The file reader and the Python Scenario put it in
+/// Scenario::warnings.
+std::string initialQOutsideNote(const RobotModel& model, const Eigen::VectorXd& q);
+
 /// The methods to run: at least one, each a name makeController takes, none twice.
 std::string methodsProblem(const std::vector<std::string>& methods);
 
