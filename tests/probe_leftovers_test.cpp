@@ -91,13 +91,6 @@ TEST_P(ProbeLeftoversRefused, IsRefusedWithOneLineNamingTheCulpritAndNothingChan
 
 INSTANTIATE_TEST_SUITE_P(Hostile, ProbeLeftoversRefused, ::testing::ValuesIn(refusedProbes()), probeTestName);
 
-std::vector<std::string> namesIn(const fs::path& folder) {
-  std::vector<std::string> names;
-  for (const auto& e : fs::directory_iterator(folder)) names.push_back(e.path().filename().string());
-  std::sort(names.begin(), names.end());
-  return names;
-}
-
 // What the sandbox holds before any probe writes (Sandbox), with `more`, sorted.
 std::vector<std::string> sandboxWith(const std::vector<std::string>& more) {
   std::vector<std::string> names = {"base.yaml", "cloud.xyz", "clouds", "mesh.obj", "robot", "work"};

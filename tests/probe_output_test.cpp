@@ -114,13 +114,6 @@ TEST_P(ProbeOutputRefused, IsRefusedWithOneLineNamingTheCulpritAndNothingChanges
 
 INSTANTIATE_TEST_SUITE_P(Hostile, ProbeOutputRefused, ::testing::ValuesIn(refusedProbes()), probeTestName);
 
-std::vector<std::string> namesIn(const fs::path& folder) {
-  std::vector<std::string> names;
-  for (const auto& e : fs::directory_iterator(folder)) names.push_back(e.path().filename().string());
-  std::sort(names.begin(), names.end());
-  return names;
-}
-
 // What the sandbox holds before any probe writes (Sandbox), sorted.
 const std::vector<std::string> kSandboxEntries = {"base.yaml", "cloud.xyz", "clouds", "mesh.obj", "robot", "work"};
 

@@ -29,12 +29,6 @@ namespace fs = std::filesystem;
 
 using test::irk;
 
-}  // namespace
-}  // namespace irk
-
-namespace irk {
-namespace {
-
 TEST(ReplayCommand, RealGrabberSequenceInFrontOfTheArm) {
   IRK_REQUIRE_SHARED();
   namespace fs = std::filesystem;

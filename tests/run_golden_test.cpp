@@ -25,12 +25,6 @@ namespace fs = std::filesystem;
 
 using test::irk;
 
-}  // namespace
-}  // namespace irk
-
-namespace irk {
-namespace {
-
 // A CSV cell as the CSV wrote it before it held every digit: a number in 9 significant digits.
 std::string nineDigits(const std::string& cell) {
   char* end = nullptr;

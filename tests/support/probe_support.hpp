@@ -97,6 +97,14 @@ std::map<std::string, std::string> snapshot(const fs::path& root) {
   return out;
 }
 
+// The names in `folder`, sorted.
+inline std::vector<std::string> namesIn(const fs::path& folder) {
+  std::vector<std::string> names;
+  for (const auto& e : fs::directory_iterator(folder)) names.push_back(e.path().filename().string());
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
 inline int g_sandboxes = 0;
 
 // The bytes of a literal, NULs included.
