@@ -13,6 +13,7 @@
 #include <unistd.h>
 
 #include <filesystem>
+#include <regex>
 #include <string>
 #include <vector>
 
@@ -79,6 +80,14 @@ std::vector<Refused> refusedProbes() {
                  {"robot.initial_q", "line 6", "item 1 (joint 'joint1')", "at most their width (6)"},
                  scenario(withStart(std::string("[") + q + ", 1.1927, 0.7517, 0.4086]"))});
   }
+  p.push_back({"initial_q 20000 on a continuous joint", {"run", "@s.yaml", "-o", "@out"},
+               {"robot.initial_q", "item 2 (joint 'joint2')", "[-10000, 10000] (the joint has no limits), got 20000"},
+               [](Sandbox& b) {
+                 const std::string urdf = readFile(b.root / "robot/planar4.urdf");
+                 b.write("robot/c.urdf", std::regex_replace(urdf, std::regex("name=\"joint2\" type=\"revolute\""),
+                                                            "name=\"joint2\" type=\"continuous\""));
+                 b.write("s.yaml", edited("robot/planar4.urdf", "robot/c.urdf", withStart("[-1.2763, 20000, 0.7517, 0.4086]")));
+               }});
   p.push_back({"initial_q in degrees on the last joint", {"run", "@s.yaml", "-o", "@out"},
                {"robot.initial_q", "item 4 (joint 'joint4')", "got 90"},
                scenario(withStart("[-1.2763, 1.1927, 0.7517, 90]"))});
@@ -117,6 +126,20 @@ TEST(ProbeLeftovers, AnEmptyPartialFolderBesideALockFileThatDoesNotSaySoIsKept) 
   EXPECT_THAT(r.err, HasSubstr("res.partial exists and was not written by irk"));
   EXPECT_TRUE(fs::is_directory(box.root / "res.partial"));
   EXPECT_EQ(namesIn(box.root), sandboxWith({"res.partial"}));
+}
+
+// A lock file that says a killed run left its partial folder unmarked does not make a user's file
+// in that folder irk's: refused, naming it, and kept.
+TEST(ProbeLeftovers, AUsersFileInAPartialFolderALockFileSaysIsUnmarkedIsKept) {
+  Sandbox box;
+  box.write(".res.partial.irk-lock", "irk lock: pid 999999999, irk run writing res.partial\nunmarked: res.partial ...\n");
+  fs::create_directories(box.root / "res.partial");
+  box.write("res.partial/notes.txt", "mine\n");
+  const auto r = irkIn(box, {"run", "@base.yaml", "-o", "@res", "--force"});
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("res.partial"));
+  EXPECT_EQ(readFile(box.root / "res.partial/notes.txt"), "mine\n");
+  EXPECT_FALSE(fs::exists(box.root / "res"));
 }
 
 // The lock file of a killed irk that was making its partial folder says so: the empty folder (or
