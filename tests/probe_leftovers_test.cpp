@@ -36,7 +36,9 @@ inline Setup file(const std::string& name, const std::string& text) {
 inline Setup folder(const std::string& name) {
   return [=](Sandbox& b) { fs::create_directories(b.path(name)); };
 }
-std::string withStart(const std::string& q) { return edited("initial_q: [-1.2763, 1.1927, 0.7517, 0.4086]", "initial_q: " + q); }
+std::string withStart(const std::string& q) {
+  return edited("initial_q: [-1.2763, 1.1927, 0.7517, 0.4086]", "initial_q: " + q);
+}
 
 const std::vector<std::string> kReplay = {"replay", "@base.yaml", "--clouds", "@clouds", "-o", "@out", "--pose"};
 std::vector<std::string> replayPose(const std::string& pose) {
@@ -50,45 +52,67 @@ std::vector<Refused> refusedProbes() {
   const std::vector<std::string> run_res = {"run", "@base.yaml", "-o", "@res"};
   const std::vector<std::string> force_res = {"run", "@base.yaml", "-o", "@res", "--force"};
   // --- irk's lock file starts with its line from the moment it has its name: an empty one is a user's.
-  p.push_back({"a user's empty file at the lock file's name", run_res, {".res.irk-lock", "not irk's lock file"},
+  p.push_back({"a user's empty file at the lock file's name",
+               run_res,
+               {".res.irk-lock", "not irk's lock file"},
                file(".res.irk-lock", "")});
-  p.push_back({"a user's empty file at the partial folder's lock file's name", force_res,
-               {".res.partial.irk-lock", "not irk's lock file"}, file(".res.partial.irk-lock", "")});
-  p.push_back({"a user's file quoting irk's lock line below its first", run_res, {".res.irk-lock", "not irk's lock file"},
+  p.push_back({"a user's empty file at the partial folder's lock file's name",
+               force_res,
+               {".res.partial.irk-lock", "not irk's lock file"},
+               file(".res.partial.irk-lock", "")});
+  p.push_back({"a user's file quoting irk's lock line below its first",
+               run_res,
+               {".res.irk-lock", "not irk's lock file"},
                file(".res.irk-lock", "my notes\nirk lock: pid 1, irk run writing res\n")});
-  p.push_back({"a user's empty file at tune's lock file's name", {"tune", "@base.yaml", "-o", "@p.yaml"},
-               {".p.yaml.irk-lock", "not irk's lock file"}, file(".p.yaml.irk-lock", "")});
+  p.push_back({"a user's empty file at tune's lock file's name",
+               {"tune", "@base.yaml", "-o", "@p.yaml"},
+               {".p.yaml.irk-lock", "not irk's lock file"},
+               file(".p.yaml.irk-lock", "")});
   // --- An empty NAME.partial is irk's only when irk's lock file of that name says a run was making it.
-  p.push_back({"a user's empty folder named NAME.partial", force_res, {"res.partial", "not written by irk"},
-               folder("res.partial")});
-  p.push_back({"a user's empty folder named NAME.partial, without --force", run_res, {"res.partial", "not written by irk"},
-               folder("res.partial")});
-  p.push_back({"a user's folder NAME.partial holding an empty file named as irk's marker", force_res,
-               {"res.partial", "not written by irk"}, both(folder("res.partial"), file("res.partial/.irk-output", ""))});
-  p.push_back({"a user's folder NAME.partial holding an empty marker and INCOMPLETE", force_res,
+  p.push_back({"a user's empty folder named NAME.partial",
+               force_res,
                {"res.partial", "not written by irk"},
-               both(folder("res.partial"), both(file("res.partial/.irk-output", ""), file("res.partial/INCOMPLETE", "")))});
+               folder("res.partial")});
+  p.push_back({"a user's empty folder named NAME.partial, without --force",
+               run_res,
+               {"res.partial", "not written by irk"},
+               folder("res.partial")});
+  p.push_back({"a user's folder NAME.partial holding an empty file named as irk's marker",
+               force_res,
+               {"res.partial", "not written by irk"},
+               both(folder("res.partial"), file("res.partial/.irk-output", ""))});
+  p.push_back(
+      {"a user's folder NAME.partial holding an empty marker and INCOMPLETE",
+       force_res,
+       {"res.partial", "not written by irk"},
+       both(folder("res.partial"), both(file("res.partial/.irk-output", ""), file("res.partial/INCOMPLETE", "")))});
   // --- replay --pose: rpy in radians, checked as the scenario file checks a pose's rpy.
-  p.push_back({"replay --pose with a roll of 90 (degrees)", replayPose("0,0,0,90,0,0"),
+  p.push_back({"replay --pose with a roll of 90 (degrees)",
+               replayPose("0,0,0,90,0,0"),
                {"--pose 0,0,0,90,0,0", "item 1: 90 is beyond ±2π rad (degrees? rpy is in radians)"}});
-  p.push_back({"replay --pose with a yaw of 180 (degrees)", replayPose("0,0,0,0,0,180"),
+  p.push_back({"replay --pose with a yaw of 180 (degrees)",
+               replayPose("0,0,0,0,0,180"),
                {"--pose", "item 3: 180 is beyond ±2π rad (degrees? rpy is in radians)"}});
   p.push_back({"replay --pose with a pitch of -7", replayPose("1,2,3,0,-7,0"), {"--pose", "item 2: -7 is beyond ±2π"}});
   // --- A start farther outside a joint's limits than their width (±3 rad: 6).
   for (const char* q : {"100", "1e300", "-9.1"}) {
-    p.push_back({std::string("initial_q ") + q + " on a joint of limits [-3, 3]", {"run", "@s.yaml", "-o", "@out"},
+    p.push_back({std::string("initial_q ") + q + " on a joint of limits [-3, 3]",
+                 {"run", "@s.yaml", "-o", "@out"},
                  {"robot.initial_q", "line 6", "item 1 (joint 'joint1')", "at most their width (6)"},
                  scenario(withStart(std::string("[") + q + ", 1.1927, 0.7517, 0.4086]"))});
   }
-  p.push_back({"initial_q 20000 on a continuous joint", {"run", "@s.yaml", "-o", "@out"},
+  p.push_back({"initial_q 20000 on a continuous joint",
+               {"run", "@s.yaml", "-o", "@out"},
                {"robot.initial_q", "item 2 (joint 'joint2')", "[-10000, 10000] (the joint has no limits), got 20000"},
                [](Sandbox& b) {
                  const std::string urdf = readFile(b.root / "robot/planar4.urdf");
                  b.write("robot/c.urdf", std::regex_replace(urdf, std::regex("name=\"joint2\" type=\"revolute\""),
                                                             "name=\"joint2\" type=\"continuous\""));
-                 b.write("s.yaml", edited("robot/planar4.urdf", "robot/c.urdf", withStart("[-1.2763, 20000, 0.7517, 0.4086]")));
+                 b.write("s.yaml",
+                         edited("robot/planar4.urdf", "robot/c.urdf", withStart("[-1.2763, 20000, 0.7517, 0.4086]")));
                }});
-  p.push_back({"initial_q in degrees on the last joint", {"run", "@s.yaml", "-o", "@out"},
+  p.push_back({"initial_q in degrees on the last joint",
+               {"run", "@s.yaml", "-o", "@out"},
                {"robot.initial_q", "item 4 (joint 'joint4')", "got 90"},
                scenario(withStart("[-1.2763, 1.1927, 0.7517, 90]"))});
   return p;
@@ -132,7 +156,8 @@ TEST(ProbeLeftovers, AnEmptyPartialFolderBesideALockFileThatDoesNotSaySoIsKept) 
 // in that folder irk's: refused, naming it, and kept.
 TEST(ProbeLeftovers, AUsersFileInAPartialFolderALockFileSaysIsUnmarkedIsKept) {
   Sandbox box;
-  box.write(".res.partial.irk-lock", "irk lock: pid 999999999, irk run writing res.partial\nunmarked: res.partial ...\n");
+  box.write(".res.partial.irk-lock",
+            "irk lock: pid 999999999, irk run writing res.partial\nunmarked: res.partial ...\n");
   fs::create_directories(box.root / "res.partial");
   box.write("res.partial/notes.txt", "mine\n");
   const auto r = irkIn(box, {"run", "@base.yaml", "-o", "@res", "--force"});
@@ -149,7 +174,8 @@ TEST(ProbeLeftovers, AnEmptyPartialFolderALockFileSaysAKilledRunWasMakingIsReuse
     Sandbox box;
     fs::create_directories(box.root / "res.partial");
     if (empty_marker) box.write("res.partial/.irk-output", "");
-    box.write(".res.partial.irk-lock", "irk lock: pid 999999999, irk run writing res.partial\nunmarked: res.partial ...\n");
+    box.write(".res.partial.irk-lock",
+              "irk lock: pid 999999999, irk run writing res.partial\nunmarked: res.partial ...\n");
     auto r = irkIn(box, {"run", "@base.yaml", "-o", "@res"});
     EXPECT_EQ(r.exit_code, 2);
     EXPECT_THAT(r.err, HasSubstr("use --force"));
@@ -173,17 +199,20 @@ std::string strace() {
 
 // strace's fault injection: irk killed (SIGKILL) as it enters its Nth call that changes a file
 // (`when`), or, with when = 0, not at all. The exit code, −1 when killed.
-const char* const kChanges = "mkdir,rmdir,unlink,unlinkat,rename,renameat,renameat2,link,linkat,ftruncate,pwrite64,write";
+const char* const kChanges =
+    "mkdir,rmdir,unlink,unlinkat,rename,renameat,renameat2,link,linkat,ftruncate,pwrite64,write";
 int runKilledAt(const Sandbox& box, int when, const std::vector<std::string>& args) {
-  std::vector<std::string> argv = {strace(), "-f", "-qq", "-o", "/dev/null",
-                                   std::string("-einject=") + kChanges + ":signal=SIGKILL:when=" + std::to_string(when)};
+  std::vector<std::string> argv = {
+      strace(), "-f",        "-qq",
+      "-o",     "/dev/null", std::string("-einject=") + kChanges + ":signal=SIGKILL:when=" + std::to_string(when)};
   for (const std::string& a : box.expand(args)) argv.push_back(a);
   return test::runCommand(argv, box.path("work"), 120).exit_code;
 }
 
 bool straceInjects() {
   if (strace().empty()) return false;
-  const auto r = test::runCommand({strace(), "-f", "-qq", "-o", "/dev/null", "-einject=getpid:error=EPERM", IRK_CLI_PATH, "--version"});
+  const auto r = test::runCommand(
+      {strace(), "-f", "-qq", "-o", "/dev/null", "-einject=getpid:error=EPERM", IRK_CLI_PATH, "--version"});
   return r.exit_code == 0;
 }
 
@@ -274,7 +303,8 @@ TEST(ProbeLeftovers, FirstLineIsIrksReadsTheFirstLineWithinTheBoundAndTakesAnEmp
 // replay --pose and a pose in the scenario file say the same words after their own names.
 TEST(ProbeLeftovers, ReplayPoseAndTheScenarioFileRefuseDegreesInTheSameWords) {
   Sandbox box;
-  box.write("s.yaml", edited("pose: {position: [3.1, -0.65, 0]}", "pose: {position: [3.1, -0.65, 0], rpy: [0, 0, 180]}"));
+  box.write("s.yaml",
+            edited("pose: {position: [3.1, -0.65, 0]}", "pose: {position: [3.1, -0.65, 0], rpy: [0, 0, 180]}"));
   const auto file = irkIn(box, {"run", "@s.yaml", "-o", "@out"});
   const auto pose = irkIn(box, replayPose("0,0,0,0,0,180"));
   const std::string words = "item 3: 180 is beyond ±2π rad (degrees? rpy is in radians)\n";
