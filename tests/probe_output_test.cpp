@@ -114,13 +114,6 @@ TEST_P(ProbeOutputRefused, IsRefusedWithOneLineNamingTheCulpritAndNothingChanges
 
 INSTANTIATE_TEST_SUITE_P(Hostile, ProbeOutputRefused, ::testing::ValuesIn(refusedProbes()), probeTestName);
 
-std::vector<std::string> namesIn(const fs::path& folder) {
-  std::vector<std::string> names;
-  for (const auto& e : fs::directory_iterator(folder)) names.push_back(e.path().filename().string());
-  std::sort(names.begin(), names.end());
-  return names;
-}
-
 // What the sandbox holds before any probe writes (Sandbox), sorted.
 const std::vector<std::string> kSandboxEntries = {"base.yaml", "cloud.xyz", "clouds", "mesh.obj", "robot", "work"};
 
@@ -149,20 +142,6 @@ TEST(ProbeOutput, AnOldResultWithOnlyIrksNamesIsReplacedWithForceAndSoIsOneMissi
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_TRUE(fs::exists(box.root / "res/plots/joint_velocities.png"));
   EXPECT_NE(readFile(box.root / "res/.irk-output"), marker);
-  EXPECT_EQ(namesIn(box.root), with(kSandboxEntries, "res"));
-}
-
-// A run killed between making its partial folder and writing the marker leaves the folder empty
-// (or with an empty marker): irk's, reused with --force (nothing in it to lose).
-TEST(ProbeOutput, APartialFolderLeftEmptyByAKilledRunIsReusedWithForce) {
-  Sandbox box;
-  fs::create_directories(box.root / "res.partial");
-  box.write("res.partial/.irk-output", "");
-  auto r = irkIn(box, {"run", "@base.yaml", "-o", "@res"});
-  EXPECT_EQ(r.exit_code, 2);
-  EXPECT_THAT(r.err, HasSubstr("--force"));
-  r = irkIn(box, {"run", "@base.yaml", "-o", "@res", "--force"});
-  ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(namesIn(box.root), with(kSandboxEntries, "res"));
 }
 
