@@ -47,6 +47,17 @@ double vpcmRamp(double s) {
   return s * s * s * (10.0 + s * (-15.0 + 6.0 * s));
 }
 
+double vpcmStartLatch(const VpcmOptions& options, double d) {
+  const double s = (d - options.safety_distance) / options.sigma1;
+  if (!(s > 0.0)) return 0.0;
+  // g(x) = ρ(x)/x rises to its maximum at x* (the root of g' = x (20 − 45 x + 24 x²)) and falls
+  // after it; G = max of g over (0, s]. Below 1e-6 of σ1, G(1e-6) > g keeps the latch finite.
+  static const double kPeak = (45.0 - std::sqrt(105.0)) / 48.0;
+  const double x = std::clamp(s, 1e-6, kPeak);
+  const double G = vpcmRamp(x) / x;
+  return -options.damper_speed * options.sigma1 / (options.sigma2 * G);
+}
+
 Vpcm::Vpcm(const RobotModel& model, const VpcmOptions& options)
     : options_(options),
       pairs_(static_cast<std::size_t>(4 * options.max_rows + 16)),
@@ -127,13 +138,19 @@ int Vpcm::buildRows(const RobotModel& model, const KinematicsData& data,
         if (pair) pair->seen = true;
         if (d > ramp_end) {
           has_row = false;  // tracked, not binding
-          if (pair) pair->has_latch = false;
+          if (pair) {
+            pair->has_latch = false;
+            pair->tracked = true;
+          }
           break;
         }
         double latched = P;
         if (pair) {
           if (!pair->has_latch) {
-            pair->latched = P;
+            // A pair first seen inside the ramp never crossed d_S+σ1: it latches at least the
+            // admissible approach for its distance (docs/method.md, "A pair that starts near").
+            const bool starts_inside = !pair->tracked && d > d_s;
+            pair->latched = starts_inside ? std::min(P, vpcmStartLatch(options_, d)) : P;
             pair->has_latch = true;
           }
           latched = pair->latched;

@@ -33,7 +33,8 @@ struct Witness {
 /// How the bound t on the distance rate ḋ ≥ t depends on the distance d.
 enum class SmoothingLaw {
   /// Paper eq. 18: free (tracked) for d_S+σ1 < d ≤ d_S+σ2; t = ρ(d)·min(P_C, 0) for
-  /// d_S < d ≤ d_S+σ1 with P_C latched when the pair crosses d_S+σ1; t = 0 for d ≤ d_S.
+  /// d_S < d ≤ d_S+σ1 with P_C latched when the pair crosses d_S+σ1 (a pair first seen inside
+  /// the ramp: at least vpcmStartLatch); t = 0 for d ≤ d_S.
   kPaper,
   /// Faverjon–Tournassoud velocity damper, stateless: t = −ξ (d − d_S)/σ2 for d ≤ d_S+σ2.
   kVelocityDamper,
@@ -50,7 +51,8 @@ struct VpcmOptions {
   double sigma1 = 0.2;           ///< σ1 > 0: buffer in which the bound ramps to 0.
   double sigma2 = kDefaultSigma2PerSigma1 * 0.2;  ///< σ2 > σ1: pairs beyond d_S+σ2 are ignored.
   SmoothingLaw law = SmoothingLaw::kPaper;
-  double damper_speed = 0.3;     ///< ξ > 0 (m/s), kVelocityDamper.
+  /// ξ > 0 (m/s), kVelocityDamper; under the paper's laws, the start latch (vpcmStartLatch).
+  double damper_speed = 0.3;
   double recovery_gain = 2.0;    ///< k_rec > 0 (1/s), kPaperWithRecovery.
   int max_rows = 32;             ///< Most obstacle rows per step (nearest first).
   /// The reach d_S + σ2: pairs farther apart get no row (and need not be queried).
@@ -61,6 +63,13 @@ struct VpcmOptions {
 
 /// ρ(s) on s = (d − d_S)/σ1 ∈ [0, 1]: the quintic smoothstep, 0 at 0 and 1 at 1, flat at both.
 double vpcmRamp(double s);
+
+/// The latch P_C (≤ 0, m/s) of a pair first seen at distance d inside the ramp, d_S < d ≤ d_S+σ1,
+/// where eq. 18's P_C (the rate at d = d_S+σ1) is undefined: the fastest approach whose ramp
+/// ρ((x − d_S)/σ1)·P_C admits nowhere a faster approach than the velocity damper's
+/// −ξ (x − d_S)/σ2 at any x in (d_S, d], so that the ramp from there is as safe as the damper.
+/// Such a pair latches min(P, this). 0 for d ≤ d_S.
+double vpcmStartLatch(const VpcmOptions& options, double d);
 
 /// Builds VPCM rows rᵀ J(p_c) q̇ ≥ t + rᵀ v_o and keeps the latched P_C per pair.
 class Vpcm {
@@ -88,6 +97,7 @@ class Vpcm {
     std::int64_t id = 0;
     double latched = 0.0;
     bool has_latch = false;
+    bool tracked = false;  ///< Seen beyond d_S+σ1 since it appeared: it crosses into the ramp.
     bool seen = false;
   };
   PairState* findOrAdd(std::int64_t id);
