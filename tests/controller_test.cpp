@@ -102,11 +102,7 @@ TEST(Controller, RandomTargetsTrackedWithinEveryJointLimitAfterIntegration) {
 // Spheres near the arm of irk7, with closed-form witnesses (sphere vs link capsule).
 TEST(Controller, ObstacleRowsHoldAtEveryStepAndKeepTheSafetyDistance) {
   const RobotModel model = test::loadIrk7();
-  ControllerOptions o;
-  o.dt = 0.002;
-  o.vpcm.safety_distance = 0.05;
-  o.vpcm.sigma1 = 0.1;
-  o.vpcm.sigma2 = 0.2;
+  const ControllerOptions o = test::sphereSceneOptions();
   Controller controller(model, o);
   const Eigen::VectorXd q0 = test::irk7SampleQ();
   KinematicsData data(model);

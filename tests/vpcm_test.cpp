@@ -16,6 +16,8 @@
 namespace irk {
 namespace {
 
+constexpr double kDt = 0.001;  // the control period of the rows' start latch
+
 class VpcmTest : public ::testing::Test {
  protected:
   VpcmTest()
@@ -53,7 +55,7 @@ class VpcmTest : public ::testing::Test {
 TEST_F(VpcmTest, RowIsTheProjectedPointJacobianAndRhsAddsTheObstacleVelocity) {
   VpcmOptions o;
   o.law = SmoothingLaw::kVelocityDamper;
-  Vpcm vpcm(model, o);
+  Vpcm vpcm(model, o, kDt);
   const Witness w = witnessAt(0.3);
   const int n = vpcm.buildRows(model, data, {w}, Eigen::Vector4d::Zero(), rows, rhs);
   ASSERT_EQ(n, 1);
@@ -72,7 +74,7 @@ TEST_F(VpcmTest, TheRowBoundsTheRateOfTheTrueDistance) {
   VpcmOptions o;
   o.law = SmoothingLaw::kVelocityDamper;
   o.sigma2 = 5.0;
-  Vpcm vpcm(model, o);
+  Vpcm vpcm(model, o, kDt);
   std::vector<Witness> witnesses;
   provider(0.0, model, data, witnesses);
   const int n = vpcm.buildRows(model, data, witnesses, Eigen::Vector4d::Zero(), rows, rhs);
@@ -92,7 +94,7 @@ TEST_F(VpcmTest, TheRowBoundsTheRateOfTheTrueDistance) {
 
 TEST_F(VpcmTest, PaperLawTracksLatchesRampsAndStops) {
   VpcmOptions o;  // d_S = 0.2, σ1 = 0.2, σ2 = 0.4
-  Vpcm vpcm(model, o);
+  Vpcm vpcm(model, o, kDt);
   // A velocity that approaches the obstacle: P < 0.
   const Eigen::Vector4d approaching(0, 0, -1.0, 0);
   Eigen::MatrixXd J(3, 4);
@@ -116,7 +118,7 @@ TEST_F(VpcmTest, PaperLawTracksLatchesRampsAndStops) {
   ASSERT_EQ(vpcm.buildRows(model, data, {witnessAt(0.1)}, approaching, rows, rhs), 1);
   EXPECT_NEAR(rhs[0] - 0.2, 0.0, 1e-12);  // kPaper: no approach inside d_S, no push out
   // A receding latch (P_C > 0) never forces motion: t = ρ·min(P_C, 0) = 0.
-  Vpcm fresh(model, o);
+  Vpcm fresh(model, o, kDt);
   EXPECT_EQ(fresh.buildRows(model, data, {witnessAt(0.45, 9)}, -approaching, rows, rhs), 0);
   ASSERT_EQ(fresh.buildRows(model, data, {witnessAt(0.35, 9)}, -approaching, rows, rhs), 1);
   EXPECT_NEAR(rhs[0] - 0.2, 0.0, 1e-12);
@@ -128,29 +130,31 @@ double rampPerDistance(double s) { return vpcmRamp(s) / s; }
 TEST(VpcmStartLatch, TheRampThroughTheLatchIsNowhereLooserThanTheDamperAndMeetsItAtItsStart) {
   VpcmOptions o;  // d_S = 0.2, σ1 = 0.2, σ2 = 0.4, ξ = 0.3
   // At s = 1/2, ρ = 1/2 = s: the latch is −ξ σ1/σ2, and the bound there the damper's −ξ (d − d_S)/σ2.
-  EXPECT_NEAR(vpcmStartLatch(o, 0.3), -0.3 * 0.2 / 0.4, 1e-15);
+  EXPECT_NEAR(vpcmStartLatch(o, 0.3, kDt), -0.3 * 0.2 / 0.4, 1e-15);
   // ρ(s)/s peaks at s* = (45 − √105)/48 (1.1978): beyond it the latch stays that of s*.
   const double peak = (45.0 - std::sqrt(105.0)) / 48.0;
   EXPECT_NEAR(rampPerDistance(peak), 1.197772, 1e-6);
   EXPECT_LT(rampPerDistance(peak - 1e-4), rampPerDistance(peak));
   EXPECT_LT(rampPerDistance(peak + 1e-4), rampPerDistance(peak));
-  EXPECT_NEAR(vpcmStartLatch(o, 0.4), -0.3 * 0.2 / (0.4 * rampPerDistance(peak)), 1e-15);
-  EXPECT_EQ(vpcmStartLatch(o, 0.2), 0.0);  // at d_S and inside it there is nothing to approach
-  EXPECT_EQ(vpcmStartLatch(o, 0.1), 0.0);
+  EXPECT_NEAR(vpcmStartLatch(o, 0.4, kDt), -0.3 * 0.2 / (0.4 * rampPerDistance(peak)), 1e-15);
+  EXPECT_EQ(vpcmStartLatch(o, 0.2, kDt), 0.0);  // at d_S and inside it there is nothing to approach
+  EXPECT_EQ(vpcmStartLatch(o, 0.1, kDt), 0.0);
   // A hair above d_S the latch is large but finite, and its bound there and below is ~0.
   VpcmOptions touching = o;
   touching.safety_distance = 0.0;
-  const double hair = vpcmStartLatch(touching, 1e-300);
+  const double hair = vpcmStartLatch(touching, 1e-300, kDt);
   EXPECT_TRUE(std::isfinite(hair) && hair < 0.0);
   EXPECT_NEAR(vpcmRamp(1e-300 / 0.2) * hair, 0.0, 1e-12);
   o.damper_speed = 0.6;  // ξ scales it
-  EXPECT_NEAR(vpcmStartLatch(o, 0.3), -0.6 * 0.2 / 0.4, 1e-15);
+  EXPECT_NEAR(vpcmStartLatch(o, 0.3, kDt), -0.6 * 0.2 / 0.4, 1e-15);
+  // up to σ2/(2Δt): with Δt = 1 s, 0.2 m/s
+  EXPECT_NEAR(vpcmStartLatch(o, 0.3, 1.0), -0.2 * 0.2 / 0.4, 1e-15);
   o.damper_speed = 0.3;
   const double h = 1e-4;
-  double previous = vpcmStartLatch(o, 0.2 + 1e-12);
+  double previous = vpcmStartLatch(o, 0.2 + 1e-12, kDt);
   for (int i = 1; i <= 2000; ++i) {
     const double d0 = 0.2 + i * h, s0 = (d0 - 0.2) / 0.2;
-    const double latch = vpcmStartLatch(o, d0);
+    const double latch = vpcmStartLatch(o, d0, kDt);
     ASSERT_TRUE(std::isfinite(latch) && latch < 0.0) << d0;
     // Continuous in the start distance, and so is the bound at the start (→ 0 at d_S): between
     // neighbours h apart, the latch (∝ 1/s² near d_S) moves by at most 3 h/(d0 − d_S) of itself
@@ -172,8 +176,9 @@ TEST(VpcmStartLatch, TheRampThroughTheLatchIsNowhereLooserThanTheDamperAndMeetsI
 
 TEST(VpcmStartLatch, TheFastestApproachTheRampAdmitsNeverCrossesTheSafetyDistance) {
   // Steps of Δt at the bound ḋ = ρ(s)·P_C from every start in the ramp: the distance falls toward
-  // d_S and never below it, for Δt up to the damper's own limit ξ Δt/σ2 < 1.
-  for (const double dt : {0.001, 0.01, 0.1, 0.9}) {  // ξ Δt/σ2 = 0.3 Δt/0.3 < 1
+  // d_S and never below it. ξ Δt/σ2 = Δt here: up to 0.5 the damper's ξ holds; from there on it is
+  // capped at σ2/(2Δt), where the damper law itself would cross d_S in one step (ξ Δt/σ2 ≥ 1).
+  for (const double dt : {0.001, 0.01, 0.1, 0.9, 2.0, 50.0}) {
     VpcmOptions o;
     o.safety_distance = 0.05;
     o.sigma1 = 0.1;
@@ -181,13 +186,15 @@ TEST(VpcmStartLatch, TheFastestApproachTheRampAdmitsNeverCrossesTheSafetyDistanc
     o.damper_speed = 0.3;
     for (int i = 1; i <= 100; ++i) {
       const double d0 = 0.05 + 0.1 * i / 100.0;
-      const double latch = vpcmStartLatch(o, d0);
+      const double latch = vpcmStartLatch(o, d0, dt);
+      // The first step at the bound covers at most half of the way to d_S.
+      EXPECT_LE(dt * vpcmRamp((d0 - 0.05) / 0.1) * -latch, 0.5 * (d0 - 0.05) + 1e-15) << d0 << " dt " << dt;
       double d = d0;
       for (int k = 0; k < 20000; ++k) {
         d += dt * vpcmRamp((d - 0.05) / 0.1) * latch;
         ASSERT_GT(d, 0.05) << "d0 " << d0 << " dt " << dt << " step " << k;
       }
-      if (dt >= 0.01) EXPECT_LT(d - 0.05, 0.25 * (d0 - 0.05)) << "d0 " << d0 << " dt " << dt;
+      EXPECT_LT(d - 0.05, 0.5 * (d0 - 0.05)) << "d0 " << d0 << " dt " << dt;
     }
   }
 }
@@ -202,25 +209,25 @@ TEST_F(VpcmTest, APairThatStartsAtRestInsideTheRampMayApproachAndOneThatCrossesI
   };
   // First seen at rest at d = 0.3 (s = 1/2): the row admits the damper's approach, −0.075 m/s,
   // not ḋ ≥ 0 (the paper's P_C = P = 0 there).
-  Vpcm vpcm(model, o);
+  Vpcm vpcm(model, o, kDt);
   ASSERT_EQ(vpcm.buildRows(model, data, {still(0.3, 7)}, rest, rows, rhs), 1);
   EXPECT_NEAR(rhs[0], -0.075, 1e-12);
   // The latch holds: closer in, the ramp of the same P_C.
   ASSERT_EQ(vpcm.buildRows(model, data, {still(0.25, 7)}, rest, rows, rhs), 1);
-  EXPECT_NEAR(rhs[0], vpcmRamp(0.25) * vpcmStartLatch(o, 0.3), 1e-12);
+  EXPECT_NEAR(rhs[0], vpcmRamp(0.25) * vpcmStartLatch(o, 0.3, kDt), 1e-12);
   // A pair first seen inside the ramp approaching faster than that keeps its own P.
   const Eigen::Vector4d fast(0, 0, -3.0, 0);
   Eigen::MatrixXd J(3, 4);
   const Witness w = still(0.3, 8);
   pointJacobianWorld(model, data, w.link, w.p_link_W, J);
   const double P_fast = w.normal_W.dot(J * fast);
-  ASSERT_LT(P_fast, vpcmStartLatch(o, 0.3));
-  Vpcm moving(model, o);
+  ASSERT_LT(P_fast, vpcmStartLatch(o, 0.3, kDt));
+  Vpcm moving(model, o, kDt);
   ASSERT_EQ(moving.buildRows(model, data, {w}, fast, rows, rhs), 1);
   EXPECT_NEAR(rhs[0], 0.5 * P_fast, 1e-12);
   // A pair that crosses d_S + σ1 from the tracked band latches its P as the paper says (eq. 18),
   // even when that is slower than the start latch: here 0, so ḋ ≥ 0.
-  Vpcm crossing(model, o);
+  Vpcm crossing(model, o, kDt);
   EXPECT_EQ(crossing.buildRows(model, data, {still(0.45, 9)}, rest, rows, rhs), 0);
   ASSERT_EQ(crossing.buildRows(model, data, {still(0.3, 9)}, rest, rows, rhs), 1);
   EXPECT_NEAR(rhs[0], 0.0, 1e-12);
@@ -228,7 +235,7 @@ TEST_F(VpcmTest, APairThatStartsAtRestInsideTheRampMayApproachAndOneThatCrossesI
 
 TEST_F(VpcmTest, LatchIsForgottenWhenThePairLeaves) {
   VpcmOptions o;
-  Vpcm vpcm(model, o);
+  Vpcm vpcm(model, o, kDt);
   const Eigen::Vector4d approaching(0, 0, -1.0, 0), slower(0, 0, -0.1, 0);
   ASSERT_EQ(vpcm.buildRows(model, data, {witnessAt(0.35)}, approaching, rows, rhs), 1);
   const double first = rhs[0];
@@ -241,7 +248,7 @@ TEST_F(VpcmTest, RecoveryPushesOutInsideTheSafetyDistance) {
   VpcmOptions o;
   o.law = SmoothingLaw::kPaperWithRecovery;
   o.recovery_gain = 3.0;
-  Vpcm vpcm(model, o);
+  Vpcm vpcm(model, o, kDt);
   ASSERT_EQ(vpcm.buildRows(model, data, {witnessAt(0.15)}, Eigen::Vector4d::Zero(), rows, rhs), 1);
   EXPECT_NEAR(rhs[0] - 0.2, 3.0 * (0.2 - 0.15), 1e-12);
 }
@@ -250,7 +257,7 @@ TEST_F(VpcmTest, NearestFirstAndAtMostMaxRows) {
   VpcmOptions o;
   o.law = SmoothingLaw::kVelocityDamper;
   o.max_rows = 2;
-  Vpcm vpcm(model, o);
+  Vpcm vpcm(model, o, kDt);
   const std::vector<Witness> ws = {witnessAt(0.5, 1), witnessAt(0.1, 2), witnessAt(0.3, 3),
                                    witnessAt(0.9, 4)};
   ASSERT_EQ(vpcm.buildRows(model, data, ws, Eigen::Vector4d::Zero(), rows, rhs), 2);
@@ -265,7 +272,7 @@ TEST_F(VpcmTest, BadOptionsAndWitnesses) {
   o = {};
   o.safety_distance = -1;
   EXPECT_THROW(o.validate(), InputError);
-  Vpcm vpcm(model, {});
+  Vpcm vpcm(model, {}, kDt);
   Witness bad = witnessAt(0.3);
   bad.link = 99;
   EXPECT_THROW(vpcm.buildRows(model, data, {bad}, Eigen::Vector4d::Zero(), rows, rhs), InputError);
@@ -276,14 +283,8 @@ TEST_F(VpcmTest, BadOptionsAndWitnesses) {
 // P_C = P = 0 held it at its start) and never below d_S.
 TEST(VpcmRun, AnArmAtRestNearAnObstacleMayApproachItToTheSafetyDistanceAndNoCloser) {
   const RobotModel model = test::loadIrk7();
-  ControllerOptions o;
-  o.dt = 0.002;
-  o.vpcm.safety_distance = 0.05;
-  o.vpcm.sigma1 = 0.1;
-  o.vpcm.sigma2 = 0.2;
-  Controller controller(model, o);
-  const Eigen::VectorXd q0 = test::irk7SampleQ();
   KinematicsData data(model);
+  const Eigen::VectorXd q0 = test::irk7SampleQ();
   forwardKinematics(model, data, q0);
   const Eigen::Isometry3d A = linkPose(data, model.tipLink());
   // A sphere 0.3 m ahead of the tool along +y, sized so that link 7's capsule starts at
@@ -306,6 +307,8 @@ TEST(VpcmRun, AnArmAtRestNearAnObstacleMayApproachItToTheSafetyDistanceAndNoClos
   Eigen::Isometry3d B = A;
   B.translation() += Eigen::Vector3d(0, 0.3, 0);  // into the sphere's centre
   const WaypointTrajectory line({0.0, 2.0}, {A, B});
+  const ControllerOptions o = test::sphereSceneOptions();
+  Controller controller(model, o);
   Eigen::VectorXd q = q0, qdot = Eigen::VectorXd::Zero(7);
   double start = 0.0, closest = 1e9, closest_any = 1e9;
   for (int k = 0; k < 2000; ++k) {

@@ -214,7 +214,7 @@ struct Controller::Impl {
       : model(m),
         options(validated(m, o)),
         task(m, o.task),
-        vpcm(m, o.vpcm),
+        vpcm(m, o.vpcm, o.dt),
         bounds(m.numJoints()),
         history(m.numJoints()),
         hard({m.numJoints(), o.task.axes.count(), maxRows(o)}, o.qp),

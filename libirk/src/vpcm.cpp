@@ -47,25 +47,29 @@ double vpcmRamp(double s) {
   return s * s * s * (10.0 + s * (-15.0 + 6.0 * s));
 }
 
-double vpcmStartLatch(const VpcmOptions& options, double d) {
+double vpcmStartLatch(const VpcmOptions& options, double d, double dt) {
   const double s = (d - options.safety_distance) / options.sigma1;
   if (!(s > 0.0)) return 0.0;
+  // ξ at most σ2/(2Δt): a step at the bound then covers at most half of what is left to d_S.
+  const double speed = std::min(options.damper_speed, options.sigma2 / (2.0 * dt));
   // g(x) = ρ(x)/x rises to its maximum at x* (the root of g' = x (20 − 45 x + 24 x²)) and falls
   // after it; G = max of g over (0, s]. Below 1e-6 of σ1, G(1e-6) > g keeps the latch finite.
   static const double kPeak = (45.0 - std::sqrt(105.0)) / 48.0;
   const double x = std::clamp(s, 1e-6, kPeak);
   const double G = vpcmRamp(x) / x;
-  return -options.damper_speed * options.sigma1 / (options.sigma2 * G);
+  return -speed * options.sigma1 / (options.sigma2 * G);
 }
 
-Vpcm::Vpcm(const RobotModel& model, const VpcmOptions& options)
+Vpcm::Vpcm(const RobotModel& model, const VpcmOptions& options, double dt)
     : options_(options),
+      dt_(dt),
       pairs_(static_cast<std::size_t>(4 * options.max_rows + 16)),
       order_(),
       row_witness_(static_cast<std::size_t>(options.max_rows), -1),
       J_point_(3, model.numJoints()),
       J_other_(3, model.numJoints()) {
   options.validate();
+  requirePositive(dt, "Vpcm dt");
   order_.reserve(pairs_.size());
 }
 
@@ -150,7 +154,7 @@ int Vpcm::buildRows(const RobotModel& model, const KinematicsData& data,
             // A pair first seen inside the ramp never crossed d_S+σ1: it latches at least the
             // admissible approach for its distance (docs/method.md, "A pair that starts near").
             const bool starts_inside = !pair->tracked && d > d_s;
-            pair->latched = starts_inside ? std::min(P, vpcmStartLatch(options_, d)) : P;
+            pair->latched = starts_inside ? std::min(P, vpcmStartLatch(options_, d, dt_)) : P;
             pair->has_latch = true;
           }
           latched = pair->latched;

@@ -37,6 +37,16 @@ struct MovingSphere {
   double radius = 0.1;
 };
 
+/// The controller of the 3-D obstacle scenes: Δt = 2 ms, d_S = 5 cm, σ1 = 10 cm, σ2 = 20 cm.
+inline ControllerOptions sphereSceneOptions() {
+  ControllerOptions o;
+  o.dt = 0.002;
+  o.vpcm.safety_distance = 0.05;
+  o.vpcm.sigma1 = 0.1;
+  o.vpcm.sigma2 = 0.2;
+  return o;
+}
+
 /// Witnesses of spheres against the capsules (segment + cylinder radius) of the links' first
 /// cylinder element; pair ids are link·100 + sphere.
 WitnessProvider sphereWitnesses(std::vector<MovingSphere> spheres);

@@ -67,14 +67,16 @@ double vpcmRamp(double s);
 /// The latch P_C (≤ 0, m/s) of a pair first seen at distance d inside the ramp, d_S < d ≤ d_S+σ1,
 /// where eq. 18's P_C (the rate at d = d_S+σ1) is undefined: the fastest approach whose ramp
 /// ρ((x − d_S)/σ1)·P_C admits nowhere a faster approach than the velocity damper's
-/// −ξ (x − d_S)/σ2 at any x in (d_S, d], so that the ramp from there is as safe as the damper.
+/// −ξ (x − d_S)/σ2 at any x in (d_S, d], so that the ramp from there is as safe as the damper,
+/// with ξ at most σ2/(2Δt) (a step of Δt at the bound covers at most half the way left to d_S).
 /// Such a pair latches min(P, this). 0 for d ≤ d_S.
-double vpcmStartLatch(const VpcmOptions& options, double d);
+double vpcmStartLatch(const VpcmOptions& options, double d, double dt);
 
 /// Builds VPCM rows rᵀ J(p_c) q̇ ≥ t + rᵀ v_o and keeps the latched P_C per pair.
 class Vpcm {
  public:
-  Vpcm(const RobotModel& model, const VpcmOptions& options);
+  /// dt > 0: the control period, for the start latch (vpcmStartLatch).
+  Vpcm(const RobotModel& model, const VpcmOptions& options, double dt);
 
   /// Forgets every latched pair.
   void reset();
@@ -103,6 +105,7 @@ class Vpcm {
   PairState* findOrAdd(std::int64_t id);
 
   VpcmOptions options_;
+  double dt_;
   std::vector<PairState> pairs_;  // fixed capacity
   int num_pairs_ = 0;
   std::vector<int> order_, row_witness_;
