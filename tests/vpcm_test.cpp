@@ -231,6 +231,20 @@ TEST_F(VpcmTest, APairThatStartsAtRestInsideTheRampMayApproachAndOneThatCrossesI
   EXPECT_EQ(crossing.buildRows(model, data, {still(0.45, 9)}, rest, rows, rhs), 0);
   ASSERT_EQ(crossing.buildRows(model, data, {still(0.3, 9)}, rest, rows, rhs), 1);
   EXPECT_NEAR(rhs[0], 0.0, 1e-12);
+  // After reset() (a new run) the same pair, at rest inside the ramp, starts there.
+  crossing.reset();
+  ASSERT_EQ(crossing.buildRows(model, data, {still(0.3, 9)}, rest, rows, rhs), 1);
+  EXPECT_NEAR(rhs[0], -0.075, 1e-12);
+  // A pair first seen inside d_S latches its P (0) as before, and keeps it in the ramp.
+  Vpcm inside(model, o, kDt);
+  ASSERT_EQ(inside.buildRows(model, data, {still(0.15, 10)}, rest, rows, rhs), 1);
+  ASSERT_EQ(inside.buildRows(model, data, {still(0.3, 10)}, rest, rows, rhs), 1);
+  EXPECT_NEAR(rhs[0], 0.0, 1e-12);
+  // paper_with_recovery starts the same way.
+  o.law = SmoothingLaw::kPaperWithRecovery;
+  Vpcm recovering(model, o, kDt);
+  ASSERT_EQ(recovering.buildRows(model, data, {still(0.3, 11)}, rest, rows, rhs), 1);
+  EXPECT_NEAR(rhs[0], -0.075, 1e-12);
 }
 
 TEST_F(VpcmTest, LatchIsForgottenWhenThePairLeaves) {
