@@ -1,6 +1,7 @@
 # libirk: the method. Depends on Eigen (public), urdfdom and tinyxml2 (private: neither in a public header).
 add_library(irk SHARED
   src/errors.cpp
+  src/option_ranges.cpp
   src/files.cpp
   src/model.cpp
   src/urdf_loader.cpp

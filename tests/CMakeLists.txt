@@ -72,6 +72,7 @@ foreach(probe probe_test probe_misc_test probe_signal_test probe_mesh_test probe
   add_dependencies(${probe} irk_cli)
 endforeach()
 irk_add_test(figures_test irk::scenario)
+irk_add_test(option_ranges_test irk::scenario yaml-cpp)
 irk_add_test(paper_examples_test)
 irk_add_test(limits_test)
 irk_add_test(controller_test)

@@ -1,6 +1,6 @@
 // docs/scenario.md describes every key the scenario and joint-limits readers accept, and every
-// value of their choices: the keys are taken from the readers' source, so a new key without its
-// line in the documentation fails here.
+// value of their choices: the keys are taken from the readers' source (and the range table they
+// read numbers with), so a new key without its line in the documentation fails here.
 
 #include <gtest/gtest.h>
 
@@ -27,10 +27,12 @@ std::set<std::string> keysOf(const std::string& source) {
   const std::regex accessor(R"re(\.(?:number|integer|boolean|text|texts|choice|vector|path|map|maps|has|node)\("([a-z_0-9]+)")re");
   const std::regex tunable(R"re(tunable\(\w+, "([a-z_0-9]+)")re");
   const std::regex compared(R"re(key == "([a-z_0-9]+)")re");
+  // The range table's entries: {"ControllerOptions.dt", "controller.dt", ...} (the key after the last '.').
+  const std::regex ranged(R"re(OptionRange \w+\{"[\w.]+",\s*"(?:[a-z_\[\]]+\.)+([a-z_0-9]+)")re");
   const std::regex choices(R"re(choice\("[a-z_0-9]+", "[a-z_0-9]*", \{([^}]*)\}\))re");
   const std::regex shape_keys(R"re(\{"([a-z_]+)", \{((?:"[a-z_]+"(?:, )?)+)\}\})re");
   const std::regex quoted(R"re("([a-z_0-9]+)")re");
-  for (const std::regex& r : {accessor, tunable, compared}) {
+  for (const std::regex& r : {accessor, tunable, compared, ranged}) {
     for (auto it = std::sregex_iterator(source.begin(), source.end(), r); it != std::sregex_iterator(); ++it) {
       keys.insert((*it)[1]);
     }
@@ -50,7 +52,8 @@ TEST(Docs, ScenarioMdNamesEveryKeyAndChoiceTheReadersAccept) {
   const std::string doc = readText(test::projectDir() + "/docs/scenario.md");
   ASSERT_FALSE(doc.empty());
   std::set<std::string> keys;
-  for (const char* file : {"/scenario/src/scenario.cpp", "/scenario/src/joint_limits_file.cpp"}) {
+  for (const char* file :
+       {"/scenario/src/scenario.cpp", "/scenario/src/joint_limits_file.cpp", "/libirk/include/irk/option_ranges.hpp"}) {
     const std::set<std::string> found = keysOf(readText(test::projectDir() + file));
     ASSERT_GT(found.size(), 5u) << file;
     keys.insert(found.begin(), found.end());

@@ -10,6 +10,7 @@
 
 #include "irk/errors.hpp"
 #include "irk/files.hpp"
+#include "irk/option_ranges.hpp"
 #include "octomap_access.hpp"
 
 namespace irk::geometry {
@@ -37,7 +38,7 @@ std::shared_ptr<const octomap::OcTree> OccupancyMapAccess::tree(const OccupancyM
 }
 
 void OccupancyMapOptions::validate() const {
-  requirePositive(resolution, "OccupancyMapOptions.resolution");
+  ranges::kCloudResolution.check(resolution);
 }
 
 OccupancyMap::OccupancyMap(const OccupancyMapOptions& options) : impl_(new Impl), options_(options) {

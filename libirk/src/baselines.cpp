@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "irk/errors.hpp"
+#include "irk/option_ranges.hpp"
 #include "step_common.hpp"
 
 namespace irk {
@@ -27,35 +28,20 @@ const char* to_string(BaselineKind kind) {
 }
 
 void BaselineOptions::validate() const {
-  auto positive = [](double v, const char* field) {
-    if (!(v > 0.0 && std::isfinite(v))) {
-      throw InputError(std::string("BaselineOptions.") + field +
-                       ": " + expectedPositive(v));
-    }
-  };
-  positive(pinv_tolerance, "pinv_tolerance");
-  positive(damping, "damping");
-  positive(max_damping, "max_damping");
-  positive(sigma_s, "sigma_s");
-  positive(task_weight, "task_weight");
-  positive(velocity_weight, "velocity_weight");
-  if (!(influence_distance >= 0.0 && std::isfinite(influence_distance))) {
-    throw InputError("BaselineOptions.influence_distance: expected a finite value >= 0, got " +
-                     formatNumber(influence_distance));
-  }
-  if (!(gpm_gain >= 0.0 && std::isfinite(gpm_gain))) {
-    throw InputError("BaselineOptions.gpm_gain: expected a finite value >= 0, got " +
-                     formatNumber(gpm_gain));
-  }
-  if (!(obstacle_weight >= 0.0 && std::isfinite(obstacle_weight))) {
-    throw InputError("BaselineOptions.obstacle_weight: expected a finite value >= 0, got " +
-                     formatNumber(obstacle_weight));
-  }
+  ranges::kPinvTolerance.check(pinv_tolerance);
+  ranges::kDamping.check(damping);
+  ranges::kMaxDamping.check(max_damping);
+  ranges::kBaselineSigmaS.check(sigma_s);
+  ranges::kTaskWeight.check(task_weight);
+  ranges::kVelocityWeight.check(velocity_weight);
+  ranges::kInfluenceDistance.check(influence_distance);
+  ranges::kGpmGain.check(gpm_gain);
+  ranges::kObstacleWeight.check(obstacle_weight);
 }
 
 namespace {
 const ControllerOptions& validatedCommon(const RobotModel& model, const ControllerOptions& common) {
-  requirePositive(common.dt, "ControllerOptions.dt");
+  ranges::kDt.check(common.dt);
   common.task.validate(model);
   common.bounds.validate();
   return common;

@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "irk/errors.hpp"
+#include "irk/option_ranges.hpp"
 #include "step_common.hpp"
 
 namespace irk {
@@ -132,19 +133,13 @@ void TaskOptions::validate(const RobotModel& model) const {
   }
   if (!tip_offset.allFinite()) throw InputError("TaskOptions.tip_offset: expected finite values");
   if (axes.count() == 0) throw InputError("TaskOptions.axes: expected at least one axis, got none");
-  if (!(position_gain >= 0.0 && std::isfinite(position_gain))) {
-    throw InputError("TaskOptions.position_gain: expected a finite value >= 0, got " +
-                     formatNumber(position_gain));
-  }
-  if (!(orientation_gain >= 0.0 && std::isfinite(orientation_gain))) {
-    throw InputError("TaskOptions.orientation_gain: expected a finite value >= 0, got " +
-                     formatNumber(orientation_gain));
-  }
+  ranges::kPositionGain.check(position_gain);
+  ranges::kOrientationGain.check(orientation_gain);
 }
 
 void ControllerOptions::validate(const RobotModel& model) const {
   const int m = model.numJoints();
-  requirePositive(dt, "ControllerOptions.dt");
+  ranges::kDt.check(dt);
   task.validate(model);
   bounds.validate();
   otmm.validate();
@@ -162,10 +157,7 @@ void ControllerOptions::validate(const RobotModel& model) const {
     checkSize(linear_cost.size(), m, "ControllerOptions.linear_cost");
     if (!linear_cost.allFinite()) throw InputError("ControllerOptions.linear_cost: expected finite values");
   }
-  if (!(joint_centering_gain >= 0.0 && std::isfinite(joint_centering_gain))) {
-    throw InputError("ControllerOptions.joint_centering_gain: expected a finite value >= 0, got " +
-                     formatNumber(joint_centering_gain));
-  }
+  ranges::kJointCenteringGain.check(joint_centering_gain);
   for (std::size_t k = 0; k < escapable_singularities.size(); ++k) {
     const std::string what = "ControllerOptions.escapable_singularities[" + std::to_string(k) + "]";
     checkSize(escapable_singularities[k].size(), m, what.c_str());

@@ -5,25 +5,19 @@
 #include <string>
 
 #include "irk/errors.hpp"
+#include "irk/option_ranges.hpp"
 
 namespace irk {
 
 namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
-
-void checkFactor(double value, const char* name) {
-  if (!(value > 0.0 && value <= 1.0)) {
-    throw InputError(std::string("JointBoundOptions.") + name + ": expected a value in (0, 1], got " +
-                     formatNumber(value));
-  }
-}
 }  // namespace
 
 void JointBoundOptions::validate() const {
-  checkFactor(position_factor_lower, "position_factor_lower");
-  checkFactor(position_factor_upper, "position_factor_upper");
-  checkFactor(velocity_factor, "velocity_factor");
-  checkFactor(acceleration_factor, "acceleration_factor");
+  ranges::kPositionFactorLower.check(position_factor_lower);
+  ranges::kPositionFactorUpper.check(position_factor_upper);
+  ranges::kVelocityFactor.check(velocity_factor);
+  ranges::kAccelerationFactor.check(acceleration_factor);
   requirePositive(recovery_time, "JointBoundOptions.recovery_time");
 }
 

@@ -4,13 +4,14 @@
 #include <cmath>
 
 #include "irk/errors.hpp"
+#include "irk/option_ranges.hpp"
 
 namespace irk {
 
 void OtmmOptions::validate() const {
-  requirePositive(sigma_s, "OtmmOptions.sigma_s");
-  requirePositive(kappa, "OtmmOptions.kappa");
-  requirePositive(characteristic_length, "OtmmOptions.characteristic_length");
+  ranges::kOtmmSigmaS.check(sigma_s);
+  ranges::kKappa.check(kappa);
+  ranges::kCharacteristicLength.check(characteristic_length);
 }
 
 double otmmFactor(double sigma, double sigma_s, double kappa) {

@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "irk/errors.hpp"
+#include "irk/option_ranges.hpp"
 #include "irk/rotation.hpp"
 
 namespace irk {
@@ -85,8 +86,8 @@ CircleTrajectory::CircleTrajectory(const Eigen::Vector3d& center, double radius,
       start_angle_(start_angle),
       duration_(duration),
       orientation_(orientation) {
-  requirePositive(radius, "circle radius");
-  requirePositive(period, "circle period");
+  ranges::kCircleRadius.check(radius);
+  ranges::kCirclePeriod.check(period);
   requirePositive(duration, "circle duration");
   if (!center.allFinite()) throw InputError("circle center: expected finite numbers");
   // The words of the scenario file's task.trajectory.normal and x_axis.

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "irk/errors.hpp"
+#include "irk/option_ranges.hpp"
 
 namespace irk {
 
@@ -25,19 +26,12 @@ void VpcmOptions::validate() const {
     throw InputError(std::string("VpcmOptions.") + field + ": expected " + what + ", got " +
                      formatNumber(value));
   };
-  if (!(safety_distance >= 0.0 && std::isfinite(safety_distance))) {
-    fail("safety_distance", "a finite value >= 0", safety_distance);
-  }
-  if (!(sigma1 > 0.0 && std::isfinite(sigma1))) fail("sigma1", "a finite value > 0", sigma1);
-  if (!(sigma2 > sigma1 && std::isfinite(sigma2))) {
-    fail("sigma2", "a finite value > sigma1 (" + formatNumber(sigma1) + ")", sigma2);
-  }
-  if (!(damper_speed > 0.0 && std::isfinite(damper_speed))) {
-    fail("damper_speed", "a finite value > 0", damper_speed);
-  }
-  if (!(recovery_gain > 0.0 && std::isfinite(recovery_gain))) {
-    fail("recovery_gain", "a finite value > 0", recovery_gain);
-  }
+  ranges::kSafetyDistance.check(safety_distance);
+  ranges::kSigma1.check(sigma1);
+  ranges::kSigma2.check(sigma2);
+  if (!(sigma2 > sigma1)) fail("sigma2", "a value > sigma1 (" + formatNumber(sigma1) + ")", sigma2);
+  ranges::kDamperSpeed.check(damper_speed);
+  ranges::kRecoveryGain.check(recovery_gain);
   if (max_rows < 1 || max_rows > 4096) fail("max_rows", "1..4096", max_rows);
 }
 

@@ -211,54 +211,52 @@ void bindControl(py::module_& m) {
   py::implicitly_convertible<py::list, std::vector<Witness>>();
 
   // ---- options ----
-  optionsClass<TaskOptions>(m, "TaskOptions", "Which frame, which axes, which gains.")
+  auto taskOptions = optionsClass<TaskOptions>(m, "TaskOptions", "Which frame, which axes, which gains.")
       .def_readwrite("tip_link", &TaskOptions::tip_link, "Index into model.links (-1: the model's tip).")
       .def_property("tip_offset", vector3Getter(&TaskOptions::tip_offset),
                     vector3Setter(&TaskOptions::tip_offset, "TaskOptions.tip_offset"), "Task point in the tip link frame (3).")
       .def_readwrite("axes", &TaskOptions::axes)
-      .def_readwrite("position_gain", &TaskOptions::position_gain)
-      .def_readwrite("orientation_gain", &TaskOptions::orientation_gain)
       .def("validate", &TaskOptions::validate, py::arg("model"), "Raises InputError naming the field when a value does not fit model.");
-  optionsClass<JointBoundOptions>(m, "JointBoundOptions", "Factors and policies of the joint bounds.")
-      .def_readwrite("position_factor_lower", &JointBoundOptions::position_factor_lower)
-      .def_readwrite("position_factor_upper", &JointBoundOptions::position_factor_upper)
-      .def_readwrite("velocity_factor", &JointBoundOptions::velocity_factor)
-      .def_readwrite("acceleration_factor", &JointBoundOptions::acceleration_factor)
+  rangedField(taskOptions, &TaskOptions::position_gain, ranges::kPositionGain);
+  rangedField(taskOptions, &TaskOptions::orientation_gain, ranges::kOrientationGain);
+  auto jointBoundOptions = optionsClass<JointBoundOptions>(m, "JointBoundOptions", "Factors and policies of the joint bounds.")
       .def_readwrite("braking", &JointBoundOptions::braking)
       .def_readwrite("recovery_time", &JointBoundOptions::recovery_time)
       .def("validate", &JointBoundOptions::validate, "Raises InputError naming the field when a value is out of range.");
-  optionsClass<OtmmOptions>(m, "OtmmOptions", "Singularity avoidance by online task modification.")
+  rangedField(jointBoundOptions, &JointBoundOptions::position_factor_lower, ranges::kPositionFactorLower);
+  rangedField(jointBoundOptions, &JointBoundOptions::position_factor_upper, ranges::kPositionFactorUpper);
+  rangedField(jointBoundOptions, &JointBoundOptions::velocity_factor, ranges::kVelocityFactor);
+  rangedField(jointBoundOptions, &JointBoundOptions::acceleration_factor, ranges::kAccelerationFactor);
+  auto otmmOptions = optionsClass<OtmmOptions>(m, "OtmmOptions", "Singularity avoidance by online task modification.")
       .def_readwrite("enabled", &OtmmOptions::enabled)
-      .def_readwrite("sigma_s", &OtmmOptions::sigma_s)
-      .def_readwrite("kappa", &OtmmOptions::kappa)
-      .def_readwrite("characteristic_length", &OtmmOptions::characteristic_length)
       .def("validate", &OtmmOptions::validate, "Raises InputError naming the field when a value is out of range.");
-  optionsClass<VpcmOptions>(m, "VpcmOptions", "Obstacle avoidance rows (safety distance d_S, buffers sigma1 < sigma2).")
+  rangedField(otmmOptions, &OtmmOptions::sigma_s, ranges::kOtmmSigmaS);
+  rangedField(otmmOptions, &OtmmOptions::kappa, ranges::kKappa);
+  rangedField(otmmOptions, &OtmmOptions::characteristic_length, ranges::kCharacteristicLength);
+  auto vpcmOptions = optionsClass<VpcmOptions>(m, "VpcmOptions", "Obstacle avoidance rows (safety distance d_S, buffers sigma1 < sigma2).")
       .def_readwrite("enabled", &VpcmOptions::enabled)
-      .def_readwrite("safety_distance", &VpcmOptions::safety_distance)
-      .def_readwrite("sigma1", &VpcmOptions::sigma1)
-      .def_readwrite("sigma2", &VpcmOptions::sigma2)
       .def_readwrite("law", &VpcmOptions::law)
-      .def_readwrite("damper_speed", &VpcmOptions::damper_speed)
-      .def_readwrite("recovery_gain", &VpcmOptions::recovery_gain)
       .def_readwrite("max_rows", &VpcmOptions::max_rows)
       .def("reach", &VpcmOptions::reach, "d_S + sigma2: pairs farther apart get no row.")
       .def("validate", &VpcmOptions::validate, "Raises InputError naming the field when a value is out of range.");
+  rangedField(vpcmOptions, &VpcmOptions::safety_distance, ranges::kSafetyDistance);
+  rangedField(vpcmOptions, &VpcmOptions::sigma1, ranges::kSigma1);
+  rangedField(vpcmOptions, &VpcmOptions::sigma2, ranges::kSigma2);
+  rangedField(vpcmOptions, &VpcmOptions::damper_speed, ranges::kDamperSpeed);
+  rangedField(vpcmOptions, &VpcmOptions::recovery_gain, ranges::kRecoveryGain);
   optionsClass<QpSettings>(m, "QpSettings", "Tolerances and iteration limit of the QP solver.")
       .def_readwrite("feasibility_tolerance", &QpSettings::feasibility_tolerance)
       .def_readwrite("dependency_tolerance", &QpSettings::dependency_tolerance)
       .def_readwrite("max_iterations", &QpSettings::max_iterations)
       .def("validate", &QpSettings::validate, "Raises InputError naming the field when a value is out of range.");
-  optionsClass<ControllerOptions>(m, "ControllerOptions",
+  auto controllerOptions = optionsClass<ControllerOptions>(m, "ControllerOptions",
                                   "Parameters of the method's step (validated by validate(model) and by Controller).")
-      .def_readwrite("dt", &ControllerOptions::dt, "Control period (s) > 0.")
       .def_readwrite("task", &ControllerOptions::task)
       .def_readwrite("bounds", &ControllerOptions::bounds)
       .def_readwrite("otmm", &ControllerOptions::otmm)
       .def_readwrite("vpcm", &ControllerOptions::vpcm)
       .def_readwrite("weights", &ControllerOptions::weights, "Diagonal of W (m, > 0); empty: identity.")
       .def_readwrite("linear_cost", &ControllerOptions::linear_cost, "phi (m); empty: none.")
-      .def_readwrite("joint_centering_gain", &ControllerOptions::joint_centering_gain)
       .def_readwrite("escapable_singularities", &ControllerOptions::escapable_singularities)
       .def_readwrite("escape_radius", &ControllerOptions::escape_radius)
       .def_readwrite("task_relaxation_weight", &ControllerOptions::task_relaxation_weight)
@@ -267,19 +265,34 @@ void bindControl(py::module_& m) {
       .def_readwrite("qp", &ControllerOptions::qp)
       .def("validate", &ControllerOptions::validate, py::arg("model"),
            "Raises InputError naming the field (ControllerOptions.vpcm.sigma2: ...) when a value is out of range or does not fit model.");
-  optionsClass<BaselineOptions>(m, "BaselineOptions", "What only the baselines have.")
+  rangedField(controllerOptions, &ControllerOptions::dt, ranges::kDt);
+  rangedField(controllerOptions, &ControllerOptions::joint_centering_gain, ranges::kJointCenteringGain);
+  auto baselineOptions = optionsClass<BaselineOptions>(m, "BaselineOptions", "What only the baselines have.")
       .def_readwrite("clip_to_bounds", &BaselineOptions::clip_to_bounds)
-      .def_readwrite("pinv_tolerance", &BaselineOptions::pinv_tolerance)
-      .def_readwrite("damping", &BaselineOptions::damping)
-      .def_readwrite("max_damping", &BaselineOptions::max_damping)
-      .def_readwrite("sigma_s", &BaselineOptions::sigma_s)
       .def_readwrite("gpm_criterion", &BaselineOptions::gpm_criterion)
-      .def_readwrite("gpm_gain", &BaselineOptions::gpm_gain)
-      .def_readwrite("influence_distance", &BaselineOptions::influence_distance)
-      .def_readwrite("task_weight", &BaselineOptions::task_weight)
-      .def_readwrite("velocity_weight", &BaselineOptions::velocity_weight)
-      .def_readwrite("obstacle_weight", &BaselineOptions::obstacle_weight)
       .def("validate", &BaselineOptions::validate, "Raises InputError naming the field when a value is out of range.");
+  rangedField(baselineOptions, &BaselineOptions::damping, ranges::kDamping);
+  rangedField(baselineOptions, &BaselineOptions::max_damping, ranges::kMaxDamping);
+  rangedField(baselineOptions, &BaselineOptions::sigma_s, ranges::kBaselineSigmaS);
+  rangedField(baselineOptions, &BaselineOptions::pinv_tolerance, ranges::kPinvTolerance);
+  rangedField(baselineOptions, &BaselineOptions::gpm_gain, ranges::kGpmGain);
+  rangedField(baselineOptions, &BaselineOptions::influence_distance, ranges::kInfluenceDistance);
+  rangedField(baselineOptions, &BaselineOptions::task_weight, ranges::kTaskWeight);
+  rangedField(baselineOptions, &BaselineOptions::velocity_weight, ranges::kVelocityWeight);
+  rangedField(baselineOptions, &BaselineOptions::obstacle_weight, ranges::kObstacleWeight);
+  m.def(
+      "option_ranges",
+      [] {
+        py::list out;
+        for (const OptionRange* r : optionRanges()) {
+          out.append(py::dict(py::arg("name") = r->name, py::arg("file_key") = r->file_key, py::arg("lo") = r->lo,
+                              py::arg("hi") = r->hi));
+        }
+        return out;
+      },
+      "The range of every number option a scenario file sets, both ends included: a list of dicts (name: the "
+      "field, 'ControllerOptions.dt'; file_key: its key in a scenario file, 'controller.dt'; lo; hi). The setters, "
+      "validate() and the file reader all refuse a value outside, in one text.");
 
   // ---- results ----
   py::class_<JointBounds>(m, "JointBounds", "The box lower <= qdot <= upper of one step, and where each side comes from.")

@@ -14,6 +14,7 @@
 #include "arrays.hpp"
 #include "irk/errors.hpp"
 #include "irk/model.hpp"
+#include "irk/option_ranges.hpp"
 #include "irk/vpcm.hpp"
 
 PYBIND11_MAKE_OPAQUE(std::vector<irk::Witness>)
@@ -63,6 +64,23 @@ T fromKeywords(const py::kwargs& kwargs) {
     object.attr(name.c_str()) = value;
   }
   return object.cast<T>();
+}
+
+/// A number field of the one range table (irk/option_ranges.hpp) as a property: a value outside the
+/// range is an InputError at assignment, in the words of validate() and the scenario file
+/// ("ControllerOptions.dt: expected a value in [1e-05, 0.1], got 10"); the docstring gives both.
+template <class T>
+py::class_<T>& rangedField(py::class_<T>& cls, double T::*field, const OptionRange& range) {
+  const std::string name = range.name;
+  const std::string doc = "In [" + formatNumber(range.lo) + ", " + formatNumber(range.hi) + "] (" + range.file_key +
+                          " in a scenario file).";
+  return cls.def_property(
+      name.substr(name.find('.') + 1).c_str(), [field](const T& object) { return object.*field; },
+      [field, &range](T& object, double value) {
+        range.check(value);
+        object.*field = value;
+      },
+      doc.c_str());
 }
 
 /// A class of options: constructed from keywords (fromKeywords), copyable with copy.copy.

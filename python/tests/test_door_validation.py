@@ -10,8 +10,10 @@ fails test_every_setter_and_constructor_has_a_row.
 """
 
 import inspect
+import json
 import math
 import re
+import sys
 
 import numpy as np
 import pytest
@@ -198,10 +200,12 @@ def test_the_setters_of_a_scenario_say_what_the_file_says(planar, tmp_path):
 
 def test_a_scenario_changed_in_place_is_checked_again_before_it_runs(planar):
     s = scenario(planar)
-    s.controller.vpcm.sigma1 = NAN  # in place: no setter of the scenario sees it
-    with pytest.raises(irk.InputError, match="sigma1"):
+    # In place: no setter of the scenario sees it, and VpcmOptions' setter checks sigma1's range
+    # only; beyond sigma2 (0.4) it breaks sigma1 < sigma2.
+    s.controller.vpcm.sigma1 = 5.0
+    with pytest.raises(irk.InputError, match="sigma2: expected a value > sigma1"):
         s.run()
-    with pytest.raises(irk.InputError, match="sigma1"):
+    with pytest.raises(irk.InputError, match="sigma2: expected a value > sigma1"):
         irk.check_scenario(s)
 
 
@@ -306,6 +310,13 @@ def test_a_previous_velocity_no_arm_has_is_refused_never_echoed(irk7m):
 # ---- every constructor and setter -------------------------------------------------------------
 
 BAD_NUMBERS = [NAN, INF, -INF]
+
+
+def past(lo, hi):
+    """The numbers just outside [lo, hi] at both ends (below 0: the smallest normal)."""
+    return [math.nextafter(lo, -INF) if lo else -sys.float_info.min, math.nextafter(hi, INF)]
+
+
 BAD_VECTOR3 = [[NAN, 0, 0], [0, INF, 0], [0, 0], [0, 0, 0, 0], [[0, 0, 0]]]
 BAD_POSE = [np.full((4, 4), NAN), np.eye(3), np.diag([1.0, 1.0, 2.0, 1.0]), np.zeros((4, 4))]
 
@@ -325,26 +336,30 @@ NO_BAD_VALUE = {
 # class -> {field: bad values}; each is refused by the setter or, at the latest, by what uses the
 # object (validate(), the controller's constructor, the step's status).
 SETTER_BAD = {
-    "BaselineOptions": {f: BAD_NUMBERS + [-1.0] for f in [
-        "pinv_tolerance", "damping", "max_damping", "sigma_s", "gpm_gain", "influence_distance", "task_weight",
-        "velocity_weight", "obstacle_weight"]},
+    # The ranges are those of irk/option_ranges.hpp, written here again so that a change there shows.
+    "BaselineOptions": {f: BAD_NUMBERS + [-1.0] + past(lo, hi) for f, lo, hi in [
+        ("pinv_tolerance", 1e-15, 1.0), ("damping", 1e-9, 1e3), ("max_damping", 1e-9, 1e3), ("sigma_s", 1e-9, 1e3),
+        ("gpm_gain", 0.0, 1e6), ("influence_distance", 0.0, 100.0), ("task_weight", 1e-9, 1e12),
+        ("velocity_weight", 1e-9, 1e12), ("obstacle_weight", 0.0, 1e12)]},
     "ControllerOptions": {
-        "dt": BAD_NUMBERS + [0.0, -1e-3], "weights": [[1.0] * 6, [1.0] * 6 + [NAN], [1.0] * 6 + [0.0], [1.0] * 8],
-        "linear_cost": [[0.0] * 6 + [INF], [0.0] * 3], "joint_centering_gain": BAD_NUMBERS + [-1.0],
+        "dt": BAD_NUMBERS + [0.0, -1e-3, 10.0] + past(1e-5, 0.1), "weights": [[1.0] * 6, [1.0] * 6 + [NAN], [1.0] * 6 + [0.0], [1.0] * 8],
+        "linear_cost": [[0.0] * 6 + [INF], [0.0] * 3], "joint_centering_gain": BAD_NUMBERS + [-1.0] + past(0.0, 1e6),
         "escapable_singularities": [[[0.0] * 3], [[0.0, NAN, 0.0, 0.0]]], "escape_radius": BAD_NUMBERS + [0.0, -1.0],
         "task_relaxation_weight": BAD_NUMBERS + [1.0, -1.0], "obstacle_softening_weight": BAD_NUMBERS + [1.0]},
-    "JointBoundOptions": {"position_factor_lower": BAD_NUMBERS + [0.0, 1.5], "position_factor_upper": BAD_NUMBERS + [0.0, 1.5],
-                          "velocity_factor": BAD_NUMBERS + [0.0, 1.5], "acceleration_factor": BAD_NUMBERS + [0.0, 1.5],
+    "JointBoundOptions": {**{f: BAD_NUMBERS + [0.0, 1.5] + past(1e-6, 1.0) for f in [
+                              "position_factor_lower", "position_factor_upper", "velocity_factor", "acceleration_factor"]},
                           "recovery_time": BAD_NUMBERS + [0.0, -1.0]},
-    "OtmmOptions": {"sigma_s": BAD_NUMBERS + [0.0, -1.0], "kappa": BAD_NUMBERS + [-1.0],
-                    "characteristic_length": BAD_NUMBERS + [0.0]},
-    "VpcmOptions": {"safety_distance": BAD_NUMBERS + [-1.0], "sigma1": BAD_NUMBERS + [0.0, -1.0],
-                    "sigma2": BAD_NUMBERS + [0.0], "damper_speed": BAD_NUMBERS + [-1.0],
-                    "recovery_gain": BAD_NUMBERS + [-1.0], "max_rows": [0, -3, 10**6]},
+    "OtmmOptions": {"sigma_s": BAD_NUMBERS + [0.0, -1.0] + past(1e-9, 100.0),
+                    "kappa": BAD_NUMBERS + [-1.0, 1e300] + past(1e-3, 100.0),
+                    "characteristic_length": BAD_NUMBERS + [0.0] + past(1e-6, 1e3)},
+    "VpcmOptions": {"safety_distance": BAD_NUMBERS + [-1.0, 1e300] + past(0.0, 10.0),
+                    "sigma1": BAD_NUMBERS + [0.0, -1.0] + past(1e-6, 10.0), "sigma2": BAD_NUMBERS + [0.0] + past(2e-6, 20.0),
+                    "damper_speed": BAD_NUMBERS + [-1.0] + past(1e-6, 100.0),
+                    "recovery_gain": BAD_NUMBERS + [-1.0] + past(1e-6, 1e4), "max_rows": [0, -3, 10**6]},
     "QpSettings": {"feasibility_tolerance": BAD_NUMBERS + [0.0, -1.0], "dependency_tolerance": BAD_NUMBERS + [0.0],
                    "max_iterations": [-1]},  # 0: the solver's own limit
-    "TaskOptions": {"tip_link": [-2, 99], "tip_offset": BAD_VECTOR3, "position_gain": BAD_NUMBERS + [-1.0],
-                    "orientation_gain": BAD_NUMBERS + [-1.0]},
+    "TaskOptions": {"tip_link": [-2, 99], "tip_offset": BAD_VECTOR3, "position_gain": BAD_NUMBERS + [-1.0] + past(0.0, 1e6),
+                    "orientation_gain": BAD_NUMBERS + [-1.0] + past(0.0, 1e6)},
     "ProximityOptions": {"max_capsules_per_link": [0, -1], "capsules_volume_ratio": BAD_NUMBERS + [0.0, -1.0],
                          "query_distance": [NAN, -1.0], "cloud_sections": [0, -1],
                          "cloud_thinning": BAD_NUMBERS + [2.0]},
@@ -463,7 +478,9 @@ CONSTRUCTOR_BAD = {
                          lambda m: circle(x_axis=[0, 0, 0]), lambda m: circle(x_axis=[0, 0, 1]),
                          lambda m: circle(start_angle=NAN), lambda m: circle(orientation=np.full((3, 3), NAN)),
                          lambda m: circle(orientation=2 * np.eye(3)), lambda m: circle(orientation=np.eye(4)),
-                         lambda m: circle(duration=NAN), lambda m: circle(duration=0.0), lambda m: circle(center=[0, 0])],
+                         lambda m: circle(duration=NAN), lambda m: circle(duration=0.0), lambda m: circle(center=[0, 0]),
+                         *[lambda m, v=v: circle(radius=v) for v in past(1e-6, 1e3)],
+                         *[lambda m, v=v: circle(period=v) for v in past(1e-3, 1e6)]],
     "WaypointTrajectory": [lambda m: irk.WaypointTrajectory([0, NAN], [np.eye(4)] * 2),
                            lambda m: irk.WaypointTrajectory([0, 1], [np.eye(4), np.full((4, 4), NAN)]),
                            lambda m: irk.WaypointTrajectory([0, 1, 1], [np.eye(4)] * 3),
@@ -489,7 +506,8 @@ CONSTRUCTOR_BAD = {
     "Obstacle.point_cloud": [lambda m: irk.Obstacle.point_cloud("p", np.full((5, 3), NAN)),
                              lambda m: irk.Obstacle.point_cloud("p", np.zeros((5, 2))),
                              lambda m: irk.Obstacle.point_cloud("p", np.zeros((5, 3)), resolution=NAN),
-                             lambda m: irk.Obstacle.point_cloud("p", np.zeros((5, 3)), resolution=0.0)],
+                             lambda m: irk.Obstacle.point_cloud("p", np.zeros((5, 3)), resolution=0.0),
+                             lambda m: irk.Obstacle.point_cloud("p", np.zeros((5, 3)), resolution=2.0)],
     "Obstacle.from_file": [lambda m: irk.Obstacle.from_file("f", PROJECT / "no/such.pcd")],
     "Motion.fixed": [lambda m, p=p: irk.Motion.fixed(p) for p in BAD_POSE],
     "Motion.constant_velocity": [lambda m: irk.Motion.constant_velocity(np.eye(4), [NAN, 0, 0]),
@@ -497,7 +515,7 @@ CONSTRUCTOR_BAD = {
                                  lambda m: irk.Motion.constant_velocity(np.full((4, 4), NAN), [0, 0, 0])],
     "Motion.waypoints": [lambda m: irk.Motion.waypoints([0, NAN], [np.eye(4)] * 2),
                          lambda m: irk.Motion.waypoints([0, 1], [np.eye(4), np.full((4, 4), INF)])],
-    "OccupancyMap": [lambda m, v=v: irk.OccupancyMap(resolution=v) for v in [NAN, INF, 0.0, -1.0]],
+    "OccupancyMap": [lambda m, v=v: irk.OccupancyMap(resolution=v) for v in [NAN, INF, 0.0, -1.0, 1e300] + past(1e-3, 1.0)],
     "OccupancyMap.load": [lambda m: irk.OccupancyMap.load(PROJECT / "no/such.bt")],
     "PointCloud": [lambda m: irk.PointCloud(np.zeros((4, 2))), lambda m: irk.PointCloud(np.zeros(3))],
     "Proximity": [lambda m: irk.Proximity(m, [], irk.ProximityOptions(query_distance=NAN)),
@@ -543,3 +561,63 @@ def test_wrong_sizes_are_input_errors_naming_the_field():
             setattr(w, field, [0.0, 1.0])
     with pytest.raises(irk.InputError, match=r"^TaskOptions.tip_offset: expected an array of 3 numbers"):
         irk.TaskOptions(tip_offset=[0.0] * 4)
+
+
+# ---- the one range table (irk/option_ranges.hpp) ----------------------------------------------
+
+# An entry set by a constructor rather than a setter.
+RANGED_CONSTRUCTORS = {
+    "CircleTrajectory.radius": lambda v: circle(radius=v),
+    "CircleTrajectory.period": lambda v: circle(period=v),
+    "OccupancyMapOptions.resolution": lambda v: irk.OccupancyMap(resolution=v),
+}
+
+
+def set_ranged(name, value):
+    """Sets the table's entry `name` to value as Python does: its setter, or its constructor."""
+    if name in RANGED_CONSTRUCTORS:
+        return RANGED_CONSTRUCTORS[name](value)
+    cls, field = name.split(".")
+    obj = getattr(irk, cls)()
+    setattr(obj, field, value)
+    assert getattr(obj, field) == value
+
+
+def range_file_words(tmp_path, entry, value):
+    """What a scenario file says after 'FILE: KEY (line N): ' for entry's key set to value."""
+    s = {"name": "ranges",
+         "robot": {"urdf": str(ROBOTS / "planar4/planar4.urdf"), "tip": "tip", "initial_q": PLANAR_Q},
+         "task": {"axes": ["x", "y"], "trajectory": {"type": "circle", "center": [1.8, 0, 0], "radius": 0.6, "period": 12}},
+         "obstacles": [{"name": "disc", "shape": "sphere", "radius": 0.1, "pose": {"position": [3.1, -0.65, 0]}}],
+         "controller": {"duration": 0.2}, "methods": ["irk", "dls"]}
+    *sections, key = entry["file_key"].split(".")
+    if sections == ["obstacles[k]"]:
+        (tmp_path / "cloud.xyz").write_text("5 5 0\n")
+        s["obstacles"].append({"name": "cloud", "shape": "point_cloud", "file": str(tmp_path / "cloud.xyz"), key: value})
+        shown = "obstacles[1]." + key
+    else:
+        where = s
+        for section in sections:
+            where = where.setdefault(section, {})
+        where[key] = value
+        shown = entry["file_key"]
+    path = tmp_path / "ranges.yaml"
+    path.write_text(json.dumps(s, indent=1))  # JSON is YAML; repr's digits read back exactly
+    with pytest.raises(irk.InputError) as caught:
+        irk.Scenario.load(path)
+    found = re.match(r"^" + re.escape(f"{path}: {shown}") + r" \(line \d+\): (.*)$", str(caught.value), re.S)
+    assert found, str(caught.value)
+    return found.group(1)
+
+
+def test_the_table_of_ranges_is_every_door_s_in_the_file_s_words(tmp_path):
+    entries = irk.option_ranges()
+    assert len({e["name"] for e in entries}) == len(entries) > 20
+    for e in entries:
+        for end in (e["lo"], e["hi"]):
+            set_ranged(e["name"], end)  # each end is taken
+        for value in past(e["lo"], e["hi"]):
+            words = python_words(lambda: set_ranged(e["name"], value), e["name"])
+            assert words.startswith(f"expected a value in ["), (e, words)
+            assert words == range_file_words(tmp_path, e, value), e
+

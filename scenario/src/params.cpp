@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "irk/errors.hpp"
+#include "irk/option_ranges.hpp"
 #include "irk/scenario/checks.hpp"
 #include "irk/scenario/scenario.hpp"
 #include "yaml_reader.hpp"
@@ -21,27 +22,35 @@ const TunableParameter& tunableParameter(const std::string& name) {
   throw InputError("unknown parameter '" + name + "' (known: " + known + ")");
 }
 
+namespace {
+// A tunable parameter of the one range table (irk/option_ranges.hpp): its section and name are
+// the range's file key.
+TunableParameter tunable(const OptionRange& range, const char* meaning, double& (*field)(ControllerOptions&)) {
+  const std::string key = range.file_key;
+  return {range.key(), key.substr(0, key.find('.')), range.lo, range.hi, meaning, field};
+}
+}  // namespace
+
 const std::vector<TunableParameter>& tunableParameters() {
-  // The scenario reader takes these ranges from here, so that a parameter file is a valid overlay.
   using O = ControllerOptions;
+  using namespace ranges;
   static const std::vector<TunableParameter> all = {
-      {"sigma1", "controller", 1e-6, 10.0, "VPCM buffer sigma1 (m): the bound on d-dot ramps to 0 within it",
-       [](O& o) -> double& { return o.vpcm.sigma1; }},
-      {"sigma2", "controller", 1e-6, 10.0, "VPCM reach sigma2 (m): pairs beyond d_S + sigma2 are ignored",
-       [](O& o) -> double& { return o.vpcm.sigma2; }},
-      {"damper_speed", "controller", 1e-6, 100.0, "xi (m/s) of the velocity damper law",
-       [](O& o) -> double& { return o.vpcm.damper_speed; }},
-      {"recovery_gain", "controller", 1e-6, 1e4, "k_rec (1/s) of the paper-with-recovery law",
-       [](O& o) -> double& { return o.vpcm.recovery_gain; }},
-      {"sigma_s", "controller", 1e-9, 100.0, "OTMM threshold sigma_s on the singular values",
-       [](O& o) -> double& { return o.otmm.sigma_s; }},
-      {"kappa", "controller", 1e-3, 100.0, "OTMM exponent kappa", [](O& o) -> double& { return o.otmm.kappa; }},
-      {"characteristic_length", "controller", 1e-6, 1e3, "OTMM length l scaling rotations against translations (m)",
-       [](O& o) -> double& { return o.otmm.characteristic_length; }},
-      {"position_gain", "task", 0.0, 1e6, "task gain K on the position error (1/s)",
-       [](O& o) -> double& { return o.task.position_gain; }},
-      {"orientation_gain", "task", 0.0, 1e6, "task gain K on the orientation error (1/s)",
-       [](O& o) -> double& { return o.task.orientation_gain; }},
+      tunable(kSigma1, "VPCM buffer sigma1 (m): the bound on d-dot ramps to 0 within it",
+              [](O& o) -> double& { return o.vpcm.sigma1; }),
+      tunable(kSigma2, "VPCM reach sigma2 (m): pairs beyond d_S + sigma2 are ignored",
+              [](O& o) -> double& { return o.vpcm.sigma2; }),
+      tunable(kDamperSpeed, "xi (m/s) of the velocity damper law", [](O& o) -> double& { return o.vpcm.damper_speed; }),
+      tunable(kRecoveryGain, "k_rec (1/s) of the paper-with-recovery law",
+              [](O& o) -> double& { return o.vpcm.recovery_gain; }),
+      tunable(kOtmmSigmaS, "OTMM threshold sigma_s on the singular values",
+              [](O& o) -> double& { return o.otmm.sigma_s; }),
+      tunable(kKappa, "OTMM exponent kappa", [](O& o) -> double& { return o.otmm.kappa; }),
+      tunable(kCharacteristicLength, "OTMM length l scaling rotations against translations (m)",
+              [](O& o) -> double& { return o.otmm.characteristic_length; }),
+      tunable(kPositionGain, "task gain K on the position error (1/s)",
+              [](O& o) -> double& { return o.task.position_gain; }),
+      tunable(kOrientationGain, "task gain K on the orientation error (1/s)",
+              [](O& o) -> double& { return o.task.orientation_gain; }),
   };
   return all;
 }

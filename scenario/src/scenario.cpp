@@ -59,8 +59,8 @@ std::unique_ptr<Trajectory> readTrajectory(const YamlMap& t, const RobotModel& m
   std::unique_ptr<Trajectory> out;
   if (type == "circle") {
     const Eigen::Vector3d centre = t.vector("center", 3);
-    const double radius = t.number("radius", 0.0, 1e-6, 1e3);
-    const double period = t.number("period", 0.0, 1e-3, 1e6);
+    const double radius = t.number(ranges::kCircleRadius, 0.0);
+    const double period = t.number(ranges::kCirclePeriod, 0.0);
     const Eigen::Vector3d normal = t.vector("normal", Eigen::Vector3d::UnitZ(), 3);
     const Eigen::Vector3d x_axis = t.vector("x_axis", Eigen::Vector3d::UnitX(), 3);
     const double start_angle = t.number("start_angle", 0.0);
@@ -225,7 +225,7 @@ geometry::Obstacle readObstacle(const YamlMap& o) {
       out = geometry::Obstacle::fromCloud(name, std::move(map), motion);
     } else {
       geometry::OccupancyMapOptions mo;
-      mo.resolution = o.number("resolution", 0.02, 1e-3, 1.0);
+      mo.resolution = o.number(ranges::kCloudResolution, 0.02);
       mo.mode = o.choice("insert", "occupied_only", {"occupied_only", "ray_casting"}) == "ray_casting"
                     ? geometry::InsertMode::kRayCasting
                     : geometry::InsertMode::kOccupiedOnly;
@@ -258,15 +258,15 @@ std::string fixedText(double v, int decimals) {
 
 // The baselines' parameters (BaselineOptions), each in its range.
 void readBaselines(const YamlMap& b, BaselineOptions& o) {
-  o.damping = b.number("damping", o.damping, 1e-9, 1e3);
-  o.max_damping = b.number("max_damping", o.max_damping, 1e-9, 1e3);
-  o.sigma_s = b.number("sigma_s", o.sigma_s, 1e-9, 1e3);
-  o.pinv_tolerance = b.number("pinv_tolerance", o.pinv_tolerance, 1e-15, 1.0);
-  o.gpm_gain = b.number("gpm_gain", o.gpm_gain, 0.0, 1e6);
-  o.influence_distance = b.number("influence_distance", o.influence_distance, 0.0, 100.0);
-  o.task_weight = b.number("task_weight", o.task_weight, 1e-9, 1e12);
-  o.velocity_weight = b.number("velocity_weight", o.velocity_weight, 1e-9, 1e12);
-  o.obstacle_weight = b.number("obstacle_weight", o.obstacle_weight, 0.0, 1e12);
+  o.damping = b.number(ranges::kDamping, o.damping);
+  o.max_damping = b.number(ranges::kMaxDamping, o.max_damping);
+  o.sigma_s = b.number(ranges::kBaselineSigmaS, o.sigma_s);
+  o.pinv_tolerance = b.number(ranges::kPinvTolerance, o.pinv_tolerance);
+  o.gpm_gain = b.number(ranges::kGpmGain, o.gpm_gain);
+  o.influence_distance = b.number(ranges::kInfluenceDistance, o.influence_distance);
+  o.task_weight = b.number(ranges::kTaskWeight, o.task_weight);
+  o.velocity_weight = b.number(ranges::kVelocityWeight, o.velocity_weight);
+  o.obstacle_weight = b.number(ranges::kObstacleWeight, o.obstacle_weight);
   o.clip_to_bounds = b.boolean("clip_to_bounds", o.clip_to_bounds);
   b.rejectUnknown();
   try {
@@ -420,35 +420,30 @@ Scenario readScenarioFile(const std::string& path) {
 
   const YamlMap c = top.map("controller");
   ControllerOptions& o = s.controller;
-  o.dt = c.number("dt", 0.001, 1e-5, 0.1);
+  o.dt = c.number(ranges::kDt, 0.001);
   s.simulation.dt = o.dt;
   const double duration = c.has("duration") ? checked(c, "duration", c.number("duration"), durationProblem) : 0.0;
   s.simulation.duration = duration;
   s.simulation.settle_time = c.number("settle_time", 0.0);  // checked against the run's duration below
   o.vpcm.enabled = c.boolean("vpcm", true);
-  o.vpcm.safety_distance = c.number("safety_distance", o.vpcm.safety_distance, 0.0, 10.0);
-  // The tunable parameters take their ranges from the one table (params.cpp).
-  const auto tunable = [](const YamlMap& map, const char* key, double fallback) {
-    const TunableParameter& p = tunableParameter(key);
-    return map.number(key, fallback, p.lo, p.hi);
-  };
-  o.vpcm.sigma1 = tunable(c, "sigma1", o.vpcm.sigma1);
-  o.vpcm.sigma2 = tunable(c, "sigma2", VpcmOptions::kDefaultSigma2PerSigma1 * o.vpcm.sigma1);
+  o.vpcm.safety_distance = c.number(ranges::kSafetyDistance, o.vpcm.safety_distance);
+  o.vpcm.sigma1 = c.number(ranges::kSigma1, o.vpcm.sigma1);
+  o.vpcm.sigma2 = c.number(ranges::kSigma2, VpcmOptions::kDefaultSigma2PerSigma1 * o.vpcm.sigma1);
   const std::string law = c.choice("smoothing", "paper", {"paper", "velocity_damper", "paper_with_recovery"});
   o.vpcm.law = law == "paper" ? SmoothingLaw::kPaper
                : law == "velocity_damper" ? SmoothingLaw::kVelocityDamper
                                           : SmoothingLaw::kPaperWithRecovery;
-  o.vpcm.damper_speed = tunable(c, "damper_speed", o.vpcm.damper_speed);
-  o.vpcm.recovery_gain = tunable(c, "recovery_gain", o.vpcm.recovery_gain);
+  o.vpcm.damper_speed = c.number(ranges::kDamperSpeed, o.vpcm.damper_speed);
+  o.vpcm.recovery_gain = c.number(ranges::kRecoveryGain, o.vpcm.recovery_gain);
   o.otmm.enabled = c.boolean("otmm", true);
-  o.otmm.sigma_s = tunable(c, "sigma_s", o.otmm.sigma_s);
-  o.otmm.kappa = tunable(c, "kappa", o.otmm.kappa);
-  o.otmm.characteristic_length = tunable(c, "characteristic_length", 1.0);
-  o.bounds.position_factor_lower = c.number("position_factor_lower", 1.0, 1e-6, 1.0);
-  o.bounds.position_factor_upper = c.number("position_factor_upper", 1.0, 1e-6, 1.0);
-  o.bounds.velocity_factor = c.number("velocity_factor", 1.0, 1e-6, 1.0);
-  o.bounds.acceleration_factor = c.number("acceleration_factor", 1.0, 1e-6, 1.0);
-  o.joint_centering_gain = c.number("joint_centering_gain", 0.0, 0.0, 1e6);
+  o.otmm.sigma_s = c.number(ranges::kOtmmSigmaS, o.otmm.sigma_s);
+  o.otmm.kappa = c.number(ranges::kKappa, o.otmm.kappa);
+  o.otmm.characteristic_length = c.number(ranges::kCharacteristicLength, 1.0);
+  o.bounds.position_factor_lower = c.number(ranges::kPositionFactorLower, 1.0);
+  o.bounds.position_factor_upper = c.number(ranges::kPositionFactorUpper, 1.0);
+  o.bounds.velocity_factor = c.number(ranges::kVelocityFactor, 1.0);
+  o.bounds.acceleration_factor = c.number(ranges::kAccelerationFactor, 1.0);
+  o.joint_centering_gain = c.number(ranges::kJointCenteringGain, 0.0);
   if (c.has("weights")) o.weights = c.vector("weights", m);
   c.rejectUnknown();
 
@@ -468,8 +463,8 @@ Scenario readScenarioFile(const std::string& path) {
   } catch (const InputError& e) {
     task.fail("axes", e.what());
   }
-  o.task.position_gain = tunable(task, "position_gain", 10.0);
-  o.task.orientation_gain = tunable(task, "orientation_gain", o.task.position_gain);
+  o.task.position_gain = task.number(ranges::kPositionGain, 10.0);
+  o.task.orientation_gain = task.number(ranges::kOrientationGain, o.task.position_gain);
   const std::string form = task.choice("velocity", "feedforward_gain", {"feedforward_gain", "paper"});
   if (form == "paper") {
     s.simulation.form = TaskVelocityForm::kPaperFiniteDifference;

@@ -175,6 +175,10 @@ double YamlMap::number(const std::string& key, double fallback, double lo, doubl
   return value;
 }
 
+double YamlMap::number(const OptionRange& range, double fallback) const {
+  return number(range.key(), fallback, range.lo, range.hi);
+}
+
 int YamlMap::integer(const std::string& key, int fallback, int lo, int hi) const {
   const double value = number(key, fallback, lo, hi);
   if (value != std::floor(value)) fail(key, "expected a whole number, got " + formatNumber(value));

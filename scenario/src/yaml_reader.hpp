@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "irk/errors.hpp"
+#include "irk/option_ranges.hpp"
 
 namespace irk {
 
@@ -43,6 +44,8 @@ class YamlMap {
   double number(const std::string& key, double fallback) const;
   /// A number within [lo, hi] (inclusive) — out of range is an error naming the range.
   double number(const std::string& key, double fallback, double lo, double hi) const;
+  /// The number at range.key() within range (option_ranges.hpp, the table every door checks with).
+  double number(const OptionRange& range, double fallback) const;
   int integer(const std::string& key, int fallback, int lo, int hi) const;
   bool boolean(const std::string& key, bool fallback) const;
   std::string text(const std::string& key) const;
