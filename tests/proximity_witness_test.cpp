@@ -16,6 +16,7 @@
 #include <unistd.h>
 
 #include "closest_points.hpp"
+#include "irk/errors.hpp"
 #include "irk/geometry/proximity.hpp"
 #include "irk/rotation.hpp"
 #include "support/test_support.hpp"
@@ -354,6 +355,31 @@ TEST(Proximity, ASpherePressedIntoAFaceOfAMeshOrHullGivesItsDepthAndThePushOut) 
         EXPECT_NEAR(ws[0].distance, -depth, 1e-6) << what;
         EXPECT_TRUE(test::CompareMatrices(ws[0].normal_W, -out, 1e-6)) << what;
       }
+    }
+  }
+}
+
+// A moving obstacle at a time that is not finite is nowhere: the query refuses the time, naming it,
+// for every door (the distances were NaN).
+TEST(Proximity, ATimeThatIsNotFiniteIsAnInputErrorNamingIt) {
+  const FrustumRobot robot;
+  KinematicsData data(robot.model);
+  forwardKinematics(robot.model, data, Eigen::VectorXd::Zero(1));
+  ProximityOptions options;
+  options.query_distance = 100.0;
+  Proximity proximity(robot.model,
+                      {Obstacle::sphere("s", 0.05, Motion::constantVelocity(at(Vector3d(1, 0, 0), Vector3d::Zero()),
+                                                                            Vector3d(0.1, 0, 0), Vector3d::Zero()))},
+                      options);
+  std::vector<Witness> ws;
+  proximity.compute(data, 1.0, ws);
+  ASSERT_FALSE(ws.empty());
+  for (const double t : {NAN, INFINITY, -INFINITY}) {
+    try {
+      proximity.compute(data, t, ws);
+      ADD_FAILURE() << "t = " << t << " was taken";
+    } catch (const InputError& e) {
+      EXPECT_EQ(std::string(e.what()), "t: expected a finite time (s), got " + formatNumber(t));
     }
   }
 }

@@ -416,7 +416,11 @@ Proximity::Proximity(const RobotModel& model, std::vector<Obstacle> obstacles, c
 Proximity::~Proximity() = default;
 Proximity::Proximity(Proximity&&) noexcept = default;
 
-void Proximity::compute(const KinematicsData& data, double t, std::vector<Witness>& out) { impl_->compute(data, t, out); }
+void Proximity::compute(const KinematicsData& data, double t, std::vector<Witness>& out) {
+  // A moving obstacle at a NaN time is nowhere: its distances would be NaN.
+  if (!std::isfinite(t)) throw InputError("t: expected a finite time (s), got " + formatNumber(t));
+  impl_->compute(data, t, out);
+}
 
 void Proximity::setCloud(int index, std::shared_ptr<const OccupancyMap> map) {
   if (index < 0 || index >= static_cast<int>(impl_->obstacles.size()) ||

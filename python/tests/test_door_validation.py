@@ -621,3 +621,11 @@ def test_the_table_of_ranges_is_every_door_s_in_the_file_s_words(tmp_path):
             assert words.startswith(f"expected a value in ["), (e, words)
             assert words == range_file_words(tmp_path, e, value), e
 
+
+def test_a_time_that_is_not_finite_is_refused_by_proximity(planar):
+    moving = irk.Obstacle.sphere("s", 0.1, irk.Motion.constant_velocity(irk.pose([3.1, -0.65, 0]), [0.1, 0, 0]))
+    p = irk.Proximity(planar, [moving], irk.ProximityOptions(query_distance=10.0))
+    assert len(p.compute(PLANAR_Q, 1.0)) > 0
+    for t in (NAN, INF, -INF):
+        with pytest.raises(irk.InputError, match=r"^t: expected a finite time \(s\), got "):
+            p.compute(PLANAR_Q, t)

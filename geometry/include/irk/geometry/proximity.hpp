@@ -77,6 +77,7 @@ class Proximity {
   Proximity(Proximity&&) noexcept;
 
   /// Appends the witnesses of every pair within query_distance at time t. @pre forwardKinematics.
+  /// @throws InputError("t: expected a finite time (s), got nan") for a t that is not finite.
   void compute(const KinematicsData& data, double t, std::vector<Witness>& out);
 
   /// Replaces the map of point-cloud obstacle `index` (a new frame) and rebuilds its index.
