@@ -32,6 +32,14 @@ void requireArg(const std::string& argument, const std::string& problem) {
   if (!problem.empty()) throw InputError(argument + ": " + problem);
 }
 
+// A duration argument: None is the trajectory's (0 in SimulationOptions), a number is checked as the
+// file's controller.duration is, so that 0 is refused in the file's words.
+double durationArg(const std::optional<double>& duration, const std::string& argument) {
+  if (!duration) return 0.0;
+  requireArg(argument, durationProblem(*duration));
+  return *duration;
+}
+
 // A configuration argument of `model`: any 1-D array, then the check every door runs on one.
 Eigen::VectorXd configurationArg(const RobotModel& model, const py::handle& q, const char* name) {
   Eigen::VectorXd value = vectorValue(q, name);
@@ -292,16 +300,15 @@ void bindScenario(py::module_& m) {
       .value("PAPER_FINITE_DIFFERENCE", TaskVelocityForm::kPaperFiniteDifference);
 
   py::class_<SimulationOptions>(m, "SimulationOptions",
-                                "The simulated run: duration (0: the trajectory's), task velocity form, settle time. "
+                                "The simulated run: duration (None: the trajectory's), task velocity form, settle time. "
                                 "dt and safety_distance follow the scenario's controller.")
       .def_readonly("dt", &SimulationOptions::dt)
       .def_property(
-          "duration", [](const SimulationOptions& o) { return o.duration; },
-          [](SimulationOptions& o, double duration) {
-            if (duration != 0.0) requireArg("simulation.duration", durationProblem(duration));
-            o.duration = duration;
-          },
-          "Simulated time (s): 0 (the trajectory's) or in [MIN_DURATION, MAX_DURATION].")
+          "duration",
+          [](const SimulationOptions& o) { return o.duration == 0.0 ? std::nullopt : std::optional<double>(o.duration); },
+          [](SimulationOptions& o, const std::optional<double>& duration) { o.duration = durationArg(duration, "simulation.duration"); },
+          "Simulated time (s): None (the trajectory's) or in [MIN_DURATION, MAX_DURATION]; 0 is refused, as in a "
+          "scenario file.")
       .def_readwrite("form", &SimulationOptions::form)
       .def_property(
           "settle_time", [](const SimulationOptions& o) { return o.settle_time; },
@@ -334,7 +341,7 @@ void bindScenario(py::module_& m) {
       .def(py::init([](const RobotModel& model, const Trajectory& trajectory, const py::object& initial_q,
                        std::vector<std::string> methods, const ControllerOptions& controller,
                        const BaselineOptions& baseline, std::vector<geometry::Obstacle> obstacles,
-                       const geometry::ProximityOptions& proximity, std::string name, double duration,
+                       const geometry::ProximityOptions& proximity, std::string name, const std::optional<double>& duration,
                        double settle_time, TaskVelocityForm form) {
              // Each argument as the file checks its key (checks.hpp), then the whole as a run checks it.
              auto s = std::make_unique<Scenario>();
@@ -351,8 +358,7 @@ void bindScenario(py::module_& m) {
              checkObstacles(obstacles);
              s->obstacles = std::move(obstacles);
              s->proximity = proximity;
-             if (duration != 0.0) requireArg("duration", durationProblem(duration));
-             s->simulation.duration = duration;
+             s->simulation.duration = durationArg(duration, "duration");
              requireArg("settle_time", settleTimeProblem(settle_time, runDuration(*s)));
              s->simulation.settle_time = settle_time;
              s->simulation.form = form;
@@ -362,7 +368,7 @@ void bindScenario(py::module_& m) {
            py::arg("model"), py::arg("trajectory"), py::kw_only(), py::arg("initial_q") = py::none(),
            py::arg("methods") = std::vector<std::string>{"irk"}, py::arg("controller") = ControllerOptions{},
            py::arg("baseline") = BaselineOptions{}, py::arg("obstacles") = std::vector<geometry::Obstacle>{},
-           py::arg("proximity") = geometry::ProximityOptions{}, py::arg("name") = "python", py::arg("duration") = 0.0,
+           py::arg("proximity") = geometry::ProximityOptions{}, py::arg("name") = "python", py::arg("duration") = py::none(),
            py::arg("settle_time") = 0.0, py::arg("form") = TaskVelocityForm::kFeedforwardGain,
            "A scenario from Python objects (the model and the trajectory are copied).")
       .def_static("load", [](const py::object& path) { return readScenario(pathArg(path)); }, py::arg("path"),

@@ -136,7 +136,7 @@ def file_door_cases():
     return [
         ("settle_time", "settle_time", [NAN, INF, -1.0, 1e9, 13.0],
          lambda m, v: scenario(m, settle_time=v)),
-        ("duration", "duration", [NAN, -INF, -1.0, 1e9, 1e-4],
+        ("duration", "duration", [NAN, -INF, -1.0, 1e9, 1e-4, 0.0],
          lambda m, v: scenario(m, duration=v, settle_time=0.0)),
         ("methods", "methods", [[], ["irk", "irk"], ["irk", "nope"], ["dls", "irk", "dls"]],
          lambda m, v: scenario(m, methods=v)),
@@ -177,7 +177,7 @@ def test_the_setters_of_a_scenario_say_what_the_file_says(planar, tmp_path):
         def set_settle(v=value):
             s.simulation.settle_time = v
         assert python_words(set_settle, "simulation.settle_time") == file_words(tmp_path, "settle_time", value)
-    for value in [NAN, INF, -2.0, 1e9]:
+    for value in [NAN, INF, -2.0, 1e9, 0.0]:
         def set_duration(v=value):
             s.simulation.duration = v
         assert python_words(set_duration, "simulation.duration") == file_words(tmp_path, "duration", value)
@@ -369,7 +369,7 @@ SETTER_BAD = {
                 "obstacle_velocity_W": BAD_VECTOR3},
     "Scenario": {"initial_q": [[NAN] * 4, [0.0] * 3, [[0.0] * 4]], "methods": [[], ["irk", "irk"], ["x"]],
                  "simulation": ["settle_beyond_run"], "obstacles": ["duplicate_names"]},
-    "SimulationOptions": {"duration": BAD_NUMBERS + [-1.0, 1e9], "settle_time": BAD_NUMBERS + [-1.0, 1e9]},
+    "SimulationOptions": {"duration": BAD_NUMBERS + [-1.0, 1e9, 0.0], "settle_time": BAD_NUMBERS + [-1.0, 1e9]},
 }
 
 OPTIONS_OWNER = {  # an options class -> how a ControllerOptions (or a proximity) holding it is used
@@ -620,6 +620,17 @@ def test_the_table_of_ranges_is_every_door_s_in_the_file_s_words(tmp_path):
             words = python_words(lambda: set_ranged(e["name"], value), e["name"])
             assert words.startswith(f"expected a value in ["), (e, words)
             assert words == range_file_words(tmp_path, e, value), e
+
+
+def test_none_is_the_trajectory_s_duration_and_0_is_refused_as_the_file_refuses_it(planar, tmp_path):
+    s = scenario(planar, duration=None, settle_time=0.0)
+    assert s.simulation.duration is None  # the circle's own 12 s
+    s.simulation.duration = 3.0
+    assert s.simulation.duration == 3.0
+    s.simulation.duration = None
+    assert s.simulation.duration is None
+    assert python_words(lambda: scenario(planar, duration=0.0, settle_time=0.0), "duration") == \
+        file_words(tmp_path, "duration", 0.0) == "expected a value in [0.001, 3600], got 0"
 
 
 def test_a_time_that_is_not_finite_is_refused_by_proximity(planar):
