@@ -6,6 +6,7 @@ find_package(CLI11 REQUIRED)
 add_library(irk_commands STATIC
   commands/inspect.cpp
   commands/interrupt.cpp
+  commands/number_options.cpp
   commands/run.cpp
   commands/replay.cpp
   commands/bench.cpp

@@ -879,7 +879,7 @@ TEST(TuneJobs, TheFitOnSeveralThreadsIsTheFitOnOneBitForBit) {
   EXPECT_EQ(fitted[1], fitted[2]);
   const auto bad = irk({"tune", file, "-o", (dir / "p0.yaml").string(), "--jobs", "0"});
   EXPECT_EQ(bad.exit_code, 2);
-  EXPECT_THAT(bad.err, HasSubstr("--jobs: Value 0 not in range 1 to 256")) << "the same words as irk run's --jobs";
+  EXPECT_THAT(bad.err, HasSubstr("--jobs '0': expected a whole number from 1 to 256")) << "the same words as irk run's --jobs";
   fs::remove_all(dir);
 }
 

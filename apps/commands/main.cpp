@@ -2,18 +2,18 @@
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
-#include <cerrno>
 #include <cstdint>
-#include <cstdlib>
 #include <exception>
 #include <optional>
 #include <iostream>
+#include <limits>
 #include <string>
 #include <thread>
 
 #include "bench.hpp"
 #include "inspect.hpp"
 #include "interrupt.hpp"
+#include "number_options.hpp"
 #include "replay.hpp"
 #include "run.hpp"
 #include "soak.hpp"
@@ -22,20 +22,44 @@
 
 namespace {
 
-// A time option (--duration, --stale-after): set only when given, so that 0, -5, nan and inf given
-// are errors of the command's range check, not "unset".
-void addSecondsOption(CLI::App* cmd, const std::string& name, std::optional<double>& seconds, const std::string& help) {
-  cmd->add_option_function<std::string>(
+// Every number option is read by number_options.hpp: one reading for all, and one line naming the
+// option and the text when it is not a number of the option's kind.
+template <class Read>
+CLI::Option* addNumberText(CLI::App* cmd, const std::string& name, Read read, const std::string& help) {
+  return cmd->add_option_function<std::string>(
       name,
-      [&seconds, name](const std::string& text) {
-        char* end = nullptr;
-        const double value = std::strtod(text.c_str(), &end);
-        if (text.empty() || end == nullptr || *end != '\0') {
-          throw CLI::ValidationError(name, "'" + text + "': expected a time in seconds");
+      [read](const std::string& text) {
+        try {
+          read(text);
+        } catch (const irk::InputError& e) {
+          throw CLI::ValidationError(e.what());
         }
-        seconds = value;
       },
       help);
+}
+
+void addNumberOption(CLI::App* cmd, const std::string& name, double& value, const std::string& help) {
+  addNumberText(cmd, name, [&value, name](const std::string& text) { value = irk::apps::numberOption(name, text); }, help);
+}
+
+// Set only when given, so that 0, -5, nan and inf given are errors of the command's range check,
+// not "unset".
+void addNumberOption(CLI::App* cmd, const std::string& name, std::optional<double>& value, const std::string& help) {
+  addNumberText(cmd, name, [&value, name](const std::string& text) { value = irk::apps::numberOption(name, text); }, help);
+}
+
+template <class T>
+void addWholeOption(CLI::App* cmd, const std::string& name, T& value, long long lo, long long hi,
+                    const std::string& help) {
+  addNumberText(
+      cmd, name,
+      [&value, name, lo, hi](const std::string& text) { value = static_cast<T>(irk::apps::wholeOption(name, text, lo, hi)); },
+      help);
+}
+
+// A time option (--duration, --stale-after).
+void addSecondsOption(CLI::App* cmd, const std::string& name, std::optional<double>& seconds, const std::string& help) {
+  addNumberOption(cmd, name, seconds, help);
 }
 
 void addDurationOption(CLI::App* cmd, std::optional<double>& duration, const std::string& help) {
@@ -43,23 +67,9 @@ void addDurationOption(CLI::App* cmd, std::optional<double>& duration, const std
 }
 
 // A --jobs option: a whole number from 1 to 256 (a fraction is not one, and says so).
-void addJobsOption(CLI::App* cmd, int& jobs, const std::string& help) {
-  cmd->add_option_function<std::string>(
-      "--jobs",
-      [&jobs](const std::string& text) {
-        char* end = nullptr;
-        errno = 0;
-        const long value = std::strtol(text.c_str(), &end, 10);
-        if (text.empty() || end == nullptr || *end != '\0' || errno != 0) {
-          throw CLI::ValidationError("--jobs", "'" + text + "' is not a whole number: expected one from 1 to 256");
-        }
-        if (value < 1 || value > 256) {
-          throw CLI::ValidationError("--jobs", "Value " + text + " not in range 1 to 256");  // CLI11's words
-        }
-        jobs = static_cast<int>(value);
-      },
-      help);
-}
+void addJobsOption(CLI::App* cmd, int& jobs, const std::string& help) { addWholeOption(cmd, "--jobs", jobs, 1, 256, help); }
+
+constexpr long long kMaxStepsLimit = 1LL << 50;
 
 // The options `run` and `replay` share: which methods, how long, replace the output, parameters.
 void addScenarioOptions(CLI::App* cmd, std::string& methods, std::optional<double>& duration, bool& force,
@@ -71,8 +81,8 @@ void addScenarioOptions(CLI::App* cmd, std::string& methods, std::optional<doubl
   cmd->add_flag("--force", force, "Replace an existing output folder that irk wrote (never anything else)");
   cmd->add_option("--params", params, "Parameter file (irk tune's output) laid over the scenario");
   cmd->add_option("--figures", figures, "Figure files: png, svg or png,svg (default png)");
-  cmd->add_option("--max-steps", max_steps, "Refuse runs of more control steps, over all methods (default 2e7)")
-      ->check(CLI::Range(static_cast<std::int64_t>(1), static_cast<std::int64_t>(1) << 50));
+  addWholeOption(cmd, "--max-steps", max_steps, 1, kMaxStepsLimit,
+                 "Refuse runs of more control steps, over all methods (default 20000000)");
 }
 
 }  // namespace
@@ -121,10 +131,9 @@ int main(int argc, char** argv) {
   replay_cmd->add_option("--clouds", replay.clouds, "Folder of frames (.pcd .ply .xyz .txt .bt .ot)")->required();
   replay_cmd->add_option("-o,--output", replay.output, "Output folder (written whole or not at all)")->required();
   replay_cmd->add_option("--pose", replay.pose, "Pose of the clouds' frame: x,y,z,roll,pitch,yaw");
-  replay_cmd->add_option("--resolution", replay.resolution, "Voxel size (m), default 0.02");
-  replay_cmd->add_option_function<double>(
-      "--rate", [&replay](double rate) { replay.rate = rate; },
-      "Frames per second when names carry no timestamp (default 10; an error when they carry one)");
+  addNumberOption(replay_cmd, "--resolution", replay.resolution, "Voxel size (m), default 0.02");
+  addNumberOption(replay_cmd, "--rate", replay.rate,
+                  "Frames per second when names carry no timestamp (default 10; an error when they carry one)");
   replay_cmd->add_flag("--ray-casting", replay.ray_casting, "Build maps by ray casting (default: occupied only)");
   addSecondsOption(replay_cmd, "--stale-after", replay.stale_after,
                    "Brake while the map is older than this (s), in (0, 3600]; default four frame intervals, at "
@@ -136,10 +145,11 @@ int main(int argc, char** argv) {
   CLI::App* soak_cmd = app.add_subcommand(
       "soak", "Many control cycles with random targets and moving obstacles; checks limits, clearance, memory");
   soak_cmd->add_option("scenario", soak.scenario, "Scenario whose robot, start and controller are used")->required();
-  soak_cmd->add_option("--cycles", soak.cycles, "Control cycles (default 1000000)");
-  soak_cmd->add_option("--seed", soak.seed, "Random seed (default 1)");
-  soak_cmd->add_option("--acceleration", soak.acceleration, "Acceleration limit for joints without one (default 10)");
-  soak_cmd->add_option("--jerk", soak.jerk, "Jerk limit for joints without one (rad/s^3; default none)");
+  addWholeOption(soak_cmd, "--cycles", soak.cycles, irk::apps::kMinSoakCycles, irk::apps::kMaxSoakCycles,
+                 "Control cycles (default 1000000)");
+  addWholeOption(soak_cmd, "--seed", soak.seed, 0, std::numeric_limits<unsigned>::max(), "Random seed (default 1)");
+  addNumberOption(soak_cmd, "--acceleration", soak.acceleration, "Acceleration limit for joints without one (default 10)");
+  addNumberOption(soak_cmd, "--jerk", soak.jerk, "Jerk limit for joints without one (rad/s^3; default none)");
   soak_cmd->add_option("--json", soak.json, "Also write the report to this file");
   soak_cmd->add_flag("--force", soak.force, "Replace an existing report that irk soak wrote (never anything else)");
 
@@ -153,20 +163,20 @@ int main(int argc, char** argv) {
   tune_cmd->add_option("--params", tune.options.params,
                        "Parameters a,b,... (sigma1, sigma2, damper_speed, recovery_gain, sigma_s, kappa, "
                        "characteristic_length, position_gain, orientation_gain); default: every one that matters");
-  tune_cmd->add_option("--iterations", tune.options.iterations, "Ceres iterations at most (default 12)");
+  addWholeOption(tune_cmd, "--iterations", tune.options.iterations, 1, 1000, "Ceres iterations at most (default 12)");
   addJobsOption(tune_cmd, tune.options.jobs,
                 "Simulations run at once, each on its own thread (default: the cores there are); the fit is the "
                 "same for any number");
   addDurationOption(tune_cmd, tune.options.duration, "Simulated time per scenario (s), in [0.001, 3600]; default: each one's");
   tune_cmd->add_flag("--force", tune.force, "Replace an existing parameter file that irk tune wrote (never anything else)");
-  tune_cmd->add_option("--max-steps", tune.options.max_steps, "Refuse scenarios of more control steps (default 2e7)")
-      ->check(CLI::Range(static_cast<std::int64_t>(1), static_cast<std::int64_t>(1) << 50));
+  addWholeOption(tune_cmd, "--max-steps", tune.options.max_steps, 1, kMaxStepsLimit,
+                 "Refuse scenarios of more control steps (default 20000000)");
 
   irk::apps::BenchArgs bench;
   CLI::App* bench_cmd = app.add_subcommand(
       "bench", "Time the control step and its stages beside KDL's velocity solvers and FCL's octree query");
   bench_cmd->add_flag("--json", bench.json, "Write the figures as JSON");
-  bench_cmd->add_option("--seconds", bench.seconds, "Time per measurement batch (default 0.2 s)");
+  addNumberOption(bench_cmd, "--seconds", bench.seconds, "Time per measurement batch (default 0.2 s)");
   bench_cmd->add_option("--robots", bench.robots_dir, "The robots folder (default: the source tree's)");
   bench_cmd->add_flag("--growth", bench.growth,
                       "Time the step against the number of joints (6..30) and of obstacle rows (0..64) instead");

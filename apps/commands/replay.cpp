@@ -10,6 +10,7 @@
 
 #include "irk/errors.hpp"
 #include "irk/files.hpp"
+#include "irk/option_ranges.hpp"
 #include "irk/rotation.hpp"
 #include "irk/scenario/output.hpp"
 #include "run.hpp"
@@ -172,9 +173,9 @@ double percentile(std::vector<double> v, double p) {
 
 void runReplay(const ReplayArgs& args, std::ostream& out) {
   const FigureFormats formats = FigureFormats::parse(args.figures, "--figures");
-  // The range a scenario's point-cloud obstacle allows.
-  if (!(args.resolution >= 1e-3 && args.resolution <= 1.0)) {
-    throw InputError("--resolution: expected a voxel size in [0.001, 1] m, got " + formatNumber(args.resolution));
+  // The range a scenario's point-cloud obstacle allows (the one table, irk/option_ranges.hpp).
+  if (const std::string problem = ranges::kCloudResolution.problem(args.resolution); !problem.empty()) {
+    throw InputError("--resolution: " + problem + " (m, a voxel's edge)");
   }
   if (args.rate && !(*args.rate > 0.0 && *args.rate <= 1000.0)) {
     throw InputError("--rate: expected a value in (0, 1000], got " + formatNumber(*args.rate));
@@ -185,6 +186,12 @@ void runReplay(const ReplayArgs& args, std::ostream& out) {
   }
   Scenario s = readScenario(args.scenario);
   overrideScenario(s, args.methods, args.duration, args.params);
+  // A map is a step old at best: a limit below one control period would brake at every step.
+  if (args.stale_after && *args.stale_after < s.controller.dt) {
+    throw InputError("--stale-after " + formatNumber(*args.stale_after) + ": shorter than one control period (" +
+                     s.file + ": controller.dt " + formatNumber(s.controller.dt) +
+                     " s), so every map would be stale: expected at least dt");
+  }
   const Eigen::Isometry3d X_WC = parsePose(args.pose);
   std::vector<nlohmann::json> faults;
   std::vector<std::string> unstamped;

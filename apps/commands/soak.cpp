@@ -127,7 +127,10 @@ void SoakReport::print(std::ostream& out) const {
 }
 
 SoakReport runSoak(const SoakArgs& args, std::ostream& out) {
-  if (args.cycles < 100 || args.cycles > 100000000L) throw InputError("--cycles " + std::to_string(args.cycles) + ": expected 100..1e8");
+  if (args.cycles < kMinSoakCycles || args.cycles > kMaxSoakCycles) {
+    throw InputError("--cycles " + std::to_string(args.cycles) + ": expected a whole number from " +
+                     std::to_string(kMinSoakCycles) + " to " + std::to_string(kMaxSoakCycles));
+  }
   if (!(args.acceleration > 0.0 && std::isfinite(args.acceleration))) throw InputError("--acceleration: expected a value > 0");
   if (args.jerk && !(*args.jerk > 0.0 && std::isfinite(*args.jerk))) {
     throw InputError("--jerk " + formatNumber(*args.jerk) + ": " + expectedPositive(*args.jerk));

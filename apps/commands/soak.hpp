@@ -15,6 +15,9 @@
 
 namespace irk::apps {
 
+/// The range of --cycles.
+inline constexpr long kMinSoakCycles = 100, kMaxSoakCycles = 100000000;
+
 struct SoakArgs {
   std::string scenario;           ///< Robot, initial q and controller parameters come from it.
   long cycles = 1000000;
