@@ -36,6 +36,9 @@ std::vector<Refused> numberProbes() {
       replay("--resolution 2", {"--resolution", "2"}, {"--resolution: expected a value in [0.001, 1], got 2"}),
       replay("--resolution with a unit", {"--resolution", "2cm"}, {"--resolution '2cm': expected a number"}),
       replay("--stale-after with a space after", {"--stale-after", "1 "}, {"--stale-after '1 ': expected a number"}),
+      // Beyond a double: named as typed (1e-400 was "--duration 0: ...").
+      replay("--duration 1e-400", {"--duration", "1e-400"}, {"--duration '1e-400': expected a number a double holds"}),
+      replay("--rate 1e400", {"--rate", "1e400"}, {"--rate '1e400': expected a number a double holds"}),
       replay("--duration with a space before", {"--duration", " 1"}, {"--duration ' 1': expected a number"}),
       soak("--acceleration a hex float", {"--acceleration", "0x1p3"}, {"--acceleration '0x1p3': expected a number"}),
       soak("--acceleration with a space before", {"--acceleration", " 1"}, {"--acceleration ' 1': expected a number"}),

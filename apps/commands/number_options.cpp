@@ -1,6 +1,7 @@
 #include "number_options.hpp"
 
 #include <cctype>
+#include <cerrno>
 #include <cmath>
 #include <cstdlib>
 
@@ -42,7 +43,13 @@ bool isDecimal(const std::string& text) {
 
 double numberOption(const std::string& name, const std::string& text) {
   if (!isDecimal(text)) throw InputError(name + " '" + text + "': expected a number");
-  return std::strtod(text.c_str(), nullptr);  // beyond the double's range: ±inf, which the range names
+  errno = 0;
+  const double value = std::strtod(text.c_str(), nullptr);
+  // 1e400 would be named inf and 1e-400 named 0: neither is what was typed.
+  if (errno == ERANGE) {
+    throw InputError(name + " '" + text + "': expected a number a double holds (of size 1e-307 to 1e308, or 0)");
+  }
+  return value;
 }
 
 long long wholeOption(const std::string& name, const std::string& text, long long lo, long long hi) {
