@@ -1,7 +1,7 @@
 // The one table of option ranges (irk/option_ranges.hpp), walked: for every entry, the C++ API
 // (the options' validate(), the circle's and the map's constructors), the scenario file reader and
 // parameter files accept each end and refuse the value just past it, in one text after the name of
-// the door. python/tests/test_door_validation.py walks the same table through the Python setters.
+// the door. python/tests/test_option_ranges.py walks the same table through the Python setters.
 
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
