@@ -47,6 +47,14 @@ Eigen::VectorXd initialQArg(Scenario& s, const RobotModel& model, const py::hand
   return value;
 }
 
+// A duration argument: None is the trajectory's (0 in SimulationOptions), a number is checked as the
+// file's controller.duration is, so that 0 is refused in the file's words.
+double durationArg(const std::optional<double>& duration, const std::string& argument) {
+  if (!duration) return 0.0;
+  requireArg(argument, durationProblem(*duration));
+  return *duration;
+}
+
 // The obstacles of a scenario: as many as one may have, no name twice.
 void checkObstacles(const std::vector<geometry::Obstacle>& obstacles) {
   requireArg("obstacles", obstacleCountProblem(obstacles.size()));
@@ -300,16 +308,15 @@ void bindScenario(py::module_& m) {
       .value("PAPER_FINITE_DIFFERENCE", TaskVelocityForm::kPaperFiniteDifference);
 
   py::class_<SimulationOptions>(m, "SimulationOptions",
-                                "The simulated run: duration (0: the trajectory's), task velocity form, settle time. "
+                                "The simulated run: duration (None: the trajectory's), task velocity form, settle time. "
                                 "dt and safety_distance follow the scenario's controller.")
       .def_readonly("dt", &SimulationOptions::dt)
       .def_property(
-          "duration", [](const SimulationOptions& o) { return o.duration; },
-          [](SimulationOptions& o, double duration) {
-            if (duration != 0.0) requireArg("simulation.duration", durationProblem(duration));
-            o.duration = duration;
-          },
-          "Simulated time (s): 0 (the trajectory's) or in [MIN_DURATION, MAX_DURATION].")
+          "duration",
+          [](const SimulationOptions& o) { return o.duration == 0.0 ? std::nullopt : std::optional<double>(o.duration); },
+          [](SimulationOptions& o, const std::optional<double>& duration) { o.duration = durationArg(duration, "simulation.duration"); },
+          "Simulated time (s): None (the trajectory's) or in [MIN_DURATION, MAX_DURATION]; 0 is refused, as in a "
+          "scenario file.")
       .def_readwrite("form", &SimulationOptions::form)
       .def_property(
           "settle_time", [](const SimulationOptions& o) { return o.settle_time; },
@@ -342,7 +349,7 @@ void bindScenario(py::module_& m) {
       .def(py::init([](const RobotModel& model, const Trajectory& trajectory, const py::object& initial_q,
                        std::vector<std::string> methods, const ControllerOptions& controller,
                        const BaselineOptions& baseline, std::vector<geometry::Obstacle> obstacles,
-                       const geometry::ProximityOptions& proximity, std::string name, double duration,
+                       const geometry::ProximityOptions& proximity, std::string name, const std::optional<double>& duration,
                        double settle_time, TaskVelocityForm form) {
              // Each argument as the file checks its key (checks.hpp), then the whole as a run checks it.
              auto s = std::make_unique<Scenario>();
@@ -362,8 +369,7 @@ void bindScenario(py::module_& m) {
              // at initial_q, as in a file.
              s->proximity.self_collision_distance = controller.vpcm.safety_distance;
              if (s->proximity.default_configuration.size() == 0) s->proximity.default_configuration = s->initial_q;
-             if (duration != 0.0) requireArg("duration", durationProblem(duration));
-             s->simulation.duration = duration;
+             s->simulation.duration = durationArg(duration, "duration");
              requireArg("settle_time", settleTimeProblem(settle_time, runDuration(*s)));
              s->simulation.settle_time = settle_time;
              s->simulation.form = form;
@@ -373,7 +379,7 @@ void bindScenario(py::module_& m) {
            py::arg("model"), py::arg("trajectory"), py::kw_only(), py::arg("initial_q") = py::none(),
            py::arg("methods") = std::vector<std::string>{"irk"}, py::arg("controller") = ControllerOptions{},
            py::arg("baseline") = BaselineOptions{}, py::arg("obstacles") = std::vector<geometry::Obstacle>{},
-           py::arg("proximity") = geometry::ProximityOptions{}, py::arg("name") = "python", py::arg("duration") = 0.0,
+           py::arg("proximity") = geometry::ProximityOptions{}, py::arg("name") = "python", py::arg("duration") = py::none(),
            py::arg("settle_time") = 0.0, py::arg("form") = TaskVelocityForm::kFeedforwardGain,
            "A scenario from Python objects (the model and the trajectory are copied).")
       .def_static("load", [](const py::object& path) { return readScenario(pathArg(path)); }, py::arg("path"),
