@@ -7,6 +7,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -16,7 +17,9 @@
 #include "irk/geometry/link_meshes.hpp"
 #include "irk/geometry/proximity.hpp"
 #include "irk/geometry/shapes.hpp"
+#include "irk/kinematics.hpp"
 #include "support/big_mesh.hpp"
+#include "support/collada_file.hpp"
 #include "support/test_support.hpp"
 
 namespace {
@@ -242,6 +245,97 @@ TEST(LinkMesh, AMillionTriangleLinkIsSimplifiedWithinTheBudget) {
     const double to_hull = bruteForceDistance(own_hull, centre) - 0.05;
     EXPECT_LE(convex, to_hull + 1e-9);
     EXPECT_GE(convex, to_hull - mesh->boundingError() - 1e-6);
+  }
+}
+
+
+// ROS (RViz, MoveIt's geometric_shapes) reads a COLLADA file in its own axes whatever its <up_axis>,
+// and vendors' URDF origins compensate for a Y_UP file: the world-frame vertices are the URDF's
+// origin applied to the file's coordinates (times its <unit>, as RViz). irk turned the Y_UP file by
+// 90° first, so the robot's own obstacle model stood rotated against every other tool's.
+TEST(LinkMesh, AYUpColladaFileIsPlacedAsRosPlacesItByTheUrdfOrigin) {
+  Folder folder;
+  folder.write("part.dae", test::collada::file("Y_UP", "0.01", test::collada::kTetrahedron));  // centimetres
+  const std::string urdf = folder.write("arm.urdf", R"(<robot name="a"><link name="base"/>
+<joint name="j" type="revolute"><parent link="base"/><child link="arm"/><origin xyz="0 0 0.5"/><axis xyz="0 0 1"/>
+<limit lower="-3" upper="3" velocity="1" effort="1"/></joint>
+<link name="arm"><collision><origin xyz="0.1 0 0" rpy="1.5707963267948966 0 0"/>
+<geometry><mesh filename="part.dae"/></geometry></collision></link></robot>)");
+  const RobotModel model = RobotModel::fromUrdfFile(urdf);
+  const Link& arm = model.links()[static_cast<std::size_t>(model.linkIndex("arm"))];
+  ASSERT_EQ(arm.collisions.size(), 1u);
+  const Mesh& mesh = linkMesh(arm.collisions[0].mesh_path, arm.collisions[0].mesh_scale)->original();
+  KinematicsData data(model);
+  forwardKinematics(model, data, Eigen::VectorXd::Zero(1));
+  const Eigen::Isometry3d X_WG = linkPose(data, model.linkIndex("arm")) * arm.collisions[0].X_link_geometry;
+  std::vector<Eigen::Vector3d> world;
+  for (const Eigen::Vector3d& v : mesh.vertices) world.push_back(X_WG * v);
+  // The file's (x, y, z) cm, y up, turned up by the origin's roll: (x, −z, y) m, then moved.
+  // (Within 1e-6: assimp reads floats.)
+  for (const Eigen::Vector3d& file : test::collada::kTetrahedron) {
+    const Eigen::Vector3d expected = Eigen::Vector3d(0.1, 0, 0.5) + 0.01 * Eigen::Vector3d(file.x(), -file.z(), file.y());
+    EXPECT_TRUE(std::any_of(world.begin(), world.end(), [&](const Eigen::Vector3d& w) { return (w - expected).norm() < 1e-6; }))
+        << "no vertex at " << expected.transpose();
+  }
+  EXPECT_EQ(world.size(), 4u);
+  EXPECT_TRUE(mesh.warnings.empty());
+  // A Z_UP file and an X_UP one are read as written too.
+  for (const char* up : {"Z_UP", "X_UP"}) {
+    const Mesh other = loadMesh(folder.write(std::string(up) + ".dae", test::collada::file(up, "1", test::collada::kTetrahedron)));
+    for (const Eigen::Vector3d& v : test::collada::kTetrahedron) {
+      EXPECT_TRUE(std::any_of(other.vertices.begin(), other.vertices.end(), [&](const Eigen::Vector3d& w) { return (w - v).norm() < 1e-6; }))
+          << up << ": no vertex at " << v.transpose();
+    }
+  }
+}
+
+// A COLLADA <unit meter> that is not a length > 0 is refused naming the file and the value: assimp
+// put every vertex at one point for 0, mirrored the part for −1, and took 1 for "abc" (and for
+// " 0.0254 ") without a word.
+TEST(LinkMesh, AColladaUnitThatIsNotALengthIsRefused) {
+  Folder folder;
+  for (const std::string& meter : {"0", "-1", "abc", "nan", "", " 0.0254 "}) {
+    const std::string path = folder.write("unit.dae", test::collada::file("Z_UP", meter, test::collada::kTetrahedron));
+    try {
+      loadMesh(path);
+      ADD_FAILURE() << "meter=\"" << meter << "\" was read";
+    } catch (const InputError& e) {
+      EXPECT_THAT(e.what(), HasSubstr(path + ": <unit meter=\"" + meter + "\">: expected the length of the file's unit in metres"));
+    }
+  }
+  const Mesh inches = loadMesh(folder.write("inches.dae", test::collada::file("Z_UP", "0.0254", {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}})));
+  double extent = 0.0;
+  for (const Eigen::Vector3d& v : inches.vertices) extent = std::max(extent, v.norm());
+  EXPECT_NEAR(extent, 0.0254, 1e-7);
+}
+
+// assimp's validation refused a vendor's DAE for two cameras of one name, which have nothing to do
+// with the geometry: the meshes are read, with one warning naming the file. A defect of the
+// geometry (a face index past the vertices) stays an error naming the file.
+TEST(LinkMesh, ACameraDefectIsAWarningAndAGeometryDefectAnError) {
+  Folder folder;
+  const std::string cameras = folder.write("cameras.dae", test::collada::file("Z_UP", "1", test::collada::kTetrahedron, 2));
+  const Mesh mesh = loadMesh(cameras);
+  EXPECT_EQ(mesh.vertices.size(), 4u);
+  EXPECT_EQ(mesh.triangles.size(), 4u);
+  ASSERT_EQ(mesh.warnings.size(), 1u);
+  EXPECT_THAT(mesh.warnings[0], AllOf(HasSubstr(cameras + ": assimp refused what is not its geometry"), HasSubstr("mCameras"),
+                                      HasSubstr("the meshes are read")));
+  EXPECT_EQ(mesh.warnings[0].find('\n'), std::string::npos);
+  const std::string urdf = folder.write("cam.urdf", R"(<robot name="a"><link name="base"/>
+<joint name="j" type="revolute"><parent link="base"/><child link="arm"/><axis xyz="0 0 1"/>
+<limit lower="-3" upper="3" velocity="1" effort="1"/></joint>
+<link name="arm"><collision><geometry><mesh filename="cameras.dae"/></geometry></collision></link></robot>)");
+  const std::vector<std::string> warnings = linkMeshWarnings(RobotModel::fromUrdfFile(urdf));
+  ASSERT_EQ(warnings.size(), 1u);
+  EXPECT_THAT(warnings[0], AllOf(HasSubstr("link 'arm': "), HasSubstr(cameras)));
+
+  const std::string broken = folder.write("broken.dae", test::collada::file("Z_UP", "1", test::collada::kTetrahedron, 2, "0 2 1 0 1 3 0 3 2 1 2 9"));
+  try {
+    loadMesh(broken);
+    ADD_FAILURE() << "a face index past the vertices was read";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr(broken + ": "));
   }
 }
 

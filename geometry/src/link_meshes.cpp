@@ -86,4 +86,25 @@ std::shared_ptr<const LinkMesh> linkMesh(const std::string& path, const Eigen::V
   return made;
 }
 
+std::vector<std::string> linkMeshWarnings(const RobotModel& model) {
+  std::vector<std::string> out;
+  std::set<std::string> seen;
+  for (const Link& link : model.links()) {
+    for (std::size_t k = 0; k < link.collisions.size(); ++k) {
+      const CollisionElement& e = link.collisions[k];
+      if (e.type != GeometryType::kMesh || e.mesh_path.empty()) continue;
+      std::shared_ptr<const LinkMesh> mesh;
+      try {
+        mesh = linkMesh(e.mesh_path, e.mesh_scale);
+      } catch (const InputError& error) {
+        throw InputError(collisionElementName(model, link, k) + ": " + error.what());
+      }
+      for (const std::string& warning : mesh->original().warnings) {
+        if (seen.insert(warning).second) out.push_back("link '" + link.name + "': " + warning);
+      }
+    }
+  }
+  return out;
+}
+
 }  // namespace irk::geometry

@@ -11,12 +11,15 @@ extern "C" {
 #include <algorithm>
 #include <assimp/BaseImporter.h>
 #include <assimp/Importer.hpp>
+#include <assimp/config.h>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <regex>
 #include <set>
 
 #include "closest_points.hpp"
@@ -53,6 +56,47 @@ void keepOnlyReadersOf(Assimp::Importer& importer, const char* const (&formats)[
   }
 }
 
+// The components of a scene that are not its geometry: what assimp's validation may refuse in a
+// file whose meshes are sound (a vendor's DAE with two cameras of one name).
+constexpr int kNotGeometry = aiComponent_CAMERAS | aiComponent_LIGHTS | aiComponent_ANIMATIONS | aiComponent_TEXTURES |
+                             aiComponent_MATERIALS | aiComponent_BONEWEIGHTS;
+
+// Reads and validates `path` (assimp keeps a face index past the vertices, and its later steps
+// read through it). A file refused for what is not its geometry is read again without it, and the
+// refusal becomes a warning naming the file; a file refused for its geometry stays refused.
+const aiScene* readValidated(Assimp::Importer& importer, const std::string& path, std::vector<std::string>& warnings) {
+  if (const aiScene* scene = importer.ReadFile(path, aiProcess_ValidateDataStructure)) return scene;
+  const std::string refusal = importer.GetErrorString();
+  // assimp validates before any other step: the parts are removed first, then validated alone.
+  importer.SetPropertyInteger(AI_CONFIG_PP_RVC_FLAGS, kNotGeometry);
+  const aiScene* scene = importer.ReadFile(path, 0);
+  if (scene) scene = importer.ApplyPostProcessing(aiProcess_RemoveComponent);
+  if (scene) scene = importer.ApplyPostProcessing(aiProcess_ValidateDataStructure);
+  if (!scene) throw InputError(path + ": cannot read mesh: " + std::string(importer.GetErrorString()));
+  warnings.push_back(path + ": assimp refused what is not its geometry (" + refusal +
+                     "): its cameras, lights, animations, textures, materials and bones are left out, the meshes are read");
+  return scene;
+}
+
+// A COLLADA file's <asset><unit meter="..."> (in `head`, the file's first MiB) is a length > 0:
+// assimp scales by any number it reads (0 put every vertex at one point, −1 mirrored the part) and
+// takes 1 for one it cannot read (" 0.0254 " too), as RViz does with a warning.
+void checkColladaUnit(const std::string& path, const std::string& head) {
+  const std::size_t asset_end = head.find("</asset>");
+  const std::size_t unit = head.find("<unit");
+  if (unit == std::string::npos || asset_end == std::string::npos || unit > asset_end) return;
+  const std::size_t close = head.find('>', unit);
+  const std::string element = head.substr(unit, close == std::string::npos ? std::string::npos : close - unit + 1);
+  std::smatch attribute;
+  if (!std::regex_search(element, attribute, std::regex(R"re(\smeter\s*=\s*(["'])(.*?)\1)re"))) return;  // 1
+  const std::string text = attribute[2];
+  char* stop = nullptr;
+  const double value = std::strtod(text.c_str(), &stop);
+  if (text.empty() || *stop != '\0' || !(std::isfinite(value) && value > 0.0)) {
+    throw InputError(path + ": <unit meter=\"" + text + "\">: expected the length of the file's unit in metres, a number > 0");
+  }
+}
+
 }  // namespace
 
 Mesh loadMesh(const std::string& path, const Eigen::Vector3d& scale) {
@@ -80,15 +124,17 @@ Mesh loadMesh(const std::string& path, const Eigen::Vector3d& scale) {
     const PlyHeader header = readPlyHeader(path, head);  // fails when the header is longer than 1 MiB
     checkPlyCountsFit(path, header, std::filesystem::file_size(path) - header.data_start);
   }
+  if (ext == ".dae") checkColladaUnit(path, head);
   Assimp::Importer importer;
   keepOnlyReadersOf(importer, kFormats);
-  // Read and validated first (assimp keeps a face index past the vertices, and its later steps
-  // read through it); then the faces are counted before they are triangulated, which costs
+  // COLLADA as ROS reads it (RViz, MoveIt's geometric_shapes): in the file's own axes, whatever its
+  // <up_axis> (the URDF's origin places the mesh), with its <unit> (as RViz; assimp applies it).
+  importer.SetPropertyBool(AI_CONFIG_IMPORT_COLLADA_IGNORE_UP_DIRECTION, true);
+  // Read and validated first; then the faces are counted before they are triangulated, which costs
   // assimp the square of a polygon's corners (a 200 000-corner face took 25 s).
-  const aiScene* scene = importer.ReadFile(path, aiProcess_ValidateDataStructure);
-  if (!scene || !scene->mRootNode) {
-    throw InputError(path + ": cannot read mesh: " + std::string(importer.GetErrorString()));
-  }
+  Mesh mesh;
+  const aiScene* scene = readValidated(importer, path, mesh.warnings);
+  if (!scene->mRootNode) throw InputError(path + ": cannot read mesh: no scene");
   constexpr double kTriangulationBudget = 4e8;  // corners squared, over the faces beyond triangles
   double work = 0.0;
   for (unsigned int k = 0; k < scene->mNumMeshes; ++k) {
@@ -122,10 +168,8 @@ Mesh loadMesh(const std::string& path, const Eigen::Vector3d& scale) {
   if (!scene || !scene->mRootNode) {
     throw InputError(path + ": cannot read mesh: " + std::string(importer.GetErrorString()));
   }
-  // assimp hands COLLADA back in y-up axes (after applying <up_axis> and <unit>); glTF is y-up by
-  // specification. Both turn to z-up: (x, y, z) → (x, −z, y).
-  const bool y_up = ext == ".dae" || ext == ".gltf" || ext == ".glb";
-  Mesh mesh;
+  // glTF is y-up by specification: it turns to z-up, (x, y, z) → (x, −z, y).
+  const bool y_up = ext == ".gltf" || ext == ".glb";
   for (unsigned int k = 0; k < scene->mNumMeshes; ++k) {
     const aiMesh* m = scene->mMeshes[k];
     if (!(m->mPrimitiveTypes & aiPrimitiveType_TRIANGLE)) continue;
@@ -335,6 +379,10 @@ double convexHullVolume(const std::vector<Eigen::Vector3d>& input) {
   return volume;
 }
 
+std::string collisionElementName(const RobotModel& model, const Link& link, std::size_t element) {
+  return model.source() + ": link '" + link.name + "' <collision> #" + std::to_string(element + 1);
+}
+
 std::vector<Eigen::Vector3d> linkBoundingPoints(const RobotModel& model, int k, int segments) {
   const Link& link = model.links()[static_cast<std::size_t>(k)];
   std::vector<Eigen::Vector3d> points;
@@ -343,8 +391,7 @@ std::vector<Eigen::Vector3d> linkBoundingPoints(const RobotModel& model, int k, 
       const std::vector<Eigen::Vector3d> p = boundingPoints(link.collisions[e], segments);
       points.insert(points.end(), p.begin(), p.end());
     } catch (const InputError& error) {
-      throw InputError(model.source() + ": link '" + link.name + "' <collision> #" + std::to_string(e + 1) + ": " +
-                       error.what());
+      throw InputError(collisionElementName(model, link, e) + ": " + error.what());
     }
   }
   return points;

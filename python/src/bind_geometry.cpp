@@ -247,7 +247,11 @@ void bindGeometry(py::module_& m) {
                     return std::make_shared<Mesh>(loadMesh(pathArg(path), vector3Arg(scale, "scale")));
                   },
                   py::arg("path"), py::arg("scale") = Eigen::Vector3d::Ones(),
-                  "Loads STL, OBJ, DAE, glTF, PLY... (assimp), z up as URDF has it.")
+                  "Loads STL, OBJ, DAE, glTF, PLY... (assimp), z up as URDF has it (COLLADA as ROS reads it: "
+                  "its <up_axis> not applied, its <unit> applied).")
+      .def_readonly("warnings", &Mesh::warnings,
+                    "What reading the file let pass, one line each naming the file (metadata assimp refused that "
+                    "does not touch the geometry).")
       .def_property_readonly("vertices",
                              [](const Mesh& mesh) {
                                Eigen::MatrixX3d V(mesh.vertices.size(), 3);

@@ -60,3 +60,36 @@ def test_a_plate_is_accepted_as_a_surface():
     assert plate.vertices.shape == (3, 3)
     obstacle = irk.Obstacle.mesh("plate", plate)
     assert obstacle.name == "plate"
+
+
+CAMERAS_DAE = """<?xml version="1.0" encoding="utf-8"?>
+<COLLADA xmlns="http://www.collada.org/2005/11/COLLADASchema" version="1.4.1">
+  <asset><unit meter="0.01"/><up_axis>Y_UP</up_axis></asset>
+  <library_cameras>
+    <camera id="c0" name="Camera"><optics><technique_common><perspective><yfov>45</yfov><aspect_ratio>1</aspect_ratio><znear>0.1</znear><zfar>9</zfar></perspective></technique_common></optics></camera>
+    <camera id="c1" name="Camera"><optics><technique_common><perspective><yfov>45</yfov><aspect_ratio>1</aspect_ratio><znear>0.1</znear><zfar>9</zfar></perspective></technique_common></optics></camera>
+  </library_cameras>
+  <library_geometries><geometry id="g"><mesh>
+    <source id="p"><float_array id="pa" count="12">0 0 0 10 0 0 0 20 0 0 0 30</float_array>
+      <technique_common><accessor source="#pa" count="4" stride="3"><param name="X" type="float"/><param name="Y" type="float"/><param name="Z" type="float"/></accessor></technique_common></source>
+    <vertices id="v"><input semantic="POSITION" source="#p"/></vertices>
+    <triangles count="4"><input semantic="VERTEX" source="#v" offset="0"/><p>0 2 1 0 1 3 0 3 2 1 2 3</p></triangles>
+  </mesh></geometry></library_geometries>
+  <library_visual_scenes><visual_scene id="s"><node id="n"><instance_geometry url="#g"/></node>
+    <node id="Camera" name="Camera"><instance_camera url="#c0"/></node>
+    <node id="Camera" name="Camera"><instance_camera url="#c1"/></node>
+  </visual_scene></library_visual_scenes>
+  <scene><instance_visual_scene url="#s"/></scene>
+</COLLADA>
+"""
+
+
+def test_a_dae_refused_for_its_cameras_loads_with_a_warning_in_its_own_axes(tmp_path):
+    # assimp's validation refused two cameras of one name; the meshes are read, one warning names
+    # the file. The Y_UP file is in its own axes (as ROS reads it), in metres by its <unit>.
+    path = tmp_path / "part.dae"
+    path.write_text(CAMERAS_DAE)
+    mesh = irk.Mesh.load(path)
+    assert len(mesh.warnings) == 1 and mesh.warnings[0].startswith(f"{path}: assimp refused what is not its geometry")
+    assert sorted(map(tuple, np.round(mesh.vertices, 6))) == [(0, 0, 0), (0, 0, 0.3), (0, 0.2, 0), (0.1, 0, 0)]
+    assert irk.Mesh(TRIANGLE, ONE).warnings == []

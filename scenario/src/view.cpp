@@ -193,6 +193,18 @@ json capsuleJson(const geometry::Capsule& c) {
   return {{"type", "capsule"}, {"a", vectorJson(c.a)}, {"b", vectorJson(c.b)}, {"radius", c.radius}};
 }
 
+// What reading a link's visual mesh let pass with a word (linkMeshWarnings says it of the collision
+// meshes, so a file that is one of the link's collision meshes too is not said twice).
+void visualMeshWarnings(const Link& link, const CollisionElement& visual, std::vector<std::string>& notes) {
+  if (visual.type != GeometryType::kMesh || visual.mesh_path.empty()) return;
+  for (const CollisionElement& c : link.collisions) {
+    if (c.type == GeometryType::kMesh && c.mesh_path == visual.mesh_path) return;
+  }
+  for (const std::string& warning : geometry::linkMesh(visual.mesh_path, visual.mesh_scale)->original().warnings) {
+    notes.push_back("link '" + link.name + "': visual " + warning);
+  }
+}
+
 // Every link's visual elements (its collision elements where it has none, or where a visual mesh
 // is not on disk), the shapes the controller uses for it, and what could not be drawn.
 json robotJson(const RobotModel& model, const geometry::ProximityOptions& proximity, MeshTable& meshes,
@@ -248,6 +260,7 @@ json robotJson(const RobotModel& model, const geometry::ProximityOptions& proxim
       }
       j["color"] = {v.rgba[0], v.rgba[1], v.rgba[2], v.rgba[3]};
       visual.push_back(std::move(j));
+      visualMeshWarnings(link, v.geometry, notes);
     }
     if (link.visuals.empty() || !complete) {
       visual = json::array();

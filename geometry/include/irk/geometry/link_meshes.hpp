@@ -74,6 +74,11 @@ class LinkMesh {
   mutable SimplifiedMesh simplified_;
 };
 
+/// The warnings of reading the collision meshes of `model`'s links (Mesh::warnings), each once,
+/// as "link 'NAME': " and the warning (which names the file). Reads the meshes (linkMesh).
+/// @throws InputError as loadMesh, naming the URDF, the link and the element (collisionElementName).
+std::vector<std::string> linkMeshWarnings(const RobotModel& model);
+
 /// The link mesh of a file at a scale, from the process's cache (read the first time; read again
 /// when the file's size or time of change differs). @throws InputError as loadMesh.
 std::shared_ptr<const LinkMesh> linkMesh(const std::string& path, const Eigen::Vector3d& scale);

@@ -15,13 +15,19 @@ namespace irk::geometry {
 struct Mesh {
   std::vector<Eigen::Vector3d> vertices;
   std::vector<Eigen::Vector3i> triangles;
+  /// What reading the file let pass that its user should hear, one line each naming the file (a
+  /// defect of the file's metadata that does not touch the geometry). Empty for a mesh made in code.
+  std::vector<std::string> warnings;
 };
 
 /// Loads a mesh (STL, OBJ, COLLADA .dae, PLY, glTF .gltf/.glb: the formats of robot descriptions;
 /// assimp's other formats are refused by name) and scales it.
-/// Axes follow the URDF convention (z up, as ROS and Drake read these files): a COLLADA file is
-/// taken in the axes its <up_axis> declares, converted to z up; a glTF file (y up by its
-/// specification) is turned to z up; other formats are used as written. COLLADA <unit> is honoured.
+/// Axes follow the URDF convention (z up): a COLLADA file is read as ROS reads it (RViz, MoveIt's
+/// geometric_shapes): in its own axes whatever its <up_axis> says (the URDF's origin places it),
+/// with its <unit meter> applied (as RViz does; geometric_shapes leaves it out); a glTF file (y up
+/// by its specification) is turned to z up; other formats are used as written. A file assimp's
+/// validation refuses for what is not its geometry (cameras, lights, animations, textures,
+/// materials, bones) is read without it, with a line in Mesh::warnings.
 /// @throws InputError naming the file when it is missing, unreadable, of another format, holds no
 ///         triangles, a face index past its vertices, more than its size can hold (PLY) or
 ///         polygons too large to triangulate; when `scale` fails checkMeshScale or the scaled mesh
@@ -118,6 +124,9 @@ inline constexpr int kMaxCapsulesPerLink = 4;
 /// `volume_ratio` (> 1) of the hull's, else the one with the smallest total volume.
 std::vector<LinkCapsule> linkCapsuleParts(const RobotModel& model, int max_parts = kMaxCapsulesPerLink,
                                           double volume_ratio = 1.3);
+
+/// How errors name a link's collision element `element` (from 0): "URDF: link 'NAME' <collision> #N".
+std::string collisionElementName(const RobotModel& model, const Link& link, std::size_t element);
 
 /// The points of a link's collision geometry that bound it (boundingPoints of every element, in
 /// the link frame). @throws InputError naming the link and the element as linkCapsules.
