@@ -4,6 +4,7 @@ add_library(irk SHARED
   src/files.cpp
   src/model.cpp
   src/urdf_loader.cpp
+  src/limit_options.cpp
   src/kinematics.cpp
   src/rotation.cpp
   src/qp.cpp

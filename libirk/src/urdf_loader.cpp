@@ -18,6 +18,7 @@
 #include "irk/errors.hpp"
 #include "irk/files.hpp"
 #include "irk/model.hpp"
+#include "limit_options.hpp"
 
 namespace fs = std::filesystem;
 
@@ -599,32 +600,8 @@ class UrdfLoader {
   }
 
   void applyLimitOptions(RobotModel& model, const urdf::ModelInterface& urdf) const {
-    auto apply = [&](const std::map<std::string, double>& values, const char* what, auto setter) {
-      for (const auto& [name, value] : values) {
-        if (!urdf.getJoint(name)) {
-          std::string chain;
-          for (const Joint& j : model.joints_) chain += (chain.empty() ? "" : ", ") + j.name;
-          fail(std::string(what) + " for joint '" + name +
-               "': no such joint in the URDF (chain joints: " + chain + ")");
-        }
-        if (!(std::isfinite(value) && value > 0.0)) {
-          fail(std::string(what) + " for joint '" + name + "': " + expectedPositive(value));
-        }
-        const int index = model.jointIndex(name);
-        if (index >= 0) setter(model.joints_[index], value);
-      }
-    };
-    apply(options_.acceleration_limits, "acceleration limit",
-          [](Joint& joint, double value) { joint.limits.acceleration = value; });
-    apply(options_.jerk_limits, "jerk limit", [](Joint& joint, double value) { joint.limits.jerk = value; });
-    apply(options_.velocity_limits, "velocity limit", [&](Joint& joint, double value) {
-      if (value > joint.limits.velocity) {
-        fail("velocity limit for joint '" + joint.name + "': " + formatNumber(value) +
-             " is above the URDF's " + formatNumber(joint.limits.velocity) +
-             " (an override may only tighten it)");
-      }
-      joint.limits.velocity = value;
-    });
+    detail::applyLimitOptions(
+        model.joints_, options_, [&](const std::string& name) { return urdf.getJoint(name) != nullptr; }, source_);
   }
 
   const ModelOptions& options_;

@@ -53,7 +53,12 @@ ModelOptions modelOptions(const py::object& base, const py::object& tip, const p
   if (!mesh_base_dir.is_none()) options.mesh_base_dir = pathArg(mesh_base_dir);
   options.require_mesh_files = require_mesh_files;
   // A joint_limits.yaml adds to (and is checked against) the dicts' limits, as in scenario files.
-  if (!joint_limits.is_none()) readJointLimitsFile(pathArg(joint_limits), options);
+  // What the file says and irk does not apply comes as a Python warning, a note each.
+  if (!joint_limits.is_none()) {
+    for (const std::string& note : readJointLimitsFile(pathArg(joint_limits), options)) {
+      if (PyErr_WarnEx(PyExc_UserWarning, note.c_str(), 1) != 0) throw py::error_already_set();
+    }
+  }
   return options;
 }
 
@@ -100,7 +105,9 @@ void bindModel(py::module_& m) {
       .def_readonly("lower", &JointLimits::lower)
       .def_readonly("upper", &JointLimits::upper)
       .def_readonly("velocity", &JointLimits::velocity)
-      .def_readonly("effort", &JointLimits::effort)
+      .def_readonly("effort", &JointLimits::effort,
+                    "max |torque| or |force|: inf when the URDF gives effort=\"0\" (ROS-Industrial's \"unknown\") or no "
+                    "<limit>; irk commands velocities and uses no effort limit")
       .def_readonly("acceleration", &JointLimits::acceleration)
       .def_readonly("jerk", &JointLimits::jerk)
       .def("__repr__", [](const JointLimits& l) {

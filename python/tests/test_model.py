@@ -92,3 +92,13 @@ def test_model_from_string_and_neutral_configuration(project):
     q = model.neutral_configuration()
     assert q.shape == (4,) and model.joints_outside_limits(q) == []
     assert model.joints_outside_limits(q + 100.0) != []
+
+
+def test_a_setup_assistant_joint_limits_file_warns_what_irk_does_not_apply(project, tmp_path):
+    limits = tmp_path / "joint_limits.yaml"
+    limits.write_text("default_velocity_scaling_factor: 0.1\njoint_limits:\n  joint1:\n"
+                      "    has_velocity_limits: true\n    max_velocity: 0.5\n    has_acceleration_limits: false\n"
+                      "    max_acceleration: 0\n")
+    with pytest.warns(UserWarning, match=r"default_velocity_scaling_factor \(line 1\): 0.1 is not applied"):
+        model = irk.RobotModel.from_urdf(project / "robots/planar4/planar4.urdf", tip="tip", joint_limits=limits)
+    assert model.joints[0].limits.velocity == 0.5

@@ -23,7 +23,9 @@ struct JointLimits {
   double lower = -std::numeric_limits<double>::infinity();  ///< −inf for a continuous joint.
   double upper = std::numeric_limits<double>::infinity();   ///< +inf for a continuous joint.
   double velocity = std::numeric_limits<double>::infinity();  ///< max |q̇| > 0.
-  double effort = std::numeric_limits<double>::infinity();    ///< max |τ|; informational.
+  /// max |τ|; informational (irk commands velocities). +inf for the URDF's effort="0"
+  /// (ROS-Industrial's "unknown") and for a joint without <limit>.
+  double effort = std::numeric_limits<double>::infinity();
   /// max |q̈| > 0. URDF has none: +inf unless supplied through ModelOptions::acceleration_limits.
   double acceleration = std::numeric_limits<double>::infinity();
   /// max |q⃛| > 0 (rad/s³ or m/s³). URDF has none: +inf unless supplied through
@@ -97,6 +99,9 @@ struct ModelOptions {
   std::map<std::string, double> jerk_limits;
   /// Velocity limits by joint name that tighten the URDF's (0 < value ≤ URDF's velocity).
   std::map<std::string, double> velocity_limits;
+  /// Position limits by joint name that tighten the URDF's (finite, within its [lower, upper]; a
+  /// continuous joint has none to tighten: an error).
+  std::map<std::string, double> lower_position_limits, upper_position_limits;
   /// Folder against which relative mesh paths resolve. Empty: the URDF file's folder (or the
   /// current directory for a URDF given as a string).
   std::string mesh_base_dir;
