@@ -7,6 +7,7 @@
 #include <fstream>
 
 #include "robots.hpp"
+#include "support/collada_file.hpp"
 #include "support/run_command.hpp"
 
 namespace irk {
@@ -117,6 +118,32 @@ TEST(InspectCommand, BadInputsGetOneLineAndExitCode2) {
   expectBadInput(irk({"inspect", kIrk7, "--limits", limits}),
                  {"limits.yaml", "joint_limits.irk7_joint1.max_acceleration", "line 3", "fast"});
   fs::remove_all(dir);
+}
+
+// What a vendor's files carry that irk reads its own way is said in the output: effort="0"
+// (ROS-Industrial's "unknown") shows as none with a note (it was "inf" without a word), COLLADA's
+// reading (axes as written, as ROS reads them), a DAE whose cameras assimp refuses (a warning naming
+// the file: the robot was refused), and the Setup Assistant's scaling factors (not applied).
+TEST(InspectCommand, SaysHowVendorFilesAreRead) {
+  const test::TempFolder dir("irk_inspect_vendor_test");
+  dir.write("cameras.dae", test::collada::file("Y_UP", "1", {{0, 0, 0}, {0.1, 0, 0}, {0, 0.1, 0}, {0, 0, 0.1}}, 2));
+  const std::string urdf = dir.write("vendor.urdf", R"(<robot name="v"><link name="base"/>
+<joint name="j1" type="revolute"><parent link="base"/><child link="l1"/><axis xyz="0 0 1"/>
+<limit lower="-3" upper="3" velocity="2" effort="0"/></joint>
+<link name="l1"><visual><geometry><mesh filename="cameras.dae"/></geometry></visual>
+<collision><geometry><mesh filename="cameras.dae"/></geometry></collision></link>
+<joint name="j2" type="revolute"><parent link="l1"/><child link="l2"/><origin xyz="0 0 0.3"/><axis xyz="0 1 0"/>
+<limit lower="-3" upper="3" velocity="2" effort="150"/></joint><link name="l2"/></robot>)");
+  const std::string limits = dir.write("joint_limits.yaml", "default_velocity_scaling_factor: 0.1\njoint_limits:\n  j1:\n    max_velocity: 1\n");
+  const auto r = irk({"inspect", urdf, "--limits", limits});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("      none\n"));  // j1's effort column
+  EXPECT_THAT(r.out, HasSubstr("150.0\n"));
+  EXPECT_THAT(r.out, HasSubstr("note: effort none (j1): the URDF gives effort=\"0\" (ROS-Industrial's \"unknown\")"));
+  EXPECT_THAT(r.out, Not(HasSubstr("inf")));
+  EXPECT_THAT(r.out, HasSubstr("note: COLLADA (.dae) meshes are read as ROS reads them: in the file's own axes whatever its <up_axis>"));
+  EXPECT_THAT(r.out, HasSubstr("warning: link 'l1': " + dir.path("cameras.dae") + ": assimp refused what is not its geometry"));
+  EXPECT_THAT(r.out, HasSubstr("note: " + limits + ": default_velocity_scaling_factor (line 1): 0.1 is not applied"));
 }
 
 TEST(InspectCommand, HelpAndVersion) {

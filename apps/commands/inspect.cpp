@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "irk/errors.hpp"
+#include "irk/files.hpp"
 #include "irk/geometry/link_meshes.hpp"
 #include "irk/geometry/proximity.hpp"
 #include "irk/geometry/shapes.hpp"
@@ -121,13 +122,42 @@ std::string describe(const CollisionElement& c) {
   return s.str();
 }
 
+// Joints whose effort is "none": the URDF's effort="0" (ROS-Industrial's "unknown") or no <limit>.
+std::string effortNote(const RobotModel& model) {
+  std::string names;
+  for (const Joint& j : model.joints()) {
+    if (!std::isfinite(j.limits.effort)) names += (names.empty() ? "" : ", ") + j.name;
+  }
+  if (names.empty()) return {};
+  return "  note: effort none (" + names + "): the URDF gives effort=\"0\" (ROS-Industrial's \"unknown\") or no <limit>; "
+         "irk commands velocities and uses no effort limit\n";
+}
+
+// How COLLADA files are read, when the robot has any (collision or visual).
+std::string colladaNote(const RobotModel& model) {
+  for (const Link& link : model.links()) {
+    std::vector<const CollisionElement*> elements;
+    for (const CollisionElement& c : link.collisions) elements.push_back(&c);
+    for (const VisualElement& v : link.visuals) elements.push_back(&v.geometry);
+    for (const CollisionElement* e : elements) {
+      if (e->type == GeometryType::kMesh && lowerExtension(e->mesh_uri) == ".dae") {
+        return "  note: COLLADA (.dae) meshes are read as ROS reads them: in the file's own axes whatever its <up_axis> "
+               "(the URDF's origin places them, as RViz and MoveIt do), with its <unit meter> applied (as RViz does; "
+               "MoveIt's collision checking leaves it out)\n";
+      }
+    }
+  }
+  return {};
+}
+
 }  // namespace
 
 void runInspect(const InspectArgs& args, std::ostream& out) {
   ModelOptions options;
   options.base_link = args.base;
   options.tip_link = args.tip;
-  if (!args.limits_file.empty()) readJointLimitsFile(args.limits_file, options);
+  std::vector<std::string> limit_notes;
+  if (!args.limits_file.empty()) limit_notes = readJointLimitsFile(args.limits_file, options);
   const RobotModel model = RobotModel::fromUrdfFile(args.urdf, options);
   const int m = model.numJoints();
   std::optional<OutputFile> html;
@@ -167,8 +197,10 @@ void runInspect(const InspectArgs& args, std::ostream& out) {
     s << fixed(i, 0, 4) << " " << padRight(j.name, 24) << padRight(to_string(j.type), 11)
       << padRight(vec3(j.axis, 3), 26) << fixed(j.limits.lower, 4, 10)
       << fixed(j.limits.upper, 4, 10) << fixed(j.limits.velocity, 3, 10)
-      << limit(j.limits.acceleration, 2) << limit(j.limits.jerk, 0) << fixed(j.limits.effort, 1, 10) << "\n";
+      << limit(j.limits.acceleration, 2) << limit(j.limits.jerk, 0) << limit(j.limits.effort, 1) << "\n";
   }
+  s << effortNote(model);
+  for (const std::string& note : limit_notes) s << "  note: " << note << "\n";
   s << "\nlinks (body = the joint that moves the link, - for the base)\n";
   for (const Link& link : links) {
     s << "  " << padRight(link.name, 28) << "body "
@@ -176,6 +208,8 @@ void runInspect(const InspectArgs& args, std::ostream& out) {
     if (link.collisions.empty()) s << "      (no collision geometry)\n";
     for (const CollisionElement& c : link.collisions) s << "      collision " << describe(c) << "\n";
   }
+  s << colladaNote(model);
+  for (const std::string& warning : geometry::linkMeshWarnings(model)) s << "  warning: " << warning << "\n";
   if (!model.unmodelledLinks().empty()) {
     s << "  not in the model (above the base or beyond a joint off the chain):";
     for (const std::string& name : model.unmodelledLinks()) s << " " << name;

@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "irk/errors.hpp"
+#include "irk/geometry/link_meshes.hpp"
 #include "irk/rotation.hpp"
 #include "irk/scenario/checks.hpp"
 #include "irk/scenario/joint_limits_file.hpp"
@@ -368,6 +369,15 @@ void rateWarning(Scenario& s) {
                        " times slower than real time (capsule and capsules are the fastest link shapes)");
 }
 
+// What reading the robot's collision meshes and the obstacles' mesh files let pass with a word.
+void meshWarnings(Scenario& s) {
+  for (const std::string& warning : geometry::linkMeshWarnings(*s.model)) s.warnings.push_back(warning);
+  for (const geometry::Obstacle& o : s.obstacles) {
+    if (!o.mesh) continue;
+    for (const std::string& warning : o.mesh->warnings) s.warnings.push_back("obstacle '" + o.name + "': " + warning);
+  }
+}
+
 // robot.initial_q as a list: a list of numbers goes through the check every door runs on a
 // configuration (its size, and a NaN or an infinity named with its joint); anything else through
 // the list's own reading.
@@ -402,7 +412,9 @@ Scenario readScenarioFile(const std::string& path) {
   s.urdf = robot.path("urdf");
   mo.base_link = robot.text("base", "");
   mo.tip_link = robot.text("tip", "");
-  if (robot.has("joint_limits")) readJointLimitsFile(robot.path("joint_limits"), mo);
+  if (robot.has("joint_limits")) {
+    for (std::string& note : readJointLimitsFile(robot.path("joint_limits"), mo)) s.warnings.push_back(std::move(note));
+  }
   s.model = std::make_unique<RobotModel>(RobotModel::fromUrdfFile(s.urdf, mo));
   for (const std::string& mesh : meshFiles(*s.model)) s.inputs.push_back(mesh);  // the viewer reads the visual ones
   const int m = s.model->numJoints();
@@ -514,6 +526,8 @@ Scenario readScenarioFile(const std::string& path) {
   top.rejectUnknown();
   // An obstacle inside a link at the start: the scene is wrong, say where.
   if (const std::string problem = startInsideProblem(s); !problem.empty()) throw InputError(path + ": " + problem);
+  meshWarnings(s);
+  if (const std::string unseen = unseenObstaclesWarning(s); !unseen.empty()) s.warnings.push_back(path + ": " + unseen);
   if (s.initial_q.allFinite() && !s.obstacles.empty()) rateWarning(s);
   try {
     o.validate(*s.model);

@@ -5,6 +5,7 @@
 
 #include "irk/baselines.hpp"
 #include "irk/errors.hpp"
+#include "irk/geometry/shapes.hpp"
 #include "irk/kinematics.hpp"
 
 namespace irk {
@@ -89,6 +90,16 @@ std::string startInsideProblem(const Scenario& s) {
     }
   }
   return {};
+}
+
+std::string unseenObstaclesWarning(const Scenario& s) {
+  if (s.obstacles.empty()) return {};
+  for (const Link& link : s.model->links()) {
+    if (link.body >= 0 && std::any_of(link.collisions.begin(), link.collisions.end(), geometry::hasSurface)) return {};
+  }
+  return "obstacles: no link of " + s.model->name() + " that moves has collision geometry (a <collision> element in " +
+         s.model->source() + "): irk cannot keep the arm away from the " + std::to_string(s.obstacles.size()) +
+         (s.obstacles.size() == 1 ? " obstacle" : " obstacles") + " with this model, and the run reports no clearance ('-')";
 }
 
 double runDuration(const Scenario& s) {

@@ -49,6 +49,10 @@ std::string obstacleNameProblem(const std::vector<geometry::Obstacle>& obstacles
 /// ..."): no method can undo that, and penetration keeps every step on the softened rung.
 std::string startInsideProblem(const Scenario& s);
 
+/// A warning ("" for none) when s has obstacles and no moving link of s.model has collision geometry
+/// (a URDF without <collision> elements on the chain): nothing of the arm can be kept away from them.
+std::string unseenObstaclesWarning(const Scenario& s);
+
 /// The simulated duration of a run of s: simulation.duration, or the trajectory's when that is 0.
 double runDuration(const Scenario& s);
 
