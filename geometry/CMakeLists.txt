@@ -13,6 +13,7 @@ add_library(irk_geometry SHARED
   src/occupancy_map.cpp
   src/shapes.cpp
   src/mesh_check.cpp
+  src/mesh_solid.cpp
   src/mesh_simplify.cpp
   src/link_meshes.cpp
   src/obstacles.cpp

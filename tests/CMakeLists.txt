@@ -67,7 +67,8 @@ target_compile_definitions(smoothness_test PRIVATE IRK_CLI_PATH="$<TARGET_FILE:i
 add_dependencies(smoothness_test irk_cli)
 irk_add_test(docs_test)
 # The probe suite: hostile inputs through the irk binary (support/probe_support.hpp), one file a class.
-foreach(probe probe_test probe_misc_test probe_signal_test probe_mesh_test probe_output_test probe_door_test)
+foreach(probe probe_test probe_misc_test probe_signal_test probe_mesh_test probe_output_test probe_door_test
+       probe_solid_test)
   irk_add_test(${probe} irk_commands)
   target_compile_definitions(${probe} PRIVATE IRK_CLI_PATH="$<TARGET_FILE:irk_cli>")
   add_dependencies(${probe} irk_cli)

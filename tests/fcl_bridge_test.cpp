@@ -50,7 +50,7 @@ TEST(FclBridge, CapsuleAgainstABoxAndAMeshBoxAgreesWithTheClosedForm) {
     const auto capsule = capsuleGeometry(r, (b - a).norm());
     for (const auto& shape : {box, mesh}) {
       Witness w;
-      ASSERT_TRUE(fclWitness(*capsule, capsulePose(a, b), *shape, X, a, b, r, w));
+      ASSERT_TRUE(fclWitness(*capsule, capsulePose(a, b), *shape, X, a, b, r, *makeFclContacts(), w));
       EXPECT_NEAR(w.distance, closed, 1e-6) << trial;
       // The link's point on the capsule's surface, the obstacle's on the box (not swapped).
       EXPECT_NEAR((Capsule{a, b, r}.distance(w.p_link_W)), 0.0, 1e-6) << trial;
@@ -66,7 +66,7 @@ Witness capsuleInCube(const Vector3d& a, const Vector3d& b, double r, const Vect
   const auto cube = obstacleGeometry(Obstacle::box("b", Vector3d(0.4, 0.4, 0.4), Motion::fixed(Eigen::Isometry3d::Identity())));
   Witness w;
   EXPECT_TRUE(fclWitness(*capsuleGeometry(r, (b - a).norm()), capsulePose(a + shift, b + shift), *cube,
-                         Eigen::Isometry3d::Identity(), a + shift, b + shift, r, w));
+                         Eigen::Isometry3d::Identity(), a + shift, b + shift, r, *makeFclContacts(), w));
   return w;
 }
 
@@ -107,7 +107,7 @@ TEST(FclBridge, ASphereLinkAgainstAMeshGetsWorldPoints) {
   const Vector3d c(0.7, 0.1, 0.3);
   const double r = 0.04;
   Witness w;
-  ASSERT_TRUE(fclWitness(*capsuleGeometry(r, 0.0), capsulePose(c, c), *mesh, X, c, c, r, w));
+  ASSERT_TRUE(fclWitness(*capsuleGeometry(r, 0.0), capsulePose(c, c), *mesh, X, c, c, r, *makeFclContacts(), w));
   double s;
   Vector3d on_box;
   const double closed = segmentToBox(X.inverse() * c, X.inverse() * c, Vector3d(0.1, 0.05, 0.15), s, on_box) - r;
@@ -117,6 +117,7 @@ TEST(FclBridge, ASphereLinkAgainstAMeshGetsWorldPoints) {
   EXPECT_NEAR((w.p_link_W - w.p_obstacle_W).norm(), w.distance, 1e-9);
   EXPECT_TRUE(CompareMatrices(w.normal_W, (w.p_link_W - w.p_obstacle_W).normalized(), 1e-9));
 }
+
 
 }  // namespace
 }  // namespace irk::geometry::detail

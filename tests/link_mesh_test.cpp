@@ -1,6 +1,7 @@
 // Link collision meshes that are not solids (a point, a line, a plate) and that are large (a CAD
 // export of a million triangles): each is refused naming the URDF, the link and the element, or used
-// in a way whose distances are right, against brute force.
+// in a way whose distances are right, against brute force. A closed link mesh is a solid: an
+// obstacle inside it is penetrating, as deep as brute force says; an open one is a surface.
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -11,8 +12,11 @@
 #include <filesystem>
 #include <fstream>
 #include <random>
+#include <sstream>
+#include <utility>
 
 #include "irk/errors.hpp"
+#include "irk/kinematics.hpp"
 #include "irk/geometry/link_meshes.hpp"
 #include "irk/geometry/proximity.hpp"
 #include "irk/geometry/shapes.hpp"
@@ -243,6 +247,184 @@ TEST(LinkMesh, AMillionTriangleLinkIsSimplifiedWithinTheBudget) {
     EXPECT_LE(convex, to_hull + 1e-9);
     EXPECT_GE(convex, to_hull - mesh->boundingError() - 1e-6);
   }
+}
+
+// OBJ text of a mesh (1-based faces).
+std::string objText(const Mesh& mesh) {
+  std::ostringstream s;
+  s.precision(17);
+  for (const Eigen::Vector3d& v : mesh.vertices) s << "v " << v.x() << " " << v.y() << " " << v.z() << "\n";
+  for (const Eigen::Vector3i& t : mesh.triangles) s << "f " << t.x() + 1 << " " << t.y() + 1 << " " << t.z() + 1 << "\n";
+  return s.str();
+}
+
+// A closed box from lo to hi (12 triangles, welded).
+Mesh boxMesh(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
+  Mesh m;
+  for (int i = 0; i < 8; ++i) m.vertices.emplace_back(i & 1 ? hi.x() : lo.x(), i & 2 ? hi.y() : lo.y(), i & 4 ? hi.z() : lo.z());
+  const int faces[12][3] = {{0, 1, 3}, {0, 3, 2}, {4, 6, 7}, {4, 7, 5}, {0, 4, 5}, {0, 5, 1},
+                            {2, 3, 7}, {2, 7, 6}, {0, 2, 6}, {0, 6, 4}, {1, 5, 7}, {1, 7, 3}};
+  for (const auto& f : faces) m.triangles.emplace_back(f[0], f[1], f[2]);
+  return m;
+}
+
+// A closed polyhedral sphere about `centre` (rings of latitude, welded poles), with every
+// triangle's corners its own vertices as an STL has them (rotated `turn` about z, so that no face
+// is aligned with an axis).
+Mesh sphereMesh(const Eigen::Vector3d& centre, double r, double turn) {
+  Mesh welded;
+  const int rings = 10, n = 14;
+  welded.vertices.emplace_back(0, 0, r);
+  for (int i = 1; i < rings; ++i) {
+    for (int j = 0; j < n; ++j) {
+      const double theta = M_PI * i / rings, phi = 2 * M_PI * j / n + turn;
+      welded.vertices.emplace_back(r * std::sin(theta) * std::cos(phi), r * std::sin(theta) * std::sin(phi), r * std::cos(theta));
+    }
+  }
+  welded.vertices.emplace_back(0, 0, -r);
+  const int south = 1 + (rings - 1) * n;
+  auto ring = [&](int i, int j) { return 1 + (i - 1) * n + (j % n); };
+  for (int j = 0; j < n; ++j) {
+    welded.triangles.emplace_back(0, ring(1, j), ring(1, j + 1));
+    welded.triangles.emplace_back(south, ring(rings - 1, j + 1), ring(rings - 1, j));
+    for (int i = 1; i + 1 < rings; ++i) {
+      welded.triangles.emplace_back(ring(i, j), ring(i + 1, j), ring(i + 1, j + 1));
+      welded.triangles.emplace_back(ring(i, j), ring(i + 1, j + 1), ring(i, j + 1));
+    }
+  }
+  Mesh apart;
+  for (const Eigen::Vector3i& t : welded.triangles) {
+    const int base = static_cast<int>(apart.vertices.size());
+    for (int c = 0; c < 3; ++c) apart.vertices.push_back(centre + welded.vertices[static_cast<std::size_t>(t[c])]);
+    apart.triangles.emplace_back(base, base + 1, base + 2);
+  }
+  return apart;
+}
+
+// Inside a convex closed mesh, by brute force: on the centroid's side of every face's plane.
+bool insideConvex(const Mesh& mesh, const Eigen::Vector3d& p) {
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+  for (const Eigen::Vector3d& v : mesh.vertices) centroid += v / static_cast<double>(mesh.vertices.size());
+  for (const Eigen::Vector3i& t : mesh.triangles) {
+    const Eigen::Vector3d& a = mesh.vertices[static_cast<std::size_t>(t[0])];
+    const Eigen::Vector3d n = (mesh.vertices[static_cast<std::size_t>(t[1])] - a).cross(mesh.vertices[static_cast<std::size_t>(t[2])] - a);
+    if (n.norm() < 1e-15) continue;
+    if (n.dot(p - a) * n.dot(centroid - a) < 0.0) return false;
+  }
+  return true;
+}
+
+// The distance of link "arm" (at q = 0, the world's frame) to each ball of radius r with the
+// `mesh` link shape: its witness's distance, or nothing when there is none.
+std::vector<double> meshShapeDistances(const RobotModel& model, const std::vector<Eigen::Vector3d>& centres, double r) {
+  ProximityOptions options;
+  options.link_geometry = LinkGeometry::kExactMeshes;
+  options.self_collision = false;
+  options.query_distance = 10.0;
+  KinematicsData data(model);
+  forwardKinematics(model, data, Eigen::VectorXd::Zero(model.numJoints()));
+  std::vector<double> out;
+  for (const Eigen::Vector3d& c : centres) {
+    Proximity p(model, {Obstacle::sphere("ball", r, Motion::fixed(Eigen::Isometry3d(Eigen::Translation3d(c))))}, options);
+    std::vector<Witness> w;
+    p.compute(data, 0.0, w);
+    out.push_back(w.size() == 1 ? w[0].distance : NAN);
+  }
+  return out;
+}
+
+// A ball wholly inside a closed link mesh (a box, and a polyhedral sphere written as an STL writes
+// it, every triangle with its own corners) is penetrating, as deep as its centre's distance to the
+// surface and its radius; outside, the distance is the surface's less the radius: brute force over
+// the triangles and the face planes. (FCL measured the surface only: the ball inside was apart.)
+TEST(LinkMesh, ABallInsideAClosedLinkMeshIsPenetratingAsDeepAsBruteForceSays) {
+  Folder folder;
+  const Mesh box = boxMesh({0.1, -0.06, -0.05}, {0.5, 0.06, 0.05});
+  const Mesh sphere = sphereMesh({0.3, 0.0, 0.0}, 0.12, 0.1);
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  for (const auto& [name, mesh] : {std::pair<std::string, Mesh>{"box.obj", box}, {"sphere.obj", sphere}}) {
+    SCOPED_TRACE(name);
+    EXPECT_TRUE(isClosedMesh(mesh));
+    folder.write(name, objText(mesh));
+    const RobotModel model = folder.arm("<mesh filename=\"" + name + "\"/>");
+    const double r = 0.01;
+    std::vector<Eigen::Vector3d> centres;
+    for (int k = 0; k < 60; ++k) centres.push_back(Eigen::Vector3d(0.3, 0.0, 0.0) + Eigen::Vector3d(0.25 * U(rng), 0.1 * U(rng), 0.1 * U(rng)));
+    const std::vector<double> reported = meshShapeDistances(model, centres, r);
+    int inside = 0, outside = 0;
+    for (std::size_t k = 0; k < centres.size(); ++k) {
+      const double surface = bruteForceDistance(mesh, centres[k]);
+      if (surface < r + 1e-3) continue;  // the ball crosses the surface: FCL's contact, not this test's
+      const bool in = insideConvex(mesh, centres[k]);
+      (in ? inside : outside) += 1;
+      EXPECT_NEAR(reported[k], in ? -(surface + r) : surface - r, 1e-6) << (in ? "inside" : "outside") << " at " << centres[k].transpose();
+    }
+    EXPECT_GE(inside, 5);
+    EXPECT_GE(outside, 5);
+  }
+}
+
+// Two closed elements of one link that overlap: a ball in the overlap is inside the link (the
+// parity of one surface of both would say outside), and so is one in either alone.
+TEST(LinkMesh, ABallInsideOverlappingClosedElementsIsInsideTheLink) {
+  Folder folder;
+  folder.write("a.obj", objText(boxMesh({0.1, -0.05, -0.05}, {0.4, 0.05, 0.05})));
+  folder.write("b.obj", objText(boxMesh({0.3, -0.05, -0.05}, {0.6, 0.05, 0.05})));
+  const RobotModel model = folder.arm(R"(<mesh filename="a.obj"/></geometry></collision><collision><geometry><mesh filename="b.obj"/>)");
+  ASSERT_EQ(model.links()[static_cast<std::size_t>(model.requireLink("arm"))].collisions.size(), 2u);
+  const std::vector<double> d = meshShapeDistances(model, {{0.2, 0.0, 0.01}, {0.35, 0.01, 0.0}, {0.5, 0.0, -0.01}, {0.35, 0.2, 0.0}}, 0.01);
+  EXPECT_NEAR(d[0], -0.05, 1e-6);  // 0.04 from the sides, and the radius
+  EXPECT_LT(d[1], -0.03);          // in both boxes
+  EXPECT_NEAR(d[2], -0.05, 1e-6);
+  EXPECT_NEAR(d[3], 0.14, 1e-6);   // outside, 0.15 beside them
+}
+
+// A box with a face missing is open: a surface, not a solid. A ball inside it is apart from it (the
+// README says so, and inspect says "open"); the same box closed holds it.
+TEST(LinkMesh, AnOpenLinkMeshIsASurfaceAndSaysSo) {
+  Folder folder;
+  Mesh open = boxMesh({0.1, -0.05, -0.05}, {0.5, 0.05, 0.05});
+  open.triangles.resize(10);  // no face at x = 0.5
+  EXPECT_FALSE(isClosedMesh(open));
+  EXPECT_TRUE(isClosedMesh(boxMesh({0.1, -0.05, -0.05}, {0.5, 0.05, 0.05})));
+  EXPECT_FALSE(insideClosedMesh(boxMesh({0.1, -0.05, -0.05}, {0.5, 0.05, 0.05}), {0.6, 0.0, 0.0}));
+  EXPECT_TRUE(insideClosedMesh(boxMesh({0.1, -0.05, -0.05}, {0.5, 0.05, 0.05}), {0.3, 0.0, 0.0}));
+  folder.write("open.obj", objText(open));
+  const std::vector<double> d = meshShapeDistances(folder.arm(R"(<mesh filename="open.obj"/>)"), {{0.3, 0.0, 0.0}}, 0.01);
+  EXPECT_NEAR(d[0], 0.04, 1e-6);  // to the nearest side, less the radius
+}
+
+// The Panda's elbow (../shared): a ball of radius 0.01 inside panda_link3 at the start of
+// data/scenarios/shared_panda_circle.yaml is penetrating with the `mesh` shape, as deep as its
+// centre's distance to link3's triangles and its radius.
+TEST(LinkMesh, ABallInsideThePandasElbowIsAsDeepAsBruteForceSays) {
+  IRK_REQUIRE_SHARED();
+  ModelOptions mo;
+  mo.tip_link = "panda_hand_tcp";
+  const RobotModel panda = RobotModel::fromUrdfFile(test::sharedDir() + "/robots/panda/panda.urdf", mo);
+  Eigen::VectorXd q(7);
+  q << 0, -0.785, 0, -2.356, 0, 1.571, 0.785;
+  KinematicsData data(panda);
+  forwardKinematics(panda, data, q);
+  const Eigen::Vector3d centre(-0.165, 0.0, 0.6148);
+  ProximityOptions options;
+  options.link_geometry = LinkGeometry::kExactMeshes;
+  options.self_collision = false;
+  Proximity p(panda, {Obstacle::sphere("ball", 0.01, Motion::fixed(Eigen::Isometry3d(Eigen::Translation3d(centre))))}, options);
+  std::vector<Witness> w;
+  p.compute(data, 0.0, w);
+  const int link3 = panda.requireLink("panda_link3");
+  const CollisionElement& element = panda.links()[static_cast<std::size_t>(link3)].collisions.at(0);
+  Mesh mesh = loadMesh(element.mesh_path, element.mesh_scale);
+  const Eigen::Isometry3d X = linkPose(data, link3) * element.X_link_geometry;
+  for (Eigen::Vector3d& v : mesh.vertices) v = X * v;
+  ASSERT_TRUE(isClosedMesh(mesh));
+  ASSERT_TRUE(insideClosedMesh(mesh, centre));
+  const auto it = std::find_if(w.begin(), w.end(), [&](const Witness& x) { return x.link == link3; });
+  ASSERT_NE(it, w.end());
+  EXPECT_NEAR(it->distance, -(bruteForceDistance(mesh, centre) + 0.01), 1e-6);
+  EXPECT_GT(it->normal_W.dot(centre - it->p_link_W), 0.0);  // the link moves from its surface toward the ball
 }
 
 }  // namespace

@@ -7,10 +7,14 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <memory>
 #include <random>
+#include <utility>
 
 #include "closest_points.hpp"
 #include "hull_distance.hpp"
+#include "irk/controller.hpp"
 #include "irk/errors.hpp"
 #include "irk/rotation.hpp"
 #include "robots.hpp"
@@ -263,6 +267,85 @@ TEST(Proximity, FarObstaclesAreCulledAndMotionGivesTheExactPointVelocity) {
   EXPECT_TRUE(CompareMatrices(path.pointVelocity(q, 1.0), fd2, 1e-7));
   EXPECT_THROW(Motion::waypoints({1.0, 0.5}, {at({0, 0, 0}), at({1, 0, 0})}), InputError);
   EXPECT_THROW(Obstacle::sphere("bad", -1, Motion::fixed(at({0, 0, 0}))), InputError);
+}
+
+// The control step of a run, proximity and controller, with pairs in penetration: a plate (a mesh
+// obstacle) into the side of the elbow, a box round its axis, and a ball inside the elbow. After its
+// first cycles a step allocates no more in penetration than with the same obstacles 0.1 m away: the
+// capsule shapes measure a capsule's axis clear of a mesh with FCL's distance and take the radius
+// off (no contacts), the box's depth is a closed form, and the ball inside a closed link mesh is
+// FCL's distance and the surface's inside test (the contact list, when FCL's collide is needed, is
+// kept from call to call). Without FCL nothing is allocated at all; each FCL query of a mesh
+// allocates the obstacle's bounding volume (FCL 0.7's computeBV for OBBRSS: getBoundVertices and
+// fitn). FCL's collide, which convex and mesh need for the plate and the box in penetration,
+// allocates its GJK objects on every call, so those pairs are not here (README, "Geometry").
+TEST(Proximity, AControlStepWithPenetratingPairsAllocatesNoMoreThanApart) {
+  IRK_REQUIRE_ALLOCATION_COUNTER();
+  const RobotModel model = test::loadIrk7();
+  const Eigen::VectorXd q = test::irk7SampleQ();
+  KinematicsData data(model);
+  forwardKinematics(model, data, q);
+  const int link4 = model.requireLink("irk7_link4");
+  const std::vector<LinkCapsule> capsules = linkCapsules(model);
+  const auto c4 = std::find_if(capsules.begin(), capsules.end(), [&](const LinkCapsule& c) { return c.link == link4; });
+  ASSERT_NE(c4, capsules.end());
+  // Points along link4's axis, in the world, and a direction across it.
+  const Eigen::Isometry3d& X4 = linkPose(data, link4);
+  auto along = [&](double u) { return Eigen::Vector3d(X4 * (c4->capsule.a + u * (c4->capsule.b - c4->capsule.a))); };
+  const Eigen::Vector3d axis = (along(1.0) - along(0.0)).normalized();
+  const Eigen::Vector3d across = axis.cross(std::abs(axis.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY()).normalized();
+  auto plate = std::make_shared<Mesh>();
+  plate->vertices = {{-0.05, -0.05, 0}, {0.05, -0.05, 0}, {0.05, 0.05, 0}, {-0.05, 0.05, 0}};
+  plate->triangles = {{0, 1, 2}, {0, 2, 3}};
+  // The obstacles `away` across the link from where they penetrate it (the plate half the link's
+  // radius from its axis).
+  auto scene = [&](double away, bool ball_only) {
+    Eigen::Isometry3d X_plate = Eigen::Isometry3d::Identity();
+    X_plate.linear() = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), across).toRotationMatrix();
+    X_plate.translation() = along(0.8) + (0.5 * c4->capsule.radius + away) * across;
+    std::vector<Obstacle> obstacles = {Obstacle::sphere("ball", 0.002, Motion::fixed(at(along(0.5) + away * across)))};
+    if (ball_only) return obstacles;
+    obstacles.push_back(Obstacle::fromMesh("plate", plate, Motion::fixed(X_plate)));
+    obstacles.push_back(Obstacle::box("box", {0.04, 0.04, 0.04}, Motion::fixed(at(along(0.2) + away * across))));
+    return obstacles;
+  };
+  // The allocations of 50 control steps after 3, and how many of link4's witnesses penetrate.
+  auto steps = [&](LinkGeometry kind, const std::vector<Obstacle>& obstacles, int& penetrating) {
+    ProximityOptions po;
+    po.link_geometry = kind;
+    Proximity proximity(model, obstacles, po);
+    ControllerOptions co;
+    co.vpcm.safety_distance = 0.05;
+    Controller controller(model, co);
+    TaskReference ref;
+    ref.pose = linkPose(data, model.tipLink());
+    Eigen::VectorXd qdot = Eigen::VectorXd::Zero(model.numJoints());
+    std::vector<Witness> witnesses;
+    witnesses.reserve(256);
+    auto cycle = [&](double t) {  // q stays: every pair stays as it is
+      witnesses.clear();
+      forwardKinematics(model, data, q);
+      proximity.compute(data, t, witnesses);
+      for (const Witness& w : witnesses) penetrating += w.link == link4 && w.distance < 0.0;
+      qdot = controller.step(q, qdot, ref, witnesses).qdot;
+    };
+    for (int k = 0; k < 3; ++k) cycle(k * co.dt);
+    penetrating = 0;
+    test::beginCountingAllocations();
+    for (int k = 3; k < 53; ++k) cycle(k * co.dt);
+    return test::endCountingAllocations();
+  };
+  for (const LinkGeometry kind : {LinkGeometry::kCapsule, LinkGeometry::kCapsules, LinkGeometry::kConvex, LinkGeometry::kExactMeshes}) {
+    SCOPED_TRACE(to_string(kind));
+    const bool ball_only = kind == LinkGeometry::kConvex || kind == LinkGeometry::kExactMeshes;
+    int penetrating = 0, apart = 0;
+    const long in_penetration = steps(kind, scene(0.0, ball_only), penetrating);
+    const long away = steps(kind, scene(0.1, ball_only), apart);
+    EXPECT_EQ(penetrating, 50 * static_cast<int>(scene(0.0, ball_only).size()));
+    EXPECT_EQ(apart, 0);
+    EXPECT_EQ(in_penetration, away);
+    if (kind == LinkGeometry::kConvex) EXPECT_EQ(in_penetration, 0);  // no FCL: closed forms only
+  }
 }
 
 }  // namespace

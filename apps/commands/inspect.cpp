@@ -2,6 +2,7 @@
 
 #include <Eigen/SVD>
 #include <cmath>
+#include <cstdio>
 #include <optional>
 #include <sstream>
 
@@ -91,6 +92,31 @@ std::string largeMeshNotes(const Link& link, geometry::LinkGeometry kind) {
     }
   }
   return s.str();
+}
+
+// The link's collision mesh files that do not close (isClosedMesh), for the `mesh` shape: each is
+// measured as the surface it is, and an obstacle wholly inside it is not seen.
+std::string openMeshNotes(const Link& link) {
+  std::ostringstream s;
+  for (std::size_t e = 0; e < link.collisions.size(); ++e) {
+    const CollisionElement& c = link.collisions[e];
+    if (c.type != GeometryType::kMesh || c.mesh_path.empty()) continue;
+    if (geometry::isClosedMesh(geometry::linkMesh(c.mesh_path, c.mesh_scale)->collision().mesh)) continue;
+    s << "      collision #" << e + 1 << " " << c.mesh_uri
+      << ": open (not watertight): measured as a surface; an obstacle wholly inside it is not seen\n";
+  }
+  return s.str();
+}
+
+// A volume column: 6 decimals, or 4 significant digits where those do not fit the width.
+std::string volumeColumn(double volume, int width) {
+  std::string text = fixed(volume, 6, width);
+  if (text.front() != ' ') {  // no space left before the column
+    char buffer[32];
+    std::snprintf(buffer, sizeof buffer, "%*.3e", width, volume);
+    text = buffer;
+  }
+  return text;
 }
 
 std::string describe(const CollisionElement& c) {
@@ -207,8 +233,8 @@ void runInspect(const InspectArgs& args, std::ostream& out) {
       for (int p = 0; p < first.parts; ++p) volume += capsules[k + p].capsule_volume;  // overlaps counted twice
       shapes = std::to_string(first.parts);
     }
-    s << "  " << padRight(links[first.link].name, 28) << padRight(shapes, 8) << fixed(volume, 6, 10)
-      << fixed(first.hull_volume, 6, 10);
+    s << "  " << padRight(links[first.link].name, 28) << padRight(shapes, 8) << volumeColumn(volume, 10)
+      << volumeColumn(first.hull_volume, 10);
     s << (first.hull_volume > 0.0 ? fixed(volume / first.hull_volume, 2, 13) : std::string("            -")) << "\n";
     if (kind == geometry::LinkGeometry::kCapsule || kind == geometry::LinkGeometry::kCapsules) {
       for (int p = 0; p < first.parts; ++p) {
@@ -220,6 +246,7 @@ void runInspect(const InspectArgs& args, std::ostream& out) {
       s << "      flat: its hull is a plate " << fixed(2e6 * geometry::kFlatHullHalfThickness, 0) << " um thick\n";
     }
     s << largeMeshNotes(links[first.link], kind);
+    if (kind == geometry::LinkGeometry::kExactMeshes) s << openMeshNotes(links[first.link]);
     k += static_cast<std::size_t>(first.parts);
   }
 

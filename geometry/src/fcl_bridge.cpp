@@ -92,7 +92,29 @@ void appendTriangles(const CollisionElement& e, std::vector<Eigen::Vector3d>& ve
   }
 }
 
+// The triangles of one element (from first_vertex and first_triangle on) as a mesh of its own:
+// one of the link's closed surfaces, or one more open one.
+void addSurface(const std::vector<Eigen::Vector3d>& vertices, const std::vector<fcl::Triangle>& triangles,
+                std::size_t first_vertex, std::size_t first_triangle, LinkSurfaces& surfaces) {
+  Mesh mesh;
+  mesh.vertices.assign(vertices.begin() + static_cast<std::ptrdiff_t>(first_vertex), vertices.end());
+  const int base = static_cast<int>(first_vertex);
+  for (std::size_t t = first_triangle; t < triangles.size(); ++t) {
+    mesh.triangles.emplace_back(static_cast<int>(triangles[t][0]) - base, static_cast<int>(triangles[t][1]) - base,
+                                static_cast<int>(triangles[t][2]) - base);
+  }
+  if (isClosedMesh(mesh)) {
+    surfaces.closed.push_back(std::move(mesh));
+  } else {
+    ++surfaces.open;
+  }
+}
+
 }  // namespace
+
+bool LinkSurfaces::contains(const Eigen::Vector3d& p) const {
+  return std::any_of(closed.begin(), closed.end(), [&](const Mesh& mesh) { return insideClosedMesh(mesh, p); });
+}
 
 fcl::Transform3d toFcl(const Eigen::Isometry3d& X) {
   fcl::Transform3d T = fcl::Transform3d::Identity();
@@ -117,11 +139,18 @@ std::shared_ptr<fcl::CollisionGeometryd> capsuleGeometry(double radius, double l
                        : std::shared_ptr<fcl::CollisionGeometryd>(new fcl::Sphered(radius));
 }
 
-std::shared_ptr<fcl::CollisionGeometryd> linkMeshGeometry(const Link& link, double* simplification_error) {
+std::shared_ptr<fcl::CollisionGeometryd> linkMeshGeometry(const Link& link, double* simplification_error,
+                                                          LinkSurfaces* surfaces) {
   std::vector<Eigen::Vector3d> vertices;
   std::vector<fcl::Triangle> triangles;
   double error = 0.0;
-  for (const CollisionElement& e : link.collisions) appendTriangles(e, vertices, triangles, error);
+  for (const CollisionElement& e : link.collisions) {
+    const std::size_t first_vertex = vertices.size(), first_triangle = triangles.size();
+    appendTriangles(e, vertices, triangles, error);
+    if (surfaces && triangles.size() > first_triangle) {
+      addSurface(vertices, triangles, first_vertex, first_triangle, *surfaces);
+    }
+  }
   if (simplification_error) *simplification_error = error;
   if (triangles.empty()) return nullptr;
   auto bvh = std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>();
@@ -202,9 +231,17 @@ void sphereMeshPoints(const fcl::CollisionGeometryd& link_geometry, const fcl::T
 
 }  // namespace
 
+struct FclContacts {
+  fcl::CollisionResultd result;
+};
+
+std::unique_ptr<FclContacts, void (*)(FclContacts*)> makeFclContacts() {
+  return {new FclContacts, [](FclContacts* c) { delete c; }};
+}
+
 bool fclWitness(const fcl::CollisionGeometryd& link_geometry, const fcl::Transform3d& Tc,
                 const fcl::CollisionGeometryd& shape, const Eigen::Isometry3d& X, const Eigen::Vector3d& a,
-                const Eigen::Vector3d& b, double r, Witness& w) {
+                const Eigen::Vector3d& b, double r, FclContacts& contacts, Witness& w) {
   const fcl::Transform3d To = toFcl(X);
   fcl::DistanceRequestd request;
   request.enable_nearest_points = true;
@@ -237,7 +274,8 @@ bool fclWitness(const fcl::CollisionGeometryd& link_geometry, const fcl::Transfo
   // deepest of them, not the first found.
   fcl::CollisionRequestd creq(32, true);
   creq.gjk_solver_type = fcl::GST_LIBCCD;
-  fcl::CollisionResultd cres;
+  fcl::CollisionResultd& cres = contacts.result;
+  cres.clear();  // keeps the list's memory for the next call
   fcl::collide(&link_geometry, Tc, &shape, To, creq, cres);
   Eigen::Vector3d normal = 0.5 * (a + b) - X.translation();  // fallback: away from the obstacle centre
   double depth = 0.0;

@@ -68,13 +68,16 @@ void checkMesh(const Mesh& mesh) {
   }
 }
 
-void checkMeshScale(const Eigen::Vector3d& scale) {
+std::string meshScaleProblem(const Eigen::Vector3d& scale) {
   const char* const axes[] = {"x", "y", "z"};
   for (int k = 0; k < 3; ++k) {
-    if (!(std::isfinite(scale[k]) && scale[k] > 0.0)) {
-      throw InputError(std::string("scale ") + axes[k] + ": " + expectedPositive(scale[k]));
-    }
+    if (!(std::isfinite(scale[k]) && scale[k] > 0.0)) return std::string(axes[k]) + ": " + expectedPositive(scale[k]);
   }
+  return {};
+}
+
+void checkMeshScale(const Eigen::Vector3d& scale) {
+  if (const std::string problem = meshScaleProblem(scale); !problem.empty()) throw InputError("scale " + problem);
 }
 
 }  // namespace irk::geometry

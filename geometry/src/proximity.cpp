@@ -85,9 +85,12 @@ struct Proximity::Impl {
   std::vector<VoxelIndex> indices;              // per obstacle (clouds only)
   std::vector<std::shared_ptr<fcl::CollisionGeometryd>> fcl_shapes;  // per obstacle
   std::vector<std::shared_ptr<fcl::CollisionGeometryd>> fcl_capsules;  // per link capsule
+  std::vector<std::shared_ptr<fcl::CollisionGeometryd>> fcl_axes;      // per link capsule: its axis (radius 0)
+  std::unique_ptr<FclContacts, void (*)(FclContacts*)> contacts = makeFclContacts();  // collide's, kept
   std::vector<std::shared_ptr<fcl::CollisionGeometryd>> link_meshes;   // per link, kExactMeshes
   std::vector<HullDistance> hulls;                                     // per link, kConvex
   std::vector<double> margins;  // per link, kExactMeshes: a simplified mesh's error, taken off its distances
+  std::vector<LinkSurfaces> surfaces;  // per link, kExactMeshes: its elements' surfaces, closed or open
   std::vector<Eigen::Isometry3d> link_poses;                           // per link, this query
   ProximityStats stats;
   std::vector<ObstacleState> states;     // of the obstacles at the time of the query
@@ -102,11 +105,14 @@ struct Proximity::Impl {
     world.resize(capsules.size());
     for (const LinkCapsule& c : capsules) {
       fcl_capsules.push_back(capsuleGeometry(c.capsule.radius, (c.capsule.b - c.capsule.a).norm()));
+      fcl_axes.push_back(capsuleGeometry(0.0, (c.capsule.b - c.capsule.a).norm()));
     }
     if (options.link_geometry == LinkGeometry::kExactMeshes) {
       for (std::size_t i = 0; i < capsules.size(); ++i) {
         margins.push_back(0.0);
-        std::shared_ptr<fcl::CollisionGeometryd> mesh = linkMeshGeometry(linkWithSurface(i), &margins.back());
+        surfaces.emplace_back();
+        std::shared_ptr<fcl::CollisionGeometryd> mesh =
+            linkMeshGeometry(linkWithSurface(i), &margins.back(), &surfaces.back());
         link_meshes.push_back(mesh ? mesh : fcl_capsules[i]);  // none: a link fixed to the base, never measured
       }
     } else if (options.link_geometry == LinkGeometry::kConvex) {
@@ -236,13 +242,42 @@ struct Proximity::Impl {
   // The section number of a witness of capsule i: its part and the section of that part (< 100).
   int partSection(std::size_t i, int section) const { return capsules[i].part * 20 + section; }
 
-  // Link capsule i against an FCL shape at pose X (the capsule itself, or the link's exact mesh).
-  bool fclPair(int i, const fcl::CollisionGeometryd& shape, const Eigen::Isometry3d& X, Witness& w) const {
+  // FCL measures to a mesh's surface: an obstacle wholly inside a closed link mesh comes back apart
+  // from it. When the obstacle's witness point lies inside one of the link's closed surfaces, the
+  // pair is penetrating: out through the surface's nearest point, the link moving from there toward
+  // the obstacle, as deep as the obstacle's deepest point (a sphere's; another shape's witness point,
+  // at least as deep).
+  void insideLinkMesh(int i, const Obstacle& o, const Eigen::Isometry3d& X, Witness& w) const {
+    if (surfaces.empty() || !(w.distance > 0.0)) return;
+    const WorldCapsule& c = world[i];
+    if (Capsule{c.a, c.b, c.radius}.distance(w.p_obstacle_W) > 0.0) return;  // the capsule contains the link
+    if (!surfaces[static_cast<std::size_t>(i)].contains(link_poses[i].inverse() * w.p_obstacle_W)) return;
+    const Eigen::Vector3d n = w.p_obstacle_W - w.p_link_W;
+    if (n.norm() > 1e-12) w.normal_W = n.normalized();
+    if (o.shape == ObstacleShape::kSphere) w.p_obstacle_W = X.translation() + o.size.x() * w.normal_W;
+    w.distance = -(w.p_obstacle_W - w.p_link_W).norm();
+  }
+
+  // Link capsule i against obstacle k's FCL shape at pose X (the capsule itself, or the link's exact
+  // mesh).
+  // A capsule's axis measured first: clear of the shape, the capsule's witness is the axis's less
+  // the radius, exact in penetration too, without FCL's contacts (whose GJK objects allocate).
+  bool fclPair(int i, int k, const Eigen::Isometry3d& X, Witness& w) const {
+    const fcl::CollisionGeometryd& shape = *fcl_shapes[static_cast<std::size_t>(k)];
     const WorldCapsule& c = world[i];
     const bool exact = !link_meshes.empty();
+    if (!exact) {
+      Witness axis;
+      const bool ok = fclWitness(*fcl_axes[i], capsulePose(c.a, c.b), shape, X, c.a, c.b, 0.0, *contacts, axis);
+      if (ok && axis.distance > 1e-9) {
+        roundWitness(axis.p_link_W, c.radius, axis.p_obstacle_W, 0.0, c.b - c.a, w);
+        return std::isfinite(w.distance);
+      }
+    }
     const fcl::CollisionGeometryd& link_geometry = exact ? *link_meshes[i] : *fcl_capsules[i];
     const fcl::Transform3d Tc = exact ? toFcl(link_poses[i]) : capsulePose(c.a, c.b);
-    const bool ok = fclWitness(link_geometry, Tc, shape, X, c.a, c.b, c.radius, w);
+    const bool ok = fclWitness(link_geometry, Tc, shape, X, c.a, c.b, c.radius, *contacts, w);
+    if (ok) insideLinkMesh(i, obstacles[static_cast<std::size_t>(k)], X, w);
     // A simplified link mesh's surface may lie up to its error inside the original's: the
     // distance less the error is never more than the original's (the safe side).
     if (!margins.empty()) w.distance -= margins[static_cast<std::size_t>(i)];
@@ -327,7 +362,7 @@ struct Proximity::Impl {
           continue;
         }
         if (!link_meshes.empty()) {  // convex hulls or meshes: FCL for every shape
-          ok = fclPair(static_cast<int>(i), *fcl_shapes[k], X, w);
+          ok = fclPair(static_cast<int>(i), static_cast<int>(k), X, w);
           if (!ok || w.distance > options.query_distance) continue;
           w.obstacle_velocity_W = states[k].velocityAt(w.p_obstacle_W);
           out.push_back(w);
@@ -377,10 +412,10 @@ struct Proximity::Impl {
               cloudWitnesses(static_cast<int>(i), static_cast<int>(k), out);
               continue;
             }
-            ok = fclPair(static_cast<int>(i), *fcl_shapes[k], X, w);
+            ok = fclPair(static_cast<int>(i), static_cast<int>(k), X, w);
             break;
           case ObstacleShape::kMesh:
-            ok = fclPair(static_cast<int>(i), *fcl_shapes[k], X, w);
+            ok = fclPair(static_cast<int>(i), static_cast<int>(k), X, w);
             break;
         }
         if (!ok || w.distance > options.query_distance) continue;

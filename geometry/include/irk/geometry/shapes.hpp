@@ -45,6 +45,21 @@ inline constexpr double kMaxMeshCoordinate = 1e5;
 /// The check of a mesh's scale factors (URDF <mesh scale>, a scenario's `scale`, Mesh.load in
 /// Python): each finite and > 0. @throws InputError("scale y: expected a finite value > 0, got 0").
 void checkMeshScale(const Eigen::Vector3d& scale);
+/// The problem with a mesh's scale factors, by axis ("y: expected a finite value > 0, got 0"), or ""
+/// when there is none: for a caller that names the key itself (a scenario's `scale`).
+std::string meshScaleProblem(const Eigen::Vector3d& scale);
+
+/// Whether a mesh closes around a solid (watertight): with its vertices welded by their coordinates,
+/// every edge is shared by an even number of triangles (two, on a manifold surface). An open mesh (a
+/// plate, a shell with a hole, a part with a missing face) is a surface only: what lies wholly inside
+/// it cannot be told from what lies outside.
+bool isClosedMesh(const Mesh& mesh);
+
+/// Whether p lies inside a closed mesh (isClosedMesh): the parity of the crossings of rays from p,
+/// the majority of the first three of seven fixed directions that pass clear of every edge and
+/// vertex (a ray within 1e-9, barycentric, of one is not counted). False outside the mesh's
+/// bounding box and for a point on its surface.
+bool insideClosedMesh(const Mesh& mesh, const Eigen::Vector3d& p);
 
 /// A capsule: the points within `radius` of the segment [a, b].
 struct Capsule {
