@@ -64,7 +64,7 @@ std::vector<Refused> meshProbes() {
                both(mesh("robot/plate.obj", kPlate), link4Collision("<mesh filename=\"plate.obj\" scale=\"0 1 1\"/>"))});
   p.push_back({"a mesh obstacle on one line", {"run", "@s.yaml", "-o", "@out"}, {"obstacles[0].file", "line.obj", "no surface"},
                both(scenario(edited(kDisc, "  - {name: m, shape: mesh, file: line.obj}\n")), mesh("line.obj", kLine))});
-  p.push_back({"a mesh obstacle scaled by -1", {"run", "@s.yaml", "-o", "@out"}, {"obstacles[0].scale", "scale y", "got -1"},
+  p.push_back({"a mesh obstacle scaled by -1", {"run", "@s.yaml", "-o", "@out"}, {"obstacles[0].scale (line ", "): y: expected a finite value > 0, got -1"},
                scenario(edited(kDisc, "  - {name: m, shape: mesh, file: mesh.obj, scale: [1, -1, 1]}\n"))});
   p.push_back({"a mesh obstacle with a NaN vertex (binary STL)", {"run", "@s.yaml", "-o", "@out"},
                {"obstacles[0].file", "nan.stl", "vertex 2", "expected finite coordinates, got (nan, 1, 0)"},

@@ -199,6 +199,16 @@ void runReplay(const ReplayArgs& args, std::ostream& out) {
                              "no frame for " + fixed(gaps[k - 1], 3) + " s (limit " + fixed(stale_after, 3) + " s)"));
     }
   }
+  geometry::OccupancyMapOptions mo;
+  mo.resolution = args.resolution;
+  mo.mode = args.ray_casting ? geometry::InsertMode::kRayCasting : geometry::InsertMode::kOccupiedOnly;
+  // The replayed cloud is one more obstacle, after the scenario's own.
+  std::vector<geometry::Obstacle> obstacles = s.obstacles;
+  obstacles.push_back(geometry::Obstacle::fromCloud("replay", std::make_shared<geometry::OccupancyMap>(mo),
+                                                    geometry::Motion::fixed(Eigen::Isometry3d::Identity())));
+  const int replay_index = static_cast<int>(obstacles.size()) - 1;
+  geometry::Proximity proximity(*s.model, obstacles, s.proximity);
+  if (std::string slow = rateWarning(s, proximity); !slow.empty()) s.warnings.push_back(std::move(slow));
   // Every check before the run (and before anything is printed).
   std::vector<std::string> inputs = s.inputs;
   inputs.push_back(args.clouds);
@@ -210,16 +220,6 @@ void runReplay(const ReplayArgs& args, std::ostream& out) {
     out << "not frames (no time stamp in the name, where others have one): " << unstamped.size() << " file(s), "
         << unstamped.front() << (unstamped.size() > 1 ? ", ..." : "") << "\n";
   }
-
-  geometry::OccupancyMapOptions mo;
-  mo.resolution = args.resolution;
-  mo.mode = args.ray_casting ? geometry::InsertMode::kRayCasting : geometry::InsertMode::kOccupiedOnly;
-  // The replayed cloud is one more obstacle, after the scenario's own.
-  std::vector<geometry::Obstacle> obstacles = s.obstacles;
-  obstacles.push_back(geometry::Obstacle::fromCloud("replay", std::make_shared<geometry::OccupancyMap>(mo),
-                                                    geometry::Motion::fixed(Eigen::Isometry3d::Identity())));
-  const int replay_index = static_cast<int>(obstacles.size()) - 1;
-  geometry::Proximity proximity(*s.model, obstacles, s.proximity);
 
   std::vector<double> update_ms, proximity_us;
   std::size_t next = 0;

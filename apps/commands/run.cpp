@@ -18,6 +18,7 @@ void runScenario(const RunArgs& args, std::ostream& out) {
   overrideScenario(s, args.methods, args.duration, args.params);
   const RunSize size = checkRunSize(s, args.max_steps);
   geometry::Proximity proximity(*s.model, s.obstacles, s.proximity);
+  if (std::string slow = rateWarning(s, proximity); !slow.empty()) s.warnings.push_back(std::move(slow));
   OutputFolder folder(args.output, "run", args.force, s.inputs, size.bytes);
   // Once nothing refuses the run (a refused one prints its one error line only).
   for (const std::string& warning : s.warnings) out << "warning: " << warning << "\n";

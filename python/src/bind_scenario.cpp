@@ -161,6 +161,10 @@ PyRun runScenario(Scenario& s, const py::object& output, bool force, std::int64_
   // the scenario meanwhile.
   const Scenario snapshot = s;
   geometry::Proximity proximity(*snapshot.model, snapshot.obstacles, snapshot.proximity);
+  // The scene that cannot keep the control rate, said as irk run says it (timed on this proximity).
+  if (const std::string slow = rateWarning(snapshot, proximity); !slow.empty()) {
+    if (PyErr_WarnEx(PyExc_RuntimeWarning, slow.c_str(), 1) < 0) throw py::error_already_set();
+  }
   std::unique_ptr<OutputFolder> folder;
   if (!output.is_none()) folder = std::make_unique<OutputFolder>(pathArg(output), "run", force, s.inputs, size.bytes);
 

@@ -184,3 +184,19 @@ def test_tune_fits_as_irk_tune_does(project, cli, tmp_path):
     assert mine.read_text() == "controller:\n  sigma1: 0.1\n"
     with pytest.raises(irk.InputError, match="nope"):
         irk.tune(scenario, params="nope", progress=False)
+
+
+def test_a_scene_slower_than_the_control_rate_warns_in_python(project):
+    """The rate warning is timed on the run's own proximity at the run, whichever door made the
+    scenario: Python's run warns (RuntimeWarning, the words of irk run's line), and the file reader
+    no longer builds a proximity of its own for it. A scene that keeps the rate does not warn."""
+    s = irk.Scenario.load(project / "data/scenarios/irk7_shelf.yaml")
+    assert not any("one proximity query takes" in w for w in s.warnings)
+    s.override(methods="irk", duration=0.001)
+    s.run()  # the shelf's cloud by the voxel index at dt 1 ms: no warning
+    s.proximity.link_geometry = irk.LinkGeometry.EXACT_MESHES  # the cloud through FCL's octree
+    c = s.controller
+    c.dt = 1e-5
+    s.controller = c
+    with pytest.warns(RuntimeWarning, match=r"robot.link_geometry mesh with these obstacles: one proximity query takes .* ms at robot.initial_q, more than the control step \(controller.dt 0.01 ms\)"):
+        s.run()

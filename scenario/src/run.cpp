@@ -253,6 +253,19 @@ WitnessProvider proximityWitnesses(geometry::Proximity& proximity) {
   };
 }
 
+std::string rateWarning(const Scenario& s, geometry::Proximity& proximity) {
+  if (s.obstacles.empty() || !s.initial_q.allFinite()) return {};
+  KinematicsData start(*s.model);
+  forwardKinematics(*s.model, start, s.initial_q);
+  const double cost = geometry::queryCost(proximity, start);
+  if (!(cost > s.simulation.dt)) return {};
+  return (s.file.empty() ? std::string() : s.file + ": ") + "robot.link_geometry " +
+         geometry::to_string(s.proximity.link_geometry) + " with these obstacles: one proximity query takes " +
+         fixed(1e3 * cost, 2) + " ms at robot.initial_q, more than the control step (controller.dt " +
+         fixed(1e3 * s.simulation.dt, 2) + " ms): the run is about " + fixed(cost / s.simulation.dt, 0) +
+         " times slower than real time (capsule and capsules are the fastest link shapes)";
+}
+
 namespace {
 
 // What a run writes beside its CSV files, in proportion to what it holds (no fixed floor, so that a

@@ -203,11 +203,8 @@ geometry::Obstacle readObstacle(const YamlMap& o) {
   } else if (shape == "mesh") {
     const std::string file = o.path("file");
     const Eigen::Vector3d scale = o.vector("scale", Eigen::Vector3d::Ones(), 3);
-    try {
-      geometry::checkMeshScale(scale);  // the one check of a mesh's scale (loadMesh, Python's Mesh.load)
-    } catch (const InputError& e) {
-      o.fail("scale", e.what());
-    }
+    // The one check of a mesh's scale (loadMesh, Python's Mesh.load), by axis: the key is said once.
+    if (const std::string problem = geometry::meshScaleProblem(scale); !problem.empty()) o.fail("scale", problem);
     auto mesh = fromFile("file", [&] { return std::make_shared<geometry::Mesh>(geometry::loadMesh(file, scale)); });
     out = geometry::Obstacle::fromMesh(name, std::move(mesh), motion);
   } else {
@@ -351,21 +348,6 @@ Eigen::VectorXd solveStart(const Scenario& s, const YamlMap& robot) {
   robot.fail("initial_q", "auto: no start found within the joint limits in 8 tries: the tip stays " +
                               fixedText(best_distance, 4) + " m and " + fixedText(best_angle * 180.0 / M_PI, 2) +
                               " deg from the trajectory's first pose at best (out of reach?)");
-}
-
-// Link shapes and obstacles whose proximity query takes longer than the control step cannot run at
-// the control rate: said before the run, with the cost measured at robot.initial_q.
-void rateWarning(Scenario& s) {
-  KinematicsData start(*s.model);
-  forwardKinematics(*s.model, start, s.initial_q);
-  geometry::Proximity all(*s.model, s.obstacles, s.proximity);
-  const double cost = geometry::queryCost(all, start);
-  if (!(cost > s.simulation.dt)) return;
-  s.warnings.push_back(s.file + ": robot.link_geometry " + geometry::to_string(s.proximity.link_geometry) +
-                       " with these obstacles: one proximity query takes " + fixedText(1e3 * cost, 2) +
-                       " ms at robot.initial_q, more than the control step (controller.dt " +
-                       fixedText(1e3 * s.simulation.dt, 2) + " ms): the run is about " + fixedText(cost / s.simulation.dt, 0) +
-                       " times slower than real time (capsule and capsules are the fastest link shapes)");
 }
 
 // robot.initial_q as a list: a list of numbers goes through the check every door runs on a
@@ -514,7 +496,6 @@ Scenario readScenarioFile(const std::string& path) {
   top.rejectUnknown();
   // An obstacle inside a link at the start: the scene is wrong, say where.
   if (const std::string problem = startInsideProblem(s); !problem.empty()) throw InputError(path + ": " + problem);
-  if (s.initial_q.allFinite() && !s.obstacles.empty()) rateWarning(s);
   try {
     o.validate(*s.model);
     for (const std::string& name : s.methods) makeController(*s.model, name, o, s.baseline);

@@ -60,6 +60,12 @@ std::string jsonText(const nlohmann::json& j);
 /// The witnesses of `proximity` for the simulation (it must outlive the provider).
 WitnessProvider proximityWitnesses(geometry::Proximity& proximity);
 
+/// The warning that the run's `proximity` cannot keep the control rate: one query of it at
+/// robot.initial_q (queryCost) takes longer than the control step; "" when it keeps it (or has no
+/// obstacle). Timed on the proximity the run uses, by every door: irk run and irk replay print it
+/// before the run, Python's run_scenario issues it as a RuntimeWarning.
+std::string rateWarning(const Scenario& scenario, geometry::Proximity& proximity);
+
 /// Wraps each method's controller (replay's stale-data guard).
 using ControllerWrapper = std::function<std::unique_ptr<VelocityController>(std::unique_ptr<VelocityController>)>;
 
