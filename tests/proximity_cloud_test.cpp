@@ -101,11 +101,16 @@ TEST(Proximity, SeveralThinnedWitnessesPerLinkWithStablePairIds) {
   EXPECT_GT(std::abs(ws[0].p_obstacle_W.z() - ws[1].p_obstacle_W.z()), 0.3);
 }
 
-TEST(Proximity, SelfPairsSkipAdjacentLinksAndHonourTheSrdf) {
-  IRK_REQUIRE_SHARED();
+// The Panda of ../shared, to its hand.
+RobotModel sharedPanda() {
   ModelOptions mo;
   mo.tip_link = "panda_hand";
-  const RobotModel panda = RobotModel::fromUrdfFile(test::sharedDir() + "/robots/panda/panda.urdf", mo);
+  return RobotModel::fromUrdfFile(test::sharedDir() + "/robots/panda/panda.urdf", mo);
+}
+
+TEST(Proximity, SelfPairsSkipAdjacentLinksAndHonourTheSrdf) {
+  IRK_REQUIRE_SHARED();
+  const RobotModel panda = sharedPanda();
   const auto disabled = readSrdfDisabledPairs(test::sharedDir() + "/robots/panda/srdf/panda.srdf");
   EXPECT_EQ(disabled.size(), 35u);
   ProximityOptions with;
@@ -141,9 +146,7 @@ TEST(Proximity, SelfPairsSkipAdjacentLinksAndHonourTheSrdf) {
 
 TEST(Proximity, RealRobotAgainstARealCloudGivesWitnessesThatBruteForceConfirms) {
   IRK_REQUIRE_SHARED();
-  ModelOptions mo;
-  mo.tip_link = "panda_hand";
-  const RobotModel panda = RobotModel::fromUrdfFile(test::sharedDir() + "/robots/panda/panda.urdf", mo);
+  const RobotModel panda = sharedPanda();
   const PointCloud cloud = readPcd(test::sharedDir() + "/pointclouds/pcl_grabber_sequence/frame_20121214T142255.814212.pcd");
   // The sensor 1.2 m in front of the robot, looking back at it (camera z toward −x of the robot).
   Eigen::Isometry3d X_WS = Eigen::Isometry3d::Identity();
