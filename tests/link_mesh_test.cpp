@@ -209,6 +209,7 @@ TEST(LinkMesh, TheSimplifiedMeshsErrorBoundHoldsAgainstBruteForce) {
     worst = std::max(worst, bruteForceDistance(simplified.mesh, p));
   }
   EXPECT_LE(worst, simplified.error);
+  EXPECT_TRUE(isClosedMesh(original));  // its seam and poles welded within 1e-9 of its size
   // A mesh within the budget is kept as it is.
   const SimplifiedMesh kept = simplifyMesh(simplified.mesh, 5000);
   EXPECT_FALSE(kept.simplified());

@@ -10,9 +10,11 @@
 
 #include "closest_points.hpp"
 #include "hull_distance.hpp"
+#include "mesh_solid.hpp"
 #include "irk/errors.hpp"
 #include "irk/rotation.hpp"
 #include "robots.hpp"
+#include "support/big_mesh.hpp"
 #include "support/proximity_support.hpp"
 
 namespace irk::geometry {
@@ -227,6 +229,30 @@ TEST(LinkShapes, ConvexWitnessesMatchBruteForceAndTheirNormalsAreTheDistanceGrad
     }
   }
   EXPECT_GT(compared, 20);
+}
+
+
+// The control loop's inside test of a closed link surface (each ray against the triangles binned
+// under it) answers as the parity over every triangle, for points all over a closed bumpy
+// ellipsoid's box, on its grid's cell edges and at its vertices.
+TEST(LinkShapes, AClosedSurfacesBinnedInsideTestAgreesWithTheParityOverEveryTriangle) {
+  const test::TempFolder folder("irk_link_shapes_test");
+  const Mesh mesh = loadMesh(test::writeBumpyEllipsoidStl(folder.path("e.stl"), 60));  // 7 200 triangles
+  ASSERT_TRUE(isClosedMesh(mesh));
+  const detail::ClosedSurface surface(mesh);
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  int inside = 0, compared = 0;
+  for (int k = 0; k < 3000; ++k) {
+    Eigen::Vector3d p = Eigen::Vector3d(0.3, 0.0, 0.0) + Eigen::Vector3d(0.11 * U(rng), 0.055 * U(rng), 0.055 * U(rng));
+    if (k % 10 == 0) p = mesh.vertices[static_cast<std::size_t>(rng() % mesh.vertices.size())];
+    const bool brute = insideClosedMesh(mesh, p);
+    EXPECT_EQ(surface.contains(p), brute) << p.transpose();
+    inside += brute;
+    ++compared;
+  }
+  EXPECT_GT(inside, 300);
+  EXPECT_LT(inside, compared - 300);
 }
 
 }  // namespace

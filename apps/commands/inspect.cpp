@@ -101,9 +101,10 @@ std::string openMeshNotes(const Link& link) {
   for (std::size_t e = 0; e < link.collisions.size(); ++e) {
     const CollisionElement& c = link.collisions[e];
     if (c.type != GeometryType::kMesh || c.mesh_path.empty()) continue;
-    if (geometry::isClosedMesh(geometry::linkMesh(c.mesh_path, c.mesh_scale)->collision().mesh)) continue;
-    s << "      collision #" << e + 1 << " " << c.mesh_uri
-      << ": open (not watertight): measured as a surface; an obstacle wholly inside it is not seen\n";
+    const geometry::SimplifiedMesh& used = geometry::linkMesh(c.mesh_path, c.mesh_scale)->collision();
+    if (geometry::isClosedMesh(used.mesh)) continue;
+    s << "      collision #" << e + 1 << " " << c.mesh_uri << ": open (not watertight"
+      << (used.simplified() ? " as simplified" : "") << "): measured as a surface; an obstacle wholly inside it is not seen\n";
   }
   return s.str();
 }

@@ -104,7 +104,7 @@ void addSurface(const std::vector<Eigen::Vector3d>& vertices, const std::vector<
                                 static_cast<int>(triangles[t][2]) - base);
   }
   if (isClosedMesh(mesh)) {
-    surfaces.closed.push_back(std::move(mesh));
+    surfaces.closed.emplace_back(std::move(mesh));
   } else {
     ++surfaces.open;
   }
@@ -113,7 +113,7 @@ void addSurface(const std::vector<Eigen::Vector3d>& vertices, const std::vector<
 }  // namespace
 
 bool LinkSurfaces::contains(const Eigen::Vector3d& p) const {
-  return std::any_of(closed.begin(), closed.end(), [&](const Mesh& mesh) { return insideClosedMesh(mesh, p); });
+  return std::any_of(closed.begin(), closed.end(), [&](const ClosedSurface& s) { return s.contains(p); });
 }
 
 fcl::Transform3d toFcl(const Eigen::Isometry3d& X) {

@@ -16,6 +16,7 @@
 #include "irk/geometry/shapes.hpp"
 #include "irk/model.hpp"
 #include "irk/vpcm.hpp"
+#include "mesh_solid.hpp"
 
 namespace irk::geometry::detail {
 
@@ -31,7 +32,7 @@ std::shared_ptr<fcl::CollisionGeometryd> capsuleGeometry(double radius, double l
 /// those that close (isClosedMesh), which tell an obstacle inside the link from one outside (FCL
 /// measures to the surface only), and the count of those that do not.
 struct LinkSurfaces {
-  std::vector<Mesh> closed;
+  std::vector<ClosedSurface> closed;
   int open = 0;
   /// Whether p (link frame) lies inside one of the closed surfaces.
   bool contains(const Eigen::Vector3d& p) const;

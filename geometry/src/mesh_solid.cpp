@@ -5,21 +5,32 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <utility>
 #include <vector>
 
-#include "irk/geometry/shapes.hpp"
+#include "mesh_solid.hpp"
 
 namespace irk::geometry {
 
+namespace {
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
+}  // namespace
+
 bool isClosedMesh(const Mesh& mesh) {
-  // Welded by their coordinates: a mesh file often repeats a vertex once per triangle (STL).
-  std::map<std::array<double, 3>, int> ids;
+  if (mesh.vertices.empty()) return false;
+  // Welded by their coordinates, to a billionth of the mesh's size: a mesh file often repeats a
+  // vertex once per triangle (STL), and a generated one may close its seam with sin(2π) ≠ 0.
+  Eigen::Vector3d lo = mesh.vertices[0], hi = lo;
+  for (const Eigen::Vector3d& v : mesh.vertices) lo = lo.cwiseMin(v), hi = hi.cwiseMax(v);
+  const double cell = std::max(1e-9 * (hi - lo).norm(), 1e-300);
+  std::map<std::array<long long, 3>, int> ids;
   std::vector<int> weld(mesh.vertices.size());
   for (std::size_t v = 0; v < mesh.vertices.size(); ++v) {
-    const Eigen::Vector3d& p = mesh.vertices[v];
-    weld[v] = ids.emplace(std::array<double, 3>{p.x(), p.y(), p.z()}, static_cast<int>(ids.size())).first->second;
+    const Eigen::Vector3d q = (mesh.vertices[v] - lo) / cell;
+    const std::array<long long, 3> key = {std::llround(q.x()), std::llround(q.y()), std::llround(q.z())};
+    weld[v] = ids.emplace(key, static_cast<int>(ids.size())).first->second;
   }
   std::vector<std::pair<int, int>> edges;
   edges.reserve(3 * mesh.triangles.size());
@@ -86,6 +97,48 @@ const std::array<Eigen::Vector3d, 7>& rayDirections() {
   return directions;
 }
 
+// The parity of the crossings of the ray from p along d with the triangles `ids` of `mesh`: 0 or 1,
+// or -1 when the ray meets an edge or a vertex (or p lies on a triangle).
+template <class Ids>
+int rayParity(const Mesh& mesh, const Eigen::Vector3d& p, const Eigen::Vector3d& d, double on_surface, const Ids& ids) {
+  int crossings = 0;
+  for (const int t : ids) {
+    const Eigen::Vector3i& c = mesh.triangles[static_cast<std::size_t>(t)];
+    const Crossing crossing = rayCrossing(p, d, mesh.vertices[static_cast<std::size_t>(c[0])],
+                                          mesh.vertices[static_cast<std::size_t>(c[1])],
+                                          mesh.vertices[static_cast<std::size_t>(c[2])], on_surface);
+    if (crossing == Crossing::kAmbiguous) return -1;
+    crossings += crossing == Crossing::kThrough;
+  }
+  return crossings % 2;
+}
+
+// The majority of the first three parities parity(k) of direction k that are not -1.
+template <class Parity>
+bool majority(const Parity& parity) {
+  int counted = 0, odd = 0;
+  for (std::size_t k = 0; k < rayDirections().size() && counted < 3; ++k) {
+    const int result = parity(k);
+    if (result < 0) continue;
+    ++counted;
+    odd += result;
+  }
+  return 2 * odd > counted;
+}
+
+// The indices 0 .. n − 1.
+struct AllOf {
+  int n;
+  struct Iterator {
+    int k;
+    int operator*() const { return k; }
+    Iterator& operator++() { return ++k, *this; }
+    bool operator!=(const Iterator& other) const { return k != other.k; }
+  };
+  Iterator begin() const { return {0}; }
+  Iterator end() const { return {n}; }
+};
+
 }  // namespace
 
 bool insideClosedMesh(const Mesh& mesh, const Eigen::Vector3d& p) {
@@ -93,27 +146,78 @@ bool insideClosedMesh(const Mesh& mesh, const Eigen::Vector3d& p) {
   for (const Eigen::Vector3d& v : mesh.vertices) lo = lo.cwiseMin(v), hi = hi.cwiseMax(v);
   if ((p.array() < lo.array()).any() || (p.array() > hi.array()).any()) return false;
   const double on_surface = 1e-12 * (hi - lo).norm();
-  // The parity of three rays that pass clear of every edge and vertex, by majority.
-  int counted = 0, odd = 0;
-  for (const Eigen::Vector3d& d : rayDirections()) {
-    int crossings = 0;
-    bool ambiguous = false;
-    for (const Eigen::Vector3i& t : mesh.triangles) {
-      const Crossing c = rayCrossing(p, d, mesh.vertices[static_cast<std::size_t>(t[0])],
-                                     mesh.vertices[static_cast<std::size_t>(t[1])],
-                                     mesh.vertices[static_cast<std::size_t>(t[2])], on_surface);
-      if (c == Crossing::kAmbiguous) {
-        ambiguous = true;
-        break;
-      }
-      crossings += c == Crossing::kThrough;
-    }
-    if (ambiguous) continue;
-    ++counted;
-    odd += crossings % 2;
-    if (counted == 3) break;
-  }
-  return 2 * odd > counted;
+  const AllOf all{static_cast<int>(mesh.triangles.size())};
+  return majority([&](std::size_t k) { return rayParity(mesh, p, rayDirections()[k], on_surface, all); });
 }
+
+namespace detail {
+
+ClosedSurface::ClosedSurface(Mesh mesh) : mesh_(std::move(mesh)) {
+  lo_ = hi_ = mesh_.vertices[0];
+  for (const Eigen::Vector3d& v : mesh_.vertices) lo_ = lo_.cwiseMin(v), hi_ = hi_.cwiseMax(v);
+  on_surface_ = 1e-12 * (hi_ - lo_).norm();
+  const int n = std::clamp(static_cast<int>(std::sqrt(static_cast<double>(mesh_.triangles.size()))), 1, 256);
+  for (std::size_t k = 0; k < shadows_.size(); ++k) {
+    Shadow& s = shadows_[k];
+    const Eigen::Vector3d& d = rayDirections()[k];
+    s.u = d.unitOrthogonal();
+    s.v = d.cross(s.u);
+    s.n = n;
+    Eigen::Vector2d a(kInfinity, kInfinity), b = -a;
+    for (const Eigen::Vector3d& x : mesh_.vertices) {
+      const Eigen::Vector2d q(s.u.dot(x), s.v.dot(x));
+      a = a.cwiseMin(q), b = b.cwiseMax(q);
+    }
+    s.origin = a;
+    s.cell = std::max((b - a).maxCoeff() / n * (1.0 + 1e-9), 1e-300);
+    // Each triangle in every cell its shadow's bounding box overlaps (counted, then filled).
+    std::vector<std::array<int, 4>> boxes;
+    boxes.reserve(mesh_.triangles.size());
+    s.start.assign(static_cast<std::size_t>(n * n) + 1, 0);
+    for (const Eigen::Vector3i& t : mesh_.triangles) {
+      Eigen::Vector2d tl(kInfinity, kInfinity), th = -tl;
+      for (int c = 0; c < 3; ++c) {
+        const Eigen::Vector3d& x = mesh_.vertices[static_cast<std::size_t>(t[c])];
+        const Eigen::Vector2d q(s.u.dot(x), s.v.dot(x));
+        tl = tl.cwiseMin(q), th = th.cwiseMax(q);
+      }
+      const double margin = 1e-6 * s.cell;  // a ray on a cell's edge sees the triangles on both sides
+      const std::array<int, 4> box = {s.index(tl.x() - s.origin.x() - margin), s.index(tl.y() - s.origin.y() - margin),
+                                      s.index(th.x() - s.origin.x() + margin), s.index(th.y() - s.origin.y() + margin)};
+      for (int i = box[0]; i <= box[2]; ++i)
+        for (int j = box[1]; j <= box[3]; ++j) ++s.start[static_cast<std::size_t>(i * n + j) + 1];
+      boxes.push_back(box);
+    }
+    for (std::size_t c = 1; c < s.start.size(); ++c) s.start[c] += s.start[c - 1];
+    s.items.resize(static_cast<std::size_t>(s.start.back()));
+    std::vector<int> fill(s.start.begin(), s.start.end() - 1);
+    for (std::size_t t = 0; t < boxes.size(); ++t) {
+      for (int i = boxes[t][0]; i <= boxes[t][2]; ++i)
+        for (int j = boxes[t][1]; j <= boxes[t][3]; ++j) s.items[static_cast<std::size_t>(fill[static_cast<std::size_t>(i * n + j)]++)] = static_cast<int>(t);
+    }
+  }
+}
+
+int ClosedSurface::Shadow::index(double offset) const {
+  return std::clamp(static_cast<int>(std::floor(offset / cell)), 0, n - 1);
+}
+
+bool ClosedSurface::contains(const Eigen::Vector3d& p) const {
+  if ((p.array() < lo_.array()).any() || (p.array() > hi_.array()).any()) return false;
+  return majority([&](std::size_t k) {
+    const Shadow& s = shadows_[k];
+    const int i = s.index(s.u.dot(p) - s.origin.x()), j = s.index(s.v.dot(p) - s.origin.y());
+    const std::size_t cell = static_cast<std::size_t>(i * s.n + j);
+    struct Range {
+      const int* b;
+      const int* e;
+      const int* begin() const { return b; }
+      const int* end() const { return e; }
+    } const range{s.items.data() + s.start[cell], s.items.data() + s.start[cell + 1]};
+    return rayParity(mesh_, p, rayDirections()[k], on_surface_, range);
+  });
+}
+
+}  // namespace detail
 
 }  // namespace irk::geometry

@@ -49,7 +49,8 @@ void checkMeshScale(const Eigen::Vector3d& scale);
 /// when there is none: for a caller that names the key itself (a scenario's `scale`).
 std::string meshScaleProblem(const Eigen::Vector3d& scale);
 
-/// Whether a mesh closes around a solid (watertight): with its vertices welded by their coordinates,
+/// Whether a mesh closes around a solid (watertight): with its vertices welded by their coordinates
+/// (to 1e-9 of the mesh's size),
 /// every edge is shared by an even number of triangles (two, on a manifold surface). An open mesh (a
 /// plate, a shell with a hole, a part with a missing face) is a surface only: what lies wholly inside
 /// it cannot be told from what lies outside.
