@@ -8,6 +8,7 @@
 
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "support/probe_support.hpp"
@@ -55,6 +56,31 @@ std::vector<Refused> solidProbes() {
                  [=](Sandbox& b) {
                    link4Box(kClosedBox)(b);
                    b.write("s.yaml", ballInsideLink4(kind));
+                 }});
+  }
+  // Every obstacle shape wholly inside the box, with `mesh`, and the box's faces turned inward (the
+  // parity does not care): FCL's nearest points of a mesh against a shape were put in order by
+  // which lay deeper in the link's capsule, which took the obstacle's point for the link's.
+  const std::string at = "pose: {position: [1.8577, -0.2642, 0]}";
+  const std::vector<std::pair<std::string, std::string>> inside = {
+      {"a box", "{name: cube, shape: box, size: [0.02, 0.02, 0.02], " + at + "}"},
+      {"a cylinder", "{name: cube, shape: cylinder, radius: 0.01, length: 0.02, " + at + "}"},
+      {"a capsule", "{name: cube, shape: capsule, radius: 0.01, length: 0.02, " + at + "}"},
+      {"a mesh", "{name: cube, shape: mesh, file: tetra.obj, " + at + "}"}};
+  std::string inward = kBoxVertices;
+  for (std::size_t at_face = kClosedBox.find("f "); at_face != std::string::npos; at_face = kClosedBox.find("f ", at_face + 1)) {
+    std::istringstream face(kClosedBox.substr(at_face + 2, kClosedBox.find('\n', at_face) - at_face - 2));
+    int a, b, c;
+    face >> a >> b >> c;
+    inward += "f " + std::to_string(c) + " " + std::to_string(b) + " " + std::to_string(a) + "\n";
+  }
+  for (const auto& [what, obstacle] : inside) {
+    p.push_back({what + " inside a closed link mesh turned inward, mesh", {"run", "@s.yaml", "-o", "@out"},
+                 {"s.yaml: obstacles[0] 'cube' is inside link 'link4' at robot.initial_q (depth "},
+                 [=](Sandbox& b) {
+                   link4Box(inward)(b);
+                   b.write("tetra.obj", "v 0 0 0\nv 0.01 0 0\nv 0 0.01 0\nv 0 0 0.01\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n");
+                   b.write("s.yaml", edited(kDisc, "  - " + obstacle + "\n", edited("  initial_q:", "  link_geometry: mesh\n  initial_q:")));
                  }});
   }
   return p;

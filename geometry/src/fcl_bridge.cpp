@@ -257,12 +257,16 @@ bool fclWitness(const fcl::CollisionGeometryd& link_geometry, const fcl::Transfo
     } else {
       w.p_link_W = result.nearest_points[0];
       w.p_obstacle_W = result.nearest_points[1];
-      // FCL 0.7 hands back the nearest points of a shape against a mesh (BVH) swapped. The point on
-      // the link lies in its capsule (which contains all of the link); put them back in order.
+      // FCL 0.7 measures a shape against a mesh (BVH) as the mesh against the shape and hands the
+      // nearest points back in that order (fcl::distance swaps its arguments for exactly that pair
+      // of object types and not its answer): by type, not by which point lies deeper in the link's
+      // capsule, since an obstacle inside a link mesh lies deeper than the link's own surface.
+      // Against an octree (whose order differs by pair) the link's point is the one in its capsule.
       const Capsule world_capsule{a, b, r};
-      if (world_capsule.distance(w.p_link_W) > world_capsule.distance(w.p_obstacle_W)) {
-        std::swap(w.p_link_W, w.p_obstacle_W);
-      }
+      const bool swapped = shape.getObjectType() == fcl::OT_OCTREE
+                               ? world_capsule.distance(w.p_link_W) > world_capsule.distance(w.p_obstacle_W)
+                               : link_geometry.getObjectType() == fcl::OT_GEOM && shape.getObjectType() == fcl::OT_BVH;
+      if (swapped) std::swap(w.p_link_W, w.p_obstacle_W);
     }
     const Eigen::Vector3d n = w.p_link_W - w.p_obstacle_W;
     w.normal_W = n.norm() > 1e-12 ? Eigen::Vector3d(n.normalized()) : anyPerpendicular(b - a);
