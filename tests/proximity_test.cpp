@@ -1,59 +1,30 @@
-// Link capsules and proximity witnesses: closed forms, brute force over mesh vertices and voxel
-// centres, FCL's octree query as the reference, penetration, self-collision pairs, real data.
+// Link capsules and proximity witnesses against the primitive obstacles and meshes: closed forms,
+// brute force over mesh triangles, penetration, culling and the obstacles' motion. Clouds, self
+// pairs and real data: proximity_cloud_test; the other link shapes: link_shapes_test.
 
 #include "irk/geometry/proximity.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <memory>
 #include <random>
+#include <utility>
 
 #include "closest_points.hpp"
 #include "hull_distance.hpp"
+#include "irk/controller.hpp"
 #include "irk/errors.hpp"
 #include "irk/rotation.hpp"
 #include "robots.hpp"
+#include "support/proximity_support.hpp"
 
 namespace irk::geometry {
 namespace {
 
 using ::testing::HasSubstr;
 using test::CompareMatrices;
-
-// A one-link robot whose link is a capsule-like cylinder along z (r 0.05, 0.4 long), at the origin.
-RobotModel stick() {
-  return RobotModel::fromUrdfString(R"(<robot name="stick"><link name="base"/>
-    <joint name="j" type="prismatic"><parent link="base"/><child link="bar"/><axis xyz="1 0 0"/>
-      <limit lower="-1" upper="1" velocity="1" effort="1"/></joint>
-    <link name="bar"><collision><origin xyz="0 0 0.2"/><geometry><cylinder radius="0.05" length="0.4"/></geometry></collision></link>
-  </robot>)");
-}
-
-std::vector<Witness> witnessesAt(const RobotModel& model, std::vector<Obstacle> obstacles, double t = 0.0,
-                                 ProximityOptions options = {}) {
-  options.self_collision = false;
-  Proximity proximity(model, std::move(obstacles), options);
-  KinematicsData data(model);
-  forwardKinematics(model, data, Eigen::VectorXd::Zero(model.numJoints()));
-  std::vector<Witness> out;
-  proximity.compute(data, t, out);
-  return out;
-}
-
-Eigen::Isometry3d at(const Eigen::Vector3d& p, const Eigen::Vector3d& rotation = Eigen::Vector3d::Zero()) {
-  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-  X.linear() = expSO3(rotation);
-  X.translation() = p;
-  return X;
-}
-
-// Every witness must be consistent: unit normal, points the distance apart along it.
-void expectConsistent(const Witness& w) {
-  EXPECT_NEAR(w.normal_W.norm(), 1.0, 1e-9);
-  if (w.distance > 1e-6) {
-    EXPECT_TRUE(CompareMatrices(w.p_link_W - w.p_obstacle_W, w.distance * w.normal_W, 1e-6));
-  }
-}
 
 TEST(LinkCapsules, ContainEveryCollisionPointOfEveryRobot) {
   for (const test::RobotCase& c : test::allRobots()) {
@@ -298,413 +269,83 @@ TEST(Proximity, FarObstaclesAreCulledAndMotionGivesTheExactPointVelocity) {
   EXPECT_THROW(Obstacle::sphere("bad", -1, Motion::fixed(at({0, 0, 0}))), InputError);
 }
 
-// A synthetic cloud: a wall of points near a robot's elbow, and a second patch.
-std::shared_ptr<OccupancyMap> wallMap(const Eigen::Vector3d& centre, int n, double spacing, double resolution) {
-  PointCloud cloud;
-  for (int i = -n; i <= n; ++i)
-    for (int j = -n; j <= n; ++j) {
-      cloud.points.emplace_back((centre + Eigen::Vector3d(0.0, i * spacing, j * spacing)).cast<float>());
-    }
-  OccupancyMapOptions o;
-  o.resolution = resolution;
-  o.mode = InsertMode::kOccupiedOnly;
-  auto map = std::make_shared<OccupancyMap>(o);
-  map->insert(cloud);
-  return map;
-}
-
-TEST(Proximity, VoxelIndexAgreesWithFclOctreeAndBruteForceWithinTheResolution) {
+// The control step of a run, proximity and controller, with pairs in penetration: a plate (a mesh
+// obstacle) into the side of the elbow, a box round its axis, and a ball inside the elbow. After its
+// first cycles a step allocates no more in penetration than with the same obstacles 0.1 m away: the
+// capsule shapes measure a capsule's axis clear of a mesh with FCL's distance and take the radius
+// off (no contacts), the box's depth is a closed form, and the ball inside a closed link mesh is
+// FCL's distance and the surface's inside test (the contact list, when FCL's collide is needed, is
+// kept from call to call). Without FCL nothing is allocated at all; each FCL query of a mesh
+// allocates the obstacle's bounding volume (FCL 0.7's computeBV for OBBRSS: getBoundVertices and
+// fitn). FCL's collide, which convex and mesh need for the plate and the box in penetration,
+// allocates its GJK objects on every call, so those pairs are not here (README, "Geometry").
+TEST(Proximity, AControlStepWithPenetratingPairsAllocatesNoMoreThanApart) {
+  IRK_REQUIRE_ALLOCATION_COUNTER();
   const RobotModel model = test::loadIrk7();
+  const Eigen::VectorXd q = test::irk7SampleQ();
   KinematicsData data(model);
-  forwardKinematics(model, data, test::irk7SampleQ());
-  const Eigen::Vector3d elbow = linkPose(data, model.requireLink("irk7_link4")).translation();
-  const double res = 0.02;
-  auto map = wallMap(elbow + Eigen::Vector3d(0.25, 0.0, 0.0), 15, 0.01, res);
-  ProximityOptions o;
-  o.self_collision = false;
-  o.query_distance = 0.4;
-  Proximity fast(model, {Obstacle::fromCloud("wall", map, Motion::fixed(Eigen::Isometry3d::Identity()))}, o);
-  o.cloud_query = CloudQuery::kFclOctree;
-  Proximity reference(model, {Obstacle::fromCloud("wall", map, Motion::fixed(Eigen::Isometry3d::Identity()))}, o);
-  std::vector<Witness> wf, wr;
-  fast.compute(data, 0.0, wf);
-  reference.compute(data, 0.0, wr);
-  ASSERT_FALSE(wr.empty());
-  const std::vector<Eigen::Vector3d> centres = map->occupiedCentres();
-  int links_compared = 0;
-  for (const LinkCapsule& lc : fast.capsules()) {
-    double fast_min = 1e9, ref_min = 1e9;
-    for (const Witness& w : wf) if (w.link == lc.link) fast_min = std::min(fast_min, w.distance);
-    for (const Witness& w : wr) if (w.link == lc.link) ref_min = std::min(ref_min, w.distance);
-    // Brute force over the voxel centres.
-    const Eigen::Isometry3d& X = linkPose(data, lc.link);
-    Capsule world{X * lc.capsule.a, X * lc.capsule.b, lc.capsule.radius};
-    double brute = 1e9;
-    for (const Eigen::Vector3d& c : centres) brute = std::min(brute, world.distance(c) - 0.5 * res);
-    if (model.links()[lc.link].body < 0) {  // fixed to the base: never reported
-      EXPECT_EQ(fast_min, 1e9);
-      continue;
-    }
-    if (brute > o.query_distance) {
-      EXPECT_EQ(fast_min, 1e9) << model.links()[lc.link].name;
-      continue;
-    }
-    ++links_compared;
-    EXPECT_NEAR(fast_min, brute, 1e-9) << model.links()[lc.link].name;
-    EXPECT_NEAR(fast_min, ref_min, res) << model.links()[lc.link].name;
-  }
-  EXPECT_GE(links_compared, 3);
-  for (const Witness& w : wf) expectConsistent(w);
-}
-
-TEST(Proximity, SeveralThinnedWitnessesPerLinkWithStablePairIds) {
-  const RobotModel model = stick();
-  // Two patches, one near each end of the bar.
-  PointCloud cloud;
-  for (int i = -3; i <= 3; ++i) {
-    cloud.points.emplace_back(0.15f, 0.01f * i, 0.02f);
-    cloud.points.emplace_back(0.15f, 0.01f * i, 0.38f);
-  }
-  OccupancyMapOptions mo;
-  mo.resolution = 0.01;
-  mo.mode = InsertMode::kOccupiedOnly;
-  auto map = std::make_shared<OccupancyMap>(mo);
-  map->insert(cloud);
-  ProximityOptions o;
-  o.cloud_sections = 3;
-  const auto ws = witnessesAt(model, {Obstacle::fromCloud("c", map, Motion::fixed(Eigen::Isometry3d::Identity()))}, 0.0, o);
-  ASSERT_EQ(ws.size(), 2u);  // the middle section's nearest voxel sits in one of the end patches
-  EXPECT_NE(ws[0].pair_id, ws[1].pair_id);
-  EXPECT_GT(std::abs(ws[0].p_obstacle_W.z() - ws[1].p_obstacle_W.z()), 0.3);
-}
-
-TEST(Proximity, SelfPairsSkipAdjacentLinksAndHonourTheSrdf) {
-  IRK_REQUIRE_SHARED();
-  ModelOptions mo;
-  mo.tip_link = "panda_hand";
-  const RobotModel panda = RobotModel::fromUrdfFile(test::sharedDir() + "/robots/panda/panda.urdf", mo);
-  const auto disabled = readSrdfDisabledPairs(test::sharedDir() + "/robots/panda/srdf/panda.srdf");
-  EXPECT_EQ(disabled.size(), 35u);
-  ProximityOptions with;
-  with.disabled_pairs = disabled;
-  ProximityOptions without;
-  Proximity a(panda, {}, without), b(panda, {}, with);
-  auto has = [&](const Proximity& p, const char* x, const char* y) {
-    for (const auto& [i, j] : p.selfPairs()) {
-      const std::string n1 = panda.links()[p.capsules()[i].link].name, n2 = panda.links()[p.capsules()[j].link].name;
-      if ((n1 == x && n2 == y) || (n1 == y && n2 == x)) return true;
-    }
-    return false;
+  forwardKinematics(model, data, q);
+  const int link4 = model.requireLink("irk7_link4");
+  const std::vector<LinkCapsule> capsules = linkCapsules(model);
+  const auto c4 = std::find_if(capsules.begin(), capsules.end(), [&](const LinkCapsule& c) { return c.link == link4; });
+  ASSERT_NE(c4, capsules.end());
+  // Points along link4's axis, in the world, and a direction across it.
+  const Eigen::Isometry3d& X4 = linkPose(data, link4);
+  auto along = [&](double u) { return Eigen::Vector3d(X4 * (c4->capsule.a + u * (c4->capsule.b - c4->capsule.a))); };
+  const Eigen::Vector3d axis = (along(1.0) - along(0.0)).normalized();
+  const Eigen::Vector3d across = axis.cross(std::abs(axis.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY()).normalized();
+  auto plate = std::make_shared<Mesh>();
+  plate->vertices = {{-0.05, -0.05, 0}, {0.05, -0.05, 0}, {0.05, 0.05, 0}, {-0.05, 0.05, 0}};
+  plate->triangles = {{0, 1, 2}, {0, 2, 3}};
+  // The obstacles `away` across the link from where they penetrate it (the plate half the link's
+  // radius from its axis).
+  auto scene = [&](double away, bool ball_only) {
+    Eigen::Isometry3d X_plate = Eigen::Isometry3d::Identity();
+    X_plate.linear() = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), across).toRotationMatrix();
+    X_plate.translation() = along(0.8) + (0.5 * c4->capsule.radius + away) * across;
+    std::vector<Obstacle> obstacles = {Obstacle::sphere("ball", 0.002, Motion::fixed(at(along(0.5) + away * across)))};
+    if (ball_only) return obstacles;
+    obstacles.push_back(Obstacle::fromMesh("plate", plate, Motion::fixed(X_plate)));
+    obstacles.push_back(Obstacle::box("box", {0.04, 0.04, 0.04}, Motion::fixed(at(along(0.2) + away * across))));
+    return obstacles;
   };
-  EXPECT_FALSE(has(a, "panda_link3", "panda_link4"));  // adjacent
-  EXPECT_TRUE(has(a, "panda_link1", "panda_link7"));
-  EXPECT_LT(b.selfPairs().size(), a.selfPairs().size());
-  // At the SRDF's "ready" pose nothing that is enabled touches.
-  KinematicsData data(panda);
-  Eigen::VectorXd ready(7);
-  ready << 0, -0.785, 0, -2.356, 0, 1.571, 0.785;
-  forwardKinematics(panda, data, ready);
-  std::vector<Witness> out;
-  b.compute(data, 0.0, out);
-  for (const Witness& w : out) {
-    EXPECT_GE(w.other_link, 0);
-    EXPECT_GT(w.distance, 0.0) << panda.links()[w.link].name << " / " << panda.links()[w.other_link].name;
-  }
-  ProximityOptions bad;
-  bad.disabled_pairs = {{"panda_link1", "nope"}};
-  EXPECT_THROW(Proximity(panda, {}, bad), InputError);
-  EXPECT_THROW(readSrdfDisabledPairs("/no/such.srdf"), InputError);
-}
-
-TEST(Proximity, RealRobotAgainstARealCloudGivesWitnessesThatBruteForceConfirms) {
-  IRK_REQUIRE_SHARED();
-  ModelOptions mo;
-  mo.tip_link = "panda_hand";
-  const RobotModel panda = RobotModel::fromUrdfFile(test::sharedDir() + "/robots/panda/panda.urdf", mo);
-  const PointCloud cloud = readPcd(test::sharedDir() + "/pointclouds/pcl_grabber_sequence/frame_20121214T142255.814212.pcd");
-  // The sensor 1.2 m in front of the robot, looking back at it (camera z toward −x of the robot).
-  Eigen::Isometry3d X_WS = Eigen::Isometry3d::Identity();
-  X_WS.linear() << 0, 0, -1, 1, 0, 0, 0, -1, 0;
-  X_WS.translation() << 1.9, 0.0, 0.5;
-  OccupancyMapOptions o;
-  o.resolution = 0.02;
-  o.mode = InsertMode::kOccupiedOnly;
-  auto map = std::make_shared<OccupancyMap>(o);
-  map->insert(cloud, X_WS);
-  ProximityOptions po;
-  po.query_distance = 0.5;
-  po.self_collision = false;
-  Proximity proximity(panda, {Obstacle::fromCloud("scene", map, Motion::fixed(Eigen::Isometry3d::Identity()))}, po);
-  KinematicsData data(panda);
-  Eigen::VectorXd q(7);
-  q << 0.0, 0.6, 0.0, -1.2, 0.0, 1.8, 0.8;
-  forwardKinematics(panda, data, q);
-  std::vector<Witness> out;
-  proximity.compute(data, 0.0, out);
-  const std::vector<Eigen::Vector3d> centres = map->occupiedCentres();
-  if (out.empty()) {
-    double nearest = 1e9;
-    for (const LinkCapsule& lc : proximity.capsules()) {
-      const Eigen::Isometry3d& X = linkPose(data, lc.link);
-      const Capsule world{X * lc.capsule.a, X * lc.capsule.b, lc.capsule.radius};
-      for (const Eigen::Vector3d& c : centres) nearest = std::min(nearest, world.distance(c));
-    }
-    FAIL() << "no witness; nearest voxel at " << nearest;
-  }
-  // Each voxel is a ball of half the resolution about its centre, the model the index measures
-  // (distance = capsule to centre − half), so the brute force below is the same quantity and must
-  // agree both ways: the only slack is the index's float copy of the centres (|x| < 4 m: under
-  // 5e-7 m). A witness that overstates the clearance (the unsafe direction) fails as surely as
-  // one that understates it.
-  const double half = 0.5 * map->resolution(), tol = 1e-6;
-  int links_compared = 0;
-  for (const LinkCapsule& lc : proximity.capsules()) {
-    const Eigen::Isometry3d& X = linkPose(data, lc.link);
-    const Capsule world{X * lc.capsule.a, X * lc.capsule.b, lc.capsule.radius};
-    double brute = 1e9;
-    for (const Eigen::Vector3d& c : centres) brute = std::min(brute, world.distance(c) - half);
-    double reported = 1e9;
-    for (const Witness& w : out) {
-      if (w.link != lc.link) continue;
-      reported = std::min(reported, w.distance);
-      expectConsistent(w);
-      // The link's point on its capsule, the obstacle's on the ball of an occupied voxel whose
-      // distance is the witness's, the two the distance apart.
-      EXPECT_NEAR(world.distance(w.p_link_W), 0.0, tol) << panda.links()[lc.link].name;
-      double ball = 1e9, voxel_distance = 1e9;
-      for (const Eigen::Vector3d& c : centres) {
-        const double off = std::abs((w.p_obstacle_W - c).norm() - half);
-        if (off < ball) ball = off, voxel_distance = world.distance(c) - half;
-      }
-      EXPECT_LE(ball, tol) << panda.links()[lc.link].name << ": the obstacle point lies on no voxel";
-      EXPECT_NEAR(w.distance, voxel_distance, tol) << panda.links()[lc.link].name;
-      EXPECT_NEAR((w.p_link_W - w.p_obstacle_W).norm(), std::abs(w.distance), tol) << panda.links()[lc.link].name;
-    }
-    if (panda.links()[lc.link].body < 0 || brute > po.query_distance) {  // never reported, or out of reach
-      EXPECT_EQ(reported, 1e9) << panda.links()[lc.link].name;
-      continue;
-    }
-    ++links_compared;
-    EXPECT_NEAR(reported, brute, tol) << panda.links()[lc.link].name;
-  }
-  EXPECT_GE(links_compared, 3);
-}
-
-}  // namespace
-}  // namespace irk::geometry
-
-namespace irk::geometry {
-namespace {
-
-using detail::closestOnTriangle;  // tested against sampling in closest_points_test
-
-TEST(Proximity, ExactLinkMeshesAgreeWithBruteForceOverTheirTrianglesAndLieOutsideNoCapsule) {
-  IRK_REQUIRE_SHARED();
-  ModelOptions mo;
-  mo.tip_link = "tool0";
-  const RobotModel ur5 = RobotModel::fromUrdfFile(test::sharedDir() + "/robots/ur5/ur5_robot.urdf", mo);
-  KinematicsData data(ur5);
-  Eigen::VectorXd q(6);
-  q << 0.3, -1.0, 1.2, -0.5, 0.4, 0.0;
-  forwardKinematics(ur5, data, q);
-  const int upper = ur5.requireLink("upper_arm_link");
-  const Eigen::Vector3d mid = linkPose(data, upper) * Eigen::Vector3d(0.0, 0.0, 0.25);
-  std::mt19937 rng(4);
-  std::uniform_real_distribution<double> U(-1.0, 1.0);
-  // The upper arm's collision mesh, in the world, for the brute force.
-  const CollisionElement& element = ur5.links()[upper].collisions.at(0);
-  const Mesh mesh = loadMesh(element.mesh_path, element.mesh_scale);
-  int compared = 0;
-  for (int trial = 0; trial < 30; ++trial) {
-    const Eigen::Vector3d centre = mid + 0.3 * Eigen::Vector3d(U(rng), U(rng), U(rng)).normalized();
-    const double R = 0.03;
-    const std::vector<Obstacle> obstacles = {Obstacle::sphere("s", R, Motion::fixed(at(centre)))};
-    ProximityOptions exact, capsule;
-    exact.link_geometry = LinkGeometry::kExactMeshes;
-    exact.self_collision = capsule.self_collision = false;
-    Proximity pe(ur5, obstacles, exact), pc(ur5, obstacles, capsule);
-    std::vector<Witness> we, wc;
-    pe.compute(data, 0.0, we);
-    pc.compute(data, 0.0, wc);
-    auto of = [&](const std::vector<Witness>& ws) {
-      for (const Witness& w : ws) if (w.link == upper) return w.distance;
-      return 1e9;
+  // The allocations of 50 control steps after 3, and how many of link4's witnesses penetrate.
+  auto steps = [&](LinkGeometry kind, const std::vector<Obstacle>& obstacles, int& penetrating) {
+    ProximityOptions po;
+    po.link_geometry = kind;
+    Proximity proximity(model, obstacles, po);
+    ControllerOptions co;
+    co.vpcm.safety_distance = 0.05;
+    Controller controller(model, co);
+    TaskReference ref;
+    ref.pose = linkPose(data, model.tipLink());
+    Eigen::VectorXd qdot = Eigen::VectorXd::Zero(model.numJoints());
+    std::vector<Witness> witnesses;
+    witnesses.reserve(256);
+    auto cycle = [&](double t) {  // q stays: every pair stays as it is
+      witnesses.clear();
+      forwardKinematics(model, data, q);
+      proximity.compute(data, t, witnesses);
+      for (const Witness& w : witnesses) penetrating += w.link == link4 && w.distance < 0.0;
+      qdot = controller.step(q, qdot, ref, witnesses).qdot;
     };
-    const double d_exact = of(we), d_capsule = of(wc);
-    const Eigen::Isometry3d X = linkPose(data, upper) * element.X_link_geometry;
-    double brute = 1e9;
-    for (const Eigen::Vector3i& t : mesh.triangles) {
-      const Eigen::Vector3d a = X * mesh.vertices[t.x()], b = X * mesh.vertices[t.y()], c = X * mesh.vertices[t.z()];
-      brute = std::min(brute, (closestOnTriangle(centre, a, b, c) - centre).norm() - R);
-    }
-    if (d_exact > 1e8 || d_exact <= 0.0) continue;
-    ++compared;
-    EXPECT_NEAR(d_exact, brute, 1e-6);
-    EXPECT_GE(d_exact, d_capsule - 1e-9);  // the capsule contains the mesh
+    for (int k = 0; k < 3; ++k) cycle(k * co.dt);
+    penetrating = 0;
+    test::beginCountingAllocations();
+    for (int k = 3; k < 53; ++k) cycle(k * co.dt);
+    return test::endCountingAllocations();
+  };
+  for (const LinkGeometry kind : {LinkGeometry::kCapsule, LinkGeometry::kCapsules, LinkGeometry::kConvex, LinkGeometry::kExactMeshes}) {
+    SCOPED_TRACE(to_string(kind));
+    const bool ball_only = kind == LinkGeometry::kConvex || kind == LinkGeometry::kExactMeshes;
+    int penetrating = 0, apart = 0;
+    const long in_penetration = steps(kind, scene(0.0, ball_only), penetrating);
+    const long away = steps(kind, scene(0.1, ball_only), apart);
+    EXPECT_EQ(penetrating, 50 * static_cast<int>(scene(0.0, ball_only).size()));
+    EXPECT_EQ(apart, 0);
+    EXPECT_EQ(in_penetration, away);
+    if (kind == LinkGeometry::kConvex) EXPECT_EQ(in_penetration, 0);  // no FCL: closed forms only
   }
-  EXPECT_GT(compared, 10);
-}
-
-
-// The nearest of dense samples of every hull triangle: within the sample spacing of the exact
-// distance, an independent check of HullDistance (outside points).
-double sampledHullDistance(const ConvexHull& hull, const Eigen::Vector3d& p, double& spacing) {
-  double best = 1e9;
-  spacing = 0.0;
-  constexpr int n = 24;
-  for (const Eigen::Vector3i& t : hull.triangles) {
-    const Eigen::Vector3d &a = hull.vertices[t[0]], &b = hull.vertices[t[1]], &c = hull.vertices[t[2]];
-    spacing = std::max({spacing, (b - a).norm() / n, (c - a).norm() / n, (c - b).norm() / n});
-    for (int i = 0; i <= n; ++i) {
-      for (int j = 0; i + j <= n; ++j) best = std::min(best, (a + (b - a) * i / n + (c - a) * j / n - p).norm());
-    }
-  }
-  return best;
-}
-
-TEST(LinkShapes, HullDistanceAgreesWithDenseSamplesOfTheHullAndIsNegativeInside) {
-  const RobotModel model = test::loadIrk7();
-  std::mt19937 rng(21);
-  std::uniform_real_distribution<double> U(-1.0, 1.0);
-  int outside = 0, inside = 0;
-  for (const LinkCapsule& lc : linkCapsules(model)) {
-    const ConvexHull hull = convexHull(linkBoundingPoints(model, lc.link));
-    EXPECT_NEAR(hull.volume, lc.hull_volume, 1e-6 * lc.hull_volume + 1e-12) << model.links()[lc.link].name;
-    const detail::HullDistance distance(hull);
-    const Eigen::Vector3d centre = 0.5 * (lc.capsule.a + lc.capsule.b);
-    for (int trial = 0; trial < 20; ++trial) {
-      const Eigen::Vector3d p = centre + (trial % 2 ? 0.25 : 0.03) * Eigen::Vector3d(U(rng), U(rng), U(rng));
-      Eigen::Vector3d nearest;
-      const double d = distance.distance(p, 1e9, nearest);
-      double spacing = 0;
-      const double sampled = sampledHullDistance(hull, p, spacing);
-      if (d > 0) {
-        ++outside;
-        EXPECT_LE(d, sampled + 1e-12);
-        EXPECT_GE(d, sampled - spacing);
-        EXPECT_NEAR((nearest - p).norm(), d, 1e-12);
-        EXPECT_GE(d, lc.capsule.distance(p) - 1e-9);  // the capsule contains the hull
-      } else {
-        ++inside;
-        EXPECT_NEAR(-d, sampled, spacing + 1e-12);  // inside: the nearest face's distance
-        EXPECT_LE(lc.capsule.distance(p), 1e-9);
-      }
-    }
-  }
-  EXPECT_GT(outside, 20);
-  EXPECT_GT(inside, 5);
-}
-
-// Points on the convex hull's surface: its vertices and points along every hull edge.
-std::vector<Eigen::Vector3d> hullSurfaceSamples(const ConvexHull& hull) {
-  std::vector<Eigen::Vector3d> out = hull.vertices;
-  for (const Eigen::Vector3i& t : hull.triangles) {
-    for (int e = 0; e < 3; ++e) {
-      for (int k = 1; k < 16; ++k) out.push_back(hull.vertices[t[e]] + (hull.vertices[t[(e + 1) % 3]] - hull.vertices[t[e]]) * k / 16.0);
-    }
-  }
-  return out;
-}
-
-TEST(LinkShapes, SeveralCapsulesPerLinkContainTheHullAndAreTighterThanOne) {
-  std::vector<RobotModel> robots;
-  robots.push_back(test::loadIrk7());
-  if (!test::sharedDir().empty()) {
-    ModelOptions panda;
-    panda.tip_link = "panda_hand";
-    robots.push_back(RobotModel::fromUrdfFile(test::sharedDir() + "/robots/panda/panda.urdf", panda));
-    ModelOptions ur5;
-    ur5.tip_link = "tool0";
-    robots.push_back(RobotModel::fromUrdfFile(test::sharedDir() + "/robots/ur5/ur5_robot.urdf", ur5));
-  }
-  int split = 0;
-  for (const RobotModel& model : robots) {
-    const std::vector<LinkCapsule> one = linkCapsules(model);
-    const std::vector<LinkCapsule> parts = linkCapsuleParts(model, kMaxCapsulesPerLink, 1.3);
-    for (const LinkCapsule& single : one) {
-      double total = 0.0;
-      std::vector<const LinkCapsule*> mine;
-      for (const LinkCapsule& p : parts) {
-        if (p.link != single.link) continue;
-        mine.push_back(&p);
-        total += p.capsule_volume;
-      }
-      ASSERT_FALSE(mine.empty());
-      for (std::size_t k = 0; k < mine.size(); ++k) {  // numbered 0..parts−1, each knowing the count
-        EXPECT_EQ(mine[k]->parts, static_cast<int>(mine.size()));
-        EXPECT_EQ(mine[k]->part, static_cast<int>(k));
-      }
-      ASSERT_LE(mine.size(), static_cast<std::size_t>(kMaxCapsulesPerLink));
-      EXPECT_LE(total, single.capsule_volume * (1.0 + 1e-12)) << model.links()[single.link].name;
-      split += mine.size() > 1;
-      // Every point of the hull's surface (so every vertex of the geometry) in some capsule.
-      const ConvexHull hull = convexHull(linkBoundingPoints(model, single.link));
-      for (const Eigen::Vector3d& x : hullSurfaceSamples(hull)) {
-        double inside = 1e9;
-        for (const LinkCapsule* p : mine) inside = std::min(inside, p->capsule.distance(x));
-        ASSERT_LE(inside, 1e-9) << model.name() << " " << model.links()[single.link].name;
-      }
-    }
-  }
-  IRK_SKIPPED_WITHOUT_SHARED("the real robots");  // irk7's links need no split: the count is of the real robots'
-  EXPECT_GT(split, 2);
-}
-
-TEST(LinkShapes, ConvexWitnessesMatchBruteForceAndTheirNormalsAreTheDistanceGradient) {
-  // Link hull vs a sphere (FCL's GJK) and vs a cloud (the voxel index): the distance is the
-  // brute-force one over the hull, and moving the link along the normal by e adds e.
-  const RobotModel model = test::loadIrk7();
-  KinematicsData data(model);
-  forwardKinematics(model, data, test::irk7SampleQ());
-  const int link = model.requireLink("irk7_link4");
-  const Eigen::Isometry3d X_link = linkPose(data, link);
-  const ConvexHull hull = convexHull(linkBoundingPoints(model, link, kHullSegments));  // as Proximity's
-  const detail::HullDistance distance(hull);
-  std::mt19937 rng(8);
-  std::uniform_real_distribution<double> U(-1.0, 1.0);
-  ProximityOptions convex;
-  convex.link_geometry = LinkGeometry::kConvex;
-  convex.self_collision = false;
-  int compared = 0;
-  for (int trial = 0; trial < 20; ++trial) {
-    const Eigen::Vector3d centre = X_link * Eigen::Vector3d(0, 0, 0.15) + 0.2 * Eigen::Vector3d(U(rng), U(rng), U(rng)).normalized();
-    const double R = 0.02;
-    PointCloud one;
-    one.points.emplace_back(centre.cast<float>());
-    OccupancyMapOptions mo;
-    mo.resolution = 0.01;
-    mo.mode = InsertMode::kOccupiedOnly;
-    auto map = std::make_shared<OccupancyMap>(mo);
-    map->insert(one);
-    for (const bool cloud : {false, true}) {
-      const Obstacle o = cloud ? Obstacle::fromCloud("c", map, Motion::fixed(Eigen::Isometry3d::Identity()))
-                               : Obstacle::sphere("s", R, Motion::fixed(at(centre)));
-      Proximity proximity(model, {o}, convex);
-      std::vector<Witness> ws;
-      proximity.compute(data, 0.0, ws);
-      const Witness* w = nullptr;
-      for (const Witness& x : ws) if (x.link == link) w = &x;
-      if (w == nullptr) continue;
-      expectConsistent(*w);
-      const Eigen::Vector3d voxel = cloud ? map->occupiedCentres().at(0) : centre;
-      const double radius = cloud ? 0.005 : R;
-      Eigen::Vector3d nearest;
-      const double brute = distance.distance(X_link.inverse() * voxel, 1e9, nearest) - radius;
-      double spacing = 0;
-      const double sampled = sampledHullDistance(hull, X_link.inverse() * voxel, spacing) - radius;
-      if (brute <= 0) continue;
-      ++compared;
-      EXPECT_NEAR(w->distance, brute, 1e-6) << (cloud ? "cloud" : "sphere");
-      EXPECT_NEAR(w->distance, sampled, spacing + 1e-6);
-      // The normal is the gradient of the distance in the link's position.
-      const double e = 1e-5;
-      Eigen::Isometry3d moved = X_link;
-      moved.translation() += e * w->normal_W;
-      const double after = distance.distance(moved.inverse() * voxel, 1e9, nearest) - radius;
-      EXPECT_NEAR(after - brute, e, 1e-7) << (cloud ? "cloud" : "sphere");
-    }
-  }
-  EXPECT_GT(compared, 20);
 }
 
 }  // namespace
