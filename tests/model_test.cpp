@@ -113,7 +113,33 @@ TEST(RobotModel, AmbiguousTipListsTheCandidates) {
   IRK_REQUIRE_SHARED();
   expectInputError(
       [] { RobotModel::fromUrdfFile(test::sharedDir() + "/robots/panda/panda.urdf"); },
-      {"panda.urdf", "ambiguous", "panda_leftfinger", "panda_rightfinger"});
+      {"panda.urdf", "ambiguous", "panda_leftfinger", "panda_rightfinger", "a tool frame?): panda_hand_tcp"});
+}
+
+// A vendor's tool frame fixed to the arm's last link beside its gripper's fingers (a Jaco's
+// end_effector, an xArm's link_tcp) is what a user wants as the tip: the ambiguous-tip error offers
+// it with the candidates, and only the fixed leaves (not the fixed link carrying the fingers).
+TEST(RobotModel, AmbiguousTipOffersTheFixedToolFrames) {
+  const std::string limit = R"(<limit lower="-1" upper="1" velocity="1" effort="1"/>)";
+  const std::string urdf = R"(<robot name="r"><link name="base"/><link name="arm"/><link name="hand"/><link name="tcp"/>
+<link name="finger_a"/><link name="finger_b"/>
+<joint name="j1" type="revolute"><parent link="base"/><child link="arm"/><axis xyz="0 0 1"/>)" + limit + R"(</joint>
+<joint name="mount" type="fixed"><parent link="arm"/><child link="hand"/></joint>
+<joint name="tool" type="fixed"><parent link="arm"/><child link="tcp"/></joint>
+<joint name="fa" type="prismatic"><parent link="hand"/><child link="finger_a"/><axis xyz="0 1 0"/>)" + limit + R"(</joint>
+<joint name="fb" type="prismatic"><parent link="hand"/><child link="finger_b"/><axis xyz="0 1 0"/>)" + limit + R"(</joint>
+</robot>)";
+  try {
+    RobotModel::fromUrdfString(urdf, {}, "gripper.urdf");
+    ADD_FAILURE() << "an ambiguous tip was chosen";
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    EXPECT_THAT(what, HasSubstr("candidate tips below base link 'base' are finger_a, finger_b; links fixed at the end of a "
+                                "branch (a tool frame?): tcp; choose one"));
+  }
+  ModelOptions options;
+  options.tip_link = "tcp";
+  EXPECT_EQ(RobotModel::fromUrdfString(urdf, options, "gripper.urdf").numJoints(), 1);
 }
 
 TEST(RobotModel, MimicJointInsideTheChainIsRejectedByName) {

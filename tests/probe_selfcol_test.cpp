@@ -50,6 +50,8 @@ std::vector<Refused> selfPairProbes() {
                {"--safety-distance", "self_collision_distance", "got -1"}});
   p.push_back({"--safety-distance nan", {"inspect", "@robot/planar4.urdf", "--tip", "tip", "--safety-distance", "nan"},
                {"--safety-distance", "got nan"}});
+  p.push_back({"--safety-distance not a number", {"inspect", "@robot/planar4.urdf", "--tip", "tip", "--safety-distance", "5cm"},
+               {"--safety-distance '5cm': expected a number"}});
   p.push_back({"inspect --srdf naming a link the robot lacks", {"inspect", "@robot/planar4.urdf", "--tip", "tip", "--srdf", "@r.srdf"},
                {"r.srdf", "#1 (line 1)", "no link 'elbow'"},
                srdfFile("r.srdf", "<robot><disable_collisions link1=\"link1\" link2=\"elbow\"/></robot>")});

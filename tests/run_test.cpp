@@ -495,7 +495,7 @@ TEST(SoakCommand, WithAJerkLimitEveryCommandKeepsIt) {
 TEST(SoakCommand, BadArgumentsAreInputErrors) {
   const auto r = irk({"soak", test::projectDir() + "/data/scenarios/irk7_moving_sphere.yaml", "--cycles", "5"});
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_THAT(r.err, HasSubstr("--cycles 5"));
+  EXPECT_THAT(r.err, HasSubstr("--cycles '5': expected a whole number from 100"));
   EXPECT_EQ(irk({"soak", "/no/such.yaml"}).exit_code, 2);
 }
 

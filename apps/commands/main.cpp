@@ -115,8 +115,7 @@ int main(int argc, char** argv) {
                           "Setup Assistant does)");
   inspect_cmd->add_option("--write-srdf", inspect.write_srdf,
                           "Also write the computed self-collision pairs to skip to this SRDF file");
-  inspect_cmd->add_option_function<double>(
-      "--safety-distance", [&inspect](double d) { inspect.safety_distance = d; },
+  addNumberOption(inspect_cmd, "--safety-distance", inspect.safety_distance,
       "Closer than this (m, d_S) counts as in collision for the computed pairs (default 0.2, the default d_S)");
   inspect_cmd->add_flag("--force", inspect.force,
                         "Replace an existing --html or --write-srdf file that irk wrote (never anything else)");

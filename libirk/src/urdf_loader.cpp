@@ -262,6 +262,23 @@ class UrdfLoader {
 
   static bool isActuated(const urdf::Joint& joint) { return joint.type != urdf::Joint::FIXED; }
 
+  // The leaves below `base` on a fixed joint that are not among `tips`: the tool frames a vendor
+  // fixes to the arm's last link (a Jaco's end_effector, an xArm's link_tcp), named so that the
+  // ambiguous-tip error offers them.
+  static std::string fixedLeaves(const urdf::LinkConstSharedPtr& base, const std::set<std::string>& tips) {
+    std::string list;
+    std::vector<urdf::LinkConstSharedPtr> stack{base};
+    while (!stack.empty()) {
+      const urdf::LinkConstSharedPtr link = stack.back();
+      stack.pop_back();
+      for (const urdf::LinkSharedPtr& child : link->child_links) stack.push_back(child);
+      const bool fixed_leaf = link != base && link->child_links.empty() && link->parent_joint &&
+                              !isActuated(*link->parent_joint) && tips.count(link->name) == 0;
+      if (fixed_leaf) list += (list.empty() ? "" : ", ") + link->name;
+    }
+    return list;
+  }
+
   urdf::LinkConstSharedPtr findTip(const urdf::ModelInterface& urdf,
                                    const urdf::LinkConstSharedPtr& base) const {
     if (!options_.tip_link.empty()) {
@@ -303,8 +320,10 @@ class UrdfLoader {
     if (tips.size() > 1) {
       std::string list;
       for (const std::string& name : tips) list += (list.empty() ? "" : ", ") + name;
+      const std::string frames = fixedLeaves(base, tips);
       fail("the tip of the chain is ambiguous: candidate tips below base link '" + base->name +
-           "' are " + list + "; choose one (tip_link, or --tip)");
+           "' are " + list + (frames.empty() ? "" : "; links fixed at the end of a branch (a tool frame?): " + frames) +
+           "; choose one (tip_link, or --tip)");
     }
     return urdf.getLink(*tips.begin());
   }
