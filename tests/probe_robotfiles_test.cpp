@@ -37,6 +37,25 @@ TEST(RobotFilesProbe, ObstaclesWithARobotOfNoCollisionGeometryGetAWarning) {
   EXPECT_THAT(runs(kBase), ::testing::Not(HasSubstr("has collision geometry")));
 }
 
+// A gripper finger beyond a joint off the chain (a Jaco's, an xArm's) with collision geometry is not
+// in the model: the run avoided obstacles as if it were not there, and only inspect said so. Now the
+// run names it.
+TEST(RobotFilesProbe, ObstaclesWithCollisionGeometryOffTheChainGetAWarningNamingIt) {
+  const std::string out = runs(edited("robot/planar4.urdf", "robot/finger.urdf"), [](Sandbox& b) {
+    std::string urdf = readFile(b.path("robot/planar4.urdf"));
+    const std::string finger = R"(<link name="finger"><collision><geometry><box size="0.1 0.02 0.02"/></geometry></collision></link>
+  <joint name="grip" type="prismatic"><parent link="link4"/><child link="finger"/><axis xyz="0 1 0"/>
+    <limit lower="0" upper="0.04" velocity="0.1" effort="10"/></joint>
+</robot>)";
+    urdf.replace(urdf.rfind("</robot>"), std::string("</robot>").size(), finger);
+    b.write("robot/finger.urdf", urdf);
+  });
+  EXPECT_THAT(out, HasSubstr("s.yaml: obstacles: 1 link of"));
+  EXPECT_THAT(out, HasSubstr("with collision geometry is not in the model (above the base or beyond a joint off the chain, "
+                             "such as a gripper's fingers): finger; irk does not keep the obstacles from them"));
+  EXPECT_THAT(runs(kBase), ::testing::Not(HasSubstr("not in the model")));
+}
+
 // A vendor's DAE with two cameras of one name was refused by assimp's validation; as an obstacle it
 // is read, with a warning naming the file.
 TEST(RobotFilesProbe, AnObstacleDaeWithCamerasOfOneNameRunsWithAWarning) {

@@ -458,7 +458,9 @@ class UrdfLoader {
     std::vector<urdf::LinkSharedPtr> all;
     urdf.getLinks(all);
     for (const auto& link : all) {
-      if (!modelled.count(link->name)) model.unmodelled_links_.push_back(link->name);
+      if (modelled.count(link->name)) continue;
+      model.unmodelled_links_.push_back(link->name);
+      if (!link->collision_array.empty() || link->collision) model.unmodelled_collision_links_.push_back(link->name);
     }
     model.base_link_ = model.linkIndex(base->name);
     model.tip_link_ = model.linkIndex(tip->name);

@@ -526,6 +526,7 @@ Scenario readScenarioFile(const std::string& path) {
   if (const std::string problem = startInsideProblem(s); !problem.empty()) throw InputError(path + ": " + problem);
   meshWarnings(s);
   if (const std::string unseen = unseenObstaclesWarning(s); !unseen.empty()) s.warnings.push_back(path + ": " + unseen);
+  if (const std::string unseen = unmodelledGeometryWarning(s); !unseen.empty()) s.warnings.push_back(path + ": " + unseen);
   try {
     o.validate(*s.model);
     for (const std::string& name : s.methods) makeController(*s.model, name, o, s.baseline);

@@ -158,6 +158,17 @@ std::string unseenObstaclesWarning(const Scenario& s) {
          (s.obstacles.size() == 1 ? " obstacle" : " obstacles") + " with this model, and the run reports no clearance ('-')";
 }
 
+std::string unmodelledGeometryWarning(const Scenario& s) {
+  const std::vector<std::string>& links = s.model->unmodelledCollisionLinks();
+  if (s.obstacles.empty() || links.empty()) return {};
+  std::string list;
+  for (const std::string& name : links) list += (list.empty() ? "" : ", ") + name;
+  return "obstacles: " + std::to_string(links.size()) + (links.size() == 1 ? " link" : " links") + " of " +
+         s.model->source() + " with collision geometry " + (links.size() == 1 ? "is" : "are") +
+         " not in the model (above the base or beyond a joint off the chain, such as a gripper's fingers): " + list +
+         "; irk does not keep the obstacles from them";
+}
+
 double runDuration(const Scenario& s) {
   return s.simulation.duration > 0.0 ? s.simulation.duration : s.trajectory->duration();
 }

@@ -147,6 +147,9 @@ class RobotModel {
   const std::vector<Link>& links() const { return links_; }
   /// Links of the URDF that are not modelled (above the base, or beyond a joint off the chain).
   const std::vector<std::string>& unmodelledLinks() const { return unmodelled_links_; }
+  /// Those of unmodelledLinks() that have a <collision> element: geometry obstacles are not kept
+  /// from (a gripper's fingers beyond a joint off the chain).
+  const std::vector<std::string>& unmodelledCollisionLinks() const { return unmodelled_collision_links_; }
 
   /// Index into links() of a link, or −1 when there is none of that name.
   int linkIndex(const std::string& name) const;
@@ -188,6 +191,7 @@ class RobotModel {
   std::vector<Joint> joints_;
   std::vector<Link> links_;
   std::vector<std::string> unmodelled_links_;
+  std::vector<std::string> unmodelled_collision_links_;
   int base_link_ = 0;
   int tip_link_ = 0;
 };

@@ -72,6 +72,10 @@ std::string startInsideProblem(const Scenario& s);
 /// (a URDF without <collision> elements on the chain): nothing of the arm can be kept away from them.
 std::string unseenObstaclesWarning(const Scenario& s);
 
+/// A warning ("" for none) when s has obstacles and links of the URDF with collision geometry are
+/// not in s.model (above the base, or beyond a joint off the chain: a gripper's fingers), naming them.
+std::string unmodelledGeometryWarning(const Scenario& s);
+
 /// The simulated duration of a run of s: simulation.duration, or the trajectory's when that is 0.
 double runDuration(const Scenario& s);
 
