@@ -99,12 +99,6 @@ TEST(ReplayCommand, PointsBeyondTheMapsReachAreReportedNotDroppedSilently) {
   EXPECT_EQ(s["replay"]["loads"].get<int>(), 2) << s["replay"].dump(1);  // f0 and f2
 }
 
-}  // namespace
-}  // namespace irk
-
-namespace irk {
-namespace {
-
 // Every fault of a recorded sequence at once: a missing frame (a dangling link), a truncated PCD,
 // a corrupt PLY, a frame with no valid points, a duplicate stamp, and a long gap. The run keeps the
 // last good map through the bad frames, brakes while the map is stale, resumes on the next good
@@ -173,12 +167,6 @@ TEST(ReplayCommand, FaultsKeepTheLastGoodMapAndStaleDataBrakesTheArm) {
   EXPECT_FALSE(fs::exists(out / "INCOMPLETE"));
   fs::remove_all(dir);
 }
-
-}  // namespace
-}  // namespace irk
-
-namespace irk {
-namespace {
 
 // Stamps are read whole (date and time): frames across a year's end are in order, and the faults
 // of the listing (a gap) and of the run (an unreadable frame, stale, fresh) come in time order.

@@ -91,12 +91,6 @@ TEST(GoldenRuns, OutputsAreBitForBitThoseOfTheCodeBeforeTheRestructuringApartFro
   fs::remove_all(dir);
 }
 
-}  // namespace
-}  // namespace irk
-
-namespace irk {
-namespace {
-
 // The cells of a method's CSV without its timing column (solve_time_us, the last), line by line.
 std::string csvWithoutTiming(const fs::path& path) {
   std::ifstream f(path);

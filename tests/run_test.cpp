@@ -271,12 +271,6 @@ TEST_F(RunCommand, BadScenariosNameTheKeyPathLineAndValueAndWriteNothing) {
   }
 }
 
-}  // namespace
-}  // namespace irk
-
-namespace irk {
-namespace {
-
 // Every shipped scenario reads and runs (briefly) with every method it lists, without a brake or a
 // NaN; the ones that use ../shared skip without it.
 TEST_F(RunCommand, AStartOnTheTrajectoryIsSolvedForAndAStartOffItIsSaid) {
@@ -351,12 +345,6 @@ TEST(ShippedScenarios, IrkKeepsTheSafetyDistanceWhereThePlainQpDoesNot) {
   fs::remove_all(out);
 }
 
-}  // namespace
-}  // namespace irk
-
-namespace irk {
-namespace {
-
 // `irk tune` on a short training run with one held-out scenario: progress per iteration, a
 // parameter file that `irk run --params` accepts and that changes the run, an objective that did
 // not grow on the training scenario, and bad parameter files rejected by name.
@@ -425,12 +413,6 @@ TEST_F(RunCommand, TuneWritesAParameterFileThatRunAcceptsAndThatDoesNotWorsenThe
   EXPECT_EQ(bad.exit_code, 2);
   EXPECT_THAT(bad.err, HasSubstr("exists already"));
 }
-
-}  // namespace
-}  // namespace irk
-
-namespace irk {
-namespace {
 
 // The short soak: 100 000 cycles (100 s simulated) of random reachable targets and random moving
 // obstacles on irk7 and on the Panda of ../shared. The full million is a documented command.
