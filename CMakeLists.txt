@@ -74,6 +74,7 @@ if(IRK_BUILD_TESTS)
 endif()
 add_subdirectory(libirk)
 add_subdirectory(geometry)
+add_subdirectory(plant)
 add_subdirectory(scenario)
 if(IRK_BUILD_APPS OR IRK_BUILD_TESTS OR IRK_BUILD_BENCHMARKS)
   add_subdirectory(bench/support)  # the KDL reference and the benchmark scenes

@@ -26,7 +26,9 @@ IRK_PACKAGES=(
   libtinyxml2-dev
   libcairo2-dev fonts-dejavu-core
   libceres-dev
+  libmujoco-dev
   python3-dev pybind11-dev python3-numpy python3-pytest
+  python3-distributed
   clang libclang-rt-14-dev llvm
 )
 # Packages wanted for their command, whichever package brings it (Node.js from elsewhere brings its own

@@ -1,0 +1,11 @@
+# irk::plant: the arm as a physics engine simulates it (MuJoCo from Debian's libmujoco-dev): the
+# model built from what irk loaded, actuators, imperfections and a simulated depth camera.
+# No MuJoCo type in its headers.
+find_package(mujoco 2.2 REQUIRED)
+
+add_library(irk_plant SHARED
+  src/mujoco_version.cpp
+)
+irk_library(irk_plant plant)
+set_target_properties(irk_plant PROPERTIES OUTPUT_NAME irk_plant)
+target_link_libraries(irk_plant PUBLIC irk::irk irk::geometry PRIVATE mujoco::mujoco)
