@@ -5,6 +5,7 @@ find_package(mujoco 2.2 REQUIRED)
 
 add_library(irk_plant SHARED
   src/mujoco_version.cpp
+  src/mujoco_scene.cpp
 )
 irk_library(irk_plant plant)
 set_target_properties(irk_plant PROPERTIES OUTPUT_NAME irk_plant)
