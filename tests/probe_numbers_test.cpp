@@ -62,6 +62,13 @@ std::vector<Refused> numberProbes() {
        {"run", "@base.yaml", "-o", "@out", "--max-steps", "10000000000000000"},
        {"--max-steps '10000000000000000': expected a whole number from 1 to 1125899906842624"}},
       {"--seconds 1e", {"bench", "--seconds", "1e"}, {"--seconds '1e': expected a number"}},
+      // The lists of numbers read each item as the options read a number (strtod took hex floats
+      // and 'inf' spelled any way).
+      replay("--pose with a hex float", {"--pose", "0x1p-2,0,0,0,0,0"},
+             {"--pose: item 1: expected a finite number, got '0x1p-2'"}),
+      {"--q with a unit",
+       {"inspect", "@robot/planar4.urdf", "--tip", "tip", "--q", "0,1rad,0,0"},
+       {"--q: item 2: expected a finite number, got '1rad'"}},
   };
 }
 
@@ -87,6 +94,8 @@ TEST(ProbeNumbers, NumbersAsTheHelpWritesThemAreTaken) {
   const auto replay =
       irkIn(box, {"replay", "@base.yaml", "--clouds", "@clouds", "-o", "@replayed", "--stale-after", "0.001"});
   EXPECT_EQ(replay.exit_code, 0) << replay.err;
+  const auto inspect = irkIn(box, {"inspect", "@robot/planar4.urdf", "--tip", "tip", "--q", " 0, .1,-1e-1 ,+0"});
+  EXPECT_EQ(inspect.exit_code, 0) << inspect.err;
 }
 
 }  // namespace

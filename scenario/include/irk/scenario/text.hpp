@@ -6,7 +6,14 @@
 
 namespace irk {
 
-/// Parses "v1,v2,..." into finite doubles. `what` names the argument in error messages.
+/// True when `text` is a decimal number exactly as written: an optional sign, digits with an optional
+/// '.', an optional exponent ("-1.5", "2e7", ".5"), or nan, inf, infinity; nothing around it. Not a
+/// hex float (0x1p3), a lone exponent (1e), a unit (3s) or an empty text. The one reading of the
+/// numbers typed on the command line.
+bool isDecimalNumber(const std::string& text);
+
+/// Parses "v1,v2,..." into finite doubles, each item a decimal number (isDecimalNumber) with spaces
+/// around it allowed. `what` names the argument in error messages.
 /// @throws InputError naming the argument and the offending item.
 Eigen::VectorXd parseVectorList(const std::string& text, const std::string& what);
 
