@@ -189,6 +189,15 @@ TEST_F(JointLimitsFile, PositionLimitsTightenTheUrdfsAndNoMore) {
   };
   EXPECT_THAT(errorLoading("joint_limits:\n  a:\n    max_position: 2.5\n"),
               HasSubstr("upper position limit for joint 'a': 2.5 is outside the URDF's [-2, 2] (an override may only tighten it)"));
+  // An override the URDF refuses is named where it was written: the file, its key and line (it was
+  // named as the URDF's, which the user did not write).
+  EXPECT_THAT(errorLoading("joint_limits:\n  a:\n    max_position: 2.5\n"),
+              HasSubstr(path_.string() + ": joint_limits.a.max_position (line 3): upper position limit"));
+  EXPECT_THAT(errorLoading("joint_limits:\n  a: {has_velocity_limits: true, max_velocity: 3}\n"),
+              HasSubstr(path_.string() + ": joint_limits.a.max_velocity (line 2): velocity limit for joint 'a': 3 is "
+                                         "above the URDF's 1 (an override may only tighten it) (the URDF: " + urdf + ")"));
+  EXPECT_THAT(errorLoading("joint_limits:\n  b: {max_velocity: 3}\n"),
+              HasSubstr(path_.string() + ": joint_limits.b.max_velocity (line 2): velocity limit for joint 'b': no such joint"));
   EXPECT_THAT(errorLoading("joint_limits:\n  a:\n    min_position: 1\n    max_position: 0\n"),
               HasSubstr("position limits for joint 'a': lower 1 is above upper 0"));
   EXPECT_THAT(errorLoading("joint_limits:\n  w:\n    min_position: -1\n"),

@@ -173,11 +173,18 @@ class Reader {
   void value(const std::string& name, const std::string& value_key, const std::string& key, const YAML::Node& node) {
     const double v = number(key, node);
     if (const std::string problem = valueProblem(value_key, v); !problem.empty()) fail(key, node, problem);
+    static const std::map<std::string, std::string> kKindOf = {{"min_position", "lower_position"},
+                                                              {"max_position", "upper_position"},
+                                                              {"max_velocity", "velocity"},
+                                                              {"max_acceleration", "acceleration"},
+                                                              {"max_jerk", "jerk"}};
     if (value_key == "min_position") options_.lower_position_limits[name] = v;
     if (value_key == "max_position") options_.upper_position_limits[name] = v;
     if (value_key == "max_velocity") options_.velocity_limits[name] = v;
     if (value_key == "max_acceleration") options_.acceleration_limits[name] = v;
     if (value_key == "max_jerk") options_.jerk_limits[name] = v;
+    if (const auto kind = kKindOf.find(value_key); kind != kKindOf.end())
+      options_.limit_origins[kind->second + " " + name] = path_ + ": " + key + at(node);
     if (kUnused.count(value_key) > 0) markUnused(value_key, name);
   }
 

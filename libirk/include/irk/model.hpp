@@ -102,6 +102,10 @@ struct ModelOptions {
   /// Position limits by joint name that tighten the URDF's (finite, within its [lower, upper]; a
   /// continuous joint has none to tighten: an error).
   std::map<std::string, double> lower_position_limits, upper_position_limits;
+  /// Where each override above was written, for its error: by "KIND JOINT" (KIND one of
+  /// acceleration, jerk, velocity, lower_position, upper_position), e.g. "limits.yaml:
+  /// joint_limits.j2.max_velocity (line 3)". An error of an override without one names the URDF.
+  std::map<std::string, std::string> limit_origins;
   /// Folder against which relative mesh paths resolve. Empty: the URDF file's folder (or the
   /// current directory for a URDF given as a string).
   std::string mesh_base_dir;
