@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "irk/errors.hpp"
+
 namespace irk {
 
 Eigen::Vector3d logSO3(const Eigen::Matrix3d& R) {
@@ -58,6 +60,16 @@ Eigen::Matrix3d rotationFromRpy(const Eigen::Vector3d& rpy) {
           Eigen::AngleAxisd(rpy.y(), Eigen::Vector3d::UnitY()) *
           Eigen::AngleAxisd(rpy.x(), Eigen::Vector3d::UnitX()))
       .toRotationMatrix();
+}
+
+std::string rpyProblem(const Eigen::Vector3d& rpy) {
+  for (int k = 0; k < 3; ++k) {
+    if (!(std::abs(rpy[k]) <= 2.0 * M_PI)) {
+      return "item " + std::to_string(k + 1) + ": " + formatNumber(rpy[k]) +
+             " is beyond ±2π rad (degrees? rpy is in radians)";
+    }
+  }
+  return {};
 }
 
 }  // namespace irk

@@ -18,16 +18,6 @@ std::string rangeProblem(double value, double lo, double hi) {
   return {};
 }
 
-std::string rpyProblem(const Eigen::Vector3d& rpy) {
-  for (int k = 0; k < 3; ++k) {
-    if (!(std::abs(rpy[k]) <= 2.0 * M_PI)) {
-      return "item " + std::to_string(k + 1) + ": " + formatNumber(rpy[k]) +
-             " is beyond ±2π rad (degrees? rpy is in radians)";
-    }
-  }
-  return {};
-}
-
 namespace {
 
 // "item K (joint 'NAME')": joint i of q, as configurationProblem names it.

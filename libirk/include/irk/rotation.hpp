@@ -4,6 +4,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <string>
 
 namespace irk {
 
@@ -19,5 +20,10 @@ Eigen::Vector3d rpyFromRotation(const Eigen::Matrix3d& R);
 
 /// Rotation from URDF roll-pitch-yaw.
 Eigen::Matrix3d rotationFromRpy(const Eigen::Vector3d& rpy);
+
+/// Roll, pitch and yaw (rad), of a pose in a scenario file, of replay's --pose or of a camera: each
+/// within ±2π (a value beyond was almost surely meant in degrees). "item K: ..." names the angle
+/// (1 to 3); "" when all three are within.
+std::string rpyProblem(const Eigen::Vector3d& rpy);
 
 }  // namespace irk

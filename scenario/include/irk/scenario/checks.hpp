@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "irk/geometry/obstacles.hpp"
+#include "irk/rotation.hpp"  // rpyProblem
 #include "irk/scenario/scenario.hpp"
 
 namespace irk {
@@ -20,10 +21,6 @@ inline constexpr double kMaxSettleTime = 3600.0;
 /// "expected a finite number, got nan" or "expected a value in [LO, HI], got VALUE" (as YAML
 /// numbers with a range are checked); "" inside [lo, hi].
 std::string rangeProblem(double value, double lo, double hi);
-
-/// Roll, pitch and yaw (rad), of a pose in a scenario file or of replay's --pose: each within ±2π
-/// (a value beyond was almost surely meant in degrees). "item K: ..." names the angle (1 to 3).
-std::string rpyProblem(const Eigen::Vector3d& rpy);
 
 /// The most a joint without position limits (continuous) may start from 0 (rad): beyond, the steps
 /// of a run no longer change its value in a double.
