@@ -24,6 +24,7 @@ add_library(irk_geometry SHARED
   src/srdf.cpp
   src/self_pairs.cpp
   src/proximity.cpp
+  src/self_filter.cpp
 )
 irk_library(irk_geometry geometry)
 set_target_properties(irk_geometry PROPERTIES OUTPUT_NAME irk_geometry)

@@ -6,6 +6,7 @@ find_package(mujoco 2.2 REQUIRED)
 add_library(irk_plant SHARED
   src/mujoco_version.cpp
   src/mujoco_scene.cpp
+  src/depth_camera.cpp
 )
 irk_library(irk_plant plant)
 set_target_properties(irk_plant PROPERTIES OUTPUT_NAME irk_plant)

@@ -126,3 +126,8 @@ if(IRK_INSTALL AND NOT IRK_SANITIZE)  # the consumer is an ordinary (uninstrumen
                    -DPYTHON_SITE=${IRK_PYTHON_SITE_DIR}
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/packaging/run_packaging_test.cmake)
 endif()
+# The depth camera in a real MuJoCo scene (its private MujocoScene: plant/src) and the self-filter.
+find_package(mujoco 2.2 REQUIRED)
+irk_add_test(depth_camera_test irk::plant irk::geometry mujoco::mujoco)
+target_include_directories(depth_camera_test PRIVATE ${PROJECT_SOURCE_DIR}/plant/src)
+irk_add_test(self_filter_test irk::geometry)

@@ -1,0 +1,211 @@
+// The simulated depth camera: rays cast in a real MuJoCo scene land on the analytic surfaces of what
+// they hit, never behind an occluder; the arm it sees is taken out by the self-filter. Prints the
+// cost of a frame (no timing is asserted).
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cstdio>
+#include <sstream>
+
+#include "irk/errors.hpp"
+#include "irk/geometry/self_filter.hpp"
+#include "irk/kinematics.hpp"
+#include "irk/plant/depth_camera.hpp"
+#include "irk/rotation.hpp"
+#include "mujoco_scene.hpp"
+#include "support/test_support.hpp"
+
+namespace irk {
+namespace {
+
+// A sphere of radius 0.2 at (0, 0, 0.5) in front of a box of half sizes 0.05 × 0.4 × 0.3 at
+// (0.5, 0, 0.5): seen from (-2, 0, 0.5) along +x, the sphere hides the middle of the box's face.
+constexpr double kRadius = 0.2;
+const Eigen::Vector3d kSphere(0.0, 0.0, 0.5), kBox(0.5, 0.0, 0.5), kBoxHalf(0.05, 0.4, 0.3);
+const char* kScene = R"(<mujoco><worldbody>
+  <geom type="sphere" size="0.2" pos="0 0 0.5"/>
+  <geom type="box" size="0.05 0.4 0.3" pos="0.5 0 0.5"/>
+</worldbody></mujoco>)";
+
+MujocoScene forwarded(const std::string& xml) {
+  MujocoScene scene = MujocoScene::fromXml(xml);
+  mj_forward(scene.model.get(), scene.data.get());
+  return scene;
+}
+
+double boxDistance(const Eigen::Vector3d& p) {  // unsigned, to the box's surface, from outside or on it
+  const Eigen::Vector3d q = (p - kBox).cwiseAbs() - kBoxHalf;
+  return q.cwiseMax(0.0).norm() + std::min(q.maxCoeff(), 0.0);
+}
+
+// Whether the segment from a to b passes through the sphere's inside (deeper than 1e-6).
+bool throughSphere(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  const Eigen::Vector3d d = b - a;
+  const double s = std::clamp((kSphere - a).dot(d) / d.squaredNorm(), 0.0, 1.0);
+  return (a + s * d - kSphere).norm() < kRadius - 1e-6;
+}
+
+DepthCameraOptions lookingAlongX() {
+  DepthCameraOptions o;
+  o.position = Eigen::Vector3d(-2.0, 0.0, 0.5);
+  o.look_at = Eigen::Vector3d(0.0, 0.0, 0.5);
+  o.width = 160, o.height = 120;
+  o.horizontal_fov = 0.6;
+  return o;
+}
+
+TEST(DepthCamera, PointsLieOnTheSurfacesTheyHitAndNoneBehindAnOccluder) {
+  const MujocoScene scene = forwarded(kScene);
+  DepthCamera camera(lookingAlongX());
+  std::vector<Eigen::Vector3f> points;
+  ASSERT_GT(camera.capture(scene, 0.0, points), 0u);
+  int on_sphere = 0, on_box = 0;
+  for (const Eigen::Vector3f& pf : points) {
+    const Eigen::Vector3d p = pf.cast<double>();
+    const double to_sphere = std::abs((p - kSphere).norm() - kRadius), to_box = boxDistance(p);
+    ASSERT_LT(std::min(to_sphere, to_box), 1e-6) << p.transpose();
+    if (to_sphere < 1e-6) ++on_sphere;
+    if (to_box < 1e-6) {
+      ++on_box;
+      EXPECT_FALSE(throughSphere(camera.pose().translation(), p)) << "seen through the sphere: " << p.transpose();
+      EXPECT_LT(p.x(), kBox.x() - kBoxHalf.x() + 1e-6) << "the box's far side: " << p.transpose();
+    }
+  }
+  EXPECT_GT(on_sphere, 100);
+  EXPECT_GT(on_box, 100);
+  // The rays that miss everything give no point (no background at max_range).
+  EXPECT_LT(points.size(), 160u * 120u);
+}
+
+TEST(DepthCamera, RangeLimitsAndSeededNoise) {
+  const MujocoScene scene = forwarded(kScene);
+  DepthCameraOptions o = lookingAlongX();
+  o.max_range = 2.3;  // the sphere's front is at 1.8 m, the box's face at 2.45 m
+  DepthCamera near(o);
+  std::vector<Eigen::Vector3f> points;
+  near.capture(scene, 0.0, points);
+  ASSERT_FALSE(points.empty());
+  for (const Eigen::Vector3f& p : points) EXPECT_LE((p.cast<double>() - o.position).norm(), 2.3 + 1e-5);
+  o.max_range = 5.0;
+  o.noise = 0.01;
+  DepthCamera noisy(o), again(o);
+  std::vector<Eigen::Vector3f> a, b, c;
+  noisy.capture(scene, 0.1, a);
+  again.capture(scene, 0.1, b);
+  noisy.capture(scene, 0.2, c);
+  ASSERT_EQ(a.size(), b.size());
+  EXPECT_EQ(a, b) << "the same seed and frame time give the same noise";
+  EXPECT_NE(a, c) << "another frame, other noise";
+  double sum2 = 0.0;
+  for (const Eigen::Vector3f& p : a) {
+    const Eigen::Vector3d q = p.cast<double>();
+    const double e = std::min(std::abs((q - kSphere).norm() - kRadius), boxDistance(q));
+    sum2 += e * e;
+  }
+  EXPECT_LT(std::sqrt(sum2 / a.size()), 0.02);  // about σ (a grazing ray's error is less)
+}
+
+TEST(DepthCamera, OptionsOutsideTheRangeTableAreRefusedByName) {
+  const auto refused = [](DepthCameraOptions o, const std::string& words) {
+    try {
+      DepthCamera camera(o);
+      ADD_FAILURE() << "accepted: " << words;
+    } catch (const InputError& e) {
+      EXPECT_EQ(std::string(e.what()), words);
+    }
+  };
+  DepthCameraOptions o;
+  o.width = 0;
+  refused(o, "DepthCameraOptions.width: expected a value in [1, 4096], got 0");
+  o = {};
+  o.horizontal_fov = 3.2;
+  refused(o, "DepthCameraOptions.horizontal_fov: expected a value in [0.001, 3.1], got 3.2");
+  o = {};
+  o.min_range = 2.0, o.max_range = 1.0;
+  refused(o, "DepthCameraOptions.max_range: expected more than min_range (2 m), got 1");
+  o = {};
+  o.rpy = Eigen::Vector3d(0.0, 90.0, 0.0);
+  refused(o, "DepthCameraOptions.rpy: item 2: 90 is beyond ±2π rad (degrees? rpy is in radians)");
+  o = {};
+  o.look_at = o.position;
+  refused(o, "DepthCameraOptions.look_at (2, 0, 1): the camera's own position, which gives no direction to look in");
+  o = {};
+  o.noise = std::nan("");
+  refused(o, "DepthCameraOptions.noise: expected a finite number, got nan");
+}
+
+// irk7's collision primitives as static MuJoCo geoms at the link poses of q, and a sphere beside it.
+std::string armScene(const RobotModel& model, const KinematicsData& data, const Eigen::Vector3d& ball, double r) {
+  std::ostringstream xml;
+  xml.precision(17);
+  xml << "<mujoco><worldbody>\n";
+  for (std::size_t l = 0; l < model.links().size(); ++l) {
+    for (const CollisionElement& e : model.links()[l].collisions) {
+      const Eigen::Isometry3d X = linkPose(data, static_cast<int>(l)) * e.X_link_geometry;
+      const Eigen::Quaterniond quat(X.linear());
+      xml << "<geom pos='" << X.translation().transpose() << "' quat='" << quat.w() << " " << quat.x() << " "
+          << quat.y() << " " << quat.z() << "' ";
+      if (e.type == GeometryType::kSphere) xml << "type='sphere' size='" << e.size.x() << "'/>\n";
+      if (e.type == GeometryType::kBox) xml << "type='box' size='" << (0.5 * e.size).transpose() << "'/>\n";
+      if (e.type == GeometryType::kCylinder) xml << "type='cylinder' size='" << e.size.x() << " " << 0.5 * e.size.y() << "'/>\n";
+    }
+  }
+  xml << "<geom type='sphere' size='" << r << "' pos='" << ball.transpose() << "'/>\n</worldbody></mujoco>";
+  return xml.str();
+}
+
+TEST(DepthCamera, TheSelfFilterTakesOutTheArmItSeesAndKeepsTheObstacle) {
+  const RobotModel model = RobotModel::fromUrdfFile(test::projectDir() + "/robots/irk7/irk7.urdf");
+  KinematicsData data(model);
+  Eigen::VectorXd q(model.numJoints());
+  q << 0.3, -0.5, 0.2, 1.5, -0.3, 0.8, 0.1;
+  forwardKinematics(model, data, q);
+  const Eigen::Vector3d ball(0.6, 0.6, 0.4);
+  const double r = 0.1;
+  const MujocoScene scene = forwarded(armScene(model, data, ball, r));
+  DepthCameraOptions o;
+  o.position = Eigen::Vector3d(2.0, 1.5, 1.2);
+  o.look_at = Eigen::Vector3d(0.0, 0.0, 0.5);
+  o.horizontal_fov = 1.2;
+  DepthCamera camera(o);
+  std::vector<Eigen::Vector3f> points;
+  camera.capture(scene, 0.0, points);
+  std::size_t on_ball = 0;
+  for (const Eigen::Vector3f& p : points) on_ball += std::abs((p.cast<double>() - ball).norm() - r) < 1e-5;
+  ASSERT_GT(on_ball, 50u);
+  ASSERT_GT(points.size() - on_ball, 200u) << "the camera sees the arm";
+  geometry::SelfFilter filter(model, {});
+  const std::size_t removed = filter.apply(data, points);
+  EXPECT_GT(removed, 200u);
+  EXPECT_EQ(points.size(), on_ball) << "every point of the arm removed, the ball's kept";
+}
+
+// The cost of a frame (printed; not asserted): a table of spheres, boxes and capsules.
+TEST(DepthCamera, CostOfAFrame) {
+  std::ostringstream xml;
+  xml << "<mujoco><worldbody><geom type='plane' size='5 5 0.1'/>";
+  for (int k = 0; k < 20; ++k) {
+    xml << "<geom type='" << (k % 3 == 0 ? "sphere" : k % 3 == 1 ? "box" : "capsule") << "' size='0.05 0.05 0.05' pos='"
+        << 0.1 * (k % 5) << " " << 0.1 * (k / 5) << " 0.3'/>";
+  }
+  xml << "</worldbody></mujoco>";
+  const MujocoScene scene = forwarded(xml.str());
+  for (const auto& [w, h] : {std::pair{80, 60}, std::pair{160, 120}, std::pair{320, 240}}) {
+    DepthCameraOptions o;
+    o.position = Eigen::Vector3d(1.5, 1.5, 1.5);
+    o.look_at = Eigen::Vector3d(0.2, 0.15, 0.3);
+    o.width = w, o.height = h;
+    DepthCamera camera(o);
+    std::vector<Eigen::Vector3f> points;
+    camera.capture(scene, 0.0, points);
+    const int frames = 10;
+    const auto start = std::chrono::steady_clock::now();
+    for (int k = 0; k < frames; ++k) camera.capture(scene, k / 30.0, points);
+    const double us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count() / frames;
+    std::printf("depth camera %dx%d, %d geoms: %.0f us a frame (%zu points)\n", w, h, scene.model->ngeom, us, points.size());
+  }
+}
+
+}  // namespace
+}  // namespace irk
