@@ -25,6 +25,7 @@ add_library(irk_geometry SHARED
   src/self_pairs.cpp
   src/proximity.cpp
   src/self_filter.cpp
+  src/cloud_frames.cpp
 )
 irk_library(irk_geometry geometry)
 set_target_properties(irk_geometry PROPERTIES OUTPUT_NAME irk_geometry)

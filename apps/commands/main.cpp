@@ -146,6 +146,9 @@ int main(int argc, char** argv) {
   addSecondsOption(replay_cmd, "--stale-after", replay.stale_after,
                    "Brake while the map is older than this (s), in (0, 3600]; default four frame intervals, at "
                    "least 0.5");
+  addNumberOption(replay_cmd, "--self-filter", replay.self_filter,
+                  "Remove the points on the arm's own links, each padded by this (m), in [0, 1] (0.03 as MoveIt's "
+                  "octomap updater; default: no filter)");
   addScenarioOptions(replay_cmd, replay.methods, replay.duration, replay.force, replay.params, replay.max_steps,
                      replay.figures);
 

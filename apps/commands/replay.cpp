@@ -10,6 +10,7 @@
 #include <regex>
 
 #include "irk/errors.hpp"
+#include "irk/geometry/cloud_frames.hpp"
 #include "irk/files.hpp"
 #include "irk/option_ranges.hpp"
 #include "irk/rotation.hpp"
@@ -174,6 +175,26 @@ double percentile(std::vector<double> v, double p) {
   return v[std::min(v.size() - 1, static_cast<std::size_t>(p * (v.size() - 1)))];
 }
 
+std::vector<double> sizesAsDoubles(const std::vector<std::size_t>& v) { return {v.begin(), v.end()}; }
+
+// The self-filter of --self-filter PADDING, its range from the one table; none without it.
+std::optional<geometry::SelfFilter> selfFilter(const RobotModel& model, const std::optional<double>& padding) {
+  if (!padding) return std::nullopt;
+  if (const std::string problem = ranges::kSelfFilterPadding.problem(*padding); !problem.empty()) {
+    throw InputError("--self-filter: " + problem + " (m, the padding of the arm's links)");
+  }
+  return geometry::SelfFilter(model, {*padding});
+}
+
+// summary.json's replay.self_filter: the padding and the points removed per frame (null without it).
+nlohmann::json selfFilterSummary(const std::optional<double>& padding, const std::vector<std::size_t>& filtered) {
+  if (!padding) return nullptr;
+  return {{"padding_m", *padding},
+          {"points_removed_per_frame", filtered},
+          {"points_removed_median", median(sizesAsDoubles(filtered))},
+          {"points_removed_max", percentile(sizesAsDoubles(filtered), 1.0)}};
+}
+
 }  // namespace
 
 void runReplay(const ReplayArgs& args, std::ostream& out) {
@@ -221,6 +242,7 @@ void runReplay(const ReplayArgs& args, std::ostream& out) {
   const int replay_index = static_cast<int>(obstacles.size()) - 1;
   geometry::Proximity proximity(*s.model, obstacles, s.proximity);
   if (std::string slow = rateWarning(s, proximity); !slow.empty()) s.warnings.push_back(std::move(slow));
+  geometry::CloudFrames feed(proximity, replay_index, mo, selfFilter(*s.model, args.self_filter));
   // Every check before the run (and before anything is printed).
   std::vector<std::string> inputs = s.inputs;
   inputs.push_back(args.clouds);
@@ -235,19 +257,16 @@ void runReplay(const ReplayArgs& args, std::ostream& out) {
   }
 
   std::vector<double> update_ms, proximity_us;
+  std::vector<std::size_t> filtered;  // points the self-filter removed, per frame used (first pass)
   std::size_t next = 0;
   int frames_used = 0, pass = 0;
-  double last_good = -std::numeric_limits<double>::infinity();  // time of the frame the map came from
-  bool last_good_is_final = false, stale = false;
+  bool stale = false;
   std::map<std::string, int> braking;
-  std::shared_ptr<const geometry::OccupancyMap> live_map;  // what the proximity has now (for the viewer)
   const WitnessProvider witnesses = [&](double t, const RobotModel&, const KinematicsData& data,
                                         std::vector<Witness>& w) {
     if (t == 0.0) {  // a new method starts the sequence again, with an empty map
-      next = 0, ++pass, stale = false, last_good_is_final = false;
-      last_good = -std::numeric_limits<double>::infinity();
-      live_map = std::make_shared<geometry::OccupancyMap>(mo);
-      proximity.setCloud(replay_index, live_map);
+      next = 0, ++pass, stale = false;
+      feed.restart();
     }
     // Faults are the same for every method: recorded on the first pass only.
     const auto report = [&](nlohmann::json f) {
@@ -255,47 +274,44 @@ void runReplay(const ReplayArgs& args, std::ostream& out) {
     };
     while (next < frames.size() && frames[next].time <= t + 1e-12) {
       const Frame& frame = frames[next++];
+      const std::string name = frame.path.filename().string(), path = frame.path.string();
+      const bool final = next == frames.size();
       const auto start = std::chrono::steady_clock::now();
-      const char* kind = "unreadable";  // until the frame has been read
       try {
+        std::optional<geometry::PointCloud> cloud;
         std::shared_ptr<geometry::OccupancyMap> map;
-        if (geometry::OccupancyMap::isMapFile(frame.path.string())) {
-          map = std::make_shared<geometry::OccupancyMap>(geometry::OccupancyMap::load(frame.path.string()));
+        try {  // until the frame has been read, a fault is "unreadable"
+          if (geometry::OccupancyMap::isMapFile(path)) {
+            map = std::make_shared<geometry::OccupancyMap>(geometry::OccupancyMap::load(path));
+          } else {
+            cloud = geometry::readPointCloud(path);
+          }
+        } catch (const InputError& e) {
+          throw geometry::FrameError("unreadable", e.what());
+        }
+        if (map) {
+          feed.addMap(std::move(map), frame.time, final, path);
         } else {
-          const geometry::PointCloud cloud = geometry::readPointCloud(frame.path.string());
-          map = std::make_shared<geometry::OccupancyMap>(mo);
-          kind = "beyond_reach";  // the sensor origin, when rays are cast
-          const std::size_t beyond = map->insert(cloud, X_WC);
-          if (beyond > 0 && beyond < cloud.points.size()) {
-            report(fault(t, frame.path.filename().string(), kind,
-                         std::to_string(beyond) + " of " + std::to_string(cloud.points.size()) +
-                             " points lie beyond the map's reach (" + formatNumber(map->reach()) +
+          const geometry::FrameUpdate u = feed.addPoints(*cloud, X_WC, data, frame.time, final, path);
+          if (u.beyond > 0) {
+            report(fault(t, name, "beyond_reach",
+                         std::to_string(u.beyond) + " of " + std::to_string(u.points - u.filtered) +
+                             " points lie beyond the map's reach (" + formatNumber(feed.map()->reach()) +
                              " m from the world origin along each axis): left out, the others used"));
           }
-          if (beyond > 0 && beyond == cloud.points.size()) {
-            throw InputError(frame.path.string() + ": every point lies beyond the map's reach (" +
-                             formatNumber(map->reach()) + " m from the world origin along each axis)");
-          }
+          if (pass == 1) filtered.push_back(u.filtered);
         }
-        if (map->numOccupied() == 0) {
-          kind = "empty";
-          throw InputError(frame.path.string() + ": no valid points");
-        }
-        proximity.setCloud(replay_index, map);
-        live_map = map;
-        last_good = frame.time;
-        last_good_is_final = next == frames.size();
         update_ms.push_back(
             std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
         ++frames_used;
-      } catch (const InputError& e) {
+      } catch (const geometry::FrameError& e) {
         // A bad frame (missing, truncated, corrupt, empty): keep the last good map and say so.
-        report(fault(t, frame.path.filename().string(), kind, e.what()));
+        report(fault(t, name, e.kind(), e.what()));
       }
     }
     // Stale data: the map is older than the limit, unless it came from the recording's last frame
     // (the recording is over; its last map is held).
-    const bool now_stale = t - last_good > stale_after && !last_good_is_final;
+    const bool now_stale = feed.staleAt(t, stale_after);
     if (now_stale != stale) {
       report(fault(t, "", now_stale ? "stale" : "fresh",
                    now_stale ? "map older than " + fixed(stale_after, 3) + " s: braking until a good frame"
@@ -322,6 +338,7 @@ void runReplay(const ReplayArgs& args, std::ostream& out) {
                    {"stale_policy", "brake while the map is older than stale_after_s (the recording's last map is held)"},
                    {"braking_steps", braking},
                    {"frame_update_ms", {{"median", median(update_ms)}, {"max", percentile(update_ms, 1.0)}}},
+                   {"self_filter", selfFilterSummary(args.self_filter, filtered)},
                    {"proximity_us", {{"median", median(proximity_us)}, {"p99", percentile(proximity_us, 0.99)}}}};
     return j;
   };
@@ -330,12 +347,17 @@ void runReplay(const ReplayArgs& args, std::ostream& out) {
   };
   RunHooks hooks;  // the methods one after another: they share the replay's frames and its map
   hooks.wrap = guard;
-  hooks.live_cloud = [&] { return live_map; };
+  hooks.live_cloud = [&] { return feed.map(); };
   simulateAndWrite(s, witnesses, folder, extra, out, std::move(hooks), formats);
   out << "frame updates (load + map + index): median " << fixed(median(update_ms), 1) << " ms, max "
       << fixed(percentile(update_ms, 1.0), 1) << " ms over " << update_ms.size() << " loads\n";
   out << "proximity per cycle: median " << fixed(median(proximity_us), 1) << " us, p99 "
       << fixed(percentile(proximity_us, 0.99), 1) << " us\n";
+  if (args.self_filter) {
+    out << "self-filter (padding " << formatNumber(*args.self_filter) << " m): points of the arm removed per frame: median "
+        << median(sizesAsDoubles(filtered)) << ", max " << percentile(sizesAsDoubles(filtered), 1.0) << " over "
+        << filtered.size() << " frames\n";
+  }
   for (const nlohmann::json& f : faults) {
     out << "fault at t = " << fixed(f["t"].get<double>(), 3) << " s [" << f["kind"].get<std::string>() << "] "
         << (f["frame"].get<std::string>().empty() ? "" : f["frame"].get<std::string>() + ": ") << f["what"].get<std::string>() << "\n";

@@ -26,6 +26,7 @@ struct ReplayArgs {
   std::string params;          ///< A parameter file (from `irk tune`) laid over the scenario.
   std::string figures = "png";  ///< "png", "svg" or "png,svg".
   std::optional<double> stale_after;  ///< Brake while the map is older (s); unset: four frame intervals, >= 0.5 s.
+  std::optional<double> self_filter;  ///< Padding (m) of the self-filter of the arm's links; unset: no filter.
 };
 
 void runReplay(const ReplayArgs& args, std::ostream& out);
