@@ -243,3 +243,77 @@ TEST(ScenarioFile, AMovingCloudIsARigidBodyWithTheExactPointVelocity) {
 
 }  // namespace
 }  // namespace irk
+
+namespace irk {
+namespace {
+
+// The shipped replay that makes the arm give way: the real capture under the circle, the
+// self-filter on. irk keeps d_S (to 1 mm) and leaves the circle to do so; irk_plain, the same run
+// without avoidance, comes closer than d_S.
+TEST(ReplayCommand, TheShippedAvoidanceReplayMakesIrkGiveWayWhereThePlainQpComesClose) {
+  IRK_REQUIRE_SHARED();
+  test::TempFolder tmp("irk_replay_avoid");
+  const auto r = irk({"replay", test::projectDir() + "/data/scenarios/irk7_replay_avoid.yaml", "--clouds",
+                      test::sharedDir() + "/pointclouds/pcl_grabber_sequence", "--pose",
+                      "-0.07,0,0.93,-2.39,-0.0265,1.5708", "--self-filter", "0.03", "-o", tmp.path("out")});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("self-filter (padding 0.03 m): points of the arm removed per frame"));
+  const nlohmann::json s = nlohmann::json::parse(std::ifstream(tmp.path("out") + "/summary.json"));
+  const double d_S = 0.05;
+  const nlohmann::json& irk_run = s["methods"]["irk"];
+  const nlohmann::json& plain = s["methods"]["irk_plain"];
+  EXPECT_GE(irk_run["min_clearance"].get<double>(), d_S - 1e-3);
+  EXPECT_LT(plain["min_clearance"].get<double>(), d_S) << "without avoidance the arm comes closer than d_S";
+  // irk gave way: it left the circle by centimetres where the plain QP tracks it to millimetres.
+  EXPECT_GT(irk_run["position_error_max"].get<double>(), 0.02);
+  EXPECT_LT(plain["position_error_max"].get<double>(), 0.01);
+  ASSERT_EQ(s["replay"]["self_filter"]["points_removed_per_frame"].size(), 3u);
+  EXPECT_EQ(s["replay"]["self_filter"]["padding_m"].get<double>(), 0.03);
+}
+
+// A frame that holds the arm itself (points on its links at the start) and one far point: with
+// --self-filter the arm's points are removed and counted, the far point kept; without, the arm
+// sees itself (clearance 0 from its own surface).
+TEST(ReplayCommand, TheSelfFilterRemovesTheArmsOwnPointsAndCountsThem) {
+  const std::string scenario = test::projectDir() + "/data/scenarios/irk7_replay.yaml";
+  const Scenario s = readScenario(scenario);
+  KinematicsData data(*s.model);
+  forwardKinematics(*s.model, data, s.initial_q);
+  std::ostringstream frame;
+  int on_arm = 0;
+  for (std::size_t l = 0; l < s.model->links().size(); ++l) {
+    for (const CollisionElement& e : s.model->links()[l].collisions) {
+      if (e.type != GeometryType::kSphere) continue;
+      const Eigen::Isometry3d X = linkPose(data, static_cast<int>(l)) * e.X_link_geometry;
+      for (const Eigen::Vector3d dir : {Eigen::Vector3d(1, 0, 0), Eigen::Vector3d(-1, 0, 0), Eigen::Vector3d(0, 1, 0),
+                                        Eigen::Vector3d(0, -1, 0), Eigen::Vector3d(0, 0, 1)}) {
+        const Eigen::Vector3d p = X * ((e.size.x() + 0.01) * dir);  // 1 cm off the sphere, inside the padding
+        frame << p.x() << " " << p.y() << " " << p.z() << "\n";
+        ++on_arm;
+      }
+    }
+  }
+  ASSERT_GT(on_arm, 10);
+  frame << "1.5 1.5 1.5\n";
+  test::TempFolder tmp("irk_self_filter");
+  std::filesystem::create_directories(tmp.path("clouds"));
+  tmp.write("clouds/f0.xyz", frame.str());
+  const auto run = [&](std::vector<std::string> extra, const std::string& out) {
+    std::vector<std::string> args = {"replay", scenario, "--clouds", tmp.path("clouds"), "-o", tmp.path(out),
+                                     "--methods", "irk", "--duration", "0.05"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    const auto r = irk(args);
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    return nlohmann::json::parse(std::ifstream(tmp.path(out) + "/summary.json"));
+  };
+  const nlohmann::json filtered = run({"--self-filter", "0.03"}, "on");
+  EXPECT_EQ(filtered["replay"]["self_filter"]["points_removed_per_frame"], nlohmann::json::array({on_arm}));
+  EXPECT_TRUE(filtered["methods"]["irk"]["min_clearance"].is_null())
+      << "the far point only, out of reach: " << filtered["methods"]["irk"]["min_clearance"];
+  const nlohmann::json unfiltered = run({}, "off");
+  EXPECT_TRUE(unfiltered["replay"]["self_filter"].is_null());
+  EXPECT_LT(unfiltered["methods"]["irk"]["min_clearance"].get<double>(), 0.03) << "the arm's own points";
+}
+
+}  // namespace
+}  // namespace irk
