@@ -6,6 +6,8 @@
 
 #include <chrono>
 #include <cstdio>
+#include <fstream>
+#include <iterator>
 #include <sstream>
 
 #include "irk/errors.hpp"
@@ -205,6 +207,38 @@ TEST(DepthCamera, CostOfAFrame) {
     const double us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count() / frames;
     std::printf("depth camera %dx%d, %d geoms: %.0f us a frame (%zu points)\n", w, h, scene.model->ngeom, us, points.size());
   }
+}
+
+// The cost of a frame of meshes (printed): the Panda's eight collision meshes from ../shared in a
+// row, as MuJoCo reads them (STL), in view of a 160 × 120 camera.
+TEST(DepthCamera, CostOfAFrameOfMeshes) {
+  IRK_REQUIRE_SHARED();
+  std::vector<MujocoScene::MemoryFile> files;
+  std::ostringstream xml;
+  xml << "<mujoco><asset>";
+  for (int k = 0; k < 8; ++k) {
+    const std::string name = "link" + std::to_string(k) + ".stl";
+    std::ifstream in(test::sharedDir() + "/robots/panda/meshes/collision/" + name, std::ios::binary);
+    files.emplace_back(name, std::string(std::istreambuf_iterator<char>(in), {}));
+    xml << "<mesh name='m" << k << "' file='" << name << "'/>";
+  }
+  xml << "</asset><worldbody>";
+  for (int k = 0; k < 8; ++k) xml << "<geom type='mesh' mesh='m" << k << "' pos='0 " << 0.25 * k - 0.9 << " 0.3'/>";
+  xml << "</worldbody></mujoco>";
+  MujocoScene scene = MujocoScene::fromXml(xml.str(), files);
+  mj_forward(scene.model.get(), scene.data.get());
+  DepthCameraOptions o;
+  o.position = Eigen::Vector3d(1.8, 0.0, 0.6);
+  o.look_at = Eigen::Vector3d(0.0, 0.0, 0.4);
+  DepthCamera camera(o);
+  std::vector<Eigen::Vector3f> points;
+  camera.capture(scene, 0.0, points);
+  const auto start = std::chrono::steady_clock::now();
+  for (int k = 0; k < 5; ++k) camera.capture(scene, k / 30.0, points);
+  const double us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count() / 5;
+  std::printf("depth camera 160x120, %d Panda meshes (%d faces): %.0f us a frame (%zu points)\n", scene.model->nmesh,
+              scene.model->nmeshface, us, points.size());
+  EXPECT_GT(points.size(), 500u);
 }
 
 }  // namespace
