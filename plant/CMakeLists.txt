@@ -7,6 +7,7 @@ add_library(irk_plant SHARED
   src/mujoco_version.cpp
   src/mujoco_scene.cpp
   src/depth_camera.cpp
+  src/camera_witnesses.cpp
 )
 irk_library(irk_plant plant)
 set_target_properties(irk_plant PROPERTIES OUTPUT_NAME irk_plant)

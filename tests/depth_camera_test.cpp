@@ -13,6 +13,7 @@
 #include "irk/errors.hpp"
 #include "irk/geometry/self_filter.hpp"
 #include "irk/kinematics.hpp"
+#include "irk/plant/camera_witnesses.hpp"
 #include "irk/plant/depth_camera.hpp"
 #include "irk/rotation.hpp"
 #include "mujoco_scene.hpp"
@@ -181,6 +182,77 @@ TEST(DepthCamera, TheSelfFilterTakesOutTheArmItSeesAndKeepsTheObstacle) {
   const std::size_t removed = filter.apply(data, points);
   EXPECT_GT(removed, 200u);
   EXPECT_EQ(points.size(), on_ball) << "every point of the arm removed, the ball's kept";
+}
+
+// The nearest obstacle witness (self-collision pairs left out); 1e9 when there is none.
+double nearestObstacle(const std::vector<Witness>& w) {
+  double d = 1e9;
+  for (const Witness& x : w) {
+    if (x.other_link < 0) d = std::min(d, x.distance);
+  }
+  return d;
+}
+
+// The camera as the run's only knowledge of the world: a sphere in the MuJoCo scene, seen from
+// beside the arm, becomes witnesses whose distance is the arm's to the sphere within a voxel; the
+// next step in the same frame casts no rays; a frame with the sphere gone empties the map.
+TEST(DepthCamera, CameraWitnessesMeasureTheArmAgainstWhatTheCameraSees) {
+  const RobotModel model = RobotModel::fromUrdfFile(test::projectDir() + "/robots/irk7/irk7.urdf");
+  KinematicsData data(model);
+  forwardKinematics(model, data, model.neutralConfiguration());
+  const Eigen::Vector3d centre(0.45, 0.0, 0.6);
+  const double r = 0.1;
+  std::ostringstream xml;
+  xml << "<mujoco><worldbody><body name='ball' mocap='true' pos='" << centre.transpose()
+      << "'><geom type='sphere' size='" << r << "'/></body></worldbody></mujoco>";
+  MujocoScene scene = forwarded(xml.str());
+  geometry::ProximityOptions po;
+  po.query_distance = 1.0;
+  // The truth: the same arm against the exact sphere.
+  geometry::Proximity exact(model, {geometry::Obstacle::sphere("ball", r, geometry::Motion::fixed([&] {
+                                      Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+                                      X.translation() = centre;
+                                      return X;
+                                    }()))},
+                            po);
+  std::vector<Witness> w;
+  exact.compute(data, 0.0, w);
+  ASSERT_FALSE(w.empty());
+  const double truth = nearestObstacle(w);
+
+  geometry::OccupancyMapOptions mo;
+  mo.resolution = 0.01;
+  mo.mode = geometry::InsertMode::kOccupiedOnly;
+  geometry::Proximity seen(model,
+                           {geometry::Obstacle::fromCloud("camera", std::make_shared<geometry::OccupancyMap>(mo),
+                                                          geometry::Motion::fixed(Eigen::Isometry3d::Identity()))},
+                           po);
+  geometry::CloudFrames frames(seen, 0, mo, geometry::SelfFilter(model, {}));
+  DepthCameraOptions o;
+  o.position = Eigen::Vector3d(0.0, -0.6, 0.6);  // beside the arm, seeing the sphere's side that faces it
+  o.look_at = centre;
+  o.rate = 10.0;
+  DepthCamera camera(o);
+  CameraFrameLog log;
+  const WitnessProvider provider = cameraWitnessProvider(camera, scene, frames, seen, &log);
+  w.clear();  // the proximity appends
+  provider(0.0, model, data, w);
+  ASSERT_EQ(log.frames.size(), 1u);
+  EXPECT_GT(log.frames[0].update.points, 100u);
+  const double measured = nearestObstacle(w);
+  ASSERT_LT(truth, 0.3) << "the sphere is near the arm";
+  EXPECT_NEAR(measured, truth, 0.01) << "within half a voxel's diagonal (1 cm voxels)";
+  provider(0.05, model, data, w);
+  EXPECT_EQ(log.frames.size(), 1u) << "the same frame: no rays";
+  // The ball moves out of view: the next frame sees nothing, and the map is empty.
+  scene.data->mocap_pos[0] = 50.0;
+  mj_forward(scene.model.get(), scene.data.get());
+  w.clear();
+  provider(0.1, model, data, w);
+  ASSERT_EQ(log.frames.size(), 2u);
+  EXPECT_EQ(nearestObstacle(w), 1e9) << "nothing seen, nothing measured";
+  EXPECT_EQ(log.frames[1].update.points, 0u);
+  EXPECT_EQ(frames.map()->numOccupied(), 0u);
 }
 
 // The cost of a frame (printed; not asserted): a table of spheres, boxes and capsules.

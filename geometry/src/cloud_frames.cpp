@@ -41,6 +41,10 @@ FrameUpdate CloudFrames::addPoints(PointCloud& cloud, const Eigen::Isometry3d& X
   return update;
 }
 
+void CloudFrames::addNothing(double time, bool final) {
+  use(std::make_shared<OccupancyMap>(map_options_), time, final);
+}
+
 void CloudFrames::addMap(std::shared_ptr<OccupancyMap> map, double time, bool final, const std::string& source) {
   if (map->numOccupied() == 0) throw FrameError("empty", source + ": no valid points");
   use(std::move(map), time, final);

@@ -56,6 +56,8 @@ class CloudFrames {
   ///         whose every point was the arm's gives an empty map: the world in view is empty.
   FrameUpdate addPoints(PointCloud& cloud, const Eigen::Isometry3d& X_WC, const KinematicsData& arm, double time,
                         bool final, const std::string& source);
+  /// A frame in which the sensor saw nothing (a camera whose rays all missed): an empty map.
+  void addNothing(double time, bool final);
   /// One frame that is a map already (a .bt/.ot file): nothing to filter.
   /// @throws FrameError("empty") for a map with no occupied voxel.
   void addMap(std::shared_ptr<OccupancyMap> map, double time, bool final, const std::string& source);
