@@ -136,6 +136,35 @@ TEST(DepthCamera, OptionsOutsideTheRangeTableAreRefusedByName) {
   o = {};
   o.noise = std::nan("");
   refused(o, "DepthCameraOptions.noise: expected a finite number, got nan");
+  o = {};
+  o.position.y() = INFINITY;
+  refused(o, "DepthCameraOptions.position: expected finite coordinates, got (2, inf, 1)");
+  o = {};
+  o.rate = 0.0;
+  refused(o, "DepthCameraOptions.rate: expected a value in [0.001, 10000], got 0");
+}
+
+// Looking straight down or up (the view along the world's z, where "up" is the world's +x): a
+// rotation, and the rays go where it looks.
+TEST(DepthCamera, LookingStraightDownIsAPose) {
+  for (const double dz : {-1.0, 1.0}) {
+    DepthCameraOptions o;
+    o.position = Eigen::Vector3d(0.0, 0.0, 1.0);
+    o.look_at = Eigen::Vector3d(0.0, 0.0, 1.0 + dz);
+    const Eigen::Isometry3d X = o.pose();
+    EXPECT_TRUE(X.matrix().allFinite());
+    EXPECT_NEAR((X.linear().transpose() * X.linear() - Eigen::Matrix3d::Identity()).norm(), 0.0, 1e-12);
+    EXPECT_NEAR(X.linear().determinant(), 1.0, 1e-12);
+    EXPECT_NEAR(X.linear().col(0).z(), dz, 1e-12);
+  }
+  const MujocoScene scene = forwarded("<mujoco><worldbody><geom type='plane' size='2 2 0.1'/></worldbody></mujoco>");
+  DepthCameraOptions o;
+  o.position = Eigen::Vector3d(0.3, -0.2, 1.0);
+  o.look_at = Eigen::Vector3d(0.3, -0.2, 0.0);
+  DepthCamera camera(o);
+  std::vector<Eigen::Vector3f> points;
+  EXPECT_EQ(camera.capture(scene, 0.0, points), 160u * 120u) << "every ray meets the floor";
+  for (const Eigen::Vector3f& p : points) EXPECT_NEAR(p.z(), 0.0, 1e-6);
 }
 
 // irk7's collision primitives as static MuJoCo geoms at the link poses of q, and a sphere beside it.

@@ -310,6 +310,15 @@ TEST(ReplayCommand, TheSelfFilterRemovesTheArmsOwnPointsAndCountsThem) {
   EXPECT_EQ(filtered["replay"]["self_filter"]["points_removed_per_frame"], nlohmann::json::array({on_arm}));
   EXPECT_TRUE(filtered["methods"]["irk"]["min_clearance"].is_null())
       << "the far point only, out of reach: " << filtered["methods"]["irk"]["min_clearance"];
+  // A frame of the arm alone: every point removed gives an empty map (nothing else was in view), not a fault.
+  std::string arm_only = frame.str();
+  arm_only.erase(arm_only.rfind("1.5 1.5 1.5"));
+  tmp.write("clouds/f0.xyz", arm_only);
+  const nlohmann::json alone = run({"--self-filter", "0.03"}, "alone");
+  EXPECT_EQ(alone["replay"]["self_filter"]["points_removed_per_frame"], nlohmann::json::array({on_arm}));
+  EXPECT_TRUE(alone["replay"]["faults"].empty()) << alone["replay"]["faults"].dump();
+  EXPECT_EQ(alone["replay"]["loads"].get<int>(), 1);
+  tmp.write("clouds/f0.xyz", frame.str());
   const nlohmann::json unfiltered = run({}, "off");
   EXPECT_TRUE(unfiltered["replay"]["self_filter"].is_null());
   EXPECT_LT(unfiltered["methods"]["irk"]["min_clearance"].get<double>(), 0.03) << "the arm's own points";
