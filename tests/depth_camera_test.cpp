@@ -284,6 +284,22 @@ TEST(DepthCamera, CameraWitnessesMeasureTheArmAgainstWhatTheCameraSees) {
   EXPECT_EQ(frames.map()->numOccupied(), 0u);
 }
 
+// After the first frame a capture allocates nothing (its points are written into the memory of the
+// first), noise and all.
+TEST(DepthCamera, ACaptureAfterTheFirstAllocatesNothing) {
+  IRK_REQUIRE_ALLOCATION_COUNTER();
+  const MujocoScene scene = forwarded(kScene);
+  DepthCameraOptions o = lookingAlongX();
+  o.noise = 0.001;
+  DepthCamera camera(o);
+  std::vector<Eigen::Vector3f> points;
+  camera.capture(scene, 0.0, points);
+  test::beginCountingAllocations();
+  const std::size_t n = camera.capture(scene, 1.0 / 30.0, points);
+  EXPECT_EQ(test::endCountingAllocations(), 0);
+  EXPECT_GT(n, 0u);
+}
+
 // The cost of a frame (printed; not asserted): a table of spheres, boxes and capsules.
 TEST(DepthCamera, CostOfAFrame) {
   std::ostringstream xml;
