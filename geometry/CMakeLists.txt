@@ -19,6 +19,7 @@ add_library(irk_geometry SHARED
   src/obstacles.cpp
   src/closest_points.cpp
   src/voxel_index.cpp
+  src/voxel_tree.cpp
   src/hull_distance.cpp
   src/fcl_bridge.cpp
   src/srdf.cpp

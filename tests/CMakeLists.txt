@@ -26,7 +26,7 @@ include(GoogleTest)
 # sanitizer build of scripts/run-tests.sh runs those and the "fuzz" tests); the others "apps".
 set(IRK_CORE_TESTS rotation_test model_test kinematics_test qp_test otmm_test vpcm_test task_test
     limits_test controller_test sim_test paper_examples_test point_cloud_test proximity_test
-    closest_points_test voxel_index_test fcl_bridge_test proximity_witness_test link_mesh_test
+    closest_points_test voxel_index_test voxel_tree_test fcl_bridge_test proximity_witness_test link_mesh_test
     proximity_cloud_test link_shapes_test)
 function(irk_add_test name)
   add_executable(${name} ${name}.cpp)
@@ -100,7 +100,7 @@ irk_add_test(proximity_witness_test irk::geometry)
 target_include_directories(proximity_witness_test PRIVATE ${PROJECT_SOURCE_DIR}/geometry/src)
 # The geometry kernels, tested directly through their internal headers (geometry/src).
 find_package(fcl REQUIRED)
-foreach(kernel closest_points voxel_index fcl_bridge)
+foreach(kernel closest_points voxel_index voxel_tree fcl_bridge)
   irk_add_test(${kernel}_test irk::geometry)
   target_include_directories(${kernel}_test PRIVATE ${PROJECT_SOURCE_DIR}/geometry/src)
 endforeach()

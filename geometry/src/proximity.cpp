@@ -11,6 +11,7 @@
 #include "irk/geometry/self_pairs.hpp"
 #include "hull_distance.hpp"
 #include "voxel_index.hpp"
+#include "voxel_tree.hpp"
 #include "witness_ids.hpp"
 
 // The build step, the broad phase and the dispatch of the distance queries. The kernels live in
@@ -87,7 +88,9 @@ struct Proximity::Impl {
   std::vector<LinkCapsule> capsules;
   std::vector<WorldCapsule> world;
   std::vector<std::pair<int, int>> self_pairs;  // indices into capsules
-  std::vector<VoxelIndex> indices;              // per obstacle (clouds only)
+  std::vector<VoxelIndex> indices;              // per obstacle (clouds, CloudQuery::kVoxelIndex)
+  std::vector<VoxelTree> trees;                 // per obstacle (clouds, CloudQuery::kVoxelTree)
+  std::vector<double> resolutions;              // per obstacle (clouds): the voxel size
   std::vector<std::shared_ptr<fcl::CollisionGeometryd>> fcl_shapes;  // per obstacle
   std::vector<std::shared_ptr<fcl::CollisionGeometryd>> fcl_capsules;  // per link capsule
   std::vector<std::shared_ptr<fcl::CollisionGeometryd>> fcl_axes;      // per link capsule: its axis (radius 0)
@@ -134,6 +137,8 @@ struct Proximity::Impl {
     }
     for (const Obstacle& o : obstacles) o.validate();
     indices.resize(obstacles.size());
+    trees.resize(obstacles.size());
+    resolutions.resize(obstacles.size());
     fcl_shapes.resize(obstacles.size());
     bounds.resize(obstacles.size());
     for (std::size_t k = 0; k < obstacles.size(); ++k) {
@@ -228,7 +233,9 @@ struct Proximity::Impl {
         break;
       case ObstacleShape::kPointCloud:
         bound = kInf;
-        indices[k].build(*o.cloud);
+        resolutions[k] = o.cloud->resolution();
+        if (options.cloud_query == CloudQuery::kVoxelIndex) indices[k].build(*o.cloud);
+        if (options.cloud_query == CloudQuery::kVoxelTree) trees[k].build(*o.cloud);
         break;
     }
     fcl_shapes[k] = obstacleGeometry(o);
@@ -292,19 +299,32 @@ struct Proximity::Impl {
     return ok;
   }
 
-  // The section witnesses of link capsule i against the cloud of obstacle k (voxel index).
+  // The section witnesses of link capsule i against the cloud of obstacle k (voxel tree, or index).
+  int cloudSections(int i, int k, SectionWitness* found) {
+    const WorldCapsule& c = world[i];
+    const ObstacleState& state = states[k];
+    const double reach = options.query_distance;
+    const int sections = options.cloud_sections;
+    const double thinning = options.cloud_thinning >= 0 ? options.cloud_thinning : 2.0 * resolutions[k];
+    int& visited = stats.voxels_visited;
+    if (options.cloud_query == CloudQuery::kVoxelTree) {
+      return hulls.empty() ? querySections(trees[k], c.a, c.b, c.radius, state.X, reach, sections, thinning, found, visited)
+                           : querySectionsHull(trees[k], hulls[i], link_poses[i], c.a, c.b, c.radius, state.X, reach,
+                                               sections, thinning, found, visited);
+    }
+    return hulls.empty() ? querySections(indices[k], c.a, c.b, c.radius, state.X, reach, sections, thinning, found, visited)
+                         : querySectionsHull(indices[k], hulls[i], link_poses[i], c.a, c.b, c.radius, state.X, reach,
+                                             sections, thinning, found, visited);
+  }
+
+  // The section witnesses of link capsule i against the cloud of obstacle k.
   void cloudWitnesses(int i, int k, std::vector<Witness>& out) {
     const WorldCapsule& c = world[i];
     const ObstacleState& state = states[k];
-    const double thinning = options.cloud_thinning >= 0 ? options.cloud_thinning : 2.0 * indices[k].resolution;
     SectionWitness found[16];
     const bool hull = !hulls.empty();
-    const int n = hull ? querySectionsHull(indices[k], hulls[i], link_poses[i], c.a, c.b, c.radius, state.X,
-                                           options.query_distance, options.cloud_sections, thinning, found,
-                                           stats.voxels_visited)
-                       : querySections(indices[k], c.a, c.b, c.radius, state.X, options.query_distance,
-                                       options.cloud_sections, thinning, found, stats.voxels_visited);
-    const double half = 0.5 * indices[k].resolution;
+    const int n = cloudSections(i, k, found);
+    const double half = 0.5 * resolutions[k];
     for (int s = 0; s < n; ++s) {
       Witness w;
       w.link = capsules[i].link;
@@ -354,7 +374,7 @@ struct Proximity::Impl {
         w.link = capsules[i].link;
         w.pair_id = obstaclePairId(capsules[i].link, k, partSection(i, 0));
         bool ok = true;
-        if (!hulls.empty() && o.shape == ObstacleShape::kPointCloud && options.cloud_query == CloudQuery::kVoxelIndex) {
+        if (!hulls.empty() && o.shape == ObstacleShape::kPointCloud && options.cloud_query != CloudQuery::kFclOctree) {
           cloudWitnesses(static_cast<int>(i), static_cast<int>(k), out);
           continue;
         }
@@ -416,7 +436,7 @@ struct Proximity::Impl {
             break;
           }
           case ObstacleShape::kPointCloud:
-            if (options.cloud_query == CloudQuery::kVoxelIndex) {
+            if (options.cloud_query != CloudQuery::kFclOctree) {
               cloudWitnesses(static_cast<int>(i), static_cast<int>(k), out);
               continue;
             }

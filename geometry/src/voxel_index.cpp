@@ -1,5 +1,7 @@
 #include "voxel_index.hpp"
 
+#include "voxel_sections.hpp"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -11,13 +13,12 @@ namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 }  // namespace
 
-void VoxelIndex::build(const OccupancyMap& map) {
-  resolution = map.resolution();
-  cell = 4.0 * resolution;
-  const std::vector<Eigen::Vector3d> raw = map.occupiedCentres();
+std::vector<std::pair<std::array<int, 9>, int>> canonicalKeys(const std::vector<Eigen::Vector3d>& raw,
+                                                               double resolution) {
   // (block, cell, voxel) keys, sorted so that each block's cells and each cell's voxels are runs,
   // a cell's voxels by their coordinates: the order (which decides between equidistant voxels)
   // depends on the occupied set only, not on how the map's tree was pruned or read.
+  const double cell = 4.0 * resolution;
   std::vector<std::pair<std::array<int, 9>, int>> keyed;
   keyed.reserve(raw.size());
   auto floorDiv = [](int x, int d) { return x >= 0 ? x / d : -((-x + d - 1) / d); };
@@ -27,6 +28,14 @@ void VoxelIndex::build(const OccupancyMap& map) {
     keyed.push_back({{floorDiv(c.x(), 4), floorDiv(c.y(), 4), floorDiv(c.z(), 4), c.x(), c.y(), c.z(), v.x(), v.y(), v.z()}, i});
   }
   std::sort(keyed.begin(), keyed.end());
+  return keyed;
+}
+
+void VoxelIndex::build(const OccupancyMap& map) {
+  resolution = map.resolution();
+  cell = 4.0 * resolution;
+  const std::vector<Eigen::Vector3d> raw = map.occupiedCentres();
+  const std::vector<std::pair<std::array<int, 9>, int>> keyed = canonicalKeys(raw, resolution);
   xs.clear();
   ys.clear();
   zs.clear();
@@ -69,22 +78,17 @@ void VoxelIndex::build(const OccupancyMap& map) {
 
 namespace {
 
-// One section's nearest voxel so far: the voxel (cloud frame), the witness point on the link
-// (cloud frame) and their distance less the radii.
-struct Best {
-  double distance = kInf;
-  Eigen::Vector3d voxel, on_link;
-};
+using Best = SectionBest;
 
 // The traversal both queries share: cells bounded by their distance to the capsule a–b of radius
-// r (a lower bound for any shape inside it), nearest bands first; `measure(v, s, a, ab, best,
-// best_core2)` measures voxel v for section s, called only when v is nearer than the section's
-// best by the squared core distance (or as near and first in the index). `measure` may only lower
-// best[s].distance.
+// r (a lower bound for any shape inside it), nearest bands first; `measure(centre, core2, best,
+// best_core2)` (CapsuleMeasure, HullMeasure) measures a voxel for its section, called only when
+// it is nearer than the section's best by the squared core distance (or as near and first in the
+// index). `measure` may only lower best.distance.
 template <class Measure>
 int querySectionsWith(VoxelIndex& index, const Eigen::Vector3d& a_W, const Eigen::Vector3d& b_W, double radius,
                       const Eigen::Isometry3d& X, double reach, int sections, double thinning, SectionWitness* out,
-                      int& voxels_visited, Measure&& measure) {
+                      int& voxels_visited, const Measure& measure) {
   const Eigen::Isometry3d Xinv = X.inverse();
   const Eigen::Vector3d a = Xinv * a_W, b = Xinv * b_W;  // the capsule in the cloud's frame
   const double half = 0.5 * index.resolution;
@@ -94,11 +98,9 @@ int querySectionsWith(VoxelIndex& index, const Eigen::Vector3d& a_W, const Eigen
   const Eigen::Vector3d ab = b - a;
   const double len2 = ab.squaredNorm();
   const double inv_len2 = len2 > 0 ? 1.0 / len2 : 0.0;
-  const Eigen::Vector3f a_f = a.cast<float>(), ab_f = ab.cast<float>();
-  const float inv_len2_f = static_cast<float>(inv_len2);
-  const float sections_f = static_cast<float>(sections);
+  const AxisFloats axis(a, ab, sections);
   constexpr int kChunk = 64;  // a cell's 4×4×4 voxels
-  float core2_of[kChunk], u_of[kChunk];
+  float core2_of[kChunk];
   int section_of[kChunk];
   // Per section, the index of its voxel: of two at the same distance, the one first in the index
   // wins, whatever the order the cells are visited in.
@@ -177,41 +179,19 @@ int querySectionsWith(VoxelIndex& index, const Eigen::Vector3d& a_W, const Eigen
     voxels_visited += count;
     for (int first = 0; first < count; first += kChunk) {
       const int length = std::min(kChunk, count - first);
-      using Floats = Eigen::Map<const Eigen::ArrayXf>;
-      const Floats xs(index.xs.data() + begin + first, length), ys(index.ys.data() + begin + first, length),
-          zs(index.zs.data() + begin + first, length);
-      Eigen::Map<Eigen::ArrayXf> core2(core2_of, length), u(u_of, length);
-      u = (((xs - a_f.x()) * ab_f.x() + (ys - a_f.y()) * ab_f.y() + (zs - a_f.z()) * ab_f.z()) * inv_len2_f)
-              .max(0.0f)
-              .min(1.0f);
-      core2 = (xs - a_f.x() - u * ab_f.x()).square() + (ys - a_f.y() - u * ab_f.y()).square() +
-              (zs - a_f.z() - u * ab_f.z()).square();
-      Eigen::Map<Eigen::ArrayXi>(section_of, length) = (u * sections_f).cast<int>().min(sections - 1);
+      const int at = begin + first;
+      axisCore2(axis, index.xs.data() + at, index.ys.data() + at, index.zs.data() + at, length, sections, core2_of,
+                section_of);
       for (int v = 0; v < length; ++v) {
         const int s = section_of[v], voxel = begin + first + v;
         if (core2_of[v] < best_core2[s] || (core2_of[v] == best_core2[s] && voxel < best_voxel[s])) {
-          measure(voxel, s, core2_of[v], best[s], best_core2[s]);
+          measure(index.centre(voxel), core2_of[v], best[s], best_core2[s]);
           best_voxel[s] = voxel;
         }
       }
     }
   }
-  // Nearest section first; later sections whose voxel is close to a kept one are dropped.
-  int order[16];
-  for (int s = 0; s < sections; ++s) order[s] = s;
-  std::sort(order, order + sections, [&](int x, int y) { return best[x].distance < best[y].distance; });
-  Eigen::Vector3d kept[16];
-  int num_kept = 0;
-  for (int r = 0; r < sections; ++r) {
-    const Best& bs = best[order[r]];
-    if (bs.distance > reach) break;
-    bool near = false;
-    for (int j = 0; j < num_kept; ++j) near |= (kept[j] - bs.voxel).norm() < thinning;
-    if (near) continue;
-    out[num_kept] = {order[r], X * bs.on_link, X * bs.voxel, bs.distance};
-    kept[num_kept++] = bs.voxel;
-  }
-  return num_kept;
+  return keepSections(best, sections, reach, thinning, X, out);
 }
 
 }  // namespace
@@ -221,40 +201,16 @@ int querySections(VoxelIndex& index, const Eigen::Vector3d& a_W, const Eigen::Ve
                   int& voxels_visited) {
   const Eigen::Isometry3d Xinv = X.inverse();
   const Eigen::Vector3d a = Xinv * a_W, ab = Xinv * b_W - a;
-  const double len2 = ab.squaredNorm(), half = 0.5 * index.resolution;
-  return querySectionsWith(index, a_W, b_W, radius, X, reach, sections, thinning, out, voxels_visited,
-                           [&](int v, int, float core2, Best& best, float& best_core2) {
-                             // Recomputed in double for the witness.
-                             const Eigen::Vector3d p = index.centre(v).cast<double>();
-                             const double u = len2 > 0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
-                             const Eigen::Vector3d q = a + u * ab;
-                             best_core2 = core2;
-                             best.voxel = p;
-                             best.on_link = q;
-                             best.distance = (p - q).norm() - radius - half;
-                           });
+  const CapsuleMeasure measure(a, ab, radius, 0.5 * index.resolution);
+  return querySectionsWith(index, a_W, b_W, radius, X, reach, sections, thinning, out, voxels_visited, measure);
 }
 
 int querySectionsHull(VoxelIndex& index, const HullDistance& hull, const Eigen::Isometry3d& X_link,
                       const Eigen::Vector3d& a_W, const Eigen::Vector3d& b_W, double radius, const Eigen::Isometry3d& X,
                       double reach, int sections, double thinning, SectionWitness* out, int& voxels_visited) {
   // Voxel centres to the link frame: X_link⁻¹ X.
-  const Eigen::Isometry3d to_link = X_link.inverse() * X;
-  const double half = 0.5 * index.resolution;
-  return querySectionsWith(index, a_W, b_W, radius, X, reach, sections, thinning, out, voxels_visited,
-                           [&](int v, int, float core2, Best& best, float&) {
-                             // The capsule contains the hull: its distance bounds the hull's below.
-                             const double lower = std::sqrt(static_cast<double>(core2)) - radius - half;
-                             if (lower >= best.distance) return;
-                             const Eigen::Vector3d p = to_link * index.centre(v).cast<double>();
-                             if (hull.boxLowerBound(p) - half >= best.distance) return;
-                             Eigen::Vector3d on_hull;
-                             const double d = hull.distance(p, best.distance + half, on_hull) - half;
-                             if (d >= best.distance) return;
-                             best.distance = d;
-                             best.voxel = index.centre(v).cast<double>();
-                             best.on_link = to_link.inverse() * on_hull;
-                           });
+  const HullMeasure measure(hull, X_link.inverse() * X, radius, 0.5 * index.resolution);
+  return querySectionsWith(index, a_W, b_W, radius, X, reach, sections, thinning, out, voxels_visited, measure);
 }
 
 }  // namespace irk::geometry::detail

@@ -335,7 +335,8 @@ void bindGeometry(py::module_& m) {
       .value("EXACT_MESHES", LinkGeometry::kExactMeshes);
   py::enum_<CloudQuery>(m, "CloudQuery")
       .value("VOXEL_INDEX", CloudQuery::kVoxelIndex)
-      .value("FCL_OCTREE", CloudQuery::kFclOctree);
+      .value("FCL_OCTREE", CloudQuery::kFclOctree)
+      .value("VOXEL_TREE", CloudQuery::kVoxelTree);
 
   optionsClass<ProximityOptions>(m, "ProximityOptions",
                                  "How the distance queries are made (default: one capsule per link, self-collision "

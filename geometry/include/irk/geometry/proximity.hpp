@@ -18,8 +18,9 @@ namespace irk::geometry {
 
 /// How a point cloud is queried.
 enum class CloudQuery {
-  kVoxelIndex,  ///< Hash grid over the occupied voxel centres, exact capsule distances (fast path).
+  kVoxelIndex,  ///< Blocks → cells → voxel centres, nearest first (the voxel tree's witnesses, slower).
   kFclOctree,   ///< FCL's capsule vs fcl::OcTree distance (the reference; slow).
+  kVoxelTree,   ///< A bounding-sphere tree over the voxel centres, exact capsule and hull distances (fast path).
 };
 
 /// What stands for a link in the queries.
@@ -50,7 +51,7 @@ struct ProximityOptions {
   /// Section witnesses whose voxels lie closer than this to a nearer one are dropped (m);
   /// < 0: two voxels; at most 1 m, finite.
   double cloud_thinning = -1.0;
-  CloudQuery cloud_query = CloudQuery::kVoxelIndex;
+  CloudQuery cloud_query = CloudQuery::kVoxelTree;
   /// Link pairs too: non-adjacent links (bodies more than one joint apart), less the disabled pairs.
   bool self_collision = true;
   /// Link pairs never checked (for example an SRDF's disable_collisions).

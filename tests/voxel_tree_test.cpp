@@ -1,0 +1,295 @@
+// The voxel tree of point-cloud obstacles: per section of a link part's axis, the voxel brute force
+// over every voxel picks (the same float kernel, ties to the first voxel of the index's order), with
+// the same witness points and distances as the voxel index, for capsules and convex hulls, on random
+// and real clouds; empty clouds, one voxel, an axis through a voxel, voxels beyond the reach.
+
+#include "voxel_tree.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <limits>
+#include <random>
+
+#include "irk/geometry/occupancy_map.hpp"
+#include "irk/geometry/point_cloud.hpp"
+#include "irk/geometry/shapes.hpp"
+#include "voxel_index.hpp"
+
+namespace irk::geometry::detail {
+
+std::vector<std::pair<std::array<int, 9>, int>> canonicalKeys(const std::vector<Eigen::Vector3d>& raw,
+                                                               double resolution);
+
+namespace {
+
+using Eigen::Isometry3d;
+using Eigen::Vector3d;
+
+OccupancyMap mapOf(const std::vector<Eigen::Vector3f>& points, double resolution = 0.02) {
+  OccupancyMapOptions options;
+  options.resolution = resolution;
+  options.mode = InsertMode::kOccupiedOnly;
+  OccupancyMap map(options);
+  PointCloud cloud;
+  cloud.points = points;
+  map.insert(cloud);
+  return map;
+}
+
+OccupancyMap randomMap(std::mt19937& rng, int points) {
+  std::uniform_real_distribution<float> u(-0.5f, 0.5f);
+  std::vector<Eigen::Vector3f> p;
+  for (int i = 0; i < points; ++i) p.emplace_back(u(rng), u(rng), 0.3f * u(rng));
+  return mapOf(p);
+}
+
+// Brute force over every voxel in the index's order: per section, the voxel of the least float
+// squared distance to the axis (the first of equals), measured as the structures measure it.
+template <class Measure>
+int bruteForce(const OccupancyMap& map, const Vector3d& a_W, const Vector3d& b_W, const Isometry3d& X, double reach,
+               int sections, double thinning, const Measure& measure, SectionWitness* out) {
+  const std::vector<Vector3d> raw = map.occupiedCentres();
+  const Isometry3d Xinv = X.inverse();
+  const Vector3d a = Xinv * a_W, ab = Xinv * b_W - a;
+  const AxisFloats axis(a, ab, sections);
+  SectionBest best[16];
+  float best_core2[16];
+  std::fill(best_core2, best_core2 + 16, std::numeric_limits<float>::infinity());
+  for (const auto& key : canonicalKeys(raw, map.resolution())) {
+    const Eigen::Vector3f c = raw[static_cast<std::size_t>(key.second)].cast<float>();
+    float core2;
+    int section;
+    axisCore2(axis, &c.x(), &c.y(), &c.z(), 1, sections, &core2, &section);
+    if (core2 < best_core2[section]) measure(c, core2, best[section], best_core2[section]);
+  }
+  return keepSections(best, sections, reach, thinning, X, out);
+}
+
+void expectSame(const SectionWitness* x, int nx, const SectionWitness* y, int ny, double tolerance,
+                const std::string& what) {
+  ASSERT_EQ(nx, ny) << what;
+  for (int k = 0; k < nx; ++k) {
+    EXPECT_EQ(x[k].section, y[k].section) << what << " witness " << k;
+    EXPECT_NEAR(x[k].distance, y[k].distance, tolerance) << what << " witness " << k;
+    EXPECT_LE((x[k].voxel_W - y[k].voxel_W).norm(), tolerance) << what << " witness " << k;
+    EXPECT_LE((x[k].on_link_W - y[k].on_link_W).norm(), tolerance) << what << " witness " << k;
+  }
+}
+
+Isometry3d randomPose(std::mt19937& rng) {
+  std::uniform_real_distribution<double> u(-0.8, 0.8);
+  Isometry3d X = Isometry3d::Identity();
+  X.linear() = Eigen::AngleAxisd(u(rng), Vector3d(u(rng), u(rng), 1.0).normalized()).toRotationMatrix();
+  X.translation() = Vector3d(u(rng), u(rng), u(rng)) * 0.2;
+  return X;
+}
+
+// Capsules of every kind (long, short, a point) at random poses against `map`: the tree's witnesses
+// are brute force's and the index's, to the last bit.
+void expectCapsulesAsBruteForce(const OccupancyMap& map, std::mt19937& rng, int trials, double spread,
+                                const Vector3d& centre, int least_found) {
+  VoxelTree tree;
+  tree.build(map);
+  VoxelIndex index;
+  index.build(map);
+  std::uniform_real_distribution<double> u(-spread, spread);
+  const double half = 0.5 * map.resolution();
+  int found = 0;
+  for (int trial = 0; trial < trials; ++trial) {
+    const Isometry3d X = trial % 2 ? randomPose(rng) : Isometry3d::Identity();
+    const Vector3d a = centre + Vector3d(u(rng), u(rng), u(rng));
+    const Vector3d b = trial % 7 == 0 ? a : Vector3d(a + 0.5 * Vector3d(u(rng), u(rng), u(rng)));
+    const double radius = trial % 3 == 0 ? 0.0 : 0.04, reach = trial % 5 == 0 ? 0.05 : 0.4;
+    for (const int sections : {1, 3, 16}) {
+      SectionWitness t[16], i[16], f[16];
+      int visited_tree = 0, visited_index = 0;
+      const int nt = querySections(tree, a, b, radius, X, reach, sections, 2 * map.resolution(), t, visited_tree);
+      const int ni = querySections(index, a, b, radius, X, reach, sections, 2 * map.resolution(), i, visited_index);
+      const Vector3d a_C = X.inverse() * a;
+      const int nf = bruteForce(map, a, b, X, reach, sections, 2 * map.resolution(),
+                                CapsuleMeasure(a_C, X.inverse() * b - a_C, radius, half), f);
+      const std::string what = "trial " + std::to_string(trial) + ", " + std::to_string(sections) + " sections";
+      expectSame(t, nt, f, nf, 0.0, what + " (brute force)");
+      expectSame(t, nt, i, ni, 0.0, what + " (index)");
+      EXPECT_LE(visited_tree, map.numOccupied());
+      found += nt;
+    }
+  }
+  EXPECT_GE(found, least_found);  // the comparison is not of empty answers
+}
+
+TEST(VoxelTree, CapsulesGetBruteForcesWitnessesOnRandomClouds) {
+  std::mt19937 rng(3);
+  for (const int points : {1, 7, 400, 5000}) {
+    expectCapsulesAsBruteForce(randomMap(rng, points), rng, 60, 0.6, Vector3d::Zero(), points < 100 ? 10 : 60);
+  }
+}
+
+// A regular grid and axes along it: many voxels at exactly the same distance; the first in the
+// index's order wins in every structure.
+TEST(VoxelTree, TiesOnAGridGoToTheFirstVoxelOfTheIndexOrder) {
+  std::vector<Eigen::Vector3f> points;
+  for (int i = 0; i < 30; ++i)
+    for (int j = 0; j < 30; ++j) points.emplace_back(-0.29f + 0.02f * i, -0.29f + 0.02f * j, 0.01f);
+  const OccupancyMap map = mapOf(points);
+  VoxelTree tree;
+  tree.build(map);
+  VoxelIndex index;
+  index.build(map);
+  int trials = 0;
+  for (const double y : {0.0, 0.02, -0.04}) {
+    for (const double z : {0.05, 0.2}) {
+      // Between two rows of voxel centres, parallel to the grid: two voxels at each distance.
+      const Vector3d a(-0.2, y, z), b(0.2, y, z);
+      for (const int sections : {1, 3, 4}) {
+        SectionWitness t[16], i[16], f[16];
+        int visited = 0;
+        const int nt = querySections(tree, a, b, 0.01, Isometry3d::Identity(), 0.4, sections, 0.0, t, visited);
+        const int ni = querySections(index, a, b, 0.01, Isometry3d::Identity(), 0.4, sections, 0.0, i, visited);
+        const int nf = bruteForce(map, a, b, Isometry3d::Identity(), 0.4, sections, 0.0,
+                                  CapsuleMeasure(a, b - a, 0.01, 0.01), f);
+        expectSame(t, nt, f, nf, 0.0, "grid tie");
+        expectSame(t, nt, i, ni, 0.0, "grid tie (index)");
+        ++trials;
+      }
+    }
+  }
+  EXPECT_EQ(trials, 18);
+}
+
+TEST(VoxelTree, AnEmptyCloudOneVoxelAnAxisThroughAVoxelAndVoxelsBeyondReach) {
+  SectionWitness out[16];
+  int visited = 0;
+  // Empty: no witness, nothing measured.
+  const OccupancyMap empty = mapOf({});
+  VoxelTree tree;
+  tree.build(empty);
+  EXPECT_TRUE(tree.nodes.empty());
+  EXPECT_EQ(querySections(tree, Vector3d::Zero(), Vector3d::UnitX(), 0.05, Isometry3d::Identity(), 0.4, 3, 0.04, out,
+                          visited),
+            0);
+  EXPECT_EQ(visited, 0);
+  // One voxel (centre 0.01 0.01 0.01): its distance, the witness on the axis.
+  tree.build(mapOf({{0.01f, 0.01f, 0.01f}}));
+  ASSERT_EQ(tree.size(), 1);
+  int n = querySections(tree, Vector3d(-0.1, 0.01, 0.11), Vector3d(0.1, 0.01, 0.11), 0.02, Isometry3d::Identity(), 0.4,
+                        3, 0.04, out, visited);
+  ASSERT_EQ(n, 1);
+  EXPECT_EQ(out[0].section, 1);
+  EXPECT_NEAR(out[0].distance, 0.1 - 0.02 - 0.01, 1e-7);
+  EXPECT_LT((out[0].on_link_W - Vector3d(0.01, 0.01, 0.11)).norm(), 1e-7);
+  EXPECT_LT((out[0].voxel_W - Vector3d(0.01, 0.01, 0.01)).norm(), 1e-7);
+  // The axis through the voxel's centre: inside by the capsule's radius and half a voxel.
+  n = querySections(tree, Vector3d(0.01, 0.01, -0.1), Vector3d(0.01, 0.01, 0.1), 0.02, Isometry3d::Identity(), 0.4, 3,
+                    0.04, out, visited);
+  ASSERT_EQ(n, 1);
+  EXPECT_NEAR(out[0].distance, -0.03, 1e-7);
+  // Beyond the reach: nothing, however many sections.
+  for (const int sections : {1, 3, 16}) {
+    EXPECT_EQ(querySections(tree, Vector3d(0.5, 0, 0), Vector3d(0.7, 0, 0), 0.02, Isometry3d::Identity(), 0.4, sections,
+                            0.04, out, visited),
+              0);
+  }
+}
+
+// A convex hull inside its capsule: the tree's section voxels and witness points on the hull are
+// brute force's (the hull's exact distance; equidistant voxels may come in another order, so the
+// distances are compared, and the points where the voxel is the same).
+TEST(VoxelTree, ConvexHullsGetBruteForcesWitnesses) {
+  std::mt19937 rng(5);
+  const OccupancyMap map = randomMap(rng, 3000);
+  VoxelTree tree;
+  tree.build(map);
+  VoxelIndex index;
+  index.build(map);
+  std::uniform_real_distribution<double> u(-0.5, 0.5);
+  int found = 0;
+  for (int trial = 0; trial < 80; ++trial) {
+    // A box of random sides along the capsule's axis (the link frame's z), the capsule about it.
+    const Vector3d half_sides(0.02 + 0.05 * std::abs(u(rng)), 0.02 + 0.05 * std::abs(u(rng)), 0.05 + 0.1 * std::abs(u(rng)));
+    std::vector<Vector3d> corners;
+    for (int c = 0; c < 8; ++c) {
+      corners.emplace_back(c & 1 ? half_sides.x() : -half_sides.x(), c & 2 ? half_sides.y() : -half_sides.y(),
+                           c & 4 ? half_sides.z() : -half_sides.z());
+    }
+    const HullDistance hull(convexHull(corners));
+    const Isometry3d X_link = randomPose(rng) * Eigen::Translation3d(u(rng), u(rng), 0.2 * u(rng));
+    const Vector3d a = X_link * Vector3d(0, 0, -half_sides.z()), b = X_link * Vector3d(0, 0, half_sides.z());
+    const double radius = half_sides.head<2>().norm() + 1e-9;
+    const Isometry3d X = trial % 2 ? randomPose(rng) : Isometry3d::Identity();
+    for (const int sections : {1, 3}) {
+      SectionWitness t[16], i[16], f[16];
+      int visited = 0;
+      const int nt = querySectionsHull(tree, hull, X_link, a, b, radius, X, 0.4, sections, 0.04, t, visited);
+      const int ni = querySectionsHull(index, hull, X_link, a, b, radius, X, 0.4, sections, 0.04, i, visited);
+      const int nf = bruteForce(map, a, b, X, 0.4, sections, 0.04,
+                                HullMeasure(hull, X_link.inverse() * X, radius, 0.5 * map.resolution()), f);
+      ASSERT_EQ(nt, nf) << trial;
+      ASSERT_EQ(nt, ni) << trial;
+      for (int k = 0; k < nt; ++k) {
+        EXPECT_NEAR(t[k].distance, f[k].distance, 1e-9) << trial;
+        EXPECT_NEAR(t[k].distance, i[k].distance, 1e-9) << trial;
+        if ((t[k].voxel_W - f[k].voxel_W).norm() < 1e-9) EXPECT_LT((t[k].on_link_W - f[k].on_link_W).norm(), 1e-9);
+        // The witness on the hull: the voxel's distance to it is the reported one plus half a voxel.
+        EXPECT_NEAR((t[k].on_link_W - t[k].voxel_W).norm(), std::abs(t[k].distance + 0.01), 1e-9) << trial;
+      }
+      found += nt;
+    }
+  }
+  EXPECT_GT(found, 40);
+}
+
+// The shared folder's real capture (a floor, a laptop and a box at 2 cm): the same as brute force.
+TEST(VoxelTree, CapsulesGetBruteForcesWitnessesOnARealCapture) {
+  const char* env = std::getenv("IRK_SHARED_DIR");
+  const std::string shared = env && *env ? env : IRK_SHARED_DIR_DEFAULT;
+  const std::string path = shared + "/pointclouds/pcl_grabber_sequence/frame_20121214T142255.814212.pcd";
+  if (!std::filesystem::exists(path)) GTEST_SKIP() << "no " << path;
+  const PointCloud cloud = readPcd(path);
+  OccupancyMapOptions options;
+  options.resolution = 0.02;
+  options.mode = InsertMode::kOccupiedOnly;
+  options.max_range = 3.0;
+  OccupancyMap map(options);
+  map.insert(cloud);
+  ASSERT_GT(map.numOccupied(), 3000u);
+  std::mt19937 rng(7);
+  expectCapsulesAsBruteForce(map, rng, 40, 0.4, Vector3d(0.0, 0.0, 1.1), 40);  // the camera frame: the scene ahead
+}
+
+// A large cloud: the tree holds every voxel once, in fewer than 4n / 16 nodes (median splits leave
+// 8 to 16 voxels a leaf), in at most 40 bytes a voxel with the query's scratch, and answers as brute
+// force.
+TEST(VoxelTree, ALargeCloudKeepsItsMemoryBoundAndItsAnswers) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<float> u(-1.0f, 1.0f);  // a 2 m cube of 2 cm voxels, one in ten occupied
+  std::vector<Eigen::Vector3f> points;
+  for (int i = 0; i < 110000; ++i) points.emplace_back(u(rng), u(rng), u(rng));
+  const OccupancyMap map = mapOf(points);
+  VoxelTree tree;
+  tree.build(map);
+  const int n = static_cast<int>(map.numOccupied());
+  ASSERT_GT(n, 90000);
+  EXPECT_EQ(tree.size(), n);
+  EXPECT_LT(static_cast<int>(tree.nodes.size()), 4 * n / VoxelTree::kLeaf);
+  const double bytes = static_cast<double>(tree.xs.size() + tree.ys.size() + tree.zs.size()) * sizeof(float) +
+                       static_cast<double>(tree.rank.size()) * sizeof(int) +
+                       static_cast<double>(tree.nodes.capacity()) * sizeof(VoxelTree::Node) +
+                       static_cast<double>(tree.heap.size()) * sizeof(VoxelTree::Bound);
+  EXPECT_LE(bytes, 40.0 * n);
+  std::vector<int> seen(static_cast<std::size_t>(n), 0);
+  for (int v = 0; v < n; ++v) ++seen[static_cast<std::size_t>(tree.rank[static_cast<std::size_t>(v)])];
+  EXPECT_TRUE(std::all_of(seen.begin(), seen.end(), [](int k) { return k == 1; }));
+  for (const VoxelTree::Node& node : tree.nodes) {
+    EXPECT_LE(node.end - node.begin, node.right < 0 ? VoxelTree::kLeaf : n);
+  }
+  expectCapsulesAsBruteForce(map, rng, 4, 0.5, Vector3d::Zero(), 4);
+}
+
+}  // namespace
+}  // namespace irk::geometry::detail
