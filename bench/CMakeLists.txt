@@ -15,6 +15,7 @@ find_package(octomap REQUIRED)
 add_executable(geometry_bench geometry_bench.cpp)
 # OctoMap directly too: its own ray casting is the reference of the frame update.
 target_include_directories(geometry_bench SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS})
+target_include_directories(geometry_bench PRIVATE ${PROJECT_SOURCE_DIR}/geometry/src)
 target_link_libraries(geometry_bench PRIVATE irk::geometry irk_reference benchmark::benchmark ${OCTOMAP_LIBRARIES})
 target_compile_definitions(geometry_bench PRIVATE
   IRK_PROJECT_DIR="${PROJECT_SOURCE_DIR}" IRK_SHARED_DIR_DEFAULT="${IRK_SHARED_DIR}")

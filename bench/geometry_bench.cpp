@@ -11,8 +11,10 @@
 #include <cstdlib>
 #include <filesystem>
 
-#include "scenes.hpp"
 #include "irk/geometry/proximity.hpp"
+#include "scenes.hpp"
+#include "voxel_index.hpp"
+#include "voxel_tree.hpp"
 
 namespace {
 
@@ -59,6 +61,13 @@ void BM_Cloud10k_VoxelIndex(benchmark::State& state) {
   state.counters["voxels"] = static_cast<double>(map->numOccupied());
   runProximity(state, {Obstacle::fromCloud("cloud", map, Motion::fixed(Eigen::Isometry3d::Identity()))},
                CloudQuery::kVoxelIndex);
+}
+
+void BM_Cloud10k_VoxelTree(benchmark::State& state) {
+  auto map = irk::reference::benchCloud(0.31f);  // the table top at the elbow: a harder scene
+  state.counters["voxels"] = static_cast<double>(map->numOccupied());
+  runProximity(state, {Obstacle::fromCloud("cloud", map, Motion::fixed(Eigen::Isometry3d::Identity()))},
+               CloudQuery::kVoxelTree);
 }
 
 void BM_Cloud10k_FclOctree(benchmark::State& state) {
@@ -156,26 +165,65 @@ void BM_FrameOctomapRays640x480(benchmark::State& state) {
   state.counters["only_octomap"] = static_cast<double>(only_theirs);
 }
 
-// The same two scenes with each kind of link shape (Arg: 0 capsule, 1 capsules, 2 convex, 3 mesh).
+// The same two scenes with each kind of link shape (Arg: 0 capsule, 1 capsules, 2 convex, 3 mesh),
+// the clouds through the voxel tree (second Arg 0) or the voxel index (1).
 LinkGeometry kindOf(std::int64_t arg) {
   return arg == 0 ? LinkGeometry::kCapsule : arg == 1 ? LinkGeometry::kCapsules : arg == 2 ? LinkGeometry::kConvex : LinkGeometry::kExactMeshes;
+}
+CloudQuery queryOf(std::int64_t arg) { return arg == 0 ? CloudQuery::kVoxelTree : CloudQuery::kVoxelIndex; }
+std::string labelOf(const benchmark::State& state) {
+  return std::string(to_string(kindOf(state.range(0)))) + (state.range(1) == 0 ? ", voxel tree" : ", voxel index");
 }
 void BM_LinkShapes_EightPrimitives(benchmark::State& state) {
   state.SetLabel(to_string(kindOf(state.range(0))));
   runProximity(state, irk::reference::benchPrimitives(), CloudQuery::kVoxelIndex, kindOf(state.range(0)));
 }
 void BM_LinkShapes_Cloud10k(benchmark::State& state) {
-  state.SetLabel(to_string(kindOf(state.range(0))));
+  state.SetLabel(labelOf(state));
   auto map = irk::reference::benchCloud(0.31f);
   runProximity(state, {Obstacle::fromCloud("cloud", map, Motion::fixed(Eigen::Isometry3d::Identity()))},
-               CloudQuery::kVoxelIndex, kindOf(state.range(0)));
+               queryOf(state.range(1)), kindOf(state.range(0)));
+}
+
+// The real capture: the shared folder's first 640×480 frame at 2 cm (occupied only), seen by the
+// camera of BM_FrameUpdate640x480 brought 0.8 m nearer, the arm within reach of its floor and boxes.
+void BM_LinkShapes_RealFrame(benchmark::State& state) {
+  PointCloud cloud;
+  if (!loadFrame(state, cloud)) return;
+  auto map = std::make_shared<OccupancyMap>(frameMapOptions(InsertMode::kOccupiedOnly));
+  Eigen::Isometry3d X_WC = cameraPose();
+  X_WC.translation().x() -= 0.8;
+  map->insert(cloud, X_WC);
+  state.SetLabel(labelOf(state));
+  state.counters["voxels"] = static_cast<double>(map->numOccupied());
+  runProximity(state, {Obstacle::fromCloud("frame", map, Motion::fixed(Eigen::Isometry3d::Identity()))},
+               queryOf(state.range(1)), kindOf(state.range(0)));
+}
+
+// Rebuilding each structure for a changed map of 10k voxels (Arg 0: the voxel tree, 1: the index).
+void BM_Rebuild10k(benchmark::State& state) {
+  const auto map = irk::reference::benchCloud(0.31f);
+  detail::VoxelTree tree;
+  detail::VoxelIndex index;
+  for (auto _ : state) {
+    if (state.range(0) == 0) {
+      tree.build(*map);
+    } else {
+      index.build(*map);
+    }
+  }
+  state.SetLabel(state.range(0) == 0 ? "voxel tree" : "voxel index");
+  state.counters["voxels"] = static_cast<double>(map->numOccupied());
 }
 
 BENCHMARK(BM_EightPrimitives);
 BENCHMARK(BM_LinkShapes_EightPrimitives)->DenseRange(0, 3)->Unit(benchmark::kMicrosecond);
 // The mesh kind measures clouds through FCL's octree (milliseconds): 0-2 only here.
-BENCHMARK(BM_LinkShapes_Cloud10k)->DenseRange(0, 2)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_LinkShapes_Cloud10k)->ArgsProduct({{0, 1, 2}, {0, 1}})->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_LinkShapes_RealFrame)->ArgsProduct({{0, 1, 2}, {0, 1}})->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Cloud10k_VoxelIndex);
+BENCHMARK(BM_Cloud10k_VoxelTree);
+BENCHMARK(BM_Rebuild10k)->DenseRange(0, 1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Cloud10k_FclOctree)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_FrameUpdate640x480)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_FrameOctomapRays640x480)->Unit(benchmark::kMillisecond);
