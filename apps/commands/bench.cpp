@@ -91,10 +91,18 @@ void runBench(const BenchArgs& args, std::ostream& out) {
   po.self_collision = false;
   geometry::Proximity primitives(model, reference::benchPrimitives(), po);
   const auto map = reference::benchCloud(0.05f);  // below the arm, which stays clear of it
-  geometry::Proximity cloud(model, {geometry::Obstacle::fromCloud("cloud", map, geometry::Motion::fixed(Eigen::Isometry3d::Identity()))}, po);
-  geometry::ProximityOptions fo = po;
-  fo.cloud_query = geometry::CloudQuery::kFclOctree;
-  geometry::Proximity fcl(model, {geometry::Obstacle::fromCloud("cloud", map, geometry::Motion::fixed(Eigen::Isometry3d::Identity()))}, fo);
+  // The cloud through each query and link shape (the voxel tree with capsules: the one of the step).
+  auto cloudProximity = [&](geometry::CloudQuery query, geometry::LinkGeometry shape) {
+    geometry::ProximityOptions o = po;
+    o.cloud_query = query;
+    o.link_geometry = shape;
+    return geometry::Proximity(model, {geometry::Obstacle::fromCloud("cloud", map, geometry::Motion::fixed(Eigen::Isometry3d::Identity()))}, o);
+  };
+  geometry::Proximity cloud = cloudProximity(geometry::CloudQuery::kVoxelTree, geometry::LinkGeometry::kCapsule);
+  geometry::Proximity index = cloudProximity(geometry::CloudQuery::kVoxelIndex, geometry::LinkGeometry::kCapsule);
+  geometry::Proximity convex_tree = cloudProximity(geometry::CloudQuery::kVoxelTree, geometry::LinkGeometry::kConvex);
+  geometry::Proximity convex_index = cloudProximity(geometry::CloudQuery::kVoxelIndex, geometry::LinkGeometry::kConvex);
+  geometry::Proximity fcl = cloudProximity(geometry::CloudQuery::kFclOctree, geometry::LinkGeometry::kCapsule);
 
   KinematicsData data(model);
   forwardKinematics(model, data, q);
@@ -119,10 +127,15 @@ void runBench(const BenchArgs& args, std::ostream& out) {
     witnesses.clear();
     primitives.compute(data, 0.0, witnesses);
   });
-  measure("proximity: 10k voxels, voxel index", [&] {
-    witnesses.clear();
-    cloud.compute(data, 0.0, witnesses);
-  });
+  for (auto [name, proximity] : {std::pair<const char*, geometry::Proximity*>{"proximity: 10k voxels, voxel tree", &cloud},
+                                 {"proximity: 10k voxels, voxel index", &index},
+                                 {"proximity: 10k voxels, convex, voxel tree", &convex_tree},
+                                 {"proximity: 10k voxels, convex, voxel index", &convex_index}}) {
+    measure(name, [&, proximity = proximity] {
+      witnesses.clear();
+      proximity->compute(data, 0.0, witnesses);
+    });
+  }
   measure("proximity: 10k voxels, FCL octree", [&] {
     witnesses.clear();
     fcl.compute(data, 0.0, witnesses);
@@ -180,7 +193,8 @@ void runBench(const BenchArgs& args, std::ostream& out) {
   const double step8 = ns["controller step, 8 primitives"];
   const double kdl_pinv = ns["KDL ChainIkSolverVel_pinv (unconstrained)"];
   const double kdl_wdls = ns["KDL ChainIkSolverVel_wdls (unconstrained)"];
-  const double fast = ns["proximity: 10k voxels, voxel index"], reference = ns["proximity: 10k voxels, FCL octree"];
+  const double fast = ns["proximity: 10k voxels, voxel tree"], reference = ns["proximity: 10k voxels, FCL octree"];
+  const double index_ns = ns["proximity: 10k voxels, voxel index"];
   if (args.json) {
     nlohmann::json j;
     j["robot"] = "irk7";
@@ -190,7 +204,8 @@ void runBench(const BenchArgs& args, std::ostream& out) {
     j["qp_status"] = qp_status;
     j["ratios"] = {{"step_8_primitives / kdl_pinv", step8 / kdl_pinv},
                    {"step_8_primitives / kdl_wdls", step8 / kdl_wdls},
-                   {"voxel_index / fcl_octree", fast / reference}};
+                   {"voxel_tree / fcl_octree", fast / reference},
+                   {"voxel_tree / voxel_index", fast / index_ns}};
     out << j.dump(2) << "\n";
     return;
   }
@@ -203,7 +218,8 @@ void runBench(const BenchArgs& args, std::ostream& out) {
       << "; hard-rung QP: " << qp_status << "\n";
   out << "  controller step / KDL pinv: " << fixed(step8 / kdl_pinv, 2) << "   / KDL wdls: "
       << fixed(step8 / kdl_wdls, 2) << "\n";
-  out << "  voxel index / FCL octree:   " << fixed(fast / reference, 4) << "\n";
+  out << "  voxel tree / FCL octree:    " << fixed(fast / reference, 4) << "   / voxel index: " << fixed(fast / index_ns, 2)
+      << "\n";
 }
 
 }  // namespace irk::apps
