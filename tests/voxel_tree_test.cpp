@@ -291,5 +291,17 @@ TEST(VoxelTree, ALargeCloudKeepsItsMemoryBoundAndItsAnswers) {
   expectCapsulesAsBruteForce(map, rng, 4, 0.5, Vector3d::Zero(), 4);
 }
 
+// Far from the map's origin (500 m: a float's step is 30 µm there) and on a line of voxels (boxes
+// flat in two directions): still brute force's voxels, to the bit.
+TEST(VoxelTree, FarFromTheOriginAndOnALineTheAnswersAreBruteForces) {
+  std::mt19937 rng(13);
+  std::uniform_real_distribution<float> u(-0.4f, 0.4f);
+  std::vector<Eigen::Vector3f> far, line;
+  for (int i = 0; i < 3000; ++i) far.emplace_back(500.0f + u(rng), -300.0f + u(rng), 200.0f + 0.2f * u(rng));
+  for (int i = 0; i < 40; ++i) line.emplace_back(-0.39f + 0.02f * i, 0.01f, 0.01f);
+  expectCapsulesAsBruteForce(mapOf(far), rng, 60, 0.5, Vector3d(500.0, -300.0, 200.0), 60);
+  expectCapsulesAsBruteForce(mapOf(line), rng, 60, 0.5, Vector3d::Zero(), 60);
+}
+
 }  // namespace
 }  // namespace irk::geometry::detail

@@ -340,7 +340,7 @@ void bindGeometry(py::module_& m) {
 
   optionsClass<ProximityOptions>(m, "ProximityOptions",
                                  "How the distance queries are made (default: one capsule per link, self-collision "
-                                 "on, the voxel index for clouds).")
+                                 "on, the voxel tree for clouds).")
       .def_readwrite("link_geometry", &ProximityOptions::link_geometry)
       .def_readwrite("max_capsules_per_link", &ProximityOptions::max_capsules_per_link)
       .def_readwrite("capsules_volume_ratio", &ProximityOptions::capsules_volume_ratio)
