@@ -97,9 +97,9 @@ void nearestSections(const VoxelTree& tree, const Eigen::Vector3d& a, const Eige
     const Eigen::Vector3d d = c - (a + std::clamp(u_c, 0.0, 1.0) * ab);
     const double norm = d.norm();
     if (!(norm > 0.0)) return 0.0;
-    const Eigen::Vector3d n = d / norm;
-    const double along = std::max(n.dot(a), n.dot(b));
-    return std::max(0.0, n.dot(c) - n.cwiseAbs().dot(e) - along);
+    // In terms of d, divided once (d / |d| is the direction).
+    const double along = std::max(d.dot(a), d.dot(b));
+    return std::max(0.0, (d.dot(c) - d.cwiseAbs().dot(e) - along) / norm);
   };
   // A node's lower bound (its box's distance to the capsule) and the sections it projects onto
   // (widened by a little, for the float kernel's rounding of u).
