@@ -10,6 +10,7 @@ add_library(irk_commands STATIC
   commands/run.cpp
   commands/replay.cpp
   commands/bench.cpp
+  commands/campaign.cpp
   commands/growth.cpp
   commands/tune.cpp
   commands/soak.cpp

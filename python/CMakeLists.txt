@@ -28,6 +28,7 @@ pybind11_add_module(irk_python MODULE NO_EXTRAS  # no LTO: the binding calls int
   src/bind_control.cpp
   src/bind_geometry.cpp
   src/bind_scenario.cpp
+  src/bind_chart.cpp
 )
 set(IRK_PYTHON_PACKAGE_DIR ${PROJECT_BINARY_DIR}/python/irk)
 set_target_properties(irk_python PROPERTIES
@@ -40,7 +41,8 @@ target_compile_options(irk_python PRIVATE -Wall -Wextra)
 
 # The pure-Python files, copied into the build tree's package; then the type stubs of the compiled
 # module, generated from its own signatures and docstrings (python/stubgen.py).
-set(IRK_PYTHON_FILES __init__.py py.typed)
+set(IRK_PYTHON_FILES __init__.py py.typed campaign/__init__.py campaign/__main__.py campaign/episode.py
+    campaign/report.py campaign/runner.py campaign/spec.py campaign/store.py)
 add_custom_target(irk_python_files
   COMMAND ${CMAKE_COMMAND} -E copy_directory ${CMAKE_CURRENT_SOURCE_DIR}/irk ${IRK_PYTHON_PACKAGE_DIR}
   COMMENT "irk Python package files")
@@ -56,8 +58,22 @@ if(IRK_INSTALL)
   set(IRK_PYTHON_INSTALL_DIR ${IRK_PYTHON_SITE_DIR}/irk)
   install(TARGETS irk_python LIBRARY DESTINATION ${IRK_PYTHON_INSTALL_DIR})
   list(TRANSFORM IRK_PYTHON_FILES PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/irk/ OUTPUT_VARIABLE IRK_PYTHON_SOURCES)
-  install(FILES ${IRK_PYTHON_SOURCES} DESTINATION ${IRK_PYTHON_INSTALL_DIR})
+  foreach(source ${IRK_PYTHON_SOURCES})
+    file(RELATIVE_PATH relative ${CMAKE_CURRENT_SOURCE_DIR}/irk ${source})
+    get_filename_component(subfolder ${relative} DIRECTORY)
+    install(FILES ${source} DESTINATION ${IRK_PYTHON_INSTALL_DIR}/${subfolder})
+  endforeach()
   install(FILES ${IRK_PYTHON_PACKAGE_DIR}/_irk.pyi DESTINATION ${IRK_PYTHON_INSTALL_DIR})
+endif()
+
+# `irk campaign` runs `python3 -m irk.campaign` with this Python, on the package installed beside it
+# or else on the build tree's.
+if(TARGET irk_commands)
+  target_compile_definitions(irk_commands PRIVATE IRK_PYTHON_EXECUTABLE="${Python_EXECUTABLE}"
+                             IRK_PYTHON_BUILD_DIR="${PROJECT_BINARY_DIR}/python")
+  if(IRK_INSTALL)
+    target_compile_definitions(irk_commands PRIVATE IRK_PYTHON_SITE_DIR="${IRK_PYTHON_SITE_DIR}")
+  endif()
 endif()
 
 if(IRK_BUILD_TESTS)

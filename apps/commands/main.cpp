@@ -11,6 +11,7 @@
 #include <thread>
 
 #include "bench.hpp"
+#include "campaign.hpp"
 #include "inspect.hpp"
 #include "interrupt.hpp"
 #include "number_options.hpp"
@@ -191,6 +192,12 @@ int main(int argc, char** argv) {
   bench_cmd->add_option("-o,--output", bench.output, "--growth: also write growth.json and two PNG charts here");
   bench_cmd->add_flag("--force", bench.force, "Replace an output folder that irk wrote (never anything else)");
 
+  CLI::App* campaign_cmd = app.add_subcommand(
+      "campaign", "Randomized episodes on a Dask cluster, results in SQLite: run, show, report (irk campaign --help)");
+  campaign_cmd->prefix_command();  // every word after `campaign` is the Python command's (docs/campaign.md)
+  campaign_cmd->set_help_flag();
+  campaign_cmd->allow_extras();
+
   // A text option given an empty value ("") would read as not given: each one refuses it.
   const CLI::Validator not_empty(
       [](std::string& value) { return value.empty() ? std::string("expected a value, got an empty one") : std::string(); },
@@ -214,6 +221,7 @@ int main(int argc, char** argv) {
   }
 
   try {
+    if (*campaign_cmd) irk::apps::runCampaign(campaign_cmd->remaining());
     if (*inspect_cmd) irk::apps::runInspect(inspect, std::cout);
     if (*run_cmd) irk::apps::runScenario(run, std::cout);
     if (*bench_cmd) {

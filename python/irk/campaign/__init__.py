@@ -1,0 +1,57 @@
+"""Campaigns: thousands of randomized episodes of irk and its baselines on a Dask cluster, their
+metrics in an SQLite database, a report of the failure rates (docs/campaign.md).
+
+    import irk.campaign
+    irk.campaign.run("data/campaigns/irk7_random.yaml", "irk7.db", workers=2)
+    irk.campaign.show("irk7.db", 17, "episode17.yaml")   # an ordinary scenario file: irk run replays it
+    irk.campaign.report("irk7.db", "report")
+"""
+
+from __future__ import annotations
+
+import os
+from typing import Optional
+
+from .. import InputError
+from . import episode, spec
+from .runner import run
+from .store import Store
+
+__all__ = ["run", "show", "report", "load"]
+
+load = spec.load
+SHOW_MARK = "# Episode "
+
+
+def campaign_of(store: Store) -> spec.Campaign:
+    """The campaign a database recorded, read again from its text (its paths as they were)."""
+    meta = store.meta()
+    return spec.load(meta["file"], meta["text"])
+
+
+def show(database: str, number: int, output: str, *, force: bool = False) -> str:
+    """Writes episode `number` of the database's campaign as a scenario file; returns its path."""
+    store = Store.reader(database)
+    try:
+        campaign = campaign_of(store)
+    finally:
+        store.close()
+    if not 0 <= number < campaign.total:
+        raise InputError(f"EPISODE: expected an episode in [0, {campaign.total - 1}] of campaign {campaign.name}, got {number}")
+    if os.path.exists(output):
+        with open(output, "rb") as f:
+            ours = f.read(len(SHOW_MARK)) == SHOW_MARK.encode()
+        if not (force and ours):
+            raise InputError(f"{output}: exists; " + ("--force replaces it" if ours else
+                             "irk campaign show did not write it, so it is never replaced"))
+    text = episode.text(campaign, number)
+    with open(output, "w") as f:
+        f.write(text)
+    return output
+
+
+def report(database: str, output: str, *, compare: Optional[str] = None, force: bool = False) -> str:
+    """Writes the database's report (index.html and its figures) into the folder output."""
+    from .report import write_report
+
+    return write_report(database, output, compare=compare, force=force)
