@@ -52,6 +52,6 @@ def show(database: str, number: int, output: str, *, force: bool = False) -> str
 
 def report(database: str, output: str, *, compare: Optional[str] = None, force: bool = False) -> str:
     """Writes the database's report (index.html and its figures) into the folder output."""
-    from .report import write_report
+    from .reporting import write_report
 
     return write_report(database, output, compare=compare, force=force)

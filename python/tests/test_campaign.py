@@ -1,0 +1,99 @@
+"""Campaign files: strict reading, the episodes' reproducibility, the database's refusals and the
+report's intervals (no cluster: the runs are in test_campaign_cluster.py)."""
+
+import json
+import os
+import sqlite3
+
+import pytest
+import yaml
+
+import irk
+from irk.campaign import episode, reporting, spec, store
+from campaign_support import campaign_file
+from conftest import run_cli
+
+
+def refusal(path, fragment):
+    with pytest.raises(irk.InputError) as e:
+        irk.campaign.load(path)
+    assert fragment in str(e.value), str(e.value)
+    return str(e.value)
+
+
+def test_unknown_and_duplicate_keys_are_refused_with_their_line(tmp_path):
+    good = campaign_file(tmp_path)
+    text = open(good).read()
+    bad = tmp_path / "bad.yaml"
+    bad.write_text(text.replace("episodes: 6", "episodes: 6\nepisode: 3"))
+    line = text.split("\n").index("episodes: 6") + 2
+    assert refusal(bad, "episode (line") == f"{bad}: episode (line {line}): unknown key (expected one of: " + \
+        ", ".join(spec.TOP_KEYS) + ")"
+    bad.write_text(text.replace("episodes: 6", "episodes: 6\nepisodes: 7"))
+    refusal(bad, f"{bad}: episodes (line {line}): given twice")
+    bad.write_text(text.replace("    hold: 0.1", "    hold: 0.1\n    hld: 2"))
+    refusal(bad, "families[0].trajectory.hld (line")
+
+
+def test_a_scenario_value_is_checked_by_irks_reader_in_the_campaigns_words(tmp_path, cli):
+    text = open(campaign_file(tmp_path)).read().replace("sigma1: 0.1", "sigma1: -3")
+    bad = tmp_path / "bad.yaml"
+    bad.write_text(text)
+    line = next(i for i, l in enumerate(text.split("\n"), 1) if "sigma1: -3" in l)
+    code, out, err = run_cli(cli, "campaign", "run", bad, "-o", tmp_path / "db")
+    assert code == 2 and err.count("\n") == 1, err
+    assert err.startswith(f"irk: error: {bad}: controller.sigma1 (line {line}): expected a value in [1e-06, 10], got -3"), err
+    assert not (tmp_path / "db").exists()
+
+
+def test_an_episode_is_the_same_scenario_from_its_seed_every_time(tmp_path):
+    c = irk.campaign.load(campaign_file(tmp_path, episodes=4))
+    texts = [episode.text(c, e) for e in range(4)]
+    assert texts == [episode.text(irk.campaign.load(c.file), e) for e in range(4)]
+    assert len(set(texts)) == 4
+    shapes = {o["shape"] for e in range(4) for o in yaml.safe_load(texts[e]).get("obstacles", [])}
+    assert shapes  # obstacles are there, crossing the way
+    assert len({episode.seed_of(c, e) for e in range(4)}) == 4
+
+
+def test_foreign_and_corrupt_databases_are_refused_and_left_unchanged(tmp_path, cli):
+    file = campaign_file(tmp_path)
+    other = tmp_path / "other.sqlite"
+    with sqlite3.connect(other) as db:
+        db.execute("CREATE TABLE results(x)")
+    text = tmp_path / "notes.txt"
+    text.write_text("a user's notes\n" * 20)
+    empty = tmp_path / "empty.db"
+    empty.write_bytes(b"")
+    corrupt = tmp_path / "corrupt.db"
+    s = store.Store.writer(str(corrupt), {"digest": irk.campaign.load(file).digest, "name": "small", "file": file})
+    s.close()
+    raw = bytearray(corrupt.read_bytes())
+    raw[100:400] = os.urandom(300)  # the first page's b-tree, after the header
+    corrupt.write_bytes(bytes(raw))
+    for path, why in ((other, "application_id is not irk's"), (text, "not an SQLite file"),
+                      (empty, "not an SQLite file"), (corrupt, "corrupt"), (file, "not an SQLite file")):
+        before = path.read_bytes() if hasattr(path, "read_bytes") else open(path, "rb").read()
+        for args in (("run", file, "-o", path), ("report", path, "-o", tmp_path / "rep"), ("show", path, "0", "-o", tmp_path / "e.yaml")):
+            code, out, err = run_cli(cli, "campaign", *args)
+            assert code == 2 and err.count("\n") == 1 and why in err, (path, args, err)
+            assert str(path) in err
+        assert open(path, "rb").read() == before, path
+    assert not (tmp_path / "rep").exists() and not (tmp_path / "e.yaml").exists()
+
+
+def test_a_database_of_another_campaign_is_refused(tmp_path):
+    file = campaign_file(tmp_path)
+    db = str(tmp_path / "c.db")
+    store.Store.writer(db, {"digest": "0" * 64, "name": "other", "file": "/elsewhere.yaml"}).close()
+    before = open(db, "rb").read()
+    with pytest.raises(irk.InputError, match="not this campaign file's text"):
+        store.Store.writer(db, {"digest": irk.campaign.load(file).digest})
+    assert open(db, "rb").read() == before
+
+
+def test_wilson_interval():
+    lo, hi = reporting.wilson(0, 10)
+    assert lo == 0.0 and abs(hi - 0.2775327998628899) < 1e-12
+    lo, hi = reporting.wilson(5, 10)
+    assert abs(lo - 0.2365930905) < 1e-9 and abs(hi - 0.7634069095) < 1e-9
