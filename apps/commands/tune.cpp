@@ -65,6 +65,13 @@ void tuneScenarios(const TuneArgs& args, std::ostream& out) {
       << "), objective "
       << fixed(result.initial_cost, 5) << " -> " << fixed(result.final_cost, 5) << "\n";
   printTable(result.rows, out);
+  out << "\nsafety: a constraint of the fit, not a term: " << result.unsafe_steps
+      << " step(s) rejected because a training run came closer than min(d_S, its own clearance) or went beyond a "
+         "limit more than with the scenario's own parameters\n";
+  if (!result.unsafe_held_out.empty()) {
+    out << "safety: held-out scenario " << result.unsafe_held_out
+        << " came closer or went further beyond a limit with the fitted set: the starting values are written\n";
+  }
   output.write(tuneFileText(result, options, output.target().filename().string()));
   out << "\nwrote " << output.target().string() << "\n";
 }

@@ -230,7 +230,8 @@ py::dict termsDict(const TuneTerms& t) {
                   "tracking_orientation"_a = t.tracking_orientation, "smoothness"_a = t.smoothness,
                   "clearance"_a = t.clearance, "modification"_a = t.modification, "position_rms"_a = t.position_rms,
                   "orientation_rms"_a = t.orientation_rms, "orientation_tracked"_a = t.orientation_tracked,
-                  "jerk_rms"_a = t.jerk_rms, "min_clearance"_a = t.min_clearance, "off_hard"_a = t.off_hard);
+                  "jerk_rms"_a = t.jerk_rms, "min_clearance"_a = t.min_clearance, "off_hard"_a = t.off_hard,
+                  "limit_excess"_a = t.limit_excess);
 }
 
 py::dict tune(const py::object& scenarios, const py::object& held_out, const std::string& params, int iterations,
@@ -275,7 +276,8 @@ py::dict tune(const py::object& scenarios, const py::object& held_out, const std
   return py::dict("parameters"_a = result.parameters, "start"_a = result.start, "fitted"_a = result.fitted,
                   "rows"_a = rows, "termination"_a = result.termination, "message"_a = result.message,
                   "iterations"_a = result.iterations, "objective_before"_a = result.initial_cost,
-                  "objective_after"_a = result.final_cost,
+                  "objective_after"_a = result.final_cost, "unsafe_steps"_a = result.unsafe_steps,
+                  "unsafe_held_out"_a = result.unsafe_held_out,
                   "file"_a = file ? py::object(py::str(file->target().string())) : py::object(py::none()));
 }
 

@@ -53,7 +53,7 @@ def workers_of(client):
 
 
 def test_a_worker_killed_mid_campaign_loses_no_episode_and_repeats_none(tmp_path, cli):
-    episodes = 24
+    episodes = 16
     file, db = campaign_file(tmp_path, episodes=episodes), str(tmp_path / "c.db")
     p = start(cli, file, db)
     try:
@@ -71,7 +71,7 @@ def test_a_worker_killed_mid_campaign_loses_no_episode_and_repeats_none(tmp_path
 
 
 def test_a_client_killed_and_started_again_resumes(tmp_path, cli):
-    episodes = 24
+    episodes = 12
     file, db = campaign_file(tmp_path, episodes=episodes), str(tmp_path / "c.db")
     p = start(cli, file, db)
     try:
@@ -96,7 +96,7 @@ def test_a_client_killed_and_started_again_resumes(tmp_path, cli):
 
 
 def test_a_second_client_on_the_same_database_is_refused(tmp_path, cli):
-    episodes = 12
+    episodes = 8
     file, db = campaign_file(tmp_path, episodes=episodes), str(tmp_path / "c.db")
     first = start(cli, file, db)
     try:

@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <limits>
 #include <memory>
 #include <mutex>
 #include <sstream>
@@ -93,9 +94,32 @@ TuneTerms runCase(const Case& c, const ParameterSet* values, const std::function
   t.min_clearance = m.min_clearance;
   t.orientation_tracked = c.orientation;
   t.off_hard = 1.0 - static_cast<double>(m.steps_per_rung[0]) / steps;
+  t.limit_excess = std::max({m.max_position_violation, m.max_velocity_ratio - 1.0, m.max_acceleration_ratio - 1.0,
+                             m.max_jerk_ratio - 1.0, 0.0});
   if (!std::isfinite(t.tracking_position)) t.tracking_position = 1e3;
   if (!std::isfinite(t.tracking_orientation)) t.tracking_orientation = 1e3;
   return t;
+}
+
+// The safety floor of a scenario, from its run with its own parameters: no closer than d_S, or than
+// that run came when it came closer; no further beyond a limit than that run went.
+struct SafetyFloor {
+  double clearance = -std::numeric_limits<double>::infinity();
+  double limit_excess = 0.0;
+};
+
+constexpr double kSafetySlack = 1e-9;  // m, and ratio: what two runs of the same values may differ by
+
+SafetyFloor safetyFloor(const Case& c, const TuneTerms& before) {
+  SafetyFloor f;
+  if (std::isfinite(before.min_clearance)) f.clearance = std::min(c.scenario.controller.vpcm.safety_distance, before.min_clearance);
+  f.limit_excess = before.limit_excess;
+  return f;
+}
+
+bool safeAgainst(const TuneTerms& t, const SafetyFloor& f) {
+  const bool clear = !(t.min_clearance < f.clearance - kSafetySlack);  // inf (nothing in reach) is clear
+  return clear && !(t.limit_excess > f.limit_excess + kSafetySlack);
 }
 
 void residualsOf(const TuneTerms& t, double* r) {
@@ -104,9 +128,10 @@ void residualsOf(const TuneTerms& t, double* r) {
 
 class SimulationCost : public ceres::CostFunction {
  public:
-  SimulationCost(std::vector<Case>& cases, const std::vector<Variable>& vars, const ParameterSet& start, int& evaluations,
-                 const std::function<bool()>& cancelled, int jobs)
-      : cases_(cases), vars_(vars), start_(start), evaluations_(evaluations), cancelled_(cancelled), jobs_(jobs) {
+  SimulationCost(std::vector<Case>& cases, const std::vector<SafetyFloor>& floors, const std::vector<Variable>& vars,
+                 const ParameterSet& start, int& evaluations, int& unsafe, const std::function<bool()>& cancelled, int jobs)
+      : cases_(cases), floors_(floors), vars_(vars), start_(start), evaluations_(evaluations), unsafe_(unsafe),
+        cancelled_(cancelled), jobs_(jobs) {
     mutable_parameter_block_sizes()->push_back(static_cast<int>(vars.size()));
     set_num_residuals(5 * static_cast<int>(cases.size()));
   }
@@ -126,15 +151,25 @@ class SimulationCost : public ceres::CostFunction {
       points.push_back(z), points.back()[u] = down[u];
     }
     std::vector<std::vector<double>> values(points.size(), std::vector<double>(static_cast<std::size_t>(n)));
+    std::vector<char> safe(cases_.size(), 1);  // per training scenario, the run at z (point 0) against its floor
     std::vector<ParameterSet> sets;
     for (const std::vector<double>& p : points) sets.push_back(toParameters(vars_, p.data(), start_));
     const std::size_t cases = cases_.size();
     detail::parallelFor(points.size() * cases, jobs_, [&](std::size_t task, std::size_t job) {
       const std::size_t point = task / cases, c = task % cases;
-      residualsOf(runCase(cases_[c], &sets[point], cancelled_, job), values[point].data() + 5 * c);
+      const TuneTerms t = runCase(cases_[c], &sets[point], cancelled_, job);
+      residualsOf(t, values[point].data() + 5 * c);
+      if (point == 0) safe[c] = safeAgainst(t, floors_[c]);
     }, [&] { return stopped(); });
     evaluations_ += static_cast<int>(points.size());
     if (stopped()) return false;
+    // The safety constraint: a point whose runs are less safe than the scenarios' own parameters'
+    // fails to evaluate, which Ceres takes as a rejected step (it shrinks the trust region). The
+    // start passes by construction (its runs are the floors'), so the fit never starts from a failure.
+    if (std::find(safe.begin(), safe.end(), 0) != safe.end()) {
+      ++unsafe_;
+      return false;
+    }
     std::copy(values[0].begin(), values[0].end(), residuals);
     for (int j = 0; jacobian && j < k; ++j) {
       const auto u = static_cast<std::size_t>(j);
@@ -150,9 +185,11 @@ class SimulationCost : public ceres::CostFunction {
  private:
   bool stopped() const { return cancelled_ && cancelled_(); }
   std::vector<Case>& cases_;
+  const std::vector<SafetyFloor>& floors_;
   const std::vector<Variable>& vars_;
   const ParameterSet& start_;
   int& evaluations_;
+  int& unsafe_;
   const std::function<bool()>& cancelled_;
   int jobs_;
 };
@@ -239,6 +276,14 @@ void buildGeometry(Case& c, double sigma2_max, int jobs) {
   c.proximity.clear();
   for (int j = 0; j < jobs; ++j) {
     c.proximity.push_back(std::make_unique<geometry::Proximity>(*c.scenario.model, c.scenario.obstacles, po));
+  }
+}
+
+// The "after" runs: every scenario with the fitted values.
+void runAfter(std::vector<Case>& train, std::vector<Case>& held, const TuneHooks& hooks, TuneResult& result) {
+  std::size_t k = 0;
+  for (auto* set : {&train, &held}) {
+    for (Case& c : *set) result.rows[k++].after = runCase(c, &result.fitted, hooks.cancelled);
   }
 }
 
@@ -364,9 +409,14 @@ TuneResult TunePlan::fit(const TuneHooks& hooks) {
     const double v = vars[i].name == "sigma1" ? start.at("sigma1") / start.at("sigma2") : start.at(vars[i].name);
     z[i] = vars[i].unit(v);
   }
+  const std::vector<double> z_start = z;
+  std::vector<SafetyFloor> floors;  // training rows come first in result.rows
+  for (std::size_t c = 0; c < train.size(); ++c) floors.push_back(safetyFloor(train[c], result.rows[c].before));
   int evaluations = 0;
   ceres::Problem problem;
-  problem.AddResidualBlock(new SimulationCost(train, vars, start, evaluations, hooks.cancelled, plan.options.jobs), nullptr, z.data());
+  problem.AddResidualBlock(new SimulationCost(train, floors, vars, start, evaluations, result.unsafe_steps,
+                                              hooks.cancelled, plan.options.jobs),
+                           nullptr, z.data());
   for (int i = 0; i < static_cast<int>(vars.size()); ++i) {
     problem.SetParameterLowerBound(z.data(), i, 0.0);
     problem.SetParameterUpperBound(z.data(), i, 1.0);
@@ -398,11 +448,22 @@ TuneResult TunePlan::fit(const TuneHooks& hooks) {
   result.final_cost = summary.final_cost;
 
   result.fitted = toParameters(vars, z.data(), start);
-  std::size_t k = 0;
-  for (auto* set : {&train, &held}) {
-    for (Case& c : *set) result.rows[k++].after = runCase(c, &result.fitted, hooks.cancelled);
+  runAfter(train, held, hooks, result);
+  if (cancelled()) {
+    result.interrupted = "after the fit";  // its "after" runs cut short
+    return result;
   }
-  if (cancelled()) result.interrupted = "after the fit";  // its "after" runs cut short
+  // A held-out run less safe than with its own parameters: the fitted set is no result there, and
+  // the start's values are kept (and run again, so that "after" shows what is written).
+  for (std::size_t k = train.size(); k < result.rows.size() && result.unsafe_held_out.empty(); ++k) {
+    const TuneRow& r = result.rows[k];
+    if (!safeAgainst(r.after, safetyFloor(held[k - train.size()], r.before))) result.unsafe_held_out = r.name;
+  }
+  if (!result.unsafe_held_out.empty()) {
+    result.fitted = toParameters(vars, z_start.data(), start);
+    runAfter(train, held, hooks, result);
+    if (cancelled()) result.interrupted = "after the fit";
+  }
   return result;
 }
 

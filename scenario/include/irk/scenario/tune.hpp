@@ -39,6 +39,9 @@ struct TuneTerms {
   double objective() const;
   // The metrics behind them, as measured.
   double position_rms = 0, orientation_rms = 0, jerk_rms = 0, min_clearance = 0, off_hard = 0;
+  /// How far the run went beyond a limit: the largest of the position violation (rad or m) and of
+  /// the velocity, acceleration and jerk ratios' excess over 1; 0 within every limit.
+  double limit_excess = 0;
   bool orientation_tracked = false;
 };
 
@@ -57,6 +60,12 @@ struct TuneResult {
   std::string message;                  ///< Ceres' word on it.
   int iterations = 0;
   double initial_cost = 0, final_cost = 0;
+  /// The safety constraint of the fit: a step whose training runs come closer than min(d_S, the
+  /// scenario's own clearance) or go beyond a limit more than the scenario's own parameters did is
+  /// rejected (Ceres shrinks its trust region). How many were, and, when a held-out run of the
+  /// fitted set breaks the same bound, which one: the start's values are then the result.
+  int unsafe_steps = 0;
+  std::string unsafe_held_out;
   /// `cancelled` stopped it: "before the fit", "during the fit" or "after the fit" (in the runs
   /// with the fitted values); nothing else is then valid.
   std::string interrupted;
