@@ -81,8 +81,10 @@ def _run(campaign, store, workers, scheduler, stream, out) -> Dict[str, float]:
     progress = Progress(campaign.total, len(done), stream)
     started = time.monotonic()
     written = 0
+    cluster_seconds = 0.0
     if todo:
         client, cluster = _client(workers, scheduler)
+        cluster_seconds = time.monotonic() - started
         try:
             window = campaign.batch * 2 + len(client.scheduler_info()["workers"])
             submit = lambda e: client.submit(episode_task, campaign.file, campaign.text, campaign.digest, e,
@@ -107,9 +109,12 @@ def _run(campaign, store, workers, scheduler, stream, out) -> Dict[str, float]:
                 cluster.close()
     seconds = time.monotonic() - started
     ran = len(todo)
+    running = seconds - cluster_seconds
     out.write(f"campaign {campaign.name}: {ran} episodes run ({len(done)} were in the database), "
-              f"{campaign.total} in all, {seconds:.1f} s, {ran / seconds if seconds > 0 else 0:.2f} episodes/s -> {store.path}\n")
-    return {"episodes": campaign.total, "ran": ran, "rows_written": written, "seconds": seconds}
+              f"{campaign.total} in all, {seconds:.1f} s ({cluster_seconds:.1f} s of them starting the cluster), "
+              f"{ran / running if running > 0 else 0:.2f} episodes/s -> {store.path}\n")
+    return {"episodes": campaign.total, "ran": ran, "rows_written": written, "seconds": seconds,
+            "cluster_seconds": cluster_seconds}
 
 
 def _commit(store: Store, batch, campaign, progress: Progress) -> int:
@@ -118,3 +123,15 @@ def _commit(store: Store, batch, campaign, progress: Progress) -> int:
     new = store.insert(batch, campaign.cells)
     progress.add(len({r["episode"] for r in batch}))
     return new
+
+
+def serial(file: str, count: Optional[int] = None) -> Dict[str, float]:
+    """The first count episodes of a campaign run one after another in this process, without Dask
+    or the database: the baseline of the Dask overhead per episode (README, Campaigns)."""
+    campaign = spec.load(file)
+    count = campaign.total if count is None else min(count, campaign.total)
+    started = time.monotonic()
+    for e in range(count):
+        episode.run(campaign, e)
+    seconds = time.monotonic() - started
+    return {"episodes": count, "seconds": seconds, "episodes_per_second": count / seconds}
