@@ -97,3 +97,23 @@ def test_wilson_interval():
     assert lo == 0.0 and abs(hi - 0.2775327998628899) < 1e-12
     lo, hi = reporting.wilson(5, 10)
     assert abs(lo - 0.2365930905) < 1e-9 and abs(hi - 0.7634069095) < 1e-9
+
+
+def test_the_commands_edges_get_one_line_and_exit_2(tmp_path, cli):
+    file = campaign_file(tmp_path)
+    folder = tmp_path / "a_folder"
+    folder.mkdir()
+    db = tmp_path / "made.db"
+    c = irk.campaign.load(file)
+    store.Store.writer(str(db), {"digest": c.digest, "name": c.name, "file": c.file, "text": c.text}).close()
+    for args, text in ((("run", file, "-o", tmp_path / "no" / "c.db"), "no such folder"),
+                       (("run", file, "-o", tmp_path / "c.db", "--workers", "0"), "--workers: expected a whole number in [1, 1024], got 0"),
+                       (("run", tmp_path, "-o", tmp_path / "c.db"), "cannot read the campaign file"),
+                       (("show", folder, "0", "-o", tmp_path / "e.yaml"), "cannot read the database"),
+                       (("show", db, "0", "-o", folder), "a folder; expected the scenario file to write"),
+                       (("show", db, "6", "-o", tmp_path / "e.yaml"), "EPISODE: expected an episode in [0, 5]"),
+                       (("run", file), "-o/--output"),
+                       (("frobnicate",), "invalid choice")):
+        code, out, err = run_cli(cli, "campaign", *args)
+        assert code == 2 and err.count("\n") == 1 and err.startswith("irk: error: ") and text in err, (args, err)
+    assert not (tmp_path / "c.db").exists()

@@ -38,6 +38,8 @@ def show(database: str, number: int, output: str, *, force: bool = False) -> str
         store.close()
     if not 0 <= number < campaign.total:
         raise InputError(f"EPISODE: expected an episode in [0, {campaign.total - 1}] of campaign {campaign.name}, got {number}")
+    if os.path.isdir(output):
+        raise InputError(f"{output}: a folder; expected the scenario file to write")
     if os.path.exists(output):
         with open(output, "rb") as f:
             ours = f.read(len(SHOW_MARK)) == SHOW_MARK.encode()
@@ -45,8 +47,11 @@ def show(database: str, number: int, output: str, *, force: bool = False) -> str
             raise InputError(f"{output}: exists; " + ("--force replaces it" if ours else
                              "irk campaign show did not write it, so it is never replaced"))
     text = episode.text(campaign, number)
-    with open(output, "w") as f:
-        f.write(text)
+    try:
+        with open(output, "w") as f:
+            f.write(text)
+    except OSError as e:
+        raise InputError(f"{output}: cannot write the scenario file ({e.strerror})") from None
     return output
 
 

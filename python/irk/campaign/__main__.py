@@ -62,6 +62,9 @@ def main(argv=None) -> int:
     except KeyboardInterrupt:
         sys.stderr.write("irk: interrupted: the batches committed are kept; the same command resumes\n")
         return 130
+    except Exception as e:  # a failure of the run, not of the input: one line, as the C++ commands say it
+        sys.stderr.write(f"irk: failed: {type(e).__name__}: {e}\n")
+        return 1
     return 0
 
 

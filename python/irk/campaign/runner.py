@@ -50,7 +50,10 @@ def _client(workers: Optional[int], scheduler: Optional[str]):
 
     logging.getLogger("distributed").setLevel(logging.ERROR)
     if scheduler:
-        return Client(scheduler), None
+        try:
+            return Client(scheduler, timeout=20), None
+        except (OSError, TimeoutError, ValueError) as e:
+            raise spec.InputError(f"--scheduler {scheduler}: no Dask scheduler answers there ({e})") from None
     cluster = LocalCluster(n_workers=workers or os.cpu_count() or 1, threads_per_worker=1, processes=True,
                            dashboard_address=None, silence_logs=logging.ERROR)
     return Client(cluster), cluster
@@ -65,10 +68,16 @@ def run(file: str, output: str, *, workers: Optional[int] = None, scheduler: Opt
     episode.check(campaign)
     meta = {"name": campaign.name, "file": campaign.file, "text": campaign.text, "digest": campaign.digest,
             "schema": "irk campaign 1"}
+    created = not os.path.exists(output)
     store = Store.writer(output, meta)
     try:
         return _run(campaign, store, workers, scheduler,
                     sys.stderr if (progress if progress is not None else sys.stderr.isatty()) else None, out)
+    except spec.InputError:
+        if created and not store.done():  # a scheduler that does not answer: the new, empty database goes
+            store.close()
+            os.unlink(output)
+        raise
     finally:
         store.close()
 

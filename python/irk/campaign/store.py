@@ -142,7 +142,10 @@ class Store:
             raise _refuse(self.path, f"a corrupt database ({ok})")
 
     def close(self) -> None:
+        if self.db is None:
+            return
         self.db.close()
+        self.db = None
         if self._lock is not None:
             os.close(self._lock)
             self._lock = None
