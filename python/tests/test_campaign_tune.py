@@ -15,3 +15,21 @@ def test_tune_never_ends_closer_than_the_safety_distance_or_the_start(project):
         assert after["min_clearance"] >= min(d_s, before["min_clearance"]) - 1e-6, (before, after)
         assert after["limit_excess"] <= before["limit_excess"] + 1e-9, (before, after)
     assert result["unsafe_steps"] >= 0 and result["unsafe_held_out"] == ""
+
+
+def test_tune_on_a_campaigns_episodes_reports_both_rates_and_keeps_the_bound(tmp_path):
+    import irk.campaign
+    from campaign_support import campaign_file
+
+    file = campaign_file(tmp_path, episodes=4)
+    out = tmp_path / "p.yaml"
+    result = irk.campaign.tune(file, str(out), train=2, held_out=1, iterations=1, progress=False)
+    assert open(out).read().startswith("# written by irk tune")
+    assert set(result["rates"]) == {"train", "held out"}
+    assert set(result["rates"]["train"]) == {"before", "after"}
+    d_s = 0.05
+    for row in result["rows"]:
+        safe = (row["after"]["min_clearance"] >= min(d_s, row["before"]["min_clearance"]) - 1e-6
+                and row["after"]["limit_excess"] <= row["before"]["limit_excess"] + 1e-9)
+        # a training run is always kept safe; a held-out one that is not makes the start's values the result
+        assert safe or (row["role"] == "held out" and result["unsafe_held_out"] == row["scenario"]), row

@@ -17,7 +17,7 @@ from . import episode, spec
 from .runner import run
 from .store import Store
 
-__all__ = ["run", "show", "report", "load"]
+__all__ = ["run", "show", "report", "load", "tune"]
 
 load = spec.load
 SHOW_MARK = "# Episode "
@@ -53,6 +53,13 @@ def show(database: str, number: int, output: str, *, force: bool = False) -> str
     except OSError as e:
         raise InputError(f"{output}: cannot write the scenario file ({e.strerror})") from None
     return output
+
+
+def tune(file: str, output: str, **options):
+    """irk tune on the campaign's episodes (tuning.tune): training and held-out failure rates before and after."""
+    from .tuning import tune as tune_on_episodes
+
+    return tune_on_episodes(file, output, **options)
 
 
 def report(database: str, output: str, *, compare: Optional[str] = None, force: bool = False) -> str:

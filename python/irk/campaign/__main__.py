@@ -41,6 +41,14 @@ def _parser() -> argparse.ArgumentParser:
     t.add_argument("-o", "--output", required=True, help="The report folder")
     t.add_argument("--compare", help="A second database, reported beside the first")
     t.add_argument("--force", action="store_true", help="Replace a report folder irk campaign report wrote")
+    u = sub.add_parser("tune", help="irk tune on a campaign's episodes: training ones and held-out ones")
+    u.add_argument("file", help="The campaign file")
+    u.add_argument("-o", "--output", required=True, help="The parameter file to write (irk tune's)")
+    u.add_argument("--train", type=_whole, default=8, help="Training episodes: the campaign's first ones (default 8)")
+    u.add_argument("--held-out", type=_whole, default=8, help="Held-out episodes: the next ones (default 8)")
+    u.add_argument("--iterations", type=_whole, default=3, help="Ceres iterations at most (default 3)")
+    u.add_argument("--params", default="", help="Parameters a,b,... (default: every one that matters)")
+    u.add_argument("--force", action="store_true", help="Replace a parameter file irk tune wrote")
     return p
 
 
@@ -52,6 +60,11 @@ def main(argv=None) -> int:
         if args.command == "run":
             run(args.file, args.output, workers=args.workers, scheduler=args.scheduler,
                 progress=False if args.no_progress else None)
+        elif args.command == "tune":
+            from .tuning import tune
+
+            tune(args.file, args.output, train=args.train, held_out=args.held_out, iterations=args.iterations,
+                 params=args.params, force=args.force)
         elif args.command == "show":
             print(show(args.database, args.episode, args.output, force=args.force))
         else:

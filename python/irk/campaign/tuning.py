@@ -1,0 +1,76 @@
+"""irk campaign tune: irk tune fitted on a campaign's episodes (the first ones for training, the next
+ones held out), then the failure rates of irk on both, before and after, as the report counts them.
+The fit keeps irk tune's safety constraint: no training step comes closer than min(d_S, before) or
+further beyond a limit, and a held-out run that does makes the fit keep the starting values."""
+
+from __future__ import annotations
+
+import os
+import sys
+import tempfile
+from typing import Dict, List, Optional, TextIO
+
+import yaml
+
+from .. import InputError, Scenario, _irk
+from . import episode, spec
+from .reporting import FAILURES, Tally, failures
+
+
+def _episode_files(campaign: spec.Campaign, numbers: range, folder: str) -> List[str]:
+    """The episodes as scenario files of irk alone (the method the fit is for)."""
+    paths = []
+    for e in numbers:
+        s = episode.scenario(campaign, e)
+        s["methods"] = ["irk"]
+        path = os.path.join(folder, f"episode{e}.yaml")
+        with open(path, "w") as f:
+            f.write(f"# Episode {e} of campaign {campaign.name}, irk alone (irk campaign tune)\n")
+            yaml.safe_dump(s, f, sort_keys=False)
+        paths.append(path)
+    return paths
+
+
+def _tally(paths: List[str], params: Optional[str], tolerance: float) -> Tally:
+    tally = Tally()
+    for path in paths:
+        s = Scenario.load(path)
+        if params:
+            s.override(params=params)
+        metrics = s.run().summary["methods"]["irk"]
+        tally.add(failures(dict(metrics, safety_distance=s.simulation.safety_distance), tolerance))
+    return tally
+
+
+def tune(file: str, output: str, *, train: int = 8, held_out: int = 8, iterations: int = 3,
+         params: str = "", force: bool = False, progress: bool = True, out: TextIO = sys.stdout) -> Dict:
+    """Fits irk's parameters to the campaign's first `train` episodes, checks them on the next
+    `held_out`; writes the parameter file output (irk tune's). Returns irk.tune's result with the
+    failure rates before and after ("rates": role -> "before"/"after" -> failure -> rate)."""
+    campaign = spec.load(file)
+    for name, value, lo in (("--train", train, 1), ("--held-out", held_out, 0)):
+        if not lo <= value <= 10_000:
+            raise InputError(f"{name}: expected a whole number in [{lo}, 10000], got {value}")
+    if train + held_out > campaign.total:
+        raise InputError(f"--train {train} --held-out {held_out}: campaign {campaign.name} has {campaign.total} episodes")
+    episode.check(campaign)
+    with tempfile.TemporaryDirectory(prefix="irk-campaign-tune-") as folder:
+        training = _episode_files(campaign, range(train), folder)
+        held = _episode_files(campaign, range(train, train + held_out), folder)
+        result = _irk.tune(training, held_out=held or None, params=params, iterations=iterations, output=output,
+                           force=force, progress=progress)
+        tol = campaign.tracking_tolerance
+        rates = {role: {"before": _tally(paths, None, tol), "after": _tally(paths, output, tol)}
+                 for role, paths in (("train", training), ("held out", held)) if paths}
+    out.write(f"\nfailure rates of irk (clearance < d_S - 1 mm, a limit, tracking > {tol} m after settle, a reversal):\n")
+    for role, both in rates.items():
+        for when, t in both.items():
+            cells = "  ".join(f"{f} {100 * t.rate(f)[0]:.1f} % [{100 * t.rate(f)[1]:.1f}, {100 * t.rate(f)[2]:.1f}]"
+                              for f in FAILURES)
+            out.write(f"  {role:9s} {when:6s} ({t.n} episodes): {cells}\n")
+    out.write(f"safety: {result['unsafe_steps']} step(s) rejected for coming closer or beyond a limit"
+              + (f"; held-out {result['unsafe_held_out']} did with the fitted set: the starting values are written"
+                 if result["unsafe_held_out"] else "") + f"\nwrote {output}\n")
+    result["rates"] = {role: {when: {f: t.rate(f) for f in FAILURES} for when, t in both.items()}
+                       for role, both in rates.items()}
+    return result
