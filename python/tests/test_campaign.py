@@ -1,7 +1,6 @@
 """Campaign files: strict reading, the episodes' reproducibility, the database's refusals and the
 report's intervals (no cluster: the runs are in test_campaign_cluster.py)."""
 
-import json
 import os
 import sqlite3
 

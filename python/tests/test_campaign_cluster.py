@@ -6,7 +6,6 @@ import json
 import os
 import signal
 import sqlite3
-import time
 from collections import Counter
 
 import psutil
@@ -52,12 +51,23 @@ def workers_of(client):
     return [c for c in psutil.Process(client.pid).children(recursive=True) if "python" in c.name()]
 
 
-def test_a_worker_killed_mid_campaign_loses_no_episode_and_repeats_none(tmp_path, cli):
-    episodes = 16
+def midway(tmp_path, cli, episodes, committed):
+    """A campaign run started and seen with `committed` rows in its database, still running."""
     file, db = campaign_file(tmp_path, episodes=episodes), str(tmp_path / "c.db")
     p = start(cli, file, db)
     try:
-        wait_rows(db, len(METHODS), p)
+        wait_rows(db, committed, p)
+        assert p.poll() is None, "finished before the fault"
+    except BaseException:
+        kill_group(p)
+        raise
+    return file, db, p
+
+
+def test_a_worker_killed_mid_campaign_loses_no_episode_and_repeats_none(tmp_path, cli):
+    episodes = 16
+    file, db, p = midway(tmp_path, cli, episodes, len(METHODS))
+    try:
         workers = []
         while len(workers) < 2 and p.poll() is None:
             workers = workers_of(p)
@@ -72,11 +82,8 @@ def test_a_worker_killed_mid_campaign_loses_no_episode_and_repeats_none(tmp_path
 
 def test_a_client_killed_and_started_again_resumes(tmp_path, cli):
     episodes = 12
-    file, db = campaign_file(tmp_path, episodes=episodes), str(tmp_path / "c.db")
-    p = start(cli, file, db)
+    file, db, p = midway(tmp_path, cli, episodes, 2 * len(METHODS))
     try:
-        wait_rows(db, 2 * len(METHODS), p)
-        assert p.poll() is None, "finished before the kill"
         os.kill(p.pid, signal.SIGKILL)
     finally:
         kill_group(p)
@@ -97,11 +104,8 @@ def test_a_client_killed_and_started_again_resumes(tmp_path, cli):
 
 def test_a_second_client_on_the_same_database_is_refused(tmp_path, cli):
     episodes = 8
-    file, db = campaign_file(tmp_path, episodes=episodes), str(tmp_path / "c.db")
-    first = start(cli, file, db)
+    file, db, first = midway(tmp_path, cli, episodes, len(METHODS))
     try:
-        wait_rows(db, len(METHODS), first)
-        assert first.poll() is None, "finished before the second client"
         second = start(cli, file, db)
         out, err = second.communicate(timeout=120)
         kill_group(second)
