@@ -1,6 +1,7 @@
 """Campaign files: strict reading, the episodes' reproducibility, the database's refusals and the
 report's intervals (no cluster: the runs are in test_campaign_cluster.py)."""
 
+import json
 import os
 import sqlite3
 
@@ -116,3 +117,32 @@ def test_the_commands_edges_get_one_line_and_exit_2(tmp_path, cli):
         code, out, err = run_cli(cli, "campaign", *args)
         assert code == 2 and err.count("\n") == 1 and err.startswith("irk: error: ") and text in err, (args, err)
     assert not (tmp_path / "c.db").exists()
+
+
+def database_of(tmp_path, name, episodes):
+    """A database of the small campaign's first episodes, run here without a cluster."""
+    file = campaign_file(tmp_path, episodes=episodes)
+    c = irk.campaign.load(file)
+    db = str(tmp_path / name)
+    s = store.Store.writer(db, {"digest": c.digest, "name": c.name, "file": c.file, "text": c.text})
+    s.insert([row for e in range(episodes) for row in episode.run(c, e)], c.cells)
+    s.close()
+    return db
+
+
+def test_report_compare_and_a_folder_that_is_not_a_report(tmp_path, cli):
+    a = database_of(tmp_path, "a.db", 2)
+    mine = tmp_path / "mine"
+    mine.mkdir()
+    (mine / "notes.txt").write_text("mine")
+    code, out, err = run_cli(cli, "campaign", "report", a, "-o", mine, "--force")
+    assert code == 2 and "irk campaign report did not write it" in err and os.listdir(mine) == ["notes.txt"]
+    code, out, err = run_cli(cli, "campaign", "report", a, "-o", tmp_path / "r", "--compare", a)
+    assert code == 0, err
+    data = json.load(open(tmp_path / "r" / "report.json"))
+    assert data["a"]["rates"] == data["b"]["rates"] and {r["episodes"] for r in data["a"]["rates"]} == {2}
+    assert "A against B" in open(tmp_path / "r" / "index.html").read()
+    code, out, err = run_cli(cli, "campaign", "report", a, "-o", tmp_path / "r", "--force")
+    assert code == 0, err
+    assert sorted(os.listdir(tmp_path / "r")) == [".irk-campaign-report", "index.html", "irk7_clearance.png",
+                                                  "irk7_tracking.png", "report.json"]
