@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <random>
 
 #include "irk/errors.hpp"
@@ -203,6 +204,55 @@ TEST(JointBounds, AJerkLimitedJointAtFullSpeedTowardALimitStillStops) {
   }
   EXPECT_GT(peak, l.upper - 0.05);  // it did go close
   EXPECT_LE(std::abs(qddot_prev[0]), l.acceleration + 1e-9);
+}
+
+TEST(JointBounds, TheDefaultJerkShareLimitsTheChangeOfAccelerationOfJointsWithoutAJerkLimitOnly) {
+  // irk7 without jerk limits, and irk7 with a jerk limit on every joint; a random run near the
+  // limits, each step at a random corner of the box: with share ½, an acceleration changes by at
+  // most ½ γ q̈_max a step where the joint has no jerk limit, by its own q⃛_max Δt where it has one;
+  // share 0 is the box without a jerk limit.
+  const double dt = 0.001, own_jerk = 100.0;
+  for (const RobotModel& model : {test::loadIrk7(), irk7WithJerkLimits(own_jerk)}) {
+    const int m = model.numJoints();
+    JointBoundOptions o;
+    o.acceleration_factor = 0.8;
+    JointBounds bounds(m), without(m);
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<double> U(0.0, 1.0);
+    Eigen::VectorXd q(m), qdot_prev(m), qddot_prev = Eigen::VectorXd::Zero(m), qdot(m);
+    randomViableState(model, o, rng, q, qdot_prev);
+    qdot_prev *= 0.5;
+    double largest_change = 0.0;
+    for (int k = 0; k < 4000; ++k) {
+      computeJointBounds(model, o, dt, q, qdot_prev, qddot_prev, bounds, 0.5);
+      computeJointBounds(model, o, dt, q, qdot_prev, qddot_prev, without);  // share 0
+      ASSERT_TRUE(bounds.allInside()) << "step " << k;
+      for (int i = 0; i < m; ++i) {
+        // A joint's own jerk limit: the default changes nothing.
+        if (std::isfinite(model.joints()[i].limits.jerk)) {
+          ASSERT_EQ(bounds.lower[i], without.lower[i]);
+          ASSERT_EQ(bounds.upper[i], without.upper[i]);
+        }
+        const JointLimits& l = model.joints()[i].limits;
+        const double jerk = std::isfinite(l.jerk) ? l.jerk : 0.5 * o.acceleration_factor * l.acceleration / dt;
+        EXPECT_DOUBLE_EQ(effectiveJerk(l, o, dt, 0.5), jerk);
+        EXPECT_EQ(effectiveJerk(l, o, dt, 0.0), l.jerk);
+        qdot[i] = bounds.lower[i] + (U(rng) < 0.5 ? 0.0 : 1.0) * (bounds.upper[i] - bounds.lower[i]);
+        const double a = (qdot[i] - qdot_prev[i]) / dt;
+        ASSERT_LE(std::abs(a - qddot_prev[i]), jerk * dt * (1.0 + 1e-9)) << "step " << k << " joint " << i;
+        ASSERT_LE(std::abs(a), o.acceleration_factor * l.acceleration * (1.0 + 1e-9)) << "step " << k;
+        largest_change = std::max(largest_change, std::abs(a - qddot_prev[i]) / (jerk * dt));
+      }
+      qddot_prev = (qdot - qdot_prev) / dt;
+      q += dt * qdot;
+      qdot_prev = qdot;
+    }
+    EXPECT_GT(largest_change, 0.99);  // the corners reach the jerk bound
+  }
+  // Without an acceleration limit there is nothing to take a share of.
+  JointLimits free_joint;
+  free_joint.acceleration = std::numeric_limits<double>::infinity();
+  EXPECT_EQ(effectiveJerk(free_joint, JointBoundOptions{}, dt, 0.5), std::numeric_limits<double>::infinity());
 }
 
 TEST(JointBounds, AStartOutsideTheLimitsGetsAStatusAndAMotionBack) {

@@ -64,7 +64,9 @@ std::uint64_t digestWithoutTiming(const std::filesystem::path& csv) {
 // no longer depend on how OctoMap pruned the map), which moves irk7_shelf's irk run from step 1023
 // on, where one witness of the shelf is thinned away one step later (same clearance to 1 mm);
 // irk7_moving_sphere now starts on its circle (its initial_q put the tip 48 mm off it), which
-// changes every method's run of it.
+// changes every method's run of it; irk's default jerk limit (½ q̈_max/Δt on a joint without a jerk
+// limit of its own, docs/method.md) changes the method's CSVs (irk, irk_plain) of the three, whose
+// robots have acceleration limits and no jerk limits; the baselines' do not move.
 TEST(GoldenRuns, OutputsAreBitForBitThoseOfTheCodeBeforeTheRestructuringApartFromTiming) {
   namespace fs = std::filesystem;
 #if defined(__clang__)
@@ -74,11 +76,11 @@ TEST(GoldenRuns, OutputsAreBitForBitThoseOfTheCodeBeforeTheRestructuringApartFro
   fs::remove_all(dir);
   const std::map<std::string, std::map<std::string, std::uint64_t>> expected = {
       {"paper_example1",
-       {{"dls", 0x0a0920084f5b1b9cull}, {"irk", 0xc9533cb0e75f112eull}, {"irk_plain", 0x5835b252c117624bull},
+       {{"dls", 0x0a0920084f5b1b9cull}, {"irk", 0x1ccddc3c7a3cd3b0ull}, {"irk_plain", 0x0ed0c582de407f60ull},
         {"weighted_sum", 0x2165ad5b84e2be43ull}}},
       {"irk7_moving_sphere",
-       {{"dls", 0xb4d4a7b8879c5b30ull}, {"irk", 0xf2e7e238f752effaull}, {"irk_plain", 0xb9d7a9f9c3bbef8dull}}},
-      {"irk7_shelf", {{"irk", 0xa2d000c4cd35d3bbull}, {"irk_plain", 0x55c5584dbafbe979ull}}},
+       {{"dls", 0xb4d4a7b8879c5b30ull}, {"irk", 0xdc0d1d5b16609654ull}, {"irk_plain", 0x28145dcfe984d054ull}}},
+      {"irk7_shelf", {{"irk", 0x056038f029b3d14full}, {"irk_plain", 0x566a7ad0ec60182cull}}},
   };
   for (const auto& [name, methods] : expected) {
     const fs::path out = dir / name;

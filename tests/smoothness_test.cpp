@@ -1,6 +1,6 @@
-// Smooth commands on every shipped obstacle scenario: no acceleration reversal that neither a
-// position bound nor a safety row forced, and, with jerk limits, every command within them while
-// the safety distance and every other limit hold.
+// Smooth commands on every shipped obstacle scenario: no acceleration reversal with irk's default
+// jerk limit (none given in the files), and, with jerk limits, every command within them while the
+// safety distance and every other limit hold.
 
 #include <gtest/gtest.h>
 
@@ -70,11 +70,11 @@ void expectCountersMatchTheLog(const SimulationResult& run, const RobotModel& mo
   EXPECT_NEAR(m.jerk_max_after_settle, log.jerk_max_after_settle, 1e-9 * std::max(1.0, log.jerk_max_after_settle)) << what;
 }
 
-Metrics runIrk(const Scenario& s, const RobotModel& model) {
+Metrics runIrk(const Scenario& s, const RobotModel& model, const ControllerOptions& controller) {
   geometry::Proximity proximity(model, s.obstacles, s.proximity);
   const WitnessProvider witnesses = [&](double t, const RobotModel&, const KinematicsData& data,
                                         std::vector<Witness>& w) { proximity.compute(data, t, w); };
-  auto irk = makeController(model, "irk", s.controller, s.baseline);
+  auto irk = makeController(model, "irk", controller, s.baseline);
   SimulationOptions options = s.simulation;
   options.keep_log = true;
   const SimulationResult run = simulate(model, *irk, *s.trajectory, witnesses, s.initial_q, options);
@@ -82,26 +82,44 @@ Metrics runIrk(const Scenario& s, const RobotModel& model) {
   expectCountersMatchTheLog(run, model, options.dt, options.settle_time, s.name);
   return run.metrics;
 }
+Metrics runIrk(const Scenario& s, const RobotModel& model) { return runIrk(s, model, s.controller); }
 
-TEST(Smoothness, NoShippedObstacleScenarioHasAnAccelerationReversalNothingForced) {
+TEST(Smoothness, NoShippedObstacleScenarioHasAnAccelerationReversal) {
+  // A reversal: q̈ of two consecutive steps of opposite signs, both above 50 % of the limit. None
+  // of the files gives a jerk limit (the Panda's joint_limits.yaml has its own): irk's default one
+  // lets a joint's acceleration change by half its limit a step, so no step can reverse it. Before
+  // it, irk7_shelf had 14 and the table-top capture (shared_irk7_table_mug) 26, 9 of them
+  // unforced: a voxel of the mug that is the nearest of no section of a link for a few steps has
+  // no row, the arm accelerates toward it at the limit, and when its row is back the acceleration
+  // box cannot undo the approach in one step (docs/method.md, "Smooth commands and jerk limits").
   const std::vector<std::string> files = obstacleScenarios();
   ASSERT_GE(files.size(), 5u);
-  std::int64_t reversals = 0;  // some, so that the log's count was compared with something
   for (const std::string& file : files) {
     const Scenario s = readScenario(file);
+    ASSERT_TRUE(s.controller.default_jerk_limit) << file;
     const Metrics m = runIrk(s, *s.model);
-    reversals += m.acceleration_reversals;
-    // A reversal: q̈ of two consecutive steps of opposite signs, both above 50 % of the limit.
-    EXPECT_EQ(m.acceleration_reversals_unforced, 0) << file << " first at t = " << m.first_reversal_time;
-    // Those a position bound or a safety row forced are rare (irk7_shelf: its goal is inside the
-    // safety margin, and the arm enters and leaves the softened rung a few times: 10 to 14 of them,
-    // depending on which of two equidistant shelf voxels a witness takes, as the index's order of
-    // voxels changed).
-    EXPECT_LE(m.acceleration_reversals, 16) << file;
+    EXPECT_EQ(m.acceleration_reversals, 0) << file << " first at t = " << m.first_reversal_time;
+    EXPECT_GE(m.min_clearance, clearanceToKeep(s)) << file;
+    EXPECT_LE(m.max_acceleration_excess, 1e-6) << file;
+    EXPECT_EQ(m.steps_per_rung[static_cast<int>(Rung::kBrake)], 0) << file;
+  }
+  IRK_SKIPPED_WITHOUT_SHARED("the shared_ scenarios (among them the table-top capture)");
+}
+
+TEST(Smoothness, WithoutTheDefaultJerkLimitTheShelfAndTheTableTopReverseAgain) {
+  // default_jerk_limit: false is the method as it was before the default (its CSVs bit for bit):
+  // the reversals it removes are there again, and the run's counters are those of its commands.
+  std::vector<std::string> files = {test::projectDir() + "/data/scenarios/irk7_shelf.yaml"};
+  if (!test::sharedDir().empty()) files.push_back(test::projectDir() + "/data/scenarios/shared_irk7_table_mug.yaml");
+  for (const std::string& file : files) {
+    const Scenario s = readScenario(file);
+    ControllerOptions off = s.controller;
+    off.default_jerk_limit = false;
+    const Metrics m = runIrk(s, *s.model, off);
+    EXPECT_GE(m.acceleration_reversals, 10) << file;  // measured: shelf 14, table top 26
     EXPECT_GE(m.min_clearance, clearanceToKeep(s)) << file;
   }
-  EXPECT_GT(reversals, 0);
-  IRK_SKIPPED_WITHOUT_SHARED("the shared_ scenarios");
+  IRK_SKIPPED_WITHOUT_SHARED("the table-top capture");
 }
 
 // The scenario's robot again, with a jerk limit on every joint: `per_acceleration` times its
@@ -163,12 +181,34 @@ unsigned bindingOf(const std::string& cell) {
   return bits;
 }
 
+// irk7_shelf.yaml with `default_jerk_limit: false` (and its paths made absolute), written to `dir`.
+std::string shelfWithoutTheDefaultJerkLimit(const fs::path& dir) {
+  std::ifstream in(test::projectDir() + "/data/scenarios/irk7_shelf.yaml");
+  std::stringstream text;
+  for (std::string line; std::getline(in, line);) {
+    for (const auto& [relative, absolute] : {std::pair<std::string, std::string>{"../../robots/", "/robots/"},
+                                             {"../pointclouds/", "/data/pointclouds/"}}) {
+      if (const auto at = line.find(relative); at != std::string::npos) {
+        line.replace(at, relative.size(), test::projectDir() + absolute);
+      }
+    }
+    text << line << "\n";
+    if (line == "controller:") text << "  default_jerk_limit: false\n";
+  }
+  fs::create_directories(dir);
+  const fs::path file = dir / "irk7_shelf_no_default_jerk.yaml";
+  std::ofstream(file) << text.str();
+  return file.string();
+}
+
 TEST(Smoothness, TheSummaryCountersAreThoseOfTheCsvCommands) {
-  // irk run on the shelf (its reversals are forced ones): summary.json's jerk and reversal figures
-  // against the CSV's q̇ and binding columns.
-  const std::string file = test::projectDir() + "/data/scenarios/irk7_shelf.yaml";
-  const Scenario s = readScenario(file);
+  // irk run on the shelf without the default jerk limit (it reverses then): summary.json's jerk
+  // and reversal figures against the CSV's q̇ and binding columns.
   const fs::path out = fs::temp_directory_path() / ("irk_smoothness_" + std::to_string(::getpid()));
+  const fs::path inputs = out.string() + "_in";
+  const std::string file = shelfWithoutTheDefaultJerkLimit(inputs);
+  const Scenario s = readScenario(file);
+  ASSERT_FALSE(s.controller.default_jerk_limit);
   const auto r = test::irk({"run", file, "-o", out.string(), "--methods", "irk", "--force"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   std::ifstream csv(out / "irk.csv");
@@ -201,6 +241,7 @@ TEST(Smoothness, TheSummaryCountersAreThoseOfTheCsvCommands) {
   EXPECT_NEAR(summary["jerk_max_after_settle"].get<double>(), log.jerk_max_after_settle, 1e-9 * log.jerk_max_after_settle);
   EXPECT_TRUE(summary["max_jerk_ratio"].is_null());  // irk7 has no jerk limits
   fs::remove_all(out);
+  fs::remove_all(inputs);
 }
 
 }  // namespace

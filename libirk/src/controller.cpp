@@ -477,8 +477,8 @@ const StepResult& Controller::step(const Eigen::Ref<const Eigen::VectorXd>& q,
     s.otmm.modify(o.otmm, s.task.J, s.task.angular, s.task.xdot, res.task_velocity_modified);  // eq. 20–21
     res.sigma_min = s.otmm.sigmaMin();
     res.singular_directions = s.otmm.numModified();
-    computeJointBounds(s.model, o.bounds, o.dt, q, qdot_prev, s.history.update(qdot_prev, o.dt),
-                       s.bounds);  // eq. 9–13 (+ the jerk limits)
+    computeJointBounds(s.model, o.bounds, o.dt, q, qdot_prev, s.history.update(qdot_prev, o.dt), s.bounds,
+                       o.default_jerk_limit ? ControllerOptions::kDefaultJerkShare : 0.0);  // eq. 9–13 (+ jerk)
     res.limits_recovering = !s.bounds.allInside();
     s.formLinearCost(q);
     const int rows = o.vpcm.enabled ? s.vpcm.buildRows(s.model, s.task.data, witnesses, qdot_prev,

@@ -158,12 +158,12 @@ struct JerkSide {
   }
 };
 
-// The box of a joint with a finite jerk limit, from inside its position range (see limits.hpp).
-void jerkLimitedBox(const JointLimits& limits, const JointBoundOptions& options, double dt, double q_lo,
+// The box of a joint with a finite jerk limit `jerk`, from inside its position range (see limits.hpp).
+void jerkLimitedBox(const JointLimits& limits, double jerk, const JointBoundOptions& options, double dt, double q_lo,
                     double q_hi, double q, double v, double a, int i, JointBounds& bounds) {
   const double v_max = options.velocity_factor * limits.velocity;
   const double a_max = options.acceleration_factor * limits.acceleration;
-  const double jerk_step = limits.jerk * dt;
+  const double jerk_step = jerk * dt;
   // The acceleration a' of this step: jerk and acceleration limits.
   double lo = a - jerk_step, hi = a + jerk_step;
   BoundSource lo_src = BoundSource::kJerk, hi_src = BoundSource::kJerk;
@@ -210,6 +210,13 @@ void jerkLimitedBox(const JointLimits& limits, const JointBoundOptions& options,
 
 }  // namespace
 
+double effectiveJerk(const JointLimits& limits, const JointBoundOptions& options, double dt, double share) {
+  if (std::isfinite(limits.jerk)) return limits.jerk;
+  const double a_max = options.acceleration_factor * limits.acceleration;
+  if (!(share > 0.0) || !std::isfinite(a_max) || !(dt > 0.0)) return kInf;
+  return share * a_max / dt;
+}
+
 void computeJointBounds(const RobotModel& model, const JointBoundOptions& options, double dt,
                         const Eigen::Ref<const Eigen::VectorXd>& q,
                         const Eigen::Ref<const Eigen::VectorXd>& qdot_prev, JointBounds& bounds) {
@@ -219,7 +226,8 @@ void computeJointBounds(const RobotModel& model, const JointBoundOptions& option
 void computeJointBounds(const RobotModel& model, const JointBoundOptions& options, double dt,
                         const Eigen::Ref<const Eigen::VectorXd>& q,
                         const Eigen::Ref<const Eigen::VectorXd>& qdot_prev,
-                        const Eigen::Ref<const Eigen::VectorXd>& qddot_prev, JointBounds& bounds) {
+                        const Eigen::Ref<const Eigen::VectorXd>& qddot_prev, JointBounds& bounds,
+                        double default_jerk_share) {
   const int m = model.numJoints();
   checkSize(q.size(), m, "computeJointBounds: q");
   checkSize(qdot_prev.size(), m, "computeJointBounds: qdot_prev");
@@ -235,11 +243,11 @@ void computeJointBounds(const RobotModel& model, const JointBoundOptions& option
     JointLimitState state = JointLimitState::kInside;
     double q_lo, q_hi;
     factoredRange(model.joints()[i], options, q_lo, q_hi);
-    if (std::isfinite(limits.jerk)) {
+    if (const double jerk = effectiveJerk(limits, options, dt, default_jerk_share); std::isfinite(jerk)) {
       // A state the boxes produced may sit past a limit by rounding (q + q̇ Δt): still inside.
       const double rounding = 1e-12 * (1.0 + std::abs(q[i]));
       if (q[i] >= q_lo - rounding && q[i] <= q_hi + rounding) {
-        jerkLimitedBox(limits, options, dt, q_lo, q_hi, q[i], v_prev, qddot_prev[i], i, bounds);
+        jerkLimitedBox(limits, jerk, options, dt, q_lo, q_hi, q[i], v_prev, qddot_prev[i], i, bounds);
         continue;
       }
       // Outside its range: the way back below (acceleration-limited), as without a jerk limit.

@@ -262,6 +262,8 @@ void bindControl(py::module_& m) {
       .def_readwrite("task_relaxation_weight", &ControllerOptions::task_relaxation_weight)
       .def_readwrite("obstacle_softening_weight", &ControllerOptions::obstacle_softening_weight)
       .def_readwrite("warm_start", &ControllerOptions::warm_start)
+      .def_readwrite("default_jerk_limit", &ControllerOptions::default_jerk_limit,
+                     "irk's default jerk limit (half the acceleration limit per step) on joints without one; False: none.")
       .def_readwrite("qp", &ControllerOptions::qp)
       .def("validate", &ControllerOptions::validate, py::arg("model"),
            "Raises InputError naming the field (ControllerOptions.vpcm.sigma2: ...) when a value is out of range or does not fit model.");

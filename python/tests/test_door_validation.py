@@ -345,6 +345,7 @@ NO_BAD_VALUE = {
     ("BaselineOptions", "clip_to_bounds"), ("BaselineOptions", "gpm_criterion"),
     ("ControllerOptions", "task"), ("ControllerOptions", "bounds"), ("ControllerOptions", "otmm"),
     ("ControllerOptions", "vpcm"), ("ControllerOptions", "qp"), ("ControllerOptions", "warm_start"),
+    ("ControllerOptions", "default_jerk_limit"),
     ("JointBoundOptions", "braking"), ("OtmmOptions", "enabled"), ("VpcmOptions", "enabled"), ("VpcmOptions", "law"),
     ("ProximityOptions", "link_geometry"), ("ProximityOptions", "cloud_query"), ("ProximityOptions", "self_collision"),
     ("ProximityOptions", "disabled_pairs"), ("ProximityOptions", "generate_disabled_pairs"),

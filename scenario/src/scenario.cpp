@@ -456,6 +456,7 @@ Scenario readScenarioFile(const std::string& path) {
   o.bounds.position_factor_upper = c.number(ranges::kPositionFactorUpper, 1.0);
   o.bounds.velocity_factor = c.number(ranges::kVelocityFactor, 1.0);
   o.bounds.acceleration_factor = c.number(ranges::kAccelerationFactor, 1.0);
+  o.default_jerk_limit = c.boolean("default_jerk_limit", true);
   o.joint_centering_gain = c.number(ranges::kJointCenteringGain, 0.0);
   if (c.has("weights")) o.weights = c.vector("weights", m);
   c.rejectUnknown();

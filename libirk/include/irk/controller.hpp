@@ -159,6 +159,14 @@ struct ControllerOptions {
   double task_relaxation_weight = 1e4;     ///< ρ_task of the TaskRelaxed rung (≫ 1).
   double obstacle_softening_weight = 1e8;  ///< Weight of the obstacle slack (≫ ρ_task).
   bool warm_start = true;
+  /// The method's default jerk limit (docs/method.md, "Smooth commands and jerk limits"): a joint
+  /// with an acceleration limit and no jerk limit of its own gets q⃛ = kDefaultJerkShare · γ q̈_max / Δt,
+  /// so that its acceleration changes by at most half its limit a step and never reverses from one
+  /// step to the next. false: none (a joint's own jerk limit still applies).
+  bool default_jerk_limit = true;
+  /// The share of the acceleration limit by which the default jerk limit lets the acceleration
+  /// change a step.
+  static constexpr double kDefaultJerkShare = 0.5;
   QpSettings qp;
   /// @throws InputError naming the field ("ControllerOptions.vpcm.sigma2: ...") when a value is out
   ///         of range or does not fit `model`.

@@ -73,10 +73,19 @@ void computeJointBounds(const RobotModel& model, const JointBoundOptions& option
 /// holds the command that continues the stop: the box is never empty and stopping stays possible.
 /// Only for a range narrower than the two stops' excursions can both sides fail at once; such a
 /// joint is reported kTooFast and brakes toward the nearer failing side.
+///
+/// `default_jerk_share` > 0 gives every joint that has an acceleration limit but no jerk limit the
+/// jerk limit default_jerk_share · γ q̈_max / Δt (see defaultJerk): its acceleration changes by at
+/// most that share of its limit a step. A joint's own jerk limit wins. 0 (the default): none.
 void computeJointBounds(const RobotModel& model, const JointBoundOptions& options, double dt,
                         const Eigen::Ref<const Eigen::VectorXd>& q,
                         const Eigen::Ref<const Eigen::VectorXd>& qdot_prev,
-                        const Eigen::Ref<const Eigen::VectorXd>& qddot_prev, JointBounds& bounds);
+                        const Eigen::Ref<const Eigen::VectorXd>& qddot_prev, JointBounds& bounds,
+                        double default_jerk_share = 0.0);
+
+/// The jerk limit a joint's box uses: its own when finite; else, with `share` > 0 and a finite
+/// acceleration limit, share · γ q̈_max / Δt; else infinity (no jerk limit).
+double effectiveJerk(const JointLimits& limits, const JointBoundOptions& options, double dt, double share);
 
 /// Where the jerk-limited stop toward the upper side goes, from velocity v0 and acceleration a0
 /// (after a step): the acceleration falls by `jerk_step` (= q⃛_max Δt) a step until
