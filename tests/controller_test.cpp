@@ -494,6 +494,68 @@ TEST(Controller, StepDoesNotAllocateAfterTheFirstCycle) {
   EXPECT_GT(rows, 0);
 }
 
+TEST(Controller, TheDefaultJerkLimitShapesItsOwnCommandsAndLeavesAMeasuredVelocityToTheAccelerationBox) {
+  // irk7 (acceleration limits, no jerk limits) pulled 5 cm off its pose, from rest. Fed its own
+  // commands, each acceleration changes by at most ½ q̈_max a step (the default jerk limit), where
+  // without it the first step takes the whole limit. Fed a measured velocity (its command plus
+  // 0.01 rad/s of noise), whose differences over Δt are noise of ~10 rad/s², the default applies
+  // on the first step only: from the second on the commands are those of default_jerk_limit false
+  // from the same state (no joint is held "too fast" by a jerk box centred on noise).
+  const RobotModel model = test::loadIrk7();
+  const Eigen::VectorXd q0 = test::irk7SampleQ();
+  const TaskReference ref = referenceNear(model, q0, {0.05, 0.0, 0.0}, Vector6d::Zero());
+  auto run = [&](bool default_jerk, double noise, int recovering_expected = 0) {
+    ControllerOptions o;
+    o.default_jerk_limit = default_jerk;
+    Controller controller(model, o);
+    Controller without(model, [&] {
+      ControllerOptions x = o;
+      x.default_jerk_limit = false;
+      return x;
+    }());
+    int recovering = 0;
+    std::mt19937 rng(3);
+    std::normal_distribution<double> N(0.0, noise > 0.0 ? noise : 1.0);
+    Eigen::VectorXd q = q0, command = Eigen::VectorXd::Zero(7), measured = command;
+    std::vector<Eigen::VectorXd> commands;
+    for (int k = 0; k < 300; ++k) {
+      const StepResult& r = controller.step(q, measured, ref, {});
+      EXPECT_EQ(r.status, StepStatus::kOk);
+      recovering += r.limits_recovering;
+      if (noise > 0.0 && k > 0) {
+        // The same state through a controller without the default (its own history is the same
+        // measured velocities): the same command (to the QP's rounding: its warm start differs).
+        EXPECT_LE((without.step(q, measured, ref, {}).qdot - r.qdot).cwiseAbs().maxCoeff(), 1e-12) << "step " << k;
+      } else if (noise > 0.0) {
+        without.step(q, measured, ref, {});
+      }
+      command = r.qdot;
+      commands.push_back(command);
+      q += o.dt * command;
+      measured = command;
+      if (noise > 0.0) {
+        for (int i = 0; i < 7; ++i) measured[i] += N(rng);
+      }
+    }
+    EXPECT_EQ(recovering, recovering_expected);
+    return commands;
+  };
+  const double dt = ControllerOptions{}.dt;
+  auto largestChangeOfAcceleration = [&](const std::vector<Eigen::VectorXd>& c) {
+    double most = 0.0;  // in shares of each joint's acceleration limit, from rest
+    Eigen::VectorXd before = Eigen::VectorXd::Zero(7), a_before = before;
+    for (const Eigen::VectorXd& v : c) {
+      const Eigen::VectorXd a = (v - before) / dt;
+      for (int i = 0; i < 7; ++i) most = std::max(most, std::abs(a[i] - a_before[i]) / model.joints()[i].limits.acceleration);
+      before = v, a_before = a;
+    }
+    return most;
+  };
+  EXPECT_LE(largestChangeOfAcceleration(run(true, 0.0)), 0.5 + 1e-9);
+  EXPECT_GT(largestChangeOfAcceleration(run(false, 0.0)), 0.9);
+  run(true, 0.01);
+}
+
 TEST(Controller, OptionsAreValidatedWithTheFieldName) {
   const RobotModel model = test::loadIrk7();
   auto message = [&](const ControllerOptions& o) {

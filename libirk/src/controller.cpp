@@ -214,6 +214,7 @@ struct Controller::Impl {
         softened({m.numJoints() + 1, 0, maxRows(o)}, o.qp) {
     const int joints = m.numJoints();
     result.qdot.setZero(joints);
+    last_command.setZero(joints);
     result.binding_links.assign(m.links().size(), 0);
     result.task_velocity.setZero(task.n);
     result.task_velocity_modified.setZero(task.n);
@@ -329,6 +330,21 @@ struct Controller::Impl {
     return r;
   }
 
+  // The share of the default jerk limit for this step (ControllerOptions::default_jerk_limit): on
+  // the first step after reset() and while q̇_prev is this controller's last command, whose change
+  // from the command before is then the acceleration the last box allowed. A q̇_prev that is not
+  // (a plant's measured velocity) makes (q̇_prev − the one before)/Δt its noise over Δt: no default
+  // then, the box of eq. 11 and the joints' own jerk limits.
+  double defaultJerkShare(const Eigen::Ref<const Eigen::VectorXd>& qdot_prev) const {
+    if (!options.default_jerk_limit) return 0.0;
+    if (has_last_command) {
+      for (int i = 0; i < model.numJoints(); ++i) {
+        if (!(std::abs(qdot_prev[i] - last_command[i]) <= 1e-12 * (1.0 + std::abs(last_command[i])))) return 0.0;
+      }
+    }
+    return ControllerOptions::kDefaultJerkShare;
+  }
+
   // Rung kTaskRelaxed: the equality becomes ½ ρ_task |J q̇ − ẋ_R|²; safety rows and bounds hard.
   void formTaskRelaxed(const Eigen::Ref<const Eigen::VectorXd>& qdot_prev) {
     QpProblem& p = relaxed.problem;
@@ -433,6 +449,8 @@ struct Controller::Impl {
   Eigen::VectorXd obstacle_rhs;
   Eigen::VectorXd phi, weights, q_mid, inv_range2, escape_dir, residual, gradient, step_size;
   bool any_acceleration_limit = false;
+  Eigen::VectorXd last_command;  // the last step's command (for defaultJerkShare)
+  bool has_last_command = false;
   double reach_ratio = 0.0;
   Rung previous_rung = Rung::kHard;
   Eigen::MatrixXd JWinv, gram;  // for the unconstrained minimiser of the hard rung
@@ -453,6 +471,7 @@ const QpProblem& Controller::hardProblem() const { return impl_->hard.problem; }
 void Controller::reset() {
   impl_->vpcm.reset();
   impl_->previous_rung = Rung::kHard;
+  impl_->has_last_command = false;
   impl_->history.reset();
   impl_->hard.solver.clearWarmStart();
   impl_->relaxed.solver.clearWarmStart();
@@ -478,7 +497,7 @@ const StepResult& Controller::step(const Eigen::Ref<const Eigen::VectorXd>& q,
     res.sigma_min = s.otmm.sigmaMin();
     res.singular_directions = s.otmm.numModified();
     computeJointBounds(s.model, o.bounds, o.dt, q, qdot_prev, s.history.update(qdot_prev, o.dt), s.bounds,
-                       o.default_jerk_limit ? ControllerOptions::kDefaultJerkShare : 0.0);  // eq. 9–13 (+ jerk)
+                       s.defaultJerkShare(qdot_prev));  // eq. 9–13 (+ jerk)
     res.limits_recovering = !s.bounds.allInside();
     s.formLinearCost(q);
     const int rows = o.vpcm.enabled ? s.vpcm.buildRows(s.model, s.task.data, witnesses, qdot_prev,
@@ -512,6 +531,8 @@ const StepResult& Controller::step(const Eigen::Ref<const Eigen::VectorXd>& q,
       brakeCommand(s.model, o.bounds, o.dt, qdot_prev, &s.bounds, res.qdot);
     }
     s.previous_rung = res.rung;
+    s.last_command = res.qdot;
+    s.has_last_command = true;
     s.residual.noalias() = s.task.J * res.qdot;
     s.residual -= res.task_velocity_modified;
     res.task_residual = s.residual.lpNorm<Eigen::Infinity>();

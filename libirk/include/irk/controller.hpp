@@ -162,7 +162,9 @@ struct ControllerOptions {
   /// The method's default jerk limit (docs/method.md, "Smooth commands and jerk limits"): a joint
   /// with an acceleration limit and no jerk limit of its own gets q⃛ = kDefaultJerkShare · γ q̈_max / Δt,
   /// so that its acceleration changes by at most half its limit a step and never reverses from one
-  /// step to the next. false: none (a joint's own jerk limit still applies).
+  /// step to the next. It applies on the first step after reset() and while the step's q̇_prev is
+  /// the controller's own last command (to 1e-12), not to a measured q̇_prev, whose differences are
+  /// its noise over Δt. false: none (a joint's own jerk limit still applies).
   bool default_jerk_limit = true;
   /// The share of the acceleration limit by which the default jerk limit lets the acceleration
   /// change a step.
