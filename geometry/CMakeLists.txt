@@ -20,6 +20,8 @@ add_library(irk_geometry SHARED
   src/closest_points.cpp
   src/voxel_index.cpp
   src/hull_distance.cpp
+  src/mesh_grid.cpp
+  src/convex_parts.cpp
   src/fcl_bridge.cpp
   src/srdf.cpp
   src/self_pairs.cpp

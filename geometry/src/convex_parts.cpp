@@ -1,0 +1,254 @@
+// The convex parts of the link meshes (convex_parts.hpp): recursive clipping along principal axes
+// until each piece's hull lies within the tolerance of its mesh, measured by branch and bound.
+
+#include "irk/geometry/convex_parts.hpp"
+
+#include <Eigen/Eigenvalues>
+#include <array>
+#include <cmath>
+#include <deque>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <utility>
+
+#include "irk/errors.hpp"
+#include "irk/geometry/link_meshes.hpp"
+#include "mesh_grid.hpp"
+#include "mesh_solid.hpp"
+
+namespace irk::geometry {
+
+namespace {
+
+using Triangle = std::array<Eigen::Vector3d, 3>;
+
+// A piece of the mesh: its triangles clipped to the piece's region.
+struct Piece {
+  std::vector<Triangle> triangles;
+  int depth = 0;
+};
+
+std::vector<Eigen::Vector3d> pointsOf(const Piece& piece) {
+  std::vector<Eigen::Vector3d> points;
+  points.reserve(3 * piece.triangles.size());
+  for (const Triangle& t : piece.triangles) points.insert(points.end(), t.begin(), t.end());
+  return points;
+}
+
+// The polygon of t on the side of the plane n·x = c where sign·(n·x − c) ≥ 0, as a fan of triangles.
+void clipTo(const Triangle& t, const Eigen::Vector3d& n, double c, double sign, std::vector<Triangle>& out) {
+  Eigen::Vector3d polygon[4];
+  int m = 0;
+  for (int k = 0; k < 3; ++k) {
+    const Eigen::Vector3d& p = t[k];
+    const Eigen::Vector3d& q = t[(k + 1) % 3];
+    const double sp = sign * (n.dot(p) - c), sq = sign * (n.dot(q) - c);
+    if (sp >= 0.0) polygon[m++] = p;
+    if ((sp > 0.0 && sq < 0.0) || (sp < 0.0 && sq > 0.0)) polygon[m++] = p + sp / (sp - sq) * (q - p);
+  }
+  for (int k = 1; k + 1 < m; ++k) out.push_back({polygon[0], polygon[k], polygon[k + 1]});
+}
+
+// The piece's triangles each side of the plane n·x = c (one on it goes to both).
+std::pair<Piece, Piece> split(const Piece& piece, const Eigen::Vector3d& n, double c) {
+  std::pair<Piece, Piece> halves;
+  halves.first.depth = halves.second.depth = piece.depth + 1;
+  for (const Triangle& t : piece.triangles) {
+    clipTo(t, n, c, -1.0, halves.first.triangles);
+    clipTo(t, n, c, 1.0, halves.second.triangles);
+  }
+  return halves;
+}
+
+// The hull of a piece, or none when its points have no hull (a sliver on one line: its points
+// lie on the hulls of the pieces beside it, which share its cut).
+bool hullOf(const Piece& piece, ConvexHull& hull) {
+  if (piece.triangles.empty()) return false;
+  try {
+    hull = convexHull(pointsOf(piece));
+    return true;
+  } catch (const InputError&) {
+    return false;
+  }
+}
+
+double extentOf(const std::vector<Eigen::Vector3d>& points) {
+  Eigen::Vector3d lo = points.front(), hi = lo;
+  for (const Eigen::Vector3d& p : points) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+  return (hi - lo).maxCoeff();
+}
+
+// The two halves of the piece across the principal axis whose halves' hulls have the least volume.
+std::pair<Piece, Piece> bestSplit(const Piece& piece) {
+  const std::vector<Eigen::Vector3d> points = pointsOf(piece);
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (const Eigen::Vector3d& p : points) mean += p;
+  mean /= static_cast<double>(points.size());
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  for (const Eigen::Vector3d& p : points) cov += (p - mean) * (p - mean).transpose();
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);
+  std::pair<Piece, Piece> best;
+  double best_volume = std::numeric_limits<double>::infinity();
+  for (int k = 2; k >= 0; --k) {  // the longest axis first: it wins ties
+    const Eigen::Vector3d n = eig.eigenvectors().col(k).normalized();
+    std::pair<Piece, Piece> halves = split(piece, n, n.dot(mean));
+    if (halves.first.triangles.empty() || halves.second.triangles.empty()) continue;
+    ConvexHull a, b;
+    const double volume = (hullOf(halves.first, a) ? a.volume : 0.0) + (hullOf(halves.second, b) ? b.volume : 0.0);
+    if (volume < best_volume) {
+      best_volume = volume;
+      best = std::move(halves);
+    }
+  }
+  return best;
+}
+
+}  // namespace
+
+void checkPartTolerance(double tolerance) {
+  if (!(tolerance >= kMinPartTolerance && tolerance <= kMaxPartTolerance)) {
+    throw InputError("part_tolerance: expected a distance in [" + formatNumber(kMinPartTolerance) + ", " +
+                     formatNumber(kMaxPartTolerance) + "] m, got " + formatNumber(tolerance));
+  }
+}
+
+MeshParts decomposeMesh(const Mesh& mesh, double tolerance) {
+  checkMesh(mesh);
+  checkPartTolerance(tolerance);
+  const detail::TriangleGrid grid(mesh, tolerance);
+  std::unique_ptr<detail::ClosedSurface> solid;
+  if (isClosedMesh(mesh)) solid = std::make_unique<detail::ClosedSurface>(mesh);
+  const double precision = 0.1 * tolerance;
+  std::deque<Piece> pending(1);
+  for (const Eigen::Vector3i& t : mesh.triangles) {
+    pending.front().triangles.push_back({mesh.vertices[t[0]], mesh.vertices[t[1]], mesh.vertices[t[2]]});
+  }
+  MeshParts out;
+  // Breadth first, so that a mesh that needs more than the budget has its parts cut evenly.
+  while (!pending.empty()) {
+    Piece piece = std::move(pending.front());
+    pending.pop_front();
+    ConvexHull hull;
+    if (!hullOf(piece, hull)) continue;
+    const detail::OutwardBound fit = detail::outwardDistance(hull, grid, solid.get(), tolerance, tolerance, precision);
+    const bool room = static_cast<int>(out.hulls.size() + pending.size()) + 2 <= kMaxPartsPerMesh;
+    if (fit.upper > tolerance && room && extentOf(hull.vertices) > tolerance) {
+      std::pair<Piece, Piece> halves = bestSplit(piece);
+      if (!halves.first.triangles.empty()) {
+        pending.push_back(std::move(halves.first));
+        pending.push_back(std::move(halves.second));
+        continue;
+      }
+    }
+    // Kept: one that did not pass measured to the end.
+    const detail::OutwardBound kept =
+        fit.upper <= tolerance
+            ? fit
+            : detail::outwardDistance(hull, grid, solid.get(), tolerance, std::numeric_limits<double>::infinity(), precision);
+    out.hulls.push_back(std::move(hull));
+    out.outward.push_back(kept.upper);
+    out.found.push_back(kept.lower);
+  }
+  return out;
+}
+
+namespace {
+
+// The decomposition of a link mesh file at a tolerance, made once per process.
+const MeshParts& meshParts(const std::shared_ptr<const LinkMesh>& mesh, double tolerance) {
+  static std::mutex mutex;
+  static std::map<std::pair<std::shared_ptr<const LinkMesh>, double>, std::shared_ptr<const MeshParts>> cache;
+  const std::lock_guard<std::mutex> lock(mutex);
+  std::shared_ptr<const MeshParts>& parts = cache[{mesh, tolerance}];
+  if (!parts) {
+    try {
+      parts = std::make_shared<const MeshParts>(decomposeMesh(mesh->collision().mesh, tolerance));
+    } catch (const InputError& e) {
+      throw InputError(mesh->path() + ": " + e.what());
+    }
+  }
+  return *parts;
+}
+
+double primitiveVolume(const CollisionElement& e) {
+  switch (e.type) {
+    case GeometryType::kBox:
+      return e.size.x() * e.size.y() * e.size.z();
+    case GeometryType::kCylinder:
+      return M_PI * e.size.x() * e.size.x() * e.size.y();
+    case GeometryType::kSphere:
+      return 4.0 / 3.0 * M_PI * std::pow(e.size.x(), 3);
+    case GeometryType::kMesh:
+      break;
+  }
+  return 0.0;
+}
+
+// The bounding sphere of a part: about the middle of its hull's box.
+void bound(ConvexPart& part) {
+  Eigen::Vector3d lo = part.hull.vertices.front(), hi = lo;
+  for (const Eigen::Vector3d& v : part.hull.vertices) lo = lo.cwiseMin(v), hi = hi.cwiseMax(v);
+  part.centre = 0.5 * (lo + hi);
+  part.radius = 0.0;
+  for (const Eigen::Vector3d& v : part.hull.vertices) part.radius = std::max(part.radius, (v - part.centre).norm());
+}
+
+// The parts of one collision element, in the link frame.
+void appendParts(const CollisionElement& e, int element, double tolerance, std::vector<ConvexPart>& out) {
+  if (!hasSurface(e)) return;
+  if (e.type != GeometryType::kMesh) {
+    ConvexPart part;
+    part.type = e.type;
+    part.hull = convexHull(boundingPoints(e, kHullSegments));
+    part.X_link_part = e.X_link_geometry;
+    part.size = e.size;
+    part.element = element;
+    part.volume = primitiveVolume(e);
+    bound(part);
+    out.push_back(std::move(part));
+    return;
+  }
+  const MeshParts& parts = meshParts(linkMesh(e.mesh_path, e.mesh_scale), tolerance);
+  for (std::size_t k = 0; k < parts.hulls.size(); ++k) {
+    ConvexPart part;
+    part.hull = parts.hulls[k];
+    for (Eigen::Vector3d& v : part.hull.vertices) v = e.X_link_geometry * v;
+    part.element = element;
+    part.outward = parts.outward[k];
+    part.found = parts.found[k];
+    part.volume = parts.hulls[k].volume;
+    bound(part);
+    out.push_back(std::move(part));
+  }
+}
+
+}  // namespace
+
+std::vector<LinkParts> linkConvexParts(const RobotModel& model, double tolerance) {
+  checkPartTolerance(tolerance);
+  std::vector<LinkParts> out;
+  for (int k = 0; k < static_cast<int>(model.links().size()); ++k) {
+    const Link& link = model.links()[static_cast<std::size_t>(k)];
+    if (std::none_of(link.collisions.begin(), link.collisions.end(), hasSurface)) continue;
+    LinkParts lp;
+    lp.link = k;
+    for (std::size_t e = 0; e < link.collisions.size(); ++e) {
+      try {
+        appendParts(link.collisions[e], static_cast<int>(e), tolerance, lp.parts);
+      } catch (const InputError& error) {
+        throw InputError(collisionElementName(model, link, e) + ": " + error.what());
+      }
+    }
+    for (const ConvexPart& p : lp.parts) {
+      lp.outward = std::max(lp.outward, p.outward);
+      lp.found = std::max(lp.found, p.found);
+      lp.volume += p.volume;
+    }
+    lp.hull_volume = convexHullVolume(linkBoundingPoints(model, k));
+    out.push_back(std::move(lp));
+  }
+  return out;
+}
+
+}  // namespace irk::geometry
