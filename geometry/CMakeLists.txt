@@ -22,6 +22,7 @@ add_library(irk_geometry SHARED
   src/hull_distance.cpp
   src/mesh_grid.cpp
   src/convex_parts.cpp
+  src/part_proximity.cpp
   src/fcl_bridge.cpp
   src/srdf.cpp
   src/self_pairs.cpp

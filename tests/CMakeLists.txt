@@ -27,7 +27,7 @@ include(GoogleTest)
 set(IRK_CORE_TESTS rotation_test model_test kinematics_test qp_test otmm_test vpcm_test task_test
     limits_test controller_test sim_test paper_examples_test point_cloud_test proximity_test
     closest_points_test voxel_index_test fcl_bridge_test proximity_witness_test link_mesh_test
-    proximity_cloud_test link_shapes_test convex_parts_test)
+    proximity_cloud_test link_shapes_test convex_parts_test proximity_parts_test)
 function(irk_add_test name)
   add_executable(${name} ${name}.cpp)
   target_link_libraries(${name} PRIVATE irk_test_support GTest::gtest_main ${ARGN})
@@ -92,7 +92,7 @@ irk_add_test(sim_test)
 irk_add_test(point_cloud_test irk::geometry)
 irk_add_test(link_mesh_test irk::geometry)
 # The proximity tests, by topic; they reach the kernels through their internal headers (geometry/src).
-foreach(topic proximity proximity_cloud link_shapes convex_parts)
+foreach(topic proximity proximity_cloud link_shapes convex_parts proximity_parts)
   irk_add_test(${topic}_test irk::geometry)
   target_include_directories(${topic}_test PRIVATE ${PROJECT_SOURCE_DIR}/geometry/src)
 endforeach()

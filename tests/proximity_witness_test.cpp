@@ -1,4 +1,4 @@
-// Every obstacle shape against every link shape (capsule, capsules, convex, mesh): each witness's
+// Every obstacle shape against every link shape (capsule, capsules, convex, mesh, convex_parts): each witness's
 // points lie on the link and on the obstacle, the distance apart, its normal is the unit vector
 // from the obstacle's point to the link's, and the distance is the brute force's over sampled
 // surface points. (FCL 0.7 answers a sphere against a mesh in each object's own frame: a
@@ -232,6 +232,25 @@ Target cloudTarget(const Eigen::Isometry3d& X, bool cubes) {
   return t;
 }
 
+// The distance from p to the surface of the nearest convex part of the model's links (brute force
+// over the parts' triangles); `inside_negative`: −1 inside a part.
+double toParts(const std::vector<LinkParts>& parts, const Vector3d& p, bool inside_negative) {
+  double best = 1e9;
+  for (const LinkParts& link : parts) {
+    for (const ConvexPart& part : link.parts) {
+      const Triangles t{part.hull.vertices, part.hull.triangles};
+      bool inside = true;
+      for (const Eigen::Vector3i& f : t.faces) {
+        const Vector3d& a = t.vertices[f.x()];
+        inside = inside && (t.vertices[f.y()] - a).cross(t.vertices[f.z()] - a).dot(p - a) < 0.0;
+      }
+      if (inside && inside_negative) return -1.0;
+      best = std::min(best, toTriangles(t, p));
+    }
+  }
+  return best;
+}
+
 // Every obstacle shape, placed around `centre` at random, against the link of `model` as `kind`
 // measures it: its capsules, or (convex, mesh) `link_triangles`, a convex mesh that is its own hull.
 // Clouds through `cloud_query` (FCL's octree measures voxels as cubes).
@@ -247,6 +266,7 @@ void expectWitnessesOfEveryShape(const RobotModel& model, const Vector3d& centre
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> U(-1.0, 1.0);
   std::map<std::string, int> checked;
+  const std::vector<LinkParts> parts = kind == LinkGeometry::kConvexParts ? linkConvexParts(model) : std::vector<LinkParts>{};
   for (int trial = 0; trial < 8; ++trial) {
     const Vector3d direction = Vector3d(U(rng), U(rng), 0.6 * U(rng)).normalized();
     const Eigen::Isometry3d X = at(centre + (0.16 + 0.06 * U(rng)) * direction, {2 * U(rng), 2 * U(rng), 2 * U(rng)});
@@ -256,15 +276,18 @@ void expectWitnessesOfEveryShape(const RobotModel& model, const Vector3d& centre
       Proximity proximity(model, {target.obstacle}, options);
       std::vector<Witness> ws;
       proximity.compute(data, 0.0, ws);
-      // The link as measured: its capsules, or its triangles (its hull is itself).
+      // The link as measured: its capsules, its convex parts' triangles, or its triangles (its hull
+      // is itself).
       const bool round = kind == LinkGeometry::kCapsule || kind == LinkGeometry::kCapsules;
       auto toLink = [&](const Vector3d& p) {
+        if (kind == LinkGeometry::kConvexParts) return toParts(parts, p, true);
         if (!round) return toTriangles(link_triangles, p);
         double best = 1e9;
         for (const LinkCapsule& c : proximity.capsules()) best = std::min(best, c.capsule.distance(p));
         return best;
       };
       auto onLink = [&](const Vector3d& p) {
+        if (kind == LinkGeometry::kConvexParts) return toParts(parts, p, false);
         if (!round) return toTriangles(link_triangles, p);
         double best = 1e9;
         for (const LinkCapsule& c : proximity.capsules()) best = std::min(best, std::abs(c.capsule.distance(p)));
@@ -320,9 +343,39 @@ TEST(Proximity, ABallLinkWhoseCapsuleIsASphereHasTheWitnessesOfEveryShape) {
   }
 }
 
+TEST(Proximity, AnLShapedLinkInConvexPartsHasTheWitnessesOfEveryShapeOnEachPart) {
+  // A concave link: several parts, each a row of its own; its points on a part, the distance the
+  // brute force's over the parts' triangles.
+  const fs::path dir = fs::temp_directory_path() / ("irk_proximity_parts_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  {
+    std::ofstream obj(dir / "l.obj");
+    const double xy[6][2] = {{0, 0}, {0.2, 0}, {0.2, 0.06}, {0.06, 0.06}, {0.06, 0.2}, {0, 0.2}};
+    for (const double z : {0.0, 0.05}) {
+      for (const auto& v : xy) obj << "v " << v[0] << " " << v[1] << " " << z << "\n";
+    }
+    for (int k = 0; k < 6; ++k) {
+      const int a = k + 1, b = (k + 1) % 6 + 1;
+      obj << "f " << a << " " << b << " " << b + 6 << "\nf " << a << " " << b + 6 << " " << a + 6 << "\n";
+    }
+    for (int k = 1; k < 5; ++k) {  // the caps: fans from the inner corner (vertex 4)
+      const int a = (3 + k) % 6 + 1, b = (3 + k + 1) % 6 + 1;
+      obj << "f 4 " << b << " " << a << "\nf 10 " << a + 6 << " " << b + 6 << "\n";
+    }
+  }
+  const RobotModel model = RobotModel::fromUrdfString(R"(<robot name="l"><link name="base"/>
+      <joint name="j" type="prismatic"><parent link="base"/><child link="bar"/><axis xyz="1 0 0"/>
+        <limit lower="-1" upper="1" velocity="1" effort="1"/></joint>
+      <link name="bar"><collision><origin xyz="-0.05 -0.05 0.2" rpy="0.3 0.2 0.1"/><geometry><mesh filename=")" +
+                                                      (dir / "l.obj").string() + R"("/></geometry></collision></link></robot>)");
+  ASSERT_GE(linkConvexParts(model).at(0).parts.size(), 2u);
+  expectWitnessesOfEveryShape(model, Vector3d(0.0, 0.0, 0.2), LinkGeometry::kConvexParts, {});
+  fs::remove_all(dir);
+}
+
 INSTANTIATE_TEST_SUITE_P(Proximity, WitnessOfEveryPair,
                          ::testing::Values(LinkGeometry::kCapsule, LinkGeometry::kCapsules, LinkGeometry::kConvex,
-                                           LinkGeometry::kExactMeshes),
+                                           LinkGeometry::kExactMeshes, LinkGeometry::kConvexParts),
                          [](const ::testing::TestParamInfo<LinkGeometry>& info) { return std::string(to_string(info.param)); });
 
 TEST(Proximity, ASpherePressedIntoAFaceOfAMeshOrHullGivesItsDepthAndThePushOut) {
@@ -335,7 +388,7 @@ TEST(Proximity, ASpherePressedIntoAFaceOfAMeshOrHullGivesItsDepthAndThePushOut) 
   forwardKinematics(robot.model, data, Eigen::VectorXd::Zero(1));
   const Triangles link = robot.world();
   const double R = 0.02;
-  for (const LinkGeometry kind : {LinkGeometry::kExactMeshes, LinkGeometry::kConvex}) {
+  for (const LinkGeometry kind : {LinkGeometry::kExactMeshes, LinkGeometry::kConvex, LinkGeometry::kConvexParts}) {
     ProximityOptions options;
     options.link_geometry = kind;
     options.self_collision = false;

@@ -106,10 +106,15 @@ std::pair<Piece, Piece> bestSplit(const Piece& piece) {
 
 }  // namespace
 
+std::string partToleranceProblem(double tolerance) {
+  if (tolerance >= kMinPartTolerance && tolerance <= kMaxPartTolerance) return "";
+  return "expected a distance in [" + formatNumber(kMinPartTolerance) + ", " + formatNumber(kMaxPartTolerance) +
+         "] m, got " + formatNumber(tolerance);
+}
+
 void checkPartTolerance(double tolerance) {
-  if (!(tolerance >= kMinPartTolerance && tolerance <= kMaxPartTolerance)) {
-    throw InputError("part_tolerance: expected a distance in [" + formatNumber(kMinPartTolerance) + ", " +
-                     formatNumber(kMaxPartTolerance) + "] m, got " + formatNumber(tolerance));
+  if (const std::string problem = partToleranceProblem(tolerance); !problem.empty()) {
+    throw InputError("part_tolerance: " + problem);
   }
 }
 

@@ -10,6 +10,7 @@
 #include "irk/errors.hpp"
 #include "irk/geometry/self_pairs.hpp"
 #include "hull_distance.hpp"
+#include "part_proximity.hpp"
 #include "voxel_index.hpp"
 #include "witness_ids.hpp"
 
@@ -45,15 +46,18 @@ const char* to_string(LinkGeometry geometry) {
       return "convex";
     case LinkGeometry::kExactMeshes:
       return "mesh";
+    case LinkGeometry::kConvexParts:
+      return "convex_parts";
   }
   return "unknown";
 }
 
 LinkGeometry linkGeometryFromString(const std::string& name) {
-  for (const LinkGeometry g : {LinkGeometry::kCapsule, LinkGeometry::kCapsules, LinkGeometry::kConvex, LinkGeometry::kExactMeshes}) {
+  for (const LinkGeometry g : {LinkGeometry::kCapsule, LinkGeometry::kCapsules, LinkGeometry::kConvex,
+                               LinkGeometry::kExactMeshes, LinkGeometry::kConvexParts}) {
     if (name == to_string(g)) return g;
   }
-  throw InputError("link geometry '" + name + "': expected capsule, capsules, convex or mesh");
+  throw InputError("link geometry '" + name + "': expected capsule, capsules, convex, convex_parts or mesh");
 }
 
 void ProximityOptions::validate() const {
@@ -66,6 +70,7 @@ void ProximityOptions::validate() const {
     throw InputError("ProximityOptions.capsules_volume_ratio: expected a finite value > 1, got " +
                      formatNumber(capsules_volume_ratio));
   }
+  checkPartTolerance(part_tolerance);
   if (!(self_collision_distance >= 0.0 && self_collision_distance <= 10.0)) {
     throw InputError("ProximityOptions.self_collision_distance: expected a distance in [0, 10] m, got " +
                      formatNumber(self_collision_distance));
@@ -94,6 +99,8 @@ struct Proximity::Impl {
   std::unique_ptr<FclContacts, void (*)(FclContacts*)> contacts = makeFclContacts();  // collide's, kept
   std::vector<std::shared_ptr<fcl::CollisionGeometryd>> link_meshes;   // per link, kExactMeshes
   std::vector<HullDistance> hulls;                                     // per link, kConvex
+  std::vector<std::vector<MeasuredPart>> parts;                         // per link, kConvexParts
+  std::vector<int> part_ids;  // per link, kConvexParts: the number of its first part over all links
   std::vector<double> margins;  // per link, kExactMeshes: a simplified mesh's error, taken off its distances
   std::vector<LinkSurfaces> surfaces;  // per link, kExactMeshes: its elements' surfaces, closed or open
   std::vector<Eigen::Isometry3d> link_poses;                           // per link, this query
@@ -131,6 +138,8 @@ struct Proximity::Impl {
         hulls.emplace_back(convexHull(points));
         link_meshes.push_back(linkHullGeometry(hulls.back().hull()));
       }
+    } else if (options.link_geometry == LinkGeometry::kConvexParts) {
+      buildParts();
     }
     for (const Obstacle& o : obstacles) o.validate();
     indices.resize(obstacles.size());
@@ -157,22 +166,40 @@ struct Proximity::Impl {
     return link;
   }
 
+  // The convex parts of each link with a surface; none for a link fixed to the base without one.
+  void buildParts() {
+    const std::vector<LinkParts> fitted = linkConvexParts(model, options.part_tolerance);
+    std::vector<std::vector<MeasuredPart>> by_link = measuredParts(fitted);
+    parts.resize(capsules.size());
+    for (std::size_t i = 0; i < capsules.size(); ++i) {
+      linkWithSurface(i);
+      for (std::size_t l = 0; l < fitted.size(); ++l) {
+        if (fitted[l].link == capsules[i].link) parts[i] = std::move(by_link[l]);
+      }
+      part_ids.push_back(i == 0 ? 0 : part_ids.back() + static_cast<int>(parts[i - 1].size()));
+    }
+  }
+
   // Which pairs go to FCL is known now: refuse those FCL cannot measure here, not during a run.
   // (Octrees are not probed: FCL measures every link geometry against them, and a replay's map
   // starts empty.)
   void checkFclSupports(std::size_t k) {
     const Obstacle& o = obstacles[k];
     if (o.shape == ObstacleShape::kPointCloud) return;
-    const bool exact = !link_meshes.empty();
+    const bool exact = !link_meshes.empty() || !parts.empty();
     if (!exact && o.shape != ObstacleShape::kMesh) return;  // closed forms
     std::vector<int> checked;  // FCL node types of the link geometries already probed
     for (std::size_t i = 0; i < capsules.size(); ++i) {
-      const fcl::CollisionGeometryd& link = exact ? *link_meshes[i] : *fcl_capsules[i];
-      if (std::find(checked.begin(), checked.end(), link.getNodeType()) != checked.end()) continue;
-      checked.push_back(link.getNodeType());
-      if (!fclSupportsPair(link, *fcl_shapes[k])) {
-        throw InputError("obstacle '" + o.name + "' (" + to_string(o.shape) + "): FCL cannot measure link '" +
-                         model.links()[capsules[i].link].name + "' against it");
+      std::vector<const fcl::CollisionGeometryd*> geometries;
+      for (const MeasuredPart& p : parts.empty() ? std::vector<MeasuredPart>{} : parts[i]) geometries.push_back(p.geometry.get());
+      if (parts.empty()) geometries.push_back(exact ? link_meshes[i].get() : fcl_capsules[i].get());
+      for (const fcl::CollisionGeometryd* link : geometries) {
+        if (std::find(checked.begin(), checked.end(), link->getNodeType()) != checked.end()) continue;
+        checked.push_back(link->getNodeType());
+        if (!fclSupportsPair(*link, *fcl_shapes[k])) {
+          throw InputError("obstacle '" + o.name + "' (" + to_string(o.shape) + "): FCL cannot measure link '" +
+                           model.links()[capsules[i].link].name + "' against it");
+        }
       }
     }
   }
@@ -238,13 +265,78 @@ struct Proximity::Impl {
   // (negative: the centre is inside the hull, and the normal is the nearest face's outward one).
   static void hullWitness(const Eigen::Vector3d& on_hull, const Eigen::Vector3d& voxel, double half, double distance,
                           Witness& w) {
-    const Eigen::Vector3d d = on_hull - voxel;  // from the obstacle to the link
-    const double norm = d.norm();
-    const double sign = distance + half >= 0.0 ? 1.0 : -1.0;  // the centre outside, or inside
-    w.normal_W = norm > 1e-12 ? Eigen::Vector3d(sign * d / norm) : Eigen::Vector3d::UnitZ();
-    w.p_link_W = on_hull;
-    w.p_obstacle_W = voxel + half * w.normal_W;
-    w.distance = distance;
+    ballWitness(on_hull, voxel, half, distance, w);
+  }
+
+  // The rows of link i's convex parts against obstacle k, one a part within reach: a ball's by its
+  // closed forms, a cloud's nearest voxel by the voxel index (one section a part, against the
+  // part's hull), every other shape through FCL.
+  void partRows(int i, int k, std::vector<Witness>& out) {
+    const Obstacle& o = obstacles[static_cast<std::size_t>(k)];
+    const ObstacleState& state = states[static_cast<std::size_t>(k)];
+    const Eigen::Isometry3d& X_link = link_poses[static_cast<std::size_t>(i)];
+    const bool indexed = o.shape == ObstacleShape::kPointCloud && options.cloud_query == CloudQuery::kVoxelIndex;
+    for (std::size_t p = 0; p < parts[static_cast<std::size_t>(i)].size(); ++p) {
+      const MeasuredPart& part = parts[static_cast<std::size_t>(i)][p];
+      if (apart(X_link * part.part.centre, part.part.radius, state.X.translation(), bounds[k], options.query_distance)) {
+        continue;
+      }
+      Witness w;
+      w.link = capsules[i].link;
+      w.pair_id = partPairId(w.link, static_cast<std::size_t>(k), static_cast<int>(p));
+      if (indexed) {
+        VoxelIndex& index = indices[static_cast<std::size_t>(k)];
+        const double thinning = options.cloud_thinning >= 0 ? options.cloud_thinning : 2.0 * index.resolution;
+        SectionWitness found;
+        if (querySectionsHull(index, part.hull, X_link, X_link * part.capsule.a, X_link * part.capsule.b, part.capsule.radius,
+                              state.X, options.query_distance, 1, thinning, &found, stats.voxels_visited) == 0) {
+          continue;
+        }
+        hullWitness(found.on_link_W, found.voxel_W, 0.5 * index.resolution, found.distance, w);
+      } else if (o.shape == ObstacleShape::kSphere) {
+        partBallWitness(part, X_link, state.X.translation(), o.size.x(), w);
+      } else if (!partShapeWitness(part, X_link, *fcl_shapes[static_cast<std::size_t>(k)], state.X, *contacts, w)) {
+        continue;
+      }
+      if (w.distance > options.query_distance) continue;
+      w.obstacle_velocity_W = state.velocityAt(w.p_obstacle_W);
+      out.push_back(w);
+    }
+  }
+
+  // The self rows of links i and j on the run's shape: one a pair of convex parts within reach, or
+  // the two convex hulls (FCL's GJK), or the two capsules (closed form).
+  void selfRows(int i, int j, std::vector<Witness>& out) {
+    const WorldCapsule& ci = world[i];
+    const WorldCapsule& cj = world[j];
+    Witness w;
+    w.link = capsules[i].link;
+    w.other_link = capsules[j].link;
+    if (!parts.empty()) {
+      const Eigen::Isometry3d &Xi = link_poses[i], &Xj = link_poses[j];
+      for (std::size_t p = 0; p < parts[i].size(); ++p) {
+        for (std::size_t q = 0; q < parts[j].size(); ++q) {
+          const MeasuredPart &a = parts[i][p], &b = parts[j][q];
+          if (apart(Xi * a.part.centre, a.part.radius, Xj * b.part.centre, b.part.radius, options.query_distance)) continue;
+          if (!partShapeWitness(a, Xi, *b.geometry, Xj * b.X_link_geometry, *contacts, w)) continue;
+          w.pair_id = selfPairId(part_ids[i] + static_cast<int>(p), part_ids[j] + static_cast<int>(q));
+          if (w.distance <= options.query_distance) out.push_back(w);
+        }
+      }
+      return;
+    }
+    w.pair_id = selfPairId(i, j);  // capsule indices: one id per pair of parts
+    if (!hulls.empty()) {
+      if (!fclWitness(*link_meshes[i], toFcl(link_poses[i]), *link_meshes[j], link_poses[j], ci.a, ci.b, ci.radius,
+                      *contacts, w)) {
+        return;
+      }
+    } else {
+      double s, u;
+      segmentSegment(ci.a, ci.b, cj.a, cj.b, s, u);
+      roundWitness(ci.a + s * (ci.b - ci.a), ci.radius, cj.a + u * (cj.b - cj.a), cj.radius, ci.b - ci.a, w);
+    }
+    if (w.distance <= options.query_distance) out.push_back(w);
   }
 
   // The section number of a witness of capsule i: its part and the section of that part (< 100).
@@ -354,6 +446,10 @@ struct Proximity::Impl {
         w.link = capsules[i].link;
         w.pair_id = obstaclePairId(capsules[i].link, k, partSection(i, 0));
         bool ok = true;
+        if (!parts.empty()) {
+          partRows(static_cast<int>(i), static_cast<int>(k), out);
+          continue;
+        }
         if (!hulls.empty() && o.shape == ObstacleShape::kPointCloud && options.cloud_query == CloudQuery::kVoxelIndex) {
           cloudWitnesses(static_cast<int>(i), static_cast<int>(k), out);
           continue;
@@ -441,15 +537,7 @@ struct Proximity::Impl {
         continue;
       }
       ++stats.pairs_tested;
-      double s, u;
-      segmentSegment(ci.a, ci.b, cj.a, cj.b, s, u);
-      Witness w;
-      w.link = capsules[i].link;
-      w.other_link = capsules[j].link;
-      w.pair_id = selfPairId(static_cast<int>(i), static_cast<int>(j));  // capsule indices: one id per pair of parts
-      roundWitness(ci.a + s * (ci.b - ci.a), ci.radius, cj.a + u * (cj.b - cj.a), cj.radius, ci.b - ci.a, w);
-      if (w.distance > options.query_distance) continue;
-      out.push_back(w);
+      selfRows(i, j, out);
     }
   }
 };

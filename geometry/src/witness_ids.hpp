@@ -14,6 +14,13 @@ inline std::int64_t obstaclePairId(int link, std::size_t obstacle, int section =
   return (static_cast<std::int64_t>(link) + 1) * 1000000 + static_cast<std::int64_t>(obstacle + 1) * 100 + section;
 }
 
+/// Part `part` of link `link` (the convex_parts shape) against obstacle `obstacle`, `section` as
+/// above: above every obstaclePairId (links < 1000).
+inline std::int64_t partPairId(int link, std::size_t obstacle, int part, int section = 0) {
+  return (static_cast<std::int64_t>(link) + 1) * 1000000000 + static_cast<std::int64_t>(obstacle + 1) * 100000 +
+         static_cast<std::int64_t>(part) * 100 + section;
+}
+
 /// Link `link` against link `other` (negative: self pairs never meet obstacle pairs).
 inline std::int64_t selfPairId(int link, int other) {
   return -((static_cast<std::int64_t>(link) + 1) * 1000 + other + 1);

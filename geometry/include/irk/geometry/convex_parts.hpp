@@ -6,6 +6,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <string>
 #include <vector>
 
 #include "irk/geometry/shapes.hpp"
@@ -26,6 +27,9 @@ inline constexpr int kMaxPartsPerMesh = 32;
 /// The check of a part tolerance, by every door. @throws InputError("part_tolerance: expected a
 /// distance in [0.0001, 0.1] m, got 0").
 void checkPartTolerance(double tolerance);
+/// Its problem ("expected a distance in [0.0001, 0.1] m, got 0"), or "": for a door that names the
+/// key itself (a scenario's robot.part_tolerance).
+std::string partToleranceProblem(double tolerance);
 
 /// A mesh's convex parts (mesh frame) and how far each reaches outside the mesh.
 struct MeshParts {

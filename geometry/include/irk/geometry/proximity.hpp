@@ -9,6 +9,7 @@
 #include <utility>
 #include <vector>
 
+#include "irk/geometry/convex_parts.hpp"
 #include "irk/geometry/obstacles.hpp"
 #include "irk/geometry/shapes.hpp"
 #include "irk/kinematics.hpp"
@@ -28,9 +29,10 @@ enum class LinkGeometry {
   kCapsules,     ///< Up to kMaxCapsulesPerLink capsules per link (linkCapsuleParts; closed forms).
   kConvex,       ///< The convex hull of each link's collision geometry (GJK through FCL/libccd).
   kExactMeshes,  ///< The link's collision elements as one FCL BVH mesh (primitives tessellated).
+  kConvexParts,  ///< Each mesh cut in convex parts within part_tolerance, each primitive itself (convex_parts.hpp).
 };
 
-/// "capsule", "capsules", "convex" or "mesh".
+/// "capsule", "capsules", "convex", "mesh" or "convex_parts".
 const char* to_string(LinkGeometry geometry);
 /// The inverse of to_string. @throws InputError listing the names for any other text.
 LinkGeometry linkGeometryFromString(const std::string& name);
@@ -41,6 +43,8 @@ struct ProximityOptions {
   /// their total volume within capsules_volume_ratio (> 1) of the link's convex hull.
   int max_capsules_per_link = kMaxCapsulesPerLink;
   double capsules_volume_ratio = 1.3;
+  /// For kConvexParts: how far the parts may reach outside their mesh (m; checkPartTolerance).
+  double part_tolerance = kDefaultPartTolerance;
   /// Pairs farther apart than this are not reported: the method's reach, VpcmOptions::reach()
   /// (the default is that of the default VpcmOptions).
   double query_distance = VpcmOptions{}.reach();
@@ -93,8 +97,9 @@ class Proximity {
   /// Replaces the map of point-cloud obstacle `index` (a new frame) and rebuilds its index.
   void setCloud(int index, std::shared_ptr<const OccupancyMap> map);
 
-  /// The capsules that stand for the links (several per link with kCapsules; with kConvex and
-  /// kExactMeshes they bound the link's geometry for the broad phase and the point-cloud index).
+  /// The capsules that stand for the links (several per link with kCapsules; with kConvex,
+  /// kConvexParts and kExactMeshes they bound the link's geometry for the broad phase and the
+  /// point-cloud index).
   const std::vector<LinkCapsule>& capsules() const;
   const std::vector<Obstacle>& obstacles() const;
   const std::vector<std::pair<int, int>>& selfPairs() const;

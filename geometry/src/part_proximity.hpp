@@ -1,0 +1,59 @@
+#pragma once
+// The convex parts of the `convex_parts` link shape as they are measured (internal to geometry):
+// each part's FCL geometry (its hull, or the primitive itself), its point distance (exact for a
+// primitive, the hull's for a mesh part), and the witnesses of a part against a ball, an FCL shape
+// and another part.
+
+#include <fcl/geometry/collision_geometry.h>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <memory>
+#include <vector>
+
+#include "fcl_bridge.hpp"
+#include "hull_distance.hpp"
+#include "irk/geometry/convex_parts.hpp"
+#include "irk/vpcm.hpp"
+
+namespace irk::geometry::detail {
+
+/// One convex part of a link, ready to measure.
+struct MeasuredPart {
+  explicit MeasuredPart(const ConvexPart& part);
+  ConvexPart part;
+  /// FCL's geometry: the hull as a convex polytope, or the primitive; at X_link_geometry (link frame).
+  std::shared_ptr<fcl::CollisionGeometryd> geometry;
+  Eigen::Isometry3d X_link_geometry = Eigen::Isometry3d::Identity();
+  HullDistance hull;  ///< The part's hull: a mesh part's distance, and the cloud index's query.
+  Capsule capsule;    ///< Contains the part (link frame): what bounds the cloud index's search.
+};
+
+/// The measured parts of every link of `parts`.
+std::vector<std::vector<MeasuredPart>> measuredParts(const std::vector<LinkParts>& parts);
+
+/// Signed distance from p (link frame) to the part's surface (negative inside) and the nearest point
+/// of the surface (link frame): closed forms for a box, a cylinder and a sphere, the hull's faces
+/// for a mesh part.
+double partDistance(const MeasuredPart& part, const Eigen::Vector3d& p, Eigen::Vector3d& nearest);
+
+/// A witness from the link's surface point `on_link` and a ball (centre, radius) `distance` apart
+/// (negative: the centre inside the link, and the normal the way out through on_link).
+void ballWitness(const Eigen::Vector3d& on_link, const Eigen::Vector3d& centre, double radius, double distance,
+                 Witness& w);
+
+/// The part of the link at X_link against the ball (centre, radius) in the world.
+void partBallWitness(const MeasuredPart& part, const Eigen::Isometry3d& X_link, const Eigen::Vector3d& centre,
+                     double radius, Witness& w);
+
+/// The part of the link at X_link against FCL's `shape` at X (fclWitness; `other` a part too: a
+/// self pair). Returns false when FCL's answer is not finite.
+bool partShapeWitness(const MeasuredPart& part, const Eigen::Isometry3d& X_link, const fcl::CollisionGeometryd& shape,
+                      const Eigen::Isometry3d& X, FclContacts& contacts, Witness& w);
+
+/// Whether two spheres (centre, radius), `reach` or more apart, can be skipped.
+inline bool apart(const Eigen::Vector3d& c1, double r1, const Eigen::Vector3d& c2, double r2, double reach) {
+  return (c1 - c2).norm() - r1 - r2 > reach;
+}
+
+}  // namespace irk::geometry::detail
