@@ -103,18 +103,24 @@ std::vector<DisabledPair> generateDisabledPairs(const RobotModel& model, const P
   sampling.self_collision = true;
   sampling.generate_disabled_pairs = false;
   sampling.disabled_pairs.clear();
-  // The self rows measure the link capsules whatever the obstacles see (several with kCapsules):
-  // no hulls or meshes to build.
-  if (sampling.link_geometry != LinkGeometry::kCapsules) sampling.link_geometry = LinkGeometry::kCapsule;
   // Witnesses out to the threshold (a query distance of at least a micrometre: 0 means touching).
   sampling.query_distance = std::max(options.self_collision_distance, 1e-6);
-  Proximity proximity(model, {}, sampling);
   KinematicsData data(model);
   std::vector<Witness> witnesses;
   const std::size_t n = model.links().size();
   std::vector<char> close(n * n, 0), at_default;
-  closePairs(model, proximity, data, q_default, options.self_collision_distance, witnesses, close);
-  at_default = close;
+  // The default configuration on the run's shape, which its self rows measure (convex and
+  // convex_parts: two end-to-end cylinders apart were "in collision" as capsules); the random ones
+  // on the capsules, which contain every shape (a pair they never find close never is close), at
+  // a capsule's cost.
+  if (sampling.link_geometry == LinkGeometry::kExactMeshes) sampling.link_geometry = LinkGeometry::kCapsule;  // its self rows' shape
+  {
+    Proximity proximity(model, {}, sampling);
+    closePairs(model, proximity, data, q_default, options.self_collision_distance, witnesses, close);
+    at_default = close;
+  }
+  if (sampling.link_geometry != LinkGeometry::kCapsules) sampling.link_geometry = LinkGeometry::kCapsule;
+  Proximity proximity(model, {}, sampling);
   std::vector<int> counts(n * n, 0);
   std::mt19937_64 rng(kDisabledPairSeed);
   for (int s = 0; s < kDisabledPairSamples; ++s) {
