@@ -332,7 +332,8 @@ void bindGeometry(py::module_& m) {
       .value("CAPSULE", LinkGeometry::kCapsule)
       .value("CAPSULES", LinkGeometry::kCapsules)
       .value("CONVEX", LinkGeometry::kConvex)
-      .value("EXACT_MESHES", LinkGeometry::kExactMeshes);
+      .value("EXACT_MESHES", LinkGeometry::kExactMeshes)
+      .value("CONVEX_PARTS", LinkGeometry::kConvexParts);
   py::enum_<CloudQuery>(m, "CloudQuery")
       .value("VOXEL_INDEX", CloudQuery::kVoxelIndex)
       .value("FCL_OCTREE", CloudQuery::kFclOctree);
@@ -343,6 +344,8 @@ void bindGeometry(py::module_& m) {
       .def_readwrite("link_geometry", &ProximityOptions::link_geometry)
       .def_readwrite("max_capsules_per_link", &ProximityOptions::max_capsules_per_link)
       .def_readwrite("capsules_volume_ratio", &ProximityOptions::capsules_volume_ratio)
+      .def_readwrite("part_tolerance", &ProximityOptions::part_tolerance,
+                     "CONVEX_PARTS: how far the parts may reach outside their mesh (m).")
       .def_readwrite("query_distance", &ProximityOptions::query_distance,
                      "Pairs farther apart are not reported: set it to the controller's vpcm.reach().")
       .def_readwrite("cloud_sections", &ProximityOptions::cloud_sections)

@@ -415,8 +415,16 @@ Scenario readScenarioFile(const std::string& path) {
   s.model = std::make_unique<RobotModel>(RobotModel::fromUrdfFile(s.urdf, mo));
   for (const std::string& mesh : meshFiles(*s.model)) s.inputs.push_back(mesh);  // the viewer reads the visual ones
   const int m = s.model->numJoints();
-  const std::string link_geometry = robot.choice("link_geometry", "capsule", {"capsule", "capsules", "convex", "mesh"});
+  const std::string link_geometry =
+      robot.choice("link_geometry", "capsule", {"capsule", "capsules", "convex", "convex_parts", "mesh"});
   s.proximity.link_geometry = geometry::linkGeometryFromString(link_geometry);
+  if (robot.has("part_tolerance")) {
+    if (s.proximity.link_geometry != geometry::LinkGeometry::kConvexParts) {
+      robot.fail("part_tolerance", "only link_geometry: convex_parts has a tolerance (link_geometry is " + link_geometry + ")");
+    }
+    s.proximity.part_tolerance =
+        checked(robot, "part_tolerance", robot.number("part_tolerance"), geometry::partToleranceProblem);
+  }
   const bool auto_start = robot.has("initial_q") && robot.node("initial_q").IsScalar() &&
                           robot.node("initial_q").Scalar() == "auto";
   if (!auto_start && robot.has("initial_q") && robot.node("initial_q").IsScalar()) {
