@@ -335,16 +335,22 @@ TEST(Proximity, AControlStepWithPenetratingPairsAllocatesNoMoreThanApart) {
     for (int k = 3; k < 53; ++k) cycle(k * co.dt);
     return test::endCountingAllocations();
   };
-  for (const LinkGeometry kind : {LinkGeometry::kCapsule, LinkGeometry::kCapsules, LinkGeometry::kConvex, LinkGeometry::kExactMeshes}) {
+  for (const LinkGeometry kind : {LinkGeometry::kCapsule, LinkGeometry::kCapsules, LinkGeometry::kConvex,
+                                  LinkGeometry::kExactMeshes, LinkGeometry::kConvexParts}) {
     SCOPED_TRACE(to_string(kind));
-    const bool ball_only = kind == LinkGeometry::kConvex || kind == LinkGeometry::kExactMeshes;
+    const bool parts = kind == LinkGeometry::kConvexParts;
+    const bool ball_only = kind == LinkGeometry::kConvex || kind == LinkGeometry::kExactMeshes || parts;
     int penetrating = 0, apart = 0;
     const long in_penetration = steps(kind, scene(0.0, ball_only), penetrating);
     const long away = steps(kind, scene(0.1, ball_only), apart);
-    EXPECT_EQ(penetrating, 50 * static_cast<int>(scene(0.0, ball_only).size()));
+    if (parts) {  // a row a part: the ball may lie in two parts where they overlap
+      EXPECT_GE(penetrating, 50);
+    } else {
+      EXPECT_EQ(penetrating, 50 * static_cast<int>(scene(0.0, ball_only).size()));
+    }
     EXPECT_EQ(apart, 0);
     EXPECT_EQ(in_penetration, away);
-    if (kind == LinkGeometry::kConvex) EXPECT_EQ(in_penetration, 0);  // no FCL: closed forms only
+    if (kind == LinkGeometry::kConvex || parts) EXPECT_EQ(in_penetration, 0);  // no FCL: closed forms only
   }
 }
 

@@ -1,6 +1,7 @@
 #include "inspect.hpp"
 
 #include <Eigen/SVD>
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <optional>
@@ -96,6 +97,21 @@ std::string largeMeshNotes(const Link& link, geometry::LinkGeometry kind) {
   return s.str();
 }
 
+// How far a link's convex parts reach outside its meshes: the largest distance found at a point of
+// a part's surface and the bound no point passes (0 for primitives, which are their own parts).
+std::string partsNote(const geometry::LinkParts& link, double tolerance) {
+  std::ostringstream s;
+  int primitives = 0;
+  for (const geometry::ConvexPart& p : link.parts) primitives += p.type != GeometryType::kMesh;
+  s << "      " << link.parts.size() << " convex parts";
+  if (primitives > 0) s << " (" << primitives << " primitive" << (primitives == 1 ? "" : "s") << ", exact)";
+  s << ": outside the mesh by at most " << fixed(1e3 * link.outward, 2) << " mm (largest found " << fixed(1e3 * link.found, 2)
+    << " mm)";
+  if (link.outward > tolerance) s << ", more than the tolerance: the mesh needs more than " << geometry::kMaxPartsPerMesh << " parts";
+  s << "\n";
+  return s.str();
+}
+
 // The link's collision mesh files that do not close (isClosedMesh), for the `mesh` shape: each is
 // measured as the surface it is, and an obstacle wholly inside it is not seen.
 std::string openMeshNotes(const Link& link) {
@@ -163,6 +179,7 @@ std::string selfPairsSection(const InspectArgs& args, const RobotModel& model, c
   }
   geometry::ProximityOptions options;
   options.link_geometry = kind;
+  options.part_tolerance = args.part_tolerance.value_or(geometry::kDefaultPartTolerance);
   options.default_configuration = q;
   if (args.safety_distance) options.self_collision_distance = *args.safety_distance;
   try {
@@ -293,18 +310,36 @@ void runInspect(const InspectArgs& args, std::ostream& out) {
   } catch (const InputError& e) {
     throw InputError(std::string("--link-geometry: ") + e.what());
   }
+  const bool parts = kind == geometry::LinkGeometry::kConvexParts;
+  if (args.part_tolerance && !parts) {
+    throw InputError("--part-tolerance: only --link-geometry convex_parts has a tolerance (it is " + args.link_geometry + ")");
+  }
+  const double tolerance = args.part_tolerance.value_or(geometry::kDefaultPartTolerance);
+  if (const std::string problem = geometry::partToleranceProblem(tolerance); !problem.empty()) {
+    throw InputError("--part-tolerance: " + problem);
+  }
+  const std::vector<geometry::LinkParts> link_parts = parts ? geometry::linkConvexParts(model, tolerance)
+                                                            : std::vector<geometry::LinkParts>{};
   const std::vector<geometry::LinkCapsule> capsules = kind == geometry::LinkGeometry::kCapsules
                                                           ? geometry::linkCapsuleParts(model)
                                                           : geometry::linkCapsules(model);
   s << "\nlink shapes: " << geometry::to_string(kind) << " (each contains all of its link's collision geometry; "
     << "volume against the link's convex hull" << (kind == geometry::LinkGeometry::kExactMeshes ? "; mesh: the elements' volumes summed" : "")
+    << (parts ? "; the parts' volumes summed; each mesh cut in convex parts that reach at most " + fixed(1e3 * tolerance, 2) +
+                    " mm outside it, each primitive a part of its own"
+              : "")
     << ")\n";
   s << "  " << padRight("link", 28) << padRight("shapes", 8) << "volume m^3  hull m^3  volume/hull\n";
   for (std::size_t k = 0; k < capsules.size();) {
     const geometry::LinkCapsule& first = capsules[k];
     double volume = 0.0;
     std::string shapes = "1";
-    if (kind == geometry::LinkGeometry::kConvex) {
+    const auto fitted = std::find_if(link_parts.begin(), link_parts.end(),
+                                     [&](const geometry::LinkParts& p) { return p.link == first.link; });
+    if (fitted != link_parts.end()) {
+      volume = fitted->volume;
+      shapes = std::to_string(fitted->parts.size());
+    } else if (kind == geometry::LinkGeometry::kConvex) {
       volume = first.hull_volume;
     } else if (kind == geometry::LinkGeometry::kExactMeshes) {
       volume = linkMeshVolume(links[first.link]);
@@ -321,6 +356,7 @@ void runInspect(const InspectArgs& args, std::ostream& out) {
         s << "      capsule r " << fixed(c.radius, 4) << " m, a " << vec3(c.a, 4) << ", b " << vec3(c.b, 4) << "\n";
       }
     }
+    if (fitted != link_parts.end()) s << partsNote(*fitted, tolerance);
     if (kind == geometry::LinkGeometry::kConvex && !(first.hull_volume > 0.0)) {
       s << "      flat: its hull is a plate " << fixed(2e6 * geometry::kFlatHullHalfThickness, 0) << " um thick\n";
     }
@@ -364,6 +400,7 @@ void runInspect(const InspectArgs& args, std::ostream& out) {
   if (html) {
     geometry::ProximityOptions proximity;
     proximity.link_geometry = kind;
+    proximity.part_tolerance = tolerance;
     std::vector<std::string> notes;
     const std::string page = inspectViewPage(model, q, proximity, model.name() + " at q", notes);
     html->write(page);

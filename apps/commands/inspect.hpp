@@ -14,7 +14,9 @@ struct InspectArgs {
   std::string q;            ///< "v1,v2,...": empty: the model's neutral configuration.
   std::string limits_file;  ///< joint_limits.yaml; empty: none.
   bool jacobian = false;    ///< Also print the tip Jacobian and its singular values.
-  std::string link_geometry = "capsule";  ///< capsule | capsules | convex | mesh: the shapes listed.
+  std::string link_geometry = "capsule";  ///< capsule | capsules | convex | convex_parts | mesh: the shapes listed.
+  /// convex_parts: how far the parts may reach outside their mesh (m); empty: the default.
+  std::optional<double> part_tolerance;
   std::string html;         ///< Also write the viewer of the robot at q to this file; empty: none.
   bool force = false;       ///< Replace an existing html (or --write-srdf) file that irk wrote.
   std::string srdf;         ///< An SRDF whose disabled pairs are listed; empty: the generated ones.

@@ -105,7 +105,7 @@ int main(int argc, char** argv) {
                           "joint_limits.yaml (MoveIt format) with acceleration limits");
   inspect_cmd->add_option("--link-geometry", inspect.link_geometry,
                           "Link shapes to list with their volume against the convex hull: capsule (default), "
-                          "capsules, convex or mesh");
+                          "capsules, convex, convex_parts or mesh");
   inspect_cmd->add_flag("--jacobian", inspect.jacobian,
                         "Also print the tip Jacobian and its singular values");
   inspect_cmd->add_option("--html", inspect.html,
@@ -115,6 +115,8 @@ int main(int argc, char** argv) {
                           "Setup Assistant does)");
   inspect_cmd->add_option("--write-srdf", inspect.write_srdf,
                           "Also write the computed self-collision pairs to skip to this SRDF file");
+  addNumberOption(inspect_cmd, "--part-tolerance", inspect.part_tolerance,
+      "convex_parts: how far the parts may reach outside their mesh (m, default 0.005)");
   addNumberOption(inspect_cmd, "--safety-distance", inspect.safety_distance,
       "Closer than this (m, d_S) counts as in collision for the computed pairs (default 0.2, the default d_S)");
   inspect_cmd->add_flag("--force", inspect.force,
