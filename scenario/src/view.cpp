@@ -231,6 +231,20 @@ json robotJson(const RobotModel& model, const geometry::ProximityOptions& proxim
                              {"pose", poseJson(Eigen::Isometry3d::Identity())}});
       }
       break;
+    case geometry::LinkGeometry::kConvexParts:
+      // Each part: a mesh's hull, or the primitive itself.
+      for (const geometry::LinkParts& link : geometry::linkConvexParts(model, proximity.part_tolerance)) {
+        for (const geometry::ConvexPart& part : link.parts) {
+          if (part.type != GeometryType::kMesh) {
+            const CollisionElement& e = links[static_cast<std::size_t>(link.link)].collisions[static_cast<std::size_t>(part.element)];
+            if (json j = elementJson(e, meshes); !j.is_null()) shapes[static_cast<std::size_t>(link.link)].push_back(std::move(j));
+            continue;
+          }
+          shapes[static_cast<std::size_t>(link.link)].push_back({{"type", "mesh"}, {"mesh", meshes.add(part.hull.vertices, part.hull.triangles)},
+                                                                  {"pose", poseJson(Eigen::Isometry3d::Identity())}});
+        }
+      }
+      break;
     case geometry::LinkGeometry::kExactMeshes:
       for (std::size_t l = 0; l < links.size(); ++l) {
         for (const CollisionElement& e : links[l].collisions) {
