@@ -119,6 +119,17 @@ void runBench(const BenchArgs& args, std::ostream& out) {
     witnesses.clear();
     primitives.compute(data, 0.0, witnesses);
   });
+  // The same query on each other link shape (the line above is capsule's).
+  for (const geometry::LinkGeometry shape : {geometry::LinkGeometry::kCapsules, geometry::LinkGeometry::kConvex,
+                                             geometry::LinkGeometry::kConvexParts, geometry::LinkGeometry::kExactMeshes}) {
+    geometry::ProximityOptions so = po;
+    so.link_geometry = shape;
+    geometry::Proximity shaped(model, reference::benchPrimitives(), so);
+    measure(std::string("proximity: 8 primitives, ") + geometry::to_string(shape), [&] {
+      witnesses.clear();
+      shaped.compute(data, 0.0, witnesses);
+    });
+  }
   measure("proximity: 10k voxels, voxel index", [&] {
     witnesses.clear();
     cloud.compute(data, 0.0, witnesses);
