@@ -62,7 +62,7 @@ TEST(InspectCommand, RealRobotWithMeshes) {
 TEST(InspectCommand, EveryLinkGeometryListsItsVolumeAgainstTheHull) {
   IRK_REQUIRE_SHARED();
   const std::string urdf = test::sharedDir() + "/robots/panda/panda.urdf";
-  for (const std::string kind : {"capsule", "capsules", "convex", "mesh"}) {
+  for (const std::string kind : {"capsule", "capsules", "convex", "mesh", "convex_parts"}) {
     const auto r = irk({"inspect", urdf, "--tip", "panda_hand", "--link-geometry", kind});
     ASSERT_EQ(r.exit_code, 0) << r.err;
     EXPECT_THAT(r.out, HasSubstr("link shapes: " + kind + " ("));
@@ -75,7 +75,13 @@ TEST(InspectCommand, EveryLinkGeometryListsItsVolumeAgainstTheHull) {
   EXPECT_THAT(irk({"inspect", urdf, "--tip", "panda_hand", "--link-geometry", "capsules"}).out, HasSubstr("      capsule r"));
   const auto bad = irk({"inspect", urdf, "--tip", "panda_hand", "--link-geometry", "cone"});
   EXPECT_EQ(bad.exit_code, 2);
-  EXPECT_THAT(bad.err, HasSubstr("--link-geometry: link geometry 'cone': expected capsule, capsules, convex or mesh"));
+  EXPECT_THAT(bad.err, HasSubstr("--link-geometry: link geometry 'cone': expected capsule, capsules, convex, convex_parts or mesh"));
+  // convex_parts: each link's part count and how far its parts reach outside the mesh, within the
+  // tolerance (the Panda's collision meshes are convex: one part each, its hull).
+  const auto parts = irk({"inspect", urdf, "--tip", "panda_hand", "--link-geometry", "convex_parts", "--part-tolerance", "0.004"});
+  ASSERT_EQ(parts.exit_code, 0) << parts.err;
+  EXPECT_THAT(parts.out, HasSubstr("reach at most 4.00 mm outside it"));
+  EXPECT_THAT(parts.out, HasSubstr("      1 convex parts: outside the mesh by at most "));
 }
 
 TEST(InspectCommand, AmbiguousTipIsBadInput) {
