@@ -11,6 +11,7 @@
 #include "irk/errors.hpp"
 #include "irk/geometry/convex_parts.hpp"
 #include "irk/geometry/link_meshes.hpp"
+#include "support/test_meshes.hpp"
 #include "support/test_support.hpp"
 
 namespace irk::geometry {
@@ -42,35 +43,6 @@ Mesh prism(const std::vector<Eigen::Vector2d>& outline, int fan, double height) 
 // An L of two 0.2 × 0.06 arms, 0.05 thick: its hull reaches 0.1 m outside it.
 Mesh lShape() {
   return prism({{0, 0}, {0.2, 0}, {0.2, 0.06}, {0.06, 0.06}, {0.06, 0.2}, {0, 0.2}}, 3, 0.05);
-}
-
-// A tube bent through a quarter circle (radius 0.15 about the z axis, tube radius 0.03): curved
-// and concave.
-Mesh bentTube() {
-  Mesh m;
-  const int along = 24, around = 16;
-  for (int i = 0; i <= along; ++i) {
-    const double a = 0.5 * M_PI * i / along;
-    const Vector3d centre(0.15 * std::cos(a), 0.15 * std::sin(a), 0.0), radial = centre.normalized();
-    for (int j = 0; j < around; ++j) {
-      const double b = 2 * M_PI * j / around;
-      m.vertices.push_back(centre + 0.03 * (std::cos(b) * radial + std::sin(b) * Vector3d::UnitZ()));
-    }
-  }
-  for (int i = 0; i < along; ++i) {
-    for (int j = 0; j < around; ++j) {
-      const int a = i * around + j, b = i * around + (j + 1) % around;
-      m.triangles.emplace_back(a, b, b + around);
-      m.triangles.emplace_back(a, b + around, a + around);
-    }
-  }
-  for (const int ring : {0, along}) {  // the ends: fans about a centre vertex
-    const double a = 0.5 * M_PI * ring / along;
-    m.vertices.emplace_back(0.15 * std::cos(a), 0.15 * std::sin(a), 0.0);
-    const int c = static_cast<int>(m.vertices.size()) - 1;
-    for (int j = 0; j < around; ++j) m.triangles.emplace_back(c, ring * around + (j + 1) % around, ring * around + j);
-  }
-  return m;
 }
 
 // The signed distance of p to a hull by its face planes (≤ 0 inside).
@@ -134,7 +106,7 @@ TEST(ConvexParts, AnLShapeIsCutIntoPartsThatContainItAndReachNoFartherOutThanThe
 }
 
 TEST(ConvexParts, ABentTubeIsCoveredWithinTheTolerance) {
-  const Mesh mesh = bentTube();
+  const Mesh mesh = test::bentTube(24);
   for (const double tolerance : {0.002, 0.005, 0.01}) {
     const MeshParts parts = decomposeMesh(mesh, tolerance);
     EXPECT_GE(parts.hulls.size(), 2u) << tolerance;

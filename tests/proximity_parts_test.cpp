@@ -15,6 +15,7 @@
 #include <unistd.h>
 
 #include "irk/geometry/proximity.hpp"
+#include "support/test_meshes.hpp"
 
 namespace irk::geometry {
 namespace {
@@ -101,25 +102,12 @@ TEST(ConvexPartsProximity, PrimitiveElementsAreTheirOwnPartsMeasuredExactly) {
   EXPECT_GE(checked, 20);
 }
 
-// A tube bent through a quarter circle (radius 0.15 about z, tube radius 0.03) as an OBJ.
+// The bent tube of test_meshes.hpp as an OBJ.
 std::string bentTubeObj() {
+  const Mesh m = test::bentTube(32);
   std::ostringstream obj;
-  const int along = 32, around = 16;
-  for (int i = 0; i <= along; ++i) {
-    const double a = 0.5 * M_PI * i / along;
-    const Vector3d centre(0.15 * std::cos(a), 0.15 * std::sin(a), 0.0), radial = centre.normalized();
-    for (int j = 0; j < around; ++j) {
-      const double b = 2 * M_PI * j / around;
-      const Vector3d v = centre + 0.03 * (std::cos(b) * radial + std::sin(b) * Vector3d::UnitZ());
-      obj << "v " << v.x() << " " << v.y() << " " << v.z() << "\n";
-    }
-  }
-  for (int i = 0; i < along; ++i) {
-    for (int j = 0; j < around; ++j) {
-      const int a = i * around + j + 1, b = i * around + (j + 1) % around + 1;
-      obj << "f " << a << " " << b << " " << b + around << "\nf " << a << " " << b + around << " " << a + around << "\n";
-    }
-  }
+  for (const Vector3d& v : m.vertices) obj << "v " << v.x() << " " << v.y() << " " << v.z() << "\n";
+  for (const Eigen::Vector3i& t : m.triangles) obj << "f " << t.x() + 1 << " " << t.y() + 1 << " " << t.z() + 1 << "\n";
   return obj.str();
 }
 
