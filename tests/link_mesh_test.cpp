@@ -82,7 +82,7 @@ double sphereClearance(const RobotModel& model, LinkGeometry kind, const Eigen::
 }
 
 const LinkGeometry kKinds[] = {LinkGeometry::kCapsule, LinkGeometry::kCapsules, LinkGeometry::kConvex,
-                               LinkGeometry::kExactMeshes};
+                               LinkGeometry::kExactMeshes, LinkGeometry::kConvexParts};
 
 // All vertices at one point gave clearance −0 on every step (mesh) or "convexHull: expected at
 // least 4 points" naming nothing (convex); collinear ones a penetration of 0.1 m. Every link shape
@@ -109,7 +109,7 @@ TEST(LinkMesh, AMeshWithNoSurfaceIsRefusedNamingTheUrdfLinkAndElement) {
 TEST(LinkMesh, APrimitiveWithNoSurfaceIsRefusedOnAMovingLinkOnly) {
   Folder folder;
   for (const std::string& geometry : {"<box size=\"0 0 0.2\"/>", "<sphere radius=\"0\"/>", "<cylinder radius=\"0\" length=\"0.5\"/>"}) {
-    for (const LinkGeometry kind : {LinkGeometry::kConvex, LinkGeometry::kExactMeshes}) {
+    for (const LinkGeometry kind : {LinkGeometry::kConvex, LinkGeometry::kExactMeshes, LinkGeometry::kConvexParts}) {
       EXPECT_THAT(proximityError(folder.arm(geometry), kind),
                   AllOf(HasSubstr("arm.urdf: link 'arm'"), HasSubstr("none of its collision elements has a surface")))
           << geometry;
@@ -134,6 +134,7 @@ TEST(LinkMesh, AFlatMeshIsMeasuredByEveryLinkShape) {
     const double truth = bruteForceDistance(plate, centre) - 0.05;
     EXPECT_NEAR(sphereClearance(model, LinkGeometry::kExactMeshes, centre), truth, 1e-6) << centre.transpose();
     EXPECT_NEAR(sphereClearance(model, LinkGeometry::kConvex, centre), truth, 2e-6) << centre.transpose();
+    EXPECT_NEAR(sphereClearance(model, LinkGeometry::kConvexParts, centre), truth, 2e-6) << centre.transpose();
     EXPECT_LE(sphereClearance(model, LinkGeometry::kCapsule, centre), truth + 1e-9) << centre.transpose();
   }
 }
