@@ -238,6 +238,26 @@ TEST_F(ViewPage, ANameThatLooksLikeMarkupStaysInsideTheData) {
   EXPECT_EQ(data["title"].get<std::string>(), prefix + "\u00ff");
 }
 
+// convex_parts draws each link's parts: irk7's links are primitives, each its own part, drawn as
+// the primitive (not its hull on 24-gons, a mesh).
+TEST_F(ViewPage, InspectHtmlDrawsTheConvexParts) {
+  if (!viewerAvailable()) GTEST_SKIP() << "irk was built without the viewer";
+  const std::string urdf = test::projectDir() + "/robots/irk7/irk7.urdf";
+  const fs::path html = dir / "parts.html";
+  const auto r = irk({"inspect", urdf, "--html", html.string(), "--link-geometry", "convex_parts"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const json data = pageData(readFile(html));
+  EXPECT_EQ(data["link_geometry"], "convex_parts");
+  int parts = 0;
+  for (const json& link : data["robot_links"]) {
+    for (const json& shape : link["collision"]) {
+      EXPECT_NE(shape["type"], "mesh") << shape.dump();
+      ++parts;
+    }
+  }
+  EXPECT_GE(parts, 8);
+}
+
 TEST_F(ViewPage, InspectHtmlKeepsTheOutputRules) {
   if (!viewerAvailable()) GTEST_SKIP() << "irk was built without the viewer";
   const std::string urdf = test::projectDir() + "/robots/irk7/irk7.urdf";
