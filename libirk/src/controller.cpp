@@ -452,6 +452,7 @@ const QpProblem& Controller::hardProblem() const { return impl_->hard.problem; }
 
 void Controller::reset() {
   impl_->vpcm.reset();
+  impl_->otmm.clearWarmStart();
   impl_->previous_rung = Rung::kHard;
   impl_->history.reset();
   impl_->hard.solver.clearWarmStart();

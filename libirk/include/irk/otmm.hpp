@@ -31,7 +31,8 @@ class Otmm {
   Otmm() = default;
 
   /// Computes ẋ_R from ẋ for the task Jacobian J (n×m, n ≤ 6). Row i of J is angular when
-  /// angular_rows[i] is true.
+  /// angular_rows[i] is true. The eigen-decomposition starts from the last call's eigenvectors
+  /// (equal to the decomposition from scratch to round-off; see decompose()).
   /// @param[out] xdot_R n. With options.enabled false, xdot_R = xdot (σ's are still computed).
   void modify(const OtmmOptions& options, const Eigen::Ref<const Eigen::MatrixXd>& J,
               const bool* angular_rows, const Eigen::Ref<const Eigen::VectorXd>& xdot,
@@ -44,13 +45,25 @@ class Otmm {
   double sigmaMin() const { return sigma_min_; }
   /// Directions modified in the last call (σ ≤ σ_s).
   int numModified() const { return modified_; }
+  /// The eigenvectors of M = (S J)(S J)ᵀ from the last call, in the order of singularValues().
+  const TaskMatrix& directions() const { return U_; }
+  /// Whether the last call started from the call before's eigenvectors (a few Jacobi sweeps on
+  /// the nearly diagonal Vᵀ M V) rather than decomposing M from scratch.
+  bool lastWasWarm() const { return warm_; }
+  /// The next call decomposes M from scratch (Eigen's tridiagonal QR), as the first one does.
+  void clearWarmStart() { has_vectors_ = false; }
 
  private:
+  // Eigenvalues (ascending, into lambda_) and eigenvectors (U_) of M_: warm-started from U_ when
+  // the last call left it, else (or when the sweeps do not converge) from scratch.
+  void decompose();
+
   TaskMatrix M_, U_;
-  TaskVector sigma_, scaled_, scale_;
+  TaskVector sigma_, scaled_, scale_, lambda_;
   Eigen::SelfAdjointEigenSolver<TaskMatrix> eigen_;
   double sigma_min_ = 0.0;
   int modified_ = 0;
+  bool has_vectors_ = false, warm_ = false;
 };
 
 /// p(σ) = (σ/σ_s)^(1/κ) for σ < σ_s, else 1.
