@@ -122,6 +122,7 @@ class QpSolver {
   template <int N> void solveFor(const QpProblem& p, bool warm_start);
   template <int N> QpStatus prepare(const QpProblem& p);
   template <int N> bool takeAsEquality(int id);
+  template <int N> void retakePreviousActiveSet(const QpProblem& p);
   template <int N> bool projectNormal(int id);
   template <int N> void stepDirections();
   template <int N> bool dependent() const;
