@@ -5,6 +5,9 @@ add_library(irk SHARED
   src/files.cpp
   src/model.cpp
   src/urdf_loader.cpp
+  src/urdf_chain.cpp
+  src/urdf_geometry.cpp
+  src/urdf_limits.cpp
   src/limit_options.cpp
   src/kinematics.cpp
   src/rotation.cpp
