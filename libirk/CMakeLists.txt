@@ -12,7 +12,6 @@ add_library(irk SHARED
   src/kinematics.cpp
   src/rotation.cpp
   src/qp.cpp
-  src/qp_prepare.cpp
   src/qp_active_set.cpp
   src/limits.cpp
   src/otmm.cpp

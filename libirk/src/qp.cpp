@@ -5,7 +5,7 @@
 // kept, so the triangular solves multiply instead of divide.
 //
 // This file: the problem, the settings, the solver's workspace and its result. The factor
-// updates are in qp_factors.hpp, the data pass in qp_prepare.cpp, the active-set loop with its
+// updates are in qp_factors.hpp, the data pass in qp_prepare.hpp, the active-set loop with its
 // warm start in qp_active_set.cpp.
 
 #include "irk/qp.hpp"

@@ -9,6 +9,7 @@
 #include "irk/errors.hpp"
 #include "irk/qp.hpp"
 #include "qp_factors.hpp"
+#include "qp_prepare.hpp"
 
 namespace irk {
 

@@ -1,4 +1,7 @@
+#pragma once
 // The QP's one pass over the data (see qp.cpp): checks, H's factorisation and the rows' scaling.
+// Included only by qp_active_set.cpp, so that the solve for each size is compiled as one piece
+// (as its own translation unit it cost the warm solves about 8 %).
 
 #include <cmath>
 #include <limits>
@@ -7,7 +10,8 @@
 
 namespace irk {
 
-namespace {
+namespace qp_detail {
+
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
 // The squared norm of n entries a stride apart; whether they are all finite.
@@ -29,7 +33,7 @@ bool factorisationUsable(const Llt& llt) {
   const auto diagonal = llt.matrixLLT().diagonal();
   return diagonal.minCoeff() > 1e-12 * diagonal.maxCoeff();
 }
-}  // namespace
+}  // namespace qp_detail
 
 // Checks the data, factorises H (J = L⁻ᵀ, x_unc = −H⁻¹g) and scales every row to unit norm, in one
 // pass over the data. Returns kOptimal when the solve can go on, otherwise the status to report:
@@ -56,7 +60,7 @@ QpStatus QpSolver::prepare(const QpProblem& p) {
       }
     }
   }
-  invalid |= !allFinite(p.g.data(), n, 1) || asymmetry > 1e-9 * (1.0 + h_max);
+  invalid |= !qp_detail::allFinite(p.g.data(), n, 1) || asymmetry > 1e-9 * (1.0 + h_max);
   if (invalid) return QpStatus::kInvalidInput;
 
   // Equalities: the rows of A, then the rows of C with equal sides, then the fixed bounds.
@@ -74,7 +78,7 @@ QpStatus QpSolver::prepare(const QpProblem& p) {
   const int ld_a = static_cast<int>(p.A.rows()), ld_c = static_cast<int>(p.C.rows());
   for (int i = 0; i < p.num_equalities; ++i) {
     const double* row = p.A.data() + i;
-    const double norm = std::sqrt(squaredNorm(row, n, ld_a));
+    const double norm = std::sqrt(qp_detail::squaredNorm(row, n, ld_a));
     const double b = p.b[i];
     if (!std::isfinite(norm) || !std::isfinite(b)) {
       invalid = true;  // NaN or ∞ in the row, or so large that its norm overflows
@@ -100,17 +104,17 @@ QpStatus QpSolver::prepare(const QpProblem& p) {
   for (int i = 0; i < num_in_; ++i) {
     const double inv_norm = in_scale_[i];  // 0 for an overflowing or infinite row, ∞ for a zero row
     const double lo = p.c_lower[i], hi = p.c_upper[i];
-    in_lower_[i] = -kInf;
-    in_upper_[i] = kInf;
+    in_lower_[i] = -qp_detail::kInf;
+    in_upper_[i] = qp_detail::kInf;
     in_scale_[i] = 1.0;
-    const bool used = lo > -kInf || hi < kInf;
+    const bool used = lo > -qp_detail::kInf || hi < qp_detail::kInf;
     const double* row = c_data_ + i;
     if (std::isnan(lo) || std::isnan(hi) || std::isnan(inv_norm) ||
-        (inv_norm == 0.0 && (used || !allFinite(row, n, ld_c)))) {
+        (inv_norm == 0.0 && (used || !qp_detail::allFinite(row, n, ld_c)))) {
       invalid = true;
     } else if (lo > hi || (lo == hi && std::isinf(lo))) {
       infeasible = true;
-    } else if (inv_norm == kInf) {
+    } else if (inv_norm == qp_detail::kInf) {
       infeasible |= lo > tol || hi < -tol;
     } else if (inv_norm == 0.0) {
       // a row too large to scale, with no side: it constrains nothing
@@ -120,7 +124,7 @@ QpStatus QpSolver::prepare(const QpProblem& p) {
       in_lower_[i] = lo * inv_norm;
       in_upper_[i] = hi * inv_norm;
       in_scale_[i] = inv_norm;
-      finite_sides += (lo > -kInf) + (hi < kInf);
+      finite_sides += (lo > -qp_detail::kInf) + (hi < qp_detail::kInf);
     }
   }
   for (int j = 0; j < n; ++j) {
@@ -132,13 +136,13 @@ QpStatus QpSolver::prepare(const QpProblem& p) {
     } else if (lo > hi || (lo == hi && std::isinf(lo))) {
       infeasible = true;
     } else if (lo == hi) {
-      bound_lower_[j] = -kInf;
-      bound_upper_[j] = kInf;
+      bound_lower_[j] = -qp_detail::kInf;
+      bound_upper_[j] = qp_detail::kInf;
       tmp_.setZero();
       tmp_[j] = 1.0;
       addEquality(tmp_.data(), 1, 1.0, lo, kBound, j);
     } else {
-      finite_sides += (lo > -kInf) + (hi < kInf);
+      finite_sides += (lo > -qp_detail::kInf) + (hi < qp_detail::kInf);
     }
   }
   num_sides_ = num_eq_ + finite_sides;
@@ -147,7 +151,7 @@ QpStatus QpSolver::prepare(const QpProblem& p) {
 
   h_diagonal_ = diagonal;
   if (diagonal) {
-    double d_min = kInf, d_max = 0.0;
+    double d_min = qp_detail::kInf, d_max = 0.0;
     for (int j = 0; j < n; ++j) {
       d_min = std::min(d_min, H[j * (n + 1)]);
       d_max = std::max(d_max, H[j * (n + 1)]);
@@ -160,14 +164,14 @@ QpStatus QpSolver::prepare(const QpProblem& p) {
     }
   } else if constexpr (N > 0) {  // fixed sizes: Eigen's LLT on the stack, no dynamic kernels
     const Eigen::LLT<Eigen::Matrix<double, N, N>> llt(p.H);
-    if (!factorisationUsable(llt)) return QpStatus::kInvalidInput;
+    if (!qp_detail::factorisationUsable(llt)) return QpStatus::kInvalidInput;
     Eigen::Matrix<double, N, N> J = Eigen::Matrix<double, N, N>::Identity();
     llt.matrixU().solveInPlace(J);
     J_ = J;
     x_unc_ = -llt.solve(p.g);
   } else {
     llt_.compute(p.H);
-    if (!factorisationUsable(llt_)) return QpStatus::kInvalidInput;
+    if (!qp_detail::factorisationUsable(llt_)) return QpStatus::kInvalidInput;
     J_.setIdentity();
     llt_.matrixU().solveInPlace(J_);
     x_unc_ = -p.g;
@@ -175,10 +179,5 @@ QpStatus QpSolver::prepare(const QpProblem& p) {
   }
   return QpStatus::kOptimal;
 }
-
-template QpStatus QpSolver::prepare<0>(const QpProblem&);
-template QpStatus QpSolver::prepare<6>(const QpProblem&);
-template QpStatus QpSolver::prepare<7>(const QpProblem&);
-template QpStatus QpSolver::prepare<8>(const QpProblem&);
 
 }  // namespace irk
