@@ -470,6 +470,7 @@ const QpProblem& Controller::hardProblem() const { return impl_->hard.problem; }
 
 void Controller::reset() {
   impl_->vpcm.reset();
+  impl_->otmm.clearWarmStart();
   impl_->previous_rung = Rung::kHard;
   impl_->has_last_command = false;
   impl_->history.reset();
