@@ -47,6 +47,18 @@ std::int64_t TimeHistogram::countAbove(double us) const {
   return n;
 }
 
+void KinematicPlant::reset(const Eigen::VectorXd& q0, double dt) {
+  q_ = q0;
+  qdot_ = Eigen::VectorXd::Zero(q0.size());
+  dt_ = dt;
+}
+
+void KinematicPlant::apply(const Eigen::Ref<const Eigen::VectorXd>& qdot_command, double /*t*/) {
+  checkSize(qdot_command.size(), q_.size(), "KinematicPlant: the command");
+  qdot_ = qdot_command;
+  q_ += qdot_ * dt_;
+}
+
 std::int64_t stepCount(double duration, double dt) {
   requirePositive(dt, "dt");
   requirePositive(duration, "duration");
@@ -221,6 +233,8 @@ SimulationResult simulate(const RobotModel& model, VelocityController& controlle
   MetricsAccumulator metrics(model, dt, options.safety_distance, options.settle_time);
   if (options.keep_log) out.log.reserve(static_cast<std::size_t>(std::min<std::int64_t>(steps, 1 << 20)));
 
+  std::shared_ptr<Plant> plant = options.plant ? options.plant : std::make_shared<KinematicPlant>();
+  plant->reset(q0, dt);
   Eigen::VectorXd q = q0, qdot = Eigen::VectorXd::Zero(m), qdot_prev = qdot;
   Eigen::VectorXd qdot_prev2 = qdot;
   std::vector<Witness> witnesses;
@@ -281,8 +295,8 @@ SimulationResult simulate(const RobotModel& model, VelocityController& controlle
       if (options.keep_log) out.log.push_back(std::move(row));
     }
 
-    // Integrate (perfect velocity tracking).
-    q += qdot * dt;
+    plant->apply(qdot, t);
+    q = plant->q();
     qdot_prev2 = qdot_prev;
     qdot_prev = qdot;
     metrics.addState(q);

@@ -1,12 +1,13 @@
 #pragma once
 /// @file
-/// Closed-loop simulation with perfect velocity tracking (as in the paper), a per-step log and the
-/// metrics of docs/method.md.
+/// Closed-loop simulation of a plant (by default perfect velocity tracking, as in the paper), a
+/// per-step log and the metrics of docs/method.md.
 
 #include <Eigen/Core>
 #include <array>
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -53,6 +54,35 @@ class TimeHistogram {
 
 struct LogRow;
 
+/// What the commands drive: the arm as simulate() sees it. Each control cycle the controller's
+/// command q̇ for [t, t + Δt] is applied, and the next cycle reads the measured state. Apply allocates
+/// nothing after its first call (the control loop's test covers the plant too).
+class Plant {
+ public:
+  virtual ~Plant() = default;
+  /// Starts a run at q0, at rest, at t = 0, with Δt the control period (s).
+  virtual void reset(const Eigen::VectorXd& q0, double dt) = 0;
+  /// Applies the command q̇ (rad/s or m/s) over [t, t + Δt].
+  virtual void apply(const Eigen::Ref<const Eigen::VectorXd>& qdot_command, double t) = 0;
+  /// The measured configuration the next cycle sees.
+  virtual const Eigen::VectorXd& q() const = 0;
+  /// The measured joint velocity the next cycle sees.
+  virtual const Eigen::VectorXd& qdot() const = 0;
+};
+
+/// The plant of the paper: the command is tracked perfectly, q ← q + q̇ Δt.
+class KinematicPlant final : public Plant {
+ public:
+  void reset(const Eigen::VectorXd& q0, double dt) override;
+  void apply(const Eigen::Ref<const Eigen::VectorXd>& qdot_command, double t) override;
+  const Eigen::VectorXd& q() const override { return q_; }
+  const Eigen::VectorXd& qdot() const override { return qdot_; }
+
+ private:
+  Eigen::VectorXd q_, qdot_;
+  double dt_ = 0.0;
+};
+
 /// The number of control steps of a run of `duration` at `dt` (round to nearest).
 /// @throws InputError when dt or duration is not finite and > 0, or the count does not fit 62 bits.
 std::int64_t stepCount(double duration, double dt);
@@ -68,6 +98,8 @@ struct SimulationOptions {
   std::function<void(const LogRow&)> on_row;
   /// Polled every step; when it returns true the run stops there (SimulationResult::interrupted).
   std::function<bool()> cancelled;
+  /// What the commands drive; null: a KinematicPlant (q ← q + q̇ Δt). Reset at the start of the run.
+  std::shared_ptr<Plant> plant;
   void validate() const;
 };
 
@@ -172,7 +204,8 @@ struct SimulationResult {
   bool interrupted = false;  ///< Stopped early by SimulationOptions::cancelled.
 };
 
-/// Runs `controller` from q0 at rest along `trajectory`; integrates q ← q + q̇ Δt.
+/// Runs `controller` from q0 at rest along `trajectory`, driving options.plant (by default
+/// integrating q ← q + q̇ Δt). The controller sees the plant's measured q and its own previous command.
 /// @throws InputError when sizes or options do not fit.
 SimulationResult simulate(const RobotModel& model, VelocityController& controller,
                           const Trajectory& trajectory, const WitnessProvider& witnesses,
