@@ -6,7 +6,13 @@ find_package(mujoco 2.2 REQUIRED)
 add_library(irk_plant SHARED
   src/mujoco_version.cpp
   src/mujoco_scene.cpp
+  src/mjcf_builder.cpp
+  src/mjcf_dynamics.cpp
+  src/mujoco_plant.cpp
+  src/mujoco_plant_options.cpp
 )
 irk_library(irk_plant plant)
 set_target_properties(irk_plant PROPERTIES OUTPUT_NAME irk_plant)
-target_link_libraries(irk_plant PUBLIC irk::irk irk::geometry PRIVATE mujoco::mujoco)
+target_link_libraries(irk_plant PUBLIC irk::irk irk::geometry PRIVATE mujoco::mujoco ${urdfdom_LIBRARIES})
+# urdfdom reads the URDF's inertias and joint dynamics again (irk's RobotModel keeps only kinematics).
+target_include_directories(irk_plant SYSTEM PRIVATE ${urdfdom_INCLUDE_DIRS})

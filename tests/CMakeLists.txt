@@ -126,3 +126,6 @@ if(IRK_INSTALL AND NOT IRK_SANITIZE)  # the consumer is an ordinary (uninstrumen
                    -DPYTHON_SITE=${IRK_PYTHON_SITE_DIR}
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/packaging/run_packaging_test.cmake)
 endif()
+# The plant: MuJoCo's model of irk's robots and physics in the loop (the test reads MuJoCo's data).
+find_package(mujoco 2.2 REQUIRED)
+irk_add_test(plant_test irk::plant mujoco::mujoco)

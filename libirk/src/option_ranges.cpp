@@ -54,6 +54,14 @@ const std::vector<const OptionRange*>& optionRanges() {
       &kCircleRadius,
       &kCirclePeriod,
       &kCloudResolution,
+      &kPlantTimestep,
+      &kPlantVelocityGain,
+      &kPlantKp,
+      &kPlantKv,
+      &kPlantCommandLatency,
+      &kPlantMeasurementLatency,
+      &kPlantEncoderNoise,
+      &kPlantClearanceReach,
   };
   return all;
 }

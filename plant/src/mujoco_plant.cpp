@@ -1,0 +1,280 @@
+#include "irk/plant/mujoco_plant.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <random>
+
+#include "irk/errors.hpp"
+#include "irk/plant/mjcf.hpp"
+#include "mujoco_scene.hpp"
+
+namespace irk::plant {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// A delay line of `delay` cycles in fixed memory: push the newest, read the one `delay` ago.
+class Delay {
+ public:
+  void reset(int delay, const Eigen::VectorXd& initial) {
+    slots_.assign(static_cast<std::size_t>(delay) + 1, initial);
+    next_ = 0;
+  }
+  // Stores `v` and returns the value pushed `delay` cycles before it (`initial` until then).
+  const Eigen::VectorXd& push(const Eigen::Ref<const Eigen::VectorXd>& v) {
+    slots_[next_] = v;
+    next_ = (next_ + 1) % slots_.size();
+    return slots_[next_];
+  }
+
+ private:
+  std::vector<Eigen::VectorXd> slots_;
+  std::size_t next_ = 0;
+};
+
+}  // namespace
+
+struct MujocoPlant::Impl {
+  const RobotModel& model;
+  std::vector<geometry::Obstacle> obstacles;
+  MujocoPlantOptions options;
+  MujocoScene scene;
+  std::vector<int> qpos_adr, dof_adr, mocap_of_obstacle;
+  std::vector<char> is_arm_geom;
+  Eigen::VectorXd effort;
+  int m = 0, substeps = 1;
+  double dt = 0.0;
+  // The state of a run.
+  Delay command_delay, measurement_delay;
+  Eigen::VectorXd q_cmd_integrated, q_ref, qdot_ref, qdot_ref_prev, q_meas, q_meas_prev, qdot_meas;
+  Eigen::VectorXd physics_q, physics_qdot, scratch_nv, accel;
+  std::mt19937_64 rng;
+  std::normal_distribution<double> noise{0.0, 1.0};
+  PhysicsMetrics metrics;
+  double tracking_sq = 0.0;
+  int contacts_now = 0;
+  double clearance_now = kInf;
+
+  Impl(const RobotModel& model_in, const std::vector<geometry::Obstacle>& obstacles_in, const MujocoPlantOptions& o)
+      : model(model_in), obstacles(obstacles_in), options(o), scene(compile(model_in, obstacles_in, o)) {
+    const mjModel* mm = scene.model.get();
+    m = model.numJoints();
+    effort.resize(m);
+    for (int i = 0; i < m; ++i) {
+      const int j = mj_name2id(mm, mjOBJ_JOINT, mjcfJointName(model, i).c_str());
+      qpos_adr.push_back(mm->jnt_qposadr[j]);
+      dof_adr.push_back(mm->jnt_dofadr[j]);
+      effort[i] = model.joints()[static_cast<std::size_t>(i)].limits.effort;
+    }
+    for (std::size_t k = 0; k < obstacles.size(); ++k) {
+      const int b = obstacles[k].motion.isStatic() ? -1 : mj_name2id(mm, mjOBJ_BODY, mjcfObstacleBodyName(k).c_str());
+      mocap_of_obstacle.push_back(b < 0 ? -1 : mm->body_mocapid[b]);
+    }
+    for (int g = 0; g < mm->ngeom; ++g) is_arm_geom.push_back(mm->geom_contype[g] == 1 ? 1 : 0);
+    scratch_nv.resize(mm->nv);
+    accel.resize(mm->nv);
+  }
+
+  static MujocoScene compile(const RobotModel& model, const std::vector<geometry::Obstacle>& obstacles,
+                             const MujocoPlantOptions& o) {
+    o.validate();
+    MjcfOptions mo;
+    mo.clearance_reach = o.clearance_reach;
+    mo.timestep = o.timestep;
+    const Mjcf mjcf = buildMjcf(model, obstacles, mo);
+    return MujocoScene::fromXml(mjcf.xml, mjcf.files);
+  }
+
+  void placeObstacles(double t) {
+    mjData* d = scene.data.get();
+    for (std::size_t k = 0; k < obstacles.size(); ++k) {
+      const int id = mocap_of_obstacle[k];
+      if (id < 0) continue;
+      const Eigen::Isometry3d X = obstacles[k].motion.pose(t);
+      const Eigen::Quaterniond q(X.linear());
+      for (int a = 0; a < 3; ++a) d->mocap_pos[3 * id + a] = X.translation()[a];
+      d->mocap_quat[4 * id] = q.w();
+      d->mocap_quat[4 * id + 1] = q.x();
+      d->mocap_quat[4 * id + 2] = q.y();
+      d->mocap_quat[4 * id + 3] = q.z();
+    }
+  }
+
+  void readPhysics() {
+    const mjData* d = scene.data.get();
+    for (int i = 0; i < m; ++i) {
+      physics_q[i] = d->qpos[qpos_adr[static_cast<std::size_t>(i)]];
+      physics_qdot[i] = d->qvel[dof_adr[static_cast<std::size_t>(i)]];
+    }
+  }
+
+  void reset(const Eigen::VectorXd& q0, double dt_in) {
+    checkSize(q0.size(), m, "MujocoPlant: q0");
+    requirePositive(dt_in, "MujocoPlant: dt");
+    const double n = std::round(dt_in / options.timestep);
+    if (n < 1 || std::abs(n * options.timestep - dt_in) > 1e-9 * dt_in)
+      throw InputError("plant.timestep " + formatNumber(options.timestep) + " s does not divide the control dt " +
+                       formatNumber(dt_in) + " s into whole physics steps");
+    substeps = static_cast<int>(n);
+    dt = dt_in;
+    const mjModel* mm = scene.model.get();
+    mjData* d = scene.data.get();
+    mj_resetData(mm, d);
+    for (int i = 0; i < m; ++i) d->qpos[qpos_adr[static_cast<std::size_t>(i)]] = q0[i];
+    placeObstacles(0.0);
+    mj_forward(mm, d);
+    const Eigen::VectorXd zero = Eigen::VectorXd::Zero(m);
+    q_cmd_integrated = q_ref = q0;
+    qdot_ref = qdot_ref_prev = qdot_meas = zero;
+    physics_q = q_meas = q_meas_prev = q0;
+    physics_qdot = zero;
+    command_delay.reset(options.command_latency, zero);
+    measurement_delay.reset(options.measurement_latency, q0);
+    rng.seed(options.seed);
+    noise.reset();
+    metrics = PhysicsMetrics();
+    metrics.min_clearance = kInf;
+    tracking_sq = 0.0;
+    contacts_now = 0;
+    clearance_now = kInf;
+  }
+
+  // The joint torques of the actuation now (after mj_step1), clipped to the effort; true if clipped.
+  bool actuate() {
+    const mjModel* mm = scene.model.get();
+    mjData* d = scene.data.get();
+    const double kp = options.kp, kv = options.kv;
+    accel.setZero();
+    for (int i = 0; i < m; ++i) {
+      const double v_err = qdot_ref[i] - physics_qdot[i];
+      const double q_err = q_ref[i] - physics_q[i];
+      double a = 0.0;
+      switch (options.actuation) {
+        case Actuation::kVelocity: a = options.velocity_gain * v_err; break;
+        case Actuation::kPosition: a = kp * q_err + kv * v_err; break;
+        case Actuation::kTorque: a = (qdot_ref[i] - qdot_ref_prev[i]) / dt + kp * q_err + kv * v_err; break;
+      }
+      accel[dof_adr[static_cast<std::size_t>(i)]] = a;
+    }
+    if (options.actuation == Actuation::kTorque) {
+      for (int v = 0; v < mm->nv; ++v) d->qacc[v] = accel[v];
+      mj_inverse(mm, d);
+      for (int v = 0; v < mm->nv; ++v) scratch_nv[v] = d->qfrc_inverse[v];
+    } else {
+      mj_mulM(mm, d, scratch_nv.data(), accel.data());
+      for (int v = 0; v < mm->nv; ++v) scratch_nv[v] += d->qfrc_bias[v];
+    }
+    bool clipped = false;
+    for (int v = 0; v < mm->nv; ++v) d->qfrc_applied[v] = 0.0;
+    for (int i = 0; i < m; ++i) {
+      const int v = dof_adr[static_cast<std::size_t>(i)];
+      const double tau = std::clamp(scratch_nv[v], -effort[i], effort[i]);
+      clipped = clipped || tau != scratch_nv[v];
+      d->qfrc_applied[v] = tau;
+    }
+    return clipped;
+  }
+
+  struct ContactScan {
+    int penetrating = 0;
+    bool self = false;
+  };
+
+  ContactScan scanContacts() {
+    const mjData* d = scene.data.get();
+    ContactScan scan;
+    for (int c = 0; c < d->ncon; ++c) {
+      const mjContact& k = d->contact[c];
+      const bool a = is_arm_geom[static_cast<std::size_t>(k.geom1)], b = is_arm_geom[static_cast<std::size_t>(k.geom2)];
+      if (a && b) {
+        scan.self = scan.self || k.dist < 0;
+        continue;
+      }
+      clearance_now = std::min(clearance_now, k.dist);
+      if (k.dist < 0) {
+        ++scan.penetrating;
+        metrics.max_penetration = std::max(metrics.max_penetration, -k.dist);
+      }
+    }
+    return scan;
+  }
+
+  void apply(const Eigen::Ref<const Eigen::VectorXd>& command, double t) {
+    checkSize(command.size(), m, "MujocoPlant: the command");
+    if (!command.allFinite()) throw InputError("MujocoPlant: the command is not finite");
+    q_cmd_integrated += command * dt;
+    qdot_ref_prev = qdot_ref;
+    qdot_ref = command_delay.push(command);
+    q_ref += qdot_ref * dt;
+    const mjModel* mm = scene.model.get();
+    mjData* d = scene.data.get();
+    bool clipped = false, self = false;
+    int penetrating = 0;
+    clearance_now = kInf;
+    for (int s = 0; s < substeps; ++s) {
+      placeObstacles(t + static_cast<double>(s + 1) * options.timestep);
+      mj_step1(mm, d);
+      readPhysics();
+      const ContactScan scan = scanContacts();
+      penetrating = std::max(penetrating, scan.penetrating);
+      self = self || scan.self;
+      clipped = actuate() || clipped;
+      mj_step2(mm, d);
+    }
+    readPhysics();
+    account(penetrating, self, clipped);
+    measure();
+  }
+
+  void account(int penetrating, bool self, bool clipped) {
+    if (penetrating > 0) ++metrics.contact_steps;
+    if (penetrating > contacts_now) metrics.contacts += penetrating - contacts_now;
+    contacts_now = penetrating;
+    metrics.min_clearance = std::min(metrics.min_clearance, clearance_now);
+    if (self) ++metrics.self_contact_steps;
+    if (clipped) ++metrics.torque_saturation_steps;
+    const double e = (q_cmd_integrated - physics_q).cwiseAbs().maxCoeff();
+    tracking_sq += e * e;
+    metrics.tracking_error_max = std::max(metrics.tracking_error_max, e);
+    ++metrics.steps;
+  }
+
+  void measure() {
+    q_meas_prev = q_meas;
+    q_meas = measurement_delay.push(physics_q);
+    if (options.encoder_noise > 0)
+      for (int i = 0; i < m; ++i) q_meas[i] += options.encoder_noise * noise(rng);
+    if (options.finite_difference_velocity) {
+      qdot_meas = (q_meas - q_meas_prev) / dt;
+    } else {
+      qdot_meas = physics_qdot;  // the velocity of `measurement_latency` cycles ago is not kept: see docs
+    }
+  }
+};
+
+MujocoPlant::MujocoPlant(const RobotModel& model, const std::vector<geometry::Obstacle>& obstacles,
+                         const MujocoPlantOptions& options)
+    : impl_(std::make_unique<Impl>(model, obstacles, options)) {}
+MujocoPlant::~MujocoPlant() = default;
+
+void MujocoPlant::reset(const Eigen::VectorXd& q0, double dt) { impl_->reset(q0, dt); }
+void MujocoPlant::apply(const Eigen::Ref<const Eigen::VectorXd>& qdot_command, double t) {
+  impl_->apply(qdot_command, t);
+}
+const Eigen::VectorXd& MujocoPlant::q() const { return impl_->q_meas; }
+const Eigen::VectorXd& MujocoPlant::qdot() const { return impl_->qdot_meas; }
+Eigen::VectorXd MujocoPlant::physicsQ() const { return impl_->physics_q; }
+Eigen::VectorXd MujocoPlant::physicsQdot() const { return impl_->physics_qdot; }
+int MujocoPlant::contactsNow() const { return impl_->contacts_now; }
+double MujocoPlant::clearanceNow() const { return impl_->clearance_now; }
+const MujocoPlantOptions& MujocoPlant::options() const { return impl_->options; }
+int MujocoPlant::substeps() const { return impl_->substeps; }
+
+PhysicsMetrics MujocoPlant::metrics() const {
+  PhysicsMetrics out = impl_->metrics;
+  if (out.steps > 0) out.tracking_error_rms = std::sqrt(impl_->tracking_sq / static_cast<double>(out.steps));
+  return out;
+}
+
+}  // namespace irk::plant

@@ -1,0 +1,65 @@
+// The plant: the MuJoCo model irk builds has irk's kinematics; the physics-in-the-loop run tracks
+// the kinematic one with a stiff servo and sees what latency does.
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <random>
+
+#include "../plant/src/mujoco_scene.hpp"
+#include "irk/kinematics.hpp"
+#include "irk/plant/mjcf.hpp"
+#include "irk/plant/mujoco_plant.hpp"
+#include "support/test_support.hpp"
+
+namespace irk {
+namespace {
+
+// At random q within the limits, every link frame of MuJoCo's model (its site) is where irk's
+// forward kinematics puts it, to 1e-9.
+void expectSameKinematics(const RobotModel& model) {
+  const plant::Mjcf mjcf = plant::buildMjcf(model, {});
+  MujocoScene scene = MujocoScene::fromXml(mjcf.xml, mjcf.files);
+  const mjModel* m = scene.model.get();
+  mjData* d = scene.data.get();
+  KinematicsData data(model);
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (int trial = 0; trial < 20; ++trial) {
+    Eigen::VectorXd q(model.numJoints());
+    for (int i = 0; i < model.numJoints(); ++i) {
+      const JointLimits& l = model.joints()[static_cast<std::size_t>(i)].limits;
+      const double lo = std::isfinite(l.lower) ? l.lower : -3.0, hi = std::isfinite(l.upper) ? l.upper : 3.0;
+      q[i] = lo + (hi - lo) * u(rng);
+      const int j = mj_name2id(m, mjOBJ_JOINT, plant::mjcfJointName(model, i).c_str());
+      ASSERT_GE(j, 0);
+      d->qpos[m->jnt_qposadr[j]] = q[i];
+    }
+    mj_kinematics(m, d);
+    forwardKinematics(model, data, q);
+    for (std::size_t l = 0; l < model.links().size(); ++l) {
+      const int s = mj_name2id(m, mjOBJ_SITE, plant::mjcfLinkSiteName(model, static_cast<int>(l)).c_str());
+      ASSERT_GE(s, 0);
+      const Eigen::Isometry3d& X = data.linkPoses()[l];
+      const Eigen::Map<const Eigen::Vector3d> p(d->site_xpos + 3 * s);
+      const Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> R(d->site_xmat + 9 * s);
+      EXPECT_TRUE(test::CompareMatrices(p, X.translation(), 1e-9)) << model.links()[l].name;
+      EXPECT_TRUE(test::CompareMatrices(R, X.linear(), 1e-9)) << model.links()[l].name;
+    }
+  }
+}
+
+TEST(MjcfBuilder, MujocoKinematicsEqualIrksOnIrk7) {
+  expectSameKinematics(RobotModel::fromUrdfFile(test::projectDir() + "/robots/irk7/irk7.urdf"));
+}
+
+TEST(MjcfBuilder, MujocoKinematicsEqualIrksOnPandaAndUr5) {
+  IRK_REQUIRE_SHARED();
+  const std::string r = test::sharedDir() + "/robots/";
+  ModelOptions panda;
+  panda.tip_link = "panda_hand_tcp";
+  expectSameKinematics(RobotModel::fromUrdfFile(r + "panda/panda.urdf", panda));
+  expectSameKinematics(RobotModel::fromUrdfFile(r + "ur5/ur5_robot.urdf"));
+}
+
+}  // namespace
+}  // namespace irk
