@@ -51,6 +51,8 @@ add_library(irk_scenario SHARED
   src/joint_limits_file.cpp
   src/scenario.cpp
   src/scenario_checks.cpp
+  src/scenario_plant.cpp
+  src/mjcf_output.cpp
   src/params.cpp
   src/text.cpp
   src/output.cpp
@@ -67,5 +69,5 @@ add_library(irk_scenario SHARED
 irk_library(irk_scenario scenario)
 set_target_properties(irk_scenario PROPERTIES OUTPUT_NAME irk_scenario)
 target_include_directories(irk_scenario PRIVATE "${IRK_VIEWER_OUT}")
-target_link_libraries(irk_scenario PUBLIC irk::irk irk::geometry nlohmann_json::nlohmann_json
+target_link_libraries(irk_scenario PUBLIC irk::irk irk::geometry irk::plant nlohmann_json::nlohmann_json
                       PRIVATE yaml-cpp PkgConfig::Cairo Ceres::ceres)

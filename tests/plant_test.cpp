@@ -63,3 +63,27 @@ TEST(MjcfBuilder, MujocoKinematicsEqualIrksOnPandaAndUr5) {
 
 }  // namespace
 }  // namespace irk
+
+namespace irk {
+namespace {
+
+RobotModel irk7() { return RobotModel::fromUrdfFile(test::projectDir() + "/robots/irk7/irk7.urdf"); }
+
+// A constant joint velocity command, held by the stiff velocity servo: the physics' q follows the
+// command's integral (gravity compensated), within a little of the servo's lag.
+TEST(MujocoPlant, VelocityServoFollowsAConstantCommand) {
+  const RobotModel model = irk7();
+  plant::MujocoPlant plant(model, {});
+  Eigen::VectorXd q0 = Eigen::VectorXd::Zero(model.numJoints());
+  q0[1] = -0.6;
+  q0[3] = 1.4;
+  plant.reset(q0, 0.001);
+  Eigen::VectorXd command = Eigen::VectorXd::Constant(model.numJoints(), 0.2);
+  for (int k = 0; k < 1000; ++k) plant.apply(command, k * 0.001);
+  const Eigen::VectorXd expected = q0 + command * 1.0;
+  EXPECT_TRUE(test::CompareMatrices(plant.physicsQ(), expected, 0.01));
+  EXPECT_LT(plant.metrics().tracking_error_max, 0.01);
+}
+
+}  // namespace
+}  // namespace irk

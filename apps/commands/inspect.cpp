@@ -14,13 +14,29 @@
 #include "irk/geometry/shapes.hpp"
 #include "irk/kinematics.hpp"
 #include "irk/model.hpp"
+#include "irk/plant/mjcf.hpp"
 #include "irk/rotation.hpp"
+#include "irk/scenario/mjcf_output.hpp"
 #include "irk/scenario/joint_limits_file.hpp"
 #include "irk/scenario/output.hpp"
 #include "irk/scenario/text.hpp"
 #include "irk/scenario/view.hpp"
 
 namespace irk::apps {
+namespace {
+
+// The inertias the MuJoCo model states where the URDF gives none, and the model's files if written.
+std::string mujocoSection(const RobotModel& model, const std::vector<std::string>& files) {
+  std::ostringstream s;
+  const std::vector<std::string> stated = plant::statedInertias(model);
+  s << "\nMuJoCo model (irk run --plant mujoco): " << (stated.empty() ? "every moving body has the URDF's inertia" : "")
+    << "\n";
+  for (const std::string& line : stated) s << "  stated inertia: " << line << "\n";
+  for (const std::string& file : files) s << "wrote " << file << "\n";
+  return s.str();
+}
+
+}  // namespace
 
 namespace {
 // A limit column: "none" for an infinite limit.
@@ -251,6 +267,16 @@ void runInspect(const InspectArgs& args, std::ostream& out) {
     }
   }
 
+  std::vector<std::string> mjcf_files;
+  if (!args.write_mjcf.empty()) {
+    std::vector<std::string> inputs = meshFiles(model);
+    inputs.push_back(args.urdf);
+    if (!args.limits_file.empty()) inputs.push_back(args.limits_file);
+    for (const std::string& other : {args.html, args.write_srdf})
+      if (!other.empty()) inputs.push_back(other);
+    mjcf_files = writeMjcfModel(model, {}, args.write_mjcf, "--write-mjcf", args.force, inputs);
+  }
+
   std::ostringstream s;
   const auto& links = model.links();
   s << "robot " << model.name() << " from " << model.source() << "\n";
@@ -330,6 +356,7 @@ void runInspect(const InspectArgs& args, std::ostream& out) {
   }
 
   s << selfPairsSection(args, model, q, kind, srdf_out);
+  s << mujocoSection(model, mjcf_files);
 
   KinematicsData data(model);
   forwardKinematics(model, data, q);

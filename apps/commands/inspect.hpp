@@ -19,6 +19,7 @@ struct InspectArgs {
   bool force = false;       ///< Replace an existing html (or --write-srdf) file that irk wrote.
   std::string srdf;         ///< An SRDF whose disabled pairs are listed; empty: the generated ones.
   std::string write_srdf;   ///< Also write the generated disabled pairs as an SRDF; empty: none.
+  std::string write_mjcf;   ///< Also write the robot's MuJoCo model (no obstacles); empty: none.
   /// "In collision" for the generated pairs (m; d_S); empty: VpcmOptions' default.
   std::optional<double> safety_distance;
 };

@@ -117,6 +117,8 @@ int main(int argc, char** argv) {
                           "Also write the computed self-collision pairs to skip to this SRDF file");
   addNumberOption(inspect_cmd, "--safety-distance", inspect.safety_distance,
       "Closer than this (m, d_S) counts as in collision for the computed pairs (default 0.2, the default d_S)");
+  inspect_cmd->add_option("--write-mjcf", inspect.write_mjcf,
+                          "Also write the robot's MuJoCo model (MJCF, meshes beside it as FILE.meshK.stl)");
   inspect_cmd->add_flag("--force", inspect.force,
                         "Replace an existing --html or --write-srdf file that irk wrote (never anything else)");
 
@@ -131,6 +133,11 @@ int main(int argc, char** argv) {
   addJobsOption(run_cmd, run.jobs,
                 "Methods run at once, each on its own thread (default: the cores there are); results are the same "
                 "for any number");
+  run_cmd->add_option("--plant", run.plant, "kinematic or mujoco: what the commands drive (default: the scenario's)");
+  addWholeOption(run_cmd, "--latency", run.latency, 0, 1000,
+                 "Command latency of the MuJoCo plant (control cycles; overrides plant.command_latency)");
+  run_cmd->add_option("--write-mjcf", run.write_mjcf,
+                      "Also write the scenario's MuJoCo model (MJCF, meshes beside it as FILE.meshK.stl)");
 
   irk::apps::ReplayArgs replay;
   CLI::App* replay_cmd = app.add_subcommand(

@@ -7,20 +7,70 @@
 #include <string>
 
 #include "interrupt.hpp"
+#include "irk/errors.hpp"
+#include "irk/scenario/mjcf_output.hpp"
 #include "irk/scenario/output.hpp"
 #include "irk/scenario/scenario.hpp"
 #include "irk/scenario/text.hpp"
 
 namespace irk::apps {
+namespace {
+
+// --plant and --latency over the scenario's plant.
+void overridePlant(Scenario& s, const RunArgs& args) {
+  if (!args.plant.empty()) {
+    if (args.plant != "kinematic" && args.plant != "mujoco")
+      throw InputError("--plant: expected kinematic or mujoco, got '" + args.plant + "'");
+    s.plant = args.plant;
+  }
+  if (args.latency) {
+    if (s.plant != "mujoco")
+      throw InputError("--latency: the kinematic plant has no latency (give --plant mujoco, or plant: mujoco in " +
+                       s.file + ")");
+    s.plant_options.command_latency = *args.latency;
+  }
+}
+
+// What the physics said, a row a method, when the plant was MuJoCo's.
+void printPhysics(const ScenarioRun& run, std::ostream& out) {
+  const nlohmann::json& methods = run.summary["methods"];
+  bool any = false;
+  for (const auto& item : methods.items()) any = any || item.value().contains("physics");
+  if (!any) return;
+  out << "\n" << padRight("physics (MuJoCo)", 20) << padRight("contacts", 10) << padRight("steps in", 10)
+      << padRight("deepest", 10) << padRight("clearance", 11) << padRight("self", 7) << padRight("saturated", 11)
+      << "tracking rms / max\n";
+  for (const SimulationResult& r : run.results) {
+    if (!methods.contains(r.method) || !methods[r.method].contains("physics")) continue;
+    const nlohmann::json& p = methods[r.method]["physics"];
+    out << padRight(r.method, 20) << padRight(std::to_string(p["contacts"].get<long long>()), 10)
+        << padRight(std::to_string(p["contact_steps"].get<long long>()), 10)
+        << padRight(fixed(p["max_penetration"].get<double>(), 4), 10)
+        << padRight(p["min_clearance"].is_null() ? "-" : fixed(p["min_clearance"].get<double>(), 4), 11)
+        << padRight(std::to_string(p["self_contact_steps"].get<long long>()), 7)
+        << padRight(std::to_string(p["torque_saturation_steps"].get<long long>()), 11)
+        << fixed(p["tracking_error_rms"].get<double>(), 5) << " / " << fixed(p["tracking_error_max"].get<double>(), 5)
+        << "\n";
+  }
+}
+
+}  // namespace
 
 void runScenario(const RunArgs& args, std::ostream& out) {
   const FigureFormats formats = FigureFormats::parse(args.figures, "--figures");
   Scenario s = readScenario(args.scenario);
   overrideScenario(s, args.methods, args.duration, args.params);
+  overridePlant(s, args);
   const RunSize size = checkRunSize(s, args.max_steps);
   geometry::Proximity proximity(*s.model, s.obstacles, s.proximity);
   if (std::string slow = rateWarning(s, proximity); !slow.empty()) s.warnings.push_back(std::move(slow));
   OutputFolder folder(args.output, "run", args.force, s.inputs, size.bytes);
+  if (!args.write_mjcf.empty()) {
+    std::vector<std::string> inputs = s.inputs;
+    inputs.push_back(folder.target().string());
+    for (const std::string& file : writeMjcfModel(*s.model, s.obstacles, args.write_mjcf, "--write-mjcf", args.force, inputs))
+      out << "wrote " << file << "\n";
+  }
   // Once nothing refuses the run (a refused one prints its one error line only).
   for (const std::string& warning : s.warnings) out << "warning: " << warning << "\n";
   for (const std::string& note : s.notes) std::cerr << "irk: " << note << "\n";
@@ -92,6 +142,7 @@ void simulateAndWrite(Scenario& s, const WitnessProvider& witnesses, OutputFolde
                     25)
         << fixed(m.solve_time_p50_us, 2) << "\n";
   }
+  printPhysics(run, out);
   out << "\nwrote " << run.folder.string() << " (summary.json, one CSV per method" << (run.view ? ", view.html" : "") << ")\n";
   out << "plots: " << (run.folder / "plots").string() << "/{";
   for (std::size_t k = 0; k < run.figures.size(); ++k) out << (k ? "," : "") << run.figures[k];

@@ -24,6 +24,9 @@ struct RunArgs {
   std::int64_t max_steps = kDefaultMaxSteps;  ///< Refuse runs of more steps (all methods).
   std::string figures = "png";       ///< "png", "svg" or "png,svg".
   int jobs = 1;                      ///< Methods run at once, each on its own thread (the command: the cores).
+  std::string plant;                 ///< "kinematic" or "mujoco": overrides the scenario's plant; empty: its own.
+  std::optional<int> latency;        ///< Overrides plant.command_latency (control cycles; the MuJoCo plant only).
+  std::string write_mjcf;            ///< Also write the MuJoCo model of the scenario here; empty: none.
 };
 
 /// @throws InputError on bad input (nothing is written then); Interrupted (interrupt.hpp) after Ctrl-C, SIGTERM or SIGHUP.

@@ -77,7 +77,7 @@ class Builder {
         << "  <option timestep=\"" << num(options_.timestep) << "\"/>\n"
         << "  <asset>\n" << assets_.str() << "  </asset>\n"
         << "  <worldbody>\n" << world.str() << "  </worldbody>\n"
-        << "</mujoco>\n";
+        << excludes() << "</mujoco>\n";
     out_.xml = xml.str();
     return std::move(out_);
   }
@@ -96,10 +96,22 @@ class Builder {
     return out;
   }
 
+  std::string bodyName(int joint) const {
+    return joint < 0 ? std::string("world") : "body:" + escaped(model_.joints()[static_cast<std::size_t>(joint)].name);
+  }
+
+  std::string excludes() const {
+    if (options_.excluded_bodies.empty()) return "";
+    std::string out = "  <contact>\n";
+    for (const auto& [a, b] : options_.excluded_bodies)
+      out += "    <exclude body1=\"" + bodyName(a) + "\" body2=\"" + bodyName(b) + "\"/>\n";
+    return out + "  </contact>\n";
+  }
+
   void bodyOpen(int i, const detail::BodyDynamics& d, std::ostream& os) {
     const Joint& joint = model_.joints()[static_cast<std::size_t>(i)];
     const std::string pad(6 + 2 * static_cast<std::size_t>(i), ' ');
-    os << pad.substr(2) << "<body name=\"body:" << escaped(joint.name) << "\" " << poseAttributes(joint.X_parent_joint)
+    os << pad.substr(2) << "<body name=\"" << bodyName(i) << "\" " << poseAttributes(joint.X_parent_joint)
        << ">\n";
     const Eigen::Matrix3d& I = d.inertia;
     os << pad << "<inertial pos=\"" << vec(d.com) << "\" mass=\"" << num(d.mass) << "\" fullinertia=\""
@@ -129,10 +141,11 @@ class Builder {
     }
   }
 
-  // Arm geoms collide with obstacles (and each other): contype 1, conaffinity 1; the margin and an
-  // equal gap make a near pair a contact of positive distance that pushes nothing.
+  // Arm geoms collide with obstacles (contype 1, conaffinity 2) and, with self_collision, with each
+  // other (conaffinity 3); the margin and an equal gap make a near pair a contact of positive distance
+  // that pushes nothing.
   std::string armContact() const {
-    return " contype=\"1\" conaffinity=\"1\" margin=\"" + num(options_.clearance_reach) + "\" gap=\"" +
+    return std::string(" contype=\"1\" conaffinity=\"") + (options_.self_collision ? "3" : "2") + "\" margin=\"" + num(options_.clearance_reach) + "\" gap=\"" +
            num(options_.clearance_reach) + "\"";
   }
 
@@ -160,11 +173,11 @@ class Builder {
     return name;
   }
 
-  // Obstacles collide with the arm only: contype 2, conaffinity 1.
+  // Obstacles collide with the arm only: contype 2, conaffinity 0 (the arm's conaffinity has bit 2).
   void obstacleGeom(const std::string& name, const Eigen::Isometry3d& X, const Obstacle& o, std::ostream& os,
                     const std::string& pad) {
     const std::string head = pad + "<geom name=\"" + escaped(name) + "\" " + poseAttributes(X) +
-                             " contype=\"2\" conaffinity=\"1\" rgba=\"0.8 0.3 0.3 0.6\"";
+                             " contype=\"2\" conaffinity=\"0\" rgba=\"0.8 0.3 0.3 0.6\"";
     switch (o.shape) {
       case ObstacleShape::kSphere: os << head << " type=\"sphere\" size=\"" << num(o.size.x()) << "\"/>\n"; break;
       case ObstacleShape::kBox: os << head << " type=\"box\" size=\"" << vec(o.size / 2) << "\"/>\n"; break;
@@ -191,7 +204,7 @@ class Builder {
       Eigen::Isometry3d Xc = X;
       Xc.translate(c);
       os << pad << "<geom name=\"" << escaped(name) << ":" << k++ << "\" " << poseAttributes(Xc)
-         << " contype=\"2\" conaffinity=\"1\" rgba=\"0.8 0.3 0.3 0.6\" type=\"box\" size=\"" << num(half) << " "
+         << " contype=\"2\" conaffinity=\"0\" rgba=\"0.8 0.3 0.3 0.6\" type=\"box\" size=\"" << num(half) << " "
          << num(half) << " " << num(half) << "\"/>\n";
     }
   }

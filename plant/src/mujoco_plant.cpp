@@ -40,7 +40,8 @@ struct MujocoPlant::Impl {
   std::vector<geometry::Obstacle> obstacles;
   MujocoPlantOptions options;
   MujocoScene scene;
-  std::vector<int> qpos_adr, dof_adr, mocap_of_obstacle;
+  std::vector<int> qpos_adr, dof_adr, mocap_of_obstacle, chain_of_body;
+  std::vector<std::pair<int, int>> excluded;  ///< Body pairs touching at a start (excludeTouchingAtStart).
   std::vector<char> is_arm_geom;
   Eigen::VectorXd effort;
   int m = 0, substeps = 1;
@@ -57,33 +58,68 @@ struct MujocoPlant::Impl {
   double clearance_now = kInf;
 
   Impl(const RobotModel& model_in, const std::vector<geometry::Obstacle>& obstacles_in, const MujocoPlantOptions& o)
-      : model(model_in), obstacles(obstacles_in), options(o), scene(compile(model_in, obstacles_in, o)) {
-    const mjModel* mm = scene.model.get();
+      : model(model_in), obstacles(obstacles_in), options(o), scene(compile({})) {
     m = model.numJoints();
     effort.resize(m);
+    for (int i = 0; i < m; ++i) effort[i] = model.joints()[static_cast<std::size_t>(i)].limits.effort;
+    bind();
+  }
+
+  MujocoScene compile(const std::vector<std::pair<int, int>>& excluded) const {
+    options.validate();
+    MjcfOptions mo;
+    mo.clearance_reach = options.clearance_reach;
+    mo.timestep = options.timestep;
+    mo.excluded_bodies = excluded;
+    mo.self_collision = options.self_collision;
+    const Mjcf mjcf = buildMjcf(model, obstacles, mo);
+    return MujocoScene::fromXml(mjcf.xml, mjcf.files);
+  }
+
+  // The addresses of the joints, the obstacles' mocap bodies and the arm's geoms in the compiled model.
+  void bind() {
+    const mjModel* mm = scene.model.get();
+    qpos_adr.clear();
+    dof_adr.clear();
+    chain_of_body.assign(static_cast<std::size_t>(mm->nbody), -1);
     for (int i = 0; i < m; ++i) {
       const int j = mj_name2id(mm, mjOBJ_JOINT, mjcfJointName(model, i).c_str());
       qpos_adr.push_back(mm->jnt_qposadr[j]);
       dof_adr.push_back(mm->jnt_dofadr[j]);
-      effort[i] = model.joints()[static_cast<std::size_t>(i)].limits.effort;
+      chain_of_body[static_cast<std::size_t>(mm->jnt_bodyid[j])] = i;
     }
+    mocap_of_obstacle.clear();
     for (std::size_t k = 0; k < obstacles.size(); ++k) {
       const int b = obstacles[k].motion.isStatic() ? -1 : mj_name2id(mm, mjOBJ_BODY, mjcfObstacleBodyName(k).c_str());
       mocap_of_obstacle.push_back(b < 0 ? -1 : mm->body_mocapid[b]);
     }
+    is_arm_geom.clear();
     for (int g = 0; g < mm->ngeom; ++g) is_arm_geom.push_back(mm->geom_contype[g] == 1 ? 1 : 0);
     scratch_nv.resize(mm->nv);
     accel.resize(mm->nv);
   }
 
-  static MujocoScene compile(const RobotModel& model, const std::vector<geometry::Obstacle>& obstacles,
-                             const MujocoPlantOptions& o) {
-    o.validate();
-    MjcfOptions mo;
-    mo.clearance_reach = o.clearance_reach;
-    mo.timestep = o.timestep;
-    const Mjcf mjcf = buildMjcf(model, obstacles, mo);
-    return MujocoScene::fromXml(mjcf.xml, mjcf.files);
+  // Pairs of links that penetrate each other at q0 (the start: they are meant to touch) are left out
+  // of the collisions, as MoveIt's allowed-collision matrix does; the model is compiled again when
+  // the start brings new ones. True when it was.
+  bool excludeTouchingAtStart() {
+    const mjData* d = scene.data.get();
+    const mjModel* mm = scene.model.get();
+    std::vector<std::pair<int, int>> more = excluded;
+    for (int c = 0; c < d->ncon; ++c) {
+      const mjContact& k = d->contact[c];
+      if (!is_arm_geom[static_cast<std::size_t>(k.geom1)] || !is_arm_geom[static_cast<std::size_t>(k.geom2)] || k.dist >= 0)
+        continue;
+      const int a = chain_of_body[static_cast<std::size_t>(mm->geom_bodyid[k.geom1])];
+      const int b = chain_of_body[static_cast<std::size_t>(mm->geom_bodyid[k.geom2])];
+      const std::pair<int, int> pair(std::min(a, b), std::max(a, b));
+      if (std::find(more.begin(), more.end(), pair) == more.end()) more.push_back(pair);
+    }
+    if (more.size() == excluded.size()) return false;
+    excluded = std::move(more);
+    scene = compile(excluded);
+    bind();
+    return true;
   }
 
   void placeObstacles(double t) {
@@ -118,12 +154,14 @@ struct MujocoPlant::Impl {
                        formatNumber(dt_in) + " s into whole physics steps");
     substeps = static_cast<int>(n);
     dt = dt_in;
-    const mjModel* mm = scene.model.get();
-    mjData* d = scene.data.get();
-    mj_resetData(mm, d);
-    for (int i = 0; i < m; ++i) d->qpos[qpos_adr[static_cast<std::size_t>(i)]] = q0[i];
-    placeObstacles(0.0);
-    mj_forward(mm, d);
+    do {
+      const mjModel* mm = scene.model.get();
+      mjData* d = scene.data.get();
+      mj_resetData(mm, d);
+      for (int i = 0; i < m; ++i) d->qpos[qpos_adr[static_cast<std::size_t>(i)]] = q0[i];
+      placeObstacles(0.0);
+      mj_forward(mm, d);
+    } while (excludeTouchingAtStart());
     const Eigen::VectorXd zero = Eigen::VectorXd::Zero(m);
     q_cmd_integrated = q_ref = q0;
     qdot_ref = qdot_ref_prev = qdot_meas = zero;

@@ -18,6 +18,7 @@
 #include "irk/scenario/scenario.hpp"
 #include "irk/scenario/text.hpp"
 #include "parallel.hpp"
+#include "scenario_plant.hpp"
 
 namespace irk {
 
@@ -106,6 +107,15 @@ nlohmann::json summaryHead(const Scenario& s) {
   summary["file"] = s.file.empty() ? std::string() : fs::absolute(s.file).string();
   summary["dt"] = s.controller.dt;
   summary["duration"] = s.simulation.duration > 0 ? s.simulation.duration : s.trajectory->duration();
+  if (s.plant != "kinematic") {
+    const plant::MujocoPlantOptions& o = s.plant_options;
+    summary["plant"] = {{"kind", s.plant},
+                        {"actuation", plant::to_string(o.actuation)},
+                        {"timestep", o.timestep},
+                        {"command_latency", o.command_latency},
+                        {"measurement_latency", o.measurement_latency},
+                        {"encoder_noise", o.encoder_noise}};
+  }
   return summary;
 }
 
@@ -124,6 +134,7 @@ ScenarioRun runMethods(const Scenario& s, const WitnessProvider& witnesses, cons
   if (!s.model || !s.trajectory) throw InputError(s.file + ": the scenario has no robot or no trajectory");
   const std::size_t n = s.methods.size();
   std::vector<std::optional<SimulationResult>> results(n);
+  std::vector<std::optional<plant::PhysicsMetrics>> physics(n);
   std::mutex hook_mutex;
   std::atomic<bool> stop{false}, failed{false};
   const std::function<bool()> cancelled = [&] { return failed.load() || (hooks.cancelled && hooks.cancelled()); };
@@ -142,9 +153,12 @@ ScenarioRun runMethods(const Scenario& s, const WitnessProvider& witnesses, cons
     options.cancelled = cancelled;
     options.on_row = sink.rows;
     options.keep_log = !options.on_row;
+    const std::shared_ptr<plant::MujocoPlant> plant = detail::makePlant(s);
+    options.plant = plant;
     results[k] = simulate(*s.model, *controller, *s.trajectory, sink.witnesses ? sink.witnesses(provider) : provider,
                           s.initial_q, options);
     SimulationResult& result = *results[k];
+    if (plant) physics[k] = plant->metrics();
     if (sink.done) sink.done(result);
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (hooks.finished) {
@@ -176,6 +190,7 @@ ScenarioRun runMethods(const Scenario& s, const WitnessProvider& witnesses, cons
   for (std::size_t k = 0; k < n; ++k) {
     if (!results[k]) continue;
     run.summary["methods"][s.methods[k]] = metricsJson(results[k]->metrics, *s.model);
+    if (physics[k]) run.summary["methods"][s.methods[k]]["physics"] = detail::physicsJson(*physics[k]);
     run.interrupted = run.interrupted || results[k]->interrupted;
     run.results.push_back(std::move(*results[k]));
   }

@@ -16,6 +16,7 @@
 #include "irk/rotation.hpp"
 #include "irk/scenario/checks.hpp"
 #include "irk/scenario/joint_limits_file.hpp"
+#include "scenario_plant.hpp"
 #include "yaml_reader.hpp"
 
 namespace irk {
@@ -518,6 +519,8 @@ Scenario readScenarioFile(const std::string& path) {
   s.simulation.safety_distance = o.vpcm.safety_distance;
 
   if (top.has("baselines")) readBaselines(top.map("baselines"), s.baseline);
+  detail::readPlant(top, s);
+  s.plant_options.self_collision = s.proximity.self_collision;
 
   s.methods = top.has("methods") ? top.texts("methods") : std::vector<std::string>{"irk"};
   if (const std::string problem = methodsProblem(s.methods); !problem.empty()) top.fail("methods", problem);

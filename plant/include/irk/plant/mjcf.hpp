@@ -28,6 +28,13 @@ struct MjcfOptions {
   double clearance_reach = 0.1;
   /// The physics timestep (s).
   double timestep = 0.001;
+  /// Pairs of moving bodies (chain joint indices; −1 the base) whose geoms never collide, written as
+  /// MuJoCo's contact excludes: the pairs of links that touch at the start (a parent and its child
+  /// never collide in MuJoCo anyway).
+  std::vector<std::pair<int, int>> excluded_bodies;
+  /// Whether the arm's links collide with each other (else only with the obstacles: irk lets links
+  /// pass through each other unless its self-collision rows are on).
+  bool self_collision = false;
 };
 
 /// A model ready to compile or to write.

@@ -49,6 +49,9 @@ struct MujocoPlantOptions {
   /// How far (m) the measured clearance reads: a nearer arm–obstacle pair is a contact of positive
   /// distance (MuJoCo's geom margin, with an equal gap: it pushes nothing).
   double clearance_reach = 0.1;
+  /// The links collide with each other in the physics (a scenario's self_collision); else they pass
+  /// through each other, as irk's model lets them, and self_contact_steps stays 0.
+  bool self_collision = false;
   /// @throws InputError naming the field ("MujocoPlantOptions.kp: expected a value in [...]").
   void validate() const;
 };

@@ -11,6 +11,7 @@
 #include "irk/baselines.hpp"
 #include "irk/geometry/proximity.hpp"
 #include "irk/geometry/self_pairs.hpp"
+#include "irk/plant/mujoco_plant.hpp"
 #include "irk/sim.hpp"
 
 namespace irk {
@@ -30,6 +31,9 @@ struct Scenario {
   std::vector<geometry::Obstacle> obstacles;
   geometry::ProximityOptions proximity;
   std::vector<std::string> methods;
+  /// What the commands drive: "kinematic" (q ← q + q̇ Δt) or "mujoco" (plant_options).
+  std::string plant = "kinematic";
+  irk::plant::MujocoPlantOptions plant_options;
   /// Every file the scenario made irk read (itself, the URDF and its meshes, limits, obstacle
   /// files, a parameter file): no output may be, hold or replace one of them.
   std::vector<std::string> inputs;

@@ -1,0 +1,78 @@
+#include "scenario_plant.hpp"
+
+#include <cmath>
+
+#include "irk/errors.hpp"
+#include "irk/option_ranges.hpp"
+
+namespace irk::detail {
+namespace {
+
+int cycles(const YamlMap& p, const OptionRange& range, int fallback) {
+  const double v = p.number(range, fallback);
+  if (v != std::floor(v)) p.fail(range.key(), "expected a whole number of control cycles, got " + formatNumber(v));
+  return static_cast<int>(v);
+}
+
+void readMujocoOptions(const YamlMap& p, plant::MujocoPlantOptions& o) {
+  const std::string actuation = p.choice("actuation", "velocity", {"velocity", "position", "torque"});
+  o.actuation = plant::actuationFromString(actuation);
+  o.timestep = p.number(ranges::kPlantTimestep, o.timestep);
+  o.velocity_gain = p.number(ranges::kPlantVelocityGain, o.velocity_gain);
+  o.kp = p.number(ranges::kPlantKp, o.kp);
+  o.kv = p.number(ranges::kPlantKv, o.kv);
+  o.command_latency = cycles(p, ranges::kPlantCommandLatency, o.command_latency);
+  o.measurement_latency = cycles(p, ranges::kPlantMeasurementLatency, o.measurement_latency);
+  o.encoder_noise = p.number(ranges::kPlantEncoderNoise, o.encoder_noise);
+  o.seed = static_cast<std::uint64_t>(p.integer("seed", 1, 0, 2147483647));
+  o.finite_difference_velocity = p.boolean("finite_difference_velocity", o.finite_difference_velocity);
+  o.clearance_reach = p.number(ranges::kPlantClearanceReach, o.clearance_reach);
+}
+
+}  // namespace
+
+void readPlant(const YamlMap& top, Scenario& s) {
+  if (!top.has("plant")) return;
+  if (top.node("plant").IsScalar()) {
+    s.plant = top.choice("plant", "kinematic", {"kinematic", "mujoco"});
+    return;
+  }
+  const YamlMap p = top.map("plant");
+  s.plant = p.choice("kind", "mujoco", {"kinematic", "mujoco"});
+  if (s.plant == "kinematic") {
+    for (const std::string& key : p.keys())
+      if (key != "kind") p.fail(key, "is an option of the MuJoCo plant, and plant.kind is kinematic");
+  }
+  readMujocoOptions(p, s.plant_options);
+  p.rejectUnknown();
+  if (s.plant == "mujoco") {
+    const double n = std::round(s.controller.dt / s.plant_options.timestep);
+    if (n < 1 || std::abs(n * s.plant_options.timestep - s.controller.dt) > 1e-9 * s.controller.dt)
+      p.fail("timestep", "expected a whole fraction of controller.dt (" + formatNumber(s.controller.dt) + " s), got " +
+                             formatNumber(s.plant_options.timestep));
+  }
+}
+
+std::shared_ptr<plant::MujocoPlant> makePlant(const Scenario& s) {
+  if (s.plant != "mujoco") return nullptr;
+  try {
+    return std::make_shared<plant::MujocoPlant>(*s.model, s.obstacles, s.plant_options);
+  } catch (const InputError& e) {
+    throw InputError((s.file.empty() ? std::string("the scenario") : s.file) + ": plant: " + e.what());
+  }
+}
+
+nlohmann::json physicsJson(const plant::PhysicsMetrics& m) {
+  auto finite = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
+  return {{"steps", m.steps},
+          {"contacts", m.contacts},
+          {"contact_steps", m.contact_steps},
+          {"max_penetration", m.max_penetration},
+          {"min_clearance", finite(m.min_clearance)},
+          {"self_contact_steps", m.self_contact_steps},
+          {"torque_saturation_steps", m.torque_saturation_steps},
+          {"tracking_error_rms", m.tracking_error_rms},
+          {"tracking_error_max", m.tracking_error_max}};
+}
+
+}  // namespace irk::detail
