@@ -28,6 +28,7 @@ pybind11_add_module(irk_python MODULE NO_EXTRAS  # no LTO: the binding calls int
   src/bind_control.cpp
   src/bind_geometry.cpp
   src/bind_scenario.cpp
+  src/bind_plant.cpp
 )
 set(IRK_PYTHON_PACKAGE_DIR ${PROJECT_BINARY_DIR}/python/irk)
 set_target_properties(irk_python PROPERTIES
@@ -35,7 +36,7 @@ set_target_properties(irk_python PROPERTIES
   LIBRARY_OUTPUT_DIRECTORY ${IRK_PYTHON_PACKAGE_DIR}
   # Installed beside the libraries: site-packages/irk -> ../../.. is the prefix's lib folder.
   INSTALL_RPATH "$ORIGIN/../../..")
-target_link_libraries(irk_python PRIVATE irk::irk irk::geometry irk::scenario)
+target_link_libraries(irk_python PRIVATE irk::irk irk::geometry irk::scenario irk::plant)
 target_compile_options(irk_python PRIVATE -Wall -Wextra)
 
 # The pure-Python files, copied into the build tree's package; then the type stubs of the compiled

@@ -77,7 +77,8 @@ foreach(probe probe_test probe_misc_test probe_signal_test probe_mesh_test probe
               probe_leftovers_test
               probe_numbers_test
               probe_robotfiles_test
-              probe_solid_test)
+              probe_solid_test
+              probe_plant_test)
   irk_add_test(${probe} irk_commands)
   target_compile_definitions(${probe} PRIVATE IRK_CLI_PATH="$<TARGET_FILE:irk_cli>")
   add_dependencies(${probe} irk_cli)
@@ -128,4 +129,4 @@ if(IRK_INSTALL AND NOT IRK_SANITIZE)  # the consumer is an ordinary (uninstrumen
 endif()
 # The plant: MuJoCo's model of irk's robots and physics in the loop (the test reads MuJoCo's data).
 find_package(mujoco 2.2 REQUIRED)
-irk_add_test(plant_test irk::plant mujoco::mujoco)
+irk_add_test(plant_test irk::plant irk::scenario mujoco::mujoco)

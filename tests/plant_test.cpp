@@ -87,3 +87,83 @@ TEST(MujocoPlant, VelocityServoFollowsAConstantCommand) {
 
 }  // namespace
 }  // namespace irk
+
+#include "irk/geometry/proximity.hpp"
+#include "irk/scenario/run.hpp"
+#include "irk/scenario/scenario.hpp"
+
+namespace irk {
+namespace {
+
+Scenario boxes() { return readScenario(test::projectDir() + "/data/scenarios/irk7_boxes.yaml"); }
+
+ScenarioRun runIt(const Scenario& s) {
+  geometry::Proximity proximity(*s.model, s.obstacles, s.proximity);
+  return runScenarioMethods(s, proximityWitnesses(proximity));
+}
+
+const nlohmann::json& physicsOf(const ScenarioRun& run, const std::string& method) {
+  return run.summary.at("methods").at(method).at("physics");
+}
+
+// A stiff velocity servo without latency: the arm in MuJoCo is where the kinematic run puts it.
+TEST(MujocoPlant, StiffVelocityServoTracksTheKinematicRun) {
+  Scenario s = boxes();
+  s.methods = {"irk"};
+  const ScenarioRun kinematic = runIt(s);
+  s.plant = "mujoco";
+  s.plant_options.velocity_gain = 1000;
+  const ScenarioRun physics = runIt(s);
+  ASSERT_EQ(kinematic.results[0].log.size(), physics.results[0].log.size());
+  double worst = 0;
+  for (std::size_t k = 0; k < kinematic.results[0].log.size(); ++k)
+    worst = std::max(worst, (kinematic.results[0].log[k].q - physics.results[0].log[k].q).cwiseAbs().maxCoeff());
+  EXPECT_LT(worst, 0.01);
+  EXPECT_LT(physicsOf(physics, "irk").at("tracking_error_max").get<double>(), 0.005);
+  EXPECT_FALSE(kinematic.summary.at("methods").at("irk").contains("physics"));
+}
+
+// Between the boxes the plain QP's arm (no smoothing) and the gradient baseline touch a box in the
+// physics; irk's does not.
+TEST(MujocoPlant, ThePlainQpsArmTouchesABoxInThePhysicsAndIrksDoesNot) {
+  Scenario s = boxes();
+  s.methods = {"irk", "irk_plain"};
+  s.plant = "mujoco";
+  const ScenarioRun run = runIt(s);
+  EXPECT_EQ(physicsOf(run, "irk").at("contacts").get<int>(), 0);
+  EXPECT_GT(physicsOf(run, "irk").at("min_clearance").get<double>(), 0.0);
+  EXPECT_GT(physicsOf(run, "irk_plain").at("contact_steps").get<int>(), 0);
+  EXPECT_GT(physicsOf(run, "irk_plain").at("max_penetration").get<double>(), 0.0);
+}
+
+// The moving sphere comes at the arm: with the physics, irk keeps clear of it and the plain QP is hit.
+TEST(MujocoPlant, TheMovingSphereHitsThePlainQpsArmAndNotIrks) {
+  Scenario s = readScenario(test::projectDir() + "/data/scenarios/irk7_moving_sphere.yaml");
+  s.methods = {"irk", "irk_plain"};
+  s.plant = "mujoco";
+  const ScenarioRun run = runIt(s);
+  EXPECT_EQ(physicsOf(run, "irk").at("contacts").get<int>(), 0);
+  EXPECT_GT(physicsOf(run, "irk_plain").at("contacts").get<int>(), 0);
+}
+
+// irk7's URDF gives no <inertial>: each moving body gets the stated one, and inspect's line says so.
+TEST(MujocoPlant, ALinkWithoutInertiaGetsTheStatedOne) {
+  const RobotModel model = irk7();
+  const std::vector<std::string> stated = plant::statedInertias(model);
+  ASSERT_EQ(stated.size(), static_cast<std::size_t>(model.numJoints()));
+  EXPECT_NE(stated[0].find("0.01 kg"), std::string::npos) << stated[0];
+  const plant::Mjcf mjcf = plant::buildMjcf(model, {});
+  MujocoScene scene = MujocoScene::fromXml(mjcf.xml, mjcf.files);
+  for (int b = 1; b < scene.model->nbody; ++b) EXPECT_DOUBLE_EQ(scene.model->body_mass[b], plant::kStatedMass);
+}
+
+TEST(MujocoPlant, TheUrdfsInertiasAreKeptWhereGiven) {
+  IRK_REQUIRE_SHARED();
+  ModelOptions options;
+  options.tip_link = "panda_hand_tcp";
+  const RobotModel panda = RobotModel::fromUrdfFile(test::sharedDir() + "/robots/panda/panda.urdf", options);
+  EXPECT_TRUE(plant::statedInertias(panda).empty());
+}
+
+}  // namespace
+}  // namespace irk

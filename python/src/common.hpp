@@ -98,5 +98,6 @@ void bindModel(py::module_& m);     // bind_model.cpp: joints, links, RobotModel
 void bindControl(py::module_& m);   // bind_control.cpp: options, trajectories, witnesses, controllers
 void bindGeometry(py::module_& m);  // bind_geometry.cpp: obstacles, clouds, maps, Proximity
 void bindScenario(py::module_& m);  // bind_scenario.cpp: scenario files, runs, parameter files
+void bindPlant(py::module_& m);     // bind_plant.cpp: the MuJoCo plant
 
 }  // namespace irk::python

@@ -73,4 +73,5 @@ PYBIND11_MODULE(_irk, m) {
   irk::python::bindControl(m);
   irk::python::bindGeometry(m);
   irk::python::bindScenario(m);
+  irk::python::bindPlant(m);
 }
