@@ -21,9 +21,9 @@ Refused flag(const std::string& name, std::vector<std::string> extra, std::vecto
 std::vector<Refused> plantProbes() {
   // kBase ends at line 22 ("methods: [irk]"): the plant key is line 23.
   return {
-      bad("an unknown plant", "plant: quantum\n", {"s.yaml", "plant", ":23", "quantum"}),
-      bad("a negative kp", "plant: {kp: -1}\n", {"s.yaml", "plant.kp", ":23", "expected a value in [0, 1e+08], got -1"}),
-      bad("an unknown plant key", "plant:\n  kind: mujoco\n  gain: 3\n", {"s.yaml", "plant.gain", ":25"}),
+      bad("an unknown plant", "plant: quantum\n", {"s.yaml", "plant", "(line 23)", "quantum"}),
+      bad("a negative kp", "plant: {kp: -1}\n", {"s.yaml", "plant.kp", "(line 23)", "expected a value in [0, 1e+08], got -1"}),
+      bad("an unknown plant key", "plant:\n  kind: mujoco\n  gain: 3\n", {"s.yaml", "plant.gain", "(line 25)"}),
       bad("a duplicate plant key", "plant:\n  kp: 1\n  kp: 2\n", {"s.yaml", "kp"}),
       bad("an unknown actuation", "plant: {actuation: fast}\n", {"s.yaml", "plant.actuation", "fast"}),
       bad("a latency of half a cycle", "plant: {command_latency: 2.5}\n",

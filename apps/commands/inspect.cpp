@@ -274,7 +274,7 @@ void runInspect(const InspectArgs& args, std::ostream& out) {
     if (!args.limits_file.empty()) inputs.push_back(args.limits_file);
     for (const std::string& other : {args.html, args.write_srdf})
       if (!other.empty()) inputs.push_back(other);
-    mjcf_files = writeMjcfModel(model, {}, args.write_mjcf, "--write-mjcf", args.force, inputs);
+    mjcf_files = MjcfOutput(model, {}, args.write_mjcf, "--write-mjcf", args.force, inputs).write();
   }
 
   std::ostringstream s;

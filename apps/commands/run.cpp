@@ -4,6 +4,7 @@
 #include <cmath>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "interrupt.hpp"
@@ -64,13 +65,16 @@ void runScenario(const RunArgs& args, std::ostream& out) {
   const RunSize size = checkRunSize(s, args.max_steps);
   geometry::Proximity proximity(*s.model, s.obstacles, s.proximity);
   if (std::string slow = rateWarning(s, proximity); !slow.empty()) s.warnings.push_back(std::move(slow));
-  OutputFolder folder(args.output, "run", args.force, s.inputs, size.bytes);
+  // The model's files are checked before the folder is made: a refused one leaves nothing behind.
+  std::optional<MjcfOutput> mjcf;
   if (!args.write_mjcf.empty()) {
     std::vector<std::string> inputs = s.inputs;
-    inputs.push_back(folder.target().string());
-    for (const std::string& file : writeMjcfModel(*s.model, s.obstacles, args.write_mjcf, "--write-mjcf", args.force, inputs))
-      out << "wrote " << file << "\n";
+    inputs.push_back(args.output);
+    mjcf.emplace(*s.model, s.obstacles, args.write_mjcf, "--write-mjcf", args.force, inputs);
   }
+  OutputFolder folder(args.output, "run", args.force, s.inputs, size.bytes);
+  if (mjcf)
+    for (const std::string& file : mjcf->write()) out << "wrote " << file << "\n";
   // Once nothing refuses the run (a refused one prints its one error line only).
   for (const std::string& warning : s.warnings) out << "warning: " << warning << "\n";
   for (const std::string& note : s.notes) std::cerr << "irk: " << note << "\n";
