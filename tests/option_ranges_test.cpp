@@ -17,6 +17,7 @@
 #include "irk/errors.hpp"
 #include "irk/geometry/occupancy_map.hpp"
 #include "irk/option_ranges.hpp"
+#include "irk/plant/mujoco_plant.hpp"
 #include "irk/scenario/params.hpp"
 #include "irk/scenario/scenario.hpp"
 #include "irk/task.hpp"
@@ -49,6 +50,13 @@ std::map<std::string, Door> cppDoors() {
       ControllerOptions o;
       set(o, v);
       o.validate(planar());
+    };
+  };
+  const auto plantOption = [](double plant::MujocoPlantOptions::*field) {
+    return [field](double v) {
+      plant::MujocoPlantOptions o;
+      o.*field = v;
+      o.validate();
     };
   };
   const auto baseline = [](double BaselineOptions::*field) {
@@ -106,6 +114,12 @@ std::map<std::string, Door> cppDoors() {
          o.resolution = v;
          geometry::OccupancyMap map(o);
        }},
+      {"MujocoPlantOptions.timestep", plantOption(&plant::MujocoPlantOptions::timestep)},
+      {"MujocoPlantOptions.velocity_gain", plantOption(&plant::MujocoPlantOptions::velocity_gain)},
+      {"MujocoPlantOptions.kp", plantOption(&plant::MujocoPlantOptions::kp)},
+      {"MujocoPlantOptions.kv", plantOption(&plant::MujocoPlantOptions::kv)},
+      {"MujocoPlantOptions.encoder_noise", plantOption(&plant::MujocoPlantOptions::encoder_noise)},
+      {"MujocoPlantOptions.clearance_reach", plantOption(&plant::MujocoPlantOptions::clearance_reach)},
   };
 }
 

@@ -58,8 +58,6 @@ const std::vector<const OptionRange*>& optionRanges() {
       &kPlantVelocityGain,
       &kPlantKp,
       &kPlantKv,
-      &kPlantCommandLatency,
-      &kPlantMeasurementLatency,
       &kPlantEncoderNoise,
       &kPlantClearanceReach,
   };

@@ -1,3 +1,5 @@
+#include <cmath>
+
 #include "irk/errors.hpp"
 #include "irk/option_ranges.hpp"
 #include "irk/plant/mujoco_plant.hpp"
@@ -19,13 +21,21 @@ Actuation actuationFromString(const std::string& name) {
   throw InputError("expected velocity, position or torque, got '" + name + "'");
 }
 
+std::string latencyProblem(double cycles) {
+  if (cycles >= 0 && cycles <= kMaxLatencyCycles && cycles == std::floor(cycles)) return "";
+  return "expected a whole number of control cycles in [0, " + std::to_string(kMaxLatencyCycles) + "], got " +
+         formatNumber(cycles);
+}
+
 void MujocoPlantOptions::validate() const {
   ranges::kPlantTimestep.check(timestep);
   ranges::kPlantVelocityGain.check(velocity_gain);
   ranges::kPlantKp.check(kp);
   ranges::kPlantKv.check(kv);
-  ranges::kPlantCommandLatency.check(command_latency);
-  ranges::kPlantMeasurementLatency.check(measurement_latency);
+  for (const auto& [name, cycles] : {std::pair<const char*, int>{"MujocoPlantOptions.command_latency", command_latency},
+                                     {"MujocoPlantOptions.measurement_latency", measurement_latency}})
+    if (const std::string problem = latencyProblem(cycles); !problem.empty())
+      throw InputError(std::string(name) + ": " + problem);
   ranges::kPlantEncoderNoise.check(encoder_noise);
   ranges::kPlantClearanceReach.check(clearance_reach);
 }

@@ -9,17 +9,18 @@ namespace irk::python {
 
 namespace {
 
-// A latency field (whole control cycles) of the range table, checked at assignment.
-void cyclesField(py::class_<plant::MujocoPlantOptions>& cls, int plant::MujocoPlantOptions::*field,
-                 const OptionRange& range) {
-  const std::string name = range.name;
+// A latency field (whole control cycles), checked at assignment as validate() checks it.
+void cyclesField(py::class_<plant::MujocoPlantOptions>& cls, const char* name,
+                 int plant::MujocoPlantOptions::*field) {
+  const std::string full = std::string("MujocoPlantOptions.") + name;
   cls.def_property(
-      name.substr(name.find('.') + 1).c_str(), [field](const plant::MujocoPlantOptions& o) { return o.*field; },
-      [field, &range](plant::MujocoPlantOptions& o, int value) {
-        range.check(value);
-        o.*field = value;
+      name, [field](const plant::MujocoPlantOptions& o) { return o.*field; },
+      [field, full](plant::MujocoPlantOptions& o, double value) {
+        if (const std::string problem = plant::latencyProblem(value); !problem.empty())
+          throw InputError(full + ": " + problem);
+        o.*field = static_cast<int>(value);
       },
-      ("Control cycles in [" + formatNumber(range.lo) + ", " + formatNumber(range.hi) + "] (" + range.file_key +
+      ("Control cycles, a whole number in [0, " + std::to_string(plant::kMaxLatencyCycles) + "] (plant." + name +
        " in a scenario file).")
           .c_str());
 }
@@ -41,8 +42,8 @@ void bindPlant(py::module_& m) {
   rangedField(options, &MujocoPlantOptions::kv, ranges::kPlantKv);
   rangedField(options, &MujocoPlantOptions::encoder_noise, ranges::kPlantEncoderNoise);
   rangedField(options, &MujocoPlantOptions::clearance_reach, ranges::kPlantClearanceReach);
-  cyclesField(options, &MujocoPlantOptions::command_latency, ranges::kPlantCommandLatency);
-  cyclesField(options, &MujocoPlantOptions::measurement_latency, ranges::kPlantMeasurementLatency);
+  cyclesField(options, "command_latency", &MujocoPlantOptions::command_latency);
+  cyclesField(options, "measurement_latency", &MujocoPlantOptions::measurement_latency);
   options.def_readwrite("seed", &MujocoPlantOptions::seed)
       .def_readwrite("finite_difference_velocity", &MujocoPlantOptions::finite_difference_velocity)
       .def_readwrite("self_collision", &MujocoPlantOptions::self_collision)

@@ -342,6 +342,8 @@ BAD_POSE = [np.full((4, 4), NAN), np.eye(3), np.diag([1.0, 1.0, 2.0, 1.0]), np.z
 # Settable fields with no bad number: an enum, a bool, a name, or a field whose every value is
 # valid by itself and is checked with the others (a list checked by validate()).
 NO_BAD_VALUE = {
+    ("MujocoPlantOptions", "seed"), ("MujocoPlantOptions", "finite_difference_velocity"),
+    ("MujocoPlantOptions", "self_collision"),
     ("BaselineOptions", "clip_to_bounds"), ("BaselineOptions", "gpm_criterion"),
     ("ControllerOptions", "task"), ("ControllerOptions", "bounds"), ("ControllerOptions", "otmm"),
     ("ControllerOptions", "vpcm"), ("ControllerOptions", "qp"), ("ControllerOptions", "warm_start"),
@@ -390,6 +392,11 @@ SETTER_BAD = {
     "Scenario": {"initial_q": [[NAN] * 4, [0.0] * 3, [[0.0] * 4]], "methods": [[], ["irk", "irk"], ["x"]],
                  "simulation": ["settle_beyond_run"], "obstacles": ["duplicate_names"]},
     "SimulationOptions": {"duration": BAD_NUMBERS + [-1.0, 1e9, 0.0], "settle_time": BAD_NUMBERS + [-1.0, 1e9]},
+    "MujocoPlantOptions": {"actuation": ["fast"], "timestep": BAD_NUMBERS + past(1e-5, 1e-3),
+                           "velocity_gain": BAD_NUMBERS + past(1e-3, 1e5), "kp": BAD_NUMBERS + past(0.0, 1e8),
+                           "kv": BAD_NUMBERS + past(0.0, 1e5), "encoder_noise": BAD_NUMBERS + past(0.0, 1.0),
+                           "clearance_reach": BAD_NUMBERS + past(1e-4, 10.0),
+                           "command_latency": [NAN, -1, 1.5, 1001], "measurement_latency": [NAN, -1, 1.5, 1001]},
 }
 
 OPTIONS_OWNER = {  # an options class -> how a ControllerOptions (or a proximity) holding it is used
@@ -488,7 +495,9 @@ CONSTRUCTOR_BAD = {
     # or a value of the wrong type is refused here.
     **{name: [lambda m, n=name: getattr(irk, n)(no_such_field=1.0)] for name in [
         "BaselineOptions", "ControllerOptions", "JointBoundOptions", "OtmmOptions", "ProximityOptions", "QpSettings",
-        "TaskOptions", "VpcmOptions"]},
+        "TaskOptions", "VpcmOptions", "MujocoPlantOptions"]},
+    "MujocoPlant": [lambda m: irk.MujocoPlant(m, [], irk.MujocoPlantOptions()).reset(np.zeros(3), 0.001),
+                    lambda m: irk.MujocoPlant(m, [], irk.MujocoPlantOptions(timestep=0.0007)).reset(np.zeros(4), 0.001)],
     "BaselineController": [lambda m: irk.BaselineController(m, irk.BaselineKind.PSEUDOINVERSE, irk.ControllerOptions(dt=NAN))],
     "Controller": [lambda m: irk.Controller(m, irk.ControllerOptions(dt=-1.0)),
                    lambda m: irk.Controller(m, irk.ControllerOptions(weights=[1.0, NAN, 1.0, 1.0]))],

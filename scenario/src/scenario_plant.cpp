@@ -8,9 +8,9 @@
 namespace irk::detail {
 namespace {
 
-int cycles(const YamlMap& p, const OptionRange& range, int fallback) {
-  const double v = p.number(range, fallback);
-  if (v != std::floor(v)) p.fail(range.key(), "expected a whole number of control cycles, got " + formatNumber(v));
+int cycles(const YamlMap& p, const std::string& key, int fallback) {
+  const double v = p.number(key, fallback);
+  if (const std::string problem = plant::latencyProblem(v); !problem.empty()) p.fail(key, problem);
   return static_cast<int>(v);
 }
 
@@ -21,8 +21,8 @@ void readMujocoOptions(const YamlMap& p, plant::MujocoPlantOptions& o) {
   o.velocity_gain = p.number(ranges::kPlantVelocityGain, o.velocity_gain);
   o.kp = p.number(ranges::kPlantKp, o.kp);
   o.kv = p.number(ranges::kPlantKv, o.kv);
-  o.command_latency = cycles(p, ranges::kPlantCommandLatency, o.command_latency);
-  o.measurement_latency = cycles(p, ranges::kPlantMeasurementLatency, o.measurement_latency);
+  o.command_latency = cycles(p, "command_latency", o.command_latency);
+  o.measurement_latency = cycles(p, "measurement_latency", o.measurement_latency);
   o.encoder_noise = p.number(ranges::kPlantEncoderNoise, o.encoder_noise);
   o.seed = static_cast<std::uint64_t>(p.integer("seed", 1, 0, 2147483647));
   o.finite_difference_velocity = p.boolean("finite_difference_velocity", o.finite_difference_velocity);

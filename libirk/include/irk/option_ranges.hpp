@@ -65,14 +65,10 @@ inline constexpr OptionRange kObstacleWeight{"BaselineOptions.obstacle_weight", 
 inline constexpr OptionRange kCircleRadius{"CircleTrajectory.radius", "task.trajectory.radius", 1e-6, 1e3};
 inline constexpr OptionRange kCirclePeriod{"CircleTrajectory.period", "task.trajectory.period", 1e-3, 1e6};
 inline constexpr OptionRange kCloudResolution{"OccupancyMapOptions.resolution", "obstacles[k].resolution", 1e-3, 1.0};
-inline constexpr OptionRange kPlantTimestep{"MujocoPlantOptions.timestep", "plant.timestep", 1e-5, 0.1};
+inline constexpr OptionRange kPlantTimestep{"MujocoPlantOptions.timestep", "plant.timestep", 1e-5, 1e-3};
 inline constexpr OptionRange kPlantVelocityGain{"MujocoPlantOptions.velocity_gain", "plant.velocity_gain", 1e-3, 1e5};
 inline constexpr OptionRange kPlantKp{"MujocoPlantOptions.kp", "plant.kp", 0.0, 1e8};
 inline constexpr OptionRange kPlantKv{"MujocoPlantOptions.kv", "plant.kv", 0.0, 1e5};
-inline constexpr OptionRange kPlantCommandLatency{"MujocoPlantOptions.command_latency", "plant.command_latency", 0.0,
-                                                  1000.0};
-inline constexpr OptionRange kPlantMeasurementLatency{"MujocoPlantOptions.measurement_latency",
-                                                      "plant.measurement_latency", 0.0, 1000.0};
 inline constexpr OptionRange kPlantEncoderNoise{"MujocoPlantOptions.encoder_noise", "plant.encoder_noise", 0.0, 1.0};
 inline constexpr OptionRange kPlantClearanceReach{"MujocoPlantOptions.clearance_reach", "plant.clearance_reach", 1e-4,
                                                   10.0};

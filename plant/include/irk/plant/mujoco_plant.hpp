@@ -34,6 +34,12 @@ const char* to_string(Actuation actuation);
 /// @throws InputError listing the three when `name` is none of them.
 Actuation actuationFromString(const std::string& name);
 
+/// The most control cycles a latency may be (a whole number in [0, this]).
+inline constexpr int kMaxLatencyCycles = 1000;
+
+/// "" when `cycles` is a latency; else "expected a whole number of control cycles in [0, 1000], got V".
+std::string latencyProblem(double cycles);
+
 struct MujocoPlantOptions {
   Actuation actuation = Actuation::kVelocity;
   double timestep = 0.001;        ///< Physics step (s); the control dt must be a whole multiple of it.
