@@ -167,3 +167,27 @@ TEST(MujocoPlant, TheUrdfsInertiasAreKeptWhereGiven) {
 
 }  // namespace
 }  // namespace irk
+
+namespace irk {
+namespace {
+
+// The physics step allocates nothing after its first cycle, with latency, noise and an obstacle.
+TEST(MujocoPlant, ApplyAllocatesNothingAfterTheFirstCycle) {
+  IRK_REQUIRE_ALLOCATION_COUNTER();
+  const Scenario s = boxes();
+  plant::MujocoPlantOptions o;
+  o.command_latency = 3;
+  o.measurement_latency = 2;
+  o.encoder_noise = 1e-4;
+  o.finite_difference_velocity = true;
+  plant::MujocoPlant plant(*s.model, s.obstacles, o);
+  plant.reset(s.initial_q, 0.001);
+  const Eigen::VectorXd command = Eigen::VectorXd::Constant(s.model->numJoints(), 0.05);
+  plant.apply(command, 0.0);
+  test::beginCountingAllocations();
+  for (int k = 1; k < 200; ++k) plant.apply(command, k * 0.001);
+  EXPECT_EQ(test::endCountingAllocations(), 0);
+}
+
+}  // namespace
+}  // namespace irk
