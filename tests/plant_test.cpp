@@ -191,3 +191,26 @@ TEST(MujocoPlant, ApplyAllocatesNothingAfterTheFirstCycle) {
 
 }  // namespace
 }  // namespace irk
+
+#include "irk/scenario/mjcf_output.hpp"
+
+namespace irk {
+namespace {
+
+// The written model opens in MuJoCo from disk, its meshes found beside it (Panda's are meshes).
+TEST(MjcfOutput, TheWrittenModelCompilesFromDiskWithItsMeshes) {
+  IRK_REQUIRE_SHARED();
+  ModelOptions options;
+  options.tip_link = "panda_hand_tcp";
+  const RobotModel panda = RobotModel::fromUrdfFile(test::sharedDir() + "/robots/panda/panda.urdf", options);
+  test::TempFolder folder("irk_mjcf_output");
+  const std::vector<std::string> files =
+      MjcfOutput(panda, {}, folder.path("panda.xml"), "--write-mjcf", false, {}).write();
+  ASSERT_GT(files.size(), 1u);
+  const MujocoScene scene = MujocoScene::fromFile(files[0]);
+  EXPECT_EQ(scene.model->njnt, panda.numJoints());
+  EXPECT_EQ(scene.model->nmesh, static_cast<int>(files.size()) - 1);
+}
+
+}  // namespace
+}  // namespace irk
