@@ -79,7 +79,8 @@ foreach(probe probe_test probe_misc_test probe_signal_test probe_mesh_test probe
               probe_robotfiles_test
               probe_solid_test
               probe_camera_test
-              probe_shapes_test)
+              probe_shapes_test
+              probe_plant_test)
   irk_add_test(${probe} irk_commands)
   target_compile_definitions(${probe} PRIVATE IRK_CLI_PATH="$<TARGET_FILE:irk_cli>")
   add_dependencies(${probe} irk_cli)
@@ -133,3 +134,6 @@ find_package(mujoco 2.2 REQUIRED)
 irk_add_test(depth_camera_test irk::plant irk::geometry mujoco::mujoco)
 target_include_directories(depth_camera_test PRIVATE ${PROJECT_SOURCE_DIR}/plant/src)
 irk_add_test(self_filter_test irk::geometry)
+# The plant: MuJoCo's model of irk's robots and physics in the loop (the test reads MuJoCo's data).
+find_package(mujoco 2.2 REQUIRED)
+irk_add_test(plant_test irk::plant irk::scenario mujoco::mujoco)

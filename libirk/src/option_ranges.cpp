@@ -54,6 +54,12 @@ const std::vector<const OptionRange*>& optionRanges() {
       &kCircleRadius,
       &kCirclePeriod,
       &kCloudResolution,
+      &kPlantTimestep,
+      &kPlantVelocityGain,
+      &kPlantKp,
+      &kPlantKv,
+      &kPlantEncoderNoise,
+      &kPlantClearanceReach,
   };
   return all;
 }

@@ -99,5 +99,6 @@ void bindControl(py::module_& m);   // bind_control.cpp: options, trajectories, 
 void bindGeometry(py::module_& m);  // bind_geometry.cpp: obstacles, clouds, maps, Proximity
 void bindScenario(py::module_& m);  // bind_scenario.cpp: scenario files, runs, parameter files
 void bindChart(py::module_& m);     // bind_chart.cpp: the line charts of the figures (irk campaign report)
+void bindPlant(py::module_& m);     // bind_plant.cpp: the MuJoCo plant
 
 }  // namespace irk::python

@@ -74,4 +74,5 @@ PYBIND11_MODULE(_irk, m) {
   irk::python::bindGeometry(m);
   irk::python::bindScenario(m);
   irk::python::bindChart(m);
+  irk::python::bindPlant(m);
 }

@@ -77,6 +77,13 @@ inline constexpr OptionRange kCameraMinRange{"DepthCameraOptions.min_range", "",
 inline constexpr OptionRange kCameraMaxRange{"DepthCameraOptions.max_range", "", 1e-3, 1e3};
 inline constexpr OptionRange kCameraNoise{"DepthCameraOptions.noise", "", 0.0, 1.0};
 inline constexpr OptionRange kSelfFilterPadding{"SelfFilterOptions.padding", "", 0.0, 1.0};
+inline constexpr OptionRange kPlantTimestep{"MujocoPlantOptions.timestep", "plant.timestep", 1e-5, 1e-3};
+inline constexpr OptionRange kPlantVelocityGain{"MujocoPlantOptions.velocity_gain", "plant.velocity_gain", 1e-3, 1e5};
+inline constexpr OptionRange kPlantKp{"MujocoPlantOptions.kp", "plant.kp", 0.0, 1e8};
+inline constexpr OptionRange kPlantKv{"MujocoPlantOptions.kv", "plant.kv", 0.0, 1e5};
+inline constexpr OptionRange kPlantEncoderNoise{"MujocoPlantOptions.encoder_noise", "plant.encoder_noise", 0.0, 1.0};
+inline constexpr OptionRange kPlantClearanceReach{"MujocoPlantOptions.clearance_reach", "plant.clearance_reach", 1e-4,
+                                                  10.0};
 }  // namespace ranges
 
 /// Every entry of the table above, each once, for the tests that walk it and Python's

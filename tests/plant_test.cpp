@@ -1,0 +1,216 @@
+// The plant: the MuJoCo model irk builds has irk's kinematics; the physics-in-the-loop run tracks
+// the kinematic one with a stiff servo and sees what latency does.
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <random>
+
+#include "../plant/src/mujoco_scene.hpp"
+#include "irk/kinematics.hpp"
+#include "irk/plant/mjcf.hpp"
+#include "irk/plant/mujoco_plant.hpp"
+#include "support/test_support.hpp"
+
+namespace irk {
+namespace {
+
+// At random q within the limits, every link frame of MuJoCo's model (its site) is where irk's
+// forward kinematics puts it, to 1e-9.
+void expectSameKinematics(const RobotModel& model) {
+  const plant::Mjcf mjcf = plant::buildMjcf(model, {});
+  MujocoScene scene = MujocoScene::fromXml(mjcf.xml, mjcf.files);
+  const mjModel* m = scene.model.get();
+  mjData* d = scene.data.get();
+  KinematicsData data(model);
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (int trial = 0; trial < 20; ++trial) {
+    Eigen::VectorXd q(model.numJoints());
+    for (int i = 0; i < model.numJoints(); ++i) {
+      const JointLimits& l = model.joints()[static_cast<std::size_t>(i)].limits;
+      const double lo = std::isfinite(l.lower) ? l.lower : -3.0, hi = std::isfinite(l.upper) ? l.upper : 3.0;
+      q[i] = lo + (hi - lo) * u(rng);
+      const int j = mj_name2id(m, mjOBJ_JOINT, plant::mjcfJointName(model, i).c_str());
+      ASSERT_GE(j, 0);
+      d->qpos[m->jnt_qposadr[j]] = q[i];
+    }
+    mj_kinematics(m, d);
+    forwardKinematics(model, data, q);
+    for (std::size_t l = 0; l < model.links().size(); ++l) {
+      const int s = mj_name2id(m, mjOBJ_SITE, plant::mjcfLinkSiteName(model, static_cast<int>(l)).c_str());
+      ASSERT_GE(s, 0);
+      const Eigen::Isometry3d& X = data.linkPoses()[l];
+      const Eigen::Map<const Eigen::Vector3d> p(d->site_xpos + 3 * s);
+      const Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> R(d->site_xmat + 9 * s);
+      EXPECT_TRUE(test::CompareMatrices(p, X.translation(), 1e-9)) << model.links()[l].name;
+      EXPECT_TRUE(test::CompareMatrices(R, X.linear(), 1e-9)) << model.links()[l].name;
+    }
+  }
+}
+
+TEST(MjcfBuilder, MujocoKinematicsEqualIrksOnIrk7) {
+  expectSameKinematics(RobotModel::fromUrdfFile(test::projectDir() + "/robots/irk7/irk7.urdf"));
+}
+
+TEST(MjcfBuilder, MujocoKinematicsEqualIrksOnPandaAndUr5) {
+  IRK_REQUIRE_SHARED();
+  const std::string r = test::sharedDir() + "/robots/";
+  ModelOptions panda;
+  panda.tip_link = "panda_hand_tcp";
+  expectSameKinematics(RobotModel::fromUrdfFile(r + "panda/panda.urdf", panda));
+  expectSameKinematics(RobotModel::fromUrdfFile(r + "ur5/ur5_robot.urdf"));
+}
+
+}  // namespace
+}  // namespace irk
+
+namespace irk {
+namespace {
+
+RobotModel irk7() { return RobotModel::fromUrdfFile(test::projectDir() + "/robots/irk7/irk7.urdf"); }
+
+// A constant joint velocity command, held by the stiff velocity servo: the physics' q follows the
+// command's integral (gravity compensated), within a little of the servo's lag.
+TEST(MujocoPlant, VelocityServoFollowsAConstantCommand) {
+  const RobotModel model = irk7();
+  plant::MujocoPlant plant(model, {});
+  Eigen::VectorXd q0 = Eigen::VectorXd::Zero(model.numJoints());
+  q0[1] = -0.6;
+  q0[3] = 1.4;
+  plant.reset(q0, 0.001);
+  Eigen::VectorXd command = Eigen::VectorXd::Constant(model.numJoints(), 0.2);
+  for (int k = 0; k < 1000; ++k) plant.apply(command, k * 0.001);
+  const Eigen::VectorXd expected = q0 + command * 1.0;
+  EXPECT_TRUE(test::CompareMatrices(plant.physicsQ(), expected, 0.01));
+  EXPECT_LT(plant.metrics().tracking_error_max, 0.01);
+}
+
+}  // namespace
+}  // namespace irk
+
+#include "irk/geometry/proximity.hpp"
+#include "irk/scenario/run.hpp"
+#include "irk/scenario/scenario.hpp"
+
+namespace irk {
+namespace {
+
+Scenario boxes() { return readScenario(test::projectDir() + "/data/scenarios/irk7_boxes.yaml"); }
+
+ScenarioRun runIt(const Scenario& s) {
+  geometry::Proximity proximity(*s.model, s.obstacles, s.proximity);
+  return runScenarioMethods(s, proximityWitnesses(proximity));
+}
+
+const nlohmann::json& physicsOf(const ScenarioRun& run, const std::string& method) {
+  return run.summary.at("methods").at(method).at("physics");
+}
+
+// A stiff velocity servo without latency: the arm in MuJoCo is where the kinematic run puts it.
+TEST(MujocoPlant, StiffVelocityServoTracksTheKinematicRun) {
+  Scenario s = boxes();
+  s.methods = {"irk"};
+  const ScenarioRun kinematic = runIt(s);
+  s.plant = "mujoco";
+  s.plant_options.velocity_gain = 1000;
+  const ScenarioRun physics = runIt(s);
+  ASSERT_EQ(kinematic.results[0].log.size(), physics.results[0].log.size());
+  double worst = 0;
+  for (std::size_t k = 0; k < kinematic.results[0].log.size(); ++k)
+    worst = std::max(worst, (kinematic.results[0].log[k].q - physics.results[0].log[k].q).cwiseAbs().maxCoeff());
+  EXPECT_LT(worst, 0.01);
+  EXPECT_LT(physicsOf(physics, "irk").at("tracking_error_max").get<double>(), 0.005);
+  EXPECT_FALSE(kinematic.summary.at("methods").at("irk").contains("physics"));
+}
+
+// Between the boxes the plain QP's arm (no smoothing) and the gradient baseline touch a box in the
+// physics; irk's does not.
+TEST(MujocoPlant, ThePlainQpsArmTouchesABoxInThePhysicsAndIrksDoesNot) {
+  Scenario s = boxes();
+  s.methods = {"irk", "irk_plain"};
+  s.plant = "mujoco";
+  const ScenarioRun run = runIt(s);
+  EXPECT_EQ(physicsOf(run, "irk").at("contacts").get<int>(), 0);
+  EXPECT_GT(physicsOf(run, "irk").at("min_clearance").get<double>(), 0.0);
+  EXPECT_GT(physicsOf(run, "irk_plain").at("contact_steps").get<int>(), 0);
+  EXPECT_GT(physicsOf(run, "irk_plain").at("max_penetration").get<double>(), 0.0);
+}
+
+// The moving sphere comes at the arm: with the physics, irk keeps clear of it and the plain QP is hit.
+TEST(MujocoPlant, TheMovingSphereHitsThePlainQpsArmAndNotIrks) {
+  Scenario s = readScenario(test::projectDir() + "/data/scenarios/irk7_moving_sphere.yaml");
+  s.methods = {"irk", "irk_plain"};
+  s.plant = "mujoco";
+  const ScenarioRun run = runIt(s);
+  EXPECT_EQ(physicsOf(run, "irk").at("contacts").get<int>(), 0);
+  EXPECT_GT(physicsOf(run, "irk_plain").at("contacts").get<int>(), 0);
+}
+
+// irk7's URDF gives no <inertial>: each moving body gets the stated one, and inspect's line says so.
+TEST(MujocoPlant, ALinkWithoutInertiaGetsTheStatedOne) {
+  const RobotModel model = irk7();
+  const std::vector<std::string> stated = plant::statedInertias(model);
+  ASSERT_EQ(stated.size(), static_cast<std::size_t>(model.numJoints()));
+  EXPECT_NE(stated[0].find("0.01 kg"), std::string::npos) << stated[0];
+  const plant::Mjcf mjcf = plant::buildMjcf(model, {});
+  MujocoScene scene = MujocoScene::fromXml(mjcf.xml, mjcf.files);
+  for (int b = 1; b < scene.model->nbody; ++b) EXPECT_DOUBLE_EQ(scene.model->body_mass[b], plant::kStatedMass);
+}
+
+TEST(MujocoPlant, TheUrdfsInertiasAreKeptWhereGiven) {
+  IRK_REQUIRE_SHARED();
+  ModelOptions options;
+  options.tip_link = "panda_hand_tcp";
+  const RobotModel panda = RobotModel::fromUrdfFile(test::sharedDir() + "/robots/panda/panda.urdf", options);
+  EXPECT_TRUE(plant::statedInertias(panda).empty());
+}
+
+}  // namespace
+}  // namespace irk
+
+namespace irk {
+namespace {
+
+// The physics step allocates nothing after its first cycle, with latency, noise and an obstacle.
+TEST(MujocoPlant, ApplyAllocatesNothingAfterTheFirstCycle) {
+  IRK_REQUIRE_ALLOCATION_COUNTER();
+  const Scenario s = boxes();
+  plant::MujocoPlantOptions o;
+  o.command_latency = 3;
+  o.measurement_latency = 2;
+  o.encoder_noise = 1e-4;
+  o.finite_difference_velocity = true;
+  plant::MujocoPlant plant(*s.model, s.obstacles, o);
+  plant.reset(s.initial_q, 0.001);
+  const Eigen::VectorXd command = Eigen::VectorXd::Constant(s.model->numJoints(), 0.05);
+  plant.apply(command, 0.0);
+  test::beginCountingAllocations();
+  for (int k = 1; k < 200; ++k) plant.apply(command, k * 0.001);
+  EXPECT_EQ(test::endCountingAllocations(), 0);
+}
+
+}  // namespace
+}  // namespace irk
+
+#include "irk/scenario/mjcf_output.hpp"
+
+namespace irk {
+namespace {
+
+// The written model opens in MuJoCo from disk, its meshes found beside it (Panda's are meshes).
+TEST(MjcfOutput, TheWrittenModelCompilesFromDiskWithItsMeshes) {
+  IRK_REQUIRE_SHARED();
+  ModelOptions options;
+  options.tip_link = "panda_hand_tcp";
+  const RobotModel panda = RobotModel::fromUrdfFile(test::sharedDir() + "/robots/panda/panda.urdf", options);
+  test::TempFolder folder("irk_mjcf_output");
+  const std::vector<std::string> files =
+      MjcfOutput(panda, {}, folder.path("panda.xml"), "--write-mjcf", false, {}).write();
+  ASSERT_GT(files.size(), 1u);
+  const MujocoScene scene = MujocoScene::fromFile(files[0]);
+  EXPECT_EQ(scene.model->njnt, panda.numJoints());
+  EXPECT_EQ(scene.model->nmesh, static_cast<int>(files.size()) - 1);
+}
+
+}  // namespace
+}  // namespace irk
