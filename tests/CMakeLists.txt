@@ -135,5 +135,4 @@ irk_add_test(depth_camera_test irk::plant irk::geometry mujoco::mujoco)
 target_include_directories(depth_camera_test PRIVATE ${PROJECT_SOURCE_DIR}/plant/src)
 irk_add_test(self_filter_test irk::geometry)
 # The plant: MuJoCo's model of irk's robots and physics in the loop (the test reads MuJoCo's data).
-find_package(mujoco 2.2 REQUIRED)
 irk_add_test(plant_test irk::plant irk::scenario mujoco::mujoco)

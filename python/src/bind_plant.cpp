@@ -47,7 +47,7 @@ void bindPlant(py::module_& m) {
   options.def_readwrite("seed", &MujocoPlantOptions::seed)
       .def_readwrite("finite_difference_velocity", &MujocoPlantOptions::finite_difference_velocity)
       .def_readwrite("self_collision", &MujocoPlantOptions::self_collision)
-      .def("validate", &MujocoPlantOptions::validate);
+      .def("validate", &MujocoPlantOptions::validate, "Raises InputError naming the field when a value is out of range.");
 
   py::class_<plant::PhysicsMetrics>(m, "PhysicsMetrics", "What the physics said over a run (docs/method.md).")
       .def_readonly("steps", &plant::PhysicsMetrics::steps)
