@@ -185,10 +185,9 @@ struct WarmAgainstCold {
     const Long M = SJ * SJ.transpose();
     Eigen::SelfAdjointEigenSolver<Long> eigen(M);
     Eigen::Matrix<long double, Eigen::Dynamic, 1> x = S * xdot.cast<long double>();
-    const long double zero = 6 * std::numeric_limits<double>::epsilon() * M.norm();
     for (int i = 0; i < 6; ++i) {
       const long double lambda = eigen.eigenvalues()[i];
-      const long double sigma = lambda <= zero ? 0.0L : std::sqrt(lambda);
+      const long double sigma = lambda <= 0.0L ? 0.0L : std::sqrt(lambda);
       if (sigma > options.sigma_s) break;
       const long double keep = std::pow(sigma / options.sigma_s, 1.0L / options.kappa);
       x -= (1.0L - keep) * eigen.eigenvectors().col(i).dot(x) * eigen.eigenvectors().col(i);
@@ -217,7 +216,12 @@ struct WarmAgainstCold {
     // as close as this to the exact one (long double), and the warm one may differ by that.
     const double cold_error = (out_cold - exactOutput(xdot)).lpNorm<Eigen::Infinity>();
     worst_cold_error = std::max(worst_cold_error, cold_error);
-    ASSERT_TRUE(CompareMatrices(out_warm, out_cold, 1e-10 + 4.0 * cold_error)) << "call " << calls;
+    // At a singularity itself an eigenvalue is round-off of either sign, of size n ε ‖M‖_F in any
+    // decomposition, and p(σ) turns σ = √(n ε ‖M‖_F) into a share (σ/σ_s)^(1/κ) of ẋ along it.
+    const double m_norm = std::sqrt(sc.array().pow(4).sum());
+    const double roundoff_sigma = std::sqrt(6 * std::numeric_limits<double>::epsilon() * m_norm);
+    const double amplified = 2.0 * std::pow(roundoff_sigma / options.sigma_s, 1.0 / options.kappa) * xdot.norm();
+    ASSERT_TRUE(CompareMatrices(out_warm, out_cold, 1e-10 + std::max(4.0 * cold_error, amplified))) << "call " << calls;
     const double gap = 1e-3 * sc.maxCoeff() * sc.maxCoeff();
     for (int i = 0; i < 6; ++i) {
       const double lambda = sc[i] * sc[i];

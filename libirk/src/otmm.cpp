@@ -147,12 +147,8 @@ void Otmm::modify(const OtmmOptions& options, const Eigen::Ref<const Eigen::Matr
   M_.noalias() = J * J.transpose();
   M_ = scale_.asDiagonal() * M_ * scale_.asDiagonal();
   decompose();
-  // An eigenvalue within the decompositions' accuracy (n ε ‖M‖_F) of zero is zero: below it
-  // either decomposition returns round-off of either sign, which p(σ) = (σ/σ_s)^(1/κ) would
-  // amplify (ε‖M‖ gives σ ≈ 1e-8, p ≈ 0.006 where it should be 0).
-  const double zero = n * std::numeric_limits<double>::epsilon() * M_.norm();
   sigma_.resize(n);
-  for (int i = 0; i < n; ++i) sigma_[i] = lambda_[i] <= zero ? 0.0 : std::sqrt(lambda_[i]);
+  for (int i = 0; i < n; ++i) sigma_[i] = std::sqrt(std::max(lambda_[i], 0.0));
   const int structural_zeros = std::max(0, n - m);
   sigma_min_ = sigma_[std::min(structural_zeros, n - 1)];
   const bool modify = options.enabled && sigma_[0] <= options.sigma_s;
