@@ -136,6 +136,21 @@ TEST(MujocoPlant, ThePlainQpsArmTouchesABoxInThePhysicsAndIrksDoesNot) {
   EXPECT_GT(physicsOf(run, "irk_plain").at("max_penetration").get<double>(), 0.0);
 }
 
+// Paper example 1's d_S (0.2 m) is beyond the default reach of MuJoCo's near pairs (0.1 m): the run
+// measures out to 2 d_S, so irk's clearance near d_S is a distance, not "none near" (null, as it
+// was); a reach the file gives is kept.
+TEST(MujocoPlant, TheClearanceIsMeasuredOutToTwiceTheSafetyDistance) {
+  Scenario s = readScenario(test::projectDir() + "/data/scenarios/paper_example1.yaml");
+  s.methods = {"irk"};
+  s.plant = "mujoco";
+  const nlohmann::json clearance = physicsOf(runIt(s), "irk").at("min_clearance");
+  ASSERT_TRUE(clearance.is_number()) << clearance;
+  EXPECT_GT(clearance.get<double>(), 0.1);
+  s.plant_options.clearance_reach = 0.1;
+  s.plant_clearance_reach_given = true;
+  EXPECT_TRUE(physicsOf(runIt(s), "irk").at("min_clearance").is_null());
+}
+
 // The moving sphere comes at the arm: with the physics, irk keeps clear of it and the plain QP is hit.
 TEST(MujocoPlant, TheMovingSphereHitsThePlainQpsArmAndNotIrks) {
   Scenario s = readScenario(test::projectDir() + "/data/scenarios/irk7_moving_sphere.yaml");

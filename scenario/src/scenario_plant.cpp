@@ -1,5 +1,6 @@
 #include "scenario_plant.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "irk/errors.hpp"
@@ -44,6 +45,7 @@ void readPlant(const YamlMap& top, Scenario& s) {
       if (key != "kind") p.fail(key, "is an option of the MuJoCo plant, and plant.kind is kinematic");
   }
   readMujocoOptions(p, s.plant_options);
+  s.plant_clearance_reach_given = p.has("clearance_reach");
   p.rejectUnknown();
   if (s.plant == "mujoco") {
     const double n = std::round(s.controller.dt / s.plant_options.timestep);
@@ -55,8 +57,13 @@ void readPlant(const YamlMap& top, Scenario& s) {
 
 std::shared_ptr<plant::MujocoPlant> makePlant(const Scenario& s) {
   if (s.plant != "mujoco") return nullptr;
+  plant::MujocoPlantOptions options = s.plant_options;
+  if (!s.plant_clearance_reach_given) {
+    options.clearance_reach = std::min(std::max(options.clearance_reach, 2.0 * s.simulation.safety_distance),
+                                       ranges::kPlantClearanceReach.hi);
+  }
   try {
-    return std::make_shared<plant::MujocoPlant>(*s.model, s.obstacles, s.plant_options);
+    return std::make_shared<plant::MujocoPlant>(*s.model, s.obstacles, options);
   } catch (const InputError& e) {
     throw InputError((s.file.empty() ? std::string("the scenario") : s.file) + ": plant: " + e.what());
   }

@@ -34,6 +34,9 @@ struct Scenario {
   /// What the commands drive: "kinematic" (q ← q + q̇ Δt) or "mujoco" (plant_options).
   std::string plant = "kinematic";
   irk::plant::MujocoPlantOptions plant_options;
+  /// True when the file gives plant.clearance_reach; otherwise the run measures MuJoCo's clearance
+  /// out to max(plant_options.clearance_reach, 2 d_S), so that a pair near d_S is never "none near".
+  bool plant_clearance_reach_given = false;
   /// Every file the scenario made irk read (itself, the URDF and its meshes, limits, obstacle
   /// files, a parameter file): no output may be, hold or replace one of them.
   std::vector<std::string> inputs;
