@@ -10,27 +10,19 @@
 
 namespace irk::geometry {
 
-namespace {
-
-std::string point(const Eigen::Vector3d& p) {
-  return "(" + formatNumber(p.x()) + ", " + formatNumber(p.y()) + ", " + formatNumber(p.z()) + ")";
-}
-
-}  // namespace
-
 void checkMesh(const Mesh& mesh) {
   if (mesh.triangles.empty()) throw InputError("the mesh holds no triangles");
   const std::size_t n = mesh.vertices.size();
   for (std::size_t v = 0; v < n; ++v) {
     if (!mesh.vertices[v].allFinite()) {
       throw InputError("vertex " + std::to_string(v) + " (of " + std::to_string(n) +
-                       ", counting from 0): expected finite coordinates, got " + point(mesh.vertices[v]));
+                       ", counting from 0): expected finite coordinates, got " + formatPoint(mesh.vertices[v]));
     }
     // Far past any robot cell: FCL's and qhull's arithmetic fails there without an error (a start
     // inside such an obstacle went unseen).
     if (mesh.vertices[v].cwiseAbs().maxCoeff() > kMaxMeshCoordinate) {
       throw InputError("vertex " + std::to_string(v) + " (of " + std::to_string(n) + ", counting from 0) at " +
-                       point(mesh.vertices[v]) + " m: expected coordinates within " + formatNumber(kMaxMeshCoordinate) +
+                       formatPoint(mesh.vertices[v]) + " m: expected coordinates within " + formatNumber(kMaxMeshCoordinate) +
                        " m of the mesh's origin (a scale or unit mix-up?)");
     }
   }
@@ -49,7 +41,7 @@ void checkMesh(const Mesh& mesh) {
   const double extent = (hi - lo).norm();
   if (!(extent > 1e-9)) {
     throw InputError("its " + std::to_string(n) + (n == 1 ? " vertex lies" : " vertices all lie") + " at one point (within 1e-09 m of " +
-                     point(lo) + "): the mesh has no surface to measure distances to");
+                     formatPoint(lo) + "): the mesh has no surface to measure distances to");
   }
   // Twice a triangle's area with its edges divided by the bounding box's sides, so that the test
   // does not depend on the mesh's size (a zero area stays zero): 1e-12 is a sliver of 1e-12 rad.

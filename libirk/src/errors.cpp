@@ -55,4 +55,8 @@ std::string formatNumber(double value) {
   return buffer;
 }
 
+std::string formatPoint(const Eigen::Vector3d& p) {
+  return "(" + formatNumber(p.x()) + ", " + formatNumber(p.y()) + ", " + formatNumber(p.z()) + ")";
+}
+
 }  // namespace irk

@@ -51,8 +51,7 @@ void checkLink(const RobotModel& model, int link) {
 // A point of a Jacobian: a NaN or an infinity would fill the Jacobian with NaN without a word.
 void checkPoint(const Eigen::Vector3d& p, const char* name) {
   if (!p.allFinite()) {
-    throw InputError(std::string(name) + ": expected a finite point, got (" + formatNumber(p.x()) + ", " +
-                     formatNumber(p.y()) + ", " + formatNumber(p.z()) + ")");
+    throw InputError(std::string(name) + ": expected a finite point, got " + formatPoint(p));
   }
 }
 

@@ -22,10 +22,6 @@ Eigen::Matrix3d lookAt(const Eigen::Vector3d& from, const Eigen::Vector3d& to) {
   return R;
 }
 
-std::string vectorText(const Eigen::Vector3d& v) {
-  return "(" + formatNumber(v.x()) + ", " + formatNumber(v.y()) + ", " + formatNumber(v.z()) + ")";
-}
-
 }  // namespace
 
 void DepthCameraOptions::validate() const {
@@ -41,14 +37,14 @@ void DepthCameraOptions::validate() const {
                      " m), got " + formatNumber(max_range));
   }
   if (!position.allFinite()) {
-    throw InputError("DepthCameraOptions.position: expected finite coordinates, got " + vectorText(position));
+    throw InputError("DepthCameraOptions.position: expected finite coordinates, got " + formatPoint(position));
   }
   if (look_at) {
     if (!look_at->allFinite()) {
-      throw InputError("DepthCameraOptions.look_at: expected finite coordinates, got " + vectorText(*look_at));
+      throw InputError("DepthCameraOptions.look_at: expected finite coordinates, got " + formatPoint(*look_at));
     }
     if ((*look_at - position).norm() < 1e-9) {
-      throw InputError("DepthCameraOptions.look_at " + vectorText(*look_at) +
+      throw InputError("DepthCameraOptions.look_at " + formatPoint(*look_at) +
                        ": the camera's own position, which gives no direction to look in");
     }
   } else if (const std::string problem = rpyProblem(rpy); !problem.empty()) {

@@ -4,6 +4,7 @@
 /// exceptions. There is no third channel: the code keeps no asserts (a release build would drop
 /// them); internal invariants are what the tests, the sanitizer build and the fuzz targets check.
 
+#include <Eigen/Core>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -39,5 +40,8 @@ std::vector<std::string> splitNames(const std::string& text, const std::string& 
 
 /// Formats a double for messages: shortest round-trip form, "nan", "inf", "-inf".
 std::string formatNumber(double value);
+
+/// Formats a point or vector for messages: "(x, y, z)", each by formatNumber.
+std::string formatPoint(const Eigen::Vector3d& p);
 
 }  // namespace irk
