@@ -4,7 +4,6 @@
 find_package(mujoco 2.2 REQUIRED)
 
 add_library(irk_plant SHARED
-  src/mujoco_version.cpp
   src/mujoco_scene.cpp
   src/depth_camera.cpp
   src/camera_witnesses.cpp
