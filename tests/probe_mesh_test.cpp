@@ -60,6 +60,8 @@ std::vector<Refused> meshProbes() {
                both(mesh("robot/point.obj", kPoint), link4Collision("<mesh filename=\"point.obj\"/>"))});
   p.push_back({"a link box of no surface", {"run", "@s.yaml", "-o", "@out"}, {"link 'link4'", "box of size 0 0 0.3", "none of its collision elements has a surface"},
                both(scenario(withShape("mesh")), link4Collision("<box size=\"0 0 0.3\"/>"))});
+  p.push_back({"a link sphere of radius 0", {"run", "@s.yaml", "-o", "@out"}, {"link 'link4'", "sphere of radius 0;", "none of its collision elements has a surface"},
+               both(scenario(withShape("convex")), link4Collision("<sphere radius=\"0\"/>"))});
   p.push_back({"a URDF mesh scaled by zero", {"inspect", "@robot/planar4.urdf", "--tip", "tip"}, {"<mesh scale> x", "got 0"},
                both(mesh("robot/plate.obj", kPlate), link4Collision("<mesh filename=\"plate.obj\" scale=\"0 1 1\"/>"))});
   p.push_back({"a mesh obstacle on one line", {"run", "@s.yaml", "-o", "@out"}, {"obstacles[0].file", "line.obj", "no surface"},

@@ -33,6 +33,19 @@ struct WorldCapsule {
   double bound;  // radius of a sphere about centre containing the capsule
 };
 
+// A primitive's size in the URDF's words: "sphere of radius 0", "box of size 0 0 0.3".
+std::string describeSize(const CollisionElement& e) {
+  switch (e.type) {
+    case GeometryType::kSphere: return "sphere of radius " + formatNumber(e.size.x());
+    case GeometryType::kCylinder:
+      return "cylinder of radius " + formatNumber(e.size.x()) + " and length " + formatNumber(e.size.y());
+    case GeometryType::kBox:
+      return "box of size " + formatNumber(e.size.x()) + " " + formatNumber(e.size.y()) + " " + formatNumber(e.size.z());
+    case GeometryType::kMesh: break;
+  }
+  return "mesh";
+}
+
 }  // namespace
 
 using namespace detail;
@@ -163,8 +176,7 @@ struct Proximity::Impl {
     const Link& link = model.links()[static_cast<std::size_t>(capsules[i].link)];
     if (link.body >= 0 && std::none_of(link.collisions.begin(), link.collisions.end(), hasSurface)) {
       throw InputError(model.source() + ": link '" + link.name + "': none of its collision elements has a surface (" +
-                       to_string(link.collisions[0].type) + " of size " + formatNumber(link.collisions[0].size.x()) + " " +
-                       formatNumber(link.collisions[0].size.y()) + " " + formatNumber(link.collisions[0].size.z()) +
+                       describeSize(link.collisions[0]) +
                        "; a box needs two sizes > 0, a sphere or cylinder a radius > 0): the " + to_string(options.link_geometry) +
                        " link shape has nothing to measure");
     }
