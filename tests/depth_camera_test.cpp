@@ -187,20 +187,30 @@ std::string armScene(const RobotModel& model, const KinematicsData& data, const 
   return xml.str();
 }
 
-TEST(DepthCamera, TheSelfFilterTakesOutTheArmItSeesAndKeepsTheObstacle) {
-  const RobotModel model = RobotModel::fromUrdfFile(test::projectDir() + "/robots/irk7/irk7.urdf");
+// irk7's links at the configuration the self-filter's camera sees (armCamera).
+KinematicsData seenArm(const RobotModel& model) {
   KinematicsData data(model);
   Eigen::VectorXd q(model.numJoints());
   q << 0.3, -0.5, 0.2, 1.5, -0.3, 0.8, 0.1;
   forwardKinematics(model, data, q);
-  const Eigen::Vector3d ball(0.6, 0.6, 0.4);
-  const double r = 0.1;
-  const MujocoScene scene = forwarded(armScene(model, data, ball, r));
+  return data;
+}
+
+DepthCameraOptions armCamera() {
   DepthCameraOptions o;
   o.position = Eigen::Vector3d(2.0, 1.5, 1.2);
   o.look_at = Eigen::Vector3d(0.0, 0.0, 0.5);
   o.horizontal_fov = 1.2;
-  DepthCamera camera(o);
+  return o;
+}
+
+TEST(DepthCamera, TheSelfFilterTakesOutTheArmItSeesAndKeepsTheObstacle) {
+  const RobotModel model = RobotModel::fromUrdfFile(test::projectDir() + "/robots/irk7/irk7.urdf");
+  const KinematicsData data = seenArm(model);
+  const Eigen::Vector3d ball(0.6, 0.6, 0.4);
+  const double r = 0.1;
+  const MujocoScene scene = forwarded(armScene(model, data, ball, r));
+  DepthCamera camera(armCamera());
   std::vector<Eigen::Vector3f> points;
   camera.capture(scene, 0.0, points);
   std::size_t on_ball = 0;
@@ -282,6 +292,62 @@ TEST(DepthCamera, CameraWitnessesMeasureTheArmAgainstWhatTheCameraSees) {
   EXPECT_EQ(nearestObstacle(w), 1e9) << "nothing seen, nothing measured";
   EXPECT_EQ(log.frames[1].update.points, 0u);
   EXPECT_EQ(frames.map()->numOccupied(), 0u);
+}
+
+// The log of a camera that sees the arm: each frame's kept points (after the self-filter) and the
+// points the filter removed, each every k-th in the camera's order and at most kCameraLogPoints;
+// the kept ones off the padded arm, the removed ones on it; frame after frame in one array, which
+// a new run (t = 0) empties.
+TEST(DepthCamera, TheLogHoldsEachFramesKeptAndSelfFilteredPointsCapped) {
+  const RobotModel model = RobotModel::fromUrdfFile(test::projectDir() + "/robots/irk7/irk7.urdf");
+  const KinematicsData data = seenArm(model);
+  const MujocoScene scene = forwarded(armScene(model, data, Eigen::Vector3d(0.6, 0.6, 0.4), 0.1));
+  geometry::OccupancyMapOptions mo;
+  mo.resolution = 0.02;
+  mo.mode = geometry::InsertMode::kOccupiedOnly;
+  geometry::Proximity seen(model,
+                           {geometry::Obstacle::fromCloud("camera", std::make_shared<geometry::OccupancyMap>(mo),
+                                                          geometry::Motion::fixed(Eigen::Isometry3d::Identity()))},
+                           {});
+  geometry::CloudFrames frames(seen, 0, mo, geometry::SelfFilter(model, {}));
+  geometry::SelfFilter filter(model, {});
+  for (const int width : {160, 480}) {
+    SCOPED_TRACE(width);
+    DepthCameraOptions o = armCamera();
+    o.width = width, o.height = width * 3 / 4;
+    DepthCamera camera(o);
+    CameraFrameLog log;
+    const WitnessProvider provider = cameraWitnessProvider(camera, scene, frames, seen, &log);
+    std::vector<Witness> w;
+    provider(0.0, model, data, w);
+    provider(0.1, model, data, w);
+    ASSERT_EQ(log.frames.size(), 2u);
+    EXPECT_EQ(log.camera.width, width);
+    for (const CameraFrameLog::Entry& e : log.frames) {
+      const std::size_t kept = e.update.points - e.update.filtered;
+      ASSERT_GT(e.update.filtered, 200u) << "the camera sees the arm";
+      auto sampled = [](std::size_t n) {
+        const std::size_t step = std::max<std::size_t>(1, (n + kCameraLogPoints - 1) / kCameraLogPoints);
+        return (n + step - 1) / step;
+      };
+      EXPECT_EQ(e.kept, sampled(kept));
+      EXPECT_EQ(e.filtered, sampled(e.update.filtered));
+      EXPECT_LE(e.kept, kCameraLogPoints);
+      EXPECT_LE(e.filtered, kCameraLogPoints);
+      if (width == 480) EXPECT_GT(e.update.filtered, kCameraLogPoints) << "the cap binds";
+      EXPECT_TRUE(e.X_W_camera.isApprox(camera.pose()));
+      for (std::size_t p = e.begin; p < e.begin + e.kept; ++p)
+        EXPECT_FALSE(filter.contains(data, log.points[p].cast<double>()));
+      for (std::size_t p = e.begin + e.kept; p < e.begin + e.kept + e.filtered; ++p) {
+        EXPECT_TRUE(filter.contains(data, log.points[p].cast<double>()));
+      }
+    }
+    EXPECT_EQ(log.frames[1].begin, log.frames[0].kept + log.frames[0].filtered);
+    EXPECT_EQ(log.points.size(), log.frames[1].begin + log.frames[1].kept + log.frames[1].filtered);
+    provider(0.0, model, data, w);
+    EXPECT_EQ(log.frames.size(), 1u);
+    EXPECT_EQ(log.points.size(), log.frames[0].kept + log.frames[0].filtered);
+  }
 }
 
 // After the first frame a capture allocates nothing (its points are written into the memory of the
