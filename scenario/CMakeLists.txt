@@ -64,6 +64,7 @@ add_library(irk_scenario SHARED
   src/run.cpp
   src/tune.cpp
   src/view.cpp
+  src/view_camera.cpp
   ${IRK_VIEWER_BUNDLE}
 )
 irk_library(irk_scenario scenario)

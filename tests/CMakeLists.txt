@@ -10,6 +10,7 @@ add_library(irk_test_support STATIC
   support/run_command.cpp
   support/planar_scene.cpp
   support/log_smoothness.cpp
+  support/camera_view_fixture.cpp
 )
 target_include_directories(irk_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 # The fixtures read joint_limits.yaml (irk::scenario) and use the KDL reference and the sample
@@ -66,6 +67,13 @@ add_dependencies(output_test irk_cli)
 irk_add_test(view_test irk_commands)
 target_compile_definitions(view_test PRIVATE IRK_CLI_PATH="$<TARGET_FILE:irk_cli>")
 add_dependencies(view_test irk_cli)
+# The physics and the depth camera in the page (the camera's frames made by hand; camera_view_page
+# writes that page for viewer/tests).
+irk_add_test(view_camera_test irk_commands)
+target_compile_definitions(view_camera_test PRIVATE IRK_CLI_PATH="$<TARGET_FILE:irk_cli>")
+add_dependencies(view_camera_test irk_cli)
+add_executable(camera_view_page camera_view_page.cpp)
+target_link_libraries(camera_view_page PRIVATE irk_test_support)
 irk_add_test(soak_test irk_commands)
 irk_add_test(soak_scene_test irk_commands)
 irk_add_test(smoothness_test irk::geometry)

@@ -123,6 +123,8 @@ nlohmann::json summaryHead(const Scenario& s) {
 // viewer frames). Each member may be empty: no handler keeps every row in the log.
 struct MethodSinks {
   std::function<void(const LogRow&)> rows;
+  /// The method's plant, before it runs (MuJoCo only).
+  std::function<void(std::shared_ptr<const plant::MujocoPlant>)> plant;
   std::function<WitnessProvider(const WitnessProvider&)> witnesses;
   std::function<void(SimulationResult&)> done;
 };
@@ -155,6 +157,7 @@ ScenarioRun runMethods(const Scenario& s, const WitnessProvider& witnesses, cons
     options.keep_log = !options.on_row;
     const std::shared_ptr<plant::MujocoPlant> plant = detail::makePlant(s);
     options.plant = plant;
+    if (plant && sink.plant) sink.plant(plant);
     results[k] = simulate(*s.model, *controller, *s.trajectory, sink.witnesses ? sink.witnesses(provider) : provider,
                           s.initial_q, options);
     SimulationResult& result = *results[k];
@@ -358,15 +361,21 @@ ScenarioRun writeScenarioRun(const Scenario& s, const WitnessProvider& witnesses
   const SinkFactory sinks = [&](std::size_t k) {
     csv[k] = std::make_unique<CsvLog>(partial / (s.methods[k] + ".csv"), *s.model);
     MethodSinks sink;
-    sink.rows = [&, k](const LogRow& row) {
+    auto physics = std::make_shared<std::shared_ptr<const plant::MujocoPlant>>();
+    sink.plant = [physics](std::shared_ptr<const plant::MujocoPlant> plant) { *physics = std::move(plant); };
+    sink.rows = [&, k, physics](const LogRow& row) {
       csv[k]->add(row);
       figure_rows[k].add(row);
-      if (view) view->add(k, row);
+      if (!view) return;
+      ViewRecorder::PhysicsNow now;
+      if (*physics) now = {(*physics)->contactsNow(), (*physics)->clearanceNow()};
+      view->add(k, row, *physics ? &now : nullptr);
     };
     if (view) sink.witnesses = [&, k](const WitnessProvider& inner) { return view->wrap(inner, k); };
     sink.done = [&, k](SimulationResult& result) {
       result.log = figure_rows[k].take();
       csv[k]->close();
+      physics->reset();
     };
     return sink;
   };
@@ -392,10 +401,15 @@ ScenarioRun writeScenarioRun(const Scenario& s, const WitnessProvider& witnesses
   fs::create_directories(partial / "plots");
   // With jobs to spare, the page is written while the figures are drawn.
   std::future<ViewFile> page;
-  if (view && hooks.jobs > 1) page = std::async(std::launch::async, [&] { return writeRunView(s, *view, partial / "view.html"); });
+  ViewExtras extras;
+  extras.summary = &run.summary;
+  if (!run.camera_logs.empty()) extras.camera_logs = &run.camera_logs;
+  if (view && hooks.jobs > 1) {
+    page = std::async(std::launch::async, [&] { return writeRunView(s, *view, partial / "view.html", extras); });
+  }
   run.figures = writeFigures(figures, partial / "plots");
   if (page.valid()) run.view = page.get();
-  else if (view) run.view = writeRunView(s, *view, partial / "view.html");
+  else if (view) run.view = writeRunView(s, *view, partial / "view.html", extras);
   folder.commit();
   run.folder = folder.target();
   return run;

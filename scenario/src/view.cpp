@@ -16,6 +16,8 @@
 #include "irk/scenario/run.hpp"
 #include "irk/scenario/scenario.hpp"
 #include "irk/scenario/text.hpp"
+#include "irk/scenario/view_camera.hpp"
+#include "view_encoding.hpp"
 #include "viewer_bundle.hpp"
 
 namespace irk {
@@ -48,10 +50,25 @@ WitnessProvider ViewRecorder::wrap(WitnessProvider inner, std::size_t method) {
   };
 }
 
-void ViewRecorder::add(std::size_t method, const LogRow& row) {
+namespace {
+
+// A frame holds the most contacts and the least clearance of its steps.
+void notePhysics(ViewRecorder::Frame& f, const ViewRecorder::PhysicsNow& now) {
+  f.contacts = static_cast<std::uint8_t>(std::max<int>(f.contacts, std::min(now.contacts, 255)));
+  f.physics_clearance = std::min(f.physics_clearance, static_cast<float>(now.clearance));
+}
+
+}  // namespace
+
+void ViewRecorder::add(std::size_t method, const LogRow& row, const PhysicsNow* physics) {
   Method& m = methods_.at(method);
-  if (m.step++ % stride_ != 0) return;
+  if (physics) m.physics = true;
+  if (m.step++ % stride_ != 0) {
+    if (physics && !m.frames.empty()) notePhysics(m.frames.back(), *physics);
+    return;
+  }
   Frame f;
+  if (physics) notePhysics(f, *physics);
   f.t = row.t;
   f.q = row.q;
   f.p_desired = row.p_desired.cast<float>();
@@ -96,9 +113,8 @@ void ViewRecorder::add(std::size_t method, const LogRow& row) {
   m.frames.push_back(std::move(f));
 }
 
-namespace {
+namespace detail {
 
-// RFC 4648 base64 of raw bytes: typed arrays travel inside the page's JSON this way.
 std::string base64(const void* data, std::size_t size) {
   static constexpr char kAlphabet[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
   const auto* p = static_cast<const unsigned char*>(data);
@@ -119,17 +135,18 @@ std::string base64(const void* data, std::size_t size) {
   return out;
 }
 
-template <class T>
-std::string base64(const std::vector<T>& values) {
-  return base64(values.data(), values.size() * sizeof(T));
-}
-
-// Position and quaternion (x, y, z, qx, qy, qz, qw) of a pose, as the page reads it.
 void appendPose(const Eigen::Isometry3d& X, std::vector<float>& out) {
   const Eigen::Quaterniond r(X.rotation());
   for (int i = 0; i < 3; ++i) out.push_back(static_cast<float>(X.translation()[i]));
   for (double c : {r.x(), r.y(), r.z(), r.w()}) out.push_back(static_cast<float>(c));
 }
+
+}  // namespace detail
+
+namespace {
+
+using detail::appendPose;
+using detail::base64;
 
 json poseJson(const Eigen::Isometry3d& X) {
   std::vector<float> p;
@@ -357,6 +374,20 @@ ViewFile writePage(const json& data, const std::string& title, const fs::path& p
   return file;
 }
 
+// A method's physics: what summary.json says of the run, and per frame the contacts and the
+// clearance the MuJoCo plant measured.
+void addPhysics(const ViewRecorder::Method& m, const ViewExtras& extras, const std::vector<std::uint8_t>& contacts,
+                const std::vector<float>& clearance, json& j) {
+  if (extras.summary && extras.summary->contains("methods")) {
+    const json& methods = extras.summary->at("methods");
+    if (auto it = methods.find(m.name); it != methods.end() && it->contains("physics"))
+      j["physics"] = it->at("physics");
+  }
+  if (!m.physics) return;
+  j["contacts"] = base64(contacts);
+  j["physics_clearance"] = base64(clearance);
+}
+
 json headJson(const char* kind, const std::string& title, const RobotModel& model) {
   json j;
   j["format"] = "irk-view 1";
@@ -370,7 +401,7 @@ json headJson(const char* kind, const std::string& title, const RobotModel& mode
 
 }  // namespace
 
-ViewFile writeRunView(const Scenario& s, const ViewRecorder& recorder, const fs::path& path) {
+ViewFile writeRunView(const Scenario& s, const ViewRecorder& recorder, const fs::path& path, const ViewExtras& extras) {
   if (!viewerAvailable()) throw std::logic_error("writeRunView: irk was built without the viewer");
   const RobotModel& model = *s.model;
   MeshTable meshes;
@@ -395,9 +426,12 @@ ViewFile writeRunView(const Scenario& s, const ViewRecorder& recorder, const fs:
 
   KinematicsData kin(model);
   const std::size_t links = model.links().size();
+  const std::size_t camera_every = extras.camera_logs ? cameraFrameStride(*extras.camera_logs) : 1;
   data["methods"] = json::array();
-  for (const ViewRecorder::Method& m : recorder.methods()) {
-    std::vector<float> poses, desired, actual, series, witnesses;
+  for (std::size_t k = 0; k < recorder.methods().size(); ++k) {
+    const ViewRecorder::Method& m = recorder.methods()[k];
+    std::vector<float> poses, desired, actual, series, witnesses, physics_clearance;
+    std::vector<std::uint8_t> contacts;
     std::vector<std::uint32_t> witness_offsets{0};
     std::vector<std::uint8_t> rungs, binding;
     std::vector<std::int32_t> clouds;
@@ -414,6 +448,8 @@ ViewFile writeRunView(const Scenario& s, const ViewRecorder& recorder, const fs:
       witnesses.insert(witnesses.end(), f.witnesses.begin(), f.witnesses.end());
       witness_offsets.push_back(static_cast<std::uint32_t>(witnesses.size() / 8));
       clouds.push_back(f.cloud);
+      contacts.push_back(f.contacts);
+      physics_clearance.push_back(f.physics_clearance);
     }
     json j = {{"name", m.name},
               {"times", base64(method_times)},
@@ -426,7 +462,16 @@ ViewFile writeRunView(const Scenario& s, const ViewRecorder& recorder, const fs:
               {"witnesses", base64(witnesses)},
               {"witness_offsets", base64(witness_offsets)}};
     if (!recorder.clouds().empty()) j["clouds"] = base64(clouds);
+    addPhysics(m, extras, contacts, physics_clearance, j);
+    if (extras.camera_logs && k < extras.camera_logs->size() && (*extras.camera_logs)[k]) {
+      j["camera"] = cameraViewData(*(*extras.camera_logs)[k], camera_every);
+    }
     data["methods"].push_back(std::move(j));
+  }
+  if (camera_every > 1) {
+    notes.push_back("the page holds one camera frame in " + std::to_string(camera_every) + " (at most " +
+                    std::to_string(kMaxViewCameraPoints) +
+                    " camera points a page): between them it shows the last one held");
   }
   data["series_names"] = {"position_error", "orientation_error", "min_distance", "sigma_min"};
 

@@ -2,6 +2,7 @@
 // method, with a cursor at the scene's time; a click on a chart moves the scene to that instant.
 import uPlot from 'uplot';
 import { METHOD_COLORS } from './scene.js';
+import { contactSpans } from './data.js';
 
 const hex = (c) => `#${c.toString(16).padStart(6, '0')}`;
 
@@ -46,6 +47,18 @@ export class Charts {
       },
       { id: 'sigma_min', title: 'σ_min', values: methods.map((m) => column(m, 3, 1)) },
     ];
+    // With the MuJoCo plant: the clearance it measured, and under it a bar a method where the
+    // physics had an arm–obstacle pair in contact.
+    if (methods.some((m) => m.physics_clearance)) {
+      const frameTime = data.dt * data.stride;
+      this.spans = methods.map((m) => contactSpans(m, frameTime));
+      specs.push({
+        id: 'physics_clearance', title: 'MuJoCo clearance (mm); bars: in contact',
+        values: methods.map((m) => (m.physics_clearance ? Array.from(m.physics_clearance, (v) => (Number.isFinite(v) ? v * 1000 : null)) : [])),
+        extra: [{ label: 'd_S', value: dS, stroke: '#d62728' }],
+        plugin: { hooks: { draw: [(u) => this.drawSpans(u)] } },
+      });
+    }
     const cursorPlugin = {
       hooks: {
         draw: [(u) => {
@@ -89,7 +102,7 @@ export class Charts {
           y: spec.range ? { range: spec.range } : {} },
         axes: [{}, { size: 70, ...(spec.axis ?? {}) }],
         series,
-        plugins: [cursorPlugin],
+        plugins: spec.plugin ? [cursorPlugin, spec.plugin] : [cursorPlugin],
       };
       const u = new uPlot(opts, columns, div);
       u.over.addEventListener('click', (e) => {
@@ -98,6 +111,20 @@ export class Charts {
       });
       this.charts.push(u);
     }
+  }
+  // A bar a method (in its colour, from the bottom up) over each span of contact.
+  drawSpans(u) {
+    const ctx = u.ctx, bar = 4 * devicePixelRatio;
+    ctx.save();
+    this.spans.forEach((spans, k) => {
+      ctx.fillStyle = hex(METHOD_COLORS[k % METHOD_COLORS.length]);
+      const y = u.bbox.top + u.bbox.height - (k + 1) * (bar + devicePixelRatio);
+      for (const [t0, t1] of spans) {
+        const x0 = u.valToPos(t0, 'x', true), x1 = u.valToPos(t1, 'x', true);
+        ctx.fillRect(x0, y, Math.max(x1 - x0, devicePixelRatio), bar);
+      }
+    });
+    ctx.restore();
   }
   setTime(t) {
     this.time = t;

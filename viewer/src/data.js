@@ -9,6 +9,11 @@ export function decode(text, Type) {
   return new Type(bytes.buffer);
 }
 
+// Decodes each named field of `o` as its typed array.
+function decodeFields(o, types) {
+  for (const [key, Type] of Object.entries(types)) o[key] = decode(o[key], Type);
+}
+
 export function readData() {
   const element = document.getElementById('irk-data');
   if (!element) throw new Error('irk viewer: the page holds no data (no #irk-data element)');
@@ -17,17 +22,24 @@ export function readData() {
   data.times = decode(data.times, Float64Array);
   data.links = data.robot_links.length;
   for (const m of data.methods) {
-    m.times = decode(m.times, Float64Array);
-    m.link_poses = decode(m.link_poses, Float32Array);
-    m.desired = decode(m.desired, Float32Array);
-    m.actual = decode(m.actual, Float32Array);
-    m.series = decode(m.series, Float32Array);
-    m.rungs = decode(m.rungs, Uint8Array);
-    m.binding = decode(m.binding, Uint8Array);
-    m.witnesses = decode(m.witnesses, Float32Array);
-    m.witness_offsets = decode(m.witness_offsets, Uint32Array);
+    decodeFields(m, {
+      times: Float64Array, link_poses: Float32Array, desired: Float32Array, actual: Float32Array, series: Float32Array,
+      rungs: Uint8Array, binding: Uint8Array, witnesses: Float32Array, witness_offsets: Uint32Array,
+    });
     m.clouds = m.clouds ? decode(m.clouds, Int32Array) : null;
     m.frames = m.times.length;
+    m.contacts = m.contacts ? decode(m.contacts, Uint8Array) : null;
+    m.physics_clearance = m.physics_clearance ? decode(m.physics_clearance, Float32Array) : null;
+    if (m.camera) {
+      // Per frame its time, whether its map was used, the camera's pose, the counts (seen,
+      // self-filtered, beyond the map) and its points (offsets; the first `kept` of a frame's are
+      // those the controller kept, the rest those the self-filter removed).
+      decodeFields(m.camera, {
+        times: Float64Array, used: Uint8Array, poses: Float32Array, counts: Uint32Array, offsets: Uint32Array,
+        kept: Uint32Array, points: Float32Array,
+      });
+      m.camera.frames = m.camera.times.length;
+    }
   }
   for (const mesh of data.meshes) {
     mesh.positions = decode(mesh.positions, Float32Array);
@@ -39,6 +51,34 @@ export function readData() {
   }
   for (const c of data.replay_clouds) c.points = decode(c.points, Float32Array);
   return data;
+}
+
+// The camera frame in use at time t: the last one taken at or before t whose map the controller
+// used (-1 before the first).
+export function cameraFrameAt(camera, t) {
+  let lo = 0, hi = camera.frames;  // the first frame after t
+  while (lo < hi) {
+    const mid = (lo + hi) >> 1;
+    if (camera.times[mid] <= t + 1e-9) lo = mid + 1; else hi = mid;
+  }
+  let f = lo - 1;
+  while (f >= 0 && !camera.used[f]) --f;
+  return f;
+}
+
+// The spans [t0, t1) of a method's frames in which the physics had an arm–obstacle pair in
+// contact (each frame stands for its step and those after it up to the next frame).
+export function contactSpans(method, frameTime) {
+  const spans = [];
+  const c = method.contacts, times = method.times;
+  if (!c) return spans;
+  for (let f = 0; f < c.length; ++f) {
+    if (!c[f]) continue;
+    const end = f + 1 < times.length ? times[f + 1] : times[f] + frameTime;
+    if (spans.length && spans[spans.length - 1][1] === times[f]) spans[spans.length - 1][1] = end;
+    else spans.push([times[f], end]);
+  }
+  return spans;
 }
 
 // The frame of `times` nearest to t (times ascending).

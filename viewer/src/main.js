@@ -4,9 +4,11 @@ import * as THREE from 'three';
 import { OrbitControls } from 'three/examples/jsm/controls/OrbitControls.js';
 import 'uplot/dist/uPlot.min.css';
 import './style.css';
-import { readData, nearestFrame, parseHash } from './data.js';
+import { readData, nearestFrame, parseHash, contactSpans } from './data.js';
 import { Robot, Obstacles, Witnesses, GeometryCache, pathLine, METHOD_COLORS } from './scene.js';
 import { Charts } from './charts.js';
+import { CameraView } from './camera.js';
+import { physicsTable, physicsNow } from './physics.js';
 
 THREE.Object3D.DEFAULT_UP.set(0, 0, 1);
 
@@ -39,6 +41,11 @@ function start() {
   side.appendChild(element('h1', { text: data.title || data.robot }));
   const info = element('div', { id: 'info' });
   side.appendChild(info);
+  const physics = physicsTable(data, document);
+  if (physics) side.appendChild(physics);
+  const physicsLine = element('div', { id: 'physics-now' });
+  const cameraLine = element('div', { id: 'camera-now' });
+  side.append(physicsLine, cameraLine);
   const chartBox = element('div', { id: 'charts' });
   side.appendChild(chartBox);
 
@@ -57,11 +64,17 @@ function start() {
   const witnessBox = checkbox('witnesses', 'witnesses', true);
   const paths = checkbox('paths', 'tip paths', true);
   const cloudBox = checkbox('clouds', 'clouds', true);
+  const hasCamera = data.methods.some((m) => m.camera);
+  const cameraBox = checkbox('camera', 'camera', true);
+  const keptBox = checkbox('camera_points', 'camera points', true);
+  const filteredBox = checkbox('self_filtered', 'self-filtered', true);
   // Every toggle by the name the hash and setLook use.
   const toggles = { ghosts, visual, collision, frames, witnesses: witnessBox, paths, clouds: cloudBox };
+  if (hasCamera) Object.assign(toggles, { camera: cameraBox, camera_points: keptBox, self_filtered: filteredBox });
   if (!inspect) bar.append(play, slider, clock, speed, methodSelect, ghosts.node);
   bar.append(visual.node, collision.node, frames.node);
   if (!inspect) bar.append(witnessBox.node, paths.node, cloudBox.node);
+  if (hasCamera) bar.append(cameraBox.node, keptBox.node, filteredBox.node);
 
   const lines = [];
   if (inspect) {
@@ -104,6 +117,8 @@ function start() {
     data.methods.forEach((m, k) => pathGroup.add(pathLine(m.actual, METHOD_COLORS[k % METHOD_COLORS.length], false)));
   }
   scene.add(pathGroup);
+  const cameraView = new CameraView(data);
+  if (hasCamera) scene.add(cameraView.root);
 
   // The camera looks from the front right, above, at the space the arm sweeps (every method, a
   // few instants) and the obstacles that move.
@@ -161,6 +176,7 @@ function start() {
     obstacles.root.children.forEach((c) => {
       if (c.isPoints) c.material.visible = cloudBox.input.checked;
     });
+    cameraView.setLook({ camera: cameraBox.input.checked, points: keptBox.input.checked, filtered: filteredBox.input.checked });
   }
 
   function showFrame(frame) {
@@ -172,6 +188,15 @@ function start() {
     witnesses.setFrame(m, state.frame);
     slider.value = String(state.frame);
     const t = times[state.frame] ?? 0;
+    physicsLine.textContent = physicsNow(m, state.frame);
+    if (hasCamera) {
+      cameraView.setTime(m, t);
+      const c = cameraView.shown;
+      cameraLine.textContent = !m.camera ? `${m.name} has no camera`
+        : c.frame < 0 ? 'camera: no frame yet'
+          : `camera frame of t = ${c.t.toFixed(3)} s: ${c.seen} points, ${c.filtered} self-filtered, ${c.beyond} beyond the map ` +
+            `(drawn: ${cameraView.kept.geometry.drawRange.count} kept, ${cameraView.filtered.geometry.drawRange.count} self-filtered)`;
+    }
     clock.textContent = `t = ${t.toFixed(3)} s / ${duration.toFixed(3)} s`;
     if (charts) charts.setTime(t);
     scene.updateMatrixWorld(true);
@@ -282,6 +307,11 @@ function start() {
       return robots[k].links.map((l) => world(l.group));
     },
     obstaclePositions: () => { scene.updateMatrixWorld(true); return obstacles.items.map((o) => world(o.object)); },
+    // The camera frame drawn now: its time, counts, points (kept, removed; flat x, y, z), pose, visibility.
+    cameraPoints: () => cameraView.drawn(),
+    // Each method's physics totals (summary.json's), and the spans [t0, t1) its frames mark in contact.
+    physics: () => Object.fromEntries(data.methods.map((m) => [m.name, m.physics ?? null])),
+    contactSpans: (name) => contactSpans(data.methods.find((m) => m.name === name), data.dt * data.stride),
     witnessPairs: () => witnesses.pairs.map((p) => ({ link: Array.from(p.link), obstacle: Array.from(p.obstacle), distance: p.distance })),
     setLook: (look) => {
       for (const [k, v] of Object.entries(look)) {

@@ -15,6 +15,7 @@ import { PNG } from 'pngjs';
 const here = path.dirname(fileURLToPath(import.meta.url));
 const projectDir = process.env.IRK_PROJECT_DIR ?? path.resolve(here, '..', '..');
 const cli = process.env.IRK_CLI ?? path.join(projectDir, 'build', 'apps', 'irk');
+const cameraPageWriter = process.env.IRK_CAMERA_PAGE ?? path.join(projectDir, 'build', 'tests', 'camera_view_page');
 const python = process.env.IRK_PYTHON ?? '/usr/bin/python3';
 const chromium = process.env.IRK_CHROMIUM ?? '/usr/bin/chromium';
 const work = fs.mkdtempSync(path.join(process.env.IRK_TEST_TMP ?? os.tmpdir(), 'irk-viewer-'));
@@ -27,6 +28,9 @@ const BACKGROUND = [0xf4, 0xf5, 0xf7];
 let browser;
 const run = path.join(work, 'run');
 const inspectPage = path.join(work, 'inspect.html');
+const boxes = path.join(projectDir, 'data', 'scenarios', 'irk7_boxes.yaml');
+const mujocoRun = path.join(work, 'mujoco');
+const cameraPage = path.join(work, 'camera.html');
 
 function fkReference(args) {
   return JSON.parse(execFileSync(python, [path.join(here, 'fk_reference.py'), ...args], { encoding: 'utf8' }));
@@ -98,6 +102,9 @@ before(async () => {
   execFileSync(cli, ['run', scenario, '-o', run, '--force'], { stdio: 'pipe' });
   execFileSync(cli, ['inspect', urdf, '--tip', 'irk7_tool0', '--q', inspectQ, '--link-geometry', 'capsules',
     '--html', inspectPage], { stdio: 'pipe' });
+  execFileSync(cli, ['run', boxes, '-o', mujocoRun, '--plant', 'mujoco', '--force'], { stdio: 'pipe' });
+  assert.ok(fs.existsSync(cameraPageWriter), `the camera page writer is not at ${cameraPageWriter} (IRK_CAMERA_PAGE)`);
+  execFileSync(cameraPageWriter, [scenario, cameraPage], { stdio: 'pipe' });
   try {
     browser = await puppeteer.launch({
       executablePath: chromium,
@@ -291,6 +298,147 @@ test('irk inspect --html shows the robot at q with its collision shapes and link
   }));
   assert.deepEqual([look.collision, look.frames], [true, true]);
   assert.ok(look.capsules >= 8, `${look.capsules} capsules`);
+  assert.deepEqual(problems, []);
+  await page.close();
+});
+
+const hexRgb = (c) => [(c >> 16) & 255, (c >> 8) & 255, c & 255];
+
+test('a MuJoCo run shows the physics of each method and marks in time the frames in contact', async () => {
+  const { page, problems } = await open(path.join(mujocoRun, 'view.html'), '#t=0&method=irk_plain');
+  const summary = JSON.parse(fs.readFileSync(path.join(mujocoRun, 'summary.json'), 'utf8'));
+  const methods = await page.evaluate(() => window.irkView.methods());  // the scenario's order
+  assert.deepEqual([...methods].sort(), Object.keys(summary.methods).sort());
+  assert.deepEqual(await page.evaluate(() => window.irkView.physics()),
+    Object.fromEntries(methods.map((m) => [m, summary.methods[m].physics])));
+  // The table: a column a method, its cells summary.json's numbers.
+  const table = await page.evaluate(() => Array.from(document.querySelectorAll('#physics tr'), (r) => Array.from(r.cells, (c) => c.textContent)));
+  assert.deepEqual(table[0], ['', ...methods]);
+  const row = (label) => table.find((r) => r[0].startsWith(label)).slice(1);
+  assert.deepEqual(row('arm–obstacle contacts'), methods.map((m) => String(summary.methods[m].physics.contacts)));
+  assert.deepEqual(row('steps in contact'), methods.map((m) => `${summary.methods[m].physics.contact_steps} of ${summary.methods[m].physics.steps}`));
+  assert.deepEqual(row('deepest penetration'), methods.map((m) => `${(summary.methods[m].physics.max_penetration * 1000).toFixed(1)} mm`));
+  assert.deepEqual(row('torque saturation'), methods.map((m) => String(summary.methods[m].physics.torque_saturation_steps)));
+  // The plain QP touches a box; irk does not. Each span of contact starts at a frame the page
+  // says is in contact, and the frame before it is not.
+  assert.ok(summary.methods.irk_plain.physics.contact_steps > 0);
+  assert.deepEqual(await page.evaluate(() => window.irkView.contactSpans('irk')), []);
+  const spans = await page.evaluate(() => window.irkView.contactSpans('irk_plain'));
+  assert.ok(spans.length > 0, 'no span of contact for irk_plain');
+  const data = await page.evaluate(() => ({ dt: window.irkView.data.dt, stride: window.irkView.data.stride }));
+  const inContact = summary.methods.irk_plain.physics.contact_steps * data.dt;
+  const marked = spans.reduce((s, [a, b]) => s + b - a, 0);
+  assert.ok(marked >= inContact - data.dt * 1.5 && marked <= inContact * data.stride + data.dt * 1.5,
+    `spans of ${marked} s for ${inContact} s in contact`);
+  for (const [t0] of spans) {
+    await page.evaluate((t) => window.irkView.setTime(t), t0);
+    assert.match(await page.evaluate(() => document.getElementById('physics-now').textContent), /in contact/);
+  }
+  await page.evaluate((t) => window.irkView.setTime(t), Math.max(0, spans[0][0] - data.dt * data.stride));
+  assert.match(await page.evaluate(() => document.getElementById('physics-now').textContent), /no contact/);
+  // The bar of the longest span is drawn under the MuJoCo clearance chart, in irk_plain's colour.
+  await page.evaluate(() => document.querySelector('[data-chart="physics_clearance"]').scrollIntoView());
+  const over = await (await page.$('[data-chart="physics_clearance"] .u-over')).boundingBox();
+  const [a, b] = spans.reduce((best, s) => (s[1] - s[0] > best[1] - best[0] ? s : best));
+  const times = await page.evaluate(() => window.irkView.times());
+  const end = Math.max(times[times.length - 1], times[0] + data.dt);
+  const k = methods.indexOf('irk_plain');
+  const at = [over.x + ((a + b) / 2 - times[0]) / (end - times[0]) * over.width, over.y + over.height - (k + 1) * 5 + 2];
+  const png = await screenshot(page);
+  assert.ok(near(pixel(png, at), hexRgb(0x2ca02c), 40), `the contact bar's pixel ${at.map(Math.round)} is ${pixel(png, at)}`);
+  const clear = [at[0], at[1] - 5 * (k + 1)];  // above every bar: no bar is drawn there
+  assert.ok(!near(pixel(png, clear), hexRgb(0x2ca02c), 40), `pixel ${clear.map(Math.round)} above the bars is a bar's colour`);
+  assert.deepEqual(problems, []);
+  await page.close();
+});
+
+// The camera frame in use at time t: the last one at or before t whose map was used.
+function frameInUse(camera, t) {
+  let f = -1;
+  for (let k = 0; k < camera.times.length; ++k) if (camera.times[k] <= t + 1e-9 && camera.used[k]) f = k;
+  return f;
+}
+
+test('the camera points of the frame in use are drawn beside the true scene and follow the time slider', async () => {
+  const { page, problems } = await open(cameraPage, '#t=0.25&method=irk');
+  const camera = await page.evaluate(() => {
+    const c = window.irkView.data.methods[0].camera;
+    return { times: Array.from(c.times), used: Array.from(c.used), offsets: Array.from(c.offsets), kept: Array.from(c.kept), points: Array.from(c.points) };
+  });
+  const expectDrawn = async (t) => {
+    const f = frameInUse(camera, t);
+    const drawn = await page.evaluate(() => window.irkView.cameraPoints());
+    assert.equal(drawn.frame, f, `at t = ${t}`);
+    assert.equal(drawn.t, camera.times[f]);
+    const begin = camera.offsets[f], kept = camera.kept[f], end = camera.offsets[f + 1];
+    assert.deepEqual(drawn.kept, camera.points.slice(begin * 3, (begin + kept) * 3));
+    assert.deepEqual(drawn.removed, camera.points.slice((begin + kept) * 3, end * 3));
+    assert.ok(drawn.kept.length > 0 && drawn.removed.length > 0);
+    return drawn;
+  };
+  const at025 = await expectDrawn(0.25);
+  assert.ok(Math.abs(at025.t - 0.2) < 1e-9, `the frame in use at 0.25 s was taken at ${at025.t}`);
+  // Frame 5 gave no map: at 0.55 s the one of 0.4 s is still in use; at 0.65 s the one of 0.6 s.
+  assert.equal(camera.used[5], 0);
+  await page.evaluate(() => window.irkView.setTime(0.55));
+  assert.ok(Math.abs((await expectDrawn(0.55)).t - 0.4) < 1e-9);
+  await page.evaluate(() => window.irkView.setTime(0.65));
+  assert.ok(Math.abs((await expectDrawn(0.65)).t - 0.6) < 1e-9);
+  // The mouse on the slider moves the points with the scene.
+  const box = await (await page.$('#time')).boundingBox();
+  await page.mouse.click(box.x + box.width * 0.75, box.y + box.height / 2);
+  const t = await page.evaluate(() => window.irkView.time());
+  assert.ok(t > 1, `the slider went to ${t} s`);
+  const later = await expectDrawn(t);
+  assert.notDeepEqual(later.kept.slice(0, 3), at025.kept.slice(0, 3), 'the ball moved: its points did not');
+  assert.match(await page.evaluate(() => document.getElementById('camera-now').textContent), /self-filtered/);
+
+  // In a screenshot from in front of the ball, its front points are teal; with the links hidden, the
+  // points the self-filter took are magenta; a toggle hides each.
+  await page.evaluate(() => window.irkView.setTime(0.25));
+  await page.evaluate(() => window.irkView.setLook({ ghosts: false, witnesses: false, paths: false, visual: false, collision: false, camera: false }));
+  const ball = (await page.evaluate(() => window.irkView.obstaclePositions()))[0];
+  const eye = [ball[0] + 1.2, ball[1] - 0.6, ball[2] + 0.4];
+  await page.evaluate((position, target) => window.irkView.setCamera({ position, target, fov: 45 }), eye, ball);
+  const cam = await page.evaluate(() => window.irkView.camera());
+  const check = async (points, colour, facing) => {
+    const png = await screenshot(page);
+    let hits = 0, tried = 0;
+    for (let i = 0; i < points.length; i += 3) {
+      const p = points.slice(i, i + 3);
+      if (facing && facing(p) <= 0.3) continue;
+      const px = project(p, cam);
+      if (px[0] < 3 || px[1] < 3 || px[0] > cam.canvas.width - 3 || px[1] > cam.canvas.height - 3) continue;
+      ++tried;
+      if (near(pixel(png, px), colour, 30)) ++hits;
+    }
+    return { hits, tried };
+  };
+  const toEye = (p) => {
+    const n = p.map((v, i) => v - ball[i]), e = eye.map((v, i) => v - p[i]);
+    return n.reduce((s, v, i) => s + v * e[i], 0) / (Math.hypot(...n) * Math.hypot(...e));
+  };
+  let shown = await check(at025.kept, hexRgb(0x00a3a3), toEye);
+  assert.ok(shown.tried >= 20 && shown.hits >= 0.8 * shown.tried, `kept points: ${shown.hits} of ${shown.tried} teal`);
+  shown = await check(at025.removed, hexRgb(0xe0119d));
+  assert.ok(shown.tried >= 20 && shown.hits >= 0.6 * shown.tried, `self-filtered points: ${shown.hits} of ${shown.tried} magenta`);
+  await page.evaluate(() => window.irkView.setLook({ camera_points: false, self_filtered: false }));
+  const visible = (await page.evaluate(() => window.irkView.cameraPoints())).visible;
+  assert.deepEqual(visible, { camera: false, points: false, filtered: false });
+  shown = await check(at025.kept, hexRgb(0x00a3a3), toEye);
+  assert.equal(shown.hits, 0, 'hidden, the kept points are still drawn');
+  shown = await check(at025.removed, hexRgb(0xe0119d));
+  assert.equal(shown.hits, 0, 'hidden, the self-filtered points are still drawn');
+  // The pose: the camera's frame as logged.
+  await page.evaluate(() => window.irkView.setLook({ camera: true }));
+  const drawn = await page.evaluate(() => window.irkView.cameraPoints());
+  assert.equal(drawn.visible.camera, true);
+  const pose = await page.evaluate(() => Array.from(window.irkView.data.methods[0].camera.poses.slice(14, 21)));
+  drawn.pose.forEach((v, i) => assert.ok(Math.abs(v - pose[i]) < 1e-6, `pose ${drawn.pose} vs ${pose}`));
+  // The method without a camera shows none.
+  await page.evaluate(() => window.irkView.setMethod('dls'));
+  assert.equal((await page.evaluate(() => window.irkView.cameraPoints())).frame, -1);
+  assert.match(await page.evaluate(() => document.getElementById('camera-now').textContent), /no camera/);
   assert.deepEqual(problems, []);
   await page.close();
 });

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "irk/geometry/proximity.hpp"
+#include "irk/plant/camera_witnesses.hpp"
 #include "irk/scenario/figures.hpp"
 #include "irk/scenario/view.hpp"
 #include "irk/sim.hpp"
@@ -106,6 +107,10 @@ struct ScenarioRun {
   std::filesystem::path folder;         ///< Where it was written (folder runs only).
   /// view.html (folder runs, when irk was built with the viewer).
   std::optional<ViewFile> view;
+  /// What each method's depth camera gave, in the scenario's order of methods (a method without a
+  /// camera, or that did not run: nullopt); empty when the run had no camera. writeScenarioRun
+  /// draws these in view.html (ViewExtras::camera_logs).
+  std::vector<std::optional<CameraFrameLog>> camera_logs;
 };
 
 /// Runs every method of `scenario` with `witnesses` and keeps every row in memory.

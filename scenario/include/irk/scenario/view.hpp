@@ -7,11 +7,14 @@
 /// kViewFramePeriod apart and a method has at most kMaxViewFrames of them (docs/viewer.md).
 
 #include <Eigen/Core>
+#include <nlohmann/json_fwd.hpp>
 
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <limits>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -22,6 +25,7 @@
 namespace irk {
 
 struct Scenario;
+struct CameraFrameLog;
 
 /// The least time between two frames of the viewer (s): 50 frames a second of simulated time.
 inline constexpr double kViewFramePeriod = 0.02;
@@ -55,8 +59,16 @@ class ViewRecorder {
   /// `inner` for method number `method` (in the scenario's order), which also lets the recorder
   /// see each step's witnesses.
   WitnessProvider wrap(WitnessProvider inner, std::size_t method);
-  /// A logged row of method number `method` (kept when it falls on a frame).
-  void add(std::size_t method, const LogRow& row);
+  /// What the MuJoCo plant says at a row's time: arm–obstacle pairs penetrating, and the clearance
+  /// it measures (+inf when no pair is within its reach).
+  struct PhysicsNow {
+    int contacts = 0;
+    double clearance = std::numeric_limits<double>::infinity();
+  };
+  /// A logged row of method number `method` (kept when it falls on a frame), with what the physics
+  /// says then (a run with the MuJoCo plant): a frame holds the most contacts and the least
+  /// clearance of its step and the steps after it up to the next frame.
+  void add(std::size_t method, const LogRow& row, const PhysicsNow* physics = nullptr);
 
   struct Frame {
     double t = 0.0;
@@ -67,12 +79,15 @@ class ViewRecorder {
     std::vector<std::uint8_t> binding_links;
     std::vector<float> witnesses;  ///< 8 per pair: link point, obstacle point, distance, link.
     int cloud = -1;                ///< Index into clouds(), −1 when not a replay.
+    std::uint8_t contacts = 0;  ///< The physics' arm–obstacle pairs penetrating (most over the frame's steps, ≤ 255).
+    float physics_clearance = std::numeric_limits<float>::infinity();  ///< Least over the frame's steps (m).
   };
   struct Method {
     std::string name;
     std::vector<Frame> frames;
     std::int64_t step = 0;                          ///< Rows seen.
     const std::vector<Witness>* witnesses = nullptr;  ///< This step's, from the wrapped provider.
+    bool physics = false;                             ///< Its rows came with what the physics says.
   };
   /// Every method of the scenario, in its order (a method that did not run has no frames).
   const std::vector<Method>& methods() const { return methods_; }
@@ -102,10 +117,20 @@ struct ViewFile {
   std::vector<std::string> notes;  ///< What could not be drawn as written (a visual mesh not found).
 };
 
+/// What a run's page shows besides the recorder's frames. Each member may be null.
+struct ViewExtras {
+  /// The run's summary.json: each method's `physics` object (a run with the MuJoCo plant) is shown.
+  const nlohmann::json* summary = nullptr;
+  /// What each method's depth camera gave, in the scenario's order of methods (nullopt: that
+  /// method had no camera). The page draws each frame's points, pose and frustum.
+  const std::vector<std::optional<CameraFrameLog>>* camera_logs = nullptr;
+};
+
 /// Writes the viewer of a recorded run to `path`.
 /// @throws InputError when a mesh of the model cannot be read; std::runtime_error when the disk
 ///         refuses the write.
-ViewFile writeRunView(const Scenario& scenario, const ViewRecorder& recorder, const std::filesystem::path& path);
+ViewFile writeRunView(const Scenario& scenario, const ViewRecorder& recorder, const std::filesystem::path& path,
+                      const ViewExtras& extras = {});
 
 /// The viewer page of one configuration `q` of `model`: its visual shapes, the collision shapes of
 /// `proximity.link_geometry` and the link frames (`irk inspect --html`). `notes` gets what could not
