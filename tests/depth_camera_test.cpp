@@ -350,6 +350,40 @@ TEST(DepthCamera, TheLogHoldsEachFramesKeptAndSelfFilteredPointsCapped) {
   }
 }
 
+// A log reserved for its frames costs a frame no allocation: a frame allocates as much with the
+// log (kept and self-filtered points sampled into it) as without one (the map it builds).
+TEST(DepthCamera, AReservedLogAllocatesNothingInAFrame) {
+  IRK_REQUIRE_ALLOCATION_COUNTER();
+  const RobotModel model = RobotModel::fromUrdfFile(test::projectDir() + "/robots/irk7/irk7.urdf");
+  const KinematicsData data = seenArm(model);
+  const MujocoScene scene = forwarded(armScene(model, data, Eigen::Vector3d(0.6, 0.6, 0.4), 0.1));
+  geometry::OccupancyMapOptions mo;
+  mo.resolution = 0.02;
+  mo.mode = geometry::InsertMode::kOccupiedOnly;
+  auto frameAllocations = [&](CameraFrameLog* log) {
+    geometry::Proximity seen(model,
+                             {geometry::Obstacle::fromCloud("camera", std::make_shared<geometry::OccupancyMap>(mo),
+                                                            geometry::Motion::fixed(Eigen::Isometry3d::Identity()))},
+                             {});
+    geometry::CloudFrames frames(seen, 0, mo, geometry::SelfFilter(model, {}));
+    DepthCamera camera(armCamera());
+    const WitnessProvider provider = cameraWitnessProvider(camera, scene, frames, seen, log);
+    std::vector<Witness> w;
+    w.reserve(1000);
+    provider(0.0, model, data, w);
+    w.clear();
+    test::beginCountingAllocations();
+    provider(0.1, model, data, w);
+    return test::endCountingAllocations();
+  };
+  CameraFrameLog log;
+  log.reserve(2);
+  const long with_log = frameAllocations(&log);
+  ASSERT_EQ(log.frames.size(), 2u);
+  ASSERT_GT(log.frames[1].kept + log.frames[1].filtered, 0u);
+  EXPECT_EQ(with_log, frameAllocations(nullptr));
+}
+
 // After the first frame a capture allocates nothing (its points are written into the memory of the
 // first), noise and all.
 TEST(DepthCamera, ACaptureAfterTheFirstAllocatesNothing) {

@@ -129,6 +129,22 @@ TEST_F(ViewCamera, APageOfMoreCameraPointsThanItHoldsKeepsEveryKthFrame) {
   EXPECT_EQ(cameraFrameStride({}), 1u);
 }
 
+// A log of no frame, and a frame that saw nothing or whose map was not used, are data too.
+TEST_F(ViewCamera, EmptyFramesAndLogsAreData) {
+  const json none = cameraViewData(CameraFrameLog{}, 0);
+  EXPECT_TRUE(typed<double>(none["times"]).empty());
+  EXPECT_EQ(typed<std::uint32_t>(none["offsets"]), std::vector<std::uint32_t>{0});
+  CameraFrameLog log;
+  log.frames.resize(2);
+  log.frames[1].t = 0.1;
+  log.frames[1].used = false;
+  const json c = cameraViewData(log);
+  EXPECT_EQ(typed<double>(c["times"]), (std::vector<double>{0.0, 0.1}));
+  EXPECT_EQ(typed<std::uint8_t>(c["used"]), (std::vector<std::uint8_t>{1, 0}));
+  EXPECT_EQ(typed<std::uint32_t>(c["offsets"]), (std::vector<std::uint32_t>{0, 0, 0}));
+  EXPECT_TRUE(typed<float>(c["points"]).empty());
+}
+
 // irk run --plant mujoco: the page holds each method's physics as summary.json says it, and its
 // frames mark the steps in contact (each frame its step and those after it up to the next); a
 // kinematic run's page has no physics.
