@@ -13,6 +13,7 @@
 #include <cmath>
 #include <filesystem>
 
+#include "irk/scenario/scenario.hpp"
 #include "irk/scenario/view_camera.hpp"
 #include "support/camera_view_fixture.hpp"
 #include "support/run_command.hpp"
@@ -143,6 +144,35 @@ TEST_F(ViewCamera, EmptyFramesAndLogsAreData) {
   EXPECT_EQ(typed<std::uint8_t>(c["used"]), (std::vector<std::uint8_t>{1, 0}));
   EXPECT_EQ(typed<std::uint32_t>(c["offsets"]), (std::vector<std::uint32_t>{0, 0, 0}));
   EXPECT_TRUE(typed<float>(c["points"]).empty());
+}
+
+// A frame holds the most pairs in contact (at most 255) and the least clearance of its step and
+// the steps after it, up to the next frame; a recorder given no physics says it had none.
+TEST(ViewRecorderPhysics, AFrameHoldsItsStepsContactsAndLeastClearance) {
+  const Scenario s = readScenario(test::projectDir() + "/data/scenarios/irk7_moving_sphere.yaml");
+  ViewRecorder recorder(s, 100000);
+  ASSERT_EQ(recorder.stride(), 34);
+  LogRow row;
+  row.q = Eigen::VectorXd::Zero(s.model->numJoints());
+  row.qdot = row.q;
+  for (int step = 0; step < 3 * 34; ++step, row.t += 0.001) {
+    ViewRecorder::PhysicsNow now;
+    if (step == 5) now = {300, -0.002};  // after frame 0's step, before frame 1's
+    if (step == 34) now = {0, 0.05};     // frame 1's own step
+    if (step == 67) now = {2, 0.01};     // frame 1's last step
+    recorder.add(0, row, &now);
+    recorder.add(1, row);
+  }
+  const auto& frames = recorder.methods()[0].frames;
+  ASSERT_EQ(frames.size(), 3u);
+  EXPECT_EQ(frames[0].contacts, 255);
+  EXPECT_FLOAT_EQ(frames[0].physics_clearance, -0.002f);
+  EXPECT_EQ(frames[1].contacts, 2);
+  EXPECT_FLOAT_EQ(frames[1].physics_clearance, 0.01f);
+  EXPECT_EQ(frames[2].contacts, 0);
+  EXPECT_TRUE(std::isinf(frames[2].physics_clearance));
+  EXPECT_TRUE(recorder.methods()[0].physics);
+  EXPECT_FALSE(recorder.methods()[1].physics);
 }
 
 // irk run --plant mujoco: the page holds each method's physics as summary.json says it, and its
