@@ -311,7 +311,11 @@ function start() {
     cameraPoints: () => cameraView.drawn(),
     // Each method's physics totals (summary.json's), and the spans [t0, t1) its frames mark in contact.
     physics: () => Object.fromEntries(data.methods.map((m) => [m.name, m.physics ?? null])),
-    contactSpans: (name) => contactSpans(data.methods.find((m) => m.name === name), data.dt * data.stride),
+    contactSpans: (name) => {
+      const m = data.methods.find((x) => x.name === name);
+      if (!m) throw new Error(`contactSpans: no method '${name}'`);
+      return contactSpans(m, data.dt * data.stride);
+    },
     witnessPairs: () => witnesses.pairs.map((p) => ({ link: Array.from(p.link), obstacle: Array.from(p.obstacle), distance: p.distance })),
     setLook: (look) => {
       for (const [k, v] of Object.entries(look)) {
