@@ -294,6 +294,25 @@ TEST(DepthCamera, CameraWitnessesMeasureTheArmAgainstWhatTheCameraSees) {
   EXPECT_EQ(frames.map()->numOccupied(), 0u);
 }
 
+// What a camera run measures the arm against: a map of 2 cm voxels that the camera's frames
+// feed, self-filtered (the frames go to `seen`'s one obstacle).
+struct SeenMap {
+  static geometry::OccupancyMapOptions mapOptions() {
+    geometry::OccupancyMapOptions mo;
+    mo.resolution = 0.02;
+    mo.mode = geometry::InsertMode::kOccupiedOnly;
+    return mo;
+  }
+  explicit SeenMap(const RobotModel& model)
+      : seen(model,
+             {geometry::Obstacle::fromCloud("camera", std::make_shared<geometry::OccupancyMap>(mapOptions()),
+                                            geometry::Motion::fixed(Eigen::Isometry3d::Identity()))},
+             {}),
+        frames(seen, 0, mapOptions(), geometry::SelfFilter(model, {})) {}
+  geometry::Proximity seen;
+  geometry::CloudFrames frames;
+};
+
 // The log of a camera that sees the arm: each frame's kept points (after the self-filter) and the
 // points the filter removed, each every k-th in the camera's order and at most kCameraLogPoints;
 // the kept ones off the padded arm, the removed ones on it; frame after frame in one array, which
@@ -302,14 +321,7 @@ TEST(DepthCamera, TheLogHoldsEachFramesKeptAndSelfFilteredPointsCapped) {
   const RobotModel model = RobotModel::fromUrdfFile(test::projectDir() + "/robots/irk7/irk7.urdf");
   const KinematicsData data = seenArm(model);
   const MujocoScene scene = forwarded(armScene(model, data, Eigen::Vector3d(0.6, 0.6, 0.4), 0.1));
-  geometry::OccupancyMapOptions mo;
-  mo.resolution = 0.02;
-  mo.mode = geometry::InsertMode::kOccupiedOnly;
-  geometry::Proximity seen(model,
-                           {geometry::Obstacle::fromCloud("camera", std::make_shared<geometry::OccupancyMap>(mo),
-                                                          geometry::Motion::fixed(Eigen::Isometry3d::Identity()))},
-                           {});
-  geometry::CloudFrames frames(seen, 0, mo, geometry::SelfFilter(model, {}));
+  SeenMap map(model);
   geometry::SelfFilter filter(model, {});
   for (const int width : {160, 480}) {
     SCOPED_TRACE(width);
@@ -317,7 +329,7 @@ TEST(DepthCamera, TheLogHoldsEachFramesKeptAndSelfFilteredPointsCapped) {
     o.width = width, o.height = width * 3 / 4;
     DepthCamera camera(o);
     CameraFrameLog log;
-    const WitnessProvider provider = cameraWitnessProvider(camera, scene, frames, seen, &log);
+    const WitnessProvider provider = cameraWitnessProvider(camera, scene, map.frames, map.seen, &log);
     std::vector<Witness> w;
     provider(0.0, model, data, w);
     provider(0.1, model, data, w);
@@ -357,17 +369,10 @@ TEST(DepthCamera, AReservedLogAllocatesNothingInAFrame) {
   const RobotModel model = RobotModel::fromUrdfFile(test::projectDir() + "/robots/irk7/irk7.urdf");
   const KinematicsData data = seenArm(model);
   const MujocoScene scene = forwarded(armScene(model, data, Eigen::Vector3d(0.6, 0.6, 0.4), 0.1));
-  geometry::OccupancyMapOptions mo;
-  mo.resolution = 0.02;
-  mo.mode = geometry::InsertMode::kOccupiedOnly;
   auto frameAllocations = [&](CameraFrameLog* log) {
-    geometry::Proximity seen(model,
-                             {geometry::Obstacle::fromCloud("camera", std::make_shared<geometry::OccupancyMap>(mo),
-                                                            geometry::Motion::fixed(Eigen::Isometry3d::Identity()))},
-                             {});
-    geometry::CloudFrames frames(seen, 0, mo, geometry::SelfFilter(model, {}));
+    SeenMap map(model);
     DepthCamera camera(armCamera());
-    const WitnessProvider provider = cameraWitnessProvider(camera, scene, frames, seen, log);
+    const WitnessProvider provider = cameraWitnessProvider(camera, scene, map.frames, map.seen, log);
     std::vector<Witness> w;
     w.reserve(1000);
     provider(0.0, model, data, w);
