@@ -150,9 +150,19 @@ Image renderChart(const Chart& chart) {
     for (const Series& s : p.series) xs.push_back(&s.x);
   }
   double x_lo, x_hi;
+  std::vector<double> fixed_xticks;  // fixed ticks stay in view
+  for (const auto& t : chart.xticks) fixed_xticks.push_back(t.first);
+  xs.push_back(&fixed_xticks);
   dataRange(xs, x_lo, x_hi);
-  const std::vector<double> xticks = niceTicks(x_lo, x_hi, 8);
-  const double xstep = xticks.size() > 1 ? xticks[1] - xticks[0] : x_hi - x_lo;
+  std::vector<std::pair<double, std::string>> xticks = chart.xticks;
+  if (xticks.empty()) {
+    const std::vector<double> t = niceTicks(x_lo, x_hi, 8);
+    const double step = t.size() > 1 ? t[1] - t[0] : x_hi - x_lo;
+    for (double v : t) xticks.emplace_back(v, tickLabel(v, step));
+  } else {  // a margin, so that the first and last points' dots are whole
+    const double pad = 0.03 * (x_hi - x_lo);
+    x_lo -= pad, x_hi += pad;
+  }
   const int px0 = kLeft, px1 = chart.width - kRight;
 
   for (int k = 0; k < static_cast<int>(chart.panels.size()); ++k) {
@@ -184,7 +194,7 @@ Image renderChart(const Chart& chart) {
       image.line(px0, y, px1, y, kGrid, 1.0);
       image.text(px0 - 8, static_cast<int>(y) - 7, label, kInk, 2, Align::kRight);
     }
-    for (double v : xticks) image.line(X(v), py0, X(v), py1, kGrid, 1.0);
+    for (const auto& tick : xticks) image.line(X(tick.first), py0, X(tick.first), py1, kGrid, 1.0);
     // Series, clipped to the panel.
     for (const Series& s : p.series) {
       const std::size_t n = std::min(s.x.size(), s.y.size());
@@ -192,6 +202,9 @@ Image renderChart(const Chart& chart) {
       for (std::size_t i = 0; i < n; ++i) xs[i] = X(s.x[i]), ys[i] = std::isfinite(s.y[i]) ? Y(s.y[i]) : s.y[i];
       const double on = s.dashed ? 8.0 : s.dash_on, off = s.dashed ? 6.0 : s.dash_off;
       image.polyline(xs, ys, s.color, s.width, on, off, px0, py0, px1, py1);
+      for (std::size_t i = 0; s.marker > 0.0 && i < n; ++i) {
+        if (std::isfinite(ys[i]) && ys[i] >= py0 && ys[i] <= py1) image.fillCircle(xs[i], ys[i], s.marker, s.color);
+      }
     }
     image.line(px0, py0, px1, py0, kFrame), image.line(px0, py1, px1, py1, kFrame);
     image.line(px0, py0, px0, py1, kFrame), image.line(px1, py0, px1, py1, kFrame);
@@ -215,10 +228,10 @@ Image renderChart(const Chart& chart) {
     if (!p.note.empty()) image.text(px0 + 8, py0 + 6, p.note, p.note_color);
   }
   const int axis_y = top + panels * chart.panel_height + (panels - 1) * kGap;
-  for (double v : xticks) {
+  for (const auto& [v, label] : xticks) {
     const double x = px0 + (v - x_lo) / (x_hi - x_lo) * (px1 - px0);
     image.line(x, axis_y, x, axis_y + 5, kFrame);
-    image.text(static_cast<int>(x), axis_y + 9, tickLabel(v, xstep), kInk, 2, Align::kCentre);
+    image.text(static_cast<int>(x), axis_y + 9, label, kInk, 2, Align::kCentre);
   }
   image.text((px0 + px1) / 2, axis_y + 32, chart.xlabel, kInk, 2, Align::kCentre);
   return image;

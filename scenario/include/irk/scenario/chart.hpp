@@ -18,6 +18,7 @@ struct Series {
   /// A dash pattern along the whole curve (px on, px off; 0: solid), so that curves that coincide
   /// stay told apart (methodPattern).
   double dash_on = 0.0, dash_off = 0.0;
+  double marker = 0.0;  ///< The radius (px) of a dot at each point (0: none), for a few points.
 };
 
 /// The line of method k: solid for the first, then dash patterns and thinner lines, so that a
@@ -40,6 +41,8 @@ struct Chart {
   std::vector<Panel> panels;
   int width = 1200;
   int panel_height = 170;
+  /// Fixed x ticks with their labels (a sweep's values); empty: 1-2-5 ticks from the data.
+  std::vector<std::pair<double, std::string>> xticks = {};
 };
 
 /// At most about `max_points` points of (x, y): the minimum and maximum of each bucket, in order,
