@@ -15,6 +15,7 @@ add_library(irk_commands STATIC
   commands/tune.cpp
   commands/soak.cpp
   commands/soak_scene.cpp
+  commands/sweep.cpp
 )
 target_include_directories(irk_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/commands)
 target_link_libraries(irk_commands PUBLIC irk::scenario

@@ -18,6 +18,7 @@
 #include "replay.hpp"
 #include "run.hpp"
 #include "soak.hpp"
+#include "sweep.hpp"
 #include "tune.hpp"
 #include "irk/errors.hpp"
 
@@ -137,8 +138,14 @@ int main(int argc, char** argv) {
                 "Methods run at once, each on its own thread (default: the cores there are); results are the same "
                 "for any number");
   run_cmd->add_option("--plant", run.plant, "kinematic or mujoco: what the commands drive (default: the scenario's)");
-  addWholeOption(run_cmd, "--latency", run.latency, 0, 1000,
-                 "Command latency of the MuJoCo plant (control cycles; overrides plant.command_latency)");
+  run.sweeps.resize(irk::apps::sweepOptions().size());
+  for (std::size_t k = 0; k < irk::apps::sweepOptions().size(); ++k) {
+    const irk::apps::SweepOption& option = irk::apps::sweepOptions()[k];
+    addNumberText(
+        run_cmd, option.option,
+        [&run, &option, k](const std::string& text) { run.sweeps[k] = irk::apps::readSweepList(option, text); },
+        option.help);
+  }
   run_cmd->add_option("--write-mjcf", run.write_mjcf,
                       "Also write the scenario's MuJoCo model (MJCF, meshes beside it as FILE.meshK.stl)");
 

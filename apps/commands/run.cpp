@@ -8,6 +8,7 @@
 #include <string>
 
 #include "interrupt.hpp"
+#include "sweep.hpp"
 #include "irk/errors.hpp"
 #include "irk/scenario/mjcf_output.hpp"
 #include "irk/scenario/output.hpp"
@@ -17,19 +18,29 @@
 namespace irk::apps {
 namespace {
 
-// --plant and --latency over the scenario's plant.
+// --plant over the scenario's plant.
 void overridePlant(Scenario& s, const RunArgs& args) {
   if (!args.plant.empty()) {
     if (args.plant != "kinematic" && args.plant != "mujoco")
       throw InputError("--plant: expected kinematic or mujoco, got '" + args.plant + "'");
     s.plant = args.plant;
   }
-  if (args.latency) {
-    if (s.plant != "mujoco")
-      throw InputError("--latency: the kinematic plant has no latency (give --plant mujoco, or plant: mujoco in " +
-                       s.file + ")");
-    s.plant_options.command_latency = *args.latency;
-  }
+}
+
+// The methods of `s` into `folder`, each further job measuring with a proximity of its own.
+void runInto(Scenario& s, geometry::Proximity& proximity, OutputFolder& folder, int jobs, const FigureFormats& formats,
+             std::ostream& out) {
+  RunHooks hooks;
+  hooks.jobs = jobs;
+  // Each further job measures with a proximity of its own (built from the same obstacles, so the same
+  // witnesses); the first uses the one given.
+  hooks.job_witnesses = [&s]() -> WitnessProvider {
+    auto own = std::make_shared<geometry::Proximity>(*s.model, s.obstacles, s.proximity);
+    return [own](double t, const RobotModel&, const KinematicsData& data, std::vector<Witness>& w) {
+      own->compute(data, t, w);
+    };
+  };
+  simulateAndWrite(s, proximityWitnesses(proximity), folder, nullptr, out, std::move(hooks), formats);
 }
 
 // What the physics said, a row a method, when the plant was MuJoCo's.
@@ -62,7 +73,8 @@ void runScenario(const RunArgs& args, std::ostream& out) {
   Scenario s = readScenario(args.scenario);
   overrideScenario(s, args.methods, args.duration, args.params);
   overridePlant(s, args);
-  const RunSize size = checkRunSize(s, args.max_steps);
+  const Sweep sweep = applySweepLists(s, args.sweeps);
+  const RunSize size = sweep ? checkSweepSize(s, sweep, args.max_steps) : checkRunSize(s, args.max_steps);
   geometry::Proximity proximity(*s.model, s.obstacles, s.proximity);
   if (std::string slow = rateWarning(s, proximity); !slow.empty()) s.warnings.push_back(std::move(slow));
   // The model's files are checked before the folder is made: a refused one leaves nothing behind.
@@ -78,17 +90,9 @@ void runScenario(const RunArgs& args, std::ostream& out) {
   // Once nothing refuses the run (a refused one prints its one error line only).
   for (const std::string& warning : s.warnings) out << "warning: " << warning << "\n";
   for (const std::string& note : s.notes) std::cerr << "irk: " << note << "\n";
-  RunHooks hooks;
-  hooks.jobs = args.jobs;
-  // Each further job measures with a proximity of its own (built from the same obstacles, so the same
-  // witnesses); the first uses the one above.
-  hooks.job_witnesses = [&s]() -> WitnessProvider {
-    auto own = std::make_shared<geometry::Proximity>(*s.model, s.obstacles, s.proximity);
-    return [own](double t, const RobotModel&, const KinematicsData& data, std::vector<Witness>& w) {
-      own->compute(data, t, w);
-    };
-  };
-  simulateAndWrite(s, proximityWitnesses(proximity), folder, nullptr, out, std::move(hooks), formats);
+  if (!sweep) return runInto(s, proximity, folder, args.jobs, formats, out);
+  runSweep(s, sweep, folder, formats,
+           [&](Scenario& value, OutputFolder& run) { runInto(value, proximity, run, args.jobs, formats, out); }, out);
 }
 
 void simulateAndWrite(Scenario& s, const WitnessProvider& witnesses, OutputFolder& folder,

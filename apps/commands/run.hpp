@@ -9,6 +9,7 @@
 #include <optional>
 #include <ostream>
 #include <string>
+#include <vector>
 
 #include "irk/scenario/run.hpp"
 
@@ -25,7 +26,9 @@ struct RunArgs {
   std::string figures = "png";       ///< "png", "svg" or "png,svg".
   int jobs = 1;                      ///< Methods run at once, each on its own thread (the command: the cores).
   std::string plant;                 ///< "kinematic" or "mujoco": overrides the scenario's plant; empty: its own.
-  std::optional<int> latency;        ///< Overrides plant.command_latency (control cycles; the MuJoCo plant only).
+  /// The values of the list options (sweep.hpp's sweepOptions(), in order: --latency, --velocity-gain);
+  /// one value overrides the scenario's, more run once each (a sweep).
+  std::vector<std::vector<double>> sweeps;
   std::string write_mjcf;            ///< Also write the MuJoCo model of the scenario here; empty: none.
 };
 

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "irk/scenario/output.hpp"
+#include "irk/scenario/text.hpp"
 #include "output_files.hpp"
 
 namespace irk::detail {
@@ -102,15 +103,46 @@ Manifest readManifest(const fs::path& folder) {
   return m;
 }
 
-// The names irk gives its outputs (run, replay, bench --growth), for a marker without a manifest.
+bool irkNamesItSo(const std::string& rel, bool folder);
+
+// A sweep's run folder (STEM_NUMBER, or its NAME.partial while it is written) of kSweepRunStems.
+bool isSweepRunFolder(const std::string& name) {
+  std::string stem = name;
+  if (stem.size() > 8 && stem.compare(stem.size() - 8, 8, ".partial") == 0) stem.resize(stem.size() - 8);
+  for (const char* s : kSweepRunStems) {
+    const std::string prefix = std::string(s) + "_";
+    if (stem.size() > prefix.size() && stem.compare(0, prefix.size(), prefix) == 0 &&
+        isDecimalNumber(stem.substr(prefix.size())))
+      return true;
+  }
+  return false;
+}
+
+// The names of a sweep's runs: their folders, what a run writes in them (its marks included), and
+// the lock files of their names ("." NAME ".irk-lock", left by a killed irk).
+bool sweepNamesItSo(const std::string& rel, bool folder) {
+  if (!folder && rel.size() > 10 && rel[0] == '.' && rel.compare(rel.size() - 9, 9, ".irk-lock") == 0)
+    return isSweepRunFolder(rel.substr(1, rel.size() - 10));
+  const std::size_t slash = rel.find('/');
+  if (!isSweepRunFolder(rel.substr(0, slash))) return false;
+  if (slash == std::string::npos) return folder;
+  const std::string inner = rel.substr(slash + 1);
+  if (!folder && (inner == kOutputMarker || inner == kIncompleteMarker)) return true;
+  return irkNamesItSo(inner, folder);
+}
+
+// The names irk gives its outputs (run, replay, bench --growth, a sweep of run), for a marker without a
+// manifest.
 bool irkNamesItSo(const std::string& rel, bool folder) {
+  if (sweepNamesItSo(rel, folder)) return true;
   static const std::array<const char*, 8> methods = {"irk",          "irk_plain",    "pinv",
                                                      "dls",          "adaptive_dls", "gpm_obstacle",
                                                      "gpm_manipulability", "weighted_sum"};
   static const std::array<const char*, 6> figures = {"joint_velocities", "tracking_error", "clearance",
                                                      "sigma_min",        "rung",           "stroboscope"};
   if (folder) return rel == "plots";
-  for (const char* top : {"summary.json", "view.html", "growth.json", "growth_joints.png", "growth_rows.png"}) {
+  for (const char* top : {"summary.json", "view.html", "growth.json", "growth_joints.png", "growth_rows.png",
+                          "sweep.json", "sweep.png", "sweep.svg"}) {
     if (rel == top) return true;
   }
   for (const char* m : methods) {

@@ -115,6 +115,8 @@ nlohmann::json summaryHead(const Scenario& s) {
                         {"command_latency", o.command_latency},
                         {"measurement_latency", o.measurement_latency},
                         {"encoder_noise", o.encoder_noise}};
+    if (o.actuation == plant::Actuation::kVelocity) summary["plant"]["velocity_gain"] = o.velocity_gain;
+    else summary["plant"]["kp"] = o.kp, summary["plant"]["kv"] = o.kv;
   }
   return summary;
 }

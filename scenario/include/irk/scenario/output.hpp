@@ -4,6 +4,7 @@
 // two are swapped in one step. Every check that can be made before a run is made before it, and
 // one irk at a time writes an output (OutputLock).
 
+#include <array>
 #include <cstdint>
 #include <filesystem>
 #include <optional>
@@ -17,6 +18,10 @@ namespace irk {
 inline constexpr const char* kOutputMarker = ".irk-output";
 /// The file in a folder that is not (yet) a result.
 inline constexpr const char* kIncompleteMarker = "INCOMPLETE";
+/// The stems of the run folders of an `irk run` sweep (OUTPUT/latency_4, OUTPUT/velocity_gain_50):
+/// in a folder whose marker lists no files (an unfinished sweep), such a folder holding the names irk
+/// gives a run's files counts as irk's.
+inline constexpr std::array<const char*, 2> kSweepRunStems = {"latency", "velocity_gain"};
 
 /// `path` made absolute, without trailing slashes, `.` or `..`, with symbolic links resolved as
 /// far as it exists.
