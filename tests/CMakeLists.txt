@@ -52,7 +52,7 @@ target_compile_definitions(inspect_test PRIVATE IRK_CLI_PATH="$<TARGET_FILE:irk_
 add_dependencies(inspect_test irk_cli)
 find_package(nlohmann_json REQUIRED)
 # irk run, tune and soak; irk replay; the golden runs and the jobs' results, through the binary.
-foreach(command run_test replay_command_test run_golden_test)
+foreach(command run_test replay_command_test run_golden_test sweep_test)
   irk_add_test(${command} irk_commands)
   target_compile_definitions(${command} PRIVATE IRK_CLI_PATH="$<TARGET_FILE:irk_cli>")
   add_dependencies(${command} irk_cli)
@@ -80,7 +80,8 @@ foreach(probe probe_test probe_misc_test probe_signal_test probe_mesh_test probe
               probe_solid_test
               probe_camera_test
               probe_shapes_test
-              probe_plant_test)
+              probe_plant_test
+              probe_sweep_test)
   irk_add_test(${probe} irk_commands)
   target_compile_definitions(${probe} PRIVATE IRK_CLI_PATH="$<TARGET_FILE:irk_cli>")
   add_dependencies(${probe} irk_cli)
