@@ -94,6 +94,17 @@ TEST(ProbeSweep, OneValueIsAnOrdinaryRun) {
   EXPECT_THAT(readFile(box.path("out/summary.json")), ::testing::HasSubstr("\"command_latency\": 3"));
 }
 
+// -0 is the latency 0 (its folder latency_0, not latency_-0), and so a repeat of 0.
+TEST(ProbeSweep, MinusZeroIsZero) {
+  Sandbox box;
+  box.write("s.yaml", kMujoco);
+  const auto r = irkIn(box, {"run", "@s.yaml", "-o", "@out", "--latency", "-0,1"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(fs::exists(box.root / "out/latency_0/summary.json"));
+  expectRefused({"-0 after 0", {"run", "@s.yaml", "-o", "@out2", "--latency", "0,-0"}, {"-0 is given twice"},
+                 scenario(kMujoco)});
+}
+
 // What a killed sweep leaves (its folder unfinished: a run whole, one half-written, the lock files of
 // their names) is irk's: --force reuses the folder; a user's file in it still stops that.
 TEST(ProbeSweep, AKilledSweepsFolderIsReusedWithForce) {

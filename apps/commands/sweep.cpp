@@ -22,15 +22,18 @@ void needMujoco(const Scenario& s, const std::string& option, const std::string&
                      s.file + ")");
 }
 
-SweepOption latencyOption() {
+// An option's names and texts; its reading and setting are the caller's.
+SweepOption named(const char* option, const char* name, const char* key, const char* label, const char* help) {
   SweepOption o;
-  o.option = "--latency";
-  o.name = "latency";
-  o.key = "plant.command_latency";
-  o.label = "command latency (control cycles)";
+  o.option = option, o.name = name, o.key = key, o.label = label, o.help = help;
+  return o;
+}
+
+SweepOption latencyOption() {
+  SweepOption o = named("--latency", "latency", "plant.command_latency", "command latency (control cycles)",
+                        "Command latency of the MuJoCo plant (control cycles; overrides plant.command_latency); a "
+                        "list 0,1,2,4 runs once per value into OUTPUT/latency_N with OUTPUT/sweep.json and sweep.png");
   o.whole = true;
-  o.help = "Command latency of the MuJoCo plant (control cycles; overrides plant.command_latency); a list "
-           "0,1,2,4 runs once per value into OUTPUT/latency_N with OUTPUT/sweep.json and sweep.png";
   o.read = [](const std::string& item) {
     return static_cast<double>(wholeOption("--latency", item, 0, plant::kMaxLatencyCycles));
   };
@@ -42,14 +45,10 @@ SweepOption latencyOption() {
 }
 
 SweepOption velocityGainOption() {
-  SweepOption o;
-  o.option = "--velocity-gain";
-  o.name = "velocity_gain";
-  o.key = "plant.velocity_gain";
-  o.label = "velocity servo gain (1/s)";
+  SweepOption o = named("--velocity-gain", "velocity_gain", "plant.velocity_gain", "velocity servo gain (1/s)",
+                        "Gain of the MuJoCo plant's velocity servo (1/s; overrides plant.velocity_gain); a list "
+                        "5,50,200 runs once per value into OUTPUT/velocity_gain_G with OUTPUT/sweep.json and sweep.png");
   o.log_axis = true;
-  o.help = "Gain of the MuJoCo plant's velocity servo (1/s; overrides plant.velocity_gain); a list 5,50,200 runs "
-           "once per value into OUTPUT/velocity_gain_G with OUTPUT/sweep.json and sweep.png";
   o.read = [](const std::string& item) {
     const double gain = numberOption("--velocity-gain", item);
     if (const std::string problem = ranges::kPlantVelocityGain.problem(gain); !problem.empty())
@@ -112,7 +111,7 @@ std::vector<double> readSweepList(const SweepOption& option, const std::string& 
     const double value = option.read(items[k]);
     if (std::find(values.begin(), values.end(), value) != values.end())
       throw InputError(said + ": " + items[k] + " is given twice (each value is one run)");
-    values.push_back(value);
+    values.push_back(value == 0.0 ? 0.0 : value);  // -0 is 0 (and its folder latency_0)
   }
   return values;
 }

@@ -17,8 +17,9 @@
 
 namespace irk::apps {
 
-/// A scenario value `irk run` takes as a list. One table of them (sweepOptions()): adding a swept
-/// value is one entry.
+/// A scenario value `irk run` takes as a list. One table of them (sweepOptions()): sweeping another
+/// value (the camera's rate) is one entry there, its folders' stem in kSweepRunStems (output.hpp),
+/// and its option's name in the README.
 struct SweepOption {
   std::string option;  ///< "--latency"
   std::string name;    ///< The runs' folders' stem (one of kSweepRunStems) and sweep.json's "swept".
