@@ -2,6 +2,13 @@
 // sweep) through the real binary: each bad list or item one line naming the option and the value,
 // and nothing written; the sweep folder follows the output rules of any run folder.
 
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <thread>
+
 #include "support/probe_support.hpp"
 
 namespace irk::probe {
@@ -131,6 +138,50 @@ TEST(ProbeSweep, AKilledSweepsFolderIsReusedWithForce) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_FALSE(fs::exists(box.root / "out.partial"));
   EXPECT_TRUE(fs::exists(box.root / "out/latency_1/summary.json"));
+}
+
+// Starts a long sweep (`irk run s.yaml -o res --latency 0,1 --duration 600`) as a real process and
+// waits until its first run's CSV is being written.
+pid_t startLongSweep(const Sandbox& box) {
+  const pid_t pid = fork();
+  if (pid == 0) {
+    freopen("/dev/null", "w", stdout);
+    freopen(box.path("stderr.txt").c_str(), "w", stderr);
+    const std::string cli = box.expand({})[0], file = box.path("s.yaml"), out = box.path("res");
+    execl(cli.c_str(), cli.c_str(), "run", file.c_str(), "-o", out.c_str(), "--latency", "0,1", "--duration", "600",
+          "--jobs", "1", nullptr);
+    _exit(127);
+  }
+  for (int k = 0; k < 1000 && !fs::exists(box.root / "res.partial/latency_0.partial/irk.csv"); ++k) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  return pid;
+}
+
+// A sweep stopped in its first run, by SIGTERM (cleanly) or SIGKILL (its lock files left behind),
+// leaves res.partial, which the next sweep with --force reuses.
+TEST(ProbeSweep, AStoppedSweepIsKeptUnfinishedAndReusedWithForce) {
+  for (const int signal : {SIGTERM, SIGKILL}) {
+    Sandbox box;
+    box.write("s.yaml", kMujoco);
+    const pid_t pid = startLongSweep(box);
+    ASSERT_TRUE(fs::exists(box.root / "res.partial/latency_0.partial/irk.csv")) << "the sweep did not start";
+    kill(pid, signal);
+    int status = 0;
+    waitpid(pid, &status, 0);
+    if (signal == SIGTERM) {
+      ASSERT_TRUE(WIFEXITED(status));
+      EXPECT_EQ(WEXITSTATUS(status), 130);
+      EXPECT_THAT(readFile(box.root / "stderr.txt"), ::testing::HasSubstr("the sweep kept"));
+    }
+    EXPECT_TRUE(fs::exists(box.root / "res.partial/INCOMPLETE")) << signal;
+    EXPECT_FALSE(fs::exists(box.root / "res")) << signal;
+    const auto again = irkIn(box, {"run", "@s.yaml", "-o", "@res", "--latency", "0,1", "--force"});
+    EXPECT_EQ(again.exit_code, 0) << signal << ": " << again.err;
+    EXPECT_EQ(namesIn(box.root / "res"),
+              (std::vector<std::string>{".irk-output", "latency_0", "latency_1", "sweep.json", "sweep.png"}));
+    EXPECT_FALSE(fs::exists(box.root / "res.partial")) << signal;
+  }
 }
 
 }  // namespace
