@@ -90,11 +90,18 @@ TEST(ProbeSweep, TheSweepFolderIsReplacedOnlyWhenItIsIrksWhole) {
                                                                  "sweep.png"}));
 }
 
+// irk run on the MuJoCo base scenario (s.yaml in `box`) into out, with `extra`.
+test::CommandResult runMujoco(Sandbox& box, const std::vector<std::string>& extra) {
+  box.write("s.yaml", kMujoco);
+  std::vector<std::string> args{"run", "@s.yaml", "-o", "@out"};
+  args.insert(args.end(), extra.begin(), extra.end());
+  return irkIn(box, args);
+}
+
 // One value is no sweep: the ordinary run folder, as before the lists.
 TEST(ProbeSweep, OneValueIsAnOrdinaryRun) {
   Sandbox box;
-  box.write("s.yaml", kMujoco);
-  const auto r = irkIn(box, {"run", "@s.yaml", "-o", "@out", "--latency", "3"});
+  const auto r = runMujoco(box, {"--latency", "3"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_TRUE(fs::exists(box.root / "out/summary.json"));
   EXPECT_FALSE(fs::exists(box.root / "out/sweep.json"));
@@ -104,8 +111,7 @@ TEST(ProbeSweep, OneValueIsAnOrdinaryRun) {
 // -0 is the latency 0 (its folder latency_0, not latency_-0), and so a repeat of 0.
 TEST(ProbeSweep, MinusZeroIsZero) {
   Sandbox box;
-  box.write("s.yaml", kMujoco);
-  const auto r = irkIn(box, {"run", "@s.yaml", "-o", "@out", "--latency", "-0,1"});
+  const auto r = runMujoco(box, {"--latency", "-0,1"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_TRUE(fs::exists(box.root / "out/latency_0/summary.json"));
   expectRefused({"-0 after 0", {"run", "@s.yaml", "-o", "@out2", "--latency", "0,-0"}, {"-0 is given twice"},
