@@ -52,6 +52,8 @@ add_library(irk_scenario SHARED
   src/scenario.cpp
   src/scenario_checks.cpp
   src/scenario_plant.cpp
+  src/scenario_perception.cpp
+  src/stale_guard.cpp
   src/mjcf_output.cpp
   src/params.cpp
   src/text.cpp

@@ -16,6 +16,7 @@
 #include "irk/rotation.hpp"
 #include "irk/scenario/checks.hpp"
 #include "irk/scenario/output.hpp"
+#include "irk/scenario/stale_guard.hpp"
 #include "run.hpp"
 #include "irk/scenario/scenario.hpp"
 #include "irk/scenario/text.hpp"
@@ -131,38 +132,6 @@ Eigen::Isometry3d parsePose(const std::string& text) {
   return X;
 }
 
-// Replay's stale-data policy: while the map is older than the limit, every method's command is
-// replaced by the brake command (each joint decelerates to rest within its acceleration limit);
-// the method itself keeps running, so that it resumes from the current state once a good frame
-// comes. Its rung is reported as brake.
-class StaleGuard : public VelocityController {
- public:
-  StaleGuard(std::unique_ptr<VelocityController> inner, const RobotModel& model, const ControllerOptions& options,
-             const bool& stale, std::map<std::string, int>& braking)
-      : inner_(std::move(inner)), model_(model), options_(options), stale_(stale), braking_(braking) {}
-  const StepResult& step(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& qdot_prev,
-                         const TaskReference& reference, const std::vector<Witness>& witnesses) override {
-    const StepResult& r = inner_->step(q, qdot_prev, reference, witnesses);
-    if (!stale_) return r;
-    result_ = r;
-    brakeCommand(model_, options_.bounds, options_.dt, qdot_prev, nullptr, result_.qdot);
-    result_.rung = Rung::kBrake;
-    ++braking_[inner_->name()];
-    return result_;
-  }
-  void reset() override { inner_->reset(); }
-  std::string name() const override { return inner_->name(); }
-  const KinematicsData& kinematics() const override { return inner_->kinematics(); }
-
- private:
-  std::unique_ptr<VelocityController> inner_;
-  const RobotModel& model_;
-  const ControllerOptions& options_;
-  const bool& stale_;
-  std::map<std::string, int>& braking_;
-  StepResult result_;
-};
-
 double median(std::vector<double> v) {
   if (v.empty()) return 0.0;
   std::sort(v.begin(), v.end());
@@ -212,6 +181,10 @@ void runReplay(const ReplayArgs& args, std::ostream& out) {
   }
   Scenario s = readScenario(args.scenario);
   overrideScenario(s, args.methods, args.duration, args.params);
+  if (s.perception.isCamera()) {
+    throw InputError(s.file + ": perception: camera: irk replay's frames are the files of --clouds (give it a "
+                     "scenario of perception: exact; --self-filter is replay's self-filter)");
+  }
   // A map is a step old at best: a limit below one control period would brake at every step.
   if (args.stale_after && *args.stale_after < s.controller.dt) {
     throw InputError("--stale-after " + formatNumber(*args.stale_after) + ": shorter than one control period (" +

@@ -147,6 +147,7 @@ void simulateAndWrite(Scenario& s, const WitnessProvider& witnesses, OutputFolde
         << fixed(m.solve_time_p50_us, 2) << "\n";
   }
   printPhysics(run, out);
+  out << perceptionTable(run);
   out << "\nwrote " << run.folder.string() << " (summary.json, one CSV per method" << (run.view ? ", view.html" : "") << ")\n";
   out << "plots: " << (run.folder / "plots").string() << "/{";
   for (std::size_t k = 0; k < run.figures.size(); ++k) out << (k ? "," : "") << run.figures[k];

@@ -297,6 +297,7 @@ MujocoPlant::MujocoPlant(const RobotModel& model, const std::vector<geometry::Ob
 MujocoPlant::~MujocoPlant() = default;
 
 void MujocoPlant::reset(const Eigen::VectorXd& q0, double dt) { impl_->reset(q0, dt); }
+const MujocoScene& MujocoPlant::scene() const { return impl_->scene; }
 void MujocoPlant::apply(const Eigen::Ref<const Eigen::VectorXd>& qdot_command, double t) {
   impl_->apply(qdot_command, t);
 }

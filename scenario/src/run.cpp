@@ -18,6 +18,7 @@
 #include "irk/scenario/scenario.hpp"
 #include "irk/scenario/text.hpp"
 #include "parallel.hpp"
+#include "scenario_perception.hpp"
 #include "scenario_plant.hpp"
 
 namespace irk {
@@ -116,6 +117,7 @@ nlohmann::json summaryHead(const Scenario& s) {
                         {"measurement_latency", o.measurement_latency},
                         {"encoder_noise", o.encoder_noise}};
   }
+  if (s.perception.isCamera()) summary["perception"] = detail::perceptionJson(s.perception);
   return summary;
 }
 
@@ -135,6 +137,8 @@ ScenarioRun runMethods(const Scenario& s, const WitnessProvider& witnesses, cons
   const std::size_t n = s.methods.size();
   std::vector<std::optional<SimulationResult>> results(n);
   std::vector<std::optional<plant::PhysicsMetrics>> physics(n);
+  std::vector<nlohmann::json> perception(n);
+  detail::checkPerception(s);
   std::mutex hook_mutex;
   std::atomic<bool> stop{false}, failed{false};
   const std::function<bool()> cancelled = [&] { return failed.load() || (hooks.cancelled && hooks.cancelled()); };
@@ -155,10 +159,16 @@ ScenarioRun runMethods(const Scenario& s, const WitnessProvider& witnesses, cons
     options.keep_log = !options.on_row;
     const std::shared_ptr<plant::MujocoPlant> plant = detail::makePlant(s);
     options.plant = plant;
-    results[k] = simulate(*s.model, *controller, *s.trajectory, sink.witnesses ? sink.witnesses(provider) : provider,
+    // With the camera, the method knows the world only through its frames in the plant's scene.
+    std::unique_ptr<detail::CameraRun> camera;
+    if (s.perception.isCamera()) camera = std::make_unique<detail::CameraRun>(s, *plant);
+    if (camera) controller = camera->guard(std::move(controller));
+    const WitnessProvider measured = camera ? camera->witnesses() : provider;
+    results[k] = simulate(*s.model, *controller, *s.trajectory, sink.witnesses ? sink.witnesses(measured) : measured,
                           s.initial_q, options);
     SimulationResult& result = *results[k];
     if (plant) physics[k] = plant->metrics();
+    if (camera) perception[k] = camera->summary();
     if (sink.done) sink.done(result);
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (hooks.finished) {
@@ -191,6 +201,7 @@ ScenarioRun runMethods(const Scenario& s, const WitnessProvider& witnesses, cons
     if (!results[k]) continue;
     run.summary["methods"][s.methods[k]] = metricsJson(results[k]->metrics, *s.model);
     if (physics[k]) run.summary["methods"][s.methods[k]]["physics"] = detail::physicsJson(*physics[k]);
+    if (!perception[k].is_null()) run.summary["methods"][s.methods[k]]["perception"] = perception[k];
     run.interrupted = run.interrupted || results[k]->interrupted;
     run.results.push_back(std::move(*results[k]));
   }

@@ -17,6 +17,7 @@
 #include "irk/scenario/checks.hpp"
 #include "irk/scenario/joint_limits_file.hpp"
 #include "scenario_plant.hpp"
+#include "scenario_perception.hpp"
 #include "yaml_reader.hpp"
 
 namespace irk {
@@ -529,6 +530,7 @@ Scenario readScenarioFile(const std::string& path) {
 
   if (top.has("baselines")) readBaselines(top.map("baselines"), s.baseline);
   detail::readPlant(top, s);
+  detail::readPerception(top, s);
   s.plant_options.self_collision = s.proximity.self_collision;
 
   s.methods = top.has("methods") ? top.texts("methods") : std::vector<std::string>{"irk"};

@@ -65,18 +65,16 @@ inline constexpr OptionRange kObstacleWeight{"BaselineOptions.obstacle_weight", 
 inline constexpr OptionRange kCircleRadius{"CircleTrajectory.radius", "task.trajectory.radius", 1e-6, 1e3};
 inline constexpr OptionRange kCirclePeriod{"CircleTrajectory.period", "task.trajectory.period", 1e-3, 1e6};
 inline constexpr OptionRange kCloudResolution{"OccupancyMapOptions.resolution", "obstacles[k].resolution", 1e-3, 1.0};
-// The simulated depth camera (irk/plant/depth_camera.hpp) and the self-filter of clouds
-// (irk/geometry/self_filter.hpp). No file key and not yet in optionRanges(): their doors in a
-// scenario file and Python come with the run's perception: camera; until then the C++ validate()
-// and replay's --self-filter are their doors.
-inline constexpr OptionRange kCameraWidth{"DepthCameraOptions.width", "", 1.0, 4096.0};
-inline constexpr OptionRange kCameraHeight{"DepthCameraOptions.height", "", 1.0, 4096.0};
-inline constexpr OptionRange kCameraFov{"DepthCameraOptions.horizontal_fov", "", 1e-3, 3.1};
-inline constexpr OptionRange kCameraRate{"DepthCameraOptions.rate", "", 1e-3, 1e4};
-inline constexpr OptionRange kCameraMinRange{"DepthCameraOptions.min_range", "", 0.0, 1e3};
-inline constexpr OptionRange kCameraMaxRange{"DepthCameraOptions.max_range", "", 1e-3, 1e3};
-inline constexpr OptionRange kCameraNoise{"DepthCameraOptions.noise", "", 0.0, 1.0};
-inline constexpr OptionRange kSelfFilterPadding{"SelfFilterOptions.padding", "", 0.0, 1.0};
+// The simulated depth camera (irk/plant/depth_camera.hpp; a scenario's camera: section) and the
+// self-filter of clouds (irk/geometry/self_filter.hpp; self_filter:, and irk replay --self-filter).
+inline constexpr OptionRange kCameraWidth{"DepthCameraOptions.width", "camera.width", 1.0, 4096.0};
+inline constexpr OptionRange kCameraHeight{"DepthCameraOptions.height", "camera.height", 1.0, 4096.0};
+inline constexpr OptionRange kCameraFov{"DepthCameraOptions.horizontal_fov", "camera.horizontal_fov", 1e-3, 3.1};
+inline constexpr OptionRange kCameraRate{"DepthCameraOptions.rate", "camera.rate", 1e-3, 1e4};
+inline constexpr OptionRange kCameraMinRange{"DepthCameraOptions.min_range", "camera.min_range", 0.0, 100.0};
+inline constexpr OptionRange kCameraMaxRange{"DepthCameraOptions.max_range", "camera.max_range", 1e-3, 1e3};
+inline constexpr OptionRange kCameraNoise{"DepthCameraOptions.noise", "camera.noise", 0.0, 1.0};
+inline constexpr OptionRange kSelfFilterPadding{"SelfFilterOptions.padding", "self_filter.padding", 0.0, 1.0};
 inline constexpr OptionRange kPlantTimestep{"MujocoPlantOptions.timestep", "plant.timestep", 1e-5, 1e-3};
 inline constexpr OptionRange kPlantVelocityGain{"MujocoPlantOptions.velocity_gain", "plant.velocity_gain", 1e-3, 1e5};
 inline constexpr OptionRange kPlantKp{"MujocoPlantOptions.kp", "plant.kp", 0.0, 1e8};

@@ -14,6 +14,10 @@
 #include "irk/model.hpp"
 #include "irk/sim.hpp"
 
+namespace irk {
+struct MujocoScene;  // plant/src/mujoco_scene.hpp: MuJoCo's model and data, private to irk
+}  // namespace irk
+
 namespace irk::plant {
 
 /// How the command reaches the joints. Gains are scaled by the joint-space inertia M(q) (so they are
@@ -106,6 +110,10 @@ class MujocoPlant final : public Plant {
   const MujocoPlantOptions& options() const;
   /// Physics steps per control cycle (after reset).
   int substeps() const;
+  /// The MuJoCo model and data the plant steps (for irk's own use: the depth camera casts its rays
+  /// in it, cameraWitnessProvider). The same object for the plant's life (reset recompiles it in
+  /// place); its positions are those of the last physics step.
+  const MujocoScene& scene() const;
 
  private:
   struct Impl;

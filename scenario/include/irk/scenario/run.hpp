@@ -108,6 +108,11 @@ struct ScenarioRun {
   std::optional<ViewFile> view;
 };
 
+/// With perception: camera, the table of what each method's camera gave (frames, unused ones,
+/// points seen and removed by the self-filter per frame, steps braked on stale maps), a row a
+/// method, after a blank line; "" otherwise.
+std::string perceptionTable(const ScenarioRun& run);
+
 /// Runs every method of `scenario` with `witnesses` and keeps every row in memory.
 /// @throws InputError when the scenario's options do not fit its model.
 ScenarioRun runScenarioMethods(const Scenario& scenario, const WitnessProvider& witnesses, const RunHooks& hooks = {});

@@ -12,6 +12,7 @@
 #include "irk/geometry/proximity.hpp"
 #include "irk/geometry/self_pairs.hpp"
 #include "irk/plant/mujoco_plant.hpp"
+#include "irk/scenario/perception.hpp"
 #include "irk/sim.hpp"
 
 namespace irk {
@@ -37,6 +38,8 @@ struct Scenario {
   /// True when the file gives plant.clearance_reach; otherwise the run measures MuJoCo's clearance
   /// out to max(plant_options.clearance_reach, 2 d_S), so that a pair near d_S is never "none near".
   bool plant_clearance_reach_given = false;
+  /// What the controller knows of the world: the obstacles exactly, or a depth camera's frames.
+  Perception perception;
   /// Every file the scenario made irk read (itself, the URDF and its meshes, limits, obstacle
   /// files, a parameter file): no output may be, hold or replace one of them.
   std::vector<std::string> inputs;
