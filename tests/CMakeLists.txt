@@ -136,3 +136,4 @@ target_include_directories(depth_camera_test PRIVATE ${PROJECT_SOURCE_DIR}/plant
 irk_add_test(self_filter_test irk::geometry)
 # The plant: MuJoCo's model of irk's robots and physics in the loop (the test reads MuJoCo's data).
 irk_add_test(plant_test irk::plant irk::scenario mujoco::mujoco)
+irk_add_test(camera_run_test irk::plant irk::scenario)

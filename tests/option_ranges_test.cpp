@@ -17,6 +17,8 @@
 #include "irk/errors.hpp"
 #include "irk/geometry/occupancy_map.hpp"
 #include "irk/option_ranges.hpp"
+#include "irk/geometry/self_filter.hpp"
+#include "irk/plant/depth_camera.hpp"
 #include "irk/plant/mujoco_plant.hpp"
 #include "irk/scenario/params.hpp"
 #include "irk/scenario/scenario.hpp"
@@ -66,6 +68,23 @@ std::map<std::string, Door> cppDoors() {
       o.validate();
     };
   };
+  // The camera's fields, each with a partner inside its range (max_range > min_range): 0 for
+  // min_range, 1e3 for max_range. Width and height are whole numbers in C++: a value that is not
+  // whole cannot be given, and the table's check is the one validate() applies to what can.
+  const auto camera = [](std::function<void(DepthCameraOptions&, double)> set) {
+    return [set](double v) {
+      DepthCameraOptions o;
+      o.min_range = 0.0, o.max_range = 1e3;
+      set(o, v);
+      o.validate();
+    };
+  };
+  const auto whole = [camera](int DepthCameraOptions::*field, const OptionRange& range) {
+    return camera([field, &range](DepthCameraOptions& o, double v) {
+      if (v != std::floor(v)) range.check(v);
+      o.*field = static_cast<int>(v);
+    });
+  };
   const auto circle = [](bool radius) {
     return [radius](double v) {
       CircleTrajectory(Eigen::Vector3d::Zero(), radius ? v : 0.5, radius ? 10.0 : v, Eigen::Vector3d::UnitZ(),
@@ -113,6 +132,19 @@ std::map<std::string, Door> cppDoors() {
          geometry::OccupancyMapOptions o;
          o.resolution = v;
          geometry::OccupancyMap map(o);
+       }},
+      {"DepthCameraOptions.width", whole(&DepthCameraOptions::width, ranges::kCameraWidth)},
+      {"DepthCameraOptions.height", whole(&DepthCameraOptions::height, ranges::kCameraHeight)},
+      {"DepthCameraOptions.horizontal_fov", camera([](DepthCameraOptions& o, double v) { o.horizontal_fov = v; })},
+      {"DepthCameraOptions.rate", camera([](DepthCameraOptions& o, double v) { o.rate = v; })},
+      {"DepthCameraOptions.min_range", camera([](DepthCameraOptions& o, double v) { o.min_range = v; })},
+      {"DepthCameraOptions.max_range", camera([](DepthCameraOptions& o, double v) { o.max_range = v; })},
+      {"DepthCameraOptions.noise", camera([](DepthCameraOptions& o, double v) { o.noise = v; })},
+      {"SelfFilterOptions.padding",
+       [](double v) {
+         geometry::SelfFilterOptions o;
+         o.padding = v;
+         o.validate();
        }},
       {"MujocoPlantOptions.timestep", plantOption(&plant::MujocoPlantOptions::timestep)},
       {"MujocoPlantOptions.velocity_gain", plantOption(&plant::MujocoPlantOptions::velocity_gain)},
@@ -162,6 +194,14 @@ class FileDoor {
       cloud["file"] = cloud_;
       cloud["resolution"] = value;
       root["obstacles"].push_back(cloud);
+    } else if (key.rfind("camera.", 0) == 0 || key.rfind("self_filter.", 0) == 0) {
+      // The camera's keys are read with perception: camera, which needs the MuJoCo plant; the
+      // range of min_range and max_range with a partner that is valid at both ends.
+      root["plant"] = "mujoco";
+      root["perception"] = "camera";
+      root["camera"]["min_range"] = 0;
+      root["camera"]["max_range"] = 1000;
+      root[key.substr(0, key.find('.'))][r.key()] = value;
     } else if (key.rfind("task.trajectory.", 0) == 0) {
       root["task"]["trajectory"][r.key()] = value;
     } else {
