@@ -1,6 +1,8 @@
-// Probes of the camera's door on the command line, irk replay's self-filter: a padding out of the
+// Probes of the camera's doors: on the command line, irk replay's self-filter (a padding out of the
 // range table's [0, 1] m, not a number, or with a unit is one line naming --self-filter and the
-// value; a padding of 0 (the bare collision shapes) and of 1 m are taken.
+// value; a padding of 0, the bare collision shapes, and of 1 m are taken); in a scenario file,
+// perception:, camera: and self_filter: (each bad value one line naming the file, the key, the line
+// and the value), and a camera scenario where only the MuJoCo plant or irk run can take it.
 
 #include "support/probe_support.hpp"
 
@@ -25,6 +27,83 @@ std::vector<Refused> cameraProbes() {
       replay("--self-filter with a unit", {"--self-filter", "3cm"}, {"--self-filter '3cm': expected a number"}),
       replay("--self-filter empty", {"--self-filter", ""}, {"--self-filter"}),
   };
+}
+
+// kBase ends at line 22 ("methods: [irk]"): plant is line 23, perception line 24, camera: line 25.
+const std::string kCamera = kBase + "plant: mujoco\nperception: camera\n";
+
+Refused file(const std::string& name, const std::string& more, std::vector<std::string> culprit,
+             const std::string& head = kCamera) {
+  return {name, {"run", "@s.yaml", "-o", "@out"}, std::move(culprit), scenario(head + more)};
+}
+
+std::vector<Refused> fileProbes() {
+  const std::string fov = "camera.horizontal_fov (line 25): expected a value in [0.001, 3.1], got ";
+  return {
+      file("an unknown perception", "", {"s.yaml", "perception", "(line 24)", "lidar"},
+           kBase + "plant: mujoco\nperception: lidar\n"),
+      file("the camera on the kinematic plant", "", {"s.yaml", "perception (line 23)", "plant: mujoco", "kinematic"},
+           kBase + "perception: camera\n"),
+      file("a camera section without the camera", "", {"s.yaml", "camera (line 23)", "perception: camera"},
+           kBase + "camera: {width: 10}\n"),
+      file("a self-filter without the camera", "", {"s.yaml", "self_filter (line 23)", "perception: camera"},
+           kBase + "self_filter: {padding: 0.1}\n"),
+      file("an unknown camera key", "camera:\n  zoom: 2\n", {"s.yaml", "camera.zoom", "(line 26)", "unknown"}),
+      file("a duplicate camera key", "camera:\n  width: 10\n  width: 20\n", {"s.yaml", "camera", "width"}),
+      file("a field of view of nan", "camera: {horizontal_fov: .nan}\n",
+           {"s.yaml", "camera.horizontal_fov (line 25)", "expected a finite number, got '.nan'"}),
+      file("a field of view past the range", "camera: {horizontal_fov: 3.2}\n", {"s.yaml", fov + "3.2"}),
+      file("a field of view in degrees", "camera: {horizontal_fov: 60}\n", {"s.yaml", fov + "60"}),
+      file("a width of half a pixel", "camera: {width: 10.5}\n",
+           {"s.yaml", "camera.width (line 25)", "expected a whole number, got 10.5"}),
+      file("a height of 0", "camera: {height: 0}\n",
+           {"s.yaml", "camera.height (line 25)", "expected a value in [1, 4096], got 0"}),
+      file("a rate with a unit", "camera: {rate: 30Hz}\n", {"s.yaml", "camera.rate (line 25)", "30Hz"}),
+      file("a max range below the min range", "camera: {min_range: 2, max_range: 1}\n",
+           {"s.yaml", "camera.max_range (line 25)", "expected more than min_range (2 m), got 1"}),
+      file("a negative noise", "camera: {noise: -0.001}\n",
+           {"s.yaml", "camera.noise (line 25)", "expected a value in [0, 1], got -0.001"}),
+      file("look_at at the camera's position", "camera: {position: [1, 1, 1], look_at: [1, 1, 1]}\n",
+           {"s.yaml", "camera.look_at (line 25)", "(1, 1, 1)", "the camera's own position"}),
+      file("both rpy and look_at", "camera: {rpy: [0, 0, 0], look_at: [1, 1, 1]}\n",
+           {"s.yaml", "camera.look_at (line 25)", "not both"}),
+      file("an rpy in degrees", "camera: {rpy: [0, 90, 0]}\n", {"s.yaml", "camera.rpy (line 25)", "90"}),
+      file("a position of two numbers", "camera: {position: [1, 2]}\n", {"s.yaml", "camera.position (line 25)"}),
+      file("a position of inf", "camera: {position: [1, .inf, 2]}\n", {"s.yaml", "camera.position (line 25)", "inf"}),
+      file("a map resolution of 0", "camera: {resolution: 0}\n",
+           {"s.yaml", "camera.resolution (line 25)", "expected a value in [0.001, 1], got 0"}),
+      file("a stale limit of 0", "camera: {stale_after: 0}\n", {"s.yaml", "camera.stale_after (line 25)", "got 0"}),
+      file("a stale limit below dt", "camera: {stale_after: 0.0001}\n",
+           {"s.yaml", "camera.stale_after (line 25)", "shorter than one control period", "0.0001"}),
+      file("a negative seed", "camera: {seed: -1}\n", {"s.yaml", "camera.seed (line 25)", "-1"}),
+      file("a self-filter padding past the range", "self_filter: {padding: 2}\n",
+           {"s.yaml", "self_filter.padding (line 25)", "expected a value in [0, 1], got 2"}),
+      file("a self-filter of maybe", "self_filter: maybe\n", {"s.yaml", "self_filter (line 25)", "maybe"}),
+      file("an unknown self-filter key", "self_filter: {scale: 2}\n", {"s.yaml", "self_filter.scale"}),
+      {"--plant kinematic over a camera scenario", {"run", "@s.yaml", "-o", "@out", "--plant", "kinematic"},
+       {"s.yaml", "perception: camera needs plant: mujoco", "kinematic"}, scenario(kCamera)},
+      {"irk replay of a camera scenario", {"replay", "@s.yaml", "--clouds", "@clouds", "-o", "@out"},
+       {"s.yaml", "perception: camera", "--clouds"}, scenario(kCamera)},
+  };
+}
+
+class CameraFileProbe : public ::testing::TestWithParam<Refused> {};
+
+TEST_P(CameraFileProbe, IsRefusedNamingTheKeyAndTheValue) { expectRefused(GetParam()); }
+
+INSTANTIATE_TEST_SUITE_P(CameraFile, CameraFileProbe, ::testing::ValuesIn(fileProbes()), probeTestName);
+
+// A camera scenario runs: the planar arm's disc seen through the camera, the perception objects in
+// summary.json and the table after the physics one.
+TEST(ProbeCamera, ACameraRunWritesWhatTheCameraGave) {
+  Sandbox box;
+  box.write("s.yaml", kCamera + "camera: {position: [1.5, -0.65, 3], look_at: [1.5, -0.65, 0], width: 40, height: 30}\n");
+  const auto r = irkIn(box, {"run", "@s.yaml", "-o", "@out"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("perception (camera)"));
+  const std::string summary = readFile(box.path("out/summary.json"));
+  EXPECT_THAT(summary, HasSubstr("\"points_removed_by_self_filter_per_frame\""));
+  EXPECT_THAT(summary, HasSubstr("\"look_at\""));
 }
 
 class CameraProbe : public ::testing::TestWithParam<Refused> {};

@@ -23,6 +23,8 @@ void overridePlant(Scenario& s, const RunArgs& args) {
     if (args.plant != "kinematic" && args.plant != "mujoco")
       throw InputError("--plant: expected kinematic or mujoco, got '" + args.plant + "'");
     s.plant = args.plant;
+    if (const std::string problem = perceptionPlantProblem(s.perception, s.plant); !problem.empty())
+      throw InputError(s.file + ": " + problem + " (--plant " + args.plant + ")");
   }
   if (args.latency) {
     if (s.plant != "mujoco")

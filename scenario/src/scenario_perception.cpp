@@ -105,19 +105,16 @@ void readPerception(const YamlMap& top, Scenario& s) {
     refuseWithoutCamera(top, "self_filter");
     return;
   }
-  if (s.plant != "mujoco") {
-    top.fail("perception", "camera needs plant: mujoco (the camera casts its rays in the MuJoCo scene), got plant: " +
-                               s.plant);
+  if (const std::string problem = perceptionPlantProblem(p, s.plant); !problem.empty()) {
+    top.fail("perception", problem.substr(problem.find(' ') + 1));  // after "perception: "
   }
   if (top.has("camera")) readCamera(top.map("camera"), p, s.controller.dt);
   readSelfFilter(top, p);
 }
 
 void checkPerception(const Scenario& s) {
-  if (s.perception.isCamera() && s.plant != "mujoco") {
-    throw InputError((s.file.empty() ? std::string("the scenario") : s.file) +
-                     ": perception: camera needs plant: mujoco (the camera casts its rays in the MuJoCo scene), got "
-                     "plant " + s.plant);
+  if (const std::string problem = perceptionPlantProblem(s.perception, s.plant); !problem.empty()) {
+    throw InputError((s.file.empty() ? std::string("the scenario") : s.file) + ": " + problem);
   }
 }
 
@@ -217,6 +214,11 @@ nlohmann::json perceptionJson(const Perception& p) {
 }  // namespace irk::detail
 
 namespace irk {
+
+std::string perceptionPlantProblem(const Perception& perception, const std::string& plant) {
+  if (!perception.isCamera() || plant == "mujoco") return {};
+  return "perception: camera needs plant: mujoco (the camera casts its rays in the MuJoCo scene), got plant: " + plant;
+}
 
 std::string perceptionTable(const ScenarioRun& run) {
   const nlohmann::json& methods = run.summary["methods"];

@@ -32,4 +32,8 @@ struct Perception {
   double staleLimit() const { return stale_after ? *stale_after : std::max(0.5, 4.0 / camera.rate); }
 };
 
+/// "" when `perception` can run on `plant` ("kinematic" or "mujoco"); else "perception: camera needs
+/// plant: mujoco (the camera casts its rays in the MuJoCo scene), got plant: kinematic".
+std::string perceptionPlantProblem(const Perception& perception, const std::string& plant);
+
 }  // namespace irk
