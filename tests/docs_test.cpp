@@ -53,7 +53,8 @@ TEST(Docs, ScenarioMdNamesEveryKeyAndChoiceTheReadersAccept) {
   ASSERT_FALSE(doc.empty());
   std::set<std::string> keys;
   for (const char* file :
-       {"/scenario/src/scenario.cpp", "/scenario/src/joint_limits_file.cpp", "/libirk/include/irk/option_ranges.hpp"}) {
+       {"/scenario/src/scenario.cpp", "/scenario/src/scenario_perception.cpp", "/scenario/src/joint_limits_file.cpp",
+        "/libirk/include/irk/option_ranges.hpp"}) {
     const std::set<std::string> found = keysOf(readText(test::projectDir() + file));
     ASSERT_GT(found.size(), 5u) << file;
     keys.insert(found.begin(), found.end());

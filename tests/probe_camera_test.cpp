@@ -17,18 +17,6 @@ Refused replay(const std::string& name, std::vector<std::string> extra, std::vec
   return {name, std::move(args), std::move(culprit)};
 }
 
-std::vector<Refused> cameraProbes() {
-  const std::string range = "--self-filter: expected a value in [0, 1], got ";
-  return {
-      replay("--self-filter 2", {"--self-filter", "2"}, {range + "2 (m, the padding of the arm's links)"}),
-      replay("--self-filter negative", {"--self-filter", "-0.01"}, {range + "-0.01"}),
-      replay("--self-filter nan", {"--self-filter", "nan"}, {"--self-filter: expected a finite number, got nan"}),
-      replay("--self-filter inf", {"--self-filter", "inf"}, {"--self-filter: expected a finite number, got inf"}),
-      replay("--self-filter with a unit", {"--self-filter", "3cm"}, {"--self-filter '3cm': expected a number"}),
-      replay("--self-filter empty", {"--self-filter", ""}, {"--self-filter"}),
-  };
-}
-
 // kBase ends at line 22 ("methods: [irk]"): plant is line 23, perception line 24, camera: line 25.
 const std::string kCamera = kBase + "plant: mujoco\nperception: camera\n";
 
@@ -87,11 +75,20 @@ std::vector<Refused> fileProbes() {
   };
 }
 
-class CameraFileProbe : public ::testing::TestWithParam<Refused> {};
-
-TEST_P(CameraFileProbe, IsRefusedNamingTheKeyAndTheValue) { expectRefused(GetParam()); }
-
-INSTANTIATE_TEST_SUITE_P(CameraFile, CameraFileProbe, ::testing::ValuesIn(fileProbes()), probeTestName);
+std::vector<Refused> cameraProbes() {
+  const std::string range = "--self-filter: expected a value in [0, 1], got ";
+  std::vector<Refused> probes = fileProbes();
+  const std::vector<Refused> options = {
+      replay("--self-filter 2", {"--self-filter", "2"}, {range + "2 (m, the padding of the arm's links)"}),
+      replay("--self-filter negative", {"--self-filter", "-0.01"}, {range + "-0.01"}),
+      replay("--self-filter nan", {"--self-filter", "nan"}, {"--self-filter: expected a finite number, got nan"}),
+      replay("--self-filter inf", {"--self-filter", "inf"}, {"--self-filter: expected a finite number, got inf"}),
+      replay("--self-filter with a unit", {"--self-filter", "3cm"}, {"--self-filter '3cm': expected a number"}),
+      replay("--self-filter empty", {"--self-filter", ""}, {"--self-filter"}),
+  };
+  probes.insert(probes.end(), options.begin(), options.end());
+  return probes;
+}
 
 // A camera scenario runs: the planar arm's disc seen through the camera, the perception objects in
 // summary.json and the table after the physics one.

@@ -11,7 +11,10 @@
 
 #include "irk/controller.hpp"
 #include "irk/errors.hpp"
+#include "irk/geometry/cloud_frames.hpp"
 #include "irk/geometry/proximity.hpp"
+#include "irk/plant/depth_camera.hpp"
+#include "irk/plant/mujoco_plant.hpp"
 #include "irk/scenario/joint_limits_file.hpp"
 #include "kdl_chain.hpp"
 #include "scenes.hpp"
@@ -77,6 +80,34 @@ Vector6d benchTwist() {
   Vector6d twist;
   twist << 0.05, -0.02, 0.03, 0.1, 0.0, -0.05;
   return twist;
+}
+
+// A depth camera frame as a run with perception: camera takes it: 160x120 rays (mj_ray) cast in the
+// MuJoCo scene of irk7 among the 8 primitives, seen from beside the arm; then those points through
+// the replay's path (self-filter, a fresh 2 cm map, its index).
+void measureCamera(const RobotModel& model, const Eigen::VectorXd& q, const KinematicsData& data,
+                   const geometry::ProximityOptions& po, double dt,
+                   const std::function<void(const std::string&, const std::function<void()>&)>& measure) {
+  plant::MujocoPlant physics(model, reference::benchPrimitives());
+  physics.reset(q, dt);
+  DepthCameraOptions co;
+  co.position = Eigen::Vector3d(1.2, -1.2, 1.0);
+  co.look_at = Eigen::Vector3d(0.0, 0.0, 0.4);
+  DepthCamera camera(co);
+  geometry::PointCloud cloud;
+  measure("camera frame: 160x120 rays (mj_ray), 8 primitives", [&] { camera.capture(physics.scene(), 0.0, cloud.points); });
+  const std::vector<Eigen::Vector3f> frame = cloud.points;
+  geometry::OccupancyMapOptions mo;
+  mo.resolution = 0.02;
+  mo.mode = geometry::InsertMode::kOccupiedOnly;
+  geometry::Proximity seen(model, {geometry::Obstacle::fromCloud("camera", std::make_shared<geometry::OccupancyMap>(mo),
+                                                                 geometry::Motion::fixed(Eigen::Isometry3d::Identity()))},
+                           po);
+  geometry::CloudFrames frames(seen, 0, mo, geometry::SelfFilter(model, {}));
+  measure("camera frame into the map: self-filter, 2 cm map, index", [&] {
+    cloud.points = frame;
+    frames.addPoints(cloud, Eigen::Isometry3d::Identity(), data, 0.0, false, "the bench's camera frame");
+  });
 }
 
 void runBench(const BenchArgs& args, std::ostream& out) {
@@ -151,6 +182,7 @@ void runBench(const BenchArgs& args, std::ostream& out) {
     witnesses.clear();
     fcl.compute(data, 0.0, witnesses);
   });
+  measureCamera(model, q, data, po, co.dt, measure);
   Otmm otmm;
   Eigen::MatrixXd Jt = J;
   const bool angular[6] = {false, false, false, true, true, true};

@@ -1,33 +1,84 @@
 // irk.MujocoPlantOptions, irk.PhysicsMetrics and irk.MujocoPlant: the arm as MuJoCo simulates it,
 // stepped from a Python loop with the GIL released in the physics.
+#include <cmath>
+#include <functional>
 #include <limits>
 
 #include "common.hpp"
+#include "irk/geometry/self_filter.hpp"
+#include "irk/plant/depth_camera.hpp"
 #include "irk/plant/mujoco_plant.hpp"
 
 namespace irk::python {
 
+using irk::DepthCameraOptions;
+
 namespace {
 
-// A latency field (whole control cycles), checked at assignment as validate() checks it.
+// A whole-number field checked at assignment by `check` (which throws InputError naming it), as
+// validate() checks it: the value is taken as a double so that 2.5 is refused, not rounded.
+template <class T>
+void wholeField(py::class_<T>& cls, const char* name, int T::*field, std::function<void(double)> check,
+                const std::string& doc) {
+  cls.def_property(
+      name, [field](const T& o) { return o.*field; },
+      [field, check](T& o, double value) {
+        check(value);
+        o.*field = static_cast<int>(value);
+      },
+      doc.c_str());
+}
+
+// A latency field (whole control cycles), checked as validate() checks it.
 void cyclesField(py::class_<plant::MujocoPlantOptions>& cls, const char* name,
                  int plant::MujocoPlantOptions::*field) {
   const std::string full = std::string("MujocoPlantOptions.") + name;
-  cls.def_property(
-      name, [field](const plant::MujocoPlantOptions& o) { return o.*field; },
-      [field, full](plant::MujocoPlantOptions& o, double value) {
-        if (const std::string problem = plant::latencyProblem(value); !problem.empty())
-          throw InputError(full + ": " + problem);
-        o.*field = static_cast<int>(value);
-      },
-      ("Control cycles, a whole number in [0, " + std::to_string(plant::kMaxLatencyCycles) + "] (plant." + name +
-       " in a scenario file).")
-          .c_str());
+  wholeField(cls, name, field, [full](double value) {
+    if (const std::string problem = plant::latencyProblem(value); !problem.empty()) throw InputError(full + ": " + problem);
+  }, "Control cycles, a whole number in [0, " + std::to_string(plant::kMaxLatencyCycles) + "] (plant." + name +
+         " in a scenario file).");
+}
+
+// A pixel count of the range table (the camera's width and height): the range first, in the
+// table's words, then whether it is whole.
+void pixelsField(py::class_<DepthCameraOptions>& cls, int DepthCameraOptions::*field, const OptionRange& range) {
+  const std::string name = range.name, key = name.substr(name.find('.') + 1);
+  wholeField(cls, key.c_str(), field, [&range, name](double value) {
+    range.check(value);
+    if (value != std::floor(value)) throw InputError(name + ": expected a whole number, got " + formatNumber(value));
+  }, "A whole number in [" + formatNumber(range.lo) + ", " + formatNumber(range.hi) + "] (" + range.file_key +
+         " in a scenario file).");
+}
+
+// irk.DepthCameraOptions and irk.SelfFilterOptions: a scenario's camera: and self_filter:, each
+// field checked at assignment by the one table, the whole by the C++ validate().
+void bindCamera(py::module_& m) {
+  auto camera = optionsClass<DepthCameraOptions>(m, "DepthCameraOptions",
+                                                 "The simulated depth camera (docs/scenario.md, camera).");
+  camera.def_readwrite("position", &DepthCameraOptions::position, "The camera's origin in the world (m).")
+      .def_readwrite("rpy", &DepthCameraOptions::rpy, "Roll, pitch, yaw of the camera's frame (rad; unused with look_at).")
+      .def_readwrite("look_at", &DepthCameraOptions::look_at, "A point the optical axis passes through, or None.");
+  pixelsField(camera, &DepthCameraOptions::width, ranges::kCameraWidth);
+  pixelsField(camera, &DepthCameraOptions::height, ranges::kCameraHeight);
+  rangedField(camera, &DepthCameraOptions::horizontal_fov, ranges::kCameraFov);
+  rangedField(camera, &DepthCameraOptions::rate, ranges::kCameraRate);
+  rangedField(camera, &DepthCameraOptions::min_range, ranges::kCameraMinRange);
+  rangedField(camera, &DepthCameraOptions::max_range, ranges::kCameraMaxRange);
+  rangedField(camera, &DepthCameraOptions::noise, ranges::kCameraNoise);
+  camera.def_readwrite("seed", &DepthCameraOptions::seed, "Of the depth noise.")
+      .def("validate", &DepthCameraOptions::validate,
+           "Raises InputError naming the field (max_range not above min_range, look_at at the position, ...).");
+  auto filter = optionsClass<geometry::SelfFilterOptions>(
+      m, "SelfFilterOptions", "The self-filter of a sensor's points (docs/scenario.md, self_filter).");
+  rangedField(filter, &geometry::SelfFilterOptions::padding, ranges::kSelfFilterPadding);
+  filter.def("validate", &geometry::SelfFilterOptions::validate,
+             "Raises InputError naming the field when the padding is out of range.");
 }
 
 }  // namespace
 
 void bindPlant(py::module_& m) {
+  bindCamera(m);
   using plant::MujocoPlant;
   using plant::MujocoPlantOptions;
   auto options = optionsClass<MujocoPlantOptions>(m, "MujocoPlantOptions",

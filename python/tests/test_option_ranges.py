@@ -42,6 +42,10 @@ def range_file_words(tmp_path, entry, value):
         s["obstacles"].append({"name": "cloud", "shape": "point_cloud", "file": str(tmp_path / "cloud.xyz"), key: value})
         shown = "obstacles[1]." + key
     else:
+        if sections[0] in ("camera", "self_filter"):
+            # Read with perception: camera (which needs the MuJoCo plant); min_range and max_range
+            # with a partner valid at both ends of the other's range.
+            s.update({"plant": "mujoco", "perception": "camera", "camera": {"min_range": 0, "max_range": 1000}})
         where = s
         for section in sections:
             where = where.setdefault(section, {})
