@@ -103,6 +103,8 @@ TEST(CameraRun, IrkKeepsDsMinusBInThePhysicsWhereTheBaselinesTouchABox) {
   }
   // Every method saw through the camera: 30 frames a second over the 4 s, each used.
   EXPECT_EQ(irk.at("perception").at("frames").get<int>(), 120);
+  ASSERT_EQ(run.camera_frames.at("irk").frames.size(), 120u);
+  EXPECT_GT(run.camera_frames.at("irk").frames[0].update.filtered, 1000u);
   EXPECT_EQ(irk.at("perception").at("frames_unused").get<int>(), 0);
   EXPECT_TRUE(run.summary.at("perception").at("camera").contains("look_at"));
 }

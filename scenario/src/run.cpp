@@ -138,6 +138,7 @@ ScenarioRun runMethods(const Scenario& s, const WitnessProvider& witnesses, cons
   std::vector<std::optional<SimulationResult>> results(n);
   std::vector<std::optional<plant::PhysicsMetrics>> physics(n);
   std::vector<nlohmann::json> perception(n);
+  std::vector<std::optional<CameraFrameLog>> camera_frames(n);
   detail::checkPerception(s);
   std::mutex hook_mutex;
   std::atomic<bool> stop{false}, failed{false};
@@ -168,7 +169,7 @@ ScenarioRun runMethods(const Scenario& s, const WitnessProvider& witnesses, cons
                           s.initial_q, options);
     SimulationResult& result = *results[k];
     if (plant) physics[k] = plant->metrics();
-    if (camera) perception[k] = camera->summary();
+    if (camera) perception[k] = camera->summary(), camera_frames[k] = camera->log();
     if (sink.done) sink.done(result);
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (hooks.finished) {
@@ -202,6 +203,7 @@ ScenarioRun runMethods(const Scenario& s, const WitnessProvider& witnesses, cons
     run.summary["methods"][s.methods[k]] = metricsJson(results[k]->metrics, *s.model);
     if (physics[k]) run.summary["methods"][s.methods[k]]["physics"] = detail::physicsJson(*physics[k]);
     if (!perception[k].is_null()) run.summary["methods"][s.methods[k]]["perception"] = perception[k];
+    if (camera_frames[k]) run.camera_frames[s.methods[k]] = std::move(*camera_frames[k]);
     run.interrupted = run.interrupted || results[k]->interrupted;
     run.results.push_back(std::move(*results[k]));
   }

@@ -10,12 +10,14 @@
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "irk/geometry/proximity.hpp"
+#include "irk/plant/camera_witnesses.hpp"
 #include "irk/scenario/figures.hpp"
 #include "irk/scenario/view.hpp"
 #include "irk/sim.hpp"
@@ -106,6 +108,8 @@ struct ScenarioRun {
   std::filesystem::path folder;         ///< Where it was written (folder runs only).
   /// view.html (folder runs, when irk was built with the viewer).
   std::optional<ViewFile> view;
+  /// With perception: camera, what each method's camera gave, frame by frame, by method name.
+  std::map<std::string, CameraFrameLog> camera_frames;
 };
 
 /// With perception: camera, the table of what each method's camera gave (frames, unused ones,
