@@ -132,7 +132,7 @@ TEST(DepthCamera, OptionsOutsideTheRangeTableAreRefusedByName) {
   refused(o, "DepthCameraOptions.rpy: item 2: 90 is beyond ±2π rad (degrees? rpy is in radians)");
   o = {};
   o.look_at = o.position;
-  refused(o, "DepthCameraOptions.look_at (2, 0, 1): the camera's own position, which gives no direction to look in");
+  refused(o, "DepthCameraOptions.look_at: (2, 0, 1) is the camera's own position, which gives no direction to look in");
   o = {};
   o.noise = std::nan("");
   refused(o, "DepthCameraOptions.noise: expected a finite number, got nan");

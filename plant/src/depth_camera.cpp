@@ -44,8 +44,8 @@ void DepthCameraOptions::validate() const {
       throw InputError("DepthCameraOptions.look_at: expected finite coordinates, got " + formatPoint(*look_at));
     }
     if ((*look_at - position).norm() < 1e-9) {
-      throw InputError("DepthCameraOptions.look_at " + formatPoint(*look_at) +
-                       ": the camera's own position, which gives no direction to look in");
+      throw InputError("DepthCameraOptions.look_at: " + formatPoint(*look_at) +
+                       " is the camera's own position, which gives no direction to look in");
     }
   } else if (const std::string problem = rpyProblem(rpy); !problem.empty()) {
     throw InputError("DepthCameraOptions.rpy: " + problem);

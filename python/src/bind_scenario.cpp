@@ -455,6 +455,23 @@ void bindScenario(py::module_& m) {
             requireArg("methods", methodsProblem(methods));
             s.methods = methods;
           })
+      .def_property_readonly(
+          "perception", [](const Scenario& s) { return s.perception.kind; },
+          "What the controller knows of the world: 'exact' or 'camera' (the file's perception:).")
+      .def_property(
+          "camera", [](const Scenario& s) { return s.perception.camera; },
+          [](Scenario& s, const DepthCameraOptions& o) {
+            o.validate();  // the one check of every door
+            s.perception.camera = o;
+          },
+          "The depth camera of perception: camera (a DepthCameraOptions; set: validated as a whole).")
+      .def_property(
+          "self_filter", [](const Scenario& s) { return s.perception.self_filter; },
+          [](Scenario& s, const std::optional<geometry::SelfFilterOptions>& o) {
+            if (o) o->validate();
+            s.perception.self_filter = o;
+          },
+          "The camera's self-filter (a SelfFilterOptions), or None: off.")
       .def_readonly("inputs", &Scenario::inputs, "Every file the scenario made irk read.")
       .def_readonly("warnings", &Scenario::warnings, "What the reader noticed but allowed.")
       .def_readonly("notes", &Scenario::notes,

@@ -72,7 +72,7 @@ PYBIND11_MODULE(_irk, m) {
   irk::python::bindModel(m);
   irk::python::bindControl(m);
   irk::python::bindGeometry(m);
+  irk::python::bindPlant(m);  // before the scenario, whose camera and self_filter are the plant's types
   irk::python::bindScenario(m);
   irk::python::bindChart(m);
-  irk::python::bindPlant(m);
 }

@@ -344,6 +344,7 @@ BAD_POSE = [np.full((4, 4), NAN), np.eye(3), np.diag([1.0, 1.0, 2.0, 1.0]), np.z
 NO_BAD_VALUE = {
     ("MujocoPlantOptions", "seed"), ("MujocoPlantOptions", "finite_difference_velocity"),
     ("MujocoPlantOptions", "self_collision"),
+    ("DepthCameraOptions", "seed"), ("Scenario", "self_filter"),
     ("BaselineOptions", "clip_to_bounds"), ("BaselineOptions", "gpm_criterion"),
     ("ControllerOptions", "task"), ("ControllerOptions", "bounds"), ("ControllerOptions", "otmm"),
     ("ControllerOptions", "vpcm"), ("ControllerOptions", "qp"), ("ControllerOptions", "warm_start"),
@@ -399,7 +400,17 @@ SETTER_BAD = {
                            "kv": BAD_NUMBERS + past(0.0, 1e5), "encoder_noise": BAD_NUMBERS + past(0.0, 1.0),
                            "clearance_reach": BAD_NUMBERS + past(1e-4, 10.0),
                            "command_latency": [NAN, -1, 1.5, 1001], "measurement_latency": [NAN, -1, 1.5, 1001]},
+    "DepthCameraOptions": {"width": BAD_NUMBERS + past(1.0, 4096.0) + [10.5],
+                           "height": BAD_NUMBERS + past(1.0, 4096.0) + [10.5],
+                           "horizontal_fov": BAD_NUMBERS + past(1e-3, 3.1), "rate": BAD_NUMBERS + past(1e-3, 1e4),
+                           "min_range": BAD_NUMBERS + past(0.0, 100.0), "max_range": BAD_NUMBERS + past(1e-3, 1e3),
+                           "noise": BAD_NUMBERS + past(0.0, 1.0), "position": BAD_VECTOR3,
+                           "rpy": BAD_VECTOR3 + [[0, 90, 0]], "look_at": BAD_VECTOR3 + [[2, 0, 1]]},
+    "SelfFilterOptions": {"padding": BAD_NUMBERS + past(0.0, 1.0)},
 }
+# A camera that looks at its own position: each field valid, the whole not (Scenario.camera's setter
+# validates it).
+SETTER_BAD["Scenario"]["camera"] = [irk.DepthCameraOptions(position=[1, 1, 1], look_at=[1, 1, 1]), 3.0]
 
 OPTIONS_OWNER = {  # an options class -> how a ControllerOptions (or a proximity) holding it is used
     "TaskOptions": "task", "JointBoundOptions": "bounds", "OtmmOptions": "otmm", "VpcmOptions": "vpcm", "QpSettings": "qp",
@@ -474,6 +485,8 @@ def refused_on_use(model, cls_name, obj):
             ref, witnesses = (obj, []) if cls_name == "TaskReference" else (irk.TaskReference(), [obj])
             r = irk.Controller(model).step(np.array(PLANAR_Q), np.zeros(4), ref, witnesses)
             return "step" if r.status == irk.StepStatus.INVALID_INPUT else None
+        elif cls_name in ("DepthCameraOptions", "SelfFilterOptions"):
+            obj.validate()
         elif cls_name == "SimulationOptions":
             return None
         else:
@@ -497,7 +510,7 @@ CONSTRUCTOR_BAD = {
     # or a value of the wrong type is refused here.
     **{name: [lambda m, n=name: getattr(irk, n)(no_such_field=1.0)] for name in [
         "BaselineOptions", "ControllerOptions", "JointBoundOptions", "OtmmOptions", "ProximityOptions", "QpSettings",
-        "TaskOptions", "VpcmOptions", "MujocoPlantOptions"]},
+        "TaskOptions", "VpcmOptions", "MujocoPlantOptions", "DepthCameraOptions", "SelfFilterOptions"]},
     "MujocoPlant": [lambda m: irk.MujocoPlant(m, [], irk.MujocoPlantOptions()).reset(np.zeros(3), 0.001),
                     lambda m: irk.MujocoPlant(m, [], irk.MujocoPlantOptions(timestep=0.0007)).reset(np.zeros(4), 0.001)],
     "BaselineController": [lambda m: irk.BaselineController(m, irk.BaselineKind.PSEUDOINVERSE, irk.ControllerOptions(dt=NAN))],
