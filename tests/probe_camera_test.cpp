@@ -68,6 +68,12 @@ std::vector<Refused> fileProbes() {
            {"s.yaml", "self_filter.padding (line 25)", "expected a value in [0, 1], got 2"}),
       file("a self-filter of maybe", "self_filter: maybe\n", {"s.yaml", "self_filter (line 25)", "maybe"}),
       file("an unknown self-filter key", "self_filter: {scale: 2}\n", {"s.yaml", "self_filter.scale"}),
+      file("a perception in capitals", "", {"s.yaml", "perception (line 24)", "'Camera'"},
+           kBase + "plant: mujoco\nperception: Camera\n"),
+      file("a camera of a list", "camera: [1, 2]\n", {"s.yaml", "camera (line 25)", "list"}),
+      file("a camera with nothing after it", "camera:\n", {"s.yaml", "camera (line", "no value given"}),
+      file("a self-filter padding of nan", "self_filter: {padding: .nan}\n",
+           {"s.yaml", "self_filter.padding (line 25)", "'.nan'"}),
       {"--plant kinematic over a camera scenario", {"run", "@s.yaml", "-o", "@out", "--plant", "kinematic"},
        {"s.yaml", "perception: camera needs plant: mujoco", "kinematic"}, scenario(kCamera)},
       {"irk replay of a camera scenario", {"replay", "@s.yaml", "--clouds", "@clouds", "-o", "@out"},
@@ -101,6 +107,16 @@ TEST(ProbeCamera, ACameraRunWritesWhatTheCameraGave) {
   const std::string summary = readFile(box.path("out/summary.json"));
   EXPECT_THAT(summary, HasSubstr("\"points_removed_by_self_filter_per_frame\""));
   EXPECT_THAT(summary, HasSubstr("\"look_at\""));
+}
+
+// self_filter: false runs with the filter off: the table says so, and summary.json's filter is null.
+TEST(ProbeCamera, TheSelfFilterTurnedOffIsSaidSo) {
+  Sandbox box;
+  box.write("s.yaml", kCamera + "camera: {width: 20, height: 15}\nself_filter: false\n");
+  const auto r = irkIn(box, {"run", "@s.yaml", "-o", "@out"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.out, ::testing::ContainsRegex("irk +[0-9]+ +0 +[0-9]+ / [0-9]+ +off"));
+  EXPECT_THAT(readFile(box.path("out/summary.json")), HasSubstr("\"self_filter\": null"));
 }
 
 class CameraProbe : public ::testing::TestWithParam<Refused> {};
