@@ -109,6 +109,17 @@ TEST(ProbeCamera, ACameraRunWritesWhatTheCameraGave) {
   EXPECT_THAT(summary, HasSubstr("\"look_at\""));
 }
 
+// A camera whose rays would make the run far slower than real time is said so before the run.
+TEST(ProbeCamera, AnExpensiveCameraIsWarnedOf) {
+  Sandbox box;
+  box.write("s.yaml", edited("  duration: 0.05\n", "  duration: 0.005\n", kCamera) +
+                          "camera: {width: 1000, height: 1000, rate: 100}\n");
+  const auto r = irkIn(box, {"run", "@s.yaml", "-o", "@out"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("camera: 1000x1000 rays at 100 frames a second: the rays alone make the run about 57 "
+                               "times slower than real time"));
+}
+
 // self_filter: false runs with the filter off: the table says so, and summary.json's filter is null.
 TEST(ProbeCamera, TheSelfFilterTurnedOffIsSaidSo) {
   Sandbox box;

@@ -90,6 +90,20 @@ void readSelfFilter(const YamlMap& top, Perception& p) {
   f.rejectUnknown();
 }
 
+// A camera whose rays alone would make the run much slower than real time: a warning with the
+// estimate (a ray costs about 0.57 µs on primitives: irk bench's 11 ms for 160x120; meshes cost more).
+void costWarning(Scenario& s) {
+  constexpr double kSecondsPerRay = 0.57e-6, kWarnAbove = 10.0;
+  const DepthCameraOptions& c = s.perception.camera;
+  const double frames_per_second = std::min(c.rate, 1.0 / s.controller.dt);  // at most one a step
+  const double rays = static_cast<double>(c.width) * c.height;
+  const double slower = rays * frames_per_second * kSecondsPerRay;
+  if (!(slower > kWarnAbove)) return;
+  s.warnings.push_back(s.file + ": camera: " + std::to_string(c.width) + "x" + std::to_string(c.height) +
+                       " rays at " + formatNumber(frames_per_second) + " frames a second: the rays alone make the run "
+                       "about " + fixed(slower, 0) + " times slower than real time (about 0.57 us a ray on primitives)");
+}
+
 // "is read only with perception: camera" for a camera key of an exact scenario.
 void refuseWithoutCamera(const YamlMap& top, const std::string& key) {
   if (top.has(key)) top.fail(key, "is read only with perception: camera (perception is exact)");
@@ -110,6 +124,7 @@ void readPerception(const YamlMap& top, Scenario& s) {
   }
   if (top.has("camera")) readCamera(top.map("camera"), p, s.controller.dt);
   readSelfFilter(top, p);
+  costWarning(s);
 }
 
 void checkPerception(const Scenario& s) {
