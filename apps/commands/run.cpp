@@ -24,6 +24,8 @@ void overridePlant(Scenario& s, const RunArgs& args) {
     if (args.plant != "kinematic" && args.plant != "mujoco")
       throw InputError("--plant: expected kinematic or mujoco, got '" + args.plant + "'");
     s.plant = args.plant;
+    if (const std::string problem = perceptionPlantProblem(s.perception, s.plant); !problem.empty())
+      throw InputError(s.file + ": " + problem + " (--plant " + args.plant + ")");
   }
 }
 
@@ -151,6 +153,7 @@ void simulateAndWrite(Scenario& s, const WitnessProvider& witnesses, OutputFolde
         << fixed(m.solve_time_p50_us, 2) << "\n";
   }
   printPhysics(run, out);
+  out << perceptionTable(run);
   out << "\nwrote " << run.folder.string() << " (summary.json, one CSV per method" << (run.view ? ", view.html" : "") << ")\n";
   out << "plots: " << (run.folder / "plots").string() << "/{";
   for (std::size_t k = 0; k < run.figures.size(); ++k) out << (k ? "," : "") << run.figures[k];

@@ -17,7 +17,9 @@
 #include "irk/scenario/output.hpp"
 #include "irk/scenario/scenario.hpp"
 #include "irk/scenario/text.hpp"
+#include "irk/scenario/view_camera.hpp"
 #include "parallel.hpp"
+#include "scenario_perception.hpp"
 #include "scenario_plant.hpp"
 
 namespace irk {
@@ -118,6 +120,7 @@ nlohmann::json summaryHead(const Scenario& s) {
     if (o.actuation == plant::Actuation::kVelocity) summary["plant"]["velocity_gain"] = o.velocity_gain;
     else summary["plant"]["kp"] = o.kp, summary["plant"]["kv"] = o.kv;
   }
+  if (s.perception.isCamera()) summary["perception"] = detail::perceptionJson(s.perception);
   return summary;
 }
 
@@ -139,6 +142,9 @@ ScenarioRun runMethods(const Scenario& s, const WitnessProvider& witnesses, cons
   const std::size_t n = s.methods.size();
   std::vector<std::optional<SimulationResult>> results(n);
   std::vector<std::optional<plant::PhysicsMetrics>> physics(n);
+  std::vector<nlohmann::json> perception(n);
+  std::vector<std::optional<CameraFrameLog>> camera_frames(n);
+  detail::checkPerception(s);
   std::mutex hook_mutex;
   std::atomic<bool> stop{false}, failed{false};
   const std::function<bool()> cancelled = [&] { return failed.load() || (hooks.cancelled && hooks.cancelled()); };
@@ -160,10 +166,16 @@ ScenarioRun runMethods(const Scenario& s, const WitnessProvider& witnesses, cons
     const std::shared_ptr<plant::MujocoPlant> plant = detail::makePlant(s);
     options.plant = plant;
     if (plant && sink.plant) sink.plant(plant);
-    results[k] = simulate(*s.model, *controller, *s.trajectory, sink.witnesses ? sink.witnesses(provider) : provider,
+    // With the camera, the method knows the world only through its frames in the plant's scene.
+    std::unique_ptr<detail::CameraRun> camera;
+    if (s.perception.isCamera()) camera = std::make_unique<detail::CameraRun>(s, *plant);
+    if (camera) controller = camera->guard(std::move(controller));
+    const WitnessProvider measured = camera ? camera->witnesses() : provider;
+    results[k] = simulate(*s.model, *controller, *s.trajectory, sink.witnesses ? sink.witnesses(measured) : measured,
                           s.initial_q, options);
     SimulationResult& result = *results[k];
     if (plant) physics[k] = plant->metrics();
+    if (camera) perception[k] = camera->summary(), camera_frames[k] = camera->log();
     if (sink.done) sink.done(result);
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (hooks.finished) {
@@ -196,9 +208,11 @@ ScenarioRun runMethods(const Scenario& s, const WitnessProvider& witnesses, cons
     if (!results[k]) continue;
     run.summary["methods"][s.methods[k]] = metricsJson(results[k]->metrics, *s.model);
     if (physics[k]) run.summary["methods"][s.methods[k]]["physics"] = detail::physicsJson(*physics[k]);
+    if (!perception[k].is_null()) run.summary["methods"][s.methods[k]]["perception"] = perception[k];
     run.interrupted = run.interrupted || results[k]->interrupted;
     run.results.push_back(std::move(*results[k]));
   }
+  if (s.perception.isCamera()) run.camera_logs = std::move(camera_frames);
   return run;
 }
 
@@ -313,7 +327,8 @@ double summaryFiguresAndViewBytes(const Scenario& s, std::int64_t steps_per_meth
   }
   const double frames = std::min<double>(static_cast<double>(steps_per_method), kMaxViewFrames) * methods;
   const double view = static_cast<double>(viewerBundleBytes()) + meshes +
-                      frames * (40.0 * static_cast<double>(s.model->links().size()) + 1200.0);
+                      frames * (40.0 * static_cast<double>(s.model->links().size()) + 1200.0) +
+                      (s.perception.isCamera() ? static_cast<double>(kMaxViewCameraBytes) : 0.0);
   return summary + figures + view;
 }
 

@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -107,11 +108,16 @@ struct ScenarioRun {
   std::filesystem::path folder;         ///< Where it was written (folder runs only).
   /// view.html (folder runs, when irk was built with the viewer).
   std::optional<ViewFile> view;
-  /// What each method's depth camera gave, in the scenario's order of methods (a method without a
-  /// camera, or that did not run: nullopt); empty when the run had no camera. writeScenarioRun
-  /// draws these in view.html (ViewExtras::camera_logs).
+  /// With perception: camera, what each method's depth camera gave, frame by frame, in the
+  /// scenario's order of methods (a method that did not run: nullopt); empty without the camera.
+  /// writeScenarioRun draws these in view.html (ViewExtras::camera_logs).
   std::vector<std::optional<CameraFrameLog>> camera_logs;
 };
+
+/// With perception: camera, the table of what each method's camera gave (frames, unused ones,
+/// points seen and removed by the self-filter per frame, steps braked on stale maps), a row a
+/// method, after a blank line; "" otherwise.
+std::string perceptionTable(const ScenarioRun& run);
 
 /// Runs every method of `scenario` with `witnesses` and keeps every row in memory.
 /// @throws InputError when the scenario's options do not fit its model.
