@@ -2,9 +2,11 @@
 # model built from what irk loaded, actuators, imperfections and a simulated depth camera.
 # No MuJoCo type in its headers.
 find_package(mujoco 2.2 REQUIRED)
+find_package(fcl REQUIRED)
 
 add_library(irk_plant SHARED
   src/mujoco_scene.cpp
+  src/clearance_probe.cpp
   src/depth_camera.cpp
   src/camera_witnesses.cpp
   src/mjcf_builder.cpp
@@ -14,6 +16,7 @@ add_library(irk_plant SHARED
 )
 irk_library(irk_plant plant)
 set_target_properties(irk_plant PROPERTIES OUTPUT_NAME irk_plant)
-target_link_libraries(irk_plant PUBLIC irk::irk irk::geometry PRIVATE mujoco::mujoco ${urdfdom_LIBRARIES})
+target_link_libraries(irk_plant PUBLIC irk::irk irk::geometry PRIVATE mujoco::mujoco fcl ${urdfdom_LIBRARIES})
+# FCL measures the clearance exactly (clearance_probe.hpp: MuJoCo 2.2's distances of near pairs are not).
 # urdfdom reads the URDF's inertias and joint dynamics again (irk's RobotModel keeps only kinematics).
 target_include_directories(irk_plant SYSTEM PRIVATE ${urdfdom_INCLUDE_DIRS})

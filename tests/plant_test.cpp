@@ -229,3 +229,66 @@ TEST(MjcfOutput, TheWrittenModelCompilesFromDiskWithItsMeshes) {
 
 }  // namespace
 }  // namespace irk
+
+namespace irk {
+namespace {
+
+// What the physics says of a slider carrying a 6 cm box (its collision origin at `xyz`, turned by
+// R) beside a 2 cm box at the world's origin (a cloud's voxel), after one cycle at rest at q = 0.
+struct OneCycle {
+  int contacts = 0;
+  double penetration = 0.0, clearance = 0.0;
+};
+
+OneCycle boxBesideAVoxel(const Eigen::Vector3d& xyz, const Eigen::Matrix3d& R) {
+  const Eigen::Vector3d ypr = R.eulerAngles(2, 1, 0);
+  char origin[256];
+  std::snprintf(origin, sizeof origin, "xyz=\"%.17g %.17g %.17g\" rpy=\"%.17g %.17g %.17g\"", xyz.x(), xyz.y(),
+                xyz.z(), ypr[2], ypr[1], ypr[0]);
+  const RobotModel model = RobotModel::fromUrdfString(std::string(R"(<robot name="slider"><link name="base"/>
+    <joint name="slide" type="prismatic"><parent link="base"/><child link="carriage"/><axis xyz="1 0 0"/>
+      <limit lower="-1" upper="1" effort="100" velocity="1"/></joint>
+    <link name="carriage"><collision><origin )") + origin +
+                                                      R"(/><geometry><box size="0.06 0.06 0.06"/></geometry></collision></link></robot>)");
+  const geometry::Obstacle voxel = geometry::Obstacle::box("voxel", Eigen::Vector3d::Constant(0.02),
+                                                           geometry::Motion::fixed(Eigen::Isometry3d::Identity()));
+  plant::MujocoPlant plant(model, {voxel});
+  plant.reset(Eigen::VectorXd::Zero(1), 0.001);
+  plant.apply(Eigen::VectorXd::Zero(1), 0.0);
+  return {static_cast<int>(plant.metrics().contacts), plant.metrics().max_penetration, plant.clearanceNow()};
+}
+
+// A corner of the box points at the voxel's face from x: the clearance is x − 0.03√3 − 0.01 (MuJoCo's
+// box–box collider, with the margin the clearance was read through, said half of it).
+TEST(MujocoPlant, TheClearanceOfABoxsCornerIsTheAnalyticDistance) {
+  const Eigen::Matrix3d corner_at_minus_x =
+      Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d(1, 1, 1), Eigen::Vector3d(-1, 0, 0)).toRotationMatrix();
+  for (double x : {0.07, 0.1, 0.13}) {
+    const OneCycle c = boxBesideAVoxel(Eigen::Vector3d(x, 0, 0), corner_at_minus_x);
+    EXPECT_EQ(c.contacts, 0) << x;
+    EXPECT_NEAR(c.clearance, x - 0.03 * std::sqrt(3.0) - 0.01, 1e-6) << x;
+  }
+}
+
+// A face of the box 5 mm into the voxel: the physics' penetration is 5 mm (the box–box collider said
+// 2.5 mm).
+TEST(MujocoPlant, ThePenetrationOfAKnownOverlapIsItsDepth) {
+  const OneCycle c = boxBesideAVoxel(Eigen::Vector3d(0.035, 0, 0), Eigen::Matrix3d::Identity());
+  EXPECT_EQ(c.contacts, 1);
+  EXPECT_NEAR(c.penetration, 0.005, 1e-4);
+  EXPECT_NEAR(c.clearance, -0.005, 1e-4);
+}
+
+// The pose of irk7's tool box by a voxel of the shelf at which irk_plain's run in irk7_shelf.yaml went
+// 13 cm "deep": the two are 7.6 cm apart (FCL's and MuJoCo's own convex collider agree), but MuJoCo's
+// colliders, given the geom margin, reported a contact 11 cm deep, and it pushed the arm.
+TEST(MujocoPlant, ANearPairIsNoContact) {
+  const Eigen::Matrix3d R = Eigen::Quaterniond(0.779493, 0.304986, -0.514074, -0.187357).normalized().toRotationMatrix();
+  const OneCycle c = boxBesideAVoxel(Eigen::Vector3d(0.0555, 0.1195, -0.05411), R);
+  EXPECT_EQ(c.contacts, 0);
+  EXPECT_EQ(c.penetration, 0.0);
+  EXPECT_NEAR(c.clearance, 0.0764, 5e-4);
+}
+
+}  // namespace
+}  // namespace irk

@@ -75,6 +75,7 @@ class Builder {
         << "<mujoco model=\"" << escaped(model_.name()) << "\">\n"
         << "  <compiler angle=\"radian\" inertiafromgeom=\"false\"/>\n"
         << "  <option timestep=\"" << num(options_.timestep) << "\"/>\n"
+        << "  <size nconmax=\"" << kMjcfContactCapacity << "\"/>\n"
         << "  <asset>\n" << assets_.str() << "  </asset>\n"
         << "  <worldbody>\n" << world.str() << "  </worldbody>\n"
         << excludes() << "</mujoco>\n";
@@ -142,11 +143,10 @@ class Builder {
   }
 
   // Arm geoms collide with obstacles (contype 1, conaffinity 2) and, with self_collision, with each
-  // other (conaffinity 3); the margin and an equal gap make a near pair a contact of positive distance
-  // that pushes nothing.
+  // other (conaffinity 3). No margin: MuJoCo 2.2's colliders given one report pairs apart as
+  // penetrating, and those push (the plant measures the clearance apart: clearance_probe.hpp).
   std::string armContact() const {
-    return std::string(" contype=\"1\" conaffinity=\"") + (options_.self_collision ? "3" : "2") + "\" margin=\"" + num(options_.clearance_reach) + "\" gap=\"" +
-           num(options_.clearance_reach) + "\"";
+    return std::string(" contype=\"1\" conaffinity=\"") + (options_.self_collision ? "3" : "2") + "\"";
   }
 
   void linkGeom(const std::string& name, const Eigen::Isometry3d& X, const CollisionElement& e, std::ostream& os,
@@ -154,7 +154,9 @@ class Builder {
     os << pad << "<geom name=\"" << escaped(name) << "\" " << poseAttributes(X) << armContact();
     switch (e.type) {
       case GeometryType::kSphere: os << " type=\"sphere\" size=\"" << num(e.size.x()) << "\""; break;
-      case GeometryType::kBox: os << " type=\"box\" size=\"" << vec(e.size / 2) << "\""; break;
+      // A box as the mesh of its corners: MuJoCo 2.2's box–box collider reports half the depth of an
+      // overlap (and of a distance), its convex one for a mesh the whole.
+      case GeometryType::kBox: os << " type=\"mesh\" mesh=\"" << boxAsset(e.size / 2) << "\""; break;
       case GeometryType::kCylinder:
         os << " type=\"cylinder\" size=\"" << num(e.size.x()) << " " << num(e.size.y() / 2) << "\"";
         break;
@@ -163,6 +165,17 @@ class Builder {
         break;
     }
     os << "/>\n";
+  }
+
+  std::string boxAsset(const Eigen::Vector3d& half) {
+    const std::string name = "box" + std::to_string(boxes_++);
+    assets_ << "    <mesh name=\"" << name << "\" vertex=\"";
+    for (int corner = 0; corner < 8; ++corner)
+      assets_ << (corner ? " " : "")
+              << vec(Eigen::Vector3d((corner & 1 ? 1 : -1) * half.x(), (corner & 2 ? 1 : -1) * half.y(),
+                                     (corner & 4 ? 1 : -1) * half.z()));
+    assets_ << "\"/>\n";
+    return name;
   }
 
   std::string meshAsset(const geometry::Mesh& mesh) {
@@ -226,6 +239,7 @@ class Builder {
   std::string prefix_;
   Mjcf out_;
   std::ostringstream assets_;
+  int boxes_ = 0;
 };
 
 }  // namespace

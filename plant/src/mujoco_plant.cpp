@@ -7,6 +7,7 @@
 
 #include "irk/errors.hpp"
 #include "irk/plant/mjcf.hpp"
+#include "clearance_probe.hpp"
 #include "mujoco_scene.hpp"
 
 namespace irk::plant {
@@ -40,6 +41,7 @@ struct MujocoPlant::Impl {
   std::vector<geometry::Obstacle> obstacles;
   MujocoPlantOptions options;
   MujocoScene scene;
+  detail::ClearanceProbe clearance_probe;
   std::vector<int> qpos_adr, dof_adr, mocap_of_obstacle, chain_of_body;
   std::vector<std::pair<int, int>> excluded;  ///< Body pairs touching at a start (excludeTouchingAtStart).
   std::vector<char> is_arm_geom;
@@ -68,7 +70,6 @@ struct MujocoPlant::Impl {
   MujocoScene compile(const std::vector<std::pair<int, int>>& excluded) const {
     options.validate();
     MjcfOptions mo;
-    mo.clearance_reach = options.clearance_reach;
     mo.timestep = options.timestep;
     mo.excluded_bodies = excluded;
     mo.self_collision = options.self_collision;
@@ -95,6 +96,7 @@ struct MujocoPlant::Impl {
     }
     is_arm_geom.clear();
     for (int g = 0; g < mm->ngeom; ++g) is_arm_geom.push_back(mm->geom_contype[g] == 1 ? 1 : 0);
+    clearance_probe.bind(mm, is_arm_geom, options.clearance_reach);
     scratch_nv.resize(mm->nv);
     accel.resize(mm->nv);
   }
@@ -229,8 +231,8 @@ struct MujocoPlant::Impl {
         scan.self = scan.self || k.dist < 0;
         continue;
       }
-      clearance_now = std::min(clearance_now, k.dist);
       if (k.dist < 0) {
+        clearance_now = std::min(clearance_now, k.dist);
         ++scan.penetrating;
         metrics.max_penetration = std::max(metrics.max_penetration, -k.dist);
       }
@@ -261,6 +263,8 @@ struct MujocoPlant::Impl {
       mj_step2(mm, d);
     }
     readPhysics();
+    // Without an overlap in the cycle, the clearance is the distance of the nearest pair now.
+    if (!(clearance_now < 0)) clearance_now = clearance_probe.measure(scene.model.get(), d);
     account(penetrating, self, clipped);
     measure();
   }

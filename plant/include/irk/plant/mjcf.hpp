@@ -21,11 +21,11 @@ inline constexpr double kStatedInertia = 1e-5;   ///< kg·m², each principal mo
 /// The most boxes a point cloud obstacle becomes (one per occupied voxel); more is an error.
 inline constexpr std::size_t kMaxCloudVoxels = 20000;
 
+/// The most contacts MuJoCo keeps at a time (its nconmax): the plant's clearance query finds every
+/// arm–obstacle pair within its reach as a contact, one or two per voxel of a cloud near the arm.
+inline constexpr int kMjcfContactCapacity = 5000;
+
 struct MjcfOptions {
-  /// The distance (m) up to which MuJoCo reports a near arm–obstacle pair as a contact of positive
-  /// distance (geom margin, with an equal gap so that it pushes nothing): the measured clearance
-  /// reads up to this far.
-  double clearance_reach = 0.1;
   /// The physics timestep (s).
   double timestep = 0.001;
   /// Pairs of moving bodies (chain joint indices; −1 the base) whose geoms never collide, written as

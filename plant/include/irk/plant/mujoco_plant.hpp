@@ -52,8 +52,8 @@ struct MujocoPlantOptions {
   std::uint64_t seed = 1;         ///< Of the encoder noise.
   /// The measured q̇ as the finite difference of the measured q over a cycle (else the physics' q̇).
   bool finite_difference_velocity = false;
-  /// How far (m) the measured clearance reads: a nearer arm–obstacle pair is a contact of positive
-  /// distance (MuJoCo's geom margin, with an equal gap: it pushes nothing).
+  /// How far (m) the measured clearance reads: the exact distance of the nearest arm–obstacle pair
+  /// within it (found by MuJoCo with this margin, in a query apart from the physics).
   double clearance_reach = 0.1;
   /// The links collide with each other in the physics (a scenario's self_collision); else they pass
   /// through each other, as irk's model lets them, and self_contact_steps stays 0.
