@@ -180,6 +180,34 @@ TEST(MujocoPlant, TheUrdfsInertiasAreKeptWhereGiven) {
   EXPECT_TRUE(plant::statedInertias(panda).empty());
 }
 
+// Under measurement latency the controller sees q and q̇ of the same past cycle: the measured q̇ is
+// the physics' q̇ of `measurement_latency` cycles ago (it was the physics' q̇ now), with or without
+// the finite difference (whose q is late already).
+TEST(MujocoPlant, TheMeasuredVelocityIsAsLateAsTheMeasuredPosition) {
+  const RobotModel model = irk7();
+  for (bool difference : {false, true}) {
+    plant::MujocoPlantOptions o;
+    o.measurement_latency = 4;
+    o.finite_difference_velocity = difference;
+    plant::MujocoPlant plant(model, {}, o);
+    Eigen::VectorXd q0 = Eigen::VectorXd::Zero(model.numJoints());
+    q0[3] = 1.4;
+    plant.reset(q0, 0.001);
+    std::vector<Eigen::VectorXd> q_was, qdot_was;
+    for (int k = 0; k < 40; ++k) {
+      plant.apply(Eigen::VectorXd::Constant(model.numJoints(), 0.01 * k), k * 0.001);
+      q_was.push_back(plant.physicsQ());
+      qdot_was.push_back(plant.physicsQdot());
+      if (k < 5) continue;
+      EXPECT_TRUE(test::CompareMatrices(plant.q(), q_was[static_cast<std::size_t>(k - 4)], 1e-12)) << k;
+      const Eigen::VectorXd expected =
+          difference ? Eigen::VectorXd((q_was[static_cast<std::size_t>(k - 4)] - q_was[static_cast<std::size_t>(k - 5)]) / 0.001)
+                     : qdot_was[static_cast<std::size_t>(k - 4)];
+      EXPECT_TRUE(test::CompareMatrices(plant.qdot(), expected, 1e-9)) << k << (difference ? " difference" : "");
+    }
+  }
+}
+
 }  // namespace
 }  // namespace irk
 

@@ -49,7 +49,7 @@ struct MujocoPlant::Impl {
   int m = 0, substeps = 1;
   double dt = 0.0;
   // The state of a run.
-  Delay command_delay, measurement_delay;
+  Delay command_delay, measurement_delay, velocity_delay;
   Eigen::VectorXd q_cmd_integrated, q_ref, qdot_ref, qdot_ref_prev, q_meas, q_meas_prev, qdot_meas;
   Eigen::VectorXd physics_q, physics_qdot, scratch_nv, accel;
   std::mt19937_64 rng;
@@ -171,6 +171,7 @@ struct MujocoPlant::Impl {
     physics_qdot = zero;
     command_delay.reset(options.command_latency, zero);
     measurement_delay.reset(options.measurement_latency, q0);
+    velocity_delay.reset(options.measurement_latency, zero);
     rng.seed(options.seed);
     noise.reset();
     metrics = PhysicsMetrics();
@@ -287,10 +288,12 @@ struct MujocoPlant::Impl {
     q_meas = measurement_delay.push(physics_q);
     if (options.encoder_noise > 0)
       for (int i = 0; i < m; ++i) q_meas[i] += options.encoder_noise * noise(rng);
+    // The physics' q̇ as late as its q (a difference of the late q is late already).
+    const Eigen::VectorXd& qdot_late = velocity_delay.push(physics_qdot);
     if (options.finite_difference_velocity) {
       qdot_meas = (q_meas - q_meas_prev) / dt;
     } else {
-      qdot_meas = physics_qdot;  // the velocity of `measurement_latency` cycles ago is not kept: see docs
+      qdot_meas = qdot_late;
     }
   }
 };

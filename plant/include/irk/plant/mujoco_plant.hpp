@@ -47,7 +47,7 @@ struct MujocoPlantOptions {
   double kp = 2500.0;             ///< kPosition's and kTorque's stiffness (1/s²).
   double kv = 100.0;              ///< kPosition's and kTorque's damping (1/s).
   int command_latency = 0;        ///< Control cycles between a command and the servo acting on it.
-  int measurement_latency = 0;    ///< Control cycles between the state and the controller seeing it.
+  int measurement_latency = 0;    ///< Control cycles between the state (q and q̇) and the controller seeing it.
   double encoder_noise = 0.0;     ///< Standard deviation of the noise on measured q (rad or m).
   std::uint64_t seed = 1;         ///< Of the encoder noise.
   /// The measured q̇ as the finite difference of the measured q over a cycle (else the physics' q̇).
