@@ -320,3 +320,46 @@ TEST(MujocoPlant, ANearPairIsNoContact) {
 
 }  // namespace
 }  // namespace irk
+
+#include "irk/errors.hpp"
+#include "irk/geometry/occupancy_map.hpp"
+#include "irk/geometry/point_cloud.hpp"
+
+namespace irk {
+namespace {
+
+// A flat cloud of `n` occupied 1 cm voxels (one point at each centre, a row of 200 at a time).
+geometry::Obstacle flatCloud(int n) {
+  geometry::PointCloud cloud;
+  for (int k = 0; k < n; ++k) cloud.points.emplace_back(0.01f * (k % 200) + 0.005f, 0.01f * (k / 200) + 0.005f, 1.005f);
+  geometry::OccupancyMapOptions options;
+  options.resolution = 0.01;
+  options.mode = geometry::InsertMode::kOccupiedOnly;
+  return geometry::Obstacle::fromPoints("flat", cloud, options, Eigen::Isometry3d::Identity(), nullptr);
+}
+
+// A cloud becomes one box geom per occupied voxel, up to kMaxCloudVoxels; one more is an error that
+// names the obstacle, its count and the cap.
+TEST(MjcfBuilder, ACloudOfMoreThanTheCapsVoxelsIsRefused) {
+  const RobotModel model = irk7();
+  const geometry::Obstacle at_cap = flatCloud(static_cast<int>(plant::kMaxCloudVoxels));
+  ASSERT_EQ(at_cap.cloud->numOccupied(), plant::kMaxCloudVoxels);
+  const std::string xml = plant::buildMjcf(model, {at_cap}).xml;
+  std::size_t boxes = 0;
+  for (std::size_t at = xml.find("name=\"obstacle:flat:"); at != std::string::npos;
+       at = xml.find("name=\"obstacle:flat:", at + 1))
+    ++boxes;
+  EXPECT_EQ(boxes, plant::kMaxCloudVoxels);
+  const geometry::Obstacle past_cap = flatCloud(static_cast<int>(plant::kMaxCloudVoxels) + 1);
+  try {
+    plant::buildMjcf(model, {past_cap});
+    ADD_FAILURE() << "a cloud of 20001 voxels was taken";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "obstacle 'flat': its point cloud has 20001 occupied voxels; the MuJoCo model takes at most 20000 "
+              "(one box each): give it a coarser resolution");
+  }
+}
+
+}  // namespace
+}  // namespace irk
