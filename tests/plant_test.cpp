@@ -363,3 +363,34 @@ TEST(MjcfBuilder, ACloudOfMoreThanTheCapsVoxelsIsRefused) {
 
 }  // namespace
 }  // namespace irk
+
+namespace irk {
+namespace {
+
+// A 10 g slider (the stated inertia) with a 1 N effort: a velocity step of 0.5 m/s asks the servo
+// for 0.01 kg · 200/s · 0.5 m/s = 1 N in one 1 ms step, ten times the rise a drive takes (1 N in
+// kTorqueRiseTime); the same velocity reached over a second rises a thousand times slower.
+TEST(MujocoPlant, TheTorqueRateCountsTheSpikeOfAStepAndNotOfARamp) {
+  const RobotModel model = RobotModel::fromUrdfString(R"(<robot name="slider"><link name="base"/>
+    <joint name="slide" type="prismatic"><parent link="base"/><child link="carriage"/><axis xyz="1 0 0"/>
+      <limit lower="-10" upper="10" effort="1" velocity="1"/></joint><link name="carriage"/></robot>)");
+  for (bool step : {true, false}) {
+    plant::MujocoPlant plant(model, {});
+    plant.reset(Eigen::VectorXd::Zero(1), 0.001);
+    for (int k = 0; k < 1100; ++k) {
+      const double v = k < 100 ? 0.0 : step ? 0.5 : std::min(0.5, 0.5 * (k - 100) / 1000.0);
+      plant.apply(Eigen::VectorXd::Constant(1, v), k * 0.001);
+    }
+    const plant::PhysicsMetrics m = plant.metrics();
+    if (step) {
+      EXPECT_NEAR(m.max_torque_rate_ratio, 10.0, 0.1);
+      EXPECT_GE(m.torque_spike_steps, 1);
+    } else {
+      EXPECT_LT(m.max_torque_rate_ratio, 0.02);
+      EXPECT_EQ(m.torque_spike_steps, 0);
+    }
+  }
+}
+
+}  // namespace
+}  // namespace irk

@@ -51,7 +51,8 @@ struct MujocoPlant::Impl {
   // The state of a run.
   Delay command_delay, measurement_delay, velocity_delay;
   Eigen::VectorXd q_cmd_integrated, q_ref, qdot_ref, qdot_ref_prev, q_meas, q_meas_prev, qdot_meas;
-  Eigen::VectorXd physics_q, physics_qdot, scratch_nv, accel;
+  Eigen::VectorXd physics_q, physics_qdot, scratch_nv, accel, tau_prev;
+  bool tau_prev_valid = false;
   std::mt19937_64 rng;
   std::normal_distribution<double> noise{0.0, 1.0};
   PhysicsMetrics metrics;
@@ -177,6 +178,8 @@ struct MujocoPlant::Impl {
     metrics = PhysicsMetrics();
     metrics.min_clearance = kInf;
     tracking_sq = 0.0;
+    tau_prev = zero;
+    tau_prev_valid = false;
     contacts_now = 0;
     clearance_now = kInf;
   }
@@ -217,6 +220,20 @@ struct MujocoPlant::Impl {
     return clipped;
   }
 
+  // The steepest torque rise of this physics step against what a drive takes (kTorqueRiseTime).
+  double torqueRateRatio() {
+    const mjData* d = scene.data.get();
+    double worst = 0.0;
+    for (int i = 0; i < m; ++i) {
+      const double tau = d->qfrc_applied[dof_adr[static_cast<std::size_t>(i)]];
+      if (tau_prev_valid && effort[i] > 0 && std::isfinite(effort[i]))
+        worst = std::max(worst, std::abs(tau - tau_prev[i]) / options.timestep / (effort[i] / kTorqueRiseTime));
+      tau_prev[i] = tau;
+    }
+    tau_prev_valid = true;
+    return worst;
+  }
+
   struct ContactScan {
     int penetrating = 0;
     bool self = false;
@@ -252,6 +269,7 @@ struct MujocoPlant::Impl {
     mjData* d = scene.data.get();
     bool clipped = false, self = false;
     int penetrating = 0;
+    double torque_rate = 0.0;
     clearance_now = kInf;
     for (int s = 0; s < substeps; ++s) {
       placeObstacles(t + static_cast<double>(s + 1) * options.timestep);
@@ -261,16 +279,19 @@ struct MujocoPlant::Impl {
       penetrating = std::max(penetrating, scan.penetrating);
       self = self || scan.self;
       clipped = actuate() || clipped;
+      torque_rate = std::max(torque_rate, torqueRateRatio());
       mj_step2(mm, d);
     }
     readPhysics();
     // Without an overlap in the cycle, the clearance is the distance of the nearest pair now.
     if (!(clearance_now < 0)) clearance_now = clearance_probe.measure(scene.model.get(), d);
-    account(penetrating, self, clipped);
+    account(penetrating, self, clipped, torque_rate);
     measure();
   }
 
-  void account(int penetrating, bool self, bool clipped) {
+  void account(int penetrating, bool self, bool clipped, double torque_rate) {
+    metrics.max_torque_rate_ratio = std::max(metrics.max_torque_rate_ratio, torque_rate);
+    if (torque_rate > 1.0) ++metrics.torque_spike_steps;
     if (penetrating > 0) ++metrics.contact_steps;
     if (penetrating > contacts_now) metrics.contacts += penetrating - contacts_now;
     contacts_now = penetrating;

@@ -57,6 +57,8 @@ void bindPlant(py::module_& m) {
       .def_readonly("min_clearance", &plant::PhysicsMetrics::min_clearance)
       .def_readonly("self_contact_steps", &plant::PhysicsMetrics::self_contact_steps)
       .def_readonly("torque_saturation_steps", &plant::PhysicsMetrics::torque_saturation_steps)
+      .def_readonly("max_torque_rate_ratio", &plant::PhysicsMetrics::max_torque_rate_ratio)
+      .def_readonly("torque_spike_steps", &plant::PhysicsMetrics::torque_spike_steps)
       .def_readonly("tracking_error_rms", &plant::PhysicsMetrics::tracking_error_rms)
       .def_readonly("tracking_error_max", &plant::PhysicsMetrics::tracking_error_max);
 

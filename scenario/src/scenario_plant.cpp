@@ -78,6 +78,8 @@ nlohmann::json physicsJson(const plant::PhysicsMetrics& m) {
           {"min_clearance", finite(m.min_clearance)},
           {"self_contact_steps", m.self_contact_steps},
           {"torque_saturation_steps", m.torque_saturation_steps},
+          {"max_torque_rate_ratio", m.max_torque_rate_ratio},
+          {"torque_spike_steps", m.torque_spike_steps},
           {"tracking_error_rms", m.tracking_error_rms},
           {"tracking_error_max", m.tracking_error_max}};
 }

@@ -62,6 +62,10 @@ struct MujocoPlantOptions {
   void validate() const;
 };
 
+/// The shortest time (s) in which a drive may raise a joint's torque by its whole effort: a faster
+/// rise (|Δτ|/Δt > effort / this, between physics steps) is a spike a drive would reject.
+inline constexpr double kTorqueRiseTime = 0.01;
+
 /// What the physics said over a run (docs/method.md, "The plant").
 struct PhysicsMetrics {
   std::int64_t steps = 0;                  ///< Control cycles.
@@ -73,6 +77,10 @@ struct PhysicsMetrics {
   double min_clearance = 0.0;
   std::int64_t self_contact_steps = 0;     ///< Cycles with two links of the arm penetrating.
   std::int64_t torque_saturation_steps = 0;  ///< Cycles in which some joint's torque was clipped to its effort.
+  /// The steepest torque rise: max over the physics steps and joints of |Δτ_i|/Δt divided by
+  /// effort_i / kTorqueRiseTime (> 1: a spike). The first step, from rest, is not counted.
+  double max_torque_rate_ratio = 0.0;
+  std::int64_t torque_spike_steps = 0;  ///< Cycles in which some joint's torque rose faster than that.
   /// max_i |q_c,i − q_i| (command-integrated q against the physics' q; rad or m), RMS over the cycles and max.
   double tracking_error_rms = 0.0, tracking_error_max = 0.0;
 };
