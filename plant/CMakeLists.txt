@@ -16,7 +16,5 @@ add_library(irk_plant SHARED
 )
 irk_library(irk_plant plant)
 set_target_properties(irk_plant PROPERTIES OUTPUT_NAME irk_plant)
-target_link_libraries(irk_plant PUBLIC irk::irk irk::geometry PRIVATE mujoco::mujoco fcl ${urdfdom_LIBRARIES})
+target_link_libraries(irk_plant PUBLIC irk::irk irk::geometry PRIVATE mujoco::mujoco fcl)
 # FCL measures the clearance exactly (clearance_probe.hpp: MuJoCo 2.2's distances of near pairs are not).
-# urdfdom reads the URDF's inertias and joint dynamics again (irk's RobotModel keeps only kinematics).
-target_include_directories(irk_plant SYSTEM PRIVATE ${urdfdom_INCLUDE_DIRS})

@@ -3,6 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <algorithm>
+#include <fstream>
+#include <iterator>
+#include <map>
 #include <random>
 
 #include "../plant/src/mujoco_scene.hpp"
@@ -178,6 +182,61 @@ TEST(MujocoPlant, TheUrdfsInertiasAreKeptWhereGiven) {
   options.tip_link = "panda_hand_tcp";
   const RobotModel panda = RobotModel::fromUrdfFile(test::sharedDir() + "/robots/panda/panda.urdf", options);
   EXPECT_TRUE(plant::statedInertias(panda).empty());
+}
+
+// The mass of each body of MuJoCo's Panda is the sum of the URDF's <mass> of the links it carries
+// (read here from the file's text), as the model carries them: 16.8 kg in all (link0's 0.63 kg is the base's).
+TEST(MujocoPlant, TheMjcfsMassesAreTheUrdfs) {
+  IRK_REQUIRE_SHARED();
+  ModelOptions options;
+  options.tip_link = "panda_hand_tcp";
+  const std::string path = test::sharedDir() + "/robots/panda/panda.urdf";
+  const RobotModel panda = RobotModel::fromUrdfFile(path, options);
+  std::ifstream file(path);
+  const std::string text((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
+  std::map<std::string, double> urdf_mass;
+  for (std::size_t at = text.find("<link name=\""); at != std::string::npos; at = text.find("<link name=\"", at + 1)) {
+    const std::size_t name_at = at + 12, next = text.find("<link name=\"", name_at);
+    const std::string name = text.substr(name_at, text.find('"', name_at) - name_at);
+    const std::size_t mass_at = text.find("<mass value=\"", name_at);
+    if (mass_at < next) urdf_mass[name] = std::stod(text.substr(mass_at + 13));
+  }
+  const plant::Mjcf mjcf = plant::buildMjcf(panda, {});
+  MujocoScene scene = MujocoScene::fromXml(mjcf.xml, mjcf.files);
+  double total = 0;
+  for (int i = 0; i < panda.numJoints(); ++i) {
+    double expected = 0;
+    for (const Link& link : panda.links())
+      if (link.body == i) expected += urdf_mass.at(link.name);
+    const int j = mj_name2id(scene.model.get(), mjOBJ_JOINT, plant::mjcfJointName(panda, i).c_str());
+    EXPECT_NEAR(scene.model->body_mass[scene.model->jnt_bodyid[j]], expected, 1e-12) << panda.joints()[i].name;
+    total += scene.model->body_mass[scene.model->jnt_bodyid[j]];
+  }
+  EXPECT_NEAR(total, 16.79, 0.01);
+}
+
+// A model from URDF text has its links' inertias too (it had the stated 10 g: the text was not read
+// again): the slider's 2.5 kg carriage, its centre of mass and its inertia turned by the origin's yaw.
+TEST(MujocoPlant, AModelFromAUrdfStringHasItsInertias) {
+  const RobotModel model = RobotModel::fromUrdfString(R"(<robot name="slider"><link name="base"/>
+    <joint name="slide" type="prismatic"><parent link="base"/><child link="carriage"/><axis xyz="1 0 0"/>
+      <limit lower="-1" upper="1" effort="10" velocity="1"/><dynamics damping="0.5" friction="0.25"/></joint>
+    <link name="carriage"><inertial><origin xyz="0.1 0 0" rpy="0 0 1.5707963267948966"/><mass value="2.5"/>
+      <inertia ixx="0.01" ixy="0" ixz="0" iyy="0.02" iyz="0" izz="0.03"/></inertial></link></robot>)");
+  EXPECT_TRUE(plant::statedInertias(model).empty());
+  const LinkInertial& inertial = model.links()[1].inertial;
+  EXPECT_EQ(inertial.mass, 2.5);
+  EXPECT_TRUE(test::CompareMatrices(inertial.inertia, Eigen::Vector3d(0.02, 0.01, 0.03).asDiagonal().toDenseMatrix(), 1e-15));
+  const plant::Mjcf mjcf = plant::buildMjcf(model, {});
+  MujocoScene scene = MujocoScene::fromXml(mjcf.xml, mjcf.files);
+  const mjModel* m = scene.model.get();
+  EXPECT_DOUBLE_EQ(m->body_mass[1], 2.5);
+  EXPECT_TRUE(test::CompareMatrices(Eigen::Map<const Eigen::Vector3d>(m->body_ipos + 3), Eigen::Vector3d(0.1, 0, 0), 1e-12));
+  Eigen::Vector3d principal(m->body_inertia[3], m->body_inertia[4], m->body_inertia[5]);
+  std::sort(principal.data(), principal.data() + 3);
+  EXPECT_TRUE(test::CompareMatrices(principal, Eigen::Vector3d(0.01, 0.02, 0.03), 1e-12));
+  EXPECT_DOUBLE_EQ(m->dof_damping[0], 0.5);
+  EXPECT_DOUBLE_EQ(m->dof_frictionloss[0], 0.25);
 }
 
 // Under measurement latency the controller sees q and q̇ of the same past cycle: the measured q̇ is

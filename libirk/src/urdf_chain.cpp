@@ -142,6 +142,10 @@ void UrdfLoader::buildChain(RobotModel& model, const urdf::LinkConstSharedPtr& b
     joint.X_parent_joint = accumulated * toIsometry(uj->parent_to_joint_origin_transform);
     accumulated = Eigen::Isometry3d::Identity();
     joint.limits = readLimits(*uj, joint.type);
+    if (uj->dynamics) {
+      joint.damping = std::max(0.0, uj->dynamics->damping);  // a NaN is none too
+      joint.friction = std::max(0.0, uj->dynamics->friction);
+    }
     model.joints_.push_back(joint);
   }
   if (model.joints_.empty()) {

@@ -1,10 +1,27 @@
-// The URDF loader's links: their collision and visual elements, and the meshes they name.
+// The URDF loader's links: their collision and visual elements, the meshes they name, and their
+// inertias.
 
 #include "urdf_loader.hpp"
 
 namespace irk {
 
 using namespace urdf_detail;
+
+namespace {
+
+// The <inertial> in the link's frame: its origin's rotation turns the tensor into the link's axes.
+LinkInertial readInertial(const urdf::Inertial& u) {
+  LinkInertial out;
+  out.mass = u.mass;
+  const Eigen::Isometry3d X = toIsometry(u.origin);
+  out.com = X.translation();
+  Eigen::Matrix3d I;
+  I << u.ixx, u.ixy, u.ixz, u.ixy, u.iyy, u.iyz, u.ixz, u.iyz, u.izz;
+  out.inertia = X.linear() * I * X.linear().transpose();
+  return out;
+}
+
+}  // namespace
 
 void UrdfLoader::buildLinks(RobotModel& model, const urdf::ModelInterface& urdf,
                 const urdf::LinkConstSharedPtr& base, const urdf::LinkConstSharedPtr& tip) {
@@ -52,6 +69,7 @@ void UrdfLoader::buildLinks(RobotModel& model, const urdf::ModelInterface& urdf,
 }
 
 void UrdfLoader::readElements(const urdf::Link& ulink, Link& link) const {
+  if (ulink.inertial) link.inertial = readInertial(*ulink.inertial);
   for (std::size_t k = 0; k < ulink.collision_array.size(); ++k) {
     const urdf::Collision& uc = *ulink.collision_array[k];
     link.collisions.push_back(readGeometry(ulink, "<collision>", k, uc.name, uc.origin, uc.geometry.get(), true));

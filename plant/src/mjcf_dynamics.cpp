@@ -1,10 +1,6 @@
 #include "mjcf_dynamics.hpp"
 
-#include <urdf_parser/urdf_parser.h>
-
 #include <Eigen/Geometry>
-#include <filesystem>
-#include <system_error>
 
 #include "irk/errors.hpp"
 #include "irk/plant/mjcf.hpp"
@@ -12,34 +8,19 @@
 namespace irk::plant::detail {
 namespace {
 
-urdf::ModelInterfaceSharedPtr readUrdf(const RobotModel& model) {
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(model.source(), ec)) return nullptr;
-  try {
-    return urdf::parseURDFFile(model.source());
-  } catch (const std::exception&) {
-    return nullptr;  // it loaded once; a file changed since gives the stated inertias
-  }
-}
-
 // Adds one link's inertial (in the link's frame X_body_link) to the body's sum.
-void addInertial(BodyDynamics& body, const Eigen::Isometry3d& X_body_link, const urdf::Inertial& inertial) {
+void addInertial(BodyDynamics& body, const Eigen::Isometry3d& X_body_link, const LinkInertial& inertial) {
   if (!(inertial.mass > 0.0)) return;
-  const auto& p = inertial.origin.position;
-  double x, y, z, w;
-  inertial.origin.rotation.getQuaternion(x, y, z, w);
-  const Eigen::Matrix3d R = X_body_link.linear() * Eigen::Quaterniond(w, x, y, z).normalized().toRotationMatrix();
-  Eigen::Matrix3d I;
-  I << inertial.ixx, inertial.ixy, inertial.ixz, inertial.ixy, inertial.iyy, inertial.iyz, inertial.ixz,
-      inertial.iyz, inertial.izz;
-  const Eigen::Vector3d c = X_body_link * Eigen::Vector3d(p.x, p.y, p.z);
+  const Eigen::Matrix3d& R = X_body_link.linear();
+  const Eigen::Vector3d c = X_body_link * inertial.com;
   // Parallel axes: move both the sum and the new part to the new centre of mass.
   const double mass = body.mass + inertial.mass;
   const Eigen::Vector3d com = (body.mass * body.com + inertial.mass * c) / mass;
   auto shift = [&](double m, const Eigen::Vector3d& d) {
     return Eigen::Matrix3d(m * (d.squaredNorm() * Eigen::Matrix3d::Identity() - d * d.transpose()));
   };
-  body.inertia = body.inertia + shift(body.mass, body.com - com) + R * I * R.transpose() + shift(inertial.mass, c - com);
+  body.inertia = body.inertia + shift(body.mass, body.com - com) + R * inertial.inertia * R.transpose() +
+                 shift(inertial.mass, c - com);
   body.mass = mass;
   body.com = com;
 }
@@ -61,19 +42,11 @@ void stateWhereMissing(BodyDynamics& body) {
 
 std::vector<BodyDynamics> bodyDynamics(const RobotModel& model) {
   std::vector<BodyDynamics> out(static_cast<std::size_t>(model.numJoints()));
-  const urdf::ModelInterfaceSharedPtr urdf = readUrdf(model);
-  if (urdf) {
-    for (const Link& link : model.links()) {
-      if (link.body < 0) continue;
-      const urdf::LinkConstSharedPtr l = urdf->getLink(link.name);
-      if (l && l->inertial) addInertial(out[static_cast<std::size_t>(link.body)], link.X_body_link, *l->inertial);
-    }
-    for (int i = 0; i < model.numJoints(); ++i) {
-      const urdf::JointConstSharedPtr j = urdf->getJoint(model.joints()[static_cast<std::size_t>(i)].name);
-      if (!j || !j->dynamics) continue;
-      out[static_cast<std::size_t>(i)].damping = std::max(0.0, j->dynamics->damping);
-      out[static_cast<std::size_t>(i)].friction = std::max(0.0, j->dynamics->friction);
-    }
+  for (const Link& link : model.links())
+    if (link.body >= 0) addInertial(out[static_cast<std::size_t>(link.body)], link.X_body_link, link.inertial);
+  for (int i = 0; i < model.numJoints(); ++i) {
+    out[static_cast<std::size_t>(i)].damping = model.joints()[static_cast<std::size_t>(i)].damping;
+    out[static_cast<std::size_t>(i)].friction = model.joints()[static_cast<std::size_t>(i)].friction;
   }
   for (BodyDynamics& body : out) stateWhereMissing(body);
   return out;

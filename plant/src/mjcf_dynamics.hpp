@@ -1,5 +1,5 @@
 #pragma once
-// (Private to irk::plant.) The dynamics the URDF gives each moving body of a chain: its links'
+// (Private to irk::plant.) The dynamics the model (from its URDF) gives each moving body of a chain: its links'
 // inertias combined, and its joint's damping and friction.
 
 #include <Eigen/Core>
@@ -18,8 +18,7 @@ struct BodyDynamics {
   double damping = 0.0, friction = 0.0;                  ///< The joint's <dynamics>.
 };
 
-/// One per chain joint. Reads the URDF again (model.source()); a model from a string has no file
-/// to read, so every body gets the stated inertia.
+/// One per chain joint, from the model's link inertials and joint dynamics (as the URDF gave them).
 std::vector<BodyDynamics> bodyDynamics(const RobotModel& model);
 
 /// The lines Mjcf::stated_inertias holds for `dynamics`.

@@ -43,6 +43,9 @@ struct Joint {
   /// the fixed joints between the two are folded in.
   Eigen::Isometry3d X_parent_joint = Eigen::Isometry3d::Identity();
   JointLimits limits;
+  /// The URDF's <dynamics>: viscous damping (N·m·s/rad or N·s/m) and dry friction (N·m or N); 0
+  /// when it gives none (or a negative value). Informational: the MuJoCo plant applies them.
+  double damping = 0.0, friction = 0.0;
   /// True when the joint has finite position limits (never for a continuous joint).
   bool hasPositionLimits() const { return type != JointType::kContinuous; }
 };
@@ -75,6 +78,13 @@ struct VisualElement {
 };
 
 /// A link rigidly attached to the base or to one body of the chain.
+/// A link's URDF <inertial>, in the link's frame. Informational: the MuJoCo plant's bodies have them.
+struct LinkInertial {
+  double mass = 0.0;                                  ///< kg; 0 when the URDF gives none.
+  Eigen::Vector3d com = Eigen::Vector3d::Zero();      ///< Centre of mass (m).
+  Eigen::Matrix3d inertia = Eigen::Matrix3d::Zero();  ///< About the centre of mass, in the link's axes (kg·m²).
+};
+
 struct Link {
   std::string name;
   /// Index of the chain joint whose motion carries this link (−1: attached to the base).
@@ -83,6 +93,7 @@ struct Link {
   Eigen::Isometry3d X_body_link = Eigen::Isometry3d::Identity();
   std::vector<CollisionElement> collisions;
   std::vector<VisualElement> visuals;
+  LinkInertial inertial;
 };
 
 /// How to build a RobotModel from URDF. All fields are optional.
