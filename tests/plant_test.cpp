@@ -453,3 +453,46 @@ TEST(MujocoPlant, TheTorqueRateCountsTheSpikeOfAStepAndNotOfARamp) {
 
 }  // namespace
 }  // namespace irk
+
+#include <filesystem>
+
+namespace irk {
+namespace {
+
+// A shell of 1 cm voxels 2 to 9 cm from the slider's box: more near pairs than MuJoCo's contact
+// buffer holds. The cycles say so (clearance_incomplete_steps), and MuJoCo's warning is neither
+// printed on stdout nor appended to MUJOCO_LOG.TXT in the working directory (as it was).
+TEST(MujocoPlant, AClearanceQueryBeyondTheContactBufferIsCountedAndSilent) {
+  const RobotModel model = RobotModel::fromUrdfString(R"(<robot name="slider"><link name="base"/>
+    <joint name="slide" type="prismatic"><parent link="base"/><child link="carriage"/><axis xyz="1 0 0"/>
+      <limit lower="-1" upper="1" effort="100" velocity="1"/></joint>
+    <link name="carriage"><collision><geometry><box size="0.06 0.06 0.06"/></geometry></collision></link></robot>)");
+  geometry::PointCloud cloud;
+  for (int i = -12; i <= 12; ++i)
+    for (int j = -12; j <= 12; ++j)
+      for (int k = -12; k <= 12; ++k)
+        if (std::max({std::abs(i), std::abs(j), std::abs(k)}) >= 5)
+          cloud.points.emplace_back(0.01f * i + 0.005f, 0.01f * j + 0.005f, 0.01f * k + 0.005f);
+  geometry::OccupancyMapOptions options;
+  options.resolution = 0.01;
+  options.mode = geometry::InsertMode::kOccupiedOnly;
+  const geometry::Obstacle shell =
+      geometry::Obstacle::fromPoints("shell", cloud, options, Eigen::Isometry3d::Identity(), nullptr);
+  test::TempFolder folder("irk_plant_warning");
+  const std::filesystem::path before = std::filesystem::current_path();
+  std::filesystem::current_path(folder.path(""));
+  testing::internal::CaptureStdout();
+  plant::MujocoPlant plant(model, {shell});
+  plant.reset(Eigen::VectorXd::Zero(1), 0.001);
+  for (int k = 0; k < 3; ++k) plant.apply(Eigen::VectorXd::Zero(1), k * 0.001);
+  const std::string printed = testing::internal::GetCapturedStdout();
+  const bool log_written = std::filesystem::exists("MUJOCO_LOG.TXT");
+  std::filesystem::current_path(before);
+  EXPECT_EQ(plant.metrics().contacts, 0);
+  EXPECT_EQ(plant.metrics().clearance_incomplete_steps, 3);
+  EXPECT_EQ(printed, "");
+  EXPECT_FALSE(log_written);
+}
+
+}  // namespace
+}  // namespace irk

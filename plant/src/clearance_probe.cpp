@@ -94,8 +94,10 @@ double ClearanceProbe::measure(mjModel* m, const mjData* d) {
   std::copy(d->mocap_pos, d->mocap_pos + 3 * m->nmocap, p->mocap_pos);
   std::copy(d->mocap_quat, d->mocap_quat + 4 * m->nmocap, p->mocap_quat);
   for (int g : arm_geoms_) m->geom_margin[g] = reach_;
+  p->warning[mjWARN_CONTACTFULL].number = 0;
   mj_kinematics(m, p);
   mj_collision(m, p);
+  incomplete_ = p->warning[mjWARN_CONTACTFULL].number > 0;
   for (int g : arm_geoms_) m->geom_margin[g] = 0.0;
   double best = std::numeric_limits<double>::infinity();
   int last1 = -1, last2 = -1;

@@ -34,6 +34,9 @@ class ClearanceProbe {
   /// and the mocap poses), +inf when no pair is within the reach. `m`'s arm margins are set for the
   /// query and put back. Allocates nothing after the first call.
   double measure(mjModel* m, const mjData* d);
+  /// Whether the last query filled MuJoCo's contact buffer (kMjcfContactCapacity): pairs beyond it
+  /// were not measured, and the clearance may be less than it read.
+  bool incomplete() const { return incomplete_; }
 
  private:
   double pairDistance(int g1, int g2) const;
@@ -43,6 +46,7 @@ class ClearanceProbe {
   std::vector<int> arm_geoms_;
   std::vector<char> is_arm_;
   double reach_ = 0.0;
+  bool incomplete_ = false;
 };
 
 }  // namespace irk::plant::detail

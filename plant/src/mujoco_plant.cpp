@@ -284,7 +284,10 @@ struct MujocoPlant::Impl {
     }
     readPhysics();
     // Without an overlap in the cycle, the clearance is the distance of the nearest pair now.
-    if (!(clearance_now < 0)) clearance_now = clearance_probe.measure(scene.model.get(), d);
+    if (!(clearance_now < 0)) {
+      clearance_now = clearance_probe.measure(scene.model.get(), d);
+      if (clearance_probe.incomplete()) ++metrics.clearance_incomplete_steps;
+    }
     account(penetrating, self, clipped, torque_rate);
     measure();
   }

@@ -13,9 +13,15 @@ constexpr int kErrorSize = 1000;
   throw InputError(std::string("MuJoCo: ") + message);
 }
 
+// MuJoCo's default warning handler prints to stdout and appends to MUJOCO_LOG.TXT in the working
+// directory; irk reads the warnings it cares for from mjData's counters (a full contact buffer:
+// ClearanceProbe), so none is printed and no file is written.
+void ignoreMujocoWarning(const char*) {}
+
 void installErrorHandler() {
   static const bool installed = [] {
     mju_user_error = throwMujocoError;
+    mju_user_warning = ignoreMujocoWarning;
     return true;
   }();
   (void)installed;

@@ -59,6 +59,7 @@ void bindPlant(py::module_& m) {
       .def_readonly("torque_saturation_steps", &plant::PhysicsMetrics::torque_saturation_steps)
       .def_readonly("max_torque_rate_ratio", &plant::PhysicsMetrics::max_torque_rate_ratio)
       .def_readonly("torque_spike_steps", &plant::PhysicsMetrics::torque_spike_steps)
+      .def_readonly("clearance_incomplete_steps", &plant::PhysicsMetrics::clearance_incomplete_steps)
       .def_readonly("tracking_error_rms", &plant::PhysicsMetrics::tracking_error_rms)
       .def_readonly("tracking_error_max", &plant::PhysicsMetrics::tracking_error_max);
 

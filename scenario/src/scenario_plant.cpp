@@ -80,6 +80,7 @@ nlohmann::json physicsJson(const plant::PhysicsMetrics& m) {
           {"torque_saturation_steps", m.torque_saturation_steps},
           {"max_torque_rate_ratio", m.max_torque_rate_ratio},
           {"torque_spike_steps", m.torque_spike_steps},
+          {"clearance_incomplete_steps", m.clearance_incomplete_steps},
           {"tracking_error_rms", m.tracking_error_rms},
           {"tracking_error_max", m.tracking_error_max}};
 }

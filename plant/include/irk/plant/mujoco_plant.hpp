@@ -81,6 +81,9 @@ struct PhysicsMetrics {
   /// effort_i / kTorqueRiseTime (> 1: a spike). The first step, from rest, is not counted.
   double max_torque_rate_ratio = 0.0;
   std::int64_t torque_spike_steps = 0;  ///< Cycles in which some joint's torque rose faster than that.
+  /// Cycles whose clearance query found more near pairs than MuJoCo's contact buffer holds
+  /// (kMjcfContactCapacity): the clearance of those may be less than min_clearance says.
+  std::int64_t clearance_incomplete_steps = 0;
   /// max_i |q_c,i − q_i| (command-integrated q against the physics' q; rad or m), RMS over the cycles and max.
   double tracking_error_rms = 0.0, tracking_error_max = 0.0;
 };
