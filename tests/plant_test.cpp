@@ -184,6 +184,15 @@ TEST(MujocoPlant, TheUrdfsInertiasAreKeptWhereGiven) {
   EXPECT_TRUE(plant::statedInertias(panda).empty());
 }
 
+// A slider along x (effort `effort` N) whose carriage link holds `carriage` (URDF elements); `joint`
+// adds elements to its joint.
+RobotModel slider(const std::string& carriage, double effort = 100, const std::string& joint = "") {
+  return RobotModel::fromUrdfString(R"(<robot name="slider"><link name="base"/>
+    <joint name="slide" type="prismatic"><parent link="base"/><child link="carriage"/><axis xyz="1 0 0"/>
+      <limit lower="-10" upper="10" effort=")" + std::to_string(effort) + R"(" velocity="1"/>)" + joint +
+                                    "</joint><link name=\"carriage\">" + carriage + "</link></robot>");
+}
+
 // The mass of each body of MuJoCo's Panda is the sum of the URDF's <mass> of the links it carries
 // (read here from the file's text), as the model carries them: 16.8 kg in all (link0's 0.63 kg is the base's).
 TEST(MujocoPlant, TheMjcfsMassesAreTheUrdfs) {
@@ -218,11 +227,9 @@ TEST(MujocoPlant, TheMjcfsMassesAreTheUrdfs) {
 // A model from URDF text has its links' inertias too (it had the stated 10 g: the text was not read
 // again): the slider's 2.5 kg carriage, its centre of mass and its inertia turned by the origin's yaw.
 TEST(MujocoPlant, AModelFromAUrdfStringHasItsInertias) {
-  const RobotModel model = RobotModel::fromUrdfString(R"(<robot name="slider"><link name="base"/>
-    <joint name="slide" type="prismatic"><parent link="base"/><child link="carriage"/><axis xyz="1 0 0"/>
-      <limit lower="-1" upper="1" effort="10" velocity="1"/><dynamics damping="0.5" friction="0.25"/></joint>
-    <link name="carriage"><inertial><origin xyz="0.1 0 0" rpy="0 0 1.5707963267948966"/><mass value="2.5"/>
-      <inertia ixx="0.01" ixy="0" ixz="0" iyy="0.02" iyz="0" izz="0.03"/></inertial></link></robot>)");
+  const RobotModel model = slider(R"(<inertial><origin xyz="0.1 0 0" rpy="0 0 1.5707963267948966"/><mass value="2.5"/>
+      <inertia ixx="0.01" ixy="0" ixz="0" iyy="0.02" iyz="0" izz="0.03"/></inertial>)",
+                                   10, R"(<dynamics damping="0.5" friction="0.25"/>)");
   EXPECT_TRUE(plant::statedInertias(model).empty());
   const LinkInertial& inertial = model.links()[1].inertial;
   EXPECT_EQ(inertial.mass, 2.5);
@@ -332,11 +339,8 @@ OneCycle boxBesideAVoxel(const Eigen::Vector3d& xyz, const Eigen::Matrix3d& R) {
   char origin[256];
   std::snprintf(origin, sizeof origin, "xyz=\"%.17g %.17g %.17g\" rpy=\"%.17g %.17g %.17g\"", xyz.x(), xyz.y(),
                 xyz.z(), ypr[2], ypr[1], ypr[0]);
-  const RobotModel model = RobotModel::fromUrdfString(std::string(R"(<robot name="slider"><link name="base"/>
-    <joint name="slide" type="prismatic"><parent link="base"/><child link="carriage"/><axis xyz="1 0 0"/>
-      <limit lower="-1" upper="1" effort="100" velocity="1"/></joint>
-    <link name="carriage"><collision><origin )") + origin +
-                                                      R"(/><geometry><box size="0.06 0.06 0.06"/></geometry></collision></link></robot>)");
+  const RobotModel model = slider(std::string("<collision><origin ") + origin +
+                                  R"(/><geometry><box size="0.06 0.06 0.06"/></geometry></collision>)");
   const geometry::Obstacle voxel = geometry::Obstacle::box("voxel", Eigen::Vector3d::Constant(0.02),
                                                            geometry::Motion::fixed(Eigen::Isometry3d::Identity()));
   plant::MujocoPlant plant(model, {voxel});
@@ -430,9 +434,7 @@ namespace {
 // for 0.01 kg · 200/s · 0.5 m/s = 1 N in one 1 ms step, ten times the rise a drive takes (1 N in
 // kTorqueRiseTime); the same velocity reached over a second rises a thousand times slower.
 TEST(MujocoPlant, TheTorqueRateCountsTheSpikeOfAStepAndNotOfARamp) {
-  const RobotModel model = RobotModel::fromUrdfString(R"(<robot name="slider"><link name="base"/>
-    <joint name="slide" type="prismatic"><parent link="base"/><child link="carriage"/><axis xyz="1 0 0"/>
-      <limit lower="-10" upper="10" effort="1" velocity="1"/></joint><link name="carriage"/></robot>)");
+  const RobotModel model = slider("", 1);
   for (bool step : {true, false}) {
     plant::MujocoPlant plant(model, {});
     plant.reset(Eigen::VectorXd::Zero(1), 0.001);
@@ -463,10 +465,7 @@ namespace {
 // buffer holds. The cycles say so (clearance_incomplete_steps), and MuJoCo's warning is neither
 // printed on stdout nor appended to MUJOCO_LOG.TXT in the working directory (as it was).
 TEST(MujocoPlant, AClearanceQueryBeyondTheContactBufferIsCountedAndSilent) {
-  const RobotModel model = RobotModel::fromUrdfString(R"(<robot name="slider"><link name="base"/>
-    <joint name="slide" type="prismatic"><parent link="base"/><child link="carriage"/><axis xyz="1 0 0"/>
-      <limit lower="-1" upper="1" effort="100" velocity="1"/></joint>
-    <link name="carriage"><collision><geometry><box size="0.06 0.06 0.06"/></geometry></collision></link></robot>)");
+  const RobotModel model = slider(R"(<collision><geometry><box size="0.06 0.06 0.06"/></geometry></collision>)");
   geometry::PointCloud cloud;
   for (int i = -12; i <= 12; ++i)
     for (int j = -12; j <= 12; ++j)
