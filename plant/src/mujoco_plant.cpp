@@ -7,6 +7,7 @@
 
 #include "irk/errors.hpp"
 #include "irk/plant/mjcf.hpp"
+#include "clearance_probe.hpp"
 #include "mujoco_scene.hpp"
 
 namespace irk::plant {
@@ -40,6 +41,7 @@ struct MujocoPlant::Impl {
   std::vector<geometry::Obstacle> obstacles;
   MujocoPlantOptions options;
   MujocoScene scene;
+  detail::ClearanceProbe clearance_probe;
   std::vector<int> qpos_adr, dof_adr, mocap_of_obstacle, chain_of_body;
   std::vector<std::pair<int, int>> excluded;  ///< Body pairs touching at a start (excludeTouchingAtStart).
   std::vector<char> is_arm_geom;
@@ -47,9 +49,10 @@ struct MujocoPlant::Impl {
   int m = 0, substeps = 1;
   double dt = 0.0;
   // The state of a run.
-  Delay command_delay, measurement_delay;
+  Delay command_delay, measurement_delay, velocity_delay;
   Eigen::VectorXd q_cmd_integrated, q_ref, qdot_ref, qdot_ref_prev, q_meas, q_meas_prev, qdot_meas;
-  Eigen::VectorXd physics_q, physics_qdot, scratch_nv, accel;
+  Eigen::VectorXd physics_q, physics_qdot, scratch_nv, accel, tau_prev;
+  bool tau_prev_valid = false;
   std::mt19937_64 rng;
   std::normal_distribution<double> noise{0.0, 1.0};
   PhysicsMetrics metrics;
@@ -68,7 +71,6 @@ struct MujocoPlant::Impl {
   MujocoScene compile(const std::vector<std::pair<int, int>>& excluded) const {
     options.validate();
     MjcfOptions mo;
-    mo.clearance_reach = options.clearance_reach;
     mo.timestep = options.timestep;
     mo.excluded_bodies = excluded;
     mo.self_collision = options.self_collision;
@@ -95,6 +97,7 @@ struct MujocoPlant::Impl {
     }
     is_arm_geom.clear();
     for (int g = 0; g < mm->ngeom; ++g) is_arm_geom.push_back(mm->geom_contype[g] == 1 ? 1 : 0);
+    clearance_probe.bind(mm, is_arm_geom, options.clearance_reach);
     scratch_nv.resize(mm->nv);
     accel.resize(mm->nv);
   }
@@ -169,11 +172,14 @@ struct MujocoPlant::Impl {
     physics_qdot = zero;
     command_delay.reset(options.command_latency, zero);
     measurement_delay.reset(options.measurement_latency, q0);
+    velocity_delay.reset(options.measurement_latency, zero);
     rng.seed(options.seed);
     noise.reset();
     metrics = PhysicsMetrics();
     metrics.min_clearance = kInf;
     tracking_sq = 0.0;
+    tau_prev = zero;
+    tau_prev_valid = false;
     contacts_now = 0;
     clearance_now = kInf;
   }
@@ -214,6 +220,20 @@ struct MujocoPlant::Impl {
     return clipped;
   }
 
+  // The steepest torque rise of this physics step against what a drive takes (kTorqueRiseTime).
+  double torqueRateRatio() {
+    const mjData* d = scene.data.get();
+    double worst = 0.0;
+    for (int i = 0; i < m; ++i) {
+      const double tau = d->qfrc_applied[dof_adr[static_cast<std::size_t>(i)]];
+      if (tau_prev_valid && effort[i] > 0 && std::isfinite(effort[i]))
+        worst = std::max(worst, std::abs(tau - tau_prev[i]) / options.timestep / (effort[i] / kTorqueRiseTime));
+      tau_prev[i] = tau;
+    }
+    tau_prev_valid = true;
+    return worst;
+  }
+
   struct ContactScan {
     int penetrating = 0;
     bool self = false;
@@ -229,8 +249,8 @@ struct MujocoPlant::Impl {
         scan.self = scan.self || k.dist < 0;
         continue;
       }
-      clearance_now = std::min(clearance_now, k.dist);
       if (k.dist < 0) {
+        clearance_now = std::min(clearance_now, k.dist);
         ++scan.penetrating;
         metrics.max_penetration = std::max(metrics.max_penetration, -k.dist);
       }
@@ -249,6 +269,7 @@ struct MujocoPlant::Impl {
     mjData* d = scene.data.get();
     bool clipped = false, self = false;
     int penetrating = 0;
+    double torque_rate = 0.0;
     clearance_now = kInf;
     for (int s = 0; s < substeps; ++s) {
       placeObstacles(t + static_cast<double>(s + 1) * options.timestep);
@@ -258,14 +279,22 @@ struct MujocoPlant::Impl {
       penetrating = std::max(penetrating, scan.penetrating);
       self = self || scan.self;
       clipped = actuate() || clipped;
+      torque_rate = std::max(torque_rate, torqueRateRatio());
       mj_step2(mm, d);
     }
     readPhysics();
-    account(penetrating, self, clipped);
+    // Without an overlap in the cycle, the clearance is the distance of the nearest pair now.
+    if (!(clearance_now < 0)) {
+      clearance_now = clearance_probe.measure(scene.model.get(), d);
+      if (clearance_probe.incomplete()) ++metrics.clearance_incomplete_steps;
+    }
+    account(penetrating, self, clipped, torque_rate);
     measure();
   }
 
-  void account(int penetrating, bool self, bool clipped) {
+  void account(int penetrating, bool self, bool clipped, double torque_rate) {
+    metrics.max_torque_rate_ratio = std::max(metrics.max_torque_rate_ratio, torque_rate);
+    if (torque_rate > 1.0) ++metrics.torque_spike_steps;
     if (penetrating > 0) ++metrics.contact_steps;
     if (penetrating > contacts_now) metrics.contacts += penetrating - contacts_now;
     contacts_now = penetrating;
@@ -283,10 +312,12 @@ struct MujocoPlant::Impl {
     q_meas = measurement_delay.push(physics_q);
     if (options.encoder_noise > 0)
       for (int i = 0; i < m; ++i) q_meas[i] += options.encoder_noise * noise(rng);
+    // The physics' q̇ as late as its q (a difference of the late q is late already).
+    const Eigen::VectorXd& qdot_late = velocity_delay.push(physics_qdot);
     if (options.finite_difference_velocity) {
       qdot_meas = (q_meas - q_meas_prev) / dt;
     } else {
-      qdot_meas = physics_qdot;  // the velocity of `measurement_latency` cycles ago is not kept: see docs
+      qdot_meas = qdot_late;
     }
   }
 };

@@ -51,13 +51,13 @@ struct MujocoPlantOptions {
   double kp = 2500.0;             ///< kPosition's and kTorque's stiffness (1/s²).
   double kv = 100.0;              ///< kPosition's and kTorque's damping (1/s).
   int command_latency = 0;        ///< Control cycles between a command and the servo acting on it.
-  int measurement_latency = 0;    ///< Control cycles between the state and the controller seeing it.
+  int measurement_latency = 0;    ///< Control cycles between the state (q and q̇) and the controller seeing it.
   double encoder_noise = 0.0;     ///< Standard deviation of the noise on measured q (rad or m).
   std::uint64_t seed = 1;         ///< Of the encoder noise.
   /// The measured q̇ as the finite difference of the measured q over a cycle (else the physics' q̇).
   bool finite_difference_velocity = false;
-  /// How far (m) the measured clearance reads: a nearer arm–obstacle pair is a contact of positive
-  /// distance (MuJoCo's geom margin, with an equal gap: it pushes nothing).
+  /// How far (m) the measured clearance reads: the exact distance of the nearest arm–obstacle pair
+  /// within it (found by MuJoCo with this margin, in a query apart from the physics).
   double clearance_reach = 0.1;
   /// The links collide with each other in the physics (a scenario's self_collision); else they pass
   /// through each other, as irk's model lets them, and self_contact_steps stays 0.
@@ -65,6 +65,10 @@ struct MujocoPlantOptions {
   /// @throws InputError naming the field ("MujocoPlantOptions.kp: expected a value in [...]").
   void validate() const;
 };
+
+/// The shortest time (s) in which a drive may raise a joint's torque by its whole effort: a faster
+/// rise (|Δτ|/Δt > effort / this, between physics steps) is a spike a drive would reject.
+inline constexpr double kTorqueRiseTime = 0.01;
 
 /// What the physics said over a run (docs/method.md, "The plant").
 struct PhysicsMetrics {
@@ -77,6 +81,13 @@ struct PhysicsMetrics {
   double min_clearance = 0.0;
   std::int64_t self_contact_steps = 0;     ///< Cycles with two links of the arm penetrating.
   std::int64_t torque_saturation_steps = 0;  ///< Cycles in which some joint's torque was clipped to its effort.
+  /// The steepest torque rise: max over the physics steps and joints of |Δτ_i|/Δt divided by
+  /// effort_i / kTorqueRiseTime (> 1: a spike). The first step, from rest, is not counted.
+  double max_torque_rate_ratio = 0.0;
+  std::int64_t torque_spike_steps = 0;  ///< Cycles in which some joint's torque rose faster than that.
+  /// Cycles whose clearance query found more near pairs than MuJoCo's contact buffer holds
+  /// (kMjcfContactCapacity): the clearance of those may be less than min_clearance says.
+  std::int64_t clearance_incomplete_steps = 0;
   /// max_i |q_c,i − q_i| (command-integrated q against the physics' q; rad or m), RMS over the cycles and max.
   double tracking_error_rms = 0.0, tracking_error_max = 0.0;
 };
