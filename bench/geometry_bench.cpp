@@ -166,13 +166,18 @@ void BM_FrameOctomapRays640x480(benchmark::State& state) {
 }
 
 // The same two scenes with each kind of link shape (Arg: 0 capsule, 1 capsules, 2 convex, 3 mesh),
-// the clouds through the voxel tree (second Arg 0) or the voxel index (1).
+// the clouds through the voxel tree (second Arg 0), the voxel index (1) or the voxel tree's binary
+// walk (2: the tree before the eight-child walk, the "before" of README's table).
 LinkGeometry kindOf(std::int64_t arg) {
   return arg == 0 ? LinkGeometry::kCapsule : arg == 1 ? LinkGeometry::kCapsules : arg == 2 ? LinkGeometry::kConvex : LinkGeometry::kExactMeshes;
 }
-CloudQuery queryOf(std::int64_t arg) { return arg == 0 ? CloudQuery::kVoxelTree : CloudQuery::kVoxelIndex; }
+CloudQuery queryOf(std::int64_t arg) {
+  return arg == 0 ? CloudQuery::kVoxelTree : arg == 1 ? CloudQuery::kVoxelIndex : CloudQuery::kVoxelTreeBinary;
+}
 std::string labelOf(const benchmark::State& state) {
-  return std::string(to_string(kindOf(state.range(0)))) + (state.range(1) == 0 ? ", voxel tree" : ", voxel index");
+  const std::int64_t q = state.range(1);
+  return std::string(to_string(kindOf(state.range(0)))) +
+         (q == 0 ? ", voxel tree" : q == 1 ? ", voxel index" : ", voxel tree (binary walk)");
 }
 void BM_LinkShapes_EightPrimitives(benchmark::State& state) {
   state.SetLabel(to_string(kindOf(state.range(0))));
@@ -200,30 +205,49 @@ void BM_LinkShapes_RealFrame(benchmark::State& state) {
                queryOf(state.range(1)), kindOf(state.range(0)));
 }
 
-// Rebuilding each structure for a changed map of 10k voxels (Arg 0: the voxel tree, 1: the index).
-void BM_Rebuild10k(benchmark::State& state) {
-  const auto map = irk::reference::benchCloud(0.31f);
+// Rebuilding each structure for a changed map (Arg 0: the 10k voxels of the table top, 1: about
+// 100k, one in ten voxels of a 2 m cube; Arg 1: 0 the voxel tree, 1 the index, 2 the tree for the
+// binary walk).
+std::shared_ptr<OccupancyMap> rebuildMap(std::int64_t arg) {
+  if (arg == 0) return irk::reference::benchCloud(0.31f);
+  PointCloud cloud;
+  std::uint32_t state = 12345;  // a fixed LCG: the same map every run
+  auto next = [&] {
+    state = state * 1664525u + 1013904223u;
+    return static_cast<float>(state >> 8) / static_cast<float>(1u << 24) * 2.0f - 1.0f;
+  };
+  for (int i = 0; i < 110000; ++i) cloud.points.emplace_back(next(), next(), next());
+  OccupancyMapOptions o;
+  o.resolution = 0.02;
+  o.mode = InsertMode::kOccupiedOnly;
+  auto map = std::make_shared<OccupancyMap>(o);
+  map->insert(cloud);
+  return map;
+}
+void BM_Rebuild(benchmark::State& state) {
+  const auto map = rebuildMap(state.range(0));
   detail::VoxelTree tree;
+  if (state.range(1) == 2) tree.walk = detail::VoxelTree::Walk::kBinary;
   detail::VoxelIndex index;
   for (auto _ : state) {
-    if (state.range(0) == 0) {
-      tree.build(*map);
-    } else {
+    if (state.range(1) == 1) {
       index.build(*map);
+    } else {
+      tree.build(*map);
     }
   }
-  state.SetLabel(state.range(0) == 0 ? "voxel tree" : "voxel index");
+  state.SetLabel(state.range(1) == 0 ? "voxel tree" : state.range(1) == 1 ? "voxel index" : "voxel tree (binary walk)");
   state.counters["voxels"] = static_cast<double>(map->numOccupied());
 }
 
 BENCHMARK(BM_EightPrimitives);
 BENCHMARK(BM_LinkShapes_EightPrimitives)->DenseRange(0, 3)->Unit(benchmark::kMicrosecond);
 // The mesh kind measures clouds through FCL's octree (milliseconds): 0-2 only here.
-BENCHMARK(BM_LinkShapes_Cloud10k)->ArgsProduct({{0, 1, 2}, {0, 1}})->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_LinkShapes_RealFrame)->ArgsProduct({{0, 1, 2}, {0, 1}})->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_LinkShapes_Cloud10k)->ArgsProduct({{0, 1, 2}, {0, 1, 2}})->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_LinkShapes_RealFrame)->ArgsProduct({{0, 1, 2}, {0, 1, 2}})->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Cloud10k_VoxelIndex);
 BENCHMARK(BM_Cloud10k_VoxelTree);
-BENCHMARK(BM_Rebuild10k)->DenseRange(0, 1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Rebuild)->ArgsProduct({{0, 1}, {0, 1, 2}})->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Cloud10k_FclOctree)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_FrameUpdate640x480)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_FrameOctomapRays640x480)->Unit(benchmark::kMillisecond);

@@ -89,12 +89,20 @@ Isometry3d randomPose(std::mt19937& rng) {
   return X;
 }
 
+VoxelTree binaryTree(const OccupancyMap& map) {
+  VoxelTree tree;
+  tree.walk = VoxelTree::Walk::kBinary;
+  tree.build(map);
+  return tree;
+}
+
 // Capsules of every kind (long, short, a point) at random poses against `map`: the tree's witnesses
-// are brute force's and the index's, to the last bit.
+// (either walk) are brute force's and the index's, to the last bit.
 void expectCapsulesAsBruteForce(const OccupancyMap& map, std::mt19937& rng, int trials, double spread,
                                 const Vector3d& centre, int least_found) {
   VoxelTree tree;
   tree.build(map);
+  const VoxelTree binary = binaryTree(map);
   VoxelIndex index;
   index.build(map);
   std::uniform_real_distribution<double> u(-spread, spread);
@@ -106,9 +114,10 @@ void expectCapsulesAsBruteForce(const OccupancyMap& map, std::mt19937& rng, int 
     const Vector3d b = trial % 7 == 0 ? a : Vector3d(a + 0.5 * Vector3d(u(rng), u(rng), u(rng)));
     const double radius = trial % 3 == 0 ? 0.0 : 0.04, reach = trial % 5 == 0 ? 0.05 : 0.4;
     for (const int sections : {1, 3, 16}) {
-      SectionWitness t[16], i[16], f[16];
-      int visited_tree = 0, visited_index = 0;
+      SectionWitness t[16], i[16], f[16], w[16];
+      int visited_tree = 0, visited_index = 0, visited_binary = 0;
       const int nt = querySections(tree, a, b, radius, X, reach, sections, 2 * map.resolution(), t, visited_tree);
+      const int nw = querySections(binary, a, b, radius, X, reach, sections, 2 * map.resolution(), w, visited_binary);
       const int ni = querySections(index, a, b, radius, X, reach, sections, 2 * map.resolution(), i, visited_index);
       const Vector3d a_C = X.inverse() * a;
       const int nf = bruteForce(map, a, b, X, reach, sections, 2 * map.resolution(),
@@ -116,11 +125,57 @@ void expectCapsulesAsBruteForce(const OccupancyMap& map, std::mt19937& rng, int 
       const std::string what = "trial " + std::to_string(trial) + ", " + std::to_string(sections) + " sections";
       expectSame(t, nt, f, nf, 0.0, what + " (brute force)");
       expectSame(t, nt, i, ni, 0.0, what + " (index)");
+      expectSame(w, nw, f, nf, 0.0, what + " (binary walk)");
       EXPECT_LE(visited_tree, map.numOccupied());
       found += nt;
     }
   }
   EXPECT_GE(found, least_found);  // the comparison is not of empty answers
+}
+
+// Every leaf of the binary tree is a leaf of the eight-child copy once, and each float box of the
+// copy holds every voxel centre below it (rounded outward: a box that cut off a voxel by a float
+// step would hide it from the query).
+void expectWideBoxesHoldTheirVoxels(const VoxelTree& tree) {
+  ASSERT_FALSE(tree.wide.empty());
+  std::vector<int> seen(tree.nodes.size(), 0);
+  for (const VoxelTree::Wide& w : tree.wide) {
+    for (int j = 0; j < VoxelTree::kWidth; ++j) {
+      if (w.child[j] == VoxelTree::kNone) continue;
+      // The voxels below: a leaf's run, or those of the wide node's first and last boxes' span.
+      int begin = 0, end = 0;
+      if (w.child[j] < 0) {
+        const VoxelTree::Node& leaf = tree.nodes[static_cast<std::size_t>(-1 - w.child[j])];
+        ++seen[static_cast<std::size_t>(-1 - w.child[j])];
+        begin = leaf.begin;
+        end = leaf.end;
+      } else {
+        begin = tree.size();
+        std::vector<int> stack = {w.child[j]};
+        while (!stack.empty()) {
+          const VoxelTree::Wide& below = tree.wide[static_cast<std::size_t>(stack.back())];
+          stack.pop_back();
+          for (int c = 0; c < VoxelTree::kWidth; ++c) {
+            if (below.child[c] == VoxelTree::kNone) continue;
+            if (below.child[c] >= 0) {
+              stack.push_back(below.child[c]);
+              continue;
+            }
+            const VoxelTree::Node& leaf = tree.nodes[static_cast<std::size_t>(-1 - below.child[c])];
+            begin = std::min(begin, leaf.begin);
+            end = std::max(end, leaf.end);
+          }
+        }
+      }
+      for (int v = begin; v < end; ++v) {
+        const Eigen::Vector3d p = tree.centre(v).cast<double>() - tree.origin;
+        EXPECT_LE(std::abs(p.x() - w.cx[j]), w.ex[j]) << "voxel " << v;
+        EXPECT_LE(std::abs(p.y() - w.cy[j]), w.ey[j]) << "voxel " << v;
+        EXPECT_LE(std::abs(p.z() - w.cz[j]), w.ez[j]) << "voxel " << v;
+      }
+    }
+  }
+  for (std::size_t n = 0; n < tree.nodes.size(); ++n) EXPECT_EQ(seen[n], tree.nodes[n].right < 0 ? 1 : 0) << "node " << n;
 }
 
 TEST(VoxelTree, CapsulesGetBruteForcesWitnessesOnRandomClouds) {
@@ -139,6 +194,7 @@ TEST(VoxelTree, TiesOnAGridGoToTheFirstVoxelOfTheIndexOrder) {
   const OccupancyMap map = mapOf(points);
   VoxelTree tree;
   tree.build(map);
+  const VoxelTree binary = binaryTree(map);
   VoxelIndex index;
   index.build(map);
   int trials = 0;
@@ -147,14 +203,16 @@ TEST(VoxelTree, TiesOnAGridGoToTheFirstVoxelOfTheIndexOrder) {
       // Between two rows of voxel centres, parallel to the grid: two voxels at each distance.
       const Vector3d a(-0.2, y, z), b(0.2, y, z);
       for (const int sections : {1, 3, 4}) {
-        SectionWitness t[16], i[16], f[16];
+        SectionWitness t[16], i[16], f[16], w[16];
         int visited = 0;
         const int nt = querySections(tree, a, b, 0.01, Isometry3d::Identity(), 0.4, sections, 0.0, t, visited);
+        const int nw = querySections(binary, a, b, 0.01, Isometry3d::Identity(), 0.4, sections, 0.0, w, visited);
         const int ni = querySections(index, a, b, 0.01, Isometry3d::Identity(), 0.4, sections, 0.0, i, visited);
         const int nf = bruteForce(map, a, b, Isometry3d::Identity(), 0.4, sections, 0.0,
                                   CapsuleMeasure(a, b - a, 0.01, 0.01), f);
         expectSame(t, nt, f, nf, 0.0, "grid tie");
         expectSame(t, nt, i, ni, 0.0, "grid tie (index)");
+        expectSame(w, nw, f, nf, 0.0, "grid tie (binary walk)");
         ++trials;
       }
     }
@@ -205,6 +263,7 @@ TEST(VoxelTree, ConvexHullsGetBruteForcesWitnesses) {
   const OccupancyMap map = randomMap(rng, 3000);
   VoxelTree tree;
   tree.build(map);
+  const VoxelTree binary = binaryTree(map);
   VoxelIndex index;
   index.build(map);
   std::uniform_real_distribution<double> u(-0.5, 0.5);
@@ -223,14 +282,17 @@ TEST(VoxelTree, ConvexHullsGetBruteForcesWitnesses) {
     const double radius = half_sides.head<2>().norm() + 1e-9;
     const Isometry3d X = trial % 2 ? randomPose(rng) : Isometry3d::Identity();
     for (const int sections : {1, 3}) {
-      SectionWitness t[16], i[16], f[16];
+      SectionWitness t[16], i[16], f[16], w[16];
       int visited = 0;
       const int nt = querySectionsHull(tree, hull, X_link, a, b, radius, X, 0.4, sections, 0.04, t, visited);
+      const int nw = querySectionsHull(binary, hull, X_link, a, b, radius, X, 0.4, sections, 0.04, w, visited);
       const int ni = querySectionsHull(index, hull, X_link, a, b, radius, X, 0.4, sections, 0.04, i, visited);
       const int nf = bruteForce(map, a, b, X, 0.4, sections, 0.04,
                                 HullMeasure(hull, X_link.inverse() * X, radius, 0.5 * map.resolution()), f);
       ASSERT_EQ(nt, nf) << trial;
       ASSERT_EQ(nt, ni) << trial;
+      ASSERT_EQ(nw, nf) << trial;
+      for (int k = 0; k < nw; ++k) EXPECT_NEAR(w[k].distance, f[k].distance, 1e-9) << trial;
       for (int k = 0; k < nt; ++k) {
         EXPECT_NEAR(t[k].distance, f[k].distance, 1e-9) << trial;
         EXPECT_NEAR(t[k].distance, i[k].distance, 1e-9) << trial;
@@ -262,9 +324,9 @@ TEST(VoxelTree, CapsulesGetBruteForcesWitnessesOnARealCapture) {
   expectCapsulesAsBruteForce(map, rng, 40, 0.4, Vector3d(0.0, 0.0, 1.1), 40);  // the camera frame: the scene ahead
 }
 
-// A large cloud: the tree holds every voxel once, in fewer than 4n / 16 nodes (median splits leave
-// 8 to 16 voxels a leaf), in at most 40 bytes a voxel with the query's scratch, and answers as brute
-// force.
+// A large cloud: the tree holds every voxel once, in fewer than 4n / kLeaf nodes (median splits
+// leave kLeaf / 2 to kLeaf voxels a leaf), in at most 40 bytes a voxel with its eight-child copy and
+// the query's scratch, and answers as brute force.
 TEST(VoxelTree, ALargeCloudKeepsItsMemoryBoundAndItsAnswers) {
   std::mt19937 rng(11);
   std::uniform_real_distribution<float> u(-1.0f, 1.0f);  // a 2 m cube of 2 cm voxels, one in ten occupied
@@ -280,6 +342,7 @@ TEST(VoxelTree, ALargeCloudKeepsItsMemoryBoundAndItsAnswers) {
   const double bytes = static_cast<double>(tree.xs.size() + tree.ys.size() + tree.zs.size()) * sizeof(float) +
                        static_cast<double>(tree.rank.size()) * sizeof(int) +
                        static_cast<double>(tree.nodes.capacity()) * sizeof(VoxelTree::Node) +
+                       static_cast<double>(tree.wide.capacity()) * sizeof(VoxelTree::Wide) +
                        static_cast<double>(tree.heap.size()) * sizeof(VoxelTree::Bound);
   EXPECT_LE(bytes, 40.0 * n);
   std::vector<int> seen(static_cast<std::size_t>(n), 0);
@@ -288,6 +351,7 @@ TEST(VoxelTree, ALargeCloudKeepsItsMemoryBoundAndItsAnswers) {
   for (const VoxelTree::Node& node : tree.nodes) {
     EXPECT_LE(node.end - node.begin, node.right < 0 ? VoxelTree::kLeaf : n);
   }
+  expectWideBoxesHoldTheirVoxels(tree);
   expectCapsulesAsBruteForce(map, rng, 4, 0.5, Vector3d::Zero(), 4);
 }
 
@@ -300,6 +364,9 @@ TEST(VoxelTree, FarFromTheOriginAndOnALineTheAnswersAreBruteForces) {
   for (int i = 0; i < 3000; ++i) far.emplace_back(500.0f + u(rng), -300.0f + u(rng), 200.0f + 0.2f * u(rng));
   for (int i = 0; i < 40; ++i) line.emplace_back(-0.39f + 0.02f * i, 0.01f, 0.01f);
   expectCapsulesAsBruteForce(mapOf(far), rng, 60, 0.5, Vector3d(500.0, -300.0, 200.0), 60);
+  VoxelTree tree;
+  tree.build(mapOf(far));
+  expectWideBoxesHoldTheirVoxels(tree);
   expectCapsulesAsBruteForce(mapOf(line), rng, 60, 0.5, Vector3d::Zero(), 60);
 }
 

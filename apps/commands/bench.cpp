@@ -100,6 +100,7 @@ void runBench(const BenchArgs& args, std::ostream& out) {
   };
   geometry::Proximity cloud = cloudProximity(geometry::CloudQuery::kVoxelTree, geometry::LinkGeometry::kCapsule);
   geometry::Proximity index = cloudProximity(geometry::CloudQuery::kVoxelIndex, geometry::LinkGeometry::kCapsule);
+  geometry::Proximity binary = cloudProximity(geometry::CloudQuery::kVoxelTreeBinary, geometry::LinkGeometry::kCapsule);
   geometry::Proximity convex_tree = cloudProximity(geometry::CloudQuery::kVoxelTree, geometry::LinkGeometry::kConvex);
   geometry::Proximity convex_index = cloudProximity(geometry::CloudQuery::kVoxelIndex, geometry::LinkGeometry::kConvex);
   geometry::Proximity fcl = cloudProximity(geometry::CloudQuery::kFclOctree, geometry::LinkGeometry::kCapsule);
@@ -140,6 +141,7 @@ void runBench(const BenchArgs& args, std::ostream& out) {
   }
   for (auto [name, proximity] : {std::pair<const char*, geometry::Proximity*>{"proximity: 10k voxels, voxel tree", &cloud},
                                  {"proximity: 10k voxels, voxel index", &index},
+                                 {"proximity: 10k voxels, voxel tree (binary walk)", &binary},
                                  {"proximity: 10k voxels, convex, voxel tree", &convex_tree},
                                  {"proximity: 10k voxels, convex, voxel index", &convex_index}}) {
     measure(name, [&, proximity = proximity] {
@@ -206,6 +208,7 @@ void runBench(const BenchArgs& args, std::ostream& out) {
   const double kdl_wdls = ns["KDL ChainIkSolverVel_wdls (unconstrained)"];
   const double fast = ns["proximity: 10k voxels, voxel tree"], reference = ns["proximity: 10k voxels, FCL octree"];
   const double index_ns = ns["proximity: 10k voxels, voxel index"];
+  const double binary_ns = ns["proximity: 10k voxels, voxel tree (binary walk)"];
   if (args.json) {
     nlohmann::json j;
     j["robot"] = "irk7";
@@ -216,7 +219,8 @@ void runBench(const BenchArgs& args, std::ostream& out) {
     j["ratios"] = {{"step_8_primitives / kdl_pinv", step8 / kdl_pinv},
                    {"step_8_primitives / kdl_wdls", step8 / kdl_wdls},
                    {"voxel_tree / fcl_octree", fast / reference},
-                   {"voxel_tree / voxel_index", fast / index_ns}};
+                   {"voxel_tree / voxel_index", fast / index_ns},
+                   {"voxel_tree / binary_walk", fast / binary_ns}};
     out << j.dump(2) << "\n";
     return;
   }
@@ -230,7 +234,7 @@ void runBench(const BenchArgs& args, std::ostream& out) {
   out << "  controller step / KDL pinv: " << fixed(step8 / kdl_pinv, 2) << "   / KDL wdls: "
       << fixed(step8 / kdl_wdls, 2) << "\n";
   out << "  voxel tree / FCL octree:    " << fixed(fast / reference, 4) << "   / voxel index: " << fixed(fast / index_ns, 2)
-      << "\n";
+      << "   / binary walk: " << fixed(fast / binary_ns, 2) << "\n";
 }
 
 }  // namespace irk::apps

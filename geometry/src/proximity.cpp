@@ -238,6 +238,11 @@ struct Proximity::Impl {
     }
   }
 
+  // Whether clouds go through the voxel tree (either walk).
+  bool treeQuery() const {
+    return options.cloud_query == CloudQuery::kVoxelTree || options.cloud_query == CloudQuery::kVoxelTreeBinary;
+  }
+
   void buildObstacle(int k) {
     const Obstacle& o = obstacles[k];
     double& bound = bounds[k];
@@ -262,7 +267,10 @@ struct Proximity::Impl {
         bound = kInf;
         resolutions[k] = o.cloud->resolution();
         if (options.cloud_query == CloudQuery::kVoxelIndex) indices[k].build(*o.cloud);
-        if (options.cloud_query == CloudQuery::kVoxelTree) trees[k].build(*o.cloud);
+        if (treeQuery()) {
+          trees[k].walk = options.cloud_query == CloudQuery::kVoxelTreeBinary ? VoxelTree::Walk::kBinary : VoxelTree::Walk::kWide;
+          trees[k].build(*o.cloud);
+        }
         break;
     }
     fcl_shapes[k] = obstacleGeometry(o);
@@ -399,7 +407,7 @@ struct Proximity::Impl {
     const int sections = options.cloud_sections;
     const double thinning = options.cloud_thinning >= 0 ? options.cloud_thinning : 2.0 * resolutions[k];
     int& visited = stats.voxels_visited;
-    if (options.cloud_query == CloudQuery::kVoxelTree) {
+    if (treeQuery()) {
       return hulls.empty() ? querySections(trees[k], c.a, c.b, c.radius, state.X, reach, sections, thinning, found, visited)
                            : querySectionsHull(trees[k], hulls[i], link_poses[i], c.a, c.b, c.radius, state.X, reach,
                                                sections, thinning, found, visited);

@@ -337,7 +337,8 @@ void bindGeometry(py::module_& m) {
   py::enum_<CloudQuery>(m, "CloudQuery")
       .value("VOXEL_INDEX", CloudQuery::kVoxelIndex)
       .value("FCL_OCTREE", CloudQuery::kFclOctree)
-      .value("VOXEL_TREE", CloudQuery::kVoxelTree);
+      .value("VOXEL_TREE", CloudQuery::kVoxelTree)
+      .value("VOXEL_TREE_BINARY", CloudQuery::kVoxelTreeBinary);
 
   optionsClass<ProximityOptions>(m, "ProximityOptions",
                                  "How the distance queries are made (default: one capsule per link, self-collision "

@@ -21,7 +21,8 @@ namespace irk::geometry {
 enum class CloudQuery {
   kVoxelIndex,  ///< Blocks → cells → voxel centres, nearest first (the voxel tree's witnesses, slower).
   kFclOctree,   ///< FCL's capsule vs fcl::OcTree distance (the reference; slow).
-  kVoxelTree,   ///< A bounding-sphere tree over the voxel centres, exact capsule and hull distances (fast path).
+  kVoxelTree,   ///< A bounding-box tree over the voxel centres, eight children a node, exact capsule and hull distances (fast path).
+  kVoxelTreeBinary,  ///< The same tree walked two children a node (the walk before; the same witnesses, slower).
 };
 
 /// What stands for a link in the queries.
