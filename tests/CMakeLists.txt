@@ -80,7 +80,8 @@ foreach(probe probe_test probe_misc_test probe_signal_test probe_mesh_test probe
               probe_solid_test
               probe_camera_test
               probe_shapes_test
-              probe_plant_test)
+              probe_plant_test
+              probe_cloudspeed_test)
   irk_add_test(${probe} irk_commands)
   target_compile_definitions(${probe} PRIVATE IRK_CLI_PATH="$<TARGET_FILE:irk_cli>")
   add_dependencies(${probe} irk_cli)

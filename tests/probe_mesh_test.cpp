@@ -121,21 +121,17 @@ TEST(ProbeMesh, AFlatLinkMeshRunsWithEveryShapeAndMeasuresTheRightClearance) {
   }
 }
 
-// `mesh` against FCL's octree of a cloud costs milliseconds a query; at dt = 10 µs the run cannot
-// keep the rate, and the warning says so before the run with the measured cost.
+// `mesh` against a mesh obstacle of 20 000 triangles goes through FCL's BVH distance, tens of
+// microseconds a query or more; at dt = 10 µs the run cannot keep the rate, and the warning says so
+// before the run with the measured cost. (`mesh` against a cloud is refused outright:
+// probe_cloudspeed_test.cpp.)
 TEST(ProbeMesh, ASceneSlowerThanTheControlRateIsSaidBeforeTheRun) {
   Sandbox box;
   both(mesh("robot/plate.obj", kPlate), link4Collision("<mesh filename=\"plate.obj\"/>"))(box);
-  std::ostringstream cloud;  // 2 000 voxels beyond the arm's reach
-  for (int i = 0; i < 20; ++i) {
-    for (int j = 0; j < 20; ++j) {
-      for (int k = 0; k < 5; ++k) cloud << 3.5 + 0.02 * i << " " << -0.2 + 0.02 * j << " " << 0.02 * k << "\n";
-    }
-  }
-  box.write("wall.xyz", cloud.str());
+  test::writeBumpyEllipsoidStl(box.path("wall.stl"), 100);
   std::string text = edited("dt: 0.001", "dt: 0.00001", withShape("mesh"));
   text = edited("duration: 0.05", "duration: 0.001", text);
-  text = edited(kDisc, kDisc + "  - {name: wall, shape: point_cloud, file: wall.xyz, resolution: 0.02}\n", text);
+  text = edited(kDisc, kDisc + "  - {name: wall, shape: mesh, file: wall.stl, pose: {position: [1.5, 0.8, 0]}}\n", text);
   box.write("s.yaml", text);
   const auto r = irkIn(box, {"run", "@s.yaml", "-o", "@out"});
   ASSERT_EQ(r.exit_code, 0) << r.err;

@@ -155,6 +155,30 @@ struct Proximity::Impl {
       checkFclSupports(k);
     }
     buildSelfPairs();
+    refuseMeshesAgainstClouds();
+  }
+
+  // `mesh` measures a cloud through FCL's octree, hundreds of milliseconds a query on thousands of
+  // voxels (a run of seconds would take hours): refused before any run, with the cost of one query
+  // at the neutral configuration measured here (none when the clouds are still empty).
+  void refuseMeshesAgainstClouds() {
+    if (link_meshes.empty() || !hulls.empty()) return;  // kExactMeshes only
+    const auto cloud = std::find_if(obstacles.begin(), obstacles.end(),
+                                    [](const Obstacle& o) { return o.shape == ObstacleShape::kPointCloud; });
+    if (cloud == obstacles.end()) return;
+    std::string cost = "not measured: its map is empty";
+    if (cloud->cloud->numOccupied() > 0) {
+      KinematicsData data(model);
+      forwardKinematics(model, data, model.neutralConfiguration());
+      std::vector<Witness> out;
+      const auto start = std::chrono::steady_clock::now();
+      compute(data, 0.0, out);
+      const double ms = 1e3 * std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      cost = "one proximity query took " + formatNumber(std::round(10.0 * ms) / 10.0) + " ms at the neutral configuration";
+    }
+    throw InputError("link_geometry mesh against the point cloud obstacle '" + cloud->name + "' (" +
+                     std::to_string(cloud->cloud->numOccupied()) + " voxels): FCL's octree distance to the link meshes (" +
+                     cost + ") is far beyond a control cycle; use convex_parts, convex, capsules or capsule with clouds");
   }
 
   // The link of capsule i, when its collision elements have a surface to measure (hasSurface) or

@@ -193,10 +193,22 @@ def test_a_scene_slower_than_the_control_rate_warns_in_python(project):
     s = irk.Scenario.load(project / "data/scenarios/irk7_shelf.yaml")
     assert not any("one proximity query takes" in w for w in s.warnings)
     s.override(methods="irk", duration=0.001)
-    s.run()  # the shelf's cloud by the voxel index at dt 1 ms: no warning
-    s.proximity.link_geometry = irk.LinkGeometry.EXACT_MESHES  # the cloud through FCL's octree
+    s.run()  # the shelf's cloud by the voxel tree at dt 1 ms: no warning
+    s = irk.Scenario.load(project / "data/scenarios/irk7_boxes.yaml")
+    s.override(methods="irk", duration=0.001)
+    s.proximity.link_geometry = irk.LinkGeometry.EXACT_MESHES  # the vendor meshes against the boxes through FCL
     c = s.controller
     c.dt = 1e-5
     s.controller = c
     with pytest.warns(RuntimeWarning, match=r"robot.link_geometry mesh with these obstacles: one proximity query takes .* ms at robot.initial_q, more than the control step \(controller.dt 0.01 ms\)"):
+        s.run()
+
+
+def test_mesh_against_a_cloud_is_refused_before_the_run_in_python(project):
+    """`mesh` measures clouds through FCL's octree (hundreds of ms a query): the Python run refuses
+    it as irk run does, with the measured cost, before anything runs."""
+    s = irk.Scenario.load(project / "data/scenarios/irk7_shelf.yaml")
+    s.override(methods="irk", duration=0.001)
+    s.proximity.link_geometry = irk.LinkGeometry.EXACT_MESHES
+    with pytest.raises(irk.InputError, match=r"link_geometry mesh against the point cloud obstacle 'shelf' \(\d+ voxels\): .*one proximity query took .* ms"):
         s.run()
