@@ -36,7 +36,7 @@ std::string withMesh(const std::string& obstacles) {
 
 std::vector<Refused> cloudProbes() {
   const std::vector<std::string> culprit = {"link_geometry mesh", "point cloud obstacle 'wall' (",
-                                            "one proximity query took ", " ms at the neutral configuration",
+                                            "hundreds of ms a query on thousands (here one proximity query took ", " ms at the neutral configuration)",
                                             "use convex_parts, convex, capsules or capsule"};
   std::vector<Refused> p;
   p.push_back({"mesh against a cloud beside the arm", {"run", "@s.yaml", "-o", "@out"}, culprit,

@@ -273,6 +273,11 @@ void expectWitnessesOfEveryShape(const RobotModel& model, const Vector3d& centre
     for (const Target& target : {sphereTarget(X), boxTarget(X), cylinderTarget(X), capsuleTarget(X), meshTarget(X),
                                  cloudTarget(X, kind == LinkGeometry::kExactMeshes || cloud_query == CloudQuery::kFclOctree)}) {
       const std::string what = std::string(to_string(kind)) + " x " + target.obstacle.name + ", trial " + std::to_string(trial);
+      if (kind == LinkGeometry::kExactMeshes && target.obstacle.shape == ObstacleShape::kPointCloud) {
+        // FCL's octree against link meshes: hundreds of ms a query, refused before any run.
+        EXPECT_THROW(Proximity refused(model, {target.obstacle}, options), InputError) << what;
+        continue;
+      }
       Proximity proximity(model, {target.obstacle}, options);
       std::vector<Witness> ws;
       proximity.compute(data, 0.0, ws);
@@ -313,7 +318,10 @@ void expectWitnessesOfEveryShape(const RobotModel& model, const Vector3d& centre
       ++checked[target.obstacle.name];
     }
   }
-  for (const char* name : {"sphere", "box", "cylinder", "capsule", "mesh", "cloud"}) EXPECT_GE(checked[name], 5) << name;
+  for (const char* name : {"sphere", "box", "cylinder", "capsule", "mesh", "cloud"}) {
+    if (kind == LinkGeometry::kExactMeshes && std::string(name) == "cloud") continue;  // refused (above)
+    EXPECT_GE(checked[name], 5) << name;
+  }
 }
 
 class WitnessOfEveryPair : public ::testing::TestWithParam<LinkGeometry> {};

@@ -159,8 +159,9 @@ struct Proximity::Impl {
   }
 
   // `mesh` measures a cloud through FCL's octree, hundreds of milliseconds a query on thousands of
-  // voxels (a run of seconds would take hours): refused before any run, with the cost of one query
-  // at the neutral configuration measured here (none when the clouds are still empty).
+  // voxels (a run of seconds would take hours, and a camera's map grows): refused before any run,
+  // whatever the cloud, with the cost of one query at the neutral configuration measured here (none
+  // when the first cloud is still empty).
   void refuseMeshesAgainstClouds() {
     if (link_meshes.empty() || !hulls.empty()) return;  // kExactMeshes only
     const auto cloud = std::find_if(obstacles.begin(), obstacles.end(),
@@ -177,8 +178,9 @@ struct Proximity::Impl {
       cost = "one proximity query took " + formatNumber(std::round(10.0 * ms) / 10.0) + " ms at the neutral configuration";
     }
     throw InputError("link_geometry mesh against the point cloud obstacle '" + cloud->name + "' (" +
-                     std::to_string(cloud->cloud->numOccupied()) + " voxels): FCL's octree distance to the link meshes (" +
-                     cost + ") is far beyond a control cycle; use convex_parts, convex, capsules or capsule with clouds");
+                     std::to_string(cloud->cloud->numOccupied()) +
+                     " voxels): FCL's octree distance to the link meshes grows with the voxels, hundreds of ms a query "
+                     "on thousands (here " + cost + "); use convex_parts, convex, capsules or capsule with clouds");
   }
 
   // The link of capsule i, when its collision elements have a surface to measure (hasSurface) or
