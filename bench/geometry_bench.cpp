@@ -217,12 +217,7 @@ std::shared_ptr<OccupancyMap> rebuildMap(std::int64_t arg) {
     return static_cast<float>(state >> 8) / static_cast<float>(1u << 24) * 2.0f - 1.0f;
   };
   for (int i = 0; i < 110000; ++i) cloud.points.emplace_back(next(), next(), next());
-  OccupancyMapOptions o;
-  o.resolution = 0.02;
-  o.mode = InsertMode::kOccupiedOnly;
-  auto map = std::make_shared<OccupancyMap>(o);
-  map->insert(cloud);
-  return map;
+  return irk::reference::occupiedMap(cloud, 0.02);
 }
 void BM_Rebuild(benchmark::State& state) {
   const auto map = rebuildMap(state.range(0));

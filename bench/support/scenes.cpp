@@ -35,8 +35,12 @@ std::shared_ptr<geometry::OccupancyMap> benchCloud(float table_z) {
     for (int j = 0; j < 70; ++j) cloud.points.emplace_back(-0.9f, -0.69f + 0.02f * i, 0.11f + 0.02f * j);
   for (int i = 0; i < 70; ++i)
     for (int j = 0; j < 73; ++j) cloud.points.emplace_back(-0.87f + 0.02f * j, -0.69f + 0.02f * i, table_z);
+  return occupiedMap(cloud, 0.02);
+}
+
+std::shared_ptr<geometry::OccupancyMap> occupiedMap(const geometry::PointCloud& cloud, double resolution) {
   geometry::OccupancyMapOptions o;
-  o.resolution = 0.02;
+  o.resolution = resolution;
   o.mode = geometry::InsertMode::kOccupiedOnly;
   auto map = std::make_shared<geometry::OccupancyMap>(o);
   map->insert(cloud);

@@ -19,5 +19,7 @@ std::vector<geometry::Obstacle> benchPrimitives();
 
 /// A 10k-voxel cloud at 2 cm: a wall, and a table top at height `table_z`.
 std::shared_ptr<geometry::OccupancyMap> benchCloud(float table_z);
+/// The occupied-only map of `cloud` at `resolution` (m).
+std::shared_ptr<geometry::OccupancyMap> occupiedMap(const geometry::PointCloud& cloud, double resolution);
 
 }  // namespace irk::reference
