@@ -1,7 +1,6 @@
 #include "irk/geometry/proximity.hpp"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <limits>
 
@@ -11,6 +10,7 @@
 #include "irk/geometry/self_pairs.hpp"
 #include "hull_distance.hpp"
 #include "part_proximity.hpp"
+#include "proximity_cost.hpp"
 #include "voxel_index.hpp"
 #include "voxel_tree.hpp"
 #include "witness_ids.hpp"
@@ -155,32 +155,6 @@ struct Proximity::Impl {
       checkFclSupports(k);
     }
     buildSelfPairs();
-    refuseMeshesAgainstClouds();
-  }
-
-  // `mesh` measures a cloud through FCL's octree, hundreds of milliseconds a query on thousands of
-  // voxels (a run of seconds would take hours, and a camera's map grows): refused before any run,
-  // whatever the cloud, with the cost of one query at the neutral configuration measured here (none
-  // when the first cloud is still empty).
-  void refuseMeshesAgainstClouds() {
-    if (link_meshes.empty() || !hulls.empty()) return;  // kExactMeshes only
-    const auto cloud = std::find_if(obstacles.begin(), obstacles.end(),
-                                    [](const Obstacle& o) { return o.shape == ObstacleShape::kPointCloud; });
-    if (cloud == obstacles.end()) return;
-    std::string cost = "not measured: its map is empty";
-    if (cloud->cloud->numOccupied() > 0) {
-      KinematicsData data(model);
-      forwardKinematics(model, data, model.neutralConfiguration());
-      std::vector<Witness> out;
-      const auto start = std::chrono::steady_clock::now();
-      compute(data, 0.0, out);
-      const double ms = 1e3 * std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-      cost = "one proximity query took " + formatNumber(std::round(10.0 * ms) / 10.0) + " ms at the neutral configuration";
-    }
-    throw InputError("link_geometry mesh against the point cloud obstacle '" + cloud->name + "' (" +
-                     std::to_string(cloud->cloud->numOccupied()) +
-                     " voxels): FCL's octree distance to the link meshes grows with the voxels, hundreds of ms a query "
-                     "on thousands (here " + cost + "); use convex_parts, convex, capsules or capsule with clouds");
   }
 
   // The link of capsule i, when its collision elements have a surface to measure (hasSurface) or
@@ -597,7 +571,9 @@ struct Proximity::Impl {
 };
 
 Proximity::Proximity(const RobotModel& model, std::vector<Obstacle> obstacles, const ProximityOptions& options)
-    : impl_(new Impl(model, std::move(obstacles), options)) {}
+    : impl_(new Impl(model, std::move(obstacles), options)) {
+  refuseMeshesAgainstClouds(*this, model, options.link_geometry);
+}
 Proximity::~Proximity() = default;
 Proximity::Proximity(Proximity&&) noexcept = default;
 
@@ -624,20 +600,5 @@ const std::vector<std::pair<std::string, std::string>>& Proximity::disabledPairs
   return impl_->options.disabled_pairs;
 }
 const ProximityStats& Proximity::stats() const { return impl_->stats; }
-
-double queryCost(Proximity& proximity, const KinematicsData& data) {
-  using Clock = std::chrono::steady_clock;
-  std::vector<Witness> out;
-  double least = kInf, total = 0.0;
-  for (int k = 0; k < 5 && total < 1.0; ++k) {
-    out.clear();
-    const Clock::time_point start = Clock::now();
-    proximity.compute(data, 0.0, out);
-    const double s = std::chrono::duration<double>(Clock::now() - start).count();
-    least = std::min(least, s);
-    total += s;
-  }
-  return least;
-}
 
 }  // namespace irk::geometry
