@@ -45,6 +45,10 @@ std::vector<Refused> cloudProbes() {
                both(scenario(withMesh(kWall)), wall(3.5))});
   p.push_back({"mesh against a sphere and a cloud", {"run", "@s.yaml", "-o", "@out"}, culprit,
                both(scenario(withMesh(kDisc + kWall)), wall(1.0))});
+  // A replay's map starts empty: refused all the same (the camera's frames fill it), unmeasured.
+  p.push_back({"mesh against a replayed camera", {"replay", "@s.yaml", "--clouds", "@clouds", "-o", "@out"},
+               {"link_geometry mesh", "point cloud obstacle 'replay' (0 voxels)", "not measured: its map is empty"},
+               scenario(withMesh(kDisc))});
   return p;
 }
 
