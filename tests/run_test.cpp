@@ -171,7 +171,8 @@ TEST(BenchCommand, JsonHasEveryStageAndThePeers) {
   const nlohmann::json j = nlohmann::json::parse(r.out);
   for (const char* key : {"kinematics: FK + tip Jacobian", "OTMM (6x7)", "QP: hard rung, 8 primitives (warm start)",
                           "proximity: 8 primitives", "proximity: 10k voxels, voxel index",
-                          "proximity: 10k voxels, voxel tree", "proximity: 10k voxels, convex, voxel tree",
+                          "proximity: 10k voxels, voxel tree", "proximity: 10k voxels, voxel tree (binary walk)",
+                          "proximity: 10k voxels, convex, voxel tree",
                           "proximity: 10k voxels, FCL octree", "controller step, 8 primitives",
                           "full cycle (proximity + step), 10k voxels", "KDL ChainIkSolverVel_pinv (unconstrained)",
                           "KDL ChainIkSolverVel_wdls (unconstrained)"}) {
