@@ -1,7 +1,6 @@
 #include "irk/geometry/proximity.hpp"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <limits>
 
@@ -11,6 +10,7 @@
 #include "irk/geometry/self_pairs.hpp"
 #include "hull_distance.hpp"
 #include "part_proximity.hpp"
+#include "proximity_cost.hpp"
 #include "voxel_index.hpp"
 #include "voxel_tree.hpp"
 #include "witness_ids.hpp"
@@ -250,6 +250,11 @@ struct Proximity::Impl {
     }
   }
 
+  // Whether clouds go through the voxel tree (either walk).
+  bool treeQuery() const {
+    return options.cloud_query == CloudQuery::kVoxelTree || options.cloud_query == CloudQuery::kVoxelTreeBinary;
+  }
+
   void buildObstacle(int k) {
     const Obstacle& o = obstacles[k];
     double& bound = bounds[k];
@@ -274,7 +279,10 @@ struct Proximity::Impl {
         bound = kInf;
         resolutions[k] = o.cloud->resolution();
         if (options.cloud_query == CloudQuery::kVoxelIndex) indices[k].build(*o.cloud);
-        if (options.cloud_query == CloudQuery::kVoxelTree) trees[k].build(*o.cloud);
+        if (treeQuery()) {
+          trees[k].walk = options.cloud_query == CloudQuery::kVoxelTreeBinary ? VoxelTree::Walk::kBinary : VoxelTree::Walk::kWide;
+          trees[k].build(*o.cloud);
+        }
         break;
     }
     fcl_shapes[k] = obstacleGeometry(o);
@@ -411,7 +419,7 @@ struct Proximity::Impl {
     const int sections = options.cloud_sections;
     const double thinning = options.cloud_thinning >= 0 ? options.cloud_thinning : 2.0 * resolutions[k];
     int& visited = stats.voxels_visited;
-    if (options.cloud_query == CloudQuery::kVoxelTree) {
+    if (treeQuery()) {
       return hulls.empty() ? querySections(trees[k], c.a, c.b, c.radius, state.X, reach, sections, thinning, found, visited)
                            : querySectionsHull(trees[k], hulls[i], link_poses[i], c.a, c.b, c.radius, state.X, reach,
                                                sections, thinning, found, visited);
@@ -575,7 +583,9 @@ struct Proximity::Impl {
 };
 
 Proximity::Proximity(const RobotModel& model, std::vector<Obstacle> obstacles, const ProximityOptions& options)
-    : impl_(new Impl(model, std::move(obstacles), options)) {}
+    : impl_(new Impl(model, std::move(obstacles), options)) {
+  refuseMeshesAgainstClouds(*this, model, options.link_geometry);
+}
 Proximity::~Proximity() = default;
 Proximity::Proximity(Proximity&&) noexcept = default;
 
@@ -602,20 +612,5 @@ const std::vector<std::pair<std::string, std::string>>& Proximity::disabledPairs
   return impl_->options.disabled_pairs;
 }
 const ProximityStats& Proximity::stats() const { return impl_->stats; }
-
-double queryCost(Proximity& proximity, const KinematicsData& data) {
-  using Clock = std::chrono::steady_clock;
-  std::vector<Witness> out;
-  double least = kInf, total = 0.0;
-  for (int k = 0; k < 5 && total < 1.0; ++k) {
-    out.clear();
-    const Clock::time_point start = Clock::now();
-    proximity.compute(data, 0.0, out);
-    const double s = std::chrono::duration<double>(Clock::now() - start).count();
-    least = std::min(least, s);
-    total += s;
-  }
-  return least;
-}
 
 }  // namespace irk::geometry
