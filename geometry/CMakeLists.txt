@@ -24,6 +24,7 @@ add_library(irk_geometry SHARED
   src/mesh_grid.cpp
   src/convex_parts.cpp
   src/part_proximity.cpp
+  src/support_gjk.cpp
   src/fcl_bridge.cpp
   src/srdf.cpp
   src/self_pairs.cpp

@@ -1,7 +1,8 @@
 // The convex_parts link shape in the queries: primitive elements measured as themselves (exact),
-// one row a part whose normal turns continuously as a ball sweeps along a bent link (no row jumps
-// from part to part), and self pairs measured on the run's shape (two end-to-end cylinders 3 cm
-// apart read 3 cm, not the capsules' overlap).
+// one row a part whose normal turns continuously as a ball or a box sweeps along a bent link (no
+// row jumps from part to part), the parts' GJK against brute force, clouds part by part on the
+// voxel tree as on the index, and self pairs measured on the run's shape (two end-to-end cylinders
+// 3 cm apart read 3 cm, not the capsules' overlap).
 
 #include <gtest/gtest.h>
 
@@ -14,8 +15,11 @@
 
 #include <unistd.h>
 
+#include "irk/geometry/convex_parts.hpp"
+#include "irk/geometry/occupancy_map.hpp"
 #include "irk/geometry/proximity.hpp"
 #include "support/test_meshes.hpp"
+#include "support_gjk.hpp"
 
 namespace irk::geometry {
 namespace {
@@ -106,6 +110,7 @@ TEST(ConvexPartsProximity, PrimitiveElementsAreTheirOwnPartsMeasuredExactly) {
 std::string bentTubeObj() {
   const Mesh m = test::bentTube(32);
   std::ostringstream obj;
+  obj.precision(17);  // the mesh to the bit (the brute forces measure it)
   for (const Vector3d& v : m.vertices) obj << "v " << v.x() << " " << v.y() << " " << v.z() << "\n";
   for (const Eigen::Vector3i& t : m.triangles) obj << "f " << t.x() + 1 << " " << t.y() + 1 << " " << t.z() + 1 << "\n";
   return obj.str();
@@ -162,6 +167,195 @@ TEST(ConvexPartsProximity, ABallSweepingAlongABentLinkSeesEachRowsNormalTurnCont
     EXPECT_GE(ids.size(), 3u) << "the sweep passes several parts";
   }
   fs::remove_all(dir);
+}
+
+// Brute force over a core's surface: points of a box's faces or a cylinder's mantle and caps on a
+// fine grid.
+std::vector<Vector3d> surfaceSamples(const detail::SupportShape& s, int n) {
+  std::vector<Vector3d> out;
+  using Kind = detail::SupportShape::Kind;
+  for (int i = 0; i <= n; ++i) {
+    for (int j = 0; j <= n; ++j) {
+      const double u = -1.0 + 2.0 * i / n, v = -1.0 + 2.0 * j / n;
+      if (s.kind == Kind::kBox) {
+        for (int axis = 0; axis < 3; ++axis) {
+          for (const double side : {-1.0, 1.0}) {
+            Vector3d p;
+            p[axis] = side;
+            p[(axis + 1) % 3] = u;
+            p[(axis + 2) % 3] = v;
+            out.push_back(s.X * Vector3d(p.cwiseProduct(s.half)));
+          }
+        }
+      } else if (s.kind == Kind::kCylinder) {
+        const double a = M_PI * u, r = s.half.x(), h = s.half.y();
+        out.push_back(s.X * Vector3d(r * std::cos(a), r * std::sin(a), h * v));
+        for (const double side : {-1.0, 1.0}) out.push_back(s.X * Vector3d(r * 0.5 * (v + 1) * std::cos(a), r * 0.5 * (v + 1) * std::sin(a), side * h));
+      }
+    }
+  }
+  return out;
+}
+
+// The distance from p to a box or a cylinder (0 inside): closed forms.
+double toSolid(const detail::SupportShape& s, const Vector3d& p) {
+  const Vector3d q = s.X.inverse() * p;
+  if (s.kind == detail::SupportShape::Kind::kBox) return (q.cwiseAbs() - s.half).cwiseMax(0.0).norm();
+  return std::hypot(std::max(std::hypot(q.x(), q.y()) - s.half.x(), 0.0), std::max(std::abs(q.z()) - s.half.y(), 0.0));
+}
+
+TEST(ConvexPartsGjk, CoresApartMatchTheBruteForceWithWitnessesOnBothSurfaces) {
+  // Boxes and cylinders turned at random against each other: the distance is the brute force's
+  // (one's surface on a grid against the other's closed form: within the grid's spacing, and never
+  // more), the witnesses lie on the two surfaces that
+  // distance apart, and the answer does not depend on the warm start.
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  using Kind = detail::SupportShape::Kind;
+  auto shape = [&](Kind kind) {
+    detail::SupportShape s;
+    s.kind = kind;
+    s.X = Eigen::Translation3d(0.3 * U(rng), 0.3 * U(rng), 0.3 * U(rng)) *
+          Eigen::AngleAxisd(M_PI * U(rng), Vector3d(U(rng), U(rng), U(rng)).normalized());
+    s.half = kind == Kind::kBox ? Vector3d(0.06 + 0.05 * U(rng), 0.06 + 0.05 * U(rng), 0.06 + 0.05 * U(rng))
+                                : Vector3d(0.05 + 0.03 * U(rng), 0.08 + 0.05 * U(rng), 0.0);
+    return s;
+  };
+  int apart = 0;
+  for (int trial = 0; trial < 200; ++trial) {
+    const detail::SupportShape a = shape(trial % 2 ? Kind::kBox : Kind::kCylinder), b = shape(trial % 3 ? Kind::kCylinder : Kind::kBox);
+    detail::CoreDistance d, warm;
+    if (!detail::coreDistance(a, b, Vector3d::Zero(), d)) continue;
+    ++apart;
+    const int n = 80;
+    double brute = 1e9;
+    for (const Vector3d& p : surfaceSamples(a, n)) brute = std::min(brute, toSolid(b, p));
+    const double spacing = 2.0 * 0.2 * M_PI / n;  // the grid's spacing on the largest of these shapes
+    EXPECT_LE(d.distance, brute + 1e-9) << trial;
+    EXPECT_GE(d.distance, brute - 2.0 * spacing) << trial;
+    EXPECT_NEAR((d.on_a - d.on_b).norm(), d.distance, 1e-12) << trial;
+    // On the surfaces: the support along the normal reaches the witness (it is extreme along it).
+    const Vector3d n_ab = (d.on_a - d.on_b) / d.distance;
+    EXPECT_NEAR(n_ab.dot(d.on_b), n_ab.dot(b.support(n_ab)), 1e-8) << trial;
+    EXPECT_NEAR(n_ab.dot(d.on_a), n_ab.dot(a.support(-n_ab)), 1e-8) << trial;
+    ASSERT_TRUE(detail::coreDistance(a, b, Vector3d(U(rng), U(rng), U(rng)), warm)) << trial;
+    EXPECT_NEAR(warm.distance, d.distance, 1e-8) << trial;
+  }
+  EXPECT_GE(apart, 50);
+}
+
+TEST(ConvexPartsProximity, ABoxPassingABentLinkSeesEachRowsNormalTurnContinuouslyWithinTheTolerance) {
+  // GJK on the tube's parts against a box: each row (part) moves continuously, the nearest row lies
+  // within the tolerance of the mesh's own distance (brute force over its triangles, which the
+  // parts contain), and the witnesses lie on the box and that distance apart.
+  const fs::path dir = fs::temp_directory_path() / ("irk_parts_box_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  std::ofstream(dir / "tube.obj") << bentTubeObj();
+  const RobotModel model = RobotModel::fromUrdfString(R"(<robot name="t"><link name="base"/>
+      <joint name="j" type="revolute"><parent link="base"/><child link="bar"/><axis xyz="0 0 1"/>
+        <limit lower="-3" upper="3" velocity="1" effort="1"/></joint>
+      <link name="bar"><collision><geometry><mesh filename=")" + (dir / "tube.obj").string() +
+                                                      R"("/></geometry></collision></link></robot>)");
+  const Mesh tube = test::bentTube(32);
+  ProximityOptions options;
+  options.link_geometry = LinkGeometry::kConvexParts;
+  options.self_collision = false;
+  options.query_distance = 0.5;
+  const Vector3d half(0.02, 0.05, 0.04);
+  Eigen::Isometry3d X_box = at(Vector3d(0.26, 0.0, 0.01));
+  X_box.linear() = Eigen::AngleAxisd(0.3, Vector3d(1, 1, 0).normalized()).toRotationMatrix();
+  Proximity proximity(model, {Obstacle::box("b", 2.0 * half, Motion::fixed(X_box))}, options);
+  KinematicsData data(model);
+  const double step = 0.002;
+  std::map<std::int64_t, Vector3d> last;
+  std::set<std::int64_t> ids;
+  std::vector<Witness> ws;
+  for (int s = 0; s <= 400; ++s) {
+    const double angle = -0.5 * M_PI * s / 400;
+    forwardKinematics(model, data, Eigen::VectorXd::Constant(1, angle));
+    ws.clear();
+    proximity.compute(data, 0.0, ws);
+    ASSERT_FALSE(ws.empty());
+    std::map<std::int64_t, Vector3d> now;
+    double nearest = 1e9;
+    for (const Witness& w : ws) {
+      nearest = std::min(nearest, w.distance);
+      now[w.pair_id] = w.normal_W;
+      ids.insert(w.pair_id);
+      EXPECT_NEAR((w.p_link_W - w.p_obstacle_W).norm(), std::abs(w.distance), 1e-9);
+      const Vector3d on_box = X_box.inverse() * w.p_obstacle_W;
+      EXPECT_NEAR((on_box.cwiseAbs() - half).maxCoeff(), 0.0, 1e-9) << "the obstacle's point is off the box";
+      if (last.count(w.pair_id)) {
+        const double turn = std::acos(std::clamp(last[w.pair_id].dot(w.normal_W), -1.0, 1.0));
+        ASSERT_LE(turn, 0.35) << "step " << s << ": row " << w.pair_id << " turned " << turn << " rad";
+      }
+    }
+    // The mesh's distance by brute force: its vertices and its triangles' points, in the box's frame.
+    const Eigen::Isometry3d to_box = X_box.inverse() * linkPose(data, model.linkIndex("bar"));
+    double mesh = 1e9;
+    for (const Eigen::Vector3i& t : tube.triangles) {
+      for (int i = 0; i <= 4; ++i) {
+        for (int j = 0; i + j <= 4; ++j) {
+          const Vector3d p = to_box * ((1.0 - 0.25 * (i + j)) * tube.vertices[t[0]] + 0.25 * i * tube.vertices[t[1]] + 0.25 * j * tube.vertices[t[2]]);
+          mesh = std::min(mesh, (p.cwiseAbs() - half).cwiseMax(0.0).norm());
+        }
+      }
+    }
+    // (Qhull's merge of nearly coplanar facets leaves a mesh vertex up to a few nm outside its part.)
+    EXPECT_LE(nearest, mesh + 1e-8) << "step " << s << ": the parts contain the mesh, over by " << nearest - mesh;
+    EXPECT_GE(nearest, mesh - 0.005 - 0.01) << "step " << s << ": within the tolerance (and the samples' spacing)";
+    last = now;
+  }
+  EXPECT_GE(ids.size(), 3u) << "the sweep passes several parts";
+  fs::remove_all(dir);
+}
+
+TEST(ConvexPartsProximity, CloudsAreMeasuredPartByPartOnTheVoxelTreeAsOnTheIndexASphereAsItself) {
+  // The primitives' link over a small cloud: the voxel tree (the default query) gives what the voxel
+  // index gives, part for part, and the sphere part's row is the ball's exact distance to the
+  // nearest voxel ball (brute force), not its polygon hull's.
+  const RobotModel model = RobotModel::fromUrdfString(kPrimitives);
+  PointCloud cloud;
+  for (int i = 0; i < 30; ++i) {
+    for (int j = 0; j < 30; ++j) cloud.points.emplace_back(-0.3f + 0.02f * i, -0.3f + 0.02f * j, 0.55f + 0.004f * i);
+  }
+  for (int i = 0; i < 20; ++i) cloud.points.emplace_back(0.2f, -0.2f + 0.02f * i, 0.3f);
+  OccupancyMapOptions o;
+  o.resolution = 0.02;
+  o.mode = InsertMode::kOccupiedOnly;
+  auto map = std::make_shared<OccupancyMap>(o);
+  map->insert(cloud);
+  std::map<CloudQuery, std::vector<Witness>> by_query;
+  for (const CloudQuery query : {CloudQuery::kVoxelTree, CloudQuery::kVoxelIndex}) {
+    ProximityOptions options;
+    options.link_geometry = LinkGeometry::kConvexParts;
+    options.self_collision = false;
+    options.query_distance = 0.3;
+    options.cloud_query = query;
+    Proximity proximity(model, {Obstacle::fromCloud("c", map, Motion::fixed(Eigen::Isometry3d::Identity()))}, options);
+    KinematicsData data(model);
+    forwardKinematics(model, data, Eigen::VectorXd::Zero(1));
+    proximity.compute(data, 0.0, by_query[query]);
+  }
+  const std::vector<Witness>&tree = by_query[CloudQuery::kVoxelTree], &index = by_query[CloudQuery::kVoxelIndex];
+  ASSERT_EQ(tree.size(), 3u) << "one row a part";
+  ASSERT_EQ(index.size(), tree.size());
+  for (std::size_t k = 0; k < tree.size(); ++k) {
+    EXPECT_EQ(tree[k].pair_id, index[k].pair_id);
+    EXPECT_NEAR(tree[k].distance, index[k].distance, 1e-9);
+    EXPECT_TRUE(tree[k].p_link_W.isApprox(index[k].p_link_W, 1e-9));
+    EXPECT_TRUE(tree[k].normal_W.isApprox(index[k].normal_W, 1e-9));
+  }
+  const Vector3d centre(-0.05, 0.02, 0.45);
+  double brute = 1e9;
+  for (const Vector3d& v : map->occupiedCentres()) brute = std::min(brute, (v - centre).norm() - 0.05 - 0.01);
+  int on_sphere = 0;
+  for (const Witness& w : tree) {
+    if (std::abs((w.p_link_W - centre).norm() - 0.05) > 1e-9) continue;
+    ++on_sphere;
+    EXPECT_NEAR(w.distance, brute, 1e-6) << "the sphere part's row";
+  }
+  EXPECT_EQ(on_sphere, 1);
 }
 
 // base – link_1 (a cylinder, z 0..0.2) – link_2 (none) – link_3 (a cylinder, z 0.23..0.43): two

@@ -102,6 +102,7 @@ void runBench(const BenchArgs& args, std::ostream& out) {
   geometry::Proximity index = cloudProximity(geometry::CloudQuery::kVoxelIndex, geometry::LinkGeometry::kCapsule);
   geometry::Proximity convex_tree = cloudProximity(geometry::CloudQuery::kVoxelTree, geometry::LinkGeometry::kConvex);
   geometry::Proximity convex_index = cloudProximity(geometry::CloudQuery::kVoxelIndex, geometry::LinkGeometry::kConvex);
+  geometry::Proximity parts_tree = cloudProximity(geometry::CloudQuery::kVoxelTree, geometry::LinkGeometry::kConvexParts);
   geometry::Proximity fcl = cloudProximity(geometry::CloudQuery::kFclOctree, geometry::LinkGeometry::kCapsule);
 
   KinematicsData data(model);
@@ -141,7 +142,8 @@ void runBench(const BenchArgs& args, std::ostream& out) {
   for (auto [name, proximity] : {std::pair<const char*, geometry::Proximity*>{"proximity: 10k voxels, voxel tree", &cloud},
                                  {"proximity: 10k voxels, voxel index", &index},
                                  {"proximity: 10k voxels, convex, voxel tree", &convex_tree},
-                                 {"proximity: 10k voxels, convex, voxel index", &convex_index}}) {
+                                 {"proximity: 10k voxels, convex, voxel index", &convex_index},
+                                 {"proximity: 10k voxels, convex_parts, voxel tree", &parts_tree}}) {
     measure(name, [&, proximity = proximity] {
       witnesses.clear();
       proximity->compute(data, 0.0, witnesses);

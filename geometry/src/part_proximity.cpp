@@ -7,6 +7,7 @@
 #include <fcl/geometry/shape/cylinder.h>
 #include <fcl/geometry/shape/sphere.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -123,6 +124,118 @@ bool partShapeWitness(const MeasuredPart& part, const Eigen::Isometry3d& X_link,
                       const Eigen::Isometry3d& X, FclContacts& contacts, Witness& w) {
   const Eigen::Vector3d a = X_link * part.capsule.a, b = X_link * part.capsule.b;
   return fclWitness(*part.geometry, toFcl(X_link * part.X_link_geometry), shape, X, a, b, part.capsule.radius, contacts, w);
+}
+
+SupportShape partSupport(const MeasuredPart& m, const Eigen::Isometry3d& X_link) {
+  const ConvexPart& part = m.part;
+  SupportShape s;
+  s.X = X_link * part.X_link_part;
+  switch (part.type) {
+    case GeometryType::kBox:
+      s.kind = SupportShape::Kind::kBox;
+      s.half = 0.5 * part.size;
+      break;
+    case GeometryType::kCylinder:
+      s.kind = SupportShape::Kind::kCylinder;
+      s.half = {part.size.x(), 0.5 * part.size.y(), 0.0};
+      break;
+    case GeometryType::kSphere:
+      s.kind = SupportShape::Kind::kPoint;
+      s.a = s.X.translation();
+      s.margin = part.size.x();
+      break;
+    case GeometryType::kMesh:
+      s.kind = SupportShape::Kind::kVertices;
+      s.X = X_link;  // a mesh part's hull is in the link frame
+      s.vertices = &part.hull.vertices;
+      break;
+  }
+  return s;
+}
+
+bool obstacleSupport(const Obstacle& o, const Eigen::Isometry3d& X, SupportShape& out) {
+  out = SupportShape{};
+  out.X = X;
+  switch (o.shape) {
+    case ObstacleShape::kSphere:
+      out.a = X.translation();
+      out.margin = o.size.x();
+      return true;
+    case ObstacleShape::kBox:
+      out.kind = SupportShape::Kind::kBox;
+      out.half = 0.5 * o.size;
+      return true;
+    case ObstacleShape::kCylinder:
+      out.kind = SupportShape::Kind::kCylinder;
+      out.half = {o.size.x(), 0.5 * o.size.y(), 0.0};
+      return true;
+    case ObstacleShape::kCapsule:
+      out.kind = SupportShape::Kind::kSegment;
+      out.a = X * Eigen::Vector3d(0.0, 0.0, -0.5 * o.size.y());
+      out.b = X * Eigen::Vector3d(0.0, 0.0, 0.5 * o.size.y());
+      out.margin = o.size.x();
+      return true;
+    case ObstacleShape::kMesh:
+    case ObstacleShape::kPointCloud:
+      break;
+  }
+  return false;
+}
+
+namespace {
+
+// The signed distance from p to a core (negative inside a box or a cylinder) and the core's nearest
+// point: the closed forms.
+double toCore(const SupportShape& core, const Eigen::Vector3d& p, Eigen::Vector3d& nearest) {
+  switch (core.kind) {
+    case SupportShape::Kind::kPoint:
+      nearest = core.a;
+      return (p - nearest).norm();
+    case SupportShape::Kind::kSegment: {
+      const Eigen::Vector3d ab = core.b - core.a;
+      const double len2 = ab.squaredNorm();
+      const double t = len2 > 0.0 ? std::clamp((p - core.a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+      nearest = core.a + t * ab;
+      return (p - nearest).norm();
+    }
+    case SupportShape::Kind::kBox:
+    case SupportShape::Kind::kCylinder: {
+      const Eigen::Vector3d q = core.X.inverse() * p;
+      Eigen::Vector3d local;
+      const double d = core.kind == SupportShape::Kind::kBox ? toBox(q, core.half, local) : toCylinder(q, core.half.x(), core.half.y(), local);
+      nearest = core.X * local;
+      return d;
+    }
+    case SupportShape::Kind::kVertices:
+      break;
+  }
+  return std::numeric_limits<double>::quiet_NaN();
+}
+
+}  // namespace
+
+bool supportWitness(const SupportShape& link, const SupportShape& other, const Eigen::Vector3d& guess, Witness& w) {
+  if (link.kind == SupportShape::Kind::kPoint && other.kind != SupportShape::Kind::kVertices) {
+    // A ball of the link against a core with a closed form: out from the core's nearest point.
+    Eigen::Vector3d nearest = link.a;
+    const double s = toCore(other, link.a, nearest);
+    const Eigen::Vector3d out = s > 0.0 ? Eigen::Vector3d(link.a - nearest) : Eigen::Vector3d(nearest - link.a);
+    const double length = out.norm();
+    if (!(length > 1e-9)) return false;  // on the core's surface: FCL's contact
+    w.normal_W = out / length;
+    w.p_link_W = link.a - link.margin * w.normal_W;
+    w.p_obstacle_W = nearest + other.margin * w.normal_W;
+    w.distance = s - link.margin - other.margin;
+    return true;
+  }
+  CoreDistance d;
+  if (!coreDistance(link, other, guess, d)) return false;
+  const Eigen::Vector3d n = (d.on_a - d.on_b) / d.distance;  // from the other to the link
+  w.normal_W = n;
+  w.p_link_W = d.on_a - link.margin * n;
+  w.p_obstacle_W = d.on_b + other.margin * n;
+  w.distance = d.distance - link.margin - other.margin;
+  return true;
 }
 
 }  // namespace irk::geometry::detail

@@ -14,6 +14,8 @@
 #include "fcl_bridge.hpp"
 #include "hull_distance.hpp"
 #include "irk/geometry/convex_parts.hpp"
+#include "irk/geometry/obstacles.hpp"
+#include "support_gjk.hpp"
 #include "irk/vpcm.hpp"
 
 namespace irk::geometry::detail {
@@ -50,6 +52,20 @@ void partBallWitness(const MeasuredPart& part, const Eigen::Isometry3d& X_link, 
 /// self pair). Returns false when FCL's answer is not finite.
 bool partShapeWitness(const MeasuredPart& part, const Eigen::Isometry3d& X_link, const fcl::CollisionGeometryd& shape,
                       const Eigen::Isometry3d& X, FclContacts& contacts, Witness& w);
+
+/// The part's core and margin for GJK (support_gjk.hpp), the link at X_link: a sphere is its
+/// centre swept by its radius, a box and a cylinder themselves, a mesh part its hull's vertices.
+SupportShape partSupport(const MeasuredPart& part, const Eigen::Isometry3d& X_link);
+
+/// The core of obstacle o at X (a sphere its centre, a capsule its axis, swept by the radius);
+/// false for a mesh or a cloud (FCL's and the voxel structures' to measure).
+bool obstacleSupport(const Obstacle& o, const Eigen::Isometry3d& X, SupportShape& out);
+
+/// The witness of the link's shape against another by GJK on their cores, the margins taken off
+/// (negative: the balls overlap though the cores are apart); false when the cores touch or
+/// overlap (FCL's penetration then). `guess`: the direction from the other's core to the link's
+/// last found (any, or zero).
+bool supportWitness(const SupportShape& link, const SupportShape& other, const Eigen::Vector3d& guess, Witness& w);
 
 /// Whether two spheres (centre, radius), `reach` or more apart, can be skipped.
 inline bool apart(const Eigen::Vector3d& c1, double r1, const Eigen::Vector3d& c2, double r2, double reach) {

@@ -104,6 +104,9 @@ struct Proximity::Impl {
   std::vector<HullDistance> hulls;                                     // per link, kConvex
   std::vector<std::vector<MeasuredPart>> parts;                         // per link, kConvexParts
   std::vector<int> part_ids;  // per link, kConvexParts: the number of its first part over all links
+  std::vector<Eigen::Vector3d> part_guesses;  // per part and obstacle, kConvexParts: GJK's last direction
+  std::vector<Eigen::Vector3d> self_guesses;  // per pair of parts, kConvexParts: the same
+  std::size_t part_count = 0;                 // kConvexParts: over all links
   std::vector<double> margins;  // per link, kExactMeshes: a simplified mesh's error, taken off its distances
   std::vector<LinkSurfaces> surfaces;  // per link, kExactMeshes: its elements' surfaces, closed or open
   std::vector<Eigen::Isometry3d> link_poses;                           // per link, this query
@@ -145,6 +148,11 @@ struct Proximity::Impl {
       buildParts();
     }
     for (const Obstacle& o : obstacles) o.validate();
+    if (!parts.empty()) {  // the warm starts, sized here: the step allocates nothing
+      part_count = static_cast<std::size_t>(part_ids.back()) + parts.back().size();
+      part_guesses.assign(part_count * obstacles.size(), Eigen::Vector3d::Zero());
+      self_guesses.assign(part_count * part_count, Eigen::Vector3d::Zero());
+    }
     indices.resize(obstacles.size());
     trees.resize(obstacles.size());
     resolutions.resize(obstacles.size());
@@ -282,7 +290,9 @@ struct Proximity::Impl {
     const Obstacle& o = obstacles[static_cast<std::size_t>(k)];
     const ObstacleState& state = states[static_cast<std::size_t>(k)];
     const Eigen::Isometry3d& X_link = link_poses[static_cast<std::size_t>(i)];
-    const bool indexed = o.shape == ObstacleShape::kPointCloud && options.cloud_query == CloudQuery::kVoxelIndex;
+    const bool sections = o.shape == ObstacleShape::kPointCloud && options.cloud_query != CloudQuery::kFclOctree;
+    SupportShape other;  // GJK's core of the obstacle, when it has one; FCL's when the cores touch
+    const bool core = obstacleSupport(o, state.X, other);
     for (std::size_t p = 0; p < parts[static_cast<std::size_t>(i)].size(); ++p) {
       const MeasuredPart& part = parts[static_cast<std::size_t>(i)][p];
       if (apart(X_link * part.part.centre, part.part.radius, state.X.translation(), bounds[k], options.query_distance)) {
@@ -291,24 +301,62 @@ struct Proximity::Impl {
       Witness w;
       w.link = capsules[i].link;
       w.pair_id = partPairId(w.link, static_cast<std::size_t>(k), static_cast<int>(p));
-      if (indexed) {
-        VoxelIndex& index = indices[static_cast<std::size_t>(k)];
-        const double thinning = options.cloud_thinning >= 0 ? options.cloud_thinning : 2.0 * index.resolution;
-        SectionWitness found;
-        if (querySectionsHull(index, part.hull, X_link, X_link * part.capsule.a, X_link * part.capsule.b, part.capsule.radius,
-                              state.X, options.query_distance, 1, thinning, &found, stats.voxels_visited) == 0) {
-          continue;
-        }
-        hullWitness(found.on_link_W, found.voxel_W, 0.5 * index.resolution, found.distance, w);
+      if (sections) {
+        if (!partCloudWitness(part, X_link, k, w)) continue;
       } else if (o.shape == ObstacleShape::kSphere) {
         partBallWitness(part, X_link, state.X.translation(), o.size.x(), w);
-      } else if (!partShapeWitness(part, X_link, *fcl_shapes[static_cast<std::size_t>(k)], state.X, *contacts, w)) {
+      } else if (!(core && partGjk(partSupport(part, X_link), other, part_guesses[(part_ids[i] + p) * obstacles.size() + k], w)) &&
+                 !partShapeWitness(part, X_link, *fcl_shapes[static_cast<std::size_t>(k)], state.X, *contacts, w)) {
         continue;
       }
       if (w.distance > options.query_distance) continue;
       w.obstacle_velocity_W = state.velocityAt(w.p_obstacle_W);
       out.push_back(w);
     }
+  }
+
+  // GJK on a part against another shape from the direction it found last cycle (the nearest
+  // features move little between cycles), which it then keeps.
+  static bool partGjk(const SupportShape& part, const SupportShape& other, Eigen::Vector3d& guess, Witness& w) {
+    if (!supportWitness(part, other, guess, w)) {
+      guess.setZero();
+      return false;
+    }
+    guess = w.normal_W;
+    return true;
+  }
+
+  // The nearest voxel of obstacle k's cloud to a part of the link at X_link, by the voxel tree or
+  // index: a sphere part as itself (a capsule of length 0), any other part by its hull. False when
+  // no voxel is within reach.
+  bool partCloudWitness(const MeasuredPart& part, const Eigen::Isometry3d& X_link, int k, Witness& w) {
+    const ObstacleState& state = states[static_cast<std::size_t>(k)];
+    const double half = 0.5 * resolutions[static_cast<std::size_t>(k)];
+    const double thinning = options.cloud_thinning >= 0 ? options.cloud_thinning : 4.0 * half;
+    const double reach = options.query_distance;
+    const bool ball = part.part.type == GeometryType::kSphere;
+    const Eigen::Vector3d a = ball ? Eigen::Vector3d(X_link * part.part.X_link_part.translation()) : X_link * part.capsule.a;
+    const Eigen::Vector3d b = ball ? a : Eigen::Vector3d(X_link * part.capsule.b);
+    const double radius = ball ? part.part.size.x() : part.capsule.radius;
+    int& visited = stats.voxels_visited;
+    SectionWitness found;
+    int n = 0;
+    if (options.cloud_query == CloudQuery::kVoxelTree) {
+      const VoxelTree& tree = trees[static_cast<std::size_t>(k)];
+      n = ball ? querySections(tree, a, b, radius, state.X, reach, 1, thinning, &found, visited)
+               : querySectionsHull(tree, part.hull, X_link, a, b, radius, state.X, reach, 1, thinning, &found, visited);
+    } else {
+      VoxelIndex& index = indices[static_cast<std::size_t>(k)];
+      n = ball ? querySections(index, a, b, radius, state.X, reach, 1, thinning, &found, visited)
+               : querySectionsHull(index, part.hull, X_link, a, b, radius, state.X, reach, 1, thinning, &found, visited);
+    }
+    if (n == 0) return false;
+    if (ball) {
+      roundWitness(found.on_link_W, radius, found.voxel_W, half, Eigen::Vector3d::UnitZ(), w);
+    } else {
+      hullWitness(found.on_link_W, found.voxel_W, half, found.distance, w);
+    }
+    return true;
   }
 
   // The self rows of links i and j on the run's shape: one a pair of convex parts within reach, or
@@ -325,7 +373,11 @@ struct Proximity::Impl {
         for (std::size_t q = 0; q < parts[j].size(); ++q) {
           const MeasuredPart &a = parts[i][p], &b = parts[j][q];
           if (apart(Xi * a.part.centre, a.part.radius, Xj * b.part.centre, b.part.radius, options.query_distance)) continue;
-          if (!partShapeWitness(a, Xi, *b.geometry, Xj * b.X_link_geometry, *contacts, w)) continue;
+          Eigen::Vector3d& guess = self_guesses[(part_ids[i] + p) * part_count + part_ids[j] + q];
+          if (!partGjk(partSupport(a, Xi), partSupport(b, Xj), guess, w) &&
+              !partShapeWitness(a, Xi, *b.geometry, Xj * b.X_link_geometry, *contacts, w)) {
+            continue;
+          }
           w.pair_id = selfPairId(part_ids[i] + static_cast<int>(p), part_ids[j] + static_cast<int>(q));
           if (w.distance <= options.query_distance) out.push_back(w);
         }
