@@ -116,20 +116,25 @@ std::string bentTubeObj() {
   return obj.str();
 }
 
+// A link of the bent tube (written to `dir`) turning about z.
+RobotModel tubeLink(const fs::path& dir) {
+  fs::create_directories(dir);
+  std::ofstream(dir / "tube.obj") << bentTubeObj();
+  return RobotModel::fromUrdfString(R"(<robot name="t"><link name="base"/>
+      <joint name="j" type="revolute"><parent link="base"/><child link="bar"/><axis xyz="0 0 1"/>
+        <limit lower="-3" upper="3" velocity="1" effort="1"/></joint>
+      <link name="bar"><collision><geometry><mesh filename=")" + (dir / "tube.obj").string() +
+                                    R"("/></geometry></collision></link></robot>)");
+}
+
 TEST(ConvexPartsProximity, ABallSweepingAlongABentLinkSeesEachRowsNormalTurnContinuously) {
   // One row a part, each part convex: the normal of each row (one pair id) turns by at most the
   // step over the distance as the ball moves (the nearest point of a convex set moves no faster than
   // the ball); the nearest row's distance changes by at most the step. A row that stood for the
   // nearest part of the link would jump from part to part.
   const fs::path dir = fs::temp_directory_path() / ("irk_parts_sweep_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
-  std::ofstream(dir / "tube.obj") << bentTubeObj();
   // The link turns about z under a fixed ball: the ball sweeps along it.
-  const RobotModel model = RobotModel::fromUrdfString(R"(<robot name="t"><link name="base"/>
-      <joint name="j" type="revolute"><parent link="base"/><child link="bar"/><axis xyz="0 0 1"/>
-        <limit lower="-3" upper="3" velocity="1" effort="1"/></joint>
-      <link name="bar"><collision><geometry><mesh filename=")" + (dir / "tube.obj").string() +
-                                                      R"("/></geometry></collision></link></robot>)");
+  const RobotModel model = tubeLink(dir);
   const double radius = 0.02, step = 0.001;
   ProximityOptions options;
   options.link_geometry = LinkGeometry::kConvexParts;
@@ -249,13 +254,7 @@ TEST(ConvexPartsProximity, ABoxPassingABentLinkSeesEachRowsNormalTurnContinuousl
   // within the tolerance of the mesh's own distance (brute force over its triangles, which the
   // parts contain), and the witnesses lie on the box and that distance apart.
   const fs::path dir = fs::temp_directory_path() / ("irk_parts_box_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
-  std::ofstream(dir / "tube.obj") << bentTubeObj();
-  const RobotModel model = RobotModel::fromUrdfString(R"(<robot name="t"><link name="base"/>
-      <joint name="j" type="revolute"><parent link="base"/><child link="bar"/><axis xyz="0 0 1"/>
-        <limit lower="-3" upper="3" velocity="1" effort="1"/></joint>
-      <link name="bar"><collision><geometry><mesh filename=")" + (dir / "tube.obj").string() +
-                                                      R"("/></geometry></collision></link></robot>)");
+  const RobotModel model = tubeLink(dir);
   const Mesh tube = test::bentTube(32);
   ProximityOptions options;
   options.link_geometry = LinkGeometry::kConvexParts;

@@ -238,4 +238,39 @@ bool supportWitness(const SupportShape& link, const SupportShape& other, const E
   return true;
 }
 
+bool warmWitness(const SupportShape& part, const SupportShape& other, Eigen::Vector3d& guess, Witness& w) {
+  if (!supportWitness(part, other, guess, w)) {
+    guess.setZero();
+    return false;
+  }
+  guess = w.normal_W;
+  return true;
+}
+
+bool partCloudWitness(const MeasuredPart& part, const Eigen::Isometry3d& X_link, const VoxelTree* tree, VoxelIndex* index,
+                      const Eigen::Isometry3d& X_cloud, double resolution, double reach, double thinning, int& visited,
+                      Witness& w) {
+  const double half = 0.5 * resolution;
+  const bool ball = part.part.type == GeometryType::kSphere;
+  const Eigen::Vector3d a = ball ? Eigen::Vector3d(X_link * part.part.X_link_part.translation()) : X_link * part.capsule.a;
+  const Eigen::Vector3d b = ball ? a : Eigen::Vector3d(X_link * part.capsule.b);
+  const double radius = ball ? part.part.size.x() : part.capsule.radius;
+  SectionWitness found;
+  int n = 0;
+  if (tree) {
+    n = ball ? querySections(*tree, a, b, radius, X_cloud, reach, 1, thinning, &found, visited)
+             : querySectionsHull(*tree, part.hull, X_link, a, b, radius, X_cloud, reach, 1, thinning, &found, visited);
+  } else {
+    n = ball ? querySections(*index, a, b, radius, X_cloud, reach, 1, thinning, &found, visited)
+             : querySectionsHull(*index, part.hull, X_link, a, b, radius, X_cloud, reach, 1, thinning, &found, visited);
+  }
+  if (n == 0) return false;
+  if (ball) {
+    roundWitness(found.on_link_W, radius, found.voxel_W, half, Eigen::Vector3d::UnitZ(), w);
+  } else {
+    ballWitness(found.on_link_W, found.voxel_W, half, found.distance, w);
+  }
+  return true;
+}
+
 }  // namespace irk::geometry::detail

@@ -16,6 +16,8 @@
 #include "irk/geometry/convex_parts.hpp"
 #include "irk/geometry/obstacles.hpp"
 #include "support_gjk.hpp"
+#include "voxel_index.hpp"
+#include "voxel_tree.hpp"
 #include "irk/vpcm.hpp"
 
 namespace irk::geometry::detail {
@@ -66,6 +68,17 @@ bool obstacleSupport(const Obstacle& o, const Eigen::Isometry3d& X, SupportShape
 /// overlap (FCL's penetration then). `guess`: the direction from the other's core to the link's
 /// last found (any, or zero).
 bool supportWitness(const SupportShape& link, const SupportShape& other, const Eigen::Vector3d& guess, Witness& w);
+
+/// supportWitness from the direction found last cycle (the nearest features move little between
+/// cycles), which it then keeps in `guess` (zero when the cores touch).
+bool warmWitness(const SupportShape& part, const SupportShape& other, Eigen::Vector3d& guess, Witness& w);
+
+/// The nearest voxel of a cloud (pose X_cloud, voxels of `resolution`) to the part of the link at
+/// X_link within `reach`, by the voxel tree (or, without one, the index): a sphere part as itself
+/// (a capsule of length 0), any other part by its hull. False when no voxel is within reach.
+bool partCloudWitness(const MeasuredPart& part, const Eigen::Isometry3d& X_link, const VoxelTree* tree, VoxelIndex* index,
+                      const Eigen::Isometry3d& X_cloud, double resolution, double reach, double thinning, int& visited,
+                      Witness& w);
 
 /// Whether two spheres (centre, radius), `reach` or more apart, can be skipped.
 inline bool apart(const Eigen::Vector3d& c1, double r1, const Eigen::Vector3d& c2, double r2, double reach) {

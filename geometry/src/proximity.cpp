@@ -302,10 +302,16 @@ struct Proximity::Impl {
       w.link = capsules[i].link;
       w.pair_id = partPairId(w.link, static_cast<std::size_t>(k), static_cast<int>(p));
       if (sections) {
-        if (!partCloudWitness(part, X_link, k, w)) continue;
+        const std::size_t c = static_cast<std::size_t>(k);
+        const bool tree = options.cloud_query == CloudQuery::kVoxelTree;
+        const double thinning = options.cloud_thinning >= 0 ? options.cloud_thinning : 2.0 * resolutions[c];
+        if (!partCloudWitness(part, X_link, tree ? &trees[c] : nullptr, tree ? nullptr : &indices[c], state.X,
+                              resolutions[c], options.query_distance, thinning, stats.voxels_visited, w)) {
+          continue;
+        }
       } else if (o.shape == ObstacleShape::kSphere) {
         partBallWitness(part, X_link, state.X.translation(), o.size.x(), w);
-      } else if (!(core && partGjk(partSupport(part, X_link), other, part_guesses[(part_ids[i] + p) * obstacles.size() + k], w)) &&
+      } else if (!(core && warmWitness(partSupport(part, X_link), other, part_guesses[(part_ids[i] + p) * obstacles.size() + k], w)) &&
                  !partShapeWitness(part, X_link, *fcl_shapes[static_cast<std::size_t>(k)], state.X, *contacts, w)) {
         continue;
       }
@@ -313,50 +319,6 @@ struct Proximity::Impl {
       w.obstacle_velocity_W = state.velocityAt(w.p_obstacle_W);
       out.push_back(w);
     }
-  }
-
-  // GJK on a part against another shape from the direction it found last cycle (the nearest
-  // features move little between cycles), which it then keeps.
-  static bool partGjk(const SupportShape& part, const SupportShape& other, Eigen::Vector3d& guess, Witness& w) {
-    if (!supportWitness(part, other, guess, w)) {
-      guess.setZero();
-      return false;
-    }
-    guess = w.normal_W;
-    return true;
-  }
-
-  // The nearest voxel of obstacle k's cloud to a part of the link at X_link, by the voxel tree or
-  // index: a sphere part as itself (a capsule of length 0), any other part by its hull. False when
-  // no voxel is within reach.
-  bool partCloudWitness(const MeasuredPart& part, const Eigen::Isometry3d& X_link, int k, Witness& w) {
-    const ObstacleState& state = states[static_cast<std::size_t>(k)];
-    const double half = 0.5 * resolutions[static_cast<std::size_t>(k)];
-    const double thinning = options.cloud_thinning >= 0 ? options.cloud_thinning : 4.0 * half;
-    const double reach = options.query_distance;
-    const bool ball = part.part.type == GeometryType::kSphere;
-    const Eigen::Vector3d a = ball ? Eigen::Vector3d(X_link * part.part.X_link_part.translation()) : X_link * part.capsule.a;
-    const Eigen::Vector3d b = ball ? a : Eigen::Vector3d(X_link * part.capsule.b);
-    const double radius = ball ? part.part.size.x() : part.capsule.radius;
-    int& visited = stats.voxels_visited;
-    SectionWitness found;
-    int n = 0;
-    if (options.cloud_query == CloudQuery::kVoxelTree) {
-      const VoxelTree& tree = trees[static_cast<std::size_t>(k)];
-      n = ball ? querySections(tree, a, b, radius, state.X, reach, 1, thinning, &found, visited)
-               : querySectionsHull(tree, part.hull, X_link, a, b, radius, state.X, reach, 1, thinning, &found, visited);
-    } else {
-      VoxelIndex& index = indices[static_cast<std::size_t>(k)];
-      n = ball ? querySections(index, a, b, radius, state.X, reach, 1, thinning, &found, visited)
-               : querySectionsHull(index, part.hull, X_link, a, b, radius, state.X, reach, 1, thinning, &found, visited);
-    }
-    if (n == 0) return false;
-    if (ball) {
-      roundWitness(found.on_link_W, radius, found.voxel_W, half, Eigen::Vector3d::UnitZ(), w);
-    } else {
-      hullWitness(found.on_link_W, found.voxel_W, half, found.distance, w);
-    }
-    return true;
   }
 
   // The self rows of links i and j on the run's shape: one a pair of convex parts within reach, or
@@ -374,7 +336,7 @@ struct Proximity::Impl {
           const MeasuredPart &a = parts[i][p], &b = parts[j][q];
           if (apart(Xi * a.part.centre, a.part.radius, Xj * b.part.centre, b.part.radius, options.query_distance)) continue;
           Eigen::Vector3d& guess = self_guesses[(part_ids[i] + p) * part_count + part_ids[j] + q];
-          if (!partGjk(partSupport(a, Xi), partSupport(b, Xj), guess, w) &&
+          if (!warmWitness(partSupport(a, Xi), partSupport(b, Xj), guess, w) &&
               !partShapeWitness(a, Xi, *b.geometry, Xj * b.X_link_geometry, *contacts, w)) {
             continue;
           }
