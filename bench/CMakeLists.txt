@@ -44,3 +44,7 @@ add_executable(link_mesh_bench link_mesh_bench.cpp)
 target_include_directories(link_mesh_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 find_package(fcl REQUIRED)  # its BVH build, measured directly
 target_link_libraries(link_mesh_bench PRIVATE irk::geometry fcl benchmark::benchmark)
+
+# The proximity query's cost per cycle along a recorded run (README, "The give-way comparison").
+add_executable(proximity_replay proximity_replay.cpp)
+target_link_libraries(proximity_replay PRIVATE irk::irk irk::scenario)
