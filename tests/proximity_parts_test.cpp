@@ -357,6 +357,47 @@ TEST(ConvexPartsProximity, CloudsAreMeasuredPartByPartOnTheVoxelTreeAsOnTheIndex
   EXPECT_EQ(on_sphere, 1);
 }
 
+TEST(ConvexPartsProximity, PartsTouchingOrInsideAnObstacleGetFiniteRowsOfTheirDepth) {
+  // The sphere part's centre on the box's face, then inside it, then on a capsule's axis; a flat box
+  // part (one size 0) on a box: the cores touch or overlap, where GJK has no direction and FCL's
+  // contact measures. Each row finite, of unit normal, as deep as the closed form says.
+  const RobotModel model = RobotModel::fromUrdfString(kPrimitives);
+  const Vector3d centre(-0.05, 0.02, 0.45);  // the sphere's (radius 0.05)
+  struct Case {
+    const char* what;
+    Obstacle obstacle;
+    double depth;  // of the sphere part
+  };
+  const std::vector<Case> cases = {
+      {"centre on the face", Obstacle::box("b", {0.2, 0.2, 0.2}, Motion::fixed(at(centre + Vector3d(0, 0, 0.1)))), -0.05},
+      {"centre 1 cm inside", Obstacle::box("b", {0.2, 0.2, 0.2}, Motion::fixed(at(centre + Vector3d(0, 0, 0.09)))), -0.06},
+      {"centre on a capsule's axis", Obstacle::capsule("c", 0.01, 0.2, Motion::fixed(at(centre))), -0.06},
+  };
+  for (const Case& c : cases) {
+    const std::vector<Witness> ws = rows(model, {c.obstacle}, LinkGeometry::kConvexParts, Eigen::VectorXd::Zero(1));
+    ASSERT_FALSE(ws.empty()) << c.what;
+    double deepest = 1e9;
+    for (const Witness& w : ws) {
+      ASSERT_TRUE(std::isfinite(w.distance) && w.normal_W.allFinite() && w.p_link_W.allFinite()) << c.what;
+      EXPECT_NEAR(w.normal_W.norm(), 1.0, 1e-9) << c.what;
+      if ((w.p_link_W - centre).norm() < 0.05 + 1e-6) deepest = std::min(deepest, w.distance);
+    }
+    EXPECT_NEAR(deepest, c.depth, 1e-6) << c.what;
+  }
+  const RobotModel flat = RobotModel::fromUrdfString(R"(<robot name="f"><link name="base"/>
+    <joint name="j" type="prismatic"><parent link="base"/><child link="plate"/><axis xyz="1 0 0"/>
+      <limit lower="-1" upper="1" velocity="1" effort="1"/></joint>
+    <link name="plate"><collision><geometry><box size="0.1 0.1 0"/></geometry></collision></link></robot>)");
+  for (const double gap : {0.02, 0.0, -0.01}) {
+    const std::vector<Witness> ws =
+        rows(flat, {Obstacle::box("b", {0.2, 0.2, 0.2}, Motion::fixed(at(Vector3d(0, 0, -0.1 - gap))))}, LinkGeometry::kConvexParts,
+             Eigen::VectorXd::Zero(1));
+    ASSERT_EQ(ws.size(), 1u) << gap;
+    EXPECT_NEAR(ws[0].distance, gap, 1e-6) << gap;
+    EXPECT_NEAR(ws[0].normal_W.z(), 1.0, 1e-6) << gap;
+  }
+}
+
 // base – link_1 (a cylinder, z 0..0.2) – link_2 (none) – link_3 (a cylinder, z 0.23..0.43): two
 // joints apart, end to end, 3 cm between their flat ends.
 const char* const kEndToEnd = R"(<robot name="e"><link name="base"/>
