@@ -117,6 +117,9 @@ struct Proximity::Impl {
   std::vector<HullDistance> hulls;                                     // per link, kConvex
   std::vector<std::vector<MeasuredPart>> parts;                         // per link, kConvexParts
   std::vector<int> part_ids;  // per link, kConvexParts: the number of its first part over all links
+  std::vector<Eigen::Vector3d> part_guesses;  // per part and obstacle, kConvexParts: GJK's last direction
+  std::vector<Eigen::Vector3d> self_guesses;  // per pair of parts, kConvexParts: the same
+  std::size_t part_count = 0;                 // kConvexParts: over all links
   std::vector<double> margins;  // per link, kExactMeshes: a simplified mesh's error, taken off its distances
   std::vector<LinkSurfaces> surfaces;  // per link, kExactMeshes: its elements' surfaces, closed or open
   std::vector<Eigen::Isometry3d> link_poses;                           // per link, this query
@@ -158,6 +161,11 @@ struct Proximity::Impl {
       buildParts();
     }
     for (const Obstacle& o : obstacles) o.validate();
+    if (!parts.empty()) {  // the warm starts, sized here: the step allocates nothing
+      part_count = static_cast<std::size_t>(part_ids.back()) + parts.back().size();
+      part_guesses.assign(part_count * obstacles.size(), Eigen::Vector3d::Zero());
+      self_guesses.assign(part_count * part_count, Eigen::Vector3d::Zero());
+    }
     indices.resize(obstacles.size());
     trees.resize(obstacles.size());
     resolutions.resize(obstacles.size());
@@ -302,7 +310,9 @@ struct Proximity::Impl {
     const Obstacle& o = obstacles[static_cast<std::size_t>(k)];
     const ObstacleState& state = states[static_cast<std::size_t>(k)];
     const Eigen::Isometry3d& X_link = link_poses[static_cast<std::size_t>(i)];
-    const bool indexed = o.shape == ObstacleShape::kPointCloud && options.cloud_query == CloudQuery::kVoxelIndex;
+    const bool sections = o.shape == ObstacleShape::kPointCloud && options.cloud_query != CloudQuery::kFclOctree;
+    SupportShape other;  // GJK's core of the obstacle, when it has one; FCL's when the cores touch
+    const bool core = obstacleSupport(o, state.X, other);
     for (std::size_t p = 0; p < parts[static_cast<std::size_t>(i)].size(); ++p) {
       const MeasuredPart& part = parts[static_cast<std::size_t>(i)][p];
       if (apart(X_link * part.part.centre, part.part.radius, state.X.translation(), bounds[k], options.query_distance)) {
@@ -311,18 +321,18 @@ struct Proximity::Impl {
       Witness w;
       w.link = capsules[i].link;
       w.pair_id = partPairId(w.link, static_cast<std::size_t>(k), static_cast<int>(p));
-      if (indexed) {
-        VoxelIndex& index = indices[static_cast<std::size_t>(k)];
-        const double thinning = options.cloud_thinning >= 0 ? options.cloud_thinning : 2.0 * index.resolution;
-        SectionWitness found;
-        if (querySectionsHull(index, part.hull, X_link, X_link * part.capsule.a, X_link * part.capsule.b, part.capsule.radius,
-                              state.X, options.query_distance, 1, thinning, &found, stats.voxels_visited) == 0) {
+      if (sections) {
+        const std::size_t c = static_cast<std::size_t>(k);
+        const bool tree = options.cloud_query == CloudQuery::kVoxelTree;
+        const double thinning = options.cloud_thinning >= 0 ? options.cloud_thinning : 2.0 * resolutions[c];
+        if (!partCloudWitness(part, X_link, tree ? &trees[c] : nullptr, tree ? nullptr : &indices[c], state.X,
+                              resolutions[c], options.query_distance, thinning, stats.voxels_visited, w)) {
           continue;
         }
-        hullWitness(found.on_link_W, found.voxel_W, 0.5 * index.resolution, found.distance, w);
       } else if (o.shape == ObstacleShape::kSphere) {
         partBallWitness(part, X_link, state.X.translation(), o.size.x(), w);
-      } else if (!partShapeWitness(part, X_link, *fcl_shapes[static_cast<std::size_t>(k)], state.X, *contacts, w)) {
+      } else if (!(core && warmWitness(partSupport(part, X_link), other, part_guesses[(part_ids[i] + p) * obstacles.size() + k], w)) &&
+                 !partShapeWitness(part, X_link, *fcl_shapes[static_cast<std::size_t>(k)], state.X, *contacts, w)) {
         continue;
       }
       if (w.distance > options.query_distance) continue;
@@ -345,7 +355,11 @@ struct Proximity::Impl {
         for (std::size_t q = 0; q < parts[j].size(); ++q) {
           const MeasuredPart &a = parts[i][p], &b = parts[j][q];
           if (apart(Xi * a.part.centre, a.part.radius, Xj * b.part.centre, b.part.radius, options.query_distance)) continue;
-          if (!partShapeWitness(a, Xi, *b.geometry, Xj * b.X_link_geometry, *contacts, w)) continue;
+          Eigen::Vector3d& guess = self_guesses[(part_ids[i] + p) * part_count + part_ids[j] + q];
+          if (!warmWitness(partSupport(a, Xi), partSupport(b, Xj), guess, w) &&
+              !partShapeWitness(a, Xi, *b.geometry, Xj * b.X_link_geometry, *contacts, w)) {
+            continue;
+          }
           w.pair_id = selfPairId(part_ids[i] + static_cast<int>(p), part_ids[j] + static_cast<int>(q));
           if (w.distance <= options.query_distance) out.push_back(w);
         }
