@@ -5,6 +5,7 @@ import json
 import os
 import sqlite3
 
+import numpy as np
 import pytest
 import yaml
 
@@ -146,3 +147,33 @@ def test_report_compare_and_a_folder_that_is_not_a_report(tmp_path, cli):
     assert code == 0, err
     assert sorted(os.listdir(tmp_path / "r")) == [".irk-campaign-report", "index.html", "irk7_clearance.png",
                                                   "irk7_tracking.png", "report.json"]
+
+
+def test_every_episode_starts_clear_of_d_s_by_irks_own_reader_and_proximity(tmp_path):
+    """The scene draw keeps every obstacle d_S from the arm at the start: each episode's scenario file,
+    read by irk's reader, measured by irk's proximity at robot.initial_q and t = 0 (the old draw
+    started most crossing episodes inside d_S, so every method failed the clearance from step 0)."""
+    c = irk.campaign.load(campaign_file(tmp_path, episodes=150))
+    d_s = 0.05
+    for e in range(c.total):
+        s = episode._load({}, "test", episode.text(c, e))
+        assert s.obstacles, e
+        options = s.proximity
+        options.self_collision = False
+        options.query_distance = 1.0
+        witnesses = irk.Proximity(s.model, s.obstacles, options).compute(s.initial_q, 0.0)
+        assert min(w.distance for w in witnesses) >= d_s, (e, min(w.distance for w in witnesses))
+        assert s.simulation.safety_distance == d_s
+
+
+def test_the_way_ends_at_the_tip_of_a_configuration_within_the_limits(tmp_path):
+    """The way's end point is reachable: the tip at q_end, a configuration inside the joint limits
+    (the old draw went `length` along a direction, out of the workspace when the two tips were closer)."""
+    c = irk.campaign.load(campaign_file(tmp_path))
+    model = episode._model(c.robots[0])
+    rng = np.random.default_rng(1)
+    for _ in range(50):
+        q0, q_end, p0, to, travel = episode._trajectory(rng, model, c.families[0])
+        assert np.all(q_end >= model.lower_position_limits) and np.all(q_end <= model.upper_position_limits)
+        assert np.allclose(model.link_pose(q_end, model.tip_link)[:3, 3], to)
+        assert 0.1 - 1e-6 <= np.linalg.norm(to - p0) <= 0.12 + 1e-6

@@ -12,7 +12,7 @@ from typing import Any, Dict, List, Optional, Tuple
 import numpy as np
 import yaml
 
-from .. import InputError, Scenario, read_points
+from .. import InputError, Mesh, Motion, Obstacle, Proximity, Scenario, VpcmOptions, read_point_cloud
 from .spec import Campaign, Family, Robot
 
 PI = math.pi
@@ -24,8 +24,9 @@ def seed_of(campaign: Campaign, episode: int) -> int:
     return int((int(state[0]) << 31) ^ int(state[1]))
 
 
-_models: Dict[Tuple, Any] = {}
-_clouds: Dict[str, Tuple[np.ndarray, float]] = {}
+_robots: Dict[Tuple, Tuple[Any, Any]] = {}
+_clouds: Dict[str, Tuple[Any, np.ndarray, float]] = {}
+_meshes: Dict[str, Any] = {}
 
 
 def _robot_block(robot: Robot) -> Dict[str, Any]:
@@ -38,24 +39,32 @@ def _robot_block(robot: Robot) -> Dict[str, Any]:
     return block
 
 
-def _model(robot: Robot):
-    """The robot's model, read once per process through a scenario of it."""
+def _robot(robot: Robot):
+    """The robot's model and the proximity options its scenario gets (link geometry and the rest),
+    read once per process through a scenario of it."""
     key = (robot.urdf, robot.tip, robot.joint_limits, tuple(sorted(robot.extra.items())))
-    if key not in _models:
+    if key not in _robots:
         probe = {"robot": _robot_block(robot), "controller": {"duration": 0.01},
                  "task": {"axes": ["x"], "trajectory": {"type": "line", "from": [0, 0, 0], "to": [0, 0, 0]}}}
-        _models[key] = _load(probe, "robot").model
-    return _models[key]
+        loaded = _load(probe, "robot")
+        options = loaded.proximity
+        options.self_collision = False  # the obstacles alone, as the reader's start check
+        _robots[key] = (loaded.model, options)
+    return _robots[key]
 
 
-def _cloud(path: str) -> Tuple[np.ndarray, float]:
-    """A cloud's centroid and its horizontal radius (the 90th percentile of the points' distances)."""
+def _model(robot: Robot):
+    return _robot(robot)[0]
+
+
+def _cloud(path: str) -> Tuple[Any, np.ndarray, float]:
+    """A cloud's points, centroid and horizontal radius (the 90th percentile of the points' distances)."""
     if path not in _clouds:
-        p = np.asarray(read_points(path), dtype=float)
-        p = p[np.all(np.isfinite(p), axis=1)]
+        cloud = read_point_cloud(path)
+        p = np.asarray(cloud.points, dtype=float)
         centroid = p.mean(axis=0)
         radius = float(np.percentile(np.linalg.norm((p - centroid)[:, :2], axis=1), 90))
-        _clouds[path] = (centroid, radius)
+        _clouds[path] = (cloud, centroid, radius)
     return _clouds[path]
 
 
@@ -103,22 +112,34 @@ def _min_jerk_time(u: float) -> float:
     return (a + b) / 2
 
 
-def _trajectory(rng, model, family: Family) -> Tuple[np.ndarray, np.ndarray, np.ndarray, float]:
-    """q0, the tip's start p0, its end point and the time to get there: a straight way of the family's
-    length from p0 toward the tip at a second random configuration near q0 (both reachable)."""
+def _toward(model, q0: np.ndarray, q1: np.ndarray, p0: np.ndarray, length: float) -> np.ndarray:
+    """The configuration on the joint-space segment from q0 to q1 whose tip is `length` from p0
+    (bisection; the tip at q1 is at least that far)."""
     tip = model.tip_link
+    a, b = 0.0, 1.0
+    for _ in range(40):
+        m = (a + b) / 2
+        a, b = (m, b) if np.linalg.norm(model.link_pose(q0 + m * (q1 - q0), tip)[:3, 3] - p0) < length else (a, m)
+    return q0 + b * (q1 - q0)
+
+
+def _trajectory(rng, model, family: Family):
+    """q0, the tip's start p0, the end configuration q_end, its tip (the way's end point) and the time
+    to get there: a straight way of the family's length from p0 to the tip of a configuration within
+    the limits on the joint-space segment toward a second random one near q0 (the end is reachable)."""
+    tip = model.tip_link
+    length = _uniform(rng, family.length)
     for _ in range(1000):
         q0 = _configuration(rng, model)
         q1 = np.clip(q0 + rng.normal(0.0, 0.3, q0.size), model.lower_position_limits, model.upper_position_limits)
         p0 = model.link_pose(q0, tip)[:3, 3]
-        d = model.link_pose(q1, tip)[:3, 3] - p0
-        if np.linalg.norm(d) > 1e-3:
+        if np.linalg.norm(model.link_pose(q1, tip)[:3, 3] - p0) >= length:
             break
     else:
-        raise InputError("the robot's tip does not move over 1000 random configurations: no trajectory")
-    length = _uniform(rng, family.length)
-    to = p0 + d / np.linalg.norm(d) * length
-    return q0, p0, to, length / _uniform(rng, family.speed)
+        raise InputError(f"the robot's tip moves less than {length} m over 1000 random pairs of configurations: no trajectory")
+    q_end = _toward(model, q0, q1, p0, length)
+    to = model.link_pose(q_end, tip)[:3, 3]
+    return q0, q_end, p0, to, length / _uniform(rng, family.speed)
 
 
 def _shape(rng, shape: str, size: float, family: Family) -> Dict[str, Any]:
@@ -131,33 +152,53 @@ def _shape(rng, shape: str, size: float, family: Family) -> Dict[str, Any]:
     return {"file": family.mesh, "scale": [size] * 3}
 
 
-def _obstacles(rng, family: Family, p0, to, travel: float) -> List[Dict[str, Any]]:
+def _placed(draw, clear) -> Optional[Dict[str, Any]]:
+    """The first of PLACEMENTS draws of an obstacle that clear() accepts, or None."""
+    for _ in range(PLACEMENTS):
+        item = draw()
+        if clear([item])[0]:
+            return item
+    return None
+
+
+def _obstacles(rng, family: Family, p0, to, travel: float, clear) -> Optional[List[Dict[str, Any]]]:
     """Obstacles that cross the tip's way: each at a random point of it, offset from it by the family's
-    offset, when the tip passes there, moving across the way at the family's speed."""
-    d = (to - p0) / np.linalg.norm(to - p0)
-    out = []
+    offset, when the tip passes there, moving across the way at the family's speed. Each is the first
+    of PLACEMENTS draws that clear() accepts (all drawn first, checked at once); None when one has none."""
     count = int(rng.integers(family.obstacles[0], family.obstacles[1] + 1))
+    drawn = [_obstacle(rng, family, p0, to, travel, k) for k in range(count) for _ in range(PLACEMENTS)]
+    accepted = clear(drawn) if drawn else []
+    out = []
     for k in range(count):
-        shape = str(rng.choice(family.shapes))
-        size = _uniform(rng, family.size)
-        u = float(rng.uniform(0.2, 0.8))
-        crossing = p0 + u * (to - p0) + _perpendicular(rng, d) * _uniform(rng, family.offset)
-        t_cross = _min_jerk_time(u) * travel
-        velocity = _perpendicular(rng, d) * _uniform(rng, family.obstacle_speed)
-        start = crossing - velocity * t_cross
-        item: Dict[str, Any] = {"name": f"{shape}{k}", "shape": shape}
-        item.update(_shape(rng, shape, size, family))
-        item["pose"] = {"position": [float(x) for x in start], "rpy": [float(rng.uniform(-PI, PI)) for _ in range(3)]}
-        if np.linalg.norm(velocity) > 0:
-            item["motion"] = {"type": "constant_velocity", "linear": [float(x) for x in velocity]}
-        out.append(item)
+        first = next((i for i in range(k * PLACEMENTS, (k + 1) * PLACEMENTS) if accepted[i]), None)
+        if first is None:
+            return None
+        out.append(drawn[first])
     return out
+
+
+def _obstacle(rng, family: Family, p0, to, travel: float, k: int) -> Dict[str, Any]:
+    """Obstacle k: where the tip passes a random point of the way (20 % to 80 % of it), offset from it."""
+    d = (to - p0) / np.linalg.norm(to - p0)
+    shape = str(rng.choice(family.shapes))
+    size = _uniform(rng, family.size)
+    u = float(rng.uniform(0.2, 0.8))
+    crossing = p0 + u * (to - p0) + _perpendicular(rng, d) * _uniform(rng, family.offset)
+    t_cross = _min_jerk_time(u) * travel
+    velocity = _perpendicular(rng, d) * _uniform(rng, family.obstacle_speed)
+    start = crossing - velocity * t_cross
+    item: Dict[str, Any] = {"name": f"{shape}{k}", "shape": shape}
+    item.update(_shape(rng, shape, size, family))
+    item["pose"] = {"position": [float(x) for x in start], "rpy": [float(rng.uniform(-PI, PI)) for _ in range(3)]}
+    if np.linalg.norm(velocity) > 0:
+        item["motion"] = {"type": "constant_velocity", "linear": [float(x) for x in velocity]}
+    return item
 
 
 def _cloud_obstacle(rng, family: Family, p0, to) -> Dict[str, Any]:
     """One of the family's clouds, its near side at the family's offset from a point of the way."""
     path = family.clouds[int(rng.integers(len(family.clouds)))]
-    centroid, radius = _cloud(path)
+    _, centroid, radius = _cloud(path)
     yaw = float(rng.uniform(-PI, PI))
     angle = float(rng.uniform(-PI, PI))
     target = p0 + float(rng.uniform(0.2, 0.8)) * (to - p0)
@@ -167,19 +208,67 @@ def _cloud_obstacle(rng, family: Family, p0, to) -> Dict[str, Any]:
             "pose": {"position": [float(x) for x in position], "rpy": [0.0, 0.0, yaw]}}
 
 
-MAX_DRAWS = 50  # scenes drawn again when the arm starts inside an obstacle; the last is kept
+MAX_DRAWS = 50  # ways drawn again while an obstacle finds no place clear of the arm
+PLACEMENTS = 20  # draws of one obstacle on a way before the way is drawn again
 
 
-def _starts_clear(robot: Robot, q0, obstacles) -> bool:
-    """Whether irk's reader accepts the start: no obstacle inside a link at initial_q."""
-    try:
-        _load({"robot": dict(_robot_block(robot), initial_q=[float(x) for x in q0]), "obstacles": obstacles,
-               "controller": {"duration": 0.01},
-               "task": {"axes": ["x"], "trajectory": {"type": "line", "from": [0, 0, 0], "to": [0, 0, 0]}}}, "start")
-    except InputError as e:
-        if "is inside link" in str(e):
-            return False
-    return True
+def _pose(item: Dict[str, Any]) -> np.ndarray:
+    X = np.eye(4)
+    X[:3, :3] = _rotation(item["pose"]["rpy"])
+    X[:3, 3] = item["pose"]["position"]
+    return X
+
+
+def _irk_obstacle(item: Dict[str, Any]):
+    """The irk.Obstacle a scenario's obstacle entry (as this module writes them) is."""
+    name, shape, X = item["name"], item["shape"], _pose(item)
+    motion = (Motion.constant_velocity(X, item["motion"]["linear"]) if "motion" in item else Motion.fixed(X))
+    if shape == "sphere":
+        return Obstacle.sphere(name, item["radius"], motion)
+    if shape == "box":
+        return Obstacle.box(name, item["size"], motion)
+    if shape in ("cylinder", "capsule"):
+        return getattr(Obstacle, shape)(name, item["radius"], item["length"], motion)
+    if shape == "mesh":
+        if item["file"] not in _meshes:
+            _meshes[item["file"]] = Mesh.load(item["file"])
+        unit = _meshes[item["file"]]
+        return Obstacle.mesh(name, Mesh(np.asarray(unit.vertices) * item["scale"][0], unit.triangles), motion)
+    return Obstacle.point_cloud(name, _cloud(item["file"])[0], resolution=item["resolution"], pose=X)
+
+
+def _safety_distance(campaign: Campaign, cell: Dict[str, Any]) -> float:
+    return float(cell.get("controller.safety_distance",
+                          campaign.controller.get("safety_distance", VpcmOptions().safety_distance)))
+
+
+def _obstacle_of(pair_id: int) -> int:
+    """The obstacle index of an obstacle witness's pair_id (geometry/src/witness_ids.hpp: a link
+    part's id is (link + 1) 10^9 + (obstacle + 1) 10^5 + ..., a link's (link + 1) 10^6 + (obstacle + 1) 100 + ...)."""
+    return (pair_id // 100_000 if pair_id >= 1_000_000_000 else pair_id // 100) % 10_000 - 1
+
+
+def clearances(robot: Robot, obstacles: List[Dict[str, Any]], at: List[Tuple[Any, float]], reach: float):
+    """The smallest distance of each obstacle from the arm's links, at each (q, t) of `at`, by irk's own
+    proximity (the reader's start check: the obstacles alone); `reach` where it is not nearer."""
+    model, options = _robot(robot)
+    options.query_distance = reach
+    proximity = Proximity(model, [_irk_obstacle(o) for o in obstacles], options)
+    out = [[reach] * len(obstacles) for _ in at]
+    for row, (q, t) in zip(out, at):
+        for w in proximity.compute(np.asarray(q, dtype=float), t):
+            k = _obstacle_of(w.pair_id)
+            row[k] = min(row[k], w.distance)
+    return out
+
+
+def _clear(robot: Robot, q0, q_end, t_end: float, d_s: float):
+    """Which obstacles leave the arm d_S or more at its start (q0, t = 0) and at the end of the way
+    (q_end, a configuration within the limits that reaches it, at t_end: the end of the run)."""
+    def accepted(items):
+        start, end = clearances(robot, items, [(q0, 0.0), (q_end, t_end)], d_s + 0.01)
+        return [a >= d_s and b >= d_s for a, b in zip(start, end)]
+    return accepted
 
 
 def _lay(scenario: Dict[str, Any], dotted: str, value: Any) -> None:
@@ -194,13 +283,21 @@ def scenario(campaign: Campaign, episode: int) -> Dict[str, Any]:
     seed = seed_of(campaign, episode)
     rng = np.random.default_rng(seed)
     model = _model(robot)
+    d_s = _safety_distance(campaign, cell)
     for attempt in range(MAX_DRAWS):
-        q0, p0, to, travel = _trajectory(rng, model, family)
-        obstacles = _obstacles(rng, family, p0, to, travel)
-        if family.clouds:
-            obstacles.append(_cloud_obstacle(rng, family, p0, to))
-        if not obstacles or _starts_clear(robot, q0, obstacles):
+        q0, q_end, p0, to, travel = _trajectory(rng, model, family)
+        clear = _clear(robot, q0, q_end, travel + family.hold, d_s)
+        obstacles = _obstacles(rng, family, p0, to, travel, clear)
+        if obstacles is not None and family.clouds:
+            cloud = _placed(lambda: _cloud_obstacle(rng, family, p0, to), clear)
+            obstacles = None if cloud is None else obstacles + [cloud]
+        if obstacles is not None:
             break
+    else:
+        raise InputError(f"{campaign.file}: families[{f}] (line {campaign.lines.line(f'families[{f}]')}): "
+                         f"episode {episode}: no obstacle of {PLACEMENTS} draws on each of {MAX_DRAWS} ways left "
+                         f"the arm d_S = {d_s} m clear at its start and at a configuration that reaches the way's end "
+                         "(fewer, smaller or farther obstacles)")
     trajectory: Dict[str, Any] = {"type": "line", "from": [float(x) for x in p0], "to": [float(x) for x in to]}
     if family.hold > 0:
         trajectory["hold"] = family.hold
