@@ -7,7 +7,7 @@ import logging
 import os
 import sys
 import time
-from typing import Dict, Optional, TextIO
+from typing import Dict, List, Optional, TextIO, Tuple
 
 from . import episode, spec
 from .store import Store
@@ -15,11 +15,24 @@ from .store import Store
 _campaigns: Dict[str, spec.Campaign] = {}
 
 
-def episode_task(file: str, text: str, digest: str, number: int):
-    """What a worker runs: one episode of the campaign of this text (read once per worker)."""
+def episodes_task(file: str, text: str, digest: str, numbers: List[int]) -> Tuple[List[Dict], float, float]:
+    """What a worker runs: a chunk of episodes of the campaign of this text (read once per worker, its
+    robots and meshes cached there too): their rows, and the seconds and CPU seconds spent on them."""
+    started, cpu = time.perf_counter(), time.thread_time()
     if digest not in _campaigns:
         _campaigns[digest] = spec.load(file, text)
-    return episode.run(_campaigns[digest], number)
+    rows = [row for e in numbers for row in episode.run(_campaigns[digest], e)]
+    return rows, time.perf_counter() - started, time.thread_time() - cpu
+
+
+def chunk_size(todo: int, workers: int, batch: int) -> int:
+    """Episodes per task: enough that Dask's cost per task (the scheduler's round trip, the rows'
+    pickling) is shared by several episodes, few enough that every worker gets about 4 tasks and
+    that a lost worker costs little; never more than a batch."""
+    return max(1, min(batch, MAX_CHUNK, -(-todo // (4 * max(workers, 1)))))
+
+
+MAX_CHUNK = 16
 
 
 class Progress:
@@ -91,20 +104,26 @@ def _run(campaign, store, workers, scheduler, stream, out) -> Dict[str, float]:
     started = time.monotonic()
     written = 0
     cluster_seconds = 0.0
+    in_task = in_task_cpu = 0.0
+    workers_seen = 0
     if todo:
         client, cluster = _client(workers, scheduler)
         cluster_seconds = time.monotonic() - started
         try:
-            window = campaign.batch * 2 + len(client.scheduler_info()["workers"])
-            submit = lambda e: client.submit(episode_task, campaign.file, campaign.text, campaign.digest, e,
-                                             key=f"irk-episode-{campaign.digest[:12]}-{e}", pure=False)
-            pending = iter(todo)
-            queue = as_completed([submit(e) for _, e in zip(range(window), pending)])
+            workers_seen = len(client.scheduler_info()["workers"])
+            size = chunk_size(len(todo), workers_seen, campaign.batch)
+            chunks = iter([todo[i:i + size] for i in range(0, len(todo), size)])
+            submit = lambda c: client.submit(episodes_task, campaign.file, campaign.text, campaign.digest, c,
+                                             key=f"irk-episodes-{campaign.digest[:12]}-{c[0]}-{c[-1]}", pure=False)
+            queue = as_completed([submit(c) for _, c in zip(range(2 * workers_seen + 1), chunks)])
             batch = []
             for future in queue:
-                batch.extend(future.result())
+                rows, seconds, cpu = future.result()
                 future.release()
-                nxt = next(pending, None)
+                in_task += seconds
+                in_task_cpu += cpu
+                batch.extend(rows)
+                nxt = next(chunks, None)
                 if nxt is not None:
                     queue.add(submit(nxt))
                 if len({r["episode"] for r in batch}) >= campaign.batch:
@@ -119,11 +138,15 @@ def _run(campaign, store, workers, scheduler, stream, out) -> Dict[str, float]:
     seconds = time.monotonic() - started
     ran = len(todo)
     running = seconds - cluster_seconds
+    overhead = (workers_seen * running - in_task) / ran if ran else 0.0
     out.write(f"campaign {campaign.name}: {ran} episodes run ({len(done)} were in the database), "
               f"{campaign.total} in all, {seconds:.1f} s ({cluster_seconds:.1f} s of them starting the cluster), "
-              f"{ran / running if running > 0 else 0:.2f} episodes/s -> {store.path}\n")
+              f"{ran / running if running > 0 else 0:.2f} episodes/s; in the tasks {in_task:.1f} s, "
+              f"the rest {1000 * overhead:.1f} ms per episode of a worker's time -> {store.path}\n")
     return {"episodes": campaign.total, "ran": ran, "rows_written": written, "seconds": seconds,
-            "cluster_seconds": cluster_seconds}
+            "cluster_seconds": cluster_seconds, "in_task_seconds": in_task, "in_task_cpu_seconds": in_task_cpu,
+            "workers": workers_seen,
+            "overhead_per_episode": overhead}
 
 
 def _commit(store: Store, batch, campaign, progress: Progress) -> int:
