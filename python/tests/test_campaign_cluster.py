@@ -1,6 +1,6 @@
 """Campaigns on a real LocalCluster of 2 workers (irk campaign run): an episode's row replays bit for
 bit from the file irk campaign show writes, and the faults: a worker killed, the client killed and
-restarted, a second client on the same database."""
+restarted, Ctrl-C and the same command again, a second client on the same database."""
 
 import json
 import os
@@ -115,4 +115,29 @@ def test_a_second_client_on_the_same_database_is_refused(tmp_path, cli):
         assert first.returncode == 0, err
     finally:
         kill_group(first)
+    each_once(db, episodes)
+
+
+def test_ctrl_c_stops_cleanly_and_the_same_command_resumes(tmp_path, cli):
+    """Ctrl-C (SIGINT to the client's process group, as a terminal sends it) mid-campaign: one line,
+    exit 130 (no worker traceback), the database whole (integrity_check) with whole episodes only; the same
+    command then runs the rest, none twice."""
+    episodes = 12
+    file, db, p = midway(tmp_path, cli, episodes, len(METHODS))
+    try:
+        os.killpg(p.pid, signal.SIGINT)
+        out, err = p.communicate(timeout=120)
+        assert p.returncode == 130, (p.returncode, err)
+        assert err.endswith("irk: interrupted: the batches committed are kept; the same command resumes\n"), err
+        assert err.count("\n") == 1, err
+    finally:
+        kill_group(p)
+    with sqlite3.connect(db) as c:
+        assert c.execute("PRAGMA integrity_check").fetchone() == ("ok",)
+    kept = rows(db)
+    assert len(kept) % len(METHODS) == 0 and len(kept) < episodes * len(METHODS)
+    p = start(cli, file, db)
+    out, err = p.communicate(timeout=600)
+    kill_group(p)
+    assert p.returncode == 0, err
     each_once(db, episodes)

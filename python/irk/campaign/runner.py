@@ -5,8 +5,10 @@ from __future__ import annotations
 
 import logging
 import os
+import signal
 import sys
 import time
+import warnings
 from typing import Dict, List, Optional, TextIO, Tuple
 
 from . import episode, spec
@@ -67,8 +69,16 @@ def _client(workers: Optional[int], scheduler: Optional[str]):
             return Client(scheduler, timeout=20), None
         except (OSError, TimeoutError, ValueError) as e:
             raise spec.InputError(f"--scheduler {scheduler}: no Dask scheduler answers there ({e})") from None
-    cluster = LocalCluster(n_workers=workers or os.cpu_count() or 1, threads_per_worker=1, processes=True,
-                           dashboard_address=None, silence_logs=logging.ERROR)
+    # The scheduler's HTTP server (no dashboard) takes port 8787 or, when another campaign has it,
+    # another one: not a thing to warn a user about. The workers ignore Ctrl-C (SIGINT, inherited
+    # across their spawn): the client stops them, and only it says so.
+    warnings.filterwarnings("ignore", message="Port 8787 is already in use", category=UserWarning)
+    handler = signal.signal(signal.SIGINT, signal.SIG_IGN)
+    try:
+        cluster = LocalCluster(n_workers=workers or os.cpu_count() or 1, threads_per_worker=1, processes=True,
+                               dashboard_address=None, silence_logs=logging.ERROR)
+    finally:
+        signal.signal(signal.SIGINT, handler)
     return Client(cluster), cluster
 
 
