@@ -17,16 +17,26 @@ def test_tune_never_ends_closer_than_the_safety_distance_or_the_start(project):
     assert result["unsafe_steps"] >= 0 and result["unsafe_held_out"] == ""
 
 
-def test_tune_on_a_campaigns_episodes_reports_both_rates_and_keeps_the_bound(tmp_path):
+def test_tune_on_a_campaigns_episodes_runs_the_rates_on_a_cluster_and_keeps_the_bound(tmp_path):
     import irk.campaign
     from campaign_support import campaign_file
 
+    import yaml
+    from irk.campaign import tuning
+
     file = campaign_file(tmp_path, episodes=4)
     out = tmp_path / "p.yaml"
-    result = irk.campaign.tune(file, str(out), train=2, held_out=1, iterations=1, progress=False)
+    result = irk.campaign.tune(file, str(out), train=2, held_out=1, iterations=1, progress=False, workers=2)
     assert open(out).read().startswith("# written by irk tune")
+    assert result["cluster_workers"] == 2  # the rates' runs were tasks of a real LocalCluster
     assert set(result["rates"]) == {"train", "held out"}
     assert set(result["rates"]["train"]) == {"before", "after"}
+    # the cluster's runs are the runs of this process: the held-out episode after the fit, here
+    c = irk.campaign.load(file)
+    held = dict(irk.campaign.episode.scenario(c, 2), methods=["irk"])
+    held = yaml.safe_dump(held, sort_keys=False)
+    here = tuning.run_task(held, open(out).read(), c.tracking_tolerance)
+    assert {f: float(here[f]) for f in here} == {f: result["rates"]["held out"]["after"][f][0] for f in here}
     d_s = 0.05
     for row in result["rows"]:
         safe = (row["after"]["min_clearance"] >= min(d_s, row["before"]["min_clearance"]) - 1e-6

@@ -49,6 +49,8 @@ def _parser() -> argparse.ArgumentParser:
     u.add_argument("--iterations", type=_whole, default=3, help="Ceres iterations at most (default 3)")
     u.add_argument("--params", default="", help="Parameters a,b,... (default: every one that matters)")
     u.add_argument("--force", action="store_true", help="Replace a parameter file irk tune wrote")
+    u.add_argument("--workers", type=_whole, help="Workers of the local cluster that runs the rates' episodes")
+    u.add_argument("--scheduler", help="The address of a running Dask scheduler, in place of a local cluster")
     return p
 
 
@@ -64,7 +66,7 @@ def main(argv=None) -> int:
             from .tuning import tune
 
             tune(args.file, args.output, train=args.train, held_out=args.held_out, iterations=args.iterations,
-                 params=args.params, force=args.force)
+                 params=args.params, force=args.force, workers=args.workers, scheduler=args.scheduler)
         elif args.command == "show":
             print(show(args.database, args.episode, args.output, force=args.force))
         else:

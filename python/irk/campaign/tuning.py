@@ -1,7 +1,9 @@
 """irk campaign tune: irk tune fitted on a campaign's episodes (the first ones for training, the next
 ones held out), then the failure rates of irk on both, before and after, as the report counts them.
-The fit keeps irk tune's safety constraint: no training step comes closer than min(d_S, before) or
-further beyond a limit, and a held-out run that does makes the fit keep the starting values."""
+The runs of the rates are tasks on a Dask cluster; the fit's own evaluations (Ceres') stay in this
+process, on irk tune's threads. The fit keeps irk tune's safety constraint: no training step comes
+closer than min(d_S, before) or further beyond a limit, and a held-out run that does makes the fit
+keep the starting values."""
 
 from __future__ import annotations
 
@@ -12,9 +14,10 @@ from typing import Dict, List, Optional, TextIO
 
 import yaml
 
-from .. import InputError, Scenario, _irk
+from .. import InputError, _irk
 from . import episode, spec
 from .reporting import FAILURES, Tally, failures
+from .runner import _client
 
 
 def _episode_files(campaign: spec.Campaign, numbers: range, folder: str) -> List[str]:
@@ -31,37 +34,69 @@ def _episode_files(campaign: spec.Campaign, numbers: range, folder: str) -> List
     return paths
 
 
-def _tally(paths: List[str], params: Optional[str], tolerance: float) -> Tally:
-    tally = Tally()
-    for path in paths:
-        s = Scenario.load(path)
+def run_task(text: str, params_text: Optional[str], tolerance: float) -> Dict[str, bool]:
+    """What a worker runs: one episode's scenario text (irk alone), with a parameter file's text laid
+    over it or not; which failures its run has. Texts, not paths: a cluster's workers need no shared folder."""
+    with tempfile.TemporaryDirectory(prefix="irk-campaign-tune-run-") as folder:
+        params = None
+        if params_text is not None:
+            params = os.path.join(folder, "params.yaml")
+            with open(params, "w") as f:
+                f.write(params_text)
+        s = episode._load({}, "tune", text)
         if params:
             s.override(params=params)
         metrics = s.run().summary["methods"]["irk"]
-        tally.add(failures(dict(metrics, safety_distance=s.simulation.safety_distance), tolerance))
-    return tally
+        return failures(dict(metrics, safety_distance=s.simulation.safety_distance), tolerance)
+
+
+def _tallies(client, jobs: Dict[str, List[str]], params_text: Optional[str], tolerance: float) -> Dict[str, Tally]:
+    """The failures of each role's episodes (paths), every run a task on the cluster."""
+    futures = {role: [client.submit(run_task, open(p).read(), params_text, tolerance, pure=False) for p in paths]
+               for role, paths in jobs.items()}
+    out = {}
+    for role, fs in futures.items():
+        out[role] = Tally()
+        for f in fs:
+            out[role].add(f.result())
+    return out
 
 
 def tune(file: str, output: str, *, train: int = 8, held_out: int = 8, iterations: int = 3,
-         params: str = "", force: bool = False, progress: bool = True, out: TextIO = sys.stdout) -> Dict:
+         params: str = "", force: bool = False, progress: bool = True, workers: Optional[int] = None,
+         scheduler: Optional[str] = None, out: TextIO = sys.stdout) -> Dict:
     """Fits irk's parameters to the campaign's first `train` episodes, checks them on the next
-    `held_out`; writes the parameter file output (irk tune's). Returns irk.tune's result with the
-    failure rates before and after ("rates": role -> "before"/"after" -> failure -> rate)."""
+    `held_out`; writes the parameter file output (irk tune's). The runs of the failure rates before
+    and after are tasks on a Dask cluster (runner's: a LocalCluster of `workers`, or `scheduler`).
+    Returns irk.tune's result with the failure rates ("rates": role -> "before"/"after" -> failure
+    -> rate) and "cluster_workers", the workers that ran them."""
     campaign = spec.load(file)
     for name, value, lo in (("--train", train, 1), ("--held-out", held_out, 0)):
         if not lo <= value <= 10_000:
             raise InputError(f"{name}: expected a whole number in [{lo}, 10000], got {value}")
     if train + held_out > campaign.total:
         raise InputError(f"--train {train} --held-out {held_out}: campaign {campaign.name} has {campaign.total} episodes")
+    if workers is not None and not 1 <= workers <= 1024:
+        raise InputError(f"--workers: expected a whole number in [1, 1024], got {workers}")
     episode.check(campaign)
+    tol = campaign.tracking_tolerance
     with tempfile.TemporaryDirectory(prefix="irk-campaign-tune-") as folder:
         training = _episode_files(campaign, range(train), folder)
         held = _episode_files(campaign, range(train, train + held_out), folder)
-        result = _irk.tune(training, held_out=held or None, params=params, iterations=iterations, output=output,
-                           force=force, progress=progress)
-        tol = campaign.tracking_tolerance
-        rates = {role: {"before": _tally(paths, None, tol), "after": _tally(paths, output, tol)}
-                 for role, paths in (("train", training), ("held out", held)) if paths}
+        jobs = {role: paths for role, paths in (("train", training), ("held out", held)) if paths}
+        client, cluster = _client(workers, scheduler)
+        try:
+            result = {"cluster_workers": len(client.scheduler_info()["workers"])}
+            before = _tallies(client, jobs, None, tol)
+            result.update(_irk.tune(training, held_out=held or None, params=params, iterations=iterations,
+                                    output=output, force=force, progress=progress))
+            with open(output) as f:
+                after = _tallies(client, jobs, f.read(), tol)
+        finally:
+            client.close()
+            if cluster is not None:
+                cluster.close()
+    rates = {role: {"before": before[role], "after": after[role]} for role in jobs}
     out.write(f"\nfailure rates of irk (clearance < d_S - 1 mm, a limit, tracking > {tol} m after settle, a reversal):\n")
     for role, both in rates.items():
         for when, t in both.items():
