@@ -177,3 +177,12 @@ def test_the_way_ends_at_the_tip_of_a_configuration_within_the_limits(tmp_path):
         assert np.all(q_end >= model.lower_position_limits) and np.all(q_end <= model.upper_position_limits)
         assert np.allclose(model.link_pose(q_end, model.tip_link)[:3, 3], to)
         assert 0.1 - 1e-6 <= np.linalg.norm(to - p0) <= 0.12 + 1e-6
+
+
+def test_a_position_limit_exceeded_by_round_off_is_no_failure():
+    """irk's runs of the shipped campaign end 8.9e-16 rad beyond a limit: round-off, not a limit exceeded."""
+    row = {"min_clearance": 0.06, "safety_distance": 0.05, "max_velocity_ratio": 1.0, "max_acceleration_ratio": 0.5,
+           "max_jerk_ratio": None, "acceleration_reversals": 0, "position_error_max_after_settle": 0.0,
+           "position_error_max": 0.0}
+    assert not reporting.failures(dict(row, max_position_violation=8.881784197001252e-16), 0.01)["limit"]
+    assert reporting.failures(dict(row, max_position_violation=1e-6), 0.01)["limit"]

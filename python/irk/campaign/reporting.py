@@ -19,6 +19,7 @@ from .store import Store
 MARK = ".irk-campaign-report"  # the folder's mark: irk wrote it, --force may replace it
 CLEARANCE_SLACK = 1e-3  # m: a clearance below d_S − 1 mm is a failure
 RATIO_SLACK = 1e-6  # a velocity, acceleration or jerk ratio above 1 + this is a limit exceeded
+POSITION_SLACK = 1e-9  # rad or m: a joint this far beyond its limit exceeded it (1e-15 is round-off)
 FAILURES = ("clearance", "limit", "tracking", "reversal", "any")
 WORST = 10
 
@@ -46,7 +47,7 @@ def failures(row, tolerance: float) -> Dict[str, bool]:
     out = {
         "clearance": clearance is not None and row["safety_distance"] is not None
         and clearance < row["safety_distance"] - CLEARANCE_SLACK,
-        "limit": (row["max_position_violation"] or 0.0) > 0.0 or any(r is not None and r > 1 + RATIO_SLACK for r in ratios),
+        "limit": (row["max_position_violation"] or 0.0) > POSITION_SLACK or any(r is not None and r > 1 + RATIO_SLACK for r in ratios),
         "tracking": (tracking(row) or 0.0) > tolerance,
         "reversal": (row["acceleration_reversals"] or 0) > 0,
     }
