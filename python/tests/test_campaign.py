@@ -186,3 +186,18 @@ def test_a_position_limit_exceeded_by_round_off_is_no_failure():
            "position_error_max": 0.0}
     assert not reporting.failures(dict(row, max_position_violation=8.881784197001252e-16), 0.01)["limit"]
     assert reporting.failures(dict(row, max_position_violation=1e-6), 0.01)["limit"]
+
+
+def test_a_family_with_no_room_clear_of_d_s_is_refused_naming_it(tmp_path, cli):
+    """Obstacles too big to leave the arm d_S at its start: no scene in 50 ways, one line naming the
+    family's key and line, nothing run, no database."""
+    data = yaml.safe_load(open(campaign_file(tmp_path)))
+    data["families"][0]["obstacles"].update(size=0.9, offset=0.0)
+    bad = tmp_path / "bad.yaml"
+    bad.write_text(yaml.safe_dump(data, sort_keys=False))
+    line = next(i for i, l in enumerate(bad.read_text().split("\n"), 1) if l.startswith("- name: crossing"))
+    code, out, err = run_cli(cli, "campaign", "run", bad, "-o", tmp_path / "db")
+    assert code == 2 and err.count("\n") == 1, err
+    assert err.startswith(f"irk: error: {bad}: families[0] (line {line}): episode 0: no obstacle of 20 draws on each of "
+                          "50 ways left the arm d_S = 0.05 m clear"), err
+    assert not (tmp_path / "db").exists()
