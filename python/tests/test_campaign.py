@@ -198,6 +198,6 @@ def test_a_family_with_no_room_clear_of_d_s_is_refused_naming_it(tmp_path, cli):
     line = next(i for i, l in enumerate(bad.read_text().split("\n"), 1) if l.startswith("- name: crossing"))
     code, out, err = run_cli(cli, "campaign", "run", bad, "-o", tmp_path / "db")
     assert code == 2 and err.count("\n") == 1, err
-    assert err.startswith(f"irk: error: {bad}: families[0] (line {line}): episode 0: no obstacle of 20 draws on each of "
+    assert err.startswith(f"irk: error: {bad}: families[0] (line {line}): episode 0 (parameter cell 0): no obstacle of 20 draws on each of "
                           "50 ways left the arm d_S = 0.05 m clear"), err
     assert not (tmp_path / "db").exists()

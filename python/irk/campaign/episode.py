@@ -295,7 +295,7 @@ def scenario(campaign: Campaign, episode: int) -> Dict[str, Any]:
             break
     else:
         raise InputError(f"{campaign.file}: families[{f}] (line {campaign.lines.line(f'families[{f}]')}): "
-                         f"episode {episode}: no obstacle of {PLACEMENTS} draws on each of {MAX_DRAWS} ways left "
+                         f"episode {episode} (parameter cell {c}): no obstacle of {PLACEMENTS} draws on each of {MAX_DRAWS} ways left "
                          f"the arm d_S = {d_s} m clear at its start and at a configuration that reaches the way's end "
                          "(fewer, smaller or farther obstacles)")
     trajectory: Dict[str, Any] = {"type": "line", "from": [float(x) for x in p0], "to": [float(x) for x in to]}
