@@ -60,7 +60,19 @@ class Progress:
             self.stream.write("\n")
 
 
+def _worker_environment() -> Dict[str, object]:
+    """The environment Dask's nanny gives the workers it spawns, without its MALLOC_TRIM_THRESHOLD_
+    of 64 KiB: with it glibc gives memory back on nearly every free of a worker's task thread, and
+    an episode took 1.7 times the CPU it takes in one process (77 ms against 45 ms: README, Campaigns)."""
+    import dask
+
+    environ = dict(dask.config.get("distributed.nanny.pre-spawn-environ", {}))
+    environ.pop("MALLOC_TRIM_THRESHOLD_", None)
+    return environ
+
+
 def _client(workers: Optional[int], scheduler: Optional[str]):
+    import dask
     from distributed import Client, LocalCluster
 
     logging.getLogger("distributed").setLevel(logging.ERROR)
@@ -75,8 +87,9 @@ def _client(workers: Optional[int], scheduler: Optional[str]):
     warnings.filterwarnings("ignore", message="Port 8787 is already in use", category=UserWarning)
     handler = signal.signal(signal.SIGINT, signal.SIG_IGN)
     try:
-        cluster = LocalCluster(n_workers=workers or os.cpu_count() or 1, threads_per_worker=1, processes=True,
-                               dashboard_address=None, silence_logs=logging.ERROR)
+        with dask.config.set({"distributed.nanny.pre-spawn-environ": _worker_environment()}):  # read by each nanny
+            cluster = LocalCluster(n_workers=workers or os.cpu_count() or 1, threads_per_worker=1, processes=True,
+                                   dashboard_address=None, silence_logs=logging.ERROR)
     finally:
         signal.signal(signal.SIGINT, handler)
     return Client(cluster), cluster
