@@ -141,3 +141,20 @@ def test_ctrl_c_stops_cleanly_and_the_same_command_resumes(tmp_path, cli):
     kill_group(p)
     assert p.returncode == 0, err
     each_once(db, episodes)
+
+
+def test_the_local_clusters_workers_start_without_the_nannys_malloc_trim_threshold():
+    """Dask's nanny gives its workers MALLOC_TRIM_THRESHOLD_=65536, with which an episode took 1.7
+    times the CPU it takes in one process; the campaign's local cluster starts them without it."""
+    from irk.campaign import runner
+
+    client, cluster = runner._client(1, None)
+    try:
+        environments = client.run(lambda: dict(os.environ))
+    finally:
+        client.close()
+        cluster.close()
+    assert len(environments) == 1
+    for environment in environments.values():
+        assert "MALLOC_TRIM_THRESHOLD_" not in environment
+        assert environment.get("OMP_NUM_THREADS") == "1"  # the rest of the nanny's environment is kept
