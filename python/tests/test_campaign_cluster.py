@@ -150,11 +150,12 @@ def test_the_local_clusters_workers_start_without_the_nannys_malloc_trim_thresho
 
     client, cluster = runner._client(1, None)
     try:
-        environments = client.run(lambda: dict(os.environ))
+        names = ("MALLOC_TRIM_THRESHOLD_", "OMP_NUM_THREADS")
+        environments = client.run(lambda: {n: os.environ.get(n) for n in names})
     finally:
         client.close()
         cluster.close()
     assert len(environments) == 1
     for environment in environments.values():
-        assert "MALLOC_TRIM_THRESHOLD_" not in environment
-        assert environment.get("OMP_NUM_THREADS") == "1"  # the rest of the nanny's environment is kept
+        assert environment["MALLOC_TRIM_THRESHOLD_"] is None
+        assert environment["OMP_NUM_THREADS"] == "1"  # the rest of the nanny's environment is kept
