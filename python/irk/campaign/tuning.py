@@ -97,7 +97,8 @@ def tune(file: str, output: str, *, train: int = 8, held_out: int = 8, iteration
             if cluster is not None:
                 cluster.close()
     rates = {role: {"before": before[role], "after": after[role]} for role in jobs}
-    out.write(f"\nfailure rates of irk (clearance < d_S - 1 mm, a limit, tracking > {tol} m after settle, a reversal):\n")
+    out.write(f"\nfailure rates of irk (clearance < d_S - 1 mm, a limit, tracking > {tol} m after settle, a reversal; "
+              f"run on {result['cluster_workers']} Dask worker(s)):\n")
     for role, both in rates.items():
         for when, t in both.items():
             cells = "  ".join(f"{f} {100 * t.rate(f)[0]:.1f} % [{100 * t.rate(f)[1]:.1f}, {100 * t.rate(f)[2]:.1f}]"
