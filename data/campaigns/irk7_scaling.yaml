@@ -2,8 +2,8 @@
 # 0.15 m/s, then 0.2 s held), irk alone, one moving obstacle each.
 name: irk7_scaling
 seed: 5
-episodes: 40
-batch: 10
+episodes: 400
+batch: 25
 robots:
   - name: irk7
     urdf: ../../robots/irk7/irk7.urdf
