@@ -5,6 +5,7 @@ import json
 import os
 import sqlite3
 
+import numpy as np
 import pytest
 import yaml
 
@@ -146,3 +147,57 @@ def test_report_compare_and_a_folder_that_is_not_a_report(tmp_path, cli):
     assert code == 0, err
     assert sorted(os.listdir(tmp_path / "r")) == [".irk-campaign-report", "index.html", "irk7_clearance.png",
                                                   "irk7_tracking.png", "report.json"]
+
+
+def test_every_episode_starts_clear_of_d_s_by_irks_own_reader_and_proximity(tmp_path):
+    """The scene draw keeps every obstacle d_S from the arm at the start: each episode's scenario file,
+    read by irk's reader, measured by irk's proximity at robot.initial_q and t = 0 (the old draw
+    started most crossing episodes inside d_S, so every method failed the clearance from step 0)."""
+    c = irk.campaign.load(campaign_file(tmp_path, episodes=150))
+    d_s = 0.05
+    for e in range(c.total):
+        s = episode._load({}, "test", episode.text(c, e))
+        assert s.obstacles, e
+        options = s.proximity
+        options.self_collision = False
+        options.query_distance = 1.0
+        witnesses = irk.Proximity(s.model, s.obstacles, options).compute(s.initial_q, 0.0)
+        assert min(w.distance for w in witnesses) >= d_s, (e, min(w.distance for w in witnesses))
+        assert s.simulation.safety_distance == d_s
+
+
+def test_the_way_ends_at_the_tip_of_a_configuration_within_the_limits(tmp_path):
+    """The way's end point is reachable: the tip at q_end, a configuration inside the joint limits
+    (the old draw went `length` along a direction, out of the workspace when the two tips were closer)."""
+    c = irk.campaign.load(campaign_file(tmp_path))
+    model = episode._model(c.robots[0])
+    rng = np.random.default_rng(1)
+    for _ in range(50):
+        q0, q_end, p0, to, travel = episode._trajectory(rng, model, c.families[0])
+        assert np.all(q_end >= model.lower_position_limits) and np.all(q_end <= model.upper_position_limits)
+        assert np.allclose(model.link_pose(q_end, model.tip_link)[:3, 3], to)
+        assert 0.1 - 1e-6 <= np.linalg.norm(to - p0) <= 0.12 + 1e-6
+
+
+def test_a_position_limit_exceeded_by_round_off_is_no_failure():
+    """irk's runs of the shipped campaign end 8.9e-16 rad beyond a limit: round-off, not a limit exceeded."""
+    row = {"min_clearance": 0.06, "safety_distance": 0.05, "max_velocity_ratio": 1.0, "max_acceleration_ratio": 0.5,
+           "max_jerk_ratio": None, "acceleration_reversals": 0, "position_error_max_after_settle": 0.0,
+           "position_error_max": 0.0}
+    assert not reporting.failures(dict(row, max_position_violation=8.881784197001252e-16), 0.01)["limit"]
+    assert reporting.failures(dict(row, max_position_violation=1e-6), 0.01)["limit"]
+
+
+def test_a_family_with_no_room_clear_of_d_s_is_refused_naming_it(tmp_path, cli):
+    """Obstacles too big to leave the arm d_S at its start: no scene in 50 ways, one line naming the
+    family's key and line, nothing run, no database."""
+    data = yaml.safe_load(open(campaign_file(tmp_path)))
+    data["families"][0]["obstacles"].update(size=0.9, offset=0.0)
+    bad = tmp_path / "bad.yaml"
+    bad.write_text(yaml.safe_dump(data, sort_keys=False))
+    line = next(i for i, l in enumerate(bad.read_text().split("\n"), 1) if l.startswith("- name: crossing"))
+    code, out, err = run_cli(cli, "campaign", "run", bad, "-o", tmp_path / "db")
+    assert code == 2 and err.count("\n") == 1, err
+    assert err.startswith(f"irk: error: {bad}: families[0] (line {line}): episode 0 (parameter cell 0): no obstacle of 20 draws on each of "
+                          "50 ways left the arm d_S = 0.05 m clear"), err
+    assert not (tmp_path / "db").exists()

@@ -1,6 +1,6 @@
 """Campaigns on a real LocalCluster of 2 workers (irk campaign run): an episode's row replays bit for
 bit from the file irk campaign show writes, and the faults: a worker killed, the client killed and
-restarted, a second client on the same database."""
+restarted, Ctrl-C and the same command again, a second client on the same database."""
 
 import json
 import os
@@ -116,3 +116,46 @@ def test_a_second_client_on_the_same_database_is_refused(tmp_path, cli):
     finally:
         kill_group(first)
     each_once(db, episodes)
+
+
+def test_ctrl_c_stops_cleanly_and_the_same_command_resumes(tmp_path, cli):
+    """Ctrl-C (SIGINT to the client's process group, as a terminal sends it) mid-campaign: one line,
+    exit 130 (no worker traceback), the database whole (integrity_check) with whole episodes only; the same
+    command then runs the rest, none twice."""
+    episodes = 12
+    file, db, p = midway(tmp_path, cli, episodes, len(METHODS))
+    try:
+        os.killpg(p.pid, signal.SIGINT)
+        out, err = p.communicate(timeout=120)
+        assert p.returncode == 130, (p.returncode, err)
+        assert err.endswith("irk: interrupted: the batches committed are kept; the same command resumes\n"), err
+        assert err.count("\n") == 1, err
+    finally:
+        kill_group(p)
+    with sqlite3.connect(db) as c:
+        assert c.execute("PRAGMA integrity_check").fetchone() == ("ok",)
+    kept = rows(db)
+    assert len(kept) % len(METHODS) == 0 and len(kept) < episodes * len(METHODS)
+    p = start(cli, file, db)
+    out, err = p.communicate(timeout=600)
+    kill_group(p)
+    assert p.returncode == 0, err
+    each_once(db, episodes)
+
+
+def test_the_local_clusters_workers_start_without_the_nannys_malloc_trim_threshold():
+    """Dask's nanny gives its workers MALLOC_TRIM_THRESHOLD_=65536, with which an episode took 1.7
+    times the CPU it takes in one process; the campaign's local cluster starts them without it."""
+    from irk.campaign import runner
+
+    client, cluster = runner._client(1, None)
+    try:
+        names = ("MALLOC_TRIM_THRESHOLD_", "OMP_NUM_THREADS")
+        environments = client.run(lambda: {n: os.environ.get(n) for n in names})
+    finally:
+        client.close()
+        cluster.close()
+    assert len(environments) == 1
+    for environment in environments.values():
+        assert environment["MALLOC_TRIM_THRESHOLD_"] is None
+        assert environment["OMP_NUM_THREADS"] == "1"  # the rest of the nanny's environment is kept
