@@ -110,6 +110,20 @@ void measureCamera(const RobotModel& model, const Eigen::VectorXd& q, const Kine
   });
 }
 
+// One control cycle of the MuJoCo plant as a run with plant: mujoco takes it (the default velocity
+// servo, 1 ms of physics a 1 ms cycle, the clearance measured to the 8 primitives), holding irk7 at q.
+void measurePhysics(const RobotModel& model, const Eigen::VectorXd& q, double dt,
+                    const std::function<void(const std::string&, const std::function<void()>&)>& measure) {
+  plant::MujocoPlant physics(model, reference::benchPrimitives());
+  physics.reset(q, dt);
+  const Eigen::VectorXd hold = Eigen::VectorXd::Zero(q.size());
+  double t = 0.0;
+  measure("physics: one control cycle (MuJoCo, velocity servo)", [&] {
+    physics.apply(hold, t);
+    t += dt;
+  });
+}
+
 void runBench(const BenchArgs& args, std::ostream& out) {
   checkBenchSeconds(args);
   const std::string urdf = robotsDir(args) + "/irk7/irk7.urdf";
@@ -186,6 +200,7 @@ void runBench(const BenchArgs& args, std::ostream& out) {
     witnesses.clear();
     fcl.compute(data, 0.0, witnesses);
   });
+  measurePhysics(model, q, co.dt, measure);
   measureCamera(model, q, data, po, co.dt, measure);
   Otmm otmm;
   Eigen::MatrixXd Jt = J;

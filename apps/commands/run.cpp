@@ -53,7 +53,7 @@ void printPhysics(const ScenarioRun& run, std::ostream& out) {
   if (!any) return;
   out << "\n" << padRight("physics (MuJoCo)", 20) << padRight("contacts", 10) << padRight("steps in", 10)
       << padRight("deepest", 10) << padRight("clearance", 11) << padRight("self", 7) << padRight("saturated", 11)
-      << "tracking rms / max\n";
+      << padRight("spikes", 8) << "tracking rms / max\n";
   for (const SimulationResult& r : run.results) {
     if (!methods.contains(r.method) || !methods[r.method].contains("physics")) continue;
     const nlohmann::json& p = methods[r.method]["physics"];
@@ -63,7 +63,7 @@ void printPhysics(const ScenarioRun& run, std::ostream& out) {
         << padRight(p["min_clearance"].is_null() ? "-" : fixed(p["min_clearance"].get<double>(), 4), 11)
         << padRight(std::to_string(p["self_contact_steps"].get<long long>()), 7)
         << padRight(std::to_string(p["torque_saturation_steps"].get<long long>()), 11)
-        << fixed(p["tracking_error_rms"].get<double>(), 5) << " / " << fixed(p["tracking_error_max"].get<double>(), 5)
+        << padRight(std::to_string(p["torque_spike_steps"].get<long long>()), 8) << fixed(p["tracking_error_rms"].get<double>(), 5) << " / " << fixed(p["tracking_error_max"].get<double>(), 5)
         << "\n";
   }
 }

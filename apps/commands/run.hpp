@@ -26,7 +26,8 @@ struct RunArgs {
   std::string figures = "png";       ///< "png", "svg" or "png,svg".
   int jobs = 1;                      ///< Methods run at once, each on its own thread (the command: the cores).
   std::string plant;                 ///< "kinematic" or "mujoco": overrides the scenario's plant; empty: its own.
-  /// The values of the list options (sweep.hpp's sweepOptions(), in order: --latency, --velocity-gain);
+  /// The values of the list options (sweep.hpp's sweepOptions(), in order: --latency, --velocity-gain,
+  /// --camera-rate);
   /// one value overrides the scenario's, more run once each (a sweep).
   std::vector<std::vector<double>> sweeps;
   std::string write_mjcf;            ///< Also write the MuJoCo model of the scenario here; empty: none.

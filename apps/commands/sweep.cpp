@@ -66,6 +66,26 @@ SweepOption velocityGainOption() {
   return o;
 }
 
+SweepOption cameraRateOption() {
+  SweepOption o = named("--camera-rate", "camera_rate", "camera.rate", "camera rate (frames/s)",
+                        "Frame rate of the scenario's depth camera (Hz; overrides camera.rate, perception: camera "
+                        "only); a list 5,15,30 runs once per value into OUTPUT/camera_rate_R with OUTPUT/sweep.json "
+                        "and sweep.png");
+  o.log_axis = true;
+  o.read = [](const std::string& item) {
+    const double rate = numberOption("--camera-rate", item);
+    if (const std::string problem = ranges::kCameraRate.problem(rate); !problem.empty())
+      throw InputError("--camera-rate '" + item + "': " + problem);
+    return rate;
+  };
+  o.apply = [](Scenario& s, double rate) {
+    if (!s.perception.isCamera())
+      throw InputError("--camera-rate: " + s.file + " has no camera (perception: camera), so its rate would change nothing");
+    s.perception.camera.rate = rate;
+  };
+  return o;
+}
+
 // The value as sweep.json writes it: a whole one as an integer.
 nlohmann::json valueJson(const SweepOption& option, double value) {
   return option.whole ? nlohmann::json(static_cast<long long>(value)) : nlohmann::json(value);
@@ -91,7 +111,7 @@ void writeText(const fs::path& path, const std::string& text) {
 }  // namespace
 
 const std::vector<SweepOption>& sweepOptions() {
-  static const std::vector<SweepOption> options = {latencyOption(), velocityGainOption()};
+  static const std::vector<SweepOption> options = {latencyOption(), velocityGainOption(), cameraRateOption()};
   return options;
 }
 

@@ -1,6 +1,5 @@
 #include "scenario_perception.hpp"
 
-
 #include <algorithm>
 #include <cmath>
 

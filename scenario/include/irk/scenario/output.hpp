@@ -21,7 +21,7 @@ inline constexpr const char* kIncompleteMarker = "INCOMPLETE";
 /// The stems of the run folders of an `irk run` sweep (OUTPUT/latency_4, OUTPUT/velocity_gain_50):
 /// in a folder whose marker lists no files (an unfinished sweep), such a folder holding the names irk
 /// gives a run's files counts as irk's.
-inline constexpr std::array<const char*, 2> kSweepRunStems = {"latency", "velocity_gain"};
+inline constexpr std::array<const char*, 3> kSweepRunStems = {"latency", "velocity_gain", "camera_rate"};
 
 /// `path` made absolute, without trailing slashes, `.` or `..`, with symbolic links resolved as
 /// far as it exists.
