@@ -357,6 +357,66 @@ TEST(ConvexPartsProximity, CloudsAreMeasuredPartByPartOnTheVoxelTreeAsOnTheIndex
   EXPECT_EQ(on_sphere, 1);
 }
 
+TEST(ConvexPartsProximity, CloudRowsOfABoxAndACylinderPartAreTheirExactDistances) {
+  // Clouds beside, over and across the cylinder's rim and the box: each part's row against the
+  // cloud is the primitive's exact distance to the nearest voxel ball (brute force over the voxels),
+  // not that of the hull of its polygons (which reaches up to 0.9 % of the cylinder's radius past it).
+  const RobotModel model = RobotModel::fromUrdfString(kPrimitives);
+  const Eigen::Isometry3d X_cylinder = Eigen::Translation3d(0.1, 0, 0.3) * Eigen::AngleAxisd(0.4, Vector3d::UnitY());
+  const Eigen::Isometry3d X_box = Eigen::Translation3d(0, 0, 0.1) * Eigen::AngleAxisd(0.2, Vector3d::UnitZ()) *
+                                  Eigen::AngleAxisd(0.3, Vector3d::UnitX());
+  auto toCylinder = [&](const Vector3d& p) {
+    const Vector3d c = X_cylinder.inverse() * p;
+    const double dr = std::hypot(c.x(), c.y()) - 0.04, dz = std::abs(c.z()) - 0.1;
+    return std::hypot(std::max(dr, 0.0), std::max(dz, 0.0)) + std::min(std::max(dr, dz), 0.0);
+  };
+  auto toBox = [&](const Vector3d& p) {
+    const Vector3d over = (X_box.inverse() * p).cwiseAbs() - Vector3d(0.05, 0.03, 0.1);
+    return over.cwiseMax(0.0).norm() + std::min(over.maxCoeff(), 0.0);
+  };
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  int cylinders = 0, boxes = 0;
+  for (int trial = 0; trial < 12; ++trial) {
+    // A small patch of points a few cm off the cylinder (its mantle, its caps, its rims).
+    const Vector3d dir = Vector3d(U(rng), U(rng), U(rng)).normalized();
+    const Vector3d centre = X_cylinder * Vector3d(0.09 * dir.x(), 0.09 * dir.y(), 0.16 * dir.z());
+    PointCloud cloud;
+    for (int i = 0; i < 40; ++i) cloud.points.push_back((centre + 0.02 * Vector3d(U(rng), U(rng), U(rng))).cast<float>());
+    OccupancyMapOptions o;
+    o.resolution = 0.01;
+    o.mode = InsertMode::kOccupiedOnly;
+    auto map = std::make_shared<OccupancyMap>(o);
+    map->insert(cloud);
+    ProximityOptions options;
+    options.link_geometry = LinkGeometry::kConvexParts;
+    options.self_collision = false;
+    options.query_distance = 0.4;
+    Proximity proximity(model, {Obstacle::fromCloud("c", map, Motion::fixed(Eigen::Isometry3d::Identity()))}, options);
+    KinematicsData data(model);
+    forwardKinematics(model, data, Eigen::VectorXd::Zero(1));
+    std::vector<Witness> out;
+    proximity.compute(data, 0.0, out);
+    double cylinder = 1e9, box = 1e9;
+    for (const Vector3d& v : map->occupiedCentres()) {
+      cylinder = std::min(cylinder, toCylinder(v) - 0.005);
+      box = std::min(box, toBox(v) - 0.005);
+    }
+    for (const Witness& w : out) {
+      EXPECT_NEAR((w.p_link_W - w.p_obstacle_W).norm(), std::abs(w.distance), 1e-9);
+      if (std::abs(toCylinder(w.p_link_W)) < 1e-9 ) {
+        EXPECT_NEAR(w.distance, cylinder, 1e-6) << "trial " << trial << ": the cylinder part's row";
+        ++cylinders;
+      } else if (std::abs(toBox(w.p_link_W)) < 1e-9 ) {
+        EXPECT_NEAR(w.distance, box, 1e-6) << "trial " << trial << ": the box part's row";
+        ++boxes;
+      }
+    }
+  }
+  EXPECT_GE(cylinders, 10);
+  EXPECT_GE(boxes, 5);
+}
+
 TEST(ConvexPartsProximity, PartsTouchingOrInsideAnObstacleGetFiniteRowsOfTheirDepth) {
   // The sphere part's centre on the box's face, then inside it, then on a capsule's axis; a flat box
   // part (one size 0) on a box: the cores touch or overlap, where GJK has no direction and FCL's

@@ -247,4 +247,35 @@ Eigen::Vector3d closestOnTriangle(const Eigen::Vector3d& p, const Eigen::Vector3
   return a + v * ab + w * ac;
 }
 
+double signedToBox(const Eigen::Vector3d& q, const Eigen::Vector3d& h, Eigen::Vector3d& nearest) {
+  const Eigen::Vector3d over = q.cwiseAbs() - h;
+  if ((over.array() > 0.0).any()) {
+    nearest = q.cwiseMax(-h).cwiseMin(h);
+    return (q - nearest).norm();
+  }
+  Eigen::Index k = 0;
+  const double depth = over.maxCoeff(&k);  // the nearest face
+  nearest = q;
+  nearest[k] = q[k] < 0.0 ? -h[k] : h[k];
+  return depth;
+}
+
+double signedToCylinder(const Eigen::Vector3d& q, double r, double h, Eigen::Vector3d& nearest) {
+  const double rho = std::hypot(q.x(), q.y());
+  if (rho > r || std::abs(q.z()) > h) {
+    nearest = nearestOnCylinder(q, r, h);
+    return (q - nearest).norm();
+  }
+  const double to_mantle = rho - r, to_cap = std::abs(q.z()) - h;
+  nearest = q;
+  if (to_cap >= to_mantle) {
+    nearest.z() = q.z() < 0.0 ? -h : h;
+    return to_cap;
+  }
+  const Eigen::Vector2d radial = rho > 0.0 ? Eigen::Vector2d(q.x() / rho, q.y() / rho) : Eigen::Vector2d(1.0, 0.0);
+  nearest.x() = r * radial.x();
+  nearest.y() = r * radial.y();
+  return to_mantle;
+}
+
 }  // namespace irk::geometry::detail

@@ -86,6 +86,13 @@ double segmentToBox(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Ei
 /// Nearest point of a solid cylinder (radius r, half length h, along z, centred) to p.
 Eigen::Vector3d nearestOnCylinder(const Eigen::Vector3d& p, double r, double h);
 
+/// Signed distance from q (the box's frame, half extents h) to the box's surface (negative
+/// inside), and its nearest point.
+double signedToBox(const Eigen::Vector3d& q, const Eigen::Vector3d& h, Eigen::Vector3d& nearest);
+
+/// The same for a cylinder along z (radius r, half length h).
+double signedToCylinder(const Eigen::Vector3d& q, double r, double h, Eigen::Vector3d& nearest);
+
 /// min over the segment [a, b] of the distance to a convex set given by its nearest-point map: the
 /// distance along a segment is convex in the parameter, so a golden-section search finds it.
 template <typename Nearest>

@@ -28,7 +28,23 @@ HullDistance::HullDistance(const ConvexHull& hull) : hull_(hull) {
   }
 }
 
+void HullDistance::measurePrimitive(GeometryType type, const Eigen::Isometry3d& X, const Eigen::Vector3d& size) {
+  if (type != GeometryType::kBox && type != GeometryType::kCylinder) return;
+  primitive_ = type;
+  X_primitive_ = X;
+  X_primitive_inv_ = X.inverse();
+  half_ = type == GeometryType::kBox ? Eigen::Vector3d(0.5 * size) : Eigen::Vector3d(size.x(), 0.5 * size.y(), 0.0);
+}
+
 double HullDistance::distance(const Eigen::Vector3d& p, double upper, Eigen::Vector3d& nearest) const {
+  if (primitive_ != GeometryType::kMesh) {
+    const Eigen::Vector3d q = X_primitive_inv_ * p;
+    Eigen::Vector3d local;
+    const double d = primitive_ == GeometryType::kBox ? signedToBox(q, half_, local)
+                                                       : signedToCylinder(q, half_.x(), half_.y(), local);
+    nearest = X_primitive_ * local;
+    return d;
+  }
   // Every face's plane value at p (one matrix-vector product). Inside (all ≤ 0): the nearest
   // face's plane. Outside: the nearest point of the faces p sees (value > 0); a face's value
   // bounds its distance below, so the face of the largest value is measured first and bounds

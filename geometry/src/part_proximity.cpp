@@ -31,44 +31,13 @@ std::shared_ptr<fcl::CollisionGeometryd> geometryOf(const ConvexPart& part) {
   return linkHullGeometry(part.hull);
 }
 
-// Signed distance from q (the box's frame, half extents h) to the box's surface, and its nearest point.
-double toBox(const Eigen::Vector3d& q, const Eigen::Vector3d& h, Eigen::Vector3d& nearest) {
-  const Eigen::Vector3d over = q.cwiseAbs() - h;
-  if ((over.array() > 0.0).any()) {
-    nearest = q.cwiseMax(-h).cwiseMin(h);
-    return (q - nearest).norm();
-  }
-  Eigen::Index k = 0;
-  const double depth = over.maxCoeff(&k);  // the nearest face
-  nearest = q;
-  nearest[k] = q[k] < 0.0 ? -h[k] : h[k];
-  return depth;
-}
-
-// The same for a cylinder along z (radius r, half length h).
-double toCylinder(const Eigen::Vector3d& q, double r, double h, Eigen::Vector3d& nearest) {
-  const double rho = std::hypot(q.x(), q.y());
-  if (rho > r || std::abs(q.z()) > h) {
-    nearest = nearestOnCylinder(q, r, h);
-    return (q - nearest).norm();
-  }
-  const double to_mantle = rho - r, to_cap = std::abs(q.z()) - h;
-  nearest = q;
-  if (to_cap >= to_mantle) {
-    nearest.z() = q.z() < 0.0 ? -h : h;
-    return to_cap;
-  }
-  const Eigen::Vector2d radial = rho > 0.0 ? Eigen::Vector2d(q.x() / rho, q.y() / rho) : Eigen::Vector2d(1.0, 0.0);
-  nearest.x() = r * radial.x();
-  nearest.y() = r * radial.y();
-  return to_mantle;
-}
-
 }  // namespace
 
 MeasuredPart::MeasuredPart(const ConvexPart& p)
     : part(p), geometry(geometryOf(p)), X_link_geometry(p.type == GeometryType::kMesh ? Eigen::Isometry3d::Identity() : p.X_link_part),
-      hull(p.hull), capsule(fitCapsule(p.hull.vertices)) {}
+      hull(p.hull), capsule(fitCapsule(p.hull.vertices)) {
+  hull.measurePrimitive(p.type, p.X_link_part, p.size);  // a box's or a cylinder's own distance
+}
 
 std::vector<std::vector<MeasuredPart>> measuredParts(const std::vector<LinkParts>& parts) {
   std::vector<std::vector<MeasuredPart>> out;
@@ -81,25 +50,11 @@ std::vector<std::vector<MeasuredPart>> measuredParts(const std::vector<LinkParts
 
 double partDistance(const MeasuredPart& m, const Eigen::Vector3d& p, Eigen::Vector3d& nearest) {
   const ConvexPart& part = m.part;
-  if (part.type == GeometryType::kMesh) return m.hull.distance(p, std::numeric_limits<double>::infinity(), nearest);
+  if (part.type != GeometryType::kSphere) return m.hull.distance(p, std::numeric_limits<double>::infinity(), nearest);
   const Eigen::Vector3d q = part.X_link_part.inverse() * p;
-  Eigen::Vector3d local;
-  double d = 0.0;
-  switch (part.type) {
-    case GeometryType::kBox:
-      d = toBox(q, 0.5 * part.size, local);
-      break;
-    case GeometryType::kCylinder:
-      d = toCylinder(q, part.size.x(), 0.5 * part.size.y(), local);
-      break;
-    default: {  // a sphere
-      const double n = q.norm();
-      local = part.size.x() * (n > 0.0 ? Eigen::Vector3d(q / n) : Eigen::Vector3d::UnitZ());
-      d = n - part.size.x();
-    }
-  }
-  nearest = part.X_link_part * local;
-  return d;
+  const double n = q.norm();
+  nearest = part.X_link_part * Eigen::Vector3d(part.size.x() * (n > 0.0 ? Eigen::Vector3d(q / n) : Eigen::Vector3d::UnitZ()));
+  return n - part.size.x();
 }
 
 void ballWitness(const Eigen::Vector3d& on_link, const Eigen::Vector3d& centre, double radius, double distance,
@@ -202,7 +157,7 @@ double toCore(const SupportShape& core, const Eigen::Vector3d& p, Eigen::Vector3
     case SupportShape::Kind::kCylinder: {
       const Eigen::Vector3d q = core.X.inverse() * p;
       Eigen::Vector3d local;
-      const double d = core.kind == SupportShape::Kind::kBox ? toBox(q, core.half, local) : toCylinder(q, core.half.x(), core.half.y(), local);
+      const double d = core.kind == SupportShape::Kind::kBox ? signedToBox(q, core.half, local) : signedToCylinder(q, core.half.x(), core.half.y(), local);
       nearest = core.X * local;
       return d;
     }

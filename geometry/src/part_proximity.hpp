@@ -29,7 +29,9 @@ struct MeasuredPart {
   /// FCL's geometry: the hull as a convex polytope, or the primitive; at X_link_geometry (link frame).
   std::shared_ptr<fcl::CollisionGeometryd> geometry;
   Eigen::Isometry3d X_link_geometry = Eigen::Isometry3d::Identity();
-  HullDistance hull;  ///< The part's hull: a mesh part's distance, and the cloud index's query.
+  /// The part's distance, and the cloud structures' query: a mesh part's hull; a box's or a
+  /// cylinder's closed form (its hull of polygons only bounds it).
+  HullDistance hull;
   Capsule capsule;    ///< Contains the part (link frame): what bounds the cloud index's search.
 };
 
@@ -75,7 +77,7 @@ bool warmWitness(const SupportShape& part, const SupportShape& other, Eigen::Vec
 
 /// The nearest voxel of a cloud (pose X_cloud, voxels of `resolution`) to the part of the link at
 /// X_link within `reach`, by the voxel tree (or, without one, the index): a sphere part as itself
-/// (a capsule of length 0), any other part by its hull. False when no voxel is within reach.
+/// (a capsule of length 0), any other part by `hull` (a primitive's own distance). False when no voxel is within reach.
 bool partCloudWitness(const MeasuredPart& part, const Eigen::Isometry3d& X_link, const VoxelTree* tree, VoxelIndex* index,
                       const Eigen::Isometry3d& X_cloud, double resolution, double reach, double thinning, int& visited,
                       Witness& w);
