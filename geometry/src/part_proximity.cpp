@@ -169,6 +169,12 @@ double toCore(const SupportShape& core, const Eigen::Vector3d& p, Eigen::Vector3
 
 }  // namespace
 
+bool beyondReach(const SupportShape& core, const Eigen::Vector3d& centre, double radius, double reach) {
+  Eigen::Vector3d nearest;
+  const double d = toCore(core, centre, nearest);  // NaN for a hull's vertices: not skipped
+  return d - radius - core.margin > reach;
+}
+
 bool supportWitness(const SupportShape& link, const SupportShape& other, const Eigen::Vector3d& guess, Witness& w) {
   if (link.kind == SupportShape::Kind::kPoint && other.kind != SupportShape::Kind::kVertices) {
     // A ball of the link against a core with a closed form: out from the core's nearest point.

@@ -65,6 +65,10 @@ SupportShape partSupport(const MeasuredPart& part, const Eigen::Isometry3d& X_li
 /// false for a mesh or a cloud (FCL's and the voxel structures' to measure).
 bool obstacleSupport(const Obstacle& o, const Eigen::Isometry3d& X, SupportShape& out);
 
+/// Whether a shape within the sphere (centre, radius) lies beyond `reach` of the core and its
+/// margin, by the core's closed-form distance to the centre (a few operations, before any GJK).
+bool beyondReach(const SupportShape& core, const Eigen::Vector3d& centre, double radius, double reach);
+
 /// The witness of the link's shape against another by GJK on their cores, the margins taken off
 /// (negative: the balls overlap though the cores are apart); false when the cores touch or
 /// overlap (FCL's penetration then). `guess`: the direction from the other's core to the link's

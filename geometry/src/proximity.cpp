@@ -315,7 +315,9 @@ struct Proximity::Impl {
     const bool core = obstacleSupport(o, state.X, other);
     for (std::size_t p = 0; p < parts[static_cast<std::size_t>(i)].size(); ++p) {
       const MeasuredPart& part = parts[static_cast<std::size_t>(i)][p];
-      if (apart(X_link * part.part.centre, part.part.radius, state.X.translation(), bounds[k], options.query_distance)) {
+      const Eigen::Vector3d centre = X_link * part.part.centre;
+      if (apart(centre, part.part.radius, state.X.translation(), bounds[k], options.query_distance) ||
+          (core && beyondReach(other, centre, part.part.radius, options.query_distance))) {
         continue;
       }
       Witness w;
