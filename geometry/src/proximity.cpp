@@ -332,7 +332,10 @@ struct Proximity::Impl {
           continue;
         }
       } else if (o.shape == ObstacleShape::kSphere) {
-        partBallWitness(part, X_link, state.X.translation(), o.size.x(), w);
+        // GJK from last cycle's direction; the centre on or inside the part: its closed form.
+        if (!warmWitness(partSupport(part, X_link), other, part_guesses[(part_ids[i] + p) * obstacles.size() + k], w)) {
+          partBallWitness(part, X_link, state.X.translation(), o.size.x(), w);
+        }
       } else if (!(core && warmWitness(partSupport(part, X_link), other, part_guesses[(part_ids[i] + p) * obstacles.size() + k], w)) &&
                  !partShapeWitness(part, X_link, *fcl_shapes[static_cast<std::size_t>(k)], state.X, *contacts, w)) {
         continue;
