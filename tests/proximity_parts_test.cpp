@@ -18,6 +18,7 @@
 #include "irk/geometry/convex_parts.hpp"
 #include "irk/geometry/occupancy_map.hpp"
 #include "irk/geometry/proximity.hpp"
+#include "scenes.hpp"
 #include "support/test_meshes.hpp"
 #include "support_gjk.hpp"
 
@@ -383,11 +384,7 @@ TEST(ConvexPartsProximity, CloudRowsOfABoxAndACylinderPartAreTheirExactDistances
     const Vector3d centre = X_cylinder * Vector3d(0.09 * dir.x(), 0.09 * dir.y(), 0.16 * dir.z());
     PointCloud cloud;
     for (int i = 0; i < 40; ++i) cloud.points.push_back((centre + 0.02 * Vector3d(U(rng), U(rng), U(rng))).cast<float>());
-    OccupancyMapOptions o;
-    o.resolution = 0.01;
-    o.mode = InsertMode::kOccupiedOnly;
-    auto map = std::make_shared<OccupancyMap>(o);
-    map->insert(cloud);
+    const auto map = reference::occupiedMap(cloud, 0.01);
     ProximityOptions options;
     options.link_geometry = LinkGeometry::kConvexParts;
     options.self_collision = false;
