@@ -20,6 +20,7 @@
 #include "irk/geometry/proximity.hpp"
 #include "scenes.hpp"
 #include "support/test_meshes.hpp"
+#include "closest_points.hpp"
 #include "support_gjk.hpp"
 
 namespace irk::geometry {
@@ -172,6 +173,58 @@ TEST(ConvexPartsProximity, ABallSweepingAlongABentLinkSeesEachRowsNormalTurnCont
     }
     EXPECT_GE(ids.size(), 3u) << "the sweep passes several parts";
   }
+  fs::remove_all(dir);
+}
+
+TEST(ConvexPartsProximity, ABallAgainstMeshPartsMatchesTheBruteForceOverTheirHullsTriangles) {
+  // Balls about the bent tube's parts, near and far and on both sides of the bend: each row is a
+  // ball's distance to one part's hull (brute force over the hull's triangles) and the nearest row
+  // the nearest part's; the witness on the link lies on that hull, the normal along the pair.
+  const fs::path dir = fs::temp_directory_path() / ("irk_parts_ball_" + std::to_string(::getpid()));
+  const RobotModel model = tubeLink(dir);
+  const std::vector<LinkParts> parts = linkConvexParts(model);
+  ASSERT_EQ(parts.size(), 1u);
+  // The distance from p to the hull's triangles, negative when p is on the vertices' mean's side
+  // of every triangle's plane (inside).
+  auto toHull = [](const ConvexHull& h, const Vector3d& p) {
+    Vector3d mean = Vector3d::Zero();
+    for (const Vector3d& v : h.vertices) mean += v / static_cast<double>(h.vertices.size());
+    double d = 1e9;
+    bool inside = true;
+    for (const Eigen::Vector3i& t : h.triangles) {
+      const Vector3d &a = h.vertices[t[0]], &b = h.vertices[t[1]], &c = h.vertices[t[2]];
+      d = std::min(d, (p - detail::closestOnTriangle(p, a, b, c)).norm());
+      const Vector3d n = (b - a).cross(c - a);
+      if (n.norm() > 1e-15 && n.dot(p - a) * n.dot(mean - a) < 0.0) inside = false;
+    }
+    return inside ? -d : d;
+  };
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  int checked = 0;
+  for (int trial = 0; trial < 40; ++trial) {
+    const Vector3d centre(0.15 + 0.12 * U(rng), 0.15 + 0.12 * U(rng), 0.01 + 0.08 * U(rng));
+    const double radius = 0.015;
+    double exact = 1e9;
+    for (const ConvexPart& part : parts[0].parts) exact = std::min(exact, toHull(part.hull, centre));
+    if (std::abs(exact) < 0.002) continue;  // at a hull's surface
+    const std::vector<Witness> ws =
+        rows(model, {Obstacle::sphere("s", radius, Motion::fixed(at(centre)))}, LinkGeometry::kConvexParts, Eigen::VectorXd::Zero(1));
+    ASSERT_FALSE(ws.empty()) << trial;
+    double nearest = 1e9;
+    for (const Witness& w : ws) {
+      nearest = std::min(nearest, w.distance);
+      double on_hull = 1e9;  // the witness lies on some part's hull, as far from the centre as that hull
+      for (const ConvexPart& part : parts[0].parts) on_hull = std::min(on_hull, std::abs(toHull(part.hull, w.p_link_W)));
+      EXPECT_LT(on_hull, 1e-7) << trial;
+      const double sign = w.distance + radius >= 0.0 ? 1.0 : -1.0;  // the centre inside: out the other way
+      EXPECT_NEAR(sign * (w.p_link_W - centre).norm() - radius, w.distance, 1e-9);
+      EXPECT_NEAR(w.normal_W.dot(sign * (w.p_link_W - centre).normalized()), 1.0, 1e-9);
+    }
+    EXPECT_NEAR(nearest, exact - radius, 1e-7) << "trial " << trial;
+    ++checked;
+  }
+  EXPECT_GE(checked, 20);
   fs::remove_all(dir);
 }
 

@@ -22,7 +22,10 @@ HullDistance::HullDistance(const ConvexHull& hull) : hull_(hull) {
     const Eigen::Vector3d& a = hull_.vertices[t[0]];
     const Eigen::Vector3d n = (hull_.vertices[t[1]] - a).cross(hull_.vertices[t[2]] - a);
     const double norm = n.norm();
-    if (!(norm > 0.0)) continue;  // a sliver: no plane (height 0 everywhere)
+    if (!(norm > 0.0)) {  // a sliver: no plane, and never the largest height (inside, 0 would be)
+      offsets_[f] = std::numeric_limits<double>::infinity();
+      continue;
+    }
     normals_.row(f) = (n / norm).transpose();
     offsets_[f] = normals_.row(f).dot(a);
   }
