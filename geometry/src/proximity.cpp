@@ -332,8 +332,10 @@ struct Proximity::Impl {
           continue;
         }
       } else if (o.shape == ObstacleShape::kSphere) {
-        // GJK from last cycle's direction; the centre on or inside the part: its closed form.
-        if (!warmWitness(partSupport(part, X_link), other, part_guesses[(part_ids[i] + p) * obstacles.size() + k], w)) {
+        // A mesh part by GJK from last cycle's direction (its hull's vertices); a primitive, or the
+        // centre on or inside the hull: the closed form.
+        if (part.part.type != GeometryType::kMesh ||
+            !warmWitness(partSupport(part, X_link), other, part_guesses[(part_ids[i] + p) * obstacles.size() + k], w)) {
           partBallWitness(part, X_link, state.X.translation(), o.size.x(), w);
         }
       } else if (!(core && warmWitness(partSupport(part, X_link), other, part_guesses[(part_ids[i] + p) * obstacles.size() + k], w)) &&
