@@ -50,6 +50,11 @@ std::vector<Witness> rows(const RobotModel& model, const std::vector<Obstacle>& 
   return out;
 }
 
+// The convex_parts rows of a one-joint model at 0 against a fixed ball.
+std::vector<Witness> ballRows(const RobotModel& model, const Vector3d& centre, double radius) {
+  return rows(model, {Obstacle::sphere("s", radius, Motion::fixed(at(centre)))}, LinkGeometry::kConvexParts, Eigen::VectorXd::Zero(1));
+}
+
 // A link of a box, a cylinder and a sphere (placed and turned in it).
 const char* const kPrimitives = R"(<robot name="p"><link name="base"/>
   <joint name="j" type="prismatic"><parent link="base"/><child link="bar"/><axis xyz="1 0 0"/>
@@ -90,8 +95,7 @@ TEST(ConvexPartsProximity, PrimitiveElementsAreTheirOwnPartsMeasuredExactly) {
     const double radius = 0.02;
     const double exact = toPrimitives(centre) - radius;
     if (exact < 0.005) continue;
-    const std::vector<Witness> ws =
-        rows(model, {Obstacle::sphere("s", radius, Motion::fixed(at(centre)))}, LinkGeometry::kConvexParts, Eigen::VectorXd::Zero(1));
+    const std::vector<Witness> ws = ballRows(model, centre, radius);
     ASSERT_FALSE(ws.empty()) << trial;
     double nearest = 1e9;
     for (const Witness& w : ws) {
@@ -208,8 +212,7 @@ TEST(ConvexPartsProximity, ABallAgainstMeshPartsMatchesTheBruteForceOverTheirHul
     double exact = 1e9;
     for (const ConvexPart& part : parts[0].parts) exact = std::min(exact, toHull(part.hull, centre));
     if (std::abs(exact) < 0.002) continue;  // at a hull's surface
-    const std::vector<Witness> ws =
-        rows(model, {Obstacle::sphere("s", radius, Motion::fixed(at(centre)))}, LinkGeometry::kConvexParts, Eigen::VectorXd::Zero(1));
+    const std::vector<Witness> ws = ballRows(model, centre, radius);
     ASSERT_FALSE(ws.empty()) << trial;
     double nearest = 1e9;
     for (const Witness& w : ws) {
