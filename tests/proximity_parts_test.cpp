@@ -18,7 +18,9 @@
 #include "irk/geometry/convex_parts.hpp"
 #include "irk/geometry/occupancy_map.hpp"
 #include "irk/geometry/proximity.hpp"
+#include "scenes.hpp"
 #include "support/test_meshes.hpp"
+#include "closest_points.hpp"
 #include "support_gjk.hpp"
 
 namespace irk::geometry {
@@ -46,6 +48,11 @@ std::vector<Witness> rows(const RobotModel& model, const std::vector<Obstacle>& 
   std::vector<Witness> out;
   proximity.compute(data, 0.0, out);
   return out;
+}
+
+// The convex_parts rows of a one-joint model at 0 against a fixed ball.
+std::vector<Witness> ballRows(const RobotModel& model, const Vector3d& centre, double radius) {
+  return rows(model, {Obstacle::sphere("s", radius, Motion::fixed(at(centre)))}, LinkGeometry::kConvexParts, Eigen::VectorXd::Zero(1));
 }
 
 // A link of a box, a cylinder and a sphere (placed and turned in it).
@@ -88,8 +95,7 @@ TEST(ConvexPartsProximity, PrimitiveElementsAreTheirOwnPartsMeasuredExactly) {
     const double radius = 0.02;
     const double exact = toPrimitives(centre) - radius;
     if (exact < 0.005) continue;
-    const std::vector<Witness> ws =
-        rows(model, {Obstacle::sphere("s", radius, Motion::fixed(at(centre)))}, LinkGeometry::kConvexParts, Eigen::VectorXd::Zero(1));
+    const std::vector<Witness> ws = ballRows(model, centre, radius);
     ASSERT_FALSE(ws.empty()) << trial;
     double nearest = 1e9;
     for (const Witness& w : ws) {
@@ -171,6 +177,57 @@ TEST(ConvexPartsProximity, ABallSweepingAlongABentLinkSeesEachRowsNormalTurnCont
     }
     EXPECT_GE(ids.size(), 3u) << "the sweep passes several parts";
   }
+  fs::remove_all(dir);
+}
+
+TEST(ConvexPartsProximity, ABallAgainstMeshPartsMatchesTheBruteForceOverTheirHullsTriangles) {
+  // Balls about the bent tube's parts, near and far and on both sides of the bend: each row is a
+  // ball's distance to one part's hull (brute force over the hull's triangles) and the nearest row
+  // the nearest part's; the witness on the link lies on that hull, the normal along the pair.
+  const fs::path dir = fs::temp_directory_path() / ("irk_parts_ball_" + std::to_string(::getpid()));
+  const RobotModel model = tubeLink(dir);
+  const std::vector<LinkParts> parts = linkConvexParts(model);
+  ASSERT_EQ(parts.size(), 1u);
+  // The distance from p to the hull's triangles, negative when p is on the vertices' mean's side
+  // of every triangle's plane (inside).
+  auto toHull = [](const ConvexHull& h, const Vector3d& p) {
+    Vector3d mean = Vector3d::Zero();
+    for (const Vector3d& v : h.vertices) mean += v / static_cast<double>(h.vertices.size());
+    double d = 1e9;
+    bool inside = true;
+    for (const Eigen::Vector3i& t : h.triangles) {
+      const Vector3d &a = h.vertices[t[0]], &b = h.vertices[t[1]], &c = h.vertices[t[2]];
+      d = std::min(d, (p - detail::closestOnTriangle(p, a, b, c)).norm());
+      const Vector3d n = (b - a).cross(c - a);
+      if (n.norm() > 1e-15 && n.dot(p - a) * n.dot(mean - a) < 0.0) inside = false;
+    }
+    return inside ? -d : d;
+  };
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  int checked = 0;
+  for (int trial = 0; trial < 40; ++trial) {
+    const Vector3d centre(0.15 + 0.12 * U(rng), 0.15 + 0.12 * U(rng), 0.01 + 0.08 * U(rng));
+    const double radius = 0.015;
+    double exact = 1e9;
+    for (const ConvexPart& part : parts[0].parts) exact = std::min(exact, toHull(part.hull, centre));
+    if (std::abs(exact) < 0.002) continue;  // at a hull's surface
+    const std::vector<Witness> ws = ballRows(model, centre, radius);
+    ASSERT_FALSE(ws.empty()) << trial;
+    double nearest = 1e9;
+    for (const Witness& w : ws) {
+      nearest = std::min(nearest, w.distance);
+      double on_hull = 1e9;  // the witness lies on some part's hull, as far from the centre as that hull
+      for (const ConvexPart& part : parts[0].parts) on_hull = std::min(on_hull, std::abs(toHull(part.hull, w.p_link_W)));
+      EXPECT_LT(on_hull, 1e-7) << trial;
+      const double sign = w.distance + radius >= 0.0 ? 1.0 : -1.0;  // the centre inside: out the other way
+      EXPECT_NEAR(sign * (w.p_link_W - centre).norm() - radius, w.distance, 1e-9);
+      EXPECT_NEAR(w.normal_W.dot(sign * (w.p_link_W - centre).normalized()), 1.0, 1e-9);
+    }
+    EXPECT_NEAR(nearest, exact - radius, 1e-7) << "trial " << trial;
+    ++checked;
+  }
+  EXPECT_GE(checked, 20);
   fs::remove_all(dir);
 }
 
@@ -355,6 +412,62 @@ TEST(ConvexPartsProximity, CloudsAreMeasuredPartByPartOnTheVoxelTreeAsOnTheIndex
     EXPECT_NEAR(w.distance, brute, 1e-6) << "the sphere part's row";
   }
   EXPECT_EQ(on_sphere, 1);
+}
+
+TEST(ConvexPartsProximity, CloudRowsOfABoxAndACylinderPartAreTheirExactDistances) {
+  // Clouds beside, over and across the cylinder's rim and the box: each part's row against the
+  // cloud is the primitive's exact distance to the nearest voxel ball (brute force over the voxels),
+  // not that of the hull of its polygons (which reaches up to 0.9 % of the cylinder's radius past it).
+  const RobotModel model = RobotModel::fromUrdfString(kPrimitives);
+  const Eigen::Isometry3d X_cylinder = Eigen::Translation3d(0.1, 0, 0.3) * Eigen::AngleAxisd(0.4, Vector3d::UnitY());
+  const Eigen::Isometry3d X_box = Eigen::Translation3d(0, 0, 0.1) * Eigen::AngleAxisd(0.2, Vector3d::UnitZ()) *
+                                  Eigen::AngleAxisd(0.3, Vector3d::UnitX());
+  auto toCylinder = [&](const Vector3d& p) {
+    const Vector3d c = X_cylinder.inverse() * p;
+    const double dr = std::hypot(c.x(), c.y()) - 0.04, dz = std::abs(c.z()) - 0.1;
+    return std::hypot(std::max(dr, 0.0), std::max(dz, 0.0)) + std::min(std::max(dr, dz), 0.0);
+  };
+  auto toBox = [&](const Vector3d& p) {
+    const Vector3d over = (X_box.inverse() * p).cwiseAbs() - Vector3d(0.05, 0.03, 0.1);
+    return over.cwiseMax(0.0).norm() + std::min(over.maxCoeff(), 0.0);
+  };
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  int cylinders = 0, boxes = 0;
+  for (int trial = 0; trial < 12; ++trial) {
+    // A small patch of points a few cm off the cylinder (its mantle, its caps, its rims).
+    const Vector3d dir = Vector3d(U(rng), U(rng), U(rng)).normalized();
+    const Vector3d centre = X_cylinder * Vector3d(0.09 * dir.x(), 0.09 * dir.y(), 0.16 * dir.z());
+    PointCloud cloud;
+    for (int i = 0; i < 40; ++i) cloud.points.push_back((centre + 0.02 * Vector3d(U(rng), U(rng), U(rng))).cast<float>());
+    const auto map = reference::occupiedMap(cloud, 0.01);
+    ProximityOptions options;
+    options.link_geometry = LinkGeometry::kConvexParts;
+    options.self_collision = false;
+    options.query_distance = 0.4;
+    Proximity proximity(model, {Obstacle::fromCloud("c", map, Motion::fixed(Eigen::Isometry3d::Identity()))}, options);
+    KinematicsData data(model);
+    forwardKinematics(model, data, Eigen::VectorXd::Zero(1));
+    std::vector<Witness> out;
+    proximity.compute(data, 0.0, out);
+    double cylinder = 1e9, box = 1e9;
+    for (const Vector3d& v : map->occupiedCentres()) {
+      cylinder = std::min(cylinder, toCylinder(v) - 0.005);
+      box = std::min(box, toBox(v) - 0.005);
+    }
+    for (const Witness& w : out) {
+      EXPECT_NEAR((w.p_link_W - w.p_obstacle_W).norm(), std::abs(w.distance), 1e-9);
+      if (std::abs(toCylinder(w.p_link_W)) < 1e-9 ) {
+        EXPECT_NEAR(w.distance, cylinder, 1e-6) << "trial " << trial << ": the cylinder part's row";
+        ++cylinders;
+      } else if (std::abs(toBox(w.p_link_W)) < 1e-9 ) {
+        EXPECT_NEAR(w.distance, box, 1e-6) << "trial " << trial << ": the box part's row";
+        ++boxes;
+      }
+    }
+  }
+  EXPECT_GE(cylinders, 10);
+  EXPECT_GE(boxes, 5);
 }
 
 TEST(ConvexPartsProximity, PartsTouchingOrInsideAnObstacleGetFiniteRowsOfTheirDepth) {

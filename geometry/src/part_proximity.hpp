@@ -29,7 +29,9 @@ struct MeasuredPart {
   /// FCL's geometry: the hull as a convex polytope, or the primitive; at X_link_geometry (link frame).
   std::shared_ptr<fcl::CollisionGeometryd> geometry;
   Eigen::Isometry3d X_link_geometry = Eigen::Isometry3d::Identity();
-  HullDistance hull;  ///< The part's hull: a mesh part's distance, and the cloud index's query.
+  /// The part's distance, and the cloud structures' query: a mesh part's hull; a box's or a
+  /// cylinder's closed form (its hull of polygons only bounds it).
+  HullDistance hull;
   Capsule capsule;    ///< Contains the part (link frame): what bounds the cloud index's search.
 };
 
@@ -63,6 +65,10 @@ SupportShape partSupport(const MeasuredPart& part, const Eigen::Isometry3d& X_li
 /// false for a mesh or a cloud (FCL's and the voxel structures' to measure).
 bool obstacleSupport(const Obstacle& o, const Eigen::Isometry3d& X, SupportShape& out);
 
+/// Whether a shape within the sphere (centre, radius) lies beyond `reach` of the core and its
+/// margin, by the core's closed-form distance to the centre (a few operations, before any GJK).
+bool beyondReach(const SupportShape& core, const Eigen::Vector3d& centre, double radius, double reach);
+
 /// The witness of the link's shape against another by GJK on their cores, the margins taken off
 /// (negative: the balls overlap though the cores are apart); false when the cores touch or
 /// overlap (FCL's penetration then). `guess`: the direction from the other's core to the link's
@@ -75,7 +81,7 @@ bool warmWitness(const SupportShape& part, const SupportShape& other, Eigen::Vec
 
 /// The nearest voxel of a cloud (pose X_cloud, voxels of `resolution`) to the part of the link at
 /// X_link within `reach`, by the voxel tree (or, without one, the index): a sphere part as itself
-/// (a capsule of length 0), any other part by its hull. False when no voxel is within reach.
+/// (a capsule of length 0), any other part by `hull` (a primitive's own distance). False when no voxel is within reach.
 bool partCloudWitness(const MeasuredPart& part, const Eigen::Isometry3d& X_link, const VoxelTree* tree, VoxelIndex* index,
                       const Eigen::Isometry3d& X_cloud, double resolution, double reach, double thinning, int& visited,
                       Witness& w);

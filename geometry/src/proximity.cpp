@@ -315,7 +315,9 @@ struct Proximity::Impl {
     const bool core = obstacleSupport(o, state.X, other);
     for (std::size_t p = 0; p < parts[static_cast<std::size_t>(i)].size(); ++p) {
       const MeasuredPart& part = parts[static_cast<std::size_t>(i)][p];
-      if (apart(X_link * part.part.centre, part.part.radius, state.X.translation(), bounds[k], options.query_distance)) {
+      const Eigen::Vector3d centre = X_link * part.part.centre;
+      if (apart(centre, part.part.radius, state.X.translation(), bounds[k], options.query_distance) ||
+          (core && beyondReach(other, centre, part.part.radius, options.query_distance))) {
         continue;
       }
       Witness w;
@@ -330,7 +332,12 @@ struct Proximity::Impl {
           continue;
         }
       } else if (o.shape == ObstacleShape::kSphere) {
-        partBallWitness(part, X_link, state.X.translation(), o.size.x(), w);
+        // A mesh part by GJK from last cycle's direction (its hull's vertices); a primitive, or the
+        // centre on or inside the hull: the closed form.
+        if (part.part.type != GeometryType::kMesh ||
+            !warmWitness(partSupport(part, X_link), other, part_guesses[(part_ids[i] + p) * obstacles.size() + k], w)) {
+          partBallWitness(part, X_link, state.X.translation(), o.size.x(), w);
+        }
       } else if (!(core && warmWitness(partSupport(part, X_link), other, part_guesses[(part_ids[i] + p) * obstacles.size() + k], w)) &&
                  !partShapeWitness(part, X_link, *fcl_shapes[static_cast<std::size_t>(k)], state.X, *contacts, w)) {
         continue;
