@@ -234,9 +234,47 @@ py::dict termsDict(const TuneTerms& t) {
                   "limit_excess"_a = t.limit_excess);
 }
 
+// A run of a fit's evaluation as a dict (what an evaluation hook maps, tune_run_terms runs), and back.
+py::dict runDict(const TuneRun& r) {
+  return py::dict("scenario"_a = r.scenario, "values"_a = r.values, "jerk_reference"_a = r.jerk_reference,
+                  "sigma2_max"_a = r.sigma2_max, "duration"_a = r.duration);
+}
+
+TuneRun runOf(const py::dict& d) {
+  return {d["scenario"].cast<std::size_t>(), d["values"].cast<ParameterSet>(), d["jerk_reference"].cast<double>(),
+          d["sigma2_max"].cast<double>(), d["duration"].cast<std::optional<double>>()};
+}
+
+TuneTerms termsOf(const py::handle& d) {
+  TuneTerms t;
+  for (auto [key, field] : {std::pair{"tracking_position", &t.tracking_position},
+                            {"tracking_orientation", &t.tracking_orientation}, {"smoothness", &t.smoothness},
+                            {"clearance", &t.clearance}, {"modification", &t.modification},
+                            {"position_rms", &t.position_rms}, {"orientation_rms", &t.orientation_rms},
+                            {"jerk_rms", &t.jerk_rms}, {"min_clearance", &t.min_clearance}, {"off_hard", &t.off_hard},
+                            {"limit_excess", &t.limit_excess}}) {
+    *field = d[key].cast<double>();
+  }
+  t.orientation_tracked = d["orientation_tracked"].cast<bool>();
+  return t;
+}
+
+// A Python evaluation hook, (list of run dicts) -> list of terms dicts in the same order, called
+// with the GIL held by the fit's thread.
+std::function<std::vector<TuneTerms>(const std::vector<TuneRun>&)> evaluationHook(const py::object& evaluate) {
+  return [evaluate](const std::vector<TuneRun>& runs) {
+    py::gil_scoped_acquire gil;
+    py::list arg;
+    for (const TuneRun& r : runs) arg.append(runDict(r));
+    std::vector<TuneTerms> terms;
+    for (const py::handle& d : evaluate(arg)) terms.push_back(termsOf(d));
+    return terms;
+  };
+}
+
 py::dict tune(const py::object& scenarios, const py::object& held_out, const std::string& params, int iterations,
               const std::optional<double>& duration, const py::object& output, bool force, bool progress,
-              std::int64_t max_steps) {
+              std::int64_t max_steps, const py::object& evaluate) {
   TuneOptions options;
   options.scenarios = pathListArg(scenarios);
   options.held_out = pathListArg(held_out);
@@ -250,6 +288,7 @@ py::dict tune(const py::object& scenarios, const py::object& held_out, const std
   SignalPoll poll;
   TuneHooks hooks;
   hooks.cancelled = std::ref(poll);
+  if (!evaluate.is_none()) hooks.evaluate = evaluationHook(evaluate);
   if (progress) {
     hooks.iteration = [](int iteration, bool successful, double cost, int simulations, double seconds,
                          const ParameterSet& values) {
@@ -289,6 +328,10 @@ scenarios: the training scenario files (one path or several); held_out: scenario
     iterations: at most this many Ceres iterations; duration: simulated time per scenario.
 output: a parameter file to write (irk run --params reads it); an existing one is replaced only
     when irk tune wrote it and force is set. progress: print each iteration.
+evaluate: where the fit's simulations run (None: on this process's threads); a callable given the
+    runs of one Ceres evaluation (a list of dicts: scenario, the index of a training scenario;
+    values, jerk_reference, sigma2_max, duration) that returns, in the same order, the dict
+    tune_run_terms gives for each (irk.campaign.tune maps them over a Dask cluster).
 
 Returns a dict: parameters, start, fitted, rows (each scenario's terms before and after),
 termination, message, iterations, objective_before, objective_after, file.
@@ -502,7 +545,22 @@ void bindScenario(py::module_& m) {
       "Every parameter a parameter file may hold, with its section and range.");
   m.def("tune", &tune, py::arg("scenarios"), py::kw_only(), py::arg("held_out") = py::none(), py::arg("params") = "",
         py::arg("iterations") = 12, py::arg("duration") = py::none(), py::arg("output") = py::none(),
-        py::arg("force") = false, py::arg("progress") = true, py::arg("max_steps") = kDefaultMaxSteps, kTuneDoc);
+        py::arg("force") = false, py::arg("progress") = true, py::arg("max_steps") = kDefaultMaxSteps,
+        py::arg("evaluate") = py::none(), kTuneDoc);
+  m.def(
+      "tune_run_terms",
+      [](const Scenario& scenario, const py::dict& run) {
+        const TuneRun r = runOf(run);
+        TuneTerms t;
+        {
+          py::gil_scoped_release release;
+          t = tuneRunTerms(scenario, r);
+        }
+        return termsDict(t);
+      },
+      py::arg("scenario"), py::arg("run"),
+      "The terms of one run of a fit's evaluation (a dict tune's evaluate hook is given) on the scenario "
+      "(read from the training scenario's file): what the fit computes for it on its own threads.");
   m.attr("DEFAULT_MAX_STEPS") = kDefaultMaxSteps;
   m.attr("MIN_DURATION") = kMinDuration;
   m.attr("MAX_DURATION") = kMaxDuration;

@@ -2,6 +2,8 @@
 shelf case, whose clearance was one soft term among five and ended at 48.4 mm against d_S = 50 mm
 (59.1 mm before), ends no closer than min(d_S, before) and no further beyond a limit."""
 
+import pytest
+
 import irk
 
 
@@ -37,6 +39,19 @@ def test_tune_on_a_campaigns_episodes_runs_the_rates_on_a_cluster_and_keeps_the_
     held = yaml.safe_dump(held, sort_keys=False)
     here = tuning.run_task(held, open(out).read(), c.tracking_tolerance)
     assert {f: float(here[f]) for f in here} == {f: result["rates"]["held out"]["after"][f][0] for f in here}
+    # the fit's own runs were tasks on the cluster too, and it is the fit this process's threads make
+    assert result["cluster_runs"] >= 2 * (2 * len(result["parameters"]) + 1)  # a Jacobian's runs, at least
+    folder = tmp_path / "episodes"
+    folder.mkdir()
+    local = irk.tune(tuning._episode_files(c, range(2), str(folder)), held_out=tuning._episode_files(c, range(2, 3), str(folder)),
+                     iterations=1, progress=False)
+    assert local["fitted"] != local["start"]  # the fit moved, so the comparison says something
+    assert result["fitted"] == pytest.approx(local["fitted"], rel=1e-12)
+    for mine, theirs in zip(result["rows"], local["rows"]):
+        for when in ("before", "after"):
+            assert mine[when] == pytest.approx(theirs[when], rel=1e-12, abs=1e-15), (when, mine, theirs)
+    assert (result["objective_after"], result["unsafe_steps"]) == (pytest.approx(local["objective_after"], rel=1e-12),
+                                                                   local["unsafe_steps"])
     d_s = 0.05
     for row in result["rows"]:
         safe = (row["after"]["min_clearance"] >= min(d_s, row["before"]["min_clearance"]) - 1e-6

@@ -6,10 +6,12 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <exception>
 #include <filesystem>
 #include <limits>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <sstream>
 
 #include "irk/errors.hpp"
@@ -126,12 +128,23 @@ void residualsOf(const TuneTerms& t, double* r) {
   r[0] = t.tracking_position, r[1] = t.tracking_orientation, r[2] = t.smoothness, r[3] = t.clearance, r[4] = t.modification;
 }
 
+// What the fit's evaluations share with it: how they run, what they counted, what stopped them.
+struct Evaluations {
+  const TuneHooks& hooks;
+  int jobs = 1;
+  double sigma2_max = 0.0;
+  std::optional<double> duration;
+  int count = 0;             // simulations
+  int unsafe = 0;            // points rejected by the safety constraint
+  std::exception_ptr error;  // what the evaluation hook threw: the fit stops and rethrows it
+  bool stopped() const { return error || (hooks.cancelled && hooks.cancelled()); }
+};
+
 class SimulationCost : public ceres::CostFunction {
  public:
   SimulationCost(std::vector<Case>& cases, const std::vector<SafetyFloor>& floors, const std::vector<Variable>& vars,
-                 const ParameterSet& start, int& evaluations, int& unsafe, const std::function<bool()>& cancelled, int jobs)
-      : cases_(cases), floors_(floors), vars_(vars), start_(start), evaluations_(evaluations), unsafe_(unsafe),
-        cancelled_(cancelled), jobs_(jobs) {
+                 const ParameterSet& start, Evaluations& evaluations)
+      : cases_(cases), floors_(floors), vars_(vars), start_(start), evaluations_(evaluations) {
     mutable_parameter_block_sizes()->push_back(static_cast<int>(vars.size()));
     set_num_residuals(5 * static_cast<int>(cases.size()));
   }
@@ -152,22 +165,20 @@ class SimulationCost : public ceres::CostFunction {
     }
     std::vector<std::vector<double>> values(points.size(), std::vector<double>(static_cast<std::size_t>(n)));
     std::vector<char> safe(cases_.size(), 1);  // per training scenario, the run at z (point 0) against its floor
-    std::vector<ParameterSet> sets;
-    for (const std::vector<double>& p : points) sets.push_back(toParameters(vars_, p.data(), start_));
     const std::size_t cases = cases_.size();
-    detail::parallelFor(points.size() * cases, jobs_, [&](std::size_t task, std::size_t job) {
+    const std::vector<TuneTerms> terms = runAll(points);
+    evaluations_.count += static_cast<int>(points.size());
+    if (evaluations_.stopped()) return false;
+    for (std::size_t task = 0; task < terms.size(); ++task) {
       const std::size_t point = task / cases, c = task % cases;
-      const TuneTerms t = runCase(cases_[c], &sets[point], cancelled_, job);
-      residualsOf(t, values[point].data() + 5 * c);
-      if (point == 0) safe[c] = safeAgainst(t, floors_[c]);
-    }, [&] { return stopped(); });
-    evaluations_ += static_cast<int>(points.size());
-    if (stopped()) return false;
+      residualsOf(terms[task], values[point].data() + 5 * c);
+      if (point == 0) safe[c] = safeAgainst(terms[task], floors_[c]);
+    }
     // The safety constraint: a point whose runs are less safe than the scenarios' own parameters'
     // fails to evaluate, which Ceres takes as a rejected step (it shrinks the trust region). The
     // start passes by construction (its runs are the floors'), so the fit never starts from a failure.
     if (std::find(safe.begin(), safe.end(), 0) != safe.end()) {
-      ++unsafe_;
+      ++evaluations_.unsafe;
       return false;
     }
     std::copy(values[0].begin(), values[0].end(), residuals);
@@ -183,31 +194,58 @@ class SimulationCost : public ceres::CostFunction {
   }
 
  private:
-  bool stopped() const { return cancelled_ && cancelled_(); }
+  // The runs of every point on every training scenario (point-major), by the caller's evaluation
+  // hook or on local threads; empty when the hook threw (kept in evaluations_.error).
+  std::vector<TuneTerms> runAll(const std::vector<std::vector<double>>& points) const {
+    std::vector<TuneRun> runs;
+    for (const std::vector<double>& p : points) {
+      const ParameterSet set = toParameters(vars_, p.data(), start_);
+      for (std::size_t c = 0; c < cases_.size(); ++c) {
+        runs.push_back({c, set, cases_[c].jerk_reference, evaluations_.sigma2_max, evaluations_.duration});
+      }
+    }
+    const TuneHooks& hooks = evaluations_.hooks;
+    if (hooks.evaluate) {
+      try {
+        std::vector<TuneTerms> terms = hooks.evaluate(runs);
+        if (terms.size() != runs.size()) {
+          throw std::runtime_error("tune: the evaluation hook returned " + std::to_string(terms.size()) +
+                                   " runs' terms for " + std::to_string(runs.size()) + " runs");
+        }
+        return terms;
+      } catch (...) {
+        evaluations_.error = std::current_exception();
+        return {};
+      }
+    }
+    std::vector<TuneTerms> terms(runs.size());
+    detail::parallelFor(runs.size(), evaluations_.jobs, [&](std::size_t task, std::size_t job) {
+      terms[task] = runCase(cases_[runs[task].scenario], &runs[task].values, hooks.cancelled, job);
+    }, [&] { return evaluations_.stopped(); });
+    return terms;
+  }
+
   std::vector<Case>& cases_;
   const std::vector<SafetyFloor>& floors_;
   const std::vector<Variable>& vars_;
   const ParameterSet& start_;
-  int& evaluations_;
-  int& unsafe_;
-  const std::function<bool()>& cancelled_;
-  int jobs_;
+  Evaluations& evaluations_;
 };
 
 // Hands each Ceres iteration to the caller's hook, and stops the solver when the caller cancels.
 class Progress : public ceres::IterationCallback {
  public:
   Progress(const std::vector<Variable>& vars, const std::vector<double>& z, const ParameterSet& start,
-           const int& evaluations, const TuneHooks& hooks)
+           const Evaluations& evaluations, const TuneHooks& hooks)
       : vars_(vars), z_(z), start_(start), evaluations_(evaluations), hooks_(hooks),
         start_time_(std::chrono::steady_clock::now()) {}
   ceres::CallbackReturnType operator()(const ceres::IterationSummary& s) override {
     // A cancel fails the evaluation under way, which Ceres reports as a rejected step of cost
     // DBL_MAX: that is no iteration, and the caller hears of the cancel instead.
-    if (hooks_.cancelled && hooks_.cancelled()) return ceres::SOLVER_ABORT;
+    if (evaluations_.stopped()) return ceres::SOLVER_ABORT;
     if (hooks_.iteration) {
       const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_time_).count();
-      hooks_.iteration(s.iteration, s.step_is_successful, s.cost, evaluations_, seconds,
+      hooks_.iteration(s.iteration, s.step_is_successful, s.cost, evaluations_.count, seconds,
                        toParameters(vars_, z_.data(), start_));
     }
     return ceres::SOLVER_CONTINUE;
@@ -217,7 +255,7 @@ class Progress : public ceres::IterationCallback {
   const std::vector<Variable>& vars_;
   const std::vector<double>& z_;
   const ParameterSet& start_;
-  const int& evaluations_;
+  const Evaluations& evaluations_;
   const TuneHooks& hooks_;
   std::chrono::steady_clock::time_point start_time_;
 };
@@ -260,12 +298,14 @@ class QuietGlog {
   }
 };
 
-Case readCase(const std::string& path, const std::optional<double>& duration) {
-  Case c{readScenario(path), {}, 1.0, false};
+Case caseOf(Scenario scenario, const std::optional<double>& duration) {
+  Case c{std::move(scenario), {}, 1.0, false};
   overrideScenario(c.scenario, "", duration);
   for (int a = 3; a < 6; ++a) c.orientation = c.orientation || c.scenario.controller.task.axes.enabled[static_cast<std::size_t>(a)];
   return c;
 }
+
+Case readCase(const std::string& path, const std::optional<double>& duration) { return caseOf(readScenario(path), duration); }
 
 // One geometry per scenario and job, reaching as far as the largest sigma2 the fit may try.
 void buildGeometry(Case& c, double sigma2_max, int jobs) {
@@ -289,6 +329,13 @@ void runAfter(std::vector<Case>& train, std::vector<Case>& held, const TuneHooks
 
 }  // namespace
 
+TuneTerms tuneRunTerms(const Scenario& scenario, const TuneRun& run, const std::function<bool()>& cancelled) {
+  Case c = caseOf(scenario, run.duration);
+  c.jerk_reference = run.jerk_reference;
+  buildGeometry(c, run.sigma2_max, 1);
+  return runCase(c, &run.values, cancelled);
+}
+
 double TuneTerms::objective() const {
   return 0.5 * (tracking_position * tracking_position + tracking_orientation * tracking_orientation +
                 smoothness * smoothness + clearance * clearance + modification * modification);
@@ -300,6 +347,7 @@ struct TunePlan::Impl {
   std::vector<std::string> inputs, names;
   std::vector<Variable> vars;
   ParameterSet start;
+  double sigma2_max = 0.0;  // the geometry's reach
 };
 
 TunePlan::TunePlan(const TuneOptions& args) : impl_(std::make_unique<Impl>()) {
@@ -341,7 +389,7 @@ TunePlan::TunePlan(const TuneOptions& args) : impl_(std::make_unique<Impl>()) {
   }
   if (names.empty()) throw InputError("tune: none of the parameters matters for these scenarios (no obstacles, OTMM off, paper velocity)");
   std::vector<Variable>& vars = plan.vars;
-  double sigma2_max = start.at("sigma2");
+  double& sigma2_max = plan.sigma2_max = start.at("sigma2");
   for (const std::string& n : names) {
     const TunableParameter* p = &tunableParameter(n);
     const double v = start.at(n);
@@ -412,11 +460,9 @@ TuneResult TunePlan::fit(const TuneHooks& hooks) {
   const std::vector<double> z_start = z;
   std::vector<SafetyFloor> floors;  // training rows come first in result.rows
   for (std::size_t c = 0; c < train.size(); ++c) floors.push_back(safetyFloor(train[c], result.rows[c].before));
-  int evaluations = 0;
+  Evaluations evaluations{hooks, plan.options.jobs, plan.sigma2_max, plan.options.duration};
   ceres::Problem problem;
-  problem.AddResidualBlock(new SimulationCost(train, floors, vars, start, evaluations, result.unsafe_steps,
-                                              hooks.cancelled, plan.options.jobs),
-                           nullptr, z.data());
+  problem.AddResidualBlock(new SimulationCost(train, floors, vars, start, evaluations), nullptr, z.data());
   for (int i = 0; i < static_cast<int>(vars.size()); ++i) {
     problem.SetParameterLowerBound(z.data(), i, 0.0);
     problem.SetParameterUpperBound(z.data(), i, 1.0);
@@ -436,6 +482,8 @@ TuneResult TunePlan::fit(const TuneHooks& hooks) {
     const QuietGlog quiet;
     ceres::Solve(options, &problem, &summary);
   }
+  result.unsafe_steps = evaluations.unsafe;
+  if (evaluations.error) std::rethrow_exception(evaluations.error);
   if (cancelled()) {
     result.interrupted = "during the fit";
     return result;

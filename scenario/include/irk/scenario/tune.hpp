@@ -71,6 +71,21 @@ struct TuneResult {
   std::string interrupted;
 };
 
+/// One simulation of a fit's evaluation: training scenario `scenario` (its index in
+/// TuneOptions::scenarios) with `values` laid over its parameters, measured as the fit measures it.
+/// It carries everything tuneRunTerms needs besides the scenario, so it may run in another process.
+struct TuneRun {
+  std::size_t scenario = 0;
+  ParameterSet values;
+  double jerk_reference = 1.0;    ///< The jerk RMS of the scenario's own run: the smoothness term's unit.
+  double sigma2_max = 0.0;        ///< The geometry reaches as far as the largest sigma2 the fit may try.
+  std::optional<double> duration; ///< TuneOptions::duration.
+};
+
+/// The terms of `run` on `scenario` (as read from its file; it is not changed), as a fit's
+/// evaluation computes them: what an evaluation hook runs for each run, wherever it runs.
+TuneTerms tuneRunTerms(const Scenario& scenario, const TuneRun& run, const std::function<bool()>& cancelled = {});
+
 /// What the caller may watch or stop. Every member may be empty.
 struct TuneHooks {
   /// Once the plan is built and the "before" runs are about to start.
@@ -81,6 +96,11 @@ struct TuneHooks {
                      const ParameterSet& values)>
       iteration;
   std::function<bool()> cancelled;  ///< Polled every step of every simulation.
+  /// Runs the simulations of one Ceres evaluation (the point and, for a Jacobian, its
+  /// finite-difference neighbours, each on every training scenario) and returns each run's terms in
+  /// the order given (tuneRunTerms of each, e.g. on other machines). Empty: TuneOptions::jobs
+  /// local threads. The fit is the same either way; what it throws stops the fit and is rethrown.
+  std::function<std::vector<TuneTerms>(const std::vector<TuneRun>& runs)> evaluate;
 };
 
 /// A fit read and checked (the scenarios, the parameters and their bounds) before it runs: a fit of
