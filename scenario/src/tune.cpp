@@ -150,6 +150,7 @@ class SimulationCost : public ceres::CostFunction {
   }
 
   bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override {
+    if (evaluations_.stopped()) return false;  // Ceres may try again after a failed step: nothing more runs
     const int k = static_cast<int>(vars_.size()), n = num_residuals();
     const std::vector<double> z(parameters[0], parameters[0] + k);
     // The points to simulate: z, then for a Jacobian z ± the step along each variable (central
@@ -460,7 +461,7 @@ TuneResult TunePlan::fit(const TuneHooks& hooks) {
   const std::vector<double> z_start = z;
   std::vector<SafetyFloor> floors;  // training rows come first in result.rows
   for (std::size_t c = 0; c < train.size(); ++c) floors.push_back(safetyFloor(train[c], result.rows[c].before));
-  Evaluations evaluations{hooks, plan.options.jobs, plan.sigma2_max, plan.options.duration};
+  Evaluations evaluations{hooks, plan.options.jobs, plan.sigma2_max, plan.options.duration, 0, 0, nullptr};
   ceres::Problem problem;
   problem.AddResidualBlock(new SimulationCost(train, floors, vars, start, evaluations), nullptr, z.data());
   for (int i = 0; i < static_cast<int>(vars.size()); ++i) {

@@ -75,7 +75,8 @@ def main(argv=None) -> int:
         sys.stderr.write(f"irk: error: {e}\n")
         return 2
     except KeyboardInterrupt:
-        sys.stderr.write("irk: interrupted: the batches committed are kept; the same command resumes\n")
+        sys.stderr.write("irk: interrupted: nothing written\n" if args.command == "tune" else
+                         "irk: interrupted: the batches committed are kept; the same command resumes\n")
         return 130
     except Exception as e:  # a failure of the run, not of the input: one line, as the C++ commands say it
         sys.stderr.write(f"irk: failed: {type(e).__name__}: {e}\n")

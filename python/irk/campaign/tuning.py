@@ -75,7 +75,7 @@ class _ClusterEvaluation:
     def __call__(self, runs: List[Dict]) -> List[Dict]:
         futures = [self.client.submit(residual_task, self.texts[r["scenario"]], r, pure=False) for r in runs]
         self.runs += len(futures)
-        return self.client.gather(futures)
+        return [f.result() for f in futures]  # (gather, cut short by Ctrl-C, leaves asyncio's noise on stderr)
 
 
 def _tallies(client, jobs: Dict[str, List[str]], params_text: Optional[str], tolerance: float) -> Dict[str, Tally]:
