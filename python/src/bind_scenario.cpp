@@ -4,6 +4,7 @@
 #include "common.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <map>
 #include <optional>
 
@@ -254,6 +255,8 @@ TuneTerms termsOf(const py::handle& d) {
                             {"jerk_rms", &t.jerk_rms}, {"min_clearance", &t.min_clearance}, {"off_hard", &t.off_hard},
                             {"limit_excess", &t.limit_excess}}) {
     *field = d[key].cast<double>();
+    // A run's terms are finite (a clearance of nothing in reach is +inf): NaN would pass the safety check.
+    if (std::isnan(*field)) throw std::runtime_error(std::string("tune: the evaluation hook's ") + key + " is nan");
   }
   t.orientation_tracked = d["orientation_tracked"].cast<bool>();
   return t;
@@ -275,6 +278,10 @@ std::function<std::vector<TuneTerms>(const std::vector<TuneRun>&)> evaluationHoo
 py::dict tune(const py::object& scenarios, const py::object& held_out, const std::string& params, int iterations,
               const std::optional<double>& duration, const py::object& output, bool force, bool progress,
               std::int64_t max_steps, const py::object& evaluate) {
+  if (!evaluate.is_none() && PyCallable_Check(evaluate.ptr()) == 0) {
+    throw py::type_error("evaluate: expected a callable (runs -> their terms) or None, got " +
+                         std::string(py::str(py::type::handle_of(evaluate).attr("__name__"))));
+  }
   TuneOptions options;
   options.scenarios = pathListArg(scenarios);
   options.held_out = pathListArg(held_out);

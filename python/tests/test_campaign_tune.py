@@ -89,6 +89,12 @@ def test_tune_runs_its_evaluations_through_the_evaluate_hook_and_stops_on_its_er
 
     with pytest.raises(NoCluster, match="the scheduler is gone"):
         irk.tune(scenario, evaluate=lost, output=out, **options)
+    # a NaN clearance would pass the safety check as clear: refused; so is a hook that is no callable
+    nan = [dict(irk.tune_run_terms(read, seen[0]), min_clearance=float("nan"))]
+    with pytest.raises(RuntimeError, match="tune: the evaluation hook's min_clearance is nan"):
+        irk.tune(scenario, evaluate=lambda runs: nan * len(runs), output=out, **options)
+    with pytest.raises(TypeError, match="evaluate: expected a callable .* got int"):
+        irk.tune(scenario, evaluate=5, output=out, **options)
     assert not out.exists()
 
 
