@@ -242,12 +242,15 @@ py::dict runDict(const TuneRun& r) {
 }
 
 TuneRun runOf(const py::dict& d) {
-  return {d["scenario"].cast<std::size_t>(), d["values"].cast<ParameterSet>(), d["jerk_reference"].cast<double>(),
+  const auto scenario = d["scenario"].cast<long long>();
+  if (scenario < 0) throw InputError("run: scenario: expected the index of a training scenario (>= 0), got " + std::to_string(scenario));
+  return {static_cast<std::size_t>(scenario), d["values"].cast<ParameterSet>(), d["jerk_reference"].cast<double>(),
           d["sigma2_max"].cast<double>(), d["duration"].cast<std::optional<double>>()};
 }
 
 TuneTerms termsOf(const py::handle& d) {
   TuneTerms t;
+  std::size_t k = 0;
   for (auto [key, field] : {std::pair{"tracking_position", &t.tracking_position},
                             {"tracking_orientation", &t.tracking_orientation}, {"smoothness", &t.smoothness},
                             {"clearance", &t.clearance}, {"modification", &t.modification},
@@ -255,8 +258,12 @@ TuneTerms termsOf(const py::handle& d) {
                             {"jerk_rms", &t.jerk_rms}, {"min_clearance", &t.min_clearance}, {"off_hard", &t.off_hard},
                             {"limit_excess", &t.limit_excess}}) {
     *field = d[key].cast<double>();
-    // A run's terms are finite (a clearance of nothing in reach is +inf): NaN would pass the safety check.
-    if (std::isnan(*field)) throw std::runtime_error(std::string("tune: the evaluation hook's ") + key + " is nan");
+    // A run's residuals are finite, its metrics not NaN (a clearance of nothing in reach is +inf): a
+    // NaN would pass the safety check, an infinite residual fail Ceres.
+    const bool residual = k++ < 5;  // the list's first five
+    if (std::isnan(*field) || (residual && !std::isfinite(*field))) {
+      throw std::runtime_error(std::string("tune: the evaluation hook's ") + key + " is " + formatNumber(*field));
+    }
   }
   t.orientation_tracked = d["orientation_tracked"].cast<bool>();
   return t;

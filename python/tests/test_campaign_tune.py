@@ -93,6 +93,14 @@ def test_tune_runs_its_evaluations_through_the_evaluate_hook_and_stops_on_its_er
     nan = [dict(irk.tune_run_terms(read, seen[0]), min_clearance=float("nan"))]
     with pytest.raises(RuntimeError, match="tune: the evaluation hook's min_clearance is nan"):
         irk.tune(scenario, evaluate=lambda runs: nan * len(runs), output=out, **options)
+    # a run no fit makes is refused by the worker's side, naming the key
+    with pytest.raises(irk.InputError, match=r"tune run: jerk_reference: expected a finite value > 0, got 0"):
+        irk.tune_run_terms(read, dict(seen[0], jerk_reference=0.0))
+    with pytest.raises(irk.InputError, match=r"run: scenario: expected the index of a training scenario \(>= 0\), got -1"):
+        irk.tune_run_terms(read, dict(seen[0], scenario=-1))
+    inf = [dict(nan[0], min_clearance=float("inf"), smoothness=float("inf"))]
+    with pytest.raises(RuntimeError, match="tune: the evaluation hook's smoothness is inf"):
+        irk.tune(scenario, evaluate=lambda runs: inf * len(runs), output=out, **options)
     with pytest.raises(TypeError, match="evaluate: expected a callable .* got int"):
         irk.tune(scenario, evaluate=5, output=out, **options)
     assert not out.exists()

@@ -331,6 +331,8 @@ void runAfter(std::vector<Case>& train, std::vector<Case>& held, const TuneHooks
 }  // namespace
 
 TuneTerms tuneRunTerms(const Scenario& scenario, const TuneRun& run, const std::function<bool()>& cancelled) {
+  // The fit's own runs have a reference > 0 (a run of no jerk counts 1); another gives an infinite term.
+  requirePositive(run.jerk_reference, "tune run: jerk_reference");
   Case c = caseOf(scenario, run.duration);
   c.jerk_reference = run.jerk_reference;
   buildGeometry(c, run.sigma2_max, 1);
