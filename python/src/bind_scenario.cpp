@@ -243,7 +243,9 @@ py::dict runDict(const TuneRun& r) {
 
 TuneRun runOf(const py::dict& d) {
   const auto scenario = d["scenario"].cast<long long>();
-  if (scenario < 0) throw InputError("run: scenario: expected the index of a training scenario (>= 0), got " + std::to_string(scenario));
+  if (scenario < 0)
+    throw InputError("run: scenario: expected the index of a training scenario (>= 0), got " +
+                     std::to_string(scenario));
   return {static_cast<std::size_t>(scenario), d["values"].cast<ParameterSet>(), d["jerk_reference"].cast<double>(),
           d["sigma2_max"].cast<double>(), d["duration"].cast<std::optional<double>>()};
 }
@@ -252,10 +254,15 @@ TuneTerms termsOf(const py::handle& d) {
   TuneTerms t;
   std::size_t k = 0;
   for (auto [key, field] : {std::pair{"tracking_position", &t.tracking_position},
-                            {"tracking_orientation", &t.tracking_orientation}, {"smoothness", &t.smoothness},
-                            {"clearance", &t.clearance}, {"modification", &t.modification},
-                            {"position_rms", &t.position_rms}, {"orientation_rms", &t.orientation_rms},
-                            {"jerk_rms", &t.jerk_rms}, {"min_clearance", &t.min_clearance}, {"off_hard", &t.off_hard},
+                            {"tracking_orientation", &t.tracking_orientation},
+                            {"smoothness", &t.smoothness},
+                            {"clearance", &t.clearance},
+                            {"modification", &t.modification},
+                            {"position_rms", &t.position_rms},
+                            {"orientation_rms", &t.orientation_rms},
+                            {"jerk_rms", &t.jerk_rms},
+                            {"min_clearance", &t.min_clearance},
+                            {"off_hard", &t.off_hard},
                             {"limit_excess", &t.limit_excess}}) {
     *field = d[key].cast<double>();
     // A run's residuals are finite, its metrics not NaN (a clearance of nothing in reach is +inf): a

@@ -220,9 +220,12 @@ class SimulationCost : public ceres::CostFunction {
       }
     }
     std::vector<TuneTerms> terms(runs.size());
-    detail::parallelFor(runs.size(), evaluations_.jobs, [&](std::size_t task, std::size_t job) {
-      terms[task] = runCase(cases_[runs[task].scenario], &runs[task].values, hooks.cancelled, job);
-    }, [&] { return evaluations_.stopped(); });
+    detail::parallelFor(
+        runs.size(), evaluations_.jobs,
+        [&](std::size_t task, std::size_t job) {
+          terms[task] = runCase(cases_[runs[task].scenario], &runs[task].values, hooks.cancelled, job);
+        },
+        [&] { return evaluations_.stopped(); });
     return terms;
   }
 
@@ -306,7 +309,9 @@ Case caseOf(Scenario scenario, const std::optional<double>& duration) {
   return c;
 }
 
-Case readCase(const std::string& path, const std::optional<double>& duration) { return caseOf(readScenario(path), duration); }
+Case readCase(const std::string& path, const std::optional<double>& duration) {
+  return caseOf(readScenario(path), duration);
+}
 
 // One geometry per scenario and job, reaching as far as the largest sigma2 the fit may try.
 void buildGeometry(Case& c, double sigma2_max, int jobs) {

@@ -77,9 +77,9 @@ struct TuneResult {
 struct TuneRun {
   std::size_t scenario = 0;
   ParameterSet values;
-  double jerk_reference = 1.0;    ///< The jerk RMS of the scenario's own run: the smoothness term's unit.
-  double sigma2_max = 0.0;        ///< The geometry reaches as far as the largest sigma2 the fit may try.
-  std::optional<double> duration; ///< TuneOptions::duration.
+  double jerk_reference = 1.0;     ///< The jerk RMS of the scenario's own run: the smoothness term's unit.
+  double sigma2_max = 0.0;         ///< The geometry reaches as far as the largest sigma2 the fit may try.
+  std::optional<double> duration;  ///< TuneOptions::duration.
 };
 
 /// The terms of `run` on `scenario` (as read from its file; it is not changed), as a fit's
