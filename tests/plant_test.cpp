@@ -493,5 +493,18 @@ TEST(MujocoPlant, AClearanceQueryBeyondTheContactBufferIsCountedAndSilent) {
   EXPECT_FALSE(log_written);
 }
 
+// A collision primitive of no surface (Drake's Jaco has spheres of radius 0) is a point: MuJoCo
+// refuses a geom of size 0 ("sizes must be positive"), so the model leaves it out and compiles,
+// with the link's other elements as geoms.
+TEST(MjcfBuilder, APrimitiveOfNoSurfaceIsLeftOutAndTheModelCompiles) {
+  const RobotModel model =
+      slider(R"(<collision><geometry><sphere radius="0"/></geometry></collision>
+                <collision><geometry><box size="0.1 0.1 0.1"/></geometry></collision>)");
+  const plant::Mjcf mjcf = plant::buildMjcf(model, {});
+  EXPECT_EQ(mjcf.xml.find("arm:carriage:0"), std::string::npos) << mjcf.xml;
+  EXPECT_NE(mjcf.xml.find("arm:carriage:1"), std::string::npos) << mjcf.xml;
+  EXPECT_NO_THROW(MujocoScene::fromXml(mjcf.xml, mjcf.files));
+}
+
 }  // namespace
 }  // namespace irk

@@ -15,6 +15,7 @@
 
 #include "irk/baselines.hpp"
 #include "irk/geometry/proximity.hpp"
+#include "irk/scenario/run.hpp"
 #include "irk/scenario/scenario.hpp"
 #include "support/log_smoothness.hpp"
 #include "support/run_command.hpp"
@@ -104,6 +105,33 @@ TEST(Smoothness, NoShippedObstacleScenarioHasAnAccelerationReversal) {
     EXPECT_EQ(m.steps_per_rung[static_cast<int>(Rung::kBrake)], 0) << file;
   }
   IRK_SKIPPED_WITHOUT_SHARED("the shared_ scenarios (among them the table-top capture)");
+}
+
+TEST(Smoothness, InThePhysicsTooNoShippedArmScenarioHasAReversalOrATorqueSpike) {
+  // The same files run in MuJoCo (plant: mujoco; each its own plant section where it has one): the
+  // commands irk sends the servos have no acceleration reversal, and no joint's torque rises faster
+  // than its effort in 10 ms (PhysicsMetrics::torque_spike_steps), with no jerk limit given.
+  int ran = 0;
+  for (const std::string& file : obstacleScenarios()) {
+    const std::string name = fs::path(file).filename().string();
+    if (name.rfind("irk7_", 0) != 0 && name.rfind("shared_", 0) != 0) continue;  // the paper's planar arms: no inertias
+    Scenario s = readScenario(file);
+    s.plant = "mujoco";
+    s.methods = {"irk"};
+    geometry::Proximity proximity(*s.model, s.obstacles, s.proximity);
+    const WitnessProvider witnesses = [&](double t, const RobotModel&, const KinematicsData& data,
+                                          std::vector<Witness>& w) { proximity.compute(data, t, w); };
+    const ScenarioRun run = runScenarioMethods(s, witnesses);
+    const nlohmann::json& irk = run.summary.at("methods").at("irk");
+    // null: the robot has no acceleration limits, against which a reversal is counted.
+    if (!irk.at("acceleration_reversals").is_null()) EXPECT_EQ(irk.at("acceleration_reversals").get<int>(), 0) << name;
+    EXPECT_EQ(irk.at("physics").at("torque_spike_steps").get<int>(), 0) << name;
+    EXPECT_LE(irk.at("physics").at("max_torque_rate_ratio").get<double>(), 1.0) << name;
+    EXPECT_EQ(irk.at("physics").at("contacts").get<int>(), 0) << name;
+    ++ran;
+  }
+  EXPECT_GE(ran, 5);
+  IRK_SKIPPED_WITHOUT_SHARED("the shared_ scenarios (Panda's real inertias among them)");
 }
 
 TEST(Smoothness, WithoutTheDefaultJerkLimitTheShelfAndTheTableTopReverseAgain) {

@@ -6,6 +6,7 @@
 #include "irk/errors.hpp"
 #include "irk/geometry/link_meshes.hpp"
 #include "irk/geometry/occupancy_map.hpp"
+#include "irk/geometry/shapes.hpp"
 #include "irk/plant/mjcf.hpp"
 #include "mjcf_dynamics.hpp"
 
@@ -136,6 +137,9 @@ class Builder {
       os << pad << "<site name=\"" << escaped(mjcfLinkSiteName(model_, static_cast<int>(l))) << "\" "
          << poseAttributes(link.X_body_link) << " size=\"0.005\"/>\n";
       for (std::size_t c = 0; c < link.collisions.size(); ++c) {
+        // A primitive of no surface (a sphere of radius 0, as Drake's Jaco has) is a point: MuJoCo
+        // refuses a geom of size 0, and a point touches nothing.
+        if (!geometry::hasSurface(link.collisions[c])) continue;
         const std::string name = kMjcfArmGeomPrefix + link.name + ":" + std::to_string(c);
         linkGeom(name, link.X_body_link * link.collisions[c].X_link_geometry, link.collisions[c], os, pad);
       }
