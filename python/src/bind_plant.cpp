@@ -151,6 +151,31 @@ void bindPlant(py::module_& m) {
                              "Least arm–obstacle distance after the last step (m; inf beyond clearance_reach).")
       .def_property_readonly("metrics", &MujocoPlant::metrics, "The run's PhysicsMetrics since reset.")
       .def_property_readonly("substeps", &MujocoPlant::substeps, "Physics steps per control cycle.");
+
+  py::class_<DepthCamera>(m, "DepthCamera",
+                          "A simulated depth camera: capture(plant, t) casts one ray a pixel in the plant's MuJoCo "
+                          "scene as it stands (the arm included) and returns the points it hit.")
+      .def(py::init<const DepthCameraOptions&>(), py::arg("options") = DepthCameraOptions{},
+           "Raises InputError naming the field when an option is out of range (DepthCameraOptions.validate).")
+      .def(
+          "capture",
+          [](DepthCamera& camera, const MujocoPlant& plant, double t) {
+            std::vector<Eigen::Vector3f> points;
+            {
+              py::gil_scoped_release release;
+              std::lock_guard<std::mutex> lock(objectLock(&plant));
+              camera.capture(plant.scene(), t, points);
+            }
+            Eigen::MatrixXd out(static_cast<Eigen::Index>(points.size()), 3);
+            for (std::size_t k = 0; k < points.size(); ++k) out.row(static_cast<Eigen::Index>(k)) = points[k].cast<double>();
+            return out;
+          },
+          py::arg("plant"), py::arg("t") = 0.0,
+          "The world points (N x 3, m) the rays hit within [min_range, max_range] in `plant`'s scene after its "
+          "last step; t (s) seeds the frame's noise. The rays are cast without the GIL.")
+      .def_property_readonly("pose", [](const DepthCamera& c) { return c.pose().matrix(); },
+                             "The camera's frame in W (4 x 4): x along the optical axis.")
+      .def_property_readonly("options", &DepthCamera::options, "The options it was made with.");
 }
 
 }  // namespace irk::python

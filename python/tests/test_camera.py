@@ -2,6 +2,7 @@
 scenario file says for the same bad value (one C++ check), and a camera scenario run from Python
 knows the world through the camera (its perception object) in MuJoCo's physics."""
 
+import numpy as np
 import pytest
 
 import irk
@@ -40,3 +41,24 @@ def test_a_camera_scenario_runs_through_the_camera_from_python():
     assert perception["points_removed_by_self_filter_per_frame"] is None
     assert summary["perception"]["self_filter"] is None
     assert "physics" in summary["methods"]["irk"]
+
+
+def test_a_python_loop_steps_the_plant_and_reads_the_cameras_points(irk7):
+    # The camera looks at the arm from the side: its points lie on the arm's links (within the
+    # noise-free ray's rounding), and after a step the points follow the arm's new pose.
+    plant = irk.MujocoPlant(irk7)
+    q0 = np.array([0.3, -0.6, 0.2, 1.4, -0.3, 0.8, 0.1])
+    plant.reset(q0, 0.001)
+    camera = irk.DepthCamera(irk.DepthCameraOptions(position=[2.0, 0.0, 0.6], look_at=[0.0, 0.0, 0.4],
+                                                    width=40, height=30))
+    points = camera.capture(plant, 0.0)
+    assert points.ndim == 2 and points.shape[1] == 3 and 0 < points.shape[0] <= 40 * 30
+    assert np.all(np.isfinite(points))
+    distances = np.linalg.norm(points - np.array([2.0, 0.0, 0.6]), axis=1)
+    assert np.all(distances >= camera.options.min_range) and np.all(distances <= camera.options.max_range)
+    for _ in range(200):
+        plant.step(np.array([1.0, 0, 0, 0, 0, 0, 0]))
+    moved = camera.capture(plant, 0.2)
+    assert moved.shape != points.shape or not np.allclose(moved, points)
+    with pytest.raises(irk.InputError, match="DepthCameraOptions.width"):
+        irk.DepthCamera(irk.DepthCameraOptions(width=0))
