@@ -22,6 +22,14 @@ void needMujoco(const Scenario& s, const std::string& option, const std::string&
                      s.file + ")");
 }
 
+// One list item of a number option within `range`: "OPTION 'ITEM': expected a value in [...]" else.
+double rangedNumber(const char* option, const std::string& item, const OptionRange& range) {
+  const double value = numberOption(option, item);
+  if (const std::string problem = range.problem(value); !problem.empty())
+    throw InputError(std::string(option) + " '" + item + "': " + problem);
+  return value;
+}
+
 // An option's names and texts; its reading and setting are the caller's.
 SweepOption named(const char* option, const char* name, const char* key, const char* label, const char* help) {
   SweepOption o;
@@ -49,12 +57,7 @@ SweepOption velocityGainOption() {
                         "Gain of the MuJoCo plant's velocity servo (1/s; overrides plant.velocity_gain); a list "
                         "5,50,200 runs once per value into OUTPUT/velocity_gain_G with OUTPUT/sweep.json and sweep.png");
   o.log_axis = true;
-  o.read = [](const std::string& item) {
-    const double gain = numberOption("--velocity-gain", item);
-    if (const std::string problem = ranges::kPlantVelocityGain.problem(gain); !problem.empty())
-      throw InputError("--velocity-gain '" + item + "': " + problem);
-    return gain;
-  };
+  o.read = [](const std::string& item) { return rangedNumber("--velocity-gain", item, ranges::kPlantVelocityGain); };
   o.apply = [](Scenario& s, double gain) {
     needMujoco(s, "--velocity-gain", "servo");
     if (s.plant_options.actuation != plant::Actuation::kVelocity)
@@ -72,12 +75,7 @@ SweepOption cameraRateOption() {
                         "only); a list 5,15,30 runs once per value into OUTPUT/camera_rate_R with OUTPUT/sweep.json "
                         "and sweep.png");
   o.log_axis = true;
-  o.read = [](const std::string& item) {
-    const double rate = numberOption("--camera-rate", item);
-    if (const std::string problem = ranges::kCameraRate.problem(rate); !problem.empty())
-      throw InputError("--camera-rate '" + item + "': " + problem);
-    return rate;
-  };
+  o.read = [](const std::string& item) { return rangedNumber("--camera-rate", item, ranges::kCameraRate); };
   o.apply = [](Scenario& s, double rate) {
     if (!s.perception.isCamera())
       throw InputError("--camera-rate: " + s.file + " has no camera (perception: camera), so its rate would change nothing");
