@@ -255,6 +255,53 @@ TEST(JointBounds, TheDefaultJerkShareLimitsTheChangeOfAccelerationOfJointsWithou
   EXPECT_EQ(effectiveJerk(free_joint, JointBoundOptions{}, dt, 0.5), std::numeric_limits<double>::infinity());
 }
 
+TEST(JointBounds, TheDefaultJerkShareSwitchingOnAtTheVelocityLimitDoesNotPassIt) {
+  // Found by fuzz.controller: joint 7 reached its velocity limit at full acceleration in a step
+  // without a jerk limit (q̇_prev was not the controller's last command); the next step, with the
+  // default share, could lower the acceleration by only half its limit and commanded 2.36019 rad/s
+  // against a limit of 2.356194. The velocity limit wins over the jerk limit.
+  const RobotModel model = test::loadIrk7();
+  const int m = model.numJoints();
+  const double dt = 0.001;
+  JointBoundOptions o;
+  Eigen::VectorXd q = Eigen::VectorXd::Zero(m), qdot_prev = Eigen::VectorXd::Zero(m);
+  Eigen::VectorXd qddot_prev = Eigen::VectorXd::Zero(m);
+  const JointLimits& l = model.joints()[6].limits;
+  qdot_prev[6] = l.velocity;
+  qddot_prev[6] = l.acceleration;
+  JointBounds bounds(m);
+  computeJointBounds(model, o, dt, q, qdot_prev, qddot_prev, bounds, 0.5);
+  EXPECT_LE(bounds.upper[6], l.velocity);
+  EXPECT_LE(bounds.lower[6], bounds.upper[6]);
+  EXPECT_EQ(bounds.state[6], JointLimitState::kTooFast);
+  expectStepKeepsEveryLimit(model, o, dt, q, qdot_prev, bounds.lower);
+  expectStepKeepsEveryLimit(model, o, dt, q, qdot_prev, bounds.upper);
+}
+
+TEST(JointBounds, WithAJerkLimitEveryViableStateKeepsTheLimitsWhateverTheLastAcceleration) {
+  // States inside the limits (able to stop) with any previous acceleration, also ones no jerk box
+  // produced: both corners of the box keep the position, velocity and acceleration limits, with the
+  // default share and with the joints' own jerk limits.
+  const double dt = 0.001;
+  for (const RobotModel& model : {test::loadIrk7(), irk7WithJerkLimits(100.0)}) {
+    const int m = model.numJoints();
+    JointBoundOptions o;
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<double> U(-1.0, 1.0);
+    JointBounds bounds(m);
+    Eigen::VectorXd q(m), qdot_prev(m), qddot_prev(m);
+    for (int trial = 0; trial < 3000; ++trial) {
+      randomViableState(model, o, rng, q, qdot_prev);
+      for (int i = 0; i < m; ++i) qddot_prev[i] = 1.5 * U(rng) * model.joints()[i].limits.acceleration;
+      computeJointBounds(model, o, dt, q, qdot_prev, qddot_prev, bounds, 0.5);
+      ASSERT_TRUE((bounds.lower.array() <= bounds.upper.array()).all()) << "trial " << trial;
+      expectStepKeepsEveryLimit(model, o, dt, q, qdot_prev, bounds.lower);
+      expectStepKeepsEveryLimit(model, o, dt, q, qdot_prev, bounds.upper);
+      if (HasFatalFailure()) return;
+    }
+  }
+}
+
 TEST(JointBounds, AStartOutsideTheLimitsGetsAStatusAndAMotionBack) {
   const RobotModel model = test::loadIrk7();
   const int m = model.numJoints();

@@ -158,8 +158,10 @@ struct JerkSide {
   }
 };
 
-// The box of a joint with a finite jerk limit `jerk`, from inside its position range (see limits.hpp).
-void jerkLimitedBox(const JointLimits& limits, double jerk, const JointBoundOptions& options, double dt, double q_lo,
+// The box of a joint with a finite jerk limit `jerk`, from inside its position range (see
+// limits.hpp): false, and `bounds` untouched, when no acceleration within the jerk step keeps the
+// stops toward both sides inside the velocity and position limits.
+bool jerkLimitedBox(const JointLimits& limits, double jerk, const JointBoundOptions& options, double dt, double q_lo,
                     double q_hi, double q, double v, double a, int i, JointBounds& bounds) {
   const double v_max = options.velocity_factor * limits.velocity;
   const double a_max = options.acceleration_factor * limits.acceleration;
@@ -175,34 +177,100 @@ void jerkLimitedBox(const JointLimits& limits, double jerk, const JointBoundOpti
     hi = a_max;
     hi_src = BoundSource::kAcceleration;
   }
+  if (lo > hi) return false;  // |q̈_prev| beyond the limit by more than a jerk step
+  // Upper side in the joint's own sense; lower side mirrored (v → −v, a → −a, q → −q).
+  const JerkSide upper{v, q_hi - q, v_max, a_max, jerk_step, dt};
+  const JerkSide lower{-v, q - q_lo, v_max, a_max, jerk_step, dt};
+  constexpr double kRounding = 1e-9;
+  if (upper.failure(lo, kRounding) != 0) return false;   // not even the upward stop from lo holds
+  if (lower.failure(-hi, kRounding) != 0) return false;  // nor the downward stop from hi
+  const double top = upper.largestSafe(lo, hi, hi_src);
+  const double bottom = -lower.largestSafe(-hi, -lo, lo_src);
+  if (bottom > top) return false;  // a range narrower than the two stops need
+  bounds.lower[i] = v + bottom * dt;
+  bounds.upper[i] = v + top * dt;
+  bounds.lower_source[i] = lo_src;
+  bounds.upper_source[i] = hi_src;
+  bounds.state[i] = JointLimitState::kInside;
+  return true;
+}
+
+// The box of eq. 10–13 with the braking bound: velocity, acceleration and position limits, no jerk.
+// From a state inside the limits it keeps all three (see limits.hpp).
+void accelerationLimitedBox(const Joint& joint, const JointBoundOptions& options, double dt, double q_lo, double q_hi,
+                            double q, double v_prev, int i, JointBounds& bounds) {
+  const JointLimits& limits = joint.limits;
+  const double v_max = options.velocity_factor * limits.velocity;
+  const double a_max = options.acceleration_factor * limits.acceleration;
+  const double step = std::isfinite(a_max) ? a_max * dt : kInf;
   JointLimitState state = JointLimitState::kInside;
-  if (lo > hi) {  // |q̈_prev| beyond the limit by more than a jerk step: bring it back
+
+  // Velocity and acceleration: the hard part of the box.
+  double hard_lo = -v_max, hard_hi = v_max;  // eq. 10: β q̇_l ≤ q̇ ≤ β q̇_u
+  BoundSource hard_lo_src = BoundSource::kVelocity, hard_hi_src = BoundSource::kVelocity;
+  if (v_prev - step > hard_lo) {  // eq. 11: q̇(t − Δt) + Δt γ q̈_l ≤ q̇ ≤ q̇(t − Δt) + Δt γ q̈_u
+    hard_lo = v_prev - step;
+    hard_lo_src = BoundSource::kAcceleration;
+  }
+  if (v_prev + step < hard_hi) {
+    hard_hi = v_prev + step;
+    hard_hi_src = BoundSource::kAcceleration;
+  }
+  if (hard_lo > hard_hi) {
+    // |q̇_prev| exceeds the velocity limit by more than one step of acceleration: decelerate.
     state = JointLimitState::kTooFast;
-    lo = hi = a > 0 ? a - jerk_step : a + jerk_step;
-  } else {
-    // Upper side in the joint's own sense; lower side mirrored (v → −v, a → −a, q → −q).
-    const JerkSide upper{v, q_hi - q, v_max, a_max, jerk_step, dt};
-    const JerkSide lower{-v, q - q_lo, v_max, a_max, jerk_step, dt};
-    constexpr double kRounding = 1e-9;
-    const bool upper_ok = upper.failure(lo, kRounding) == 0;   // the upward stop continues from lo
-    const bool lower_ok = lower.failure(-hi, kRounding) == 0;  // the downward stop continues from hi
-    if (!upper_ok || !lower_ok) {
-      state = JointLimitState::kTooFast;
-      lo = hi = !upper_ok ? lo : hi;  // brake toward the failing side
+    const double v = v_prev > 0 ? v_prev - step : v_prev + step;
+    hard_lo = hard_hi = v;
+    hard_lo_src = hard_hi_src = BoundSource::kAcceleration;
+  }
+
+  // Position: the braking bound (or the paper's eq. 9), or a way back from outside.
+  double pos_lo = -kInf, pos_hi = kInf;
+  if (joint.hasPositionLimits()) {
+    const double to_upper = q_hi - q;
+    const double to_lower = q - q_lo;
+    const double recovery = std::max(options.recovery_time, dt);
+    if (to_upper < 0.0) {
+      pos_hi = to_upper / recovery;
+      state = JointLimitState::kOutsidePosition;
     } else {
-      const double top = upper.largestSafe(lo, hi, hi_src);
-      const double bottom = -lower.largestSafe(-hi, -lo, lo_src);
-      if (bottom > top) {  // a range narrower than the two stops need
-        state = JointLimitState::kTooFast;
-        lo = hi = 0.5 * (bottom + top);
-      } else {
-        lo = bottom;
-        hi = top;
-      }
+      pos_hi = options.braking ? brakingSpeed(to_upper, a_max, dt) : to_upper / dt;  // eq. 9 (h q_u − q)/Δt
+    }
+    if (to_lower < 0.0) {
+      pos_lo = -to_lower / recovery;
+      state = JointLimitState::kOutsidePosition;
+    } else {
+      pos_lo = options.braking ? -brakingSpeed(to_lower, a_max, dt) : -to_lower / dt;
+    }
+    if (pos_lo > pos_hi) pos_lo = pos_hi = 0.5 * (pos_lo + pos_hi);  // range narrower than 0
+  }
+
+  // eq. 12–13: the box is the max of the lower and the min of the upper bounds.
+  double lo = hard_lo, hi = hard_hi;
+  BoundSource lo_src = hard_lo_src, hi_src = hard_hi_src;
+  if (pos_lo > lo) {
+    lo = pos_lo;
+    lo_src = BoundSource::kPosition;
+  }
+  if (pos_hi < hi) {
+    hi = pos_hi;
+    hi_src = BoundSource::kPosition;
+  }
+  if (lo > hi) {
+    // The position part asks for more than the acceleration allows. Within rounding, a state the
+    // boxes produced: keep the hard side. Otherwise the joint cannot brake in time.
+    const double slack = 1e-12 * (1.0 + std::abs(lo) + std::abs(hi));
+    if (lo - hi > slack && state == JointLimitState::kInside) state = JointLimitState::kTooFast;
+    if (hi < hard_lo) {
+      lo = hi = hard_lo;
+      lo_src = hi_src = hard_lo_src;
+    } else {
+      lo = hi = hard_hi;
+      lo_src = hi_src = hard_hi_src;
     }
   }
-  bounds.lower[i] = v + lo * dt;
-  bounds.upper[i] = v + hi * dt;
+  bounds.lower[i] = lo;
+  bounds.upper[i] = hi;
   bounds.lower_source[i] = lo_src;
   bounds.upper_source[i] = hi_src;
   bounds.state[i] = state;
@@ -235,93 +303,27 @@ void computeJointBounds(const RobotModel& model, const JointBoundOptions& option
   checkSize(bounds.lower.size(), m, "computeJointBounds: bounds");
   requirePositive(dt, "computeJointBounds: dt");
   for (int i = 0; i < m; ++i) {
-    const JointLimits& limits = model.joints()[i].limits;
-    const double v_max = options.velocity_factor * limits.velocity;
-    const double a_max = options.acceleration_factor * limits.acceleration;
-    const double step = std::isfinite(a_max) ? a_max * dt : kInf;
-    const double v_prev = qdot_prev[i];
-    JointLimitState state = JointLimitState::kInside;
+    const Joint& joint = model.joints()[i];
     double q_lo, q_hi;
-    factoredRange(model.joints()[i], options, q_lo, q_hi);
-    if (const double jerk = effectiveJerk(limits, options, dt, default_jerk_share); std::isfinite(jerk)) {
+    factoredRange(joint, options, q_lo, q_hi);
+    if (const double jerk = effectiveJerk(joint.limits, options, dt, default_jerk_share); std::isfinite(jerk)) {
       // A state the boxes produced may sit past a limit by rounding (q + q̇ Δt): still inside.
       const double rounding = 1e-12 * (1.0 + std::abs(q[i]));
       if (q[i] >= q_lo - rounding && q[i] <= q_hi + rounding) {
-        jerkLimitedBox(limits, jerk, options, dt, q_lo, q_hi, q[i], v_prev, qddot_prev[i], i, bounds);
+        if (jerkLimitedBox(joint.limits, jerk, options, dt, q_lo, q_hi, q[i], qdot_prev[i], qddot_prev[i], i,
+                           bounds)) {
+          continue;
+        }
+        // No jerk-limited continuation keeps this state within its velocity and position limits (a
+        // state the jerk boxes did not produce: the default jerk share switching on after steps
+        // without it, an acceleration beyond the limit). Those limits win over the jerk limit.
+        accelerationLimitedBox(joint, options, dt, q_lo, q_hi, q[i], qdot_prev[i], i, bounds);
+        bounds.state[i] = JointLimitState::kTooFast;
         continue;
       }
       // Outside its range: the way back below (acceleration-limited), as without a jerk limit.
     }
-
-    // Velocity and acceleration: the hard part of the box.
-    double hard_lo = -v_max, hard_hi = v_max;  // eq. 10: β q̇_l ≤ q̇ ≤ β q̇_u
-    BoundSource hard_lo_src = BoundSource::kVelocity, hard_hi_src = BoundSource::kVelocity;
-    if (v_prev - step > hard_lo) {  // eq. 11: q̇(t − Δt) + Δt γ q̈_l ≤ q̇ ≤ q̇(t − Δt) + Δt γ q̈_u
-      hard_lo = v_prev - step;
-      hard_lo_src = BoundSource::kAcceleration;
-    }
-    if (v_prev + step < hard_hi) {
-      hard_hi = v_prev + step;
-      hard_hi_src = BoundSource::kAcceleration;
-    }
-    if (hard_lo > hard_hi) {
-      // |q̇_prev| exceeds the velocity limit by more than one step of acceleration: decelerate.
-      state = JointLimitState::kTooFast;
-      const double v = v_prev > 0 ? v_prev - step : v_prev + step;
-      hard_lo = hard_hi = v;
-      hard_lo_src = hard_hi_src = BoundSource::kAcceleration;
-    }
-
-    // Position: the braking bound (or the paper's eq. 9), or a way back from outside.
-    double pos_lo = -kInf, pos_hi = kInf;
-    if (model.joints()[i].hasPositionLimits()) {
-      const double to_upper = q_hi - q[i];
-      const double to_lower = q[i] - q_lo;
-      const double recovery = std::max(options.recovery_time, dt);
-      if (to_upper < 0.0) {
-        pos_hi = to_upper / recovery;
-        state = JointLimitState::kOutsidePosition;
-      } else {
-        pos_hi = options.braking ? brakingSpeed(to_upper, a_max, dt) : to_upper / dt;  // eq. 9 (h q_u − q)/Δt
-      }
-      if (to_lower < 0.0) {
-        pos_lo = -to_lower / recovery;
-        state = JointLimitState::kOutsidePosition;
-      } else {
-        pos_lo = options.braking ? -brakingSpeed(to_lower, a_max, dt) : -to_lower / dt;
-      }
-      if (pos_lo > pos_hi) pos_lo = pos_hi = 0.5 * (pos_lo + pos_hi);  // range narrower than 0
-    }
-
-    // eq. 12–13: the box is the max of the lower and the min of the upper bounds.
-    double lo = hard_lo, hi = hard_hi;
-    BoundSource lo_src = hard_lo_src, hi_src = hard_hi_src;
-    if (pos_lo > lo) {
-      lo = pos_lo;
-      lo_src = BoundSource::kPosition;
-    }
-    if (pos_hi < hi) {
-      hi = pos_hi;
-      hi_src = BoundSource::kPosition;
-    }
-    if (lo > hi) {
-      // The position part asks for more than the acceleration allows. Within rounding, a state the
-      // boxes produced: keep the hard side. Otherwise the joint cannot brake in time.
-      const double slack = 1e-12 * (1.0 + std::abs(lo) + std::abs(hi));
-      if (lo - hi > slack && state == JointLimitState::kInside) state = JointLimitState::kTooFast;
-      if (hi < hard_lo) {
-        lo = hi = hard_lo;
-        lo_src = hi_src = hard_lo_src;
-      } else {
-        lo = hi = hard_hi;
-        lo_src = hi_src = hard_hi_src;
-      }
-    }
-    bounds.lower[i] = lo;
-    bounds.upper[i] = hi;
-    bounds.lower_source[i] = lo_src;
-    bounds.upper_source[i] = hi_src;
-    bounds.state[i] = state;
+    accelerationLimitedBox(joint, options, dt, q_lo, q_hi, q[i], qdot_prev[i], i, bounds);
   }
 }
 

@@ -71,8 +71,11 @@ void computeJointBounds(const RobotModel& model, const JointBoundOptions& option
 /// position limit (and likewise toward the lower side). That stop's own next state passes the same
 /// test (it is the rest of the same stop), so a box built from a state the boxes produced always
 /// holds the command that continues the stop: the box is never empty and stopping stays possible.
-/// Only for a range narrower than the two stops' excursions can both sides fail at once; such a
-/// joint is reported kTooFast and brakes toward the nearer failing side.
+/// From a state inside the limits that the jerk boxes did not produce (steps before it without a
+/// jerk limit, as when the default jerk share switches on, or an acceleration past the limit), no
+/// jerk-limited continuation may keep the limits; and for a range narrower than the two stops'
+/// excursions both sides fail at once. Such a joint is reported kTooFast and gets the box without
+/// the jerk limit: the velocity, acceleration and position limits win over the jerk limit.
 ///
 /// `default_jerk_share` > 0 gives every joint that has an acceleration limit but no jerk limit the
 /// jerk limit default_jerk_share · γ q̈_max / Δt (see defaultJerk): its acceleration changes by at
