@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 #include "irk/baselines.hpp"
 #include "irk/errors.hpp"
@@ -117,22 +118,38 @@ std::string obstacleNameProblem(const std::vector<geometry::Obstacle>& obstacles
   return {};
 }
 
+namespace {
+
+// The first witness of the arm inside one of `obstacles` at `start` (as the run's proximity
+// measures it, without self pairs), or none.
+std::optional<Witness> firstPenetration(const Scenario& s, const KinematicsData& start,
+                                          std::vector<geometry::Obstacle> obstacles) {
+  geometry::ProximityOptions po = s.proximity;
+  po.self_collision = false;
+  geometry::Proximity proximity(*s.model, std::move(obstacles), po);
+  std::vector<Witness> w;
+  proximity.compute(start, 0.0, w);
+  for (const Witness& x : w) {
+    if (x.distance < 0.0) return x;
+  }
+  return std::nullopt;
+}
+
+}  // namespace
+
 std::string startInsideProblem(const Scenario& s) {
+  if (s.obstacles.empty()) return {};
   if (!s.model->configurationProblem(s.initial_q).empty()) return {};  // initial_q's own check says so
   KinematicsData start(*s.model);
   forwardKinematics(*s.model, start, s.initial_q);
+  // One proximity for the whole scene (a tight link shape is fitted once); only when the arm is in
+  // one of them, one per obstacle to name it.
+  if (!firstPenetration(s, start, s.obstacles)) return {};
   for (std::size_t k = 0; k < s.obstacles.size(); ++k) {
-    geometry::ProximityOptions po = s.proximity;
-    po.self_collision = false;
-    geometry::Proximity one(*s.model, {s.obstacles[k]}, po);
-    std::vector<Witness> w;
-    one.compute(start, 0.0, w);
-    for (const Witness& x : w) {
-      if (x.distance < 0.0) {
-        return "obstacles[" + std::to_string(k) + "] '" + s.obstacles[k].name + "' is inside link '" +
-               s.model->links()[static_cast<std::size_t>(x.link)].name + "' at robot.initial_q (depth " +
-               formatNumber(-x.distance) + " m): start the scene clear of the obstacles";
-      }
+    if (const std::optional<Witness> x = firstPenetration(s, start, {s.obstacles[k]})) {
+      return "obstacles[" + std::to_string(k) + "] '" + s.obstacles[k].name + "' is inside link '" +
+             s.model->links()[static_cast<std::size_t>(x->link)].name + "' at robot.initial_q (depth " +
+             formatNumber(-x->distance) + " m): start the scene clear of the obstacles";
     }
   }
   return {};
