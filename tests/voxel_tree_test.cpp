@@ -18,6 +18,7 @@
 #include "irk/geometry/occupancy_map.hpp"
 #include "irk/geometry/point_cloud.hpp"
 #include "irk/geometry/shapes.hpp"
+#include "octomap_access.hpp"
 #include "voxel_index.hpp"
 
 namespace irk::geometry::detail {
@@ -322,6 +323,62 @@ TEST(VoxelTree, CapsulesGetBruteForcesWitnessesOnARealCapture) {
   ASSERT_GT(map.numOccupied(), 3000u);
   std::mt19937 rng(7);
   expectCapsulesAsBruteForce(map, rng, 40, 0.4, Vector3d(0.0, 0.0, 1.1), 40);  // the camera frame: the scene ahead
+}
+
+// The finest voxels of octomap's own leaf iterator, in its order (what occupiedCentres read before
+// its walk of the tree's nodes).
+std::vector<Vector3d> iteratorCentres(const OccupancyMap& map) {
+  const std::shared_ptr<const octomap::OcTree> tree = OccupancyMapAccess::tree(map);
+  const double res = tree->getResolution();
+  std::vector<Vector3d> out;
+  for (auto it = tree->begin_leafs(), end = tree->end_leafs(); it != end; ++it) {
+    if (!tree->isNodeOccupied(*it)) continue;
+    const double size = it.getSize();
+    const octomap::point3d c = it.getCoordinate();
+    const int n = static_cast<int>(std::lround(size / res));
+    const double start = -0.5 * size + 0.5 * res;
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < n; ++j)
+        for (int k = 0; k < n; ++k) out.emplace_back(c.x() + start + i * res, c.y() + start + j * res, c.z() + start + k * res);
+  }
+  return out;
+}
+
+TEST(VoxelTree, TheMapsOccupiedVoxelsAreOctomapsLeavesInTheirOrder) {
+  // A random map (no pruning) and the real OctoMap file (pruned leaves of up to 8³ voxels).
+  std::mt19937 rng(3);
+  std::vector<OccupancyMap> maps;
+  maps.push_back(randomMap(rng, 3000));
+  const char* env = std::getenv("IRK_SHARED_DIR");
+  const std::string shared = env && *env ? env : IRK_SHARED_DIR_DEFAULT;
+  const std::string path = shared + "/pointclouds/octomap_fr079/geb079.bt";
+  if (std::filesystem::exists(path)) maps.push_back(OccupancyMap::load(path));
+  for (const OccupancyMap& map : maps) {
+    const std::vector<Vector3d> walked = map.occupiedCentres(), iterated = iteratorCentres(map);
+    ASSERT_EQ(walked.size(), iterated.size());
+    for (std::size_t i = 0; i < walked.size(); ++i) ASSERT_EQ(walked[i], iterated[i]) << "voxel " << i;
+  }
+  OccupancyMap empty(OccupancyMapOptions{});
+  EXPECT_TRUE(empty.occupiedCentres().empty());
+  if (maps.size() == 1) GTEST_SKIP() << "no " << path << ": checked on the random map only";
+}
+
+TEST(VoxelTree, TheIndexOrderIsTheSortOfTheNineKeys) {
+  // canonicalKeys sorts a packed word when the blocks span fewer than 2^17 a side: the same order as
+  // the nine numbers sorted, on random centres around the origin (negative keys), far from it, and
+  // spread too wide for the word (its fallback); a voxel given twice keeps its order.
+  const double res = 0.02;
+  std::mt19937 rng(9);
+  for (const double spread : {0.5, 3000.0, 200000.0}) {
+    std::uniform_int_distribution<int> key(-static_cast<int>(spread / res), static_cast<int>(spread / res));
+    std::vector<Vector3d> raw;
+    for (int i = 0; i < 5000; ++i) raw.push_back((Vector3d(key(rng), key(rng), key(rng)).array() + 0.5) * res);
+    raw.push_back(raw[17]);
+    raw.push_back(raw[3]);
+    std::vector<std::pair<std::array<int, 9>, int>> expected = canonicalKeys(raw, res);
+    std::sort(expected.begin(), expected.end());
+    EXPECT_EQ(canonicalKeys(raw, res), expected) << "spread " << spread;
+  }
 }
 
 // A large cloud: the tree holds every voxel once, in fewer than 4n / kLeaf nodes (median splits

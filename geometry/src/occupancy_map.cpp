@@ -162,26 +162,47 @@ double OccupancyMap::resolution() const { return impl_->tree->getResolution(); }
 
 std::size_t OccupancyMap::numOccupied() const { return occupiedCentres().size(); }
 
+namespace {
+
+// The finest voxels' centres of the occupied leaves below `node` (key `key` at `depth`), in the
+// order of octomap's leaf iterator (children 0 to 7, depth first) and with its coordinates
+// (keyToCoord at the leaf's depth); a pruned leaf gives every finest voxel inside it.
+void appendOccupied(const octomap::OcTree& tree, const octomap::OcTreeNode* node, const octomap::OcTreeKey& key,
+                    unsigned depth, unsigned max_val, std::vector<Eigen::Vector3d>& out) {
+  if (depth < tree.getTreeDepth() && tree.nodeHasChildren(node)) {
+    const auto offset = static_cast<octomap::key_type>(max_val >> (depth + 1));
+    octomap::OcTreeKey child;
+    for (unsigned i = 0; i < 8; ++i) {
+      if (!tree.nodeChildExists(node, i)) continue;
+      octomap::computeChildKey(i, offset, key, child);
+      appendOccupied(tree, tree.getNodeChild(node, i), child, depth + 1, max_val, out);
+    }
+    return;
+  }
+  if (!tree.isNodeOccupied(node)) return;
+  const double res = tree.getResolution();
+  const double size = tree.getNodeSize(depth);
+  const octomap::point3d c = tree.keyToCoord(key, depth);
+  if (size <= res * 1.5) {
+    out.emplace_back(c.x(), c.y(), c.z());
+    return;
+  }
+  const int n = static_cast<int>(std::lround(size / res));
+  const double start = -0.5 * size + 0.5 * res;
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j)
+      for (int k = 0; k < n; ++k) out.emplace_back(c.x() + start + i * res, c.y() + start + j * res, c.z() + start + k * res);
+}
+
+}  // namespace
+
 std::vector<Eigen::Vector3d> OccupancyMap::occupiedCentres() const {
   std::vector<Eigen::Vector3d> out;
   const octomap::OcTree& tree = *impl_->tree;
-  const double res = tree.getResolution();
-  for (auto it = tree.begin_leafs(), end = tree.end_leafs(); it != end; ++it) {
-    if (!tree.isNodeOccupied(*it)) continue;
-    const double size = it.getSize();
-    const octomap::point3d c = it.getCoordinate();
-    if (size <= res * 1.5) {
-      out.emplace_back(c.x(), c.y(), c.z());
-      continue;
-    }
-    // A pruned leaf: every finest voxel inside it.
-    const int n = static_cast<int>(std::lround(size / res));
-    const double start = -0.5 * size + 0.5 * res;
-    for (int i = 0; i < n; ++i)
-      for (int j = 0; j < n; ++j)
-        for (int k = 0; k < n; ++k)
-          out.emplace_back(c.x() + start + i * res, c.y() + start + j * res, c.z() + start + k * res);
-  }
+  if (tree.getRoot() == nullptr) return out;
+  out.reserve(tree.size());  // the nodes, more than the leaves unless pruned ones expand
+  const octomap::key_type max_val = tree.coordToKey(0.0);  // the root's key on each axis
+  appendOccupied(tree, tree.getRoot(), octomap::OcTreeKey(max_val, max_val, max_val), 0, max_val, out);
   return out;
 }
 

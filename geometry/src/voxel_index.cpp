@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 
 namespace irk::geometry::detail {
@@ -13,21 +14,64 @@ namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 }  // namespace
 
+namespace {
+
+// The (block, cell, voxel) keys packed into one word that sorts as the nine numbers do, when the
+// cells lie in their blocks and the voxels in their cells (true of voxel centres) and the blocks
+// span fewer than 2¹⁷ a side (2²¹ voxels); false otherwise (the caller then sorts the nine numbers).
+bool sortPacked(std::vector<std::pair<std::array<int, 9>, int>>& keyed) {
+  if (keyed.empty()) return true;
+  std::array<int, 3> lo = {keyed[0].first[0], keyed[0].first[1], keyed[0].first[2]}, hi = lo;
+  for (const auto& [k, i] : keyed) {
+    for (int a = 0; a < 3; ++a) {
+      lo[a] = std::min(lo[a], k[a]);
+      hi[a] = std::max(hi[a], k[a]);
+      const int cell = k[3 + a] - 4 * k[a], voxel = k[6 + a] - 4 * k[3 + a];
+      if (cell < 0 || cell > 3 || voxel < 0 || voxel > 3) return false;
+    }
+  }
+  constexpr long long kSpan = 1LL << 17;
+  for (int a = 0; a < 3; ++a) {
+    if (static_cast<long long>(hi[a]) - lo[a] >= kSpan) return false;
+  }
+  std::vector<std::pair<std::uint64_t, int>> packed(keyed.size());
+  for (std::size_t n = 0; n < keyed.size(); ++n) {
+    const std::array<int, 9>& k = keyed[n].first;
+    std::uint64_t word = 0;
+    for (int a = 0; a < 3; ++a) word = (word << 17) | static_cast<std::uint64_t>(k[a] - lo[a]);
+    for (int a = 0; a < 3; ++a) word = (word << 2) | static_cast<std::uint64_t>(k[3 + a] - 4 * k[a]);
+    for (int a = 0; a < 3; ++a) word = (word << 2) | static_cast<std::uint64_t>(k[6 + a] - 4 * k[3 + a]);
+    packed[n] = {word, static_cast<int>(n)};
+  }
+  std::sort(packed.begin(), packed.end());
+  std::vector<std::pair<std::array<int, 9>, int>> sorted(keyed.size());
+  for (std::size_t n = 0; n < packed.size(); ++n) sorted[n] = keyed[static_cast<std::size_t>(packed[n].second)];
+  keyed.swap(sorted);
+  return true;
+}
+
+}  // namespace
+
 std::vector<std::pair<std::array<int, 9>, int>> canonicalKeys(const std::vector<Eigen::Vector3d>& raw,
                                                                double resolution) {
   // (block, cell, voxel) keys, sorted so that each block's cells and each cell's voxels are runs,
   // a cell's voxels by their coordinates: the order (which decides between equidistant voxels)
   // depends on the occupied set only, not on how the map's tree was pruned or read.
-  const double cell = 4.0 * resolution;
-  std::vector<std::pair<std::array<int, 9>, int>> keyed;
-  keyed.reserve(raw.size());
+  // A voxel's cell and block are its key divided by 4 and 16, rounded down (the centres lie inside
+  // their voxels, so that is where their coordinates put them).
+  std::vector<std::pair<std::array<int, 9>, int>> keyed(raw.size());
   auto floorDiv = [](int x, int d) { return x >= 0 ? x / d : -((-x + d - 1) / d); };
-  for (int i = 0; i < static_cast<int>(raw.size()); ++i) {
-    const Eigen::Vector3i c = (raw[i] / cell).array().floor().cast<int>();
-    const Eigen::Vector3i v = (raw[i] / resolution).array().floor().cast<int>();
-    keyed.push_back({{floorDiv(c.x(), 4), floorDiv(c.y(), 4), floorDiv(c.z(), 4), c.x(), c.y(), c.z(), v.x(), v.y(), v.z()}, i});
+  for (std::size_t i = 0; i < raw.size(); ++i) {
+    std::array<int, 9>& k = keyed[i].first;
+    for (int a = 0; a < 3; ++a) {
+      k[6 + a] = static_cast<int>(std::floor(raw[i][a] / resolution));
+      k[3 + a] = floorDiv(k[6 + a], 4);
+      k[a] = floorDiv(k[6 + a], 16);
+    }
+    keyed[i].second = static_cast<int>(i);
   }
-  std::sort(keyed.begin(), keyed.end());
+  // Equal keys (a voxel twice) keep their order in `raw` either way.
+  if (!sortPacked(keyed)) std::sort(keyed.begin(), keyed.end());
   return keyed;
 }
 

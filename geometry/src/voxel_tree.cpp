@@ -20,16 +20,21 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 // it is this much (m) beyond the bound, so that float rounding never hides the kernel's choice.
 constexpr double kSlack = 1e-4;
 
-// The voxels order[begin, end) under a new node (which it appends), split at the median of the
+// A voxel while the tree is built: its centre and its place in the index's order (ties).
+struct Item {
+  Eigen::Vector3f centre;
+  int rank;
+};
+
+// The voxels items[begin, end) under a new node (which it appends), split at the median of the
 // bounding box's longest side until a leaf holds at most tree.leafSize().
-int buildNode(VoxelTree& tree, const std::vector<Eigen::Vector3f>& centres, std::vector<int>& order, int begin,
-              int end) {
+int buildNode(VoxelTree& tree, std::vector<Item>& items, int begin, int end) {
   const int n = static_cast<int>(tree.nodes.size());
   tree.nodes.emplace_back();
-  Eigen::Vector3f lo = centres[order[begin]], hi = lo;
+  Eigen::Vector3f lo = items[static_cast<std::size_t>(begin)].centre, hi = lo;
   for (int i = begin; i < end; ++i) {
-    lo = lo.cwiseMin(centres[order[i]]);
-    hi = hi.cwiseMax(centres[order[i]]);
+    lo = lo.cwiseMin(items[static_cast<std::size_t>(i)].centre);
+    hi = hi.cwiseMax(items[static_cast<std::size_t>(i)].centre);
   }
   VoxelTree::Node& node = tree.nodes[static_cast<std::size_t>(n)];
   node.centre = 0.5 * (lo.cast<double>() + hi.cast<double>());
@@ -41,11 +46,11 @@ int buildNode(VoxelTree& tree, const std::vector<Eigen::Vector3f>& centres, std:
   (hi - lo).maxCoeff(&axis);
   const int middle = begin + (end - begin) / 2;
   // By the coordinate, then the index's order: the same tree for the same occupied set.
-  std::nth_element(order.begin() + begin, order.begin() + middle, order.begin() + end, [&](int x, int y) {
-    return centres[x][axis] < centres[y][axis] || (centres[x][axis] == centres[y][axis] && x < y);
+  std::nth_element(items.begin() + begin, items.begin() + middle, items.begin() + end, [axis](const Item& x, const Item& y) {
+    return x.centre[axis] < y.centre[axis] || (x.centre[axis] == y.centre[axis] && x.rank < y.rank);
   });
-  buildNode(tree, centres, order, begin, middle);  // node n + 1
-  const int right = buildNode(tree, centres, order, middle, end);
+  buildNode(tree, items, begin, middle);  // node n + 1
+  const int right = buildNode(tree, items, middle, end);
   tree.nodes[static_cast<std::size_t>(n)].right = right;
   return n;
 }
@@ -99,29 +104,28 @@ void VoxelTree::build(const OccupancyMap& map) {
   resolution = map.resolution();
   const std::vector<Eigen::Vector3d> raw = map.occupiedCentres();
   const auto keyed = canonicalKeys(raw, resolution);
-  std::vector<Eigen::Vector3f> centres(keyed.size());  // in the index's order
-  for (std::size_t i = 0; i < keyed.size(); ++i) centres[i] = raw[static_cast<std::size_t>(keyed[i].second)].cast<float>();
-  std::vector<int> order(centres.size());
-  std::iota(order.begin(), order.end(), 0);
+  std::vector<Item> items(keyed.size());  // in the index's order
+  for (std::size_t i = 0; i < keyed.size(); ++i) {
+    items[i] = {raw[static_cast<std::size_t>(keyed[i].second)].cast<float>(), static_cast<int>(i)};
+  }
   nodes.clear();
-  nodes.reserve(4 * centres.size() / static_cast<std::size_t>(leafSize()) + 2);  // median splits: half full to full leaves
-  if (!centres.empty()) buildNode(*this, centres, order, 0, static_cast<int>(centres.size()));
-  xs.resize(order.size());
-  ys.resize(order.size());
-  zs.resize(order.size());
-  rank.resize(order.size());
+  nodes.reserve(4 * items.size() / static_cast<std::size_t>(leafSize()) + 2);  // median splits: half full to full leaves
+  if (!items.empty()) buildNode(*this, items, 0, static_cast<int>(items.size()));
+  xs.resize(items.size());
+  ys.resize(items.size());
+  zs.resize(items.size());
+  rank.resize(items.size());
   wide.clear();
   wide.reserve(nodes.size() / 4 + 1);
   origin = nodes.empty() ? Eigen::Vector3d::Zero() : nodes[0].centre;
   if (walk == Walk::kWide && !nodes.empty() && nodes[0].right >= 0) buildWide(*this, 0);
   // Each entry pushed at most once: a wide node's children, or (the binary walk) a node.
   heap.resize(std::max(VoxelTree::kWidth * wide.size() + 1, nodes.size()));
-  for (std::size_t i = 0; i < order.size(); ++i) {
-    const Eigen::Vector3f& c = centres[static_cast<std::size_t>(order[i])];
-    xs[i] = c.x();
-    ys[i] = c.y();
-    zs[i] = c.z();
-    rank[i] = order[i];
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    xs[i] = items[i].centre.x();
+    ys[i] = items[i].centre.y();
+    zs[i] = items[i].centre.z();
+    rank[i] = items[i].rank;
   }
 }
 
