@@ -1,7 +1,10 @@
-// One to three control steps of the method on the project's 7-joint arm from an arbitrary state,
-// reference and witnesses (any link index, NaN, Inf, huge distances, zero normals). The step must
-// throw nothing but InputError, and its command must always be finite; from a state inside the
-// limits with finite inputs it must respect the velocity and acceleration limits.
+// One to six control steps of the method on the project's 7-joint arm from an arbitrary state,
+// reference and witnesses (any link index, NaN, Inf, huge distances, zero normals). Between steps
+// the next q̇_prev is the command (a kinematic plant) or the command plus a measured error (a real
+// plant), as the input says. The step must throw nothing but InputError, and its command must
+// always be finite; from a state inside the limits with finite inputs it must respect the velocity
+// and acceleration limits. Every input starts from a reset controller, so a finding's input alone
+// reproduces it.
 
 #include <cmath>
 #include <cstdint>
@@ -47,10 +50,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     return o;
   }();
   static irk::Controller controller(model, options);
+  controller.reset();
   irk::fuzz::Input in(data, size);
   const int m = model.numJoints();
   const int links = static_cast<int>(model.links().size());
-  if (in.byte() < 30) controller.reset();
   Eigen::VectorXd q(m), qdot(m);
   for (int i = 0; i < m; ++i) q[i] = in.number(3.0);
   for (int i = 0; i < m; ++i) qdot[i] = in.number(1.0);
@@ -77,7 +80,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     inputs_finite = inputs_finite && x.p_link_W.allFinite() && x.p_obstacle_W.allFinite() &&
                     x.normal_W.allFinite() && std::isfinite(x.distance) && x.obstacle_velocity_W.allFinite();
   }
-  const int steps = in.range(1, 3);
+  const int steps = in.range(1, 6);
   for (int k = 0; k < steps; ++k) {
     bool inside = true;
     for (int i = 0; i < m; ++i) {
@@ -96,6 +99,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       }
       q += r.qdot * options.dt;
       qdot = r.qdot;
+      if (in.byte() >= 160) {  // a plant's measured velocity: the command and an error
+        for (int i = 0; i < m; ++i) qdot[i] += in.number(0.05);
+        inputs_finite = inputs_finite && qdot.allFinite();
+      }
     } catch (const irk::InputError&) {
       return 0;
     }
