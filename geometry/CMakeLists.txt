@@ -29,6 +29,8 @@ add_library(irk_geometry SHARED
   src/srdf.cpp
   src/self_pairs.cpp
   src/proximity.cpp
+  src/proximity_build.cpp
+  src/proximity_query.cpp
   src/proximity_cost.cpp
   src/self_filter.cpp
   src/cloud_frames.cpp
