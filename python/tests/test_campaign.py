@@ -201,3 +201,63 @@ def test_a_family_with_no_room_clear_of_d_s_is_refused_naming_it(tmp_path, cli):
     assert err.startswith(f"irk: error: {bad}: families[0] (line {line}): episode 0 (parameter cell 0): no obstacle of 20 draws on each of "
                           "50 ways left the arm d_S = 0.05 m clear"), err
     assert not (tmp_path / "db").exists()
+
+
+def planar_campaign(project, episodes, **obstacles):
+    """The shipped planar4 campaign with fewer episodes (and other obstacle values), read as that text."""
+    path = project / "data/campaigns/planar4_random.yaml"
+    data = yaml.safe_load(path.read_text())
+    data["episodes"] = episodes
+    data["families"][0]["obstacles"].update(obstacles)
+    return irk.campaign.load(str(path), yaml.safe_dump(data, sort_keys=False))
+
+
+def test_a_planar_familys_obstacles_lie_and_move_in_the_arms_plane_and_start_clear_of_d_s(project):
+    """plane: xy puts every obstacle's centre in the plane of the way (z = 0, the planar arm's) and
+    moves it in that plane at right angles to the way (a random 3-D offset put most of them out of
+    the plane, where a planar arm never meets them); each starts d_S clear of the arm by irk's reader
+    and proximity, and the way's end is the tip of a configuration within the limits."""
+    c = planar_campaign(project, 40)
+    d_s = c.controller["safety_distance"]
+    model = episode._model(c.robots[0])
+    for e in range(c.total):
+        s = episode.scenario(c, e)
+        way = np.subtract(s["task"]["trajectory"]["to"], s["task"]["trajectory"]["from"])
+        assert abs(s["task"]["trajectory"]["from"][2]) < 1e-12 and abs(way[2]) < 1e-12, e
+        assert s["obstacles"], e
+        for o in s["obstacles"]:
+            assert abs(o["pose"]["position"][2]) < 1e-12, (e, o)
+            if "motion" in o:
+                v = np.asarray(o["motion"]["linear"])
+                assert abs(v[2]) < 1e-12 and abs(v.dot(way)) < 1e-9 * np.linalg.norm(v) * np.linalg.norm(way), (e, o)
+        loaded = episode._load({}, "test", episode.text(c, e))
+        options = loaded.proximity
+        options.self_collision = False
+        options.query_distance = 2.0
+        witnesses = irk.Proximity(loaded.model, loaded.obstacles, options).compute(loaded.initial_q, 0.0)
+        assert min(w.distance for w in witnesses) >= d_s, e
+    rng = np.random.default_rng(3)
+    for _ in range(20):
+        q0, q_end, p0, to, travel = episode._trajectory(rng, model, c.families[0])
+        assert np.all(q_end >= model.lower_position_limits) and np.all(q_end <= model.upper_position_limits)
+        assert np.allclose(model.link_pose(q_end, model.tip_link)[:3, 3], to) and abs(to[2]) < 1e-12
+
+
+def test_a_planar_family_with_no_room_or_a_bad_plane_is_refused_naming_it(project):
+    c = planar_campaign(project, 4, size=2.0, offset=0.0)
+    with pytest.raises(irk.InputError) as e:
+        episode.check(c)
+    line = next(i for i, l in enumerate(c.text.split("\n"), 1) if l == "- name: crossing")  # the text as read
+    assert str(e.value).startswith(f"{c.file}: families[0] (line {line}): episode 0 (parameter cell 0): no obstacle of 20 "
+                                   "draws on each of 50 ways left the arm d_S = 0.2 m clear"), str(e.value)
+    path = project / "data/campaigns/planar4_random.yaml"
+    text = path.read_text()
+    line = next(i for i, l in enumerate(text.split("\n"), 1) if l == "    plane: xy")
+    for bad, words in ((text.replace("    plane: xy\n", "    plane: xz\n", 1),
+                        f"{path}: families[0].plane (line {line}): expected one of xy, yz, zx, got 'xz'"),
+                       (text.replace("    plane: xy\n", "    plane: xy\n    cloud: {files: [../pointclouds/shelf.ply]}\n", 1),
+                        f"{path}: families[0].plane (line {line}): a cloud is placed by its horizontal radius, not in a "
+                        "plane: give plane or cloud.files, not both")):
+        with pytest.raises(irk.InputError) as e:
+            irk.campaign.load(str(path), bad)
+        assert str(e.value) == words

@@ -85,8 +85,18 @@ def _uniform(rng: np.random.Generator, interval: Tuple[float, float]) -> float:
     return float(rng.uniform(interval[0], interval[1])) if interval[1] > interval[0] else float(interval[0])
 
 
-def _perpendicular(rng: np.random.Generator, d: np.ndarray) -> np.ndarray:
-    """A random unit vector at right angles to the unit vector d."""
+NORMALS = {"xy": np.array([0.0, 0.0, 1.0]), "yz": np.array([1.0, 0.0, 0.0]), "zx": np.array([0.0, 1.0, 0.0])}
+
+
+def _perpendicular(rng: np.random.Generator, d: np.ndarray, plane: Optional[str] = None) -> np.ndarray:
+    """A random unit vector at right angles to the unit vector d; with a plane, one parallel to it
+    (at right angles to d's part in it: one of two, or any of the plane's when d is its normal)."""
+    if plane is not None:
+        n = NORMALS[plane]
+        v = np.cross(n, d - d.dot(n) * n)
+        if np.linalg.norm(v) < 1e-9:
+            v = np.cross(n, rng.normal(size=3))
+        return v / np.linalg.norm(v) * (1.0 if rng.uniform() < 0.5 else -1.0)
     while True:
         v = rng.normal(size=3)
         v -= v.dot(d) * d
@@ -183,9 +193,9 @@ def _obstacle(rng, family: Family, p0, to, travel: float, k: int) -> Dict[str, A
     shape = str(rng.choice(family.shapes))
     size = _uniform(rng, family.size)
     u = float(rng.uniform(0.2, 0.8))
-    crossing = p0 + u * (to - p0) + _perpendicular(rng, d) * _uniform(rng, family.offset)
+    crossing = p0 + u * (to - p0) + _perpendicular(rng, d, family.plane) * _uniform(rng, family.offset)
     t_cross = _min_jerk_time(u) * travel
-    velocity = _perpendicular(rng, d) * _uniform(rng, family.obstacle_speed)
+    velocity = _perpendicular(rng, d, family.plane) * _uniform(rng, family.obstacle_speed)
     start = crossing - velocity * t_cross
     item: Dict[str, Any] = {"name": f"{shape}{k}", "shape": shape}
     item.update(_shape(rng, shape, size, family))

@@ -164,6 +164,7 @@ class Family:
     mesh: Optional[str]  # the mesh of shape mesh, about its origin, scaled by the size
     clouds: List[str]
     resolution: float
+    plane: Optional[str] = None  # xy, yz or zx: obstacles offset and moving parallel to it (a planar arm's)
 
 
 @dataclass
@@ -202,7 +203,8 @@ class Campaign:
 
 TOP_KEYS = ("name", "description", "seed", "episodes", "batch", "plant", "robots", "families", "methods",
             "parameters", "controller", "baselines", "report")
-FAMILY_KEYS = ("name", "trajectory", "obstacles", "cloud")
+FAMILY_KEYS = ("name", "trajectory", "obstacles", "cloud", "plane")
+PLANES = ("xy", "yz", "zx")
 CONTROLLER_SET = ("duration",)  # set by the family's length and speed
 
 
@@ -250,6 +252,10 @@ def _family(r: _Reader, item: Any, key: str, base: str) -> Family:
     mesh = r.file(o["mesh"], f"{key}.obstacles.mesh", base) if "mesh" in o else None
     if "mesh" in shapes and mesh is None:
         raise r.lines.error(f"{key}.obstacles.shapes", "mesh: needs obstacles.mesh, the mesh file")
+    plane = r.text(m["plane"], f"{key}.plane", PLANES) if "plane" in m else None
+    if plane and clouds:
+        raise r.lines.error(f"{key}.plane", "a cloud is placed by its horizontal radius, not in a plane: "
+                            "give plane or cloud.files, not both")
     return Family(
         name=r.text(m["name"], f"{key}.name"),
         length=r.interval(t.get("length", [0.05, 0.3]), f"{key}.trajectory.length", 1e-3, 10.0),
@@ -264,6 +270,7 @@ def _family(r: _Reader, item: Any, key: str, base: str) -> Family:
         mesh=mesh,
         clouds=clouds,
         resolution=r.number(c.get("resolution", 0.05), f"{key}.cloud.resolution", 1e-3, 1.0),
+        plane=plane,
     )
 
 
