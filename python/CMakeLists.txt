@@ -43,7 +43,7 @@ target_compile_options(irk_python PRIVATE -Wall -Wextra)
 # The pure-Python files, copied into the build tree's package; then the type stubs of the compiled
 # module, generated from its own signatures and docstrings (python/stubgen.py).
 set(IRK_PYTHON_FILES __init__.py py.typed campaign/__init__.py campaign/__main__.py campaign/episode.py
-    campaign/reporting.py campaign/runner.py campaign/spec.py campaign/store.py campaign/tuning.py)
+    campaign/reporting.py campaign/runner.py campaign/throughput.py campaign/spec.py campaign/store.py campaign/tuning.py)
 add_custom_target(irk_python_files
   COMMAND ${CMAKE_COMMAND} -E copy_directory ${CMAKE_CURRENT_SOURCE_DIR}/irk ${IRK_PYTHON_PACKAGE_DIR}
   COMMENT "irk Python package files")

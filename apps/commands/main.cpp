@@ -212,7 +212,8 @@ int main(int argc, char** argv) {
   bench_cmd->add_flag("--force", bench.force, "Replace an output folder that irk wrote (never anything else)");
 
   CLI::App* campaign_cmd = app.add_subcommand(
-      "campaign", "Randomized episodes on a Dask cluster, results in SQLite: run, show, report (irk campaign --help)");
+      "campaign",
+      "Randomized episodes on a Dask cluster, results in SQLite: run, show, report, tune, scaling (irk campaign --help)");
   campaign_cmd->prefix_command();  // every word after `campaign` is the Python command's (docs/campaign.md)
   campaign_cmd->set_help_flag();
   campaign_cmd->allow_extras();

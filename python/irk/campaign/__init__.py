@@ -5,6 +5,7 @@ metrics in an SQLite database, a report of the failure rates (docs/campaign.md).
     irk.campaign.run("data/campaigns/irk7_random.yaml", "irk7.db", workers=2)
     irk.campaign.show("irk7.db", 17, "episode17.yaml")   # an ordinary scenario file: irk run replays it
     irk.campaign.report("irk7.db", "report")
+    irk.campaign.scaling("data/campaigns/irk7_scaling.yaml", "scaling", workers=[1, 2])
 """
 
 from __future__ import annotations
@@ -17,7 +18,7 @@ from . import episode, spec
 from .runner import run
 from .store import Store
 
-__all__ = ["run", "show", "report", "load", "tune"]
+__all__ = ["run", "show", "report", "load", "tune", "scaling"]
 
 load = spec.load
 SHOW_MARK = "# Episode "
@@ -60,6 +61,14 @@ def tune(file: str, output: str, **options):
     from .tuning import tune as tune_on_episodes
 
     return tune_on_episodes(file, output, **options)
+
+
+def scaling(file: str, folder: str, *, workers="1,2", force: bool = False) -> dict:
+    """Runs the campaign on a LocalCluster of each worker count ("1,2" or [1, 2]) and writes
+    folder/scaling.json and folder/scaling.png (scaling.scaling); returns what scaling.json holds."""
+    from .throughput import scaling as measure
+
+    return measure(file, folder, workers=workers, force=force)
 
 
 def report(database: str, output: str, *, compare: Optional[str] = None, force: bool = False) -> str:

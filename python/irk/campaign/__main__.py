@@ -1,4 +1,4 @@
-"""irk campaign run|show|report: what the irk command line runs for `irk campaign` (and what
+"""irk campaign run|show|report|tune|scaling: what the irk command line runs for `irk campaign` (and what
 `python3 -m irk.campaign` runs). Errors in what the user gave: one line `irk: error: ...`, exit 2."""
 
 from __future__ import annotations
@@ -51,6 +51,11 @@ def _parser() -> argparse.ArgumentParser:
     u.add_argument("--force", action="store_true", help="Replace a parameter file irk tune wrote")
     u.add_argument("--workers", type=_whole, help="Workers of the local cluster that runs the rates' episodes")
     u.add_argument("--scheduler", help="The address of a running Dask scheduler, in place of a local cluster")
+    g = sub.add_parser("scaling", help="Episodes per second against workers and Dask's overhead: scaling.json, scaling.png")
+    g.add_argument("file", help="The campaign file, run once per worker count (each into a new database, removed after)")
+    g.add_argument("-o", "--output", required=True, help="The folder of scaling.json and scaling.png")
+    g.add_argument("--workers", default="1,2", help="The LocalCluster's worker counts, e.g. 1,2 (default 1,2)")
+    g.add_argument("--force", action="store_true", help="Replace a folder irk campaign scaling wrote")
     return p
 
 
@@ -67,6 +72,10 @@ def main(argv=None) -> int:
 
             tune(args.file, args.output, train=args.train, held_out=args.held_out, iterations=args.iterations,
                  params=args.params, force=args.force, workers=args.workers, scheduler=args.scheduler)
+        elif args.command == "scaling":
+            from .throughput import scaling
+
+            scaling(args.file, args.output, workers=args.workers, force=args.force)
         elif args.command == "show":
             print(show(args.database, args.episode, args.output, force=args.force))
         else:

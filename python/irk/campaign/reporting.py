@@ -185,13 +185,14 @@ def _compare_table(a: dict, b: dict) -> str:
     return "\n".join(lines + ["</table>"])
 
 
-def _prepare(folder: str, force: bool) -> None:
-    """The report folder: made new, or (with force) one irk campaign report wrote, emptied of its files."""
+def prepare_folder(folder: str, force: bool, mark: str = MARK, command: str = "irk campaign report") -> None:
+    """An output folder: made new, or (with force) one the command wrote (its mark lists the files),
+    emptied of its files; any other is never touched."""
     if os.path.exists(folder):
-        if not (force and os.path.isfile(os.path.join(folder, MARK))):
-            raise InputError(f"{folder}: exists; " + ("--force replaces it" if os.path.isfile(os.path.join(folder, MARK))
-                             else "irk campaign report did not write it, so it is never replaced"))
-        with open(os.path.join(folder, MARK)) as f:
+        if not (force and os.path.isfile(os.path.join(folder, mark))):
+            raise InputError(f"{folder}: exists; " + ("--force replaces it" if os.path.isfile(os.path.join(folder, mark))
+                             else f"{command} did not write it, so it is never replaced"))
+        with open(os.path.join(folder, mark)) as f:
             for name in f.read().split("\n"):
                 if name and "/" not in name and os.path.isfile(os.path.join(folder, name)):
                     os.unlink(os.path.join(folder, name))
@@ -199,7 +200,7 @@ def _prepare(folder: str, force: bool) -> None:
         try:
             os.makedirs(folder)
         except OSError as e:
-            raise InputError(f"{folder}: cannot make the report folder ({e.strerror})") from None
+            raise InputError(f"{folder}: cannot make the {command.split()[-1]} folder ({e.strerror})") from None
 
 
 def json_summary(s: dict) -> dict:
@@ -213,7 +214,7 @@ def json_summary(s: dict) -> dict:
 def write_report(database: str, folder: str, *, compare: Optional[str] = None, force: bool = False) -> str:
     a = summarize(database)
     b = summarize(compare) if compare else None
-    _prepare(folder, force)
+    prepare_folder(folder, force)
     written = [MARK, "index.html", "report.json"]
     with open(os.path.join(folder, MARK), "w") as f:  # first: a folder cut short is still irk's
         f.write("\n".join(written) + "\n")

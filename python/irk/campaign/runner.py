@@ -6,6 +6,7 @@ from __future__ import annotations
 import logging
 import os
 import signal
+import socket
 import sys
 import time
 import warnings
@@ -17,14 +18,15 @@ from .store import Store
 _campaigns: Dict[str, spec.Campaign] = {}
 
 
-def episodes_task(file: str, text: str, digest: str, numbers: List[int]) -> Tuple[List[Dict], float, float]:
+def episodes_task(file: str, text: str, digest: str, numbers: List[int]) -> Tuple[List[Dict], float, float, str]:
     """What a worker runs: a chunk of episodes of the campaign of this text (read once per worker, its
-    robots and meshes cached there too): their rows, and the seconds and CPU seconds spent on them."""
+    robots and meshes cached there too): their rows, the seconds and CPU seconds spent on them, and
+    which worker process ran them (host:pid)."""
     started, cpu = time.perf_counter(), time.thread_time()
     if digest not in _campaigns:
         _campaigns[digest] = spec.load(file, text)
     rows = [row for e in numbers for row in episode.run(_campaigns[digest], e)]
-    return rows, time.perf_counter() - started, time.thread_time() - cpu
+    return rows, time.perf_counter() - started, time.thread_time() - cpu, f"{socket.gethostname()}:{os.getpid()}"
 
 
 def chunk_size(todo: int, workers: int, batch: int) -> int:
@@ -129,6 +131,7 @@ def _run(campaign, store, workers, scheduler, stream, out) -> Dict[str, float]:
     cluster_seconds = 0.0
     in_task = in_task_cpu = 0.0
     workers_seen = 0
+    last: Dict[str, float] = {}  # each worker's last result's arrival, on this client's clock
     if todo:
         client, cluster = _client(workers, scheduler)
         cluster_seconds = time.monotonic() - started
@@ -141,7 +144,8 @@ def _run(campaign, store, workers, scheduler, stream, out) -> Dict[str, float]:
             queue = as_completed([submit(c) for _, c in zip(range(2 * workers_seen + 1), chunks)])
             batch = []
             for future in queue:
-                rows, seconds, cpu = future.result()
+                rows, seconds, cpu, worker = future.result()
+                last[worker] = time.monotonic()
                 future.release()
                 in_task += seconds
                 in_task_cpu += cpu
@@ -162,14 +166,25 @@ def _run(campaign, store, workers, scheduler, stream, out) -> Dict[str, float]:
     ran = len(todo)
     running = seconds - cluster_seconds
     overhead = (workers_seen * running - in_task) / ran if ran else 0.0
+    drain = _drain(last, workers_seen, started + cluster_seconds) / ran if ran else 0.0
     out.write(f"campaign {campaign.name}: {ran} episodes run ({len(done)} were in the database), "
               f"{campaign.total} in all, {seconds:.1f} s ({cluster_seconds:.1f} s of them starting the cluster), "
               f"{ran / running if running > 0 else 0:.2f} episodes/s; in the tasks {in_task:.1f} s, "
-              f"the rest {1000 * overhead:.1f} ms per episode of a worker's time -> {store.path}\n")
+              f"the rest {1000 * overhead:.1f} ms per episode of a worker's time "
+              f"({1000 * drain:.1f} ms of it waiting for the last chunks) -> {store.path}\n")
     return {"episodes": campaign.total, "ran": ran, "rows_written": written, "seconds": seconds,
             "cluster_seconds": cluster_seconds, "in_task_seconds": in_task, "in_task_cpu_seconds": in_task_cpu,
             "workers": workers_seen,
-            "overhead_per_episode": overhead}
+            "overhead_per_episode": overhead, "drain_per_episode": drain}
+
+
+def _drain(last: Dict[str, float], workers: int, running_since: float) -> float:
+    """The workers' idle time at the end: each from its last result to the last of all (a worker that
+    ran no chunk, the whole time the chunks ran), on this client's clock."""
+    if not last:
+        return 0.0
+    end = max(last.values())
+    return sum(end - t for t in last.values()) + max(0, workers - len(last)) * (end - running_since)
 
 
 def _commit(store: Store, batch, campaign, progress: Progress) -> int:
