@@ -28,6 +28,7 @@ pybind11_add_module(irk_python MODULE NO_EXTRAS  # no LTO: the binding calls int
   src/bind_control.cpp
   src/bind_geometry.cpp
   src/bind_scenario.cpp
+  src/bind_tune.cpp
   src/bind_chart.cpp
   src/bind_plant.cpp
 )

@@ -35,6 +35,19 @@ std::vector<std::string> pathListArg(const py::handle& paths);
 /// Raises KeyboardInterrupt with `message` in place of the pending one (what a stopped run kept).
 [[noreturn]] void raiseKeyboardInterrupt(const std::string& message);
 
+// Ctrl-C polling for C++ work that runs without the GIL: every 1024 calls, the GIL is taken for a
+// moment to ask the interpreter whether a signal came.
+struct SignalPoll {
+  bool signalled = false;
+  std::int64_t polls = 0;
+  bool operator()() {
+    if ((++polls & 1023) != 0) return signalled;
+    py::gil_scoped_acquire gil;
+    if (PyErr_CheckSignals() != 0) signalled = true;
+    return signalled;
+  }
+};
+
 /// A link of `model` by index (negative counts from the end, as Python does) or by name.
 /// @throws InputError naming `name` for an index out of range or an unknown link.
 int linkArg(const RobotModel& model, const py::handle& object, const char* name = "link");
@@ -98,6 +111,7 @@ void bindModel(py::module_& m);     // bind_model.cpp: joints, links, RobotModel
 void bindControl(py::module_& m);   // bind_control.cpp: options, trajectories, witnesses, controllers
 void bindGeometry(py::module_& m);  // bind_geometry.cpp: obstacles, clouds, maps, Proximity
 void bindScenario(py::module_& m);  // bind_scenario.cpp: scenario files, runs, parameter files
+void bindTune(py::module_& m);      // bind_tune.cpp: irk tune's fit and the runs of its evaluations
 void bindChart(py::module_& m);     // bind_chart.cpp: the line charts of the figures (irk campaign report)
 void bindPlant(py::module_& m);     // bind_plant.cpp: the MuJoCo plant
 

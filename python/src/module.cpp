@@ -74,5 +74,6 @@ PYBIND11_MODULE(_irk, m) {
   irk::python::bindGeometry(m);
   irk::python::bindPlant(m);  // before the scenario, whose camera and self_filter are the plant's types
   irk::python::bindScenario(m);
+  irk::python::bindTune(m);
   irk::python::bindChart(m);
 }
