@@ -2,13 +2,17 @@
 (rates, Dask's overhead from the tasks' own clocks) consistent with each other; its options and its
 output folder's rules."""
 
+import glob
 import json
 import os
+import signal
+import subprocess
+import time
 
 import pytest
 
 import irk
-from campaign_support import campaign_file
+from campaign_support import campaign_env, campaign_file, kill_group, rows
 from conftest import run_cli
 from irk.campaign import episode, throughput
 
@@ -96,3 +100,28 @@ def test_a_folder_irk_did_not_write_is_never_replaced_and_its_own_only_with_forc
     assert sorted(os.listdir(ours)) == [".irk-campaign-scaling", "notes.txt", "scaling.json", "scaling.png"]
     assert (ours / "notes.txt").read_text() == "a user's, not listed"
     assert [r["workers"] for r in json.load(open(ours / "scaling.json"))["runs"]] == [1]
+
+
+def test_ctrl_c_mid_run_says_one_line_and_leaves_no_folder_and_no_database(tmp_path, cli):
+    """Ctrl-C (SIGINT to the process group, as a terminal sends it) once the first run has committed
+    a batch: exit 130, one line, the folder it made gone again, the runs' databases with their folder."""
+    file = campaign_file(tmp_path, episodes=24, batch=2)
+    scratch = tmp_path / "tmp"
+    scratch.mkdir()
+    p = subprocess.Popen([cli, "campaign", "scaling", file, "-o", str(tmp_path / "s"), "--workers", "1,2"],
+                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, start_new_session=True,
+                         env=dict(campaign_env(), TMPDIR=str(scratch)))
+    try:
+        end = time.monotonic() + 300
+        while time.monotonic() < end and p.poll() is None:
+            if any(rows(db) for db in glob.glob(str(scratch / "irk-campaign-scaling-*" / "workers1.db"))):
+                break
+            time.sleep(0.05)
+        assert p.poll() is None, p.communicate()
+        os.killpg(p.pid, signal.SIGINT)
+        out, err = p.communicate(timeout=120)
+        assert p.returncode == 130 and err == "irk: interrupted: nothing written\n", (p.returncode, err)
+    finally:
+        kill_group(p)
+    assert not (tmp_path / "s").exists()
+    assert not glob.glob(str(scratch / "irk-campaign-scaling-*"))

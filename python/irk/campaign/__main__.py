@@ -84,7 +84,7 @@ def main(argv=None) -> int:
         sys.stderr.write(f"irk: error: {e}\n")
         return 2
     except KeyboardInterrupt:
-        sys.stderr.write("irk: interrupted: nothing written\n" if args.command == "tune" else
+        sys.stderr.write("irk: interrupted: nothing written\n" if args.command in ("tune", "scaling") else
                          "irk: interrupted: the batches committed are kept; the same command resumes\n")
         return 130
     except Exception as e:  # a failure of the run, not of the input: one line, as the C++ commands say it

@@ -43,9 +43,9 @@ def _simulated_seconds(campaign: spec.Campaign, database: str) -> float:
     """The simulated time of the run's episodes, per episode: their steps (the first method's) × dt."""
     dt = float(campaign.controller.get("dt", ControllerOptions().dt))
     with sqlite3.connect(f"file:{database}?mode=ro", uri=True) as c:
-        steps = [s for (s,) in c.execute("SELECT steps FROM results WHERE method = ? ORDER BY episode",
-                                         (campaign.methods[0],))]
-    return dt * sum(s or 0 for s in steps) / len(steps) if steps else 0.0
+        steps = [s for (s,) in c.execute("SELECT steps FROM results WHERE method = ? AND steps IS NOT NULL",
+                                         (campaign.methods[0],))]  # an episode the reader refused has none
+    return dt * sum(steps) / len(steps) if steps else 0.0
 
 
 def _measured(result: Dict[str, float], simulated: float) -> Dict[str, Any]:
@@ -98,16 +98,8 @@ def _chart(path: str, name: str, runs: List[Dict[str, Any]]) -> None:
     _irk.write_chart(path, f"{name}: episodes per second against workers (LocalCluster)", "workers", panels)
 
 
-def scaling(file: str, folder: str, *, workers: Union[str, Sequence[int]] = (1, 2), force: bool = False,
-            out: TextIO = sys.stdout) -> Dict[str, Any]:
-    """Runs the campaign once per worker count and writes folder/scaling.json and folder/scaling.png."""
-    counts = worker_counts(workers)
-    campaign = spec.load(file)
-    episode.check(campaign)
-    prepare_folder(folder, force, MARK, "irk campaign scaling")
-    written = [MARK, "scaling.json", "scaling.png"]
-    with open(os.path.join(folder, MARK), "w") as f:  # first: a folder cut short is still irk's
-        f.write("\n".join(written) + "\n")
+def _runs(file: str, campaign: spec.Campaign, counts: List[int], out: TextIO) -> List[Dict[str, Any]]:
+    """The campaign run once per worker count, each into a new database in a temporary folder (removed after)."""
     scratch = tempfile.mkdtemp(prefix="irk-campaign-scaling-")
     try:
         runs = []
@@ -115,8 +107,29 @@ def scaling(file: str, folder: str, *, workers: Union[str, Sequence[int]] = (1, 
             database = os.path.join(scratch, f"workers{w}.db")
             result = runner.run(file, database, workers=w, progress=False, out=out)
             runs.append(_measured(result, _simulated_seconds(campaign, database)))
+        return runs
     finally:
         shutil.rmtree(scratch, ignore_errors=True)
+
+
+def scaling(file: str, folder: str, *, workers: Union[str, Sequence[int]] = (1, 2), force: bool = False,
+            out: TextIO = sys.stdout) -> Dict[str, Any]:
+    """Runs the campaign once per worker count and writes folder/scaling.json and folder/scaling.png."""
+    counts = worker_counts(workers)
+    campaign = spec.load(file)
+    episode.check(campaign)
+    made = not os.path.exists(folder)
+    prepare_folder(folder, force, MARK, "irk campaign scaling")
+    written = [MARK, "scaling.json", "scaling.png"]
+    with open(os.path.join(folder, MARK), "w") as f:  # first: a folder cut short is still irk's
+        f.write("\n".join(written) + "\n")
+    try:
+        runs = _runs(file, campaign, counts, out)
+    except BaseException:  # Ctrl-C, a lost scheduler: a folder made here goes again (it holds only the mark)
+        if made:
+            os.unlink(os.path.join(folder, MARK))
+            os.rmdir(folder)
+        raise
     data = {"campaign": campaign.name, "file": campaign.file, "episodes": campaign.total,
             "cpu_count": os.cpu_count(), "runs": runs, "cluster": cluster_statement(runs)}
     with open(os.path.join(folder, "scaling.json"), "w") as f:
