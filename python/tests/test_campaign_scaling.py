@@ -23,7 +23,8 @@ RUN_KEYS = {"workers", "episodes", "seconds", "cluster_seconds", "running_second
 
 
 def test_scaling_runs_each_worker_count_and_its_numbers_follow_from_the_tasks_clocks(tmp_path, cli, monkeypatch):
-    file = campaign_file(tmp_path, episodes=4, batch=2, methods=["irk"])
+    # two parameter cells of two episodes each, the second at twice the Δt (half the steps)
+    file = campaign_file(tmp_path, episodes=2, batch=2, methods=["irk"], cells={"grid": {"controller.dt": [0.002, 0.004]}})
     scratch = tmp_path / "tmp"
     scratch.mkdir()
     monkeypatch.setenv("TMPDIR", str(scratch))  # where the runs' databases go
@@ -49,7 +50,7 @@ def test_scaling_runs_each_worker_count_and_its_numbers_follow_from_the_tasks_cl
         assert r["drain_seconds_per_episode"] >= 0  # the workers' idle time at the end, from the results' arrivals
         assert r["dask_seconds_per_episode"] == pytest.approx(r["overhead_seconds_per_episode"] - r["drain_seconds_per_episode"])
         assert r["dask_fraction"] == pytest.approx(r["dask_seconds_per_episode"] / r["in_task_seconds_per_episode"])
-        assert r["simulated_seconds_per_episode"] == pytest.approx(simulated, abs=c.controller["dt"])
+        assert r["simulated_seconds_per_episode"] == pytest.approx(simulated, abs=0.004)
     two = data["runs"][1]
     assert data["cluster"]["episodes_per_second_per_worker"] == pytest.approx(two["episodes_per_second"] / 2)
     assert f"N x c x {two['episodes_per_second'] / 2:.2f} episodes/s" in data["cluster"]["text"]

@@ -40,12 +40,14 @@ def worker_counts(workers: Union[str, Sequence[int]]) -> List[int]:
 
 
 def _simulated_seconds(campaign: spec.Campaign, database: str) -> float:
-    """The simulated time of the run's episodes, per episode: their steps (the first method's) × dt."""
+    """The simulated time of the run's episodes, per episode: their steps (the first method's) × their
+    dt (the campaign's controller.dt, or their parameter cell's)."""
     dt = float(campaign.controller.get("dt", ControllerOptions().dt))
     with sqlite3.connect(f"file:{database}?mode=ro", uri=True) as c:
-        steps = [s for (s,) in c.execute("SELECT steps FROM results WHERE method = ? AND steps IS NOT NULL",
-                                         (campaign.methods[0],))]  # an episode the reader refused has none
-    return dt * sum(steps) / len(steps) if steps else 0.0
+        seconds = [steps * float(json.loads(cell or "{}").get("controller.dt", dt)) for steps, cell in c.execute(
+            "SELECT steps, parameters FROM results WHERE method = ? AND steps IS NOT NULL",  # a refused one has none
+            (campaign.methods[0],))]
+    return sum(seconds) / len(seconds) if seconds else 0.0
 
 
 def _measured(result: Dict[str, float], simulated: float) -> Dict[str, Any]:
