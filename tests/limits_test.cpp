@@ -139,6 +139,47 @@ TEST(JointBounds, TheJerkLimitedStopMatchesItsStepByStepSimulation) {
   }
 }
 
+TEST(JointBounds, AStopSurelyClearIsClearAtEveryAccelerationBelowItsBound) {
+  // jerkStopSurelyClear lets the jerk box skip its stops: wherever it says clear, the exact stop
+  // (jerkLimitedStop) from every a' up to its bound keeps the velocity and the position limit. The
+  // states are drawn near both, so that it says clear in some and not in others.
+  std::mt19937 rng(29);
+  std::uniform_real_distribution<double> U(0.0, 1.0);
+  int clear = 0, not_clear = 0;
+  for (int trial = 0; trial < 20000; ++trial) {
+    const double dt = trial % 3 == 0 ? 0.001 : trial % 3 == 1 ? 0.004 : 0.0005;
+    const double A = 1.0 + 20.0 * U(rng);
+    const double jerk_step = A * (0.01 + 1.5 * U(rng));
+    const double v_max = 0.5 + 3.0 * U(rng);
+    const double v = (2.0 * U(rng) - 1.0) * v_max;
+    const double a_hi = (2.0 * U(rng) - 1.0) * A;
+    const double a_lo = a_hi - 2.0 * jerk_step * U(rng);
+    const double room = trial % 4 == 0 ? std::numeric_limits<double>::infinity() : 0.2 * U(rng) * U(rng);
+    if (!jerkStopSurelyClear(v, a_hi, v_max, room, A, jerk_step, dt)) {
+      ++not_clear;
+      continue;
+    }
+    ++clear;
+    for (int k = 0; k <= 16; ++k) {
+      const double a = a_lo + (a_hi - a_lo) * k / 16.0;
+      const double v_next = v + a * dt;
+      const StopExcursion e = jerkLimitedStop(v_next, a, A, jerk_step, dt);
+      ASSERT_LE(e.peak_velocity, v_max) << "trial " << trial << " a' " << a;
+      ASSERT_LE(e.peak_distance + v_next * dt, room) << "trial " << trial << " a' " << a;
+    }
+  }
+  EXPECT_GT(clear, 2000);
+  EXPECT_GT(not_clear, 2000);
+  // What it cannot bound it never calls clear: no deceleration or jerk limit, NaN.
+  const double inf = std::numeric_limits<double>::infinity(), nan = std::nan("");
+  EXPECT_FALSE(jerkStopSurelyClear(0.0, 0.0, 1.0, 1.0, inf, 1.0, 0.001));
+  EXPECT_FALSE(jerkStopSurelyClear(0.0, 0.0, 1.0, 1.0, 10.0, inf, 0.001));
+  EXPECT_FALSE(jerkStopSurelyClear(nan, 0.0, 1.0, 1.0, 10.0, 5.0, 0.001));
+  EXPECT_FALSE(jerkStopSurelyClear(0.0, 0.0, 1.0, nan, 10.0, 5.0, 0.001));
+  EXPECT_FALSE(jerkStopSurelyClear(0.0, 0.0, 1.0, -1e-6, 10.0, 5.0, 0.001));  // past the limit
+  EXPECT_TRUE(jerkStopSurelyClear(0.0, 0.0, 1.0, 1.0, 10.0, 5.0, 0.001));
+}
+
 TEST(JointBounds, WithJerkLimitsLongRandomRunsKeepEveryLimitAndTheBoxNeverEmpties) {
   // Random commands in each box, integrated, driven at the box's sides and so into the limits:
   // position, velocity, acceleration and jerk hold at every step and every state stays inside.

@@ -110,6 +110,27 @@ StopExcursion jerkLimitedStop(double v0, double a0, double deceleration, double 
   return out;
 }
 
+bool jerkStopSurelyClear(double v, double a_max_step, double v_max, double room, double deceleration,
+                         double jerk_step, double dt) {
+  const double A = deceleration, d = jerk_step;
+  if (!(A > 0.0 && A < kInf && d > 0.0 && d < kInf && dt > 0.0 && dt < kInf)) return false;
+  if (!(std::abs(v) < kInf && std::abs(a_max_step) < kInf)) return false;
+  // Every v_k = v_0 + Δt (k a − δ k(k+1)/2) ≤ v_0 + Δt a²/(2δ) (a > 0), v_0 = v + a Δt; phase 2 falls.
+  const double a = std::max(a_max_step, 0.0);
+  const double u = v + a * dt;
+  const double peak = std::max(u + dt * a * a / (2.0 * d), 0.0);
+  constexpr double kMargin = 1e-9;  // relative to every term's size: ~10⁷ ulps
+  if (!(peak + kMargin * (1.0 + std::abs(v) + a * dt + peak + v_max) <= v_max)) return false;
+  if (room == kInf) return true;
+  // At most K1 ≤ (a + A)/δ steps of phase 1 and v_{K1}/(A Δt) ≤ peak/(A Δt) of phase 2 move up
+  // (+2 for the floors), each by at most peak Δt.
+  const double steps = (a + A) / d + peak / (A * dt) + 2.0;
+  const double excursion = peak * steps * dt + std::max(u, 0.0) * dt;
+  const double size = 1.0 + std::abs(room) + steps * dt * (std::abs(v) + a * dt + peak) +
+                      steps * steps * dt * dt * (a + A + d * steps);
+  return excursion + kMargin * size <= room;
+}
+
 namespace {
 
 // The (factored) position range used: mid + ℓ (q_l − mid) .. mid + h (q_u − mid); ±inf for a
@@ -181,11 +202,15 @@ bool jerkLimitedBox(const JointLimits& limits, double jerk, const JointBoundOpti
   // Upper side in the joint's own sense; lower side mirrored (v → −v, a → −a, q → −q).
   const JerkSide upper{v, q_hi - q, v_max, a_max, jerk_step, dt};
   const JerkSide lower{-v, q - q_lo, v_max, a_max, jerk_step, dt};
+  // Far from the limits every a' of [lo, hi] is safe on a side (the usual case): its two stops
+  // need not be evaluated, and the results are theirs (failure 0, the side's end of [lo, hi]).
+  const bool upper_clear = jerkStopSurelyClear(v, hi, v_max, q_hi - q, a_max, jerk_step, dt);
+  const bool lower_clear = jerkStopSurelyClear(-v, -lo, v_max, q - q_lo, a_max, jerk_step, dt);
   constexpr double kRounding = 1e-9;
-  if (upper.failure(lo, kRounding) != 0) return false;   // not even the upward stop from lo holds
-  if (lower.failure(-hi, kRounding) != 0) return false;  // nor the downward stop from hi
-  const double top = upper.largestSafe(lo, hi, hi_src);
-  const double bottom = -lower.largestSafe(-hi, -lo, lo_src);
+  if (!upper_clear && upper.failure(lo, kRounding) != 0) return false;   // not even the upward stop from lo holds
+  if (!lower_clear && lower.failure(-hi, kRounding) != 0) return false;  // nor the downward stop from hi
+  const double top = upper_clear ? hi : upper.largestSafe(lo, hi, hi_src);
+  const double bottom = lower_clear ? lo : -lower.largestSafe(-hi, -lo, lo_src);
   if (bottom > top) return false;  // a range narrower than the two stops need
   bounds.lower[i] = v + bottom * dt;
   bounds.upper[i] = v + top * dt;

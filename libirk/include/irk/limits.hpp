@@ -99,6 +99,15 @@ struct StopExcursion {
 };
 StopExcursion jerkLimitedStop(double v0, double a0, double deceleration, double jerk_step, double dt);
 
+/// True when every jerk-limited stop toward the upper side after an acceleration a ≤ `a_max_step`
+/// of this step, from velocity `v` (the stop from v + a Δt and a, as jerkLimitedStop), surely keeps
+/// its peak velocity ≤ `v_max` and its peak excursion + (v + a Δt) Δt ≤ `room` (the distance to
+/// the limit; +inf for none), with a margin far beyond round-off. A bound without square roots,
+/// from the peak velocity ≤ v + a Δt + Δt a²/(2 jerk_step) and the number of steps it moves:
+/// false decides nothing (the exact stop is then evaluated).
+bool jerkStopSurelyClear(double v, double a_max_step, double v_max, double room, double deceleration,
+                         double jerk_step, double dt);
+
 /// The largest speed toward a limit at distance `distance` ≥ 0 from which a joint braking at
 /// `deceleration` per second (applied in steps of dt) stops before the limit, after this step.
 double brakingSpeed(double distance, double deceleration, double dt);
