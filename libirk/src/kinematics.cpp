@@ -89,12 +89,15 @@ Eigen::Matrix3d axisRotation(const Eigen::Vector3d& a, double theta) {
 // the angular ones into rows 3..5 when `angular` is set.
 void fillColumns(const RobotModel& model, const KinematicsData& data, int body,
                  const Eigen::Vector3d& p_W, Eigen::Ref<Eigen::MatrixXd> J, bool angular) {
-  J.setZero();
+  // Every entry once: the joints past `body` do not move it (zero columns), a prismatic joint
+  // does not turn it (zero angular rows).
+  J.rightCols(J.cols() - (body + 1)).setZero();
   const auto& joints = model.joints();
   for (int j = 0; j <= body; ++j) {
     const Eigen::Vector3d z = data.jointAxes().col(j);
     if (joints[j].type == JointType::kPrismatic) {
       J.block<3, 1>(0, j) = z;
+      if (angular) J.block<3, 1>(3, j).setZero();
     } else {
       J.block<3, 1>(0, j) = z.cross(p_W - data.jointOrigins().col(j));
       if (angular) J.block<3, 1>(3, j) = z;

@@ -119,8 +119,8 @@ int Vpcm::buildRows(const RobotModel& model, const KinematicsData& data,
     const Eigen::Vector3d& r = witness.normal_W;
     // eq. 17: P = rᵀ (J_O q̇_prev − v_o), the measured rate of the distance.
     const double r_v = r.dot(witness.obstacle_velocity_W);
-    Eigen::Vector3d v_link;
-    v_link.noalias() = J_point_ * qdot_prev;
+    Eigen::Vector3d v_link = Eigen::Vector3d::Zero();  // J_O q̇_prev, a column at a time (3 rows)
+    for (int j = 0; j < J_point_.cols(); ++j) v_link += J_point_.col(j).head<3>() * qdot_prev[j];
     const double P = r.dot(v_link) - r_v;
 
     // eq. 18: the smoothing t (and two laws beyond the paper).
@@ -165,7 +165,7 @@ int Vpcm::buildRows(const RobotModel& model, const KinematicsData& data,
     }
     if (!has_row || count >= options_.max_rows) continue;
     // eq. 19: rᵀ J_O q̇ ≥ t + rᵀ v_o, one row per witness.
-    rows.row(count).noalias() = r.transpose() * J_point_;
+    for (int j = 0; j < J_point_.cols(); ++j) rows(count, j) = r.dot(J_point_.col(j).head<3>());
     rhs[count] = t + r_v;
     row_witness_[count] = w;
     ++count;
