@@ -222,6 +222,8 @@ struct Controller::Impl {
     obstacle_rhs.setZero(o.vpcm.max_rows);
     phi.setZero(joints);
     weights = o.weights.size() ? o.weights : Eigen::VectorXd::Ones(joints);
+    unit_weights = (weights.array() == 1.0).all();
+    phi_always_zero = o.linear_cost.size() == 0 && !(o.joint_centering_gain > 0.0);
     q_mid.setZero(joints);
     inv_range2.setZero(joints);
     for (int i = 0; i < joints; ++i) {
@@ -307,15 +309,17 @@ struct Controller::Impl {
   // bounds): q̇* = W⁻¹ (Jᵀ λ − φ) with (J W⁻¹ Jᵀ) λ = ẋ_R + J W⁻¹ φ. 0 without acceleration limits.
   double reachRatio(const Eigen::Ref<const Eigen::VectorXd>& qdot_prev) {
     if (!any_acceleration_limit) return 0.0;
-    JWinv = task.J * weights.cwiseInverse().asDiagonal();
-    gram.noalias() = JWinv * task.J.transpose();
+    // With W = I, J W⁻¹ is J; with φ ≡ 0 its terms add zeros: both skipped, the same numbers.
+    if (!unit_weights) JWinv = task.J * weights.cwiseInverse().asDiagonal();
+    const Eigen::MatrixXd& JW = unit_weights ? task.J : JWinv;
+    gram.noalias() = JW * task.J.transpose();
     gram.diagonal().array() += 1e-12 * (1.0 + gram.diagonal().maxCoeff());
     multiplier = result.task_velocity_modified;
-    multiplier.noalias() += JWinv * phi;
+    if (!phi_always_zero) multiplier.noalias() += JW * phi;
     gram_ldlt.compute(gram);
     gram_ldlt.solveInPlace(multiplier);
-    unconstrained.noalias() = JWinv.transpose() * multiplier;
-    unconstrained -= phi.cwiseQuotient(weights);
+    unconstrained.noalias() = JW.transpose() * multiplier;
+    if (!phi_always_zero) unconstrained -= phi.cwiseQuotient(weights);
     const double r = reachOf(unconstrained, qdot_prev);
     return std::isfinite(r) ? r : 2.0;
   }
@@ -449,6 +453,8 @@ struct Controller::Impl {
   Eigen::VectorXd obstacle_rhs;
   Eigen::VectorXd phi, weights, q_mid, inv_range2, escape_dir, residual, gradient, step_size;
   bool any_acceleration_limit = false;
+  bool unit_weights = false;     // W = I (the default)
+  bool phi_always_zero = false;  // no linear cost and no joint centring: φ ≡ 0
   Eigen::VectorXd last_command;  // the last step's command (for defaultJerkShare)
   bool has_last_command = false;
   double reach_ratio = 0.0;
