@@ -110,8 +110,8 @@ StopExcursion jerkLimitedStop(double v0, double a0, double deceleration, double 
   return out;
 }
 
-bool jerkStopSurelyClear(double v, double a_max_step, double v_max, double room, double deceleration,
-                         double jerk_step, double dt) {
+bool jerkStopSurelyClear(double v, double a_max_step, double v_max, double room, double deceleration, double jerk_step,
+                         double dt) {
   const double A = deceleration, d = jerk_step;
   if (!(A > 0.0 && A < kInf && d > 0.0 && d < kInf && dt > 0.0 && dt < kInf)) return false;
   if (!(std::abs(v) < kInf && std::abs(a_max_step) < kInf)) return false;
@@ -126,8 +126,8 @@ bool jerkStopSurelyClear(double v, double a_max_step, double v_max, double room,
   // (+2 for the floors), each by at most peak Δt.
   const double steps = (a + A) / d + peak / (A * dt) + 2.0;
   const double excursion = peak * steps * dt + std::max(u, 0.0) * dt;
-  const double size = 1.0 + std::abs(room) + steps * dt * (std::abs(v) + a * dt + peak) +
-                      steps * steps * dt * dt * (a + A + d * steps);
+  const double size =
+      1.0 + std::abs(room) + steps * dt * (std::abs(v) + a * dt + peak) + steps * steps * dt * dt * (a + A + d * steps);
   return excursion + kMargin * size <= room;
 }
 

@@ -105,8 +105,8 @@ StopExcursion jerkLimitedStop(double v0, double a0, double deceleration, double 
 /// the limit; +inf for none), with a margin far beyond round-off. A bound without square roots,
 /// from the peak velocity ≤ v + a Δt + Δt a²/(2 jerk_step) and the number of steps it moves:
 /// false decides nothing (the exact stop is then evaluated).
-bool jerkStopSurelyClear(double v, double a_max_step, double v_max, double room, double deceleration,
-                         double jerk_step, double dt);
+bool jerkStopSurelyClear(double v, double a_max_step, double v_max, double room, double deceleration, double jerk_step,
+                         double dt);
 
 /// The largest speed toward a limit at distance `distance` ≥ 0 from which a joint braking at
 /// `deceleration` per second (applied in steps of dt) stops before the limit, after this step.
