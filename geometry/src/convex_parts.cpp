@@ -6,7 +6,6 @@
 #include <Eigen/Eigenvalues>
 #include <array>
 #include <cmath>
-#include <deque>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -75,30 +74,68 @@ bool hullOf(const Piece& piece, ConvexHull& hull) {
 
 double extentOf(const std::vector<Eigen::Vector3d>& points) {
   Eigen::Vector3d lo = points.front(), hi = lo;
-  for (const Eigen::Vector3d& p : points) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+  for (const Eigen::Vector3d& v : points) lo = lo.cwiseMin(v), hi = hi.cwiseMax(v);
   return (hi - lo).maxCoeff();
 }
 
-// The two halves of the piece across the principal axis whose halves' hulls have the least volume.
-std::pair<Piece, Piece> bestSplit(const Piece& piece) {
-  const std::vector<Eigen::Vector3d> points = pointsOf(piece);
+// A piece with its hull and how far the hull reaches outside the mesh.
+struct Part {
+  Piece piece;
+  ConvexHull hull;
+  detail::OutwardBound fit;
+  bool final = false;  // no cut divides it
+};
+
+// The planes a piece may be cut along (unit normal, offset): those through the segment from the
+// point of its hull farthest outside the mesh to the mesh's nearest point (they divide the
+// concavity there), at eight turns about it; the plane across that segment through the mesh's
+// point (it cuts the concavity's wall off); and the planes through the points' mean across their
+// principal axes (halving a piece whose hull is near the mesh everywhere).
+std::vector<std::pair<Eigen::Vector3d, double>> candidatePlanes(const Part& part, const std::vector<Eigen::Vector3d>& points) {
+  std::vector<std::pair<Eigen::Vector3d, double>> planes;
+  const Eigen::Vector3d bridge = part.fit.witness - part.fit.nearest;
+  if (bridge.norm() > 0.0) {
+    const Eigen::Vector3d u = bridge.normalized(), a = u.unitOrthogonal(), b = u.cross(a);
+    for (int k = 0; k < 8; ++k) {
+      const Eigen::Vector3d n = std::cos(M_PI * k / 8) * a + std::sin(M_PI * k / 8) * b;
+      planes.emplace_back(n, n.dot(part.fit.nearest));
+    }
+    planes.emplace_back(u, u.dot(part.fit.nearest));
+  }
   Eigen::Vector3d mean = Eigen::Vector3d::Zero();
   for (const Eigen::Vector3d& p : points) mean += p;
   mean /= static_cast<double>(points.size());
   Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
   for (const Eigen::Vector3d& p : points) cov += (p - mean) * (p - mean).transpose();
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);
-  std::pair<Piece, Piece> best;
-  double best_volume = std::numeric_limits<double>::infinity();
-  for (int k = 2; k >= 0; --k) {  // the longest axis first: it wins ties
+  for (int k = 2; k >= 0; --k) {
     const Eigen::Vector3d n = eig.eigenvectors().col(k).normalized();
-    std::pair<Piece, Piece> halves = split(piece, n, n.dot(mean));
+    planes.emplace_back(n, n.dot(mean));
+  }
+  return planes;
+}
+
+// The two halves of the part across the candidate plane whose halves' hulls have the least volume
+// (a half without a hull is dropped: its points lie on the other's cut), unmeasured; none when no
+// plane divides it.
+std::vector<Part> bestSplit(const Part& part) {
+  std::vector<Part> best;
+  double best_volume = std::numeric_limits<double>::infinity();
+  for (const auto& [n, c] : candidatePlanes(part, pointsOf(part.piece))) {
+    std::pair<Piece, Piece> halves = split(part.piece, n, c);
     if (halves.first.triangles.empty() || halves.second.triangles.empty()) continue;
-    ConvexHull a, b;
-    const double volume = (hullOf(halves.first, a) ? a.volume : 0.0) + (hullOf(halves.second, b) ? b.volume : 0.0);
-    if (volume < best_volume) {
+    std::vector<Part> parts;
+    double volume = 0.0;
+    for (Piece* half : {&halves.first, &halves.second}) {
+      Part p;
+      if (!hullOf(*half, p.hull)) continue;
+      p.piece = std::move(*half);
+      volume += p.hull.volume;
+      parts.push_back(std::move(p));
+    }
+    if (volume < best_volume && !parts.empty()) {
       best_volume = volume;
-      best = std::move(halves);
+      best = std::move(parts);
     }
   }
   return best;
@@ -125,35 +162,40 @@ MeshParts decomposeMesh(const Mesh& mesh, double tolerance) {
   std::unique_ptr<detail::ClosedSurface> solid;
   if (isClosedMesh(mesh)) solid = std::make_unique<detail::ClosedSurface>(mesh);
   const double precision = 0.1 * tolerance;
-  std::deque<Piece> pending(1);
+  // How far a part reaches out: over its solid hull where the mesh closes, its surface otherwise.
+  auto measure = [&](Part& part) {
+    constexpr double kAll = std::numeric_limits<double>::infinity();
+    part.fit = solid ? detail::outwardOfSolid(part.hull, grid, *solid, tolerance, kAll, precision)
+                     : detail::outwardDistance(part.hull, grid, nullptr, tolerance, kAll, precision);
+    part.final = part.fit.upper <= tolerance || extentOf(part.hull.vertices) <= tolerance;
+  };
+  std::vector<Part> parts(1);
   for (const Eigen::Vector3i& t : mesh.triangles) {
-    pending.front().triangles.push_back({mesh.vertices[t[0]], mesh.vertices[t[1]], mesh.vertices[t[2]]});
+    parts[0].piece.triangles.push_back({mesh.vertices[t[0]], mesh.vertices[t[1]], mesh.vertices[t[2]]});
+  }
+  if (!hullOf(parts[0].piece, parts[0].hull)) parts.clear();
+  for (Part& part : parts) measure(part);
+  // The part reaching farthest out is cut first, until every part passes or the budget is spent.
+  while (static_cast<int>(parts.size()) < kMaxPartsPerMesh) {
+    auto worst = parts.end();
+    for (auto p = parts.begin(); p != parts.end(); ++p) {
+      if (!p->final && (worst == parts.end() || p->fit.upper > worst->fit.upper)) worst = p;
+    }
+    if (worst == parts.end()) break;
+    std::vector<Part> halves = bestSplit(*worst);
+    if (halves.empty()) {
+      worst->final = true;
+      continue;
+    }
+    for (Part& half : halves) measure(half);
+    *worst = std::move(halves.front());
+    if (halves.size() > 1) parts.push_back(std::move(halves.back()));
   }
   MeshParts out;
-  // Breadth first, so that a mesh that needs more than the budget has its parts cut evenly.
-  while (!pending.empty()) {
-    Piece piece = std::move(pending.front());
-    pending.pop_front();
-    ConvexHull hull;
-    if (!hullOf(piece, hull)) continue;
-    const detail::OutwardBound fit = detail::outwardDistance(hull, grid, solid.get(), tolerance, tolerance, precision);
-    const bool room = static_cast<int>(out.hulls.size() + pending.size()) + 2 <= kMaxPartsPerMesh;
-    if (fit.upper > tolerance && room && extentOf(hull.vertices) > tolerance) {
-      std::pair<Piece, Piece> halves = bestSplit(piece);
-      if (!halves.first.triangles.empty()) {
-        pending.push_back(std::move(halves.first));
-        pending.push_back(std::move(halves.second));
-        continue;
-      }
-    }
-    // Kept: one that did not pass measured to the end.
-    const detail::OutwardBound kept =
-        fit.upper <= tolerance
-            ? fit
-            : detail::outwardDistance(hull, grid, solid.get(), tolerance, std::numeric_limits<double>::infinity(), precision);
-    out.hulls.push_back(std::move(hull));
-    out.outward.push_back(kept.upper);
-    out.found.push_back(kept.lower);
+  for (Part& part : parts) {
+    out.hulls.push_back(std::move(part.hull));
+    out.outward.push_back(part.fit.upper);
+    out.found.push_back(part.fit.lower);
   }
   return out;
 }

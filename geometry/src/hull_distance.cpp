@@ -29,6 +29,24 @@ HullDistance::HullDistance(const ConvexHull& hull) : hull_(hull) {
     normals_.row(f) = (n / norm).transpose();
     offsets_[f] = normals_.row(f).dot(a);
   }
+  dropFalsePlanes();
+}
+
+void HullDistance::dropFalsePlanes() {
+  // A triangle of almost no area (Qhull's triangulation of a facet with points on its edge) has a
+  // normal of rounding error: its plane may cut through the hull. Dropped like a sliver: the
+  // hull's other faces bound it, and a point's nearest surface point lies on a face it sees.
+  const double slack = 1e-9 * std::max((box_hi_ - box_lo_).norm(), 1e-300);
+  for (Eigen::Index f = 0; f < offsets_.size(); ++f) {
+    if (!std::isfinite(offsets_[f])) continue;
+    for (const Eigen::Vector3d& v : hull_.vertices) {
+      if (normals_.row(f).dot(v) - offsets_[f] > slack) {
+        normals_.row(f).setZero();
+        offsets_[f] = std::numeric_limits<double>::infinity();
+        break;
+      }
+    }
+  }
 }
 
 void HullDistance::measurePrimitive(GeometryType type, const Eigen::Isometry3d& X, const Eigen::Vector3d& size) {

@@ -31,6 +31,7 @@ class HullDistance {
   }
 
  private:
+  void dropFalsePlanes();  // the planes of faces that some vertex lies beyond (rounding error)
   ConvexHull hull_;
   Eigen::Matrix<double, Eigen::Dynamic, 3> normals_;  // outward unit normal per triangle (a row each)
   Eigen::VectorXd offsets_;                           // nᵀ x = offset on the triangle's plane

@@ -9,6 +9,7 @@
 #include <queue>
 
 #include "closest_points.hpp"
+#include "hull_distance.hpp"
 
 namespace irk::geometry::detail {
 
@@ -49,7 +50,7 @@ TriangleGrid::TriangleGrid(const Mesh& mesh, double cell) : mesh_(mesh) {
   }
 }
 
-double TriangleGrid::distance(const Eigen::Vector3d& p, double limit) const {
+double TriangleGrid::distance(const Eigen::Vector3d& p, double limit, double enough, Eigen::Vector3d* nearest) const {
   if (++query_ == std::numeric_limits<int>::max()) {
     std::fill(stamp_.begin(), stamp_.end(), -1);
     query_ = 0;
@@ -65,7 +66,7 @@ double TriangleGrid::distance(const Eigen::Vector3d& p, double limit) const {
   const int rings = n_.maxCoeff();
   for (int r = 0; r <= rings; ++r) {
     const double reach = std::max(outside, (r - 1) * cell_);
-    if (reach >= std::min(best, limit)) break;
+    if (reach >= std::min(best, limit) || best <= enough) break;
     for (int x = c.x() - r; x <= c.x() + r; ++x) {
       if (x < 0 || x >= n_.x()) continue;
       for (int y = c.y() - r; y <= c.y() + r; ++y) {
@@ -78,7 +79,11 @@ double TriangleGrid::distance(const Eigen::Vector3d& p, double limit) const {
             stamp_[static_cast<std::size_t>(t)] = query_;
             const Eigen::Vector3i& tri = mesh_.triangles[static_cast<std::size_t>(t)];
             const Eigen::Vector3d q = closestOnTriangle(p, mesh_.vertices[tri[0]], mesh_.vertices[tri[1]], mesh_.vertices[tri[2]]);
-            best = std::min(best, (q - p).norm());
+            const double d = (q - p).norm();
+            if (d < best) {
+              best = d;
+              if (nearest) *nearest = q;
+            }
           }
         }
       }
@@ -101,27 +106,23 @@ struct Piece {
 OutwardBound outwardDistance(const ConvexHull& hull, const TriangleGrid& grid, const ClosedSurface* solid, double pass,
                              double fail, double precision) {
   const double limit = 2.0 * fail + precision;
-  auto outwardAt = [&](const Eigen::Vector3d& p) {
-    const double d = grid.distance(p, limit);
-    return d > 0.0 && solid && solid->contains(p) ? 0.0 : d;
-  };
+  OutwardBound out;
+  out.witness = out.nearest = hull.vertices.at(0);
   auto make = [&](const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c) {
     Piece piece{a, b, c, 0.0, 0.0};
     const Eigen::Vector3d m = (a + b + c) / 3.0;
-    piece.at_centre = outwardAt(m);
+    Eigen::Vector3d q = m;
+    const double d = grid.distance(m, limit, 0.0, &q);
+    piece.at_centre = d > 0.0 && solid && solid->contains(m) ? 0.0 : d;
     piece.bound = piece.at_centre + std::max({(a - m).norm(), (b - m).norm(), (c - m).norm()});
+    if (piece.at_centre > out.lower) out.lower = piece.at_centre, out.witness = m, out.nearest = q;
     return piece;
   };
-  OutwardBound out;
   std::priority_queue<Piece> queue;
-  for (const Eigen::Vector3i& t : hull.triangles) {
-    const Piece piece = make(hull.vertices[t[0]], hull.vertices[t[1]], hull.vertices[t[2]]);
-    out.lower = std::max(out.lower, piece.at_centre);
-    queue.push(piece);
-  }
+  for (const Eigen::Vector3i& t : hull.triangles) queue.push(make(hull.vertices[t[0]], hull.vertices[t[1]], hull.vertices[t[2]]));
   while (!queue.empty()) {
     const Piece top = queue.top();
-    if (out.lower > fail) return {out.lower, kInf};
+    if (out.lower > fail) return {out.lower, kInf, out.witness, out.nearest};
     // The largest bound left: done when it is within the precision of the largest found, or passes.
     if (top.bound <= std::max(out.lower + precision, pass)) {
       out.upper = std::max(out.lower, top.bound);
@@ -129,12 +130,79 @@ OutwardBound outwardDistance(const ConvexHull& hull, const TriangleGrid& grid, c
     }
     queue.pop();
     const Eigen::Vector3d ab = 0.5 * (top.a + top.b), bc = 0.5 * (top.b + top.c), ca = 0.5 * (top.c + top.a);
-    for (const Piece& p : {make(top.a, ab, ca), make(ab, top.b, bc), make(ca, bc, top.c), make(ab, bc, ca)}) {
-      out.lower = std::max(out.lower, p.at_centre);
-      queue.push(p);
-    }
+    for (const Piece& p : {make(top.a, ab, ca), make(ab, top.b, bc), make(ca, bc, top.c), make(ab, bc, ca)}) queue.push(p);
   }
   out.upper = out.lower;
+  return out;
+}
+
+namespace {
+
+// A cube of the solid branch and bound: its centre's distance to the mesh's surface, whether the
+// centre lies inside the mesh, and the bound of the outward distance over the cube.
+struct Cube {
+  Eigen::Vector3d centre;
+  double half = 0.0;  // half its side
+  double distance = 0.0, bound = 0.0;
+  bool inside = false;
+  bool operator<(const Cube& o) const { return bound < o.bound; }
+};
+
+}  // namespace
+
+OutwardBound outwardOfSolid(const ConvexHull& hull, const TriangleGrid& grid, const ClosedSurface& solid, double pass,
+                            double fail, double precision) {
+  const HullDistance planes(hull);
+  const double limit = 2.0 * fail + precision;
+  OutwardBound out;
+  out.witness = out.nearest = hull.vertices.at(0);
+  double settled = 0.0;  // the largest bound of the cubes not split further
+  std::priority_queue<Cube> queue;
+  // A cube's bound, or none (false) when it lies beyond a face plane of the hull or its bound
+  // passes; `known`: whether the cube's inside test is its parent's (then `inside` holds it).
+  auto measure = [&](Cube& cube, bool known) {
+    const double reach = std::sqrt(3.0) * cube.half;
+    Eigen::Vector3d scratch;
+    const double height = planes.distance(cube.centre, 0.0, scratch);  // its largest face-plane value
+    if (height > reach) return false;
+    Eigen::Vector3d q = cube.centre;
+    cube.distance = grid.distance(cube.centre, std::max(limit, reach), pass - reach, &q);
+    if (cube.distance + reach <= pass) {  // within the tolerance whichever side of the surface
+      settled = std::max(settled, cube.distance + reach);
+      return false;
+    }
+    if (!known) cube.inside = solid.contains(cube.centre);
+    cube.bound = cube.inside ? reach - cube.distance : cube.distance + reach;
+    if (!cube.inside && height <= 0.0 && cube.distance > out.lower) {
+      out.lower = cube.distance, out.witness = cube.centre, out.nearest = q;
+    }
+    // A cube too small to split further keeps its bound (precision / 4 keeps the bound's slack
+    // within the precision).
+    if (cube.bound <= pass || reach <= 0.25 * precision) {
+      settled = std::max(settled, cube.bound);
+      return false;
+    }
+    return true;
+  };
+  Eigen::Vector3d lo = hull.vertices.front(), hi = lo;
+  for (const Eigen::Vector3d& v : hull.vertices) lo = lo.cwiseMin(v), hi = hi.cwiseMax(v);
+  Cube root{0.5 * (lo + hi), 0.5 * (hi - lo).maxCoeff()};
+  if (measure(root, false)) queue.push(root);
+  while (!queue.empty()) {
+    const Cube top = queue.top();
+    if (out.lower > fail) return {out.lower, kInf, out.witness, out.nearest};
+    if (top.bound <= std::max(out.lower + precision, pass)) break;
+    queue.pop();
+    // A child's centre lies half the parent's reach from the parent's: on the parent's side of the
+    // surface when the parent's centre lies farther from it.
+    const bool known = top.distance > 0.5 * std::sqrt(3.0) * top.half;
+    for (int k = 0; k < 8; ++k) {
+      Cube child{top.centre, 0.5 * top.half, 0.0, 0.0, top.inside};
+      for (int axis = 0; axis < 3; ++axis) child.centre[axis] += (k >> axis & 1 ? 0.5 : -0.5) * top.half;
+      if (measure(child, known)) queue.push(child);
+    }
+  }
+  out.upper = std::max({out.lower, settled, queue.empty() ? 0.0 : queue.top().bound});
   return out;
 }
 
