@@ -4,8 +4,10 @@
 #include "irk/geometry/convex_parts.hpp"
 
 #include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdio>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -32,6 +34,12 @@ std::vector<Eigen::Vector3d> pointsOf(const Piece& piece) {
   std::vector<Eigen::Vector3d> points;
   points.reserve(3 * piece.triangles.size());
   for (const Triangle& t : piece.triangles) points.insert(points.end(), t.begin(), t.end());
+  // Each once (a vertex is a corner of some six triangles): Qhull's work is by its points.
+  auto before = [](const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+    return std::lexicographical_compare(a.data(), a.data() + 3, b.data(), b.data() + 3);
+  };
+  std::sort(points.begin(), points.end(), before);
+  points.erase(std::unique(points.begin(), points.end()), points.end());
   return points;
 }
 
@@ -115,27 +123,65 @@ std::vector<std::pair<Eigen::Vector3d, double>> candidatePlanes(const Part& part
   return planes;
 }
 
-// The two halves of the part across the candidate plane whose halves' hulls have the least volume
-// (a half without a hull is dropped: its points lie on the other's cut), unmeasured; none when no
-// plane divides it.
-std::vector<Part> bestSplit(const Part& part) {
-  std::vector<Part> best;
-  double best_volume = std::numeric_limits<double>::infinity();
+// What a piece's hull is measured against: the mesh's triangles on a grid, its inside where it
+// closes (then a part is measured over its solid hull, otherwise over its surface).
+struct Fit {
+  const detail::TriangleGrid& grid;
+  const detail::ClosedSurface* solid;
+  double tolerance;
+  // The part's bound, or (false) that it reaches farther out than `fail`.
+  bool measure(Part& part, double fail) const {
+    const double precision = 0.1 * tolerance;
+    part.fit = solid ? detail::outwardOfSolid(part.hull, grid, *solid, tolerance, fail, precision)
+                     : detail::outwardDistance(part.hull, grid, nullptr, tolerance, fail, precision);
+    part.final = part.fit.upper <= tolerance || extentOf(part.hull.vertices) <= tolerance;
+    return part.fit.upper <= fail;
+  }
+};
+
+// How many of the planes with the least volume each side are measured for the farthest reach.
+constexpr std::size_t kMeasuredPlanes = 3;
+
+// The halves of the part across a candidate plane (a half without a hull is dropped: its points
+// lie on the other's cut), with the sum of their hulls' volumes; none when the plane misses it.
+std::vector<Part> halvesAcross(const Part& part, const Eigen::Vector3d& n, double c, double& volume) {
+  std::pair<Piece, Piece> halves = split(part.piece, n, c);
+  std::vector<Part> parts;
+  volume = 0.0;
+  if (halves.first.triangles.empty() || halves.second.triangles.empty()) return parts;
+  for (Piece* half : {&halves.first, &halves.second}) {
+    Part p;
+    if (!hullOf(*half, p.hull)) continue;
+    p.piece = std::move(*half);
+    volume += p.hull.volume;
+    parts.push_back(std::move(p));
+  }
+  return parts;
+}
+
+// The halves, measured, of the candidate plane whose farther half reaches least far out, of the
+// kMeasuredPlanes whose halves' hulls have the least volume; none when no plane divides the part.
+std::vector<Part> bestSplit(const Part& part, const Fit& fit) {
+  std::vector<std::pair<double, std::vector<Part>>> cuts;
   for (const auto& [n, c] : candidatePlanes(part, pointsOf(part.piece))) {
-    std::pair<Piece, Piece> halves = split(part.piece, n, c);
-    if (halves.first.triangles.empty() || halves.second.triangles.empty()) continue;
-    std::vector<Part> parts;
     double volume = 0.0;
-    for (Piece* half : {&halves.first, &halves.second}) {
-      Part p;
-      if (!hullOf(*half, p.hull)) continue;
-      p.piece = std::move(*half);
-      volume += p.hull.volume;
-      parts.push_back(std::move(p));
+    std::vector<Part> halves = halvesAcross(part, n, c, volume);
+    if (!halves.empty()) cuts.emplace_back(volume, std::move(halves));
+  }
+  std::sort(cuts.begin(), cuts.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  std::vector<Part> best;
+  double best_reach = std::numeric_limits<double>::infinity();
+  for (std::size_t k = 0; k < cuts.size() && k < kMeasuredPlanes; ++k) {
+    std::vector<Part>& halves = cuts[k].second;
+    double reach = 0.0;
+    bool within = true;
+    for (Part& half : halves) {
+      within = within && fit.measure(half, best_reach);
+      reach = std::max(reach, half.fit.upper);
     }
-    if (volume < best_volume && !parts.empty()) {
-      best_volume = volume;
-      best = std::move(parts);
+    if (within && (best.empty() || reach < best_reach)) {
+      best_reach = reach;
+      best = std::move(halves);
     }
   }
   return best;
@@ -161,20 +207,13 @@ MeshParts decomposeMesh(const Mesh& mesh, double tolerance) {
   const detail::TriangleGrid grid(mesh, tolerance);
   std::unique_ptr<detail::ClosedSurface> solid;
   if (isClosedMesh(mesh)) solid = std::make_unique<detail::ClosedSurface>(mesh);
-  const double precision = 0.1 * tolerance;
-  // How far a part reaches out: over its solid hull where the mesh closes, its surface otherwise.
-  auto measure = [&](Part& part) {
-    constexpr double kAll = std::numeric_limits<double>::infinity();
-    part.fit = solid ? detail::outwardOfSolid(part.hull, grid, *solid, tolerance, kAll, precision)
-                     : detail::outwardDistance(part.hull, grid, nullptr, tolerance, kAll, precision);
-    part.final = part.fit.upper <= tolerance || extentOf(part.hull.vertices) <= tolerance;
-  };
+  const Fit fit{grid, solid.get(), tolerance};
   std::vector<Part> parts(1);
   for (const Eigen::Vector3i& t : mesh.triangles) {
     parts[0].piece.triangles.push_back({mesh.vertices[t[0]], mesh.vertices[t[1]], mesh.vertices[t[2]]});
   }
   if (!hullOf(parts[0].piece, parts[0].hull)) parts.clear();
-  for (Part& part : parts) measure(part);
+  for (Part& part : parts) fit.measure(part, std::numeric_limits<double>::infinity());
   // The part reaching farthest out is cut first, until every part passes or the budget is spent.
   while (static_cast<int>(parts.size()) < kMaxPartsPerMesh) {
     auto worst = parts.end();
@@ -182,12 +221,11 @@ MeshParts decomposeMesh(const Mesh& mesh, double tolerance) {
       if (!p->final && (worst == parts.end() || p->fit.upper > worst->fit.upper)) worst = p;
     }
     if (worst == parts.end()) break;
-    std::vector<Part> halves = bestSplit(*worst);
+    std::vector<Part> halves = bestSplit(*worst, fit);
     if (halves.empty()) {
       worst->final = true;
       continue;
     }
-    for (Part& half : halves) measure(half);
     *worst = std::move(halves.front());
     if (halves.size() > 1) parts.push_back(std::move(halves.back()));
   }
@@ -294,6 +332,24 @@ std::vector<LinkParts> linkConvexParts(const RobotModel& model, double tolerance
     }
     lp.hull_volume = convexHullVolume(linkBoundingPoints(model, k));
     out.push_back(std::move(lp));
+  }
+  return out;
+}
+
+std::vector<std::string> partToleranceWarnings(const RobotModel& model, const std::vector<LinkParts>& parts,
+                                               double tolerance) {
+  auto mm = [](double metres) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%.2f", 1e3 * metres);
+    return std::string(text);
+  };
+  std::vector<std::string> out;
+  for (const LinkParts& link : parts) {
+    if (link.outward <= tolerance) continue;
+    out.push_back("link '" + model.links()[static_cast<std::size_t>(link.link)].name + "': " +
+                  std::to_string(link.parts.size()) + " convex parts reach up to " + mm(link.outward) +
+                  " mm outside its mesh, more than part_tolerance " + mm(tolerance) +
+                  " mm (the mesh needs more than " + std::to_string(kMaxPartsPerMesh) + " parts)");
   }
   return out;
 }

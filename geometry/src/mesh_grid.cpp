@@ -145,6 +145,7 @@ struct Cube {
   double half = 0.0;  // half its side
   double distance = 0.0, bound = 0.0;
   bool inside = false;
+  double height = 0.0;  // its centre's largest face-plane value of the hull (or a bound above it)
   bool operator<(const Cube& o) const { return bound < o.bound; }
 };
 
@@ -162,8 +163,10 @@ OutwardBound outwardOfSolid(const ConvexHull& hull, const TriangleGrid& grid, co
   // passes; `known`: whether the cube's inside test is its parent's (then `inside` holds it).
   auto measure = [&](Cube& cube, bool known) {
     const double reach = std::sqrt(3.0) * cube.half;
+    // Its largest face-plane value, or (a cube whose parent lies inside the hull) a bound above.
     Eigen::Vector3d scratch;
-    const double height = planes.distance(cube.centre, 0.0, scratch);  // its largest face-plane value
+    if (cube.height > -reach) cube.height = planes.distance(cube.centre, 0.0, scratch);
+    const double height = cube.height;
     if (height > reach) return false;
     Eigen::Vector3d q = cube.centre;
     cube.distance = grid.distance(cube.centre, std::max(limit, reach), pass - reach, &q);
@@ -187,6 +190,7 @@ OutwardBound outwardOfSolid(const ConvexHull& hull, const TriangleGrid& grid, co
   Eigen::Vector3d lo = hull.vertices.front(), hi = lo;
   for (const Eigen::Vector3d& v : hull.vertices) lo = lo.cwiseMin(v), hi = hi.cwiseMax(v);
   Cube root{0.5 * (lo + hi), 0.5 * (hi - lo).maxCoeff()};
+  root.height = std::numeric_limits<double>::infinity();
   if (measure(root, false)) queue.push(root);
   while (!queue.empty()) {
     const Cube top = queue.top();
@@ -197,7 +201,8 @@ OutwardBound outwardOfSolid(const ConvexHull& hull, const TriangleGrid& grid, co
     // surface when the parent's centre lies farther from it.
     const bool known = top.distance > 0.5 * std::sqrt(3.0) * top.half;
     for (int k = 0; k < 8; ++k) {
-      Cube child{top.centre, 0.5 * top.half, 0.0, 0.0, top.inside};
+      // Its centre's plane values differ from the parent's by at most the child's reach.
+      Cube child{top.centre, 0.5 * top.half, 0.0, 0.0, top.inside, top.height + 0.5 * std::sqrt(3.0) * top.half};
       for (int axis = 0; axis < 3; ++axis) child.centre[axis] += (k >> axis & 1 ? 0.5 : -0.5) * top.half;
       if (measure(child, known)) queue.push(child);
     }

@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "irk/errors.hpp"
+#include "irk/geometry/convex_parts.hpp"
 #include "irk/geometry/link_meshes.hpp"
 #include "irk/rotation.hpp"
 #include "irk/scenario/checks.hpp"
@@ -349,6 +350,11 @@ Eigen::VectorXd solveStart(const Scenario& s, const YamlMap& robot) {
 // What reading the robot's collision meshes and the obstacles' mesh files let pass with a word.
 void meshWarnings(Scenario& s) {
   for (const std::string& warning : geometry::linkMeshWarnings(*s.model)) s.warnings.push_back(warning);
+  if (s.proximity.link_geometry == geometry::LinkGeometry::kConvexParts) {  // the parts are made once a process
+    const double tolerance = s.proximity.part_tolerance;
+    const std::vector<geometry::LinkParts> parts = geometry::linkConvexParts(*s.model, tolerance);
+    for (std::string& warning : geometry::partToleranceWarnings(*s.model, parts, tolerance)) s.warnings.push_back(std::move(warning));
+  }
   for (const geometry::Obstacle& o : s.obstacles) {
     if (!o.mesh) continue;
     for (const std::string& warning : o.mesh->warnings) s.warnings.push_back("obstacle '" + o.name + "': " + warning);

@@ -84,4 +84,10 @@ struct LinkParts {
 /// @throws InputError naming the link and the element when a mesh cannot be read.
 std::vector<LinkParts> linkConvexParts(const RobotModel& model, double tolerance = kDefaultPartTolerance);
 
+/// One line per link whose parts reach farther outside its mesh than `tolerance` (the part budget
+/// ran out): "link 'base_link': 32 convex parts reach up to 6.24 mm outside its mesh, more than
+/// part_tolerance 5.00 mm (the mesh needs more than 32 parts)"; none when every link's parts pass.
+std::vector<std::string> partToleranceWarnings(const RobotModel& model, const std::vector<LinkParts>& parts,
+                                               double tolerance);
+
 }  // namespace irk::geometry
