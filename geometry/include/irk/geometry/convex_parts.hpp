@@ -34,20 +34,23 @@ std::string partToleranceProblem(double tolerance);
 /// A mesh's convex parts (mesh frame) and how far each reaches outside the mesh.
 struct MeshParts {
   std::vector<ConvexHull> hulls;
-  /// Per hull: no point of its surface lies farther than this outside the mesh (m; at most the
-  /// tolerance, unless the part budget ran out; an open mesh, which has no inside, counts the
-  /// distance to its surface of every point).
+  /// Per hull: no point of it (of a closed mesh: of its solid; of an open one, which has no inside:
+  /// of its surface, counting every point's distance to the mesh's surface) lies farther than this
+  /// outside the mesh (m; at most the tolerance, unless the part budget ran out).
   std::vector<double> outward;
-  /// Per hull: the largest distance outside the mesh found at a point of its surface (m; ≤ outward).
+  /// Per hull: the largest distance outside the mesh found at a point of it (m; ≤ outward).
   std::vector<double> found;
 };
 
-/// Cuts `mesh` into convex parts: a piece (at first the whole mesh) whose hull reaches more than
-/// `tolerance` outside the mesh is clipped in two by a plane through its points' mean across one of
-/// their principal axes (the one whose two hulls have the least volume), each triangle that
-/// crosses the plane clipped into both halves, until every hull passes or kMaxPartsPerMesh parts.
-/// Every vertex of the mesh lies in some part (it belongs to a piece, and a piece's hull contains
-/// it). @throws InputError when the mesh fails checkMesh or the tolerance checkPartTolerance.
+/// Cuts `mesh` into convex parts: the piece (at first the whole mesh) whose hull reaches farthest
+/// outside the mesh, past `tolerance`, is clipped in two by a plane through the concavity there
+/// (through the hull's farthest point and the mesh's nearest one; or across that segment; or
+/// across a principal axis of its points: of the three whose two hulls have the least volume, the
+/// one whose farther half reaches least far out), each triangle that crosses the plane clipped
+/// into both halves, until every hull passes or kMaxPartsPerMesh parts. How far a hull reaches out
+/// is measured over its solid for a closed mesh, over its surface for an open one. Every vertex of
+/// the mesh lies in some part (it belongs to a piece, and a piece's hull contains it).
+/// @throws InputError when the mesh fails checkMesh or the tolerance checkPartTolerance.
 MeshParts decomposeMesh(const Mesh& mesh, double tolerance);
 
 /// One convex part of a link.
@@ -85,7 +88,7 @@ struct LinkParts {
 std::vector<LinkParts> linkConvexParts(const RobotModel& model, double tolerance = kDefaultPartTolerance);
 
 /// One line per link whose parts reach farther outside its mesh than `tolerance` (the part budget
-/// ran out): "link 'base_link': 32 convex parts reach up to 6.24 mm outside its mesh, more than
+/// ran out): "link 'j2s7s300_link_base': 32 convex parts reach up to 6.24 mm outside its mesh, more than
 /// part_tolerance 5.00 mm (the mesh needs more than 32 parts)"; none when every link's parts pass.
 std::vector<std::string> partToleranceWarnings(const RobotModel& model, const std::vector<LinkParts>& parts,
                                                double tolerance);
