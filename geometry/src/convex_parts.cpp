@@ -4,9 +4,10 @@
 #include "irk/geometry/convex_parts.hpp"
 
 #include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <array>
 #include <cmath>
-#include <deque>
+#include <cstdio>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -33,6 +34,12 @@ std::vector<Eigen::Vector3d> pointsOf(const Piece& piece) {
   std::vector<Eigen::Vector3d> points;
   points.reserve(3 * piece.triangles.size());
   for (const Triangle& t : piece.triangles) points.insert(points.end(), t.begin(), t.end());
+  // Each once (a vertex is a corner of some six triangles): Qhull's work is by its points.
+  auto before = [](const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+    return std::lexicographical_compare(a.data(), a.data() + 3, b.data(), b.data() + 3);
+  };
+  std::sort(points.begin(), points.end(), before);
+  points.erase(std::unique(points.begin(), points.end()), points.end());
   return points;
 }
 
@@ -75,29 +82,105 @@ bool hullOf(const Piece& piece, ConvexHull& hull) {
 
 double extentOf(const std::vector<Eigen::Vector3d>& points) {
   Eigen::Vector3d lo = points.front(), hi = lo;
-  for (const Eigen::Vector3d& p : points) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+  for (const Eigen::Vector3d& v : points) lo = lo.cwiseMin(v), hi = hi.cwiseMax(v);
   return (hi - lo).maxCoeff();
 }
 
-// The two halves of the piece across the principal axis whose halves' hulls have the least volume.
-std::pair<Piece, Piece> bestSplit(const Piece& piece) {
-  const std::vector<Eigen::Vector3d> points = pointsOf(piece);
+// A piece with its hull and how far the hull reaches outside the mesh.
+struct Part {
+  Piece piece;
+  ConvexHull hull;
+  detail::OutwardBound fit;
+  bool final = false;  // no cut divides it
+};
+
+// The planes a piece may be cut along (unit normal, offset): those through the segment from the
+// point of its hull farthest outside the mesh to the mesh's nearest point (they divide the
+// concavity there), at eight turns about it; the plane across that segment through the mesh's
+// point (it cuts the concavity's wall off); and the planes through the points' mean across their
+// principal axes (halving a piece whose hull is near the mesh everywhere).
+std::vector<std::pair<Eigen::Vector3d, double>> candidatePlanes(const Part& part, const std::vector<Eigen::Vector3d>& points) {
+  std::vector<std::pair<Eigen::Vector3d, double>> planes;
+  const Eigen::Vector3d bridge = part.fit.witness - part.fit.nearest;
+  if (bridge.norm() > 0.0) {
+    const Eigen::Vector3d u = bridge.normalized(), a = u.unitOrthogonal(), b = u.cross(a);
+    for (int k = 0; k < 8; ++k) {
+      const Eigen::Vector3d n = std::cos(M_PI * k / 8) * a + std::sin(M_PI * k / 8) * b;
+      planes.emplace_back(n, n.dot(part.fit.nearest));
+    }
+    planes.emplace_back(u, u.dot(part.fit.nearest));
+  }
   Eigen::Vector3d mean = Eigen::Vector3d::Zero();
   for (const Eigen::Vector3d& p : points) mean += p;
   mean /= static_cast<double>(points.size());
   Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
   for (const Eigen::Vector3d& p : points) cov += (p - mean) * (p - mean).transpose();
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);
-  std::pair<Piece, Piece> best;
-  double best_volume = std::numeric_limits<double>::infinity();
-  for (int k = 2; k >= 0; --k) {  // the longest axis first: it wins ties
+  for (int k = 2; k >= 0; --k) {
     const Eigen::Vector3d n = eig.eigenvectors().col(k).normalized();
-    std::pair<Piece, Piece> halves = split(piece, n, n.dot(mean));
-    if (halves.first.triangles.empty() || halves.second.triangles.empty()) continue;
-    ConvexHull a, b;
-    const double volume = (hullOf(halves.first, a) ? a.volume : 0.0) + (hullOf(halves.second, b) ? b.volume : 0.0);
-    if (volume < best_volume) {
-      best_volume = volume;
+    planes.emplace_back(n, n.dot(mean));
+  }
+  return planes;
+}
+
+// What a piece's hull is measured against: the mesh's triangles on a grid, its inside where it
+// closes (then a part is measured over its solid hull, otherwise over its surface).
+struct Fit {
+  const detail::TriangleGrid& grid;
+  const detail::ClosedSurface* solid;
+  double tolerance;
+  // The part's bound, or (false) that it reaches farther out than `fail`.
+  bool measure(Part& part, double fail) const {
+    const double precision = 0.1 * tolerance;
+    part.fit = solid ? detail::outwardOfSolid(part.hull, grid, *solid, tolerance, fail, precision)
+                     : detail::outwardDistance(part.hull, grid, nullptr, tolerance, fail, precision);
+    part.final = part.fit.upper <= tolerance || extentOf(part.hull.vertices) <= tolerance;
+    return part.fit.upper <= fail;
+  }
+};
+
+// How many of the planes with the least volume each side are measured for the farthest reach.
+constexpr std::size_t kMeasuredPlanes = 3;
+
+// The halves of the part across a candidate plane (a half without a hull is dropped: its points
+// lie on the other's cut), with the sum of their hulls' volumes; none when the plane misses it.
+std::vector<Part> halvesAcross(const Part& part, const Eigen::Vector3d& n, double c, double& volume) {
+  std::pair<Piece, Piece> halves = split(part.piece, n, c);
+  std::vector<Part> parts;
+  volume = 0.0;
+  if (halves.first.triangles.empty() || halves.second.triangles.empty()) return parts;
+  for (Piece* half : {&halves.first, &halves.second}) {
+    Part p;
+    if (!hullOf(*half, p.hull)) continue;
+    p.piece = std::move(*half);
+    volume += p.hull.volume;
+    parts.push_back(std::move(p));
+  }
+  return parts;
+}
+
+// The halves, measured, of the candidate plane whose farther half reaches least far out, of the
+// kMeasuredPlanes whose halves' hulls have the least volume; none when no plane divides the part.
+std::vector<Part> bestSplit(const Part& part, const Fit& fit) {
+  std::vector<std::pair<double, std::vector<Part>>> cuts;
+  for (const auto& [n, c] : candidatePlanes(part, pointsOf(part.piece))) {
+    double volume = 0.0;
+    std::vector<Part> halves = halvesAcross(part, n, c, volume);
+    if (!halves.empty()) cuts.emplace_back(volume, std::move(halves));
+  }
+  std::sort(cuts.begin(), cuts.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  std::vector<Part> best;
+  double best_reach = std::numeric_limits<double>::infinity();
+  for (std::size_t k = 0; k < cuts.size() && k < kMeasuredPlanes; ++k) {
+    std::vector<Part>& halves = cuts[k].second;
+    double reach = 0.0;
+    bool within = true;
+    for (Part& half : halves) {
+      within = within && fit.measure(half, best_reach);
+      reach = std::max(reach, half.fit.upper);
+    }
+    if (within && (best.empty() || reach < best_reach)) {
+      best_reach = reach;
       best = std::move(halves);
     }
   }
@@ -124,36 +207,33 @@ MeshParts decomposeMesh(const Mesh& mesh, double tolerance) {
   const detail::TriangleGrid grid(mesh, tolerance);
   std::unique_ptr<detail::ClosedSurface> solid;
   if (isClosedMesh(mesh)) solid = std::make_unique<detail::ClosedSurface>(mesh);
-  const double precision = 0.1 * tolerance;
-  std::deque<Piece> pending(1);
+  const Fit fit{grid, solid.get(), tolerance};
+  std::vector<Part> parts(1);
   for (const Eigen::Vector3i& t : mesh.triangles) {
-    pending.front().triangles.push_back({mesh.vertices[t[0]], mesh.vertices[t[1]], mesh.vertices[t[2]]});
+    parts[0].piece.triangles.push_back({mesh.vertices[t[0]], mesh.vertices[t[1]], mesh.vertices[t[2]]});
+  }
+  if (!hullOf(parts[0].piece, parts[0].hull)) parts.clear();
+  for (Part& part : parts) fit.measure(part, std::numeric_limits<double>::infinity());
+  // The part reaching farthest out is cut first, until every part passes or the budget is spent.
+  while (static_cast<int>(parts.size()) < kMaxPartsPerMesh) {
+    auto worst = parts.end();
+    for (auto p = parts.begin(); p != parts.end(); ++p) {
+      if (!p->final && (worst == parts.end() || p->fit.upper > worst->fit.upper)) worst = p;
+    }
+    if (worst == parts.end()) break;
+    std::vector<Part> halves = bestSplit(*worst, fit);
+    if (halves.empty()) {
+      worst->final = true;
+      continue;
+    }
+    *worst = std::move(halves.front());
+    if (halves.size() > 1) parts.push_back(std::move(halves.back()));
   }
   MeshParts out;
-  // Breadth first, so that a mesh that needs more than the budget has its parts cut evenly.
-  while (!pending.empty()) {
-    Piece piece = std::move(pending.front());
-    pending.pop_front();
-    ConvexHull hull;
-    if (!hullOf(piece, hull)) continue;
-    const detail::OutwardBound fit = detail::outwardDistance(hull, grid, solid.get(), tolerance, tolerance, precision);
-    const bool room = static_cast<int>(out.hulls.size() + pending.size()) + 2 <= kMaxPartsPerMesh;
-    if (fit.upper > tolerance && room && extentOf(hull.vertices) > tolerance) {
-      std::pair<Piece, Piece> halves = bestSplit(piece);
-      if (!halves.first.triangles.empty()) {
-        pending.push_back(std::move(halves.first));
-        pending.push_back(std::move(halves.second));
-        continue;
-      }
-    }
-    // Kept: one that did not pass measured to the end.
-    const detail::OutwardBound kept =
-        fit.upper <= tolerance
-            ? fit
-            : detail::outwardDistance(hull, grid, solid.get(), tolerance, std::numeric_limits<double>::infinity(), precision);
-    out.hulls.push_back(std::move(hull));
-    out.outward.push_back(kept.upper);
-    out.found.push_back(kept.lower);
+  for (Part& part : parts) {
+    out.hulls.push_back(std::move(part.hull));
+    out.outward.push_back(part.fit.upper);
+    out.found.push_back(part.fit.lower);
   }
   return out;
 }
@@ -252,6 +332,24 @@ std::vector<LinkParts> linkConvexParts(const RobotModel& model, double tolerance
     }
     lp.hull_volume = convexHullVolume(linkBoundingPoints(model, k));
     out.push_back(std::move(lp));
+  }
+  return out;
+}
+
+std::vector<std::string> partToleranceWarnings(const RobotModel& model, const std::vector<LinkParts>& parts,
+                                               double tolerance) {
+  auto mm = [](double metres) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%.2f", 1e3 * metres);
+    return std::string(text);
+  };
+  std::vector<std::string> out;
+  for (const LinkParts& link : parts) {
+    if (link.outward <= tolerance) continue;
+    out.push_back("link '" + model.links()[static_cast<std::size_t>(link.link)].name + "': " +
+                  std::to_string(link.parts.size()) + " convex parts reach up to " + mm(link.outward) +
+                  " mm outside its mesh, more than part_tolerance " + mm(tolerance) +
+                  " mm (the mesh needs more than " + std::to_string(kMaxPartsPerMesh) + " parts)");
   }
   return out;
 }
