@@ -16,38 +16,18 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 
 namespace {
 
-// The (block, cell, voxel) keys packed into one word that sorts as the nine numbers do, when the
-// cells lie in their blocks and the voxels in their cells (true of voxel centres) and the blocks
-// span fewer than 2¹⁷ a side (2²¹ voxels); false otherwise (the caller then sorts the nine numbers).
-bool sortPacked(std::vector<std::pair<std::array<int, 9>, int>>& keyed) {
-  if (keyed.empty()) return true;
-  std::array<int, 3> lo = {keyed[0].first[0], keyed[0].first[1], keyed[0].first[2]}, hi = lo;
-  for (const auto& [k, i] : keyed) {
-    for (int a = 0; a < 3; ++a) {
-      lo[a] = std::min(lo[a], k[a]);
-      hi[a] = std::max(hi[a], k[a]);
-      const int cell = k[3 + a] - 4 * k[a], voxel = k[6 + a] - 4 * k[3 + a];
-      if (cell < 0 || cell > 3 || voxel < 0 || voxel > 3) return false;
-    }
-  }
-  constexpr long long kSpan = 1LL << 17;
+int floorDiv(int x, int d) { return x >= 0 ? x / d : -((-x + d - 1) / d); }
+
+// The (block, cell, voxel) key of a voxel centre: its voxel's integer coordinates, divided by 4 and
+// 16 rounded down (the centre lies inside its voxel, so that is where its coordinates put it).
+std::array<int, 9> voxelKey(const Eigen::Vector3d& centre, double resolution) {
+  std::array<int, 9> k;
   for (int a = 0; a < 3; ++a) {
-    if (static_cast<long long>(hi[a]) - lo[a] >= kSpan) return false;
+    k[6 + a] = static_cast<int>(std::floor(centre[a] / resolution));
+    k[3 + a] = floorDiv(k[6 + a], 4);
+    k[a] = floorDiv(k[6 + a], 16);
   }
-  std::vector<std::pair<std::uint64_t, int>> packed(keyed.size());
-  for (std::size_t n = 0; n < keyed.size(); ++n) {
-    const std::array<int, 9>& k = keyed[n].first;
-    std::uint64_t word = 0;
-    for (int a = 0; a < 3; ++a) word = (word << 17) | static_cast<std::uint64_t>(k[a] - lo[a]);
-    for (int a = 0; a < 3; ++a) word = (word << 2) | static_cast<std::uint64_t>(k[3 + a] - 4 * k[a]);
-    for (int a = 0; a < 3; ++a) word = (word << 2) | static_cast<std::uint64_t>(k[6 + a] - 4 * k[3 + a]);
-    packed[n] = {word, static_cast<int>(n)};
-  }
-  std::sort(packed.begin(), packed.end());
-  std::vector<std::pair<std::array<int, 9>, int>> sorted(keyed.size());
-  for (std::size_t n = 0; n < packed.size(); ++n) sorted[n] = keyed[static_cast<std::size_t>(packed[n].second)];
-  keyed.swap(sorted);
-  return true;
+  return k;
 }
 
 }  // namespace
@@ -56,22 +36,44 @@ std::vector<std::pair<std::array<int, 9>, int>> canonicalKeys(const std::vector<
                                                                double resolution) {
   // (block, cell, voxel) keys, sorted so that each block's cells and each cell's voxels are runs,
   // a cell's voxels by their coordinates: the order (which decides between equidistant voxels)
-  // depends on the occupied set only, not on how the map's tree was pruned or read.
-  // A voxel's cell and block are its key divided by 4 and 16, rounded down (the centres lie inside
-  // their voxels, so that is where their coordinates put them).
-  std::vector<std::pair<std::array<int, 9>, int>> keyed(raw.size());
-  auto floorDiv = [](int x, int d) { return x >= 0 ? x / d : -((-x + d - 1) / d); };
-  for (std::size_t i = 0; i < raw.size(); ++i) {
-    std::array<int, 9>& k = keyed[i].first;
+  // depends on the occupied set only, not on how the map's tree was pruned or read. Equal keys (a
+  // voxel twice) keep their order in `raw`.
+  std::vector<std::pair<std::array<int, 9>, int>> keyed;
+  if (raw.empty()) return keyed;
+  std::array<int, 3> lo, hi;
+  lo.fill(std::numeric_limits<int>::max());
+  hi.fill(std::numeric_limits<int>::min());
+  for (const Eigen::Vector3d& c : raw) {
+    const std::array<int, 9> k = voxelKey(c, resolution);
     for (int a = 0; a < 3; ++a) {
-      k[6 + a] = static_cast<int>(std::floor(raw[i][a] / resolution));
-      k[3 + a] = floorDiv(k[6 + a], 4);
-      k[a] = floorDiv(k[6 + a], 16);
+      lo[a] = std::min(lo[a], k[a]);
+      hi[a] = std::max(hi[a], k[a]);
     }
-    keyed[i].second = static_cast<int>(i);
   }
-  // Equal keys (a voxel twice) keep their order in `raw` either way.
-  if (!sortPacked(keyed)) std::sort(keyed.begin(), keyed.end());
+  bool packable = true;
+  for (int a = 0; a < 3; ++a) packable = packable && static_cast<long long>(hi[a]) - lo[a] < (1LL << 17);
+  keyed.resize(raw.size());
+  if (!packable) {  // blocks spread past 2¹⁷ a side (2²¹ voxels): the nine numbers sorted
+    for (std::size_t i = 0; i < raw.size(); ++i) keyed[i] = {voxelKey(raw[i], resolution), static_cast<int>(i)};
+    std::sort(keyed.begin(), keyed.end());
+    return keyed;
+  }
+  // One word that sorts as the nine numbers do: the block less the least one (17 bits an axis),
+  // then the cell in its block and the voxel in its cell (2 bits an axis each).
+  std::vector<std::pair<std::uint64_t, int>> packed(raw.size());
+  for (std::size_t i = 0; i < raw.size(); ++i) {
+    const std::array<int, 9> k = voxelKey(raw[i], resolution);
+    std::uint64_t word = 0;
+    for (int a = 0; a < 3; ++a) word = (word << 17) | static_cast<std::uint64_t>(k[a] - lo[a]);
+    for (int a = 0; a < 3; ++a) word = (word << 2) | static_cast<std::uint64_t>(k[3 + a] - 4 * k[a]);
+    for (int a = 0; a < 3; ++a) word = (word << 2) | static_cast<std::uint64_t>(k[6 + a] - 4 * k[3 + a]);
+    packed[i] = {word, static_cast<int>(i)};
+  }
+  std::sort(packed.begin(), packed.end());
+  for (std::size_t n = 0; n < packed.size(); ++n) {
+    const std::size_t i = static_cast<std::size_t>(packed[n].second);
+    keyed[n] = {voxelKey(raw[i], resolution), packed[n].second};
+  }
   return keyed;
 }
 
