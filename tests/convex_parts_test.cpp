@@ -278,12 +278,12 @@ TEST(ConvexParts, AConvexMeshIsOnePart) {
 }
 
 TEST(ConvexParts, AToleranceOutOfRangeIsAnInputErrorNamingIt) {
-  for (const double t : {0.0, -0.01, 1e-5, 0.2, double(NAN), double(INFINITY)}) {
+  for (const double t : {0.0, -0.01, 1e-5, 5e-4, 0.2, double(NAN), double(INFINITY)}) {
     try {
       decomposeMesh(lShape(), t);
       ADD_FAILURE() << t;
     } catch (const InputError& e) {
-      EXPECT_EQ(std::string(e.what()), "part_tolerance: expected a distance in [0.0001, 0.1] m, got " + formatNumber(t));
+      EXPECT_EQ(std::string(e.what()), "part_tolerance: expected a distance in [0.001, 0.1] m, got " + formatNumber(t));
     }
   }
 }

@@ -19,9 +19,9 @@ std::string withParts(const std::string& shape, const std::string& tolerance) {
 
 std::vector<Refused> shapeProbes() {
   std::vector<Refused> p;
-  for (const char* value : {"0", "-0.005", "0.5", "0.00001"}) {
+  for (const char* value : {"0", "-0.005", "0.5", "0.00001", "0.0005"}) {
     p.push_back({std::string("robot.part_tolerance ") + value, {"run", "@s.yaml", "-o", "@out"},
-                 {"s.yaml", "robot.part_tolerance", "expected a distance in [0.0001, 0.1] m"},
+                 {"s.yaml", "robot.part_tolerance", "expected a distance in [0.001, 0.1] m"},
                  scenario(withParts("convex_parts", value))});
   }
   for (const char* value : {".nan", ".inf"}) {
@@ -34,7 +34,7 @@ std::vector<Refused> shapeProbes() {
                {"s.yaml", "robot.part_tolerance", "only link_geometry: convex_parts", "link_geometry is convex"},
                scenario(withParts("convex", "0.005"))});
   p.push_back({"inspect --part-tolerance 0", {"inspect", "@robot/planar4.urdf", "--tip", "tip", "--link-geometry", "convex_parts", "--part-tolerance", "0"},
-               {"--part-tolerance", "expected a distance in [0.0001, 0.1] m, got 0"}});
+               {"--part-tolerance", "expected a distance in [0.001, 0.1] m, got 0"}});
   p.push_back({"inspect --part-tolerance with capsule", {"inspect", "@robot/planar4.urdf", "--tip", "tip", "--part-tolerance", "0.01"},
                {"--part-tolerance", "only --link-geometry convex_parts"}});
   p.push_back({"inspect --link-geometry unknown", {"inspect", "@robot/planar4.urdf", "--tip", "tip", "--link-geometry", "parts"},

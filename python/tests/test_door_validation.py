@@ -387,7 +387,7 @@ SETTER_BAD = {
     "ProximityOptions": {"max_capsules_per_link": [0, -1], "capsules_volume_ratio": BAD_NUMBERS + [0.0, -1.0],
                          "query_distance": [NAN, -1.0], "cloud_sections": [0, -1],
                          "cloud_thinning": BAD_NUMBERS + [2.0], "self_collision_distance": BAD_NUMBERS + [-1.0, 11.0],
-                         "part_tolerance": BAD_NUMBERS + [0.0, -1.0] + past(1e-4, 0.1)},
+                         "part_tolerance": BAD_NUMBERS + [0.0, -1.0] + past(1e-3, 0.1)},
     "TaskReference": {"pose": BAD_POSE, "twist": [[NAN] + [0] * 5, [0] * 5 + [INF], [0] * 5, [0] * 7]},
     "Witness": {"link": [-1, 99], "other_link": [-2, 99], "p_link_W": BAD_VECTOR3, "p_obstacle_W": BAD_VECTOR3,
                 "normal_W": BAD_VECTOR3 + [[0, 0, 0], [0.5, 0, 0]], "distance": BAD_NUMBERS,

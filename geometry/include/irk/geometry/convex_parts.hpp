@@ -17,9 +17,11 @@ namespace irk::geometry {
 /// How far the convex parts may reach outside their mesh by default (m): a scenario's
 /// `part_tolerance`.
 inline constexpr double kDefaultPartTolerance = 0.005;
-/// The range of the tolerance (m): below 0.1 mm the parts would be as many as the budget allows
-/// on any curved mesh; past 10 cm they are the mesh's hull.
-inline constexpr double kMinPartTolerance = 1e-4, kMaxPartTolerance = 0.1;
+/// The range of the tolerance (m): below 1 mm the parts are as many as the budget allows on any
+/// curved mesh and the fit's cost grows as 1/tolerance (the UR5: 11 s at 2 mm, 30 s at 0.5 mm,
+/// 193 s at 0.1 mm, on a loaded machine), finer than vendor meshes are to their links; past 10 cm
+/// the parts are the mesh's hull.
+inline constexpr double kMinPartTolerance = 1e-3, kMaxPartTolerance = 0.1;
 /// The most convex parts one mesh is cut into: a mesh that needs more keeps the last cut's parts,
 /// and states how far they reach out (ConvexPart::outward above the tolerance).
 inline constexpr int kMaxPartsPerMesh = 32;
