@@ -108,7 +108,9 @@ def test_the_commands_edges_get_one_line_and_exit_2(tmp_path, cli):
     c = irk.campaign.load(file)
     store.Store.writer(str(db), {"digest": c.digest, "name": c.name, "file": c.file, "text": c.text}).close()
     for args, text in ((("run", file, "-o", tmp_path / "no" / "c.db"), "no such folder"),
-                       (("run", file, "-o", tmp_path / "c.db", "--workers", "0"), "--workers: expected a whole number in [1, 1024], got 0"),
+                       (("run", file, "-o", tmp_path / "c.db", "--workers", "0"), f"--workers: expected a whole number in [1, {4 * (os.cpu_count() or 1)}] (4 a core of this machine's {os.cpu_count() or 1}), got 0"),
+                       (("run", file, "-o", tmp_path / "c.db", "--workers", str(4 * (os.cpu_count() or 1) + 1)),
+                        f"got {4 * (os.cpu_count() or 1) + 1}"),
                        (("run", tmp_path, "-o", tmp_path / "c.db"), "cannot read the campaign file"),
                        (("show", folder, "0", "-o", tmp_path / "e.yaml"), "cannot read the database"),
                        (("show", db, "0", "-o", folder), "a folder; expected the scenario file to write"),

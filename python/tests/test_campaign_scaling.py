@@ -57,9 +57,13 @@ def test_scaling_runs_each_worker_count_and_its_numbers_follow_from_the_tasks_cl
     assert data["cluster"]["text"] in out
 
 
+LIMIT = 4 * (os.cpu_count() or 1)  # a LocalCluster's most workers here
+
+
 @pytest.mark.parametrize("workers, text", [
-    ("1,x", "--workers: expected whole numbers in [1, 1024] separated by commas, got 'x' in '1,x'"),
-    ("0", "got '0' in '0'"), ("1,,2", "got '' in '1,,2'"), ("1025", "got '1025'"), ("1.5", "got '1.5'"),
+    ("1,x", f"--workers: expected whole numbers in [1, {LIMIT}] (4 a core of this machine's {os.cpu_count() or 1}) "
+            "separated by commas, got 'x' in '1,x'"),
+    ("0", "got '0' in '0'"), ("1,,2", "got '' in '1,,2'"), (str(LIMIT + 1), f"got '{LIMIT + 1}'"), ("1.5", "got '1.5'"),
     ("", "got '' in ''"), ("2,1,2", "--workers: 2 given twice in '2,1,2'"), ("-1", "got '-1'")])
 def test_a_bad_worker_list_is_one_line_naming_it_and_nothing_is_made(tmp_path, cli, workers, text):
     file = campaign_file(tmp_path, episodes=2, methods=["irk"])

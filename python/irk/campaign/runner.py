@@ -97,12 +97,32 @@ def _client(workers: Optional[int], scheduler: Optional[str]):
     return Client(cluster), cluster
 
 
+WORKERS_PER_CORE = 4
+
+
+def max_local_workers() -> int:
+    """The most workers a LocalCluster may have here: four a core. They are processes of this
+    machine, each with its own Python and irk (about 100 MB); past the cores they only share them,
+    and a mistyped count (--workers 1000) would fill the memory."""
+    return WORKERS_PER_CORE * (os.cpu_count() or 1)
+
+
+def worker_range() -> str:
+    """The words of the range of --workers on this machine, for its errors."""
+    return f"[1, {max_local_workers()}] ({WORKERS_PER_CORE} a core of this machine's {os.cpu_count() or 1})"
+
+
+def check_workers(workers: Optional[int]) -> None:
+    """--workers of a LocalCluster (None: one a core): a whole number in [1, max_local_workers()]."""
+    if workers is not None and not 1 <= workers <= max_local_workers():
+        raise spec.InputError(f"--workers: expected a whole number in {worker_range()}, got {workers}")
+
+
 def run(file: str, output: str, *, workers: Optional[int] = None, scheduler: Optional[str] = None,
         progress: Optional[bool] = None, out: TextIO = sys.stdout) -> Dict[str, float]:
     """Runs (or resumes) the campaign of file into the database output. Returns what it did."""
     campaign = spec.load(file)
-    if workers is not None and not 1 <= workers <= 1024:
-        raise spec.InputError(f"--workers: expected a whole number in [1, 1024], got {workers}")
+    check_workers(workers)
     episode.check(campaign)
     meta = {"name": campaign.name, "file": campaign.file, "text": campaign.text, "digest": campaign.digest,
             "schema": "irk campaign 1"}

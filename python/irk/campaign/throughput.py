@@ -19,19 +19,18 @@ from . import episode, runner, spec
 from .reporting import prepare_folder
 
 MARK = ".irk-campaign-scaling"  # the folder's mark: irk campaign scaling wrote it, --force may replace it
-MAX_WORKERS = 1024
 OVERHEAD_BOUND = 0.05  # the issue's bound on Dask's share for episodes of 1 s of simulated time
 
 
 def worker_counts(workers: Union[str, Sequence[int]]) -> List[int]:
     """The worker counts of --workers (a text "1,2"; in Python a list or one number, read as that
-    text): each a whole number in [1, 1024], none twice."""
+    text): each a whole number in [1, runner.max_local_workers()], none twice."""
     given = ",".join(str(w) for w in workers) if isinstance(workers, (list, tuple)) else str(workers)
     counts: List[int] = []
     for item in given.split(","):
         text = item.strip()
-        if not (text.isascii() and text.isdigit() and 1 <= int(text) <= MAX_WORKERS):
-            raise InputError(f"--workers: expected whole numbers in [1, {MAX_WORKERS}] separated by commas, "
+        if not (text.isascii() and text.isdigit() and 1 <= int(text) <= runner.max_local_workers()):
+            raise InputError(f"--workers: expected whole numbers in {runner.worker_range()} separated by commas, "
                              f"got {item!r} in {given!r}")
         if int(text) in counts:
             raise InputError(f"--workers: {int(text)} given twice in {given!r}")

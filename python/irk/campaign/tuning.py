@@ -17,7 +17,7 @@ from typing import Dict, List, Optional, TextIO
 import yaml
 
 from .. import InputError, _irk
-from . import episode, spec
+from . import episode, runner, spec
 from .reporting import FAILURES, Tally, failures
 from .runner import _client
 
@@ -105,8 +105,7 @@ def tune(file: str, output: str, *, train: int = 8, held_out: int = 8, iteration
             raise InputError(f"{name}: expected a whole number in [{lo}, 10000], got {value}")
     if train + held_out > campaign.total:
         raise InputError(f"--train {train} --held-out {held_out}: campaign {campaign.name} has {campaign.total} episodes")
-    if workers is not None and not 1 <= workers <= 1024:
-        raise InputError(f"--workers: expected a whole number in [1, 1024], got {workers}")
+    runner.check_workers(workers)
     episode.check(campaign)
     tol = campaign.tracking_tolerance
     with tempfile.TemporaryDirectory(prefix="irk-campaign-tune-") as folder:
