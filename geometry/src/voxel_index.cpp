@@ -18,14 +18,14 @@ namespace {
 
 int floorDiv(int x, int d) { return x >= 0 ? x / d : -((-x + d - 1) / d); }
 
-// The (block, cell, voxel) key of a voxel centre: its voxel's integer coordinates, divided by 4 and
-// 16 rounded down (the centre lies inside its voxel, so that is where its coordinates put it).
-std::array<int, 9> voxelKey(const Eigen::Vector3d& centre, double resolution) {
+// The (block, cell, voxel) key of a voxel: its integer coordinates, divided by 4 and 16 rounded
+// down.
+std::array<int, 9> voxelKey(const Eigen::Vector3i& voxel) {
   std::array<int, 9> k;
   for (int a = 0; a < 3; ++a) {
-    k[6 + a] = static_cast<int>(std::floor(centre[a] / resolution));
-    k[3 + a] = floorDiv(k[6 + a], 4);
-    k[a] = floorDiv(k[6 + a], 16);
+    k[6 + a] = voxel[a];
+    k[3 + a] = floorDiv(voxel[a], 4);
+    k[a] = floorDiv(voxel[a], 16);
   }
   return k;
 }
@@ -40,21 +40,23 @@ std::vector<std::pair<std::array<int, 9>, int>> canonicalKeys(const std::vector<
   // voxel twice) keep their order in `raw`.
   std::vector<std::pair<std::array<int, 9>, int>> keyed;
   if (raw.empty()) return keyed;
+  // Each centre's voxel (the centre lies inside it), and the least and largest block.
+  std::vector<Eigen::Vector3i> voxels(raw.size());
   std::array<int, 3> lo, hi;
   lo.fill(std::numeric_limits<int>::max());
   hi.fill(std::numeric_limits<int>::min());
-  for (const Eigen::Vector3d& c : raw) {
-    const std::array<int, 9> k = voxelKey(c, resolution);
+  for (std::size_t i = 0; i < raw.size(); ++i) {
     for (int a = 0; a < 3; ++a) {
-      lo[a] = std::min(lo[a], k[a]);
-      hi[a] = std::max(hi[a], k[a]);
+      voxels[i][a] = static_cast<int>(std::floor(raw[i][a] / resolution));
+      lo[a] = std::min(lo[a], floorDiv(voxels[i][a], 16));
+      hi[a] = std::max(hi[a], floorDiv(voxels[i][a], 16));
     }
   }
   bool packable = true;
   for (int a = 0; a < 3; ++a) packable = packable && static_cast<long long>(hi[a]) - lo[a] < (1LL << 17);
   keyed.resize(raw.size());
   if (!packable) {  // blocks spread past 2¹⁷ a side (2²¹ voxels): the nine numbers sorted
-    for (std::size_t i = 0; i < raw.size(); ++i) keyed[i] = {voxelKey(raw[i], resolution), static_cast<int>(i)};
+    for (std::size_t i = 0; i < raw.size(); ++i) keyed[i] = {voxelKey(voxels[i]), static_cast<int>(i)};
     std::sort(keyed.begin(), keyed.end());
     return keyed;
   }
@@ -62,7 +64,7 @@ std::vector<std::pair<std::array<int, 9>, int>> canonicalKeys(const std::vector<
   // then the cell in its block and the voxel in its cell (2 bits an axis each).
   std::vector<std::pair<std::uint64_t, int>> packed(raw.size());
   for (std::size_t i = 0; i < raw.size(); ++i) {
-    const std::array<int, 9> k = voxelKey(raw[i], resolution);
+    const std::array<int, 9> k = voxelKey(voxels[i]);
     std::uint64_t word = 0;
     for (int a = 0; a < 3; ++a) word = (word << 17) | static_cast<std::uint64_t>(k[a] - lo[a]);
     for (int a = 0; a < 3; ++a) word = (word << 2) | static_cast<std::uint64_t>(k[3 + a] - 4 * k[a]);
@@ -71,8 +73,7 @@ std::vector<std::pair<std::array<int, 9>, int>> canonicalKeys(const std::vector<
   }
   std::sort(packed.begin(), packed.end());
   for (std::size_t n = 0; n < packed.size(); ++n) {
-    const std::size_t i = static_cast<std::size_t>(packed[n].second);
-    keyed[n] = {voxelKey(raw[i], resolution), packed[n].second};
+    keyed[n] = {voxelKey(voxels[static_cast<std::size_t>(packed[n].second)]), packed[n].second};
   }
   return keyed;
 }
